@@ -1,0 +1,1 @@
+../wheelmaint/presets/crh3.yaml

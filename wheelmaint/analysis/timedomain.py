@@ -1,0 +1,276 @@
+"""Time-domain simulation of the coupled model: trajectories, limit cycles, bifurcation sweeps.
+
+The fast path is the compiled fixed-step RK4 kernel (:mod:`wheelmaint.model.kernel`); the
+reference path integrates the same right-hand side with ``scipy.integrate.solve_ivp``.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, field
+from typing import Callable, Sequence
+
+import numpy as np
+
+from .._jit import njit
+from ..errors import InputError, ModelError
+from ..model.equations import contact_state, rhs
+from ..model.kernel import integrate
+from ..model.profile import DEFAULT_PROFILE_POINTS, polygon_profile
+from ..model.state import N_STATES, RunConditions, pack_parameters, wheel_angular_speed
+from ..parameters import VehicleParameters
+from ..units import beta_from_speed, ms_to_kmh
+from .stability import steady_sliding_equilibrium
+
+__all__ = [
+    "DEFAULT_TIME_STEP_S",
+    "SimulationResult",
+    "LimitCycle",
+    "initial_profile",
+    "initial_state",
+    "simulate",
+    "simulate_reference",
+    "spectrum",
+    "peak_frequency",
+    "limit_cycle",
+    "bifurcation_sweep",
+]
+
+#: Default RK4 step [s]: 2e-5 s is 85 steps per period of a 586 Hz mode (omega*dt = 0.074);
+#: the kernel's global error at this step is far below 1e-6 of the response (tests/bench).
+DEFAULT_TIME_STEP_S = 2e-5
+#: Default lateral velocity kick that starts the self-excited vibration, as a fraction of the
+#: steady lateral creepage velocity.
+DEFAULT_KICK_FRACTION = 0.05
+
+
+def initial_profile(vehicle: VehicleParameters, n_points: int = DEFAULT_PROFILE_POINTS) -> np.ndarray:
+    """The initial polygon of eq. (5) as a radius-deviation profile. [m]"""
+    return polygon_profile(int(vehicle.n0), vehicle.a0, vehicle.phi0 + math.pi, n_points)
+
+
+def initial_state(vehicle: VehicleParameters, speed_ms: float, kick_fraction: float = DEFAULT_KICK_FRACTION) -> np.ndarray:
+    """Steady sliding plus a lateral velocity kick of ``kick_fraction`` x the creepage velocity."""
+    eq = steady_sliding_equilibrium(vehicle, speed_ms)
+    x0 = eq.state.copy()
+    x0[9] = kick_fraction * eq.vry0
+    return x0
+
+
+@njit
+def _contact_series(t, states, p, profile):
+    n = t.shape[0]
+    out = np.empty((n, 4))
+    for i in range(n):
+        fz, fx, fy, vrx, vry, sdot = contact_state(t[i], states[i], p, profile)
+        out[i, 0] = fz
+        out[i, 1] = fx
+        out[i, 2] = fy
+        out[i, 3] = vry
+    return out
+
+
+@dataclass
+class SimulationResult:
+    """A simulated trajectory. Times [s]; states in SI (see :data:`~wheelmaint.model.state.STATE_NAMES`)."""
+
+    speed_ms: float
+    t: np.ndarray
+    states: np.ndarray
+    dt: float
+    packed: np.ndarray = field(repr=False)
+    profile: np.ndarray = field(repr=False)
+    min_fz: float = float("nan")
+    contact_lost_steps: int = 0
+
+    @property
+    def lateral_displacement(self) -> np.ndarray:
+        return self.states[:, 8]
+
+    def contact_forces(self) -> dict[str, np.ndarray]:
+        """Fz, Fx, Fy [N] and vry [m/s] along the recorded trajectory."""
+        series = _contact_series(self.t, self.states, self.packed, self.profile)
+        return {"fz": series[:, 0], "fx": series[:, 1], "fy": series[:, 2], "vry": series[:, 3]}
+
+    @property
+    def sample_interval(self) -> float:
+        return float(self.t[1] - self.t[0])
+
+
+def _check_speed(speed_ms: float) -> None:
+    if not (speed_ms > 0 and math.isfinite(speed_ms)):
+        raise InputError(f"speed must be a positive number, got {ms_to_kmh(speed_ms):g} km/h")
+
+
+def simulate(vehicle: VehicleParameters, speed_ms: float, duration_s: float, *, dt: float = DEFAULT_TIME_STEP_S,
+             x0: np.ndarray | None = None, profile: np.ndarray | None = None, record_stride: int = 5,
+             t0: float = 0.0) -> SimulationResult:
+    """Integrate the coupled model with the compiled RK4 kernel.
+
+    speed_ms [m/s], duration_s [s], dt [s]. ``x0`` defaults to :func:`initial_state`, ``profile``
+    to :func:`initial_profile`. States are recorded every ``record_stride`` steps.
+    Raises :class:`ModelError` when the state diverges, naming the speed and parameter set.
+    """
+    _check_speed(speed_ms)
+    p = pack_parameters(vehicle, RunConditions(speed_ms=speed_ms))
+    x0 = initial_state(vehicle, speed_ms) if x0 is None else np.asarray(x0, dtype=float)
+    profile = initial_profile(vehicle) if profile is None else np.ascontiguousarray(profile, dtype=float)
+    n_steps = int(round(duration_s / dt))
+    traj, done, min_fz, lost = integrate(x0, t0, dt, n_steps, p, profile, record_stride, np.zeros(1))
+    if done < n_steps:
+        raise ModelError(
+            f"simulation diverged at t = {t0 + done * dt:.4f} s, {ms_to_kmh(speed_ms):.1f} km/h, parameter set "
+            f"'{vehicle.name}' ({vehicle.digest()}); states exceeded physical bounds")
+    t = t0 + dt * record_stride * np.arange(traj.shape[0])
+    return SimulationResult(speed_ms, t, traj, dt, p, profile, float(min_fz), int(lost))
+
+
+def simulate_reference(vehicle: VehicleParameters, speed_ms: float, duration_s: float, *, method: str = "RK45",
+                       rtol: float = 1e-6, atol: float | np.ndarray | None = None, x0: np.ndarray | None = None,
+                       profile: np.ndarray | None = None, t_eval: np.ndarray | None = None):
+    """Reference path: ``scipy.integrate.solve_ivp`` on the pure-Python right-hand side.
+
+    Returns the ``solve_ivp`` result object. The default absolute tolerances scale with the
+    magnitude of each state (1e-12 m for displacements, 1e-9 m/s for velocities).
+    """
+    from scipy.integrate import solve_ivp
+
+    _check_speed(speed_ms)
+    p = pack_parameters(vehicle, RunConditions(speed_ms=speed_ms))
+    x0 = initial_state(vehicle, speed_ms) if x0 is None else np.asarray(x0, dtype=float)
+    profile = initial_profile(vehicle) if profile is None else np.ascontiguousarray(profile, dtype=float)
+    if atol is None:
+        atol = np.array([1e-12, 1e-9] * 5 + [1e-12])
+    return solve_ivp(rhs, (0.0, duration_s), x0, method=method, rtol=rtol, atol=atol, args=(p, profile),
+                     t_eval=t_eval)
+
+
+def spectrum(signal: np.ndarray, sample_interval: float) -> tuple[np.ndarray, np.ndarray]:
+    """One-sided amplitude spectrum (Hann window, amplitude-corrected). Returns (f [Hz], |X|)."""
+    x = np.asarray(signal, dtype=float) - np.mean(signal)
+    window = np.hanning(x.size)
+    amplitude = 2.0 * np.abs(np.fft.rfft(x * window)) / window.sum()
+    freqs = np.fft.rfftfreq(x.size, sample_interval)
+    return freqs, amplitude
+
+
+def peak_frequency(signal: np.ndarray, sample_interval: float, *, exclude_hz: Sequence[float] = (),
+                   exclude_width_hz: float = 3.0, min_hz: float = 1.0) -> tuple[float, float]:
+    """Frequency [Hz] and amplitude of the largest spectral peak, refined by parabolic
+    interpolation of the log amplitude (Hann window); bands around ``exclude_hz`` are skipped."""
+    freqs, amplitude = spectrum(signal, sample_interval)
+    masked = amplitude.copy()
+    masked[freqs < min_hz] = 0.0
+    for f in exclude_hz:
+        masked[np.abs(freqs - f) < exclude_width_hz] = 0.0
+    k = int(np.argmax(masked))
+    if 0 < k < amplitude.size - 1 and amplitude[k - 1] > 0 and amplitude[k + 1] > 0:
+        a, b, c = np.log(amplitude[k - 1 : k + 2])
+        offset = 0.5 * (a - c) / (a - 2 * b + c)
+    else:
+        offset = 0.0
+    df = freqs[1] - freqs[0]
+    return float(freqs[k] + offset * df), float(amplitude[k])
+
+
+@dataclass(frozen=True)
+class LimitCycle:
+    """Steady lateral response at one speed, measured on the last ``window_s`` of a simulation."""
+
+    speed_ms: float
+    amplitude_m: float  # half peak-to-peak lateral displacement about its mean [m]
+    velocity_amplitude_ms: float  # half peak-to-peak lateral velocity [m/s]
+    frequency_hz: float  # dominant lateral frequency (f2 when self-excited) [Hz]
+    rotation_hz: float  # f1 [Hz]
+    amplitude_f1_m: float
+    amplitude_3f1_m: float
+    amplitude_f2_m: float
+    self_excited: bool
+    min_fz: float
+
+    @property
+    def speed_kmh(self) -> float:
+        return ms_to_kmh(self.speed_ms)
+
+    @property
+    def beta(self) -> float:
+        return beta_from_speed(self.speed_ms)
+
+
+#: A lateral velocity amplitude above this fraction of the steady creepage velocity counts as
+#: self-excited vibration; the forced response to 1 um eccentricity is orders of magnitude lower.
+SELF_EXCITED_VELOCITY_FRACTION = 0.01
+
+
+def _amplitude_at(freqs: np.ndarray, amplitude: np.ndarray, f: float, width: float = 2.0) -> float:
+    band = np.abs(freqs - f) <= width
+    return float(amplitude[band].max()) if band.any() else 0.0
+
+
+def limit_cycle(vehicle: VehicleParameters, speed_ms: float, *, duration_s: float = 2.0, window_s: float = 0.5,
+                dt: float = DEFAULT_TIME_STEP_S, kick_fraction: float = 1.0, x0: np.ndarray | None = None) -> LimitCycle:
+    """Simulate ``duration_s`` and measure the lateral response on the last ``window_s``.
+
+    The default kick (a lateral velocity equal to the creepage velocity) starts near the limit
+    cycle so that it develops within a second inside the band.
+    """
+    start = initial_state(vehicle, speed_ms, kick_fraction) if x0 is None else x0
+    result = simulate(vehicle, speed_ms, duration_s, dt=dt, x0=start)
+    n_window = max(16, int(round(window_s / result.sample_interval)))
+    y = result.states[-n_window:, 8]
+    y_dot = result.states[-n_window:, 9]
+    omega = wheel_angular_speed(vehicle, speed_ms)
+    f1 = omega / (2.0 * math.pi)
+    freqs, amp = spectrum(y, result.sample_interval)
+    f_peak, _ = peak_frequency(y, result.sample_interval, exclude_hz=(f1, 3 * f1), exclude_width_hz=max(2.0, 0.1 * f1))
+    eq = steady_sliding_equilibrium(vehicle, speed_ms)
+    velocity_amplitude = 0.5 * float(y_dot.max() - y_dot.min())
+    return LimitCycle(
+        speed_ms=speed_ms,
+        amplitude_m=0.5 * float(y.max() - y.min()),
+        velocity_amplitude_ms=velocity_amplitude,
+        frequency_hz=f_peak,
+        rotation_hz=f1,
+        amplitude_f1_m=_amplitude_at(freqs, amp, f1),
+        amplitude_3f1_m=_amplitude_at(freqs, amp, 3 * f1),
+        amplitude_f2_m=_amplitude_at(freqs, amp, f_peak),
+        self_excited=velocity_amplitude > SELF_EXCITED_VELOCITY_FRACTION * abs(eq.vry0),
+        min_fz=result.min_fz,
+    )
+
+
+def _limit_cycle_job(args):
+    vehicle, speed_ms, duration_s, window_s, dt = args
+    return limit_cycle(vehicle, speed_ms, duration_s=duration_s, window_s=window_s, dt=dt)
+
+
+def default_workers() -> int:
+    return max(1, os.cpu_count() or 1)
+
+
+def bifurcation_sweep(vehicle: VehicleParameters, speeds_ms: Sequence[float], *, duration_s: float = 2.0,
+                      window_s: float = 0.5, dt: float = DEFAULT_TIME_STEP_S, workers: int | None = None,
+                      progress: Callable[[int, int], None] | None = None) -> list[LimitCycle]:
+    """Limit cycle at each speed (Figure 4a), computed in parallel on ``workers`` processes.
+
+    Results come back in the order of ``speeds_ms`` whatever the worker count.
+    """
+    jobs = [(vehicle, float(v), duration_s, window_s, dt) for v in speeds_ms]
+    for v in speeds_ms:
+        _check_speed(v)
+    workers = default_workers() if workers is None else workers
+    results: list[LimitCycle] = []
+    if workers <= 1 or len(jobs) <= 1:
+        for i, job in enumerate(jobs):
+            results.append(_limit_cycle_job(job))
+            if progress:
+                progress(i + 1, len(jobs))
+        return results
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        for i, res in enumerate(pool.map(_limit_cycle_job, jobs, chunksize=1)):
+            results.append(res)
+            if progress:
+                progress(i + 1, len(jobs))
+    return results

@@ -1,0 +1,1 @@
+"""Edges of wheelmaint: YAML and CSV input, atomic output files, figures."""

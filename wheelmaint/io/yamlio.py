@@ -1,0 +1,139 @@
+"""Safe YAML reading that remembers where every key was written.
+
+Only PyYAML's safe loader is used, so tags that would construct Python objects are refused.
+Each mapping key's line number is recorded so that validation errors can name
+``file:line: field``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import re
+
+import yaml
+
+from ..errors import InputError
+
+__all__ = ["YamlDocument", "load_yaml", "read_text_file"]
+
+MAX_YAML_BYTES = 5_000_000
+
+
+class _Loader(yaml.SafeLoader):
+    """Safe loader that also reads YAML 1.2 floats such as ``4.05e6`` (YAML 1.1 needs ``4.05e+6``)."""
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"""^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"""),
+    list("-+0123456789"),
+)
+
+MAX_YAML_NODES = 2_000_000
+
+
+def read_text_file(path: Path, *, what: str = "file", max_bytes: int | None = None) -> str:
+    """Read a UTF-8 text file, turning every OS or decoding problem into one-line InputError."""
+    path = Path(path)
+    if not path.exists():
+        raise InputError(f"{path}: {what} not found")
+    if path.is_dir():
+        raise InputError(f"{path}: is a directory, expected a {what}")
+    try:
+        raw = path.read_bytes()
+    except OSError as exc:
+        raise InputError(f"{path}: cannot read {what}: {exc.strerror or exc}") from None
+    if max_bytes is not None and len(raw) > max_bytes:
+        raise InputError(f"{path}: {what} is {len(raw)} bytes, larger than the {max_bytes}-byte limit")
+    if b"\x00" in raw:
+        raise InputError(f"{path}: {what} holds binary data (NUL bytes), expected text")
+    try:
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise InputError(f"{path}: {what} is not valid UTF-8 (byte {exc.start})") from None
+
+
+@dataclass
+class YamlDocument:
+    """Parsed YAML data plus the 1-based line of every mapping key, by key path."""
+
+    path: Path
+    data: Any
+    lines: dict[tuple, int] = field(default_factory=dict)
+
+    def line(self, *key_path: Any) -> int | None:
+        """Line of the deepest key of ``key_path`` that was recorded."""
+        for end in range(len(key_path), 0, -1):
+            found = self.lines.get(tuple(key_path[:end]))
+            if found is not None:
+                return found
+        return None
+
+    def where(self, *key_path: Any) -> str:
+        """``file:line`` for error messages."""
+        line = self.line(*key_path)
+        return f"{self.path}:{line}" if line else f"{self.path}"
+
+
+def _record_lines(node: yaml.Node, prefix: tuple, lines: dict[tuple, int], seen: set[int]) -> None:
+    if id(node) in seen:  # aliases point at nodes already walked; do not expand them again
+        return
+    seen.add(id(node))
+    if len(seen) > MAX_YAML_NODES:
+        raise InputError("YAML document has too many nodes")
+    if isinstance(node, yaml.MappingNode):
+        for key_node, value_node in node.value:
+            key = key_node.value if isinstance(key_node, yaml.ScalarNode) else str(key_node)
+            lines[prefix + (key,)] = key_node.start_mark.line + 1
+            _record_lines(value_node, prefix + (key,), lines, seen)
+    elif isinstance(node, yaml.SequenceNode):
+        for index, item in enumerate(node.value):
+            lines[prefix + (index,)] = item.start_mark.line + 1
+            _record_lines(item, prefix + (index,), lines, seen)
+
+
+def _count_alias_expansion(node: yaml.Node, memo: dict[int, int]) -> int:
+    """Size the document would have with every alias expanded (guards 'billion laughs')."""
+    key = id(node)
+    if key in memo:
+        return memo[key]
+    memo[key] = 1  # breaks recursive aliases
+    if isinstance(node, yaml.MappingNode):
+        total = 1 + sum(_count_alias_expansion(k, memo) + _count_alias_expansion(v, memo) for k, v in node.value)
+    elif isinstance(node, yaml.SequenceNode):
+        total = 1 + sum(_count_alias_expansion(item, memo) for item in node.value)
+    else:
+        total = 1
+    memo[key] = min(total, 10 * MAX_YAML_NODES)
+    return memo[key]
+
+
+def load_yaml(path: Path, *, what: str = "YAML file") -> YamlDocument:
+    """Load one YAML document safely; every failure is an :class:`InputError` naming the file."""
+    path = Path(path)
+    text = read_text_file(path, what=what, max_bytes=MAX_YAML_BYTES)
+    loader = _Loader(text)
+    try:
+        node = loader.get_single_node()
+        if node is None:
+            raise InputError(f"{path}: {what} is empty")
+        if _count_alias_expansion(node, {}) > MAX_YAML_NODES:
+            raise InputError(f"{path}: YAML aliases expand to too many nodes (alias bomb?)")
+        data = loader.construct_document(node)
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        line = f":{mark.line + 1}" if mark else ""
+        problem = (exc.problem or exc.context or "syntax error").strip()
+        raise InputError(f"{path}{line}: invalid YAML: {problem}") from None
+    except yaml.YAMLError as exc:
+        raise InputError(f"{path}: invalid YAML: {str(exc).splitlines()[0]}") from None
+    except RecursionError:
+        raise InputError(f"{path}: YAML nesting is too deep") from None
+    finally:
+        loader.dispose()
+    lines: dict[tuple, int] = {}
+    _record_lines(node, (), lines, set())
+    return YamlDocument(path=path, data=data, lines=lines)

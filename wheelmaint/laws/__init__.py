@@ -1,0 +1,29 @@
+"""Physics laws of the contact, as scalar functions (compiled with numba, callable from Python).
+
+- :mod:`.creep`: longitudinal creep law, eqs. (2)-(3)
+- :mod:`.friction`: LuGre lateral friction with the Stribeck curve, eq. (4)
+- :mod:`.contact`: vertical wheel-rail force, eq. (5)
+- :mod:`.wear`: wear-work model, eqs. (16)-(19)
+"""
+
+from .contact import vertical_contact_force
+from .creep import longitudinal_friction_coefficient, longitudinal_friction_slope
+from .friction import (
+    lugre_bristle_rate,
+    lugre_force,
+    stribeck_friction_coefficient,
+    stribeck_friction_slope,
+)
+from .wear import wear_depth_per_passage, wear_work_density
+
+__all__ = [
+    "vertical_contact_force",
+    "longitudinal_friction_coefficient",
+    "longitudinal_friction_slope",
+    "lugre_bristle_rate",
+    "lugre_force",
+    "stribeck_friction_coefficient",
+    "stribeck_friction_slope",
+    "wear_depth_per_passage",
+    "wear_work_density",
+]

@@ -1,0 +1,90 @@
+"""Right-hand side of the coupled model: eq. (1) with the contact laws of eqs. (2)-(5).
+
+Physical signs (the state-space form eq. 9 of the paper has lost its minus signs)::
+
+    mb zb'' + c2 (zb' - zf') + k2 (zb - zf) = 0
+    mf zf'' + c2 (zf' - zb') + k2 (zf - zb) + c1 (zf' - zw') + k1 (zf - zw) = 0
+    mw zw'' + c1 (zw' - zf') + k1 (zw - zf) + (Fz - P0) = mw ew omega^2 cos(omega t)
+    mw xw'' + cx xw' + kx xw = mw ew omega^2 sin(omega t) + Fx
+    mw yw'' + cy yw' + ky yw = Fy
+    s' = vry - sigma0 s |vry| / Fvr
+
+Vertical coordinates point down from static equilibrium, so P0 balances gravity and no m g
+term appears. The contact point's wheel angle is theta = omega t; the profile excitation is
+z0 = -r(theta) (see :mod:`wheelmaint.laws.contact`).
+
+One definition serves both integrators: :func:`rhs_into` is compiled for the kernel, and its
+``py_func`` (pure Python) drives ``scipy.integrate.solve_ivp`` in :mod:`wheelmaint.analysis`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .._jit import njit
+from ..laws.contact import vertical_contact_force
+from ..laws.creep import longitudinal_friction_coefficient
+from ..laws.friction import lugre_bristle_rate, lugre_force, stribeck_friction_coefficient
+from .profile import profile_value_and_slope
+from .state import (P_C1, P_C2, P_CA, P_CB, P_CC, P_CD, P_CR, P_CX, P_CY, P_EW, P_FZ_FLOOR, P_K1, P_K2,
+                    P_KR, P_KX, P_KY, P_MB, P_MF, P_MUM, P_MUS, P_MW, P_OMEGA, P_P0, P_PHI,
+                    P_SIGMA0, P_SIGMA1, P_VRX0, P_VRY0, P_VS)
+
+__all__ = ["contact_state", "rhs_into", "rhs"]
+
+
+@njit
+def contact_state(t, x, p, profile):
+    """Contact quantities at time t [s] for state x.
+
+    Returns ``(fz, fx, fy, vrx, vry, sdot)``: normal force [N] (eq. 5), longitudinal creep
+    force [N] (eq. 2), lateral creep force [N] (eq. 4), creepage velocities [m/s] (eqs. 3, 4)
+    and the bristle rate [m/s].
+    """
+    omega = p[P_OMEGA]
+    theta = omega * t
+    r, dr_dtheta = profile_value_and_slope(profile, theta)
+    z0 = -r
+    z0_dot = -dr_dtheta * omega
+    fz = vertical_contact_force(x[4], x[5], z0, z0_dot, p[P_P0], p[P_KR], p[P_CR])
+    fz_law = fz if fz > p[P_FZ_FLOOR] else p[P_FZ_FLOOR]
+    vrx = p[P_VRX0] - x[7]
+    fx = longitudinal_friction_coefficient(vrx, p[P_CA], p[P_CB], p[P_CC], p[P_CD]) * fz_law
+    vry = p[P_VRY0] - x[9]
+    fvr = stribeck_friction_coefficient(vry, p[P_MUS], p[P_MUM], p[P_VS], p[P_PHI]) * fz_law
+    sdot = lugre_bristle_rate(x[10], vry, fvr, p[P_SIGMA0])
+    fy = lugre_force(x[10], sdot, p[P_SIGMA0], p[P_SIGMA1])
+    return fz, fx, fy, vrx, vry, sdot
+
+
+@njit
+def rhs_into(t, x, p, profile, dx):
+    """Write dx/dt of the 11-state model into ``dx``; returns the normal force Fz [N]."""
+    fz, fx, fy, vrx, vry, sdot = contact_state(t, x, p, profile)
+    omega = p[P_OMEGA]
+    unbalance = p[P_MW] * p[P_EW] * omega * omega
+    wt = omega * t
+    zb, vb, zf, vf, zw, vw = x[0], x[1], x[2], x[3], x[4], x[5]
+    secondary = p[P_C2] * (vb - vf) + p[P_K2] * (zb - zf)
+    primary = p[P_C1] * (vf - vw) + p[P_K1] * (zf - zw)
+    dx[0] = vb
+    dx[1] = -secondary / p[P_MB]
+    dx[2] = vf
+    dx[3] = (secondary - primary) / p[P_MF]
+    dx[4] = vw
+    dx[5] = (primary - (fz - p[P_P0]) + unbalance * math.cos(wt)) / p[P_MW]
+    dx[6] = x[7]
+    dx[7] = (unbalance * math.sin(wt) + fx - p[P_CX] * x[7] - p[P_KX] * x[6]) / p[P_MW]
+    dx[8] = x[9]
+    dx[9] = (fy - p[P_CY] * x[9] - p[P_KY] * x[8]) / p[P_MW]
+    dx[10] = sdot
+    return fz
+
+
+def rhs(t: float, x: np.ndarray, p: np.ndarray, profile: np.ndarray) -> np.ndarray:
+    """dx/dt as a new array, in pure Python (the ``solve_ivp`` reference path)."""
+    dx = np.empty(11)
+    rhs_into.py_func(t, x, p, profile, dx)
+    return dx

@@ -1,0 +1,63 @@
+"""The wheel's circumferential profile: radius deviation r(theta) on a periodic grid.
+
+r > 0 is more material (larger radius). Values between grid points come from periodic
+Catmull-Rom (cubic Hermite) interpolation, which is C1, so the contact excitation and its rate
+(eq. 5) are continuous.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .._jit import njit
+
+__all__ = ["DEFAULT_PROFILE_POINTS", "polygon_profile", "profile_value_and_slope", "order_spectrum"]
+
+#: Default grid: 720 points, 18 points per wavelength at order 40 (resolves order 40 cleanly).
+DEFAULT_PROFILE_POINTS = 720
+
+
+def polygon_profile(order: int, amplitude_m: float, phase_rad: float = 0.0,
+                    n_points: int = DEFAULT_PROFILE_POINTS) -> np.ndarray:
+    """Radius deviation of a pure polygon, r(theta) = A sin(n theta + phase). [m]
+
+    This is the initial polygon of eq. (5), z0 = A0 sin(n0 omega t + phi0), written as radius:
+    with z0 = -r, the polygon's phase is shifted by pi, which only relabels phi0.
+    """
+    theta = 2.0 * math.pi * np.arange(n_points) / n_points
+    if order <= 0 or amplitude_m == 0.0:
+        return np.zeros(n_points)
+    return amplitude_m * np.sin(order * theta + phase_rad)
+
+
+@njit
+def profile_value_and_slope(profile, theta):
+    """r(theta) [m] and dr/dtheta [m/rad] by periodic Catmull-Rom interpolation."""
+    n = profile.shape[0]
+    u = (theta / (2.0 * math.pi)) % 1.0 * n
+    j = int(u)
+    if j >= n:
+        j = n - 1
+    t = u - j
+    p0 = profile[(j - 1) % n]
+    p1 = profile[j]
+    p2 = profile[(j + 1) % n]
+    p3 = profile[(j + 2) % n]
+    t2 = t * t
+    t3 = t2 * t
+    value = 0.5 * (2.0 * p1 + (-p0 + p2) * t + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * t2
+                   + (-p0 + 3.0 * p1 - 3.0 * p2 + p3) * t3)
+    dvalue_dt = 0.5 * ((-p0 + p2) + 2.0 * (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * t
+                       + 3.0 * (-p0 + 3.0 * p1 - 3.0 * p2 + p3) * t2)
+    return value, dvalue_dt * n / (2.0 * math.pi)
+
+
+def order_spectrum(profile: np.ndarray, max_order: int = 40) -> np.ndarray:
+    """Amplitude of each harmonic order 1..max_order of a profile (peak amplitude). [m]"""
+    coefficients = np.fft.rfft(profile) / profile.size
+    amplitudes = 2.0 * np.abs(coefficients[1 : max_order + 1])
+    if amplitudes.size < max_order:
+        amplitudes = np.pad(amplitudes, (0, max_order - amplitudes.size))
+    return amplitudes
