@@ -36,6 +36,7 @@ __all__ = [
     "peak_frequency",
     "limit_cycle",
     "bifurcation_sweep",
+    "bifurcation_table",
 ]
 
 #: Default RK4 step [s]: 2e-5 s is 85 steps per period of a 586 Hz mode (omega*dt = 0.074);
@@ -189,6 +190,7 @@ class LimitCycle:
     amplitude_f2_m: float
     self_excited: bool
     min_fz: float
+    duration_s: float = float("nan")  # simulated time used [s]
 
     @property
     def speed_kmh(self) -> float:
@@ -209,13 +211,34 @@ def _amplitude_at(freqs: np.ndarray, amplitude: np.ndarray, f: float, width: flo
     return float(amplitude[band].max()) if band.any() else 0.0
 
 
-def limit_cycle(vehicle: VehicleParameters, speed_ms: float, *, duration_s: float = 2.0, window_s: float = 0.5,
-                dt: float = DEFAULT_TIME_STEP_S, kick_fraction: float = 1.0, x0: np.ndarray | None = None) -> LimitCycle:
-    """Simulate ``duration_s`` and measure the lateral response on the last ``window_s``.
+#: Transient e-folds allowed to die out before the limit cycle is measured (see limit_cycle).
+SETTLING_E_FOLDS = 8.0
 
-    The default kick (a lateral velocity equal to the creepage velocity) starts near the limit
-    cycle so that it develops within a second inside the band.
+
+def settling_duration(vehicle: VehicleParameters, speed_ms: float, minimum_s: float, maximum_s: float) -> float:
+    """Simulated time for the transient to settle: 8 e-folds of the linear growth or decay rate.
+
+    Near a supercritical Hopf edge the amplitude relaxes at a rate proportional to the linear
+    growth rate, which goes to zero at the edge (critical slowing down), so a fixed duration would
+    under- or over-state the amplitude there. [s]
     """
+    from .stability import stability_at
+
+    rate = abs(stability_at(vehicle, speed_ms).growth_rate)
+    needed = SETTLING_E_FOLDS / rate if rate > 0 else maximum_s
+    return float(min(max(minimum_s, needed), maximum_s))
+
+
+def limit_cycle(vehicle: VehicleParameters, speed_ms: float, *, duration_s: float = 2.0, window_s: float = 0.5,
+                dt: float = DEFAULT_TIME_STEP_S, kick_fraction: float = 0.3, x0: np.ndarray | None = None,
+                settle: bool = True, max_duration_s: float = 20.0) -> LimitCycle:
+    """Simulate from a lateral kick and measure the lateral response on the last ``window_s``.
+
+    With ``settle`` (default) the run is extended beyond ``duration_s`` up to ``max_duration_s``
+    until the transient has settled (:func:`settling_duration`); the duration used is reported.
+    """
+    if settle:
+        duration_s = settling_duration(vehicle, speed_ms, duration_s, max_duration_s)
     start = initial_state(vehicle, speed_ms, kick_fraction) if x0 is None else x0
     result = simulate(vehicle, speed_ms, duration_s, dt=dt, x0=start)
     n_window = max(16, int(round(window_s / result.sample_interval)))
@@ -238,12 +261,14 @@ def limit_cycle(vehicle: VehicleParameters, speed_ms: float, *, duration_s: floa
         amplitude_f2_m=_amplitude_at(freqs, amp, f_peak),
         self_excited=velocity_amplitude > SELF_EXCITED_VELOCITY_FRACTION * abs(eq.vry0),
         min_fz=result.min_fz,
+        duration_s=duration_s,
     )
 
 
 def _limit_cycle_job(args):
-    vehicle, speed_ms, duration_s, window_s, dt = args
-    return limit_cycle(vehicle, speed_ms, duration_s=duration_s, window_s=window_s, dt=dt)
+    vehicle, speed_ms, duration_s, window_s, dt, settle, max_duration_s = args
+    return limit_cycle(vehicle, speed_ms, duration_s=duration_s, window_s=window_s, dt=dt, settle=settle,
+                       max_duration_s=max_duration_s)
 
 
 def default_workers() -> int:
@@ -252,12 +277,15 @@ def default_workers() -> int:
 
 def bifurcation_sweep(vehicle: VehicleParameters, speeds_ms: Sequence[float], *, duration_s: float = 2.0,
                       window_s: float = 0.5, dt: float = DEFAULT_TIME_STEP_S, workers: int | None = None,
-                      progress: Callable[[int, int], None] | None = None) -> list[LimitCycle]:
+                      progress: Callable[[int, int], None] | None = None, settle: bool = True,
+                      max_duration_s: float = 20.0) -> list[LimitCycle]:
     """Limit cycle at each speed (Figure 4a), computed in parallel on ``workers`` processes.
 
-    Results come back in the order of ``speeds_ms`` whatever the worker count.
+    ``duration_s`` is the minimum simulated time per speed; with ``settle`` it is extended near the
+    band edges (see :func:`limit_cycle`). Results come back in the order of ``speeds_ms`` whatever
+    the worker count.
     """
-    jobs = [(vehicle, float(v), duration_s, window_s, dt) for v in speeds_ms]
+    jobs = [(vehicle, float(v), duration_s, window_s, dt, settle, max_duration_s) for v in speeds_ms]
     for v in speeds_ms:
         _check_speed(v)
     workers = default_workers() if workers is None else workers
@@ -274,3 +302,23 @@ def bifurcation_sweep(vehicle: VehicleParameters, speeds_ms: Sequence[float], *,
             if progress:
                 progress(i + 1, len(jobs))
     return results
+
+
+def bifurcation_table(cycles: Sequence[LimitCycle]) -> "pd.DataFrame":
+    """One row per speed: amplitude [um], dominant frequency [Hz] and the f1, 3 f1, f2 lines."""
+    import pandas as pd
+
+    return pd.DataFrame([{
+        "speed_kmh": c.speed_kmh,
+        "beta": c.beta,
+        "amplitude_um": c.amplitude_m * 1e6,
+        "velocity_amplitude_mm_per_s": c.velocity_amplitude_ms * 1e3,
+        "dominant_frequency_hz": c.frequency_hz,
+        "rotation_frequency_hz": c.rotation_hz,
+        "amplitude_f1_um": c.amplitude_f1_m * 1e6,
+        "amplitude_3f1_um": c.amplitude_3f1_m * 1e6,
+        "amplitude_f2_um": c.amplitude_f2_m * 1e6,
+        "self_excited": c.self_excited,
+        "min_contact_force_kN": c.min_fz / 1e3,
+        "simulated_s": c.duration_s,
+    } for c in cycles])

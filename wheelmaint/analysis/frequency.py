@@ -1,0 +1,131 @@
+"""The fixed frequency f2 and the critical curves of the Hopf band (Sections 4.1, 4.2.1).
+
+f2 is reported twice: from the unstable lateral eigenvalue pair of the linearised model, and
+from the spectrum of the simulated nonlinear limit cycle.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Sequence
+
+import numpy as np
+import pandas as pd
+
+from ..parameters import KN, VehicleParameters
+from ..units import beta_from_speed, ms_to_kmh
+from .stability import HopfBand, hopf_band, stability_at
+from .timedomain import LimitCycle, limit_cycle
+
+__all__ = ["FixedFrequency", "fixed_frequency", "damping_ratio", "critical_curves", "frequency_across_band",
+           "growth_table"]
+
+
+def damping_ratio(vehicle: VehicleParameters) -> float:
+    """xi = cy / (2 sqrt(mw ky)) of Section 4.1. [-]"""
+    return vehicle.cy / (2.0 * math.sqrt(vehicle.mw * vehicle.ky))
+
+
+@dataclass(frozen=True)
+class FixedFrequency:
+    """f2 at one speed, by eigenvalues and by simulation, with the band it sits in."""
+
+    speed_ms: float
+    eigenvalue_hz: float
+    simulated_hz: float
+    growth_rate: float  # [1/s], > 0 inside the band
+    band: HopfBand | None
+    cycle: LimitCycle | None = field(default=None, repr=False)
+
+    @property
+    def speed_kmh(self) -> float:
+        return ms_to_kmh(self.speed_ms)
+
+    @property
+    def in_band(self) -> bool:
+        return self.band is not None and self.band.contains_ms(self.speed_ms)
+
+
+def fixed_frequency(vehicle: VehicleParameters, speed_ms: float | None = None, *, duration_s: float = 2.0,
+                    window_s: float = 1.0) -> FixedFrequency:
+    """f2 by both methods at ``speed_ms`` (default: the band's fastest-growing speed).
+
+    Outside the Hopf band there is no limit cycle; ``simulated_hz`` is then NaN and
+    ``eigenvalue_hz`` is the frequency of the damped lateral mode.
+    """
+    band = hopf_band(vehicle)
+    if speed_ms is None:
+        speed_ms = band.peak_speed_ms if band is not None else 83.33
+    linear = stability_at(vehicle, speed_ms)
+    cycle = None
+    simulated = float("nan")
+    if band is not None and band.contains_ms(speed_ms):
+        cycle = limit_cycle(vehicle, speed_ms, duration_s=duration_s, window_s=window_s)
+        if cycle.self_excited:
+            simulated = cycle.frequency_hz
+    return FixedFrequency(speed_ms, float(linear.frequency_hz), simulated, linear.growth_rate, band, cycle)
+
+
+def frequency_across_band(vehicle: VehicleParameters, n: int = 9) -> pd.DataFrame:
+    """Eigenvalue f2 at n speeds spread inside the band (speed-independence check)."""
+    band = hopf_band(vehicle)
+    if band is None:
+        return pd.DataFrame(columns=["speed_kmh", "beta", "eigenvalue_f2_hz"])
+    speeds = np.linspace(band.lower_ms, band.upper_ms, n + 2)[1:-1]
+    return pd.DataFrame({
+        "speed_kmh": [ms_to_kmh(v) for v in speeds],
+        "beta": [beta_from_speed(v) for v in speeds],
+        "eigenvalue_f2_hz": [stability_at(vehicle, v).frequency_hz for v in speeds],
+    })
+
+
+def _edges_row(vehicle: VehicleParameters) -> tuple[float, float]:
+    band = hopf_band(vehicle, search_to_kmh=3000.0)
+    return (band.lower_beta, band.upper_beta) if band else (float("nan"), float("nan"))
+
+
+def critical_curves(vehicle: VehicleParameters, *, wheel_loads_kN: Sequence[float] | None = None,
+                    damping_ratios: Sequence[float] | None = None) -> dict[str, pd.DataFrame]:
+    """Band edges against the wheel load P0 (Figure 3a) and the damping ratio xi (Figure 3b).
+
+    ``damping_ratios`` vary cy at fixed ky. Returns {"p0": DataFrame, "xi": DataFrame} with the
+    lower and upper edge in beta and km/h (NaN where the model is stable at every speed).
+    """
+    if wheel_loads_kN is None:
+        wheel_loads_kN = np.linspace(40.0, 120.0, 9)
+    if damping_ratios is None:
+        xi0 = damping_ratio(vehicle)
+        damping_ratios = np.linspace(0.5 * xi0, 1.1 * xi0, 7)
+    rows = []
+    for p0 in wheel_loads_kN:
+        lo, hi = _edges_row(vehicle.replace(p0=float(p0) * KN))
+        rows.append({"wheel_load_kN": float(p0), "lower_beta": lo, "upper_beta": hi})
+    p0_table = pd.DataFrame(rows)
+    rows = []
+    for xi in damping_ratios:
+        cy = 2.0 * float(xi) * math.sqrt(vehicle.mw * vehicle.ky)
+        lo, hi = _edges_row(vehicle.replace(cy=cy))
+        rows.append({"damping_ratio": float(xi), "lateral_damping_kNs_per_m": cy / KN, "lower_beta": lo,
+                     "upper_beta": hi})
+    xi_table = pd.DataFrame(rows)
+    for table in (p0_table, xi_table):
+        table["lower_kmh"] = table["lower_beta"] * 180.0
+        table["upper_kmh"] = table["upper_beta"] * 180.0
+    return {"p0": p0_table, "xi": xi_table}
+
+
+def growth_table(vehicle: VehicleParameters, from_kmh: float = 20.0, to_kmh: float = 500.0, n: int = 241) -> pd.DataFrame:
+    """Linear stability on a speed grid: growth rate, f2, and the eigenvalue and Routh-Hurwitz verdicts."""
+    rows = []
+    for speed_kmh in np.linspace(from_kmh, to_kmh, n):
+        result = stability_at(vehicle, float(speed_kmh) / 3.6)
+        rows.append({
+            "speed_kmh": float(speed_kmh),
+            "beta": result.beta,
+            "growth_rate_per_s": result.growth_rate,
+            "lateral_frequency_hz": result.frequency_hz,
+            "stable_by_eigenvalues": result.stable_by_eigenvalues,
+            "stable_by_routh_hurwitz": result.stable_by_routh_hurwitz,
+        })
+    return pd.DataFrame(rows)

@@ -1,0 +1,54 @@
+"""The typer application and its entry point.
+
+Only typer is imported at start-up; every command imports the heavy modules (numba, scipy,
+pandas, matplotlib) when it runs, so ``--help`` answers at once.
+"""
+
+from __future__ import annotations
+
+import sys
+
+import typer
+
+app = typer.Typer(
+    name="wheelmaint",
+    help=(
+        "Wheel polygon risk from the wheel-rail self-excited vibration model of Dong & Cao (2024).\n\n"
+        "Lateral self-excited vibration of the wheelset appears in a band of running speeds (the Hopf band) at a "
+        "fixed frequency f2 set by wheelset flexibility. A polygon of order n grows where n = f2 / f_rotation is "
+        "close to a whole number. Start with `wheelmaint frequency` to see f2 and the band for the CRH3 set; "
+        "`wheelmaint params` lists every parameter with its source."
+    ),
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+    rich_markup_mode="markdown",
+)
+
+from . import model_commands  # noqa: E402,F401  (registers the commands)
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Console entry point: usage errors become one line on stderr with exit code 2.
+
+    Usage errors are recognised by duck typing (``format_message`` and ``exit_code``), which
+    covers click's exceptions and the copy of click that recent typer releases vendor.
+    """
+    try:
+        result = app(args=argv, standalone_mode=False)
+    except KeyboardInterrupt:
+        sys.stderr.write("wheelmaint: interrupted\n")
+        sys.exit(130)
+    except Exception as exc:  # noqa: BLE001 - re-raised unless it is a usage error
+        if type(exc).__name__ == "Abort":
+            sys.stderr.write("wheelmaint: interrupted\n")
+            sys.exit(130)
+        if not (hasattr(exc, "format_message") and hasattr(exc, "exit_code")):
+            raise
+        ctx = getattr(exc, "ctx", None)
+        command = ctx.command_path if ctx is not None else "wheelmaint"
+        message = " ".join(str(exc.format_message()).split())
+        hint = " (see --help)" if exc.exit_code == 2 else ""
+        sys.stderr.write(f"{command}: error: {message}{hint}\n")
+        sys.exit(exc.exit_code)
+    sys.exit(result if isinstance(result, int) else 0)

@@ -1,0 +1,101 @@
+"""Shared pieces of the commands: options, vehicle loading, error handling, output."""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import math
+import sys
+from pathlib import Path
+from typing import Annotated, Any, Iterator, Optional
+
+import typer
+
+VehicleOption = Annotated[str, typer.Option(
+    "--vehicle", help="Vehicle parameter set: a shipped preset name (crh3) or a vehicle YAML file.",
+    show_default=True)]
+SetOption = Annotated[Optional[list[str]], typer.Option(
+    "--set", metavar="KEY=VALUE",
+    help="Override one parameter for a what-if study, KEY as in the vehicle YAML "
+         "(e.g. --set lateral_damping_kNs_per_m=80). Repeatable.")]
+JsonOption = Annotated[bool, typer.Option("--json", help="Print the answer as JSON on stdout (for scripts).")]
+OutOption = Annotated[Path, typer.Option("--out", help="Report directory; files are written atomically.")]
+
+
+def err(message: str) -> None:
+    """One line on stderr."""
+    sys.stderr.write(f"wheelmaint: error: {message}\n")
+    sys.stderr.flush()
+
+
+@contextlib.contextmanager
+def handled_errors() -> Iterator[None]:
+    """Turn wheelmaint's errors into one stderr line and their exit codes (2 input, 1 model)."""
+    from ..errors import WheelmaintError
+
+    try:
+        yield
+    except WheelmaintError as exc:
+        err(str(exc).splitlines()[0] if str(exc) else type(exc).__name__)
+        raise typer.Exit(code=exc.exit_code) from None
+    except KeyboardInterrupt:
+        err("interrupted; no report was written")
+        raise typer.Exit(code=130) from None
+
+
+def load_vehicle_with_overrides(vehicle: str, sets: list[str] | None):
+    from ..parameters import load_vehicle, parse_overrides
+
+    params = load_vehicle(vehicle)
+    if sets:
+        params = params.with_overrides(parse_overrides(sets))
+    return params
+
+
+def require_positive(name: str, value: float | None) -> None:
+    from ..errors import InputError
+
+    if value is not None and not (value > 0 and math.isfinite(value)):
+        raise InputError(f"{name} must be a positive number, got {value:g}")
+
+
+def to_jsonable(value: Any) -> Any:
+    import numpy as np
+
+    if isinstance(value, dict):
+        return {str(k): to_jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [to_jsonable(v) for v in value]
+    if isinstance(value, (np.floating, float)):
+        f = float(value)
+        return f if math.isfinite(f) else None
+    if isinstance(value, (np.integer,)):
+        return int(value)
+    if isinstance(value, np.bool_):
+        return bool(value)
+    return value
+
+
+def print_json(payload: dict) -> None:
+    sys.stdout.write(json.dumps(to_jsonable(payload), indent=2) + "\n")
+
+
+def console():
+    from rich.console import Console
+
+    return Console()
+
+
+def progress_bar(description: str, total: int):
+    """A rich progress bar on stderr; returns (progress context, callback(done, total))."""
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+
+    progress = Progress(TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
+                        TimeElapsedColumn(), TimeRemainingColumn(), console=Console(stderr=True), transient=False)
+    task = progress.add_task(description, total=total)
+
+    def update(done: int, _total: int) -> None:
+        progress.update(task, completed=done)
+
+    return progress, update
