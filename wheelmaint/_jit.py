@@ -1,14 +1,45 @@
-"""Numba's ``njit`` with on-disk caching, so that a second process does not compile again."""
+"""Numba's ``njit`` with on-disk caching, so that a second process does not compile again.
+
+Numba re-checks a cached function only against the file that defines it, not against the files
+of the functions it calls (numba PRs #8396, #9563 were never merged), so an edit to a contact law
+could leave the integration kernel running old physics. wheelmaint therefore keeps its cache in a
+folder named after a hash of all of its own source files: any change to the package starts a
+fresh cache. ``NUMBA_CACHE_DIR`` set by the user is respected.
+"""
 
 from __future__ import annotations
 
+import hashlib
+import os
+from pathlib import Path
+
 import numba
 
-__all__ = ["njit"]
+__all__ = ["njit", "source_digest"]
+
+_PACKAGE = Path(__file__).resolve().parent
+
+
+def source_digest() -> str:
+    """SHA-256 (16 hex digits) of every .py file of the package, in path order."""
+    digest = hashlib.sha256()
+    for path in sorted(_PACKAGE.rglob("*.py")):
+        digest.update(str(path.relative_to(_PACKAGE)).encode())
+        digest.update(path.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+def _cache_root() -> Path:
+    root = os.environ.get("WHEELMAINT_CACHE_DIR")
+    return Path(root) if root else Path.home() / ".cache" / "wheelmaint"
+
+
+if not os.environ.get("NUMBA_CACHE_DIR"):
+    numba.config.CACHE_DIR = str(_cache_root() / "numba" / source_digest())
 
 
 def njit(func=None, **options):
-    """``numba.njit(cache=True, fastmath=False)``; the pure-Python original stays at ``.py_func``."""
+    """``numba.njit(cache=True)``; the pure-Python original stays at ``.py_func``."""
     options.setdefault("cache", True)
     if func is None:
         return lambda f: numba.njit(**options)(f)

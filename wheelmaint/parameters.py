@@ -61,7 +61,11 @@ class ParamSpec:
         """Return a problem description for a YAML value, or None when it is acceptable."""
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             return f"must be a number, got {type(value).__name__} {value!r}"
-        if not math.isfinite(value):
+        try:
+            finite = math.isfinite(value)
+        except OverflowError:  # an integer too large for a float
+            return f"is out of range ({len(str(value))}-digit number)"
+        if not finite:
             return f"must be finite, got {value!r}"
         if self.integer and float(value) != int(value):
             return f"must be a whole number, got {value!r}"

@@ -48,6 +48,8 @@ def main(argv: list[str] | None = None) -> None:
         ctx = getattr(exc, "ctx", None)
         command = ctx.command_path if ctx is not None else "wheelmaint"
         message = " ".join(str(exc.format_message()).split())
+        if not message:  # no arguments: the help has been printed, that is the whole answer
+            sys.exit(exc.exit_code)
         hint = " (see --help)" if exc.exit_code == 2 else ""
         sys.stderr.write(f"{command}: error: {message}{hint}\n")
         sys.exit(exc.exit_code)

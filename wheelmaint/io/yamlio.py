@@ -115,14 +115,17 @@ def load_yaml(path: Path, *, what: str = "YAML file") -> YamlDocument:
     """Load one YAML document safely; every failure is an :class:`InputError` naming the file."""
     path = Path(path)
     text = read_text_file(path, what=what, max_bytes=MAX_YAML_BYTES)
-    loader = _Loader(text)
+    loader = None
     try:
+        loader = _Loader(text)  # the reader rejects control characters already here
         node = loader.get_single_node()
         if node is None:
             raise InputError(f"{path}: {what} is empty")
         if _count_alias_expansion(node, {}) > MAX_YAML_NODES:
             raise InputError(f"{path}: YAML aliases expand to too many nodes (alias bomb?)")
         data = loader.construct_document(node)
+    except InputError:
+        raise
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line = f":{mark.line + 1}" if mark else ""
@@ -132,8 +135,12 @@ def load_yaml(path: Path, *, what: str = "YAML file") -> YamlDocument:
         raise InputError(f"{path}: invalid YAML: {str(exc).splitlines()[0]}") from None
     except RecursionError:
         raise InputError(f"{path}: YAML nesting is too deep") from None
+    except (ValueError, KeyError, TypeError, AttributeError, OverflowError) as exc:
+        # PyYAML's scalar constructors raise plain errors for e.g. 2024-02-30 or !!int x
+        raise InputError(f"{path}: invalid YAML value: {exc}") from None
     finally:
-        loader.dispose()
+        if loader is not None:
+            loader.dispose()
     lines: dict[tuple, int] = {}
     _record_lines(node, (), lines, set())
     return YamlDocument(path=path, data=data, lines=lines)

@@ -10,7 +10,7 @@ Physical signs (the state-space form eq. 9 of the paper has lost its minus signs
     s' = vry - sigma0 s |vry| / Fvr
 
 Vertical coordinates point down from static equilibrium, so P0 balances gravity and no m g
-term appears. The contact point's wheel angle is theta = omega t; the profile excitation is
+term appears. The contact point's wheel angle is theta = theta0 + omega t; the profile excitation is
 z0 = -r(theta) (see :mod:`wheelmaint.laws.contact`).
 
 One definition serves both integrators: :func:`rhs_into` is compiled for the kernel, and its
@@ -30,7 +30,7 @@ from ..laws.friction import lugre_bristle_rate, lugre_force, stribeck_friction_c
 from .profile import profile_value_and_slope
 from .state import (P_C1, P_C2, P_CA, P_CB, P_CC, P_CD, P_CR, P_CX, P_CY, P_EW, P_FZ_FLOOR, P_K1, P_K2,
                     P_KR, P_KX, P_KY, P_MB, P_MF, P_MUM, P_MUS, P_MW, P_OMEGA, P_P0, P_PHI,
-                    P_SIGMA0, P_SIGMA1, P_VRX0, P_VRY0, P_VS)
+                    P_SIGMA0, P_SIGMA1, P_THETA0, P_VRX0, P_VRY0, P_VS)
 
 __all__ = ["contact_state", "rhs_into", "rhs"]
 
@@ -44,7 +44,7 @@ def contact_state(t, x, p, profile):
     and the bristle rate [m/s].
     """
     omega = p[P_OMEGA]
-    theta = omega * t
+    theta = p[P_THETA0] + omega * t
     r, dr_dtheta = profile_value_and_slope(profile, theta)
     z0 = -r
     z0_dot = -dr_dtheta * omega
@@ -65,7 +65,7 @@ def rhs_into(t, x, p, profile, dx):
     fz, fx, fy, vrx, vry, sdot = contact_state(t, x, p, profile)
     omega = p[P_OMEGA]
     unbalance = p[P_MW] * p[P_EW] * omega * omega
-    wt = omega * t
+    wt = p[P_THETA0] + omega * t  # the unbalance turns with the wheel
     zb, vb, zf, vf, zw, vw = x[0], x[1], x[2], x[3], x[4], x[5]
     secondary = p[P_C2] * (vb - vf) + p[P_K2] * (zb - zf)
     primary = p[P_C1] * (vf - vw) + p[P_K1] * (zf - zw)
@@ -86,5 +86,5 @@ def rhs_into(t, x, p, profile, dx):
 def rhs(t: float, x: np.ndarray, p: np.ndarray, profile: np.ndarray) -> np.ndarray:
     """dx/dt as a new array, in pure Python (the ``solve_ivp`` reference path)."""
     dx = np.empty(11)
-    rhs_into.py_func(t, x, p, profile, dx)
+    getattr(rhs_into, "py_func", rhs_into)(t, x, p, profile, dx)  # plain function under NUMBA_DISABLE_JIT
     return dx

@@ -16,7 +16,7 @@ import numpy as np
 from .._jit import njit
 from ..laws.wear import wear_depth_per_passage, wear_work_density
 from .equations import contact_state, rhs_into
-from .state import (P_BW, P_KW_MILD, P_KW_SEVERE, P_OMEGA, P_RHO, P_SPEED, P_WEAR_FORM, P_WEAR_SCALE,
+from .state import (P_BW, P_KW_MILD, P_KW_SEVERE, P_OMEGA, P_RHO, P_SPEED, P_THETA0, P_WEAR_FORM, P_WEAR_SCALE,
                     P_WW_THRESHOLD)
 
 __all__ = ["integrate", "DIVERGENCE_LIMIT"]
@@ -33,7 +33,7 @@ def _deposit_wear(t, x, p, profile, wear, dt):
     depth = p[P_WEAR_SCALE] * wear_depth_per_passage(ww, p[P_KW_MILD], p[P_KW_SEVERE], p[P_WW_THRESHOLD], p[P_RHO])
     n = wear.shape[0]
     cells_swept = p[P_OMEGA] * dt * n / (2.0 * math.pi)
-    u = ((p[P_OMEGA] * (t + 0.5 * dt)) / (2.0 * math.pi)) % 1.0 * n
+    u = ((p[P_THETA0] + p[P_OMEGA] * (t + 0.5 * dt)) / (2.0 * math.pi)) % 1.0 * n
     j = int(u)
     frac = u - j
     wear[j % n] += depth * cells_swept * (1.0 - frac)

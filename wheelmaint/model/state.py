@@ -25,8 +25,8 @@ N_STATES = 11
 (P_MB, P_MF, P_MW, P_K2, P_C2, P_K1, P_C1, P_KR, P_CR, P_P0, P_EW, P_KX, P_CX, P_KY, P_CY,
  P_SIGMA0, P_SIGMA1, P_VS, P_PHI, P_MUM, P_MUS, P_CA, P_CB, P_CC, P_CD,
  P_OMEGA, P_SPEED, P_VRX0, P_VRY0, P_FZ_FLOOR,
- P_RHO, P_BW, P_KW_MILD, P_KW_SEVERE, P_WW_THRESHOLD, P_WEAR_FORM, P_WEAR_SCALE) = range(37)
-N_PACKED = 37
+ P_RHO, P_BW, P_KW_MILD, P_KW_SEVERE, P_WW_THRESHOLD, P_WEAR_FORM, P_WEAR_SCALE, P_THETA0) = range(38)
+N_PACKED = 38
 
 #: Floor of the normal force used in the LuGre law, as a fraction of P0: guards F_vr against
 #: division by zero at loss of contact (model-spec); the friction force is still mu*Fz -> small.
@@ -40,11 +40,13 @@ class RunConditions:
     speed_ms: running speed v [m/s]; the wheel turns at omega = v / (R cos psi).
     wear_scale: multiplier of the wear depth per passage (0 = no wear bookkeeping) [-].
     wear_formulation: "energy" (default) or "printed", see :mod:`wheelmaint.laws.wear`.
+    theta0: wheel angle of the contact point at t = 0 [rad]; theta = theta0 + omega t.
     """
 
     speed_ms: float
     wear_scale: float = 0.0
     wear_formulation: str = "energy"
+    theta0: float = 0.0
 
 
 def wheel_angular_speed(vehicle: VehicleParameters, speed_ms: float) -> float:
@@ -75,4 +77,5 @@ def pack_parameters(vehicle: VehicleParameters, run: RunConditions) -> np.ndarra
         raise ValueError(f"wear_formulation must be one of {sorted(forms)}, got {run.wear_formulation!r}")
     p[P_WEAR_FORM] = forms[run.wear_formulation]
     p[P_WEAR_SCALE] = run.wear_scale
+    p[P_THETA0] = run.theta0
     return p

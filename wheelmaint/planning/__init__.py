@@ -1,0 +1,1 @@
+"""Decisions: integer-division windows over the wheel life, risk maps, fleet plans."""

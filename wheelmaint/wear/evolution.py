@@ -1,0 +1,266 @@
+"""Revolution-by-revolution wear of the circumferential profile, fed back into the contact.
+
+Each revolution the kernel integrates the coupled model while booking the wear depth per passage
+(eqs. 16-19) at the contact angle; at the end of the revolution the booked depth is removed from
+the profile, which is eq. (15) with wheelmaint's sign convention (the profile is radius r, wear
+lowers it: r(theta) <- r(theta) - dr(theta); the excitation z0 = -r then rises by dr). The mean of
+the removed depth is booked as uniform radial wear and taken out of the profile, because a
+uniformly smaller wheel only sits lower on its static equilibrium: the profile holds the
+out-of-roundness alone.
+
+Wear scale. The depth per passage of eq. (19) is multiplied by
+``calibration x acceleration``:
+
+- the *calibration* factor makes the model's mean radial wear equal a measured natural tread
+  wear rate (mm of radius per 10,000 km), so that results are in service units; it is computed
+  from the model's own mean wear per revolution at the run's first speed;
+- the *acceleration* factor lets one simulated revolution stand for ``acceleration`` revolutions
+  of service. Results stated per millimetre of radial wear do not depend on it while it is small
+  enough (``bench/wear.py`` and the tests show the convergence).
+
+Between revolutions the profile is low-pass filtered above ``filter_max_order`` (a contact patch
+~15 mm long cannot resolve wavelengths much shorter than ~30 mm, order ~100 on a 920 mm wheel);
+this also removes the grid-scale ripple of the deposit.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Callable, Sequence
+
+import numpy as np
+
+from ..errors import InputError, ModelError
+from ..model.kernel import integrate
+from ..model.profile import DEFAULT_PROFILE_POINTS, polygon_profile
+from ..model.state import RunConditions, pack_parameters, wheel_angular_speed
+from ..parameters import VehicleParameters
+from ..units import ms_to_kmh
+
+__all__ = ["WearSettings", "Stage", "WearResult", "run_wear", "service_wear_per_revolution_m",
+           "MAX_REPORTED_ORDER"]
+
+MAX_REPORTED_ORDER = 40
+KM_PER_10K_KM = 1e7  # metres in 10,000 km
+
+
+@dataclass(frozen=True)
+class WearSettings:
+    """How a wear run is scaled and resolved.
+
+    acceleration: simulated revolutions stand for this many service revolutions [-].
+    wear_rate_mm_per_10k_km: natural tread wear (radius) the wear coefficient is calibrated to;
+        None keeps eq. (19) unscaled [mm/10,000 km].
+    formulation: "energy" (friction power over rolled area, default) or "printed" (eq. 19 as printed).
+    profile_points: grid points around the wheel (720 resolves order 40 with 18 points per wave).
+    filter_max_order: orders above this are removed from the profile every revolution.
+    time_step_s: target RK4 step; the actual step divides a revolution exactly [s].
+    spinup_s: simulated time without wear before the first stage (None: let the transient settle) [s].
+    kick_fraction: initial lateral velocity kick / creepage velocity [-].
+    """
+
+    acceleration: float = 1.0e4
+    wear_rate_mm_per_10k_km: float | None = 0.05
+    formulation: str = "energy"
+    profile_points: int = DEFAULT_PROFILE_POINTS
+    filter_max_order: int = 100
+    time_step_s: float = 2e-5
+    spinup_s: float | None = None
+    kick_fraction: float = 0.3
+
+    def check(self) -> None:
+        if not (self.acceleration > 0 and math.isfinite(self.acceleration)):
+            raise InputError(f"wear acceleration factor must be > 0, got {self.acceleration}")
+        if self.wear_rate_mm_per_10k_km is not None and not (self.wear_rate_mm_per_10k_km > 0):
+            raise InputError(f"natural wear rate must be > 0 mm/10,000 km, got {self.wear_rate_mm_per_10k_km}")
+        if self.formulation not in ("energy", "printed"):
+            raise InputError(f"wear formulation must be 'energy' or 'printed', got {self.formulation!r}")
+        if self.profile_points < 2 * MAX_REPORTED_ORDER + 2:
+            raise InputError(f"profile resolution must be at least {2 * MAX_REPORTED_ORDER + 2} points")
+
+
+@dataclass(frozen=True)
+class Stage:
+    """Running at one speed for a number of wheel revolutions."""
+
+    speed_ms: float
+    revolutions: int
+
+    @property
+    def speed_kmh(self) -> float:
+        return ms_to_kmh(self.speed_ms)
+
+
+@dataclass
+class WearResult:
+    """The outcome of a wear run.
+
+    ``spectra[k, m]`` is the complex Fourier coefficient of order m (0..40) of the out-of-roundness
+    after k revolutions (k = 0 is the initial profile), as peak amplitude: r = sum |c_m| cos(m theta + arg c_m).
+    ``mean_wear_m[k]`` is the uniform radial wear after k revolutions (simulated, scaled) [m].
+    """
+
+    vehicle: VehicleParameters
+    stages: list[Stage]
+    settings: WearSettings
+    initial_profile: np.ndarray
+    profile: np.ndarray
+    stage_profiles: list[np.ndarray]
+    spectra: np.ndarray
+    mean_wear_m: np.ndarray
+    stage_of_revolution: np.ndarray
+    calibration_factor: float
+    wear_scale: float
+    state: np.ndarray = field(repr=False)
+    min_fz: float = float("nan")
+
+    @property
+    def revolutions(self) -> int:
+        return int(self.spectra.shape[0] - 1)
+
+    @property
+    def amplitudes_m(self) -> np.ndarray:
+        """|c_m| per revolution and order [m] (rows: revolutions 0..N, columns: orders 0..40)."""
+        return np.abs(self.spectra)
+
+    def order_amplitudes_m(self, profile: np.ndarray | None = None) -> np.ndarray:
+        """Amplitude of orders 1..40 of a profile (default: the final one) [m]."""
+        return profile_spectrum(self.profile if profile is None else profile)[1:]
+
+    @property
+    def service_km(self) -> float:
+        """Service distance the run stands for: revolutions x acceleration x pi D [km]."""
+        return self.revolutions * self.settings.acceleration * math.pi * self.vehicle.diameter / 1e3
+
+    @property
+    def total_removed_m(self) -> float:
+        """Mean radial wear over the run [m]."""
+        return float(self.mean_wear_m[-1])
+
+
+def profile_spectrum(profile: np.ndarray, max_order: int = MAX_REPORTED_ORDER) -> np.ndarray:
+    """Complex peak-amplitude coefficients of orders 0..max_order of a profile."""
+    c = np.fft.rfft(profile) / profile.size
+    c[1:] *= 2.0
+    return c[: max_order + 1]
+
+
+def _low_pass(profile: np.ndarray, max_order: int) -> np.ndarray:
+    c = np.fft.rfft(profile)
+    c[max_order + 1 :] = 0.0
+    c[0] = 0.0  # out-of-roundness only; uniform wear is booked separately
+    return np.fft.irfft(c, n=profile.size)
+
+
+def service_wear_per_revolution_m(rate_mm_per_10k_km: float, diameter_m: float) -> float:
+    """Natural radial wear per wheel revolution for a rate in mm per 10,000 km [m]."""
+    revolutions_per_10k_km = KM_PER_10K_KM / (math.pi * diameter_m)
+    return rate_mm_per_10k_km * 1e-3 / revolutions_per_10k_km
+
+
+def _steps_per_revolution(vehicle: VehicleParameters, speed_ms: float, dt_target: float) -> tuple[int, float]:
+    period = 2.0 * math.pi / wheel_angular_speed(vehicle, speed_ms)
+    n = max(8, int(math.ceil(period / dt_target)))
+    return n, period / n
+
+
+def _model_wear_per_revolution(vehicle, speed_ms, x, theta0, profile, settings) -> float:
+    """Mean depth per revolution of eq. (19), unscaled, over one revolution from state x [m]."""
+    p = pack_parameters(vehicle, RunConditions(speed_ms, wear_scale=1.0, wear_formulation=settings.formulation,
+                                               theta0=theta0))
+    n, dt = _steps_per_revolution(vehicle, speed_ms, settings.time_step_s)
+    booked = np.zeros(profile.size)
+    integrate(x, 0.0, dt, n, p, profile, n, booked)
+    return float(booked.mean())
+
+
+def _spin_up(vehicle, speed_ms, profile, settings) -> tuple[np.ndarray, float]:
+    from ..analysis.timedomain import initial_state, settling_duration
+
+    duration = settings.spinup_s
+    if duration is None:
+        duration = settling_duration(vehicle, speed_ms, 1.0, 10.0)
+    n, dt = _steps_per_revolution(vehicle, speed_ms, settings.time_step_s)
+    revolutions = max(1, int(math.ceil(duration / (n * dt))))
+    p = pack_parameters(vehicle, RunConditions(speed_ms))
+    x0 = initial_state(vehicle, speed_ms, settings.kick_fraction)
+    traj, done, _, _ = integrate(x0, 0.0, dt, n * revolutions, p, profile, n * revolutions, np.zeros(1))
+    if done < n * revolutions:
+        raise ModelError(f"spin-up diverged at {ms_to_kmh(speed_ms):.1f} km/h for parameter set '{vehicle.name}'")
+    return traj[-1].copy(), 0.0  # a whole number of revolutions: the contact is back at theta = 0
+
+
+def run_wear(vehicle: VehicleParameters, stages: Sequence[Stage], *, initial_profile: np.ndarray | None = None,
+             settings: WearSettings = WearSettings(), start_state: np.ndarray | None = None,
+             progress: Callable[[int, int], None] | None = None) -> WearResult:
+    """Simulate the wear of the profile through ``stages`` (Figures 9 and 10).
+
+    ``initial_profile`` defaults to the vehicle's initial polygon (eq. 5). ``start_state``, when
+    given, skips the spin-up (the state must be at theta = 0 of the profile).
+    """
+    settings.check()
+    if not stages:
+        raise InputError("a wear run needs at least one stage")
+    for stage in stages:
+        if not (stage.speed_ms > 0 and math.isfinite(stage.speed_ms)):
+            raise InputError(f"stage speed must be > 0 km/h, got {ms_to_kmh(stage.speed_ms):g}")
+        if stage.revolutions < 1:
+            raise InputError(f"stage revolutions must be >= 1, got {stage.revolutions}")
+    if initial_profile is None:
+        from ..analysis.timedomain import initial_profile as polygon_of
+
+        profile = polygon_of(vehicle, settings.profile_points)
+    else:
+        profile = np.array(initial_profile, dtype=float)
+        if profile.size != settings.profile_points:
+            raise InputError(f"initial profile has {profile.size} points, settings ask for {settings.profile_points}")
+    profile = profile - profile.mean()
+    start_profile = profile.copy()
+
+    first = stages[0]
+    if start_state is None:
+        x, theta0 = _spin_up(vehicle, first.speed_ms, profile, settings)
+    else:
+        x, theta0 = np.array(start_state, dtype=float), 0.0
+    if settings.wear_rate_mm_per_10k_km is None:
+        calibration = 1.0
+    else:
+        model_depth = _model_wear_per_revolution(vehicle, first.speed_ms, x, theta0, profile, settings)
+        if not model_depth > 0:
+            raise ModelError("the model wears nothing at this speed; cannot calibrate the wear coefficient")
+        calibration = service_wear_per_revolution_m(settings.wear_rate_mm_per_10k_km, vehicle.diameter) / model_depth
+    wear_scale = calibration * settings.acceleration
+
+    total = sum(stage.revolutions for stage in stages)
+    spectra = np.empty((total + 1, MAX_REPORTED_ORDER + 1), dtype=complex)
+    spectra[0] = profile_spectrum(profile)
+    mean_wear = np.zeros(total + 1)
+    stage_index = np.empty(total, dtype=int)
+    stage_profiles = []
+    booked = np.zeros(profile.size)
+    min_fz = np.inf
+    k = 0
+    for s_index, stage in enumerate(stages):
+        p = pack_parameters(vehicle, RunConditions(stage.speed_ms, wear_scale=wear_scale,
+                                                   wear_formulation=settings.formulation))
+        n, dt = _steps_per_revolution(vehicle, stage.speed_ms, settings.time_step_s)
+        for _ in range(stage.revolutions):
+            booked[:] = 0.0
+            traj, done, fz_min, _ = integrate(x, 0.0, dt, n, p, profile, n, booked)
+            if done < n:
+                raise ModelError(f"wear run diverged in revolution {k + 1} at {stage.speed_kmh:.1f} km/h "
+                                 f"(parameter set '{vehicle.name}', wear scale {wear_scale:.3g})")
+            min_fz = min(min_fz, fz_min)
+            x = traj[-1].copy()
+            mean_depth = booked.mean()
+            profile = _low_pass(profile - booked, settings.filter_max_order)
+            k += 1
+            mean_wear[k] = mean_wear[k - 1] + mean_depth
+            spectra[k] = profile_spectrum(profile)
+            stage_index[k - 1] = s_index
+            if progress:
+                progress(k, total)
+        stage_profiles.append(profile.copy())
+    return WearResult(vehicle, list(stages), settings, start_profile, profile, stage_profiles, spectra, mean_wear,
+                      stage_index, calibration, wear_scale, x, float(min_fz))
