@@ -4,7 +4,8 @@ Numba re-checks a cached function only against the file that defines it, not aga
 of the functions it calls (numba PRs #8396, #9563 were never merged), so an edit to a contact law
 could leave the integration kernel running old physics. wheelmaint therefore keeps its cache in a
 folder named after a hash of all of its own source files: any change to the package starts a
-fresh cache. ``NUMBA_CACHE_DIR`` set by the user is respected.
+fresh cache (under $WHEELMAINT_NUMBA_CACHE_DIR, default ~/.cache/wheelmaint/numba).
+``NUMBA_CACHE_DIR`` set by the user is respected.
 """
 
 from __future__ import annotations
@@ -29,13 +30,13 @@ def source_digest() -> str:
     return digest.hexdigest()[:16]
 
 
-def _cache_root() -> Path:
-    root = os.environ.get("WHEELMAINT_CACHE_DIR")
-    return Path(root) if root else Path.home() / ".cache" / "wheelmaint"
+def _numba_cache_root() -> Path:
+    root = os.environ.get("WHEELMAINT_NUMBA_CACHE_DIR")
+    return Path(root) if root else Path.home() / ".cache" / "wheelmaint" / "numba"
 
 
 if not os.environ.get("NUMBA_CACHE_DIR"):
-    numba.config.CACHE_DIR = str(_cache_root() / "numba" / source_digest())
+    numba.config.CACHE_DIR = str(_numba_cache_root() / source_digest())
 
 
 def njit(func=None, **options):

@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Sequence
 
 import numpy as np
 import pandas as pd
 
-__all__ = ["plot_stability", "plot_bifurcation", "plot_spectrum"]
+__all__ = ["plot_stability", "plot_bifurcation", "plot_spectrum", "plot_wear_run", "plot_growth_curves",
+           "plot_life_chart", "plot_risk_map"]
 
 
 def _pyplot():
@@ -90,4 +92,128 @@ def plot_spectrum(freqs: np.ndarray, amplitude: np.ndarray, path: Path, *, f1: f
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("lateral displacement amplitude [um]")
     ax.set_title(title or "Spectrum of the lateral response")
+    _save(fig, path)
+
+
+def plot_wear_run(result, path_prefix: Path, orders_to_follow: Sequence[int] = ()) -> list[Path]:
+    """Polar profile, order spectrum (um and dB re 1 um) and growth of the leading orders."""
+    plt = _pyplot()
+    paths = []
+    theta = np.linspace(0, 2 * np.pi, result.profile.size, endpoint=False)
+    fig = plt.figure(figsize=(6, 6))
+    ax = fig.add_subplot(projection="polar")
+    for i, profile in enumerate(result.stage_profiles):
+        scale = max(np.ptp(profile), 1e-12)
+        ax.plot(np.append(theta, theta[0]), np.append(1.0 + 0.3 * profile / scale, 1.0 + 0.3 * profile[0] / scale),
+                label=f"after stage {i + 1} ({result.stages[i].speed_kmh:.1f} km/h): "
+                      f"{np.ptp(profile) * 1e6:.2f} um peak-to-peak")
+    ax.set_yticklabels([])
+    ax.set_title("Out-of-roundness (radius, exaggerated)")
+    ax.legend(loc="lower center", bbox_to_anchor=(0.5, -0.25), fontsize=8)
+    paths.append(path_prefix.with_name(path_prefix.name + "profile_polar.png"))
+    _save(fig, paths[-1])
+
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+    orders = np.arange(1, 41)
+    width = 0.8 / max(1, len(result.stage_profiles))
+    for i, profile in enumerate(result.stage_profiles):
+        amp = result.order_amplitudes_m(profile) * 1e6
+        ax1.bar(orders + i * width, amp, width=width, label=f"stage {i + 1}")
+        ax2.bar(orders + i * width, 20 * np.log10(np.maximum(amp, 1e-6)), width=width)
+    ax1.set_ylabel("amplitude [um]")
+    ax1.legend()
+    ax2.set_ylabel("amplitude [dB re 1 um]")
+    ax2.set_xlabel("polygon order")
+    ax1.set_title("Order spectrum of the wheel profile")
+    paths.append(path_prefix.with_name(path_prefix.name + "order_spectrum.png"))
+    _save(fig, paths[-1])
+
+    fig, ax = plt.subplots(figsize=(9, 4.5))
+    km = np.arange(result.revolutions + 1) * result.settings.acceleration * np.pi * result.vehicle.diameter / 1e3
+    for m in orders_to_follow:
+        ax.semilogy(km, np.maximum(result.amplitudes_m[:, m] * 1e6, 1e-6), label=f"order {m}")
+    ax.set_xlabel("service distance represented [km]")
+    ax.set_ylabel("amplitude [um]")
+    ax.set_title("Growth of polygon orders")
+    ax.legend()
+    paths.append(path_prefix.with_name(path_prefix.name + "growth.png"))
+    _save(fig, paths[-1])
+    return paths
+
+
+def plot_growth_curves(curves, path: Path, speed_variation_kmh: float = 0.0) -> None:
+    """Growth against detuning from the integer order, per speed level (the window physics)."""
+    from .planning.windows import effective_growth
+
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(9, 4.8))
+    delta = np.linspace(-0.1, 0.1, 2001)
+    for i, curve in enumerate(curves):
+        if not curve.in_band:
+            continue
+        color = f"C{i}"
+        ax.plot(curve.detunings, curve.efolds_per_mm, "o", color=color, label=f"{curve.speed_kmh:.0f} km/h (model points, order {curve.order})")
+        ax.plot(delta, curve.growth(delta), "-", color=color, lw=0.8)
+        if speed_variation_kmh > 0:
+            spread = curve.order * speed_variation_kmh / curve.speed_kmh
+            ax.plot(delta, effective_growth(curve, delta, spread), "--", color=color,
+                    label=f"{curve.speed_kmh:.0f} km/h averaged over +-{speed_variation_kmh:g} km/h")
+    ax.axhline(0, color="k", lw=0.8)
+    ax.set_xlim(-0.1, 0.1)
+    ax.set_xlabel("detuning n - m from the integer order [-]")
+    ax.set_ylabel("growth [e-folds per mm of radial wear]")
+    ax.set_title("Polygon growth against detuning (wear feedback included)")
+    ax.legend(fontsize=8)
+    _save(fig, path)
+
+
+def plot_life_chart(table: pd.DataFrame, path: Path, new_mm: float, limit_mm: float, fleet: pd.DataFrame | None = None) -> None:
+    """Wheel life chart: diameter axis, one row per speed level, windows shaded, centres marked."""
+    plt = _pyplot()
+    levels = sorted(table["speed_kmh"].unique())
+    fig, ax = plt.subplots(figsize=(11, 1.3 + 0.9 * len(levels)))
+    for row_index, level in enumerate(levels):
+        rows = table[table["speed_kmh"] == level]
+        for _, w in rows.iterrows():
+            ax.plot([w["centre_diameter_mm"]] * 2, [row_index - 0.35, row_index + 0.35], color="0.5", lw=0.8)
+            ax.text(w["centre_diameter_mm"], row_index + 0.38, f"n={int(w['order'])}", ha="center", fontsize=7)
+            if np.isfinite(w["window_from_mm"]):
+                width = max(w["window_to_mm"] - w["window_from_mm"], 0.15)
+                ax.add_patch(plt.Rectangle((w["window_from_mm"], row_index - 0.3), width, 0.6, color="C3", alpha=0.6))
+        if fleet is not None and len(fleet):
+            at_level = fleet[fleet["speed_kmh"] == level]
+            ax.scatter(at_level["diameter_mm"], np.full(len(at_level), row_index) + np.linspace(-0.2, 0.2, len(at_level)),
+                       s=8, color="C0", zorder=3)
+    ax.set_yticks(range(len(levels)))
+    ax.set_yticklabels([f"{lv:g} km/h" for lv in levels])
+    ax.set_ylim(-0.7, len(levels) - 0.2)
+    ax.set_xlim(limit_mm - 2, new_mm + 2)
+    ax.invert_xaxis()
+    ax.set_xlabel("wheel diameter [mm] (new on the left, worn towards the right)")
+    ax.set_title("Wheel life chart: integer-order centres (grey) and growth windows (red)")
+    _save(fig, path)
+
+
+def plot_risk_map(table: pd.DataFrame, path: Path, band=None, fixed_frequency_hz: float | None = None) -> None:
+    """Heat map of growth over speed x diameter, with integer-order lines and the Hopf band."""
+    plt = _pyplot()
+    speeds = np.sort(table["speed_kmh"].unique())
+    diameters = np.sort(table["diameter_mm"].unique())
+    grid = table.pivot(index="speed_kmh", columns="diameter_mm", values="growth_efolds_per_mm").loc[speeds, diameters]
+    fig, ax = plt.subplots(figsize=(11, 4.5))
+    values = grid.to_numpy()
+    limit = np.nanmax(np.abs(values)) if np.isfinite(values).any() else 1.0
+    mesh = ax.pcolormesh(diameters, speeds, values, cmap="RdBu_r", vmin=-limit, vmax=limit, shading="nearest")
+    fig.colorbar(mesh, ax=ax, label="growth [e-folds per mm of radial wear]")
+    for order in range(int(table["nearest_order"].min()), int(table["nearest_order"].max()) + 1):
+        sub = table[table["nearest_order"] == order]
+        crossing = sub.loc[sub["detuning"].abs().groupby(sub["speed_kmh"]).idxmin()]
+        ax.plot(crossing["diameter_mm"], crossing["speed_kmh"], "k:", lw=0.8)
+    if band is not None:
+        for edge in (band.lower_kmh, band.upper_kmh):
+            if speeds.min() <= edge <= speeds.max():
+                ax.axhline(edge, color="k", lw=1.2, ls="--")
+    ax.set_xlabel("wheel diameter [mm]")
+    ax.set_ylabel("running speed [km/h]")
+    ax.set_title("Polygon growth risk map (dotted: integer orders; dashed: Hopf band edges; blank: no vibration)")
     _save(fig, path)

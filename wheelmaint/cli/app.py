@@ -25,7 +25,39 @@ app = typer.Typer(
     rich_markup_mode="markdown",
 )
 
-from . import model_commands  # noqa: E402,F401  (registers the commands)
+from . import model_commands, wear_commands  # noqa: E402,F401  (registers the commands)
+
+
+#: Options that take several values after one flag (``--speed-kmh 300 250``), per command.
+MULTI_VALUE_OPTIONS = {"windows": ("--speed-kmh",)}
+
+
+def _is_number(token: str) -> bool:
+    try:
+        float(token)
+    except ValueError:
+        return False
+    return True
+
+
+def _expand_multi_value_options(argv: list[str]) -> list[str]:
+    """Rewrite ``--speed-kmh 300 250`` as ``--speed-kmh 300 --speed-kmh 250`` for the commands above."""
+    command = next((a for a in argv if not a.startswith("-")), None)
+    flags = MULTI_VALUE_OPTIONS.get(command or "", ())
+    out: list[str] = []
+    current = None
+    for token in argv:
+        if token in flags:
+            current = token
+            out.append(token)
+            continue
+        if current and out[-1] != current and _is_number(token):
+            out.extend((current, token))
+            continue
+        if not _is_number(token):
+            current = None if token.startswith("-") else current
+        out.append(token)
+    return out
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -34,6 +66,7 @@ def main(argv: list[str] | None = None) -> None:
     Usage errors are recognised by duck typing (``format_message`` and ``exit_code``), which
     covers click's exceptions and the copy of click that recent typer releases vendor.
     """
+    argv = _expand_multi_value_options(list(sys.argv[1:] if argv is None else argv))
     try:
         result = app(args=argv, standalone_mode=False)
     except KeyboardInterrupt:

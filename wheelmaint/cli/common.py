@@ -95,7 +95,7 @@ def progress_bar(description: str, total: int):
                         TimeElapsedColumn(), TimeRemainingColumn(), console=Console(stderr=True), transient=False)
     task = progress.add_task(description, total=total)
 
-    def update(done: int, _total: int) -> None:
-        progress.update(task, completed=done)
+    def update(done: int, total_now: int) -> None:
+        progress.update(task, completed=done, total=total_now)
 
     return progress, update

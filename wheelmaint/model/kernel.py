@@ -1,10 +1,21 @@
-"""Fixed-step classical Runge-Kutta (RK4) integration kernel, compiled with numba.
+"""Fixed-step explicit Runge-Kutta integration kernels, compiled with numba.
 
-The kernel also books wear: at every step the depth per passage of the contact point
+Two methods share one driver loop (:func:`_drive`):
+
+* :func:`integrate`: classical Runge-Kutta (RK4), 4 right-hand-side evaluations per step, the default;
+* :func:`integrate_high_order`: the 8th-order Dormand-Prince tableau DOP853 (the 12-stage 8th-order
+  solution of ``scipy.integrate``'s DOP853, used here with a fixed step and no error estimate),
+  12 evaluations per step. For a smooth oscillation its global error falls as dt^8, so it reaches
+  a given accuracy at a much larger step than RK4 (``bench/kernel.py``).
+
+The kernels also book wear: at every step the depth per passage of the contact point
 (eqs. 16-19, scaled by the run's wear scale) is deposited on the profile grid at the contact
 angle with linear (cloud-in-cell) weights, weighted by the fraction of a grid cell swept in the
 step. The caller applies the accumulated depth to the profile once per revolution, which is
-eq. (15): the point in contact now was last in contact one revolution ago.
+eq. (15): the point in contact now was last in contact one revolution ago. The booking is the
+same for both methods (state at the start of the step, contact angle at mid-step), so it is a
+first-order quadrature in dt whatever the integrator: with wear on, choose dt for the booking
+(the contact should sweep at most about one grid cell per step), not only for the integrator.
 """
 
 from __future__ import annotations
@@ -19,11 +30,80 @@ from .equations import contact_state, rhs_into
 from .state import (P_BW, P_KW_MILD, P_KW_SEVERE, P_OMEGA, P_RHO, P_SPEED, P_THETA0, P_WEAR_FORM, P_WEAR_SCALE,
                     P_WW_THRESHOLD)
 
-__all__ = ["integrate", "DIVERGENCE_LIMIT"]
+__all__ = ["integrate", "integrate_high_order", "DIVERGENCE_LIMIT", "METHOD_ORDER"]
 
 #: States beyond this magnitude are taken as divergence (metres, m/s): a wheelset ten metres
 #: off or at 10 m/s relative to its equilibrium is no longer the modelled physics.
 DIVERGENCE_LIMIT = 10.0
+
+_RK4 = 0
+_DOP853 = 1
+
+#: Nominal order of each public integrator.
+METHOD_ORDER = {"integrate": 4, "integrate_high_order": 8}
+
+# DOP853: the 12 stages of the 8th-order solution, transcribed from
+# scipy/integrate/_ivp/dop853_coefficients.py (scipy 1.17; Hairer, Norsett & Wanner, Solving
+# Ordinary Differential Equations I, 2nd ed., Section II.10). tests/test_kernel_methods.py checks
+# them against the installed scipy. Row s of _DOP853_A holds a[s, 0..s-1] (zero-padded).
+_DOP853_STAGES = 12
+_DOP853_C = np.array([
+    0.0,
+    0.526001519587677318785587544488e-01,
+    0.789002279381515978178381316732e-01,
+    0.118350341907227396726757197510,
+    0.281649658092772603273242802490,
+    0.333333333333333333333333333333,
+    0.25,
+    0.307692307692307692307692307692,
+    0.651282051282051282051282051282,
+    0.6,
+    0.857142857142857142857142857142,
+    1.0,
+])
+_DOP853_A = np.zeros((_DOP853_STAGES, _DOP853_STAGES))
+_DOP853_A[1, 0] = 5.26001519587677318785587544488e-2
+_DOP853_A[2, :2] = (1.97250569845378994544595329183e-2, 5.91751709536136983633785987549e-2)
+_DOP853_A[3, :3] = (2.95875854768068491816892993775e-2, 0.0, 8.87627564304205475450678981324e-2)
+_DOP853_A[4, :4] = (2.41365134159266685502369798665e-1, 0.0, -8.84549479328286085344864962717e-1,
+                    9.24834003261792003115737966543e-1)
+_DOP853_A[5, :5] = (3.7037037037037037037037037037e-2, 0.0, 0.0, 1.70828608729473871279604482173e-1,
+                    1.25467687566822425016691814123e-1)
+_DOP853_A[6, :6] = (3.7109375e-2, 0.0, 0.0, 1.70252211019544039314978060272e-1,
+                    6.02165389804559606850219397283e-2, -1.7578125e-2)
+_DOP853_A[7, :7] = (3.70920001185047927108779319836e-2, 0.0, 0.0, 1.70383925712239993810214054705e-1,
+                    1.07262030446373284651809199168e-1, -1.53194377486244017527936158236e-2,
+                    8.27378916381402288758473766002e-3)
+_DOP853_A[8, :8] = (6.24110958716075717114429577812e-1, 0.0, 0.0, -3.36089262944694129406857109825,
+                    -8.68219346841726006818189891453e-1, 2.75920996994467083049415600797e1,
+                    2.01540675504778934086186788979e1, -4.34898841810699588477366255144e1)
+_DOP853_A[9, :9] = (4.77662536438264365890433908527e-1, 0.0, 0.0, -2.48811461997166764192642586468,
+                    -5.90290826836842996371446475743e-1, 2.12300514481811942347288949897e1,
+                    1.52792336328824235832596922938e1, -3.32882109689848629194453265587e1,
+                    -2.03312017085086261358222928593e-2)
+_DOP853_A[10, :10] = (-9.3714243008598732571704021658e-1, 0.0, 0.0, 5.18637242884406370830023853209,
+                      1.09143734899672957818500254654, -8.14978701074692612513997267357,
+                      -1.85200656599969598641566180701e1, 2.27394870993505042818970056734e1,
+                      2.49360555267965238987089396762, -3.0467644718982195003823669022)
+_DOP853_A[11, :11] = (2.27331014751653820792359768449, 0.0, 0.0, -1.05344954667372501984066689879e1,
+                      -2.00087205822486249909675718444, -1.79589318631187989172765950534e1,
+                      2.79488845294199600508499808837e1, -2.85899827713502369474065508674,
+                      -8.87285693353062954433549289258, 1.23605671757943030647266201528e1,
+                      6.43392746015763530355970484046e-1)
+_DOP853_B = np.array([
+    5.42937341165687622380535766363e-2,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    4.45031289275240888144113950566,
+    1.89151789931450038304281599044,
+    -5.8012039600105847814672114227,
+    3.1116436695781989440891606237e-1,
+    -1.52160949662516078556178806805e-1,
+    2.01365400804030348374776537501e-1,
+    4.47106157277725905176885569043e-2,
+])
 
 
 @njit
@@ -41,50 +121,74 @@ def _deposit_wear(t, x, p, profile, wear, dt):
 
 
 @njit
-def integrate(x0, t0, dt, n_steps, p, profile, record_stride, wear):
-    """Integrate from (t0, x0) for n_steps of dt [s] with RK4.
+def _rk4_step(t, x, dt, p, profile, k, tmp):
+    """Advance x (in place) by one RK4 step from t; k is (4, n) work space. Returns Fz at (t, x)."""
+    n_states = x.shape[0]
+    half = 0.5 * dt
+    k1, k2, k3, k4 = k[0], k[1], k[2], k[3]
+    fz = rhs_into(t, x, p, profile, k1)
+    for i in range(n_states):
+        tmp[i] = x[i] + half * k1[i]
+    rhs_into(t + half, tmp, p, profile, k2)
+    for i in range(n_states):
+        tmp[i] = x[i] + half * k2[i]
+    rhs_into(t + half, tmp, p, profile, k3)
+    for i in range(n_states):
+        tmp[i] = x[i] + dt * k3[i]
+    rhs_into(t + dt, tmp, p, profile, k4)
+    for i in range(n_states):
+        x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+    return fz
 
-    Returns ``(trajectory, steps_done, min_fz, contact_lost_steps)``: states every
-    ``record_stride`` steps including the start (rows), the number of steps completed (less than
-    n_steps when the state diverged), the smallest normal force seen [N], and the number of steps
-    with Fz <= 0. Wear is accumulated into ``wear`` when the run's wear scale is > 0.
-    """
+
+@njit
+def _dop853_step(t, x, dt, p, profile, k, tmp):
+    """Advance x (in place) by one fixed DOP853 step from t; k is (12, n) work space. Returns Fz at (t, x)."""
+    n_states = x.shape[0]
+    fz = rhs_into(t, x, p, profile, k[0])
+    for s in range(1, _DOP853_STAGES):
+        for i in range(n_states):
+            acc = 0.0
+            for j in range(s):
+                acc += _DOP853_A[s, j] * k[j, i]
+            tmp[i] = x[i] + dt * acc
+        rhs_into(t + _DOP853_C[s] * dt, tmp, p, profile, k[s])
+    for i in range(n_states):
+        acc = 0.0
+        for j in range(_DOP853_STAGES):
+            acc += _DOP853_B[j] * k[j, i]
+        x[i] += dt * acc
+    return fz
+
+
+@njit
+def _drive(x0, t0, dt, n_steps, p, profile, record_stride, wear, method):
+    """The loop shared by the public integrators; ``method`` is _RK4 or _DOP853."""
     n_states = x0.shape[0]
     n_records = n_steps // record_stride + 1
     traj = np.empty((n_records, n_states))
     x = x0.copy()
-    k1 = np.empty(n_states)
-    k2 = np.empty(n_states)
-    k3 = np.empty(n_states)
-    k4 = np.empty(n_states)
+    k = np.empty((_DOP853_STAGES if method == _DOP853 else 4, n_states))
     tmp = np.empty(n_states)
     traj[0] = x
     record = 1
     min_fz = np.inf
     lost = 0
     book_wear = p[P_WEAR_SCALE] > 0.0
-    half = 0.5 * dt
     for step in range(n_steps):
         t = t0 + step * dt
         if book_wear:
             _deposit_wear(t, x, p, profile, wear, dt)
-        fz = rhs_into(t, x, p, profile, k1)
+        if method == _DOP853:
+            fz = _dop853_step(t, x, dt, p, profile, k, tmp)
+        else:
+            fz = _rk4_step(t, x, dt, p, profile, k, tmp)
         if fz < min_fz:
             min_fz = fz
         if fz <= 0.0:
             lost += 1
-        for i in range(n_states):
-            tmp[i] = x[i] + half * k1[i]
-        rhs_into(t + half, tmp, p, profile, k2)
-        for i in range(n_states):
-            tmp[i] = x[i] + half * k2[i]
-        rhs_into(t + half, tmp, p, profile, k3)
-        for i in range(n_states):
-            tmp[i] = x[i] + dt * k3[i]
-        rhs_into(t + dt, tmp, p, profile, k4)
         finite = True
         for i in range(n_states):
-            x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
             if not (abs(x[i]) < DIVERGENCE_LIMIT):  # also catches NaN
                 finite = False
         if not finite:
@@ -93,3 +197,26 @@ def integrate(x0, t0, dt, n_steps, p, profile, record_stride, wear):
             traj[record] = x
             record += 1
     return traj[:record], n_steps, min_fz, lost
+
+
+@njit
+def integrate(x0, t0, dt, n_steps, p, profile, record_stride, wear):
+    """Integrate from (t0, x0) for n_steps of dt [s] with RK4.
+
+    Returns ``(trajectory, steps_done, min_fz, contact_lost_steps)``: states every
+    ``record_stride`` steps including the start (rows), the number of steps completed (less than
+    n_steps when the state diverged), the smallest normal force seen [N], and the number of steps
+    with Fz <= 0. Wear is accumulated into ``wear`` when the run's wear scale is > 0.
+    """
+    return _drive(x0, t0, dt, n_steps, p, profile, record_stride, wear, _RK4)
+
+
+@njit
+def integrate_high_order(x0, t0, dt, n_steps, p, profile, record_stride, wear):
+    """Integrate from (t0, x0) for n_steps of dt [s] with the fixed-step 8th-order DOP853 tableau.
+
+    Same arguments, return values, wear booking and divergence handling as :func:`integrate`
+    (Fz, its minimum and the contact-lost count are taken at the start of each step, as there);
+    a step costs 12 right-hand-side evaluations instead of 4.
+    """
+    return _drive(x0, t0, dt, n_steps, p, profile, record_stride, wear, _DOP853)

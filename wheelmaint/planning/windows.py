@@ -73,7 +73,7 @@ def effective_growth(curve: GrowthCurve, detuning: np.ndarray | float, spread: f
     delta = np.asarray(detuning, dtype=float)
     if not curve.in_band:
         return np.full(delta.shape, np.nan)
-    if spread <= 0:
+    if spread < 2.0 * (_FINE[1] - _FINE[0]):  # narrower than the evaluation grid resolves
         return curve.growth(delta)
     g = curve.growth(_FINE)
     cumulative = np.concatenate(([0.0], np.cumsum(0.5 * (g[1:] + g[:-1]) * np.diff(_FINE))))

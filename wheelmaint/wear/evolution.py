@@ -126,7 +126,7 @@ class WearResult:
 
     def order_amplitudes_m(self, profile: np.ndarray | None = None) -> np.ndarray:
         """Amplitude of orders 1..40 of a profile (default: the final one) [m]."""
-        return profile_spectrum(self.profile if profile is None else profile)[1:]
+        return np.abs(profile_spectrum(self.profile if profile is None else profile)[1:])
 
     @property
     def service_km(self) -> float:

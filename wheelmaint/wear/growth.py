@@ -71,7 +71,7 @@ class GrowthSettings:
 
     def revolutions_for(self, detuning: float) -> int:
         needed = self.beat_periods / abs(detuning) if detuning != 0 else float("inf")
-        return int(min(self.max_revolutions, max(self.min_revolutions, math.ceil(needed))))
+        return int(min(self.max_revolutions, max(self.min_revolutions, math.ceil(needed - 1e-9))))
 
     def wear_settings(self, revolutions: int, diameter_m: float) -> WearSettings:
         from .evolution import service_wear_per_revolution_m

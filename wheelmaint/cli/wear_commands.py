@@ -1,0 +1,293 @@
+"""Commands on wear and windows: wear, windows, risk-map."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Optional
+
+import typer
+
+from .app import app
+from .common import (JsonOption, OutOption, SetOption, VehicleOption, console, handled_errors,
+                     load_vehicle_with_overrides, print_json, progress_bar, require_positive)
+
+FixedFrequencyOption = Annotated[Optional[float], typer.Option(
+    "--fixed-frequency-hz", help="A measured fixed frequency f2 [Hz] to use for integer division instead of the model's.")]
+SpeedVariationOption = Annotated[float, typer.Option(
+    "--speed-variation-kmh", help="Typical deviation of the running speed from the level in service [km/h]; "
+                                  "the growth is averaged over level +- this.")]
+WearRateOption = Annotated[float, typer.Option(
+    "--wear-rate-mm-per-10k-km", help="Natural tread wear: radius lost per 10,000 km [mm]; calibrates the wear coefficient.")]
+WorkersOption = Annotated[Optional[int], typer.Option("--workers", help="Worker processes (default: all cores).")]
+
+
+def _parse_stage(text: str):
+    from ..errors import InputError
+    from ..wear.evolution import Stage
+
+    speed, sep, revolutions = text.partition(":")
+    try:
+        stage = Stage(float(speed) / 3.6, int(revolutions))
+    except ValueError:
+        raise InputError(f"--stage '{text}': expected SPEED_KMH:REVOLUTIONS, e.g. 308.7:500") from None
+    if not sep or stage.speed_ms <= 0 or stage.revolutions < 1:
+        raise InputError(f"--stage '{text}': speed must be > 0 km/h and revolutions >= 1 (SPEED_KMH:REVOLUTIONS)")
+    return stage
+
+
+@app.command()
+def wear(
+    out: OutOption,
+    speed_kmh: Annotated[Optional[float], typer.Option("--speed-kmh", help="Constant running speed [km/h] (or give --stage).")] = None,
+    revolutions: Annotated[int, typer.Option("--revolutions", help="Wheel revolutions simulated at --speed-kmh.")] = 500,
+    stage: Annotated[Optional[list[str]], typer.Option(
+        "--stage", metavar="SPEED_KMH:REVOLUTIONS",
+        help="A speed stage, e.g. --stage 308.7:500 --stage 252.3:500 (Figure 10). Repeatable; replaces --speed-kmh.")] = None,
+    diameter_mm: Annotated[Optional[float], typer.Option("--diameter-mm", help="Wheel diameter [mm] (default: the vehicle's).")] = None,
+    initial_order: Annotated[Optional[int], typer.Option("--initial-order", help="Order of the initial polygon (default: the vehicle's, 3).")] = None,
+    initial_amplitude_um: Annotated[Optional[float], typer.Option("--initial-amplitude-um", help="Amplitude of the initial polygon [um].")] = None,
+    initial_phase_deg: Annotated[Optional[float], typer.Option("--initial-phase-deg", help="Phase of the initial polygon [deg].")] = None,
+    acceleration: Annotated[float, typer.Option("--acceleration", help="Wear acceleration factor: one simulated revolution wears like this many in service.")] = 1.0e4,
+    wear_rate_mm_per_10k_km: WearRateOption = 0.05,
+    formulation: Annotated[str, typer.Option("--formulation", help="Wear work: 'energy' (friction power over rolled area) or 'printed' (eq. 19 as printed).")] = "energy",
+    vehicle: VehicleOption = "crh3",
+    sets: SetOption = None,
+    json_out: JsonOption = False,
+) -> None:
+    """Simulate the wear of the wheel's circumferential profile with feedback into the contact (Figures 9, 10).
+
+    Writes profile.csv (radius deviation around the wheel), order_spectrum.csv (orders 1-40 in um and dB re 1 um,
+    per stage), growth.csv (each order per revolution, with the service km it stands for) and three figures.
+    """
+    with handled_errors():
+        from ..errors import InputError
+
+        require_positive("--speed-kmh", speed_kmh)
+        require_positive("--diameter-mm", diameter_mm)
+        require_positive("--acceleration", acceleration)
+        require_positive("--wear-rate-mm-per-10k-km", wear_rate_mm_per_10k_km)
+        if revolutions < 1:
+            raise InputError(f"--revolutions must be >= 1, got {revolutions}")
+        overrides = list(sets or [])
+        for key, value in (("initial_polygon_order", initial_order), ("initial_polygon_amplitude_um", initial_amplitude_um),
+                           ("initial_polygon_phase_deg", initial_phase_deg), ("wheel_diameter_mm", diameter_mm)):
+            if value is not None:
+                overrides.append(f"{key}={value}")
+        params = load_vehicle_with_overrides(vehicle, overrides)
+        from ..wear.evolution import Stage, WearSettings, run_wear
+
+        if stage:
+            stages = [_parse_stage(s) for s in stage]
+        elif speed_kmh is not None:
+            stages = [Stage(speed_kmh / 3.6, revolutions)]
+        else:
+            raise InputError("give --speed-kmh or at least one --stage SPEED_KMH:REVOLUTIONS")
+        settings = WearSettings(acceleration=acceleration, wear_rate_mm_per_10k_km=wear_rate_mm_per_10k_km,
+                                formulation=formulation)
+        settings.check()
+        total = sum(s.revolutions for s in stages)
+        progress, update = progress_bar("wearing the wheel (revolutions)", total)
+        with progress:
+            result = run_wear(params, stages, settings=settings, progress=update)
+        _write_wear_outputs(result, out, json_out)
+
+
+def _wear_tables(result):
+    import numpy as np
+    import pandas as pd
+
+    angle = np.arange(result.profile.size) * 360.0 / result.profile.size
+    profile = pd.DataFrame({"angle_deg": angle, "initial_radius_deviation_um": result.initial_profile * 1e6})
+    for i, p in enumerate(result.stage_profiles):
+        profile[f"stage{i + 1}_radius_deviation_um"] = p * 1e6
+    spectra = []
+    for i, p in enumerate([result.initial_profile] + result.stage_profiles):
+        amp = result.order_amplitudes_m(p) * 1e6
+        spectra.append(pd.DataFrame({"stage": i, "order": np.arange(1, 41), "amplitude_um": amp,
+                                     "amplitude_db_re_1um": 20 * np.log10(np.maximum(amp, 1e-9))}))
+    spectrum = pd.concat(spectra, ignore_index=True)
+    km_per_rev = result.settings.acceleration * np.pi * result.vehicle.diameter / 1e3
+    growth = pd.DataFrame({"revolution": np.arange(result.revolutions + 1),
+                           "stage": np.concatenate(([0], result.stage_of_revolution + 1)),
+                           "service_km": np.arange(result.revolutions + 1) * km_per_rev,
+                           "mean_radial_wear_um": result.mean_wear_m * 1e6})
+    for m in range(1, 41):
+        growth[f"order{m}_um"] = result.amplitudes_m[:, m] * 1e6
+    return profile, spectrum, growth
+
+
+def _write_wear_outputs(result, out: Path, json_out: bool) -> None:
+    import numpy as np
+
+    from ..io.atomic import OutputDir
+    from ..io.tables import csv_text
+    from ..plots import plot_wear_run
+
+    profile, spectrum, growth = _wear_tables(result)
+    final = result.order_amplitudes_m() * 1e6
+    leading = [int(m) for m in np.argsort(final)[::-1][:4] + 1]
+    with OutputDir(out) as staged:
+        staged.write_text("profile.csv", csv_text(profile))
+        staged.write_text("order_spectrum.csv", csv_text(spectrum))
+        staged.write_text("growth.csv", csv_text(growth))
+        plot_wear_run(result, staged.path("wear_"), orders_to_follow=leading)
+    summary = {
+        "stages": [{"speed_kmh": s.speed_kmh, "revolutions": s.revolutions} for s in result.stages],
+        "acceleration": result.settings.acceleration,
+        "wear_calibration_factor": result.calibration_factor,
+        "mean_radial_wear_um": result.total_removed_m * 1e6,
+        "service_km_represented": result.service_km,
+        "leading_orders": [{"order": m, "amplitude_um": float(final[m - 1])} for m in leading],
+        "files": [str(p) for p in staged.written],
+    }
+    if json_out:
+        print_json(summary)
+        return
+    out_console = console()
+    out_console.print(f"{result.revolutions} revolutions stand for {result.service_km:,.0f} km of service "
+                      f"(acceleration {result.settings.acceleration:g}); mean radial wear {result.total_removed_m * 1e6:.2f} um")
+    out_console.print("leading orders after the run: " + ", ".join(
+        f"{d['order']} ({d['amplitude_um']:.3f} um)" for d in summary["leading_orders"]))
+    out_console.print(f"wrote {len(staged.written)} files to {out}")
+
+
+@app.command()
+def windows(
+    out: OutOption,
+    speed_kmh: Annotated[list[float], typer.Option("--speed-kmh", help="Speed levels [km/h], e.g. --speed-kmh 300 250.")],
+    fixed_frequency_hz: FixedFrequencyOption = None,
+    speed_variation_kmh: SpeedVariationOption = 0.0,
+    wear_rate_mm_per_10k_km: WearRateOption = 0.05,
+    new_diameter_mm: Annotated[float, typer.Option("--new-diameter-mm", help="Diameter of a new wheel [mm].")] = 920.0,
+    limit_diameter_mm: Annotated[float, typer.Option("--limit-diameter-mm", help="Worn-out limit diameter [mm].")] = 830.0,
+    threshold_efolds_per_mm: Annotated[float, typer.Option("--threshold-efolds-per-mm", help="Growth above which a diameter is inside a window [1/mm of radial wear].")] = 0.0,
+    workers: WorkersOption = None,
+    vehicle: VehicleOption = "crh3",
+    sets: SetOption = None,
+    json_out: JsonOption = False,
+) -> None:
+    """Integer-division windows over the wheel life: for each speed level, every order with its centre diameter,
+    the window (from/to, mm) where the model says it grows, and the km natural wear needs to carry a wheel through.
+
+    The window width comes from the model: polygon growth against detuning from the integer, measured with wear
+    feedback, averaged over the stated speed variation. Writes windows.csv, growth_vs_detuning.csv, life_chart.png
+    and growth_vs_detuning.png. Model runs are cached, so a repeated run is instant.
+    """
+    with handled_errors():
+        for name, value in (("--fixed-frequency-hz", fixed_frequency_hz), ("--wear-rate-mm-per-10k-km", wear_rate_mm_per_10k_km),
+                            ("--new-diameter-mm", new_diameter_mm), ("--limit-diameter-mm", limit_diameter_mm)):
+            require_positive(name, value)
+        for v in speed_kmh:
+            require_positive("--speed-kmh", v)
+        params = load_vehicle_with_overrides(vehicle, sets)
+        from ..planning.windows import growth_curves, life_windows, windows_table
+
+        progress, update = progress_bar("measuring growth against detuning", 1)
+        with progress:
+            curves = growth_curves(params, [v / 3.6 for v in speed_kmh],
+                                   reference_diameter_m=0.5 * (new_diameter_mm + limit_diameter_mm) / 1e3,
+                                   workers=workers, progress=update)
+        found = life_windows(params, curves, new_diameter_mm=new_diameter_mm, limit_diameter_mm=limit_diameter_mm,
+                             speed_variation_kmh=speed_variation_kmh, radial_wear_mm_per_10k_km=wear_rate_mm_per_10k_km,
+                             threshold_efolds_per_mm=threshold_efolds_per_mm, fixed_frequency_hz=fixed_frequency_hz)
+        table = windows_table(found)
+        _write_windows_outputs(table, curves, out, new_diameter_mm, limit_diameter_mm, speed_variation_kmh, json_out)
+
+
+def _curve_table(curves):
+    import pandas as pd
+
+    rows = []
+    for c in curves:
+        for p in c.points:
+            rows.append({"speed_kmh": c.speed_kmh, "order": p.order, "diameter_mm": p.diameter_m * 1e3,
+                         "detuning": p.detuning, "growth_efolds_per_mm": p.efolds_per_mm,
+                         "seed_free_accumulation_um_per_mm": p.seed_free_um_per_mm,
+                         "measuring_revolutions": p.revolutions, "measuring_radial_wear_um": p.radial_wear_um})
+    return pd.DataFrame(rows, columns=["speed_kmh", "order", "diameter_mm", "detuning", "growth_efolds_per_mm",
+                                       "seed_free_accumulation_um_per_mm", "measuring_revolutions",
+                                       "measuring_radial_wear_um"])
+
+
+def _write_windows_outputs(table, curves, out, new_mm, limit_mm, speed_variation_kmh, json_out) -> None:
+    from ..io.atomic import OutputDir
+    from ..io.tables import csv_text
+    from ..plots import plot_growth_curves, plot_life_chart
+
+    with OutputDir(out) as staged:
+        staged.write_text("windows.csv", csv_text(table))
+        staged.write_text("growth_vs_detuning.csv", csv_text(_curve_table(curves)))
+        plot_life_chart(table, staged.path("life_chart.png"), new_mm, limit_mm)
+        plot_growth_curves(curves, staged.path("growth_vs_detuning.png"), speed_variation_kmh)
+    if json_out:
+        print_json({"windows": table.to_dict(orient="records"), "files": [str(p) for p in staged.written]})
+        return
+    from rich.markup import escape
+    from rich.table import Table
+
+    view = Table(title=f"Integer-division windows over the wheel life (speed variation +-{speed_variation_kmh:g} km/h)")
+    for column in ("speed [km/h]", "order", "centre [mm]", "window [mm]", "km to wear through", "e-folds gained", "status"):
+        view.add_column(escape(column))
+    for _, w in table.iterrows():
+        has = w["window_from_mm"] == w["window_from_mm"]
+        view.add_row(f"{w['speed_kmh']:g}", str(int(w["order"])), f"{w['centre_diameter_mm']:.2f}",
+                     f"{w['window_from_mm']:.2f} - {w['window_to_mm']:.2f}" if has else "-",
+                     f"{w['km_to_wear_through']:,.0f}" if has else "-",
+                     f"{w['efolds_gained_crossing']:.2f}" if has else "-", escape(str(w["status"])))
+    console().print(view)
+    console().print(f"wrote {len(staged.written)} files to {out}")
+
+
+@app.command("risk-map")
+def risk_map_command(
+    out: OutOption,
+    from_kmh: Annotated[float, typer.Option("--from-kmh", help="Lowest speed [km/h].")] = 200.0,
+    to_kmh: Annotated[float, typer.Option("--to-kmh", help="Highest speed [km/h].")] = 350.0,
+    speeds: Annotated[int, typer.Option("--speeds", help="Number of speeds from --from-kmh to --to-kmh.")] = 4,
+    from_mm: Annotated[float, typer.Option("--from-mm", help="Smallest diameter [mm].")] = 830.0,
+    to_mm: Annotated[float, typer.Option("--to-mm", help="Largest diameter [mm].")] = 920.0,
+    step_mm: Annotated[float, typer.Option("--step-mm", help="Diameter step [mm].")] = 1.0,
+    fixed_frequency_hz: FixedFrequencyOption = None,
+    speed_variation_kmh: SpeedVariationOption = 0.0,
+    workers: WorkersOption = None,
+    vehicle: VehicleOption = "crh3",
+    sets: SetOption = None,
+    json_out: JsonOption = False,
+) -> None:
+    """Polygon growth over speed x diameter: a heat map with the integer-order lines and the Hopf band.
+
+    The growth-against-detuning curve is measured from the model at each speed (in parallel, cached on disk by
+    parameter set, so a repeated run is instant) and read off at every diameter. Writes risk_map.csv and risk_map.png.
+    """
+    with handled_errors():
+        from ..errors import InputError
+
+        for name, value in (("--from-kmh", from_kmh), ("--to-kmh", to_kmh), ("--from-mm", from_mm), ("--to-mm", to_mm),
+                            ("--step-mm", step_mm), ("--fixed-frequency-hz", fixed_frequency_hz)):
+            require_positive(name, value)
+        if to_kmh < from_kmh or to_mm <= from_mm or speeds < 1:
+            raise InputError("need --from-kmh <= --to-kmh, --from-mm < --to-mm and --speeds >= 1")
+        params = load_vehicle_with_overrides(vehicle, sets)
+        import numpy as np
+
+        from ..planning.riskmap import risk_map
+        from ..plots import plot_risk_map
+
+        speed_grid = np.linspace(from_kmh, to_kmh, speeds)
+        diameters = np.arange(from_mm, to_mm + 0.5 * step_mm, step_mm)
+        progress, update = progress_bar("measuring growth against detuning", 1)
+        with progress:
+            result = risk_map(params, speed_grid, diameters, fixed_frequency_hz=fixed_frequency_hz,
+                              speed_variation_kmh=speed_variation_kmh, workers=workers,
+                              progress=update)
+        from ..io.atomic import OutputDir
+        from ..io.tables import csv_text
+
+        with OutputDir(out) as staged:
+            staged.write_text("risk_map.csv", csv_text(result.table))
+            plot_risk_map(result.table, staged.path("risk_map.png"), result.band, fixed_frequency_hz)
+        if json_out:
+            print_json({"resolution": {"speeds": int(speeds), "diameters": int(diameters.size)},
+                        "files": [str(p) for p in staged.written]})
+            return
+        console().print(f"risk map over {speeds} speeds x {diameters.size} diameters; wrote {len(staged.written)} files to {out}")
