@@ -28,6 +28,19 @@ _API = {
     "fixed_frequency": "analysis.frequency",
     "critical_curves": "analysis.frequency",
     "calibrate": "analysis.calibration",
+    "run_wear": "wear.evolution",
+    "Stage": "wear.evolution",
+    "WearSettings": "wear.evolution",
+    "measure_growth": "wear.growth",
+    "growth_curves": "planning.windows",
+    "life_windows": "planning.windows",
+    "windows_table": "planning.windows",
+    "risk_map": "planning.riskmap",
+    "Fleet": "planning.fleet",
+    "load_fleet": "planning.fleet",
+    "FleetPlan": "planning.planner",
+    "plan_fleet": "planning.planner",
+    "write_plan": "planning.report",
 }
 
 __all__ = sorted(_API) + ["__version__"]

@@ -167,6 +167,9 @@ def plot_growth_curves(curves, path: Path, speed_variation_kmh: float = 0.0) -> 
     _save(fig, path)
 
 
+_ACTION_COLOURS = {"keep": "C0", "change speed level": "C1", "reprofile": "C3", "replace": "k"}
+
+
 def plot_life_chart(table: pd.DataFrame, path: Path, new_mm: float, limit_mm: float, fleet: pd.DataFrame | None = None) -> None:
     """Wheel life chart: diameter axis, one row per speed level, windows shaded, centres marked."""
     plt = _pyplot()
@@ -182,8 +185,13 @@ def plot_life_chart(table: pd.DataFrame, path: Path, new_mm: float, limit_mm: fl
                 ax.add_patch(plt.Rectangle((w["window_from_mm"], row_index - 0.3), width, 0.6, color="C3", alpha=0.6))
         if fleet is not None and len(fleet):
             at_level = fleet[fleet["speed_kmh"] == level]
-            ax.scatter(at_level["diameter_mm"], np.full(len(at_level), row_index) + np.linspace(-0.2, 0.2, len(at_level)),
-                       s=8, color="C0", zorder=3)
+            jitter = np.linspace(-0.2, 0.2, len(at_level))
+            colours = at_level["action"].map(_ACTION_COLOURS).fillna("C0") if "action" in at_level else "C0"
+            ax.scatter(at_level["diameter_mm"], np.full(len(at_level), row_index) + jitter, s=9, c=colours, zorder=3)
+    if fleet is not None and "action" in fleet:
+        for action, colour in _ACTION_COLOURS.items():
+            ax.scatter([], [], s=9, c=colour, label=f"wheelset: {action}")
+        ax.legend(loc="upper right", fontsize=7, ncol=4)
     ax.set_yticks(range(len(levels)))
     ax.set_yticklabels([f"{lv:g} km/h" for lv in levels])
     ax.set_ylim(-0.7, len(levels) - 0.2)
