@@ -221,9 +221,9 @@ def print_curves(curves: dict) -> None:
 def print_windows(vehicle, curves: dict) -> None:
     labels = list(curves)
     print(f"windows (life_windows, speed_variation_kmh=0) at {CONVERGENCE_SPEED_KMH:g} km/h [mm]; "
-          f"d = difference to default")
-    print(f"{'order':>5}{'setting':>11}{'centre':>9}{'from':>9}{'to':>9}{'width':>8}{'d from':>9}{'d to':>8}"
-          f"{'d width':>9}")
+          f"d = difference to default; edges are found on a 1e-4 detuning grid")
+    print(f"{'order':>5}{'setting':>11}{'centre':>9}{'from':>9}{'to':>9}{'width':>8}{'d from':>9}{'d to':>9}"
+          f"{'d width':>9}{'grid':>8}")
     windows = {l: {w.order: w for w in life_windows(vehicle, [curves[l][0]], speed_variation_kmh=0.0)}
                for l in labels}
     for order in CONVERGENCE_ORDERS:
@@ -236,8 +236,11 @@ def print_windows(vehicle, curves: dict) -> None:
             line = f"{order:>5}{l:>11}{w.centre_diameter_mm:>9.2f}{w.from_mm:>9.2f}{w.to_mm:>9.2f}" \
                    f"{w.to_mm - w.from_mm:>8.2f}"
             if l != labels[0] and ref is not None:
-                line += f"{w.from_mm - ref.from_mm:>+9.2f}{w.to_mm - ref.to_mm:>+8.2f}" \
-                        f"{(w.to_mm - w.from_mm) - (ref.to_mm - ref.from_mm):>+9.2f}"
+                line += f"{w.from_mm - ref.from_mm:>+9.3f}{w.to_mm - ref.to_mm:>+9.3f}" \
+                        f"{(w.to_mm - w.from_mm) - (ref.to_mm - ref.from_mm):>+9.3f}"
+            else:
+                line += " " * 27
+            line += f"{w.centre_diameter_mm / order * 1e-4:>8.4f}"  # diameter per 1e-4 of detuning
             if not w.has_window:
                 line += f"   {w.status}"
             print(line)

@@ -19,7 +19,7 @@ wheelsets:
   - {id: CR3-001-02-1, diameter_mm: 918.6, speed_kmh: 300, km_since_reprofile: 14024}
   - {id: CR3-001-02-2, diameter_mm: 917.1, speed_kmh: 300, km_since_reprofile: 11973}
   - {id: CR3-001-02-3, diameter_mm: 918.0, speed_kmh: 300, km_since_reprofile: 10435}
-  - {id: CR3-001-02-4, diameter_mm: 921.4, speed_kmh: 300, km_since_reprofile: 9487}
+  - {id: CR3-001-02-4, diameter_mm: 920.0, speed_kmh: 300, km_since_reprofile: 9487}
   - {id: CR3-001-03-1, diameter_mm: 918.3, speed_kmh: 300, km_since_reprofile: 10874}
   - {id: CR3-001-03-2, diameter_mm: 918.1, speed_kmh: 300, km_since_reprofile: 14577}
   - {id: CR3-001-03-3, diameter_mm: 917.3, speed_kmh: 300, km_since_reprofile: 14921}
@@ -33,7 +33,7 @@ wheelsets:
   - {id: CR3-001-05-3, diameter_mm: 917.1, speed_kmh: 300, km_since_reprofile: 12214}
   - {id: CR3-001-05-4, diameter_mm: 918.7, speed_kmh: 300, km_since_reprofile: 11838}
   - {id: CR3-001-06-1, diameter_mm: 917.9, speed_kmh: 300, km_since_reprofile: 11029}
-  - {id: CR3-001-06-2, diameter_mm: 920.3, speed_kmh: 300, km_since_reprofile: 14425}
+  - {id: CR3-001-06-2, diameter_mm: 920.0, speed_kmh: 300, km_since_reprofile: 14425}
   - {id: CR3-001-06-3, diameter_mm: 916.3, speed_kmh: 300, km_since_reprofile: 13915}
   - {id: CR3-001-06-4, diameter_mm: 919.6, speed_kmh: 300, km_since_reprofile: 9087}
   - {id: CR3-001-07-1, diameter_mm: 917.5, speed_kmh: 300, km_since_reprofile: 13284}

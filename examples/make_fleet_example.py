@@ -41,7 +41,7 @@ def wheelsets() -> list[dict]:
         for car in range(1, 9):
             for axle in range(1, 5):
                 rows.append({"id": f"{trainset}-{car:02d}-{axle}",
-                             "diameter_mm": round(float(mean_mm + rng.normal(0.0, 1.2)), 1),
+                             "diameter_mm": round(min(920.0, float(mean_mm + rng.normal(0.0, 1.2))), 1),
                              "speed_kmh": speed,
                              "km_since_reprofile": int(km + rng.integers(-3000, 3000))})
     return rows

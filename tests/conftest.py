@@ -9,7 +9,8 @@ import pytest
 
 # Model results (growth measurements) are cached on disk; tests use a fresh cache of their own so
 # that they measure rather than read a developer's cache. Compiled numba code keeps its own cache.
-os.environ["WHEELMAINT_CACHE_DIR"] = tempfile.mkdtemp(prefix="wheelmaint-test-cache-")
+# setdefault: pytest-xdist workers inherit the directory the main process made, and share it.
+os.environ.setdefault("WHEELMAINT_CACHE_DIR", tempfile.mkdtemp(prefix="wheelmaint-test-cache-"))
 
 from wheelmaint.parameters import load_vehicle
 

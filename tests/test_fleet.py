@@ -1,0 +1,132 @@
+"""The fleet file: the contract keys, and one clear error per problem (file, line or row, field)."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from wheelmaint.errors import InputError
+from wheelmaint.planning.fleet import load_fleet
+
+ROOT = Path(__file__).resolve().parents[1]
+BASE = """\
+vehicle: crh3
+speed_levels_kmh: [300, 250]
+speed_variation_kmh: 0.1
+wheel: {new_diameter_mm: 920, limit_diameter_mm: 830}
+wear:
+  radius_loss_mm_per_10k_km: 0.05
+  reprofile_cut_mm: 1.0
+  km_per_day: 2500
+  start_date: 2026-12-01
+wheelsets:
+  - {id: A-1, diameter_mm: 915.6, speed_kmh: 300, km_since_reprofile: 85000}
+  - {id: A-2, diameter_mm: 870.0, speed_kmh: 250, km_since_reprofile: 1000}
+"""
+
+
+def write(tmp_path, text, name="fleet.yaml"):
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+def error_of(path) -> str:
+    with pytest.raises(InputError) as info:
+        load_fleet(path)
+    message = str(info.value)
+    assert "\n" not in message
+    return message
+
+
+def test_shipped_examples_load_and_agree():
+    inline = load_fleet(ROOT / "configs" / "fleet-example.yaml")
+    from_csv = load_fleet(ROOT / "configs" / "fleet-example-csv.yaml")
+    assert len(inline.wheelsets) == 192
+    assert inline.wheelsets.equals(from_csv.wheelsets)
+    assert set(inline.wheelsets["speed_kmh"]) == {300.0, 250.0}
+    assert inline.wheelsets["diameter_mm"].between(825, 921).all()
+
+
+def test_a_minimal_fleet_loads(tmp_path):
+    fleet = load_fleet(write(tmp_path, BASE))
+    assert fleet.speed_levels_kmh == (300.0, 250.0)
+    assert fleet.start_date.isoformat() == "2026-12-01"
+    assert list(fleet.wheelsets["id"]) == ["A-1", "A-2"]
+
+
+@pytest.mark.parametrize("old, new, pattern", [
+    ("speed_levels_kmh: [300, 250]\n", "", r"missing key 'speed_levels_kmh'"),
+    ("  radius_loss_mm_per_10k_km: 0.05\n", "", r":5: missing key 'wear.radius_loss_mm_per_10k_km'"),
+    ("speed_levels_kmh: [300, 250]", "speed_levels_kmh: [300, -250]", r":2: speed_levels_kmh.1 must be > 0"),
+    ("speed_levels_kmh: [300, 250]", "speed_levels_kmh: 300", r":2: speed_levels_kmh must be a non-empty list"),
+    ("speed_variation_kmh: 0.1", "speed_variation_kmh: fast", r":3: speed_variation_kmh must be a number"),
+    ("speed_variation_kmh: 0.1", "speed_varation_kmh: 0.1", r":3: unknown key 'speed_varation_kmh' \(did you mean 'speed_variation_kmh'\?\)"),
+    ("limit_diameter_mm: 830", "limit_diameter_mm: 930", r"limit_diameter_mm \(930\) must be below"),
+    ("  reprofile_cut_mm: 1.0", "  reprofile_cut_mm: 0", r":7: wear.reprofile_cut_mm must be > 0"),
+    ("  start_date: 2026-12-01", "  start_date: soon", r":9: wear.start_date must be a date"),
+    ("diameter_mm: 915.6", "diameter_mm: big", r":11: wheelset 'A-1': diameter_mm must be a number, got 'big'"),
+    ("diameter_mm: 915.6", "diameter_mm: .nan", r":11: wheelset 'A-1': diameter_mm must be > 0"),
+    ("diameter_mm: 915.6", "diameter_mm: -1", r":11: wheelset 'A-1': diameter_mm must be > 0"),
+    ("speed_kmh: 300, km", "speed_kmh: 0, km", r":11: wheelset 'A-1': speed_kmh must be > 0"),
+    ("speed_kmh: 300, km", "speed_kmh: 280, km", r"wheelset 'A-1': speed_kmh 280 is not one of speed_levels_kmh"),
+    ("{id: A-2,", "{id: A-1,", r"duplicate wheelset id 'A-1'"),
+    ("{id: A-2, diameter_mm: 870.0,", "{id: A-2, diamter_mm: 870.0,", r":12: wheelset 'A-2': unknown field 'diamter_mm' \(did you mean 'diameter_mm'\?\)"),
+    ("{id: A-2, diameter_mm: 870.0,", "{id: A-2,", r":12: wheelset 'A-2': missing field 'diameter_mm'"),
+    ("vehicle: crh3", "vehicle: crh9", r":1: vehicle: unknown vehicle preset 'crh9' \(did you mean 'crh3'\?\)"),
+    ("vehicle: crh3", "vehicle: missing.yaml", r":1: vehicle: .*missing.yaml: vehicle file not found"),
+])
+def test_each_problem_is_one_line_naming_file_line_and_field(tmp_path, old, new, pattern):
+    assert old in BASE
+    path = write(tmp_path, BASE.replace(old, new))
+    message = error_of(path)
+    assert str(path) in message
+    assert re.search(pattern, message), message
+
+
+def test_a_vehicle_file_that_fails_its_own_checks(tmp_path):
+    vehicle = (ROOT / "configs" / "crh3.yaml").read_text().replace("{value: 1627.0,", "{value: -5,")
+    write(tmp_path, vehicle, "bad-vehicle.yaml")
+    message = error_of(write(tmp_path, BASE.replace("vehicle: crh3", "vehicle: bad-vehicle.yaml")))
+    assert "bad-vehicle.yaml" in message and "wheelset_mass_kg" in message and "must be > 0" in message
+
+
+def test_csv_problems_name_the_row_and_field(tmp_path):
+    (tmp_path / "ws.csv").write_text("id,diameter_mm,speed_kmh,km_since_reprofile\nB-1,900,300,0\nB-2,nine hundred,300,0\n")
+    fleet_text = BASE.split("wheelsets:")[0] + "wheelsets_csv: ws.csv\n"
+    message = error_of(write(tmp_path, fleet_text))
+    assert re.search(r"ws\.csv:3: wheelset 'B-2': diameter_mm must be a number > 0, got 'nine hundred'", message), message
+    (tmp_path / "ws.csv").write_text("id,diameter,speed_kmh\nB-1,900,300\n")
+    assert re.search(r"ws\.csv:1: unknown column 'diameter' \(did you mean 'diameter_mm'\?\)", error_of(tmp_path / "fleet.yaml"))
+
+
+def test_inline_and_csv_wheelsets_combine_and_duplicates_across_them_fail(tmp_path):
+    (tmp_path / "ws.csv").write_text("id,diameter_mm,speed_kmh\nB-1,900,300\n")
+    fleet = load_fleet(write(tmp_path, BASE + "wheelsets_csv: ws.csv\n"))
+    assert list(fleet.wheelsets["id"]) == ["A-1", "A-2", "B-1"]
+    (tmp_path / "ws.csv").write_text("id,diameter_mm,speed_kmh\nA-1,900,300\n")
+    assert "duplicate wheelset id 'A-1'" in error_of(tmp_path / "fleet.yaml")
+
+
+def test_a_diameter_outside_the_life_is_not_an_input_error(tmp_path):
+    fleet = load_fleet(write(tmp_path, BASE.replace("diameter_mm: 915.6", "diameter_mm: 825.0")))
+    assert fleet.wheelsets["diameter_mm"].iloc[0] == 825.0
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.one_of(st.text(max_size=12), st.integers(), st.floats(allow_nan=True), st.booleans(), st.none()))
+def test_any_diameter_value_loads_or_is_an_input_error(tmp_path_factory, value):
+    tmp_path = tmp_path_factory.mktemp("fuzz")
+    import yaml
+
+    text = BASE.replace("diameter_mm: 915.6", "diameter_mm: " + yaml.safe_dump(value, default_flow_style=True).strip().removesuffix("...").strip())
+    path = write(tmp_path, text)
+    try:
+        fleet = load_fleet(path)
+    except InputError:
+        return
+    assert fleet.wheelsets["diameter_mm"].iloc[0] > 0
