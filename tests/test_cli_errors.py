@@ -14,7 +14,9 @@ from wheelmaint.cli.app import app, main
 
 REPO = Path(__file__).resolve().parents[1]
 PRESET_TEXT = (REPO / "configs" / "crh3.yaml").read_text(encoding="utf-8")
-COMMANDS = ["frequency", "params", "stability", "bifurcation", "calibrate"]
+# Commands that take --vehicle and --set; `plan` reads its vehicle from the fleet file (tests/test_plan.py).
+COMMANDS = ["frequency", "params", "stability", "bifurcation", "calibrate", "wear", "windows", "risk-map"]
+ALL_COMMANDS = COMMANDS + ["plan"]
 
 
 def run(capsys, argv: list[str]) -> tuple[int, str, str]:
@@ -65,8 +67,10 @@ def run_subprocess(args: list[str], cwd: Path) -> subprocess.CompletedProcess:
 
 # Commands whose required option is filled in so that only the bad input is wrong.
 def _base(command: str, tmp_path: Path) -> list[str]:
-    if command in ("stability", "bifurcation"):
+    if command in ("stability", "bifurcation", "risk-map"):
         return [command, "--out", str(tmp_path / "report")]
+    if command in ("wear", "windows"):
+        return [command, "--out", str(tmp_path / "report"), "--speed-kmh", "300"]
     if command == "calibrate":
         return [command, "--output", str(tmp_path / "calibrated.yaml")]
     return [command]
@@ -79,14 +83,14 @@ def test_the_command_list_is_the_expected_one():
     import typer.main
 
     group = typer.main.get_command(app)
-    assert sorted(group.commands) == sorted(COMMANDS)
+    assert sorted(group.commands) == sorted(ALL_COMMANDS)
 
 
 def test_top_level_help(capsys):
     code, out, err = run(capsys, ["--help"])
     assert code == 0
     assert "Usage" in out and "wheelmaint" in out
-    for command in COMMANDS:
+    for command in ALL_COMMANDS:
         assert command in out
     assert err == ""
 
