@@ -10,6 +10,7 @@ fresh cache (under $WHEELMAINT_NUMBA_CACHE_DIR, default ~/.cache/wheelmaint/numb
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import os
 from pathlib import Path
@@ -21,6 +22,7 @@ __all__ = ["njit", "source_digest"]
 _PACKAGE = Path(__file__).resolve().parent
 
 
+@functools.lru_cache(maxsize=1)
 def source_digest() -> str:
     """SHA-256 (16 hex digits) of every .py file of the package, in path order."""
     digest = hashlib.sha256()

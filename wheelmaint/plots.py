@@ -119,7 +119,8 @@ def plot_wear_run(result, path_prefix: Path, orders_to_follow: Sequence[int] = (
     for i, profile in enumerate(result.stage_profiles):
         amp = result.order_amplitudes_m(profile) * 1e6
         ax1.bar(orders + i * width, amp, width=width, label=f"stage {i + 1}")
-        ax2.bar(orders + i * width, 20 * np.log10(np.maximum(amp, 1e-6)), width=width)
+        floor_db = -60.0
+        ax2.bar(orders + i * width, 20 * np.log10(np.maximum(amp, 1e-3)) - floor_db, width=width, bottom=floor_db)
     ax1.set_ylabel("amplitude [um]")
     ax1.legend()
     ax2.set_ylabel("amplitude [dB re 1 um]")
@@ -202,26 +203,40 @@ def plot_life_chart(table: pd.DataFrame, path: Path, new_mm: float, limit_mm: fl
     _save(fig, path)
 
 
-def plot_risk_map(table: pd.DataFrame, path: Path, band=None, fixed_frequency_hz: float | None = None) -> None:
-    """Heat map of growth over speed x diameter, with integer-order lines and the Hopf band."""
+def plot_risk_map(table: pd.DataFrame, path: Path, band=None, order_lines=None, clip_efolds_per_mm: float = 10.0) -> None:
+    """Heat map of growth over speed x diameter, with integer-order lines and the Hopf band.
+
+    ``order_lines`` is a list of (order, speeds_kmh, diameters_mm) for the lines n = m.
+    """
     plt = _pyplot()
     speeds = np.sort(table["speed_kmh"].unique())
     diameters = np.sort(table["diameter_mm"].unique())
     grid = table.pivot(index="speed_kmh", columns="diameter_mm", values="growth_efolds_per_mm").loc[speeds, diameters]
-    fig, ax = plt.subplots(figsize=(11, 4.5))
-    values = grid.to_numpy()
-    limit = np.nanmax(np.abs(values)) if np.isfinite(values).any() else 1.0
-    mesh = ax.pcolormesh(diameters, speeds, values, cmap="RdBu_r", vmin=-limit, vmax=limit, shading="nearest")
-    fig.colorbar(mesh, ax=ax, label="growth [e-folds per mm of radial wear]")
-    for order in range(int(table["nearest_order"].min()), int(table["nearest_order"].max()) + 1):
-        sub = table[table["nearest_order"] == order]
-        crossing = sub.loc[sub["detuning"].abs().groupby(sub["speed_kmh"]).idxmin()]
-        ax.plot(crossing["diameter_mm"], crossing["speed_kmh"], "k:", lw=0.8)
+    fig, ax = plt.subplots(figsize=(11, 4.8))
+    # each speed is one model curve: draw it as a strip at that speed, not smeared over the gap
+    half = min(4.0, 0.3 * _step(speeds))
+    edges = np.concatenate(([diameters[0]], 0.5 * (diameters[1:] + diameters[:-1]), [diameters[-1]]))
+    for speed, values in zip(speeds, grid.to_numpy()):
+        mesh = ax.pcolormesh(edges, [speed - half, speed + half], values[np.newaxis, :], cmap="RdBu_r",
+                             vmin=-clip_efolds_per_mm, vmax=clip_efolds_per_mm, shading="flat")
+    fig.colorbar(mesh, ax=ax, extend="both", label="growth [e-folds per mm of radial wear]")
+    for order, line_speeds, line_diameters in order_lines or []:
+        ax.plot(line_diameters, line_speeds, "k:", lw=0.9)
+        inside = (line_diameters >= diameters.min()) & (line_diameters <= diameters.max())
+        if inside.any():
+            k = int(np.nonzero(inside)[0][-1])
+            ax.text(line_diameters[k], line_speeds[k], f" n={order}", fontsize=7, va="top")
     if band is not None:
         for edge in (band.lower_kmh, band.upper_kmh):
             if speeds.min() <= edge <= speeds.max():
                 ax.axhline(edge, color="k", lw=1.2, ls="--")
+    ax.set_xlim(diameters.min(), diameters.max())
+    ax.set_ylim(speeds.min() - 0.5 * _step(speeds), speeds.max() + 0.5 * _step(speeds))
     ax.set_xlabel("wheel diameter [mm]")
     ax.set_ylabel("running speed [km/h]")
-    ax.set_title("Polygon growth risk map (dotted: integer orders; dashed: Hopf band edges; blank: no vibration)")
+    ax.set_title("Polygon growth risk map (dotted: integer orders n = m; dashed: Hopf band edges; white: no vibration)")
     _save(fig, path)
+
+
+def _step(values: np.ndarray) -> float:
+    return float(np.min(np.diff(values))) if values.size > 1 else 10.0

@@ -19,7 +19,7 @@ from .stability import HopfBand, hopf_band, stability_at
 from .timedomain import LimitCycle, limit_cycle
 
 __all__ = ["FixedFrequency", "fixed_frequency", "damping_ratio", "critical_curves", "frequency_across_band",
-           "growth_table"]
+           "growth_table", "LateralSpectrum", "lateral_spectrum"]
 
 
 def damping_ratio(vehicle: VehicleParameters) -> float:
@@ -129,3 +129,34 @@ def growth_table(vehicle: VehicleParameters, from_kmh: float = 20.0, to_kmh: flo
             "stable_by_routh_hurwitz": result.stable_by_routh_hurwitz,
         })
     return pd.DataFrame(rows)
+
+
+@dataclass(frozen=True)
+class LateralSpectrum:
+    """Amplitude spectrum of the lateral displacement on a developed response (Figure 4b)."""
+
+    speed_ms: float
+    frequency_hz: np.ndarray
+    amplitude_m: np.ndarray
+    rotation_hz: float  # f1
+    fixed_frequency_hz: float  # f2, the dominant line away from f1 and 3 f1
+
+    def line_amplitude_m(self, f: float, width_hz: float = 2.0) -> float:
+        band = np.abs(self.frequency_hz - f) <= width_hz
+        return float(self.amplitude_m[band].max()) if band.any() else 0.0
+
+
+def lateral_spectrum(vehicle: VehicleParameters, speed_ms: float, *, duration_s: float = 4.0,
+                     window_s: float = 2.0) -> LateralSpectrum:
+    """Simulate from a kick and take the spectrum of yw over the last ``window_s`` [s]."""
+    from ..model.state import wheel_angular_speed
+    from .timedomain import initial_state, peak_frequency, settling_duration, simulate, spectrum
+
+    duration = max(duration_s, settling_duration(vehicle, speed_ms, duration_s, 20.0) + window_s)
+    result = simulate(vehicle, speed_ms, duration, x0=initial_state(vehicle, speed_ms, 0.3))
+    n = int(round(window_s / result.sample_interval))
+    y = result.states[-n:, 8]
+    freqs, amplitude = spectrum(y, result.sample_interval)
+    f1 = wheel_angular_speed(vehicle, speed_ms) / (2.0 * math.pi)
+    f2, _ = peak_frequency(y, result.sample_interval, exclude_hz=(f1, 3 * f1), exclude_width_hz=max(2.0, 0.1 * f1))
+    return LateralSpectrum(speed_ms, freqs, amplitude, f1, f2)

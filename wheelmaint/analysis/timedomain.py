@@ -191,6 +191,7 @@ class LimitCycle:
     self_excited: bool
     min_fz: float
     duration_s: float = float("nan")  # simulated time used [s]
+    settled: bool = True  # False when max_duration_s cut the settling short (near a band edge)
 
     @property
     def speed_kmh(self) -> float:
@@ -237,8 +238,11 @@ def limit_cycle(vehicle: VehicleParameters, speed_ms: float, *, duration_s: floa
     With ``settle`` (default) the run is extended beyond ``duration_s`` up to ``max_duration_s``
     until the transient has settled (:func:`settling_duration`); the duration used is reported.
     """
+    settled = True
     if settle:
-        duration_s = settling_duration(vehicle, speed_ms, duration_s, max_duration_s)
+        needed = settling_duration(vehicle, speed_ms, duration_s, float("inf"))
+        settled = needed <= max_duration_s
+        duration_s = min(needed, max_duration_s)
     start = initial_state(vehicle, speed_ms, kick_fraction) if x0 is None else x0
     result = simulate(vehicle, speed_ms, duration_s, dt=dt, x0=start)
     n_window = max(16, int(round(window_s / result.sample_interval)))
@@ -250,6 +254,10 @@ def limit_cycle(vehicle: VehicleParameters, speed_ms: float, *, duration_s: floa
     f_peak, _ = peak_frequency(y, result.sample_interval, exclude_hz=(f1, 3 * f1), exclude_width_hz=max(2.0, 0.1 * f1))
     eq = steady_sliding_equilibrium(vehicle, speed_ms)
     velocity_amplitude = 0.5 * float(y_dot.max() - y_dot.min())
+    quarter = max(4, y_dot.size // 4)
+    trend = float(np.ptp(y_dot[-quarter:]) / max(np.ptp(y_dot[:quarter]), 1e-300))
+    # an unsettled run counts as self-excited only while its envelope is not decaying
+    sustained = settled or trend > 0.995
     return LimitCycle(
         speed_ms=speed_ms,
         amplitude_m=0.5 * float(y.max() - y.min()),
@@ -259,9 +267,10 @@ def limit_cycle(vehicle: VehicleParameters, speed_ms: float, *, duration_s: floa
         amplitude_f1_m=_amplitude_at(freqs, amp, f1),
         amplitude_3f1_m=_amplitude_at(freqs, amp, 3 * f1),
         amplitude_f2_m=_amplitude_at(freqs, amp, f_peak),
-        self_excited=velocity_amplitude > SELF_EXCITED_VELOCITY_FRACTION * abs(eq.vry0),
+        self_excited=bool(velocity_amplitude > SELF_EXCITED_VELOCITY_FRACTION * abs(eq.vry0) and sustained),
         min_fz=result.min_fz,
         duration_s=duration_s,
+        settled=settled,
     )
 
 
@@ -321,4 +330,5 @@ def bifurcation_table(cycles: Sequence[LimitCycle]) -> "pd.DataFrame":
         "self_excited": c.self_excited,
         "min_contact_force_kN": c.min_fz / 1e3,
         "simulated_s": c.duration_s,
+        "settled": c.settled,
     } for c in cycles])

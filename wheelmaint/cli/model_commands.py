@@ -39,12 +39,16 @@ def frequency(
     speed_kmh: Annotated[Optional[float], typer.Option(
         "--speed-kmh", help="Running speed [km/h] at which to read f2; default: the speed of fastest growth in the band.")] = None,
     sets: SetOption = None,
+    out: Annotated[Optional[Path], typer.Option(
+        "--out", help="Also write the spectrum of the lateral response (spectrum.csv, spectrum.png, Fig. 4b) here.")] = None,
     json_out: JsonOption = False,
 ) -> None:
     """The fixed frequency f2 (from the eigenvalues and from the simulated limit cycle) and the Hopf band.
 
     f2 is the lateral self-excited vibration frequency of the wheelset; the band is the range of running speeds
-    where steady sliding is unstable (beta = v / (250 vs), vs = 0.2 m/s, so beta = 1 is 180 km/h).
+    where steady sliding is unstable (beta = v / (250 vs), vs = 0.2 m/s, so beta = 1 is 180 km/h). With --out, the
+    spectrum of the lateral response is written with its lines f1 (mass eccentricity), 3 f1 (initial polygon) and
+    f2 (self-excited vibration) identified.
     """
     with handled_errors():
         require_positive("--speed-kmh", speed_kmh)
@@ -64,10 +68,33 @@ def frequency(
             "hopf_band": _band_dict(result.band),
             "parameters": {row["key"]: row["value"] for row in _parameter_rows(params)},
         }
+        if out is not None:
+            payload["spectrum_lines_um"] = _write_spectrum(params, result.speed_ms, out)
         if json_out:
             print_json(payload)
             return
         _print_frequency(payload, params)
+
+
+def _write_spectrum(params, speed_ms: float, out: Path) -> dict:
+    import pandas as pd
+
+    from ..analysis.frequency import lateral_spectrum
+    from ..io.atomic import OutputDir
+    from ..io.tables import csv_text
+    from ..plots import plot_spectrum
+
+    spec = lateral_spectrum(params, speed_ms)
+    keep = spec.frequency_hz <= 2000.0
+    table = pd.DataFrame({"frequency_hz": spec.frequency_hz[keep], "amplitude_um": spec.amplitude_m[keep] * 1e6})
+    lines = {"f1_hz": spec.rotation_hz, "f1_um": spec.line_amplitude_m(spec.rotation_hz) * 1e6,
+             "3f1_hz": 3 * spec.rotation_hz, "3f1_um": spec.line_amplitude_m(3 * spec.rotation_hz) * 1e6,
+             "f2_hz": spec.fixed_frequency_hz, "f2_um": spec.line_amplitude_m(spec.fixed_frequency_hz) * 1e6}
+    with OutputDir(out) as staged:
+        staged.write_text("spectrum.csv", csv_text(table))
+        plot_spectrum(spec.frequency_hz, spec.amplitude_m, staged.path("spectrum.png"), f1=spec.rotation_hz,
+                      f2=spec.fixed_frequency_hz, title=f"Lateral response at {speed_ms * 3.6:.1f} km/h")
+    return lines
 
 
 def _add_row(table, *cells: str) -> None:
@@ -99,6 +126,10 @@ def _print_frequency(payload: dict, params) -> None:
     else:
         _add_row(table, "Hopf band", "none: stable at every speed")
     _add_row(table, "damping ratio xi [-]", f"{payload['damping_ratio']:.5f}")
+    lines = payload.get("spectrum_lines_um")
+    if lines:
+        for key in ("f1", "3f1", "f2"):
+            _add_row(table, f"line {key} = {lines[key + '_hz']:.1f} Hz: amplitude [um]", f"{lines[key + '_um']:.4g}")
     out.print(table)
     out.print(f"parameters: {escape(params.origin or params.name)} (hash {payload['parameter_set_hash']}); "
               "key values: " + ", ".join(f"{k} = {payload['parameters'][k]:g}" for k in (

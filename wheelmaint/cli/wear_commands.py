@@ -50,6 +50,8 @@ def wear(
     acceleration: Annotated[float, typer.Option("--acceleration", help="Wear acceleration factor: one simulated revolution wears like this many in service.")] = 1.0e4,
     wear_rate_mm_per_10k_km: WearRateOption = 0.05,
     formulation: Annotated[str, typer.Option("--formulation", help="Wear work: 'energy' (friction power over rolled area) or 'printed' (eq. 19 as printed).")] = "energy",
+    roughness_um: Annotated[float, typer.Option("--roughness-um", help="Report the service km until each leading order reaches this amplitude [um].")] = 1.0,
+    profile_points: Annotated[int, typer.Option("--profile-points", help="Grid points around the wheel (720 resolves order 40 with 18 points per wave).")] = 720,
     vehicle: VehicleOption = "crh3",
     sets: SetOption = None,
     json_out: JsonOption = False,
@@ -82,14 +84,15 @@ def wear(
             stages = [Stage(speed_kmh / 3.6, revolutions)]
         else:
             raise InputError("give --speed-kmh or at least one --stage SPEED_KMH:REVOLUTIONS")
+        require_positive("--roughness-um", roughness_um)
         settings = WearSettings(acceleration=acceleration, wear_rate_mm_per_10k_km=wear_rate_mm_per_10k_km,
-                                formulation=formulation)
+                                formulation=formulation, profile_points=profile_points)
         settings.check()
         total = sum(s.revolutions for s in stages)
         progress, update = progress_bar("wearing the wheel (revolutions)", total)
         with progress:
             result = run_wear(params, stages, settings=settings, progress=update)
-        _write_wear_outputs(result, out, json_out)
+        _write_wear_outputs(result, out, json_out, roughness_um)
 
 
 def _wear_tables(result):
@@ -116,7 +119,7 @@ def _wear_tables(result):
     return profile, spectrum, growth
 
 
-def _write_wear_outputs(result, out: Path, json_out: bool) -> None:
+def _write_wear_outputs(result, out: Path, json_out: bool, roughness_um: float) -> None:
     import numpy as np
 
     from ..io.atomic import OutputDir
@@ -137,7 +140,8 @@ def _write_wear_outputs(result, out: Path, json_out: bool) -> None:
         "wear_calibration_factor": result.calibration_factor,
         "mean_radial_wear_um": result.total_removed_m * 1e6,
         "service_km_represented": result.service_km,
-        "leading_orders": [{"order": m, "amplitude_um": float(final[m - 1])} for m in leading],
+        "leading_orders": [{"order": m, "amplitude_um": float(final[m - 1]),
+                            f"km_to_{roughness_um:g}_um": result.km_to_reach(m, roughness_um * 1e-6)} for m in leading],
         "files": [str(p) for p in staged.written],
     }
     if json_out:
@@ -146,8 +150,12 @@ def _write_wear_outputs(result, out: Path, json_out: bool) -> None:
     out_console = console()
     out_console.print(f"{result.revolutions} revolutions stand for {result.service_km:,.0f} km of service "
                       f"(acceleration {result.settings.acceleration:g}); mean radial wear {result.total_removed_m * 1e6:.2f} um")
-    out_console.print("leading orders after the run: " + ", ".join(
-        f"{d['order']} ({d['amplitude_um']:.3f} um)" for d in summary["leading_orders"]))
+    def reached(d):
+        km = d[f"km_to_{roughness_um:g}_um"]
+        return f"reached {roughness_um:g} um after {km:,.0f} km" if km == km else f"below {roughness_um:g} um"
+
+    out_console.print("leading orders after the run: " + "; ".join(
+        f"{d['order']}: {d['amplitude_um']:.3f} um ({reached(d)})" for d in summary["leading_orders"]))
     out_console.print(f"wrote {len(staged.written)} files to {out}")
 
 
@@ -243,10 +251,10 @@ def risk_map_command(
     out: OutOption,
     from_kmh: Annotated[float, typer.Option("--from-kmh", help="Lowest speed [km/h].")] = 200.0,
     to_kmh: Annotated[float, typer.Option("--to-kmh", help="Highest speed [km/h].")] = 350.0,
-    speeds: Annotated[int, typer.Option("--speeds", help="Number of speeds from --from-kmh to --to-kmh.")] = 4,
+    speeds: Annotated[int, typer.Option("--speeds", help="Number of speeds from --from-kmh to --to-kmh (each costs one model curve, ~15 s cold).")] = 4,
     from_mm: Annotated[float, typer.Option("--from-mm", help="Smallest diameter [mm].")] = 830.0,
     to_mm: Annotated[float, typer.Option("--to-mm", help="Largest diameter [mm].")] = 920.0,
-    step_mm: Annotated[float, typer.Option("--step-mm", help="Diameter step [mm].")] = 1.0,
+    step_mm: Annotated[float, typer.Option("--step-mm", help="Diameter step [mm]; windows are fractions of a mm wide, so keep it fine (it costs nothing: the model runs once per speed).")] = 0.1,
     fixed_frequency_hz: FixedFrequencyOption = None,
     speed_variation_kmh: SpeedVariationOption = 0.0,
     workers: WorkersOption = None,
@@ -285,7 +293,7 @@ def risk_map_command(
 
         with OutputDir(out) as staged:
             staged.write_text("risk_map.csv", csv_text(result.table))
-            plot_risk_map(result.table, staged.path("risk_map.png"), result.band, fixed_frequency_hz)
+            plot_risk_map(result.table, staged.path("risk_map.png"), result.band, result.order_lines())
         if json_out:
             print_json({"resolution": {"speeds": int(speeds), "diameters": int(diameters.size)},
                         "files": [str(p) for p in staged.written]})

@@ -13,9 +13,10 @@ The kernels also book wear: at every step the depth per passage of the contact p
 angle with linear (cloud-in-cell) weights, weighted by the fraction of a grid cell swept in the
 step. The caller applies the accumulated depth to the profile once per revolution, which is
 eq. (15): the point in contact now was last in contact one revolution ago. The booking is the
-same for both methods (state at the start of the step, contact angle at mid-step), so it is a
-first-order quadrature in dt whatever the integrator: with wear on, choose dt for the booking
-(the contact should sweep at most about one grid cell per step), not only for the integrator.
+same for both methods (one sample per step: the state at the start of the step, the contact
+angle at mid-step), so its accuracy is set by dt, not by the integrator's order: with wear on,
+choose dt for the booking, not only for the trajectory. At 300 km/h on 720 grid points a step of
+2e-5 s sweeps 0.4 cells; one of 2e-4 s sweeps 4 cells and leaves gaps in the deposit.
 """
 
 from __future__ import annotations
@@ -120,82 +121,72 @@ def _deposit_wear(t, x, p, profile, wear, dt):
     wear[(j + 1) % n] += depth * cells_swept * frac
 
 
-@njit(inline="always")
-def _rk4_step(t, x, dt, p, profile, k1, k2, k3, k4, tmp):
-    """Advance x (in place) by one RK4 step from t; k1..k4 are stage work arrays. Returns Fz at (t, x)."""
-    n_states = x.shape[0]
-    half = 0.5 * dt
-    fz = rhs_into(t, x, p, profile, k1)
-    for i in range(n_states):
-        tmp[i] = x[i] + half * k1[i]
-    rhs_into(t + half, tmp, p, profile, k2)
-    for i in range(n_states):
-        tmp[i] = x[i] + half * k2[i]
-    rhs_into(t + half, tmp, p, profile, k3)
-    for i in range(n_states):
-        tmp[i] = x[i] + dt * k3[i]
-    rhs_into(t + dt, tmp, p, profile, k4)
-    for i in range(n_states):
-        x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-    return fz
-
-
-@njit(inline="always")
-def _dop853_step(t, x, dt, p, profile, k, tmp):
-    """Advance x (in place) by one fixed DOP853 step from t; k is (12, n) work space. Returns Fz at (t, x).
-
-    The stage sums run over the nonzero coefficients only, stage by stage (inner loop over the
-    states), indexing ``k`` directly rather than through row views: about 15 % of a step is this
-    bookkeeping, the rest the 12 right-hand-side evaluations.
-    """
-    n_states = x.shape[0]
-    fz = rhs_into(t, x, p, profile, k[0])
-    for s in range(1, _DOP853_STAGES):
-        for i in range(n_states):
-            tmp[i] = 0.0
-        for j in range(s):
-            a = _DOP853_A[s, j]
-            if a != 0.0:
-                for i in range(n_states):
-                    tmp[i] += a * k[j, i]
-        for i in range(n_states):
-            tmp[i] = x[i] + dt * tmp[i]
-        rhs_into(t + _DOP853_C[s] * dt, tmp, p, profile, k[s])
-    for i in range(n_states):
-        tmp[i] = 0.0
-    for j in range(_DOP853_STAGES):
-        b = _DOP853_B[j]
-        if b != 0.0:
-            for i in range(n_states):
-                tmp[i] += b * k[j, i]
-    for i in range(n_states):
-        x[i] += dt * tmp[i]
-    return fz
-
-
 @njit
 def _drive(x0, t0, dt, n_steps, p, profile, record_stride, wear, method):
-    """The loop shared by the public integrators; ``method`` is _RK4 or _DOP853."""
+    """The loop shared by the public integrators; ``method`` is _RK4 or _DOP853.
+
+    Everything but the stage arithmetic is common: wear booking from the state at the start of
+    the step, Fz bookkeeping from the step's first evaluation, the divergence check and the
+    recording. The stage code sits in the loop rather than in step functions: called step
+    functions cost RK4 several per cent (numba does not inline them).
+    """
     n_states = x0.shape[0]
     n_records = n_steps // record_stride + 1
     traj = np.empty((n_records, n_states))
     x = x0.copy()
-    k = np.empty((_DOP853_STAGES if method == _DOP853 else 4, n_states))
-    k1, k2, k3, k4 = k[0], k[1], k[2], k[3]  # RK4 stages, viewed once outside the loop
+    k1 = np.empty(n_states)  # RK4 stages
+    k2 = np.empty(n_states)
+    k3 = np.empty(n_states)
+    k4 = np.empty(n_states)
+    k = np.empty((_DOP853_STAGES if method == _DOP853 else 1, n_states))  # DOP853 stages
     tmp = np.empty(n_states)
     traj[0] = x
     record = 1
     min_fz = np.inf
     lost = 0
     book_wear = p[P_WEAR_SCALE] > 0.0
+    half = 0.5 * dt
     for step in range(n_steps):
         t = t0 + step * dt
         if book_wear:
             _deposit_wear(t, x, p, profile, wear, dt)
         if method == _DOP853:
-            fz = _dop853_step(t, x, dt, p, profile, k, tmp)
+            # x <- x + dt sum_s b_s k_s, k_s = f(t + c_s dt, x + dt sum_{j<s} a_sj k_j); the sums
+            # skip the zero coefficients and run over the states innermost.
+            fz = rhs_into(t, x, p, profile, k[0])
+            for s in range(1, _DOP853_STAGES):
+                for i in range(n_states):
+                    tmp[i] = 0.0
+                for j in range(s):
+                    a = _DOP853_A[s, j]
+                    if a != 0.0:
+                        for i in range(n_states):
+                            tmp[i] += a * k[j, i]
+                for i in range(n_states):
+                    tmp[i] = x[i] + dt * tmp[i]
+                rhs_into(t + _DOP853_C[s] * dt, tmp, p, profile, k[s])
+            for i in range(n_states):
+                tmp[i] = 0.0
+            for j in range(_DOP853_STAGES):
+                b = _DOP853_B[j]
+                if b != 0.0:
+                    for i in range(n_states):
+                        tmp[i] += b * k[j, i]
+            for i in range(n_states):
+                x[i] += dt * tmp[i]
         else:
-            fz = _rk4_step(t, x, dt, p, profile, k1, k2, k3, k4, tmp)
+            fz = rhs_into(t, x, p, profile, k1)
+            for i in range(n_states):
+                tmp[i] = x[i] + half * k1[i]
+            rhs_into(t + half, tmp, p, profile, k2)
+            for i in range(n_states):
+                tmp[i] = x[i] + half * k2[i]
+            rhs_into(t + half, tmp, p, profile, k3)
+            for i in range(n_states):
+                tmp[i] = x[i] + dt * k3[i]
+            rhs_into(t + dt, tmp, p, profile, k4)
+            for i in range(n_states):
+                x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
         if fz < min_fz:
             min_fz = fz
         if fz <= 0.0:

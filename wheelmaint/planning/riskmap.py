@@ -15,7 +15,7 @@ import pandas as pd
 
 from ..analysis.stability import HopfBand, hopf_band
 from ..parameters import VehicleParameters
-from ..wear.growth import GrowthSettings, order_ratio
+from ..wear.growth import GrowthSettings, diameter_for_order, order_ratio
 from .windows import GrowthCurve, effective_growth, growth_curves
 
 __all__ = ["RiskMap", "risk_map"]
@@ -27,6 +27,17 @@ class RiskMap:
     curves: list[GrowthCurve]
     band: HopfBand | None
     fixed_frequency_hz: float | None
+    vehicle: VehicleParameters | None = None
+
+    def order_lines(self, n_speeds: int = 50) -> list[tuple[int, np.ndarray, np.ndarray]]:
+        """(m, speeds [km/h], diameters [mm]) of the lines n = m across the map."""
+        speeds = np.linspace(self.table["speed_kmh"].min(), self.table["speed_kmh"].max(), n_speeds)
+        f = self.fixed_frequency_hz or float(np.mean([c.model_frequency_hz for c in self.curves]))
+        lines = []
+        for m in range(int(self.table["nearest_order"].min()) - 1, int(self.table["nearest_order"].max()) + 2):
+            diameters = np.array([diameter_for_order(self.vehicle, v / 3.6, m, f) * 1e3 for v in speeds])
+            lines.append((m, speeds, diameters))
+        return lines
 
 
 def risk_map(vehicle: VehicleParameters, speeds_kmh: Sequence[float], diameters_mm: Sequence[float], *,
@@ -50,4 +61,4 @@ def risk_map(vehicle: VehicleParameters, speeds_kmh: Sequence[float], diameters_
             rows.append({"speed_kmh": float(speed_kmh), "diameter_mm": float(d), "order_ratio": float(ni),
                          "nearest_order": int(mi), "detuning": float(di), "in_hopf_band": curve.in_band,
                          "growth_efolds_per_mm": float(gi)})
-    return RiskMap(pd.DataFrame(rows), curves, hopf_band(vehicle), fixed_frequency_hz)
+    return RiskMap(pd.DataFrame(rows), curves, hopf_band(vehicle), fixed_frequency_hz, vehicle)

@@ -133,6 +133,13 @@ class WearResult:
         """Service distance the run stands for: revolutions x acceleration x pi D [km]."""
         return self.revolutions * self.settings.acceleration * math.pi * self.vehicle.diameter / 1e3
 
+    def km_to_reach(self, order: int, amplitude_m: float) -> float:
+        """Service km [km] after which order ``order`` first reaches ``amplitude_m`` (NaN if it never does)."""
+        reached = np.nonzero(self.amplitudes_m[:, order] >= amplitude_m)[0]
+        if reached.size == 0:
+            return float("nan")
+        return float(reached[0] * self.settings.acceleration * math.pi * self.vehicle.diameter / 1e3)
+
     @property
     def total_removed_m(self) -> float:
         """Mean radial wear over the run [m]."""

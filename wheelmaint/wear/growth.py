@@ -56,8 +56,10 @@ class GrowthSettings:
     formulation: wear-work form, "energy" or "printed".
     time_step_s: RK4 step [s]; 4e-5 s shifts the limit-cycle frequency by < 0.003 Hz.
 
-    With these defaults, doubling the revolutions (and halving the acceleration) changes the
-    e-folds per mm by < 12 % at n - m = 0.0025 and < 2 % at |n - m| >= 0.005 (tests, bench/wear.py).
+    With these defaults, doubling the revolutions (and halving the acceleration) or doubling the
+    wear per run (doubling the acceleration) changes the e-folds per mm by at most 5 % (11 % at
+    n - m = +0.0025, and 0.05 per mm absolute near the zero crossing at +0.01); the windows move
+    by < 0.01 mm (tests, bench/wear.py).
     """
 
     seed_um: float = 1.0
@@ -120,8 +122,11 @@ def cache_dir() -> Path:
 
 def _cache_key(vehicle: VehicleParameters, speed_ms: float, diameter_m: float, order: int,
                settings: GrowthSettings) -> str:
+    from .._jit import source_digest
+
+    # the package source is part of the key, so a changed model never serves old results
     payload = json.dumps({"v": vehicle.digest(), "speed": round(speed_ms, 9), "d": round(diameter_m, 9),
-                          "m": order, "s": asdict(settings), "model": 1}, sort_keys=True)
+                          "m": order, "s": asdict(settings), "code": source_digest()}, sort_keys=True)
     return hashlib.sha256(payload.encode()).hexdigest()[:24]
 
 
