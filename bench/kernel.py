@@ -39,6 +39,11 @@ from wheelmaint.analysis.timedomain import SimulationResult, initial_profile, in
 from wheelmaint.model.kernel import integrate_high_order
 from wheelmaint.model.state import RunConditions, pack_parameters
 
+try:  # simulate() ends with this validity check where timedomain has it; simulate_high_order mirrors it
+    from wheelmaint.analysis.timedomain import check_physical
+except ImportError:
+    check_physical = None
+
 SPEED_KMH = 300.0
 SETTLE_S = 3.0  # kernel run that develops the limit cycle [s]
 DURATION_S = 1.0  # benchmarked simulated time [s]
@@ -103,8 +108,8 @@ def sample_times() -> np.ndarray:
 
 def simulate_high_order(vehicle, speed_ms: float, duration_s: float, *, dt: float, x0: np.ndarray,
                         record_stride: int) -> SimulationResult:
-    """``simulate`` with ``integrate_high_order`` in place of the RK4 kernel: the same setup and
-    result, so the two call paths carry the same overhead (``simulate`` has no method switch)."""
+    """``simulate`` with ``integrate_high_order`` in place of the RK4 kernel: the same setup, checks
+    and result, so the two call paths carry the same overhead (``simulate`` has no method switch)."""
     p = pack_parameters(vehicle, RunConditions(speed_ms=speed_ms))
     profile = initial_profile(vehicle)
     n_steps = int(round(duration_s / dt))
@@ -112,6 +117,8 @@ def simulate_high_order(vehicle, speed_ms: float, duration_s: float, *, dt: floa
                                                     record_stride, np.zeros(1))
     if done < n_steps:
         raise RuntimeError(f"high-order kernel diverged at dt = {dt:g} s after {done} steps")
+    if check_physical is not None:
+        check_physical(vehicle, speed_ms, traj, int(lost), n_steps)
     t = dt * record_stride * np.arange(traj.shape[0])
     return SimulationResult(speed_ms, t, traj, dt, p, profile, float(min_fz), int(lost))
 

@@ -53,7 +53,7 @@ def test_stability_and_bifurcation_commands(capsys, tmp_path):
     code, out, err = run(capsys, ["stability", "--out", str(tmp_path / "s"), "--json"])
     assert code == 0, err
     assert json.loads(out)["hopf_band"]["lower_beta"] == pytest.approx(0.6, abs=0.02)
-    assert {"growth_rate.csv", "critical_p0.csv", "critical_xi.csv", "stability.png"} == {
+    assert {"growth_rate.csv", "critical_p0.csv", "critical_xi.csv", "stability.png", "manifest.json"} == {
         p.name for p in (tmp_path / "s").iterdir()}
     code, out, err = run(capsys, ["bifurcation", "--from-kmh", "100", "--to-kmh", "140", "--step-kmh", "20",
                                   "--duration-s", "1", "--max-duration-s", "3", "--workers", "1",

@@ -100,6 +100,36 @@ class SimulationResult:
         return float(self.t[1] - self.t[0])
 
 
+#: Beyond these the run is not the modelled physics: a wheelset flex mode vibrating laterally by
+#: more than 5 mm (100x the CRH3 limit cycle), a vertical excursion of 50 mm, or the wheel off
+#: the rail (Fz <= 0) for more than 1 % of the run: the model assumes permanent contact.
+MAX_LATERAL_EXCURSION_M = 5e-3
+MAX_VERTICAL_EXCURSION_M = 50e-3
+MAX_CONTACT_LOSS_FRACTION = 0.01
+
+
+def check_physical(vehicle: VehicleParameters, speed_ms: float, states: np.ndarray, contact_lost_steps: int,
+                   steps: int, what: str = "simulation") -> None:
+    """Raise :class:`ModelError` naming the speed and parameter set when a run left the model's validity."""
+    eq = steady_sliding_equilibrium(vehicle, speed_ms).state
+    label = (f"{what} at {ms_to_kmh(speed_ms):.1f} km/h, parameter set '{vehicle.name}' ({vehicle.digest()}; "
+             f"ky = {vehicle.ky / 1e6:g} MN/m, cy = {vehicle.cy / 1e3:g} kN s/m, P0 = {vehicle.p0 / 1e3:g} kN)")
+    states = np.atleast_2d(states)
+    if not np.all(np.isfinite(states)):
+        raise ModelError(f"{label}: the state became NaN/inf")
+    lateral = float(np.max(np.abs(states[:, 8] - eq[8])))
+    if lateral > MAX_LATERAL_EXCURSION_M:
+        raise ModelError(f"{label}: lateral excursion {lateral * 1e3:.1f} mm exceeds the "
+                         f"{MAX_LATERAL_EXCURSION_M * 1e3:g} mm the model can represent")
+    vertical = float(np.max(np.abs(states[:, [0, 2, 4]])))
+    if vertical > MAX_VERTICAL_EXCURSION_M:
+        raise ModelError(f"{label}: vertical excursion {vertical * 1e3:.1f} mm exceeds "
+                         f"{MAX_VERTICAL_EXCURSION_M * 1e3:g} mm")
+    if steps > 0 and contact_lost_steps > MAX_CONTACT_LOSS_FRACTION * steps:
+        raise ModelError(f"{label}: the wheel lost contact with the rail (Fz <= 0) during "
+                         f"{100.0 * contact_lost_steps / steps:.1f} % of the run; the model assumes permanent contact")
+
+
 def _check_speed(speed_ms: float) -> None:
     if not (speed_ms > 0 and math.isfinite(speed_ms)):
         raise InputError(f"speed must be a positive number, got {ms_to_kmh(speed_ms):g} km/h")
@@ -124,6 +154,7 @@ def simulate(vehicle: VehicleParameters, speed_ms: float, duration_s: float, *, 
         raise ModelError(
             f"simulation diverged at t = {t0 + done * dt:.4f} s, {ms_to_kmh(speed_ms):.1f} km/h, parameter set "
             f"'{vehicle.name}' ({vehicle.digest()}); states exceeded physical bounds")
+    check_physical(vehicle, speed_ms, traj, int(lost), n_steps)
     t = t0 + dt * record_stride * np.arange(traj.shape[0])
     return SimulationResult(speed_ms, t, traj, dt, p, profile, float(min_fz), int(lost))
 
@@ -280,6 +311,13 @@ def _limit_cycle_job(args):
                        max_duration_s=max_duration_s)
 
 
+def ignore_interrupts_in_worker() -> None:
+    """Pool initializer: Ctrl-C is handled once, by the main process, not echoed by every worker."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def default_workers() -> int:
     return max(1, os.cpu_count() or 1)
 
@@ -305,7 +343,7 @@ def bifurcation_sweep(vehicle: VehicleParameters, speeds_ms: Sequence[float], *,
             if progress:
                 progress(i + 1, len(jobs))
         return results
-    with ProcessPoolExecutor(max_workers=workers) as pool:
+    with ProcessPoolExecutor(max_workers=workers, initializer=ignore_interrupts_in_worker) as pool:
         for i, res in enumerate(pool.map(_limit_cycle_job, jobs, chunksize=1)):
             results.append(res)
             if progress:

@@ -60,6 +60,19 @@ def _expand_multi_value_options(argv: list[str]) -> list[str]:
     return out
 
 
+def _terminate_like_interrupt() -> None:
+    """Let SIGTERM (kill) unwind like Ctrl-C, so staged report files are cleaned up."""
+    import signal
+
+    def raise_interrupt(signum, frame):
+        raise KeyboardInterrupt
+
+    try:
+        signal.signal(signal.SIGTERM, raise_interrupt)
+    except ValueError:  # not the main thread (e.g. an embedding application)
+        pass
+
+
 def main(argv: list[str] | None = None) -> None:
     """Console entry point: usage errors become one line on stderr with exit code 2.
 
@@ -67,6 +80,7 @@ def main(argv: list[str] | None = None) -> None:
     covers click's exceptions and the copy of click that recent typer releases vendor.
     """
     argv = _expand_multi_value_options(list(sys.argv[1:] if argv is None else argv))
+    _terminate_like_interrupt()
     try:
         result = app(args=argv, standalone_mode=False)
     except KeyboardInterrupt:

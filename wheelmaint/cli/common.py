@@ -91,11 +91,23 @@ def progress_bar(description: str, total: int):
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
+    err_console = Console(stderr=True)
+    # on a terminal the bar is drawn and erased when done; in logs and pipes it stays silent,
+    # so that an error is still exactly one line on stderr
     progress = Progress(TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
-                        TimeElapsedColumn(), TimeRemainingColumn(), console=Console(stderr=True), transient=False)
+                        TimeElapsedColumn(), TimeRemainingColumn(), console=err_console, transient=True,
+                        disable=not err_console.is_terminal)
     task = progress.add_task(description, total=total)
 
     def update(done: int, total_now: int) -> None:
         progress.update(task, completed=done, total=total_now)
 
     return progress, update
+
+
+def write_manifest(staged, vehicle, **fields) -> None:
+    """Add manifest.json (version, parameters and hash, f2 and source, inputs, command line) to a report."""
+    from ..io.manifest import build_manifest, manifest_text
+
+    staged.write_text("manifest.json", manifest_text(build_manifest(vehicle, command_line=["wheelmaint"] + sys.argv[1:],
+                                                                     **fields)))

@@ -10,7 +10,7 @@ import typer
 
 from .app import app
 from .common import (JsonOption, OutOption, SetOption, VehicleOption, console, handled_errors,
-                     load_vehicle_with_overrides, print_json, progress_bar, require_positive)
+                     load_vehicle_with_overrides, print_json, progress_bar, require_positive, write_manifest)
 
 
 def _band_dict(band) -> dict | None:
@@ -94,6 +94,8 @@ def _write_spectrum(params, speed_ms: float, out: Path) -> dict:
         staged.write_text("spectrum.csv", csv_text(table))
         plot_spectrum(spec.frequency_hz, spec.amplitude_m, staged.path("spectrum.png"), f1=spec.rotation_hz,
                       f2=spec.fixed_frequency_hz, title=f"Lateral response at {speed_ms * 3.6:.1f} km/h")
+        write_manifest(staged, params, fixed_frequency_hz=spec.fixed_frequency_hz, frequency_source="model (simulated)",
+                       extra={"speed_kmh": speed_ms * 3.6})
     return lines
 
 
@@ -191,6 +193,8 @@ def stability(
             staged.write_text("critical_p0.csv", csv_text(curves["p0"]))
             staged.write_text("critical_xi.csv", csv_text(curves["xi"]))
             plot_stability(growth, curves, staged.path("stability.png"), title=f"vehicle '{params_.name}'")
+            write_manifest(staged, params_, fixed_frequency_hz=band.frequency_at_peak_hz if band else None,
+                           frequency_source="model (eigenvalues)")
         if json_out:
             print_json({"hopf_band": _band_dict(band), "files": [str(p) for p in staged.written]})
             return
@@ -257,6 +261,8 @@ def bifurcation(
             staged.write_text("bifurcation.csv", csv_text(table))
             plot_bifurcation(table, staged.path("bifurcation.png"),
                              band=(band.lower_kmh, band.upper_kmh) if band else None)
+            write_manifest(staged, params_, fixed_frequency_hz=band.frequency_at_peak_hz if band else None,
+                           frequency_source="model (eigenvalues)")
         if json_out:
             print_json({"hopf_band": _band_dict(band), "rows": table.to_dict(orient="records")})
             return

@@ -9,7 +9,7 @@ import typer
 
 from .app import app
 from .common import (JsonOption, OutOption, SetOption, VehicleOption, console, handled_errors,
-                     load_vehicle_with_overrides, print_json, progress_bar, require_positive)
+                     load_vehicle_with_overrides, print_json, progress_bar, require_positive, write_manifest)
 
 FixedFrequencyOption = Annotated[Optional[float], typer.Option(
     "--fixed-frequency-hz", help="A measured fixed frequency f2 [Hz] to use for integer division instead of the model's.")]
@@ -134,6 +134,11 @@ def _write_wear_outputs(result, out: Path, json_out: bool, roughness_um: float) 
         staged.write_text("order_spectrum.csv", csv_text(spectrum))
         staged.write_text("growth.csv", csv_text(growth))
         plot_wear_run(result, staged.path("wear_"), orders_to_follow=leading)
+        write_manifest(staged, result.vehicle, frequency_source="not used (wear dynamics come from the model)",
+                       extra={"stages": [{"speed_kmh": s.speed_kmh, "revolutions": s.revolutions} for s in result.stages],
+                              "acceleration": result.settings.acceleration,
+                              "wear_rate_mm_per_10k_km": result.settings.wear_rate_mm_per_10k_km,
+                              "formulation": result.settings.formulation})
     summary = {
         "stages": [{"speed_kmh": s.speed_kmh, "revolutions": s.revolutions} for s in result.stages],
         "acceleration": result.settings.acceleration,
@@ -187,6 +192,12 @@ def windows(
             require_positive(name, value)
         for v in speed_kmh:
             require_positive("--speed-kmh", v)
+        from ..errors import InputError
+
+        if not limit_diameter_mm < new_diameter_mm:
+            raise InputError(f"--limit-diameter-mm ({limit_diameter_mm:g}) must be below --new-diameter-mm ({new_diameter_mm:g})")
+        if speed_variation_kmh < 0:
+            raise InputError(f"--speed-variation-kmh must be >= 0, got {speed_variation_kmh:g}")
         params = load_vehicle_with_overrides(vehicle, sets)
         from ..planning.windows import growth_curves, life_windows, windows_table
 
@@ -199,7 +210,10 @@ def windows(
                              speed_variation_kmh=speed_variation_kmh, radial_wear_mm_per_10k_km=wear_rate_mm_per_10k_km,
                              threshold_efolds_per_mm=threshold_efolds_per_mm, fixed_frequency_hz=fixed_frequency_hz)
         table = windows_table(found)
-        _write_windows_outputs(table, curves, out, new_diameter_mm, limit_diameter_mm, speed_variation_kmh, json_out)
+        _write_windows_outputs(table, curves, out, new_diameter_mm, limit_diameter_mm, speed_variation_kmh, json_out,
+                               manifest={"vehicle": params, "fixed_frequency_hz": fixed_frequency_hz or
+                                         {f"{c.speed_kmh:g} km/h": c.model_frequency_hz for c in curves},
+                                         "frequency_source": "measured" if fixed_frequency_hz else "model"})
 
 
 def _curve_table(curves):
@@ -217,7 +231,7 @@ def _curve_table(curves):
                                        "measuring_radial_wear_um"])
 
 
-def _write_windows_outputs(table, curves, out, new_mm, limit_mm, speed_variation_kmh, json_out) -> None:
+def _write_windows_outputs(table, curves, out, new_mm, limit_mm, speed_variation_kmh, json_out, manifest) -> None:
     from ..io.atomic import OutputDir
     from ..io.tables import csv_text
     from ..plots import plot_growth_curves, plot_life_chart
@@ -227,6 +241,8 @@ def _write_windows_outputs(table, curves, out, new_mm, limit_mm, speed_variation
         staged.write_text("growth_vs_detuning.csv", csv_text(_curve_table(curves)))
         plot_life_chart(table, staged.path("life_chart.png"), new_mm, limit_mm)
         plot_growth_curves(curves, staged.path("growth_vs_detuning.png"), speed_variation_kmh)
+        write_manifest(staged, manifest.pop("vehicle"), **manifest,
+                       extra={"speed_variation_kmh": speed_variation_kmh})
     if json_out:
         print_json({"windows": table.to_dict(orient="records"), "files": [str(p) for p in staged.written]})
         return
@@ -275,6 +291,8 @@ def risk_map_command(
             require_positive(name, value)
         if to_kmh < from_kmh or to_mm <= from_mm or speeds < 1:
             raise InputError("need --from-kmh <= --to-kmh, --from-mm < --to-mm and --speeds >= 1")
+        if speed_variation_kmh < 0:
+            raise InputError(f"--speed-variation-kmh must be >= 0, got {speed_variation_kmh:g}")
         params = load_vehicle_with_overrides(vehicle, sets)
         import numpy as np
 
@@ -294,6 +312,10 @@ def risk_map_command(
         with OutputDir(out) as staged:
             staged.write_text("risk_map.csv", csv_text(result.table))
             plot_risk_map(result.table, staged.path("risk_map.png"), result.band, result.order_lines())
+            write_manifest(staged, params, fixed_frequency_hz=fixed_frequency_hz or
+                           {f"{c.speed_kmh:g} km/h": c.model_frequency_hz for c in result.curves},
+                           frequency_source="measured" if fixed_frequency_hz else "model",
+                           extra={"speed_variation_kmh": speed_variation_kmh})
         if json_out:
             print_json({"resolution": {"speeds": int(speeds), "diameters": int(diameters.size)},
                         "files": [str(p) for p in staged.written]})

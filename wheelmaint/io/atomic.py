@@ -38,6 +38,21 @@ def atomic_write_text(path: Path, text: str) -> None:
     atomic_write_bytes(path, text.encode("utf-8"))
 
 
+STAGING_PREFIX = ".wheelmaint-staging-"
+
+
+def _remove_stale_staging(target: Path) -> None:
+    """Remove staging folders left by runs that were killed (their process no longer exists)."""
+    for folder in target.glob(STAGING_PREFIX + "*"):
+        pid_text = folder.name[len(STAGING_PREFIX):].split("-")[0]
+        try:
+            os.kill(int(pid_text), 0)
+        except (ValueError, ProcessLookupError):
+            shutil.rmtree(folder, ignore_errors=True)
+        except PermissionError:
+            pass  # another user's live process
+
+
 class OutputDir:
     """Stage a report's files and publish them together.
 
@@ -45,8 +60,10 @@ class OutputDir:
     ...     out.write_text("risk.csv", text)
     ...     fig.savefig(out.path("life.png"))
 
-    On a clean exit the staged files replace those in ``out``; on any exception (Ctrl-C
-    included) the staging directory is removed and ``out`` is left as it was.
+    Files are staged in a hidden folder inside ``out`` (nothing is written outside it) and
+    renamed into place only when every file is complete. On any exception, Ctrl-C included,
+    the staging folder is removed and the previous report in ``out`` is left as it was. A run
+    killed outright leaves only its hidden staging folder, which the next run removes.
     """
 
     def __init__(self, target: str | Path):
@@ -54,13 +71,15 @@ class OutputDir:
         if self.target.exists() and not self.target.is_dir():
             raise InputError(f"{self.target}: --out must be a directory, found a file")
         self._staging: Path | None = None
+        self._created_target = False
         self.written: list[Path] = []
 
     def __enter__(self) -> "OutputDir":
-        parent = self.target.parent if str(self.target.parent) else Path(".")
         try:
-            parent.mkdir(parents=True, exist_ok=True)
-            self._staging = Path(tempfile.mkdtemp(prefix=f".{self.target.name}.staging-", dir=parent))
+            self._created_target = not self.target.exists()
+            self.target.mkdir(parents=True, exist_ok=True)
+            _remove_stale_staging(self.target)
+            self._staging = Path(tempfile.mkdtemp(prefix=f"{STAGING_PREFIX}{os.getpid()}-", dir=self.target))
         except OSError as exc:
             raise InputError(f"{self.target}: cannot create output directory: {exc.strerror or exc}") from None
         return self
@@ -90,7 +109,6 @@ class OutputDir:
         assert self._staging is not None
         try:
             if exc_type is None:
-                self.target.mkdir(parents=True, exist_ok=True)
                 for staged in sorted(self._staging.rglob("*")):
                     if staged.is_file():
                         final = self.target / staged.relative_to(self._staging)
@@ -99,3 +117,8 @@ class OutputDir:
                         self.written.append(final)
         finally:
             shutil.rmtree(self._staging, ignore_errors=True)
+            if exc_type is not None and self._created_target:
+                try:
+                    self.target.rmdir()  # leave no empty report folder behind a failed first run
+                except OSError:
+                    pass

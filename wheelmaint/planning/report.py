@@ -2,14 +2,10 @@
 
 from __future__ import annotations
 
-import json
-import sys
 from pathlib import Path
 
-import numpy as np
-
-from .. import __version__
 from ..io.atomic import OutputDir
+from ..io.manifest import build_manifest, manifest_text
 from ..io.tables import csv_text
 from .planner import FleetPlan
 
@@ -18,19 +14,14 @@ __all__ = ["write_plan", "manifest"]
 
 def manifest(result: FleetPlan, command_line: list[str] | None = None) -> dict:
     """What produced a report: version, parameters and their hash, f2 and its source, input hashes."""
-    vehicle = result.fleet.vehicle
-    return {
-        "wheelmaint_version": __version__,
-        "command_line": list(sys.argv if command_line is None else command_line),
-        "vehicle": vehicle.name,
-        "parameter_set_hash": vehicle.digest(),
-        "parameters": vehicle.yaml_values(),
-        "fixed_frequency_hz": {f"{k:g} km/h": round(float(v), 6) for k, v in result.frequency_hz.items()},
-        "fixed_frequency_source": result.frequency_source,
-        "speed_variation_kmh": result.fleet.speed_variation_kmh,
-        "input_files_sha256": result.fleet.input_hashes,
-        "wheelsets": int(len(result.plan)),
-    }
+    fleet = result.fleet
+    return build_manifest(
+        fleet.vehicle,
+        fixed_frequency_hz={f"{k:g} km/h": round(float(v), 6) for k, v in result.frequency_hz.items()},
+        frequency_source=result.frequency_source,
+        input_files=[Path(p) for p in fleet.input_hashes],
+        extra={"speed_variation_kmh": fleet.speed_variation_kmh, "wheelsets": int(len(result.plan))},
+        command_line=command_line)
 
 
 def write_plan(result: FleetPlan, out: str | Path, *, figure: bool = True,
@@ -40,7 +31,7 @@ def write_plan(result: FleetPlan, out: str | Path, *, figure: bool = True,
         staged.write_text("risk.csv", csv_text(result.risk))
         staged.write_text("plan.csv", csv_text(result.plan))
         staged.write_text("windows.csv", csv_text(result.windows))
-        staged.write_text("manifest.json", json.dumps(manifest(result, command_line), indent=2, sort_keys=True) + "\n")
+        staged.write_text("manifest.json", manifest_text(manifest(result, command_line)))
         if figure:
             from ..plots import plot_life_chart
 

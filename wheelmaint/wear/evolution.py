@@ -32,6 +32,7 @@ from typing import Callable, Sequence
 import numpy as np
 
 from ..errors import InputError, ModelError
+from ..analysis.timedomain import check_physical
 from ..model.kernel import integrate
 from ..model.profile import DEFAULT_PROFILE_POINTS, polygon_profile
 from ..model.state import RunConditions, pack_parameters, wheel_angular_speed
@@ -192,9 +193,11 @@ def _spin_up(vehicle, speed_ms, profile, settings) -> tuple[np.ndarray, float]:
     revolutions = max(1, int(math.ceil(duration / (n * dt))))
     p = pack_parameters(vehicle, RunConditions(speed_ms))
     x0 = initial_state(vehicle, speed_ms, settings.kick_fraction)
-    traj, done, _, _ = integrate(x0, 0.0, dt, n * revolutions, p, profile, n * revolutions, np.zeros(1))
+    traj, done, _, lost = integrate(x0, 0.0, dt, n * revolutions, p, profile, n, np.zeros(1))
     if done < n * revolutions:
-        raise ModelError(f"spin-up diverged at {ms_to_kmh(speed_ms):.1f} km/h for parameter set '{vehicle.name}'")
+        raise ModelError(f"spin-up diverged at {ms_to_kmh(speed_ms):.1f} km/h for parameter set '{vehicle.name}' "
+                         f"({vehicle.digest()})")
+    check_physical(vehicle, speed_ms, traj, int(lost), n * revolutions, what="spin-up")
     return traj[-1].copy(), 0.0  # a whole number of revolutions: the contact is back at theta = 0
 
 
@@ -247,6 +250,7 @@ def run_wear(vehicle: VehicleParameters, stages: Sequence[Stage], *, initial_pro
     stage_profiles = []
     booked = np.zeros(profile.size)
     min_fz = np.inf
+    lost_steps = 0
     k = 0
     for s_index, stage in enumerate(stages):
         p = pack_parameters(vehicle, RunConditions(stage.speed_ms, wear_scale=wear_scale,
@@ -254,10 +258,13 @@ def run_wear(vehicle: VehicleParameters, stages: Sequence[Stage], *, initial_pro
         n, dt = _steps_per_revolution(vehicle, stage.speed_ms, settings.time_step_s)
         for _ in range(stage.revolutions):
             booked[:] = 0.0
-            traj, done, fz_min, _ = integrate(x, 0.0, dt, n, p, profile, n, booked)
+            traj, done, fz_min, lost = integrate(x, 0.0, dt, n, p, profile, n, booked)
             if done < n:
                 raise ModelError(f"wear run diverged in revolution {k + 1} at {stage.speed_kmh:.1f} km/h "
-                                 f"(parameter set '{vehicle.name}', wear scale {wear_scale:.3g})")
+                                 f"(parameter set '{vehicle.name}' ({vehicle.digest()}), wear scale {wear_scale:.3g})")
+            lost_steps += int(lost)
+            if (k + 1) % 50 == 0 or lost:
+                check_physical(vehicle, stage.speed_ms, traj, lost_steps, (k + 1) * n, what="wear run")
             min_fz = min(min_fz, fz_min)
             x = traj[-1].copy()
             mean_depth = booked.mean()

@@ -188,18 +188,18 @@ def _measure(wheel, speed_ms, diameter_m, m, n, settings) -> GrowthPoint:
 
 
 def _job(args):
-    vehicle, speed_ms, diameter_m, order, settings = args
-    return measure_growth(vehicle, speed_ms, diameter_m, order, settings)
+    vehicle, speed_ms, diameter_m, order, settings, use_cache = args
+    return measure_growth(vehicle, speed_ms, diameter_m, order, settings, use_cache=use_cache)
 
 
 def measure_growth_many(vehicle: VehicleParameters, points: Sequence[tuple[float, float, int | None]],
                         settings: GrowthSettings = GrowthSettings(), *, workers: int | None = None,
-                        progress: Callable[[int, int], None] | None = None) -> list[GrowthPoint]:
+                        progress: Callable[[int, int], None] | None = None, use_cache: bool = True) -> list[GrowthPoint]:
     """:func:`measure_growth` at many (speed [m/s], diameter [m], order) points, in parallel.
 
     Cached points return at once; results keep the order of ``points`` whatever the worker count.
     """
-    jobs = [(vehicle, float(v), float(d), m, settings) for v, d, m in points]
+    jobs = [(vehicle, float(v), float(d), m, settings, use_cache) for v, d, m in points]
     workers = max(1, os.cpu_count() or 1) if workers is None else workers
     results: list[GrowthPoint] = []
     if workers <= 1 or len(jobs) <= 1:
@@ -208,7 +208,9 @@ def measure_growth_many(vehicle: VehicleParameters, points: Sequence[tuple[float
             if progress:
                 progress(i + 1, len(jobs))
         return results
-    with ProcessPoolExecutor(max_workers=workers) as pool:
+    from ..analysis.timedomain import ignore_interrupts_in_worker
+
+    with ProcessPoolExecutor(max_workers=workers, initializer=ignore_interrupts_in_worker) as pool:
         for i, point in enumerate(pool.map(_job, jobs, chunksize=1)):
             results.append(point)
             if progress:

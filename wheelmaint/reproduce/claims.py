@@ -1,0 +1,55 @@
+"""A claim of the paper set against the value wheelmaint computes, and the verdict."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+__all__ = ["Claim", "verdict", "AGREES", "DIFFERS", "fmt", "spread"]
+
+AGREES = "agrees"
+DIFFERS = "differs"
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One row of the claims table.
+
+    ``value`` is the headline number wheelmaint computed for the claim (SI or the unit named in
+    ``model``); ``model`` states it (and its context) in words. ``verdict`` is "agrees" or
+    "differs"; ``note`` says how the verdict was reached and, where it differs, why.
+    """
+
+    figure: str
+    claim: str
+    paper: str
+    model: str
+    value: float
+    verdict: str
+    note: str = ""
+
+    def __post_init__(self):
+        if self.verdict not in (AGREES, DIFFERS):
+            raise ValueError(f"verdict must be '{AGREES}' or '{DIFFERS}', got {self.verdict!r}")
+
+    def as_row(self) -> dict:
+        return {"figure": self.figure, "claim": self.claim, "paper": self.paper, "wheelmaint": self.model,
+                "wheelmaint_number": self.value, "verdict": self.verdict, "note": self.note}
+
+
+def verdict(agrees: bool) -> str:
+    return AGREES if agrees else DIFFERS
+
+
+def fmt(value: float, digits: int = 4) -> str:
+    """A number with ``digits`` significant digits, 'n/a' when not finite."""
+    if value is None or not math.isfinite(float(value)):
+        return "n/a"
+    return f"{float(value):.{digits}g}"
+
+
+def spread(values) -> float:
+    """Relative spread (max - min) / |mean| of a sequence. [-]"""
+    values = [float(v) for v in values]
+    mean = sum(values) / len(values)
+    return (max(values) - min(values)) / abs(mean) if mean else float("inf")

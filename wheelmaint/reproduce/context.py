@@ -1,0 +1,53 @@
+"""What every section of a reproduction run shares: the vehicle, the plan, the runner, the output."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import pandas as pd
+
+from ..analysis.stability import HopfBand
+from ..io.atomic import OutputDir
+from ..io.tables import csv_text
+from ..parameters import VehicleParameters
+from ..wear.evolution import WearSettings
+from .claims import Claim
+from .jobs import Runner
+from .plan import ReproducePlan
+from .report import Section
+
+__all__ = ["Context"]
+
+
+@dataclass
+class Context:
+    """State of one run. Sections add claims and report sections, and write their CSVs and PNGs."""
+
+    vehicle: VehicleParameters
+    plan: ReproducePlan
+    runner: Runner
+    out: OutputDir
+    band: HopfBand
+    wear_settings: WearSettings
+    claims: list[Claim] = field(default_factory=list)
+    sections: list[Section] = field(default_factory=list)
+    facts: dict = field(default_factory=dict)  # values one section computes and a later one uses
+
+    def csv(self, name: str, frame: pd.DataFrame) -> str:
+        """Write a CSV into the report; returns its name for the figure caption."""
+        self.out.write_text(name, csv_text(frame))
+        return name
+
+    def png(self, name: str) -> Path:
+        """Staging path for a figure of the report."""
+        return self.out.path(name)
+
+    def claim(self, figure: str, claim: str, paper: str, model: str, value: float, verdict: str,
+              note: str = "") -> None:
+        self.claims.append(Claim(figure, claim, paper, model, float(value), verdict, note))
+
+    def section(self, title: str) -> Section:
+        section = Section(title)
+        self.sections.append(section)
+        return section

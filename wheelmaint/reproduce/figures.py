@@ -1,0 +1,185 @@
+"""The figures of a reproduction run (matplotlib, Agg). Each function draws one PNG from computed data."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+import pandas as pd
+
+__all__ = ["plot_critical_p0", "plot_critical_xi", "plot_phase_portraits", "plot_bifurcation_beta",
+           "plot_spectra", "plot_order_spectra", "plot_parameter_response", "plot_two_stage"]
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _save(fig, path: Path) -> None:
+    fig.tight_layout()
+    fig.savefig(path, dpi=110, metadata={"Software": "wheelmaint", "Creation Time": None})
+    _pyplot().close(fig)
+
+
+def plot_critical_p0(table: pd.DataFrame, path: Path) -> None:
+    """Figure 3a: the band edges beta1, beta2 against the wheel load (each on its own axis)."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
+    for ax, column, label in ((axes[0], "lower_beta", "lower edge beta1"), (axes[1], "upper_beta", "upper edge beta2")):
+        ax.plot(table["wheel_load_kN"], table[column], "o-")
+        ax.set_xlabel("wheel load P0 [kN]")
+        ax.set_ylabel(f"{label} [-]")
+        ax.ticklabel_format(axis="y", useOffset=False)
+        ax.set_title(f"Fig. 3a: {label} against P0")
+    _save(fig, path)
+
+
+def plot_critical_xi(by_cy: pd.DataFrame, by_ky: pd.DataFrame, path: Path) -> None:
+    """Figure 3b: band edges against the damping ratio, varied through cy and through ky."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
+    for ax, table, how in ((axes[0], by_cy, "through cy (ky fixed)"), (axes[1], by_ky, "through ky (cy fixed)")):
+        ax.plot(table["damping_ratio"], table["lower_beta"], "o-", label="beta3 (lower edge)")
+        ax.plot(table["damping_ratio"], table["upper_beta"], "s-", label="beta4 (upper edge)")
+        ax.fill_between(table["damping_ratio"], table["lower_beta"], table["upper_beta"], color="C3", alpha=0.15,
+                        label="unstable")
+        ax.set_xlabel("damping ratio xi = cy / (2 sqrt(mw ky)) [-]")
+        ax.set_title(f"Fig. 3b: xi varied {how}")
+        ax.legend(fontsize=8)
+    axes[0].set_ylabel("speed ratio beta [-]")
+    _save(fig, path)
+
+
+def plot_phase_portraits(trajectories, path: Path) -> None:
+    """Figure 3c: lateral phase portraits (yw - yw_eq, yw_dot) from a kick, last two cycles bold."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, len(trajectories), figsize=(3.3 * len(trajectories), 3.4))
+    for ax, traj in zip(np.atleast_1d(axes), trajectories):
+        ax.plot(traj.y * 1e6, traj.y_dot * 1e3, lw=0.3, color="0.6")
+        tail = max(4, int(round(2 * (1.0 / 586.0) / (traj.t[1] - traj.t[0]))))
+        ax.plot(traj.y[-tail:] * 1e6, traj.y_dot[-tail:] * 1e3, lw=1.5, color="C3")
+        ax.set_title(f"beta = {traj.speed_ms / 50.0:.2f}", fontsize=9)
+        ax.set_xlabel("yw - yw_eq [um]")
+    np.atleast_1d(axes)[0].set_ylabel("yw_dot [mm/s]")
+    fig.suptitle("Fig. 3c: lateral phase portraits at P0 = 80 kN (grey: from the kick; red: last two cycles)",
+                 fontsize=10)
+    _save(fig, path)
+
+
+def plot_bifurcation_beta(table: pd.DataFrame, band, path: Path) -> None:
+    """Figure 4a: limit-cycle amplitude and f2 against beta, with the linear band."""
+    plt = _pyplot()
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True)
+    ax1.plot(table["beta"], table["amplitude_um"], "o-", ms=3)
+    ax1.set_ylabel("lateral amplitude [um]")
+    ax1.set_title("Fig. 4a: bifurcation diagram over 0.5 <= beta <= 2.5 (P0 = 80 kN)")
+    excited = table["self_excited"].astype(bool)
+    ax2.plot(table.loc[excited, "beta"], table.loc[excited, "dominant_frequency_hz"], "o", ms=3)
+    ax2.set_ylabel("f2 of the limit cycle [Hz]")
+    ax2.ticklabel_format(axis="y", useOffset=False)
+    ax2.set_xlabel("speed ratio beta = v / 50 m/s [-]")
+    for ax in (ax1, ax2):
+        if band is not None:
+            ax.axvspan(band.lower_beta, band.upper_beta, color="C3", alpha=0.1, label="linear Hopf band")
+        ax.legend(fontsize=8)
+    _save(fig, path)
+
+
+def plot_spectra(runs, path: Path) -> None:
+    """Figure 4b: spectra of the lateral response at several beta, f1, 3 f1, f2 marked."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(len(runs), 1, figsize=(9, 1.9 * len(runs) + 0.6), sharex=True)
+    for ax, run in zip(np.atleast_1d(axes), runs):
+        ax.semilogy(run.freqs_hz, np.maximum(run.amplitude_m * 1e6, 1e-9), lw=0.7)
+        for f, label in ((run.f1_hz, "f1"), (3 * run.f1_hz, "3f1"), (run.f2_hz, "f2")):
+            ax.axvline(f, color="C3", ls="--", lw=0.7)
+            ax.text(f, 1.0, f" {label}", color="C3", fontsize=7, transform=ax.get_xaxis_transform(), va="top")
+        ax.set_ylabel("um")
+        ax.set_title(f"beta = {run.speed_ms / 50.0:.2f}: f1 = {run.f1_hz:.1f} Hz, f2 = {run.f2_hz:.1f} Hz", fontsize=9)
+    np.atleast_1d(axes)[-1].set_xlabel("frequency [Hz]")
+    _save(fig, path)
+
+
+def plot_order_spectra(outcomes, labels: Sequence[str], path: Path, title: str, columns: int = 4) -> None:
+    """Order spectra of the profile at the end of wear stages (log scale), n and 2n marked."""
+    plt = _pyplot()
+    rows = int(np.ceil(len(outcomes) / columns))
+    fig, axes = plt.subplots(rows, min(columns, len(outcomes)), figsize=(3.6 * min(columns, len(outcomes)), 2.7 * rows),
+                             squeeze=False, sharey=True)
+    orders = np.arange(1, len(outcomes[0].end_um))
+    for ax, outcome, label in zip(axes.flat, outcomes, labels):
+        ax.semilogy(orders, np.maximum(outcome.end_um[1:], 1e-5), ".-", lw=0.6, ms=2.5)
+        ax.semilogy(orders, np.maximum(outcome.start_um[1:], 1e-5), lw=0.5, color="0.6")
+        for k, style in ((1, "--"), (2, ":")):
+            if k * outcome.n <= orders[-1]:
+                ax.axvline(k * outcome.n, color="C3", ls=style, lw=0.8)
+        ax.set_title(label, fontsize=8)
+        ax.set_ylim(1e-5, 20)
+        ax.set_xlabel("order")
+    for ax in axes[:, 0]:
+        ax.set_ylabel("amplitude [um]")
+    for ax in axes.flat[len(outcomes):]:
+        ax.set_visible(False)
+    fig.suptitle(title + "  (grey: start of stage; red dashed: n = f2/f1; dotted: 2n)", fontsize=9)
+    _save(fig, path)
+
+
+def plot_parameter_response(table: pd.DataFrame, xcol: str, xlabel: str, path: Path, title: str,
+                            logx: bool = False, marks: Sequence[float] = ()) -> None:
+    """Figures 5-8 (a, b): limit-cycle amplitude, f2 and the f1 / 3 f1 / f2 lines against a parameter."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, 3, figsize=(14, 3.8))
+    x = table[xcol]
+    axes[0].plot(x, table["amplitude_um"], "o-")
+    axes[0].set_ylabel("limit-cycle amplitude [um]")
+    axes[1].plot(x, table["dominant_frequency_hz"], "o-")
+    axes[1].set_ylabel("dominant lateral frequency [Hz]")
+    axes[1].ticklabel_format(axis="y", useOffset=False)
+    for column, label in (("amplitude_f1_um", "f1"), ("amplitude_3f1_um", "3 f1"), ("amplitude_f2_um", "f2")):
+        axes[2].semilogy(x, np.maximum(table[column], 1e-9), "o-", label=label)
+    axes[2].set_ylabel("line amplitude [um]")
+    axes[2].legend(fontsize=8)
+    for ax in axes:
+        ax.set_xlabel(xlabel)
+        if logx:
+            ax.set_xscale("log")
+        for m in marks:
+            ax.axvline(m, color="0.5", ls=":", lw=0.8)
+    fig.suptitle(title, fontsize=10)
+    _save(fig, path)
+
+
+def plot_two_stage(paths, path: Path, title: str) -> None:
+    """Figure 10: per two-stage path, the order spectra after each stage and the history of chosen orders.
+
+    ``paths``: list of (label, WearResult, [StageOutcome, StageOutcome], orders to follow).
+    """
+    plt = _pyplot()
+    fig, axes = plt.subplots(len(paths), 2, figsize=(12, 3.1 * len(paths)), squeeze=False)
+    for row, (label, result, outcomes, follow) in enumerate(paths):
+        ax = axes[row, 0]
+        orders = np.arange(1, len(outcomes[0].end_um))
+        ax.semilogy(orders, np.maximum(outcomes[0].end_um[1:], 1e-5), ".-", lw=0.6, ms=2.5, label="after stage 1")
+        ax.semilogy(orders, np.maximum(outcomes[1].end_um[1:], 1e-5), ".-", lw=0.6, ms=2.5, label="after stage 2")
+        ax.set_ylim(1e-5, 20)
+        ax.set_xlabel("order")
+        ax.set_ylabel("amplitude [um]")
+        ax.set_title(label, fontsize=9)
+        ax.legend(fontsize=7)
+        ax = axes[row, 1]
+        revolutions = np.arange(result.revolutions + 1)
+        for m in follow:
+            if m < result.spectra.shape[1]:
+                ax.semilogy(revolutions, np.maximum(result.amplitudes_m[:, m] * 1e6, 1e-5), label=f"order {m}")
+        ax.axvline(result.stages[0].revolutions, color="0.5", ls=":")
+        ax.set_xlabel("revolution")
+        ax.set_ylabel("amplitude [um]")
+        ax.legend(fontsize=7)
+    fig.suptitle(title, fontsize=10)
+    _save(fig, path)

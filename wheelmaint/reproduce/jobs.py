@@ -1,0 +1,301 @@
+"""Simulation jobs of a reproduction run, run in parallel, and the measures taken from them.
+
+Every job is a module-level function of one picklable argument tuple, so the runner can send it
+to a worker process. Results come back in submission order.
+"""
+
+from __future__ import annotations
+
+import math
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+from typing import Callable, Sequence
+
+import numpy as np
+
+from ..analysis.stability import stability_at
+from ..analysis.timedomain import (LimitCycle, initial_state, limit_cycle, settling_duration, simulate,
+                                   spectrum)
+from ..model.state import wheel_angular_speed
+from ..parameters import VehicleParameters
+from ..wear.evolution import Stage, WearResult, WearSettings, profile_spectrum, run_wear
+from .plan import GROWTH_INDEX_THRESHOLD, POLYGON_MIN_ORDER
+
+__all__ = ["Runner", "limit_cycle_job", "spectrum_job", "trajectory_job", "decay_job", "wear_job",
+           "SpectrumRun", "Trajectory", "DecayRun", "StageOutcome", "stage_outcomes", "rotation_hz",
+           "SPECTRUM_ORDERS"]
+
+#: Orders of the wheel profile analysed (the wear run filters out orders above 100).
+SPECTRUM_ORDERS = 100
+
+
+class Runner:
+    """Runs jobs on a process pool (or in this process for one worker) and counts them for a progress bar."""
+
+    def __init__(self, workers: int, total: int, progress: Callable[[int, int], None] | None = None):
+        self.workers = max(1, int(workers))
+        self.total = max(1, int(total))
+        self.done = 0
+        self._progress = progress
+        self._pool: ProcessPoolExecutor | None = None
+
+    def __enter__(self) -> "Runner":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
+            self._pool = None
+
+    def tick(self, n: int = 1) -> None:
+        self.done += n
+        self.total = max(self.total, self.done)
+        if self._progress:
+            self._progress(self.done, self.total)
+
+    def finish(self) -> None:
+        """Close the bar at 100 % (the planned total is exact, this only guards against a miscount)."""
+        self.total = self.done
+        if self._progress:
+            self._progress(self.done, self.total)
+
+    def progress_callback(self) -> Callable[[int, int], None]:
+        """A (done, total) callback for library functions with their own loop (bifurcation_sweep)."""
+        start = self.done
+
+        def update(done: int, total: int) -> None:
+            self.done = start + done
+            self.total = max(self.total, self.done)
+            if self._progress:
+                self._progress(self.done, self.total)
+
+        return update
+
+    def run(self, calls: Sequence[tuple[Callable, object]]) -> list:
+        """Run ``[(func, args), ...]`` (jobs of different kinds in one batch); results in order."""
+        return self.map(_call, calls)
+
+    def map(self, func: Callable, jobs: Sequence) -> list:
+        """``[func(job) for job in jobs]``, in parallel when there are workers and more than one job."""
+        jobs = list(jobs)
+        if self.workers <= 1 or len(jobs) <= 1:
+            results = []
+            for job in jobs:
+                results.append(func(job))
+                self.tick()
+            return results
+        if self._pool is None:
+            self._pool = ProcessPoolExecutor(max_workers=self.workers)
+        futures = [self._pool.submit(func, job) for job in jobs]
+        results = []
+        for future in futures:  # in order; the bar moves as the leading job finishes
+            results.append(future.result())
+            self.tick()
+        return results
+
+
+def _call(pair):
+    func, args = pair
+    return func(args)
+
+
+def rotation_hz(vehicle: VehicleParameters, speed_ms: float) -> float:
+    """Wheel rotation frequency f1 = omega / 2 pi = v / (pi D cos psi). [Hz]"""
+    return wheel_angular_speed(vehicle, speed_ms) / (2.0 * math.pi)
+
+
+# --- limit cycles and trajectories -----------------------------------------------------------------
+
+
+def limit_cycle_job(args) -> LimitCycle:
+    """(vehicle, speed_ms, options dict) -> :func:`~wheelmaint.analysis.timedomain.limit_cycle` (settled)."""
+    vehicle, speed_ms, options = args
+    return limit_cycle(vehicle, speed_ms, settle=True, **options)
+
+
+@dataclass(frozen=True)
+class SpectrumRun:
+    """Spectrum of the settled lateral response at one speed, with the f1, 3 f1 and f2 lines."""
+
+    speed_ms: float
+    freqs_hz: np.ndarray
+    amplitude_m: np.ndarray
+    f1_hz: float
+    f2_hz: float
+    lines_m: dict  # {"f1": ..., "3f1": ..., "f2": ...} line amplitudes [m]
+    line_to_floor: dict  # the same lines over the median of the spectrum 4-20 Hz either side [-]
+
+
+def _line(freqs, amplitude, f, width=2.0):
+    near = np.abs(freqs - f) <= width
+    ring = (np.abs(freqs - f) > 2 * width) & (np.abs(freqs - f) < 20.0)
+    line = float(amplitude[near].max())
+    floor = float(np.median(amplitude[ring])) if ring.any() else float("nan")
+    return line, line / floor if floor > 0 else float("inf")
+
+
+def spectrum_job(args) -> SpectrumRun:
+    """(vehicle, speed_ms, window_s, max_hz): settle, then the spectrum of yw over the last window_s."""
+    vehicle, speed_ms, window_s, max_hz = args
+    duration = settling_duration(vehicle, speed_ms, 2.0, 20.0) + window_s
+    result = simulate(vehicle, speed_ms, duration, x0=initial_state(vehicle, speed_ms, 0.3))
+    n = int(round(window_s / result.sample_interval))
+    freqs, amplitude = spectrum(result.states[-n:, 8], result.sample_interval)
+    f1 = rotation_hz(vehicle, speed_ms)
+    f2 = float(stability_at(vehicle, speed_ms).frequency_hz)
+    lines, ratios = {}, {}
+    for name, f in (("f1", f1), ("3f1", 3 * f1)):
+        lines[name], ratios[name] = _line(freqs, amplitude, f)
+    peak = np.argmax(np.where(np.abs(freqs - f2) < 20.0, amplitude, 0.0))
+    lines["f2"], ratios["f2"] = _line(freqs, amplitude, float(freqs[peak]))
+    keep = freqs <= max_hz
+    return SpectrumRun(speed_ms, freqs[keep], amplitude[keep], f1, float(freqs[peak]), lines, ratios)
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """A lateral trajectory from a kick (phase portraits): t [s], yw - yw_eq [m], yw_dot [m/s]."""
+
+    speed_ms: float
+    t: np.ndarray
+    y: np.ndarray
+    y_dot: np.ndarray
+
+    def envelope_ratio(self, window_s: float = 0.1) -> float:
+        """Half peak-to-peak of yw over the last window over that of the first window. [-]"""
+        dt = float(self.t[1] - self.t[0])
+        n = max(8, int(round(window_s / dt)))
+        return float(np.ptp(self.y[-n:]) / np.ptp(self.y[:n]))
+
+
+def trajectory_job(args) -> Trajectory:
+    """(vehicle, speed_ms, duration_s, kick_fraction, record_stride) -> :class:`Trajectory`."""
+    vehicle, speed_ms, duration_s, kick, stride = args
+    x0 = initial_state(vehicle, speed_ms, kick)
+    result = simulate(vehicle, speed_ms, duration_s, x0=x0, record_stride=stride)
+    from ..analysis.stability import steady_sliding_equilibrium
+
+    y_eq = steady_sliding_equilibrium(vehicle, speed_ms).state[8]
+    return Trajectory(speed_ms, result.t, result.states[:, 8] - y_eq, result.states[:, 9])
+
+
+@dataclass(frozen=True)
+class DecayRun:
+    """A run started off the equilibrium: does the vibration die out or settle on a limit cycle?"""
+
+    speed_ms: float
+    start: str
+    duration_s: float
+    initial_amplitude_m: float
+    final_amplitude_m: float
+    linear_rate_per_s: float
+    final_state: np.ndarray
+
+    @property
+    def measured_rate_per_s(self) -> float:
+        if self.final_amplitude_m <= 0 or self.initial_amplitude_m <= 0:
+            return float("nan")
+        return math.log(self.final_amplitude_m / self.initial_amplitude_m) / self.duration_s
+
+
+def _half_ptp(y: np.ndarray) -> float:
+    return 0.5 * float(y.max() - y.min())
+
+
+def decay_job(args) -> DecayRun:
+    """(vehicle, speed_ms, start label, x0 or kick fraction, max duration): run 8 e-folds of the linear rate.
+
+    The amplitude is measured on 0.05-0.25 s after the start and on the last 0.2 s.
+    """
+    vehicle, speed_ms, label, start, max_duration_s = args
+    x0 = initial_state(vehicle, speed_ms, float(start)) if np.isscalar(start) else np.asarray(start, dtype=float)
+    rate = float(stability_at(vehicle, speed_ms).growth_rate)
+    duration = settling_duration(vehicle, speed_ms, 2.0, max_duration_s)
+    result = simulate(vehicle, speed_ms, duration, x0=x0)
+    dt = result.sample_interval
+    early = result.states[int(0.05 / dt): int(0.25 / dt), 8]
+    late = result.states[-int(0.2 / dt):, 8]
+    return DecayRun(speed_ms, label, duration, _half_ptp(early), _half_ptp(late), rate, result.states[-1].copy())
+
+
+# --- wear ---------------------------------------------------------------------------------------
+
+
+def wear_job(args) -> WearResult:
+    """(vehicle, [(speed_ms, revolutions), ...], WearSettings) -> :func:`~wheelmaint.wear.evolution.run_wear`."""
+    vehicle, stages, settings = args
+    return run_wear(vehicle, [Stage(v, n) for v, n in stages], settings=settings)
+
+
+@dataclass(frozen=True)
+class StageOutcome:
+    """What one stage of a wear run did to the profile, orders 0..100.
+
+    ``start_um``/``end_um`` are the order amplitudes at the start and end of the stage [um];
+    ``mean_wear_um`` the uniform radial wear the stage removed [um]; ``n`` the order ratio
+    f2 / f1 with the f2 given. The *growth index* of an order is its amplitude gain over the stage
+    divided by the stage's mean radial wear (see :data:`~wheelmaint.reproduce.plan.GROWTH_INDEX_THRESHOLD`).
+    """
+
+    speed_kmh: float
+    revolutions: int
+    n: float
+    mean_wear_um: float
+    start_um: np.ndarray
+    end_um: np.ndarray
+    initial_order: int
+
+    def growth_um(self, m: int) -> float:
+        return float(self.end_um[m] - self.start_um[m])
+
+    def index(self, m: int) -> float:
+        """Growth index of order m (0 outside 1..100). [-]"""
+        if not 1 <= m <= SPECTRUM_ORDERS:
+            return 0.0
+        return self.growth_um(m) / self.mean_wear_um
+
+    def grew(self, m: int) -> bool:
+        return self.index(m) >= GROWTH_INDEX_THRESHOLD
+
+    def polygon_orders(self) -> np.ndarray:
+        orders = np.arange(POLYGON_MIN_ORDER, SPECTRUM_ORDERS + 1)
+        return orders[orders != self.initial_order]
+
+    def leading_order(self, exclude: Sequence[int] = ()) -> int:
+        """The polygon order (>= 4, not the initial polygon's) that grew most."""
+        orders = [m for m in self.polygon_orders() if m not in set(exclude)]
+        return int(max(orders, key=self.growth_um))
+
+    def max_index(self, exclude: Sequence[int] = ()) -> float:
+        return self.index(self.leading_order(exclude))
+
+    def dominant_order(self) -> int:
+        """The largest polygon order (>= 4, not the initial polygon's) at the end of the stage."""
+        orders = self.polygon_orders()
+        return int(orders[np.argmax(self.end_um[orders])])
+
+
+def stage_outcomes(result: WearResult, f2_hz: float | None = None) -> list[StageOutcome]:
+    """One :class:`StageOutcome` per stage. ``f2_hz`` defaults to the eigenvalue f2 at each stage's speed."""
+    from ..wear.growth import order_ratio
+
+    vehicle = result.vehicle
+    profiles = [result.initial_profile] + list(result.stage_profiles)
+    ends = np.cumsum([s.revolutions for s in result.stages])
+    starts = np.concatenate(([0], ends[:-1]))
+    outcomes = []
+    for i, stage in enumerate(result.stages):
+        f2 = f2_hz if f2_hz is not None else float(stability_at(vehicle, stage.speed_ms).frequency_hz)
+        wear_um = float(result.mean_wear_m[ends[i]] - result.mean_wear_m[starts[i]]) * 1e6
+        outcomes.append(StageOutcome(
+            speed_kmh=stage.speed_kmh, revolutions=stage.revolutions,
+            n=order_ratio(vehicle, stage.speed_ms, vehicle.diameter, f2), mean_wear_um=wear_um,
+            start_um=np.abs(profile_spectrum(profiles[i], SPECTRUM_ORDERS)) * 1e6,
+            end_um=np.abs(profile_spectrum(profiles[i + 1], SPECTRUM_ORDERS)) * 1e6,
+            initial_order=int(vehicle.n0)))
+    return outcomes
+
+
+def default_wear_settings() -> WearSettings:
+    """The package's default wear settings: energy form, 0.05 mm / 10,000 km, acceleration 1e4."""
+    return WearSettings()

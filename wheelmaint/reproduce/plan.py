@@ -1,0 +1,131 @@
+"""What a reproduction run computes: the grids, speeds, parameter values and revolutions.
+
+Every value the paper names is taken from it (Sections 4 and 5 of Dong & Cao 2024). Where the
+paper gives only a range (ky: 2250-6570 MN/m) the range is sampled evenly. ``--quick`` keeps all
+of the paper's values (every claim is still tested) and thins the in-between grids and the wear
+revolutions.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+
+__all__ = ["ReproducePlan", "plan_for", "GROWTH_INDEX_THRESHOLD", "LINE_TO_FLOOR_THRESHOLD",
+           "FREQUENCY_SPREAD_LIMIT", "AMPLITUDE_SPREAD_LIMIT", "POLYGON_SPREAD_LIMIT", "POLYGON_MIN_ORDER"]
+
+#: An order counts as *grown* (wear accumulated at the same place on the tread) when its amplitude
+#: rose by at least this fraction of the mean radial wear of the stage. Coherent accumulation keeps
+#: the ratio at the modulation depth of the wear (about 1e-2 in this model) whatever the number of
+#: revolutions N; incoherent accumulation reaches at most depth / (2 N |sin(pi delta)|), a few 1e-4
+#: at |delta| >= 0.1 and N = 150-500. The threshold sits between the two.
+GROWTH_INDEX_THRESHOLD = 1.5e-3
+#: A spectral line counts as present when it stands this many times above the local spectrum floor.
+LINE_TO_FLOOR_THRESHOLD = 10.0
+#: "No effect" on a frequency: relative spread (max - min) / mean below this.
+FREQUENCY_SPREAD_LIMIT = 0.005
+#: "Almost no effect" on a limit-cycle amplitude: relative spread below this.
+AMPLITUDE_SPREAD_LIMIT = 0.05
+#: "Little effect" on a polygon amplitude: relative spread below this.
+POLYGON_SPREAD_LIMIT = 0.25
+#: Polygon orders: from 4 up (order 1 is the eccentricity ew, 3 the initial polygon, both given).
+POLYGON_MIN_ORDER = 4
+
+
+@dataclass(frozen=True)
+class ReproducePlan:
+    """Grids and run lengths of one reproduction run (speeds in beta = v / 50 m/s unless named)."""
+
+    quick: bool
+    revolutions: int  # wear revolutions per stage
+    bifurcation_betas: tuple[float, ...]  # Figure 4a
+    phase_betas: tuple[float, ...] = (0.5, 0.8, 1.4, 2.0, 2.2)  # Figure 3c
+    phase_duration_s: float = 2.0
+    spectrum_betas: tuple[float, ...] = (0.8, 1.2, 1.4, 1.8, 2.0)  # Figure 4b
+    wear_betas: tuple[float, ...] = (1.2, 1.4, 2.2)  # Figure 4c
+    parameter_beta: float = 1.6  # Sections 4.2.2-4.2.4
+    wheel_loads_kN: tuple[float, ...] = tuple(np.arange(40.0, 120.1, 10.0))  # Figure 3a
+    damping_ratio_factors: tuple[float, ...] = tuple(np.linspace(0.5, 1.1, 7))  # Figure 3b, x calibrated xi
+    edge_offsets_kmh: tuple[float, ...] = (2.0, 4.0, 6.0)  # inside the band, from each edge
+    edge_max_duration_s: float = 30.0
+    kick_fractions: tuple[float, ...] = (1.0, 3.0)  # large kicks just above beta2
+    above_edge_fraction: float = 0.01  # the kicks run at beta2 (1 + this)
+    cy_paper_kNs: tuple[float, ...] = (1.0, 5.0, 10.0, 15.0, 20.0)  # Section 4.2.2
+    cy_sweep_points: int = 12
+    cy_wear_kNs: tuple[float, ...] = (1.0, 10.0, 20.0)
+    ky_paper_MN: tuple[float, ...] = tuple(np.linspace(2250.0, 6570.0, 5))  # Section 4.2.2 (range only)
+    ky_sweep_points: int = 10
+    ky_wear_MN: tuple[float, ...] = tuple(np.linspace(2250.0, 6570.0, 5))
+    k1_kN: tuple[float, ...] = (7.0, 70.0, 700.0, 7000.0)  # Section 4.2.3
+    c1_kNs: tuple[float, ...] = (5.0, 10.0, 20.0, 30.0, 40.0, 50.0)
+    kr_MN: tuple[float, ...] = (0.2, 2.0, 20.0, 200.0)  # Section 4.2.4
+    cr_kNs: tuple[float, ...] = (5.0, 10.0, 20.0, 30.0, 40.0)
+    section5_speeds_kmh: tuple[float, ...] = (105.8, 194.0, 197.6, 247.0, 252.3, 299.9, 308.7, 370.4)
+    model_orders: tuple[float, ...] = (18.0, 18.5, 22.0, 22.5, 28.0, 28.5)  # the paper's orders, at the model's f2
+    stage_first_kmh: float = 308.7  # Figure 10
+    stage_second_kmh: tuple[float, ...] = (247.0, 252.3)
+    stage_first_order: float = 18.0
+    stage_second_orders: tuple[float, ...] = (22.5, 22.0)
+    life_speed_kmh: float = 300.0  # Section 5: 915.1 / 869.4 mm
+    life_orders: tuple[int, ...] = (20, 19)
+    life_paper_diameters_mm: tuple[float, ...] = (915.1, 869.4)
+    ky_scan_MN: tuple[float, float, int] = (100.0, 1.0e6, 200)  # linear scan for Hopf points in ky
+    frequency_iterations: int = 2  # speed = f2 pi D cos psi / n, f2 simulated there, repeated
+
+    def sweeps(self, calibrated: dict[str, float], critical_cy_kNs: float) -> dict[str, list[float]]:
+        """Parameter values of Figures 5-8 in YAML units (kN s/m, MN/m, kN/m), the calibrated value included.
+
+        ``calibrated`` holds the vehicle's own cy [kN s/m], ky [MN/m], k1 [kN/m], c1 [kN s/m], kR [MN/m], cR [kN s/m].
+        """
+        cy_grid = np.linspace(1.0, 1.1 * critical_cy_kNs, self.cy_sweep_points)
+        ky_grid = np.geomspace(self.ky_paper_MN[0], 1.4 * calibrated["ky"], self.ky_sweep_points)
+        return {
+            "cy": _values(self.cy_paper_kNs, cy_grid, calibrated["cy"]),
+            "ky": _values(self.ky_paper_MN, ky_grid, calibrated["ky"]),
+            "k1": _values(self.k1_kN, (), calibrated["k1"]),
+            "c1": _values(self.c1_kNs, (), calibrated["c1"]),
+            "kr": _values(self.kr_MN, (), calibrated["kr"]),
+            "cr": _values(self.cr_kNs, (), calibrated["cr"]),
+        }
+
+    def wear_sweeps(self, calibrated: dict[str, float]) -> dict[str, list[float]]:
+        """Parameter values at which Figures 5c-8 run a wear simulation (YAML units)."""
+        return {
+            "cy": _values(self.cy_wear_kNs, (), calibrated["cy"]),
+            "ky": _values(self.ky_wear_MN, (), calibrated["ky"]),
+            "k1": _values(self.k1_kN, (), calibrated["k1"]),
+            "c1": _values(self.c1_kNs, (), calibrated["c1"]),
+            "kr": _values(self.kr_MN, (), calibrated["kr"]),
+            "cr": _values(self.cr_kNs, (), calibrated["cr"]),
+        }
+
+    def total_tasks(self, calibrated: dict[str, float], critical_cy_kNs: float) -> int:
+        """Number of simulation jobs of the run (limit cycles, trajectories, wear runs): the progress total."""
+        edges = 2 * len(self.edge_offsets_kmh) + 1 + len(self.kick_fractions) + 1
+        sweeps = sum(len(v) for v in self.sweeps(calibrated, critical_cy_kNs).values()) + len(self.edge_offsets_kmh)
+        frequency = len(self.section5_speeds_kmh) + self.frequency_iterations * (
+            len(self.model_orders) + 1 + len(self.life_orders))
+        cycles = (len(self.bifurcation_betas) + len(self.phase_betas) + len(self.spectrum_betas) + edges + sweeps
+                  + frequency)
+        wear = (len(self.wear_betas) + sum(len(v) for v in self.wear_sweeps(calibrated).values())
+                + len(self.section5_speeds_kmh) + len(self.model_orders) + 2 * len(self.stage_second_kmh))
+        return cycles + wear
+
+
+def _values(paper: Sequence[float], grid: Sequence[float], calibrated: float) -> list[float]:
+    """Sorted distinct values of the paper's list, a grid and the calibrated value (8 significant digits)."""
+    merged = [float(f"{x:.8g}") for x in (*paper, *grid, calibrated)]
+    return sorted(set(merged))
+
+
+def plan_for(quick: bool) -> ReproducePlan:
+    """The full plan (default) or the quick one: coarser grids, fewer revolutions, same claims."""
+    if quick:
+        return ReproducePlan(quick=True, revolutions=150,
+                             bifurcation_betas=tuple(np.round(np.arange(0.5, 2.5 + 1e-9, 0.1), 6)),
+                             phase_duration_s=2.0, cy_sweep_points=5, ky_sweep_points=4,
+                             ky_wear_MN=(2250.0, 6570.0), edge_max_duration_s=20.0)
+    return ReproducePlan(quick=False, revolutions=500,
+                         bifurcation_betas=tuple(np.round(np.arange(0.5, 2.5 + 1e-9, 0.02), 6)))
