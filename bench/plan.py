@@ -19,6 +19,9 @@ reprofiling uniform over 0-200,000; seeded, so every run plans the same fleets.
   and a second call in the same process for comparison. With the default ``workers=None`` the
   cached model points are still read through a process pool; the pool children's peak RSS
   (``RUSAGE_CHILDREN``) is printed too, it is not part of RUSAGE_SELF.
+* Each process checks that it computed no model point (the on-disk cache is keyed by the package
+  source, so an edit to the package during the run would make it recompute); the load averages at
+  the start and end of each timed process are printed, since a shared machine skews the times.
 * **Target for 100,000 wheelsets: under 10 s and under 1 GB** (first call; peak RSS). PASS/MISS.
 
 Part 2, cold first plan of the README example, exactly as a user runs it: a subprocess
@@ -28,8 +31,8 @@ directories (``NUMBA_CACHE_DIR`` removed from its environment, since it would ov
 latter), timed end to end: start-up, numba compile, the model at each speed level, the report.
 **Target: under 60 s.** PASS/MISS. Then the same command again on the same caches (warm).
 
-Run: ``.venv/bin/python bench/plan.py``   (``--profile N`` instead: cProfile of one plan_fleet call
-on an N-wheelset fleet, model cached, top functions by cumulative and by own time.)
+Run: ``.venv/bin/python bench/plan.py`` (``--part scale`` or ``--part cold`` for one part;
+``--profile N`` instead: cProfile of one plan_fleet call on an N-wheelset fleet, model cached).
 """
 
 from __future__ import annotations
@@ -83,6 +86,18 @@ def _maxrss_bytes(who=resource.RUSAGE_SELF) -> int:
     return resource.getrusage(who).ru_maxrss * 1024  # Linux: kilobytes
 
 
+def _model_points() -> int:
+    """Model results in the on-disk cache (a timed call that adds any was not served from the cache)."""
+    from wheelmaint.wear.growth import cache_dir
+
+    folder = cache_dir() / "growth"
+    return sum(1 for _ in folder.glob("*.json")) if folder.exists() else 0
+
+
+def _load() -> str:
+    return "/".join(f"{x:.1f}" for x in os.getloadavg())
+
+
 def child(n: int, trace: bool) -> None:
     """One planning job in this (fresh) process; prints one JSON line."""
     t0 = time.perf_counter()
@@ -90,7 +105,8 @@ def child(n: int, trace: bool) -> None:
 
     fleet = make_fleet(n)
     setup_s = time.perf_counter() - t0
-    out = {"n": n, "setup_s": setup_s}
+    out = {"n": n, "setup_s": setup_s, "load_before": _load()}
+    points = _model_points()
     if trace:
         import tracemalloc
 
@@ -113,6 +129,8 @@ def child(n: int, trace: bool) -> None:
         out["second_s"] = time.perf_counter() - start
         out["rss_peak_after_second"] = _maxrss_bytes()
     assert len(result.plan) == n and len(result.risk) == n * len(fleet.speed_levels_kmh)
+    out["new_model_points"] = _model_points() - points
+    out["load_after"] = _load()
     out["actions"] = {str(k): int(v) for k, v in result.plan["recommended_action"].value_counts().items()}
     print(json.dumps(out))
 
@@ -164,26 +182,35 @@ def scale_part() -> tuple[bool, str]:
           f"subprocess with the model cached\n", flush=True)
 
     header = (f"{'wheelsets':>10}{'1st call [s]':>14}{'2nd call [s]':>14}{'peak RSS':>11}{'RSS before':>12}"
-              f"{'pool peak RSS':>15}{'tracemalloc peak':>18}{'(traced run [s])':>18}")
+              f"{'pool peak RSS':>15}{'tracemalloc peak':>18}{'(traced run [s])':>18}{'cached':>8}"
+              f"{'load avg before/after':>24}")
     print(header)
     rows = {}
     for n in SIZES:
         r = run_child(n)
-        r.update({k: v for k, v in run_child(n, trace=True).items() if k.startswith("traced")})
+        traced = run_child(n, trace=True)
+        r.update({k: v for k, v in traced.items() if k.startswith("traced")})
+        cached = "yes" if r["new_model_points"] == 0 and traced["new_model_points"] == 0 else "NO"
+        r["cached"] = cached
         rows[n] = r
         print(f"{n:>10,}{r['first_s']:>14.2f}{r['second_s']:>14.2f}{_mb(r['rss_peak']):>11}{_mb(r['rss_before']):>12}"
-              f"{_mb(r['children_rss_peak']):>15}{_mb(r['traced_peak']):>18}{r['traced_s']:>18.2f}", flush=True)
+              f"{_mb(r['children_rss_peak']):>15}{_mb(r['traced_peak']):>18}{r['traced_s']:>18.2f}"
+              f"{cached:>8}{r['load_before'] + ' -> ' + r['load_after']:>24}", flush=True)
     print("peak RSS: ru_maxrss of the planning process after the 1st call (interpreter and libraries included); "
           "RSS before: the same before the call;\npool peak RSS: largest process-pool child (RUSAGE_CHILDREN); "
-          "tracemalloc peak: Python-level allocations during the plan_fleet call alone (separate fresh process).")
+          "tracemalloc peak: Python-level allocations during the plan_fleet call alone (separate fresh process);\n"
+          "cached: no model point was computed in either process (if NO, the package source changed during the run:\n"
+          "the model cache is keyed by it; the times then include model runs and the row is not valid);\n"
+          f"load avg: 1/5/15-minute load averages at the start and end of the timed process ({os.cpu_count()} CPUs).")
     for n in SIZES:
         print(f"  actions at {n:,}: {rows[n]['actions']}")
     r = rows[TARGET_N]
-    ok = r["first_s"] < TARGET_S and r["rss_peak"] < TARGET_BYTES
+    ok = r["first_s"] < TARGET_S and r["rss_peak"] < TARGET_BYTES and r["cached"] == "yes"
     verdict = (f"{'PASS' if ok else 'MISS'}: {TARGET_N:,} wheelsets planned in {r['first_s']:.2f} s "
                f"(target < {TARGET_S:g} s: {'ok' if r['first_s'] < TARGET_S else 'MISSED'}) with peak RSS "
                f"{_mb(r['rss_peak'])} (target < {_mb(TARGET_BYTES)}: {'ok' if r['rss_peak'] < TARGET_BYTES else 'MISSED'}; "
-               f"tracemalloc peak {_mb(r['traced_peak'])})")
+               f"tracemalloc peak {_mb(r['traced_peak'])})"
+               + ("" if r["cached"] == "yes" else "; INVALID: the model was not cached"))
     print(verdict + "\n", flush=True)
     return ok, verdict
 
@@ -212,15 +239,21 @@ def cold_part() -> tuple[bool, str]:
         numba_cache.mkdir()
         env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
         env.update(WHEELMAINT_CACHE_DIR=str(model_cache), WHEELMAINT_NUMBA_CACHE_DIR=str(numba_cache))
+        load_cold = _load()
         cold_s, proc = _cli_plan(env, tmp / "report-cold")
         cold_files = (_count_files(model_cache), _count_files(numba_cache))
+        load_warm = _load()
         warm_s, _ = _cli_plan(env, tmp / "report-warm")
         warm_files = (_count_files(model_cache), _count_files(numba_cache))
+        load_end = _load()
         summary = next((line.strip() for line in proc.stdout.splitlines() if "wheelsets" in line), "")
         print(f"  cold (empty model and numba caches): {cold_s:7.2f} s   -> {cold_files[0]} cached model points, "
-              f"{cold_files[1]} numba cache files written")
+              f"{cold_files[1]} numba cache files written   (load avg {load_cold} -> {load_warm})")
         print(f"  warm (same caches, second run):      {warm_s:7.2f} s   -> {warm_files[0]} cached model points, "
-              f"{warm_files[1]} numba cache files")
+              f"{warm_files[1]} numba cache files   (load avg {load_warm} -> {load_end})")
+        if warm_files[0] != cold_files[0]:
+            print("  NOTE: the warm run computed model points again: the package source changed between the runs "
+                  "(the model cache is keyed by it), so the warm time is not a cache hit")
         print(f"  command output (first line): {summary}")
         report = sorted(p.name for p in (tmp / "report-cold").iterdir())
         print(f"  report files: {', '.join(report)}")
@@ -237,15 +270,20 @@ def main() -> None:
     parser.add_argument("--child", type=int, help=argparse.SUPPRESS)
     parser.add_argument("--trace", action="store_true", help=argparse.SUPPRESS)
     parser.add_argument("--profile", type=int, metavar="N", help="cProfile one plan_fleet on an N-wheelset fleet")
+    parser.add_argument("--part", choices=("all", "scale", "cold"), default="all",
+                        help="run only part 1 (scale) or part 2 (cold)")
     args = parser.parse_args()
     if args.child:
         return child(args.child, args.trace)
     if args.profile:
         return profile(args.profile)
     start = time.perf_counter()
-    _, scale = scale_part()
-    _, cold = cold_part()
-    print(f"\nsummary ({time.perf_counter() - start:.0f} s in all):\n  {scale}\n  {cold}")
+    verdicts = []
+    if args.part in ("all", "scale"):
+        verdicts.append(scale_part()[1])
+    if args.part in ("all", "cold"):
+        verdicts.append(cold_part()[1])
+    print(f"\nsummary ({time.perf_counter() - start:.0f} s in all):\n  " + "\n  ".join(verdicts))
 
 
 if __name__ == "__main__":

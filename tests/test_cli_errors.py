@@ -216,7 +216,7 @@ def test_unknown_option_or_argument(capsys, argv):
 def test_unknown_option_names_the_option(capsys):
     line = assert_usage_error(*run(capsys, ["frequency", "--bogus"]))
     assert line.split(": error: ")[0].endswith(" frequency")
-    assert usage_message(line) == "No such option: --bogus (see --help)"
+    assert usage_message(line) == "No such option: --bogus (Possible options: --out) (see --help)"
 
 
 def test_unknown_command(capsys):
@@ -302,7 +302,7 @@ def test_params_json_succeeds(capsys):
      "wheelmaint: error: --set lateral_dampng_kNs_per_m: unknown parameter 'lateral_dampng_kNs_per_m' "
      "(did you mean 'lateral_damping_kNs_per_m'?)"),
     (["frequency", "--speed-kmh", "-5"], "wheelmaint: error: --speed-kmh must be a positive number, got -5"),
-    (["frequency", "--bogus"], "wheelmaint frequency: error: No such option: --bogus (see --help)"),
+    (["frequency", "--bogus"], "wheelmaint frequency: error: No such option: --bogus (Possible options: --out) (see --help)"),
 ])
 def test_console_script_usage_errors(tmp_path, args, expected):
     result = run_subprocess(args, tmp_path)

@@ -122,7 +122,7 @@ def test_written_report_is_complete_deterministic_and_spreadsheet_safe(result, t
     manifest = json.loads((tmp_path / "a" / "manifest.json").read_text())
     assert manifest["fixed_frequency_source"] == "model"
     assert manifest["parameter_set_hash"] == result.fleet.vehicle.digest()
-    assert len(manifest["input_files_sha256"]) == 1
+    assert len(manifest["input_files_sha256"]) == 2  # the fleet file and the vehicle file it names
 
 
 def test_measured_fixed_frequency_is_used_and_recorded(fleet_path, tmp_path):

@@ -17,7 +17,7 @@ import numpy as np
 from .._jit import njit
 from ..errors import InputError, ModelError
 from ..model.equations import contact_state, rhs
-from ..model.kernel import integrate
+from ..model.kernel import integrate, integrate_high_order
 from ..model.profile import DEFAULT_PROFILE_POINTS, polygon_profile
 from ..model.state import N_STATES, RunConditions, pack_parameters, wheel_angular_speed
 from ..parameters import VehicleParameters
@@ -137,11 +137,13 @@ def _check_speed(speed_ms: float) -> None:
 
 def simulate(vehicle: VehicleParameters, speed_ms: float, duration_s: float, *, dt: float = DEFAULT_TIME_STEP_S,
              x0: np.ndarray | None = None, profile: np.ndarray | None = None, record_stride: int = 5,
-             t0: float = 0.0) -> SimulationResult:
-    """Integrate the coupled model with the compiled RK4 kernel.
+             t0: float = 0.0, method: str = "rk4") -> SimulationResult:
+    """Integrate the coupled model with a compiled fixed-step kernel.
 
     speed_ms [m/s], duration_s [s], dt [s]. ``x0`` defaults to :func:`initial_state`, ``profile``
-    to :func:`initial_profile`. States are recorded every ``record_stride`` steps.
+    to :func:`initial_profile`. States are recorded every ``record_stride`` steps. ``method`` is
+    "rk4" (classical Runge-Kutta) or "dop853" (8th-order Dormand-Prince tableau at a fixed step:
+    at 1e-4 s it is more accurate than RK4 at 1e-5 s, see bench/kernel.py).
     Raises :class:`ModelError` when the state diverges, naming the speed and parameter set.
     """
     _check_speed(speed_ms)
@@ -149,7 +151,10 @@ def simulate(vehicle: VehicleParameters, speed_ms: float, duration_s: float, *, 
     x0 = initial_state(vehicle, speed_ms) if x0 is None else np.asarray(x0, dtype=float)
     profile = initial_profile(vehicle) if profile is None else np.ascontiguousarray(profile, dtype=float)
     n_steps = int(round(duration_s / dt))
-    traj, done, min_fz, lost = integrate(x0, t0, dt, n_steps, p, profile, record_stride, np.zeros(1))
+    kernels = {"rk4": integrate, "dop853": integrate_high_order}
+    if method not in kernels:
+        raise InputError(f"integration method must be one of {sorted(kernels)}, got {method!r}")
+    traj, done, min_fz, lost = kernels[method](x0, t0, dt, n_steps, p, profile, record_stride, np.zeros(1))
     if done < n_steps:
         raise ModelError(
             f"simulation diverged at t = {t0 + done * dt:.4f} s, {ms_to_kmh(speed_ms):.1f} km/h, parameter set "

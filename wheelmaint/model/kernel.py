@@ -127,8 +127,9 @@ def _drive(x0, t0, dt, n_steps, p, profile, record_stride, wear, method):
 
     Everything but the stage arithmetic is common: wear booking from the state at the start of
     the step, Fz bookkeeping from the step's first evaluation, the divergence check and the
-    recording. The stage code sits in the loop rather than in step functions: called step
-    functions cost RK4 several per cent (numba does not inline them).
+    recording. The stage code sits in the loop rather than in step functions: with separate step
+    functions (also with ``inline="always"``) RK4 measured up to ~10 % slower; this way it runs as
+    fast as, and bit for bit like, the RK4-only loop it replaces.
     """
     n_states = x0.shape[0]
     n_records = n_steps // record_stride + 1

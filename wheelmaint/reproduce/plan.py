@@ -13,15 +13,19 @@ from typing import Sequence
 
 import numpy as np
 
-__all__ = ["ReproducePlan", "plan_for", "GROWTH_INDEX_THRESHOLD", "LINE_TO_FLOOR_THRESHOLD",
+__all__ = ["ReproducePlan", "plan_for", "GROWTH_INDEX_THRESHOLD", "COHERENCE_THRESHOLD", "LINE_TO_FLOOR_THRESHOLD",
            "FREQUENCY_SPREAD_LIMIT", "AMPLITUDE_SPREAD_LIMIT", "POLYGON_SPREAD_LIMIT", "POLYGON_MIN_ORDER"]
 
-#: An order counts as *grown* (wear accumulated at the same place on the tread) when its amplitude
-#: rose by at least this fraction of the mean radial wear of the stage. Coherent accumulation keeps
-#: the ratio at the modulation depth of the wear (about 1e-2 in this model) whatever the number of
-#: revolutions N; incoherent accumulation reaches at most depth / (2 N |sin(pi delta)|), a few 1e-4
-#: at |delta| >= 0.1 and N = 150-500. The threshold sits between the two.
-GROWTH_INDEX_THRESHOLD = 1.5e-3
+#: An order counts as *grown* (wear accumulated at the same place on the tread) when both hold over
+#: the stage: its accumulation coherence |sum of the per-revolution changes of its complex Fourier
+#: coefficient| / sum of their magnitudes is at least COHERENCE_THRESHOLD (1: every revolution's wear
+#: adds in phase; incoherent wear at detuning delta gives |sin(pi N delta)| / (N |sin(pi delta)|),
+#: below 0.02 for |delta| >= 0.1 and N >= 150), and its amplitude rose by at least
+#: GROWTH_INDEX_THRESHOLD of the stage's mean radial wear (the forced, perfectly coherent patterns of
+#: the eccentricity and the initial polygon stay near 1e-5; a polygon grown by the vibration reaches
+#: 1e-3 to 1e-1).
+COHERENCE_THRESHOLD = 0.1
+GROWTH_INDEX_THRESHOLD = 1e-3
 #: A spectral line counts as present when it stands this many times above the local spectrum floor.
 LINE_TO_FLOOR_THRESHOLD = 10.0
 #: "No effect" on a frequency: relative spread (max - min) / mean below this.
@@ -54,6 +58,7 @@ class ReproducePlan:
     above_edge_fraction: float = 0.01  # the kicks run at beta2 (1 + this)
     cy_paper_kNs: tuple[float, ...] = (1.0, 5.0, 10.0, 15.0, 20.0)  # Section 4.2.2
     cy_sweep_points: int = 12
+    near_critical_fractions: tuple[float, ...] = (0.02, 0.04, 0.06)  # cy below its Hopf value at beta 1.6 (Fig. 5a)
     cy_wear_kNs: tuple[float, ...] = (1.0, 10.0, 20.0)
     ky_paper_MN: tuple[float, ...] = tuple(np.linspace(2250.0, 6570.0, 5))  # Section 4.2.2 (range only)
     ky_sweep_points: int = 10
@@ -101,12 +106,15 @@ class ReproducePlan:
             "cr": _values(self.cr_kNs, (), calibrated["cr"]),
         }
 
+    def orders_to_locate(self) -> list[float]:
+        """Orders n whose speed v = f2 pi D cos(psi) / n the run finds with the model's own f2 (Figures 9, 10)."""
+        return sorted({*self.model_orders, self.stage_first_order, *self.stage_second_orders})
+
     def total_tasks(self, calibrated: dict[str, float], critical_cy_kNs: float) -> int:
         """Number of simulation jobs of the run (limit cycles, trajectories, wear runs): the progress total."""
         edges = 2 * len(self.edge_offsets_kmh) + 1 + len(self.kick_fractions) + 1
-        sweeps = sum(len(v) for v in self.sweeps(calibrated, critical_cy_kNs).values()) + len(self.edge_offsets_kmh)
-        frequency = len(self.section5_speeds_kmh) + self.frequency_iterations * (
-            len(self.model_orders) + 1 + len(self.life_orders))
+        sweeps = sum(len(v) for v in self.sweeps(calibrated, critical_cy_kNs).values()) + len(self.near_critical_fractions)
+        frequency = len(self.section5_speeds_kmh) + 1 + self.frequency_iterations * len(self.orders_to_locate())
         cycles = (len(self.bifurcation_betas) + len(self.phase_betas) + len(self.spectrum_betas) + edges + sweeps
                   + frequency)
         wear = (len(self.wear_betas) + sum(len(v) for v in self.wear_sweeps(calibrated).values())

@@ -1,0 +1,397 @@
+"""Wear: Figure 4c (wear against speed), Section 5's arithmetic, Figure 9 (constant speeds) and
+Figure 10 (two-stage speed change), each at the paper's speeds and at the model's own integer and
+half-integer speeds for the same orders."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+
+from ..analysis.stability import stability_at
+from ..units import beta_from_speed, kmh_to_ms, speed_from_beta
+from ..wear.growth import diameter_for_order
+from .claims import verdict
+from .context import Context
+from .figures import plot_order_spectra, plot_two_stage
+from .jobs import SPECTRUM_ORDERS, StageOutcome, limit_cycle_job, stage_outcomes, wear_job
+from .plan import GROWTH_INDEX_THRESHOLD
+
+__all__ = ["wear_against_speed", "section5", "outcome_table", "wear_call", "paper_implied_frequencies"]
+
+#: What Section 5 says happens at each of its speeds (Figure 9).
+PAPER_SECTION5 = {105.8: "no vibration", 194.0: "non-integer", 197.6: "integer", 247.0: "non-integer",
+                  252.3: "integer", 299.9: "non-integer", 308.7: "integer", 370.4: "no vibration"}
+#: Orders Section 5 states for its integer speeds.
+PAPER_STATED_ORDERS = {308.7: 18, 252.3: 22}
+NEAR = 0.05  # |n - m| below this is "near-integer", within this of 0.5 "near half-integer"
+
+
+def wear_call(ctx: Context, vehicle, stages_kmh_revs):
+    """A wear job: [(speed_kmh, revolutions), ...] with the run's wear settings."""
+    return (wear_job, (vehicle, [(kmh_to_ms(v), int(n)) for v, n in stages_kmh_revs], ctx.wear_settings))
+
+
+def outcome_table(label_column: str, items) -> pd.DataFrame:
+    """Long table of order amplitudes per run and stage: [(label, [StageOutcome, ...]), ...]."""
+    frames = []
+    for label, outcomes in items:
+        for i, o in enumerate(outcomes):
+            orders = np.arange(1, SPECTRUM_ORDERS + 1)
+            frames.append(pd.DataFrame({
+                label_column: label, "stage": i + 1, "speed_kmh": o.speed_kmh, "revolutions": o.revolutions,
+                "order_ratio_n": o.n, "stage_mean_radial_wear_um": o.mean_wear_um, "order": orders,
+                "start_amplitude_um": o.start_um[1:], "end_amplitude_um": o.end_um[1:],
+                "growth_um": o.end_um[1:] - o.start_um[1:],
+                "growth_index": (o.end_um[1:] - o.start_um[1:]) / o.mean_wear_um}))
+    return pd.concat(frames, ignore_index=True)
+
+
+def _accumulation_text(o: StageOutcome) -> str:
+    m = o.leading_order()
+    return f"leading grown order {m} (index {o.index(m):.2g})"
+
+
+def _uniform(o: StageOutcome) -> bool:
+    return o.max_index() < GROWTH_INDEX_THRESHOLD
+
+
+# --- Figure 4c ----------------------------------------------------------------------------------
+
+
+def wear_against_speed(ctx: Context) -> None:
+    vehicle, plan = ctx.vehicle, ctx.plan
+    sec = ctx.section("Figure 4c: wear at beta = 1.2, 1.4 (in the band) and 2.2 (above it)")
+    calls = [wear_call(ctx, vehicle, [(speed_from_beta(b) * 3.6, plan.revolutions)]) for b in plan.wear_betas]
+    results = ctx.runner.run(calls)
+    outcomes = [stage_outcomes(r)[0] for r in results]
+    csv = ctx.csv("fig4c_wear.csv", outcome_table("beta", [(b, [o]) for b, o in zip(plan.wear_betas, outcomes)]))
+    labels = [f"beta {b:g} ({o.speed_kmh:.0f} km/h), n = {o.n:.2f}" for b, o in zip(plan.wear_betas, outcomes)]
+    plot_order_spectra(outcomes, labels, ctx.png("fig4c_wear.png"), f"Fig. 4c: order spectra after {plan.revolutions} "
+                       "revolutions", columns=3)
+    sec.text(_wear_method_text(ctx))
+    sec.figure("fig4c_wear.png", "Fig. 4c: order spectrum of the wheel profile after the wear run", [csv])
+    content = {b: o.max_index() for b, o in zip(plan.wear_betas, outcomes)}
+    stable = [b for b in plan.wear_betas if not ctx.band.contains_ms(speed_from_beta(b))]
+    unstable = [b for b in plan.wear_betas if b not in stable]
+    reference = max(content[b] for b in stable)
+    ok = all(content[b] >= 10 * reference for b in unstable)
+    text = ", ".join(f"beta {b:g}: {content[b]:.2g}" for b in plan.wear_betas)
+    ns = ", ".join(f"{o.n:.2f}" for b, o in zip(plan.wear_betas, outcomes) if b in unstable)
+    ctx.claim("Fig. 4c", "Uniform wear at beta = 2.2 (no vibration); obvious harmonic wear at beta = 1.2 and 1.4",
+              "uniform / harmonic", f"largest growth index of a polygon order: {text}",
+              min(content[b] for b in unstable) / reference, verdict(ok),
+              f"agrees when the in-band harmonic content is >= 10 x that at beta 2.2; value: the smaller ratio. In the "
+              f"model n = {ns} there, not near integers, so this harmonic wear does not accumulate (index < "
+              f"{GROWTH_INDEX_THRESHOLD:g})")
+
+
+def _wear_method_text(ctx: Context) -> str:
+    s = ctx.wear_settings
+    return (f"Wear runs: `run_wear` with profile feedback, the '{s.formulation}' wear-work form, the wear coefficient "
+            f"calibrated to {s.wear_rate_mm_per_10k_km:g} mm of radius per 10,000 km and an acceleration factor of "
+            f"{s.acceleration:g} (one simulated revolution wears like {s.acceleration:g}), {ctx.plan.revolutions} "
+            f"revolutions per stage, orders above {s.filter_max_order} filtered out. The **growth index** of an order is "
+            f"its amplitude gain over a stage divided by the stage's mean radial wear; an order counts as grown "
+            f"(accumulated at the same place on the tread) when the index is >= {GROWTH_INDEX_THRESHOLD:g}. Coherent "
+            "accumulation keeps the index near the wear's modulation depth (about 1e-2) whatever the number of "
+            "revolutions; incoherent wear stays below depth / (2 N |sin(pi delta)|), a few 1e-4 at |delta| >= 0.1. "
+            "Polygon orders are 4-100: order 1 is the eccentricity ew, order 3 the given initial polygon.")
+
+
+# --- Section 5: frequencies, the paper's arithmetic ---------------------------------------------
+
+
+def paper_implied_frequencies(diameter_m: float) -> pd.DataFrame:
+    """The fixed frequency each of Section 5's numbers implies, f = m v / (pi D) (eq. 20)."""
+    rows = []
+    v300 = kmh_to_ms(300.0)
+    for m, d_mm in ((20, 915.1), (19, 869.4)):
+        rows.append({"source": f"D = {d_mm} mm is order {m} at 300 km/h", "speed_kmh": 300.0, "diameter_mm": d_mm,
+                     "order": m, "implied_f_hz": m * v300 / (math.pi * d_mm / 1e3)})
+    stated = [m * kmh_to_ms(v) / (math.pi * diameter_m) for v, m in PAPER_STATED_ORDERS.items()]
+    f_mean = float(np.mean(stated))
+    for v, label in PAPER_SECTION5.items():
+        if label != "integer":
+            continue
+        m = PAPER_STATED_ORDERS.get(v) or int(round(f_mean * math.pi * diameter_m / kmh_to_ms(v)))
+        how = "order stated" if v in PAPER_STATED_ORDERS else f"order not stated; nearest integer at {f_mean:.1f} Hz"
+        rows.append({"source": f"{v} km/h is an integer speed ({how})", "speed_kmh": v, "diameter_mm": diameter_m * 1e3,
+                     "order": m, "implied_f_hz": m * kmh_to_ms(v) / (math.pi * diameter_m)})
+    return pd.DataFrame(rows)
+
+
+def _status(n: float, vibrating: bool) -> str:
+    if not vibrating:
+        return "no vibration"
+    delta = n - round(n)
+    if abs(delta) <= NEAR:
+        return "near-integer"
+    if abs(abs(delta) - 0.5) <= NEAR:
+        return "near half-integer"
+    return "between"
+
+
+def _locate_orders(ctx: Context, guess_f2: float) -> dict[float, tuple[float, float]]:
+    """Speed [m/s] and simulated f2 [Hz] at which n = order, iterating v = f2 pi D cos psi / n."""
+    vehicle, plan = ctx.vehicle, ctx.plan
+    orders = plan.orders_to_locate()
+    f2 = {m: guess_f2 for m in orders}
+    speeds = {}
+    for _ in range(plan.frequency_iterations):
+        speeds = {m: f2[m] * math.pi * vehicle.diameter
+                  * math.cos(vehicle.psi) / m for m in orders}
+        cycles = ctx.runner.map(limit_cycle_job, [(vehicle, speeds[m], {"duration_s": 3.0, "window_s": 1.0})
+                                                  for m in orders])
+        f2 = {m: c.frequency_hz for m, c in zip(orders, cycles)}
+    final = {m: f2[m] * math.pi * vehicle.diameter * math.cos(vehicle.psi) / m for m in orders}
+    return {m: (final[m], f2[m]) for m in orders}
+
+
+def section5(ctx: Context) -> None:
+    vehicle, plan, band = ctx.vehicle, ctx.plan, ctx.band
+    # 1. the model's f2 at every speed of Section 5 and at 300 km/h (simulated limit cycles)
+    speeds = list(plan.section5_speeds_kmh) + [plan.life_speed_kmh]
+    cycles = ctx.runner.map(limit_cycle_job, [(vehicle, kmh_to_ms(v), {"duration_s": 3.0, "window_s": 1.0})
+                                              for v in speeds])
+    f2_at = {}
+    for v, c in zip(speeds, cycles):
+        f2_at[v] = c.frequency_hz if c.self_excited else float(stability_at(vehicle, kmh_to_ms(v)).frequency_hz)
+    vibrating = {v: c.self_excited for v, c in zip(speeds, cycles)}
+    located = _locate_orders(ctx, band.frequency_at_peak_hz)
+    # 2. wear at the paper's speeds, at the model's own speeds, and the two-stage runs
+    N = plan.revolutions
+    calls = [wear_call(ctx, vehicle, [(v, N)]) for v in plan.section5_speeds_kmh]
+    calls += [wear_call(ctx, vehicle, [(located[m][0] * 3.6, N)]) for m in plan.model_orders]
+    paper_paths = [(plan.stage_first_kmh, v2) for v2 in plan.stage_second_kmh]
+    model_paths = [(located[plan.stage_first_order][0] * 3.6, located[m][0] * 3.6) for m in plan.stage_second_orders]
+    calls += [wear_call(ctx, vehicle, [(v1, N), (v2, N)]) for v1, v2 in paper_paths + model_paths]
+    results = ctx.runner.run(calls)
+    k, j = len(plan.section5_speeds_kmh), len(plan.model_orders)
+    paper_runs, model_runs, stage_runs = results[:k], results[k:k + j], results[k + j:]
+
+    _arithmetic(ctx, f2_at)
+    _figure9(ctx, f2_at, vibrating, located, paper_runs, model_runs)
+    _figure10(ctx, located, paper_paths, model_paths, stage_runs)
+
+
+def _arithmetic(ctx: Context, f2_at: dict) -> None:
+    vehicle, plan = ctx.vehicle, ctx.plan
+    sec = ctx.section("Section 5: the fixed frequency implied by the paper's own numbers")
+    implied = paper_implied_frequencies(vehicle.diameter)
+    csv = ctx.csv("section5_implied_frequency.csv", implied)
+    f300 = f2_at[plan.life_speed_kmh]
+    v300 = kmh_to_ms(plan.life_speed_kmh)
+    lines = ["Eq. 20: f1 = v / (pi D), n = f2 / f1 = f2 pi D / v, so an integer n = m at speed v and diameter D "
+             "implies f2 = m v / (pi D). (The model's f1 = v / (pi D cos psi); cos psi = "
+             f"{math.cos(vehicle.psi):.8f} changes nothing at this precision.)", ""]
+    for row in implied.itertuples():
+        lines.append(f"{row.source}: f = {row.order} x {kmh_to_ms(row.speed_kmh):.4f} m/s / (pi x "
+                     f"{row.diameter_mm / 1e3:.4f} m) = {row.implied_f_hz:.1f} Hz")
+    lines += ["", f"The model's f2 at {plan.life_speed_kmh:g} km/h (simulated limit cycle) is {f300:.3f} Hz, so the "
+              "centres of orders 20 and 19 at 300 km/h are D_m = m v / (pi f2 cos psi):"]
+    centres = {}
+    for m, d_paper in zip(plan.life_orders, plan.life_paper_diameters_mm):
+        centres[m] = diameter_for_order(vehicle, v300, m, f300) * 1e3
+        lines.append(f"  D_{m} = {m} x {v300:.4f} / (pi x {f300:.3f} x {math.cos(vehicle.psi):.6f}) = {centres[m]:.1f} mm "
+                     f"(paper: {d_paper} mm)")
+    sec.pre("\n".join(lines))
+    sec.table(implied, f"The paper's numbers and the fixed frequency they imply (data: {csv})")
+    diam = implied.iloc[:2]
+    ctx.claim("Section 5", "At 300 km/h the risky diameters are 915.1 mm (n = 20) and 869.4 mm (n = 19)",
+              "915.1 / 869.4 mm", " / ".join(f"{centres[m]:.1f}" for m in plan.life_orders) + " mm", centres[plan.life_orders[0]],
+              verdict(all(abs(centres[m] - d) <= 0.5 for m, d in zip(plan.life_orders, plan.life_paper_diameters_mm))),
+              f"the paper's diameters imply f = {diam['implied_f_hz'].min():.1f} - {diam['implied_f_hz'].max():.1f} Hz, "
+              f"not the 586.2 Hz it states; the model's f2 = {f300:.2f} Hz puts the centres "
+              f"{centres[plan.life_orders[0]] - plan.life_paper_diameters_mm[0]:+.1f} mm from the paper's")
+    speeds = implied.iloc[2:]
+    ctx.claim("Section 5", "The integer-division speeds 197.6, 252.3, 308.7 km/h follow from f2 = 586.2 Hz (D = 920 mm)",
+              "586.2 Hz", f"these speeds imply f = {speeds['implied_f_hz'].min():.1f} - {speeds['implied_f_hz'].max():.1f} Hz",
+              float(speeds["implied_f_hz"].mean()),
+              verdict(bool(np.all(np.abs(speeds["implied_f_hz"] - 586.2) <= 1.0))),
+              "the paper's speeds were computed for a different fixed frequency; at the model's f2 they are not "
+              "integer speeds (table of Figure 9)")
+
+
+def _figure9(ctx: Context, f2_at, vibrating, located, paper_runs, model_runs) -> None:
+    vehicle, plan = ctx.vehicle, ctx.plan
+    sec = ctx.section("Figure 9: wear at constant speed, at the paper's speeds and at the model's own")
+    sec.text(_wear_method_text(ctx))
+    implied = paper_implied_frequencies(vehicle.diameter)
+    f_paper = float(implied.iloc[2:]["implied_f_hz"].mean())
+    rows, paper_outcomes = [], []
+    for v, result in zip(plan.section5_speeds_kmh, paper_runs):
+        o = stage_outcomes(result, f2_at[v])[0]
+        paper_outcomes.append(o)
+        n = o.n
+        m = int(round(n))
+        rows.append({"speed_kmh": v, "beta": beta_from_speed(kmh_to_ms(v)), "paper_says": PAPER_SECTION5[v],
+                     "n_at_paper_implied_f": f_paper * math.pi * vehicle.diameter / kmh_to_ms(v),
+                     "model_f2_hz": f2_at[v], "model_n": n, "model_delta": n - m,
+                     "model_status": _status(n, vibrating[v]),
+                     "growth_index_order_round_n": o.index(m), "leading_grown_order": o.leading_order(),
+                     "leading_growth_index": o.max_index(), "accumulates": o.max_index() >= GROWTH_INDEX_THRESHOLD})
+    paper_table = pd.DataFrame(rows)
+    paper_csv = ctx.csv("fig9_paper_speeds.csv", paper_table)
+    sec.table(paper_table.round(4), f"The paper's Section 5 speeds in the model (n with the model's simulated f2; "
+              f"n_at_paper_implied_f with f = {f_paper:.1f} Hz, the mean the paper's integer speeds imply). Data: {paper_csv}")
+    labels = [f"{o.speed_kmh:.1f} km/h, n = {o.n:.2f}" for o in paper_outcomes]
+    plot_order_spectra(paper_outcomes, labels, ctx.png("fig9_paper_speeds.png"),
+                       f"Fig. 9 at the paper's speeds ({plan.revolutions} revolutions)")
+    long_paper = ctx.csv("fig9_paper_speeds_orders.csv", outcome_table("speed_label_kmh", [
+        (v, [o]) for v, o in zip(plan.section5_speeds_kmh, paper_outcomes)]))
+    sec.figure("fig9_paper_speeds.png", "Fig. 9 at the paper's speeds: order spectra after the run", [long_paper])
+    for row, o in zip(rows, paper_outcomes):
+        _section5_speed_claim(ctx, row, o)
+
+    # the model's own integer and half-integer speeds for the paper's orders
+    rows, model_outcomes = [], []
+    for m, result in zip(plan.model_orders, model_runs):
+        speed, f2 = located[m]
+        o = stage_outcomes(result, f2)[0]
+        model_outcomes.append(o)
+        rows.append({"order_n": m, "speed_kmh": speed * 3.6, "model_f2_hz": f2, "model_n": o.n,
+                     "growth_index_floor_n": o.index(int(math.floor(m))), "growth_index_ceil_n": o.index(int(math.ceil(m))),
+                     "growth_index_order_2n": o.index(int(round(2 * m))) if 2 * m <= SPECTRUM_ORDERS else math.nan,
+                     "leading_grown_order": o.leading_order(), "leading_growth_index": o.max_index(),
+                     "leading_amplitude_um": o.end_um[o.leading_order()]})
+    model_table = pd.DataFrame(rows)
+    model_csv = ctx.csv("fig9_model_speeds.csv", model_table)
+    sec.text("The same orders at the model's own speeds: v = f2 pi D cos psi / n, with f2 from the simulated limit "
+             f"cycle at that speed ({plan.frequency_iterations} iterations), so that n is integer or half-integer in the "
+             "model. These runs test the paper's integer-division claim itself.")
+    sec.table(model_table.round(5), f"Wear at the model's integer and half-integer speeds. Data: {model_csv}")
+    labels = [f"n = {m:g}: {o.speed_kmh:.2f} km/h" for m, o in zip(plan.model_orders, model_outcomes)]
+    plot_order_spectra(model_outcomes, labels, ctx.png("fig9_model_speeds.png"),
+                       f"Fig. 9 at the model's integer and half-integer speeds ({plan.revolutions} revolutions)", columns=3)
+    long_model = ctx.csv("fig9_model_speeds_orders.csv", outcome_table("order_n", [
+        (m, [o]) for m, o in zip(plan.model_orders, model_outcomes)]))
+    sec.figure("fig9_model_speeds.png", "Fig. 9 at the model's own speeds: order spectra after the run", [long_model])
+    _integer_division_claims(ctx, list(zip(plan.model_orders, model_outcomes)))
+
+
+def _section5_speed_claim(ctx: Context, row: dict, o: StageOutcome) -> None:
+    v, says = row["speed_kmh"], row["paper_says"]
+    accumulates = row["accumulates"]
+    if says == "integer":
+        claim = f"At {v} km/h wear accumulates at the same place and forms a polygon (integer division)"
+        ok = accumulates
+    elif says == "non-integer":
+        claim = f"At {v} km/h there is self-excited vibration but no accumulation (superposition of harmonics)"
+        ok = row["model_status"] != "no vibration" and not accumulates
+    else:
+        claim = f"At {v} km/h there is no self-excited vibration and the wear is uniform"
+        ok = row["model_status"] == "no vibration" and not accumulates
+    model = (f"n = {row['model_n']:.3f} ({row['model_status']}); {_accumulation_text(o)}: "
+             + ("accumulates" if accumulates else "no accumulation"))
+    note = {"integer": "the paper's integer speeds are integer at ~533 Hz, not at the model's f2",
+            "non-integer": "at ~533 Hz this speed is near a half-integer; at the model's f2 it is "
+                           f"{row['model_status']}",
+            "no vibration": ""}[says]
+    if says == "no vibration" and row["model_status"] != "no vibration":
+        note = (f"beta = {row['beta']:.3f} lies inside the paper's own band 0.6 < beta < 2.1, so the paper contradicts "
+                "itself here; the model vibrates")
+    ctx.claim("Fig. 9", claim, says, model, row["model_n"], verdict(ok), note)
+
+
+def _integer_division_claims(ctx: Context, runs) -> None:
+    integer = [(m, o) for m, o in runs if float(m).is_integer()]
+    half = [(m, o) for m, o in runs if not float(m).is_integer()]
+    ok = all(o.grew(int(m)) for m, o in integer)
+    ctx.claim("Fig. 9", "At integer n = f2/f1 wear accumulates into a polygon of order n (model's own speeds)",
+              "accumulates", "; ".join(f"n = {m:g}: order {int(m)} index {o.index(int(m)):.2g}" for m, o in integer),
+              min(o.index(int(m)) for m, o in integer), verdict(ok), f"grown: index >= {GROWTH_INDEX_THRESHOLD:g}")
+    near = [max(o.index(int(math.floor(m))), o.index(int(math.ceil(m)))) for m, o in half]
+    ctx.claim("Fig. 9", "At non-integer n the orders next to n do not accumulate (model's half-integer speeds)",
+              "no accumulation", "; ".join(f"n = {m:g}: orders {int(math.floor(m))}/{int(math.ceil(m))} index <= {x:.2g}"
+                                          for (m, o), x in zip(half, near)),
+              max(near), verdict(max(near) < GROWTH_INDEX_THRESHOLD),
+              "vs. the integer speeds above: the integer-division rule holds for the orders next to n")
+    grown = [(m, o, o.leading_order()) for m, o in half]
+    any_grown = [o.max_index() for m, o in half]
+    ctx.claim("Fig. 9", "At non-integer n the wheel shows only a superposition of harmonics, no polygon (any order "
+              "4-100, model's half-integer speeds)", "no polygon",
+              "; ".join(f"n = {m:g}: order {lead} grows (index {o.index(lead):.2g}, {o.end_um[lead]:.2f} um)"
+                        for m, o, lead in grown), max(any_grown), verdict(max(any_grown) < GROWTH_INDEX_THRESHOLD),
+              "the wear work |Fy vry| is quadratic in the vibration, so it has a 2 f2 component; at half-integer n, "
+              "2n is an integer and order 2n accumulates as coherently as order n does at integer n (grid, time step "
+              "and acceleration checked). A polygon of order 2n (30-60) forms at speeds the paper calls safe")
+    leads = [(m, o.leading_order()) for m, o in integer]
+    ctx.claim("Fig. 9", "The polygon order is the ratio of the fixed frequency to the rotation frequency",
+              "order n", "; ".join(f"n = {m:g}: leading order {lead} ({o.end_um[lead]:.2f} um; order {int(m)}: "
+                                   f"{o.end_um[int(m)]:.2f} um)" for (m, o), (_, lead) in zip(integer, leads)),
+              float(leads[0][1]), verdict(all(lead == int(m) for m, lead in leads)),
+              "orders n and 2n (and n +- 3, side bands of the initial 3rd-order polygon) all grow at integer n; "
+              "which leads depends on n and on the revolutions run")
+
+
+# --- Figure 10 ----------------------------------------------------------------------------------
+
+
+def _figure10(ctx: Context, located, paper_paths, model_paths, stage_runs) -> None:
+    plan = ctx.plan
+    sec = ctx.section("Figure 10: two-stage speed change")
+    sec.text(f"Each path runs {plan.revolutions} revolutions at the first speed, then {plan.revolutions} at the second, "
+             "continuing from the worn profile and the state of the first stage. At the paper's speeds, and at the "
+             f"model's own speeds for n = {plan.stage_first_order:g} -> {' and '.join(f'{m:g}' for m in plan.stage_second_orders)}.")
+    items, plots, rows = [], [], []
+    first = int(plan.stage_first_order)
+    paper_labels = [f"paper: {v1} -> {v2} km/h" for v1, v2 in paper_paths]
+    model_labels = [f"model: n = {plan.stage_first_order:g} -> {m:g} ({v1:.2f} -> {v2:.2f} km/h)"
+                    for (v1, v2), m in zip(model_paths, plan.stage_second_orders)]
+    for label, result in zip(paper_labels + model_labels, stage_runs):
+        outcomes = stage_outcomes(result)
+        items.append((label, outcomes))
+        follow = sorted({first, 22, outcomes[0].leading_order(), outcomes[1].leading_order()})
+        plots.append((label, result, outcomes, [m for m in follow if m <= 40]))
+        s1, s2 = outcomes
+        rows.append({"path": label, "stage1_kmh": s1.speed_kmh, "stage1_n": s1.n, "stage2_kmh": s2.speed_kmh,
+                     "stage2_n": s2.n, f"order{first}_after_stage1_um": s1.end_um[first],
+                     f"order{first}_index_stage1": s1.index(first), f"order{first}_after_stage2_um": s2.end_um[first],
+                     "order22_after_stage2_um": s2.end_um[22], "order22_index_stage2": s2.index(22),
+                     "stage1_leading_order": s1.leading_order(), "stage2_leading_new_order": s2.leading_order([first]),
+                     "stage2_leading_new_index": s2.max_index([first])})
+    table = pd.DataFrame(rows)
+    csv = ctx.csv("fig10_two_stage.csv", table)
+    orders_csv = ctx.csv("fig10_two_stage_orders.csv", outcome_table("path", items))
+    sec.table(table.round(5), f"Two-stage runs. Data: {csv}")
+    plot_two_stage(plots[:len(paper_paths)], ctx.png("fig10_paper_speeds.png"), "Fig. 10 at the paper's speeds")
+    plot_two_stage(plots[len(paper_paths):], ctx.png("fig10_model_speeds.png"),
+                   "Fig. 10 at the model's own speeds (n integer / half-integer)")
+    sec.figure("fig10_paper_speeds.png", "Fig. 10 at the paper's speeds: spectra after each stage, and the history of "
+               "the orders followed", [orders_csv])
+    sec.figure("fig10_model_speeds.png", "Fig. 10 at the model's own speeds", [orders_csv])
+    paper = [o for label, o in items[:len(paper_paths)]]
+    model = [o for label, o in items[len(paper_paths):]]
+    _stage_claims(ctx, "paper's speeds", paper, plan.stage_second_kmh, first)
+    _stage_claims(ctx, "model's speeds", model, plan.stage_second_orders, first)
+
+
+def _stage_claims(ctx: Context, where: str, paths, seconds, first: int) -> None:
+    """Claims of Figure 10 for one set of paths: [non-integer second stage, integer second stage]."""
+    (fade1, fade2), (grow1, grow2) = paths
+    formed = fade1.grew(first)
+    ctx.claim("Fig. 10a", f"An {first}th-order polygon forms in stage 1 at {fade1.speed_kmh:.1f} km/h ({where})",
+              f"order {first} forms", f"n = {fade1.n:.3f}; order {first} index {fade1.index(first):.2g}, "
+              f"{fade1.end_um[first]:.3g} um; leading grown order {fade1.leading_order()}", fade1.index(first),
+              verdict(formed), "" if formed else f"n is not near {first} in the model at this speed")
+    ratio = fade2.end_um[first] / fade2.start_um[first]
+    ctx.claim("Fig. 10b", f"At the non-integer second speed ({fade2.speed_kmh:.1f} km/h, n = {fade2.n:.2f}) the "
+              f"{first}th order fades ({where})", "fades", f"order {first}: {fade2.start_um[first]:.3g} -> "
+              f"{fade2.end_um[first]:.3g} um (x {ratio:.3f})", ratio, verdict(formed and ratio < 1.0),
+              ("the contact wears an off-resonance polygon away slowly (about -2 e-folds per mm of radial wear); "
+               f"x {ratio:.2f} over {fade2.mean_wear_um:.0f} um of wear") if formed else
+              f"there was no {first}th-order polygon to fade")
+    new = fade2.leading_order([first])
+    ctx.claim("Fig. 10b", f"At the non-integer second speed no new obvious order develops ({where})", "none",
+              f"leading new order {new} (index {fade2.index(new):.2g}, {fade2.end_um[new]:.3g} um)", fade2.index(new),
+              verdict(fade2.index(new) < GROWTH_INDEX_THRESHOLD),
+              f"order 2n = {2 * fade2.n:.1f} grows where 2n is near an integer" if abs(2 * fade2.n - round(2 * fade2.n)) < 0.1
+              else "")
+    ctx.claim("Fig. 10c", f"At the integer second speed ({grow2.speed_kmh:.1f} km/h, n = {grow2.n:.2f}) the {first}th "
+              f"order evolves into a 22nd ({where})", "order 22 grows",
+              f"order 22 index {grow2.index(22):.2g}: {grow2.start_um[22]:.3g} -> {grow2.end_um[22]:.3g} um; order "
+              f"{first}: {grow2.start_um[first]:.3g} -> {grow2.end_um[first]:.3g} um", grow2.index(22),
+              verdict(grow2.grew(22)),
+              "" if grow2.grew(22) else f"n = {grow2.n:.2f} is not 22 in the model at this speed")
