@@ -7,19 +7,18 @@ reference path integrates the same right-hand side with ``scipy.integrate.solve_
 from __future__ import annotations
 
 import math
-import os
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from typing import Callable, Sequence
 
 import numpy as np
 
 from .._jit import njit
+from .._parallel import default_workers, parallel_map  # noqa: F401  (default_workers re-exported)
 from ..errors import InputError, ModelError
 from ..model.equations import contact_state, rhs
 from ..model.kernel import integrate, integrate_high_order
 from ..model.profile import DEFAULT_PROFILE_POINTS, polygon_profile
-from ..model.state import N_STATES, RunConditions, pack_parameters, wheel_angular_speed
+from ..model.state import RunConditions, pack_parameters, wheel_angular_speed
 from ..parameters import VehicleParameters
 from ..units import beta_from_speed, ms_to_kmh
 from .stability import steady_sliding_equilibrium
@@ -316,17 +315,6 @@ def _limit_cycle_job(args):
                        max_duration_s=max_duration_s)
 
 
-def ignore_interrupts_in_worker() -> None:
-    """Pool initializer: Ctrl-C is handled once, by the main process, not echoed by every worker."""
-    import signal
-
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-
-def default_workers() -> int:
-    return max(1, os.cpu_count() or 1)
-
-
 def bifurcation_sweep(vehicle: VehicleParameters, speeds_ms: Sequence[float], *, duration_s: float = 2.0,
                       window_s: float = 0.5, dt: float = DEFAULT_TIME_STEP_S, workers: int | None = None,
                       progress: Callable[[int, int], None] | None = None, settle: bool = True,
@@ -337,26 +325,13 @@ def bifurcation_sweep(vehicle: VehicleParameters, speeds_ms: Sequence[float], *,
     band edges (see :func:`limit_cycle`). Results come back in the order of ``speeds_ms`` whatever
     the worker count.
     """
-    jobs = [(vehicle, float(v), duration_s, window_s, dt, settle, max_duration_s) for v in speeds_ms]
     for v in speeds_ms:
         _check_speed(v)
-    workers = default_workers() if workers is None else workers
-    results: list[LimitCycle] = []
-    if workers <= 1 or len(jobs) <= 1:
-        for i, job in enumerate(jobs):
-            results.append(_limit_cycle_job(job))
-            if progress:
-                progress(i + 1, len(jobs))
-        return results
-    with ProcessPoolExecutor(max_workers=workers, initializer=ignore_interrupts_in_worker) as pool:
-        for i, res in enumerate(pool.map(_limit_cycle_job, jobs, chunksize=1)):
-            results.append(res)
-            if progress:
-                progress(i + 1, len(jobs))
-    return results
+    jobs = [(vehicle, float(v), duration_s, window_s, dt, settle, max_duration_s) for v in speeds_ms]
+    return parallel_map(_limit_cycle_job, jobs, workers=workers, progress=progress)
 
 
-def bifurcation_table(cycles: Sequence[LimitCycle]) -> "pd.DataFrame":
+def bifurcation_table(cycles: Sequence[LimitCycle]):
     """One row per speed: amplitude [um], dominant frequency [Hz] and the f1, 3 f1, f2 lines."""
     import pandas as pd
 

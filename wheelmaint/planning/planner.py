@@ -12,8 +12,9 @@ Decision logic (also in the README, "How the plan decides"):
 3. **Speed level.** Among the allowed levels the plan prefers, in this order: a level that is
    not high risk at today's diameter; the level whose next high-risk window is reached latest
    (all beyond ``planning.horizon_km`` count as equal); the fewest e-folds a polygon would gain
-   over that horizon (the diameter shrinking by natural wear meanwhile). The current level is kept unless another
-   spares at least 0.5 e-folds (an operator should not switch levels for nothing). Where every level is high risk at today's diameter, the plan says so and
+   over that horizon (the diameter shrinking by natural wear meanwhile). The current level is
+   kept unless another spares at least 0.5 e-folds (an operator should not switch levels for
+   nothing). Where every level is high risk at today's diameter, the plan says so and
    recommends reprofiling across the window instead of a speed change.
 4. **Reprofiling.** When the recommended level's next high-risk window lies within the horizon
    (or the wheel is inside it), the plan turns the wheel past the window with the least diameter

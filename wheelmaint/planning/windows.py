@@ -29,7 +29,7 @@ from typing import Callable, Sequence
 import numpy as np
 import pandas as pd
 
-from ..analysis.stability import HopfBand, hopf_band, stability_at
+from ..analysis.stability import stability_at
 from ..errors import InputError
 from ..parameters import VehicleParameters
 from ..wear.growth import GrowthPoint, GrowthSettings, diameter_for_order, measure_growth_many, order_ratio

@@ -18,11 +18,11 @@ from ..analysis.timedomain import (LimitCycle, initial_state, limit_cycle, settl
                                    spectrum)
 from ..model.state import wheel_angular_speed
 from ..parameters import VehicleParameters
-from ..wear.evolution import Stage, WearResult, WearSettings, profile_spectrum, run_wear
-from .plan import GROWTH_INDEX_THRESHOLD, POLYGON_MIN_ORDER
+from ..wear.evolution import Stage, profile_spectrum, run_wear
+from .plan import COHERENCE_THRESHOLD, GROWTH_INDEX_THRESHOLD, POLYGON_MIN_ORDER
 
 __all__ = ["Runner", "limit_cycle_job", "spectrum_job", "trajectory_job", "decay_job", "wear_job",
-           "SpectrumRun", "Trajectory", "DecayRun", "StageOutcome", "stage_outcomes", "rotation_hz",
+           "SpectrumRun", "Trajectory", "DecayRun", "WearRecord", "StageOutcome", "stage_outcomes", "rotation_hz",
            "SPECTRUM_ORDERS"]
 
 #: Orders of the wheel profile analysed (the wear run filters out orders above 100).
@@ -221,20 +221,59 @@ def decay_job(args) -> DecayRun:
 # --- wear ---------------------------------------------------------------------------------------
 
 
-def wear_job(args) -> WearResult:
-    """(vehicle, [(speed_ms, revolutions), ...], WearSettings) -> :func:`~wheelmaint.wear.evolution.run_wear`."""
+@dataclass(frozen=True)
+class WearRecord:
+    """A wear run, revolution by revolution: the complex order spectrum (orders 0..100) after each
+    revolution, so that both the growth and the coherence of every order can be measured.
+
+    ``spectra[k, m]``: peak-amplitude Fourier coefficient of order m after k revolutions [m];
+    ``mean_wear_m[k]``: uniform radial wear after k revolutions [m]; ``stages``: the logical stages.
+    """
+
+    vehicle: VehicleParameters
+    stages: list[Stage]
+    spectra: np.ndarray
+    mean_wear_m: np.ndarray
+    calibration_factor: float
+    service_km: float
+
+    @property
+    def revolutions(self) -> int:
+        return int(self.spectra.shape[0] - 1)
+
+    @property
+    def amplitudes_m(self) -> np.ndarray:
+        return np.abs(self.spectra)
+
+
+def wear_job(args) -> WearRecord:
+    """(vehicle, [(speed_ms, revolutions), ...], WearSettings) -> :class:`WearRecord`.
+
+    Runs :func:`~wheelmaint.wear.evolution.run_wear` with every revolution as a stage of its own
+    (the same simulation as one long stage: state and profile carry over), to read the profile
+    after every revolution.
+    """
     vehicle, stages, settings = args
-    return run_wear(vehicle, [Stage(v, n) for v, n in stages], settings=settings)
+    stages = [Stage(v, int(n)) for v, n in stages]
+    result = run_wear(vehicle, [Stage(s.speed_ms, 1) for s in stages for _ in range(s.revolutions)],
+                      settings=settings)
+    profiles = [result.initial_profile] + list(result.stage_profiles)
+    spectra = np.array([profile_spectrum(p, SPECTRUM_ORDERS) for p in profiles])
+    return WearRecord(vehicle, stages, spectra, result.mean_wear_m.copy(), result.calibration_factor,
+                      result.service_km)
 
 
 @dataclass(frozen=True)
 class StageOutcome:
     """What one stage of a wear run did to the profile, orders 0..100.
 
-    ``start_um``/``end_um`` are the order amplitudes at the start and end of the stage [um];
-    ``mean_wear_um`` the uniform radial wear the stage removed [um]; ``n`` the order ratio
-    f2 / f1 with the f2 given. The *growth index* of an order is its amplitude gain over the stage
-    divided by the stage's mean radial wear (see :data:`~wheelmaint.reproduce.plan.GROWTH_INDEX_THRESHOLD`).
+    ``start_um``/``end_um``: order amplitudes at the start and end of the stage [um];
+    ``coherence``: per order, |sum of the per-revolution changes of its complex coefficient| / sum of
+    their magnitudes (1: all in phase, wear accumulated at the same place) [-];
+    ``mean_wear_um``: the uniform radial wear of the stage [um]; ``n``: f2 / f1 with the f2 given.
+    The *growth index* of an order is its amplitude gain over the stage / the stage's mean radial
+    wear. An order has *grown* when its coherence and growth index reach the thresholds of
+    :mod:`wheelmaint.reproduce.plan`.
     """
 
     speed_kmh: float
@@ -243,6 +282,7 @@ class StageOutcome:
     mean_wear_um: float
     start_um: np.ndarray
     end_um: np.ndarray
+    coherence: np.ndarray
     initial_order: int
 
     def growth_um(self, m: int) -> float:
@@ -255,47 +295,57 @@ class StageOutcome:
         return self.growth_um(m) / self.mean_wear_um
 
     def grew(self, m: int) -> bool:
-        return self.index(m) >= GROWTH_INDEX_THRESHOLD
+        """Wear accumulated coherently at order m into a polygon."""
+        if not 1 <= m <= SPECTRUM_ORDERS:
+            return False
+        return bool(self.coherence[m] >= COHERENCE_THRESHOLD and self.index(m) >= GROWTH_INDEX_THRESHOLD)
 
-    def polygon_orders(self) -> np.ndarray:
-        orders = np.arange(POLYGON_MIN_ORDER, SPECTRUM_ORDERS + 1)
-        return orders[orders != self.initial_order]
+    def polygon_orders(self, exclude: Sequence[int] = ()) -> list[int]:
+        skip = {self.initial_order, *exclude}
+        return [m for m in range(POLYGON_MIN_ORDER, SPECTRUM_ORDERS + 1) if m not in skip]
+
+    def grown_orders(self, exclude: Sequence[int] = ()) -> list[int]:
+        """Polygon orders (>= 4, not the initial polygon's) that grew, largest growth first."""
+        return sorted((m for m in self.polygon_orders(exclude) if self.grew(m)), key=self.growth_um, reverse=True)
+
+    def accumulates(self, exclude: Sequence[int] = ()) -> bool:
+        return bool(self.grown_orders(exclude))
+
+    def harmonic_index(self, exclude: Sequence[int] = ()) -> float:
+        """The largest growth index of any polygon order, coherent or not (harmonic wear content). [-]"""
+        return max(self.index(m) for m in self.polygon_orders(exclude))
 
     def leading_order(self, exclude: Sequence[int] = ()) -> int:
-        """The polygon order (>= 4, not the initial polygon's) that grew most."""
-        orders = [m for m in self.polygon_orders() if m not in set(exclude)]
-        return int(max(orders, key=self.growth_um))
+        """The grown polygon order with the largest growth, else the polygon order that grew most."""
+        grown = self.grown_orders(exclude)
+        return grown[0] if grown else int(max(self.polygon_orders(exclude), key=self.growth_um))
 
-    def max_index(self, exclude: Sequence[int] = ()) -> float:
-        return self.index(self.leading_order(exclude))
-
-    def dominant_order(self) -> int:
-        """The largest polygon order (>= 4, not the initial polygon's) at the end of the stage."""
-        orders = self.polygon_orders()
-        return int(orders[np.argmax(self.end_um[orders])])
+    def describe(self, m: int) -> str:
+        return (f"order {m}: {self.start_um[m]:.3g} -> {self.end_um[m]:.3g} um, index {self.index(m):.2g}, "
+                f"coherence {self.coherence[m]:.2f}")
 
 
-def stage_outcomes(result: WearResult, f2_hz: float | None = None) -> list[StageOutcome]:
+def _coherence(spectra: np.ndarray) -> np.ndarray:
+    steps = np.diff(spectra, axis=0)
+    total = np.abs(steps).sum(axis=0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(total > 0, np.abs(steps.sum(axis=0)) / total, 0.0)
+
+
+def stage_outcomes(record: WearRecord, f2_hz: float | None = None) -> list[StageOutcome]:
     """One :class:`StageOutcome` per stage. ``f2_hz`` defaults to the eigenvalue f2 at each stage's speed."""
     from ..wear.growth import order_ratio
 
-    vehicle = result.vehicle
-    profiles = [result.initial_profile] + list(result.stage_profiles)
-    ends = np.cumsum([s.revolutions for s in result.stages])
+    vehicle = record.vehicle
+    ends = np.cumsum([s.revolutions for s in record.stages])
     starts = np.concatenate(([0], ends[:-1]))
     outcomes = []
-    for i, stage in enumerate(result.stages):
+    for stage, k0, k1 in zip(record.stages, starts, ends):
         f2 = f2_hz if f2_hz is not None else float(stability_at(vehicle, stage.speed_ms).frequency_hz)
-        wear_um = float(result.mean_wear_m[ends[i]] - result.mean_wear_m[starts[i]]) * 1e6
         outcomes.append(StageOutcome(
             speed_kmh=stage.speed_kmh, revolutions=stage.revolutions,
-            n=order_ratio(vehicle, stage.speed_ms, vehicle.diameter, f2), mean_wear_um=wear_um,
-            start_um=np.abs(profile_spectrum(profiles[i], SPECTRUM_ORDERS)) * 1e6,
-            end_um=np.abs(profile_spectrum(profiles[i + 1], SPECTRUM_ORDERS)) * 1e6,
-            initial_order=int(vehicle.n0)))
+            n=order_ratio(vehicle, stage.speed_ms, vehicle.diameter, f2),
+            mean_wear_um=float(record.mean_wear_m[k1] - record.mean_wear_m[k0]) * 1e6,
+            start_um=np.abs(record.spectra[k0]) * 1e6, end_um=np.abs(record.spectra[k1]) * 1e6,
+            coherence=_coherence(record.spectra[k0:k1 + 1]), initial_order=int(vehicle.n0)))
     return outcomes
-
-
-def default_wear_settings() -> WearSettings:
-    """The package's default wear settings: energy form, 0.05 mm / 10,000 km, acceleration 1e4."""
-    return WearSettings()

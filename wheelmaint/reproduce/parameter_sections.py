@@ -123,7 +123,9 @@ def _write_parameter_figures(ctx: Context, sec, fig: str, key: str, table, wear_
                        f"{title}: wear at beta = {ctx.plan.parameter_beta} against {s.label}", columns=4)
     wear_csv = ctx.csv(f"{fig}_{key}_wear.csv", outcome_table(_xcol(key), [(v, [o]) for v, o in wear_items]))
     summary = pd.DataFrame([{_xcol(key): v, "order_ratio_n": o.n, "leading_grown_order": o.leading_order(),
-                             "leading_growth_um": o.growth_um(o.leading_order()), "leading_growth_index": o.max_index(),
+                             "leading_growth_um": o.growth_um(o.leading_order()),
+                             "leading_growth_index": o.index(o.leading_order()),
+                             "leading_coherence": o.coherence[o.leading_order()], "accumulates": o.accumulates(),
                              "initial_order_change_um": o.growth_um(o.initial_order)} for v, o in wear_items])
     summary_csv = ctx.csv(f"{fig}_{key}_wear_summary.csv", summary)
     sec.figure(f"{fig}_{key}_wear.png", f"{title}: order spectra after {ctx.plan.revolutions} revolutions against "

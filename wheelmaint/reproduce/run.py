@@ -31,6 +31,9 @@ __all__ = ["reproduce", "ReproduceResult", "TITLE"]
 
 TITLE = "Dong & Cao (2024), Lubricants 12, 313, reproduced with wheelmaint"
 
+#: Wear profile grid: twice the package default, which removes the deposit's grid ripple at orders 90-97.
+WEAR_PROFILE_POINTS = 1440
+
 #: The parts of the run, in order: (what, function).
 STEPS = (
     ("Figure 3a, 3b: linear stability", linear_stability),
@@ -84,7 +87,7 @@ def reproduce(out_dir: str | Path, quick: bool = False, workers: int | None = No
     total = plan.total_tasks(calibrated_values(params), critical_damping_kNs(params, plan.parameter_beta))
     timings: list[tuple[str, float]] = []
     with OutputDir(out_dir) as out, Runner(workers, total, progress) as runner:
-        ctx = Context(params, plan, runner, out, band, WearSettings())
+        ctx = Context(params, plan, runner, out, band, WearSettings(profile_points=WEAR_PROFILE_POINTS))
         for label, step in STEPS:
             t0 = time.perf_counter()
             step(ctx)

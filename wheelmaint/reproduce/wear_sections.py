@@ -16,7 +16,7 @@ from .claims import verdict
 from .context import Context
 from .figures import plot_order_spectra, plot_two_stage
 from .jobs import SPECTRUM_ORDERS, StageOutcome, limit_cycle_job, stage_outcomes, wear_job
-from .plan import GROWTH_INDEX_THRESHOLD
+from .plan import COHERENCE_THRESHOLD, GROWTH_INDEX_THRESHOLD
 
 __all__ = ["wear_against_speed", "section5", "outcome_table", "wear_call", "paper_implied_frequencies"]
 
@@ -44,17 +44,18 @@ def outcome_table(label_column: str, items) -> pd.DataFrame:
                 "order_ratio_n": o.n, "stage_mean_radial_wear_um": o.mean_wear_um, "order": orders,
                 "start_amplitude_um": o.start_um[1:], "end_amplitude_um": o.end_um[1:],
                 "growth_um": o.end_um[1:] - o.start_um[1:],
-                "growth_index": (o.end_um[1:] - o.start_um[1:]) / o.mean_wear_um}))
+                "growth_index": (o.end_um[1:] - o.start_um[1:]) / o.mean_wear_um,
+                "coherence": o.coherence[1:], "grown": [o.grew(int(m)) for m in orders]}))
     return pd.concat(frames, ignore_index=True)
 
 
-def _accumulation_text(o: StageOutcome) -> str:
-    m = o.leading_order()
-    return f"leading grown order {m} (index {o.index(m):.2g})"
-
-
-def _uniform(o: StageOutcome) -> bool:
-    return o.max_index() < GROWTH_INDEX_THRESHOLD
+def accumulation_text(o: StageOutcome, exclude=()) -> str:
+    """The orders that grew coherently in a stage, or the largest non-coherent growth."""
+    grown = o.grown_orders(exclude)
+    if grown:
+        return "grown: " + "; ".join(o.describe(m) for m in grown[:3]) + (f" (+{len(grown) - 3} more)" if len(grown) > 3 else "")
+    m = o.leading_order(exclude)
+    return f"no order grew coherently (largest growth {o.describe(m)})"
 
 
 # --- Figure 4c ----------------------------------------------------------------------------------
@@ -72,19 +73,20 @@ def wear_against_speed(ctx: Context) -> None:
                        "revolutions", columns=3)
     sec.text(_wear_method_text(ctx))
     sec.figure("fig4c_wear.png", "Fig. 4c: order spectrum of the wheel profile after the wear run", [csv])
-    content = {b: o.max_index() for b, o in zip(plan.wear_betas, outcomes)}
+    content = {b: o.harmonic_index() for b, o in zip(plan.wear_betas, outcomes)}
     stable = [b for b in plan.wear_betas if not ctx.band.contains_ms(speed_from_beta(b))]
     unstable = [b for b in plan.wear_betas if b not in stable]
     reference = max(content[b] for b in stable)
     ok = all(content[b] >= 10 * reference for b in unstable)
     text = ", ".join(f"beta {b:g}: {content[b]:.2g}" for b in plan.wear_betas)
     ns = ", ".join(f"{o.n:.2f}" for b, o in zip(plan.wear_betas, outcomes) if b in unstable)
+    grown = [b for b, o in zip(plan.wear_betas, outcomes) if o.accumulates()]
     ctx.claim("Fig. 4c", "Uniform wear at beta = 2.2 (no vibration); obvious harmonic wear at beta = 1.2 and 1.4",
               "uniform / harmonic", f"largest growth index of a polygon order: {text}",
               min(content[b] for b in unstable) / reference, verdict(ok),
-              f"agrees when the in-band harmonic content is >= 10 x that at beta 2.2; value: the smaller ratio. In the "
-              f"model n = {ns} there, not near integers, so this harmonic wear does not accumulate (index < "
-              f"{GROWTH_INDEX_THRESHOLD:g})")
+              "agrees when the in-band harmonic content is >= 10 x that at beta 2.2 (value: the smaller ratio). In the "
+              f"model n = {ns} there, not near integers: the harmonic wear is a superposition that "
+              + ("does not accumulate coherently" if not grown else f"accumulates at beta {grown}"))
 
 
 def _wear_method_text(ctx: Context) -> str:
@@ -92,12 +94,17 @@ def _wear_method_text(ctx: Context) -> str:
     return (f"Wear runs: `run_wear` with profile feedback, the '{s.formulation}' wear-work form, the wear coefficient "
             f"calibrated to {s.wear_rate_mm_per_10k_km:g} mm of radius per 10,000 km and an acceleration factor of "
             f"{s.acceleration:g} (one simulated revolution wears like {s.acceleration:g}), {ctx.plan.revolutions} "
-            f"revolutions per stage, orders above {s.filter_max_order} filtered out. The **growth index** of an order is "
-            f"its amplitude gain over a stage divided by the stage's mean radial wear; an order counts as grown "
-            f"(accumulated at the same place on the tread) when the index is >= {GROWTH_INDEX_THRESHOLD:g}. Coherent "
-            "accumulation keeps the index near the wear's modulation depth (about 1e-2) whatever the number of "
-            "revolutions; incoherent wear stays below depth / (2 N |sin(pi delta)|), a few 1e-4 at |delta| >= 0.1. "
-            "Polygon orders are 4-100: order 1 is the eccentricity ew, order 3 the given initial polygon.")
+            f"revolutions per stage, orders above {s.filter_max_order} filtered out, profile grid {s.profile_points} "
+            "points (the package default is 720: with 720 points and the 2e-5 s step the deposit's sampling leaves a "
+            "grid ripple at orders 90-97 at some speeds, up to 0.09 um after 150 revolutions, which 1440 points or a "
+            "1e-5 s step remove; orders up to 60 are unchanged). The profile is read after every revolution. An "
+            "order has **grown** (wear accumulated at the same place on the tread) when (1) its **coherence**, "
+            "|sum of the per-revolution changes of its complex Fourier coefficient| / sum of their magnitudes, is "
+            f">= {COHERENCE_THRESHOLD:g} (1: every revolution adds in phase; detuned wear gives |sin(pi N delta)| / "
+            "(N |sin(pi delta)|), < 0.02 for |delta| >= 0.1) and (2) its **growth index**, the amplitude gain over the "
+            f"stage / the stage's mean radial wear, is >= {GROWTH_INDEX_THRESHOLD:g} (the forced patterns of the "
+            "eccentricity and the initial polygon stay near 1e-5). Polygon orders are 4-100: order 1 is the "
+            "eccentricity, order 3 the given initial polygon.")
 
 
 # --- Section 5: frequencies, the paper's arithmetic ---------------------------------------------
@@ -230,8 +237,10 @@ def _figure9(ctx: Context, f2_at, vibrating, located, paper_runs, model_runs) ->
                      "n_at_paper_implied_f": f_paper * math.pi * vehicle.diameter / kmh_to_ms(v),
                      "model_f2_hz": f2_at[v], "model_n": n, "model_delta": n - m,
                      "model_status": _status(n, vibrating[v]),
-                     "growth_index_order_round_n": o.index(m), "leading_grown_order": o.leading_order(),
-                     "leading_growth_index": o.max_index(), "accumulates": o.max_index() >= GROWTH_INDEX_THRESHOLD})
+                     "growth_index_order_round_n": o.index(m), "coherence_order_round_n": o.coherence[m] if m <= 100 else 0.0,
+                     "leading_order": o.leading_order(), "leading_growth_index": o.index(o.leading_order()),
+                     "leading_coherence": o.coherence[o.leading_order()], "accumulates": o.accumulates(),
+                     "grown_orders": " ".join(str(g) for g in o.grown_orders())})
     paper_table = pd.DataFrame(rows)
     paper_csv = ctx.csv("fig9_paper_speeds.csv", paper_table)
     sec.table(paper_table.round(4), f"The paper's Section 5 speeds in the model (n with the model's simulated f2; "
@@ -253,9 +262,11 @@ def _figure9(ctx: Context, f2_at, vibrating, located, paper_runs, model_runs) ->
         model_outcomes.append(o)
         rows.append({"order_n": m, "speed_kmh": speed * 3.6, "model_f2_hz": f2, "model_n": o.n,
                      "growth_index_floor_n": o.index(int(math.floor(m))), "growth_index_ceil_n": o.index(int(math.ceil(m))),
+                     "coherence_floor_n": o.coherence[int(math.floor(m))], "coherence_ceil_n": o.coherence[int(math.ceil(m))],
                      "growth_index_order_2n": o.index(int(round(2 * m))) if 2 * m <= SPECTRUM_ORDERS else math.nan,
-                     "leading_grown_order": o.leading_order(), "leading_growth_index": o.max_index(),
-                     "leading_amplitude_um": o.end_um[o.leading_order()]})
+                     "coherence_order_2n": o.coherence[int(round(2 * m))] if 2 * m <= SPECTRUM_ORDERS else math.nan,
+                     "leading_order": o.leading_order(), "leading_amplitude_um": o.end_um[o.leading_order()],
+                     "grown_orders": " ".join(str(g) for g in o.grown_orders())})
     model_table = pd.DataFrame(rows)
     model_csv = ctx.csv("fig9_model_speeds.csv", model_table)
     sec.text("The same orders at the model's own speeds: v = f2 pi D cos psi / n, with f2 from the simulated limit "
@@ -283,8 +294,7 @@ def _section5_speed_claim(ctx: Context, row: dict, o: StageOutcome) -> None:
     else:
         claim = f"At {v} km/h there is no self-excited vibration and the wear is uniform"
         ok = row["model_status"] == "no vibration" and not accumulates
-    model = (f"n = {row['model_n']:.3f} ({row['model_status']}); {_accumulation_text(o)}: "
-             + ("accumulates" if accumulates else "no accumulation"))
+    model = f"n = {row['model_n']:.3f} ({row['model_status']}); {accumulation_text(o)}"
     note = {"integer": "the paper's integer speeds are integer at ~533 Hz, not at the model's f2",
             "non-integer": "at ~533 Hz this speed is near a half-integer; at the model's f2 it is "
                            f"{row['model_status']}",
@@ -300,29 +310,29 @@ def _integer_division_claims(ctx: Context, runs) -> None:
     half = [(m, o) for m, o in runs if not float(m).is_integer()]
     ok = all(o.grew(int(m)) for m, o in integer)
     ctx.claim("Fig. 9", "At integer n = f2/f1 wear accumulates into a polygon of order n (model's own speeds)",
-              "accumulates", "; ".join(f"n = {m:g}: order {int(m)} index {o.index(int(m)):.2g}" for m, o in integer),
-              min(o.index(int(m)) for m, o in integer), verdict(ok), f"grown: index >= {GROWTH_INDEX_THRESHOLD:g}")
-    near = [max(o.index(int(math.floor(m))), o.index(int(math.ceil(m)))) for m, o in half]
+              "accumulates", "; ".join(f"n = {m:g}: {o.describe(int(m))}" for m, o in integer),
+              min(o.index(int(m)) for m, o in integer), verdict(ok),
+              f"grown: coherence >= {COHERENCE_THRESHOLD:g} and growth index >= {GROWTH_INDEX_THRESHOLD:g}")
+    near = [(m, o, [int(math.floor(m)), int(math.ceil(m))]) for m, o in half]
+    none_near = not any(o.grew(k) for m, o, ks in near for k in ks)
     ctx.claim("Fig. 9", "At non-integer n the orders next to n do not accumulate (model's half-integer speeds)",
-              "no accumulation", "; ".join(f"n = {m:g}: orders {int(math.floor(m))}/{int(math.ceil(m))} index <= {x:.2g}"
-                                          for (m, o), x in zip(half, near)),
-              max(near), verdict(max(near) < GROWTH_INDEX_THRESHOLD),
-              "vs. the integer speeds above: the integer-division rule holds for the orders next to n")
-    grown = [(m, o, o.leading_order()) for m, o in half]
-    any_grown = [o.max_index() for m, o in half]
+              "no accumulation", "; ".join(f"n = {m:g}: " + ", ".join(o.describe(k) for k in ks) for m, o, ks in near),
+              max(o.index(k) for m, o, ks in near for k in ks), verdict(none_near),
+              "the integer-division rule holds for the orders next to n")
     ctx.claim("Fig. 9", "At non-integer n the wheel shows only a superposition of harmonics, no polygon (any order "
               "4-100, model's half-integer speeds)", "no polygon",
-              "; ".join(f"n = {m:g}: order {lead} grows (index {o.index(lead):.2g}, {o.end_um[lead]:.2f} um)"
-                        for m, o, lead in grown), max(any_grown), verdict(max(any_grown) < GROWTH_INDEX_THRESHOLD),
+              "; ".join(f"n = {m:g}: {accumulation_text(o)}" for m, o in half),
+              max(o.index(o.leading_order()) for m, o in half), verdict(not any(o.accumulates() for m, o in half)),
               "the wear work |Fy vry| is quadratic in the vibration, so it has a 2 f2 component; at half-integer n, "
-              "2n is an integer and order 2n accumulates as coherently as order n does at integer n (grid, time step "
-              "and acceleration checked). A polygon of order 2n (30-60) forms at speeds the paper calls safe")
-    leads = [(m, o.leading_order()) for m, o in integer]
+              "2n is an integer and order 2n accumulates as coherently as order n does at integer n (checked against "
+              "grid, time step and acceleration). A polygon of order 2n (37-57 here) forms at speeds the paper calls "
+              "safe")
+    leads = [(m, o, o.leading_order()) for m, o in integer]
     ctx.claim("Fig. 9", "The polygon order is the ratio of the fixed frequency to the rotation frequency",
               "order n", "; ".join(f"n = {m:g}: leading order {lead} ({o.end_um[lead]:.2f} um; order {int(m)}: "
-                                   f"{o.end_um[int(m)]:.2f} um)" for (m, o), (_, lead) in zip(integer, leads)),
-              float(leads[0][1]), verdict(all(lead == int(m) for m, lead in leads)),
-              "orders n and 2n (and n +- 3, side bands of the initial 3rd-order polygon) all grow at integer n; "
+                                   f"{o.end_um[int(m)]:.2f} um)" for m, o, lead in leads),
+              float(leads[0][2]), verdict(all(lead == int(m) for m, o, lead in leads)),
+              "orders n and 2n (and n +- 3, side bands of the initial 3rd-order polygon) grow together at integer n; "
               "which leads depends on n and on the revolutions run")
 
 
@@ -350,8 +360,8 @@ def _figure10(ctx: Context, located, paper_paths, model_paths, stage_runs) -> No
                      "stage2_n": s2.n, f"order{first}_after_stage1_um": s1.end_um[first],
                      f"order{first}_index_stage1": s1.index(first), f"order{first}_after_stage2_um": s2.end_um[first],
                      "order22_after_stage2_um": s2.end_um[22], "order22_index_stage2": s2.index(22),
-                     "stage1_leading_order": s1.leading_order(), "stage2_leading_new_order": s2.leading_order([first]),
-                     "stage2_leading_new_index": s2.max_index([first])})
+                     "stage1_grown_orders": " ".join(map(str, s1.grown_orders())),
+                     "stage2_grown_orders": " ".join(map(str, s2.grown_orders()))})
     table = pd.DataFrame(rows)
     csv = ctx.csv("fig10_two_stage.csv", table)
     orders_csv = ctx.csv("fig10_two_stage_orders.csv", outcome_table("path", items))
@@ -373,25 +383,24 @@ def _stage_claims(ctx: Context, where: str, paths, seconds, first: int) -> None:
     (fade1, fade2), (grow1, grow2) = paths
     formed = fade1.grew(first)
     ctx.claim("Fig. 10a", f"An {first}th-order polygon forms in stage 1 at {fade1.speed_kmh:.1f} km/h ({where})",
-              f"order {first} forms", f"n = {fade1.n:.3f}; order {first} index {fade1.index(first):.2g}, "
-              f"{fade1.end_um[first]:.3g} um; leading grown order {fade1.leading_order()}", fade1.index(first),
-              verdict(formed), "" if formed else f"n is not near {first} in the model at this speed")
+              f"order {first} forms", f"n = {fade1.n:.3f}; {fade1.describe(first)}; {accumulation_text(fade1)}",
+              fade1.index(first), verdict(formed), "" if formed else f"n is not near {first} in the model at this speed")
     ratio = fade2.end_um[first] / fade2.start_um[first]
     ctx.claim("Fig. 10b", f"At the non-integer second speed ({fade2.speed_kmh:.1f} km/h, n = {fade2.n:.2f}) the "
               f"{first}th order fades ({where})", "fades", f"order {first}: {fade2.start_um[first]:.3g} -> "
               f"{fade2.end_um[first]:.3g} um (x {ratio:.3f})", ratio, verdict(formed and ratio < 1.0),
-              ("the contact wears an off-resonance polygon away slowly (about -2 e-folds per mm of radial wear); "
+              ("off resonance the contact wears a polygon away only slowly (about -2 e-folds per mm of radial wear): "
                f"x {ratio:.2f} over {fade2.mean_wear_um:.0f} um of wear") if formed else
               f"there was no {first}th-order polygon to fade")
-    new = fade2.leading_order([first])
     ctx.claim("Fig. 10b", f"At the non-integer second speed no new obvious order develops ({where})", "none",
-              f"leading new order {new} (index {fade2.index(new):.2g}, {fade2.end_um[new]:.3g} um)", fade2.index(new),
-              verdict(fade2.index(new) < GROWTH_INDEX_THRESHOLD),
-              f"order 2n = {2 * fade2.n:.1f} grows where 2n is near an integer" if abs(2 * fade2.n - round(2 * fade2.n)) < 0.1
-              else "")
+              accumulation_text(fade2, [first]), fade2.index(fade2.leading_order([first])),
+              verdict(not fade2.accumulates([first])),
+              f"2n = {2 * fade2.n:.2f}: order 2n grows where 2n is near an integer"
+              if abs(2 * fade2.n - round(2 * fade2.n)) < 0.1 else "")
     ctx.claim("Fig. 10c", f"At the integer second speed ({grow2.speed_kmh:.1f} km/h, n = {grow2.n:.2f}) the {first}th "
               f"order evolves into a 22nd ({where})", "order 22 grows",
-              f"order 22 index {grow2.index(22):.2g}: {grow2.start_um[22]:.3g} -> {grow2.end_um[22]:.3g} um; order "
-              f"{first}: {grow2.start_um[first]:.3g} -> {grow2.end_um[first]:.3g} um", grow2.index(22),
-              verdict(grow2.grew(22)),
-              "" if grow2.grew(22) else f"n = {grow2.n:.2f} is not 22 in the model at this speed")
+              f"{grow2.describe(22)}; order {first}: {grow2.start_um[first]:.3g} -> {grow2.end_um[first]:.3g} um",
+              grow2.index(22), verdict(grow2.grew(22)),
+              (f"the 22nd grows but stays below the {first}th after {grow2.revolutions} revolutions"
+               if grow2.grew(22) and grow2.end_um[22] < grow2.end_um[first] else "")
+              if grow2.grew(22) else f"n = {grow2.n:.2f} is not 22 in the model at this speed")

@@ -34,7 +34,7 @@ import numpy as np
 from ..errors import InputError, ModelError
 from ..analysis.timedomain import check_physical
 from ..model.kernel import integrate
-from ..model.profile import DEFAULT_PROFILE_POINTS, polygon_profile
+from ..model.profile import DEFAULT_PROFILE_POINTS
 from ..model.state import RunConditions, pack_parameters, wheel_angular_speed
 from ..parameters import VehicleParameters
 from ..units import ms_to_kmh

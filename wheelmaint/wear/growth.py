@@ -24,12 +24,13 @@ import hashlib
 import json
 import math
 import os
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Callable, Sequence
 
 import numpy as np
+
+from .._parallel import parallel_map
 
 from ..analysis.stability import stability_at
 from ..model.profile import polygon_profile
@@ -200,19 +201,4 @@ def measure_growth_many(vehicle: VehicleParameters, points: Sequence[tuple[float
     Cached points return at once; results keep the order of ``points`` whatever the worker count.
     """
     jobs = [(vehicle, float(v), float(d), m, settings, use_cache) for v, d, m in points]
-    workers = max(1, os.cpu_count() or 1) if workers is None else workers
-    results: list[GrowthPoint] = []
-    if workers <= 1 or len(jobs) <= 1:
-        for i, job in enumerate(jobs):
-            results.append(_job(job))
-            if progress:
-                progress(i + 1, len(jobs))
-        return results
-    from ..analysis.timedomain import ignore_interrupts_in_worker
-
-    with ProcessPoolExecutor(max_workers=workers, initializer=ignore_interrupts_in_worker) as pool:
-        for i, point in enumerate(pool.map(_job, jobs, chunksize=1)):
-            results.append(point)
-            if progress:
-                progress(i + 1, len(jobs))
-    return results
+    return parallel_map(_job, jobs, workers=workers, progress=progress)

@@ -1,0 +1,45 @@
+"""Ordered parallel map over worker processes, with progress and Ctrl-C handled once."""
+
+from __future__ import annotations
+
+import os
+import signal
+from concurrent.futures import ProcessPoolExecutor
+from typing import Callable, Iterable, Sequence, TypeVar
+
+__all__ = ["parallel_map", "default_workers"]
+
+T = TypeVar("T")
+R = TypeVar("R")
+
+
+def default_workers() -> int:
+    """All cores of the machine."""
+    return max(1, os.cpu_count() or 1)
+
+
+def _ignore_interrupts() -> None:
+    # Ctrl-C is handled once, by the main process, not echoed by every worker
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def parallel_map(func: Callable[[T], R], jobs: Sequence[T], *, workers: int | None = None,
+                 progress: Callable[[int, int], None] | None = None) -> list[R]:
+    """``[func(job) for job in jobs]`` on ``workers`` processes; results keep the order of ``jobs``."""
+    workers = default_workers() if workers is None else workers
+    if workers <= 1 or len(jobs) <= 1:
+        results: Iterable[R] = map(func, jobs)
+        pool = None
+    else:
+        pool = ProcessPoolExecutor(max_workers=min(workers, len(jobs)), initializer=_ignore_interrupts)
+        results = pool.map(func, jobs, chunksize=1)
+    out: list[R] = []
+    try:
+        for i, result in enumerate(results):
+            out.append(result)
+            if progress:
+                progress(i + 1, len(jobs))
+    finally:
+        if pool is not None:
+            pool.shutdown(wait=True, cancel_futures=True)
+    return out
