@@ -135,12 +135,23 @@ def child(n: int, trace: bool) -> None:
     print(json.dumps(out))
 
 
+RETRIES = 2  # extra runs of a measurement whose process had to recompute the model (source edited meanwhile)
+
+
 def run_child(n: int, trace: bool = False) -> dict:
+    """One fresh planning process; run again (up to RETRIES times) if it was not served from the cache."""
     cmd = [sys.executable, str(Path(__file__).resolve()), "--child", str(n)] + (["--trace"] if trace else [])
-    proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
-    if proc.returncode != 0:
-        raise RuntimeError(f"child {n} failed ({proc.returncode}):\n{proc.stdout}\n{proc.stderr}")
-    return json.loads(proc.stdout.strip().splitlines()[-1])
+    for attempt in range(RETRIES + 1):
+        proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+        if proc.returncode != 0:
+            raise RuntimeError(f"child {n} failed ({proc.returncode}):\n{proc.stdout}\n{proc.stderr}")
+        out = json.loads(proc.stdout.strip().splitlines()[-1])
+        if out["new_model_points"] == 0:
+            break
+        print(f"  ({n:,}{' traced' if trace else ''}: the process computed {out['new_model_points']} model points "
+              f"(package source changed since the warm-up); {'measuring again' if attempt < RETRIES else 'giving up'})",
+              flush=True)
+    return out
 
 
 def profile(n: int) -> None:
@@ -177,13 +188,15 @@ def scale_part() -> tuple[bool, str]:
     print(f"warming the model cache: one plan_fleet on the example fleet ({len(example.wheelsets)} wheelsets), "
           f"cache {cache_dir()} ...", flush=True)
     start = time.perf_counter()
+    points = _model_points()
     plan_fleet(example)
-    print(f"warm-up done in {time.perf_counter() - start:.2f} s (not counted); each size below runs in a fresh "
-          f"subprocess with the model cached\n", flush=True)
+    print(f"warm-up done in {time.perf_counter() - start:.2f} s, {_model_points() - points} model points computed "
+          f"(0: all were cached already); not counted. Each size below runs in a fresh subprocess with the model "
+          f"cached\n", flush=True)
 
     header = (f"{'wheelsets':>10}{'1st call [s]':>14}{'2nd call [s]':>14}{'peak RSS':>11}{'RSS before':>12}"
               f"{'pool peak RSS':>15}{'tracemalloc peak':>18}{'(traced run [s])':>18}{'cached':>8}"
-              f"{'load avg before/after':>24}")
+              f"  {'load avg before -> after'}")
     print(header)
     rows = {}
     for n in SIZES:
@@ -195,7 +208,7 @@ def scale_part() -> tuple[bool, str]:
         rows[n] = r
         print(f"{n:>10,}{r['first_s']:>14.2f}{r['second_s']:>14.2f}{_mb(r['rss_peak']):>11}{_mb(r['rss_before']):>12}"
               f"{_mb(r['children_rss_peak']):>15}{_mb(r['traced_peak']):>18}{r['traced_s']:>18.2f}"
-              f"{cached:>8}{r['load_before'] + ' -> ' + r['load_after']:>24}", flush=True)
+              f"{cached:>8}  {r['load_before']} -> {r['load_after']}", flush=True)
     print("peak RSS: ru_maxrss of the planning process after the 1st call (interpreter and libraries included); "
           "RSS before: the same before the call;\npool peak RSS: largest process-pool child (RUSAGE_CHILDREN); "
           "tracemalloc peak: Python-level allocations during the plan_fleet call alone (separate fresh process);\n"
@@ -243,17 +256,24 @@ def cold_part() -> tuple[bool, str]:
         cold_s, proc = _cli_plan(env, tmp / "report-cold")
         cold_files = (_count_files(model_cache), _count_files(numba_cache))
         load_warm = _load()
-        warm_s, _ = _cli_plan(env, tmp / "report-warm")
-        warm_files = (_count_files(model_cache), _count_files(numba_cache))
+        for attempt in range(RETRIES + 1):
+            before = _count_files(model_cache)
+            warm_s, _ = _cli_plan(env, tmp / f"report-warm{attempt}")
+            warm_files = (_count_files(model_cache), _count_files(numba_cache))
+            warm_hit = warm_files[0] == before
+            if warm_hit:
+                break
+            print(f"  (warm run {attempt + 1} computed {warm_files[0] - before} model points again: the package source "
+                  f"changed meanwhile, and the model cache is keyed by it; {'again' if attempt < RETRIES else 'giving up'})",
+                  flush=True)
         load_end = _load()
         summary = next((line.strip() for line in proc.stdout.splitlines() if "wheelsets" in line), "")
         print(f"  cold (empty model and numba caches): {cold_s:7.2f} s   -> {cold_files[0]} cached model points, "
               f"{cold_files[1]} numba cache files written   (load avg {load_cold} -> {load_warm})")
         print(f"  warm (same caches, second run):      {warm_s:7.2f} s   -> {warm_files[0]} cached model points, "
               f"{warm_files[1]} numba cache files   (load avg {load_warm} -> {load_end})")
-        if warm_files[0] != cold_files[0]:
-            print("  NOTE: the warm run computed model points again: the package source changed between the runs "
-                  "(the model cache is keyed by it), so the warm time is not a cache hit")
+        if not warm_hit:
+            print("  NOTE: no warm run was a model-cache hit, so the warm time above includes model runs")
         print(f"  command output (first line): {summary}")
         report = sorted(p.name for p in (tmp / "report-cold").iterdir())
         print(f"  report files: {', '.join(report)}")

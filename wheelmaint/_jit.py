@@ -3,8 +3,8 @@
 Numba re-checks a cached function only against the file that defines it, not against the files
 of the functions it calls (numba PRs #8396, #9563 were never merged), so an edit to a contact law
 could leave the integration kernel running old physics. wheelmaint therefore keeps its cache in a
-folder named after a hash of all of its own source files: any change to the package starts a
-fresh cache (under $WHEELMAINT_NUMBA_CACHE_DIR, default ~/.cache/wheelmaint/numba).
+folder named after a hash of the model's source files: any change to the model starts a fresh
+cache (under $WHEELMAINT_NUMBA_CACHE_DIR, default ~/.cache/wheelmaint/numba).
 ``NUMBA_CACHE_DIR`` set by the user is respected.
 """
 
@@ -22,11 +22,21 @@ __all__ = ["njit", "source_digest"]
 _PACKAGE = Path(__file__).resolve().parent
 
 
+#: The code that computes model results: compiled kernels and cached growth measurements are
+#: keyed by a hash of these files, so an edit here never serves stale physics, while an edit to
+#: the CLI, plots or planning leaves the caches valid.
+MODEL_SOURCES = ("_jit.py", "parameters.py", "laws", "model", "analysis", "wear")
+
+
 @functools.lru_cache(maxsize=1)
 def source_digest() -> str:
-    """SHA-256 (16 hex digits) of every .py file of the package, in path order."""
+    """SHA-256 (16 hex digits) of the model's source files (:data:`MODEL_SOURCES`), in path order."""
     digest = hashlib.sha256()
-    for path in sorted(_PACKAGE.rglob("*.py")):
+    files = []
+    for entry in MODEL_SOURCES:
+        target = _PACKAGE / entry
+        files.extend(sorted(target.rglob("*.py")) if target.is_dir() else [target])
+    for path in files:
         digest.update(str(path.relative_to(_PACKAGE)).encode())
         digest.update(path.read_bytes())
     return digest.hexdigest()[:16]

@@ -56,13 +56,13 @@ def plot_critical_xi(by_cy: pd.DataFrame, by_ky: pd.DataFrame, path: Path) -> No
     _save(fig, path)
 
 
-def plot_phase_portraits(trajectories, path: Path) -> None:
+def plot_phase_portraits(trajectories, path: Path, frequency_hz: float) -> None:
     """Figure 3c: lateral phase portraits (yw - yw_eq, yw_dot) from a kick, last two cycles bold."""
     plt = _pyplot()
     fig, axes = plt.subplots(1, len(trajectories), figsize=(3.3 * len(trajectories), 3.4))
     for ax, traj in zip(np.atleast_1d(axes), trajectories):
         ax.plot(traj.y * 1e6, traj.y_dot * 1e3, lw=0.3, color="0.6")
-        tail = max(4, int(round(2 * (1.0 / 586.0) / (traj.t[1] - traj.t[0]))))
+        tail = max(4, int(round(2.0 / frequency_hz / (traj.t[1] - traj.t[0]))))
         ax.plot(traj.y[-tail:] * 1e6, traj.y_dot[-tail:] * 1e3, lw=1.5, color="C3")
         ax.set_title(f"beta = {traj.speed_ms / 50.0:.2f}", fontsize=9)
         ax.set_xlabel("yw - yw_eq [um]")

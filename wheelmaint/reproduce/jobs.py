@@ -19,6 +19,7 @@ from ..analysis.timedomain import (LimitCycle, initial_state, limit_cycle, settl
 from ..model.state import wheel_angular_speed
 from ..parameters import VehicleParameters
 from ..wear.evolution import Stage, profile_spectrum, run_wear
+from .claims import um
 from .plan import COHERENCE_THRESHOLD, GROWTH_INDEX_THRESHOLD, POLYGON_MIN_ORDER
 
 __all__ = ["Runner", "limit_cycle_job", "spectrum_job", "trajectory_job", "decay_job", "wear_job",
@@ -321,7 +322,7 @@ class StageOutcome:
         return grown[0] if grown else int(max(self.polygon_orders(exclude), key=self.growth_um))
 
     def describe(self, m: int) -> str:
-        return (f"order {m}: {self.start_um[m]:.3g} -> {self.end_um[m]:.3g} um, index {self.index(m):.2g}, "
+        return (f"order {m}: {um(self.start_um[m])} -> {um(self.end_um[m])} um, index {self.index(m):.2g}, "
                 f"coherence {self.coherence[m]:.2f}")
 
 

@@ -122,7 +122,7 @@ def _write_parameter_figures(ctx: Context, sec, fig: str, key: str, table, wear_
     plot_order_spectra(outcomes, labels, ctx.png(f"{fig}_{key}_wear.png"),
                        f"{title}: wear at beta = {ctx.plan.parameter_beta} against {s.label}", columns=4)
     wear_csv = ctx.csv(f"{fig}_{key}_wear.csv", outcome_table(_xcol(key), [(v, [o]) for v, o in wear_items]))
-    summary = pd.DataFrame([{_xcol(key): v, "order_ratio_n": o.n, "leading_grown_order": o.leading_order(),
+    summary = pd.DataFrame([{_xcol(key): v, "order_ratio_n": o.n, "leading_order": o.leading_order(),
                              "leading_growth_um": o.growth_um(o.leading_order()),
                              "leading_growth_index": o.index(o.leading_order()),
                              "leading_coherence": o.coherence[o.leading_order()], "accumulates": o.accumulates(),
@@ -171,16 +171,21 @@ def _figure5(ctx: Context, table, wear_items, cy_crit, near_cy, near_cycles, cal
               f"({change:+.1%}); {table.loc[table[col] == calibrated['cy'], 'amplitude_um'].iloc[0]:.1f} um at the "
               f"calibrated {calibrated['cy']:.1f}", change, verdict(change > 0),
               "cy is the positive damping opposing the bristle's negative damping: more cy, a smaller limit cycle, "
-              f"zero at cy = {cy_crit:.1f}. The paper's statement contradicts its own damping picture")
-    orders = summary["leading_grown_order"].tolist()
-    ctx.claim("Fig. 5c", "The polygon order does not change with cy", "unchanged",
-              _trend_text(summary[col], orders, "cy kN s/m", "leading grown order", "{:d}"), float(orders[0]),
-              verdict(len(set(orders)) == 1), "the order follows n = f2/f1, and f2 does not move with cy")
-    growth = summary["leading_growth_um"].to_numpy()
-    ctx.claim("Fig. 5c", "The polygon amplitude increases with cy", "increases",
-              _trend_text(summary[col], growth, "cy kN s/m", "growth um", "{:.3g}"), growth[-1] / growth[0] - 1.0,
+              f"vanishing at the Hopf point cy = {cy_crit:.1f} kN s/m")
+    in_paper = _in_range(summary, "cy", plan.cy_paper_kNs)
+    at_calibrated = summary[summary[col] == calibrated["cy"]].iloc[0]
+    elsewhere = (f"; at the calibrated cy = {calibrated['cy']:.1f} the leading order is "
+                 f"{int(at_calibrated['leading_order'])} (growth {at_calibrated['leading_growth_um']:.3g} um)")
+    orders = in_paper["leading_order"].tolist()
+    ctx.claim("Fig. 5c", "The polygon order does not change with cy (1-20 kN s/m)", "unchanged",
+              _trend_text(in_paper[col], orders, "cy kN s/m", "leading order", "{:d}"), float(orders[0]),
+              verdict(len(set(orders)) == 1), "the order follows n = f2/f1, and f2 does not move with cy" + elsewhere)
+    growth = in_paper["leading_growth_um"].to_numpy()
+    ctx.claim("Fig. 5c", "The polygon amplitude increases with cy (1-20 kN s/m)", "increases",
+              _trend_text(in_paper[col], growth, "cy kN s/m", "growth um", "{:.3g}"), growth[-1] / growth[0] - 1.0,
               verdict(growth[-1] > growth[0]),
-              f"at beta 1.6, n = {wear_items[0][1].n:.2f} is not an integer, so this is incoherent harmonic wear")
+              f"it follows the limit-cycle amplitude, which falls with cy; at beta 1.6, n = {wear_items[0][1].n:.2f} is "
+              "not an integer, so this is non-accumulating harmonic wear" + elsewhere)
 
 
 def _figure6(ctx: Context, table, wear_items, calibrated) -> None:
@@ -213,20 +218,27 @@ def _figure6(ctx: Context, table, wear_items, calibrated) -> None:
               f"{f2.min():.0f} - {f2.max():.0f} Hz (simulated); sqrt(ky/mw)/2pi = {expected[0]:.0f} - {expected[-1]:.0f} Hz",
               float(f2.max()), verdict(bool(np.any(np.abs(f2 - 586.2) <= 1.0))),
               f"the paper's numbers contradict each other: 586.2 Hz needs ky = mw (2 pi f2)^2 = "
-              f"{vehicle.mw * (2 * math.pi * 586.2) ** 2 / MN:.0f} MN/m, which wheelmaint calibrates")
+              f"{vehicle.mw * (2 * math.pi * 586.2) ** 2 / MN:.0f} MN/m, which wheelmaint calibrates", cause="paper")
     amp = paper["amplitude_um"].to_numpy()
     ctx.claim("Fig. 6b", "The amplitude shows an overall downward trend as ky rises", "falls",
               _trend_text(paper[col], amp, "ky MN/m", "amplitude um"), amp[-1] / amp[0] - 1.0,
               verdict(amp[-1] < amp[0]), "")
-    orders = summary["leading_grown_order"].to_numpy()
-    ctx.claim("Fig. 6c", "The polygon order increases with ky", "increases",
-              _trend_text(summary[col], orders, "ky MN/m", "leading grown order", "{:d}"), float(orders[-1] - orders[0]),
+    in_paper = _in_range(summary, "ky", plan.ky_paper_MN)
+    at_calibrated = summary[summary[col] == calibrated["ky"]].iloc[0]
+    elsewhere = (f"; at the calibrated ky = {calibrated['ky']:.0f} MN/m: order {int(at_calibrated['leading_order'])}, "
+                 f"growth {at_calibrated['leading_growth_um']:.3g} um")
+    orders = in_paper["leading_order"].to_numpy()
+    ns = ", ".join(f"{n:.2f}" for n in in_paper["order_ratio_n"])
+    ctx.claim("Fig. 6c", "The polygon order increases with ky (2250-6570 MN/m)", "increases",
+              _trend_text(in_paper[col], orders, "ky MN/m", "leading order", "{:d}"), float(orders[-1] - orders[0]),
               verdict(bool(np.all(np.diff(orders) >= 0) and orders[-1] > orders[0])),
-              "n = f2/f1 rises with sqrt(ky)")
-    growth = summary["leading_growth_um"].to_numpy()
-    ctx.claim("Fig. 6c", "The polygon amplitude decreases as ky rises", "decreases",
-              _trend_text(summary[col], growth, "ky MN/m", "growth um", "{:.3g}"), growth[-1] / growth[0] - 1.0,
-              verdict(growth[-1] < growth[0]), "at beta 1.6 n is not an integer for these ky: incoherent harmonic wear")
+              f"n = f2/f1 = {ns} rises with sqrt(ky); the leading order is n or 2n" + elsewhere)
+    growth = in_paper["leading_growth_um"].to_numpy()
+    ctx.claim("Fig. 6c", "The polygon amplitude decreases as ky rises (2250-6570 MN/m)", "decreases",
+              _trend_text(in_paper[col], growth, "ky MN/m", "growth um", "{:.3g}"), growth[-1] / growth[0] - 1.0,
+              verdict(growth[-1] < growth[0]),
+              "non-accumulating harmonic wear at these non-integer n: its size depends on how close n or 2n is to an "
+              "integer more than on the vibration amplitude" + elsewhere)
 
 
 def _suspension(ctx: Context, title: str, fig: str, keys, tables, wear, calibrated) -> None:
@@ -247,10 +259,10 @@ def _suspension(ctx: Context, title: str, fig: str, keys, tables, wear, calibrat
                       f"{amp.min():.2f} - {amp.max():.2f} um (spread {spread(amp):.1%})", spread(amp),
                       verdict(spread(f2) <= FREQUENCY_SPREAD_LIMIT and spread(amp) <= AMPLITUDE_SPREAD_LIMIT),
                       f"criteria: f2 spread < {FREQUENCY_SPREAD_LIMIT:.1%}, amplitude spread < {AMPLITUDE_SPREAD_LIMIT:.0%}")
-            orders = summary["leading_grown_order"].tolist()
+            orders = summary["leading_order"].tolist()
             growth = summary["leading_growth_um"]
             ctx.claim(figure, f"{s.label} has little effect on the polygon order and amplitude", "little",
-                      f"leading grown order {sorted(set(orders))}; its growth {growth.min():.3g} - {growth.max():.3g} um "
+                      f"leading order {sorted(set(orders))}; its growth {growth.min():.3g} - {growth.max():.3g} um "
                       f"(spread {spread(growth):.0%})", spread(growth),
                       verdict(len(set(orders)) == 1 and spread(growth) <= POLYGON_SPREAD_LIMIT),
                       f"criteria: one order, growth spread < {POLYGON_SPREAD_LIMIT:.0%}")
@@ -267,8 +279,9 @@ def _suspension(ctx: Context, title: str, fig: str, keys, tables, wear, calibrat
                   f"at kR = {top[col]:g} MN/m: 3f1 {top['amplitude_3f1_um']:.3g} um vs f2 {top['amplitude_f2_um']:.1f} um",
                   top["amplitude_3f1_um"] / top["amplitude_f2_um"],
                   verdict(top["amplitude_3f1_um"] > top["amplitude_f2_um"]),
-                  "the polygon modulates Fz by about kR A0 and the lateral force by mu kR A0; against ky that is a "
-                  "lateral displacement of mu kR A0 / ky, far below the self-excited amplitude")
+                  "the polygon drives the contact force through kR and so the lateral creep force through mu Fz: a "
+                  f"forced lateral response, {top['amplitude_f2_um'] / top['amplitude_3f1_um']:.0f} x below the "
+                  "self-excited limit cycle at f2 even at the stiffest fastener")
         change = summary["initial_order_change_um"].abs().to_numpy()
         ctx.claim(figure, "The wear evolution of the initial polygon becomes more visible as kR rises", "increases",
                   _trend_text(summary[col], change, "kR MN/m", "|change of order 3| um", "{:.3g}"),

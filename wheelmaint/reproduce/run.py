@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -17,7 +16,7 @@ from ..io.atomic import OutputDir
 from ..io.tables import csv_text
 from ..parameters import PARAMETER_SPECS, VehicleParameters, load_vehicle
 from ..wear.evolution import WearSettings
-from .claims import AGREES, DIFFERS, Claim
+from .claims import AGREES, CAUSES, DIFFERS, Claim
 from .context import Context
 from .jobs import Runner
 from .parameter_sections import calibrated_values, critical_damping_kNs, parameter_sections
@@ -105,6 +104,16 @@ def claims_table(claims: list[Claim]) -> pd.DataFrame:
     return pd.DataFrame([c.as_row() for c in claims])
 
 
+def _with_claims(ctx: Context) -> list[Section]:
+    """The computed sections, each followed by a table of the claims it tests."""
+    for index, section in enumerate(ctx.sections):
+        rows = [c for c in ctx.claims if c.section == index]
+        if rows:
+            table = claims_table(rows)[["claim", "paper", "wheelmaint", "verdict"]]
+            section.table(table, "Claims tested in this section (notes in the main table)")
+    return ctx.sections
+
+
 def _summary(ctx: Context, elapsed: float, workers: int) -> Section:
     claims = ctx.claims
     n_diff = sum(c.verdict == DIFFERS for c in claims)
@@ -122,15 +131,23 @@ def _summary(ctx: Context, elapsed: float, workers: int) -> Section:
 
 def _disagreements(ctx: Context) -> Section:
     sec = Section("Where the model disagrees with the paper, and why")
-    items = [f"**{c.claim}** ({c.figure}). Paper: {c.paper}. wheelmaint: {c.model}." + (f" Why: {c.note}." if c.note else "")
-             for c in ctx.claims if c.verdict == DIFFERS]
-    sec.bullets(items or ["none"])
+    differing = [c for c in ctx.claims if c.verdict == DIFFERS]
+    if not differing:
+        return sec.text("Nowhere: every claim tested agrees.")
+    sec.text("The model is run as specified (`../shared/model-spec.md`, README 'Model choices'); no parameter was "
+             "changed to meet a printed figure. The differences fall into three groups.")
+    for cause, heading in CAUSES.items():
+        rows = [c for c in differing if c.cause == cause]
+        if rows:
+            sec.text(f"**{heading}** ({len(rows)}):")
+            sec.bullets(f"{c.claim} ({c.figure}). Paper: {c.paper}. wheelmaint: {c.model}."
+                        + (f" Why: {c.note}." if c.note else "") for c in rows)
     return sec
 
 
 def _claims_section(ctx: Context) -> Section:
     sec = Section("Claims of the paper against wheelmaint")
-    table = claims_table(ctx.claims).drop(columns=["wheelmaint_number"])
+    table = claims_table(ctx.claims).drop(columns=["wheelmaint_number", "cause_if_differs"])
     sec.table(table, "Every quantitative claim: the paper's value, wheelmaint's computed value, the verdict (also in "
               "claims.csv, with the headline number of each row)")
     return sec
@@ -191,12 +208,9 @@ def _timing(timings, elapsed: float, workers: int) -> Section:
 
 def _write_report(ctx: Context, timings, elapsed: float, workers: int) -> None:
     versions = Section("Package versions").table(package_versions())
-    sections = [_summary(ctx, elapsed, workers), _disagreements(ctx), _claims_section(ctx), *ctx.sections,
+    sections = [_summary(ctx, elapsed, workers), _disagreements(ctx), _claims_section(ctx), *_with_claims(ctx),
                 _parameters(ctx), _settings(ctx), versions, _timing(timings, elapsed, workers)]
     ctx.out.write_text("claims.csv", csv_text(claims_table(ctx.claims)))
     ctx.out.write_text("report.md", render_markdown(TITLE, sections))
     ctx.out.write_text("report.html", render_html(TITLE, sections, lambda name: ctx.out.path(name).read_bytes()))
 
-
-def _finite(value: float) -> bool:
-    return value is not None and math.isfinite(value)

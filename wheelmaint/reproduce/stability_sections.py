@@ -13,7 +13,7 @@ from ..analysis.stability import hopf_band, stability_at
 from ..analysis.timedomain import bifurcation_sweep, bifurcation_table
 from ..parameters import MN
 from ..units import beta_from_speed, kmh_to_ms, speed_from_beta
-from .claims import fmt, spread, verdict
+from .claims import spread, verdict
 from .context import Context
 from .figures import (plot_bifurcation_beta, plot_critical_p0, plot_critical_xi, plot_phase_portraits,
                       plot_spectra)
@@ -26,8 +26,16 @@ PAPER_F2_HZ = 586.2
 PAPER_BETA1, PAPER_BETA2 = 0.6, 2.1
 BETA_TOLERANCE = 0.02  # band edges read off a figure
 PEAK_BETA_TOLERANCE = 0.1
-CALIBRATED_NOTE = ("calibration target (`wheelmaint calibrate`): cy and psi are fitted to beta1 = 0.6, beta2 = 2.1 and "
-                   "ky to f2 = 586.2 Hz, so this agrees by construction and tests nothing")
+
+
+def calibrated_note(vehicle) -> str:
+    """Say that a row is a calibration target of the parameter set (from its header), or that it is not."""
+    targets = (vehicle.header.get("calibration") or {}).get("targets") or {}
+    if not targets:
+        return "the parameter set names no calibration targets"
+    listed = ", ".join(f"{k} = {v}" for k, v in targets.items())
+    return (f"calibration target of this parameter set ({listed}; ky sets f2, cy and psi the band edges): it agrees "
+            "by construction and tests nothing")
 
 
 # --- Figure 3a, 3b: linear stability ----------------------------------------------------------
@@ -77,7 +85,7 @@ def linear_stability(ctx: Context) -> None:
     for edge, paper, value, kmh in (("lower edge beta1", PAPER_BETA1, band.lower_beta, band.lower_kmh),
                                     ("upper edge beta2", PAPER_BETA2, band.upper_beta, band.upper_kmh)):
         ctx.claim("Fig. 3a, 4a", f"Hopf band {edge} at P0 = 80 kN", f"{paper}", f"{value:.4f} ({kmh:.1f} km/h)",
-                  value, verdict(abs(value - paper) <= BETA_TOLERANCE), CALIBRATED_NOTE)
+                  value, verdict(abs(value - paper) <= BETA_TOLERANCE), calibrated_note(vehicle))
 
     p0 = curves["p0"]
     d_lower = p0["lower_beta"].iloc[-1] - p0["lower_beta"].iloc[0]
@@ -113,7 +121,7 @@ def linear_stability(ctx: Context) -> None:
     ctx.claim("Fig. 4b", "f2 = 586.2 Hz (linear: the unstable eigenvalue pair)", "586.2 Hz",
               f"{band.frequency_at_peak_hz:.2f} Hz at the band's fastest-growing speed "
               f"({band.peak_speed_ms * 3.6:.1f} km/h)", band.frequency_at_peak_hz,
-              verdict(abs(band.frequency_at_peak_hz - PAPER_F2_HZ) <= 0.5), CALIBRATED_NOTE)
+              verdict(abs(band.frequency_at_peak_hz - PAPER_F2_HZ) <= 0.5), calibrated_note(vehicle))
     f_across = across["eigenvalue_f2_hz"]
     ctx.claim("Fig. 4b", "f2 is independent of the running speed (eigenvalues across the band)", "independent",
               f"{f_across.min():.2f} - {f_across.max():.2f} Hz at {len(across)} speeds in the band", np.ptp(f_across),
@@ -141,7 +149,7 @@ def _phase_portraits(ctx: Context, trajectories, sec) -> None:
         rows.append(pd.DataFrame({"beta": beta_from_speed(traj.speed_ms), "t_s": traj.t,
                                   "yw_minus_equilibrium_um": traj.y * 1e6, "yw_dot_mm_per_s": traj.y_dot * 1e3}))
     csv = ctx.csv("fig3c_phase_portraits.csv", pd.concat(rows, ignore_index=True))
-    plot_phase_portraits(trajectories, ctx.png("fig3c_phase_portraits.png"))
+    plot_phase_portraits(trajectories, ctx.png("fig3c_phase_portraits.png"), ctx.band.frequency_at_peak_hz)
     ratios = {beta_from_speed(t.speed_ms): t.envelope_ratio() for t in trajectories}
     inside = {b: r for b, r in ratios.items() if ctx.band.contains_ms(speed_from_beta(b))}
     outside = {b: r for b, r in ratios.items() if b not in inside}
@@ -157,7 +165,7 @@ def _phase_portraits(ctx: Context, trajectories, sec) -> None:
 
 def _edges(ctx: Context, results) -> None:
     """Claims on the kind of Hopf bifurcation at beta1 and beta2."""
-    band, plan = ctx.band, ctx.plan
+    plan = ctx.plan
     offsets = plan.edge_offsets_kmh
     k = len(offsets)
     lower_cycles, upper_cycles = results[:k], results[k:2 * k]
@@ -253,8 +261,9 @@ def _sweep_claims(ctx: Context, table: pd.DataFrame) -> None:
     ctx.claim("Fig. 4a", "The limit-cycle amplitude is greatest at beta = 1.4", "beta = 1.4",
               f"greatest at beta = {peak:.2f} ({amplitude[k]:.1f} um); at beta 1.4: {at_14:.1f} um "
               f"({at_14 / amplitude[k]:.0%} of the maximum)", peak, verdict(abs(peak - 1.4) <= PEAK_BETA_TOLERANCE),
-              f"tolerance +-{PEAK_BETA_TOLERANCE}; the amplitude curve is flat near its top, so its peak is the "
-              "model's, not a calibration target")
+              f"tolerance +-{PEAK_BETA_TOLERANCE}. The calibration fixes where the amplitude vanishes (the band "
+              f"edges), not where it peaks; the linear growth rate peaks at beta {ctx.band.peak_speed_ms / 50.0:.2f}, the "
+              "limit-cycle amplitude, set by the nonlinear saturation, later")
     f2 = table.loc[excited, "dominant_frequency_hz"]
     ctx.claim("Fig. 4b", "f2 = 586.2 Hz (simulated nonlinear limit cycle)", "586.2 Hz",
               f"mean {f2.mean():.2f} Hz over {len(f2)} self-excited speeds", f2.mean(),
@@ -289,5 +298,6 @@ def _spectra(ctx: Context, spectra) -> None:
               f"(weakest at beta {beta_from_speed(worst.speed_ms):.1f}); f1 {f1.min():.2g} - {f1.max():.2g} um, "
               f"3f1 {f3.min():.2g} - {f3.max():.2g} um, f2 {lines['f2_line_um'].min():.1f} - "
               f"{lines['f2_line_um'].max():.1f} um", ratio, verdict(ratio >= LINE_TO_FLOOR_THRESHOLD),
-              f"present = line >= {LINE_TO_FLOOR_THRESHOLD:g} x the median spectrum 4-20 Hz either side; f1 and 3 f1 "
-              "are three to four orders of magnitude below f2")
+              f"present = line >= {LINE_TO_FLOOR_THRESHOLD:g} x the median spectrum 4-20 Hz either side; f2 is "
+              f"{(lines['f2_line_um'] / f1).min():.0f} - {(lines['f2_line_um'] / f1).max():.0f} x the f1 line and "
+              f"{(lines['f2_line_um'] / f3).min():.0f} - {(lines['f2_line_um'] / f3).max():.0f} x the 3 f1 line")

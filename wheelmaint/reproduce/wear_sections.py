@@ -12,7 +12,7 @@ import pandas as pd
 from ..analysis.stability import stability_at
 from ..units import beta_from_speed, kmh_to_ms, speed_from_beta
 from ..wear.growth import diameter_for_order
-from .claims import verdict
+from .claims import um, verdict
 from .context import Context
 from .figures import plot_order_spectra, plot_two_stage
 from .jobs import SPECTRUM_ORDERS, StageOutcome, limit_cycle_job, stage_outcomes, wear_job
@@ -209,22 +209,22 @@ def _arithmetic(ctx: Context, f2_at: dict) -> None:
     ctx.claim("Section 5", "At 300 km/h the risky diameters are 915.1 mm (n = 20) and 869.4 mm (n = 19)",
               "915.1 / 869.4 mm", " / ".join(f"{centres[m]:.1f}" for m in plan.life_orders) + " mm", centres[plan.life_orders[0]],
               verdict(all(abs(centres[m] - d) <= 0.5 for m, d in zip(plan.life_orders, plan.life_paper_diameters_mm))),
-              f"the paper's diameters imply f = {diam['implied_f_hz'].min():.1f} - {diam['implied_f_hz'].max():.1f} Hz, "
+              "the paper's diameters imply f = " + " and ".join(f"{f:.2f}" for f in diam["implied_f_hz"]) + " Hz, "
               f"not the 586.2 Hz it states; the model's f2 = {f300:.2f} Hz puts the centres "
-              f"{centres[plan.life_orders[0]] - plan.life_paper_diameters_mm[0]:+.1f} mm from the paper's")
+              f"{centres[plan.life_orders[0]] - plan.life_paper_diameters_mm[0]:+.1f} mm from the paper's", cause="paper")
     speeds = implied.iloc[2:]
     ctx.claim("Section 5", "The integer-division speeds 197.6, 252.3, 308.7 km/h follow from f2 = 586.2 Hz (D = 920 mm)",
               "586.2 Hz", f"these speeds imply f = {speeds['implied_f_hz'].min():.1f} - {speeds['implied_f_hz'].max():.1f} Hz",
               float(speeds["implied_f_hz"].mean()),
               verdict(bool(np.all(np.abs(speeds["implied_f_hz"] - 586.2) <= 1.0))),
               "the paper's speeds were computed for a different fixed frequency; at the model's f2 they are not "
-              "integer speeds (table of Figure 9)")
+              "integer speeds (table of Figure 9)", cause="paper")
 
 
 def _figure9(ctx: Context, f2_at, vibrating, located, paper_runs, model_runs) -> None:
     vehicle, plan = ctx.vehicle, ctx.plan
     sec = ctx.section("Figure 9: wear at constant speed, at the paper's speeds and at the model's own")
-    sec.text(_wear_method_text(ctx))
+    sec.text("Wear runs and the measures 'grown', coherence and growth index as in Figure 4c.")
     implied = paper_implied_frequencies(vehicle.diameter)
     f_paper = float(implied.iloc[2:]["implied_f_hz"].mean())
     rows, paper_outcomes = [], []
@@ -252,7 +252,7 @@ def _figure9(ctx: Context, f2_at, vibrating, located, paper_runs, model_runs) ->
         (v, [o]) for v, o in zip(plan.section5_speeds_kmh, paper_outcomes)]))
     sec.figure("fig9_paper_speeds.png", "Fig. 9 at the paper's speeds: order spectra after the run", [long_paper])
     for row, o in zip(rows, paper_outcomes):
-        _section5_speed_claim(ctx, row, o)
+        _section5_speed_claim(ctx, row, o, f_paper)
 
     # the model's own integer and half-integer speeds for the paper's orders
     rows, model_outcomes = [], []
@@ -282,7 +282,7 @@ def _figure9(ctx: Context, f2_at, vibrating, located, paper_runs, model_runs) ->
     _integer_division_claims(ctx, list(zip(plan.model_orders, model_outcomes)))
 
 
-def _section5_speed_claim(ctx: Context, row: dict, o: StageOutcome) -> None:
+def _section5_speed_claim(ctx: Context, row: dict, o: StageOutcome, f_paper: float) -> None:
     v, says = row["speed_kmh"], row["paper_says"]
     accumulates = row["accumulates"]
     if says == "integer":
@@ -295,14 +295,16 @@ def _section5_speed_claim(ctx: Context, row: dict, o: StageOutcome) -> None:
         claim = f"At {v} km/h there is no self-excited vibration and the wear is uniform"
         ok = row["model_status"] == "no vibration" and not accumulates
     model = f"n = {row['model_n']:.3f} ({row['model_status']}); {accumulation_text(o)}"
-    note = {"integer": "the paper's integer speeds are integer at ~533 Hz, not at the model's f2",
-            "non-integer": "at ~533 Hz this speed is near a half-integer; at the model's f2 it is "
-                           f"{row['model_status']}",
+    at_paper = f"at the paper's implied f = {f_paper:.1f} Hz, n = {row['n_at_paper_implied_f']:.2f}"
+    note = {"integer": f"{at_paper}; at the model's f2 = {row['model_f2_hz']:.2f} Hz it is {row['model_status']}",
+            "non-integer": f"{at_paper}; at the model's f2 it is {row['model_status']}",
             "no vibration": ""}[says]
+    cause = "frequency"
     if says == "no vibration" and row["model_status"] != "no vibration":
         note = (f"beta = {row['beta']:.3f} lies inside the paper's own band 0.6 < beta < 2.1, so the paper contradicts "
                 "itself here; the model vibrates")
-    ctx.claim("Fig. 9", claim, says, model, row["model_n"], verdict(ok), note)
+        cause = "paper"
+    ctx.claim("Fig. 9", claim, says, model, row["model_n"], verdict(ok), note, cause=cause)
 
 
 def _integer_division_claims(ctx: Context, runs) -> None:
@@ -325,8 +327,8 @@ def _integer_division_claims(ctx: Context, runs) -> None:
               max(o.index(o.leading_order()) for m, o in half), verdict(not any(o.accumulates() for m, o in half)),
               "the wear work |Fy vry| is quadratic in the vibration, so it has a 2 f2 component; at half-integer n, "
               "2n is an integer and order 2n accumulates as coherently as order n does at integer n (checked against "
-              "grid, time step and acceleration). A polygon of order 2n (37-57 here) forms at speeds the paper calls "
-              "safe")
+              "the profile grid, the time step and the acceleration factor). Polygons of order 2n = "
+              + ", ".join(f"{2 * m:g}" for m, o in half) + " form at speeds the paper calls safe")
     leads = [(m, o, o.leading_order()) for m, o in integer]
     ctx.claim("Fig. 9", "The polygon order is the ratio of the fixed frequency to the rotation frequency",
               "order n", "; ".join(f"n = {m:g}: leading order {lead} ({o.end_um[lead]:.2f} um; order {int(m)}: "
@@ -353,8 +355,8 @@ def _figure10(ctx: Context, located, paper_paths, model_paths, stage_runs) -> No
     for label, result in zip(paper_labels + model_labels, stage_runs):
         outcomes = stage_outcomes(result)
         items.append((label, outcomes))
-        follow = sorted({first, 22, outcomes[0].leading_order(), outcomes[1].leading_order()})
-        plots.append((label, result, outcomes, [m for m in follow if m <= 40]))
+        follow = sorted({first, 2 * first, 22, outcomes[0].leading_order(), outcomes[1].leading_order([first])})
+        plots.append((label, result, outcomes, follow))
         s1, s2 = outcomes
         rows.append({"path": label, "stage1_kmh": s1.speed_kmh, "stage1_n": s1.n, "stage2_kmh": s2.speed_kmh,
                      "stage2_n": s2.n, f"order{first}_after_stage1_um": s1.end_um[first],
@@ -374,33 +376,35 @@ def _figure10(ctx: Context, located, paper_paths, model_paths, stage_runs) -> No
     sec.figure("fig10_model_speeds.png", "Fig. 10 at the model's own speeds", [orders_csv])
     paper = [o for label, o in items[:len(paper_paths)]]
     model = [o for label, o in items[len(paper_paths):]]
-    _stage_claims(ctx, "paper's speeds", paper, plan.stage_second_kmh, first)
-    _stage_claims(ctx, "model's speeds", model, plan.stage_second_orders, first)
+    _stage_claims(ctx, "paper's speeds", paper, first, cause="frequency")
+    _stage_claims(ctx, "model's speeds", model, first, cause="model")
 
 
-def _stage_claims(ctx: Context, where: str, paths, seconds, first: int) -> None:
+def _stage_claims(ctx: Context, where: str, paths, first: int, cause: str) -> None:
     """Claims of Figure 10 for one set of paths: [non-integer second stage, integer second stage]."""
     (fade1, fade2), (grow1, grow2) = paths
     formed = fade1.grew(first)
     ctx.claim("Fig. 10a", f"An {first}th-order polygon forms in stage 1 at {fade1.speed_kmh:.1f} km/h ({where})",
               f"order {first} forms", f"n = {fade1.n:.3f}; {fade1.describe(first)}; {accumulation_text(fade1)}",
-              fade1.index(first), verdict(formed), "" if formed else f"n is not near {first} in the model at this speed")
+              fade1.index(first), verdict(formed), "" if formed else f"n is not near {first} in the model at this speed",
+              cause=cause)
     ratio = fade2.end_um[first] / fade2.start_um[first]
     ctx.claim("Fig. 10b", f"At the non-integer second speed ({fade2.speed_kmh:.1f} km/h, n = {fade2.n:.2f}) the "
-              f"{first}th order fades ({where})", "fades", f"order {first}: {fade2.start_um[first]:.3g} -> "
-              f"{fade2.end_um[first]:.3g} um (x {ratio:.3f})", ratio, verdict(formed and ratio < 1.0),
-              ("off resonance the contact wears a polygon away only slowly (about -2 e-folds per mm of radial wear): "
-               f"x {ratio:.2f} over {fade2.mean_wear_um:.0f} um of wear") if formed else
-              f"there was no {first}th-order polygon to fade")
+              f"{first}th order fades ({where})", "fades", f"order {first}: {um(fade2.start_um[first])} -> "
+              f"{um(fade2.end_um[first])} um (x {ratio:.3f})", ratio, verdict(formed and ratio < 1.0),
+              (f"off resonance the contact wears a polygon away only slowly: x {ratio:.2f} over "
+               f"{fade2.mean_wear_um:.0f} um of radial wear, {math.log(ratio) / (fade2.mean_wear_um / 1e3):+.1f} "
+               "e-folds per mm") if formed else
+              f"there was no {first}th-order polygon to fade", cause=cause)
     ctx.claim("Fig. 10b", f"At the non-integer second speed no new obvious order develops ({where})", "none",
               accumulation_text(fade2, [first]), fade2.index(fade2.leading_order([first])),
               verdict(not fade2.accumulates([first])),
               f"2n = {2 * fade2.n:.2f}: order 2n grows where 2n is near an integer"
-              if abs(2 * fade2.n - round(2 * fade2.n)) < 0.1 else "")
+              if abs(2 * fade2.n - round(2 * fade2.n)) < 0.1 else "", cause=cause)
     ctx.claim("Fig. 10c", f"At the integer second speed ({grow2.speed_kmh:.1f} km/h, n = {grow2.n:.2f}) the {first}th "
               f"order evolves into a 22nd ({where})", "order 22 grows",
-              f"{grow2.describe(22)}; order {first}: {grow2.start_um[first]:.3g} -> {grow2.end_um[first]:.3g} um",
+              f"{grow2.describe(22)}; order {first}: {um(grow2.start_um[first])} -> {um(grow2.end_um[first])} um",
               grow2.index(22), verdict(grow2.grew(22)),
               (f"the 22nd grows but stays below the {first}th after {grow2.revolutions} revolutions"
                if grow2.grew(22) and grow2.end_um[22] < grow2.end_um[first] else "")
-              if grow2.grew(22) else f"n = {grow2.n:.2f} is not 22 in the model at this speed")
+              if grow2.grew(22) else f"n = {grow2.n:.2f} is not 22 in the model at this speed", cause=cause)

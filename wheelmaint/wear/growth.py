@@ -188,6 +188,14 @@ def _measure(wheel, speed_ms, diameter_m, m, n, settings) -> GrowthPoint:
     return GrowthPoint(speed_ms, diameter_m, m, n, True, efolds, phase, seed_free, worn_mm * 1e3, revolutions)
 
 
+def _cached_point(vehicle, speed_ms, diameter_m, order, settings) -> GrowthPoint | None:
+    wheel = vehicle.replace(diameter=diameter_m, a0=0.0)
+    if order is None:
+        linear = stability_at(wheel, speed_ms)
+        order = int(round(order_ratio(wheel, speed_ms, diameter_m, linear.frequency_hz)))
+    return _load_cached(_cache_key(wheel, speed_ms, diameter_m, int(order), settings))
+
+
 def _job(args):
     vehicle, speed_ms, diameter_m, order, settings, use_cache = args
     return measure_growth(vehicle, speed_ms, diameter_m, order, settings, use_cache=use_cache)
@@ -201,4 +209,15 @@ def measure_growth_many(vehicle: VehicleParameters, points: Sequence[tuple[float
     Cached points return at once; results keep the order of ``points`` whatever the worker count.
     """
     jobs = [(vehicle, float(v), float(d), m, settings, use_cache) for v, d, m in points]
-    return parallel_map(_job, jobs, workers=workers, progress=progress)
+    results: list[GrowthPoint | None] = [None] * len(jobs)
+    if use_cache:  # read cached points here; only the rest goes to the worker pool
+        for i, (v, d, m) in enumerate(points):
+            results[i] = _cached_point(vehicle, float(v), float(d), m, settings)
+    todo = [i for i, r in enumerate(results) if r is None]
+    done_before = len(jobs) - len(todo)
+    if progress and done_before:
+        progress(done_before, len(jobs))
+    step = (lambda k, _n: progress(done_before + k, len(jobs))) if progress else None
+    for i, point in zip(todo, parallel_map(_job, [jobs[i] for i in todo], workers=workers, progress=step)):
+        results[i] = point
+    return results  # type: ignore[return-value]
