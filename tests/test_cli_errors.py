@@ -14,9 +14,10 @@ from wheelmaint.cli.app import app, main
 
 REPO = Path(__file__).resolve().parents[1]
 PRESET_TEXT = (REPO / "configs" / "crh3.yaml").read_text(encoding="utf-8")
-# Commands that take --vehicle and --set; `plan` reads its vehicle from the fleet file (tests/test_plan.py).
+# Commands that take --vehicle and --set; `plan` reads its vehicle from the fleet file (tests/test_plan.py),
+# `reproduce` always runs the shipped CRH3 set (tests/test_reproduce.py).
 COMMANDS = ["frequency", "params", "stability", "bifurcation", "calibrate", "wear", "windows", "risk-map"]
-ALL_COMMANDS = COMMANDS + ["plan"]
+ALL_COMMANDS = COMMANDS + ["plan", "reproduce"]
 
 
 def run(capsys, argv: list[str]) -> tuple[int, str, str]:
