@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import re
+from html import escape
 
 import pandas as pd
 import pytest
@@ -32,4 +33,4 @@ def test_quick_reproduction_computes_every_claim_and_writes_every_figure(tmp_pat
 
     html = (out / "report.html").read_text(encoding="utf-8")
     assert html.count('src="data:image/png;base64,') == len(figures)
-    assert html.count('<td class="agrees">') + html.count('<td class="differs">') == len(claims)
+    assert all(f"<td>{escape(claim)}</td>" in html for claim in claims["claim"])

@@ -14,7 +14,7 @@ from .common import OutOption, console, handled_errors, progress_bar
 def reproduce_command(
     out: OutOption,
     quick: Annotated[bool, typer.Option(
-        "--quick", help="Coarser grids and 150 instead of 500 wear revolutions (about 1 minute on 2 cores); "
+        "--quick", help="Coarser grids and 150 instead of 500 wear revolutions (under a minute on 2 idle cores); "
                         "every claim is still tested.")] = False,
     workers: Annotated[Optional[int], typer.Option("--workers", help="Worker processes (default: all cores).")] = None,
 ) -> None:
@@ -23,7 +23,7 @@ def reproduce_command(
     Writes to --out: each figure as PNG with its data as CSV, claims.csv, report.md and report.html (figures
     embedded, opens offline). The report sets each claim (paper's value) against wheelmaint's computed value with a
     verdict, agrees or differs, shows the arithmetic where the paper's numbers contradict each other, and lists the
-    parameters and their calibration, package versions and the run time. The full run takes a few minutes on 2 cores.
+    parameters and their calibration, package versions and the run time. The full run takes 1-2 minutes on 2 cores.
     """
     with handled_errors():
         from ..errors import InputError

@@ -7,20 +7,20 @@ to a worker process. Results come back in submission order.
 from __future__ import annotations
 
 import math
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from typing import Callable, Sequence
 
 import numpy as np
 
+from .._parallel import parallel_map
 from ..analysis.stability import stability_at
-from ..analysis.timedomain import (LimitCycle, initial_state, limit_cycle, settling_duration, simulate,
-                                   spectrum)
+from ..analysis.timedomain import (LimitCycle, initial_state, limit_cycle, peak_frequency, settling_duration,
+                                   simulate, spectrum)
 from ..model.state import wheel_angular_speed
 from ..parameters import VehicleParameters
 from ..wear.evolution import Stage, profile_spectrum, run_wear
 from .claims import um
-from .plan import COHERENCE_THRESHOLD, GROWTH_INDEX_THRESHOLD, POLYGON_MIN_ORDER
+from .plan import COHERENCE_THRESHOLD, COHERENCE_WINDOW_REVOLUTIONS, GROWTH_INDEX_THRESHOLD, POLYGON_MIN_ORDER
 
 __all__ = ["Runner", "limit_cycle_job", "spectrum_job", "trajectory_job", "decay_job", "wear_job",
            "SpectrumRun", "Trajectory", "DecayRun", "WearRecord", "StageOutcome", "stage_outcomes", "rotation_hz",
@@ -31,44 +31,39 @@ SPECTRUM_ORDERS = 100
 
 
 class Runner:
-    """Runs jobs on a process pool (or in this process for one worker) and counts them for a progress bar."""
+    """Runs batches of jobs on worker processes (:func:`~wheelmaint._parallel.parallel_map`) and counts
+    them for one progress bar over the whole run."""
 
     def __init__(self, workers: int, total: int, progress: Callable[[int, int], None] | None = None):
         self.workers = max(1, int(workers))
         self.total = max(1, int(total))
         self.done = 0
         self._progress = progress
-        self._pool: ProcessPoolExecutor | None = None
 
     def __enter__(self) -> "Runner":
         return self
 
     def __exit__(self, *exc) -> None:
-        if self._pool is not None:
-            self._pool.shutdown(wait=True, cancel_futures=True)
-            self._pool = None
+        return None
 
-    def tick(self, n: int = 1) -> None:
-        self.done += n
+    def _report(self) -> None:
         self.total = max(self.total, self.done)
         if self._progress:
             self._progress(self.done, self.total)
 
     def finish(self) -> None:
-        """Close the bar at 100 % (the planned total is exact, this only guards against a miscount)."""
+        """Close the bar at 100 % (the planned total is exact; this only guards against a miscount)."""
         self.total = self.done
         if self._progress:
             self._progress(self.done, self.total)
 
     def progress_callback(self) -> Callable[[int, int], None]:
-        """A (done, total) callback for library functions with their own loop (bifurcation_sweep)."""
+        """A (done, total) callback for a library function with its own pool (bifurcation_sweep)."""
         start = self.done
 
         def update(done: int, total: int) -> None:
             self.done = start + done
-            self.total = max(self.total, self.done)
-            if self._progress:
-                self._progress(self.done, self.total)
+            self._report()
 
         return update
 
@@ -77,22 +72,8 @@ class Runner:
         return self.map(_call, calls)
 
     def map(self, func: Callable, jobs: Sequence) -> list:
-        """``[func(job) for job in jobs]``, in parallel when there are workers and more than one job."""
-        jobs = list(jobs)
-        if self.workers <= 1 or len(jobs) <= 1:
-            results = []
-            for job in jobs:
-                results.append(func(job))
-                self.tick()
-            return results
-        if self._pool is None:
-            self._pool = ProcessPoolExecutor(max_workers=self.workers)
-        futures = [self._pool.submit(func, job) for job in jobs]
-        results = []
-        for future in futures:  # in order; the bar moves as the leading job finishes
-            results.append(future.result())
-            self.tick()
-        return results
+        """``[func(job) for job in jobs]`` on the workers, in order."""
+        return parallel_map(func, list(jobs), workers=self.workers, progress=self.progress_callback())
 
 
 def _call(pair):
@@ -143,14 +124,13 @@ def spectrum_job(args) -> SpectrumRun:
     n = int(round(window_s / result.sample_interval))
     freqs, amplitude = spectrum(result.states[-n:, 8], result.sample_interval)
     f1 = rotation_hz(vehicle, speed_ms)
-    f2 = float(stability_at(vehicle, speed_ms).frequency_hz)
+    f2, _ = peak_frequency(result.states[-n:, 8], result.sample_interval, exclude_hz=(f1, 3 * f1),
+                           exclude_width_hz=max(2.0, 0.1 * f1))
     lines, ratios = {}, {}
-    for name, f in (("f1", f1), ("3f1", 3 * f1)):
+    for name, f in (("f1", f1), ("3f1", 3 * f1), ("f2", f2)):
         lines[name], ratios[name] = _line(freqs, amplitude, f)
-    peak = np.argmax(np.where(np.abs(freqs - f2) < 20.0, amplitude, 0.0))
-    lines["f2"], ratios["f2"] = _line(freqs, amplitude, float(freqs[peak]))
     keep = freqs <= max_hz
-    return SpectrumRun(speed_ms, freqs[keep], amplitude[keep], f1, float(freqs[peak]), lines, ratios)
+    return SpectrumRun(speed_ms, freqs[keep], amplitude[keep], f1, f2, lines, ratios)
 
 
 @dataclass(frozen=True)
@@ -271,6 +251,10 @@ class StageOutcome:
     ``start_um``/``end_um``: order amplitudes at the start and end of the stage [um];
     ``coherence``: per order, |sum of the per-revolution changes of its complex coefficient| / sum of
     their magnitudes (1: all in phase, wear accumulated at the same place) [-];
+    ``deposit_um``: per order, the median over the stage's revolutions of |change of its coefficient in
+    one revolution|: what one revolution writes on the tread at that order, accumulating or not [um];
+    ``modulation_depth``: median over revolutions of the rms of those changes over the polygon orders,
+    over the revolution's mean radial wear: how harmonic the wear of one revolution is [-];
     ``mean_wear_um``: the uniform radial wear of the stage [um]; ``n``: f2 / f1 with the f2 given.
     The *growth index* of an order is its amplitude gain over the stage / the stage's mean radial
     wear. An order has *grown* when its coherence and growth index reach the thresholds of
@@ -285,6 +269,8 @@ class StageOutcome:
     end_um: np.ndarray
     coherence: np.ndarray
     initial_order: int
+    deposit_um: np.ndarray
+    modulation_depth: float
 
     def growth_um(self, m: int) -> float:
         return float(self.end_um[m] - self.start_um[m])
@@ -321,16 +307,32 @@ class StageOutcome:
         grown = self.grown_orders(exclude)
         return grown[0] if grown else int(max(self.polygon_orders(exclude), key=self.growth_um))
 
+    def deposit_order(self, exclude: Sequence[int] = ()) -> int:
+        """The polygon order on which one revolution's wear is largest."""
+        return int(max(self.polygon_orders(exclude), key=lambda m: self.deposit_um[m]))
+
+    def deposit_depth(self, m: int) -> float:
+        """One revolution's wear at order m over one revolution's mean radial wear. [-]"""
+        return float(self.deposit_um[m] / (self.mean_wear_um / self.revolutions))
+
     def describe(self, m: int) -> str:
         return (f"order {m}: {um(self.start_um[m])} -> {um(self.end_um[m])} um, index {self.index(m):.2g}, "
                 f"coherence {self.coherence[m]:.2f}")
 
 
 def _coherence(spectra: np.ndarray) -> np.ndarray:
-    steps = np.diff(spectra, axis=0)
+    steps = np.diff(spectra[:COHERENCE_WINDOW_REVOLUTIONS + 1], axis=0)
     total = np.abs(steps).sum(axis=0)
     with np.errstate(invalid="ignore", divide="ignore"):
         return np.where(total > 0, np.abs(steps.sum(axis=0)) / total, 0.0)
+
+
+def _deposits(spectra: np.ndarray, mean_wear_m: np.ndarray, initial_order: int) -> tuple[np.ndarray, float]:
+    steps = np.abs(np.diff(spectra, axis=0))  # [revolution, order] in m
+    orders = [m for m in range(POLYGON_MIN_ORDER, spectra.shape[1]) if m != initial_order]
+    per_revolution = np.diff(mean_wear_m)
+    depth = np.sqrt((steps[:, orders] ** 2).sum(axis=1)) / per_revolution
+    return np.median(steps, axis=0) * 1e6, float(np.median(depth))
 
 
 def stage_outcomes(record: WearRecord, f2_hz: float | None = None) -> list[StageOutcome]:
@@ -343,10 +345,13 @@ def stage_outcomes(record: WearRecord, f2_hz: float | None = None) -> list[Stage
     outcomes = []
     for stage, k0, k1 in zip(record.stages, starts, ends):
         f2 = f2_hz if f2_hz is not None else float(stability_at(vehicle, stage.speed_ms).frequency_hz)
+        spectra, wear = record.spectra[k0:k1 + 1], record.mean_wear_m[k0:k1 + 1]
+        deposit_um, depth = _deposits(spectra, wear, int(vehicle.n0))
         outcomes.append(StageOutcome(
             speed_kmh=stage.speed_kmh, revolutions=stage.revolutions,
             n=order_ratio(vehicle, stage.speed_ms, vehicle.diameter, f2),
-            mean_wear_um=float(record.mean_wear_m[k1] - record.mean_wear_m[k0]) * 1e6,
-            start_um=np.abs(record.spectra[k0]) * 1e6, end_um=np.abs(record.spectra[k1]) * 1e6,
-            coherence=_coherence(record.spectra[k0:k1 + 1]), initial_order=int(vehicle.n0)))
+            mean_wear_um=float(wear[-1] - wear[0]) * 1e6,
+            start_um=np.abs(spectra[0]) * 1e6, end_um=np.abs(spectra[-1]) * 1e6,
+            coherence=_coherence(spectra), initial_order=int(vehicle.n0),
+            deposit_um=deposit_um, modulation_depth=depth))
     return outcomes

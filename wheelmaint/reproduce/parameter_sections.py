@@ -122,10 +122,11 @@ def _write_parameter_figures(ctx: Context, sec, fig: str, key: str, table, wear_
     plot_order_spectra(outcomes, labels, ctx.png(f"{fig}_{key}_wear.png"),
                        f"{title}: wear at beta = {ctx.plan.parameter_beta} against {s.label}", columns=4)
     wear_csv = ctx.csv(f"{fig}_{key}_wear.csv", outcome_table(_xcol(key), [(v, [o]) for v, o in wear_items]))
-    summary = pd.DataFrame([{_xcol(key): v, "order_ratio_n": o.n, "leading_order": o.leading_order(),
-                             "leading_growth_um": o.growth_um(o.leading_order()),
-                             "leading_growth_index": o.index(o.leading_order()),
-                             "leading_coherence": o.coherence[o.leading_order()], "accumulates": o.accumulates(),
+    summary = pd.DataFrame([{_xcol(key): v, "order_ratio_n": o.n, "deposit_order": o.deposit_order(),
+                             "deposit_depth": o.deposit_depth(o.deposit_order()),
+                             "deposit_order_final_um": o.end_um[o.deposit_order()],
+                             "modulation_depth": o.modulation_depth, "leading_order": o.leading_order(),
+                             "leading_growth_um": o.growth_um(o.leading_order()), "accumulates": o.accumulates(),
                              "initial_order_change_um": o.growth_um(o.initial_order)} for v, o in wear_items])
     summary_csv = ctx.csv(f"{fig}_{key}_wear_summary.csv", summary)
     sec.figure(f"{fig}_{key}_wear.png", f"{title}: order spectra after {ctx.plan.revolutions} revolutions against "
@@ -174,18 +175,20 @@ def _figure5(ctx: Context, table, wear_items, cy_crit, near_cy, near_cycles, cal
               f"vanishing at the Hopf point cy = {cy_crit:.1f} kN s/m")
     in_paper = _in_range(summary, "cy", plan.cy_paper_kNs)
     at_calibrated = summary[summary[col] == calibrated["cy"]].iloc[0]
-    elsewhere = (f"; at the calibrated cy = {calibrated['cy']:.1f} the leading order is "
-                 f"{int(at_calibrated['leading_order'])} (growth {at_calibrated['leading_growth_um']:.3g} um)")
-    orders = in_paper["leading_order"].tolist()
+    elsewhere = (f"; at the calibrated cy = {calibrated['cy']:.1f}: order {int(at_calibrated['deposit_order'])}, "
+                 f"depth {at_calibrated['deposit_depth']:.3g}")
+    orders = in_paper["deposit_order"].tolist()
     ctx.claim("Fig. 5c", "The polygon order does not change with cy (1-20 kN s/m)", "unchanged",
-              _trend_text(in_paper[col], orders, "cy kN s/m", "leading order", "{:d}"), float(orders[0]),
-              verdict(len(set(orders)) == 1), "the order follows n = f2/f1, and f2 does not move with cy" + elsewhere)
-    growth = in_paper["leading_growth_um"].to_numpy()
+              _trend_text(in_paper[col], orders, "cy kN s/m", "order of the largest wear per revolution", "{:d}"),
+              float(orders[0]), verdict(len(set(orders)) == 1),
+              "the order follows n = f2/f1, and f2 does not move with cy" + elsewhere)
+    depth = in_paper["deposit_depth"].to_numpy()
     ctx.claim("Fig. 5c", "The polygon amplitude increases with cy (1-20 kN s/m)", "increases",
-              _trend_text(in_paper[col], growth, "cy kN s/m", "growth um", "{:.3g}"), growth[-1] / growth[0] - 1.0,
-              verdict(growth[-1] > growth[0]),
-              f"it follows the limit-cycle amplitude, which falls with cy; at beta 1.6, n = {wear_items[0][1].n:.2f} is "
-              "not an integer, so this is non-accumulating harmonic wear" + elsewhere)
+              _trend_text(in_paper[col], depth, "cy kN s/m", "its depth per revolution", "{:.3g}"),
+              depth[-1] / depth[0] - 1.0, verdict(depth[-1] > depth[0]),
+              "depth: one revolution's wear at that order over one revolution's mean wear (the amplitude after N "
+              f"revolutions at a non-integer n = {wear_items[0][1].n:.2f} is a beat that depends on N; both in the CSV). "
+              "It follows the limit-cycle amplitude, which falls with cy" + elsewhere)
 
 
 def _figure6(ctx: Context, table, wear_items, calibrated) -> None:
@@ -225,20 +228,19 @@ def _figure6(ctx: Context, table, wear_items, calibrated) -> None:
               verdict(amp[-1] < amp[0]), "")
     in_paper = _in_range(summary, "ky", plan.ky_paper_MN)
     at_calibrated = summary[summary[col] == calibrated["ky"]].iloc[0]
-    elsewhere = (f"; at the calibrated ky = {calibrated['ky']:.0f} MN/m: order {int(at_calibrated['leading_order'])}, "
-                 f"growth {at_calibrated['leading_growth_um']:.3g} um")
-    orders = in_paper["leading_order"].to_numpy()
+    elsewhere = (f"; at the calibrated ky = {calibrated['ky']:.0f} MN/m: order {int(at_calibrated['deposit_order'])}, "
+                 f"depth {at_calibrated['deposit_depth']:.3g}")
+    orders = in_paper["deposit_order"].to_numpy()
     ns = ", ".join(f"{n:.2f}" for n in in_paper["order_ratio_n"])
     ctx.claim("Fig. 6c", "The polygon order increases with ky (2250-6570 MN/m)", "increases",
-              _trend_text(in_paper[col], orders, "ky MN/m", "leading order", "{:d}"), float(orders[-1] - orders[0]),
-              verdict(bool(np.all(np.diff(orders) >= 0) and orders[-1] > orders[0])),
-              f"n = f2/f1 = {ns} rises with sqrt(ky); the leading order is n or 2n" + elsewhere)
-    growth = in_paper["leading_growth_um"].to_numpy()
+              _trend_text(in_paper[col], orders, "ky MN/m", "order of the largest wear per revolution", "{:d}"),
+              float(orders[-1] - orders[0]), verdict(bool(np.all(np.diff(orders) >= 0) and orders[-1] > orders[0])),
+              f"n = f2/f1 = {ns} rises with sqrt(ky); the order written is n or 2n" + elsewhere)
+    depth = in_paper["deposit_depth"].to_numpy()
     ctx.claim("Fig. 6c", "The polygon amplitude decreases as ky rises (2250-6570 MN/m)", "decreases",
-              _trend_text(in_paper[col], growth, "ky MN/m", "growth um", "{:.3g}"), growth[-1] / growth[0] - 1.0,
-              verdict(growth[-1] < growth[0]),
-              "non-accumulating harmonic wear at these non-integer n: its size depends on how close n or 2n is to an "
-              "integer more than on the vibration amplitude" + elsewhere)
+              _trend_text(in_paper[col], depth, "ky MN/m", "its depth per revolution", "{:.3g}"),
+              depth[-1] / depth[0] - 1.0, verdict(depth[-1] < depth[0]),
+              "depth: one revolution's wear at that order over one revolution's mean wear" + elsewhere)
 
 
 def _suspension(ctx: Context, title: str, fig: str, keys, tables, wear, calibrated) -> None:
@@ -259,13 +261,13 @@ def _suspension(ctx: Context, title: str, fig: str, keys, tables, wear, calibrat
                       f"{amp.min():.2f} - {amp.max():.2f} um (spread {spread(amp):.1%})", spread(amp),
                       verdict(spread(f2) <= FREQUENCY_SPREAD_LIMIT and spread(amp) <= AMPLITUDE_SPREAD_LIMIT),
                       f"criteria: f2 spread < {FREQUENCY_SPREAD_LIMIT:.1%}, amplitude spread < {AMPLITUDE_SPREAD_LIMIT:.0%}")
-            orders = summary["leading_order"].tolist()
-            growth = summary["leading_growth_um"]
+            orders = summary["deposit_order"].tolist()
+            depth = summary["deposit_depth"]
             ctx.claim(figure, f"{s.label} has little effect on the polygon order and amplitude", "little",
-                      f"leading order {sorted(set(orders))}; its growth {growth.min():.3g} - {growth.max():.3g} um "
-                      f"(spread {spread(growth):.0%})", spread(growth),
-                      verdict(len(set(orders)) == 1 and spread(growth) <= POLYGON_SPREAD_LIMIT),
-                      f"criteria: one order, growth spread < {POLYGON_SPREAD_LIMIT:.0%}")
+                      f"order of the largest wear per revolution {sorted(set(orders))}; its depth per revolution "
+                      f"{depth.min():.3g} - {depth.max():.3g} (spread {spread(depth):.0%})", spread(depth),
+                      verdict(len(set(orders)) == 1 and spread(depth) <= POLYGON_SPREAD_LIMIT),
+                      f"criteria: one order, depth spread < {POLYGON_SPREAD_LIMIT:.0%}")
             continue
         ctx.claim(figure, f"The fastener stiffness kR ({values}) has no effect on the fixed frequency", "none",
                   f"f2 {f2.min():.2f} - {f2.max():.2f} Hz (spread {spread(f2):.2%})", spread(f2),

@@ -13,7 +13,7 @@ from typing import Sequence
 
 import numpy as np
 
-__all__ = ["ReproducePlan", "plan_for", "GROWTH_INDEX_THRESHOLD", "COHERENCE_THRESHOLD", "LINE_TO_FLOOR_THRESHOLD",
+__all__ = ["ReproducePlan", "plan_for", "GROWTH_INDEX_THRESHOLD", "COHERENCE_THRESHOLD", "COHERENCE_WINDOW_REVOLUTIONS", "LINE_TO_FLOOR_THRESHOLD",
            "FREQUENCY_SPREAD_LIMIT", "AMPLITUDE_SPREAD_LIMIT", "POLYGON_SPREAD_LIMIT", "POLYGON_MIN_ORDER"]
 
 #: An order counts as *grown* (wear accumulated at the same place on the tread) when both hold over
@@ -25,6 +25,9 @@ __all__ = ["ReproducePlan", "plan_for", "GROWTH_INDEX_THRESHOLD", "COHERENCE_THR
 #: the eccentricity and the initial polygon stay near 1e-5; a polygon grown by the vibration reaches
 #: 1e-3 to 1e-1).
 COHERENCE_THRESHOLD = 0.1
+#: The coherence is measured over the first revolutions of a stage (all of it when shorter): a
+#: polygon that has grown saturates, and its later wobble would dilute the measure in long runs.
+COHERENCE_WINDOW_REVOLUTIONS = 150
 GROWTH_INDEX_THRESHOLD = 1e-3
 #: A spectral line counts as present when it stands this many times above the local spectrum floor.
 LINE_TO_FLOOR_THRESHOLD = 10.0

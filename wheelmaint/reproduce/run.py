@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -10,7 +11,8 @@ from typing import Callable
 import pandas as pd
 
 from ..analysis.stability import hopf_band
-from ..analysis.timedomain import default_workers, simulate
+from .._parallel import default_workers
+from ..analysis.timedomain import simulate
 from ..errors import InputError, ModelError
 from ..io.atomic import OutputDir
 from ..io.tables import csv_text
@@ -20,8 +22,8 @@ from .claims import AGREES, CAUSES, DIFFERS, Claim
 from .context import Context
 from .jobs import Runner
 from .parameter_sections import calibrated_values, critical_damping_kNs, parameter_sections
-from .plan import (AMPLITUDE_SPREAD_LIMIT, FREQUENCY_SPREAD_LIMIT, GROWTH_INDEX_THRESHOLD, LINE_TO_FLOOR_THRESHOLD,
-                   POLYGON_SPREAD_LIMIT, ReproducePlan, plan_for)
+from .plan import (AMPLITUDE_SPREAD_LIMIT, COHERENCE_THRESHOLD, COHERENCE_WINDOW_REVOLUTIONS, FREQUENCY_SPREAD_LIMIT,
+                   GROWTH_INDEX_THRESHOLD, LINE_TO_FLOOR_THRESHOLD, POLYGON_SPREAD_LIMIT, ReproducePlan, plan_for)
 from .report import Section, package_versions, render_html, render_markdown
 from .stability_sections import linear_stability, time_domain
 from .wear_sections import section5, wear_against_speed
@@ -30,8 +32,12 @@ __all__ = ["reproduce", "ReproduceResult", "TITLE"]
 
 TITLE = "Dong & Cao (2024), Lubricants 12, 313, reproduced with wheelmaint"
 
-#: Wear profile grid: twice the package default, which removes the deposit's grid ripple at orders 90-97.
+#: Wear resolution: twice the package default grid (720 points) at half its time step (2e-5 s). The
+#: deposit is sampled once per step at the same wheel angles every revolution, so its aliasing ripple
+#: against the grid adds up like a polygon (orders 78-97 at some speeds with the defaults or with
+#: 1440 points at 2e-5 s); refining both moves it above the order-100 filter.
 WEAR_PROFILE_POINTS = 1440
+WEAR_TIME_STEP_S = 1e-5
 
 #: The parts of the run, in order: (what, function).
 STEPS = (
@@ -78,21 +84,26 @@ def reproduce(out_dir: str | Path, quick: bool = False, workers: int | None = No
     workers = default_workers() if workers is None else int(workers)
     if workers < 1:
         raise InputError(f"workers must be at least 1, got {workers}")
+    output = OutputDir(out_dir)  # checks the target before any work is done
     plan = plan_for(quick)
     simulate(params, 50.0, 1e-3)  # load or compile the kernel once, before worker processes fork
     band = hopf_band(params)
     if band is None:
         raise ModelError(f"parameter set '{params.name}' has no Hopf band: there is no self-excited vibration to study")
     total = plan.total_tasks(calibrated_values(params), critical_damping_kNs(params, plan.parameter_beta))
-    timings: list[tuple[str, float]] = []
-    with OutputDir(out_dir) as out, Runner(workers, total, progress) as runner:
-        ctx = Context(params, plan, runner, out, band, WearSettings(profile_points=WEAR_PROFILE_POINTS))
+    timings: list[tuple[str, float]] = [("set-up: parameters, kernel (compiled or loaded from cache), Hopf band",
+                                         time.perf_counter() - start)]
+    load_before = _load_average()
+    with output as out, Runner(workers, total, progress) as runner:
+        ctx = Context(params, plan, runner, out, band, WearSettings(profile_points=WEAR_PROFILE_POINTS,
+                                                                    time_step_s=WEAR_TIME_STEP_S))
         for label, step in STEPS:
             t0 = time.perf_counter()
             step(ctx)
             timings.append((label, time.perf_counter() - t0))
         runner.finish()
         elapsed = time.perf_counter() - start
+        ctx.facts["load_average"] = (load_before, _load_average())
         _write_report(ctx, timings, elapsed, workers)
     return ReproduceResult(Path(out_dir), list(ctx.claims), list(out.written), elapsed, timings, quick)
 
@@ -187,29 +198,43 @@ def _settings(ctx: Context) -> Section:
         ("parameter studies at beta", plan.parameter_beta),
         ("cy grid points (+ the paper's values)", plan.cy_sweep_points),
         ("ky grid points (+ the paper's range)", plan.ky_sweep_points),
+        ("wear: profile grid points, time step [s], acceleration, wear rate [mm/10,000 km]",
+         f"{ctx.wear_settings.profile_points}, {ctx.wear_settings.time_step_s:g}, {ctx.wear_settings.acceleration:g}, "
+         f"{ctx.wear_settings.wear_rate_mm_per_10k_km:g}"),
+        ("coherence for 'grown' (over the first revolutions of a stage)",
+         f">= {COHERENCE_THRESHOLD:g} over {COHERENCE_WINDOW_REVOLUTIONS}"),
         ("growth index for 'grown'", GROWTH_INDEX_THRESHOLD),
         ("spectral line 'present' (x floor)", LINE_TO_FLOOR_THRESHOLD),
         ("'no effect' on a frequency (spread)", FREQUENCY_SPREAD_LIMIT),
         ("'almost no effect' on an amplitude (spread)", AMPLITUDE_SPREAD_LIMIT),
-        ("'little effect' on a polygon amplitude (spread)", POLYGON_SPREAD_LIMIT),
+        ("'little effect' on a polygon's depth per revolution (spread)", POLYGON_SPREAD_LIMIT),
         ("band edges read off a figure (tolerance in beta)", 0.02),
     ]
     sec.table(pd.DataFrame(rows, columns=["setting", "value"]).astype(str))
     return sec
 
 
-def _timing(timings, elapsed: float, workers: int) -> Section:
+def _load_average() -> float:
+    try:
+        return os.getloadavg()[0]
+    except OSError:
+        return float("nan")
+
+
+def _timing(ctx: Context, timings, elapsed: float, workers: int) -> Section:
     sec = Section("Run time")
     rows = [{"part": label, "wall_s": round(t, 1)} for label, t in timings]
-    rows.append({"part": "total (including loading the model and writing figures)", "wall_s": round(elapsed, 1)})
-    sec.table(pd.DataFrame(rows), f"Wall time on {workers} worker process(es)")
+    rows.append({"part": "total, up to writing the report", "wall_s": round(elapsed, 1)})
+    before, after = ctx.facts.get("load_average", (float("nan"), float("nan")))
+    sec.table(pd.DataFrame(rows), f"Wall time with {workers} worker process(es) on {os.cpu_count()} cores; 1-minute "
+              f"load average {before:.1f} at the start, {after:.1f} at the end (other work on the machine slows the run)")
     return sec
 
 
 def _write_report(ctx: Context, timings, elapsed: float, workers: int) -> None:
     versions = Section("Package versions").table(package_versions())
     sections = [_summary(ctx, elapsed, workers), _disagreements(ctx), _claims_section(ctx), *_with_claims(ctx),
-                _parameters(ctx), _settings(ctx), versions, _timing(timings, elapsed, workers)]
+                _parameters(ctx), _settings(ctx), versions, _timing(ctx, timings, elapsed, workers)]
     ctx.out.write_text("claims.csv", csv_text(claims_table(ctx.claims)))
     ctx.out.write_text("report.md", render_markdown(TITLE, sections))
     ctx.out.write_text("report.html", render_html(TITLE, sections, lambda name: ctx.out.path(name).read_bytes()))

@@ -172,10 +172,12 @@ def _edges(ctx: Context, results) -> None:
     kicks = results[2 * k:]
     s1, d1 = supercritical_fit(offsets, [c.amplitude_m for c in lower_cycles])
     s2, d2 = supercritical_fit(offsets, [c.amplitude_m for c in upper_cycles])
-    rows = [{"edge": "beta1", "distance_into_band_kmh": d, "speed_kmh": c.speed_kmh, "amplitude_um": c.amplitude_m * 1e6,
-             "simulated_s": c.duration_s} for d, c in zip(offsets, lower_cycles)]
-    rows += [{"edge": "beta2", "distance_into_band_kmh": d, "speed_kmh": c.speed_kmh, "amplitude_um": c.amplitude_m * 1e6,
-              "simulated_s": c.duration_s} for d, c in zip(offsets, upper_cycles)]
+    rows = [{"edge": edge, "distance_into_band_kmh": d, "speed_kmh": c.speed_kmh, "amplitude_um": c.amplitude_m * 1e6,
+             "simulated_s": c.duration_s, "settled": c.settled}
+            for edge, cycles in (("beta1", lower_cycles), ("beta2", upper_cycles)) for d, c in zip(offsets, cycles)]
+    unsettled = sum(not r["settled"] for r in rows)
+    settling = (f"; {unsettled} of {len(rows)} runs reached the {plan.edge_max_duration_s:g} s cap before settling"
+                if unsettled else "; every run settled")
     fit_csv = ctx.csv("hopf_edges_amplitude.csv", pd.DataFrame(rows))
     kick_rows = [{"speed_kmh": r.speed_ms * 3.6, "start": r.start, "simulated_s": r.duration_s,
                   "initial_amplitude_um": r.initial_amplitude_m * 1e6, "final_amplitude_um": r.final_amplitude_m * 1e6,
@@ -187,7 +189,7 @@ def _edges(ctx: Context, results) -> None:
     ctx.claim("Fig. 4a", "Supercritical Hopf bifurcation at beta1 = 0.6", "supercritical",
               f"amplitude^2 linear in the distance past the edge, vanishing {d1:+.2f} km/h from it", d1,
               verdict(super1), f"fit over {', '.join(f'{d:g}' for d in offsets)} km/h inside the edge; supercritical when "
-              f"the zero lies within 1 km/h of the edge. Data: {fit_csv}")
+              f"the zero lies within 1 km/h of the edge{settling}. Data: {fit_csv}")
     coexisting = [r for r in kicks if r.final_amplitude_m >= 0.5 * r.initial_amplitude_m and r.final_amplitude_m > 1e-6]
     final = max(r.final_amplitude_m / r.initial_amplitude_m for r in kicks)
     subcritical = bool(coexisting) or (s2 > 0 and d2 < -1.0)

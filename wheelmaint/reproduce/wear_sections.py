@@ -16,7 +16,7 @@ from .claims import um, verdict
 from .context import Context
 from .figures import plot_order_spectra, plot_two_stage
 from .jobs import SPECTRUM_ORDERS, StageOutcome, limit_cycle_job, stage_outcomes, wear_job
-from .plan import COHERENCE_THRESHOLD, GROWTH_INDEX_THRESHOLD
+from .plan import COHERENCE_THRESHOLD, COHERENCE_WINDOW_REVOLUTIONS, GROWTH_INDEX_THRESHOLD
 
 __all__ = ["wear_against_speed", "section5", "outcome_table", "wear_call", "paper_implied_frequencies"]
 
@@ -45,7 +45,8 @@ def outcome_table(label_column: str, items) -> pd.DataFrame:
                 "start_amplitude_um": o.start_um[1:], "end_amplitude_um": o.end_um[1:],
                 "growth_um": o.end_um[1:] - o.start_um[1:],
                 "growth_index": (o.end_um[1:] - o.start_um[1:]) / o.mean_wear_um,
-                "coherence": o.coherence[1:], "grown": [o.grew(int(m)) for m in orders]}))
+                "coherence": o.coherence[1:], "grown": [o.grew(int(m)) for m in orders],
+                "deposit_per_revolution_um": o.deposit_um[1:]}))
     return pd.concat(frames, ignore_index=True)
 
 
@@ -73,18 +74,18 @@ def wear_against_speed(ctx: Context) -> None:
                        "revolutions", columns=3)
     sec.text(_wear_method_text(ctx))
     sec.figure("fig4c_wear.png", "Fig. 4c: order spectrum of the wheel profile after the wear run", [csv])
-    content = {b: o.harmonic_index() for b, o in zip(plan.wear_betas, outcomes)}
+    depth = {b: o.modulation_depth for b, o in zip(plan.wear_betas, outcomes)}
     stable = [b for b in plan.wear_betas if not ctx.band.contains_ms(speed_from_beta(b))]
     unstable = [b for b in plan.wear_betas if b not in stable]
-    reference = max(content[b] for b in stable)
-    ok = all(content[b] >= 10 * reference for b in unstable)
-    text = ", ".join(f"beta {b:g}: {content[b]:.2g}" for b in plan.wear_betas)
+    reference = max(depth[b] for b in stable)
+    ok = all(depth[b] >= 10 * reference for b in unstable)
+    text = ", ".join(f"beta {b:g}: {depth[b]:.2g}" for b in plan.wear_betas)
     ns = ", ".join(f"{o.n:.2f}" for b, o in zip(plan.wear_betas, outcomes) if b in unstable)
     grown = [b for b, o in zip(plan.wear_betas, outcomes) if o.accumulates()]
     ctx.claim("Fig. 4c", "Uniform wear at beta = 2.2 (no vibration); obvious harmonic wear at beta = 1.2 and 1.4",
-              "uniform / harmonic", f"largest growth index of a polygon order: {text}",
-              min(content[b] for b in unstable) / reference, verdict(ok),
-              "agrees when the in-band harmonic content is >= 10 x that at beta 2.2 (value: the smaller ratio). In the "
+              "uniform / harmonic", f"modulation depth of the wear of one revolution: {text}",
+              min(depth[b] for b in unstable) / reference, verdict(ok),
+              "agrees when the in-band modulation depth is >= 10 x that at beta 2.2 (value: the smaller ratio). In the "
               f"model n = {ns} there, not near integers: the harmonic wear is a superposition that "
               + ("does not accumulate coherently" if not grown else f"accumulates at beta {grown}"))
 
@@ -95,15 +96,20 @@ def _wear_method_text(ctx: Context) -> str:
             f"calibrated to {s.wear_rate_mm_per_10k_km:g} mm of radius per 10,000 km and an acceleration factor of "
             f"{s.acceleration:g} (one simulated revolution wears like {s.acceleration:g}), {ctx.plan.revolutions} "
             f"revolutions per stage, orders above {s.filter_max_order} filtered out, profile grid {s.profile_points} "
-            "points (the package default is 720: with 720 points and the 2e-5 s step the deposit's sampling leaves a "
-            "grid ripple at orders 90-97 at some speeds, up to 0.09 um after 150 revolutions, which 1440 points or a "
-            "1e-5 s step remove; orders up to 60 are unchanged). The profile is read after every revolution. An "
-            "order has **grown** (wear accumulated at the same place on the tread) when (1) its **coherence**, "
-            "|sum of the per-revolution changes of its complex Fourier coefficient| / sum of their magnitudes, is "
-            f">= {COHERENCE_THRESHOLD:g} (1: every revolution adds in phase; detuned wear gives |sin(pi N delta)| / "
+            f"points, time step {s.time_step_s:g} s (the package defaults are 720 points and 2e-5 s: the kernel books "
+            "the wear once per step, at the same wheel angles every revolution, so the aliasing ripple of the deposit "
+            "against the grid adds up like a polygon, at orders 78-97 for some speeds; twice the grid at half the step "
+            "moves it above the order-100 filter, and orders up to 60 are unchanged). The profile is read after every "
+            "revolution. An order has **grown** (wear accumulated at the same place on the tread) when (1) its "
+            "**coherence**, |sum of the per-revolution changes of its complex Fourier coefficient| / sum of their "
+            f"magnitudes over the first {COHERENCE_WINDOW_REVOLUTIONS} revolutions of the stage, is >= "
+            f"{COHERENCE_THRESHOLD:g} (1: every revolution adds in phase; detuned wear gives |sin(pi N delta)| / "
             "(N |sin(pi delta)|), < 0.02 for |delta| >= 0.1) and (2) its **growth index**, the amplitude gain over the "
             f"stage / the stage's mean radial wear, is >= {GROWTH_INDEX_THRESHOLD:g} (the forced patterns of the "
-            "eccentricity and the initial polygon stay near 1e-5). Polygon orders are 4-100: order 1 is the "
+            "eccentricity and the initial polygon stay near 1e-5). The **modulation depth** is what one revolution "
+            "writes on the tread: the rms over polygon orders of one revolution's change, over one revolution's mean "
+            "wear (median over the stage); unlike the amplitude after N revolutions it does not depend on N. Polygon "
+            "orders are 4-100: order 1 is the "
             "eccentricity, order 3 the given initial polygon.")
 
 
