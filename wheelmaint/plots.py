@@ -12,7 +12,8 @@ __all__ = ["plot_stability", "plot_bifurcation", "plot_spectrum", "plot_wear_run
            "plot_life_chart", "plot_risk_map"]
 
 
-def _pyplot():
+def pyplot():
+    """matplotlib.pyplot on the non-interactive Agg backend (imported on first use)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -21,16 +22,17 @@ def _pyplot():
     return plt
 
 
-def _save(fig, path: Path) -> None:
+def save_figure(fig, path: Path, dpi: int = 130) -> None:
+    """Save a figure reproducibly (no creation time in the metadata) and free it."""
     fig.tight_layout()
-    fig.savefig(path, dpi=130, metadata={"Software": "wheelmaint", "Creation Time": None})
+    fig.savefig(path, dpi=dpi, metadata={"Software": "wheelmaint", "Creation Time": None})
     fig.clf()
-    _pyplot().close(fig)
+    pyplot().close(fig)
 
 
 def plot_stability(growth: pd.DataFrame, curves: dict[str, pd.DataFrame], path: Path, title: str = "") -> None:
     """Growth rate against speed, and band edges against P0 (Fig. 3a) and xi (Fig. 3b)."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, axes = plt.subplots(1, 3, figsize=(14, 4.2))
     ax = axes[0]
     ax.plot(growth["speed_kmh"], growth["growth_rate_per_s"], color="C0")
@@ -57,12 +59,12 @@ def plot_stability(growth: pd.DataFrame, curves: dict[str, pd.DataFrame], path: 
         ax.legend()
     if title:
         fig.suptitle(title)
-    _save(fig, path)
+    save_figure(fig, path)
 
 
 def plot_bifurcation(table: pd.DataFrame, path: Path, band: tuple[float, float] | None = None) -> None:
     """Limit-cycle amplitude and dominant frequency against speed (Figure 4a)."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True)
     ax1.plot(table["speed_kmh"], table["amplitude_um"], "o-", ms=3)
     ax1.set_ylabel("lateral amplitude [um]")
@@ -76,13 +78,13 @@ def plot_bifurcation(table: pd.DataFrame, path: Path, band: tuple[float, float] 
         if band is not None:
             ax.axvspan(band[0], band[1], color="C3", alpha=0.1, label="linear Hopf band")
     ax2.legend()
-    _save(fig, path)
+    save_figure(fig, path)
 
 
 def plot_spectrum(freqs: np.ndarray, amplitude: np.ndarray, path: Path, *, f1: float, f2: float,
                   title: str = "") -> None:
     """Amplitude spectrum of the lateral response with f1, 3 f1 and f2 marked (Figure 4b)."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4))
     keep = (freqs > 0) & (freqs < 2.5 * max(f2, 3 * f1))
     ax.semilogy(freqs[keep], np.maximum(amplitude[keep] * 1e6, 1e-9))
@@ -92,12 +94,12 @@ def plot_spectrum(freqs: np.ndarray, amplitude: np.ndarray, path: Path, *, f1: f
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("lateral displacement amplitude [um]")
     ax.set_title(title or "Spectrum of the lateral response")
-    _save(fig, path)
+    save_figure(fig, path)
 
 
 def plot_wear_run(result, path_prefix: Path, orders_to_follow: Sequence[int] = ()) -> list[Path]:
     """Polar profile, order spectrum (um and dB re 1 um) and growth of the leading orders."""
-    plt = _pyplot()
+    plt = pyplot()
     paths = []
     theta = np.linspace(0, 2 * np.pi, result.profile.size, endpoint=False)
     fig = plt.figure(figsize=(6, 6))
@@ -111,7 +113,7 @@ def plot_wear_run(result, path_prefix: Path, orders_to_follow: Sequence[int] = (
     ax.set_title("Out-of-roundness (radius, exaggerated)")
     ax.legend(loc="lower center", bbox_to_anchor=(0.5, -0.25), fontsize=8)
     paths.append(path_prefix.with_name(path_prefix.name + "profile_polar.png"))
-    _save(fig, paths[-1])
+    save_figure(fig, paths[-1])
 
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
     orders = np.arange(1, 41)
@@ -127,7 +129,7 @@ def plot_wear_run(result, path_prefix: Path, orders_to_follow: Sequence[int] = (
     ax2.set_xlabel("polygon order")
     ax1.set_title("Order spectrum of the wheel profile")
     paths.append(path_prefix.with_name(path_prefix.name + "order_spectrum.png"))
-    _save(fig, paths[-1])
+    save_figure(fig, paths[-1])
 
     fig, ax = plt.subplots(figsize=(9, 4.5))
     km = np.arange(result.revolutions + 1) * result.settings.acceleration * np.pi * result.vehicle.diameter / 1e3
@@ -138,7 +140,7 @@ def plot_wear_run(result, path_prefix: Path, orders_to_follow: Sequence[int] = (
     ax.set_title("Growth of polygon orders")
     ax.legend()
     paths.append(path_prefix.with_name(path_prefix.name + "growth.png"))
-    _save(fig, paths[-1])
+    save_figure(fig, paths[-1])
     return paths
 
 
@@ -146,7 +148,7 @@ def plot_growth_curves(curves, path: Path, speed_variation_kmh: float = 0.0) -> 
     """Growth against detuning from the integer order, per speed level (the window physics)."""
     from .planning.windows import effective_growth
 
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(9, 4.8))
     delta = np.linspace(-0.1, 0.1, 2001)
     for i, curve in enumerate(curves):
@@ -165,7 +167,7 @@ def plot_growth_curves(curves, path: Path, speed_variation_kmh: float = 0.0) -> 
     ax.set_ylabel("growth [e-folds per mm of radial wear]")
     ax.set_title("Polygon growth against detuning (wear feedback included)")
     ax.legend(fontsize=8)
-    _save(fig, path)
+    save_figure(fig, path)
 
 
 _ACTION_COLOURS = {"keep": "C0", "change speed level": "C1", "reprofile": "C3", "replace": "k"}
@@ -173,7 +175,7 @@ _ACTION_COLOURS = {"keep": "C0", "change speed level": "C1", "reprofile": "C3", 
 
 def plot_life_chart(table: pd.DataFrame, path: Path, new_mm: float, limit_mm: float, fleet: pd.DataFrame | None = None) -> None:
     """Wheel life chart: diameter axis, one row per speed level, windows shaded, centres marked."""
-    plt = _pyplot()
+    plt = pyplot()
     levels = sorted(table["speed_kmh"].unique())
     fig, ax = plt.subplots(figsize=(11, 1.3 + 0.9 * len(levels)))
     for row_index, level in enumerate(levels):
@@ -200,7 +202,7 @@ def plot_life_chart(table: pd.DataFrame, path: Path, new_mm: float, limit_mm: fl
     ax.invert_xaxis()
     ax.set_xlabel("wheel diameter [mm] (new on the left, worn towards the right)")
     ax.set_title("Wheel life chart: integer-order centres (grey) and growth windows (red)")
-    _save(fig, path)
+    save_figure(fig, path)
 
 
 def plot_risk_map(table: pd.DataFrame, path: Path, band=None, order_lines=None, clip_efolds_per_mm: float = 10.0) -> None:
@@ -208,7 +210,7 @@ def plot_risk_map(table: pd.DataFrame, path: Path, band=None, order_lines=None, 
 
     ``order_lines`` is a list of (order, speeds_kmh, diameters_mm) for the lines n = m.
     """
-    plt = _pyplot()
+    plt = pyplot()
     speeds = np.sort(table["speed_kmh"].unique())
     diameters = np.sort(table["diameter_mm"].unique())
     grid = table.pivot(index="speed_kmh", columns="diameter_mm", values="growth_efolds_per_mm").loc[speeds, diameters]
@@ -235,7 +237,7 @@ def plot_risk_map(table: pd.DataFrame, path: Path, band=None, order_lines=None, 
     ax.set_xlabel("wheel diameter [mm]")
     ax.set_ylabel("running speed [km/h]")
     ax.set_title("Polygon growth risk map (dotted: integer orders n = m; dashed: Hopf band edges; white: no vibration)")
-    _save(fig, path)
+    save_figure(fig, path)
 
 
 def _step(values: np.ndarray) -> float:

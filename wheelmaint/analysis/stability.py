@@ -258,7 +258,7 @@ def _hurwitz_margin(vehicle: VehicleParameters, speed_ms: float) -> float:
     return (a1 * a2 - a3) / a3
 
 
-def hopf_band(vehicle: VehicleParameters, *, search_from_kmh: float = 5.0, search_to_kmh: float = 1000.0,
+def hopf_band(vehicle: VehicleParameters, *, search_from_kmh: float = 0.1, search_to_kmh: float = 1000.0,
               n_grid: int = 240) -> HopfBand | None:
     """The unstable speed interval, edges found by root-finding (brentq) on a1 a2 - a3.
 

@@ -9,12 +9,11 @@ Two methods share one driver loop (:func:`_drive`):
   a given accuracy at a much larger step than RK4 (``bench/kernel.py``).
 
 The kernels also book wear: at every step the depth per passage of the contact point
-(eqs. 16-19, scaled by the run's wear scale) is deposited on the profile grid at the contact
-angle with linear (cloud-in-cell) weights, weighted by the fraction of a grid cell swept in the
-step. The caller applies the accumulated depth to the profile once per revolution, which is
+(eqs. 16-19, scaled by the run's wear scale) is deposited on the profile grid over the arc the
+contact sweeps in the step, each grid node receiving the integral of its linear-interpolation
+basis over that arc (so constant wear is booked exactly uniform). The caller applies the accumulated depth to the profile once per revolution, which is
 eq. (15): the point in contact now was last in contact one revolution ago. The booking is the
-same for both methods (one sample per step: the state at the start of the step, the contact
-angle at mid-step), so its accuracy is set by dt, not by the integrator's order: with wear on,
+same for both methods (one sample per step: the state at the start of the step), so its accuracy is set by dt, not by the integrator's order: with wear on,
 choose dt for the booking, not only for the trajectory. At 300 km/h on 720 grid points a step of
 2e-5 s sweeps 0.4 cells; one of 2e-4 s sweeps 4 cells and leaves gaps in the deposit.
 """
@@ -108,17 +107,34 @@ _DOP853_B = np.array([
 
 
 @njit
+def _hat_integral(x):
+    """Integral of the linear interpolation basis max(0, 1 - |u|) from -infinity to x (cell units)."""
+    if x <= -1.0:
+        return 0.0
+    if x <= 0.0:
+        return 0.5 * (x + 1.0) * (x + 1.0)
+    if x <= 1.0:
+        return 1.0 - 0.5 * (1.0 - x) * (1.0 - x)
+    return 1.0
+
+
+@njit
 def _deposit_wear(t, x, p, profile, wear, dt):
     fz, fx, fy, vrx, vry, sdot = contact_state(t, x, p, profile)
     ww = wear_work_density(fy, vry, p[P_SPEED], p[P_BW], int(p[P_WEAR_FORM]))
     depth = p[P_WEAR_SCALE] * wear_depth_per_passage(ww, p[P_KW_MILD], p[P_KW_SEVERE], p[P_WW_THRESHOLD], p[P_RHO])
     n = wear.shape[0]
-    cells_swept = p[P_OMEGA] * dt * n / (2.0 * math.pi)
-    u = ((p[P_THETA0] + p[P_OMEGA] * (t + 0.5 * dt)) / (2.0 * math.pi)) % 1.0 * n
-    j = int(u)
-    frac = u - j
-    wear[j % n] += depth * cells_swept * (1.0 - frac)
-    wear[(j + 1) % n] += depth * cells_swept * frac
+    # the contact sweeps the arc [ua, ub] (in grid cells) during the step; each grid node gets the
+    # integral of its linear-interpolation basis over that arc, so a constant depth books exactly
+    # uniform wear whatever the ratio of steps to cells (no grid ripple that could grow like a polygon)
+    ua = ((p[P_THETA0] + p[P_OMEGA] * t) / (2.0 * math.pi)) % 1.0 * n
+    ub = ua + p[P_OMEGA] * dt * n / (2.0 * math.pi)
+    first = int(math.floor(ua)) - 1
+    last = int(math.floor(ub)) + 1
+    for j in range(first, last + 1):
+        weight = _hat_integral(ub - j) - _hat_integral(ua - j)
+        if weight > 0.0:
+            wear[j % n] += depth * weight
 
 
 @njit

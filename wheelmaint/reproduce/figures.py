@@ -8,23 +8,18 @@ from typing import Sequence
 import numpy as np
 import pandas as pd
 
+from ..plots import pyplot, save_figure
+
 __all__ = ["plot_critical_p0", "plot_critical_xi", "plot_phase_portraits", "plot_bifurcation_beta",
            "plot_spectra", "plot_order_spectra", "plot_parameter_response", "plot_two_stage"]
 
 
 def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+    return pyplot()
 
 
 def _save(fig, path: Path) -> None:
-    fig.tight_layout()
-    fig.savefig(path, dpi=110, metadata={"Software": "wheelmaint", "Creation Time": None})
-    _pyplot().close(fig)
+    save_figure(fig, path, dpi=110)
 
 
 def plot_critical_p0(table: pd.DataFrame, path: Path) -> None:
