@@ -238,4 +238,9 @@ def _write_report(ctx: Context, timings, elapsed: float, workers: int) -> None:
     ctx.out.write_text("claims.csv", csv_text(claims_table(ctx.claims)))
     ctx.out.write_text("report.md", render_markdown(TITLE, sections))
     ctx.out.write_text("report.html", render_html(TITLE, sections, lambda name: ctx.out.path(name).read_bytes()))
+    from ..io.manifest import build_manifest, manifest_text
+
+    ctx.out.write_text("manifest.json", manifest_text(build_manifest(
+        ctx.vehicle, fixed_frequency_hz=ctx.band.frequency_at_peak_hz, frequency_source="model (eigenvalues)",
+        extra={"mode": "quick" if ctx.plan.quick else "full", "workers": workers, "run_time_s": round(elapsed, 1)})))
 
