@@ -18,6 +18,7 @@ The shipped ``configs/crh3.yaml`` is exactly what :func:`calibrate` writes for t
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -26,7 +27,6 @@ from scipy.optimize import fsolve
 
 from ..errors import InputError, ModelError
 from ..parameters import DEG, KN, MN, VehicleParameters
-from ..units import speed_from_beta
 from .stability import hopf_band, stability_at
 
 __all__ = ["CalibrationTargets", "CalibrationResult", "calibrate", "CALIBRATED_KEYS"]
@@ -141,12 +141,5 @@ def calibrate(vehicle: VehicleParameters, targets: CalibrationTargets = Calibrat
         "achieved": {"fixed_frequency_hz": round(float(frequency), 4), "lower_beta": round(float(lower), 5),
                      "upper_beta": round(float(upper), 5)},
     }
-    import dataclasses
-
     current = dataclasses.replace(current, provenance=provenance, header=header)
     return CalibrationResult(current, targets, frequency, lower, upper, iteration)
-
-
-def speed_edges_ms(targets: CalibrationTargets) -> tuple[float, float]:
-    """The target band edges as running speeds [m/s]."""
-    return speed_from_beta(targets.lower_beta), speed_from_beta(targets.upper_beta)

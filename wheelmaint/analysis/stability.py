@@ -37,7 +37,7 @@ from scipy.optimize import brentq
 from ..errors import InputError, ModelError
 from ..laws.creep import longitudinal_friction_coefficient, longitudinal_friction_slope
 from ..laws.friction import stribeck_friction_coefficient, stribeck_friction_slope
-from ..model.state import N_STATES, RunConditions, pack_parameters
+from ..model.state import N_STATES, P_VRX0, P_VRY0, RunConditions, pack_parameters
 from ..parameters import VehicleParameters
 from ..units import beta_from_speed, kmh_to_ms, ms_to_kmh
 
@@ -82,8 +82,6 @@ def steady_sliding_equilibrium(vehicle: VehicleParameters, speed_ms: float) -> E
     s0 = sign(vry0) mu_y(vry0) P0 / sigma0 (ds/dt = 0), yw0 = Fy0 / ky and xw0 = Fx0 / kx.
     """
     p = pack_parameters(vehicle, RunConditions(speed_ms=speed_ms))
-    from ..model.state import P_VRX0, P_VRY0
-
     vrx0, vry0 = float(p[P_VRX0]), float(p[P_VRY0])
     mu_x0 = float(longitudinal_friction_coefficient(vrx0, vehicle.creep_a, vehicle.creep_b, vehicle.creep_c, vehicle.creep_d))
     mu_y0 = float(stribeck_friction_coefficient(vry0, vehicle.mu_s, vehicle.mu_m, vehicle.vs, vehicle.phi))

@@ -61,7 +61,11 @@ def contact_state(t, x, p, profile):
 
 @njit
 def rhs_into(t, x, p, profile, dx):
-    """Write dx/dt of the 11-state model into ``dx``; returns the normal force Fz [N]."""
+    """Write dx/dt of the 11-state model into ``dx``.
+
+    Returns ``(fz, fy, vry)`` at (t, x): normal force [N], lateral creep force [N] and lateral
+    creepage velocity [m/s], so that the kernel books wear without evaluating the contact again.
+    """
     fz, fx, fy, vrx, vry, sdot = contact_state(t, x, p, profile)
     omega = p[P_OMEGA]
     unbalance = p[P_MW] * p[P_EW] * omega * omega
@@ -80,7 +84,7 @@ def rhs_into(t, x, p, profile, dx):
     dx[8] = x[9]
     dx[9] = (fy - p[P_CY] * x[9] - p[P_KY] * x[8]) / p[P_MW]
     dx[10] = sdot
-    return fz
+    return fz, fy, vry
 
 
 def rhs(t: float, x: np.ndarray, p: np.ndarray, profile: np.ndarray) -> np.ndarray:

@@ -26,7 +26,7 @@ import numpy as np
 
 from .._jit import njit
 from ..laws.wear import wear_depth_per_passage, wear_work_density
-from .equations import contact_state, rhs_into
+from .equations import rhs_into
 from .state import (P_BW, P_KW_MILD, P_KW_SEVERE, P_OMEGA, P_RHO, P_SPEED, P_THETA0, P_WEAR_FORM, P_WEAR_SCALE,
                     P_WW_THRESHOLD)
 
@@ -119,8 +119,8 @@ def _hat_integral(x):
 
 
 @njit
-def _deposit_wear(t, x, p, profile, wear, dt):
-    fz, fx, fy, vrx, vry, sdot = contact_state(t, x, p, profile)
+def _deposit_wear(t, fy, vry, p, wear, dt):
+    """Book the wear of the step starting at t, from the contact force and creepage there."""
     ww = wear_work_density(fy, vry, p[P_SPEED], p[P_BW], int(p[P_WEAR_FORM]))
     depth = p[P_WEAR_SCALE] * wear_depth_per_passage(ww, p[P_KW_MILD], p[P_KW_SEVERE], p[P_WW_THRESHOLD], p[P_RHO])
     n = wear.shape[0]
@@ -165,12 +165,12 @@ def _drive(x0, t0, dt, n_steps, p, profile, record_stride, wear, method):
     half = 0.5 * dt
     for step in range(n_steps):
         t = t0 + step * dt
-        if book_wear:
-            _deposit_wear(t, x, p, profile, wear, dt)
         if method == _DOP853:
             # x <- x + dt sum_s b_s k_s, k_s = f(t + c_s dt, x + dt sum_{j<s} a_sj k_j); the sums
             # skip the zero coefficients and run over the states innermost.
-            fz = rhs_into(t, x, p, profile, k[0])
+            fz, fy, vry = rhs_into(t, x, p, profile, k[0])
+            if book_wear:
+                _deposit_wear(t, fy, vry, p, wear, dt)
             for s in range(1, _DOP853_STAGES):
                 for i in range(n_states):
                     tmp[i] = 0.0
@@ -192,7 +192,9 @@ def _drive(x0, t0, dt, n_steps, p, profile, record_stride, wear, method):
             for i in range(n_states):
                 x[i] += dt * tmp[i]
         else:
-            fz = rhs_into(t, x, p, profile, k1)
+            fz, fy, vry = rhs_into(t, x, p, profile, k1)
+            if book_wear:
+                _deposit_wear(t, fy, vry, p, wear, dt)
             for i in range(n_states):
                 tmp[i] = x[i] + half * k1[i]
             rhs_into(t + half, tmp, p, profile, k2)
