@@ -107,6 +107,7 @@ def test_an_interrupted_build_resumes_to_the_same_table(crh3, small_atlas, tmp_p
     assert resumed.complete
 
 
+@pytest.mark.integration
 def test_a_local_dask_cluster_builds_the_same_atlas_bit_for_bit(crh3, small_atlas, tmp_path):
     distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(
@@ -116,6 +117,7 @@ def test_a_local_dask_cluster_builds_the_same_atlas_bit_for_bit(crh3, small_atla
     pd.testing.assert_frame_equal(on_cluster.table, small_atlas.table, check_exact=True)
 
 
+@pytest.mark.integration
 def test_an_unreachable_scheduler_is_an_input_error(crh3, tmp_path):
     pytest.importorskip("distributed")
     with pytest.raises(InputError, match="cannot reach the Dask scheduler"):
@@ -175,6 +177,7 @@ def test_the_cli_refuses_a_bad_atlas_with_exit_2(tmp_path):
     assert "Traceback" not in done.stderr and len(done.stderr.strip().splitlines()) == 1
 
 
+@pytest.mark.integration
 def test_a_lost_cluster_mid_run_keeps_what_was_finished(crh3, tmp_path):
     distributed = pytest.importorskip("distributed")
     out = tmp_path / "lost.sqlite"

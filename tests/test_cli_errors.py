@@ -105,6 +105,7 @@ def test_subcommand_help(capsys, command):
     assert err == ""
 
 
+@pytest.mark.integration
 def test_help_via_console_script(tmp_path):
     result = run_subprocess(["--help"], tmp_path)
     assert result.returncode == 0, result.stderr

@@ -98,6 +98,7 @@ def test_bad_arguments(capsys, tmp_path, argv):
     assert not out_dir.exists()
 
 
+@pytest.mark.slow
 def test_a_million_row_wheelset_csv_loads(tmp_path):
     from wheelmaint.planning.fleet import load_fleet
 
@@ -142,6 +143,7 @@ def test_model_failure_is_one_line_with_exit_1_and_no_report(capsys, tmp_path):
     assert not out_dir.exists()
 
 
+@pytest.mark.slow
 def test_loss_of_contact_is_reported(crh3):
     from wheelmaint.analysis.timedomain import simulate
     from wheelmaint.errors import ModelError
@@ -163,6 +165,7 @@ def _cli(args, env=None, **kw):
     )
 
 
+@pytest.mark.integration
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
 def test_an_interrupted_run_leaves_the_previous_report_intact(tmp_path, sig):
     out_dir = tmp_path / "report"

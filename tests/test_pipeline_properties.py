@@ -121,6 +121,7 @@ def _check_plan(result) -> None:
 
 @settings(max_examples=EXAMPLES, deadline=None, suppress_health_check=[HealthCheck.too_slow,
           HealthCheck.function_scoped_fixture])  # fmt: skip
+@pytest.mark.slow
 @given(text=fleet_texts())
 def test_any_fleet_that_loads_plans_and_writes(text, synthetic_atlas, tmp_path_factory):
     folder = tmp_path_factory.mktemp("pipeline")

@@ -178,6 +178,7 @@ def _cli(args, cwd):
     return subprocess.run([str(exe), *args], capture_output=True, text=True, cwd=cwd, timeout=600)
 
 
+@pytest.mark.integration
 def test_plan_command_writes_the_report_and_json_gives_the_rows(tmp_path):
     out = tmp_path / "report"
     done = _cli(["plan", str(EXAMPLE), "--out", str(out), "--json"], tmp_path)

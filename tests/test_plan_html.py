@@ -34,6 +34,8 @@ from wheelmaint.planning.report import write_plan
 from wheelmaint.planning.summary import ACTION_COLOURS, RISK_COLOURS, action_kind, assumptions
 from wheelmaint.planning.workbook import plan_workbook
 
+pytestmark = pytest.mark.integration  # whole reports, a headless browser
+
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "configs" / "fleet-example.yaml"
 CHROMIUM = "/usr/bin/chromium"

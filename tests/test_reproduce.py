@@ -15,6 +15,8 @@ from wheelmaint.cli.app import main
 from wheelmaint.laws.wear import WEAR_LAWS
 from wheelmaint.reproduce.report import FIGURE_PATTERN
 
+pytestmark = [pytest.mark.integration, pytest.mark.slow]  # the quick reproduction: 1-2 min
+
 #: The claim table of a --quick run: id, figure, claim text and the verdict under each wear law (no floating values:
 #: they vary slightly across machines).
 STORED_CLAIMS = Path(__file__).parent / "data" / "reproduce_claims_quick.csv"
