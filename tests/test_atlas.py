@@ -118,10 +118,19 @@ def test_a_local_dask_cluster_builds_the_same_atlas_bit_for_bit(crh3, small_atla
 
 
 @pytest.mark.integration
-def test_an_unreachable_scheduler_is_an_input_error(crh3, tmp_path):
+@pytest.mark.parametrize(
+    ("scheduler", "message"),
+    [
+        ("tcp://127.0.0.1:9", "cannot reach the Dask scheduler"),  # nothing listens: refused at once
+        ("tcp://127.0.0.1", "must be tcp://HOST:PORT"),
+        ("tcp://127.0.0.1:99999", "cannot reach the Dask scheduler"),
+    ],
+)
+def test_an_unreachable_scheduler_is_an_input_error(crh3, tmp_path, scheduler, message):
     pytest.importorskip("distributed")
-    with pytest.raises(InputError, match="cannot reach the Dask scheduler"):
-        _build(crh3, tmp_path / "x.sqlite", scheduler="tcp://127.0.0.1:9")
+    with pytest.raises(InputError, match=message):
+        _build(crh3, tmp_path / "x.sqlite", scheduler=scheduler)
+    assert not (tmp_path / "x.sqlite").exists()  # refused before the atlas file is created
 
 
 def test_curves_come_from_the_atlas_where_it_covers_and_are_measured_elsewhere(crh3, small_atlas):

@@ -15,7 +15,7 @@ from wheelmaint.cli.app import main
 from wheelmaint.laws.wear import WEAR_LAWS
 from wheelmaint.reproduce.report import FIGURE_PATTERN
 
-pytestmark = [pytest.mark.integration, pytest.mark.slow]  # the quick reproduction: 1-2 min
+pytestmark = [pytest.mark.integration, pytest.mark.slow]  # the quick reproduction: about 40 s on 2 cores
 
 #: The claim table of a --quick run: id, figure, claim text and the verdict under each wear law (no floating values:
 #: they vary slightly across machines).
@@ -25,7 +25,7 @@ VERDICTS = {"agrees", "differs"}
 
 @pytest.fixture(scope="module")
 def quick_run(tmp_path_factory) -> Path:
-    """One `reproduce --quick` run shared by the tests of this module (it takes about a minute on 2 cores)."""
+    """One `reproduce --quick` run shared by the tests of this module (about 40 s on 2 cores)."""
     out = tmp_path_factory.mktemp("reproduce") / "paper"
     with pytest.raises(SystemExit) as exit_info:
         main(["reproduce", "--out", str(out), "--quick", "--workers", "2"])

@@ -32,12 +32,13 @@ __all__ = ["reproduce", "ReproduceResult", "TITLE", "WEAR_PROFILE_POINTS", "WEAR
 
 TITLE = "Dong & Cao (2024), Lubricants 12, 313, reproduced with wheelmaint"
 
-#: Wear resolution: twice the package default grid (720 points) at half its time step (2e-5 s). The
-#: deposit is sampled once per step at the same wheel angles every revolution, so its aliasing ripple
-#: against the grid adds up like a polygon at high orders with the defaults; refining both moves it
-#: above the order-100 filter.
+#: Wear resolution of the reproduction: twice the package default grid (720 points), and the DOP853
+#: kernel at a quarter of the package default step (4e-4 s), so that the figures resolve orders up to the
+#: order-100 filter with margin. 1e-4 s instead of the earlier 1e-5 s (a step chosen for RK4, whose
+#: one-sample-per-step booking needed it): the claims' verdicts are the same and their values within
+#: 0.25 % of the 1e-5 s run, at a quarter of the time (docs/decisions.md, "Reproduction step").
 WEAR_PROFILE_POINTS = 1440
-WEAR_TIME_STEP_S = 1e-5
+WEAR_TIME_STEP_S = 1e-4
 
 
 @dataclass(frozen=True)

@@ -31,12 +31,14 @@ import hashlib
 import io
 import json
 import math
+import socket
 import sqlite3
 import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
+from urllib.parse import urlsplit
 
 import numpy as np
 import pandas as pd
@@ -689,6 +691,8 @@ def build_atlas(
         vehicle, speeds_kmh, wear_laws, families=families, detunings=detunings, reference_diameter_mm=reference_mm
     )
     grid = _grid_meta(points, families, detunings, reference_mm)
+    if scheduler:
+        _probe_scheduler(scheduler)  # before the atlas file is created
     finished = _open_for_build(path, vehicle, settings, grid)
     todo = [p for p in points if p.key not in finished]
     by_key = {p.key: p for p in points}
@@ -738,6 +742,23 @@ def _local_results(jobs: list, *, workers: int | None, scheduler: str | None = N
     from .._parallel import unordered_map
 
     yield from unordered_map(_measure_point, jobs, workers=workers)
+
+
+def _probe_scheduler(scheduler: str, timeout_s: float = 5.0) -> None:
+    """Refuse at once a tcp:// scheduler address nothing listens on (Dask itself retries for its whole timeout)."""
+    address = urlsplit(scheduler)
+    if address.scheme != "tcp":
+        return  # other Dask transports (tls://, inproc://, ...) are left to Client to check
+    try:
+        host, port = address.hostname, address.port
+    except ValueError as exc:
+        raise InputError(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
+    if not host or port is None:
+        raise InputError(f"the Dask scheduler address must be tcp://HOST:PORT, got {scheduler!r}")
+    try:
+        socket.create_connection((host, port), timeout=timeout_s).close()
+    except OSError as exc:
+        raise InputError(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
 
 
 def _dask_results(jobs: list, *, workers: int | None = None, scheduler: str | None = None) -> Iterator[tuple]:
