@@ -2,14 +2,14 @@
 what happened.
 
 A synthetic fleet of 2,000 wheelsets (1,000 per level at 300 and 250 km/h, diameters uniform over
-831-920 mm, just turned) is planned with f2 = 586.2 Hz +- 1.0 Hz (sd) and trains holding their level
+831-920 mm, just turned) is planned with f2 = 586.2 Hz +- 1.0 Hz (sd; then again with 0.3 Hz) and trains holding their level
 to +-1 km/h, over a 100,000 km horizon with no turning in it (routine interval 2,000,000 km), so each
 wheel wears 1.0 mm of diameter (0.5 mm of radius) from where it is. For every wheelset the plan's
 ``p_high`` at its own level is the probability that its fastest family gains at least
 ``risk.high_efolds_per_mm`` x 0.5 mm = 1.0 e-fold over the horizon.
 
 Each wheelset's future is then simulated 40 times with the model's growth: a true f2 drawn from
-N(586.2, 1.0) Hz, and a speed sequence of 100 km legs, each at level + U(-1, 1) km/h. Along the wear
+N(586.2, sd) Hz, and a speed sequence of 100 km legs, each at level + U(-1, 1) km/h. Along the wear
 path (1,000 legs of 0.001 mm of diameter) every family's order k n is computed from the actual speed,
 diameter and f2, and its growth read off the model's curves (the shipped atlas: growth against
 detuning measured from the coupled model with wear feedback) at that detuning; the e-folds are summed
@@ -22,7 +22,7 @@ Printed: a reliability table (wheelsets binned by p_high; mean p_high and the ob
 futures that grew) and the two figures the issue asks for. **Targets: of the wheelsets given
 p_high >= 0.5, most (> 50 %) of futures grow; of those given p_high < 0.05, few (< 5 %) do.**
 
-Run: ``.venv/bin/python bench/calibration.py`` (about 1 min).
+Run: ``.venv/bin/python bench/calibration.py`` (about 40 s).
 """
 
 from __future__ import annotations
@@ -37,7 +37,8 @@ import pandas as pd
 SEED = 20261216
 PER_LEVEL = 1000
 LEVELS_KMH = (300.0, 250.0)
-F2_HZ, F2_SD_HZ = 586.2, 1.0
+F2_HZ = 586.2
+F2_SDS_HZ = (1.0, 0.3)  # a fleet-file sd, and what a fit to measured polygons gives (bench/fit.py: ~0.05)
 SPEED_HALF_WIDTH_KMH = 1.0
 HORIZON_KM, LEG_KM = 100_000.0, 100.0
 RADIUS_LOSS_MM_PER_10K_KM = 0.05
@@ -57,7 +58,7 @@ wheelsets_csv: wheelsets.csv
 """
 
 
-def synthetic_fleet(folder: Path) -> Path:
+def synthetic_fleet(folder: Path, sd_hz: float) -> Path:
     rng = np.random.default_rng(SEED)
     n = PER_LEVEL * len(LEVELS_KMH)
     wheelsets = pd.DataFrame(
@@ -72,13 +73,13 @@ def synthetic_fleet(folder: Path) -> Path:
     path = folder / "fleet.yaml"
     path.write_text(
         FLEET.format(
-            variation=SPEED_HALF_WIDTH_KMH, f2=F2_HZ, sd=F2_SD_HZ, wear=RADIUS_LOSS_MM_PER_10K_KM, horizon=HORIZON_KM
+            variation=SPEED_HALF_WIDTH_KMH, f2=F2_HZ, sd=sd_hz, wear=RADIUS_LOSS_MM_PER_10K_KM, horizon=HORIZON_KM
         )
     )
     return path
 
 
-def simulate_futures(vehicle, groups, level_kmh: float, d_mm: float, rng) -> np.ndarray:
+def simulate_futures(vehicle, groups, level_kmh: float, d_mm: float, sd_hz: float, rng) -> np.ndarray:
     """E-folds of the fastest family over the horizon in each of FUTURES simulated futures."""
     from wheelmaint.model.kinematics import order_ratio
     from wheelmaint.units import kmh_to_ms
@@ -86,7 +87,7 @@ def simulate_futures(vehicle, groups, level_kmh: float, d_mm: float, rng) -> np.
     legs = int(HORIZON_KM / LEG_KM)
     drop_mm = 2.0 * RADIUS_LOSS_MM_PER_10K_KM / 1e4 * LEG_KM  # diameter per leg
     diameters_m = (d_mm - (np.arange(legs) + 0.5) * drop_mm) / 1e3
-    f2 = rng.normal(F2_HZ, F2_SD_HZ, (FUTURES, 1))
+    f2 = rng.normal(F2_HZ, sd_hz, (FUTURES, 1))
     speeds_ms = kmh_to_ms(level_kmh + rng.uniform(-SPEED_HALF_WIDTH_KMH, SPEED_HALF_WIDTH_KMH, (FUTURES, legs)))
     best = np.full(FUTURES, -np.inf)
     for curves in groups:
@@ -104,14 +105,15 @@ def simulate_futures(vehicle, groups, level_kmh: float, d_mm: float, rng) -> np.
     return best
 
 
-def main() -> None:
+def scenario(sd_hz: float) -> bool:
+    """Plan the synthetic fleet with f2 known to +- sd_hz, simulate its futures, print the reliability table."""
     import wheelmaint as wm
     from wheelmaint.wear.atlas import curves_for
     from wheelmaint.wear.curves import group_curves
 
     start = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="wheelmaint-bench-calibration-") as tmp:
-        fleet = wm.load_fleet(synthetic_fleet(Path(tmp)))
+        fleet = wm.load_fleet(synthetic_fleet(Path(tmp), sd_hz))
         result = wm.plan_fleet(fleet, value=False)
     plan_s = time.perf_counter() - start
     risk = result.risk
@@ -122,12 +124,12 @@ def main() -> None:
     grown = []
     for _, row in own.iterrows():
         groups = group_curves(curve_set.at(row["speed_kmh"]))
-        efolds = simulate_futures(fleet.vehicle, groups, row["speed_kmh"], row["diameter_mm"], rng)
+        efolds = simulate_futures(fleet.vehicle, groups, row["speed_kmh"], row["diameter_mm"], sd_hz, rng)
         grown.append(float(np.mean(efolds >= threshold)))
     own = own.assign(observed=grown)
     sim_s = time.perf_counter() - start - plan_s
     print(
-        f"{len(own):,} wheelsets at their own level, f2 {F2_HZ:g} +- {F2_SD_HZ:g} Hz, +-{SPEED_HALF_WIDTH_KMH:g} km/h, "
+        f"{len(own):,} wheelsets at their own level, f2 {F2_HZ:g} +- {sd_hz:g} Hz, +-{SPEED_HALF_WIDTH_KMH:g} km/h, "
         f"horizon {HORIZON_KM:,.0f} km ({threshold:g} e-fold = high threshold x radial wear); "
         f"{FUTURES} simulated futures each, {LEG_KM:g} km legs\n"
         f"plan {plan_s:.1f} s, futures {sim_s:.1f} s\n"
@@ -144,11 +146,17 @@ def main() -> None:
     high_share, low_share = high["observed"].mean(), low["observed"].mean()
     ok = high_share > 0.5 and low_share < 0.05
     print(
-        f"\n{'PASS' if ok else 'MISS'}: of the {len(high):,} wheelsets given p_high >= 0.5, {high_share:.1%} of "
-        f"futures grew past the high threshold (target > 50 %); of the {len(low):,} given p_high < 0.05, "
-        f"{low_share:.1%} did (target < 5 %). Brier score {np.mean((own['p_high'] - own['observed']) ** 2):.4f} "
-        f"(against the observed shares)."
+        f"\n{'PASS' if ok else 'MISS'}: f2 sd {sd_hz:g} Hz: of the {len(high):,} wheelsets given p_high >= 0.5, "
+        f"{high_share:.1%} of futures grew past the high threshold (target > 50 %); of the {len(low):,} given "
+        f"p_high < 0.05, {low_share:.1%} did (target < 5 %). Brier score "
+        f"{np.mean((own['p_high'] - own['observed']) ** 2):.4f} (against the observed shares).\n"
     )
+    return ok
+
+
+def main() -> None:
+    results = [scenario(sd) for sd in F2_SDS_HZ]
+    print("PASS: every scenario" if all(results) else "MISS: at least one scenario")
 
 
 if __name__ == "__main__":

@@ -87,3 +87,11 @@ def test_an_unscheduled_turning_pulls_in_a_mate_only_when_the_limit_needs_it():
     assert solution.target_mm[0] <= 894.8 + 1e-9
     assert solution.turned[1] and not solution.turned[2]
     assert abs(solution.target_mm[0] - solution.target_mm[1]) <= 2.0 + 1e-9
+
+
+def test_group_minimum_treats_a_missing_label_as_its_own_group():
+    from wheelmaint.planning.turning import _group_codes, _group_min
+
+    codes = _group_codes(np.array(["B1", "B1", None, "B2", None], dtype=object))
+    got = _group_min(codes, np.array([3.0, 1.0, 2.0, 5.0, np.inf]))
+    np.testing.assert_array_equal(got, [1.0, 1.0, 2.0, 5.0, np.inf])

@@ -139,6 +139,7 @@ class LevelEvaluation:
     # computed once on first use: the plan reads the windows and the exposure many times
     _windows: tuple[RiskWindow, ...] | None = field(init=False, default=None, repr=False)
     _positive_cumulative: list[np.ndarray] | None = field(init=False, default=None, repr=False)
+    _cumulative_rows: np.ndarray | None = field(init=False, default=None, repr=False)
 
     def __post_init__(self) -> None:
         w = self.weights[:, None]
@@ -213,23 +214,25 @@ class LevelEvaluation:
         Returns (scenarios, wheelsets): in each scenario the most any one family gains over the
         whole path. A turning between segments starts the next segment at the turned diameter.
         """
-        n = len(np.atleast_1d(segments[0][0]))
-        out = np.full((len(self.scenarios), n), -np.inf)
-        for k in range(self.cumulative.shape[1]):
-            total = np.zeros((len(self.scenarios), n))
-            for upper, lower in segments:
-                total += self._cumulative_at(k, upper) - self._cumulative_at(k, lower)
-            out = np.maximum(out, total)
-        return out
+        if self._cumulative_rows is None:  # (family, grid, scenario): one diameter's scenarios lie side by side
+            self._cumulative_rows = np.ascontiguousarray(self.cumulative.transpose(1, 2, 0))
+        ends = [(self._grid_position(upper), self._grid_position(lower)) for upper, lower in segments]
+        n = ends[0][0][0].size
+        out = np.full((n, len(self.scenarios)), -np.inf)
+        for rows in self._cumulative_rows:
+            total = np.zeros_like(out)
+            for upper, lower in ends:
+                total += _lerp_rows(rows, *upper) - _lerp_rows(rows, *lower)
+            np.maximum(out, total, out=out)
+        return np.ascontiguousarray(out.T)
 
-    def _cumulative_at(self, k: int, d_mm) -> np.ndarray:
-        x = np.asarray(d_mm, dtype=float)
+    def _grid_position(self, d_mm) -> tuple[np.ndarray, np.ndarray]:
+        """Index of the grid cell below each diameter and the fraction across it (column vector)."""
+        x = np.atleast_1d(np.asarray(d_mm, dtype=float))
         step = self.grid_mm[1] - self.grid_mm[0]
         u = np.clip((x - self.grid_mm[0]) / step, 0.0, self.grid_mm.size - 1.000001)
         i = u.astype(int)
-        t = u - i
-        c = self.cumulative[:, k, :]
-        return c[:, i] * (1.0 - t) + c[:, i + 1] * t
+        return i, (u - i)[:, None]
 
     def exposure(self, upper_mm, lower_mm) -> np.ndarray:
         """e-folds gained where a polygon grows (growth > 0 only), fastest family, nominal scenario,
@@ -387,3 +390,8 @@ def evaluate_level(
 def planning_grid(lowest_mm: float, highest_mm: float) -> np.ndarray:
     """The diameter grid of an evaluation: the range with 15 mm either side for windows cut by it."""
     return np.arange(lowest_mm - 15.0, highest_mm + 15.0 + 0.5 * DIAMETER_STEP_MM, DIAMETER_STEP_MM)
+
+
+def _lerp_rows(rows: np.ndarray, i: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Rows of ``rows`` interpolated linearly between row i and i + 1 at fraction t."""
+    return rows[i] * (1.0 - t) + rows[i + 1] * t

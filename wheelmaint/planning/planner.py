@@ -36,8 +36,9 @@ Decision logic (also in the README, "How the plan decides"):
 
 from __future__ import annotations
 
+import functools
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -592,12 +593,13 @@ def _choose_levels(context: _Context, per_level: dict[float, _LevelPaths]) -> tu
     trainsets = scores[levels[0]].index
     current = ws.groupby("trainset", sort=False)["speed_kmh"].agg(lambda s: s.mode().iloc[0]).reindex(trainsets)
     mixed = ws.groupby("trainset", sort=False)["speed_kmh"].nunique().reindex(trainsets) > 1
+    by_name = {lv: scores[lv].to_dict("index") for lv in levels}  # plain dicts: one lookup per trainset
     chosen, rows = {}, []
     for name in trainsets:
         here = float(current[name])
         best = here
         for lv in levels:
-            if _better(scores[lv].loc[name], scores[best].loc[name], best == here):
+            if _better(by_name[lv][name], by_name[best][name], best == here):
                 best = lv
         chosen[name] = best
         rows.append(
@@ -607,7 +609,7 @@ def _choose_levels(context: _Context, per_level: dict[float, _LevelPaths]) -> tu
                 "mixed_levels": bool(mixed[name]),
                 "recommended_speed_kmh": best,
                 **{
-                    f"{key}_at_{lv:g}": scores[lv].loc[name, key]
+                    f"{key}_at_{lv:g}": by_name[lv][name][key]
                     for lv in levels
                     for key in ("high", "off_routine", "extra_cut", "efolds")
                 },
@@ -617,7 +619,7 @@ def _choose_levels(context: _Context, per_level: dict[float, _LevelPaths]) -> tu
     return level_of, pd.DataFrame(rows)
 
 
-def _better(candidate: pd.Series, incumbent: pd.Series, incumbent_is_current: bool) -> bool:
+def _better(candidate: Mapping[str, float], incumbent: Mapping[str, float], incumbent_is_current: bool) -> bool:
     """Whether ``candidate`` beats ``incumbent`` (with the hysteresis in favour of the current level)."""
     for key in ("high", "off_routine"):
         if candidate[key] != incumbent[key]:
@@ -876,7 +878,12 @@ def _km_text(km: float) -> str:
 
 
 def _date_text(value) -> str:
-    return "" if pd.isna(value) else f" ({pd.Timestamp(value).date().isoformat()})"
+    return "" if pd.isna(value) else _iso_date_in_brackets(pd.Timestamp(value))
+
+
+@functools.lru_cache(maxsize=4096)
+def _iso_date_in_brackets(value: pd.Timestamp) -> str:
+    return f" ({value.date().isoformat()})"  # cached: a fleet has few distinct turning dates
 
 
 def _reasons(context, frame, per_level, level_of, in_window, held, entry, which, q) -> list[str]:
@@ -1002,27 +1009,31 @@ def _driver_text(context: _Context) -> str:
 def _trainset_table(result: FleetPlan, scores: pd.DataFrame) -> pd.DataFrame:
     plan = result.plan
     q = result.fleet.risk.high_probability
-    rows = []
     by_name = plan.groupby("trainset", sort=False)
+    kinds = pd.crosstab(plan["trainset"], plan["recommended_action"].map(_action_kind)).reindex(
+        columns=["unscheduled turning", "turn at next scheduled turning", "replace"], fill_value=0
+    )
+    wheelsets, next_km, next_date = by_name.size(), by_name["next_turning_km"].min(), by_name["next_turning_date"].min()
+    drivers_at = _drivers(result.risk, q)
+    rows = []
     for _, s in scores.iterrows():
-        group = by_name.get_group(s["trainset"])
-        kinds = group["recommended_action"].map(_action_kind)
+        name = s["trainset"]
         level, here = s["recommended_speed_kmh"], s["current_speed_kmh"]
-        drivers = _drivers(result, group, here, level, q)
+        drivers = drivers_at.get((name, here), [])
         rows.append(
             {
-                "trainset": s["trainset"],
-                "wheelsets": len(group),
+                "trainset": name,
+                "wheelsets": int(wheelsets[name]),
                 "current_speed_kmh": here,
                 "recommended_speed_kmh": level,
                 "high_probability_wheelsets": int(s[f"high_at_{level:g}"]),
                 "off_routine_turnings": int(s[f"off_routine_at_{level:g}"]),
                 "extra_cut_mm": float(s[f"extra_cut_at_{level:g}"]),
-                "unscheduled_turnings": int((kinds == "unscheduled turning").sum()),
-                "deeper_turnings": int((kinds == "turn at next scheduled turning").sum()),
-                "replacements": int((kinds == "replace").sum()),
-                "next_turning_km": float(group["next_turning_km"].min()),
-                "next_turning_date": group["next_turning_date"].min(),
+                "unscheduled_turnings": int(kinds.at[name, "unscheduled turning"]),
+                "deeper_turnings": int(kinds.at[name, "turn at next scheduled turning"]),
+                "replacements": int(kinds.at[name, "replace"]),
+                "next_turning_km": float(next_km[name]),
+                "next_turning_date": next_date[name],
                 "reason": _trainset_reason(s, here, level, drivers, result.fleet.speed_levels_kmh, q),
                 "driving_wheelsets": " ".join(drivers),
             }
@@ -1030,13 +1041,18 @@ def _trainset_table(result: FleetPlan, scores: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def _drivers(result: FleetPlan, group: pd.DataFrame, here: float, level: float, q: float, most: int = 5) -> list[str]:
-    """The wheelsets that drive the trainset's level: the highest p_high at the level it leaves (or keeps)."""
-    risk = result.risk
-    at = risk[(risk["trainset"] == group["trainset"].iloc[0]) & (risk["speed_kmh"] == here)]
-    ranked = at.sort_values(["p_high", "efolds_over_horizon"], ascending=False)
-    ranked = ranked[ranked["p_high"] >= min(q, 0.05)]
-    return list(ranked["wheelset_id"].head(most))
+def _drivers(risk: pd.DataFrame, q: float, most: int = 5) -> dict[tuple[str, float], list[str]]:
+    """The wheelsets that drive each trainset's level, by (trainset, level): the highest p_high there.
+
+    A trainset's reason names its drivers at the level it leaves (or keeps)."""
+    ranked = risk[risk["p_high"] >= min(q, 0.05)].sort_values(
+        ["p_high", "efolds_over_horizon"], ascending=False, kind="stable"
+    )
+    top = ranked.groupby(["trainset", "speed_kmh"], sort=False).head(most)
+    return {
+        (str(trainset), float(level)): list(group["wheelset_id"])
+        for (trainset, level), group in top.groupby(["trainset", "speed_kmh"], sort=False)
+    }
 
 
 def _trainset_reason(s: pd.Series, here: float, level: float, drivers: list[str], levels, q: float) -> str:

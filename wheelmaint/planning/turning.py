@@ -114,13 +114,13 @@ def solve_turning(
     in_window = turned & ~replace & (own < limit_mm)
     target = np.where(in_window, routine, target)
     own = np.where(in_window, routine, own)
-    frame = pd.DataFrame({"bogie": bogie, "car": car})
+    groups = {"bogie": _group_codes(bogie), "car": _group_codes(car)}
     for _ in range(_MAX_ROUNDS):
         moved = False
         for column, limit in (("bogie", bogie_limit_mm), ("car", car_limit_mm)):
             active = ~replace
-            lowest_turned = _group_min(frame[column], np.where(turned & active, target, np.inf))
-            lowest_fixed = _group_min(frame[column], np.where(~turned & active, target, np.inf))
+            lowest_turned = _group_min(groups[column], np.where(turned & active, target, np.inf))
+            lowest_fixed = _group_min(groups[column], np.where(~turned & active, target, np.inf))
             # a mate that is not turned but stands too far above the turned ones is turned too
             join = ~turned & active & (target > lowest_turned + limit + _TOLERANCE_MM)
             if join.any():
@@ -147,6 +147,16 @@ def solve_turning(
     return TurningSolution(turned, target, own, replace, in_window & ~replace, held)
 
 
-def _group_min(labels: pd.Series, values: np.ndarray) -> np.ndarray:
-    """Per element, the minimum of ``values`` over its group."""
-    return pd.Series(values, index=labels.index).groupby(labels.to_numpy()).transform("min").to_numpy()
+def _group_codes(labels) -> np.ndarray:
+    """Integer group codes of ``labels``; a missing label is a group of its own."""
+    codes = pd.factorize(np.asarray(labels), use_na_sentinel=True)[0]
+    missing = codes < 0
+    codes[missing] = codes.max(initial=-1) + 1 + np.arange(missing.sum())
+    return codes
+
+
+def _group_min(codes: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """Per element, the minimum of ``values`` over its group (``codes`` from :func:`_group_codes`)."""
+    lowest = np.full(codes.max(initial=-1) + 1, np.inf)
+    np.minimum.at(lowest, codes, values)
+    return lowest[codes]
