@@ -85,27 +85,32 @@ def plot_stability(growth: pd.DataFrame, curves: dict[str, pd.DataFrame], path: 
     save_figure(fig, path)
 
 
-def plot_bifurcation(table: pd.DataFrame, path: Path, band: tuple[float, float] | None = None) -> None:
-    """Limit-cycle amplitude and dominant frequency against speed (Figure 4a)."""
+def plot_bifurcation(
+    table: pd.DataFrame,
+    path: Path,
+    band: tuple[float, float] | None = None,
+    *,
+    x: str = "speed_kmh",
+    xlabel: str = "running speed [km/h]",
+    title: str = "Bifurcation diagram: lateral limit cycle against running speed",
+) -> None:
+    """Limit-cycle amplitude and dominant frequency against speed (Figure 4a); ``band`` in the unit of ``x``."""
     plt = pyplot()
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True)
-    ax1.plot(table["speed_kmh"], table["amplitude_um"], "o-", ms=3)
+    ax1.plot(table[x], table["amplitude_um"], "o-", ms=3)
     ax1.set_ylabel("lateral amplitude [um]")
-    ax1.set_title("Bifurcation diagram: lateral limit cycle against running speed")
+    ax1.set_title(title)
     excited = table["self_excited"].astype(bool)
-    ax2.plot(
-        table.loc[excited, "speed_kmh"],
-        table.loc[excited, "dominant_frequency_hz"],
-        "o",
-        ms=3,
-        label="dominant lateral frequency f2",
-    )
-    ax2.set_ylabel("frequency [Hz]")
-    ax2.set_xlabel("running speed [km/h]")
-    for ax in (ax1, ax2):
-        if band is not None:
+    frequency = table.loc[excited, "dominant_frequency_hz"]
+    ax2.plot(table.loc[excited, x], frequency, "o", ms=3, label="dominant lateral frequency f2")
+    ax2.set_ylabel("f2 of the limit cycle [Hz]")
+    ax2.ticklabel_format(axis="y", useOffset=False)
+    ax2.set_xlabel(xlabel)
+    if band is not None:
+        for ax in (ax1, ax2):
             ax.axvspan(band[0], band[1], color="C3", alpha=0.1, label="linear Hopf band")
-    ax2.legend()
+        ax1.legend(fontsize=8)
+    ax2.legend(fontsize=8)
     save_figure(fig, path)
 
 

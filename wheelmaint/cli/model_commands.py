@@ -9,6 +9,7 @@ from typing import Annotated
 
 import typer
 
+from ..io.manifest import parameter_rows
 from ..units import kmh_to_ms, ms_to_kmh
 from .app import app
 from .common import (
@@ -37,24 +38,6 @@ def _band_dict(band) -> dict | None:
         "peak_growth_speed_kmh": ms_to_kmh(band.peak_speed_ms),
         "peak_growth_rate_per_s": band.peak_growth_rate,
     }
-
-
-def _parameter_rows(vehicle) -> list[dict]:
-    from ..parameters import PARAMETER_SPECS
-
-    rows = []
-    for spec in PARAMETER_SPECS:
-        prov = vehicle.provenance.get(spec.key, {})
-        rows.append(
-            {
-                "key": spec.key,
-                "value": vehicle.value_in_yaml_units(spec.key),
-                "source": prov.get("source", "unspecified"),
-                "affects": spec.affects,
-                "note": prov.get("note", ""),
-            }
-        )
-    return rows
 
 
 @app.command()
@@ -99,7 +82,7 @@ def frequency(
             "growth_rate_per_s": result.growth_rate,
             "damping_ratio": damping_ratio(params),
             "hopf_band": _band_dict(result.band),
-            "parameters": {row["key"]: row["value"] for row in _parameter_rows(params)},
+            "parameters": {row["key"]: row["value"] for row in parameter_rows(params)},
         }
         if out is not None:
             payload["spectrum_lines_um"] = _write_spectrum(params, result.speed_ms, out)
@@ -221,7 +204,7 @@ def params(
     """
     with handled_errors():
         vehicle_params = load_vehicle_with_overrides(vehicle, sets)
-        rows = _parameter_rows(vehicle_params)
+        rows = parameter_rows(vehicle_params)
         if json_out:
             print_json({"vehicle": vehicle_params.name, "hash": vehicle_params.digest(), "parameters": rows})
             return
@@ -293,12 +276,7 @@ def stability(
             staged.write_text("critical_p0.csv", csv_text(curves["p0"]))
             staged.write_text("critical_xi.csv", csv_text(curves["xi"]))
             plot_stability(growth, curves, staged.path("stability.png"), title=f"vehicle '{params_.name}'")
-            write_manifest(
-                staged,
-                params_,
-                fixed_frequency_hz=band.frequency_at_peak_hz if band else None,
-                frequency_source="model (eigenvalues)",
-            )
+            _write_band_manifest(staged, params_, band)
         if json_out:
             print_json({"hopf_band": _band_dict(band), "files": [str(p) for p in staged.written]})
             return
@@ -387,12 +365,7 @@ def bifurcation(
             plot_bifurcation(
                 table, staged.path("bifurcation.png"), band=(band.lower_kmh, band.upper_kmh) if band else None
             )
-            write_manifest(
-                staged,
-                params_,
-                fixed_frequency_hz=band.frequency_at_peak_hz if band else None,
-                frequency_source="model (eigenvalues)",
-            )
+            _write_band_manifest(staged, params_, band)
         if json_out:
             print_json({"hopf_band": _band_dict(band), "rows": table.to_dict(orient="records")})
             return
@@ -447,3 +420,13 @@ def calibrate(
             f"achieved f2 = {result.achieved_frequency_hz:.3f} Hz, beta = {result.achieved_lower_beta:.4f} - "
             f"{result.achieved_upper_beta:.4f}; wrote {output}"
         )
+
+
+def _write_band_manifest(staged, params_, band) -> None:
+    """The manifest of a report whose fixed frequency is the model's at the peak of the Hopf band."""
+    write_manifest(
+        staged,
+        params_,
+        fixed_frequency_hz=band.frequency_at_peak_hz if band else None,
+        frequency_source="model (eigenvalues)",
+    )

@@ -305,24 +305,23 @@ def _absorb_slivers(code: np.ndarray, points: int) -> np.ndarray:
     lower of their neighbours' (a steep growth curve crosses both thresholds within a grid step or two,
     which would otherwise list a 0.01 mm medium window beside a high one)."""
     out = code.copy()
-    change = np.flatnonzero(np.diff(out)) + 1
-    starts, stops = np.concatenate(([0], change)), np.concatenate((change, [out.size]))
-    for a, b in zip(starts, stops, strict=True):
-        if b - a >= points or a == 0 or b == out.size:
-            continue
+    for a, b in _short_interior_runs(out, points):
         neighbours = min(out[a - 1], out[b])
         if neighbours > out[a]:
             out[a:b] = neighbours
     # a sliver at the start or end of a run of higher risk, next to lower risk: join the higher run
-    change = np.flatnonzero(np.diff(out)) + 1
-    starts, stops = np.concatenate(([0], change)), np.concatenate((change, [out.size]))
-    for a, b in zip(starts, stops, strict=True):
-        if b - a >= points or a == 0 or b == out.size:
-            continue
+    for a, b in _short_interior_runs(out, points):
         higher = max(out[a - 1], out[b])
         if higher > out[a] and min(out[a - 1], out[b]) < out[a]:
             out[a:b] = higher
     return out
+
+
+def _short_interior_runs(code: np.ndarray, points: int) -> list[tuple[int, int]]:
+    """[start, stop) of the runs of one value shorter than ``points`` that touch neither end."""
+    change = np.flatnonzero(np.diff(code)) + 1
+    starts, stops = np.concatenate(([0], change)), np.concatenate((change, [code.size]))
+    return [(a, b) for a, b in zip(starts, stops, strict=True) if b - a < points and a > 0 and b < code.size]
 
 
 def _integral(d: np.ndarray, g: np.ndarray) -> np.ndarray:

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..plots import pyplot, save_figure
+from ..plots import plot_bifurcation, pyplot, save_figure
 
 __all__ = [
     "plot_critical_p0",
@@ -82,21 +82,14 @@ def plot_phase_portraits(trajectories, path: Path, frequency_hz: float) -> None:
 
 def plot_bifurcation_beta(table: pd.DataFrame, band, path: Path) -> None:
     """Figure 4a: limit-cycle amplitude and f2 against beta, with the linear band."""
-    plt = _pyplot()
-    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True)
-    ax1.plot(table["beta"], table["amplitude_um"], "o-", ms=3)
-    ax1.set_ylabel("lateral amplitude [um]")
-    ax1.set_title("Fig. 4a: bifurcation diagram over 0.5 <= beta <= 2.5 (P0 = 80 kN)")
-    excited = table["self_excited"].astype(bool)
-    ax2.plot(table.loc[excited, "beta"], table.loc[excited, "dominant_frequency_hz"], "o", ms=3)
-    ax2.set_ylabel("f2 of the limit cycle [Hz]")
-    ax2.ticklabel_format(axis="y", useOffset=False)
-    ax2.set_xlabel("speed ratio beta = v / 50 m/s [-]")
-    for ax in (ax1, ax2):
-        if band is not None:
-            ax.axvspan(band.lower_beta, band.upper_beta, color="C3", alpha=0.1, label="linear Hopf band")
-        ax.legend(fontsize=8)
-    _save(fig, path)
+    plot_bifurcation(
+        table,
+        path,
+        band=(band.lower_beta, band.upper_beta) if band is not None else None,
+        x="beta",
+        xlabel="speed ratio beta = v / 50 m/s [-]",
+        title="Fig. 4a: bifurcation diagram over 0.5 <= beta <= 2.5 (P0 = 80 kN)",
+    )
 
 
 def plot_spectra(runs, path: Path) -> None:

@@ -25,8 +25,8 @@ import numpy as np
 import pandas as pd
 
 from ..analysis.timedomain import SETTLING_E_FOLDS
+from ..io.manifest import parameter_rows
 from ..model.kinematics import rotation_frequency_hz
-from ..parameters import PARAMETER_SPECS
 from ..units import kmh_to_ms, speed_from_beta
 from ..wear.evolution import MAX_REPORTED_ORDER, WearSettings
 from .claims import AGREES, CAUSES, DIFFERS, verdict_under
@@ -367,17 +367,10 @@ def _section5_values(m: Measurements) -> dict[str, str]:
 
 def _appendix_values(m: Measurements, run: RunInfo) -> dict[str, str]:
     vehicle, plan = m.vehicle, m.plan
-    rows = []
-    for spec in PARAMETER_SPECS:
-        prov = vehicle.provenance.get(spec.key, {})
-        rows.append(
-            {
-                "parameter (unit in name)": spec.key,
-                "value": vehicle.value_in_yaml_units(spec.key),
-                "source": prov.get("source", "unspecified"),
-                "note": prov.get("note", ""),
-            }
-        )
+    rows = [
+        {"parameter (unit in name)": r["key"], "value": r["value"], "source": r["source"], "note": r["note"]}
+        for r in parameter_rows(vehicle)
+    ]
     s = m.wear[m.headline_law].settings
     settings = [
         ("mode", "quick" if plan.quick else "full"),

@@ -636,28 +636,37 @@ def _open_for_build(path: Path, vehicle: VehicleParameters, settings: GrowthSett
             }
         _write_meta(
             connection,
-            {
-                "format": ATLAS_FORMAT,
-                "vehicle": vehicle.name,
-                "parameter_set_hash": vehicle.digest(),
-                "parameters": vehicle.yaml_values(),
-                "model_version": model_version(),
-                "settings": _settings_key(settings),
-                "grid": grid,
-                "complete": False,
-            },
+            _provenance(vehicle, settings, grid, complete=False),
         )
         connection.commit()
         done = connection.execute(f"SELECT {', '.join(_KEY)} FROM growth").fetchall()
     return {(_r(s), law, int(k), int(c), _r(d)) for s, law, k, c, d in done}
 
 
-def _store(connection: sqlite3.Connection, row: dict) -> None:
+def _insert(connection: sqlite3.Connection, row: dict, verb: str = "INSERT OR REPLACE") -> None:
     columns = ", ".join(f'"{c}"' for c in GROWTH_COLUMNS)
     marks = ", ".join("?" for _ in GROWTH_COLUMNS)
     values = [None if isinstance(row[c], float) and math.isnan(row[c]) else row[c] for c in GROWTH_COLUMNS]
-    connection.execute(f"INSERT OR REPLACE INTO growth ({columns}) VALUES ({marks})", values)
+    connection.execute(f"{verb} INTO growth ({columns}) VALUES ({marks})", values)
+
+
+def _store(connection: sqlite3.Connection, row: dict) -> None:
+    _insert(connection, row)
     connection.commit()  # one transaction per point: an interruption keeps every finished one
+
+
+def _provenance(vehicle: VehicleParameters, settings: GrowthSettings, grid: dict, *, complete: bool) -> dict:
+    """The atlas's record of what it was measured with (the file's meta table)."""
+    return {
+        "format": ATLAS_FORMAT,
+        "vehicle": vehicle.name,
+        "parameter_set_hash": vehicle.digest(),
+        "parameters": vehicle.yaml_values(),
+        "model_version": model_version(),
+        "settings": _settings_key(settings),
+        "grid": grid,
+        "complete": complete,
+    }
 
 
 def build_atlas(
@@ -862,20 +871,11 @@ def write_atlas(
     with _connect(path, create=True) as connection:
         connection.executescript(_SCHEMA)
         for row in ordered.to_dict("records"):
-            columns = ", ".join(f'"{c}"' for c in GROWTH_COLUMNS)
-            values = [None if isinstance(row[c], float) and math.isnan(row[c]) else row[c] for c in GROWTH_COLUMNS]
-            connection.execute(f"INSERT INTO growth ({columns}) VALUES ({', '.join('?' for _ in values)})", values)
+            _insert(connection, row, verb="INSERT")  # a key given twice is an error, not a silent replacement
         _write_meta(
             connection,
             {
-                "format": ATLAS_FORMAT,
-                "vehicle": vehicle.name,
-                "parameter_set_hash": vehicle.digest(),
-                "parameters": vehicle.yaml_values(),
-                "model_version": model_version(),
-                "settings": _settings_key(settings),
-                "grid": grid,
-                "complete": True,
+                **_provenance(vehicle, settings, grid, complete=True),
                 "points": len(ordered),
                 "points_total": len(ordered),
                 "built_with": {"wheelmaint": _version(), "scheduler": source},
