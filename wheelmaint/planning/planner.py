@@ -345,11 +345,11 @@ def _campaign_note(context: _Context, per_level, curve_sets, laws) -> str:
     }
     sharper = _Context(fleet, evaluations, sharp)
     then = sum(int((np.nan_to_num(_level_paths(sharper, lv).p_high) >= q - 1e-12).sum()) for lv in evaluations)
+    pairs = "wheelset-level pair" if then == 1 else "wheelset-level pairs"
     return (
         f"A roundness campaign (wheelmaint fit-frequency) would sharpen this plan: with f2 known to "
-        f"+-{CAMPAIGN_SD_HZ:g} Hz "
-        f"(what a campaign of about 300 wheelsets gives), {then} wheelset-level pairs would be at p_high >= {q:g} "
-        f"instead of {now} now, re-planned at the model's f2."
+        f"+-{CAMPAIGN_SD_HZ:g} Hz (what a campaign of about 300 wheelsets gives), {then} {pairs} would be at "
+        f"p_high >= {q:g} instead of {now} now, re-planned at the model's f2."
     )
 
 
