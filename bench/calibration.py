@@ -2,11 +2,11 @@
 what happened.
 
 A synthetic fleet of 2,000 wheelsets (1,000 per level at 300 and 250 km/h, diameters uniform over
-831-920 mm, just turned) is planned with f2 = 586.2 Hz +- 1.0 Hz (sd; then again with 0.3 Hz) and trains holding their level
-to +-1 km/h, over a 100,000 km horizon with no turning in it (routine interval 2,000,000 km), so each
-wheel wears 1.0 mm of diameter (0.5 mm of radius) from where it is. For every wheelset the plan's
-``p_high`` at its own level is the probability that its fastest family gains at least
-``risk.high_efolds_per_mm`` x 0.5 mm = 1.0 e-fold over the horizon.
+831-920 mm, just turned) is planned with f2 = 586.2 Hz +- 1.0 Hz (sd; then again with 0.3 Hz) and
+trains holding their level to +-1 km/h, over a 100,000 km horizon with no turning in it (routine
+interval 2,000,000 km), so each wheel wears 1.0 mm of diameter (0.5 mm of radius) from where it is.
+For every wheelset the plan's ``p_high`` at its own level is the probability that its fastest family
+gains at least ``risk.high_efolds_per_mm`` x 0.5 mm = 1.0 e-fold over the horizon.
 
 Each wheelset's future is then simulated 40 times with the model's growth: a true f2 drawn from
 N(586.2, sd) Hz, and a speed sequence of 100 km legs, each at level + U(-1, 1) km/h. Along the wear

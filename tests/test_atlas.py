@@ -107,6 +107,29 @@ def test_an_interrupted_build_resumes_to_the_same_table(crh3, small_atlas, tmp_p
     assert resumed.complete
 
 
+def test_the_convergence_record_covers_every_family_and_class(crh3, tmp_path):
+    atlas = build_atlas(
+        crh3,
+        tmp_path / "c.sqlite",
+        (310.0,),
+        wear_laws=("paper",),
+        families=(1, 2),
+        detunings=(-0.02,),
+        settings=FAST,
+        workers=1,
+        convergence=True,
+    )
+    record = pd.DataFrame(atlas.meta["convergence"])
+    assert sorted(zip(record["family"], record["coincident"], strict=True)) == sorted(
+        [(1, True), (2, True), (2, False)] * 2
+    )
+    assert set(record["variant"]) == {"beats x2", "wear x2"}
+    base = atlas.table.set_index(["family", "coincident"])["efolds_per_mm"]
+    for _, row in record.iterrows():  # the record's base figure is the atlas's own point
+        assert row["efolds_per_mm"] == base[(row["family"], int(row["coincident"]))]
+        assert row["difference"] == pytest.approx(row["variant_efolds_per_mm"] - row["efolds_per_mm"])
+
+
 @pytest.mark.integration
 def test_a_local_dask_cluster_builds_the_same_atlas_bit_for_bit(crh3, small_atlas, tmp_path):
     distributed = pytest.importorskip("distributed")

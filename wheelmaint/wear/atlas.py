@@ -688,8 +688,9 @@ def build_atlas(
 
     Points run on ``workers`` local processes, or on the Dask distributed cluster at ``scheduler``
     (``tcp://host:port``). Finished points are kept whatever happens; a rerun measures the rest.
-    ``convergence`` re-measures a few points with twice the beats and twice the wear per run at the
-    end and records the differences in the provenance.
+    ``convergence`` re-measures a few points of every law, family and class (at the middle grid speed)
+    with twice the beats and twice the wear per run at the end, and records the differences in the
+    provenance.
     """
     for law in wear_laws:
         if law not in WEAR_LAWS:
@@ -800,8 +801,18 @@ def _dask_results(jobs: list, *, workers: int | None = None, scheduler: str | No
         client.close()
 
 
-#: Points re-measured for the convergence record: near the integer, where the curve varies fastest.
+#: Points re-measured for the convergence record (every law, family and class, at the middle grid speed):
+#: near the integer, where the curve varies fastest.
 _CONVERGENCE_DETUNINGS = (0.0025, 0.01, -0.02)
+
+
+def convergence_variants(settings: GrowthSettings) -> dict[str, GrowthSettings]:
+    """The settings a growth figure is re-measured with to show it has converged: twice the beats
+    (twice the revolutions at half the acceleration) and twice the radial wear per run."""
+    return {
+        "beats x2": replace(settings, beat_periods=2 * settings.beat_periods),
+        "wear x2": replace(settings, radial_wear_um=2 * settings.radial_wear_um),
+    }
 
 
 def _record_convergence(path: Path, vehicle, points: Sequence[AtlasPoint], settings: GrowthSettings, workers) -> None:
@@ -809,13 +820,8 @@ def _record_convergence(path: Path, vehicle, points: Sequence[AtlasPoint], setti
 
     speeds = sorted({p.speed_kmh for p in points})
     middle = speeds[len(speeds) // 2]
-    chosen = [
-        p for p in points if p.speed_kmh == middle and p.family == 1 and p.nominal_detuning in _CONVERGENCE_DETUNINGS
-    ]
-    variants = {
-        "beats x2": replace(settings, beat_periods=2 * settings.beat_periods),
-        "wear x2": replace(settings, radial_wear_um=2 * settings.radial_wear_um),
-    }
+    chosen = [p for p in points if p.speed_kmh == middle and p.nominal_detuning in _CONVERGENCE_DETUNINGS]
+    variants = convergence_variants(settings)
     jobs = [(vehicle, p, s) for p in chosen for s in variants.values()]
     results = parallel_map(_measure_point, jobs, workers=workers)
     with _connect(path, create=True) as connection:
@@ -829,6 +835,8 @@ def _record_convergence(path: Path, vehicle, points: Sequence[AtlasPoint], setti
                     {
                         "speed_kmh": p.speed_kmh,
                         "wear_law": p.wear_law,
+                        "family": p.family,
+                        "coincident": p.coincident,
                         "detuning": p.nominal_detuning,
                         "variant": name,
                         "efolds_per_mm": base,
