@@ -404,10 +404,12 @@ def test_sorting_and_filtering_match_plan_csv(session, plan_csv):
     page = session.page
     frame = _plan_numbers(plan_csv)
     page.select_option("#wm-size", "250")
-    page.click("#wm-reset")
-    session.until("wheelmaint.state.key === null && wheelmaint.view().length > 0")
-    # filter by trainset and risk, sort by diameter (ascending, then descending)
     trainset = sorted(frame["trainset"].unique())[1]
+    # the form's reset clears the filters in a timeout: set one first, so that its clearing shows the reset ran
+    page.select_option("#wm-f-trainset", trainset)
+    page.click("#wm-reset")
+    session.until("wheelmaint.state.key === null && wheelmaint.state.trainset === '' && wheelmaint.view().length > 0")
+    # filter by trainset and risk, sort by diameter (ascending, then descending)
     page.select_option("#wm-f-trainset", trainset)
     page.select_option("#wm-f-risk", "medium")
     page.click("#wm-actions thead th[data-key='d'] button")
