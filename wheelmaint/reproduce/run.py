@@ -36,7 +36,7 @@ TITLE = "Dong & Cao (2024), Lubricants 12, 313, reproduced with wheelmaint"
 #: kernel at a quarter of the package default step (4e-4 s), so that the figures resolve orders up to the
 #: order-100 filter with margin. 1e-4 s instead of the earlier 1e-5 s (a step chosen for RK4, whose
 #: one-sample-per-step booking needed it): the claims' verdicts are the same and their values within
-#: 0.25 % of the 1e-5 s run, at a quarter of the time (docs/decisions.md, "Reproduction step").
+#: 0.25 % of the 1e-5 s run, in a third of the time (docs/decisions.md, "Reproduction step").
 WEAR_PROFILE_POINTS = 1440
 WEAR_TIME_STEP_S = 1e-4
 
