@@ -25,6 +25,7 @@ from ..analysis.timedomain import (
     spectrum,
 )
 from ..model.kinematics import order_ratio, rotation_frequency_hz
+from ..model.state import YW, YW_DOT
 from ..parameters import VehicleParameters
 from ..wear.evolution import MAX_REPORTED_ORDER, Stage, profile_spectrum, run_wear
 from .plan import COHERENCE_THRESHOLD, COHERENCE_WINDOW_REVOLUTIONS, GROWTH_INDEX_THRESHOLD, POLYGON_MIN_ORDER
@@ -191,7 +192,7 @@ def trajectory_job(args) -> Trajectory:
     from ..analysis.stability import steady_sliding_equilibrium
 
     y_eq = steady_sliding_equilibrium(vehicle, speed_ms).state[8]
-    return Trajectory(speed_ms, result.t, result.states[:, 8] - y_eq, result.states[:, 9])
+    return Trajectory(speed_ms, result.t, result.states[:, YW] - y_eq, result.states[:, YW_DOT])
 
 
 @dataclass(frozen=True)
