@@ -105,6 +105,10 @@ def test_windows_and_risk_map_commands(capsys, tmp_path):
     assert {"life_chart.png", "growth_vs_detuning.png", "growth_vs_detuning.csv", "window_sensitivity.csv"} <= {
         p.name for p in (tmp_path / "w").iterdir()
     }
+    curves = pd.read_csv(tmp_path / "w" / "growth_vs_detuning.csv")  # the curves behind the windows, from the atlas
+    at_300 = curves[curves["speed_kmh"] == 300.0]
+    assert set(at_300["family"]) == {1, 2, 3} and (at_300["source"] == "atlas").all()
+    assert at_300["growth_efolds_per_mm"].notna().all() and at_300["growth_efolds_per_mm"].max() > 2.0
     code, out, err = run(
         capsys,
         [

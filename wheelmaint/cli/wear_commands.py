@@ -469,16 +469,18 @@ def windows(
 
 
 def _curve_table(curves):
+    """The growth curves behind the windows, one row per point. A curve read from the atlas (possibly
+    interpolated between its grid speeds) has no single measurement per point: its measurement columns
+    are empty and ``source`` says so."""
     import pandas as pd
 
     rows = []
     for c in curves:
-        for p in c.points:
-            rows.append(
+        base = {"speed_kmh": c.speed_kmh, "wear_law": c.wear_law, "family": c.family, "source": c.source}
+        if c.points:
+            rows += [
                 {
-                    "speed_kmh": c.speed_kmh,
-                    "wear_law": c.wear_law,
-                    "family": p.family,
+                    **base,
                     "order": p.order,
                     "diameter_mm": p.diameter_m * 1e3,
                     "detuning": p.detuning,
@@ -487,7 +489,13 @@ def _curve_table(curves):
                     "measuring_revolutions": p.revolutions,
                     "measuring_radial_wear_um": p.radial_wear_um,
                 }
-            )
+                for p in c.points
+            ]
+        else:
+            rows += [
+                {**base, "order": c.order, "detuning": float(d), "growth_efolds_per_mm": float(g)}
+                for d, g in zip(c.detunings, c.efolds_per_mm, strict=True)
+            ]
     columns = [
         "speed_kmh",
         "wear_law",
@@ -499,6 +507,7 @@ def _curve_table(curves):
         "seed_free_accumulation_um_per_mm",
         "measuring_revolutions",
         "measuring_radial_wear_um",
+        "source",
     ]
     return pd.DataFrame(rows, columns=columns)
 
