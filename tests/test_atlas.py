@@ -134,7 +134,7 @@ def test_the_convergence_record_covers_every_family_and_class(crh3, tmp_path):
 def test_a_local_dask_cluster_builds_the_same_atlas_bit_for_bit(crh3, small_atlas, tmp_path):
     distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
+        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address="127.0.0.1:0"
     ) as cluster:
         on_cluster = _build(crh3, tmp_path / "cluster.sqlite", scheduler=cluster.scheduler_address)
     pd.testing.assert_frame_equal(on_cluster.table, small_atlas.table, check_exact=True)
@@ -214,7 +214,7 @@ def test_a_lost_cluster_mid_run_keeps_what_was_finished(crh3, tmp_path):
     distributed = pytest.importorskip("distributed")
     out = tmp_path / "lost.sqlite"
     cluster = distributed.LocalCluster(
-        n_workers=1, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
+        n_workers=1, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address="127.0.0.1:0"
     )
 
     def close_after_one(done, total):
