@@ -187,7 +187,7 @@ def plot_growth_curves(curves, path: Path, profile=None) -> None:
     One panel per order family; model points, their interpolation, and (dashed) the growth
     averaged over the speed profile at the order the curve was measured at.
     """
-    from .wear.curves import DELTA_GRID
+    from .wear.curves import DELTA_GRID, family_name
 
     plt = pyplot()
     families = sorted({c.family for c in curves})
@@ -224,7 +224,7 @@ def plot_growth_curves(curves, path: Path, profile=None) -> None:
             drawn = True
         ax.axhline(0, color="k", lw=0.8)
         ax.set_ylabel("growth [e-folds/mm]")
-        name = {1: "order n", 2: "order 2n", 3: "order 3n"}.get(family, f"order {family}n")
+        name = f"order {family_name(family)}"
         ax.set_title(
             f"Family {family} ({name}): growth against detuning {family if family > 1 else ''}n - m", fontsize=10
         )
@@ -252,13 +252,8 @@ _ACTION_COLOURS = {
     "turn at next scheduled turning": "C2",
     "unscheduled turning": "C3",
     "replace": "k",
-    "reprofile": "C3",
 }
 _FAMILY_LANE = {1: 0.2, 2: 0.0, 3: -0.2}
-
-
-def _action_key(action: str) -> str:
-    return "turn at next scheduled turning" if str(action).startswith("turn at next scheduled turning") else str(action)
 
 
 def plot_life_chart(
@@ -275,6 +270,9 @@ def plot_life_chart(
     wheelsets are drawn above the windows, coloured by action; flagged ones are labelled (at most
     ``max_labels``). The legend lists only what the chart shows.
     """
+    from .planning.planner import action_kind
+    from .wear.curves import family_name
+
     plt = pyplot()
     levels = sorted(table["speed_kmh"].unique())
     fig, ax = plt.subplots(figsize=(12, 1.6 + 1.3 * len(levels)))
@@ -302,12 +300,12 @@ def plot_life_chart(
                 ax.add_patch(patch)
                 shown.setdefault(f"{risk}-risk window", patch)
         for family, offset in _FAMILY_LANE.items():
-            ax.text(limit_mm - 1.5, row + offset, f"{family}n", fontsize=6, va="center", color="0.4")
+            ax.text(limit_mm - 1.5, row + offset, family_name(family), fontsize=6, va="center", color="0.4")
         if fleet is not None and len(fleet):
             at_level = fleet[fleet["speed_kmh"] == level]
             jitter = np.linspace(-0.3, 0.3, len(at_level)) if len(at_level) > 1 else np.zeros(len(at_level))
             keys = (
-                at_level["action"].map(_action_key) if "action" in at_level else pd.Series("keep", index=at_level.index)
+                at_level["action"].map(action_kind) if "action" in at_level else pd.Series("keep", index=at_level.index)
             )
             for key in keys.unique():
                 sel = (keys == key).to_numpy()
@@ -426,7 +424,7 @@ def plot_likelihood_profile(fit, path: Path, *, depth: float = 30.0) -> None:
     wear law's profile where the fit compared them (relative to the same best); right: the neighbourhood
     of the fit, ``depth`` below the best.
     """
-    from .planning.fitting import CONFIDENCE
+    from .planning.fitting import CHI2_HALF, CONFIDENCE
 
     plt = pyplot()
     table = fit.profile
@@ -445,7 +443,7 @@ def plot_likelihood_profile(fit, path: Path, *, depth: float = 30.0) -> None:
         for column in laws:
             style = {"color": "C0", "lw": 1.4} if column == main else {"color": "C1", "lw": 1.0, "ls": "--"}
             ax.plot(f, table[column] - top, label=f"wear law '{column.removeprefix('ln_likelihood_')}'", **style)
-        ax.axhline(-0.5 * 1.6449**2, color="0.5", lw=0.8, ls=":", label=f"{100 * CONFIDENCE:g} % interval level")
+        ax.axhline(-CHI2_HALF, color="0.5", lw=0.8, ls=":", label=f"{100 * CONFIDENCE:g} % interval level")
         ax.axvspan(fit.low_hz, fit.high_hz, color="C0", alpha=0.2)
         ax.axvline(fit.value_hz, color="C0", lw=0.8)
         ax.axvline(

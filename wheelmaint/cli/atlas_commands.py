@@ -138,6 +138,8 @@ def _print_summary(summary: dict) -> None:
     from rich.markup import escape
     from rich.table import Table
 
+    from ..wear.curves import family_name
+
     table = Table(title=f"Growth atlas {escape(summary['path'])}", show_header=False)
     table.add_column("what")
     table.add_column("value", overflow="fold")
@@ -155,7 +157,7 @@ def _print_summary(summary: dict) -> None:
         ),
         ("speeds [km/h]", f"{speeds['from']:g} - {speeds['to']:g} ({speeds['count']} grid speeds)"),
         ("wear laws", ", ".join(summary["wear_laws"])),
-        ("order families", ", ".join("n" if k == 1 else f"{k}n" for k in summary["families"])),
+        ("order families", ", ".join(family_name(k) for k in summary["families"])),
         (
             "detunings",
             f"{len(summary['detunings'])} from {min(summary['detunings']):g} to {max(summary['detunings']):g}",

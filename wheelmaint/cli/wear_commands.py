@@ -296,7 +296,9 @@ def _family_of(order: int, n: float) -> tuple[int, float | None]:
 
 
 def _family_text(k: int) -> str:
-    return {0: "no family", 1: "n"}.get(k, f"{k}n")
+    from ..wear.curves import family_name
+
+    return "no family" if k == 0 else family_name(k)
 
 
 @app.command()
@@ -539,6 +541,8 @@ def _write_windows_outputs(table, sensitivity, curves, out, new_mm, limit_mm, pr
     from rich.markup import escape
     from rich.table import Table
 
+    from ..wear.curves import family_name
+
     view = Table(
         title=f"Risk windows over the wheel life (wear law '{manifest['extra']['wear_law']}', {profile.label}, "
         f"{manifest['extra']['fixed_frequency']})"
@@ -548,7 +552,7 @@ def _write_windows_outputs(table, sensitivity, curves, out, new_mm, limit_mm, pr
     for _, w in table.iterrows():
         view.add_row(
             f"{w['speed_kmh']:g}",
-            "n" if w["family"] == 1 else f"{int(w['family'])}n",
+            family_name(w["family"]),
             str(int(w["order"])),
             f"{w['window_from_mm']:.2f} - {w['window_to_mm']:.2f}",
             f"{w['peak_growth_efolds_per_mm']:.3g}",

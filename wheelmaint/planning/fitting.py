@@ -130,6 +130,7 @@ from .speed import SpeedProfile, constant_speed
 __all__ = [
     "ALIAS_SEPARATION_HZ",
     "CONFIDENCE",
+    "CHI2_HALF",
     "DB_PER_NEPER",
     "DECISIVE_LIKELIHOOD_RATIO",
     "MAX_NOISE_DB",
@@ -156,7 +157,7 @@ MIN_WHEELSETS = 20
 #: Confidence of the interval, and its half-width in normal standard deviations.
 CONFIDENCE = 0.90
 _Z = float(ndtri(0.5 + CONFIDENCE / 2.0))  # 1.645
-_CHI2_HALF = 0.5 * _Z**2  # 1.353: ln L drop at the interval's edges (chi-squared, 1 dof, 90 %)
+CHI2_HALF = 0.5 * _Z**2  # 1.353: ln L drop at the interval's edges (chi-squared, 1 dof, 90 %)
 #: Largest accepted sd of the fit as a fraction of f2: half the model's stated uncertainty.
 MAX_SD_FRACTION = 0.5 * F2_MODEL_UNCERTAINTY
 #: A likelihood ratio at least this large is decisive (aliasing, wear-law comparison).
@@ -872,10 +873,10 @@ def _summarise(f: np.ndarray, ll: np.ndarray) -> tuple[int, float, float, dict |
             modes.append([run])
     main = next(m for m in modes if any(a <= best < b for a, b in m))
     start, stop = main[0][0], main[-1][1]
-    inside = np.flatnonzero(ll[start:stop] >= top - _CHI2_HALF) + start
+    inside = np.flatnonzero(ll[start:stop] >= top - CHI2_HALF) + start
     i_lo, i_hi = int(inside.min()), int(inside.max())
-    low = float(f[i_lo]) if i_lo == 0 else _crossing(f, ll, i_lo, i_lo - 1, top - _CHI2_HALF)
-    high = float(f[i_hi]) if i_hi == f.size - 1 else _crossing(f, ll, i_hi, i_hi + 1, top - _CHI2_HALF)
+    low = float(f[i_lo]) if i_lo == 0 else _crossing(f, ll, i_lo, i_lo - 1, top - CHI2_HALF)
+    high = float(f[i_hi]) if i_hi == f.size - 1 else _crossing(f, ll, i_hi, i_hi + 1, top - CHI2_HALF)
     alias = None
     others = [m for m in modes if m is not main]
     if others:

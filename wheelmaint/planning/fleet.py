@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import datetime as dt
 import difflib
-import hashlib
 import math
 import re
 from collections.abc import Callable
@@ -191,7 +190,7 @@ class Fleet:
     risk: RiskThresholds = field(default_factory=RiskThresholds)
     horizon_km: float = HORIZON_KM
     reprofile_margin_mm: float = REPROFILE_MARGIN_MM
-    input_hashes: dict[str, str] = field(default_factory=dict)
+    input_files: tuple[Path, ...] = ()  # every file the fleet was read from (the manifest hashes them)
     wear_law: str = DEFAULT_WEAR_LAW
     #: the growth atlas to answer from: "shipped" (the one shipped for this parameter set, if any),
     #: a path, or None (measure every curve)
@@ -357,11 +356,11 @@ def load_fleet(path: str | Path, *, csv_dialect: str | None = None) -> Fleet:
     frequency = _frequency(doc, data, vehicle)
     turning = _turning(doc, _mapping(doc, data.get("turning"), "turning"))
     atlas = _atlas_choice(doc, data.get("atlas", "shipped"))
-    hashes = {str(path): hashlib.sha256(path.read_bytes()).hexdigest()}
-    profiles = _speed_profiles(doc, data.get("speed_profile"), levels_kmh, dialect, hashes)
+    inputs = [path]
+    profiles = _speed_profiles(doc, data.get("speed_profile"), levels_kmh, dialect, inputs)
     measurements = _resolve(doc, data["measurements_csv"], "measurements_csv") if "measurements_csv" in data else None
     if measurements is not None:
-        hashes[str(measurements)] = _hash_if_file(measurements)
+        inputs.append(measurements)
 
     frames: list[pd.DataFrame] = []
     if "wheelsets" in data:
@@ -369,7 +368,7 @@ def load_fleet(path: str | Path, *, csv_dialect: str | None = None) -> Fleet:
     if "wheelsets_csv" in data:
         resolved = _resolve(doc, data["wheelsets_csv"], "wheelsets_csv")
         frames.append(_csv_wheelsets(resolved, dialect))
-        hashes[str(resolved)] = _hash_if_file(resolved)
+        inputs.append(resolved)
     wheelsets = pd.concat(frames, ignore_index=True) if len(frames) > 1 else frames[0]
     if wheelsets.empty:
         raise InputError(f"{doc.where('wheelsets')}: the fleet has no wheelsets")
@@ -395,7 +394,7 @@ def load_fleet(path: str | Path, *, csv_dialect: str | None = None) -> Fleet:
         risk=risk,
         horizon_km=horizon,
         reprofile_margin_mm=margin,
-        input_hashes=hashes,
+        input_files=tuple(inputs),
         wear_law=str(law),
         atlas=atlas,
         turning=turning,
@@ -405,13 +404,6 @@ def load_fleet(path: str | Path, *, csv_dialect: str | None = None) -> Fleet:
         structure_source=source,
         extra_columns=extra,
     )
-
-
-def _hash_if_file(path: Path) -> str:
-    try:
-        return hashlib.sha256(path.read_bytes()).hexdigest() if path.is_file() else ""
-    except OSError:
-        return ""
 
 
 def _levels(doc: YamlDocument, levels: Any) -> tuple[float, ...]:
@@ -569,7 +561,7 @@ def _atlas_choice(doc: YamlDocument, value: Any) -> str | Path | None:
     return _resolve(doc, value, "atlas")
 
 
-def _speed_profiles(doc, value, levels, dialect, hashes) -> dict[float, SpeedProfile]:
+def _speed_profiles(doc, value, levels, dialect, inputs: list[Path]) -> dict[float, SpeedProfile]:
     """speed_profile: {LEVEL or 'default': {uniform_kmh | sd_kmh | histogram_csv}}."""
     if value is None:
         return {}
@@ -586,7 +578,7 @@ def _speed_profiles(doc, value, levels, dialect, hashes) -> dict[float, SpeedPro
                 raise InputError(
                     f"{doc.where(*path)}: speed_profile {key} is not one of speed_levels_kmh {list(levels)}"
                 )
-        profile = _one_profile(doc, _mapping(doc, spec, *path), path, level, dialect, hashes)
+        profile = _one_profile(doc, _mapping(doc, spec, *path), path, level, dialect, inputs)
         if level is None:
             default = profile
         else:
@@ -601,7 +593,7 @@ def _shift_default(profile: SpeedProfile, level: float) -> SpeedProfile:
     return profile  # offsets are relative to the level, so a default profile serves every level
 
 
-def _one_profile(doc, spec: dict, path, level, dialect, hashes) -> SpeedProfile:
+def _one_profile(doc, spec: dict, path, level, dialect, inputs: list[Path]) -> SpeedProfile:
     _check_keys(doc, spec, PROFILE_KEYS, *path)
     if len(spec) != 1:
         raise InputError(
@@ -612,7 +604,7 @@ def _one_profile(doc, spec: dict, path, level, dialect, hashes) -> SpeedProfile:
         if level is None:
             raise InputError(f"{doc.where(*path, kind)}: a speed histogram belongs to one level, not 'default'")
         csv_path = _resolve(doc, raw, *path, kind)
-        hashes[str(csv_path)] = _hash_if_file(csv_path)
+        inputs.append(csv_path)
         return read_speed_histogram(csv_path, level, dialect)
     width = _number(doc, raw, *path, kind, allow_zero=True)
     _plausible(doc.where(*path, kind), ".".join(map(str, path + (kind,))), width, "speed_sd_kmh")

@@ -49,7 +49,7 @@ from ..laws.wear import DEFAULT_WEAR_LAW
 from ..model.kinematics import order_ratio, rotation_frequency_hz
 from ..units import kmh_to_ms
 from ..wear.atlas import CurveSet, curves_for
-from ..wear.curves import GrowthCurve
+from ..wear.curves import GrowthCurve, family_name
 from ..wear.growth import GrowthSettings
 from .defaults import CAMPAIGN_SD_HZ, F2_MODEL_UNCERTAINTY, RiskThresholds
 from .evaluation import FrequencyBelief, LevelEvaluation, evaluate_level, planning_grid
@@ -61,6 +61,7 @@ __all__ = [
     "FleetPlan",
     "plan_fleet",
     "ACTIONS",
+    "action_kind",
     "frequency_belief",
     "windows_frame",
     "compute_windows",
@@ -101,7 +102,7 @@ class FleetPlan:
     def attention(self, n: int = 10) -> pd.DataFrame:
         """The wheelsets that need action first (replace, unscheduled, deeper turning, level; soonest first)."""
         rank = {a: i for i, a in enumerate(ACTIONS)}
-        key = self.plan["recommended_action"].map(lambda a: rank[_action_kind(a)])
+        key = self.plan["recommended_action"].map(lambda a: rank[action_kind(a)])
         soon = self.plan["unscheduled_to_km"].fillna(self.plan["next_turning_km"]).fillna(np.inf)
         order = self.plan.assign(_rank=key, _km=soon)
         order = order[order["recommended_action"] != "keep"].sort_values(["_rank", "_km", "wheelset_id"])
@@ -120,12 +121,15 @@ class FleetPlan:
 
     def action_counts(self) -> dict[str, int]:
         """How many wheelsets get each action (every action listed, zero included)."""
-        kinds = self.plan["recommended_action"].map(_action_kind).value_counts()
+        kinds = self.plan["recommended_action"].map(action_kind).value_counts()
         return {a: int(kinds.get(a, 0)) for a in ACTIONS}
 
 
-def _action_kind(action: str) -> str:
-    return "turn at next scheduled turning" if str(action).startswith("turn at next scheduled turning") else action
+def action_kind(action: str) -> str:
+    """The action without its target ("turn at next scheduled turning to 912.75 mm" -> "turn at next
+    scheduled turning"): one of :data:`ACTIONS`."""
+    text = str(action)
+    return "turn at next scheduled turning" if text.startswith("turn at next scheduled turning") else text
 
 
 # --- the fixed frequency --------------------------------------------------------------------------
@@ -870,7 +874,7 @@ def _next_high_windows(per_level: dict[float, _LevelPaths], level_of: np.ndarray
 
 
 def _family_name(k: float) -> str:
-    return {1: "n", 2: "2n", 3: "3n"}.get(int(k), "?") if np.isfinite(k) and k else "-"
+    return family_name(int(k)) if np.isfinite(k) and k else "-"
 
 
 def _km_text(km: float) -> str:
@@ -1010,7 +1014,7 @@ def _trainset_table(result: FleetPlan, scores: pd.DataFrame) -> pd.DataFrame:
     plan = result.plan
     q = result.fleet.risk.high_probability
     by_name = plan.groupby("trainset", sort=False)
-    kinds = pd.crosstab(plan["trainset"], plan["recommended_action"].map(_action_kind)).reindex(
+    kinds = pd.crosstab(plan["trainset"], plan["recommended_action"].map(action_kind)).reindex(
         columns=["unscheduled turning", "turn at next scheduled turning", "replace"], fill_value=0
     )
     wheelsets, next_km, next_date = by_name.size(), by_name["next_turning_km"].min(), by_name["next_turning_date"].min()
@@ -1080,10 +1084,12 @@ def _notes(result: FleetPlan) -> list[str]:
             "trainset, and levels are recommended per wheelset."
         )
     if belief is not None and belief.value_hz is None and belief.sd_hz > 0:
+        # a centre D moves by D * sd / f2 for an f2 error of sd (D = v m / (pi f2)); at mid-life here
+        mid_mm = 0.5 * (fleet.new_diameter_mm + fleet.limit_diameter_mm)
+        f2_hz = next(iter(result.evaluations.values())).nominal_hz
         notes.append(
             f"f2 is the model's with a {100 * F2_MODEL_UNCERTAINTY:g} % uncertainty (sd {belief.sd_hz:.1f} Hz): "
-            "a window's centre is known only to about "
-            f"{1.5 * belief.sd_hz:.0f} mm. A roundness campaign (wheelmaint fit-frequency) would sharpen it."
+            f"a window's centre is known only to about {mid_mm * belief.sd_hz / f2_hz:.0f} mm."
         )
     if fleet.speed_variation_kmh == 0 and not fleet.speed_profiles:
         notes.append(

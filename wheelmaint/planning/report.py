@@ -21,7 +21,7 @@ def manifest(result: FleetPlan, command_line: list[str] | None = None) -> dict:
         fleet.vehicle,
         fixed_frequency_hz={f"{k:g} km/h": round(float(v), 6) for k, v in result.frequency_hz.items()},
         frequency_source=result.frequency_source,
-        input_files=[Path(p) for p in fleet.input_hashes],
+        input_files=list(fleet.input_files),
         extra={
             "wear_law": result.wear_law,
             "fixed_frequency_belief": result.belief.source if result.belief else result.frequency_source,

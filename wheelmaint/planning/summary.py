@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .planner import ACTIONS, FleetPlan
+from .planner import ACTIONS, FleetPlan, action_kind
 
 __all__ = [
     "RISKS",
@@ -30,13 +30,6 @@ ACTION_COLOURS = {
     "turn at next scheduled turning": "CFE6C6",
     "change speed level": "FCE2B0",
 }
-
-
-def action_kind(action: str) -> str:
-    """The action without its target ("turn at next scheduled turning to 912.75 mm" -> "turn at next
-    scheduled turning"): one of :data:`~wheelmaint.planning.planner.ACTIONS`."""
-    text = str(action)
-    return "turn at next scheduled turning" if text.startswith("turn at next scheduled turning") else text
 
 
 def risk_counts(plan: pd.DataFrame) -> dict[str, int]:

@@ -31,10 +31,17 @@ __all__ = [
     "DELTA_GRID",
     "DELTA_STEP",
     "GrowthCurve",
+    "family_name",
     "growth_curves",
     "group_curves",
     "reference_orders",
 ]
+
+
+def family_name(k: int) -> str:
+    """The name of order family k: "n", "2n", "3n" (orders near k n, k = f2 / f1 ratio multiple)."""
+    return "n" if int(k) == 1 else f"{int(k)}n"
+
 
 #: Detunings k n - m at which each growth curve is measured: symmetric (which side of the integer
 #: grows depends on the speed), dense near the integer where the curve varies fastest, and dense
