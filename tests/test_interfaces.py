@@ -15,7 +15,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-import click
 import pandas as pd
 import pytest
 import typer.main
@@ -23,7 +22,7 @@ import yaml
 from click.testing import CliRunner
 
 import wheelmaint
-from wheelmaint.cli.app import app
+from wheelmaint.cli.app import _expand_multi_value_options, app
 
 REPO = Path(__file__).resolve().parents[1]
 README = (REPO / "README.md").read_text(encoding="utf-8")
@@ -115,10 +114,11 @@ def test_examples_use_only_the_public_api(script):
 # --- help at 80 columns --------------------------------------------------------------------------------
 
 
-def _commands(group: click.Group, path: tuple[str, ...] = ()):
+def _commands(group, path: tuple[str, ...] = ()):
+    """Every command and group (typer's commands are not instances of click's classes: test by shape)."""
     yield path, group
     for name, command in group.commands.items():
-        if isinstance(command, click.Group):
+        if hasattr(command, "commands"):
             yield from _commands(command, (*path, name))
         else:
             yield (*path, name), command
@@ -137,9 +137,9 @@ def test_help_at_80_columns_shows_every_option_whole(path):
     text = result.output
     too_wide = [line for line in text.splitlines() if len(line) > 80]
     assert not too_wide, too_wide
-    for param in command.params:
-        if not isinstance(param, click.Option):
-            continue
+    options = [param for param in command.params if param.param_type_name == "option"]
+    assert options or hasattr(command, "commands"), f"{' '.join(path)}: no option checked"
+    for param in options:
         for name in param.opts + param.secondary_opts:
             # the whole name, bounded by something that is not part of a name
             assert re.search(rf"(?<![\w-]){re.escape(name)}(?![\w-])", text), f"{' '.join(path)}: {name}"
@@ -191,14 +191,35 @@ def test_the_readme_has_command_lines_for_every_command():
     assert used >= set(GROUP.commands), set(GROUP.commands) - used
 
 
+def _parse(argv: list[str]) -> None:
+    """Parse a command line down to its (sub)command's own options, as the CLI does before running it."""
+    argv = _expand_multi_value_options([a for a in argv if a != "--debug"])  # what main() does first
+    ctx = GROUP.make_context("wheelmaint", argv, resilient_parsing=False)
+    command = GROUP
+    while hasattr(command, "commands") and (ctx._protected_args or ctx.args):
+        name, command, rest = command.resolve_command(ctx, [*ctx._protected_args, *ctx.args])
+        ctx = command.make_context(name, rest, parent=ctx)
+
+
+def _is_usage_error(exc: BaseException) -> bool:
+    return any(cls.__name__ == "UsageError" for cls in type(exc).__mro__)  # typer vendors its own click
+
+
+@pytest.mark.parametrize("argv", [["plan", "x.yaml", "--bogus-option", "3"], ["windows", "--wear-law", "x"], ["nope"]])
+def test_the_parse_check_refuses_what_the_cli_refuses(argv):
+    with pytest.raises(Exception) as caught:  # noqa: PT011 - the vendored click's classes, matched by name
+        _parse(argv)
+    assert _is_usage_error(caught.value)
+
+
 @pytest.mark.parametrize("line, argv", COMMAND_LINES, ids=[f"README:{n}" for n, _ in COMMAND_LINES])
 def test_every_readme_command_line_parses(line, argv, monkeypatch):
     monkeypatch.chdir(REPO)  # the README's paths are relative to the repository
     try:
-        GROUP.make_context("wheelmaint", list(argv), resilient_parsing=False)
-    except click.UsageError as exc:
-        pytest.fail(f"README line {line}: wheelmaint {shlex.join(argv)}: {exc.format_message()}")
+        _parse(list(argv))
     except Exception as exc:  # noqa: BLE001 - --help and --version end in click's or typer's Exit
+        if _is_usage_error(exc):
+            pytest.fail(f"README line {line}: wheelmaint {shlex.join(argv)}: {exc.format_message()}")
         if type(exc).__name__ != "Exit":
             raise
 

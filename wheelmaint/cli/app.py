@@ -112,8 +112,6 @@ def main(argv: list[str] | None = None) -> None:
     except KeyboardInterrupt:
         sys.stderr.write("wheelmaint: interrupted\n")
         sys.exit(EXIT_INTERRUPTED)
-    except SystemExit:
-        raise
     except Exception as exc:  # noqa: BLE001 - every exception ends as one line (or a traceback with --debug)
         if type(exc).__name__ == "Abort":
             sys.stderr.write("wheelmaint: interrupted\n")
