@@ -186,12 +186,12 @@ def test_a_bad_atlas_file_is_one_clear_input_error(small_atlas, tmp_path, damage
                 connection.execute("UPDATE growth SET efolds_per_mm = efolds_per_mm + 1")
             else:
                 connection.execute("UPDATE meta SET value = ? WHERE key = 'model_version'", (json.dumps("0" * 16),))
-    with pytest.raises(InputError) as info:
-        atlas = load_atlas(path)
-        problem = atlas.matches(atlas_vehicle(small_atlas))
-        if problem:
-            raise InputError(problem)
+    vehicle = atlas_vehicle(small_atlas)
+    with pytest.raises(InputError) as info:  # where a plan reads it: an atlas from another model is refused there
+        curves_for(vehicle, [SPEEDS[0]], wear_law="paper", atlas=load_atlas(path), settings=FAST)
     assert "\n" not in str(info.value)
+    if damage == "other-model":
+        assert "model version" in str(info.value)
 
 
 def atlas_vehicle(atlas):

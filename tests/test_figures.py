@@ -90,7 +90,15 @@ def test_risk_map_marks_no_vibration_and_not_computed_apart_from_zero_growth(cap
     legend = _legend(fig)
     assert "no vibration (outside the Hopf band)" in legend
     assert "not computed (orders above the filter)" in legend
-    hatches = {p.get_hatch() for p in fig.axes[0].patches}
-    assert {"//", "xx"} <= hatches, "the two kinds of missing growth have their own hatch"
+    hatched = [p for p in fig.axes[0].patches if p.get_hatch()]
+    assert {"//", "xx"} <= {p.get_hatch() for p in hatched}, "the two kinds of missing growth have their own hatch"
+
+    def covers(patch, speed: float) -> bool:
+        box = patch.get_window_extent().transformed(fig.axes[0].transData.inverted())
+        return box.y0 <= speed <= box.y1
+
+    assert {p.get_hatch() for p in hatched if covers(p, 100.0)} == {"//"}
+    assert {p.get_hatch() for p in hatched if covers(p, 350.0)} == {"xx"}
+    assert not [p for p in hatched if covers(p, 300.0)], "zero growth is coloured, not hatched"
     colour_bar = [ax for ax in fig.axes if "e-folds per mm" in ax.get_ylabel()]
     assert colour_bar, "a colour bar in e-folds per mm"

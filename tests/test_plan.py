@@ -39,6 +39,12 @@ def uncertain():
     return plan_fleet(load_fleet(EXAMPLE), value=False)
 
 
+@pytest.fixture(scope="module")
+def calibrated():
+    """The example fleet with f2 fitted to its roundness campaign: unscheduled turnings and high risks occur."""
+    return plan_fleet(load_fleet(ROOT / "configs" / "fleet-example-calibrated.yaml"), value=False)
+
+
 def test_every_action_is_one_of_the_five(example):
     kinds = {
         a if not a.startswith("turn at next scheduled turning") else "turn at next scheduled turning"
@@ -84,10 +90,13 @@ def test_the_target_avoids_the_next_window_when_a_cut_within_the_limits_can(exam
     assert len(deeper) > 0 and (deeper["extra_cut_mm"] > 0).all()
 
 
-def test_an_unscheduled_turning_comes_only_before_a_window(example):
-    plan = example.plan
+@pytest.mark.parametrize("which", ["example", "calibrated"])
+def test_an_unscheduled_turning_comes_only_before_a_window(request, which):
+    result = request.getfixturevalue(which)
+    plan = result.plan
+    reached = 0
     for _, row in plan.iterrows():
-        evaluation = example.evaluations.get(row["recommended_speed_kmh"])
+        evaluation = result.evaluations.get(row["recommended_speed_kmh"])
         if evaluation is None or row["recommended_action"] == "replace":
             continue
         d = row["diameter_mm"]
@@ -96,7 +105,10 @@ def test_an_unscheduled_turning_comes_only_before_a_window(example):
         )
         assert (row["recommended_action"] == "unscheduled turning") == reached_before_turning, row["wheelset_id"]
         if reached_before_turning:
+            reached += 1
             assert 0 <= row["unscheduled_from_km"] <= row["unscheduled_to_km"] < row["next_turning_km"]
+    if which == "calibrated":
+        assert reached > 0  # the case under test occurs
 
 
 def test_replace_comes_when_the_next_cut_would_cross_the_limit(example):
@@ -112,11 +124,13 @@ def test_replace_comes_when_the_next_cut_would_cross_the_limit(example):
     assert plan.loc[plan["recommended_action"] == "replace", "reason"].str.contains("replace").all()
 
 
-@pytest.mark.parametrize("which", ["example", "uncertain"])
+@pytest.mark.parametrize("which", ["example", "uncertain", "calibrated"])
 def test_the_risk_matches_the_windows(request, which):
-    """Every wheelset inside a high-risk window of its level is rated high, and none outside is."""
+    """Every wheelset inside a high-risk window of its level is rated high, and none outside is. (With the
+    model's uncertain f2 no diameter reaches the high probability: only the second half applies.)"""
     result = request.getfixturevalue(which)
     risk, windows = result.risk, result.windows
+    any_inside = False
     for level in result.fleet.speed_levels_kmh:
         rows = risk[risk["speed_kmh"] == level]
         high = windows[(windows["speed_kmh"] == level) & (windows["risk"] == "high")]
@@ -125,6 +139,8 @@ def test_the_risk_matches_the_windows(request, which):
         for lo, hi in zip(high["window_from_mm"], high["window_to_mm"], strict=True):
             inside |= (d >= lo) & (d < hi)
         assert ((rows["risk"] == "high").to_numpy() == inside).all()
+        any_inside |= bool(inside.any())
+    assert any_inside == (which != "uncertain")
 
 
 def test_with_f2_known_the_probabilities_are_certainties(example):
@@ -185,5 +201,9 @@ def test_plan_command_writes_the_report_and_json_gives_the_rows(tmp_path):
     assert done.returncode == 0, done.stderr
     payload = json.loads(done.stdout)
     assert len(payload["plan"]) == 192 and payload["summary"]["wheelsets"] == 192
-    assert set(payload["summary"]["actions"]) == set(ACTIONS)
+    written = pd.read_csv(out / "plan.csv")
+    kinds = written["recommended_action"].str.replace(
+        r"^turn at next scheduled turning.*", "turn at next scheduled turning", regex=True
+    )
+    assert payload["summary"]["actions"] == {a: int((kinds == a).sum()) for a in ACTIONS}
     assert {"life_chart.png", "plan.csv", "trainsets.csv", "value.csv"} <= {p.name for p in out.iterdir()}

@@ -61,8 +61,11 @@ def test_a_scheduled_turning_respects_every_rule(event, bogie_limit, car_limit):
     # at least the routine cut, and never below the limit
     assert np.all(target[live] <= pre[live] - cut + 1e-9)
     assert np.all(target[live] >= LIMIT - 1e-9)
-    # replaced exactly where the routine cut already crosses the limit, or no target above it is left
-    assert np.all(solution.replace | (pre - cut >= LIMIT))
+    # replaced exactly where the routine cut already crosses the limit (a deeper cut for a mate stops at the
+    # group cap, which lies above the limit, so it never forces a replacement)
+    assert np.array_equal(solution.replace, pre - cut < LIMIT)
+    if not high.size:
+        assert not solution.in_window.any()  # no window, nothing to flag
     # out of the forbidden targets unless flagged
     for t, flagged in zip(target[live], solution.in_window[live], strict=True):
         if any(lo < t < hi for lo, hi in forbidden):
