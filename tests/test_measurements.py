@@ -11,7 +11,7 @@ import re
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, Phase, find, given, settings
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 
@@ -248,16 +248,32 @@ _NAMES = st.sampled_from(
 )  # fmt: skip
 
 
+_ORDER_DB = st.floats(-30.0, 30.0, allow_nan=False).map(lambda x: f"{x:.2f}")
+_VALID = {
+    "wheelset_id": st.just("W-0"),
+    "diameter_mm": st.floats(830.0, 920.0).map(lambda x: f"{x:.1f}"),
+    "speed_kmh": st.sampled_from(["300", "250"]),
+    "km_since_reprofile": st.integers(0, 200_000).map(str),
+}
+
+
 @st.composite
 def _csv_texts(draw) -> str:
-    if draw(st.booleans()):  # mostly valid structure, random cells
+    if draw(st.booleans()):  # the valid structure, cells mostly valid for their column
         names = ["wheelset_id", "diameter_mm", "speed_kmh", "km_since_reprofile"] + [
             f"order_{k}_db" for k in range(1, 21)
         ]
-        names += draw(st.lists(_NAMES, max_size=3))
+        names += draw(st.lists(_NAMES, max_size=2))
+        columns = [_VALID.get(name, _ORDER_DB if name.startswith("order_") else _CELLS) for name in names]
+        spoilt = draw(st.sets(st.integers(0, len(names) - 1), max_size=2))  # columns whose cells may be anything
+        columns = [st.one_of(c, _CELLS) if i in spoilt else c for i, c in enumerate(columns)]
+        rows = [list(r) for r in draw(st.lists(st.tuples(*columns), max_size=4))]
+        if 0 not in spoilt:  # one wheelset per row (a wheelset measured again with km going back is refused)
+            for i, row in enumerate(rows):
+                row[0] = f"W-{i}"
     else:
         names = draw(st.lists(_NAMES, min_size=1, max_size=8))
-    rows = draw(st.lists(st.lists(_CELLS, min_size=0, max_size=len(names) + 1), max_size=4))
+        rows = draw(st.lists(st.lists(_CELLS, min_size=0, max_size=len(names) + 1), max_size=4))
     newline = draw(st.sampled_from(["\n", "\r\n"]))
     bom = draw(st.sampled_from(["", "\ufeff"]))
     separator = draw(st.sampled_from([",", ",", ";"]))
@@ -275,3 +291,17 @@ def test_any_csv_text_loads_or_raises_input_error(tmp_path, text, dialect):
         assert str(exc) and "\n" not in str(exc)
         return
     assert m.n_orders >= 20 and np.isfinite(m.amplitudes_db).all() and len(m) >= 1
+
+
+def test_the_fuzz_reaches_files_that_load(tmp_path):
+    """The property above checks loaded files too: its strategy does produce some."""
+
+    def loads(text: str) -> bool:
+        path = tmp_path / "probe.csv"
+        path.write_bytes(text.encode("utf-8"))
+        try:
+            return len(read_measurements(path)) >= 1
+        except InputError:
+            return False
+
+    find(_csv_texts(), loads, settings=settings(max_examples=300, database=None, phases=[Phase.generate]))
