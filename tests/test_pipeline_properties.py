@@ -71,6 +71,12 @@ def fleet_texts(draw):
     return "\n".join(lines) + "\n"
 
 
+def _no_unscheduled_target(p):
+    """No unscheduled turning, or its routine cut at the latest km would cross the limit (0.01 mm: rounding)."""
+    at_latest = p["diameter_mm"] - p["unscheduled_to_km"] * p["_drop_per_km"] - p["_cut"]
+    return (p["recommended_action"] != "unscheduled turning") | (at_latest < p["_limit"] + 0.01)
+
+
 MAY_BE_EMPTY = {
     "recommended_speed_kmh": lambda p: p["recommended_action"] == "replace",
     "turn_to_diameter_mm": lambda p: p["recommended_action"] == "replace",
@@ -83,8 +89,8 @@ MAY_BE_EMPTY = {
     "unscheduled_from_km": lambda p: p["recommended_action"] != "unscheduled turning",
     "unscheduled_to_km": lambda p: p["recommended_action"] != "unscheduled turning",
     # an unscheduled turning whose cut would cross the limit has no target (the wheel is replaced instead)
-    "unscheduled_turn_to_diameter_mm": lambda p: np.ones(len(p), dtype=bool),
-    "unscheduled_cut_mm": lambda p: np.ones(len(p), dtype=bool),
+    "unscheduled_turn_to_diameter_mm": lambda p: _no_unscheduled_target(p),
+    "unscheduled_cut_mm": lambda p: _no_unscheduled_target(p),
     "next_window_order": lambda p: p["next_window_to_mm"].isna(),
     "next_window_family": lambda p: p["next_window_to_mm"].isna(),
     "next_window_from_mm": lambda p: p["next_window_to_mm"].isna(),
@@ -94,7 +100,12 @@ MAY_BE_EMPTY = {
 
 
 def _check_plan(result) -> None:
-    plan = result.plan.assign(_limit=result.fleet.limit_diameter_mm)
+    fleet = result.fleet
+    plan = result.plan.assign(
+        _limit=fleet.limit_diameter_mm,
+        _cut=fleet.turning.cut_mm,
+        _drop_per_km=2.0 * fleet.radius_loss_mm_per_10k_km / 1e4,
+    )
     kinds = plan["recommended_action"].map(lambda a: "turn at next scheduled turning" if a.startswith("turn at") else a)
     assert set(kinds) <= set(ACTIONS)
     assert (plan["reason"].str.len() > 10).all()
