@@ -220,7 +220,7 @@ def plan_fleet(
         )
         for lv in levels
     }
-    context = _Context(fleet, evaluations, belief)
+    context = _Context(fleet, evaluations, belief, _turning_cycle(fleet))
     per_level = {lv: _level_paths(context, lv) for lv in levels}
     risk = _risk_table(context, per_level, settings.wear_law)
     chosen, trainsets = _choose_levels(context, per_level)
@@ -347,7 +347,7 @@ def _campaign_note(context: _Context, per_level, curve_sets, laws) -> str:
         )
         for lv in fleet.speed_levels_kmh
     }
-    sharper = _Context(fleet, evaluations, sharp)
+    sharper = _Context(fleet, evaluations, sharp, context.cycle)  # the same cycle: it does not depend on f2
     then = sum(int((np.nan_to_num(_level_paths(sharper, lv).p_high) >= q - 1e-12).sum()) for lv in evaluations)
     pairs = "wheelset-level pair" if then == 1 else "wheelset-level pairs"
     return (
@@ -365,11 +365,44 @@ def _law_weights(fleet: Fleet, main: str) -> dict[str, float]:
     return {law: w for law, w in ordered.items() if w > 0} or {main: 1.0}
 
 
+@dataclass(frozen=True)
+class _Cycle:
+    """What the turning cycle gives every wheelset whatever the level: the km to its next scheduled
+    turning, its diameter then, and the window-blind routine turning (bogie and car matching only)."""
+
+    next_km: np.ndarray
+    pre_mm: np.ndarray
+    at_limit: np.ndarray
+    routine: TurningSolution
+
+
+def _turning_cycle(fleet: Fleet) -> _Cycle:
+    d = fleet.wheelsets["diameter_mm"].to_numpy(dtype=float)
+    next_km = _next_turning_km(fleet)
+    pre = d - next_km * 2.0 * fleet.radius_loss_mm_per_10k_km / 1e4
+    at_limit = d <= fleet.limit_diameter_mm
+    routine = solve_turning(pre, ~at_limit, fleet.turning.cut_mm, np.empty((0, 2)), **_turning_groups(fleet))
+    return _Cycle(next_km, pre, at_limit, routine)
+
+
+def _turning_groups(fleet: Fleet) -> dict:
+    """The bogie and car labels and limits solve_turning takes, for the whole fleet."""
+    ws, turning = fleet.wheelsets, fleet.turning
+    return dict(
+        bogie=ws["bogie"].to_numpy(),
+        car=ws["car"].to_numpy(),
+        bogie_limit_mm=turning.bogie_difference_mm,
+        car_limit_mm=turning.car_difference_mm,
+        limit_mm=fleet.limit_diameter_mm,
+    )
+
+
 @dataclass
 class _Context:
     fleet: Fleet
     evaluations: dict[float, LevelEvaluation]
     belief: FrequencyBelief
+    cycle: _Cycle
 
     @property
     def diameter_drop_per_km(self) -> float:
@@ -405,9 +438,8 @@ class _LevelPaths:
     high: np.ndarray  # the level's high-risk windows (N, 2)
 
 
-def _next_turning_km(context: _Context) -> np.ndarray:
+def _next_turning_km(fleet: Fleet) -> np.ndarray:
     """Km from now to each wheelset's trainset's next scheduled turning (0: due now)."""
-    fleet = context.fleet
     ws = fleet.wheelsets
     turning = fleet.turning
     most_run = ws.groupby("trainset")["km_since_reprofile"].transform("max").to_numpy(dtype=float)
@@ -437,23 +469,12 @@ def _first_entry(high: np.ndarray, upper: np.ndarray, lower: np.ndarray) -> tupl
 
 
 def _level_paths(context: _Context, level: float) -> _LevelPaths:
-    fleet, evaluation = context.fleet, context.evaluations[level]
-    ws = fleet.wheelsets
-    d = ws["diameter_mm"].to_numpy(dtype=float)
-    turning = fleet.turning
-    next_km = _next_turning_km(context)
-    pre = d - next_km * context.diameter_drop_per_km
+    fleet, evaluation, cycle = context.fleet, context.evaluations[level], context.cycle
+    d = fleet.wheelsets["diameter_mm"].to_numpy(dtype=float)
+    next_km, pre, at_limit = cycle.next_km, cycle.pre_mm, cycle.at_limit
     high = evaluation.high_intervals()
     forbidden = forbidden_targets(high, context.interval_drop_mm, fleet.reprofile_margin_mm)
-    at_limit = d <= fleet.limit_diameter_mm
-    groups = dict(
-        bogie_limit_mm=turning.bogie_difference_mm,
-        car_limit_mm=turning.car_difference_mm,
-        limit_mm=fleet.limit_diameter_mm,
-    )
-    bogie, car = ws["bogie"].to_numpy(), ws["car"].to_numpy()
-    solution = solve_turning(pre, ~at_limit, turning.cut_mm, forbidden, bogie, car, **groups)
-    routine = solve_turning(pre, ~at_limit, turning.cut_mm, np.empty((0, 2)), bogie, car, **groups)
+    solution = solve_turning(pre, ~at_limit, fleet.turning.cut_mm, forbidden, **_turning_groups(fleet))
     horizon = fleet.horizon_km
     within = next_km < horizon
     end_first = np.where(within, pre, d - horizon * context.diameter_drop_per_km)
@@ -469,9 +490,8 @@ def _level_paths(context: _Context, level: float) -> _LevelPaths:
     low90, high90 = _weighted_quantiles(efolds, weights, (0.05, 0.95))
     entry, which = _first_entry(high, d, pre)
     # deeper than the window-blind routine would turn it (which matches bogies and cars as well)
-    extra = np.where(solution.turned & ~solution.replace, routine.target_mm - solution.target_mm, 0.0)
-    at_limit_now = d <= fleet.limit_diameter_mm
-    p_high = np.where(at_limit_now, np.nan, p_high)
+    extra = np.where(solution.turned & ~solution.replace, cycle.routine.target_mm - solution.target_mm, 0.0)
+    p_high = np.where(at_limit, np.nan, p_high)
     return _LevelPaths(
         level,
         evaluation,
@@ -821,19 +841,21 @@ def _unscheduled_targets(context: _Context, paths: _LevelPaths, mask: np.ndarray
     ws = fleet.wheelsets
     d = ws["diameter_mm"].to_numpy(dtype=float)
     forbidden = forbidden_targets(paths.high, context.interval_drop_mm, fleet.reprofile_margin_mm)
+    cars, bogies = ws["car"].to_numpy(), ws["bogie"].to_numpy()
+    rows_of_car = ws.groupby("car", sort=False).indices  # each car's rows, found once (not per wheel)
     targets = np.full(mask.sum(), np.nan)
     cuts = np.full(mask.sum(), np.nan)
     for j, i in enumerate(np.flatnonzero(mask)):
-        car = ws["car"].to_numpy() == ws["car"].iloc[i]
+        car = rows_of_car[cars[i]]
         pre = d[car] - latest[i] * context.diameter_drop_per_km
-        turned = np.flatnonzero(car) == i
+        turned = car == i
         solution = solve_turning(
             pre,
             turned,
             fleet.turning.cut_mm,
             forbidden,
-            ws["bogie"].to_numpy()[car],
-            ws["car"].to_numpy()[car],
+            bogies[car],
+            cars[car],
             bogie_limit_mm=fleet.turning.bogie_difference_mm,
             car_limit_mm=fleet.turning.car_difference_mm,
             limit_mm=fleet.limit_diameter_mm,
