@@ -24,7 +24,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 
 from ..errors import InputError
 from .yamlio import read_text_file
@@ -68,10 +67,6 @@ class CsvTable:
     def where(self, row: int, column: str | None = None) -> str:
         """``file:line`` (and the column) of data row ``row`` (0-based), for error messages."""
         return f"{self.path}:{self.lines[row]}" + (f": {column}" if column else "")
-
-    def frame(self) -> pd.DataFrame:
-        """All columns as text, one row per data row."""
-        return pd.DataFrame({name: self.column(name) for name in self.columns}, dtype=object)
 
 
 def read_csv_table(

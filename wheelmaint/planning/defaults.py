@@ -25,7 +25,6 @@ __all__ = [
     "SPEED_VARIATION_KMH",
     "HORIZON_KM",
     "REPROFILE_MARGIN_MM",
-    "REPROFILE_CUT_MM",
 ]
 
 #: Wheel life of the CRH3 (Table 1 of the paper gives 920 mm new; 830 mm is the worn limit of this
@@ -41,8 +40,6 @@ SPEED_VARIATION_KMH = 0.0
 HORIZON_KM = 100_000.0
 #: Diameter kept between a window's lower edge and the turned diameter [mm].
 REPROFILE_MARGIN_MM = 0.2
-#: Diameter removed by the lightest reprofiling [mm] (the routine cut, below, replaces it).
-REPROFILE_CUT_MM = 1.0
 #: Routine turning interval [km]: EMUs of this class are turned every 150,000-250,000 km; the
 #: middle of that range is the default.
 TURNING_INTERVAL_KM = 200_000.0
@@ -90,10 +87,3 @@ class RiskThresholds:
     high_probability: float = HIGH_PROBABILITY
     measured_polygon_db: float = MEASURED_POLYGON_DB
     wear_law_weights: dict[str, float] | None = None
-
-    def classify(self, growth):
-        """'high', 'medium' or 'low' for growth values [1/mm] (NaN: no growth, 'low')."""
-        import numpy as np
-
-        g = np.nan_to_num(np.asarray(growth, dtype=float), nan=-np.inf)
-        return np.where(g >= self.high_efolds_per_mm, "high", np.where(g > self.medium_efolds_per_mm, "medium", "low"))

@@ -155,10 +155,6 @@ class LevelEvaluation:
         w = np.array([s.weight for s in self.scenarios])
         return w / w.sum()
 
-    @property
-    def uncertain(self) -> bool:
-        return len(self.scenarios) > 1
-
     def growth_quantile(self, q: float) -> np.ndarray:
         """The fastest family's growth exceeded with probability 1 - q at each grid point [1/mm]
         (NaN where it grows in none of the scenarios); the nominal growth when f2 is known."""

@@ -27,7 +27,7 @@ import numpy as np
 import pandas as pd
 
 from ..errors import InputError
-from ..io.csvread import CSV_DIALECTS, CsvTable, parse_numbers, read_csv_table
+from ..io.csvread import CSV_DIALECTS, parse_numbers, read_csv_table
 from ..io.yamlio import YamlDocument, load_yaml
 from ..laws.wear import DEFAULT_WEAR_LAW, WEAR_LAWS
 from ..parameters import VehicleParameters, load_vehicle
@@ -215,10 +215,6 @@ class Fleet:
     def profile_for(self, level_kmh: float) -> SpeedProfile:
         """How the running speed is distributed at ``level_kmh``."""
         return self.speed_profiles.get(float(level_kmh), self.speed_profile)
-
-    @property
-    def reprofile_cut_mm(self) -> float:
-        return self.turning.cut_mm
 
 
 # --- helpers -------------------------------------------------------------------------------------
@@ -585,12 +581,8 @@ def _speed_profiles(doc, value, levels, dialect, inputs: list[Path]) -> dict[flo
             out[level] = profile
     if default is not None:
         for level in levels:
-            out.setdefault(level, _shift_default(default, level))
+            out.setdefault(level, default)  # offsets are relative to the level: one profile serves every level
     return out
-
-
-def _shift_default(profile: SpeedProfile, level: float) -> SpeedProfile:
-    return profile  # offsets are relative to the level, so a default profile serves every level
 
 
 def _one_profile(doc, spec: dict, path, level, dialect, inputs: list[Path]) -> SpeedProfile:
@@ -856,8 +848,3 @@ def _check_wheelsets(doc: YamlDocument, wheelsets: pd.DataFrame, levels_kmh) -> 
             f"{wheelsets['_where'].iloc[i]}: wheelset '{ident}': speed_kmh {speed:g} is not one of "
             f"speed_levels_kmh {list(levels_kmh)}"
         )
-
-
-def read_csv_rows(path: Path, what: str, dialect: str) -> CsvTable:
-    """A CSV with the fleet file's rules (for measurement files; re-exported for the planner)."""
-    return read_csv_table(path, what=what, dialect=dialect, max_bytes=MAX_CSV_BYTES)

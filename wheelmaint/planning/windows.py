@@ -94,12 +94,6 @@ class FamilyGrowth:
         idx = np.clip(np.searchsorted(self.diameters_mm, diameter_mm), 0, self.diameters_mm.size - 1)
         return self.orders[idx]
 
-    def efolds_between(self, upper_mm, lower_mm) -> np.ndarray:
-        """e-folds gained while natural wear takes the wheel from ``upper_mm`` down to ``lower_mm``."""
-        return np.interp(upper_mm, self.diameters_mm, self.cumulative_efolds) - np.interp(
-            lower_mm, self.diameters_mm, self.cumulative_efolds
-        )
-
     @property
     def in_band(self) -> bool:
         return self.curves[0].in_band

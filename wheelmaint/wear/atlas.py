@@ -28,7 +28,6 @@ import contextlib
 import datetime as dt
 import functools
 import hashlib
-import io
 import json
 import math
 import socket
@@ -923,10 +922,3 @@ def atlas_summary(atlas: GrowthAtlas) -> dict:
         "build_wall_s": meta.get("build_wall_s"),
         "convergence": meta.get("convergence", []),
     }
-
-
-def atlas_table_csv(atlas: GrowthAtlas) -> str:
-    """The growth table as CSV text (for people who want to read the numbers)."""
-    buffer = io.StringIO()
-    atlas.table.to_csv(buffer, index=False, float_format="%.8g", lineterminator="\n")
-    return buffer.getvalue()
