@@ -82,7 +82,7 @@ def build(
 
         from ..errors import InputError
         from ..laws.wear import WEAR_LAWS
-        from ..wear.atlas import atlas_points, atlas_summary, build_atlas
+        from ..wear.atlas import atlas_summary, build_atlas
 
         if not (0 < from_kmh <= to_kmh) or not step_kmh > 0:
             raise InputError("need 0 < --from-kmh <= --to-kmh and --step-kmh > 0")
@@ -94,8 +94,7 @@ def build(
                 raise InputError(f"--wear-law must be one of {', '.join(WEAR_LAWS)}, got {law!r}")
         params = load_vehicle_with_overrides(vehicle, sets)
         speeds = [round(float(v), 6) for v in np.arange(from_kmh, to_kmh + 0.5 * step_kmh, step_kmh)]
-        total = len(atlas_points(params, speeds, laws, reference_diameter_mm=reference_diameter_mm))
-        progress, update = progress_bar("measuring atlas points", total)
+        progress, update = progress_bar("measuring atlas points", 1)  # build_atlas reports the grid's size
         with progress:
             atlas = build_atlas(
                 params,

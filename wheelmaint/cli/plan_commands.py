@@ -113,6 +113,8 @@ def _json_payload(result, written) -> dict:
 
 
 def _summary(result) -> dict:
+    from ..planning.summary import risk_counts
+
     fleet = result.fleet
     plan = result.plan
     return {
@@ -124,7 +126,7 @@ def _summary(result) -> dict:
         "fixed_frequency": result.frequency_source,
         "growth_source": result.growth_source,
         "actions": result.action_counts(),
-        "risk_now": {r: int((plan["current_risk"] == r).sum()) for r in ("high", "medium", "low")},
+        "risk_now": risk_counts(plan),
         "notes": result.notes,
     }
 
@@ -155,7 +157,8 @@ def _print_summary(result, out: Path, written) -> None:
     counts.add_column("risk now")
     counts.add_column("wheelsets", justify="right")
     actions = list(summary["actions"].items())
-    risks = list(summary["risk_now"].items()) + [("", "")] * (len(actions) - 3)
+    risks = list(summary["risk_now"].items())
+    risks += [("", "")] * (len(actions) - len(risks))
     for (action, n_action), (risk, n_risk) in zip(actions, risks, strict=True):
         counts.add_row(action, str(n_action), risk, str(n_risk))
     c.print(counts)

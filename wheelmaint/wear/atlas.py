@@ -256,15 +256,24 @@ def _table_digest(table: pd.DataFrame) -> str:
 _VERIFIED: set[tuple[str, int, int, str]] = set()
 
 
-def _digest_matches(path: Path, table: pd.DataFrame, recorded: str | None) -> bool:
+def _verified_key(path: Path, recorded: str | None) -> tuple[str, int, int, str]:
     stat = path.stat()
-    key = (str(path.resolve()), stat.st_mtime_ns, stat.st_size, str(recorded))
+    return (str(path.resolve()), stat.st_mtime_ns, stat.st_size, str(recorded))
+
+
+def _digest_matches(path: Path, table: pd.DataFrame, recorded: str | None) -> bool:
+    key = _verified_key(path, recorded)
     if key in _VERIFIED:
         return True
     if _table_digest(table) != recorded:
         return False
     _VERIFIED.add(key)
     return True
+
+
+def _mark_verified(path: Path, digest: str) -> None:
+    """The file was just written with this digest: the next load need not hash it again."""
+    _VERIFIED.add(_verified_key(path, digest))
 
 
 @contextlib.contextmanager
@@ -734,9 +743,10 @@ def build_atlas(
     if convergence and todo:
         _record_convergence(path, vehicle, points, settings, workers)
     with _connect(path, create=True) as connection:
-        table = _read_table(connection, path)
-        _write_meta(connection, {"table_sha256": _table_digest(table)})
+        digest = _table_digest(_read_table(connection, path))
+        _write_meta(connection, {"table_sha256": digest})
         connection.commit()
+    _mark_verified(path, digest)
     return load_atlas(path, allow_incomplete=True)
 
 
@@ -879,6 +889,7 @@ def write_atlas(
         connection.executescript(_SCHEMA)
         for row in ordered.to_dict("records"):
             _insert(connection, row, verb="INSERT")  # a key given twice is an error, not a silent replacement
+        digest = _table_digest(_read_table(connection, path))
         _write_meta(
             connection,
             {
@@ -887,10 +898,11 @@ def write_atlas(
                 "points_total": len(ordered),
                 "built_with": {"wheelmaint": _version(), "scheduler": source},
                 "created": dt.datetime.now(dt.UTC).replace(microsecond=0).isoformat(),
-                "table_sha256": _table_digest(_read_table(connection, path)),
+                "table_sha256": digest,
             },
         )
         connection.commit()
+    _mark_verified(path, digest)
     return load_atlas(path)
 
 
