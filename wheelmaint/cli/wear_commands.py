@@ -392,7 +392,7 @@ def windows(
             raise InputError("--threshold-efolds-per-mm must not exceed --high-risk-efolds-per-mm")
         params = load_vehicle_with_overrides(vehicle, sets)
         from ..laws.wear import WEAR_LAWS
-        from ..planning.defaults import RiskThresholds
+        from ..planning.defaults import RiskThresholds, mid_life_diameter_mm
         from ..planning.planner import compute_windows
         from ..planning.speed import SpeedProfile
         from ..planning.windows import window_sensitivity
@@ -428,7 +428,7 @@ def windows(
                     speed_kmh,
                     wear_law=other,
                     atlas=options["atlas"],
-                    reference_diameter_m=0.5 * (new_diameter_mm + limit_diameter_mm) / 1e3,
+                    reference_diameter_m=mid_life_diameter_mm(new_diameter_mm, limit_diameter_mm) / 1e3,
                     workers=workers,
                     progress=update,
                 ).curves

@@ -19,6 +19,7 @@ __all__ = [
     "F2_MODEL_UNCERTAINTY",
     "MEASURED_POLYGON_DB",
     "CAMPAIGN_SD_HZ",
+    "mid_life_diameter_mm",
     "NEW_DIAMETER_MM",
     "LIMIT_DIAMETER_MM",
     "RADIUS_LOSS_MM_PER_10K_KM",
@@ -87,3 +88,9 @@ class RiskThresholds:
     high_probability: float = HIGH_PROBABILITY
     measured_polygon_db: float = MEASURED_POLYGON_DB
     wear_law_weights: dict[str, float] | None = None
+
+
+def mid_life_diameter_mm(new_diameter_mm: float, limit_diameter_mm: float) -> float:
+    """The middle of the wheel life [mm]: where a plan's growth curves are measured (their reference
+    diameter) and where a window's sensitivity to f2 is quoted."""
+    return 0.5 * (new_diameter_mm + limit_diameter_mm)

@@ -51,7 +51,7 @@ from ..units import kmh_to_ms
 from ..wear.atlas import CurveSet, curves_for
 from ..wear.curves import GrowthCurve, family_name
 from ..wear.growth import GrowthSettings
-from .defaults import CAMPAIGN_SD_HZ, F2_MODEL_UNCERTAINTY, RiskThresholds
+from .defaults import CAMPAIGN_SD_HZ, F2_MODEL_UNCERTAINTY, RiskThresholds, mid_life_diameter_mm
 from .evaluation import FrequencyBelief, LevelEvaluation, evaluate_level, planning_grid
 from .fleet import Fleet
 from .speed import SpeedProfile
@@ -195,7 +195,7 @@ def plan_fleet(
             wear_law=law,
             atlas=fleet.atlas,
             settings=replace(settings, wear_law=law),
-            reference_diameter_m=0.5 * (fleet.new_diameter_mm + fleet.limit_diameter_mm) / 1e3,
+            reference_diameter_m=mid_life_diameter_mm(fleet.new_diameter_mm, fleet.limit_diameter_mm) / 1e3,
             workers=workers,
             progress=progress,
         )
@@ -1107,7 +1107,7 @@ def _notes(result: FleetPlan) -> list[str]:
         )
     if belief is not None and belief.value_hz is None and belief.sd_hz > 0:
         # a centre D moves by D * sd / f2 for an f2 error of sd (D = v m / (pi f2)); at mid-life here
-        mid_mm = 0.5 * (fleet.new_diameter_mm + fleet.limit_diameter_mm)
+        mid_mm = mid_life_diameter_mm(fleet.new_diameter_mm, fleet.limit_diameter_mm)
         f2_hz = next(iter(result.evaluations.values())).nominal_hz
         notes.append(
             f"f2 is the model's with a {100 * F2_MODEL_UNCERTAINTY:g} % uncertainty (sd {belief.sd_hz:.1f} Hz): "
@@ -1261,7 +1261,7 @@ def compute_windows(
         speeds,
         wear_law=wear_law,
         atlas=atlas,
-        reference_diameter_m=0.5 * (new_mm + limit_mm) / 1e3,
+        reference_diameter_m=mid_life_diameter_mm(new_mm, limit_mm) / 1e3,
         workers=workers,
         progress=progress,
     )
