@@ -120,12 +120,12 @@ from ..model.kinematics import diameter_for_order, order_ratio
 from ..parameters import VehicleParameters
 from ..wear.atlas import CurveSet, GrowthAtlas, curves_for, load_atlas
 from ..wear.curves import DELTA_GRID, DELTA_STEP, GrowthCurve
-from ..wear.evolution import WearSettings
 from ..wear.growth import GrowthSettings
 from .defaults import F2_MODEL_UNCERTAINTY, RADIUS_LOSS_MM_PER_10K_KM
 from .fleet import PLAUSIBLE
 from .measurements import AMPLITUDE_RANGE_DB, Measurements, chronological_order
 from .speed import SpeedProfile, constant_speed
+from .windows import averaged_curve
 
 __all__ = [
     "ALIAS_SEPARATION_HZ",
@@ -291,19 +291,13 @@ def _minima(g: np.ndarray, antiderivative: np.ndarray) -> tuple[np.ndarray, np.n
 
 def _family_table(curves: Sequence[GrowthCurve], orders: range, n_orders: int, profile: SpeedProfile) -> _FamilyTable:
     first = curves[0]
-    filter_order = WearSettings().filter_max_order
     tables, minima_at, minima, active = [], [], [], []
-    plain: dict[int, np.ndarray] = {}
+    cache: dict = {}
+    serving = list(curves)
     for m in orders:
-        curve = next((c for c in curves if c.serves(m)), None)
-        grows = curve is not None and curve.grows and 1 <= m <= min(n_orders, filter_order)
-        if not grows:
-            g = np.zeros(_NG)
-        elif profile.kind == "constant":
-            g = plain.setdefault(id(curve), curve.growth(DELTA_GRID))  # type: ignore[union-attr]
-        else:
-            g = curve.averaged(*profile.detuning_shifts(m, curve.speed_kmh))  # type: ignore[union-attr]
-        g = np.nan_to_num(g)
+        averaged = averaged_curve(serving, m, profile, cache) if m <= n_orders else None
+        grows = averaged is not None
+        g: np.ndarray = np.zeros(_NG) if averaged is None else np.nan_to_num(averaged)
         big_g = _antiderivative(g)
         at, values = _minima(g, big_g)
         tables.append(big_g)

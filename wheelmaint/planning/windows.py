@@ -116,12 +116,12 @@ def _periodic_interp(delta: np.ndarray, values: np.ndarray) -> np.ndarray:
     return values[i] * (1.0 - frac) + values[(i + 1) % values.size] * frac
 
 
-def _averaged_curve(curves: list[GrowthCurve], order: int, profile: SpeedProfile, cache: dict | None):
+def averaged_curve(curves: list[GrowthCurve], order: int, profile: SpeedProfile, cache: dict | None):
     """The speed-averaged growth curve on DELTA_GRID that serves ``order`` (None where it cannot grow)."""
     curve = next((c for c in curves if c.serves(order)), None)
     if curve is None or not curve.grows or order > WearSettings().filter_max_order or order < 1:
         return None
-    key = (id(curve), order, id(profile))
+    key = (id(curve), None if profile.kind == "constant" else order, id(profile))  # constant: one curve for all
     if cache is not None and key in cache:
         return cache[key]
     g = curve.averaged(*profile.detuning_shifts(order, curve.speed_kmh))
@@ -166,7 +166,7 @@ def family_growth(
     starts = np.concatenate(([0], np.flatnonzero(np.diff(orders)) + 1))
     stops = np.append(starts[1:], orders.size)
     for start, stop in zip(starts, stops, strict=True):
-        g = _averaged_curve(curves, int(orders[start]), profile, averaged_cache)
+        g = averaged_curve(curves, int(orders[start]), profile, averaged_cache)
         if g is not None:
             growth[start:stop] = _periodic_interp(detunings[start:stop], g)
     cumulative = _cumulative_efolds(growth, d)
@@ -197,7 +197,7 @@ def family_growth_scenarios(
     lowest = int(orders.min())
     table = np.full((int(orders.max()) - lowest + 1, DELTA_GRID.size), np.nan)
     for m in range(lowest, lowest + table.shape[0]):
-        g = _averaged_curve(curves, m, profile, averaged_cache)
+        g = averaged_curve(curves, m, profile, averaged_cache)
         if g is not None:
             table[m - lowest] = g
     # _periodic_interp on every row at once, each point reading the curve of its order
