@@ -158,15 +158,7 @@ class LevelEvaluation:
     def growth_quantile(self, q: float) -> np.ndarray:
         """The fastest family's growth exceeded with probability 1 - q at each grid point [1/mm]
         (NaN where it grows in none of the scenarios); the nominal growth when f2 is known."""
-        filled = np.nan_to_num(self.worst, nan=-np.inf)
-        if len(self.scenarios) == 1:
-            values = filled[0]
-        else:
-            order = np.argsort(filled, axis=0)
-            sorted_values = np.take_along_axis(filled, order, axis=0)
-            cumulative = np.cumsum(self.weights[order], axis=0)
-            index = np.argmax(cumulative >= q - 1e-12, axis=0)
-            values = sorted_values[index, np.arange(filled.shape[1])]
+        (values,) = weighted_quantiles(np.nan_to_num(self.worst, nan=-np.inf), self.weights, [q])
         return np.where(np.isfinite(values), values, np.nan)
 
     # --- at wheelset diameters --------------------------------------------------------------------
@@ -287,13 +279,16 @@ class LevelEvaluation:
         found = [(w.from_mm, w.to_mm) for w in self.windows() if w.risk == "high"]
         return np.array(found, dtype=float) if found else np.empty((0, 2))
 
+    def centre_mm(self, family: int, order: int) -> float:
+        """The diameter where k n equals ``order`` exactly at the nominal f2 (integer division) [mm]."""
+        speed = self.nominal[0].curves[0].speed_ms
+        return float(diameter_for_order(self.vehicle, speed, order / max(family, 1), self.nominal_hz)) * 1e3
+
     def centre_sd_mm(self, family: int, order: int) -> float:
         """How far an order's centre moves for one standard deviation of f2 [mm]."""
         offsets = np.array([s.f2_offset_hz for s in self.scenarios])
         sd = float(np.sqrt(np.sum(self.weights * offsets**2)))
-        speed = self.nominal[0].curves[0].speed_ms
-        centre = float(diameter_for_order(self.vehicle, speed, order / family, self.nominal_hz)) * 1e3
-        return centre * sd / self.nominal_hz
+        return self.centre_mm(family, order) * sd / self.nominal_hz
 
 
 def _absorb_slivers(code: np.ndarray, points: int) -> np.ndarray:
@@ -390,3 +385,13 @@ def planning_grid(lowest_mm: float, highest_mm: float) -> np.ndarray:
 def _lerp_rows(rows: np.ndarray, i: np.ndarray, t: np.ndarray) -> np.ndarray:
     """Rows of ``rows`` interpolated linearly between row i and i + 1 at fraction t."""
     return rows[i] * (1.0 - t) + rows[i + 1] * t
+
+
+def weighted_quantiles(values: np.ndarray, weights: np.ndarray, qs) -> list[np.ndarray]:
+    """Weighted quantiles over the scenario axis (0) of ``values``: for each q, the smallest value whose
+    cumulative weight reaches q."""
+    order = np.argsort(values, axis=0)
+    sorted_values = np.take_along_axis(values, order, axis=0)
+    cumulative = np.cumsum(weights[order], axis=0)
+    columns = np.arange(values.shape[1])
+    return [sorted_values[np.argmax(cumulative >= q - 1e-12, axis=0), columns] for q in qs]

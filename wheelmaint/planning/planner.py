@@ -52,7 +52,7 @@ from ..wear.atlas import CurveSet, curves_for
 from ..wear.curves import GrowthCurve, family_name
 from ..wear.growth import GrowthSettings
 from .defaults import CAMPAIGN_SD_HZ, F2_MODEL_UNCERTAINTY, RiskThresholds, mid_life_diameter_mm
-from .evaluation import FrequencyBelief, LevelEvaluation, evaluate_level, planning_grid
+from .evaluation import FrequencyBelief, LevelEvaluation, evaluate_level, planning_grid, weighted_quantiles
 from .fleet import Fleet
 from .speed import SpeedProfile
 from .turning import TurningSolution, forbidden_targets, solve_turning
@@ -487,7 +487,7 @@ def _level_paths(context: _Context, level: float) -> _LevelPaths:
     p_high = weights @ (efolds >= fleet.risk.high_efolds_per_mm * radial_mm)
     p_growth = weights @ (efolds > fleet.risk.medium_efolds_per_mm * radial_mm)
     expected = weights @ efolds
-    low90, high90 = _weighted_quantiles(efolds, weights, (0.05, 0.95))
+    low90, high90 = weighted_quantiles(efolds, weights, (0.05, 0.95))
     entry, which = _first_entry(high, d, pre)
     # deeper than the window-blind routine would turn it (which matches bogies and cars as well)
     extra = np.where(solution.turned & ~solution.replace, cycle.routine.target_mm - solution.target_mm, 0.0)
@@ -509,18 +509,6 @@ def _level_paths(context: _Context, level: float) -> _LevelPaths:
         np.maximum(extra, 0.0),
         high,
     )
-
-
-def _weighted_quantiles(values: np.ndarray, weights: np.ndarray, qs) -> list[np.ndarray]:
-    """Weighted quantiles over the scenario axis (0) of ``values``."""
-    order = np.argsort(values, axis=0)
-    sorted_values = np.take_along_axis(values, order, axis=0)
-    cumulative = np.cumsum(weights[order], axis=0)
-    out = []
-    for q in qs:
-        index = np.argmax(cumulative >= q - 1e-12, axis=0)
-        out.append(sorted_values[index, np.arange(values.shape[1])])
-    return out
 
 
 # --- risk ----------------------------------------------------------------------------------------
@@ -1149,7 +1137,7 @@ def windows_frame(
                     "speed_kmh": level,
                     "family": w.family,
                     "order": w.order,
-                    "centre_diameter_mm": _centre_mm(evaluation, w.family, w.order),
+                    "centre_diameter_mm": evaluation.centre_mm(w.family, w.order),
                     "centre_sd_mm": evaluation.centre_sd_mm(w.family, w.order),
                     "window_from_mm": w.from_mm,
                     "window_to_mm": w.to_mm,
@@ -1195,13 +1183,6 @@ WINDOWS_COLUMNS = (
     "high_risk_efolds_per_mm",
     "high_probability",
 )
-
-
-def _centre_mm(evaluation: LevelEvaluation, family: int, order: int) -> float:
-    from ..model.kinematics import diameter_for_order
-
-    speed = evaluation.nominal[0].curves[0].speed_ms
-    return float(diameter_for_order(evaluation.vehicle, speed, order / max(family, 1), evaluation.nominal_hz)) * 1e3
 
 
 def compute_windows(
