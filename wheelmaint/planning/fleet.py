@@ -212,6 +212,10 @@ class Fleet:
         """The default speed profile (uniform +- speed_variation_kmh) for levels without their own."""
         return SpeedProfile.uniform(self.speed_variation_kmh)
 
+    def diameter_drop_per_km(self) -> float:
+        """Diameter natural wear removes per km [mm/km] (twice the radius loss)."""
+        return 2.0 * self.radius_loss_mm_per_10k_km / 1e4
+
     def profile_for(self, level_kmh: float) -> SpeedProfile:
         """How the running speed is distributed at ``level_kmh``."""
         return self.speed_profiles.get(float(level_kmh), self.speed_profile)

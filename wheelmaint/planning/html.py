@@ -237,7 +237,7 @@ def page_data(result: FleetPlan, measurements: Mapping[str, MeasuredSpectrum] | 
         "new_mm": fleet.new_diameter_mm,
         "limit_mm": fleet.limit_diameter_mm,
         "dated": bool(fleet.start_date and fleet.km_per_day),
-        "drop_mm_per_km": 2.0 * fleet.radius_loss_mm_per_10k_km / 1e4,
+        "drop_mm_per_km": fleet.diameter_drop_per_km(),
         "measurements": {str(k): v.as_json() for k, v in (measurements or {}).items()},
     }
 

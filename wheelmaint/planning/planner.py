@@ -62,6 +62,7 @@ __all__ = [
     "plan_fleet",
     "ACTIONS",
     "action_kind",
+    "urgency_order",
     "frequency_belief",
     "windows_frame",
     "compute_windows",
@@ -101,12 +102,8 @@ class FleetPlan:
 
     def attention(self, n: int = 10) -> pd.DataFrame:
         """The wheelsets that need action first (replace, unscheduled, deeper turning, level; soonest first)."""
-        rank = {a: i for i, a in enumerate(ACTIONS)}
-        key = self.plan["recommended_action"].map(lambda a: rank[action_kind(a)])
-        soon = self.plan["unscheduled_to_km"].fillna(self.plan["next_turning_km"]).fillna(np.inf)
-        order = self.plan.assign(_rank=key, _km=soon)
-        order = order[order["recommended_action"] != "keep"].sort_values(["_rank", "_km", "wheelset_id"])
-        return order.drop(columns=["_rank", "_km"]).head(n)
+        ordered = self.plan.iloc[urgency_order(self.plan)]
+        return ordered[ordered["recommended_action"] != "keep"].head(n)
 
     def to_frame(self) -> pd.DataFrame:
         """The plan: one row per wheelset (:attr:`plan`)."""
@@ -130,6 +127,17 @@ def action_kind(action: str) -> str:
     scheduled turning"): one of :data:`ACTIONS`."""
     text = str(action)
     return "turn at next scheduled turning" if text.startswith("turn at next scheduled turning") else text
+
+
+def urgency_order(plan: pd.DataFrame) -> np.ndarray:
+    """Row positions of ``plan`` in the order a planner works through them: by action (replace,
+    unscheduled turning, deeper turning, change of level, keep), then soonest due, then wheelset id.
+    The wheelsets needing action come first (:meth:`FleetPlan.attention`)."""
+    rank = {a: i for i, a in enumerate(ACTIONS)}
+    key = plan["recommended_action"].map(lambda a: rank[action_kind(a)]).to_numpy()
+    soon = plan["unscheduled_to_km"].fillna(plan["next_turning_km"]).fillna(np.inf).to_numpy()
+    ids = plan["wheelset_id"].astype(str).to_numpy()
+    return np.lexsort((ids, soon, key))
 
 
 # --- the fixed frequency --------------------------------------------------------------------------
@@ -379,7 +387,7 @@ class _Cycle:
 def _turning_cycle(fleet: Fleet) -> _Cycle:
     d = fleet.wheelsets["diameter_mm"].to_numpy(dtype=float)
     next_km = _next_turning_km(fleet)
-    pre = d - next_km * 2.0 * fleet.radius_loss_mm_per_10k_km / 1e4
+    pre = d - next_km * fleet.diameter_drop_per_km()
     at_limit = d <= fleet.limit_diameter_mm
     routine = solve_turning(pre, ~at_limit, fleet.turning.cut_mm, np.empty((0, 2)), **_turning_groups(fleet))
     return _Cycle(next_km, pre, at_limit, routine)
@@ -407,7 +415,7 @@ class _Context:
     @property
     def diameter_drop_per_km(self) -> float:
         """Diameter natural wear removes per km [mm/km]."""
-        return 2.0 * self.fleet.radius_loss_mm_per_10k_km / 1e4
+        return self.fleet.diameter_drop_per_km()
 
     def km_for_drop(self, drop_mm) -> np.ndarray:
         return np.maximum(np.asarray(drop_mm, dtype=float), 0.0) / self.diameter_drop_per_km

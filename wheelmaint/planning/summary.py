@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .planner import ACTIONS, FleetPlan, action_kind
+from .planner import FleetPlan, action_kind, urgency_order
 
 __all__ = [
     "RISKS",
@@ -52,17 +52,6 @@ def due(plan: pd.DataFrame, start_date=None) -> tuple[np.ndarray, np.ndarray]:
     km[now] = 0.0
     date[now] = np.datetime64(start_date, "ns") if start_date is not None else np.datetime64("NaT")
     return km, date
-
-
-def urgency_order(plan: pd.DataFrame) -> np.ndarray:
-    """Row positions of ``plan`` in the order a planner works through them: by action (replace,
-    unscheduled turning, deeper turning, change of level, keep), then soonest due, then wheelset id.
-    The wheelsets needing action come first in the same order as :meth:`FleetPlan.attention`."""
-    rank = {a: i for i, a in enumerate(ACTIONS)}
-    key = plan["recommended_action"].map(lambda a: rank[action_kind(a)]).to_numpy()
-    soon = plan["unscheduled_to_km"].fillna(plan["next_turning_km"]).fillna(np.inf).to_numpy()
-    ids = plan["wheelset_id"].astype(str).to_numpy()
-    return np.lexsort((ids, soon, key))
 
 
 def _km(value: float) -> str:

@@ -53,7 +53,7 @@ def _simulate(result, policy: str) -> dict:
     plan = result.plan
     ws = fleet.wheelsets
     turning = fleet.turning
-    drop_per_km = 2.0 * fleet.radius_loss_mm_per_10k_km / 1e4
+    drop_per_km = fleet.diameter_drop_per_km()
     interval_drop = turning.interval_km * drop_per_km
     d = ws["diameter_mm"].to_numpy(dtype=float).copy()
     start = d.copy()
