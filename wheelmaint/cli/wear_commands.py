@@ -225,7 +225,8 @@ def _write_wear_outputs(result, out: Path, json_out: bool, roughness_um: float) 
     profile, spectrum, growth = _wear_tables(result)
     final = result.order_amplitudes_m() * 1e6
     leading = [int(m) for m in np.argsort(final)[::-1][:6] + 1]
-    n_last = result.order_ratio_at_stage(len(result.stages) - 1)
+    ratios = [result.order_ratio_at_stage(i) for i in range(len(result.stages))]  # one eigenvalue solve each
+    n_last = ratios[-1]
     with OutputDir(out) as staged:
         staged.write_text("profile.csv", csv_text(profile))
         staged.write_text("order_spectrum.csv", csv_text(spectrum))
@@ -245,8 +246,8 @@ def _write_wear_outputs(result, out: Path, json_out: bool, roughness_um: float) 
     summary = {
         "wear_law": result.settings.wear_law,
         "stages": [
-            {"speed_kmh": s.speed_kmh, "revolutions": s.revolutions, "order_ratio": result.order_ratio_at_stage(i)}
-            for i, s in enumerate(result.stages)
+            {"speed_kmh": s.speed_kmh, "revolutions": s.revolutions, "order_ratio": n}
+            for s, n in zip(result.stages, ratios, strict=True)
         ],
         "acceleration": result.settings.acceleration,
         "wear_calibration_factor": result.calibration_factor,
@@ -255,12 +256,13 @@ def _write_wear_outputs(result, out: Path, json_out: bool, roughness_um: float) 
         "leading_orders": [
             {
                 "order": m,
-                "family": _family_of(m, n_last)[0],
-                "family_detuning": _family_of(m, n_last)[1],
+                "family": family,
+                "family_detuning": detuning,
                 "amplitude_um": float(final[m - 1]),
                 f"km_to_{roughness_um:g}_um": result.km_to_reach(m, roughness_um * 1e-6),
             }
             for m in leading
+            for family, detuning in [_family_of(m, n_last)]
         ],
         "files": [str(p) for p in staged.written],
     }
