@@ -650,7 +650,8 @@ def fit_frequency(
     rows = list(np.asarray(rows)[keep])
     if not rows:
         raise InputError(f"{_name(measurements)}: no measurement can be used to fit f2 ({_first_reason(rejected)})")
-    paths = _paths(vehicle, curve_set, measurements, rows, grid, profile, radius_loss_mm_per_10k_km)
+    if not keep.all():  # the wear paths of the wheelsets that are left
+        paths = _paths(vehicle, curve_set, measurements, rows, grid, profile, radius_loss_mm_per_10k_km)
     base = ObservationModel() if observation is None else observation
     amplitudes = measurements.amplitudes_db[rows]
     used_model, quiet = calibrated_observation(paths, amplitudes, grid, base)
