@@ -83,7 +83,7 @@ def solve_turning(
     pre_mm: np.ndarray,
     turned: np.ndarray,
     cut_mm: float,
-    forbidden: np.ndarray | list[np.ndarray],
+    forbidden: np.ndarray,
     bogie: np.ndarray,
     car: np.ndarray,
     *,
@@ -94,21 +94,13 @@ def solve_turning(
     """Solve one turning event (see the module docstring).
 
     ``pre_mm``: each wheel's diameter when the event comes; ``turned``: the wheels the event turns to
-    begin with; ``forbidden``: the forbidden targets (one array for all, or one per wheel);
+    begin with; ``forbidden``: the forbidden target intervals (:func:`forbidden_targets`);
     ``bogie``/``car``: group labels.
     """
     pre = np.asarray(pre_mm, dtype=float)
     turned = np.asarray(turned, dtype=bool).copy()
-    per_wheel = isinstance(forbidden, list)
-
-    def best(ceiling: np.ndarray, rows: np.ndarray) -> np.ndarray:
-        if not per_wheel:
-            return best_targets(ceiling, forbidden)  # type: ignore[arg-type]
-        return np.array([best_targets(np.array([c]), forbidden[r])[0] for c, r in zip(ceiling, rows, strict=True)])
-
     routine = pre - cut_mm
-    rows = np.arange(pre.size)
-    own = best(routine, rows)
+    own = best_targets(routine, forbidden)
     target = np.where(turned, own, pre)
     replace = turned & (routine < limit_mm)
     in_window = turned & ~replace & (own < limit_mm)
@@ -126,7 +118,7 @@ def solve_turning(
             if join.any():
                 turned |= join
                 replace |= join & (routine < limit_mm)
-                own_join = best(routine[join], rows[join])
+                own_join = best_targets(routine[join], forbidden)
                 own[join] = np.where(own_join < limit_mm, routine[join], own_join)
                 target[join] = np.where(replace[join], target[join], own[join])
                 moved = True
@@ -134,7 +126,7 @@ def solve_turning(
             cap = np.minimum(lowest_turned, lowest_fixed) + limit
             deeper = turned & active & (target > cap + _TOLERANCE_MM)
             if deeper.any():
-                capped = best(cap[deeper], rows[deeper])
+                capped = best_targets(cap[deeper], forbidden)
                 fallback = capped < limit_mm
                 new = np.where(fallback, cap[deeper], capped)
                 in_window[np.flatnonzero(deeper)[fallback]] = True
