@@ -167,7 +167,9 @@ def test_curves_come_from_the_atlas_where_it_covers_and_are_measured_elsewhere(c
         curves_for(crh3, [300.0], wear_law="paper", atlas=small_atlas)
 
 
-@pytest.mark.parametrize("damage", ["missing", "truncated", "garbage", "edited", "other-model", "directory"])
+@pytest.mark.parametrize(
+    "damage", ["missing", "truncated", "garbage", "edited", "other-model", "other-behaviour", "directory"]
+)
 def test_a_bad_atlas_file_is_one_clear_input_error(small_atlas, tmp_path, damage):
     path = tmp_path / "bad.sqlite"
     if damage == "missing":
@@ -184,14 +186,25 @@ def test_a_bad_atlas_file_is_one_clear_input_error(small_atlas, tmp_path, damage
         with sqlite3.connect(path) as connection:
             if damage == "edited":
                 connection.execute("UPDATE growth SET efolds_per_mm = efolds_per_mm + 1")
-            else:
+            else:  # built by other code: without a fingerprint, or with one this code does not reproduce
                 connection.execute("UPDATE meta SET value = ? WHERE key = 'model_version'", (json.dumps("0" * 16),))
+                stored = connection.execute("SELECT value FROM meta WHERE key = 'fingerprint'").fetchone()[0]
+                fingerprint = json.loads(stored)
+                fingerprint["verified_model_versions"] = ["0" * 16]
+                fingerprint["probes"][0]["values"]["f2_hz"] *= 1.0 + 1e-6
+                if damage == "other-model":
+                    connection.execute("DELETE FROM meta WHERE key = 'fingerprint'")
+                else:
+                    update = "UPDATE meta SET value = ? WHERE key = 'fingerprint'"
+                    connection.execute(update, (json.dumps(fingerprint),))
     vehicle = atlas_vehicle(small_atlas)
     with pytest.raises(InputError) as info:  # where a plan reads it: an atlas from another model is refused there
         curves_for(vehicle, [SPEEDS[0]], wear_law="paper", atlas=load_atlas(path), settings=FAST)
     assert "\n" not in str(info.value)
     if damage == "other-model":
-        assert "model version" in str(info.value)
+        assert "model version" in str(info.value) and "no fingerprint" in str(info.value)
+    if damage == "other-behaviour":
+        assert "does not reproduce the atlas's fingerprint" in str(info.value) and "f2_hz" in str(info.value)
 
 
 def atlas_vehicle(atlas):

@@ -1,4 +1,4 @@
-"""The growth atlas: ``wheelmaint atlas build`` and ``wheelmaint atlas show``."""
+"""The growth atlas: ``wheelmaint atlas build``, ``atlas show`` and ``atlas fingerprint``."""
 
 from __future__ import annotations
 
@@ -133,6 +133,64 @@ def show(
         _print_summary(summary)
 
 
+@atlas_app.command("fingerprint")
+def fingerprint(
+    atlas_file: Annotated[Path, typer.Argument(help="A complete atlas file.", show_default=False)],
+    check: Annotated[
+        bool,
+        typer.Option(
+            "--check",
+            help="Only run the recorded probe with this wheelmaint and compare (exit 1 when it is not reproduced); "
+            "write nothing.",
+        ),
+    ] = False,
+    vehicle: Annotated[
+        str | None,
+        typer.Option(
+            "--vehicle",
+            help="The atlas's parameter set: a preset name or a vehicle YAML (default: the preset the atlas names).",
+        ),
+    ] = None,
+    json_out: JsonOption = False,
+) -> None:
+    """Record the model's behavioural fingerprint in an atlas, or check this wheelmaint against it.
+
+    The probe (f2, the Hopf band, short growth points of every family and wear law on both sides of the integer, a
+    short time-domain run; about 15 s) must first reproduce the atlas's own points where they coincide; it is then
+    stored with its tolerances in the atlas's provenance, the growth table untouched. Later code may use the atlas
+    while it reproduces the probe (docs/decisions.md).
+    """
+    with handled_errors():
+        from ..errors import ModelError
+        from ..parameters import load_vehicle
+        from ..wear.atlas import check_fingerprint, record_fingerprint
+        from ..wear.fingerprint import model_version
+
+        params = None if vehicle is None else load_vehicle(vehicle)
+        if check:
+            problems = check_fingerprint(atlas_file, params)
+            if json_out:
+                print_json({"path": str(atlas_file), "model_version": model_version(), "problems": problems})
+            if problems:
+                raise ModelError(
+                    f"{atlas_file}: this wheelmaint (model version {model_version()}) does not reproduce the atlas's "
+                    f"fingerprint ({len(problems)} probe value(s), first: {problems[0]}); rebuild the atlas"
+                )
+            if not json_out:
+                console().print(f"{atlas_file}: this wheelmaint (model version {model_version()}) reproduces the "
+                                "atlas's fingerprint")  # fmt: skip
+            return
+        fp = record_fingerprint(atlas_file, params)
+        if json_out:
+            print_json(fp)
+            return
+        values = sum(len(p["values"]) for p in fp["probes"])
+        console().print(
+            f"{atlas_file}: fingerprint of {len(fp['probes'])} probes ({values} values) recorded by model version "
+            f"{fp['recorded_with']['model_version']}; verified with {', '.join(fp['verified_model_versions'])}"
+        )
+
+
 def _print_summary(summary: dict) -> None:
     from rich.markup import escape
     from rich.table import Table
@@ -148,8 +206,11 @@ def _print_summary(summary: dict) -> None:
         (
             "model version",
             f"{summary['model_version']}"
-            + ("" if summary["model_version_matches_this_wheelmaint"] else "  (NOT this wheelmaint's: rebuild)"),
+            + (
+                "" if summary["model_version_matches_this_wheelmaint"] else "  (not this wheelmaint's: see fingerprint)"
+            ),
         ),
+        ("fingerprint", _fingerprint_line(summary["fingerprint"])),
         (
             "complete",
             f"{'yes' if summary['complete'] else 'no'}: {summary['points']} of {summary['points_total']} points",
@@ -172,3 +233,12 @@ def _print_summary(summary: dict) -> None:
     if summary["convergence"]:
         worst = max(abs(r["difference"]) for r in summary["convergence"])
         c.print(f"convergence: {len(summary['convergence'])} re-measured points, largest change {worst:.3g} e-folds/mm")
+
+
+def _fingerprint_line(fingerprint: dict | None) -> str:
+    if fingerprint is None:
+        return "none (valid only for the code that built it: record one with `wheelmaint atlas fingerprint`)"
+    return (
+        f"{fingerprint['probes']} probes ({fingerprint['values']} values), recorded by model version "
+        f"{(fingerprint['recorded_with'] or {}).get('model_version')}; {fingerprint['verdict']}"
+    )

@@ -11,9 +11,11 @@ reads with its standard library and pandas with ``pd.read_sql``):
 - table ``growth``: one row per measured point (columns :data:`GROWTH_COLUMNS`), keyed by
   (speed_kmh, wear_law, family, coincident, nominal_detuning);
 - table ``meta``: key/value provenance (JSON values): the parameter set's name, hash and values,
-  the model version (:func:`model_version`, which changes whenever the physics code does), the
-  measurement settings, the grid, the wheelmaint version, the build date and wall time, the
-  convergence figures, whether the build is complete, and a SHA-256 of the growth table.
+  the model version (:func:`model_version`, a hash of the physics code's syntax tree), the model's
+  behavioural fingerprint (:mod:`wheelmaint.wear.fingerprint`: a probe set with its tolerances,
+  which later code must reproduce for the atlas to stay valid), the measurement settings, the
+  grid, the wheelmaint version, the build date and wall time, the convergence figures, whether the
+  build is complete, and a SHA-256 of the growth table.
 
 A build writes each point as it finishes, in its own transaction, so an interrupted build (Ctrl-C,
 a killed worker, a crash, a lost cluster) keeps what was finished and a rerun measures only the
@@ -23,15 +25,16 @@ rest. Between grid speeds the curves are interpolated linearly in speed at each 
 
 from __future__ import annotations
 
-import ast
 import contextlib
 import datetime as dt
-import functools
 import hashlib
 import json
 import math
+import os
+import shutil
 import socket
 import sqlite3
+import tempfile
 import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import asdict, dataclass, field, replace
@@ -50,6 +53,17 @@ from ..parameters import VehicleParameters
 from ..units import kmh_to_ms
 from .curves import DEFAULT_DETUNINGS, GrowthCurve, growth_curves, reference_orders
 from .evolution import WearSettings
+from .fingerprint import (
+    FINGERPRINT_FORMAT,
+    TOLERANCES,
+    compare_probes,
+    compare_with_table,
+    fingerprint_problem,
+    fingerprint_summary,
+    measure_probes,
+    model_version,
+    plan_probes,
+)
 from .growth import FAMILIES, GrowthPoint, GrowthSettings, measure_growth
 
 __all__ = [
@@ -66,6 +80,8 @@ __all__ = [
     "curves_for",
     "write_atlas",
     "atlas_summary",
+    "record_fingerprint",
+    "check_fingerprint",
 ]
 
 #: Version of the file layout (tables and columns), not of the physics.
@@ -90,52 +106,10 @@ GROWTH_COLUMNS = (
     "radial_wear_um",
 )
 _KEY = ("speed_kmh", "wear_law", "family", "coincident", "nominal_detuning")
-#: The code whose behaviour the growth figures depend on. Its syntax tree, without docstrings,
-#: comments and formatting, is hashed into the model version. (The grid of an atlas, orders and
-#: detunings included, is stored in the file itself.)
-_PHYSICS_SOURCES = (
-    "parameters.py",
-    "laws",
-    "model",
-    "analysis/stability.py",
-    "analysis/timedomain.py",
-    "wear/evolution.py",
-    "wear/growth.py",
-)
-_PACKAGE = Path(__file__).resolve().parents[1]
 #: Reference diameter of an atlas: the order of each curve is the one nearest k n there. For CRH3
 #: it is the middle of the 920 -> 830 mm life; another vehicle's default is 45 mm below its new
 #: diameter.
 _REFERENCE_BELOW_NEW_MM = 45.0
-
-
-# --- the model version --------------------------------------------------------------------------
-
-
-def _strip_docstrings(tree: ast.AST) -> ast.AST:
-    for node in ast.walk(tree):
-        body = getattr(node, "body", None)
-        if isinstance(body, list) and body and isinstance(body[0], ast.Expr):
-            value = body[0].value
-            if isinstance(value, ast.Constant) and isinstance(value.value, str):
-                node.body = body[1:] or [ast.Pass()]  # type: ignore[attr-defined]
-    return tree
-
-
-@functools.lru_cache(maxsize=1)
-def model_version() -> str:
-    """A 16-hex-digit digest of the physics code (:data:`_PHYSICS_SOURCES`), blind to docstrings,
-    comments and formatting, so it changes whenever the physics can, and only then."""
-    digest = hashlib.sha256()
-    files: list[Path] = []
-    for entry in _PHYSICS_SOURCES:
-        target = _PACKAGE / entry
-        files.extend(sorted(target.rglob("*.py")) if target.is_dir() else [target])
-    for path in files:
-        tree = _strip_docstrings(ast.parse(path.read_text(encoding="utf-8")))
-        digest.update(str(path.relative_to(_PACKAGE)).encode())
-        digest.update(ast.dump(tree, annotate_fields=False).encode())
-    return digest.hexdigest()[:16]
 
 
 # --- points of a grid ---------------------------------------------------------------------------
@@ -387,11 +361,9 @@ class GrowthAtlas:
                 f"it was built for parameter set '{self.meta.get('vehicle')}' ({self.parameter_set_hash}), "
                 f"not '{vehicle.name}' ({vehicle.digest()})"
             )
-        if self.model_version != model_version():
-            return (
-                f"it was built by model version {self.model_version}, this wheelmaint is {model_version()}: "
-                "rebuild it with `wheelmaint atlas build`"
-            )
+        problem = fingerprint_problem(self.meta, vehicle)
+        if problem:
+            return problem
         if settings is not None and _settings_key(settings) != _settings_key(self.settings):
             return "it was measured with other growth settings"
         return None
@@ -746,8 +718,138 @@ def build_atlas(
         digest = _table_digest(_read_table(connection, path))
         _write_meta(connection, {"table_sha256": digest})
         connection.commit()
+        complete = bool(_read_meta(connection, path).get("complete"))
     _mark_verified(path, digest)
+    if complete:
+        record_fingerprint(path, vehicle)
     return load_atlas(path, allow_incomplete=True)
+
+
+# --- the fingerprint: when this atlas is valid for this code -------------------------------------
+
+
+def _atlas_vehicle(atlas: GrowthAtlas, vehicle: VehicleParameters | None) -> VehicleParameters:
+    from ..parameters import load_vehicle
+
+    chosen = load_vehicle(str(atlas.meta.get("vehicle", "crh3"))) if vehicle is None else vehicle
+    if chosen.digest() != atlas.parameter_set_hash:
+        raise InputError(
+            f"{atlas.path}: the atlas was built for parameter set '{atlas.meta.get('vehicle')}' "
+            f"({atlas.parameter_set_hash}), not '{chosen.name}' ({chosen.digest()}); give its --vehicle"
+        )
+    return chosen
+
+
+def check_fingerprint(path: str | Path, vehicle: VehicleParameters | None = None) -> list[str]:
+    """Run the probe of the atlas at ``path`` with this code, against its recorded fingerprint.
+
+    Parameters
+    ----------
+    path : str or Path
+        An atlas file holding a fingerprint (:func:`record_fingerprint`).
+    vehicle : VehicleParameters, optional
+        Its parameter set (default: the preset the atlas names).
+
+    Returns
+    -------
+    list of str
+        The probed quantities this code does not reproduce, one line each (empty: the atlas is
+        valid for this code).
+
+    Raises
+    ------
+    InputError
+        For a bad atlas file, another parameter set, or an atlas without a fingerprint.
+    """
+    atlas = load_atlas(path)
+    fingerprint = atlas.meta.get("fingerprint")
+    if not fingerprint:
+        raise InputError(f"{atlas.path}: the atlas holds no fingerprint; record one: `wheelmaint atlas fingerprint`")
+    measured = measure_probes(_atlas_vehicle(atlas, vehicle), atlas.settings, fingerprint["probes"])
+    return compare_probes(fingerprint["probes"], measured, fingerprint.get("tolerances"))
+
+
+def record_fingerprint(path: str | Path, vehicle: VehicleParameters | None = None) -> dict[str, Any]:
+    """Measure the probe with this code and record it in the atlas's provenance; the table is untouched.
+
+    The probe must first reproduce the atlas's own stored values where it coincides with them
+    (:func:`~wheelmaint.wear.fingerprint.compare_with_table`), and a fingerprint already recorded
+    (which is then kept as it is, with this code's model version added to those verified). The
+    file is replaced atomically; the growth table and its checksum stay as they are.
+
+    Parameters
+    ----------
+    path : str or Path
+        A complete atlas file.
+    vehicle : VehicleParameters, optional
+        Its parameter set (default: the preset the atlas names).
+
+    Returns
+    -------
+    dict
+        The fingerprint as recorded (``meta["fingerprint"]``).
+
+    Raises
+    ------
+    ModelError
+        When this code does not reproduce the atlas: it must be rebuilt.
+    """
+    atlas = load_atlas(path)
+    chosen = _atlas_vehicle(atlas, vehicle)
+    started = time.perf_counter()
+    old = atlas.meta.get("fingerprint")
+    if old:
+        probes = old["probes"]
+    else:
+        grid = atlas.meta["grid"]
+        points = atlas_points(
+            chosen,
+            grid["speeds_kmh"],
+            grid["wear_laws"],
+            families=grid["families"],
+            detunings=grid["detunings"],
+            reference_diameter_mm=grid["reference_diameter_mm"],
+        )
+        probes = plan_probes(chosen, grid, points)
+    measured = measure_probes(chosen, atlas.settings, probes)
+    problems = compare_with_table(measured, atlas.table)
+    if old:
+        problems += compare_probes(old["probes"], measured, old.get("tolerances"))
+    if problems:
+        raise ModelError(
+            f"{atlas.path}: this wheelmaint does not reproduce the atlas ({len(problems)} probe value(s), first: "
+            f"{problems[0]}); rebuild it with `wheelmaint atlas build`"
+        )
+    version = model_version()
+    if old:
+        fingerprint = {**old, "verified_model_versions": sorted({*old.get("verified_model_versions", []), version})}
+    else:
+        fingerprint = {
+            "format": FINGERPRINT_FORMAT,
+            "probes": measured,
+            "tolerances": {key: {"rtol": r, "atol": a} for key, (r, a) in TOLERANCES.items()},
+            "recorded_with": {
+                "model_version": version,
+                "wheelmaint": _version(),
+                "code": "wheelmaint.wear.fingerprint.measure_probes",
+                "created": dt.datetime.now(dt.UTC).replace(microsecond=0).isoformat(),
+                "probe_wall_s": round(time.perf_counter() - started, 1),
+            },
+            "verified_model_versions": [version],
+        }
+    target = atlas.path
+    handle, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    os.close(handle)
+    try:
+        shutil.copyfile(target, name)
+        with _connect(Path(name)) as connection:
+            _write_meta(connection, {"fingerprint": fingerprint})
+            connection.commit()
+        os.replace(name, target)
+    except (OSError, sqlite3.Error) as exc:
+        Path(name).unlink(missing_ok=True)
+        raise InputError(f"{target}: cannot record the fingerprint: {exc}") from None
+    return fingerprint
 
 
 def _version() -> str:
@@ -916,6 +1018,7 @@ def atlas_summary(atlas: GrowthAtlas) -> dict:
         "parameter_set_hash": atlas.parameter_set_hash,
         "model_version": atlas.model_version,
         "model_version_matches_this_wheelmaint": atlas.model_version == model_version(),
+        "fingerprint": fingerprint_summary(atlas.meta),
         "complete": atlas.complete,
         "points": int(len(atlas.table)),
         "points_total": int(meta.get("points_total", len(atlas.table))),
