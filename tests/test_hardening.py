@@ -171,6 +171,7 @@ def test_an_interrupted_run_leaves_the_previous_report_intact(tmp_path, sig):
     out_dir = tmp_path / "report"
     out_dir.mkdir()
     previous = {name: f"previous {name}\n".encode() for name in ("plan.csv", "risk.csv", "windows.csv")}
+    previous["manifest.json"] = b'{"wheelmaint_version": "previous"}\n'  # a report folder, which a run may replace
     for name, data in previous.items():
         (out_dir / name).write_bytes(data)
     fresh_cache = tmp_path / "cache"  # with no atlas, forces the model to run, so there is time to interrupt

@@ -87,14 +87,17 @@ WearLawOption = Annotated[
 
 
 def err(message: str) -> None:
-    """One line on stderr."""
-    sys.stderr.write(f"wheelmaint: error: {message}\n")
+    """One line on stderr; control and invisible characters echoed from an input are written escaped."""
+    from ..io.text import escape_for_terminal
+
+    sys.stderr.write(f"wheelmaint: error: {escape_for_terminal(message)}\n")
     sys.stderr.flush()
 
 
 @contextlib.contextmanager
-def handled_errors() -> Iterator[None]:
-    """Turn wheelmaint's errors into one stderr line and their exit codes (2 input, 1 model)."""
+def handled_errors(interrupted: str = "interrupted; no report was written") -> Iterator[None]:
+    """Turn wheelmaint's errors into one stderr line and their exit codes (2 input, 1 model);
+    ``interrupted`` is the line for Ctrl-C and SIGTERM (exit code 130)."""
     from ..errors import WheelmaintError
 
     try:
@@ -103,8 +106,36 @@ def handled_errors() -> Iterator[None]:
         err(str(exc).splitlines()[0] if str(exc) else type(exc).__name__)
         raise typer.Exit(code=exc.exit_code) from None
     except KeyboardInterrupt:
-        err("interrupted; no report was written")
+        err(interrupted)
         raise typer.Exit(code=130) from None
+
+
+@contextlib.contextmanager
+def stdout_checked() -> Iterator[None]:
+    """Print the answer inside this block, inside the report's OutputDir block: a stdout that cannot take it
+    (a full disk, a closed pipe, an encoding that lacks a character) is then an error (exit 1) raised
+    before the report is published, never after."""
+    from ..errors import WheelmaintError
+
+    try:
+        yield
+        sys.stdout.flush()
+    except (OSError, UnicodeEncodeError) as exc:
+        _silence_stdout()
+        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else type(exc).__name__
+        raise WheelmaintError(
+            f"cannot write the answer to standard output ({reason}); the report was not published"
+        ) from None
+
+
+def _silence_stdout() -> None:
+    """Point a broken stdout at /dev/null, so that Python's final flush does not fail a second time."""
+    import os
+
+    with contextlib.suppress(OSError, ValueError, AttributeError):
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
 
 
 def load_vehicle_with_overrides(vehicle: str, sets: list[str] | None):
@@ -142,6 +173,7 @@ def to_jsonable(value: Any) -> Any:
 
 def print_json(payload: dict) -> None:
     sys.stdout.write(json.dumps(to_jsonable(payload), indent=2) + "\n")
+    sys.stdout.flush()
 
 
 def console():

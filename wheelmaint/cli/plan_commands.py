@@ -20,6 +20,7 @@ from .common import (
     handled_errors,
     print_json,
     progress_bar,
+    stdout_checked,
 )
 
 #: Below this console width the table of wheelsets becomes a list (ids are never truncated).
@@ -75,6 +76,7 @@ def plan(
     """
     with handled_errors():
         from ..errors import InputError
+        from ..io.atomic import OutputDir
         from ..planning.fleet import load_fleet
         from ..planning.planner import plan_fleet
         from ..planning.report import write_plan
@@ -90,14 +92,18 @@ def plan(
             from ..parameters import parse_overrides
 
             fleet = dataclasses.replace(fleet, vehicle=fleet.vehicle.with_overrides(parse_overrides(sets)))
-        progress, update = progress_bar("running the model at each speed level", 1)
-        with progress:
-            result = plan_fleet(fleet, workers=workers, progress=update)
-        written = write_plan(result, out, command_line=["wheelmaint"] + sys.argv[1:])
-        if json_out:
-            print_json(_json_payload(result, written))
-            return
-        _print_summary(result, out, written)
+        # the report is locked from here (a second run into --out is refused at once), written whole, the
+        # answer printed, and only then published in one step: exit code 0 if and only if it is published
+        with OutputDir(out) as staged:
+            progress, update = progress_bar("running the model at each speed level", 1)
+            with progress:
+                result = plan_fleet(fleet, workers=workers, progress=update)
+            written = write_plan(result, staged, command_line=["wheelmaint"] + sys.argv[1:])
+            with stdout_checked():
+                if json_out:
+                    print_json(_json_payload(result, written))
+                else:
+                    _print_summary(result, out, written)
 
 
 def _json_payload(result, written) -> dict:
@@ -168,7 +174,7 @@ def _print_summary(result, out: Path, written) -> None:
     for note in result.notes:
         c.print(f"note: {escape(note)}")
     names = ", ".join(p.name for p in written)
-    c.print(f"report written to {out}/ ({names})")
+    c.print(f"report written to {escape(str(out))}/ ({names})")
 
 
 def _print_trainsets(c, result) -> None:

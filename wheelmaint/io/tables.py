@@ -9,8 +9,9 @@ Rounding (by the unit in the column name; the README states it once):
 - frequencies (``*_hz``): 0.01 Hz; speeds (``*_kmh``): 0.1 km/h;
 - anything else: 8 significant digits.
 
-Text cells a spreadsheet would execute (=, +, -, @ ...) are neutralised with a leading quote. Dates
-are written ISO (2026-12-01). Line ends are LF; the same table gives the same bytes.
+Text cells a spreadsheet would execute (=, +, -, @ ...), column headers included, are neutralised with
+a leading quote. A cell holding the separator, a quote, CR or LF is quoted. Dates are written ISO
+(2026-12-01). Line ends are LF; the same table gives the same bytes.
 """
 
 from __future__ import annotations
@@ -86,9 +87,24 @@ def csv_text(frame: pd.DataFrame, *, dialect: str = "standard", rounded: bool = 
             safe[column] = series.dt.strftime("%Y-%m-%d").where(series.notna(), "")
         elif series.dtype == object or pd.api.types.is_string_dtype(series):
             safe[column] = series.map(neutralise_cell)
-    return safe.to_csv(
-        index=False, float_format=FLOAT_FORMAT, lineterminator="\n", sep=fmt.delimiter, decimal=fmt.decimal
+    safe.columns = [neutralise_cell(str(name)) for name in safe.columns]  # headers are cells too
+    # Python's csv module quotes a field that holds a character of the line terminator, but not a bare CR
+    # when the terminator is LF (a CR from an old Mac Excel would then end the row in a reader). Written
+    # with CRLF every field holding CR or LF is quoted; the row ends, which are the CRLFs outside quotes,
+    # are then made LF again.
+    text = safe.to_csv(
+        index=False, float_format=FLOAT_FORMAT, lineterminator="\r\n", sep=fmt.delimiter, decimal=fmt.decimal
     )
+    return _lf_row_ends(text)
+
+
+def _lf_row_ends(text: str) -> str:
+    """CSV text with its row ends (CRLF outside quoted fields) written LF; quoted fields are kept as they
+    are. Splitting at the quote character alternates outside and inside (a doubled quote inside a field
+    gives an empty outside piece), so the pieces at even positions are the ones outside quotes."""
+    pieces = text.split('"')
+    pieces[::2] = [piece.replace("\r\n", "\n") for piece in pieces[::2]]
+    return '"'.join(pieces)
 
 
 def records(frame: pd.DataFrame) -> list[dict]:

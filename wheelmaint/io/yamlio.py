@@ -10,6 +10,7 @@ from __future__ import annotations
 import os
 import re
 import stat
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -136,8 +137,52 @@ def _count_alias_expansion(node: yaml.Node, memo: dict[int, int]) -> int:
     return memo[key]
 
 
-def load_yaml(path: Path, *, what: str = "YAML file") -> YamlDocument:
-    """Load one YAML document safely; every failure is an :class:`InputError` naming the file."""
+_STR_TAG = "tag:yaml.org,2002:str"
+_NULL_TAG = "tag:yaml.org,2002:null"
+
+#: Which values (and which mapping keys) are text whatever YAML would make of them: ``is_text(path)``
+#: for the key path of a value, ``keys_are_text(path)`` for the key path of a mapping.
+TextRule = Callable[[tuple], bool]
+
+
+def _as_text(node: yaml.Node) -> None:
+    """Read a scalar as the exact characters written (``0123`` stays "0123", ``12:30`` stays "12:30");
+    a null (``~``, nothing) stays null, i.e. missing."""
+    if isinstance(node, yaml.ScalarNode) and node.tag != _NULL_TAG:
+        node.tag = _STR_TAG
+
+
+def _untype(node: yaml.Node, prefix: tuple, is_text: TextRule, keys_are_text: TextRule, seen: set[int]) -> None:
+    if id(node) in seen:
+        return
+    seen.add(id(node))
+    if isinstance(node, yaml.MappingNode):
+        text_keys = keys_are_text(prefix)
+        for key_node, value_node in node.value:
+            if text_keys:
+                _as_text(key_node)
+            key = key_node.value if isinstance(key_node, yaml.ScalarNode) else str(key_node)
+            if is_text(prefix + (key,)):
+                _as_text(value_node)
+            _untype(value_node, prefix + (key,), is_text, keys_are_text, seen)
+    elif isinstance(node, yaml.SequenceNode):
+        for index, item in enumerate(node.value):
+            _untype(item, prefix + (index,), is_text, keys_are_text, seen)
+
+
+def _never(path: tuple) -> bool:
+    return False
+
+
+def load_yaml(
+    path: Path, *, what: str = "YAML file", is_text: TextRule = _never, keys_are_text: TextRule = _never
+) -> YamlDocument:
+    """Load one YAML document safely; every failure is an :class:`InputError` naming the file.
+
+    ``is_text(key_path)`` names the values read as the exact characters written, untyped (ids:
+    ``0123``, ``12:30``, ``1_000``, ``0x1F``, ``+12``, ``yes`` are kept verbatim, not turned into
+    numbers or booleans); ``keys_are_text(key_path)`` the mappings whose keys are read so.
+    """
     path = Path(path)
     text = read_text_file(path, what=what, max_bytes=MAX_YAML_BYTES)
     loader = None
@@ -148,6 +193,7 @@ def load_yaml(path: Path, *, what: str = "YAML file") -> YamlDocument:
             raise InputError(f"{path}: {what} is empty")
         if _count_alias_expansion(node, {}) > MAX_YAML_NODES:
             raise InputError(f"{path}: YAML aliases expand to too many nodes (alias bomb?)")
+        _untype(node, (), is_text, keys_are_text, set())
         data = loader.construct_document(node)
     except InputError:
         raise

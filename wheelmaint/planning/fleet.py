@@ -28,6 +28,7 @@ import pandas as pd
 
 from ..errors import InputError
 from ..io.csvread import CSV_DIALECTS, parse_numbers, read_csv_table
+from ..io.text import cell_problem, id_problem
 from ..io.yamlio import YamlDocument, load_yaml
 from ..laws.wear import DEFAULT_WEAR_LAW, WEAR_LAWS
 from ..parameters import VehicleParameters, load_vehicle
@@ -58,6 +59,7 @@ __all__ = [
     "STRUCTURE_COLUMNS",
     "MAX_CSV_BYTES",
     "PLAUSIBLE",
+    "structure_label",
 ]
 
 WHEELSET_COLUMNS = ("id", "diameter_mm", "speed_kmh", "km_since_reprofile")
@@ -174,7 +176,9 @@ class FrequencyInput:
 class Fleet:
     """A validated fleet file. ``wheelsets`` has the columns id, diameter_mm, speed_kmh,
     km_since_reprofile, trainset, car, bogie, then any extra columns of the input (carried through
-    to the reports)."""
+    to the reports). ``car`` and ``bogie`` are keys: tuples of the names they are made of,
+    (trainset, car) and (trainset, car, bogie), or (trainset,) for a trainset without cars and (id,)
+    for a wheelset without a bogie; :func:`structure_label` writes them as text for the reports."""
 
     path: Path
     vehicle: VehicleParameters
@@ -292,6 +296,20 @@ def _date(doc: YamlDocument, value: Any, *path) -> dt.date:
 
 # --- the loader ----------------------------------------------------------------------------------
 
+#: Inline wheelset fields read as numbers; every other field (id, trainset, car, bogie, a depot's own
+#: columns) is text, read as the exact characters written.
+_NUMBER_FIELDS = ("diameter_mm", "speed_kmh", "km_since_reprofile")
+
+
+def _is_text_field(path: tuple) -> bool:
+    """wheelsets[i].FIELD is text for every field but the numbers (ids are never numbers, dates or booleans)."""
+    return len(path) == 3 and path[0] == "wheelsets" and path[2] not in _NUMBER_FIELDS
+
+
+def _has_text_keys(path: tuple) -> bool:
+    """turning.next_km and turning.next_date are keyed by trainset names: text, as in the wheelsets."""
+    return path in (("turning", "next_km"), ("turning", "next_date"))
+
 
 def load_fleet(path: str | Path, *, csv_dialect: str | None = None) -> Fleet:
     """Read and validate a fleet YAML (see the README, "Fleet file").
@@ -300,7 +318,7 @@ def load_fleet(path: str | Path, *, csv_dialect: str | None = None) -> Fleet:
     names (wheelsets, measurements, speed histograms).
     """
     path = Path(path)
-    doc = load_yaml(path, what="fleet file")
+    doc = load_yaml(path, what="fleet file", is_text=_is_text_field, keys_are_text=_has_text_keys)
     data = doc.data
     if not isinstance(data, dict):
         raise InputError(f"{path}: fleet file must be a mapping (vehicle, speed_levels_kmh, wheel, wear, wheelsets)")
@@ -676,11 +694,12 @@ def _wheelset_row(item: dict, where: Callable[[str], str]) -> dict:
         if key not in item or item[key] is None or item[key] == "":
             raise InputError(f"{where(key)}: missing field '{key}'")
     ident = item["id"]
-    if isinstance(ident, bool) or not isinstance(ident, str | int):
+    if not isinstance(ident, str):
         raise InputError(f"{where('id')}: id must be text, got {ident!r}")
-    row: dict[str, Any] = {"id": str(ident).strip()}
+    row: dict[str, Any] = {"id": ident.strip()}
     if not row["id"]:
         raise InputError(f"{where('id')}: id is empty")
+    _check_text(where("id"), "id", row["id"])
     for key, allow_zero in (("diameter_mm", False), ("speed_kmh", False), ("km_since_reprofile", True)):
         value = item.get(key, 0.0 if key == "km_since_reprofile" else None)
         if isinstance(value, str):
@@ -701,15 +720,28 @@ def _wheelset_row(item: dict, where: Callable[[str], str]) -> dict:
     for key, value in item.items():
         if key in row:
             continue
+        if cell_problem(str(key)):
+            raise InputError(f"{where(str(key))}: a field name {cell_problem(str(key))}")
         _refuse_near_miss(str(key), item, where)
         if isinstance(value, dict | list):
             raise InputError(f"{where(key)}: {key} must be a single value")
         row[str(key)] = "" if value is None else str(value)
+        _check_text(where(key), str(key), row[str(key)])
     return row
+
+
+def _check_text(where: str, column: str, value: str) -> None:
+    """Refuse an id, trainset, car or bogie with a control, invisible or bidi character, and any cell
+    with a control character a report cannot hold (:mod:`wheelmaint.io.text`)."""
+    problem = id_problem(value) if column.lower() in _ID_FIELDS else cell_problem(value)
+    if problem:
+        raise InputError(f"{where}: {column} {problem}")
 
 
 #: Known wheelset fields an extra field may not be a typo of.
 _KNOWN_FIELDS = WHEELSET_COLUMNS + STRUCTURE_COLUMNS
+#: The fields that name things: text with the rules of :func:`wheelmaint.io.text.id_problem`.
+_ID_FIELDS = ("id",) + STRUCTURE_COLUMNS
 
 
 def _refuse_near_miss(name: str, present, where: Callable[[str], str]) -> None:
@@ -730,6 +762,14 @@ def _csv_wheelsets(path: Path, dialect: str) -> pd.DataFrame:
     for i, ident in enumerate(ids):
         if not ident:
             raise InputError(f"{table.where(i)}: id is empty")
+    for column in table.columns:
+        name_problem = cell_problem(table.original_names[column])
+        if name_problem:
+            raise InputError(f"{path}:1: a column name {name_problem}")
+        if column in WHEELSET_COLUMNS[1:]:
+            continue
+        for i, cell in enumerate(table.column(column)):
+            _check_text(table.where(i), table.original_names[column], cell)
     label = lambda i: f"wheelset '{ids[i]}'"  # noqa: E731
     out = pd.DataFrame({"id": ids})
     out["diameter_mm"] = parse_numbers(table, "diameter_mm", minimum=0.0, allow_zero=False, label=label)
@@ -820,10 +860,19 @@ def _structure(doc: YamlDocument, structure: dict, wheelsets: pd.DataFrame) -> t
     elif missing.any():
         i = int(np.argmax(missing.to_numpy()))
         raise InputError(f"{frame['_where'].iloc[i]}: wheelset '{frame['id'].iloc[i]}': trainset is empty")
-    frame["car"] = np.where(frame["car"] == "", frame["trainset"], frame["trainset"] + "/" + frame["car"])
-    frame["bogie"] = np.where(frame["bogie"] == "", frame["id"], frame["car"] + "/" + frame["bogie"])
+    cars = [(t,) if c == "" else (t, c) for t, c in zip(frame["trainset"], frame["car"], strict=True)]
+    bogies = [(i,) if b == "" else car + (b,) for i, car, b in zip(frame["id"], cars, frame["bogie"], strict=True)]
+    frame["car"] = pd.Series(cars, index=frame.index, dtype=object)
+    frame["bogie"] = pd.Series(bogies, index=frame.index, dtype=object)
     ordered = list(WHEELSET_COLUMNS) + list(STRUCTURE_COLUMNS)
     return frame[ordered + [c for c in frame.columns if c not in ordered]], source
+
+
+def structure_label(key: tuple) -> str:
+    """A car or bogie key (the tuple of names it is made of) as the text the reports write: the names
+    joined by "/", each "\\" written "\\\\" and each "/" written "\\/", so that no two keys read alike
+    (trainset "A", car "B/C" is ``A/B\\/C``; trainset "A/B", car "C" is ``A\\/B/C``)."""
+    return "/".join(name.replace("\\", "\\\\").replace("/", "\\/") for name in key)
 
 
 def _bogie(car: str | None, axle: str, axles_per_bogie: int) -> str:

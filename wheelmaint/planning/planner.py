@@ -53,7 +53,7 @@ from ..wear.curves import GrowthCurve, family_name
 from ..wear.growth import GrowthSettings
 from .defaults import CAMPAIGN_SD_HZ, F2_MODEL_UNCERTAINTY, RiskThresholds, mid_life_diameter_mm
 from .evaluation import FrequencyBelief, LevelEvaluation, evaluate_level, planning_grid, weighted_quantiles
-from .fleet import Fleet
+from .fleet import Fleet, structure_label
 from .speed import SpeedProfile
 from .turning import TurningSolution, forbidden_targets, solve_turning
 
@@ -761,8 +761,8 @@ def _plan_table(
         {
             "wheelset_id": ws["id"].to_numpy(),
             "trainset": ws["trainset"].to_numpy(),
-            "car": ws["car"].to_numpy(),
-            "bogie": ws["bogie"].to_numpy(),
+            "car": [structure_label(key) for key in ws["car"]],  # keys are tuples; text only in outputs
+            "bogie": [structure_label(key) for key in ws["bogie"]],
             "diameter_mm": d,
             "km_since_reprofile": ws["km_since_reprofile"].to_numpy(dtype=float),
             "current_speed_kmh": current,

@@ -35,43 +35,53 @@ def manifest(result: FleetPlan, command_line: list[str] | None = None) -> dict:
 
 
 def write_plan(
-    result: FleetPlan, out: str | Path, *, figure: bool = True, command_line: list[str] | None = None
+    result: FleetPlan, out: str | Path | OutputDir, *, figure: bool = True, command_line: list[str] | None = None
 ) -> list[Path]:
-    """Write the report to ``out`` (all files or none). Returns the written paths.
+    """Write the report to ``out`` (all files or none, published as one set). Returns the paths of its files.
 
+    ``out`` is a directory, or an :class:`~wheelmaint.io.atomic.OutputDir` already entered: the files are
+    then staged in it and published when its block ends (after whatever else must succeed first).
     Beside the CSVs: plan.html (:mod:`wheelmaint.planning.html`, with the life chart inline when
     ``figure``) and plan.xlsx (:mod:`wheelmaint.planning.workbook`).
     """
-    dialect = result.fleet.csv_dialect
+    if isinstance(out, OutputDir):
+        _stage_plan(result, out, figure, command_line)
+        return [out.target / name for name in out.staged_names()]
     with OutputDir(out) as staged:
-        for name, table in (
-            ("plan.csv", result.plan),
-            ("risk.csv", result.risk),
-            ("windows.csv", result.windows),
-            ("trainsets.csv", result.trainsets),
-            ("value.csv", result.value),
-        ):
-            if len(table.columns):
-                staged.write_text(name, csv_text(table, dialect=dialect))
-        staged.write_text("manifest.json", manifest_text(manifest(result, command_line)))
-        if figure:
-            from ..plots import plot_life_chart
-
-            plan = result.plan
-            points = plan.rename(columns={"current_speed_kmh": "speed_kmh", "recommended_action": "action"})[
-                ["wheelset_id", "speed_kmh", "diameter_mm", "action"]
-            ].assign(
-                flagged=(plan["recommended_action"] != "keep").to_numpy() | (plan["current_risk"] == "high").to_numpy()
-            )
-            plot_life_chart(
-                result.windows,
-                staged.path("life_chart.png"),
-                result.fleet.new_diameter_mm,
-                result.fleet.limit_diameter_mm,
-                fleet=points,
-            )
-        _write_page_and_workbook(result, staged, figure)
+        _stage_plan(result, staged, figure, command_line)
     return staged.written
+
+
+def _stage_plan(result: FleetPlan, staged: OutputDir, figure: bool, command_line: list[str] | None) -> None:
+    """Every file of the report, into the staging directory of ``staged``."""
+    dialect = result.fleet.csv_dialect
+    for name, table in (
+        ("plan.csv", result.plan),
+        ("risk.csv", result.risk),
+        ("windows.csv", result.windows),
+        ("trainsets.csv", result.trainsets),
+        ("value.csv", result.value),
+    ):
+        if len(table.columns):
+            staged.write_text(name, csv_text(table, dialect=dialect))
+    staged.write_text("manifest.json", manifest_text(manifest(result, command_line)))
+    if figure:
+        from ..plots import plot_life_chart
+
+        plan = result.plan
+        points = plan.rename(columns={"current_speed_kmh": "speed_kmh", "recommended_action": "action"})[
+            ["wheelset_id", "speed_kmh", "diameter_mm", "action"]
+        ].assign(
+            flagged=(plan["recommended_action"] != "keep").to_numpy() | (plan["current_risk"] == "high").to_numpy()
+        )
+        plot_life_chart(
+            result.windows,
+            staged.path("life_chart.png"),
+            result.fleet.new_diameter_mm,
+            result.fleet.limit_diameter_mm,
+            fleet=points,
+        )
+    _write_page_and_workbook(result, staged, figure)
 
 
 def _write_page_and_workbook(result: FleetPlan, staged: OutputDir, figure: bool) -> None:
