@@ -19,9 +19,45 @@ def default_workers() -> int:
     return max(1, os.cpu_count() or 1)
 
 
-def _ignore_interrupts() -> None:
-    # Ctrl-C is handled once, by the main process, not echoed by every worker
+#: How often a worker checks that the process that started it is still alive [s].
+_WATCHDOG_PERIOD_S = 0.5
+
+
+def _watch_parent(parent_pid: int) -> None:
+    import time
+
+    while os.getppid() == parent_pid:
+        time.sleep(_WATCHDOG_PERIOD_S)
+    os._exit(1)  # the parent is gone (killed, even with SIGKILL): a worker has no one to work for
+
+
+def _init_worker(parent_pid: int) -> None:
+    """Every worker: Ctrl-C is handled once, by the main process, not echoed by every worker; and the
+    worker ends itself within half a second of its parent's death (a watchdog thread polls the parent
+    pid, which works on every POSIX system, where Linux's prctl(PR_SET_PDEATHSIG) would follow the
+    thread that forked it rather than the process)."""
+    import threading
+
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if os.getppid() != parent_pid:
+        os._exit(1)
+    threading.Thread(target=_watch_parent, args=(parent_pid,), daemon=True, name="wheelmaint-watchdog").start()
+
+
+def _pool(workers: int) -> ProcessPoolExecutor:
+    return ProcessPoolExecutor(max_workers=workers, initializer=_init_worker, initargs=(os.getpid(),))
+
+
+def _stop(pool: ProcessPoolExecutor, *, finished: bool) -> None:
+    """Shut the pool down; unless every job has finished (an interrupt, SIGTERM, an error), kill the
+    workers at once rather than wait for the points they are running (which can take a minute)."""
+    if not finished:
+        for process in list((getattr(pool, "_processes", None) or {}).values()):
+            try:
+                process.kill()
+            except (OSError, AttributeError):
+                pass
+    pool.shutdown(wait=True, cancel_futures=True)  # quick once the workers are killed
 
 
 def parallel_map(
@@ -37,7 +73,7 @@ def parallel_map(
         results: Iterable[R] = map(func, jobs)
         pool = None
     else:
-        pool = ProcessPoolExecutor(max_workers=min(workers, len(jobs)), initializer=_ignore_interrupts)
+        pool = _pool(min(workers, len(jobs)))
         results = pool.map(func, jobs, chunksize=1)
     out: list[R] = []
     try:
@@ -47,7 +83,7 @@ def parallel_map(
                 progress(i + 1, len(jobs))
     finally:
         if pool is not None:
-            pool.shutdown(wait=True, cancel_futures=True)
+            _stop(pool, finished=len(out) == len(jobs))
     return out
 
 
@@ -68,13 +104,16 @@ def unordered_map(func: Callable[[T], R], jobs: Sequence[T], *, workers: int | N
         for job in jobs:
             yield func(job)
         return
-    pool = ProcessPoolExecutor(max_workers=min(workers, len(jobs)), initializer=_ignore_interrupts)
+    pool = _pool(min(workers, len(jobs)))
+    done = 0
     try:
         futures = [pool.submit(func, job) for job in jobs]
         for future in as_completed(futures):
             try:
-                yield future.result()
+                result = future.result()
             except BrokenProcessPool:
                 raise ModelError("a worker process died (killed or out of memory); finished results are kept") from None
+            done += 1
+            yield result
     finally:
-        pool.shutdown(wait=False, cancel_futures=True)
+        _stop(pool, finished=done == len(jobs))

@@ -6,6 +6,7 @@ pandas, matplotlib) when it runs, so ``--help`` answers at once.
 
 from __future__ import annotations
 
+import os
 import sys
 
 import typer
@@ -77,17 +78,53 @@ def _expand_multi_value_options(argv: list[str]) -> list[str]:
     return out
 
 
+#: After SIGTERM, how long the run may take to unwind before it is ended outright [s] (README: a SIGTERM
+#: stops any command within 2 s).
+TERMINATE_GRACE_S = 1.8
+
+
 def _terminate_like_interrupt() -> None:
-    """Let SIGTERM (kill) unwind like Ctrl-C, so staged report files are cleaned up."""
+    """Let SIGTERM (kill) unwind like Ctrl-C, so staged report files are cleaned up and workers stopped.
+
+    Python runs a signal handler between bytecodes only, so a long call into compiled code (a kernel being
+    compiled, a large solve) could hold the unwinding up. A watchdog thread of the C runtime (faulthandler's,
+    which needs no interpreter lock) therefore ends the process with exit code 1 if it has not ended
+    within :data:`TERMINATE_GRACE_S`. Nothing is lost: atlas points are committed one by one, and a report
+    is published in one rename or not at all (the next run removes what the killed one staged).
+    """
     import signal
 
     def raise_interrupt(signum, frame):
+        import faulthandler
+
+        global _GRACE_SINK, _TERMINATED
+        _TERMINATED = True
+        _GRACE_SINK = open(os.devnull, "w")  # noqa: SIM115 - kept open until the process ends
+        faulthandler.dump_traceback_later(TERMINATE_GRACE_S, exit=True, file=_GRACE_SINK)
         raise KeyboardInterrupt
 
     try:
         signal.signal(signal.SIGTERM, raise_interrupt)
     except ValueError:  # not the main thread (e.g. an embedding application)
         pass
+
+
+_GRACE_SINK = None
+_TERMINATED = False  # a SIGTERM came: once the run has unwound, the process ends at once (_finish)
+
+
+def _finish(code: int):
+    """``sys.exit(code)``; after a SIGTERM, ``os._exit`` once stdout and stderr are flushed: the run has
+    unwound (reports discarded, workers killed, atlas points committed) and the interpreter's own teardown
+    (joining pool threads, freeing compiled code) may take seconds a stopped service does not have."""
+    if _TERMINATED:
+        for stream in (sys.stdout, sys.stderr):
+            try:
+                stream.flush()
+            except (OSError, ValueError):
+                pass
+        os._exit(code)
+    sys.exit(code)
 
 
 #: Exit codes: the contract every command keeps (README, "Exit codes").
@@ -103,6 +140,8 @@ def main(argv: list[str] | None = None) -> None:
     Usage errors are recognised by duck typing (``format_message`` and ``exit_code``), which
     covers click's exceptions and the copy of click that recent typer releases vendor.
     """
+    from ..io.text import escape_for_terminal
+
     argv = list(sys.argv[1:] if argv is None else argv)
     debug = "--debug" in argv
     argv = _expand_multi_value_options([a for a in argv if a != "--debug"])
@@ -111,24 +150,24 @@ def main(argv: list[str] | None = None) -> None:
         result = app(args=argv, standalone_mode=False, prog_name="wheelmaint")
     except KeyboardInterrupt:
         sys.stderr.write("wheelmaint: interrupted\n")
-        sys.exit(EXIT_INTERRUPTED)
+        _finish(EXIT_INTERRUPTED)
     except Exception as exc:  # noqa: BLE001 - every exception ends as one line (or a traceback with --debug)
         if type(exc).__name__ == "Abort":
             sys.stderr.write("wheelmaint: interrupted\n")
-            sys.exit(EXIT_INTERRUPTED)
+            _finish(EXIT_INTERRUPTED)
         if hasattr(exc, "format_message") and hasattr(exc, "exit_code"):
             _usage_error(exc)
         if debug:
             raise
         command = next((a for a in argv if not a.startswith("-")), "")
-        inputs = " ".join(argv)
-        detail = " ".join(str(exc).split())[:300]
+        inputs = escape_for_terminal(" ".join(argv))
+        detail = escape_for_terminal(" ".join(str(exc).split())[:300])
         sys.stderr.write(
             f"wheelmaint {command}: unexpected error ({type(exc).__name__}: {detail}) running `wheelmaint {inputs}`; "
             "rerun with --debug for the traceback\n"
         )
-        sys.exit(EXIT_FAILED)
-    sys.exit(result if isinstance(result, int) else EXIT_DONE)
+        _finish(EXIT_FAILED)
+    _finish(result if isinstance(result, int) else EXIT_DONE)
 
 
 def _usage_error(exc) -> None:

@@ -52,9 +52,29 @@ def build(
         typer.Option(
             "--scheduler",
             metavar="tcp://HOST:PORT",
-            help="Run the points on this Dask distributed scheduler (pip install 'wheelmaint[cluster]'); "
-            "default: the local cores.",
+            help="Run the points on this Dask distributed scheduler (pip install 'wheelmaint[cluster]'), "
+            "tcp://HOST:PORT or tls://HOST:PORT; default: the local cores. A scheduler runs code on this "
+            "machine (Dask unpickles the results it sends back), so it must be trusted: only this machine "
+            "(loopback) is accepted unless --trust-scheduler is given.",
         ),
+    ] = None,
+    trust_scheduler: Annotated[
+        bool,
+        typer.Option(
+            "--trust-scheduler",
+            help="Accept a --scheduler on another machine: you trust it and every worker it runs, as they can "
+            "run code on this machine.",
+        ),
+    ] = False,
+    tls_ca_file: Annotated[
+        Path | None,
+        typer.Option("--tls-ca-file", help="tls:// scheduler: the CA certificate that signed the scheduler's."),
+    ] = None,
+    tls_cert: Annotated[
+        Path | None, typer.Option("--tls-cert", help="tls:// scheduler: this client's certificate (PEM).")
+    ] = None,
+    tls_key: Annotated[
+        Path | None, typer.Option("--tls-key", help="tls:// scheduler: this client's private key (PEM).")
     ] = None,
     workers: Annotated[
         int | None, typer.Option("--workers", help="Local worker processes (default: all cores).")
@@ -73,16 +93,18 @@ def build(
 ) -> None:
     """Measure the growth atlas of a vehicle: every grid speed x wear law x order family x detuning.
 
-    Resumable: interrupted (Ctrl-C, a killed worker, a crash, a lost cluster), a rerun with the same arguments keeps
-    what was finished and measures the rest. Each point costs a spin-up and two seeded wear runs; bench/atlas.py
-    reports the wall time of the shipped CRH3 atlas on 2 cores.
+    Resumable: interrupted (Ctrl-C, SIGTERM, a killed worker, a crash, a lost cluster), in its points or in its
+    convergence record, a rerun with the same arguments keeps what was finished and measures the rest. Each point
+    costs a spin-up and two seeded wear runs; bench/atlas.py reports the wall time of the shipped CRH3 atlas on 2
+    cores. --out must be a new file, or an atlas (an SQLite file of another program is refused). Exit codes: 0
+    built, 2 bad input, 1 another failure, 130 interrupted (finished points are kept).
     """
-    with handled_errors():
+    with handled_errors(f"interrupted; the finished points are kept in {out}: rerun to resume"):
         import numpy as np
 
         from ..errors import InputError
         from ..laws.wear import WEAR_LAWS
-        from ..wear.atlas import atlas_summary, build_atlas
+        from ..wear.atlas import TlsFiles, atlas_summary, build_atlas
 
         if not (0 < from_kmh <= to_kmh) or not step_kmh > 0:
             raise InputError("need 0 < --from-kmh <= --to-kmh and --step-kmh > 0")
@@ -92,6 +114,14 @@ def build(
         for law in laws:
             if law not in WEAR_LAWS:
                 raise InputError(f"--wear-law must be one of {', '.join(WEAR_LAWS)}, got {law!r}")
+        tls_files = [tls_ca_file, tls_cert, tls_key]
+        tls = None
+        if any(f is not None for f in tls_files):
+            if any(f is None for f in tls_files):
+                raise InputError("TLS needs all three of --tls-ca-file, --tls-cert and --tls-key")
+            tls = TlsFiles(*tls_files)  # type: ignore[arg-type]
+        if scheduler is None and (tls is not None or trust_scheduler):
+            raise InputError("--trust-scheduler and --tls-* go with --scheduler")
         params = load_vehicle_with_overrides(vehicle, sets)
         speeds = [round(float(v), 6) for v in np.arange(from_kmh, to_kmh + 0.5 * step_kmh, step_kmh)]
         progress, update = progress_bar("measuring atlas points", 1)  # build_atlas reports the grid's size
@@ -104,6 +134,8 @@ def build(
                 reference_diameter_mm=reference_diameter_mm,
                 workers=workers,
                 scheduler=scheduler,
+                trust_scheduler=trust_scheduler,
+                tls=tls,
                 convergence=convergence,
                 progress=update,
             )

@@ -17,6 +17,7 @@ Every CSV wheelmaint reads (wheelsets, roundness measurements, speed histograms)
 from __future__ import annotations
 
 import csv
+import difflib
 import io
 import math
 from collections.abc import Callable
@@ -96,7 +97,7 @@ def read_csv_table(
     columns, original = _canonical_header(path, header)
     for name in required:
         if name not in columns:
-            raise InputError(f"{path}:1: missing column '{name}' (columns found: {', '.join(original.values())})")
+            raise InputError(f"{path}:1: missing column '{name}' ({_header_hint(name, columns, original)})")
     rows, lines = [], []
     try:
         for row in reader:
@@ -113,6 +114,16 @@ def read_csv_table(
     return CsvTable(path, columns, original, rows, lines, dialect)
 
 
+def _header_hint(name: str, columns: list[str], original: dict[str, str]) -> str:
+    """What a missing-column message says of the header: its size, and a column that is nearly ``name``
+    (a typo). The header itself is never echoed: a fleet may name a file that is not a CSV at all (a
+    ``.env``, a key), and its first line must not reach a terminal or a log."""
+    near = difflib.get_close_matches(name, columns, n=1, cutoff=0.8)
+    if near:
+        return f"is '{original[near[0]]}' meant to be it?"
+    return f"the header has {len(columns)} column{'s' if len(columns) != 1 else ''}, none of them '{name}'"
+
+
 def _canonical_header(path: Path, header: list[str]) -> tuple[list[str], dict[str, str]]:
     columns, original = [], {}
     for position, raw in enumerate(header, start=1):
@@ -120,7 +131,9 @@ def _canonical_header(path: Path, header: list[str]) -> tuple[list[str], dict[st
         if not name:
             raise InputError(f"{path}:1: column {position} has no name")
         if name in original:
-            raise InputError(f"{path}:1: column '{raw.strip()}' appears twice")
+            raise InputError(
+                f"{path}:1: column {position} has the name of column {columns.index(name) + 1} (a column given twice)"
+            )
         columns.append(name)
         original[name] = raw.strip()
     return columns, original

@@ -17,7 +17,6 @@ from __future__ import annotations
 import datetime as dt
 import difflib
 import math
-import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -755,7 +754,7 @@ def _csv_wheelsets(path: Path, dialect: str) -> pd.DataFrame:
     table = read_csv_table(path, what="wheelsets CSV", dialect=dialect, max_bytes=MAX_CSV_BYTES)
     for column in ("id", "diameter_mm", "speed_kmh"):
         if column not in table.columns:
-            near = difflib.get_close_matches(column, table.columns, n=1)
+            near = difflib.get_close_matches(column, table.columns, n=1, cutoff=0.8)  # never echo a whole header
             hint = f" (is '{table.original_names[near[0]]}' meant to be it?)" if near else ""
             raise InputError(f"{path}:1: missing column '{column}'{hint}")
     ids = [c.strip() for c in table.column("id")]
@@ -822,12 +821,7 @@ def _structure(doc: YamlDocument, structure: dict, wheelsets: pd.DataFrame) -> t
             raise InputError(
                 f"{doc.where('structure', 'id_pattern')}: structure.id_pattern must be a regular expression"
             )
-        try:
-            pattern = re.compile(pattern_text)
-        except re.error as exc:
-            raise InputError(
-                f"{doc.where('structure', 'id_pattern')}: structure.id_pattern is not a valid regular expression: {exc}"
-            ) from None
+        pattern = _compile_id_pattern(doc, pattern_text)
         groups = set(pattern.groupindex)
         if "trainset" not in groups:
             raise InputError(
@@ -866,6 +860,24 @@ def _structure(doc: YamlDocument, structure: dict, wheelsets: pd.DataFrame) -> t
     frame["bogie"] = pd.Series(bogies, index=frame.index, dtype=object)
     ordered = list(WHEELSET_COLUMNS) + list(STRUCTURE_COLUMNS)
     return frame[ordered + [c for c in frame.columns if c not in ordered]], source
+
+
+def _compile_id_pattern(doc: YamlDocument, text: str):
+    """structure.id_pattern under RE2, which matches in time linear in the id whatever the pattern, so no
+    pattern can hang the run (Python's re backtracks: ``(a+)+$`` takes minutes on 30 characters).
+    RE2 has no backreferences or lookarounds; a pattern that needs them is refused."""
+    import re2
+
+    options = re2.Options()
+    options.log_errors = False  # the message below is the one line on stderr
+    try:
+        return re2.compile(text, options=options)
+    except re2.error as exc:
+        reason = exc.args[0].decode(errors="replace") if exc.args and isinstance(exc.args[0], bytes) else str(exc)
+        raise InputError(
+            f"{doc.where('structure', 'id_pattern')}: structure.id_pattern is not a regular expression wheelmaint "
+            f"runs ({reason}; backreferences and lookarounds are not supported)"
+        ) from None
 
 
 def structure_label(key: tuple) -> str:

@@ -298,7 +298,7 @@ def _check_header(table: CsvTable, order_columns: set[str]) -> None:
         if name in table.columns:
             continue
         others = [c for c in table.columns if c not in order_columns]
-        near = difflib.get_close_matches(name, others, n=1)
+        near = difflib.get_close_matches(name, others, n=1, cutoff=0.8)  # never echo a whole header
         hint = f" (is '{table.original_names[near[0]]}' meant to be it?)" if near else ""
         raise InputError(f"{table.path}:1: {name}: missing column '{name}'{hint}")
 

@@ -28,6 +28,7 @@ import contextlib
 import datetime as dt
 import functools
 import hashlib
+import ipaddress
 import json
 import math
 import socket
@@ -318,14 +319,69 @@ def _write_meta(connection: sqlite3.Connection, meta: dict[str, Any]) -> None:
     )
 
 
+#: What each column of the growth table may hold: (integer?, low, high, NULL allowed?, why). Growth
+#: and phase are bounded by what the model can produce (the shipped CRH3 atlas stays within 85 e-folds/mm
+#: and 74 rad/mm; 1,000 leaves a wide margin), the rest by what the grid and the measurement are.
+ATLAS_RANGES: dict[str, tuple[bool, float, float, bool, str]] = {
+    "speed_kmh": (False, 1.0, 1000.0, False, "a grid speed of 1-1,000 km/h"),
+    "family": (True, min(FAMILIES), max(FAMILIES), False, f"an order family {min(FAMILIES)}-{max(FAMILIES)}"),
+    "coincident": (True, 0.0, 1.0, False, "0 or 1"),
+    "nominal_detuning": (False, -1.0, 1.0, False, "a detuning within +-1 order"),
+    "detuning": (False, -1.0, 1.0, True, "a detuning within +-1 order"),
+    "order": (True, 1.0, 10_000.0, False, "a polygon order of 1-10,000"),
+    "diameter_mm": (False, 100.0, 3000.0, False, "a wheel diameter of 100-3,000 mm"),
+    "order_ratio": (False, 0.0, 10_000.0, True, "an order ratio of 0-10,000"),
+    "model_frequency_hz": (False, 1e-3, 1e5, False, "a frequency of 0.001 Hz-100 kHz"),
+    "in_band": (True, 0.0, 1.0, False, "0 or 1"),
+    "resolved": (True, 0.0, 1.0, False, "0 or 1"),
+    "efolds_per_mm": (False, -1000.0, 1000.0, True, "a growth the model can produce, |e-folds/mm| <= 1,000"),
+    "phase_rad_per_mm": (False, -10_000.0, 10_000.0, True, "a phase drift of |rad/mm| <= 10,000"),
+    "seed_free_um_per_mm": (False, 0.0, 1e6, True, "a seed-free amplitude of 0-1e6 um/mm"),
+    "revolutions": (True, 0.0, 1e9, True, "0-1e9 revolutions"),
+    "radial_wear_um": (False, 0.0, 1e6, True, "a radial wear of 0-1e6 um"),
+}
+
+
+def _check_values(path: Path, table: pd.DataFrame) -> None:
+    """Refuse a growth table with a value of the wrong type, not finite, NULL where it may not be, or
+    outside :data:`ATLAS_RANGES`, naming the first bad row (its SQLite rowid) and column."""
+    rowids = table["_rowid"].to_numpy()
+
+    def refuse(mask: np.ndarray, column: str, why: str) -> None:
+        if mask.any():
+            i = int(np.argmax(mask))
+            value = table[column].iloc[i]
+            raise InputError(
+                f"{path}: growth table row {int(rowids[i])}: {column} = {value!r} is not {why}; the atlas is "
+                "damaged or edited (rebuild it with `wheelmaint atlas build`)"
+            )
+
+    laws = table["wear_law"]
+    refuse(~laws.isin(list(WEAR_LAWS)).to_numpy(), "wear_law", f"a wear law ({', '.join(WEAR_LAWS)})")
+    for column, (integer, low, high, nullable, why) in ATLAS_RANGES.items():
+        raw = table[column]
+        is_text = raw.map(lambda v: isinstance(v, str | bytes)).to_numpy(dtype=bool)
+        refuse(is_text, column, f"a number ({why})")
+        values = pd.to_numeric(raw, errors="coerce").to_numpy(dtype=float)
+        null = raw.isna().to_numpy()
+        if not nullable:
+            refuse(null, column, f"given (NULL; {why})")
+        with np.errstate(invalid="ignore"):
+            bad = ~null & ~(np.isfinite(values) & (values >= low) & (values <= high))
+            if integer:
+                bad |= ~null & np.isfinite(values) & (values != np.round(values))
+        refuse(bad, column, why)
+
+
 def _read_table(connection: sqlite3.Connection, path: Path) -> pd.DataFrame:
     try:
-        table = pd.read_sql_query("SELECT * FROM growth", connection)
+        table = pd.read_sql_query("SELECT rowid AS _rowid, * FROM growth", connection)
     except (sqlite3.DatabaseError, pd.errors.DatabaseError) as exc:
         raise InputError(f"{path}: the atlas file is damaged or truncated ({exc})") from None
     missing = [c for c in GROWTH_COLUMNS if c not in table.columns]
     if missing:
         raise InputError(f"{path}: the atlas table lacks the column(s) {', '.join(missing)}")
+    _check_values(path, table)
     return table.sort_values(list(_KEY)).reset_index(drop=True)[list(GROWTH_COLUMNS)]
 
 
@@ -492,8 +548,9 @@ def load_atlas(path: str | Path, *, allow_incomplete: bool = False) -> GrowthAtl
             raise InputError(f"{path}: the atlas table does not match its recorded checksum (damaged or edited)")
     elif not allow_incomplete:
         done, total = len(table), int(meta.get("points_total", 0))
+        stage = f"{done} of {total} points" if done < total else f"all {total} points, not its convergence record"
         raise InputError(
-            f"{path}: the atlas build is unfinished ({done} of {total} points); rerun `wheelmaint atlas build` "
+            f"{path}: the atlas build is unfinished ({stage}); rerun `wheelmaint atlas build` "
             "with the same arguments to finish it"
         )
     return atlas
@@ -614,9 +671,10 @@ def _grid_meta(points: Sequence[AtlasPoint], families, detunings, reference_mm: 
 
 def _open_for_build(path: Path, vehicle: VehicleParameters, settings: GrowthSettings, grid: dict) -> set[tuple]:
     """Create or reopen the file; check that a reopened one is the same build. Returns the finished keys."""
-    fresh = not path.exists()
+    fresh = not path.exists() or path.stat().st_size == 0
     if not fresh:
         _check_regular_file(path)
+        _check_is_atlas(path)
     with _connect(path, create=True) as connection:
         try:
             connection.executescript(_SCHEMA)
@@ -649,6 +707,30 @@ def _open_for_build(path: Path, vehicle: VehicleParameters, settings: GrowthSett
         connection.commit()
         done = connection.execute(f"SELECT {', '.join(_KEY)} FROM growth").fetchall()
     return {(_r(s), law, int(k), int(c), _r(d)) for s, law, k, c, d in done}
+
+
+def _check_is_atlas(path: Path) -> None:
+    """Refuse to build into an SQLite database that is not a wheelmaint atlas (adding tables to it would
+    change another program's file): only the tables meta and growth, and meta stating the atlas format."""
+    with _connect(path) as connection:
+        try:
+            connection.execute("PRAGMA query_only = 1")
+            objects = connection.execute(
+                "SELECT type, name FROM sqlite_master WHERE name NOT LIKE 'sqlite_autoindex_%'"
+            ).fetchall()
+            names = {name for _, name in objects}
+            foreign = names - {"meta", "growth"} or any(kind != "table" for kind, _ in objects)
+            if not foreign and "meta" in names:
+                formats = connection.execute("SELECT value FROM meta WHERE key = 'format'").fetchall()
+                has_rows = connection.execute("SELECT COUNT(*) FROM meta").fetchone()[0] > 0
+                foreign = has_rows and not formats
+        except sqlite3.DatabaseError as exc:
+            raise InputError(f"{path}: cannot build into this file: {exc}") from None
+    if foreign:
+        raise InputError(
+            f"{path}: is an SQLite database that is not a wheelmaint growth atlas; it is left untouched: give "
+            "another --out"
+        )
 
 
 def _insert(connection: sqlite3.Connection, row: dict, verb: str = "INSERT OR REPLACE") -> None:
@@ -691,11 +773,15 @@ def build_atlas(
     scheduler: str | None = None,
     convergence: bool = True,
     progress: Callable[[int, int], None] | None = None,
+    trust_scheduler: bool = False,
+    tls: TlsFiles | None = None,
 ) -> GrowthAtlas:
     """Measure every point of the grid into the atlas file ``out`` (resumable; see the module docstring).
 
     Points run on ``workers`` local processes, or on the Dask distributed cluster at ``scheduler``
-    (``tcp://host:port``). Finished points are kept whatever happens; a rerun measures the rest.
+    (``tcp://host:port``, or ``tls://host:port`` with ``tls``; a host other than this machine only with
+    ``trust_scheduler``, see :func:`check_scheduler_address`). Finished points are kept whatever happens;
+    a rerun measures the rest.
     ``convergence`` re-measures a few points of every law, family and class (at the middle grid speed)
     with twice the beats and twice the wear per run at the end, and records the differences in the
     provenance.
@@ -709,8 +795,22 @@ def build_atlas(
         vehicle, speeds_kmh, wear_laws, families=families, detunings=detunings, reference_diameter_mm=reference_mm
     )
     grid = _grid_meta(points, families, detunings, reference_mm)
-    if scheduler:
-        _probe_scheduler(scheduler)  # before the atlas file is created
+    client = _scheduler_client(scheduler, trust_scheduler, tls) if scheduler else None  # before the file exists
+    try:
+        return _build(vehicle, path, points, grid, settings, workers, scheduler, client, convergence, progress)
+    finally:
+        if client is not None:
+            client.close()
+
+
+def _build(vehicle, path, points, grid, settings, workers, scheduler, client, convergence, progress) -> GrowthAtlas:
+    """The build proper: points, then the convergence record, then the checksum and ``complete``.
+
+    The file says ``complete`` only at the very end, in the transaction that records the checksum: a build
+    stopped in any phase (its points, or the convergence re-measurements) is unfinished, and a rerun with
+    the same arguments resumes it where it stopped. A rerun that measures no new point keeps the
+    convergence record it finds.
+    """
     finished = _open_for_build(path, vehicle, settings, grid)
     todo = [p for p in points if p.key not in finished]
     by_key = {p.key: p for p in points}
@@ -720,19 +820,20 @@ def build_atlas(
         progress(total - len(todo), total)
     with _connect(path, create=True) as connection:
         meta = _read_meta(connection, path)
-        _write_meta(connection, {"points_total": len(finished | {p.key for p in points})})
+        _write_meta(connection, {"points_total": len(finished | {p.key for p in points}), "complete": False})
         connection.commit()
-        runner = _dask_results if scheduler else _local_results
+        jobs = [(vehicle, p, settings) for p in todo]
+        results = _dask_results(jobs, client, scheduler) if client is not None else _local_results(jobs, workers)
         done = total - len(todo)
-        for key, measured in runner([(vehicle, p, settings) for p in todo], workers=workers, scheduler=scheduler):
+        for key, measured in results:
             _store(connection, _row(by_key[key], measured))
             done += 1
             if progress:
                 progress(done, total)
         wall = time.perf_counter() - started
         table = _read_table(connection, path)
+        points_done = len(table) >= int(_read_meta(connection, path)["points_total"])
         extra = {
-            "complete": len(table) >= int(_read_meta(connection, path)["points_total"]),
             "points": len(table),
             "built_with": {"wheelmaint": _version(), "scheduler": scheduler or f"local ({workers or 'all'} workers)"},
             "build_wall_s": round(float(meta.get("build_wall_s", 0.0)) + wall, 1),
@@ -740,11 +841,11 @@ def build_atlas(
         }
         _write_meta(connection, extra)
         connection.commit()
-    if convergence and todo:
+    if points_done and convergence and (todo or not meta.get("convergence")):
         _record_convergence(path, vehicle, points, settings, workers)
     with _connect(path, create=True) as connection:
         digest = _table_digest(_read_table(connection, path))
-        _write_meta(connection, {"table_sha256": digest})
+        _write_meta(connection, {"table_sha256": digest, "complete": points_done})
         connection.commit()
     _mark_verified(path, digest)
     return load_atlas(path, allow_incomplete=True)
@@ -756,58 +857,127 @@ def _version() -> str:
     return __version__
 
 
-def _local_results(jobs: list, *, workers: int | None, scheduler: str | None = None) -> Iterator[tuple]:
+def _local_results(jobs: list, workers: int | None) -> Iterator[tuple]:
     """Results as they finish, on local worker processes (Ctrl-C stops the pool at once)."""
     from .._parallel import unordered_map
 
     yield from unordered_map(_measure_point, jobs, workers=workers)
 
 
-def _probe_scheduler(scheduler: str, timeout_s: float = 5.0) -> None:
-    """Refuse at once a tcp:// scheduler address nothing listens on (Dask itself retries for its whole timeout)."""
-    address = urlsplit(scheduler)
-    if address.scheme != "tcp":
-        return  # other Dask transports (tls://, inproc://, ...) are left to Client to check
+#: Seconds every step of reaching a scheduler may take: the TCP connection, Dask's handshake, the
+#: client's start. A port that accepts but does not speak Dask is given up after this.
+SCHEDULER_TIMEOUT_S = 5.0
+_SCHEDULER_SCHEMES = ("tcp", "tls")
+
+
+@dataclass(frozen=True)
+class TlsFiles:
+    """The files of a TLS connection to a Dask scheduler: the CA that signed the scheduler's
+    certificate, and this client's certificate and key (Dask's ``Security`` options)."""
+
+    ca_file: Path
+    cert: Path
+    key: Path
+
+
+def check_scheduler_address(scheduler: str, *, trust_scheduler: bool = False) -> tuple[str, str, int]:
+    """The (scheme, host, port) of a ``tcp://HOST:PORT`` or ``tls://HOST:PORT`` address.
+
+    A malformed or unsupported address is an :class:`InputError`. So is a host that is not this
+    machine (a loopback address) unless ``trust_scheduler``: Dask unpickles what a scheduler sends
+    back, so a scheduler and its workers can run code on this machine.
+    """
     try:
+        address = urlsplit(scheduler)
         host, port = address.hostname, address.port
     except ValueError as exc:
-        raise InputError(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
-    if not host or port is None:
-        raise InputError(f"the Dask scheduler address must be tcp://HOST:PORT, got {scheduler!r}")
+        raise InputError(f"--scheduler {scheduler!r} is not an address like tcp://HOST:PORT ({exc})") from None
+    if address.scheme not in _SCHEDULER_SCHEMES:
+        raise InputError(
+            f"--scheduler {scheduler!r}: unsupported transport "
+            f"{(address.scheme + '://') if address.scheme else '(none)'}; give tcp://HOST:PORT, or tls://HOST:PORT "
+            "with --tls-ca-file, --tls-cert and --tls-key"
+        )
+    if not host or port is None or address.path not in ("", "/") or address.query or address.fragment:
+        raise InputError(f"--scheduler {scheduler!r} is not an address like {address.scheme}://HOST:PORT")
     try:
-        socket.create_connection((host, port), timeout=timeout_s).close()
-    except OSError as exc:
-        raise InputError(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
+        infos = socket.getaddrinfo(host, port, type=socket.SOCK_STREAM)
+    except (OSError, UnicodeError) as exc:
+        raise InputError(f"--scheduler {scheduler!r}: cannot resolve {host} ({exc})") from None
+    loopback = all(ipaddress.ip_address(str(info[4][0]).split("%")[0]).is_loopback for info in infos)
+    if not loopback and not trust_scheduler:
+        raise InputError(
+            f"--scheduler {host} is not this machine: a Dask scheduler and its workers can run code here (results "
+            "are unpickled), so only loopback is accepted; give --trust-scheduler if you trust it"
+        )
+    return address.scheme, host, port
 
 
-def _dask_results(jobs: list, *, workers: int | None = None, scheduler: str | None = None) -> Iterator[tuple]:
-    """Results as they finish, on an existing Dask distributed cluster."""
+def _scheduler_client(scheduler: str, trust_scheduler: bool, tls: TlsFiles | None):
+    """A connected Dask client, every handshake bounded by :data:`SCHEDULER_TIMEOUT_S` (InputError if
+    the address is bad, nothing answers, or what answers is not a Dask scheduler)."""
+    scheme, host, port = check_scheduler_address(scheduler, trust_scheduler=trust_scheduler)
+    if scheme == "tls" and tls is None:
+        raise InputError(
+            f"--scheduler {scheduler}: a tls:// scheduler needs --tls-ca-file, --tls-cert and --tls-key (the CA "
+            "that signed the scheduler's certificate, and this client's certificate and key)"
+        )
+    if scheme == "tcp" and tls is not None:
+        raise InputError(f"--scheduler {scheduler}: the --tls-* options need a tls:// address")
+    if tls is not None:
+        for what, file in (("--tls-ca-file", tls.ca_file), ("--tls-cert", tls.cert), ("--tls-key", tls.key)):
+            if not Path(file).is_file():
+                raise InputError(f"{file}: {what} not found")
     try:
-        from distributed import Client, as_completed
+        import dask
+        from distributed import Client
+        from distributed.security import Security
     except ImportError:
         raise InputError("--scheduler needs Dask: pip install 'wheelmaint[cluster]'") from None
     try:
-        client = Client(scheduler, timeout="10s")
-    except (OSError, TimeoutError) as exc:
+        socket.create_connection((host, port), timeout=SCHEDULER_TIMEOUT_S).close()
+    except OSError as exc:
         raise InputError(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
+    security = None
+    if tls is not None:
+        security = Security(
+            tls_ca_file=str(tls.ca_file),
+            tls_client_cert=str(tls.cert),
+            tls_client_key=str(tls.key),
+            require_encryption=True,
+        )
+    timeout = f"{SCHEDULER_TIMEOUT_S:g}s"
+    config = {"distributed.comm.timeouts.connect": timeout, "distributed.comm.timeouts.tcp": timeout}
     try:
-        futures = client.map(_measure_point, jobs, pure=False)
-        try:
-            for future in as_completed(futures):
-                yield future.result()
-        except (OSError, TimeoutError) as exc:  # the cluster went away mid-run
+        with dask.config.set(config):
+            return Client(scheduler, timeout=timeout, security=security, set_as_default=False)
+    except Exception as exc:  # noqa: BLE001 - distributed raises OSError, TimeoutError, its own CommClosedError
+        detail = " ".join(str(exc).split())[:200] or type(exc).__name__
+        raise InputError(
+            f"cannot connect to a Dask scheduler at {scheduler} within {SCHEDULER_TIMEOUT_S:g} s ({detail}); "
+            "is it a Dask scheduler?"
+        ) from None
+
+
+def _dask_results(jobs: list, client, scheduler: str | None) -> Iterator[tuple]:
+    """Results as they finish, on an existing Dask distributed cluster."""
+    from distributed import as_completed
+
+    futures = client.map(_measure_point, jobs, pure=False)
+    try:
+        for future in as_completed(futures):
+            yield future.result()
+    except (OSError, TimeoutError) as exc:  # the cluster went away mid-run
+        raise ModelError(f"lost the Dask cluster at {scheduler} mid-run ({exc}); finished points are kept") from None
+    except Exception as exc:  # noqa: BLE001 - distributed wraps worker deaths in its own types
+        if type(exc).__module__.startswith("distributed"):
             raise ModelError(
-                f"lost the Dask cluster at {scheduler} mid-run ({exc}); finished points are kept"
+                f"the Dask cluster at {scheduler} failed mid-run ({type(exc).__name__}: {exc}); "
+                "finished points are kept"
             ) from None
-        except Exception as exc:  # noqa: BLE001 - distributed wraps worker deaths in its own types
-            if type(exc).__module__.startswith("distributed"):
-                raise ModelError(
-                    f"the Dask cluster at {scheduler} failed mid-run ({type(exc).__name__}: {exc}); "
-                    "finished points are kept"
-                ) from None
-            raise
+        raise
     finally:
-        client.close()
+        client.cancel(futures)
 
 
 #: Points re-measured for the convergence record (every law, family and class, at the middle grid speed):
