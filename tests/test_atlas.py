@@ -145,8 +145,8 @@ def test_a_local_dask_cluster_builds_the_same_atlas_bit_for_bit(crh3, small_atla
     ("scheduler", "message"),
     [
         ("tcp://127.0.0.1:9", "cannot reach the Dask scheduler"),  # nothing listens: refused at once
-        ("tcp://127.0.0.1", "must be tcp://HOST:PORT"),
-        ("tcp://127.0.0.1:99999", "cannot reach the Dask scheduler"),
+        ("tcp://127.0.0.1", "not an address like tcp://HOST:PORT"),
+        ("tcp://127.0.0.1:99999", "not an address like tcp://HOST:PORT"),
     ],
 )
 def test_an_unreachable_scheduler_is_an_input_error(crh3, tmp_path, scheduler, message):

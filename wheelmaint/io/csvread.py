@@ -125,7 +125,8 @@ def _header_hint(name: str, columns: list[str], original: dict[str, str]) -> str
 
 
 def _canonical_header(path: Path, header: list[str]) -> tuple[list[str], dict[str, str]]:
-    columns, original = [], {}
+    columns: list[str] = []
+    original: dict[str, str] = {}
     for position, raw in enumerate(header, start=1):
         name = raw.strip().lower()
         if not name:

@@ -351,6 +351,7 @@ def _check_values(path: Path, table: pd.DataFrame) -> None:
         if mask.any():
             i = int(np.argmax(mask))
             value = table[column].iloc[i]
+            value = value.item() if isinstance(value, np.generic) else value
             raise InputError(
                 f"{path}: growth table row {int(rowids[i])}: {column} = {value!r} is not {why}; the atlas is "
                 "damaged or edited (rebuild it with `wheelmaint atlas build`)"
