@@ -655,3 +655,70 @@ def test_an_id_pattern_re2_cannot_run_is_refused(tmp_path, capsys):
     )
     code, out, err = run(capsys, ["plan", str(path), "--out", str(tmp_path / "r")])
     assert code == 2 and "backreferences" in err and err.count("\n") == 1
+
+
+# --- whole commands: two plans into one --out, a real atlas build stopped by SIGTERM or SIGKILL ---------------------
+
+
+def _exe() -> str:
+    return str(Path(sys.executable).with_name("wheelmaint"))
+
+
+@pytest.mark.slow
+@pytest.mark.integration
+def test_two_concurrent_plans_into_one_out_the_second_is_refused(tmp_path):
+    fleet = write_fleet(tmp_path, SMALL_FLEET)
+    out = tmp_path / "report"
+    first = subprocess.Popen([_exe(), "plan", str(fleet), "--out", str(out)], stderr=subprocess.PIPE, text=True)
+    lock = tmp_path / ".report.wheelmaint-lock"
+    end = time.perf_counter() + 120
+    while not lock.exists() and first.poll() is None and time.perf_counter() < end:
+        time.sleep(0.05)
+    second = subprocess.run([_exe(), "plan", str(fleet), "--out", str(out)], capture_output=True, text=True)
+    _, first_err = first.communicate(timeout=600)
+    assert first.returncode == 0, first_err
+    assert second.returncode == 2 and "another wheelmaint run" in second.stderr, second.stderr
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert manifest["wheelsets"] == 2 and {"plan.csv", "plan.xlsx", "plan.html"} <= set(os.listdir(out))
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["fleet.yaml", "report"]
+
+
+@pytest.mark.slow
+@pytest.mark.integration
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGKILL])
+def test_a_real_atlas_build_stops_at_once_and_its_workers_with_it(tmp_path, sig):
+    out = tmp_path / "a.sqlite"
+    build = subprocess.Popen(
+        [_exe(), "atlas", "build", "--out", str(out), "--from-kmh", "300", "--to-kmh", "300", "--wear-law", "paper",
+         "--workers", "2"],
+        stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+
+    def children():
+        found = []
+        for entry in Path("/proc").iterdir():
+            if entry.name.isdigit():
+                try:
+                    if int((entry / "stat").read_text().rsplit(")", 1)[1].split()[1]) == build.pid:
+                        found.append(int(entry.name))
+                except (OSError, IndexError, ValueError):
+                    pass
+        return found
+
+    end = time.perf_counter() + 300
+    while len(children()) < 2 and time.perf_counter() < end:
+        time.sleep(0.2)
+    workers = children()
+    assert len(workers) >= 2, "the build never started its workers"
+    start = time.perf_counter()
+    build.send_signal(sig)
+    _, err = build.communicate(timeout=60)
+    if sig == signal.SIGTERM:
+        assert time.perf_counter() - start < 2.0
+        assert build.returncode == 130 and "finished points are kept" in err and "Traceback" not in err
+    assert _gone(workers, 3.0), "workers outlived the build"
+    from wheelmaint.wear.atlas import load_atlas
+
+    with pytest.raises(InputError, match="unfinished"):
+        load_atlas(out)
+    assert not load_atlas(out, allow_incomplete=True).complete
