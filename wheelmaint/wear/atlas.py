@@ -33,6 +33,7 @@ import json
 import math
 import socket
 import sqlite3
+import threading
 import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import asdict, dataclass, field, replace
@@ -948,16 +949,29 @@ def _scheduler_client(scheduler: str, trust_scheduler: bool, tls: TlsFiles | Non
             require_encryption=True,
         )
     timeout = f"{SCHEDULER_TIMEOUT_S:g}s"
-    config = {"distributed.comm.timeouts.connect": timeout, "distributed.comm.timeouts.tcp": timeout}
-    try:
-        with dask.config.set(config):
-            return Client(scheduler, timeout=timeout, security=security, set_as_default=False)
-    except Exception as exc:  # noqa: BLE001 - distributed raises OSError, TimeoutError, its own CommClosedError
-        detail = " ".join(str(exc).split())[:200] or type(exc).__name__
-        raise InputError(
-            f"cannot connect to a Dask scheduler at {scheduler} within {SCHEDULER_TIMEOUT_S:g} s ({detail}); "
-            "is it a Dask scheduler?"
-        ) from None
+    config = {"distributed.comm.timeouts.connect": timeout}  # bounds the TCP connection and Dask's handshake
+    outcome: dict[str, Any] = {}
+
+    def connect() -> None:
+        try:
+            with dask.config.set(config):
+                outcome["client"] = Client(scheduler, timeout=timeout, security=security, set_as_default=False)
+        except Exception as exc:  # noqa: BLE001 - distributed raises OSError, TimeoutError, CommClosedError ...
+            outcome["error"] = exc
+
+    # Dask's own timeouts do not bound every step of its handshake (a port that accepts and stays silent
+    # held it for more than 90 s): the client is made in a thread that is given up after the deadline
+    connecting = threading.Thread(target=connect, daemon=True, name="wheelmaint-scheduler-connect")
+    connecting.start()
+    connecting.join(2 * SCHEDULER_TIMEOUT_S)
+    if "client" in outcome:
+        return outcome["client"]
+    failure = outcome.get("error")
+    detail = (" ".join(str(failure).split())[:200] or type(failure).__name__) if failure is not None else "no answer"
+    raise InputError(
+        f"cannot connect to a Dask scheduler at {scheduler} within {2 * SCHEDULER_TIMEOUT_S:g} s ({detail}); "
+        "is it a Dask scheduler?"
+    )
 
 
 def _dask_results(jobs: list, client, scheduler: str | None) -> Iterator[tuple]:
