@@ -955,7 +955,7 @@ def _scheduler_client(scheduler: str, trust_scheduler: bool, tls: TlsFiles | Non
     def connect() -> None:
         try:
             with dask.config.set(config):
-                outcome["client"] = Client(scheduler, timeout=timeout, security=security, set_as_default=False)
+                outcome["client"] = Client(scheduler, timeout=timeout, security=security)
         except Exception as exc:  # noqa: BLE001 - distributed raises OSError, TimeoutError, CommClosedError ...
             outcome["error"] = exc
 
