@@ -19,6 +19,7 @@ from __future__ import annotations
 import csv
 import io
 import math
+import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -31,6 +32,7 @@ from .yamlio import read_text_file
 __all__ = ["CSV_DIALECTS", "CsvTable", "read_csv_table", "parse_number", "parse_numbers", "dialect_format"]
 
 CSV_DIALECTS = ("standard", "eu")
+_DECIMAL_COMMA = re.compile(r"^[-+]?\d+,\d+$")
 
 
 @dataclass(frozen=True)
@@ -67,6 +69,15 @@ class CsvTable:
     def where(self, row: int, column: str | None = None) -> str:
         """``file:line`` (and the column) of data row ``row`` (0-based), for error messages."""
         return f"{self.path}:{self.lines[row]}" + (f": {column}" if column else "")
+
+    def cell(self, row: int, column: str) -> str:
+        """Where one cell of data row ``row`` is, for a message about that cell: ``file:line`` here
+        (the message names the column itself); a workbook table gives ``file:sheet!C5``."""
+        return f"{self.path}:{self.lines[row]}"
+
+    def header_where(self) -> str:
+        """Where the header is, for a message about a column: ``file:1`` (a workbook: ``file:sheet!A1``)."""
+        return f"{self.path}:1"
 
 
 def read_csv_table(
@@ -166,5 +177,10 @@ def parse_numbers(
         i = int(np.argmax(bad))
         who = f" {label(i)}:" if label else ""
         need = "a number" if minimum is None else f"a number {'>=' if allow_zero else '>'} {minimum:g}"
-        raise InputError(f"{table.where(i)}:{who} {table.original_names[column]} must be {need}, got {cells[i]!r}")
+        hint = ""
+        if table.dialect == "standard" and _DECIMAL_COMMA.match(cells[i]):
+            hint = " (a decimal comma: read the file with --csv-dialect eu, or csv_dialect: eu in the fleet file)"
+        raise InputError(
+            f"{table.cell(i, column)}:{who} {table.original_names[column]} must be {need}, got {cells[i]!r}{hint}"
+        )
     return values

@@ -27,7 +27,8 @@ import numpy as np
 import pandas as pd
 
 from ..errors import InputError
-from ..io.csvread import CSV_DIALECTS, parse_numbers, read_csv_table
+from ..io.csvread import CSV_DIALECTS, CsvTable, parse_numbers, read_csv_table
+from ..io.xlsxread import is_workbook, read_sheet_table
 from ..io.yamlio import YamlDocument, load_yaml
 from ..laws.wear import DEFAULT_WEAR_LAW, WEAR_LAWS
 from ..parameters import VehicleParameters, load_vehicle
@@ -82,6 +83,7 @@ TOP_KEYS = (
     "csv_dialect",
     "wheelsets",
     "wheelsets_csv",
+    "wheelsets_xlsx",
 )
 WHEEL_KEYS = ("new_diameter_mm", "limit_diameter_mm")
 WEAR_KEYS = ("radius_loss_mm_per_10k_km", "km_per_day", "start_date", "law")
@@ -308,8 +310,10 @@ def load_fleet(path: str | Path, *, csv_dialect: str | None = None) -> Fleet:
     for required in ("speed_levels_kmh", "wheel", "wear"):
         if required not in data:
             raise InputError(f"{path}: missing key '{required}'")
-    if "wheelsets" not in data and "wheelsets_csv" not in data:
-        raise InputError(f"{path}: give 'wheelsets' (inline) and/or 'wheelsets_csv' (a CSV path)")
+    if not {"wheelsets", "wheelsets_csv", "wheelsets_xlsx"} & set(data):
+        raise InputError(
+            f"{path}: give 'wheelsets' (inline), 'wheelsets_csv' (a CSV file) or 'wheelsets_xlsx' (a workbook)"
+        )
     dialect = csv_dialect or data.get("csv_dialect", "standard")
     if dialect not in CSV_DIALECTS:
         raise InputError(f"{doc.where('csv_dialect')}: csv_dialect must be one of {', '.join(CSV_DIALECTS)}")
@@ -368,6 +372,10 @@ def load_fleet(path: str | Path, *, csv_dialect: str | None = None) -> Fleet:
     if "wheelsets_csv" in data:
         resolved = _resolve(doc, data["wheelsets_csv"], "wheelsets_csv")
         frames.append(_csv_wheelsets(resolved, dialect))
+        inputs.append(resolved)
+    if "wheelsets_xlsx" in data:
+        resolved, sheet = _workbook_spec(doc, data["wheelsets_xlsx"])
+        frames.append(_csv_wheelsets(resolved, dialect, sheet))
         inputs.append(resolved)
     wheelsets = pd.concat(frames, ignore_index=True) if len(frames) > 1 else frames[0]
     if wheelsets.empty:
@@ -719,17 +727,44 @@ def _refuse_near_miss(name: str, present, where: Callable[[str], str]) -> None:
         raise InputError(f"{where(name)}: unknown field '{name}' (did you mean '{near[0]}'?)")
 
 
-def _csv_wheelsets(path: Path, dialect: str) -> pd.DataFrame:
-    table = read_csv_table(path, what="wheelsets CSV", dialect=dialect, max_bytes=MAX_CSV_BYTES)
+def _workbook_spec(doc: YamlDocument, value: Any) -> tuple[Path, str | None]:
+    """``wheelsets_xlsx: FILE`` or ``wheelsets_xlsx: {file: FILE, sheet: NAME}``."""
+    if not isinstance(value, dict):
+        return _resolve(doc, value, "wheelsets_xlsx"), None
+    _check_keys(doc, value, ("file", "sheet"), "wheelsets_xlsx")
+    if "file" not in value:
+        raise InputError(f"{doc.where('wheelsets_xlsx')}: wheelsets_xlsx needs 'file' (and optionally 'sheet')")
+    sheet = value.get("sheet")
+    if sheet is not None and (isinstance(sheet, bool) or not isinstance(sheet, str | int)):
+        raise InputError(f"{doc.where('wheelsets_xlsx', 'sheet')}: wheelsets_xlsx.sheet must be a sheet name")
+    return _resolve(doc, value["file"], "wheelsets_xlsx", "file"), None if sheet is None else str(sheet)
+
+
+def _wheelsets_table(path: Path, dialect: str, sheet: str | None) -> CsvTable:
+    """The wheelset list as text cells: a CSV file, or a sheet of a workbook (by the file's ending)."""
+    if not is_workbook(path):
+        return read_csv_table(path, what="wheelsets CSV", dialect=dialect, max_bytes=MAX_CSV_BYTES)
+    return read_sheet_table(
+        path,
+        what="wheelsets workbook",
+        sheet=sheet,
+        header_names=WHEELSET_COLUMNS[:3],
+        dialect=dialect,
+        max_bytes=MAX_CSV_BYTES,
+    )
+
+
+def _csv_wheelsets(path: Path, dialect: str, sheet: str | None = None) -> pd.DataFrame:
+    table = _wheelsets_table(path, dialect, sheet)
     for column in ("id", "diameter_mm", "speed_kmh"):
         if column not in table.columns:
             near = difflib.get_close_matches(column, table.columns, n=1)
             hint = f" (is '{table.original_names[near[0]]}' meant to be it?)" if near else ""
-            raise InputError(f"{path}:1: missing column '{column}'{hint}")
+            raise InputError(f"{table.header_where()}: missing column '{column}'{hint}")
     ids = [c.strip() for c in table.column("id")]
     for i, ident in enumerate(ids):
         if not ident:
-            raise InputError(f"{table.where(i)}: id is empty")
+            raise InputError(f"{table.cell(i, 'id')}: id is empty")
     label = lambda i: f"wheelset '{ids[i]}'"  # noqa: E731
     out = pd.DataFrame({"id": ids})
     out["diameter_mm"] = parse_numbers(table, "diameter_mm", minimum=0.0, allow_zero=False, label=label)
@@ -745,10 +780,12 @@ def _csv_wheelsets(path: Path, dialect: str) -> pd.DataFrame:
         bad = ~((out[key] >= low) & (out[key] <= high))
         if bad.any():
             i = int(np.argmax(bad.to_numpy()))
-            raise InputError(f"{table.where(i)}: {label(i)}: {key} = {out[key].iloc[i]:g} is not plausible ({why})")
+            raise InputError(f"{table.cell(i, key)}: {label(i)}: {key} = {out[key].iloc[i]:g} is not plausible ({why})")
     for column in table.columns:
         if column not in WHEELSET_COLUMNS:
-            _refuse_near_miss(table.original_names[column], table.columns, lambda name: f"{path}:1: column {name}")
+            _refuse_near_miss(
+                table.original_names[column], table.columns, lambda name: f"{table.header_where()}: column {name}"
+            )
             out[column] = table.column(column)
     out["_where"] = [table.where(i) for i in range(len(out))]
     return out
