@@ -3,8 +3,9 @@ JavaScript, and the page in a real browser (headless Chromium through Playwright
 no network request, counts, sorting and filtering against plan.csv, a wheelset's detail, the work
 list, a screenshot for review).
 
-The browser tests need ``/usr/bin/chromium`` (Debian's package; .ci/run installs it as root) and are
-skipped, with the reason, where it is missing. ``WHEELMAINT_HTML_REPORT_DIR`` puts the report (and
+The browser tests (marked ``browser``) find Chromium at the usual paths or Playwright's own
+(``tests/browsers.py``), pass ``--no-sandbox`` only when run as root, and where none is found are
+skipped with the one command that enables them. ``WHEELMAINT_HTML_REPORT_DIR`` puts the report (and
 screenshot.png) in a folder of your choice instead of a temporary one.
 """
 
@@ -25,6 +26,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from browsers import find_chromium, launch_args, skip_reason
 
 from wheelmaint.io.tables import neutralise_cell
 from wheelmaint.planning.fleet import load_fleet
@@ -38,16 +40,6 @@ pytestmark = pytest.mark.integration  # whole reports, a headless browser
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "configs" / "fleet-example.yaml"
-CHROMIUM = "/usr/bin/chromium"
-CHROMIUM_ARGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-]
 TABLES = ("plan", "risk", "windows", "trainsets", "value")
 
 
@@ -305,11 +297,12 @@ def test_user_text_is_escaped_and_the_compact_data_is_lossless(result):
 
 @pytest.fixture(scope="module")
 def browser():
-    if not Path(CHROMIUM).exists():
-        pytest.skip(f"no Chromium at {CHROMIUM}: apt-get install chromium (.ci/run installs it as root)")
     sync_api = pytest.importorskip("playwright.sync_api", reason="playwright is not installed (pip install '.[test]')")
+    executable = find_chromium()
+    if executable is None:
+        pytest.skip(skip_reason())
     with sync_api.sync_playwright() as p:
-        chromium = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+        chromium = p.chromium.launch(executable_path=executable, args=launch_args())
         yield chromium
         chromium.close()
 
@@ -365,12 +358,14 @@ def session(browser, report):
     s.close()
 
 
+@pytest.mark.browser
 def test_the_page_loads_without_errors_or_requests(session):
     session.page.wait_for_load_state("load")
     assert session.errors == []
     assert set(session.requests) == {session.url}  # nothing but the file itself was attempted
 
 
+@pytest.mark.browser
 def test_the_counts_on_the_page_are_those_of_plan_csv(session, plan_csv):
     frame = _plan_numbers(plan_csv)
     counts = session.page.eval_on_selector_all(
@@ -400,6 +395,7 @@ def _sorted_ids(frame: pd.DataFrame, column: str, ascending: bool) -> list[str]:
     return list(ordered["wheelset_id"]) + list(absent["wheelset_id"])
 
 
+@pytest.mark.browser
 def test_sorting_and_filtering_match_plan_csv(session, plan_csv):
     page = session.page
     frame = _plan_numbers(plan_csv)
@@ -457,6 +453,7 @@ def test_sorting_and_filtering_match_plan_csv(session, plan_csv):
     assert set(session.requests) == {session.url}
 
 
+@pytest.mark.browser
 def test_a_wheelsets_detail_opens(session, plan_csv, result):
     page = session.page
     page.click("#wm-reset")
@@ -477,6 +474,7 @@ def test_a_wheelsets_detail_opens(session, plan_csv, result):
     assert session.errors == []
 
 
+@pytest.mark.browser
 def test_the_print_style_makes_a_work_list_per_trainset(session, plan_csv):
     page = session.page
     page.click("#wm-reset")
@@ -495,6 +493,7 @@ def test_the_print_style_makes_a_work_list_per_trainset(session, plan_csv):
         page.evaluate("wheelmaint.clearWorklist()")
 
 
+@pytest.mark.browser
 def test_screenshot_for_review(session, report):
     page = session.page
     page.evaluate("location.hash = ''")
@@ -505,6 +504,7 @@ def test_screenshot_for_review(session, report):
     print(f"screenshot: {report / 'screenshot.png'}")
 
 
+@pytest.mark.browser
 def test_a_measured_spectrum_is_drawn_and_user_text_stays_text(browser, result, tmp_path):
     plan = result.plan.copy()
     nasty = "X</script><img src=x onerror=alert(1)>"

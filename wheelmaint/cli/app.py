@@ -10,19 +10,81 @@ import sys
 
 import typer
 
+
+class _SectionedGroup(typer.core.TyperGroup):
+    """Plain click help (option names never cut), with the commands listed under their headings
+    (``rich_help_panel``) in the order of :data:`COMMANDS`, each summary whole (wrapped, never cut)."""
+
+    def list_commands(self, ctx) -> list[str]:
+        order = [name for _, commands in COMMANDS for name in commands]
+        names = list(self.commands)
+        return sorted(names, key=lambda n: order.index(n) if n in order else len(order))
+
+    def format_commands(self, ctx, formatter) -> None:
+        sections: dict[str, list[tuple[str, str]]] = {}
+        width = max((len(n) for n in self.commands), default=0)  # one column for every heading
+        for name in self.list_commands(ctx):
+            command = self.get_command(ctx, name)
+            if command is None or command.hidden:
+                continue
+            panel = getattr(command, "rich_help_panel", None) or "Commands"
+            summary = command.short_help or (command.help or "").split("\n\n")[0]
+            sections.setdefault(str(panel), []).append((name.ljust(width), " ".join(summary.split())))
+        for panel, rows in sections.items():
+            with formatter.section(panel):
+                formatter.write_dl(rows)
+
+
 app = typer.Typer(
     name="wheelmaint",
     help=(
-        "Wheel polygon risk from the wheel-rail self-excited vibration model of Dong & Cao (2024).\n\n"
-        "Lateral self-excited vibration of the wheelset appears in a band of running speeds (the Hopf band) at a "
-        "fixed frequency f2 set by wheelset flexibility. A polygon of order n grows where n = f2 / f_rotation is "
-        "close to a whole number. Start with `wheelmaint frequency` to see f2 and the band for the CRH3 set; "
-        "`wheelmaint params` lists every parameter with its source."
+        "Reprofiling plans for high-speed train wheels, from the wheel-rail self-excited vibration model of "
+        "Dong & Cao (2024).\n\n"
+        "Start with `wheelmaint plan configs/fleet-example.yaml --out report`: one row per wheelset with the "
+        "speed level, the diameter to turn it to at its next turning, its risk as a probability, and why. "
+        "`wheelmaint fit-frequency` fits the fixed frequency f2 to a roundness campaign (a sharper plan); "
+        "`wheelmaint windows` shows where over the wheel life polygons grow. The model commands show the "
+        "physics behind them: a lateral self-excited vibration at a fixed frequency f2 in a band of speeds (the "
+        "Hopf band), and a polygon of order n growing where n = f2 / f_rotation is close to a whole number. "
+        "`wheelmaint COMMAND --help` explains each command."
     ),
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
     rich_markup_mode=None,  # plain click help: option names are never cut at 80 columns
+    cls=_SectionedGroup,
+)
+
+#: The command list of ``wheelmaint --help``: heading, then each command with its one-line summary
+#: (at most 60 characters, so that it fits one line at 80 columns beside the longest command name).
+COMMANDS: tuple[tuple[str, dict[str, str]], ...] = (
+    (
+        "Planning",
+        {
+            "plan": "Plan a fleet: speed levels, turning diameters, risk, why.",
+            "fit-frequency": "Fit f2 to a roundness campaign (measured polygon spectra).",
+            "windows": "Where polygons grow over the wheel life, per speed level.",
+        },
+    ),
+    (
+        "The model",
+        {
+            "risk-map": "Polygon growth over speed x diameter, as a heat map.",
+            "frequency": "The fixed frequency f2 and the Hopf band of speeds.",
+            "stability": "Growth rate against speed; band edges (Fig. 3).",
+            "bifurcation": "Limit-cycle amplitude and frequency per speed (Fig. 4a).",
+            "wear": "Simulate the wear of the wheel's profile (Figs. 9, 10).",
+        },
+    ),
+    (
+        "Parameters, atlas and the paper",
+        {
+            "params": "Every parameter with its unit, value, source, effect.",
+            "calibrate": "Recompute ky, cy, psi from f2 and the band edges.",
+            "atlas": "Build or summarise a growth atlas (precomputed growth).",
+            "reproduce": "Reproduce Figures 3-10 and test the paper's claims.",
+        },
+    ),
 )
 
 
@@ -44,6 +106,22 @@ def _root(
 
 
 from . import atlas_commands, fit_commands, model_commands, plan_commands, reproduce_commands, wear_commands  # noqa: E402,F401  (registers the commands)
+
+
+def _file_commands() -> None:
+    """Put each registered command under its heading with its summary (from :data:`COMMANDS`)."""
+    where = {name: (panel, summary) for panel, commands in COMMANDS for name, summary in commands.items()}
+    infos = [*app.registered_commands, *app.registered_groups]
+    for info in infos:
+        name = info.name or info.callback.__name__.replace("_", "-")
+        if name not in where:
+            raise RuntimeError(f"command {name!r} has no heading in wheelmaint.cli.app.COMMANDS")
+        info.rich_help_panel, info.short_help = where[name]
+    for group in app.registered_groups:
+        group.cls = _SectionedGroup
+
+
+_file_commands()
 
 #: Options that take several values after one flag (``--speed-kmh 300 250``), per command.
 MULTI_VALUE_OPTIONS = {"windows": ("--speed-kmh",)}

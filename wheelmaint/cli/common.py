@@ -57,12 +57,21 @@ class CsvDialect(StrEnum):
     eu = "eu"
 
 
+_CSV_DIALECT_HELP = (
+    "CSV files read and written: 'standard' (comma, decimal point) or 'eu' (semicolon, decimal comma, as a German "
+    "or French Excel writes)."
+)
+#: --csv-dialect of a command that reads no fleet file (default: standard).
 CsvDialectOption = Annotated[
+    CsvDialect | None,
+    typer.Option("--csv-dialect", help=f"{_CSV_DIALECT_HELP} Default: standard.", case_sensitive=False),
+]
+#: --csv-dialect of ``plan``, whose fleet file may name its own.
+FleetCsvDialectOption = Annotated[
     CsvDialect | None,
     typer.Option(
         "--csv-dialect",
-        help="CSV files read and written: 'standard' (comma, decimal point) or 'eu' (semicolon, decimal comma, "
-        "as a German or French Excel writes). Default: the fleet file's csv_dialect, else standard.",
+        help=f"{_CSV_DIALECT_HELP} Default: the fleet file's csv_dialect, else standard.",
         case_sensitive=False,
     ),
 ]

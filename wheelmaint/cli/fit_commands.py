@@ -43,7 +43,7 @@ def fit_frequency_command(
         typer.Option(
             "--speed-variation-kmh",
             help="How closely the trains held their level since reprofiling, as a uniform +- band [km/h] "
-            "(as the fleet file's speed_variation_kmh).",
+            "(give the value your plans use).",
         ),
     ] = 0.0,
     radius_loss_mm_per_10k_km: Annotated[

@@ -11,7 +11,7 @@ import typer
 
 from .app import app
 from .common import (
-    CsvDialectOption,
+    FleetCsvDialectOption,
     JsonOption,
     SetOption,
     WearLaw,
@@ -56,7 +56,7 @@ def plan(
         ),
     ] = None,
     sets: SetOption = None,
-    csv_dialect: CsvDialectOption = None,
+    csv_dialect: FleetCsvDialectOption = None,
     workers: Annotated[
         int | None, typer.Option("--workers", help="Worker processes for the model runs (default: all cores).")
     ] = None,

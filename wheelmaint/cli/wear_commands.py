@@ -46,7 +46,7 @@ SpeedVariationOption = Annotated[
     typer.Option(
         "--speed-variation-kmh",
         help="How closely trains hold the speed level [km/h]: the growth is averaged over level +- this "
-        "(uniform). The same default as a fleet file's speed_variation_kmh.",
+        "(uniform). The default is a plan's default too.",
     ),
 ]
 WearRateOption = Annotated[
@@ -338,8 +338,8 @@ def windows(
         float,
         typer.Option(
             "--threshold-efolds-per-mm",
-            help="Growth above which a diameter is inside a window [e-folds per mm of radial wear] (the fleet "
-            "file's risk.medium_efolds_per_mm).",
+            help="Growth above which a diameter is inside a window [e-folds per mm of radial wear] (a plan's "
+            "risk.medium_efolds_per_mm).",
         ),
     ] = DEFAULT_THRESHOLDS.medium_efolds_per_mm,
     high_risk_efolds_per_mm: Annotated[
@@ -370,7 +370,7 @@ def windows(
     window width comes from the model: polygon growth against detuning, measured with wear feedback, averaged over
     the speed variation. Writes windows.csv, window_sensitivity.csv (how the edges move with the speed variation and
     the wear law), growth_vs_detuning.csv, life_chart.png and growth_vs_detuning.png. Model runs are cached, so a
-    repeated run is instant. The defaults are those of a fleet file, so this windows.csv and a plan's agree.
+    repeated run is instant. The defaults are a plan's defaults, so this windows.csv and a plan's agree.
     """
     with handled_errors():
         for name, value in (
