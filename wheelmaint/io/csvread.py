@@ -104,7 +104,7 @@ def read_csv_table(
             f"{path}:1: {what} is separated by semicolons (a European spreadsheet export); "
             "read it with --csv-dialect eu"
         )
-    columns, original = _canonical_header(path, header)
+    columns, original = canonical_header(header, lambda position: f"{path}:1")
     for name in required:
         if name not in columns:
             raise InputError(f"{path}:1: missing column '{name}' (columns found: {', '.join(original.values())})")
@@ -124,14 +124,16 @@ def read_csv_table(
     return CsvTable(path, columns, original, rows, lines, dialect)
 
 
-def _canonical_header(path: Path, header: list[str]) -> tuple[list[str], dict[str, str]]:
+def canonical_header(header: list[str], where: Callable[[int], str]) -> tuple[list[str], dict[str, str]]:
+    """Lower-case, stripped column names and the names as written; ``where(j)`` locates column j (0-based)
+    in the message refusing an empty or repeated name."""
     columns, original = [], {}
-    for position, raw in enumerate(header, start=1):
+    for position, raw in enumerate(header):
         name = raw.strip().lower()
         if not name:
-            raise InputError(f"{path}:1: column {position} has no name")
+            raise InputError(f"{where(position)}: column {position + 1} has no name")
         if name in original:
-            raise InputError(f"{path}:1: column '{raw.strip()}' appears twice")
+            raise InputError(f"{where(position)}: column '{raw.strip()}' appears twice")
         columns.append(name)
         original[name] = raw.strip()
     return columns, original

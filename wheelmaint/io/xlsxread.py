@@ -27,14 +27,13 @@ from __future__ import annotations
 import datetime as dt
 import difflib
 import math
-import os
-import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
-from .csvread import CsvTable, dialect_format
+from .csvread import CsvTable, canonical_header, dialect_format
+from .yamlio import check_regular_file
 
 __all__ = ["WORKBOOK_SUFFIXES", "SheetTable", "is_workbook", "read_sheet_table", "cell_name"]
 
@@ -126,7 +125,7 @@ def read_sheet_table(
 
     path = Path(path)
     dialect_format(dialect)
-    _check_file(path, what, max_bytes)
+    check_regular_file(path, what=what, max_bytes=max_bytes)
     try:
         book = load_workbook(str(path))
     except Exception as exc:  # noqa: BLE001 - calamine raises its own types for zip, xml and password problems
@@ -155,19 +154,6 @@ def read_sheet_table(
         f"{path}: no sheet of {what} has a header row with {wanted} (sheets: {', '.join(names)}); "
         "name the sheet with sheet: in the fleet file"
     )
-
-
-def _check_file(path: Path, what: str, max_bytes: int) -> None:
-    try:
-        info = os.stat(path)
-    except FileNotFoundError:
-        raise InputError(f"{path}: {what} not found") from None
-    except OSError as exc:
-        raise InputError(f"{path}: cannot read {what}: {exc.strerror or exc}") from None
-    if not stat.S_ISREG(info.st_mode):
-        raise InputError(f"{path}: is not a regular file, expected a {what}")
-    if info.st_size > max_bytes:
-        raise InputError(f"{path}: {what} is larger than {max_bytes / 1e6:.0f} MB")
 
 
 @dataclass
@@ -235,15 +221,7 @@ def _table(
     def at(i: int, j: int) -> str:
         return f"{path}:{name}!{cell_name(rows.top + i, rows.left + j)}"
 
-    columns, original = [], {}
-    for position, raw in enumerate(header):
-        key = raw.strip().lower()
-        if not key:
-            raise InputError(f"{at(header_at, position)}: column {position + 1} of the header has no name")
-        if key in original:
-            raise InputError(f"{at(header_at, position)}: column '{raw.strip()}' appears twice")
-        columns.append(key)
-        original[key] = raw.strip()
+    columns, original = canonical_header(header, lambda position: at(header_at, position))
     data, lines = [], []
     for i in range(header_at + 1, len(text)):
         row = text[i]

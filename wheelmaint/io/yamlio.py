@@ -18,7 +18,7 @@ import yaml
 
 from ..errors import InputError
 
-__all__ = ["YamlDocument", "load_yaml", "read_text_file"]
+__all__ = ["YamlDocument", "check_regular_file", "load_yaml", "read_text_file"]
 
 MAX_YAML_BYTES = 5_000_000
 
@@ -42,13 +42,18 @@ class _DuplicateKey(Exception):
         self.line, self.key, self.first = line, key, first
 
 
-def read_text_file(path: Path, *, what: str = "file", max_bytes: int | None = None) -> str:
-    """Read a UTF-8 text file, turning every OS or decoding problem into one-line InputError.
+def check_regular_file(path: Path, *, what: str = "file", max_bytes: int | None = None) -> None:
+    """Refuse, in one line, a path that is missing, unreadable, not a regular file, or too large.
 
-    Only regular files are opened (not a directory, a device such as /dev/zero, or a FIFO, which
-    would hang), and no more than ``max_bytes`` are read.
+    Parameters
+    ----------
+    path : Path
+        The file.
+    what : str
+        What it is, for the message ("wheelsets workbook").
+    max_bytes : int, optional
+        The largest size accepted.
     """
-    path = Path(path)
     try:
         info = os.stat(path)
     except FileNotFoundError:
@@ -61,6 +66,16 @@ def read_text_file(path: Path, *, what: str = "file", max_bytes: int | None = No
         raise InputError(f"{path}: is not a regular file (a device, FIFO or socket), expected a {what}")
     if max_bytes is not None and info.st_size > max_bytes:
         raise InputError(f"{path}: {what} is {info.st_size} bytes, larger than the {max_bytes}-byte limit")
+
+
+def read_text_file(path: Path, *, what: str = "file", max_bytes: int | None = None) -> str:
+    """Read a UTF-8 text file, turning every OS or decoding problem into one-line InputError.
+
+    Only regular files are opened (not a directory, a device such as /dev/zero, or a FIFO, which
+    would hang), and no more than ``max_bytes`` are read.
+    """
+    path = Path(path)
+    check_regular_file(path, what=what, max_bytes=max_bytes)
     try:
         with open(path, "rb") as handle:
             raw = handle.read() if max_bytes is None else handle.read(max_bytes + 1)
