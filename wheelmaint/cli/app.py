@@ -114,9 +114,8 @@ def _file_commands() -> None:
     infos = [*app.registered_commands, *app.registered_groups]
     for info in infos:
         name = info.name or info.callback.__name__.replace("_", "-")
-        if name not in where:
-            raise RuntimeError(f"command {name!r} has no heading in wheelmaint.cli.app.COMMANDS")
-        info.rich_help_panel, info.short_help = where[name]
+        if name in where:  # a command not in COMMANDS is listed last, under "Commands" (a test flags it)
+            info.rich_help_panel, info.short_help = where[name]
     for group in app.registered_groups:
         group.cls = _SectionedGroup
 
