@@ -83,10 +83,12 @@ def command_of(line: str) -> tuple[str | None, list[str]]:
 
 def not_run_reason(line: str) -> str | None:
     """Why a README line is not run as written, or None when it is run."""
+    command, rest = command_of(line)
+    if command == "atlas build":
+        return NOT_RUN_COMMANDS[command]
     for pattern, reason in NOT_RUN_LINES:
         if re.search(pattern, line):
             return reason
-    command, rest = command_of(line)
     if command == "plan" and "--set" in rest:
         return WHAT_IF
     return NOT_RUN_COMMANDS.get(command or "")
@@ -137,6 +139,8 @@ def test_the_parser_finds_the_set_up_and_marks_only_long_lines_not_run():
     for command in ("plan", "fit-frequency", "windows", "params", "calibrate", "atlas show", "--version"):
         assert any(re.search(rf"\bwheelmaint {re.escape(command)}\b", t) for t in run), command
     assert not_run_reason("wheelmaint reproduce --out x") and not_run_reason("wheelmaint plan f.yaml --set a=1")
+    assert "42 minutes" in not_run_reason("wheelmaint atlas build --out my-atlas.sqlite")
+    assert "would have written" in not_run_reason("wheelmaint atlas show my-atlas.sqlite")
     assert (
         stand_in("wheelmaint atlas build --vehicle v.yaml --out a.sqlite")
         == "wheelmaint atlas build --help > /dev/null"
