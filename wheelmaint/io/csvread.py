@@ -20,6 +20,7 @@ import csv
 import difflib
 import io
 import math
+import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -32,6 +33,7 @@ from .yamlio import read_text_file
 __all__ = ["CSV_DIALECTS", "CsvTable", "read_csv_table", "parse_number", "parse_numbers", "dialect_format"]
 
 CSV_DIALECTS = ("standard", "eu")
+_DECIMAL_COMMA = re.compile(r"^[-+]?\d+,\d+$")
 
 
 @dataclass(frozen=True)
@@ -69,6 +71,15 @@ class CsvTable:
         """``file:line`` (and the column) of data row ``row`` (0-based), for error messages."""
         return f"{self.path}:{self.lines[row]}" + (f": {column}" if column else "")
 
+    def cell(self, row: int, column: str) -> str:
+        """Where one cell of data row ``row`` is, for a message about that cell: ``file:line`` here
+        (the message names the column itself); a workbook table gives ``file:sheet!C5``."""
+        return f"{self.path}:{self.lines[row]}"
+
+    def header_where(self) -> str:
+        """Where the header is, for a message about a column: ``file:1`` (a workbook: ``file:sheet!A1``)."""
+        return f"{self.path}:1"
+
 
 def read_csv_table(
     path: str | Path,
@@ -94,7 +105,7 @@ def read_csv_table(
             f"{path}:1: {what} is separated by semicolons (a European spreadsheet export); "
             "read it with --csv-dialect eu"
         )
-    columns, original = _canonical_header(path, header)
+    columns, original = canonical_header(header, lambda position: f"{path}:1")
     for name in required:
         if name not in columns:
             raise InputError(f"{path}:1: missing column '{name}' ({_header_hint(name, columns, original)})")
@@ -124,16 +135,18 @@ def _header_hint(name: str, columns: list[str], original: dict[str, str]) -> str
     return f"the header has {len(columns)} column{'s' if len(columns) != 1 else ''}, none of them '{name}'"
 
 
-def _canonical_header(path: Path, header: list[str]) -> tuple[list[str], dict[str, str]]:
-    columns: list[str] = []
-    original: dict[str, str] = {}
-    for position, raw in enumerate(header, start=1):
+def canonical_header(header: list[str], where: Callable[[int], str]) -> tuple[list[str], dict[str, str]]:
+    """Lower-case, stripped column names and the names as written; ``where(j)`` locates column j (0-based)
+    in the message refusing an empty or repeated name."""
+    columns, original = [], {}
+    for position, raw in enumerate(header):
         name = raw.strip().lower()
         if not name:
-            raise InputError(f"{path}:1: column {position} has no name")
+            raise InputError(f"{where(position)}: column {position + 1} has no name")
         if name in original:
             raise InputError(
-                f"{path}:1: column {position} has the name of column {columns.index(name) + 1} (a column given twice)"
+                f"{where(position)}: column {position + 1} has the name of column {columns.index(name) + 1} "
+                "(a column given twice)"
             )
         columns.append(name)
         original[name] = raw.strip()
@@ -180,5 +193,10 @@ def parse_numbers(
         i = int(np.argmax(bad))
         who = f" {label(i)}:" if label else ""
         need = "a number" if minimum is None else f"a number {'>=' if allow_zero else '>'} {minimum:g}"
-        raise InputError(f"{table.where(i)}:{who} {table.original_names[column]} must be {need}, got {cells[i]!r}")
+        hint = ""
+        if table.dialect == "standard" and _DECIMAL_COMMA.match(cells[i]):
+            hint = " (a decimal comma: read the file with --csv-dialect eu, or csv_dialect: eu in the fleet file)"
+        raise InputError(
+            f"{table.cell(i, column)}:{who} {table.original_names[column]} must be {need}, got {cells[i]!r}{hint}"
+        )
     return values
