@@ -289,13 +289,180 @@ def cold_part() -> tuple[bool, str]:
     return shipped[0] and measured[0], shipped[1] + "\n  " + measured[1]
 
 
+# --- part 0: the whole command, stage by stage -------------------------------------------------------
+
+GROUPINGS = ("structured", "unstructured")
+#: Targets of the whole command (warm, 2 cores): seconds by size, and peak RSS at 100,000 wheelsets.
+COMMAND_TARGET_S = {10_000: 5.0, 100_000: 20.0}
+COMMAND_TARGET_BYTES = int(1.5 * 2**30)
+#: The stages the command logs (WHEELMAINT_STAGE_LOG), in the order of the table; "publish/other" is the
+#: rest of "write" (staging, the rename into place), "start" the rest of the wall time (interpreter
+#: start, imports, argument parsing, exit).
+FILE_STAGES = (
+    "plan.csv",
+    "risk.csv",
+    "windows.csv",
+    "trainsets.csv",
+    "value.csv",
+    "manifest.json",
+    "life_chart.png",
+    "plan.html",
+    "plan.xlsx",
+)
+
+
+def wheelset_table(n: int, grouping: str) -> pd.DataFrame:
+    """The wheelsets of :func:`make_fleet` as a fleet CSV's columns; "unstructured" drops trainset, car
+    and bogie, so every wheelset is its own trainset (the fleet file's documented default)."""
+    frame = make_fleet(n).wheelsets
+    structure = frame["trainset"].to_numpy()
+    table = pd.DataFrame(
+        {
+            "id": frame["id"],
+            "diameter_mm": frame["diameter_mm"],
+            "speed_kmh": frame["speed_kmh"],
+            "km_since_reprofile": frame["km_since_reprofile"].astype(int),
+        }
+    )
+    if grouping == "structured":
+        table["trainset"] = structure
+        table["car"] = [c.split("/")[1] for c in frame["car"]]
+        table["bogie"] = [b.split("/")[2] for b in frame["bogie"]]
+    return table
+
+
+def write_fleet_file(n: int, grouping: str, folder: Path) -> Path:
+    """A fleet file (the example's settings, its structure section and inline wheelsets removed) with
+    the ``n`` wheelsets in a CSV beside it."""
+    folder.mkdir(parents=True, exist_ok=True)
+    wheelset_table(n, grouping).to_csv(folder / "wheelsets.csv", index=False, lineterminator="\n")
+    lines, skip = [], False
+    for line in EXAMPLE.read_text(encoding="utf-8").splitlines():
+        if line.startswith("wheelsets:"):
+            break
+        if line.startswith("structure:"):
+            skip = True
+            continue
+        if skip and line.startswith(" "):
+            continue
+        skip = False
+        lines.append(line)
+    text = "\n".join(lines).replace("vehicle: crh3", "vehicle: crh3") + "\nwheelsets_csv: wheelsets.csv\n"
+    path = folder / "fleet.yaml"
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def run_command(fleet: Path, out: Path, env: dict, extra: list[str] | None = None, program: Path = WHEELMAINT) -> dict:
+    """One ``wheelmaint plan FLEET --out OUT`` process: wall time, peak RSS (wait4) and its stage log."""
+    log = out.parent / f"{out.name}.stages.jsonl"
+    log.unlink(missing_ok=True)
+    cmd = [str(program), "plan", str(fleet), "--out", str(out), *(extra or [])]
+    start = time.perf_counter()
+    with open(out.parent / f"{out.name}.console.txt", "w") as console_out:
+        proc = subprocess.Popen(
+            cmd,
+            cwd=ROOT,
+            env={**env, "WHEELMAINT_STAGE_LOG": str(log), "COLUMNS": "160"},
+            stdout=console_out,
+            stderr=subprocess.PIPE,
+        )
+        _, status, usage = os.wait4(proc.pid, 0)
+    wall = time.perf_counter() - start
+    stderr = proc.stderr.read().decode() if proc.stderr else ""
+    if os.waitstatus_to_exitcode(status) != 0:
+        raise RuntimeError(f"{' '.join(cmd)} failed ({status}):\n{stderr}")
+    stages: dict[str, float] = {}
+    for line in log.read_text().splitlines():
+        item = json.loads(line)
+        stages[item["stage"]] = stages.get(item["stage"], 0.0) + item["s"]
+    files = sum(stages.get(name, 0.0) for name in FILE_STAGES)
+    stages["publish/other"] = stages.get("write", 0.0) - files
+    stages["start"] = wall - sum(stages.get(k, 0.0) for k in ("load", "plan", "write", "console"))
+    return {"wall": wall, "rss": usage.ru_maxrss * 1024, "stages": stages}
+
+
+def _command_env(tmp: Path) -> dict:
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
+    for name, var in (
+        ("model-cache", "WHEELMAINT_CACHE_DIR"),
+        ("numba-cache", "WHEELMAINT_NUMBA_CACHE_DIR"),
+        ("mpl-cache", "MPLCONFIGDIR"),
+    ):
+        (tmp / name).mkdir(exist_ok=True)
+        env[var] = str(tmp / name)
+    return env
+
+
+_COLUMNS = ("wall", "start", "load", "plan") + FILE_STAGES + ("publish/other", "console")
+
+
+def command_part(sizes, groupings, cold: bool = True, program: Path = WHEELMAINT) -> tuple[bool, str]:
+    """The whole command at each size and grouping: a cold run (empty caches) and a warm one."""
+    print(
+        f"Part 0: the whole command, {program} plan FLEET --out DIR, each stage timed "
+        f"(WHEELMAINT_STAGE_LOG); {os.cpu_count()} CPUs; load {_load()}",
+        flush=True,
+    )
+    short = {n: n.replace(".csv", "").replace(".png", "").replace(".json", "") for n in _COLUMNS}
+    header = f"{'case':<22}{'run':>5}" + "".join(f"{short[c][:9]:>10}" for c in _COLUMNS) + f"{'peak RSS':>10}"
+    print(header + "   [s]", flush=True)
+    verdicts, ok_all = [], True
+    for n in sizes:
+        for grouping in groupings:
+            tmp = Path(tempfile.mkdtemp(prefix="wheelmaint-bench-command-"))
+            try:
+                fleet = write_fleet_file(n, grouping, tmp / "fleet")
+                env = _command_env(tmp)
+                runs = (["cold"] if cold else []) + ["warm"]
+                for run in runs:
+                    r = run_command(fleet, tmp / f"report-{run}", env, program=program)
+                    cells = "".join(f"{r['stages'].get(c, r['wall'] if c == 'wall' else 0.0):>10.2f}" for c in _COLUMNS)
+                    print(f"{f'{n:,} {grouping}':<22}{run:>5}{cells}{_mb(r['rss']):>10}", flush=True)
+                    if run == "warm":
+                        beyond = r["wall"] - r["stages"]["plan"] - r["stages"]["load"] - r["stages"]["start"]
+                        target = COMMAND_TARGET_S.get(n)
+                        ok = (target is None or r["wall"] < target) and beyond <= r["stages"]["plan"]
+                        if n == TARGET_N:
+                            ok = ok and r["rss"] < COMMAND_TARGET_BYTES
+                        ok_all &= ok
+                        verdicts.append(
+                            f"{'PASS' if ok else 'MISS'}: {n:,} {grouping}, warm: {r['wall']:.2f} s"
+                            + (f" (target < {target:g} s)" if target else "")
+                            + f", beyond planning {beyond:.2f} s against planning {r['stages']['plan']:.2f} s"
+                            + f", peak RSS {_mb(r['rss'])}"
+                            + (f" (target < {_mb(COMMAND_TARGET_BYTES)})" if n == TARGET_N else "")
+                        )
+            finally:
+                shutil.rmtree(tmp, ignore_errors=True)
+    print("\n".join(verdicts) + "\n", flush=True)
+    return ok_all, "\n  ".join(verdicts)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--child", type=int, help=argparse.SUPPRESS)
     parser.add_argument("--trace", action="store_true", help=argparse.SUPPRESS)
     parser.add_argument("--profile", type=int, metavar="N", help="cProfile one plan_fleet on an N-wheelset fleet")
     parser.add_argument(
-        "--part", choices=("all", "scale", "cold"), default="all", help="run only part 1 (scale) or part 2 (cold)"
+        "--part",
+        choices=("all", "command", "scale", "cold"),
+        default="all",
+        help="run only part 0 (the whole command), part 1 (plan_fleet at scale) or part 2 (cold README example)",
+    )
+    parser.add_argument(
+        "--sizes",
+        type=lambda t: [int(x) for x in t.split(",")],
+        default=list(SIZES),
+        help="part 0: sizes, e.g. 1000,10000",
+    )
+    parser.add_argument("--grouping", choices=("both",) + GROUPINGS, default="both", help="part 0: which fleets")
+    parser.add_argument("--warm-only", action="store_true", help="part 0: skip the cold runs")
+    parser.add_argument(
+        "--program",
+        type=Path,
+        default=WHEELMAINT,
+        help="part 0: the wheelmaint executable to time (e.g. another checkout's)",
     )
     args = parser.parse_args()
     if args.child:
@@ -304,6 +471,9 @@ def main() -> None:
         return profile(args.profile)
     start = time.perf_counter()
     verdicts = []
+    if args.part in ("all", "command"):
+        groupings = GROUPINGS if args.grouping == "both" else (args.grouping,)
+        verdicts.append(command_part(args.sizes, groupings, cold=not args.warm_only, program=args.program)[1])
     if args.part in ("all", "scale"):
         verdicts.append(scale_part()[1])
     if args.part in ("all", "cold"):

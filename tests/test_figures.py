@@ -44,7 +44,13 @@ def _legend(fig) -> list[str]:
     return [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
 
 
-def test_life_chart_has_the_limit_line_points_above_windows_and_labels_for_flagged(captured, tmp_path):
+def _density(ax):
+    from matplotlib.patches import StepPatch
+
+    return [p for p in ax.patches if isinstance(p, StepPatch)]
+
+
+def test_life_chart_has_the_limit_line_wheelsets_above_windows_and_labels_for_flagged(captured, tmp_path):
     fleet = pd.DataFrame(
         {
             "speed_kmh": [300.0, 300.0],
@@ -58,9 +64,9 @@ def test_life_chart_has_the_limit_line_points_above_windows_and_labels_for_flagg
     ax = captured[0].axes[0]
     limit = [line for line in ax.get_lines() if np.allclose(line.get_xdata(), 830.0) and line.get_linestyle() == "--"]
     assert limit, "the worn-out limit is drawn"
-    window_z = max(p.get_zorder() for p in ax.patches)
-    dots_z = min(c.get_zorder() for c in ax.collections)
-    assert dots_z > window_z, "wheelsets are drawn above the windows"
+    density = _density(ax)
+    window_z = max(p.get_zorder() for p in ax.patches if p not in density)
+    assert density and min(p.get_zorder() for p in density) > window_z, "wheelsets are drawn above the windows"
     assert "CR3-001-01-1" in [t.get_text() for t in ax.texts], "a flagged wheelset is labelled"
     assert "CR3-001-01-2" not in [t.get_text() for t in ax.texts]
     legend = _legend(captured[0])
@@ -72,6 +78,79 @@ def test_life_chart_has_the_limit_line_points_above_windows_and_labels_for_flagg
         "wheelset: keep",
         "worn-out limit",
     }
+
+
+def test_life_chart_density_counts_every_wheelset_at_its_level(captured, tmp_path):
+    """100,000 wheelsets are a density (wheelsets per bin, stacked by action), not 100,000 markers: the
+    stacked bins of each level add up to the wheelsets drawn at that level, bin by bin (np.histogram)."""
+    rng = np.random.default_rng(7)
+    n = 100_000
+    fleet = pd.DataFrame(
+        {
+            "speed_kmh": rng.choice([300.0, 250.0], n),
+            "diameter_mm": np.round(rng.uniform(830.0, 920.0, n), 1),
+            "action": rng.choice(["keep", "replace", "unscheduled turning"], n, p=[0.9, 0.05, 0.05]),
+            "wheelset_id": [f"W{i:06d}" for i in range(n)],
+            "flagged": np.zeros(n, dtype=bool),
+        }
+    )
+    windows = pd.concat([_windows(), _windows().assign(speed_kmh=250.0)], ignore_index=True)
+    plots.plot_life_chart(windows, tmp_path / "life.png", 920.0, 830.0, fleet=fleet)
+    ax = captured[0].axes[0]
+    density = _density(ax)
+    assert len(density) <= 2 * 3, "one area per level and action, not one marker per wheelset"
+    assert len(ax.collections) == 0
+    edges = density[0].get_data().edges
+    heights = {}
+    for p in density:
+        values, _, baseline = p.get_data()
+        row = int(np.round(np.min(baseline) + 0.46))  # the band starts 0.46 below its level's row
+        heights[row] = heights.get(row, 0) + (values - baseline)
+    tallest = max(h.max() for h in heights.values())
+    for row, level in enumerate([250.0, 300.0]):
+        at = fleet[fleet["speed_kmh"] == level]["diameter_mm"].to_numpy()
+        expected = np.histogram(np.clip(at, 827.0, 922.0 - 1e-9), edges)[0]
+        scale = tallest / max(
+            np.histogram(np.clip(fleet[fleet["speed_kmh"] == lv]["diameter_mm"], 827.0, 922.0 - 1e-9), edges)[0].max()
+            for lv in (250.0, 300.0)
+        )
+        assert np.allclose(heights[row] / scale, expected, atol=1e-6), level
+
+
+def test_life_chart_labels_each_flagged_trainset_without_overlap(captured, tmp_path):
+    """Many flagged trainsets close together: every label drawn is clear of every other, at most
+    max_labels, one per trainset, the most urgent (replace) first."""
+    ids, trainsets, diameters, actions = [], [], [], []
+    for t in range(40):
+        for w in range(4):
+            ids.append(f"CR3-{t:03d}-01-{w + 1}")
+            trainsets.append(f"CR3-{t:03d}")
+            diameters.append(880.0 + 0.2 * t)
+            actions.append("replace" if t == 39 else "unscheduled turning")
+    fleet = pd.DataFrame(
+        {
+            "speed_kmh": 300.0,
+            "diameter_mm": diameters,
+            "action": actions,
+            "wheelset_id": ids,
+            "trainset": trainsets,
+            "flagged": True,
+        }
+    )
+    plots.plot_life_chart(_windows(), tmp_path / "life.png", 920.0, 830.0, fleet=fleet, max_labels=12)
+    fig = captured[0]
+    ax = fig.axes[0]
+    from matplotlib.text import Annotation
+
+    labels = [t for t in ax.texts if isinstance(t, Annotation)]
+    assert 1 < len(labels) <= 12
+    assert labels[0].get_text() == "CR3-039 (4 flagged)", "the replace trainset is labelled first"
+    assert len({t.get_text() for t in labels}) == len(labels)
+    renderer = fig.canvas.get_renderer()
+    boxes = [t.get_window_extent(renderer) for t in labels]
+    for i, a in enumerate(boxes):
+        for b in boxes[i + 1 :]:
+            assert not a.overlaps(b)
 
 
 def test_life_chart_without_wheelsets_lists_no_wheelset_kinds(captured, tmp_path):

@@ -256,6 +256,13 @@ _ACTION_COLOURS = {
 _FAMILY_LANE = {1: 0.2, 2: 0.0, 3: -0.2}
 
 
+#: Bin width of the wheelset density on the life chart [mm of diameter].
+LIFE_CHART_BIN_MM = 0.5
+_DENSITY_BASE = -0.46  # the density band of a level row: from here ...
+_DENSITY_HEIGHT = 0.17  # ... this high at the tallest bin (below the 3n lane at -0.2 +- 0.08)
+_LABEL_TIERS = (-0.27, -0.13, 0.07, 0.27)  # heights of the label rows within a level row
+
+
 def plot_life_chart(
     table: pd.DataFrame,
     path: Path,
@@ -266,30 +273,53 @@ def plot_life_chart(
 ) -> None:
     """Wheel life chart: one row per speed level, a lane per order family, windows shaded by risk.
 
-    ``fleet`` (optional) has speed_kmh, diameter_mm and action (and wheelset_id, flagged) columns:
-    wheelsets are drawn above the windows, coloured by action; flagged ones are labelled (at most
-    ``max_labels``). The legend lists only what the chart shows.
+    Parameters
+    ----------
+    table
+        The windows (windows.csv's columns speed_kmh, family, order, centre_diameter_mm,
+        window_from_mm, window_to_mm, risk).
+    path
+        The PNG to write.
+    new_mm, limit_mm
+        New and worn-out diameters [mm].
+    fleet
+        Optional wheelsets: speed_kmh (the level each is drawn at: the plan's level for its
+        trainset), diameter_mm and action, and optionally wheelset_id, trainset and flagged. They are
+        drawn as a density over diameter in each level's row (wheelsets per
+        :data:`LIFE_CHART_BIN_MM` mm, stacked by action, the most urgent at the bottom), above the
+        windows, so 100,000 wheelsets read as well as 100. Flagged wheelsets are labelled, one label
+        per trainset (the wheelset id where a trainset is one wheelset), most urgent first, at most
+        ``max_labels``; a label that would overlap another is left out.
+    max_labels
+        The most labels drawn.
+
+    The legend lists only what the chart shows.
     """
-    from .planning.planner import action_kind
+    from .planning.planner import ACTIONS, action_kind
     from .wear.curves import family_name
 
     plt = pyplot()
     levels = sorted(table["speed_kmh"].unique())
-    fig, ax = plt.subplots(figsize=(12, 1.6 + 1.3 * len(levels)))
+    if fleet is not None and len(fleet):
+        levels = sorted(set(levels) | set(fleet["speed_kmh"].unique()))
+    fig, ax = plt.subplots(figsize=(12, 1.8 + 1.5 * len(levels)))
     shown: dict[str, object] = {}
     risk_colour = {"high": "C3", "medium": "C1"}
+    lo_mm, hi_mm = limit_mm - 3, new_mm + 2
+    edges = np.arange(lo_mm, hi_mm + LIFE_CHART_BIN_MM, LIFE_CHART_BIN_MM)
     for row, level in enumerate(levels):
         rows = table[table["speed_kmh"] == level]
-        for _, w in rows.iterrows():
-            lane = row + _FAMILY_LANE.get(int(w["family"]), 0.0)
-            if int(w["family"]) == 1:
-                ax.plot([w["centre_diameter_mm"]] * 2, [row - 0.4, row + 0.4], color="0.6", lw=0.7, zorder=1)
-                ax.text(w["centre_diameter_mm"], row + 0.42, f"n={int(w['order'])}", ha="center", fontsize=7)
-            if np.isfinite(w["window_from_mm"]):
-                risk = str(w.get("risk", "medium"))
-                width = max(w["window_to_mm"] - w["window_from_mm"], 0.15)
+        for w in rows.itertuples(index=False):
+            family = int(w.family)
+            lane = row + _FAMILY_LANE.get(family, 0.0)
+            if family == 1:
+                ax.plot([w.centre_diameter_mm] * 2, [row - 0.4, row + 0.4], color="0.6", lw=0.7, zorder=1)
+                ax.text(w.centre_diameter_mm, row + 0.42, f"n={int(w.order)}", ha="center", fontsize=7)
+            if np.isfinite(w.window_from_mm):
+                risk = str(getattr(w, "risk", "medium"))
+                width = max(w.window_to_mm - w.window_from_mm, 0.15)
                 patch = plt.Rectangle(
-                    (w["window_from_mm"], lane - 0.08),
+                    (w.window_from_mm, lane - 0.08),
                     width,
                     0.16,
                     color=risk_colour.get(risk, "C1"),
@@ -301,48 +331,137 @@ def plot_life_chart(
                 shown.setdefault(f"{risk}-risk window", patch)
         for family, offset in _FAMILY_LANE.items():
             ax.text(limit_mm - 1.5, row + offset, family_name(family), fontsize=6, va="center", color="0.4")
-        if fleet is not None and len(fleet):
-            at_level = fleet[fleet["speed_kmh"] == level]
-            jitter = np.linspace(-0.3, 0.3, len(at_level)) if len(at_level) > 1 else np.zeros(len(at_level))
-            keys = (
-                at_level["action"].map(action_kind) if "action" in at_level else pd.Series("keep", index=at_level.index)
-            )
-            for key in keys.unique():
-                sel = (keys == key).to_numpy()
-                dots = ax.scatter(
-                    at_level["diameter_mm"].to_numpy()[sel],
-                    row + jitter[sel],
-                    s=12,
-                    c=_ACTION_COLOURS.get(key, "C0"),
-                    edgecolors="white",
-                    linewidths=0.3,
-                    zorder=4,
-                )
-                shown.setdefault(f"wheelset: {key}", dots)
-            if "flagged" in at_level and "wheelset_id" in at_level:
-                flagged = at_level[at_level["flagged"].to_numpy(dtype=bool)]
-                for (_, wheel), y in zip(
-                    flagged.head(max_labels).iterrows(), jitter[at_level["flagged"].to_numpy(dtype=bool)], strict=False
-                ):
-                    ax.annotate(
-                        str(wheel["wheelset_id"]),
-                        (wheel["diameter_mm"], row + y),
-                        fontsize=6,
-                        xytext=(3, 3),
-                        textcoords="offset points",
-                        zorder=5,
-                    )
+    if fleet is not None and len(fleet):
+        kinds = (
+            fleet["action"].map(_kind_of(action_kind)).to_numpy(dtype=object)
+            if "action" in fleet
+            else np.full(len(fleet), "keep", dtype=object)
+        )
+        speeds = fleet["speed_kmh"].to_numpy(dtype=float)
+        diameters = np.clip(fleet["diameter_mm"].to_numpy(dtype=float), lo_mm, hi_mm - 1e-9)
+        counts: dict[int, dict[str, np.ndarray]] = {}
+        for row, level in enumerate(levels):
+            at = speeds == level
+            counts[row] = {k: np.histogram(diameters[at & (kinds == k)], edges)[0] for k in ACTIONS}
+        tallest = int(max((np.sum(list(c.values()), axis=0).max() for c in counts.values()), default=0))
+        scale = _DENSITY_HEIGHT / tallest if tallest else 0.0
+        for row, by_kind in counts.items():
+            base = np.full(len(edges) - 1, row + _DENSITY_BASE)
+            for key in ACTIONS:  # most urgent at the bottom
+                n = by_kind[key]
+                if not n.any():
+                    continue
+                top = base + n * scale
+                area = ax.stairs(top, edges, baseline=base, fill=True, color=_ACTION_COLOURS.get(key, "C0"), zorder=4)
+                area.set_alpha(0.85)
+                shown.setdefault(f"wheelset: {key}", area)
+                base = top
+        ax.text(
+            hi_mm,
+            -0.62,
+            f"wheelsets per {LIFE_CHART_BIN_MM:g} mm of diameter (tallest bin: {tallest:,}), at the plan's level",
+            fontsize=6,
+            color="0.3",
+        )
+        _label_flagged(ax, fleet, levels, max_labels)
     shown["worn-out limit"] = ax.axvline(limit_mm, color="k", lw=1.2, ls="--", zorder=3)
     ax.axvline(new_mm, color="0.4", lw=0.8, ls=":", zorder=3)
     ax.legend(list(shown.values()), list(shown.keys()), loc="upper right", fontsize=7, ncol=3)
     ax.set_yticks(range(len(levels)))
     ax.set_yticklabels([f"{lv:g} km/h" for lv in levels])
     ax.set_ylim(-0.7, len(levels) - 0.1)
-    ax.set_xlim(limit_mm - 3, new_mm + 2)
+    ax.set_xlim(lo_mm, hi_mm)
     ax.invert_xaxis()
     ax.set_xlabel("wheel diameter [mm] (new on the left, worn towards the right; dashed: worn-out limit)")
     ax.set_title("Wheel life chart: integer orders n (grey), windows of the families n, 2n, 3n (lanes)")
+    _drop_overlapping_labels(fig, ax)
     save_figure(fig, path)
+
+
+def _kind_of(action_kind):
+    """``action_kind`` memoised per distinct action text (a fleet repeats a handful of actions)."""
+    cache: dict[str, str] = {}
+
+    def kind(action: str) -> str:
+        if action not in cache:
+            cache[action] = action_kind(action)
+        return cache[action]
+
+    return kind
+
+
+def _label_flagged(ax, fleet: pd.DataFrame, levels: list, max_labels: int) -> None:
+    """Label the flagged wheelsets, one label per trainset (its id, and how many are flagged), most
+    urgent first, in the first label row where it does not overlap a label already placed."""
+    from .planning.planner import ACTIONS, action_kind
+
+    if "flagged" not in fleet or "wheelset_id" not in fleet:
+        return
+    flagged = fleet[fleet["flagged"].to_numpy(dtype=bool)]
+    if not len(flagged):
+        return
+    rank = {a: i for i, a in enumerate(ACTIONS)}
+    kind = flagged["action"].map(_kind_of(action_kind)) if "action" in flagged else pd.Series("keep", flagged.index)
+    group = flagged["trainset"] if "trainset" in flagged else flagged["wheelset_id"]
+    frame = pd.DataFrame(
+        {
+            "group": group.astype(str).to_numpy(),
+            "id": flagged["wheelset_id"].astype(str).to_numpy(),
+            "rank": kind.map(rank).fillna(len(ACTIONS)).to_numpy(),
+            "d": flagged["diameter_mm"].to_numpy(dtype=float),
+            "level": flagged["speed_kmh"].to_numpy(dtype=float),
+        }
+    )
+    groups = frame.groupby("group", sort=False).agg(
+        rank=("rank", "min"), d=("d", "median"), level=("level", "first"), n=("id", "size"), id=("id", "first")
+    )
+    groups = groups.sort_values(["rank", "d"]).head(max_labels)
+    row_of = {lv: i for i, lv in enumerate(levels)}
+    span = abs(np.diff(ax.get_xlim())[0]) or 1.0
+    placed: dict[tuple[int, int], list[tuple[float, float]]] = {}
+    mm_per_char = span / 190.0  # 6 pt text on a 12 in wide chart: a first guess, checked when drawn
+    for name, g in groups.iterrows():
+        text = g["id"] if g["n"] == 1 else f"{name} ({g['n']} flagged)"
+        half = 0.5 * len(text) * mm_per_char + 0.3
+        row = row_of[g["level"]]
+        for tier, height in enumerate(_LABEL_TIERS):
+            taken = placed.setdefault((row, tier), [])
+            if all(g["d"] + half < a or g["d"] - half > b for a, b in taken):
+                taken.append((g["d"] - half, g["d"] + half))
+                ax.annotate(
+                    text,
+                    (g["d"], row + _DENSITY_BASE),
+                    xytext=(g["d"], row + height),
+                    textcoords="data",
+                    fontsize=6,
+                    ha="center",
+                    va="center",
+                    zorder=5,
+                    bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "0.6", "lw": 0.4, "alpha": 0.85},
+                    arrowprops={"arrowstyle": "-", "color": "0.4", "lw": 0.5},
+                )
+                break
+
+
+def _drop_overlapping_labels(fig, ax) -> None:
+    """Remove any label (annotation) whose drawn box overlaps one drawn before it (the width guess of
+    :func:`_label_flagged` may be off for a font or a long id)."""
+    from matplotlib.text import Annotation
+
+    labels = [t for t in ax.texts if isinstance(t, Annotation)]
+    if len(labels) < 2:
+        return
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message="Tight layout not applied", category=UserWarning)
+        fig.tight_layout()  # as save_figure lays it out: the boxes are measured where they will be drawn
+    renderer = fig.canvas.get_renderer()
+    kept: list = []
+    for label in labels:
+        box = label.get_window_extent(renderer)
+        if any(box.overlaps(other) for other in kept):
+            label.remove()
+        else:
+            kept.append(box)
 
 
 def plot_risk_map(

@@ -5,7 +5,7 @@ from __future__ import annotations
 import dataclasses
 import sys
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
@@ -22,8 +22,14 @@ from .common import (
     progress_bar,
 )
 
+if TYPE_CHECKING:
+    import pandas as pd
+
 #: Below this console width the table of wheelsets becomes a list (ids are never truncated).
 _LIST_BELOW_COLUMNS = 100
+#: Rows of a console table (trainsets, wheelsets needing action): the first in urgency order, then a
+#: line saying how many more the CSV holds.
+_CONSOLE_ROWS = 10
 
 
 @app.command()
@@ -74,6 +80,7 @@ def plan(
     file, line and field), 1 another failure, 130 interrupted (the previous report is left intact).
     """
     with handled_errors():
+        from .._stages import stage
         from ..errors import InputError
         from ..planning.fleet import load_fleet
         from ..planning.planner import plan_fleet
@@ -81,7 +88,8 @@ def plan(
 
         if workers is not None and workers < 1:
             raise InputError(f"--workers must be at least 1, got {workers}")
-        fleet = load_fleet(fleet_file, csv_dialect=str(csv_dialect) if csv_dialect else None)
+        with stage("load"):
+            fleet = load_fleet(fleet_file, csv_dialect=str(csv_dialect) if csv_dialect else None)
         if wear_law is not None:
             fleet = dataclasses.replace(fleet, wear_law=str(wear_law))
         if atlas is not None:
@@ -91,13 +99,15 @@ def plan(
 
             fleet = dataclasses.replace(fleet, vehicle=fleet.vehicle.with_overrides(parse_overrides(sets)))
         progress, update = progress_bar("running the model at each speed level", 1)
-        with progress:
+        with stage("plan"), progress:
             result = plan_fleet(fleet, workers=workers, progress=update)
-        written = write_plan(result, out, command_line=["wheelmaint"] + sys.argv[1:])
-        if json_out:
-            print_json(_json_payload(result, written))
-            return
-        _print_summary(result, out, written)
+        with stage("write"):
+            written = write_plan(result, out, command_line=["wheelmaint"] + sys.argv[1:])
+        with stage("console"):
+            if json_out:
+                print_json(_json_payload(result, written))
+            else:
+                _print_summary(result, out, written)
 
 
 def _json_payload(result, written) -> dict:
@@ -171,25 +181,48 @@ def _print_summary(result, out: Path, written) -> None:
     c.print(f"report written to {out}/ ({names})")
 
 
-def _print_trainsets(c, result) -> None:
+def trainsets_by_urgency(result) -> pd.DataFrame:
+    """The trainsets table in urgency order: each trainset where its most urgent wheelset stands in
+    :func:`~wheelmaint.planning.planner.urgency_order` (vectorised: one sort of the plan)."""
+    import numpy as np
+    import pandas as pd
+
+    from ..planning.planner import urgency_order
+
+    plan = result.plan
+    first = pd.unique(plan["trainset"].to_numpy()[urgency_order(plan)])
+    table = result.trainsets
+    position = pd.Series(np.arange(len(first)), index=first)
+    return table.iloc[np.argsort(position.reindex(table["trainset"]).to_numpy(), kind="stable")]
+
+
+def _print_trainsets(c, result, n: int = _CONSOLE_ROWS) -> None:
     from rich.markup import escape
     from rich.table import Table
 
-    table = Table(title="Speed level of each trainset (reasons in trainsets.csv)")
-    table.add_column("trainset", no_wrap=True, min_width=max(8, result.trainsets["trainset"].str.len().max()))
+    ordered = trainsets_by_urgency(result)
+    shown = ordered.head(n)
+    rest = len(ordered) - len(shown)
+    title = "Speed level of each trainset (reasons in trainsets.csv)"
+    if rest:
+        title = f"Speed level of the first {len(shown):,} of {len(ordered):,} trainsets, most urgent first"
+    table = Table(title=title)
+    table.add_column("trainset", no_wrap=True, min_width=max(8, int(shown["trainset"].astype(str).str.len().max())))
     table.add_column(escape("now [km/h]"), justify="right")
     table.add_column(escape("run at [km/h]"), justify="right")
     table.add_column("p_high wheelsets", justify="right")
     table.add_column("off-routine turnings", justify="right")
-    for _, row in result.trainsets.iterrows():
+    for row in shown.itertuples(index=False):
         table.add_row(
-            escape(str(row["trainset"])),
-            f"{row['current_speed_kmh']:g}",
-            f"{row['recommended_speed_kmh']:g}",
-            str(row["high_probability_wheelsets"]),
-            str(row["off_routine_turnings"]),
+            escape(str(row.trainset)),
+            f"{row.current_speed_kmh:g}",
+            f"{row.recommended_speed_kmh:g}",
+            str(row.high_probability_wheelsets),
+            str(row.off_routine_turnings),
         )
     c.print(table)
+    if rest:
+        c.print(f"{rest:,} more in trainsets.csv (every trainset, with its reason)")
 
 
 def _when(row) -> str:
@@ -215,7 +248,7 @@ def _turn_to(row) -> str:
     return f"{value:.2f}" if math.isfinite(value) else "-"
 
 
-def _print_attention(c, result, n: int = 10) -> None:
+def _print_attention(c, result, n: int = _CONSOLE_ROWS) -> None:
     from rich.markup import escape
     from rich.table import Table
 

@@ -1,4 +1,5 @@
-"""Excel workbooks of tables (openpyxl): one sheet per table, the values of the CSVs, reproducible bytes.
+"""Excel workbooks of tables (xlsxwriter, streaming): one sheet per table, the values of the CSVs,
+reproducible bytes.
 
 Each sheet has its header row frozen and an auto-filter over the table; numbers are rounded exactly
 as in the CSVs (:func:`~wheelmaint.io.tables.round_for_output`, then the CSVs' 8 significant digits
@@ -7,8 +8,12 @@ cells. Text is always stored as text, never as a formula, so cells a spreadsheet
 no quote character here (the CSVs add one). Cells of chosen columns are filled by their value
 (e.g. risk "high" red).
 
+Written row by row in xlsxwriter's constant-memory mode (each row goes to disk as it is written, so
+memory does not grow with the table). Styles are made once per column kind and colour (a handful per
+workbook), never per cell.
+
 The same tables give the same bytes: the workbook's created and modified dates are the ``stamp``
-passed in, and every member of the zip archive carries a fixed time stamp.
+passed in, and every member of the zip archive carries xlsxwriter's fixed time stamp (1980-01-01).
 """
 
 from __future__ import annotations
@@ -16,52 +21,71 @@ from __future__ import annotations
 import datetime as dt
 import io
 import math
-import zipfile
 from collections.abc import Callable, Mapping
+from typing import Any
 
 import numpy as np
 import pandas as pd
 
 from .tables import FLOAT_FORMAT, round_for_output
 
-__all__ = ["workbook_bytes", "Fill", "excel_values"]
+__all__ = ["workbook_bytes", "Fill", "excel_columns"]
 
 #: Fill colour of a cell [RGB hex] from its text value (None: no fill).
 Fill = Callable[[str], str | None]
-_ZIP_TIME = (1980, 1, 1, 0, 0, 0)  # the earliest time a zip archive can state
 _WIDTH_SAMPLE = 200  # rows read to size a column
 _MAX_WIDTH = 60  # characters
+_DATE_FORMAT = "yyyy-mm-dd"
+_EPOCH = np.datetime64("1899-12-30", "D")  # Excel's serial day 0 (1900 date system, after 1900-03-01)
 
 
-def excel_values(frame: pd.DataFrame) -> list[list]:
-    """The cell values of ``frame``, row by row: rounded like the CSVs, NaN/NaT as None, dates as
-    :class:`datetime.date`, numpy scalars as Python ones."""
+def _significant8(values: np.ndarray) -> np.ndarray:
+    """``values`` as the CSVs print them (``%.8g``), back as floats; vectorised for large columns."""
+    text = np.char.mod(FLOAT_FORMAT, values)
+    return text.astype(float) + 0.0
+
+
+def excel_columns(frame: pd.DataFrame) -> list[tuple[str, list[Any]]]:
+    """The cells of ``frame`` column by column as (kind, values): kind "number" (float, None where not
+    finite), "date" (Excel serial day numbers, None for NaT), "bool" or "text" (None where missing).
+
+    Numbers are rounded like the CSVs (:func:`~wheelmaint.io.tables.round_for_output`, then 8
+    significant digits).
+    """
     rounded = round_for_output(frame)
-    columns = []
+    out: list[tuple[str, list[Any]]] = []
     for name in rounded.columns:
         series = rounded[name]
         if pd.api.types.is_datetime64_any_dtype(series):
-            columns.append([None if pd.isna(v) else v.date() for v in series])
+            days = series.to_numpy(dtype="datetime64[D]")
+            serial = (days - _EPOCH).astype(float)
+            serial[np.isnat(days)] = np.nan
+            out.append(("date", [None if math.isnan(v) else v for v in serial.tolist()]))
         elif pd.api.types.is_bool_dtype(series):
-            columns.append([bool(v) for v in series])
+            out.append(("bool", [bool(v) for v in series.tolist()]))
         elif pd.api.types.is_integer_dtype(series):
-            columns.append([int(v) for v in series])
+            out.append(("number", [int(v) for v in series.tolist()]))
         elif pd.api.types.is_float_dtype(series):
-            columns.append([None if not math.isfinite(v) else float(FLOAT_FORMAT % v) + 0.0 for v in series])
+            values = series.to_numpy(dtype=float)
+            finite = np.isfinite(values)
+            printed = np.where(finite, values, 0.0)
+            printed[finite] = _significant8(values[finite])
+            out.append(("number", [v if ok else None for v, ok in zip(printed.tolist(), finite.tolist(), strict=True)]))
         else:
-            columns.append([None if _missing(v) else (v.item() if isinstance(v, np.generic) else v) for v in series])
-    return [list(row) for row in zip(*columns, strict=True)] if columns else []
+            out.append(("text", [None if _missing(v) else _plain(v) for v in series.tolist()]))
+    return out
+
+
+def _plain(value):
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, pd.Timestamp):
+        return value.date().isoformat()
+    return value
 
 
 def _missing(value) -> bool:
     return value is None or value is pd.NaT or (isinstance(value, float) and not math.isfinite(value))
-
-
-def _text_cell(cell, text: str):
-    """``cell`` holding ``text`` as text (openpyxl would read a leading "=" as a formula)."""
-    cell.value = text
-    cell.data_type = "s"
-    return cell
 
 
 def _width(name: str, values: list) -> float:
@@ -69,55 +93,58 @@ def _width(name: str, values: list) -> float:
     return min(max(len(t) for t in texts) + 2, _MAX_WIDTH)
 
 
-def _add_sheet(book, title: str, frame: pd.DataFrame, fills: Mapping[str, Fill]) -> None:
-    from openpyxl.cell import WriteOnlyCell
-    from openpyxl.styles import Font, PatternFill
-    from openpyxl.utils import get_column_letter
-
-    sheet = book.create_sheet(title)
+def _add_sheet(book, title: str, frame: pd.DataFrame, fills: Mapping[str, Fill], formats: dict) -> None:
+    """One sheet: header, column widths, frozen header, auto-filter, then the rows in order."""
+    sheet = book.add_worksheet(title)
     names = [str(c) for c in frame.columns]
-    rows = excel_values(frame)
-    sheet.freeze_panes = "A2"
-    for j, name in enumerate(names):
-        sample = [row[j] for row in rows[:_WIDTH_SAMPLE]]
-        sheet.column_dimensions[get_column_letter(j + 1)].width = _width(name, sample)
-    bold = Font(bold=True)
-    header = []
-    for name in names:
-        cell = _text_cell(WriteOnlyCell(sheet), name)
-        cell.font = bold
-        header.append(cell)
-    sheet.append(header)
-    fill_cache: dict[str, PatternFill] = {}
-    for row in rows:
-        out: list = []
-        for name, value in zip(names, row, strict=True):
-            if isinstance(value, str):
-                colour = fills[name](value) if name in fills else None
-                if colour or value.startswith("="):  # a cell object: for its fill, or to keep it text
-                    cell = _text_cell(WriteOnlyCell(sheet), value)
-                    if colour:
-                        fill = fill_cache.setdefault(colour, PatternFill("solid", start_color=colour, end_color=colour))
-                        cell.fill = fill
-                    value = cell
-            out.append(value)  # a date is formatted yyyy-mm-dd by openpyxl itself
-        sheet.append(out)
+    columns = excel_columns(frame)
+    n_rows = len(frame)
+    sheet.freeze_panes(1, 0)
+    for j, (name, (kind, values)) in enumerate(zip(names, columns, strict=True)):
+        sample = values[:_WIDTH_SAMPLE]
+        if kind == "date":
+            sample = ["yyyy-mm-dd"] if any(v is not None for v in sample) else []
+        sheet.set_column(j, j, _width(name, sample))
     if names:
-        sheet.auto_filter.ref = f"A1:{get_column_letter(len(names))}{len(rows) + 1}"
+        sheet.autofilter(0, 0, n_rows, len(names) - 1)
+    for j, name in enumerate(names):
+        sheet.write_string(0, j, name, formats["bold"])
+    # one writer per column: (method, values, format per value or one format); empty cells are skipped
+    writers = []
+    for j, (name, (kind, values)) in enumerate(zip(names, columns, strict=True)):
+        if kind == "text":
+            fill = fills.get(name)
+            styles = None
+            if fill is not None:
+                colours = {v: fill(v) for v in dict.fromkeys(values) if isinstance(v, str)}
+                styles = {v: _fill_format(book, formats, c) for v, c in colours.items() if c}
+            values = [v if v is None or isinstance(v, str) else str(v) for v in values]
+            writers.append((j, sheet.write_string, values, styles, None))
+        elif kind == "date":
+            writers.append((j, sheet.write_number, values, None, formats["date"]))
+        elif kind == "bool":
+            writers.append((j, sheet.write_boolean, values, None, None))
+        else:
+            writers.append((j, sheet.write_number, values, None, None))
+    for i in range(n_rows):
+        row = i + 1
+        for j, write, values, styles, style in writers:
+            value = values[i]
+            if value is None:
+                continue
+            if styles is not None:
+                write(row, j, value, styles.get(value))
+            elif style is not None:
+                write(row, j, value, style)
+            else:
+                write(row, j, value)
 
 
-def _fixed_zip(data: bytes, replace: Mapping[str, bytes]) -> bytes:
-    """The same zip archive with the members named in ``replace`` replaced, every member's time stamp
-    fixed and its permissions normalised."""
-    source = zipfile.ZipFile(io.BytesIO(data))
-    out = io.BytesIO()
-    with zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as target:
-        for info in source.infolist():
-            member = zipfile.ZipInfo(info.filename, date_time=_ZIP_TIME)
-            member.compress_type = zipfile.ZIP_DEFLATED
-            member.external_attr = 0o644 << 16
-            target.writestr(member, replace.get(info.filename, source.read(info.filename)))
-    return out.getvalue()
+def _fill_format(book, formats: dict, colour: str):
+    key = ("fill", colour)
+    if key not in formats:
+        formats[key] = book.add_format({"pattern": 1, "bg_color": f"#{colour}"})
+    return formats[key]
 
 
 def workbook_bytes(
@@ -130,20 +157,36 @@ def workbook_bytes(
 ) -> bytes:
     """An .xlsx workbook with one sheet per table (module docstring).
 
-    ``fills`` maps a column name to a function giving a cell's fill colour from its text;
-    ``stamp`` is the workbook's created and modified date (naive, read as UTC).
-    """
-    from openpyxl import Workbook
-    from openpyxl.xml.functions import tostring
+    Parameters
+    ----------
+    sheets
+        Sheet name -> table, in order.
+    fills
+        Column name -> function giving a cell's fill colour [RGB hex] from its text (None: no fill).
+    stamp
+        The workbook's created and modified date (naive, read as UTC).
+    title, creator
+        Document properties.
 
-    book = Workbook(write_only=True)
-    book.properties.creator = creator
-    book.properties.lastModifiedBy = creator
-    book.properties.title = title or None
-    for name, frame in sheets.items():
-        _add_sheet(book, name, frame, fills or {})
+    Returns
+    -------
+    bytes
+        The .xlsx file.
+    """
+    import xlsxwriter
+
     buffer = io.BytesIO()
-    book.save(buffer)  # openpyxl stamps docProps/core.xml with the time of saving: written again below
-    book.properties.created = stamp
-    book.properties.modified = stamp
-    return _fixed_zip(buffer.getvalue(), {"docProps/core.xml": tostring(book.properties.to_tree())})
+    options = {
+        "constant_memory": True,
+        "strings_to_formulas": False,
+        "strings_to_urls": False,
+        "strings_to_numbers": False,
+        "default_date_format": _DATE_FORMAT,
+    }
+    book = xlsxwriter.Workbook(buffer, options)
+    book.set_properties({"title": title, "author": creator, "created": stamp})
+    formats = {"bold": book.add_format({"bold": True}), "date": book.add_format({"num_format": _DATE_FORMAT})}
+    for name, frame in sheets.items():
+        _add_sheet(book, name, frame, fills or {}, formats)
+    book.close()
+    return buffer.getvalue()

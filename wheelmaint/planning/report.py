@@ -5,6 +5,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pandas as pd
+
+from .._stages import stage
 from ..io.atomic import OutputDir
 from ..io.manifest import build_manifest, manifest_text
 from ..io.tables import csv_text
@@ -52,24 +55,35 @@ def write_plan(
             ("value.csv", result.value),
         ):
             if len(table.columns):
-                staged.write_text(name, csv_text(table, dialect=dialect))
-        staged.write_text("manifest.json", manifest_text(manifest(result, command_line)))
+                with stage(name):
+                    staged.write_text(name, csv_text(table, dialect=dialect))
+        with stage("manifest.json"):
+            staged.write_text("manifest.json", manifest_text(manifest(result, command_line)))
         if figure:
             from ..plots import plot_life_chart
 
             plan = result.plan
-            points = plan.rename(columns={"current_speed_kmh": "speed_kmh", "recommended_action": "action"})[
-                ["wheelset_id", "speed_kmh", "diameter_mm", "action"]
-            ].assign(
-                flagged=(plan["recommended_action"] != "keep").to_numpy() | (plan["current_risk"] == "high").to_numpy()
+            # each wheelset at the level the plan gives its trainset (its level now where the plan gives
+            # none: a trainset whose wheelsets are all replaced)
+            points = pd.DataFrame(
+                {
+                    "wheelset_id": plan["wheelset_id"].to_numpy(),
+                    "trainset": plan["trainset"].to_numpy(),
+                    "speed_kmh": plan["recommended_speed_kmh"].fillna(plan["current_speed_kmh"]).to_numpy(),
+                    "diameter_mm": plan["diameter_mm"].to_numpy(),
+                    "action": plan["recommended_action"].to_numpy(),
+                    "flagged": (plan["recommended_action"] != "keep").to_numpy()
+                    | (plan["current_risk"] == "high").to_numpy(),
+                }
             )
-            plot_life_chart(
-                result.windows,
-                staged.path("life_chart.png"),
-                result.fleet.new_diameter_mm,
-                result.fleet.limit_diameter_mm,
-                fleet=points,
-            )
+            with stage("life_chart.png"):
+                plot_life_chart(
+                    result.windows,
+                    staged.path("life_chart.png"),
+                    result.fleet.new_diameter_mm,
+                    result.fleet.limit_diameter_mm,
+                    fleet=points,
+                )
         _write_page_and_workbook(result, staged, figure)
     return staged.written
 
@@ -80,5 +94,7 @@ def _write_page_and_workbook(result: FleetPlan, staged: OutputDir, figure: bool)
     from .workbook import plan_workbook
 
     chart = staged.path("life_chart.png").read_bytes() if figure else None
-    staged.write_text("plan.html", plan_html(result, chart_png=chart))
-    staged.write_bytes("plan.xlsx", plan_workbook(result))
+    with stage("plan.html"):
+        staged.write_text("plan.html", plan_html(result, chart_png=chart))
+    with stage("plan.xlsx"):
+        staged.write_bytes("plan.xlsx", plan_workbook(result))
