@@ -611,32 +611,42 @@ def _choose_levels(context: _Context, per_level: dict[float, _LevelPaths]) -> tu
     levels = list(per_level)
     scores = {lv: _level_scores(context, per_level[lv]) for lv in levels}
     trainsets = scores[levels[0]].index
-    current = ws.groupby("trainset", sort=False)["speed_kmh"].agg(lambda s: s.mode().iloc[0]).reindex(trainsets)
-    mixed = ws.groupby("trainset", sort=False)["speed_kmh"].nunique().reindex(trainsets) > 1
-    by_name = {lv: scores[lv].to_dict("index") for lv in levels}  # plain dicts: one lookup per trainset
-    chosen, rows = {}, []
-    for name in trainsets:
-        here = float(current[name])
+    current = _modal_level(ws).reindex(trainsets).to_numpy(dtype=float).tolist()
+    mixed = (ws.groupby("trainset", sort=False)["speed_kmh"].nunique().reindex(trainsets) > 1).tolist()
+    keys = ("high", "off_routine", "extra_cut", "efolds")
+    by_level = {}  # plain dicts per trainset and level, in the order of ``trainsets``: no pandas look-up
+    for lv in levels:
+        assert scores[lv].index.equals(trainsets)
+        by_level[lv] = [
+            dict(zip(keys, r, strict=True)) for r in zip(*(scores[lv][k].tolist() for k in keys), strict=True)
+        ]
+    recommended = []
+    for i, here in enumerate(current):
         best = here
         for lv in levels:
-            if _better(by_name[lv][name], by_name[best][name], best == here):
+            if _better(by_level[lv][i], by_level[best][i], best == here):
                 best = lv
-        chosen[name] = best
-        rows.append(
-            {
-                "trainset": name,
-                "current_speed_kmh": here,
-                "mixed_levels": bool(mixed[name]),
-                "recommended_speed_kmh": best,
-                **{
-                    f"{key}_at_{lv:g}": by_name[lv][name][key]
-                    for lv in levels
-                    for key in ("high", "off_routine", "extra_cut", "efolds")
-                },
-            }
-        )
-    level_of = ws["trainset"].map(chosen).to_numpy(dtype=float)
-    return level_of, pd.DataFrame(rows)
+        recommended.append(best)
+    table = pd.DataFrame(
+        {
+            "trainset": trainsets.to_numpy(),
+            "current_speed_kmh": current,
+            "mixed_levels": np.asarray(mixed, dtype=bool),
+            "recommended_speed_kmh": recommended,
+            **{f"{key}_at_{lv:g}": scores[lv][key].to_numpy() for lv in levels for key in keys},
+        }
+    )
+    level_of = ws["trainset"].map(dict(zip(trainsets, recommended, strict=True))).to_numpy(dtype=float)
+    return level_of, table
+
+
+def _modal_level(ws: pd.DataFrame) -> pd.Series:
+    """Each trainset's level now: the most common speed of its wheelsets, the lowest of equally common
+    ones (what ``Series.mode().iloc[0]`` gives), in one sort rather than a call per trainset."""
+    counts = ws.groupby(["trainset", "speed_kmh"], sort=False).size().rename("n").reset_index()
+    counts = counts.sort_values(["n", "speed_kmh"], ascending=[False, True], kind="stable")
+    first = counts.drop_duplicates("trainset")
+    return pd.Series(first["speed_kmh"].to_numpy(dtype=float), index=first["trainset"].to_numpy())
 
 
 def _better(candidate: Mapping[str, float], incumbent: Mapping[str, float], incumbent_is_current: bool) -> bool:
@@ -1035,32 +1045,47 @@ def _trainset_table(result: FleetPlan, scores: pd.DataFrame) -> pd.DataFrame:
     kinds = pd.crosstab(plan["trainset"], plan["recommended_action"].map(action_kind)).reindex(
         columns=["unscheduled turning", "turn at next scheduled turning", "replace"], fill_value=0
     )
-    wheelsets, next_km, next_date = by_name.size(), by_name["next_turning_km"].min(), by_name["next_turning_date"].min()
+    names = scores["trainset"]
+    wheelsets = by_name.size().reindex(names).to_numpy()
+    next_km = by_name["next_turning_km"].min().reindex(names).to_numpy(dtype=float)
+    next_date = by_name["next_turning_date"].min().reindex(names).to_numpy()
+    kinds = kinds.reindex(names.to_numpy())
     drivers_at = _drivers(result.risk, q)
-    rows = []
-    for _, s in scores.iterrows():
-        name = s["trainset"]
-        level, here = s["recommended_speed_kmh"], s["current_speed_kmh"]
-        drivers = drivers_at.get((name, here), [])
-        rows.append(
-            {
-                "trainset": name,
-                "wheelsets": int(wheelsets[name]),
-                "current_speed_kmh": here,
-                "recommended_speed_kmh": level,
-                "high_probability_wheelsets": int(s[f"high_at_{level:g}"]),
-                "off_routine_turnings": int(s[f"off_routine_at_{level:g}"]),
-                "extra_cut_mm": float(s[f"extra_cut_at_{level:g}"]),
-                "unscheduled_turnings": int(kinds.at[name, "unscheduled turning"]),
-                "deeper_turnings": int(kinds.at[name, "turn at next scheduled turning"]),
-                "replacements": int(kinds.at[name, "replace"]),
-                "next_turning_km": float(next_km[name]),
-                "next_turning_date": next_date[name],
-                "reason": _trainset_reason(s, here, level, drivers, result.fleet.speed_levels_kmh, q),
-                "driving_wheelsets": " ".join(drivers),
-            }
-        )
-    return pd.DataFrame(rows)
+    columns = list(scores.columns)
+    records = [dict(zip(columns, r, strict=True)) for r in zip(*(scores[c].tolist() for c in columns), strict=True)]
+    levels = result.fleet.speed_levels_kmh
+    reasons, driving = [], []
+    for s in records:
+        drivers = drivers_at.get((s["trainset"], s["current_speed_kmh"]), [])
+        reasons.append(_trainset_reason(s, s["current_speed_kmh"], s["recommended_speed_kmh"], drivers, levels, q))
+        driving.append(" ".join(drivers))
+    recommended = scores["recommended_speed_kmh"].to_numpy(dtype=float)
+
+    def at_recommended(key: str) -> np.ndarray:
+        out = np.zeros(len(scores))
+        for lv in dict.fromkeys(recommended.tolist()):
+            chosen = recommended == lv
+            out[chosen] = scores[f"{key}_at_{lv:g}"].to_numpy(dtype=float)[chosen]
+        return out
+
+    return pd.DataFrame(
+        {
+            "trainset": names.to_numpy(),
+            "wheelsets": wheelsets.astype(int),
+            "current_speed_kmh": scores["current_speed_kmh"].to_numpy(dtype=float),
+            "recommended_speed_kmh": recommended,
+            "high_probability_wheelsets": at_recommended("high").astype(int),
+            "off_routine_turnings": at_recommended("off_routine").astype(int),
+            "extra_cut_mm": at_recommended("extra_cut"),
+            "unscheduled_turnings": kinds["unscheduled turning"].to_numpy().astype(int),
+            "deeper_turnings": kinds["turn at next scheduled turning"].to_numpy().astype(int),
+            "replacements": kinds["replace"].to_numpy().astype(int),
+            "next_turning_km": next_km,
+            "next_turning_date": pd.to_datetime(next_date),
+            "reason": reasons,
+            "driving_wheelsets": driving,
+        }
+    )
 
 
 def _drivers(risk: pd.DataFrame, q: float, most: int = 5) -> dict[tuple[str, float], list[str]]:
@@ -1071,13 +1096,18 @@ def _drivers(risk: pd.DataFrame, q: float, most: int = 5) -> dict[tuple[str, flo
         ["p_high", "efolds_over_horizon"], ascending=False, kind="stable"
     )
     top = ranked.groupby(["trainset", "speed_kmh"], sort=False).head(most)
-    return {
-        (str(trainset), float(level)): list(group["wheelset_id"])
-        for (trainset, level), group in top.groupby(["trainset", "speed_kmh"], sort=False)
-    }
+    out: dict[tuple[str, float], list[str]] = {}
+    for trainset, level, wheelset in zip(
+        top["trainset"].astype(str).tolist(),
+        top["speed_kmh"].astype(float).tolist(),
+        top["wheelset_id"].tolist(),
+        strict=True,
+    ):
+        out.setdefault((trainset, level), []).append(wheelset)
+    return out
 
 
-def _trainset_reason(s: pd.Series, here: float, level: float, drivers: list[str], levels, q: float) -> str:
+def _trainset_reason(s: Mapping, here: float, level: float, drivers: list[str], levels, q: float) -> str:
     def summary(lv: float) -> str:
         return (
             f"{lv:g} km/h: {int(s[f'high_at_{lv:g}'])} wheelsets at p_high >= {q:g}, "
