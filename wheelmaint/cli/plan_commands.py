@@ -66,6 +66,16 @@ def plan(
     workers: Annotated[
         int | None, typer.Option("--workers", help="Worker processes for the model runs (default: all cores).")
     ] = None,
+    outputs: Annotated[
+        str | None,
+        typer.Option(
+            "--outputs",
+            metavar="csv,html,xlsx,png",
+            help="Which report files to write, comma-separated: csv (plan, risk, windows, trainsets and value.csv), "
+            "html (plan.html), xlsx (plan.xlsx), png (life_chart.png), or 'all'. Overrides the fleet file's "
+            "'outputs'; default all. manifest.json is always written.",
+        ),
+    ] = None,
     json_out: JsonOption = False,
 ) -> None:
     """Plan a fleet: the speed level of each trainset, and what to do with each wheelset at its next turning.
@@ -94,6 +104,10 @@ def plan(
             fleet = dataclasses.replace(fleet, wear_law=str(wear_law))
         if atlas is not None:
             fleet = dataclasses.replace(fleet, atlas=atlas_choice(atlas))
+        if outputs is not None:
+            from ..planning.fleet import parse_outputs
+
+            fleet = dataclasses.replace(fleet, outputs=parse_outputs(outputs, "--outputs"))
         if sets:
             from ..parameters import parse_overrides
 

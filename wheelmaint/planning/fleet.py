@@ -80,9 +80,13 @@ TOP_KEYS = (
     "risk",
     "planning",
     "csv_dialect",
+    "outputs",
     "wheelsets",
     "wheelsets_csv",
 )
+#: The report outputs `wheelmaint plan` can write ("csv": plan, risk, windows, trainsets and value.csv;
+#: "html": plan.html; "xlsx": plan.xlsx; "png": life_chart.png); manifest.json is always written.
+OUTPUTS = ("csv", "html", "xlsx", "png")
 WHEEL_KEYS = ("new_diameter_mm", "limit_diameter_mm")
 WEAR_KEYS = ("radius_loss_mm_per_10k_km", "km_per_day", "start_date", "law")
 TURNING_KEYS = (
@@ -199,6 +203,8 @@ class Fleet:
     speed_profiles: dict[float, SpeedProfile] = field(default_factory=dict)
     measurements_csv: Path | None = None
     csv_dialect: str = "standard"
+    #: the report outputs to write (:data:`OUTPUTS`; the fleet file's ``outputs``, default all)
+    outputs: tuple[str, ...] = OUTPUTS
     structure_source: str = "columns"
     extra_columns: tuple[str, ...] = ()
 
@@ -401,9 +407,26 @@ def load_fleet(path: str | Path, *, csv_dialect: str | None = None) -> Fleet:
         speed_profiles=profiles,
         measurements_csv=measurements,
         csv_dialect=dialect,
+        outputs=parse_outputs(data.get("outputs", list(OUTPUTS)), doc.where("outputs")),
         structure_source=source,
         extra_columns=extra,
     )
+
+
+def parse_outputs(value: Any, where: str) -> tuple[str, ...]:
+    """The report outputs chosen by ``value``: a list (or comma-separated text) of :data:`OUTPUTS`, or
+    "all"; returned in the order of :data:`OUTPUTS`. ``where`` names the file and line (or option) in
+    the error."""
+    items = value.split(",") if isinstance(value, str) else value
+    if not isinstance(items, list | tuple) or not items or not all(isinstance(v, str) for v in items):
+        raise InputError(f"{where}: outputs must be a list of {', '.join(OUTPUTS)} (or 'all')")
+    chosen = {v.strip().lower() for v in items}
+    if "all" in chosen:
+        return OUTPUTS
+    unknown = sorted(chosen - set(OUTPUTS))
+    if unknown:
+        raise InputError(f"{where}: unknown output {unknown[0]!r}; outputs are {', '.join(OUTPUTS)} (or 'all')")
+    return tuple(o for o in OUTPUTS if o in chosen)
 
 
 def _levels(doc: YamlDocument, levels: Any) -> tuple[float, ...]:

@@ -38,63 +38,71 @@ def manifest(result: FleetPlan, command_line: list[str] | None = None) -> dict:
 
 
 def write_plan(
-    result: FleetPlan, out: str | Path, *, figure: bool = True, command_line: list[str] | None = None
+    result: FleetPlan,
+    out: str | Path,
+    *,
+    figure: bool = True,
+    command_line: list[str] | None = None,
+    outputs: tuple[str, ...] | None = None,
 ) -> list[Path]:
     """Write the report to ``out`` (all files or none). Returns the written paths.
 
+    ``outputs`` chooses what is written (:data:`~wheelmaint.planning.fleet.OUTPUTS`: "csv" the five
+    CSVs, "html" plan.html, "xlsx" plan.xlsx, "png" life_chart.png; default the fleet's
+    ``outputs``, all unless the fleet file says otherwise); manifest.json is always written.
     Beside the CSVs: plan.html (:mod:`wheelmaint.planning.html`, with the life chart inline when
     ``figure``) and plan.xlsx (:mod:`wheelmaint.planning.workbook`).
     """
+    chosen = set(result.fleet.outputs if outputs is None else outputs)
     dialect = result.fleet.csv_dialect
     with OutputDir(out) as staged:
-        for name, table in (
-            ("plan.csv", result.plan),
-            ("risk.csv", result.risk),
-            ("windows.csv", result.windows),
-            ("trainsets.csv", result.trainsets),
-            ("value.csv", result.value),
-        ):
-            if len(table.columns):
-                with stage(name):
-                    staged.write_text(name, csv_text(table, dialect=dialect))
+        if "csv" in chosen:
+            for name, table in (
+                ("plan.csv", result.plan),
+                ("risk.csv", result.risk),
+                ("windows.csv", result.windows),
+                ("trainsets.csv", result.trainsets),
+                ("value.csv", result.value),
+            ):
+                if len(table.columns):
+                    with stage(name):
+                        staged.write_text(name, csv_text(table, dialect=dialect))
         with stage("manifest.json"):
             staged.write_text("manifest.json", manifest_text(manifest(result, command_line)))
-        if figure:
-            from ..plots import plot_life_chart
-
-            plan = result.plan
-            # each wheelset at the level the plan gives its trainset (its level now where the plan gives
-            # none: a trainset whose wheelsets are all replaced)
-            points = pd.DataFrame(
-                {
-                    "wheelset_id": plan["wheelset_id"].to_numpy(),
-                    "trainset": plan["trainset"].to_numpy(),
-                    "speed_kmh": plan["recommended_speed_kmh"].fillna(plan["current_speed_kmh"]).to_numpy(),
-                    "diameter_mm": plan["diameter_mm"].to_numpy(),
-                    "action": plan["recommended_action"].to_numpy(),
-                    "flagged": (plan["recommended_action"] != "keep").to_numpy()
-                    | (plan["current_risk"] == "high").to_numpy(),
-                }
-            )
+        chart = None
+        if figure and chosen & {"png", "html"}:  # the page inlines the chart
             with stage("life_chart.png"):
-                plot_life_chart(
-                    result.windows,
-                    staged.path("life_chart.png"),
-                    result.fleet.new_diameter_mm,
-                    result.fleet.limit_diameter_mm,
-                    fleet=points,
-                )
-        _write_page_and_workbook(result, staged, figure)
+                chart = _life_chart(result, staged.path("life_chart.png"))
+            if "png" not in chosen:
+                staged.path("life_chart.png").unlink()
+        if "html" in chosen:
+            from .html import plan_html
+
+            with stage("plan.html"):
+                staged.write_text("plan.html", plan_html(result, chart_png=chart))
+        if "xlsx" in chosen:
+            from .workbook import plan_workbook
+
+            with stage("plan.xlsx"):
+                staged.write_bytes("plan.xlsx", plan_workbook(result))
     return staged.written
 
 
-def _write_page_and_workbook(result: FleetPlan, staged: OutputDir, figure: bool) -> None:
-    """plan.html (the life chart inline, if drawn) and plan.xlsx, into the staged report."""
-    from .html import plan_html
-    from .workbook import plan_workbook
+def _life_chart(result: FleetPlan, path: Path) -> bytes:
+    """Draw the life chart to ``path`` (each wheelset at the level the plan gives its trainset; its level
+    now where the plan gives none: a trainset whose wheelsets are all replaced). Returns the PNG."""
+    from ..plots import plot_life_chart
 
-    chart = staged.path("life_chart.png").read_bytes() if figure else None
-    with stage("plan.html"):
-        staged.write_text("plan.html", plan_html(result, chart_png=chart))
-    with stage("plan.xlsx"):
-        staged.write_bytes("plan.xlsx", plan_workbook(result))
+    plan = result.plan
+    points = pd.DataFrame(
+        {
+            "wheelset_id": plan["wheelset_id"].to_numpy(),
+            "trainset": plan["trainset"].to_numpy(),
+            "speed_kmh": plan["recommended_speed_kmh"].fillna(plan["current_speed_kmh"]).to_numpy(),
+            "diameter_mm": plan["diameter_mm"].to_numpy(),
+            "action": plan["recommended_action"].to_numpy(),
+            "flagged": (plan["recommended_action"] != "keep").to_numpy() | (plan["current_risk"] == "high").to_numpy(),
+        }
+    )
+    plot_life_chart(result.windows, path, result.fleet.new_diameter_mm, result.fleet.limit_diameter_mm, fleet=points)
+    return path.read_bytes()
