@@ -28,7 +28,7 @@ import pytest
 
 from wheelmaint.io.tables import neutralise_cell
 from wheelmaint.planning.fleet import load_fleet
-from wheelmaint.planning.html import STATIC_ROWS, MeasuredSpectrum, compact, page_data, plan_html
+from wheelmaint.planning.html import STATIC_ROWS, MeasuredSpectrum, compact, page_data, plan_html, unpack_data
 from wheelmaint.planning.planner import ACTIONS, plan_fleet
 from wheelmaint.planning.report import write_plan
 from wheelmaint.planning.summary import ACTION_COLOURS, RISK_COLOURS, action_kind, assumptions
@@ -286,8 +286,8 @@ def test_user_text_is_escaped_and_the_compact_data_is_lossless(result):
     assert "<script>alert(1)" not in text and "<b>" not in text
     assert text.count("<script") == 2  # the data and the page's own script
     data = page_data(dataclasses.replace(result, plan=plan))
-    embedded = re.search(r'<script type="application/json" id="wm-data">(.*?)</script>', text, re.S).group(1)
-    packed = json.loads(embedded)
+    embedded = re.search(r'<script type="application/gzip\+base64" id="wm-data">(.*?)</script>', text, re.S).group(1)
+    packed = unpack_data(embedded)
     assert packed == json.loads(json.dumps(compact(data)))
     # undo compact() as the script does, and compare with the plain rows
     cols = packed["cols"]

@@ -66,7 +66,8 @@ def test_write_plan_writes_exactly_the_chosen_outputs(result, tmp_path, chosen):
 def test_the_console_trainset_table_is_capped_in_urgency_order(result):
     from rich.console import Console
 
-    from wheelmaint.cli.plan_commands import _print_trainsets, trainsets_by_urgency
+    from wheelmaint.cli.plan_commands import _print_trainsets
+    from wheelmaint.planning.summary import trainsets_by_urgency
 
     ordered = trainsets_by_urgency(result)
     first = list(dict.fromkeys(result.plan["trainset"].to_numpy()[urgency_order(result.plan)]))

@@ -5,7 +5,7 @@ from __future__ import annotations
 import dataclasses
 import sys
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from typing import Annotated
 
 import typer
 
@@ -21,9 +21,6 @@ from .common import (
     print_json,
     progress_bar,
 )
-
-if TYPE_CHECKING:
-    import pandas as pd
 
 #: Below this console width the table of wheelsets becomes a list (ids are never truncated).
 _LIST_BELOW_COLUMNS = 100
@@ -195,24 +192,11 @@ def _print_summary(result, out: Path, written) -> None:
     c.print(f"report written to {out}/ ({names})")
 
 
-def trainsets_by_urgency(result) -> pd.DataFrame:
-    """The trainsets table in urgency order: each trainset where its most urgent wheelset stands in
-    :func:`~wheelmaint.planning.planner.urgency_order` (vectorised: one sort of the plan)."""
-    import numpy as np
-    import pandas as pd
-
-    from ..planning.planner import urgency_order
-
-    plan = result.plan
-    first = pd.unique(plan["trainset"].to_numpy()[urgency_order(plan)])
-    table = result.trainsets
-    position = pd.Series(np.arange(len(first)), index=first)
-    return table.iloc[np.argsort(position.reindex(table["trainset"]).to_numpy(), kind="stable")]
-
-
 def _print_trainsets(c, result, n: int = _CONSOLE_ROWS) -> None:
     from rich.markup import escape
     from rich.table import Table
+
+    from ..planning.summary import trainsets_by_urgency
 
     ordered = trainsets_by_urgency(result)
     shown = ordered.head(n)

@@ -19,6 +19,7 @@ without one shows "no measurement".
 from __future__ import annotations
 
 import base64
+import gzip
 import html
 import json
 import math
@@ -32,9 +33,19 @@ import pandas as pd
 
 from ..io.tables import round_for_output
 from .planner import ACTIONS, FleetPlan
-from .summary import ACTION_COLOURS, RISK_COLOURS, RISKS, action_kind, assumptions, due, risk_counts, urgency_order
+from .summary import (
+    ACTION_COLOURS,
+    RISK_COLOURS,
+    RISKS,
+    action_kind,
+    assumptions,
+    due,
+    risk_counts,
+    trainsets_by_urgency,
+    urgency_order,
+)
 
-__all__ = ["plan_html", "MeasuredSpectrum", "STATIC_ROWS", "TABLE_COLUMNS"]
+__all__ = ["plan_html", "MeasuredSpectrum", "STATIC_ROWS", "TABLE_COLUMNS", "packed_data", "unpack_data"]
 
 #: Rows of the action table written as plain HTML (what a reader without JavaScript sees).
 STATIC_ROWS = 200
@@ -274,10 +285,19 @@ def compact(data: dict) -> dict:
     return data | {"rows": encoded, "dict": tables}
 
 
-def _script_json(data: dict) -> str:
-    """JSON safe inside a <script> element (no "</script>", no HTML comment openers)."""
-    text = json.dumps(data, separators=(",", ":"), ensure_ascii=False, allow_nan=False)
-    return text.replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
+def packed_data(data: dict) -> str:
+    """The page's data block: :func:`compact` ``data`` as JSON, gzip-compressed (no time stamp: the same
+    plan gives the same bytes) and base64-encoded. The script inflates it with the browser's own
+    ``DecompressionStream``. A 100,000-wheelset plan's JSON (tens of MB: reasons with numbers, ids
+    repeated in the trainset, car and bogie columns) compresses about tenfold; base64 has no character
+    that could close the script element."""
+    text = json.dumps(compact(data), separators=(",", ":"), ensure_ascii=False, allow_nan=False)
+    return base64.b64encode(gzip.compress(text.encode("utf-8"), compresslevel=6, mtime=0)).decode("ascii")
+
+
+def unpack_data(block: str) -> dict:
+    """The data of a page's data block (:func:`packed_data` undone), for tests and tools."""
+    return json.loads(gzip.decompress(base64.b64decode(block)).decode("utf-8"))
 
 
 # --- static HTML ---------------------------------------------------------------------------------
@@ -511,12 +531,7 @@ def _tables(result: FleetPlan) -> str:
         '<section id="windows"><h2>Windows</h2>'
         + _simple_table("wm-windows", "The risk windows of every level (windows.csv)", result.windows, _WINDOW_COLUMNS)
         + '</section><section id="trainsets"><h2>Trainsets</h2>'
-        + _simple_table(
-            "wm-trainsets",
-            "The speed level of each trainset, and why (trainsets.csv)",
-            result.trainsets,
-            _TRAINSET_COLUMNS,
-        )
+        + _trainsets_section(result)
         + '</section><section id="value"><h2>Value</h2>'
         + _simple_table(
             "wm-value",
@@ -526,6 +541,24 @@ def _tables(result: FleetPlan) -> str:
         )
         + "</section>"
     )
+
+
+def _trainsets_section(result: FleetPlan) -> str:
+    """The trainsets table: every trainset up to :data:`STATIC_ROWS`, else the first STATIC_ROWS most
+    urgent first with a note (a fleet without structure has a trainset per wheelset: 100,000 rows of
+    HTML would be most of the page; trainsets.csv holds every one)."""
+    table = result.trainsets
+    total = len(table)
+    caption = "The speed level of each trainset, and why (trainsets.csv)"
+    if total <= STATIC_ROWS or not len(table.columns):
+        return _simple_table("wm-trainsets", caption, table, _TRAINSET_COLUMNS)
+    shown = trainsets_by_urgency(result).head(STATIC_ROWS)
+    caption = f"The first {STATIC_ROWS:,} of {total:,} trainsets, most urgent first, and why (trainsets.csv)"
+    note = (
+        f'<p class="wm-note" id="wm-trainsets-more">{total - STATIC_ROWS:,} more trainsets in trainsets.csv and '
+        "plan.xlsx; the action table above filters every wheelset by trainset.</p>"
+    )
+    return _simple_table("wm-trainsets", caption, shown, _TRAINSET_COLUMNS) + note
 
 
 def plan_html(
@@ -559,7 +592,7 @@ def plan_html(
         '</section><section id="detail" hidden aria-live="polite"></section>',
         _tables(result),
         '</main><div id="worklist"></div>',
-        f'<script type="application/json" id="wm-data">{_script_json(compact(data))}</script>',
+        f'<script type="application/gzip+base64" id="wm-data">{packed_data(data)}</script>',
         f"<script>{_asset('plan.js')}</script></body></html>",
     ]
     return "\n".join(parts) + "\n"

@@ -17,6 +17,7 @@ __all__ = [
     "urgency_order",
     "due",
     "assumptions",
+    "trainsets_by_urgency",
 ]
 
 #: The risk classes of a plan, most severe first.
@@ -52,6 +53,16 @@ def due(plan: pd.DataFrame, start_date=None) -> tuple[np.ndarray, np.ndarray]:
     km[now] = 0.0
     date[now] = np.datetime64(start_date, "ns") if start_date is not None else np.datetime64("NaT")
     return km, date
+
+
+def trainsets_by_urgency(result: FleetPlan) -> pd.DataFrame:
+    """The trainsets table in urgency order: each trainset where its most urgent wheelset stands in
+    :func:`~wheelmaint.planning.planner.urgency_order` (vectorised: one sort of the plan)."""
+    plan = result.plan
+    first = pd.unique(plan["trainset"].to_numpy()[urgency_order(plan)])
+    table = result.trainsets
+    position = pd.Series(np.arange(len(first)), index=first)
+    return table.iloc[np.argsort(position.reindex(table["trainset"]).to_numpy(), kind="stable")]
 
 
 def _km(value: float) -> str:

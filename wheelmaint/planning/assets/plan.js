@@ -1,10 +1,18 @@
 /* plan.html: sorting, filtering, search and paging of the action table, the wheelset detail (SVG drawn
    here from the JSON embedded in the page) and the printed work list. No network access: everything
    the page shows is in the page. Text from the plan is only ever set as textContent, never as HTML. */
-(function () {
+(async function () {
   "use strict";
   const SVG = "http://www.w3.org/2000/svg";
-  const D = JSON.parse(document.getElementById("wm-data").textContent);
+  // the data block is gzip + base64 (wheelmaint.planning.html.packed_data): inflated here, offline
+  async function loadData() {
+    const raw = atob(document.getElementById("wm-data").textContent.trim());
+    const bytes = new Uint8Array(raw.length);
+    for (let i = 0; i < raw.length; i++) bytes[i] = raw.charCodeAt(i);
+    const stream = new Blob([bytes]).stream().pipeThrough(new DecompressionStream("gzip"));
+    return JSON.parse(await new Response(stream).text());
+  }
+  const D = await loadData();
   const C = {};
   D.cols.forEach((k, i) => { C[k] = i; });
   const ROWS = D.rows;
