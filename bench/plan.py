@@ -404,7 +404,14 @@ def command_part(sizes, groupings, cold: bool = True, program: Path = WHEELMAINT
         f"(WHEELMAINT_STAGE_LOG); {os.cpu_count()} CPUs; load {_load()}",
         flush=True,
     )
-    short = {n: n.replace(".csv", "").replace(".png", "").replace(".json", "") for n in _COLUMNS}
+    short = {n: n for n in _COLUMNS} | {
+        "trainsets.csv": "trainsets",
+        "windows.csv": "windows",
+        "value.csv": "value",
+        "manifest.json": "manifest",
+        "life_chart.png": "chart.png",
+        "publish/other": "publish",
+    }
     header = f"{'case':<22}{'run':>5}" + "".join(f"{short[c][:9]:>10}" for c in _COLUMNS) + f"{'peak RSS':>10}"
     print(header + "   [s]", flush=True)
     verdicts, ok_all = [], True
