@@ -25,6 +25,9 @@ from .common import (
 
 #: Below this console width the table of wheelsets becomes a list (ids are never truncated).
 _LIST_BELOW_COLUMNS = 100
+#: Rows of a console table (trainsets, wheelsets needing action): the first in urgency order, then a
+#: line saying how many more the CSV holds.
+_CONSOLE_ROWS = 10
 
 
 @app.command()
@@ -61,6 +64,16 @@ def plan(
     workers: Annotated[
         int | None, typer.Option("--workers", help="Worker processes for the model runs (default: all cores).")
     ] = None,
+    outputs: Annotated[
+        str | None,
+        typer.Option(
+            "--outputs",
+            metavar="csv,html,xlsx,png",
+            help="Which report files to write, comma-separated: csv (plan, risk, windows, trainsets and value.csv), "
+            "html (plan.html), xlsx (plan.xlsx), png (life_chart.png), or 'all'. Overrides the fleet file's "
+            "'outputs'; default all. manifest.json is always written.",
+        ),
+    ] = None,
     json_out: JsonOption = False,
 ) -> None:
     """Plan a fleet: the speed level of each trainset, and what to do with each wheelset at its next turning.
@@ -75,6 +88,7 @@ def plan(
     file, line and field), 1 another failure, 130 interrupted (the previous report is left intact).
     """
     with handled_errors():
+        from .._stages import stage
         from ..errors import InputError
         from ..io.atomic import OutputDir
         from ..planning.fleet import load_fleet
@@ -83,11 +97,16 @@ def plan(
 
         if workers is not None and workers < 1:
             raise InputError(f"--workers must be at least 1, got {workers}")
-        fleet = load_fleet(fleet_file, csv_dialect=str(csv_dialect) if csv_dialect else None)
+        with stage("load"):
+            fleet = load_fleet(fleet_file, csv_dialect=str(csv_dialect) if csv_dialect else None)
         if wear_law is not None:
             fleet = dataclasses.replace(fleet, wear_law=str(wear_law))
         if atlas is not None:
             fleet = dataclasses.replace(fleet, atlas=atlas_choice(atlas))
+        if outputs is not None:
+            from ..planning.fleet import parse_outputs
+
+            fleet = dataclasses.replace(fleet, outputs=parse_outputs(outputs, "--outputs"))
         if sets:
             from ..parameters import parse_overrides
 
@@ -96,10 +115,11 @@ def plan(
         # answer printed, and only then published in one step: exit code 0 if and only if it is published
         with OutputDir(out) as staged:
             progress, update = progress_bar("running the model at each speed level", 1)
-            with progress:
+            with stage("plan"), progress:
                 result = plan_fleet(fleet, workers=workers, progress=update)
-            written = write_plan(result, staged, command_line=["wheelmaint"] + sys.argv[1:])
-            with stdout_checked():
+            with stage("write"):
+                written = write_plan(result, staged, command_line=["wheelmaint"] + sys.argv[1:])
+            with stage("console"), stdout_checked():
                 if json_out:
                     print_json(_json_payload(result, written))
                 else:
@@ -177,25 +197,35 @@ def _print_summary(result, out: Path, written) -> None:
     c.print(f"report written to {escape(str(out))}/ ({names})")
 
 
-def _print_trainsets(c, result) -> None:
+def _print_trainsets(c, result, n: int = _CONSOLE_ROWS) -> None:
     from rich.markup import escape
     from rich.table import Table
 
-    table = Table(title="Speed level of each trainset (reasons in trainsets.csv)")
-    table.add_column("trainset", no_wrap=True, min_width=max(8, result.trainsets["trainset"].str.len().max()))
+    from ..planning.summary import trainsets_by_urgency
+
+    ordered = trainsets_by_urgency(result)
+    shown = ordered.head(n)
+    rest = len(ordered) - len(shown)
+    title = "Speed level of each trainset (reasons in trainsets.csv)"
+    if rest:
+        title = f"Speed level of the first {len(shown):,} of {len(ordered):,} trainsets, most urgent first"
+    table = Table(title=title)
+    table.add_column("trainset", no_wrap=True, min_width=max(8, int(shown["trainset"].astype(str).str.len().max())))
     table.add_column(escape("now [km/h]"), justify="right")
     table.add_column(escape("run at [km/h]"), justify="right")
     table.add_column("p_high wheelsets", justify="right")
     table.add_column("off-routine turnings", justify="right")
-    for _, row in result.trainsets.iterrows():
+    for row in shown.itertuples(index=False):
         table.add_row(
-            escape(str(row["trainset"])),
-            f"{row['current_speed_kmh']:g}",
-            f"{row['recommended_speed_kmh']:g}",
-            str(row["high_probability_wheelsets"]),
-            str(row["off_routine_turnings"]),
+            escape(str(row.trainset)),
+            f"{row.current_speed_kmh:g}",
+            f"{row.recommended_speed_kmh:g}",
+            str(row.high_probability_wheelsets),
+            str(row.off_routine_turnings),
         )
     c.print(table)
+    if rest:
+        c.print(f"{rest:,} more in trainsets.csv (every trainset, with its reason)")
 
 
 def _when(row) -> str:
@@ -221,7 +251,7 @@ def _turn_to(row) -> str:
     return f"{value:.2f}" if math.isfinite(value) else "-"
 
 
-def _print_attention(c, result, n: int = 10) -> None:
+def _print_attention(c, result, n: int = _CONSOLE_ROWS) -> None:
     from rich.markup import escape
     from rich.table import Table
 
