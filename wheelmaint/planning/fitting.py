@@ -107,12 +107,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from scipy.special import log_ndtr, ndtri
+from scipy.special import ndtri
 
 from ..errors import InputError
 from ..laws.wear import DEFAULT_WEAR_LAW, WEAR_LAWS
@@ -122,8 +122,10 @@ from ..wear.atlas import CurveSet, GrowthAtlas, curves_for, load_atlas
 from ..wear.curves import DELTA_GRID, DELTA_STEP, GrowthCurve
 from ..wear.growth import GrowthSettings
 from .defaults import F2_MODEL_UNCERTAINTY, RADIUS_LOSS_MM_PER_10K_KM
+from .fit_checks import bootstrap_frequencies, campaign_sizing, growth_scale_summary, predictive_check, profile_shape
 from .fleet import PLAUSIBLE
-from .measurements import AMPLITUDE_RANGE_DB, Measurements, chronological_order
+from .measurements import Measurements, chronological_order
+from .observation import DB_PER_NEPER, ESTIMATED, PRIORS, ObservationModel, estimate_observation
 from .speed import SpeedProfile, constant_speed
 from .windows import averaged_curve
 
@@ -150,8 +152,6 @@ __all__ = [
     "start_diameters_mm",
 ]
 
-#: dB per e-fold of amplitude: 20 / ln 10.
-DB_PER_NEPER = 20.0 / math.log(10.0)
 #: Fewest usable wheelsets a fit accepts.
 MIN_WHEELSETS = 20
 #: Confidence of the interval, and its half-width in normal standard deviations.
@@ -169,92 +169,24 @@ MAX_NOISE_DB = 8.0
 #: Quiet orders (for the roughness level and the noise) start at this order, and need this many values.
 QUIET_FROM_ORDER = 5
 QUIET_MIN_VALUES = 50
+#: Below this spread of all amplitudes [dB] a campaign holds no signal (every amplitude the same).
+FLAT_DB = 0.1
+#: A fit that explains the data by fewer ln units than this over no growth at all is refused as no signal
+#: (the look-elsewhere maximum of the scan over f2 and the growth scale on pure roughness is about 10).
+NO_SIGNAL_LN_RATIO = 25.0
+#: The pilot scans that profile the observation model: every PILOT_STRIDE-th f2, the diameter blurred by
+#: at least PILOT_BLUR_MM, the best PILOT_MODES peaks tried, at most PILOT_ROUNDS rounds.
+PILOT_STRIDE = 4
+PILOT_BLUR_MM = 0.5
+PILOT_MODES = 3
+PILOT_ROUNDS = 4
+#: The growth scale is profiled within this distance of the best f2 [Hz], at these multiples of its estimate.
+FINE_HALF_WIDTH_HZ = 3.0
+SCALE_FACTORS = (0.7, 0.8, 0.9, 1.0, 1.1, 1.25, 1.4)
+#: sd of the window edges' position in detuning k n - m (the systematic part of the interval).
+DETUNING_SHIFT_SD = 0.004
 #: Elements per block of the vectorised likelihood (bounds the memory to some tens of MB).
 _BLOCK = 400_000
-
-
-# --- the observation model ----------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class ObservationModel:
-    """How a measured amplitude relates to the model's growth (module docstring, "Modelling choices").
-
-    roughness_mean_db, roughness_sd_db: lathe roughness of each order after reprofiling [dB re 1 um];
-    saturation_db, saturation_sd_db: where growth stops, and its spread between wheelsets [dB re 1 um];
-    noise_sd_db: measurement noise [dB]; floor_db: measurement floor [dB re 1 um];
-    outlier_fraction: share of amplitudes the model need not explain [-], spread uniformly over
-    outlier_low_db..outlier_high_db [dB re 1 um]; diameter_sd_mm: uncertainty of a measured diameter [mm].
-    """
-
-    roughness_mean_db: float = -6.0
-    roughness_sd_db: float = 5.0
-    noise_sd_db: float = 2.0
-    floor_db: float = -20.0
-    saturation_db: float = 30.0
-    saturation_sd_db: float = 4.0
-    outlier_fraction: float = 0.02
-    outlier_low_db: float = AMPLITUDE_RANGE_DB[0]
-    outlier_high_db: float = AMPLITUDE_RANGE_DB[1]
-    diameter_sd_mm: float = 0.2
-
-    def log_likelihood(self, y_db, efolds, drawdown_efolds) -> np.ndarray:
-        """ln p(y | E, drawdown) of measured amplitudes y [dB re 1 um] (arrays broadcast).
-
-        The amplitude is x = max(F, min(L0 + kE, S - k drawdown)), L0 ~ N(mu0, s0), k = 8.686 dB,
-        read as y = x + N(0, sm); the saturated part reads with the extra saturation spread. Mixed
-        with the uniform outlier component.
-        """
-        y = np.asarray(y_db, dtype=float)
-        mu = self.roughness_mean_db + DB_PER_NEPER * np.asarray(efolds, dtype=float)
-        cap = self.saturation_db - DB_PER_NEPER * np.asarray(drawdown_efolds, dtype=float)
-        s0, sm, floor = self.roughness_sd_db, self.noise_sd_db, self.floor_db
-        ssat = math.hypot(sm, self.saturation_sd_db)
-        st = math.hypot(s0, sm)
-        above = cap > floor
-        cap_c = np.where(above, cap, floor + 1e-6)
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            at_floor = log_ndtr((floor - mu) / s0) + _log_normal(y, floor, sm)
-            saturated = log_ndtr((mu - cap_c) / s0) + _log_normal(y, cap_c, ssat)
-            m_post = (mu * sm**2 + y * s0**2) / st**2
-            s_post = s0 * sm / st
-            between = _log_normal(y, mu, st) + _log_diff_ndtr((cap_c - m_post) / s_post, (floor - m_post) / s_post)
-            model = np.logaddexp(np.logaddexp(at_floor, saturated), between)
-        model = np.where(above, model, _log_normal(y, floor, sm))
-        eps = self.outlier_fraction
-        inside = (y >= self.outlier_low_db) & (y <= self.outlier_high_db)
-        outlier = np.where(inside, math.log(eps / (self.outlier_high_db - self.outlier_low_db)), -np.inf)
-        return np.logaddexp(math.log1p(-eps) + model, outlier)
-
-    def sample(self, efolds, drawdown_efolds, rng: np.random.Generator) -> np.ndarray:
-        """Amplitudes [dB re 1 um] drawn from the model (synthetic campaigns; no outliers).
-
-        Each order's saturation level is drawn apart (spread ``saturation_sd_db``); the floor adds
-        in power (10 log10(10^(x/10) + 10^(F/10))), which the likelihood approximates by a hard floor.
-        """
-        e = np.asarray(efolds, dtype=float)
-        start = rng.normal(self.roughness_mean_db, self.roughness_sd_db, e.shape)
-        cap = rng.normal(self.saturation_db, self.saturation_sd_db, e.shape)
-        level = np.minimum(start + DB_PER_NEPER * e, cap - DB_PER_NEPER * np.asarray(drawdown_efolds, dtype=float))
-        read = 10.0 * np.log10(10.0 ** (level / 10.0) + 10.0 ** (self.floor_db / 10.0))
-        noisy = read + rng.normal(0.0, self.noise_sd_db, e.shape)
-        return np.clip(noisy, *AMPLITUDE_RANGE_DB)
-
-    def as_dict(self) -> dict:
-        return asdict(self)
-
-
-def _log_normal(y, mean, sd):
-    return -0.5 * ((y - mean) / sd) ** 2 - math.log(sd * math.sqrt(2.0 * math.pi))
-
-
-def _log_diff_ndtr(hi, lo):
-    """ln(Phi(hi) - Phi(lo)) for hi > lo, accurate in both tails."""
-    flip = lo > 0  # both in the upper tail: Phi(hi) - Phi(lo) = Phi(-lo) - Phi(-hi)
-    upper = np.where(flip, -lo, hi)
-    lower = np.where(flip, -hi, lo)
-    top = log_ndtr(upper)
-    return top + np.log(-np.expm1(log_ndtr(lower) - top))
 
 
 # --- growth tables: the antiderivative of each order's speed-averaged curve ----------------------
@@ -546,6 +478,15 @@ class FrequencyFit:
     source: str = ""
     quiet_orders: dict = field(default_factory=dict)
     wheelset_ln_likelihood: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)), repr=False)
+    estimates: dict = field(default_factory=dict)
+    growth_scale: dict = field(default_factory=dict)
+    interval: dict = field(default_factory=dict)
+    profile_shape: dict = field(default_factory=dict)
+    predictive: dict = field(default_factory=dict)
+    predictive_table: pd.DataFrame = field(default_factory=pd.DataFrame, repr=False)
+    signal: dict = field(default_factory=dict)
+    convergence: dict = field(default_factory=dict)
+    campaign_sizing: dict = field(default_factory=dict)
 
     @property
     def interval_hz(self) -> tuple[float, float]:
@@ -570,6 +511,14 @@ class FrequencyFit:
             "refusal": self.refusal,
             "scan": {"from_hz": float(grid.iloc[0]), "to_hz": float(grid.iloc[-1]), "step_hz": self.scan.step_hz},
             "observation_model": self.observation.as_dict(),
+            "observation_estimates": self.estimates,
+            "growth_scale": self.growth_scale,
+            "interval": self.interval,
+            "profile_shape": self.profile_shape,
+            "predictive_check": self.predictive,
+            "signal": self.signal,
+            "convergence_record": self.convergence,
+            "campaign_sizing": self.campaign_sizing,
             "quiet_orders": self.quiet_orders,
             "speed_profile": self.speed_profile,
             "radius_loss_mm_per_10k_km": self.radius_loss_mm_per_10k_km,
@@ -590,6 +539,8 @@ def fit_frequency(
     scan: FrequencyScan = FrequencyScan(),
     compare_laws: bool = True,
     check: bool = True,
+    estimate: bool = True,
+    growth_scale: float | None = None,
     workers: int | None = None,
     progress: Callable[[int, int], None] | None = None,
 ) -> FrequencyFit:
@@ -620,6 +571,13 @@ def fit_frequency(
     check
         Raise :class:`~wheelmaint.errors.InputError` when the data cannot single out one f2
         (else the refusal is returned in ``FrequencyFit.refusal``).
+    estimate
+        Estimate the observation model from the campaign (:func:`~wheelmaint.planning.observation.
+        estimate_observation`, within the priors :data:`~wheelmaint.planning.observation.PRIORS`);
+        False holds ``observation`` (after :func:`calibrated_observation`) fixed.
+    growth_scale
+        Hold the growth-curve amplitude scale at this value [-] instead of estimating it (1.0: the
+        atlas's curves); :func:`ln_likelihood_at_growth_scale` uses it.
     workers, progress
         For growth curves that must be measured (no atlas covers a level).
 
@@ -654,19 +612,53 @@ def fit_frequency(
         paths = _paths(vehicle, curve_set, measurements, rows, grid, profile, radius_loss_mm_per_10k_km)
     base = ObservationModel() if observation is None else observation
     amplitudes = measurements.amplitudes_db[rows]
-    used_model, quiet = calibrated_observation(paths, amplitudes, grid, base)
+    _refuse_flat(amplitudes, _name(measurements), check)
+    start, quiet = calibrated_observation(paths, amplitudes, grid, base)
+    quiet = {**quiet, "noise_sd_db": round(start.noise_sd_db, 3), "roughness_sd_db": start.roughness_sd_db}
+    free = _free_parameters(estimate, growth_scale)
+    if growth_scale is not None:
+        start = replace(start, growth_scale=float(growth_scale))
+    used_model, estimates = _profile_nuisances(paths, amplitudes, grid, start, free)
     per_wheelset = blur_diameter(
         paths.log_likelihood(amplitudes, grid, used_model), grid, paths.end_mm, used_model.diameter_sd_mm
     )
     ll = per_wheelset.sum(axis=0)
     best, low_hz, high_hz, alias = _summarise(grid, ll)
-    sd = (high_hz - low_hz) / (2.0 * _Z)
+    fine, scales, tensor = _growth_scale_profile(paths, amplitudes, grid, best, used_model, "growth_scale" in free)
+    ll_fine = tensor.sum(axis=1)  # (scales x fine f2)
+    s_best = int(np.argmax(ll_fine.max(axis=1)))
+    profile_low, profile_high = low_hz, high_hz
+    if scales.size > 1:  # in the fine region, the profile over f2 with the growth scale profiled out
+        used_model = replace(used_model, growth_scale=float(scales[s_best]))
+        inside = np.flatnonzero((grid >= fine[0] - 1e-9) & (grid <= fine[-1] + 1e-9))
+        at_best_scale = np.argmax(ll_fine, axis=0)
+        ll = ll.copy()
+        ll[inside] = ll_fine.max(axis=0)
+        per_wheelset = per_wheelset.copy()
+        per_wheelset[:, inside] = tensor[at_best_scale, :, np.arange(fine.size)].T
+        best, profile_low, profile_high, alias = _summarise(grid, ll)
+    boot_hz, _ = bootstrap_frequencies(tensor, fine)
+    shape = profile_shape(fine, ll_fine.max(axis=0), boot_hz, (profile_low, profile_high), float(grid[best]))
+    value = float(grid[best])
+    stat_low = min(profile_low, shape["bootstrap_low_hz"])
+    stat_high = max(profile_high, shape["bootstrap_high_hz"])
+    systematic = _systematic_sd_hz(vehicle, paths, value)
+    low_hz = value - math.hypot(value - stat_low, _Z * systematic["sd_hz"])
+    high_hz = value + math.hypot(stat_high - value, _Z * systematic["sd_hz"])
     comparison, other_ll = _compare_laws(
         vehicle, measurements, rows, levels, wear_law, curve_set, grid, profile, radius_loss_mm_per_10k_km,
         used_model, ll, compare_laws,
     )  # fmt: skip
+    law_widened = _widen_for_law(comparison, low_hz, high_hz)
+    if law_widened is not None:
+        low_hz, high_hz = law_widened
+    sd = (high_hz - low_hz) / (2.0 * _Z)
+    efolds, drawdown = paths.efolds(value)
+    ppc_table, ppc = predictive_check(used_model, amplitudes, efolds, drawdown, paths.speeds_kmh)
+    signal = _signal(amplitudes, efolds, drawdown, used_model, free)
+    information = _information(per_wheelset, grid, best, measurements, rows, paths)
     fit = FrequencyFit(
-        value_hz=float(grid[best]),
+        value_hz=value,
         low_hz=low_hz,
         high_hz=high_hz,
         sd_hz=sd,
@@ -685,11 +677,196 @@ def fit_frequency(
         source=_name(measurements),
         quiet_orders=quiet,
         wheelset_ln_likelihood=per_wheelset,
+        estimates=estimates,
+        growth_scale=growth_scale_summary(scales, ll_fine.max(axis=1), CHI2_HALF)
+        if scales.size > 1
+        else {"value": float(used_model.growth_scale), "fixed": True, "note": "held fixed (growth_scale given)"},
+        interval={
+            "profile_likelihood_low_hz": round(profile_low, 3),
+            "profile_likelihood_high_hz": round(profile_high, 3),
+            "statistical_low_hz": round(stat_low, 3),
+            "statistical_high_hz": round(stat_high, 3),
+            "systematic": systematic,
+            "wear_law_widened": law_widened is not None,
+            "how": "statistical part: the wider of the profile-likelihood interval and the wheelset bootstrap's "
+            "5-95 %; the systematic part (the window edges' detuning) added in quadrature on each side; widened "
+            "to the other wear law's best f2 where the data cannot tell the laws apart",
+        },
+        profile_shape=shape,
+        predictive=ppc,
+        predictive_table=ppc_table,
+        signal=signal,
+        convergence=_convergence_record(curve_set),
+    )
+    fit.campaign_sizing = campaign_sizing(
+        len(rows), 0.5 * (stat_high - stat_low), _Z * systematic["sd_hz"], information
     )
     fit.refusal = _refusal(fit, grid, len(rows))
     if check and fit.refusal:
         raise InputError(f"{_name(measurements)}: {fit.refusal}")
     return fit
+
+
+def ln_likelihood_at_growth_scale(
+    measurements: Measurements, vehicle: VehicleParameters, growth_scale: float, **options
+) -> float:
+    """The profile ln L of a campaign at a growth-curve amplitude scale [-]: maximised over f2 and the other
+    observation parameters with the scale held at ``growth_scale`` (1.0: the atlas's curves).
+
+    The window width scales about as 1 / (lateral modal mass), so the ln L difference between two
+    readings of the modal mass (as two growth scales) is their log likelihood ratio. ``options`` go to
+    :func:`fit_frequency` (atlas, profile, wear_law, ...); the fit is not refused here.
+    """
+    options = {**options, "check": False, "compare_laws": False, "growth_scale": float(growth_scale)}
+    fit = fit_frequency(measurements, vehicle, **options)
+    column = f"ln_likelihood_{fit.wear_law}"
+    return float(fit.profile[column].max())
+
+
+def _free_parameters(estimate: bool, growth_scale: float | None) -> tuple[str, ...]:
+    if not estimate:
+        return ()
+    return tuple(n for n in ESTIMATED if not (n == "growth_scale" and growth_scale is not None))
+
+
+def _refuse_flat(amplitudes: np.ndarray, name: str, check: bool) -> None:
+    spread = float(np.std(amplitudes))
+    if spread < FLAT_DB:
+        raise InputError(
+            f"{name}: no signal to fit f2: every amplitude is the same ({float(np.mean(amplitudes)):.2f} dB re 1 um, "
+            f"spread {spread:.3f} dB): no order stands out; check the device's export"
+        )
+
+
+def _peaks(grid: np.ndarray, ll: np.ndarray, count: int) -> list[float]:
+    """The ``count`` highest local maxima of a profile, at least :data:`ALIAS_SEPARATION_HZ` apart [Hz]."""
+    chosen: list[float] = []
+    for i in np.argsort(-ll):
+        f = float(grid[i])
+        if all(abs(f - c) >= ALIAS_SEPARATION_HZ for c in chosen):
+            chosen.append(f)
+        if len(chosen) == count:
+            break
+    return chosen
+
+
+def _profile_nuisances(paths, amplitudes, grid, start: ObservationModel, free) -> tuple[ObservationModel, dict]:
+    """The observation model profiled at the best f2: a coarse scan at the current model, the model estimated
+    at each of its best :data:`PILOT_MODES` peaks (the one explaining the data best kept), repeated until
+    the best f2 moves less than 0.5 Hz (at most :data:`PILOT_ROUNDS` times)."""
+    if not free:
+        return start, {"estimated": False}
+    pilot = grid[::PILOT_STRIDE]
+    model, previous, history, report = start, None, [], {}
+    for _ in range(PILOT_ROUNDS):
+        blur = max(model.diameter_sd_mm, PILOT_BLUR_MM)
+        ll = blur_diameter(paths.log_likelihood(amplitudes, pilot, model), pilot, paths.end_mm, blur).sum(axis=0)
+        chosen = None
+        for f in _peaks(pilot, ll, PILOT_MODES):
+            efolds, drawdown = paths.efolds(f)
+            candidate, found = estimate_observation(amplitudes, efolds, drawdown, model, free=free, errors=False)
+            if chosen is None or found["ln_likelihood"] > chosen[2]["ln_likelihood"]:
+                chosen = (f, candidate, found)
+        assert chosen is not None
+        f, model, report = chosen
+        history.append(round(f, 3))
+        if previous is not None and abs(f - previous) < 0.5:
+            break
+        previous = f
+    efolds, drawdown = paths.efolds(f)
+    model, report = estimate_observation(amplitudes, efolds, drawdown, model, free=free)  # with its errors
+    return model, {"estimated": True, **report, "pilot_fixed_frequency_hz": history}
+
+
+def _growth_scale_profile(paths, amplitudes, grid, best: int, model: ObservationModel, free_scale: bool):
+    """(fine f2 grid, growth scales, ln L per scale, wheelset and f2): the region within
+    :data:`FINE_HALF_WIDTH_HZ` of the best f2, at the scales :data:`SCALE_FACTORS` x the estimate."""
+    fine = grid[np.abs(grid - grid[best]) <= FINE_HALF_WIDTH_HZ + 1e-9]
+    low, high, _ = PRIORS["growth_scale"]
+    if free_scale:
+        scales = np.unique(np.clip(model.growth_scale * np.asarray(SCALE_FACTORS), low, high))
+    else:
+        scales = np.array([model.growth_scale])
+    tensor = np.stack(
+        [
+            blur_diameter(
+                paths.log_likelihood(amplitudes, fine, replace(model, growth_scale=float(s))),
+                fine,
+                paths.end_mm,
+                model.diameter_sd_mm,
+            )
+            for s in scales
+        ]
+    )
+    return fine, scales, tensor
+
+
+def _systematic_sd_hz(vehicle: VehicleParameters, paths: WearPaths, f_hz: float) -> dict:
+    """The f2 uncertainty from the window edges' detuning: a shift s of the curves in k n - m moves f2 by
+    f2 s / m (m the order), taken at the campaign's median order n (family n: the largest)."""
+    n = order_ratio(vehicle, paths.speeds_kmh / 3.6, paths.end_mm / 1e3, f_hz)
+    order = float(np.median(n))
+    sd = f_hz * DETUNING_SHIFT_SD / order
+    return {
+        "detuning_shift_sd": DETUNING_SHIFT_SD,
+        "median_order": round(order, 2),
+        "sd_hz": round(sd, 4),
+        "source": "the atlas's curves are measured at detunings 0.0025-0.05 apart near the integer and "
+        "interpolated between: the window edges are known to about 0.004 in k n - m",
+    }
+
+
+def _widen_for_law(comparison: dict, low: float, high: float) -> tuple[float, float] | None:
+    """The interval widened to the other law's best f2 when the data cannot tell the laws apart."""
+    if not comparison.get("compared") or comparison.get("better_wear_law") is not None:
+        return None
+    values = list(comparison["best_fixed_frequency_hz"].values())
+    new = (min(low, *values), max(high, *values))
+    return new if new != (low, high) else None
+
+
+def _signal(amplitudes, efolds, drawdown, model: ObservationModel, free) -> dict:
+    """ln L of the fitted model over the best model with no growth at all (every order its lathe roughness)."""
+    zeros = np.zeros_like(amplitudes)
+    null_free = tuple(n for n in free if n != "growth_scale")
+    if null_free:
+        _, found = estimate_observation(amplitudes, zeros, zeros, model, free=null_free, errors=False)
+        null = found["ln_likelihood"]
+    else:
+        null = float(model.log_likelihood(amplitudes, zeros, zeros).sum())
+    fitted = float(model.log_likelihood(amplitudes, efolds, drawdown).sum())
+    at_floor = float(np.mean(amplitudes <= model.floor_db + 2.0 * model.noise_sd_db))
+    return {
+        "ln_likelihood_ratio_to_no_growth": round(fitted - null, 3),
+        "threshold": NO_SIGNAL_LN_RATIO,
+        "share_at_floor": round(at_floor, 4),
+    }
+
+
+def _information(per_wheelset, grid, best: int, measurements: Measurements, rows, paths: WearPaths) -> pd.DataFrame:
+    """Each used wheelset's information on f2: the curvature of its ln L at the estimate (0.2 Hz either side)."""
+    k = 4
+    lo, hi = max(0, best - k), min(grid.size - 1, best + k)
+    h = 0.5 * (grid[hi] - grid[lo])
+    curvature = per_wheelset[:, best] - 0.5 * (per_wheelset[:, lo] + per_wheelset[:, hi])
+    info = np.maximum(curvature, 0.0) * 2.0 / max(h, 1e-9) ** 2
+    index = np.asarray(rows, dtype=int)
+    return pd.DataFrame({"speed_kmh": measurements.speeds_kmh[index], "diameter_mm": paths.end_mm, "information": info})
+
+
+def _convergence_record(curve_set: CurveSet) -> dict:
+    atlas = curve_set.atlas
+    rows = [] if atlas is None else list(atlas.meta.get("convergence", []))
+    big = [r for r in rows if abs(r.get("efolds_per_mm", 0.0)) > 1.0]
+    if not big:
+        return {"points": len(rows), "note": "no convergence record: the growth scale's estimate carries it"}
+    relative = sum(abs(r["difference"]) for r in big) / sum(abs(r["efolds_per_mm"]) for r in big)
+    return {
+        "points": len(rows),
+        "mean_relative_difference": round(float(relative), 4),
+        "note": "re-measured atlas points under finer settings; a relative error of the curves is a growth "
+        "scale, which the fit estimates (prior 0.4-2.5)",
+    }
 
 
 def _name(measurements: Measurements) -> str:
@@ -895,11 +1072,33 @@ def _too_few(wheelsets: int, rejected) -> str:
 def _refusal(fit: FrequencyFit, grid: np.ndarray, wheelsets: int) -> str | None:
     if wheelsets < MIN_WHEELSETS:
         return _too_few(wheelsets, fit.rejected)
-    if fit.observation.noise_sd_db > MAX_NOISE_DB:
+    noise = max(fit.observation.noise_sd_db, fit.quiet_orders.get("noise_sd_db", 0.0))
+    if noise > MAX_NOISE_DB:
         return (
             f"the spectra are too noisy to fit f2: the orders no family excites scatter as with "
-            f"{fit.observation.noise_sd_db:.1f} dB of measurement noise (above {MAX_NOISE_DB:g} dB, beyond the "
-            f"lathe roughness's {fit.observation.roughness_sd_db:g} dB); check the measuring device and its units"
+            f"{noise:.1f} dB of measurement noise (above {MAX_NOISE_DB:g} dB, beyond the "
+            f"lathe roughness's {fit.quiet_orders.get('roughness_sd_db', fit.observation.roughness_sd_db):g} dB); "
+            "check the measuring device and its units"
+        )
+    ratio = fit.signal.get("ln_likelihood_ratio_to_no_growth")
+    if ratio is not None and ratio < NO_SIGNAL_LN_RATIO:
+        if fit.signal.get("share_at_floor", 0.0) > 0.95:
+            what = f"every order reads at the device's floor ({fit.observation.floor_db:.1f} dB re 1 um)"
+        else:
+            what = "no order stands out of the lathe roughness"
+        return (
+            f"no signal to fit f2: {what}; the spectra are explained as well without any polygon growth "
+            f"(ln likelihood ratio {ratio:.1f}, below {NO_SIGNAL_LN_RATIO:g})"
+        )
+    if fit.profile_shape.get("verdict") == "multimodal":
+        clusters = ", ".join(
+            f"{c['from_hz']:.2f}-{c['to_hz']:.2f} Hz ({100 * c['share']:.0f} %)"
+            for c in fit.profile_shape["bootstrap_clusters"]
+        )
+        return (
+            f"the likelihood profile of f2 is multi-modal: resampling the wheelsets puts the best f2 in "
+            f"separate places ({clusters}); the model does not describe these spectra well enough to single out "
+            "one f2"
         )
     if fit.alias is not None:
         return (

@@ -1,0 +1,286 @@
+r"""The f2 fit's observation model: how a measured amplitude relates to the model's growth, estimated
+from the campaign.
+
+A measured amplitude y [dB re 1 um] of order m is read from x = max(F, min(L0 + k s E, S - k s d)):
+the lathe roughness L0 ~ N(mu0, s0) left by the reprofiling, grown by E e-folds along the wheelset's
+wear path (k = 8.686 dB per e-fold) with the growth curves scaled by the growth-curve amplitude scale
+s, capped at the saturation level S (spread between wheelsets), decayed from the cap by the e-folds d
+lost after the path's peak, above the measuring device's floor F, read with Gaussian noise; a share
+of the amplitudes are outliers, uniform over -60..+60 dB.
+
+None of these is a constant the campaign must share. Every parameter has a prior: a stated range
+(:data:`PRIORS`), uniform within it; :func:`estimate_observation` finds the values that explain the
+campaign best at a given f2 (maximum likelihood within the ranges) and their standard errors from the
+curvature of the log likelihood. :func:`~wheelmaint.planning.fitting.fit_frequency` profiles f2 over
+them.
+
+The floor is modelled as a **hard floor** (a reading at the floor is the floor plus noise). A device
+whose floor adds power (10 log10(10^(x/10) + 10^(F/10))) reads up to 3 dB above the floor near it;
+the estimated floor and noise absorb that (the validation bench runs both kinds).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, replace
+
+import numpy as np
+from scipy.optimize import minimize
+from scipy.special import log_ndtr
+
+from .measurements import AMPLITUDE_RANGE_DB
+
+__all__ = ["DB_PER_NEPER", "ESTIMATED", "PRIORS", "ObservationModel", "estimate_observation"]
+
+#: dB per e-fold of amplitude: 20 / ln 10.
+DB_PER_NEPER = 20.0 / math.log(10.0)
+
+#: The prior of every parameter the fit estimates: (low, high, why). Uniform within the range; the fit
+#: says when an estimate sits at a bound.
+PRIORS: dict[str, tuple[float, float, str]] = {
+    "roughness_mean_db": (-35.0, 10.0, "lathe roughness per order 0.02-3 um: a turned tread is round to a few um"),
+    "roughness_sd_db": (1.0, 12.0, "spread between orders and wheelsets: lognormal 0.1-1.4 (x 8.686 dB)"),
+    "noise_sd_db": (0.2, 12.0, "a roundness device repeats to 2-40 %; above 8 dB the fit is refused"),
+    "floor_db": (-45.0, 5.0, "the device's floor, 0.006-1.8 um"),
+    "saturation_db": (10.0, 50.0, "field polygons of orders 19-24 on CRH-class EMUs: 3-300 um"),
+    "saturation_sd_db": (0.5, 12.0, "spread of the saturation level between wheelsets"),
+    "outlier_fraction": (1e-4, 0.25, "wheel flats, bad readings, wrong speed levels"),
+    "growth_scale": (0.4, 2.5, "the atlas's growth curves are known to their convergence record and to the "
+                     "lateral modal mass (window width ~ 1/mass): 1.0 is the atlas's reading"),
+}  # fmt: skip
+#: The parameters :func:`estimate_observation` estimates (the outlier range and the diameter's
+#: uncertainty stay fixed).
+ESTIMATED = tuple(PRIORS)
+#: Fewest amplitudes the estimate reads (a seeded subset of wheelsets beyond it keeps the estimate fast).
+_MAX_VALUES = 24_000
+
+
+@dataclass(frozen=True)
+class ObservationModel:
+    """How a measured amplitude relates to the model's growth (module docstring).
+
+    roughness_mean_db, roughness_sd_db: lathe roughness of each order after reprofiling [dB re 1 um];
+    saturation_db, saturation_sd_db: where growth stops, and its spread between wheelsets [dB re 1 um];
+    noise_sd_db: measurement noise [dB]; floor_db: measurement floor [dB re 1 um] (a hard floor);
+    outlier_fraction: share of amplitudes the model need not explain [-], spread uniformly over
+    outlier_low_db..outlier_high_db [dB re 1 um]; diameter_sd_mm: uncertainty of a measured diameter [mm];
+    growth_scale: multiplier on the growth curves' e-folds [-] (1.0: the atlas's reading).
+    """
+
+    roughness_mean_db: float = -6.0
+    roughness_sd_db: float = 5.0
+    noise_sd_db: float = 2.0
+    floor_db: float = -20.0
+    saturation_db: float = 30.0
+    saturation_sd_db: float = 4.0
+    outlier_fraction: float = 0.02
+    outlier_low_db: float = AMPLITUDE_RANGE_DB[0]
+    outlier_high_db: float = AMPLITUDE_RANGE_DB[1]
+    diameter_sd_mm: float = 0.2
+    growth_scale: float = 1.0
+
+    def log_likelihood(self, y_db, efolds, drawdown_efolds) -> np.ndarray:
+        """ln p(y | E, drawdown) of measured amplitudes y [dB re 1 um] (arrays broadcast).
+
+        The amplitude is x = max(F, min(L0 + k s E, S - k s drawdown)), L0 ~ N(mu0, s0), k = 8.686 dB,
+        read as y = x + N(0, sm); the saturated part reads with the extra saturation spread. Mixed
+        with the uniform outlier component.
+        """
+        y = np.asarray(y_db, dtype=float)
+        gain = DB_PER_NEPER * self.growth_scale
+        mu = self.roughness_mean_db + gain * np.asarray(efolds, dtype=float)
+        cap = self.saturation_db - gain * np.asarray(drawdown_efolds, dtype=float)
+        s0, sm, floor = self.roughness_sd_db, self.noise_sd_db, self.floor_db
+        ssat = math.hypot(sm, self.saturation_sd_db)
+        st = math.hypot(s0, sm)
+        above = cap > floor
+        cap_c = np.where(above, cap, floor + 1e-6)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            at_floor = log_ndtr((floor - mu) / s0) + _log_normal(y, floor, sm)
+            saturated = log_ndtr((mu - cap_c) / s0) + _log_normal(y, cap_c, ssat)
+            m_post = (mu * sm**2 + y * s0**2) / st**2
+            s_post = s0 * sm / st
+            between = _log_normal(y, mu, st) + _log_diff_ndtr((cap_c - m_post) / s_post, (floor - m_post) / s_post)
+            model = np.logaddexp(np.logaddexp(at_floor, saturated), between)
+        model = np.where(above, model, _log_normal(y, floor, sm))
+        eps = self.outlier_fraction
+        inside = (y >= self.outlier_low_db) & (y <= self.outlier_high_db)
+        outlier = np.where(inside, math.log(eps / (self.outlier_high_db - self.outlier_low_db)), -np.inf)
+        return np.logaddexp(math.log1p(-eps) + model, outlier)
+
+    def sample(self, efolds, drawdown_efolds, rng: np.random.Generator) -> np.ndarray:
+        """Amplitudes [dB re 1 um] drawn from the model (synthetic campaigns; no outliers).
+
+        Each order's saturation level is drawn apart (spread ``saturation_sd_db``); the floor adds
+        in power (10 log10(10^(x/10) + 10^(F/10))), which the likelihood approximates by a hard floor.
+        """
+        e = np.asarray(efolds, dtype=float)
+        gain = DB_PER_NEPER * self.growth_scale
+        start = rng.normal(self.roughness_mean_db, self.roughness_sd_db, e.shape)
+        cap = rng.normal(self.saturation_db, self.saturation_sd_db, e.shape)
+        level = np.minimum(start + gain * e, cap - gain * np.asarray(drawdown_efolds, dtype=float))
+        read = 10.0 * np.log10(10.0 ** (level / 10.0) + 10.0 ** (self.floor_db / 10.0))
+        noisy = read + rng.normal(0.0, self.noise_sd_db, e.shape)
+        return np.clip(noisy, *AMPLITUDE_RANGE_DB)
+
+    def predictive(self, efolds, drawdown_efolds, rng: np.random.Generator) -> np.ndarray:
+        """Amplitudes [dB re 1 um] drawn from the likelihood itself (hard floor, outliers): the
+        posterior-predictive check's replicates."""
+        e = np.asarray(efolds, dtype=float)
+        gain = DB_PER_NEPER * self.growth_scale
+        start = rng.normal(self.roughness_mean_db, self.roughness_sd_db, e.shape)
+        cap = self.saturation_db - gain * np.asarray(drawdown_efolds, dtype=float)
+        grown = start + gain * e
+        saturated = grown > cap
+        level = np.maximum(self.floor_db, np.minimum(grown, cap))
+        spread = np.where(saturated, math.hypot(self.noise_sd_db, self.saturation_sd_db), self.noise_sd_db)
+        read = level + rng.normal(0.0, 1.0, e.shape) * spread
+        wild = rng.random(e.shape) < self.outlier_fraction
+        read = np.where(wild, rng.uniform(self.outlier_low_db, self.outlier_high_db, e.shape), read)
+        return np.clip(read, *AMPLITUDE_RANGE_DB)
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+def _log_normal(y, mean, sd):
+    return -0.5 * ((y - mean) / sd) ** 2 - math.log(sd * math.sqrt(2.0 * math.pi))
+
+
+def _log_diff_ndtr(hi, lo):
+    """ln(Phi(hi) - Phi(lo)) for hi > lo, accurate in both tails."""
+    flip = lo > 0  # both in the upper tail: Phi(hi) - Phi(lo) = Phi(-lo) - Phi(-hi)
+    upper = np.where(flip, -lo, hi)
+    lower = np.where(flip, -hi, lo)
+    top = log_ndtr(upper)
+    return top + np.log(-np.expm1(log_ndtr(lower) - top))
+
+
+# --- the estimate ---------------------------------------------------------------------------------
+
+
+def _subset(y: np.ndarray, efolds: np.ndarray, drawdown: np.ndarray):
+    """At most :data:`_MAX_VALUES` amplitudes: whole wheelsets (rows), a seeded choice."""
+    rows = y.shape[0]
+    per_row = max(1, y.shape[1] if y.ndim == 2 else 1)
+    keep = _MAX_VALUES // per_row
+    if y.ndim != 2 or rows <= keep:
+        return y, efolds, drawdown
+    index = np.sort(np.random.default_rng(0).choice(rows, keep, replace=False))
+    return y[index], efolds[index], drawdown[index]
+
+
+def _compressed(y: np.ndarray, e: np.ndarray, d: np.ndarray):
+    """(y, E, drawdown, weight): the amplitudes with no growth (E = drawdown = 0), whose likelihood depends on
+    y alone, merged by value (files give 0.1 dB), the others as they are."""
+    y, e, d = y.ravel(), e.ravel(), d.ravel()
+    quiet = (e == 0.0) & (d == 0.0)
+    values, counts = np.unique(y[quiet], return_counts=True)
+    zeros = np.zeros(values.size)
+    return (
+        np.concatenate((values, y[~quiet])),
+        np.concatenate((zeros, e[~quiet])),
+        np.concatenate((zeros, d[~quiet])),
+        np.concatenate((counts.astype(float), np.ones(int((~quiet).sum())))),
+    )
+
+
+def estimate_observation(
+    y_db: np.ndarray,
+    efolds: np.ndarray,
+    drawdown_efolds: np.ndarray,
+    start: ObservationModel,
+    *,
+    free: tuple[str, ...] = ESTIMATED,
+    errors: bool = True,
+) -> tuple[ObservationModel, dict]:
+    """The observation model that explains amplitudes best given their e-folds (at one f2).
+
+    Maximises the summed log likelihood over the parameters ``free`` within their prior ranges
+    (:data:`PRIORS`; L-BFGS-B from ``start``), the others held at ``start``'s values. Standard errors
+    come from the inverse of the log likelihood's curvature (numerical, per amplitude read); an
+    estimate within 1 % of the range from a bound is flagged ``at_bound`` (the data do not pin it,
+    or want it beyond the prior).
+
+    Parameters
+    ----------
+    y_db
+        Measured amplitudes (wheelsets x orders) [dB re 1 um].
+    efolds, drawdown_efolds
+        The model's e-folds gained and lost after the peak, same shape [e-folds].
+    start
+        Where the search starts, and the values of the parameters not in ``free``.
+    free
+        Names of the parameters to estimate.
+    errors
+        Also compute the standard errors (the Hessian: about 2 k^2 more likelihood evaluations).
+
+    Returns
+    -------
+    (ObservationModel, dict)
+        The estimated model and, per parameter, ``value``, ``sd`` (None where the curvature does not
+        give one), ``prior`` [low, high] and ``at_bound``; and ``ln_likelihood`` (of all amplitudes).
+    """
+    y, e, d, w = _compressed(
+        *_subset(np.asarray(y_db, float), np.asarray(efolds, float), np.asarray(drawdown_efolds, float))
+    )
+    read = float(w.sum())
+    names = [n for n in free if n in PRIORS]
+    low = np.array([PRIORS[n][0] for n in names])
+    high = np.array([PRIORS[n][1] for n in names])
+    span = high - low
+    x0 = np.clip(np.array([getattr(start, n) for n in names]), low + 1e-3 * span, high - 1e-3 * span)
+
+    def model_at(u: np.ndarray) -> ObservationModel:
+        return replace(start, **{n: float(v) for n, v in zip(names, low + u * span, strict=True)})
+
+    def objective(u: np.ndarray) -> float:
+        value = -float(model_at(u).log_likelihood(y, e, d) @ w) / read
+        return value if math.isfinite(value) else 1e6
+
+    result = minimize(objective, (x0 - low) / span, method="L-BFGS-B", bounds=[(0.0, 1.0)] * len(names))
+    best = model_at(result.x)
+    sds = _standard_errors(objective, result.x, span, int(np.asarray(y_db).size)) if errors else [None] * len(names)
+    report: dict = {}
+    for i, n in enumerate(names):
+        value = float(low[i] + result.x[i] * span[i])
+        report[n] = {
+            "value": round(value, 4),
+            "sd": None if sds[i] is None else round(float(sds[i]), 4),
+            "prior": [float(low[i]), float(high[i])],
+            "at_bound": bool(min(result.x[i], 1.0 - result.x[i]) < 0.01),
+        }
+    total = float(best.log_likelihood(np.asarray(y_db, float), efolds, drawdown_efolds).sum())
+    return best, {"parameters": report, "ln_likelihood": total, "amplitudes_read": int(read)}
+
+
+def _standard_errors(objective, u: np.ndarray, span: np.ndarray, count: int) -> list[float | None]:
+    """sd of each parameter from the numerical Hessian of -ln L per amplitude read, scaled to the ``count``
+    amplitudes of the campaign (natural units)."""
+    k = u.size
+    h = 1e-3
+    hess = np.zeros((k, k))
+    f0 = objective(u)
+    shifted = {}
+
+    def at(i: int, si: int, j: int, sj: int) -> float:
+        key = (i, si, j, sj)
+        if key not in shifted:
+            v = u.copy()
+            v[i] += si * h
+            v[j] += sj * h
+            shifted[key] = objective(np.clip(v, -0.05, 1.05))
+        return shifted[key]
+
+    for i in range(k):
+        hess[i, i] = (at(i, 1, i, 0) - 2.0 * f0 + at(i, -1, i, 0)) / h**2
+        for j in range(i + 1, k):
+            value = (at(i, 1, j, 1) - at(i, 1, j, -1) - at(i, -1, j, 1) + at(i, -1, j, -1)) / (4.0 * h**2)
+            hess[i, j] = hess[j, i] = value
+    hess *= count / np.outer(span, span)  # total -ln L, natural units
+    try:
+        cov = np.linalg.pinv(hess)
+    except np.linalg.LinAlgError:
+        return [None] * k
+    diag = np.diag(cov)
+    return [math.sqrt(v) if v > 0 and math.isfinite(v) else None for v in diag]
