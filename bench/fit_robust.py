@@ -41,7 +41,7 @@ from __future__ import annotations
 import argparse
 import math
 import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -176,6 +176,7 @@ def generate(vehicle, curve_set, knobs: Knobs, f2_hz: float, rng: np.random.Gene
         shown = np.maximum(a, floor) if knobs.floor_kind == "hard" else np.sqrt(a**2 + floor**2)
         db = 20.0 * np.log10(shown) + rng.normal(0.0, knobs.noise_db, shown.shape)
         spike = np.flatnonzero(rng.random(w) < 0.02)
+        spike = spike[spike < db.shape[0]]
         db[spike, rng.integers(4, n_orders, spike.size)] = rng.uniform(10.0, 40.0, spike.size)
         return np.clip(np.round(db, 1), -60.0, 60.0)
 
@@ -278,7 +279,9 @@ def main() -> None:
     header = f"{'knob':28s} {'n':>3s} {'bias Hz':>8s} {'RMS Hz':>7s} {'cover':>6s} {'refused':>8s} {'misses':>6s} {'+-Hz':>6s}"
     print(header)
     for index, (name, knobs) in enumerate(grid):
-        results = [run_one(vehicle, atlas, curve_set, model_hz, knobs, args.seed + 1000 * index + j) for j in range(per)]
+        results = [
+            run_one(vehicle, atlas, curve_set, model_hz, knobs, args.seed + 1000 * index + j) for j in range(per)
+        ]
         pooled.extend(results)
         s = summarise(results)
         rows.append((name, s))
@@ -293,7 +296,10 @@ def main() -> None:
     for name, knobs in [] if args.only else NO_INFORMATION:
         r = run_one(vehicle, atlas, curve_set, model_hz, knobs, args.seed + 99)
         quiet.append(r)
-        print(f"{name:28s} refused: {'yes' if r['refused'] else 'NO'}" + (f" ({r['reason'][:140]})" if r["refused"] else f" ({r['value']:.2f} Hz)"))
+        print(
+            f"{name:28s} refused: {'yes' if r['refused'] else 'NO'}"
+            + (f" ({r['reason'][:140]})" if r["refused"] else f" ({r['value']:.2f} Hz)")
+        )
     total = summarise(pooled)
     print(
         f"{'pooled':28s} {total['campaigns']:3d} {total['bias']:8.3f} {total['rms']:7.3f} {total['coverage']:6.2f} "
@@ -305,8 +311,10 @@ def main() -> None:
     print(f"confident misses {total['misses']} == 0: {mark(total['misses'] == 0)}")
     print(f"refusals {total['refused']:.2f} <= 0.10 outside the no-information rows: {mark(total['refused'] <= 0.10)}")
     if quiet:
-        print(f"no-information campaigns refused: {sum(r['refused'] for r in quiet)} of {len(quiet)}: "
-              f"{mark(all(r['refused'] for r in quiet))}")
+        print(
+            f"no-information campaigns refused: {sum(r['refused'] for r in quiet)} of {len(quiet)}: "
+            f"{mark(all(r['refused'] for r in quiet))}"
+        )
     print(f"wall time {time.perf_counter() - started:.0f} s; mean fit {np.mean([r['seconds'] for r in pooled]):.1f} s")
 
 

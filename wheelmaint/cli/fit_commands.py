@@ -64,8 +64,12 @@ def fit_frequency_command(
     For each candidate f2 (the model's +-5 %, 0.05 Hz steps) every spectrum gets a likelihood from its wheelset's
     wear path since reprofiling (which orders grew, which were worn away); the profile over f2 gives the estimate
     and its 90 % interval. Writes likelihood_profile.csv, likelihood_profile.png, fit.json and manifest.json to
-    --out. Data that cannot single out one f2 (too few usable wheelsets, too noisy, an interval reaching the scan's
-    edge or too wide, two f2 values explaining the data nearly as well) are refused with exit code 2.
+    --out, with predictive_check.csv (observed against fitted, per level and order). The observation model
+    (roughness, floor, noise, saturation, outliers, growth scale) is estimated from the campaign; fit.json gives
+    each estimate with its prior. Data without signal (no growth, every amplitude equal, every order at the
+    floor), with a multi-modal profile, or that cannot single out one f2 (too few usable wheelsets, too noisy, an
+    interval reaching the scan's edge or too wide, two f2 values explaining the data nearly as well) are refused
+    with exit code 2.
     """
     with handled_errors():
         from ..errors import InputError
@@ -113,6 +117,10 @@ def _write_report(fit, vehicle, source: Path, out: Path, csv_dialect) -> list[Pa
         staged.write_text(
             "likelihood_profile.csv", csv_text(fit.profile, dialect=str(csv_dialect) if csv_dialect else "standard")
         )
+        staged.write_text(
+            "predictive_check.csv",
+            csv_text(fit.predictive_table, dialect=str(csv_dialect) if csv_dialect else "standard"),
+        )
         plot_likelihood_profile(fit, staged.path("likelihood_profile.png"))
         staged.write_text("fit.json", json.dumps(to_jsonable(fit.as_dict()), indent=2) + "\n")
         write_manifest(
@@ -132,6 +140,16 @@ def _print_summary(fit, out: Path, written) -> None:
     c.print(
         f"[bold]f2 = {fit.value_hz:.2f} Hz[/bold] (90 % interval {fit.low_hz:.2f}-{fit.high_hz:.2f} Hz, "
         f"sd {fit.sd_hz:.2f} Hz; the model says {fit.model_frequency_hz:.2f} Hz), wear law '{fit.wear_law}'"
+    )
+    scale, shape, ppc = fit.growth_scale, fit.profile_shape, fit.predictive
+    if "low" in scale:
+        c.print(
+            f"growth scale {scale['value']:.2f} (90 % {scale['low']:.2f}-{scale['high']:.2f}; "
+            "1.0 is the atlas's curves)"
+        )
+    c.print(
+        f"profile {shape.get('verdict', '?')}; predictive check: {ppc.get('outside_5_95', 0)} of {ppc.get('cells', 0)} "
+        "level x order cells outside their 5-95 % band (about 10 % expected)"
     )
     c.print(f"{len(fit.used)} measurements used, {len(fit.rejected)} not used (reasons in fit.json)")
     comparison = fit.law_comparison

@@ -655,7 +655,7 @@ def fit_frequency(
     sd = (high_hz - low_hz) / (2.0 * _Z)
     efolds, drawdown = paths.efolds(value)
     ppc_table, ppc = predictive_check(used_model, amplitudes, efolds, drawdown, paths.speeds_kmh)
-    signal = _signal(amplitudes, efolds, drawdown, used_model, free)
+    signal = _signal(amplitudes, float(ll.max()), used_model, free)
     information = _information(per_wheelset, grid, best, measurements, rows, paths)
     fit = FrequencyFit(
         value_hz=value,
@@ -825,8 +825,9 @@ def _widen_for_law(comparison: dict, low: float, high: float) -> tuple[float, fl
     return new if new != (low, high) else None
 
 
-def _signal(amplitudes, efolds, drawdown, model: ObservationModel, free) -> dict:
-    """ln L of the fitted model over the best model with no growth at all (every order its lathe roughness)."""
+def _signal(amplitudes, best_ln_likelihood: float, model: ObservationModel, free) -> dict:
+    """The profile's best ln L over the best model with no growth at all (every order its lathe roughness, the
+    observation model estimated again without growth)."""
     zeros = np.zeros_like(amplitudes)
     null_free = tuple(n for n in free if n != "growth_scale")
     if null_free:
@@ -834,12 +835,13 @@ def _signal(amplitudes, efolds, drawdown, model: ObservationModel, free) -> dict
         null = found["ln_likelihood"]
     else:
         null = float(model.log_likelihood(amplitudes, zeros, zeros).sum())
-    fitted = float(model.log_likelihood(amplitudes, efolds, drawdown).sum())
+    fitted = float(best_ln_likelihood)
     at_floor = float(np.mean(amplitudes <= model.floor_db + 2.0 * model.noise_sd_db))
     return {
         "ln_likelihood_ratio_to_no_growth": round(fitted - null, 3),
         "threshold": NO_SIGNAL_LN_RATIO,
         "share_at_floor": round(at_floor, 4),
+        "amplitude_sd_db": round(float(np.std(amplitudes)), 3),
     }
 
 
@@ -1081,8 +1083,8 @@ def _refusal(fit: FrequencyFit, grid: np.ndarray, wheelsets: int) -> str | None:
             "check the measuring device and its units"
         )
     ratio = fit.signal.get("ln_likelihood_ratio_to_no_growth")
-    if ratio is not None and ratio < NO_SIGNAL_LN_RATIO:
-        if fit.signal.get("share_at_floor", 0.0) > 0.95:
+    if ratio is not None and 0.0 <= ratio < NO_SIGNAL_LN_RATIO:
+        if fit.signal.get("share_at_floor", 0.0) > 0.95 and fit.signal.get("amplitude_sd_db", 99.0) < 3.0:
             what = f"every order reads at the device's floor ({fit.observation.floor_db:.1f} dB re 1 um)"
         else:
             what = "no order stands out of the lathe roughness"
@@ -1106,6 +1108,12 @@ def _refusal(fit: FrequencyFit, grid: np.ndarray, wheelsets: int) -> str | None:
             f"nearly as well (likelihood ratio {fit.alias['likelihood_ratio']:.3g}, below "
             f"{DECISIVE_LIKELIHOOD_RATIO:g}); measure wheelsets over a wider range of diameters or at another "
             "speed level"
+        )
+    if ratio is not None and ratio < 0.0:
+        return (
+            f"the model's growth at any one f2 explains the spectra worse than no growth at all (ln likelihood "
+            f"ratio {ratio:.1f}): the spectra do not follow the model (two wheelset types or f2 values in one "
+            "campaign, wrong speed levels or km?)"
         )
     step = fit.scan.step_hz
     if fit.low_hz <= grid[0] + 0.5 * step or fit.high_hz >= grid[-1] - 0.5 * step:

@@ -269,7 +269,7 @@ def _standard_errors(objective, u: np.ndarray, span: np.ndarray, count: int) -> 
             v = u.copy()
             v[i] += si * h
             v[j] += sj * h
-            shifted[key] = objective(np.clip(v, -0.05, 1.05))
+            shifted[key] = objective(np.clip(v, 0.0, 1.0))
         return shifted[key]
 
     for i in range(k):
