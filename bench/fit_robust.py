@@ -276,8 +276,8 @@ def main() -> None:
     started = time.perf_counter()
     rows, pooled, quiet = [], [], []
     print(f"model f2 {model_hz:.2f} Hz; truths within +-{100 * F2_SPAN:g} %; {per} campaign(s) per knob value")
-    header = f"{'knob':28s} {'n':>3s} {'bias Hz':>8s} {'RMS Hz':>7s} {'cover':>6s} {'refused':>8s} {'misses':>6s} {'+-Hz':>6s}"
-    print(header)
+    columns = f"{'n':>3s} {'bias Hz':>8s} {'RMS Hz':>7s} {'cover':>6s} {'refused':>8s} {'misses':>6s} {'+-Hz':>6s}"
+    print(f"{'knob':28s} {columns}")
     for index, (name, knobs) in enumerate(grid):
         results = [
             run_one(vehicle, atlas, curve_set, model_hz, knobs, args.seed + 1000 * index + j) for j in range(per)

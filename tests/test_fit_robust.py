@@ -239,7 +239,9 @@ def test_the_example_campaign_reports_estimates_checks_and_sizing(tmp_path, caps
     """The shipped campaign (true f2 581 Hz): 581 Hz in the interval, every estimate with its prior, the growth
     scale with its interval, the predictive check per level and order, and the campaign's sizing."""
     out = tmp_path / "fit"
-    main(["fit-frequency", str(EXAMPLE), "--speed-variation-kmh", "1", "--out", str(out), "--json"])
+    with pytest.raises(SystemExit) as info:
+        main(["fit-frequency", str(EXAMPLE), "--speed-variation-kmh", "1", "--out", str(out), "--json"])
+    assert info.value.code in (0, None)
     result = json.loads(capsys.readouterr().out)
     assert result["fixed_frequency_low_hz"] <= 581.0 <= result["fixed_frequency_high_hz"]
     assert result["fixed_frequency_high_hz"] - result["fixed_frequency_low_hz"] < 1.0

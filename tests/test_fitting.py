@@ -309,7 +309,13 @@ def test_the_command_writes_the_profile_the_figure_and_fit_json(crh3, atlas, exa
     assert abs(payload["fixed_frequency_hz"] - TRUE_F2_HZ) <= 0.5 and payload["measurements_used"] == 300
     assert payload["law_comparison"]["better_wear_law"] == "paper"
     names = sorted(p.name for p in out.iterdir())
-    assert names == ["fit.json", "likelihood_profile.csv", "likelihood_profile.png", "manifest.json"]
+    assert names == [
+        "fit.json",
+        "likelihood_profile.csv",
+        "likelihood_profile.png",
+        "manifest.json",
+        "predictive_check.csv",
+    ]
     assert json.loads((out / "fit.json").read_text())["fixed_frequency_hz"] == payload["fixed_frequency_hz"]
     header = (out / "likelihood_profile.csv").read_text().splitlines()[0]
     assert header.startswith("fixed_frequency_hz,ln_likelihood_paper,")

@@ -24,6 +24,11 @@ that part. The curves come from the growth atlas (:func:`~wheelmaint.wear.atlas.
 
 Modelling choices (:class:`ObservationModel`, each with its value)
 ------------------------------------------------------------------
+The values below are the observation model's **starting values**: every one but the outlier range
+and the diameter's uncertainty is estimated from the campaign within a stated prior range
+(:mod:`~wheelmaint.planning.observation`, ``PRIORS``), profiled jointly with f2, together with a
+growth-curve amplitude scale (1.0: the atlas's curves); see "Estimated, not assumed" below.
+
 - **Lathe roughness** (the starting amplitude of each order after reprofiling): independent per
   order and wheelset, normal in dB with mean ``roughness_mean_db`` = -6 dB re 1 um (0.5 um) and
   standard deviation ``roughness_sd_db`` = 5 dB (95 % within 0.2-1.6 um). Assumption: a wheel
@@ -83,6 +88,20 @@ with a likelihood within a factor :data:`DECISIVE_LIKELIHOOD_RATIO` of the best.
 Where the atlas holds both wear laws for the levels, the profile is computed under each and the
 log likelihood ratio of their best fits says which law explains the data better (decisive at a
 ratio of 100) or that the data cannot tell.
+
+Estimated, not assumed (issue 20)
+---------------------------------
+The observation model is profiled (pilot scans at 0.2 Hz, the model estimated at the best peaks,
+repeated until f2 settles); the growth scale is profiled jointly with f2 within 3 Hz of the best f2.
+The interval is the wider of the profile-likelihood interval and a wheelset bootstrap's 5-95 %
+(:func:`~wheelmaint.planning.fit_checks.bootstrap_frequencies`: the spread of a misspecified
+likelihood), with the window edges' detuning uncertainty (sd :data:`DETUNING_SHIFT_SD`) added in
+quadrature and, where the wear laws cannot be told apart, the other law's best f2. Refused besides:
+no signal (every amplitude equal, or the best ln L less than :data:`NO_SIGNAL_LN_RATIO` above no
+growth at all), growth explaining the data worse than none, a multi-modal bootstrap. A
+posterior-predictive check per level and order and the campaign's sizing are reported. The
+calibration figures below are from before issue 20 (fixed observation model); the independent
+bench is ``bench/fit_robust.py``.
 
 Calibration and limits
 ----------------------
@@ -757,7 +776,8 @@ def _profile_nuisances(paths, amplitudes, grid, start: ObservationModel, free) -
     if not free:
         return start, {"estimated": False}
     pilot = grid[::PILOT_STRIDE]
-    model, previous, history, report = start, None, [], {}
+    model, previous, history = start, None, []
+    report: dict = {}
     for _ in range(PILOT_ROUNDS):
         blur = max(model.diameter_sd_mm, PILOT_BLUR_MM)
         ll = blur_diameter(paths.log_likelihood(amplitudes, pilot, model), pilot, paths.end_mm, blur).sum(axis=0)
@@ -1111,9 +1131,10 @@ def _refusal(fit: FrequencyFit, grid: np.ndarray, wheelsets: int) -> str | None:
         )
     if ratio is not None and ratio < 0.0:
         return (
-            f"the model's growth at any one f2 explains the spectra worse than no growth at all (ln likelihood "
-            f"ratio {ratio:.1f}): the spectra do not follow the model (two wheelset types or f2 values in one "
-            "campaign, wrong speed levels or km?)"
+            f"no signal to fit f2: the spectra are explained better without any polygon growth than by the model's "
+            f"growth at any one f2 (ln likelihood ratio {ratio:.1f}): either no order grew (pure lathe roughness) or "
+            "the spectra do not follow the model (two wheelset types or f2 values in one campaign, wrong speed "
+            "levels or km?)"
         )
     step = fit.scan.step_hz
     if fit.low_hz <= grid[0] + 0.5 * step or fit.high_hz >= grid[-1] - 0.5 * step:

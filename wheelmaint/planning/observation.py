@@ -244,9 +244,10 @@ def estimate_observation(
     report: dict = {}
     for i, n in enumerate(names):
         value = float(low[i] + result.x[i] * span[i])
+        sd = sds[i]
         report[n] = {
             "value": round(value, 4),
-            "sd": None if sds[i] is None else round(float(sds[i]), 4),
+            "sd": None if sd is None else round(float(sd), 4),
             "prior": [float(low[i]), float(high[i])],
             "at_bound": bool(min(result.x[i], 1.0 - result.x[i]) < 0.01),
         }
