@@ -24,6 +24,7 @@ from wheelmaint.planning.fit_checks import (
     bootstrap_frequencies,
     campaign_sizing,
     growth_scale_summary,
+    planned_half_width_hz,
     predictive_check,
     profile_shape,
 )
@@ -145,6 +146,9 @@ def test_campaign_sizing_follows_one_over_root_n_and_stops_at_the_systematic_par
     unreachable, reachable = sizing["targets"]
     assert not unreachable["reachable"]
     assert reachable["wheelsets_like_these"] == int(np.ceil(100 * 0.6**2 / (0.3**2 - 0.2**2)))
+    planned = planned_half_width_hz(sizing, reachable["wheelsets_like_these"])
+    assert planned["half_width_like_these_hz"] == pytest.approx(0.3, abs=0.005)
+    assert planned_half_width_hz(sizing, 10**6)["half_width_like_these_hz"] == pytest.approx(0.2, abs=0.005)
 
 
 def test_the_predictive_check_of_the_models_own_draws_lands_in_its_band():
@@ -240,7 +244,8 @@ def test_the_example_campaign_reports_estimates_checks_and_sizing(tmp_path, caps
     scale with its interval, the predictive check per level and order, and the campaign's sizing."""
     out = tmp_path / "fit"
     with pytest.raises(SystemExit) as info:
-        main(["fit-frequency", str(EXAMPLE), "--speed-variation-kmh", "1", "--out", str(out), "--json"])
+        main(["fit-frequency", str(EXAMPLE), "--speed-variation-kmh", "1", "--out", str(out), "--json",
+              "--plan-campaign", "600"])  # fmt: skip
     assert info.value.code in (0, None)
     result = json.loads(capsys.readouterr().out)
     assert result["fixed_frequency_low_hz"] <= 581.0 <= result["fixed_frequency_high_hz"]
@@ -256,6 +261,10 @@ def test_the_example_campaign_reports_estimates_checks_and_sizing(tmp_path, caps
     assert set(ppc["speed_kmh"]) == {250.0, 300.0} and ppc["order"].max() == 60
     assert result["predictive_check"]["share_outside"] < 0.3
     assert result["campaign_sizing"]["targets"][1]["half_width_hz"] == 0.3
+    planned = result["campaign_sizing"]["planned"]
+    assert planned["wheelsets"] == 600 and planned["half_width_like_these_hz"] < (
+        result["fixed_frequency_high_hz"] - result["fixed_frequency_low_hz"]
+    )
     assert (out / "fit.json").exists()
 
 
@@ -266,3 +275,67 @@ def test_fixed_growth_scale_is_held(crh3, atlas):
     assert result.growth_scale.get("fixed") and result.observation.growth_scale == 1.1
     assert "growth_scale" not in result.estimates["parameters"]
     assert replace(result.observation, growth_scale=1.0).growth_scale == 1.0
+
+
+# --- the device's runout export ------------------------------------------------------------------------------------
+
+
+def _runout_rows(ident: str, radius: np.ndarray, angles: np.ndarray) -> list[str]:
+    return [f"{ident},2026-03-02,870.0,300,120000,{a:.4f},{r:.6f}" for a, r in zip(angles, radius, strict=True)]
+
+
+def _write_runout(path: Path, rows: list[str]) -> Path:
+    header = "wheelset_id,measured_on,diameter_mm,speed_kmh,km_since_reprofile,angle_deg,radius_um"
+    path.write_text("\n".join([header, *rows]) + "\n", encoding="utf-8")
+    return path
+
+
+@settings(max_examples=20, deadline=None)
+@given(
+    order=st.integers(1, 40),
+    amplitude=st.floats(0.01, 200.0),
+    phase=st.floats(0.0, 6.28),
+    samples=st.sampled_from([128, 180, 360, 1024]),
+)
+def test_the_fft_gives_the_peak_amplitude_of_each_order(order, amplitude, phase, samples):
+    """r = 5 um eccentricity-free offset + a cos(k theta + phi) + 0.1 um at order 3: order k reads 20 log10 a."""
+    from wheelmaint.planning.runout import order_amplitudes_db
+
+    theta = 2.0 * np.pi * np.arange(samples) / samples
+    r = 5.0 + amplitude * np.cos(order * theta + phase) + (0.1 * np.cos(3 * theta) if order != 3 else 0.0)
+    db = order_amplitudes_db(r)
+    assert db.size == samples // 2 - 1
+    assert db[order - 1] == pytest.approx(20.0 * np.log10(amplitude), abs=1e-6)
+    if order != 3:
+        assert db[2] == pytest.approx(-20.0, abs=1e-6)
+
+
+def test_a_runout_export_is_read_as_measurements(tmp_path):
+    from wheelmaint.planning.runout import read_runout
+
+    theta = np.arange(360) * 1.0
+    rows = []
+    for i, k in enumerate((20, 22)):
+        rows += _runout_rows(f"W{i}", 3.0 * np.cos(np.radians(k * theta)), theta)
+    found = read_runout(_write_runout(tmp_path / "runout.csv", rows))
+    assert len(found) == 2 and found.n_orders == 179
+    assert found.amplitudes_db[0, 19] == pytest.approx(20.0 * np.log10(3.0), abs=0.01)
+    assert found.amplitudes_db[1, 21] == pytest.approx(20.0 * np.log10(3.0), abs=0.01)
+    assert list(found.lines) == [2, 362]
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        (lambda a: np.delete(a, 100), r"runout.csv:\d+: angle_deg: .* not equally spaced over 360 deg \(359 samples"),
+        (lambda a: np.where(a == 100.0, 100.5, a), r"runout.csv:\d+: angle_deg: .* this one at 100.5 deg"),
+        (lambda a: a[:30], r"30 samples, at least 42 equally spaced are needed"),
+    ],
+)
+def test_uneven_or_missing_samples_are_refused_with_a_reason(tmp_path, change, message):
+    from wheelmaint.planning.runout import read_runout
+
+    theta = change(np.arange(360) * 1.0)
+    path = _write_runout(tmp_path / "runout.csv", _runout_rows("W0", np.cos(np.radians(20 * theta)), theta))
+    with pytest.raises(InputError, match=message):
+        read_runout(path)

@@ -30,7 +30,8 @@ def fit_frequency_command(
         Path,
         typer.Argument(
             help="Measurement CSV: wheelset_id, measured_on, diameter_mm, speed_kmh, km_since_reprofile, "
-            "order_1_db ... order_N_db (N >= 20; or order_K_um).",
+            "order_1_db ... order_N_db (N >= 20; or order_K_um); or the device's runout export (angle_deg, "
+            "radius_um per sample: orders by FFT).",
             show_default=False,
         ),
     ],
@@ -57,6 +58,14 @@ def fit_frequency_command(
     workers: Annotated[
         int | None, typer.Option("--workers", help="Worker processes where curves must be measured.")
     ] = None,
+    plan_campaign: Annotated[
+        int | None,
+        typer.Option(
+            "--plan-campaign",
+            help="Also say what 90 % half-width a campaign of this many wheelsets would give (like these, and "
+            "in the diameter bins with the most information), from this fit's own uncertainty.",
+        ),
+    ] = None,
     json_out: JsonOption = False,
 ) -> None:
     """Fit the fixed frequency f2 to measured polygon spectra, with the model's growth curves.
@@ -80,12 +89,18 @@ def fit_frequency_command(
 
         if workers is not None and workers < 1:
             raise InputError(f"--workers must be at least 1, got {workers}")
+        if plan_campaign is not None and not 1 <= plan_campaign <= 1_000_000:
+            raise InputError(f"--plan-campaign must be 1..1,000,000 wheelsets, got {plan_campaign}")
         low, high, why = PLAUSIBLE["speed_sd_kmh"]
         if not low <= speed_variation_kmh <= high:
             raise InputError(f"--speed-variation-kmh {speed_variation_kmh:g} is not plausible ({why})")
         profile = SpeedProfile.uniform(speed_variation_kmh)
         params = load_vehicle_with_overrides(vehicle, None)
-        measurements = read_measurements(measurements_csv, dialect=str(csv_dialect) if csv_dialect else "standard")
+        from ..planning.runout import is_runout_file, read_runout
+
+        dialect = str(csv_dialect) if csv_dialect else "standard"
+        reader = read_runout if is_runout_file(measurements_csv, dialect=dialect) else read_measurements
+        measurements = reader(measurements_csv, dialect=dialect)
         progress, update = progress_bar("measuring growth curves", 1)
         with progress:
             fit = fit_frequency(
@@ -98,6 +113,10 @@ def fit_frequency_command(
                 workers=workers,
                 progress=update,
             )
+        if plan_campaign is not None:
+            from ..planning.fit_checks import planned_half_width_hz
+
+            fit.campaign_sizing["planned"] = planned_half_width_hz(fit.campaign_sizing, plan_campaign)
         written = _write_report(fit, params, measurements_csv, out, csv_dialect)
         if json_out:
             print_json({**fit.as_dict(), "files": [str(p) for p in written]})
@@ -151,6 +170,14 @@ def _print_summary(fit, out: Path, written) -> None:
         f"profile {shape.get('verdict', '?')}; predictive check: {ppc.get('outside_5_95', 0)} of {ppc.get('cells', 0)} "
         "level x order cells outside their 5-95 % band (about 10 % expected)"
     )
+    planned = fit.campaign_sizing.get("planned")
+    if planned:
+        c.print(
+            f"a campaign of {planned['wheelsets']} wheelsets: 90 % half-width "
+            f"+-{planned['half_width_like_these_hz']:.2f} Hz "
+            f"like these, +-{planned['half_width_in_the_best_bins_hz']:.2f} Hz in the best diameter bins (fit.json: "
+            "campaign_sizing)"
+        )
     c.print(f"{len(fit.used)} measurements used, {len(fit.rejected)} not used (reasons in fit.json)")
     comparison = fit.law_comparison
     if comparison.get("compared"):

@@ -20,6 +20,7 @@ __all__ = [
     "MULTIMODAL_SHARE",
     "bootstrap_frequencies",
     "campaign_sizing",
+    "planned_half_width_hz",
     "growth_scale_summary",
     "predictive_check",
     "profile_shape",
@@ -245,4 +246,25 @@ def campaign_sizing(
         "best_bins": best_bins,
         "rule": "statistical half-width ~ 1 / sqrt(wheelsets); systematic part fixed; wheelsets of the best "
         "bins count by their information relative to the campaign's mean",
+    }
+
+
+def planned_half_width_hz(sizing: dict, wheelsets: int) -> dict:
+    """The 90 % half-width [Hz] a campaign of ``wheelsets`` would give, like the fitted one's wheelsets and in
+    its best bins (:func:`campaign_sizing`'s rule)."""
+    if wheelsets < 1:
+        raise ValueError("a campaign needs at least one wheelset")
+    current = sizing["current"]
+    stat, sys_half, now = (
+        current["statistical_half_width_hz"],
+        current["systematic_half_width_hz"],
+        current["wheelsets"],
+    )
+    gain = float(np.mean([b["relative_information"] for b in sizing["best_bins"]])) if sizing["best_bins"] else 1.0
+    like = math.hypot(stat * math.sqrt(now / wheelsets), sys_half)
+    best = math.hypot(stat * math.sqrt(now / (wheelsets * max(gain, 1e-9))), sys_half)
+    return {
+        "wheelsets": int(wheelsets),
+        "half_width_like_these_hz": round(like, 3),
+        "half_width_in_the_best_bins_hz": round(best, 3),
     }

@@ -1,0 +1,136 @@
+"""The roundness device's own export: measured radial runout per angle, turned into polygon orders by FFT.
+
+A long CSV, one row per sample: ``wheelset_id, measured_on, diameter_mm, speed_kmh, km_since_reprofile,
+angle_deg, radius_um`` (``measured_on`` optional). The samples of one measurement (one wheelset and
+date) must be N >= 2 (MIN_ORDERS + 1) equally spaced angles over one revolution (spacing 360 / N deg,
+each angle once, read to 0.01 deg); an uneven or missing sample is refused with its line.
+
+Normalisation: with r_j the N radii [um] at angles 2 pi j / N, X_k = sum_j r_j exp(-2 pi i j k / N)
+and the amplitude of order k is the **peak amplitude** of its sinusoid, 2 |X_k| / N [um]; in dB re 1 um,
+20 log10 of it (the order columns' unit; below 1 nm it reads -60 dB). A radius profile
+r(theta) = a cos(k theta + phi) gives exactly a at order k. Orders 1..N/2 - 1 are given (the Nyquist
+order is not: its phase is lost).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import InputError
+from ..io.csvread import parse_number, read_csv_table
+from .fleet import MAX_CSV_BYTES
+from .measurements import AMPLITUDE_RANGE_DB, MIN_ORDERS, Measurements
+
+__all__ = ["RUNOUT_COLUMNS", "is_runout_file", "order_amplitudes_db", "read_runout"]
+
+RUNOUT_COLUMNS = ("wheelset_id", "diameter_mm", "speed_kmh", "km_since_reprofile", "angle_deg", "radius_um")
+#: Angles are read to this [deg].
+ANGLE_TOLERANCE_DEG = 0.01
+
+
+def order_amplitudes_db(radius_um: np.ndarray) -> np.ndarray:
+    """Peak amplitude [dB re 1 um] of orders 1..N/2 - 1 of N equally spaced radii [um] (module docstring)."""
+    r = np.asarray(radius_um, dtype=float)
+    n = r.size
+    peak = 2.0 * np.abs(np.fft.rfft(r - r.mean()))[1 : n // 2 + (n % 2)] / n
+    if n % 2 == 0:
+        peak = peak[: n // 2 - 1]
+    with np.errstate(divide="ignore"):
+        db = 20.0 * np.log10(peak)
+    return np.clip(np.nan_to_num(db, neginf=AMPLITUDE_RANGE_DB[0]), *AMPLITUDE_RANGE_DB)
+
+
+def is_runout_file(path: str | Path, *, dialect: str = "standard") -> bool:
+    """Whether a CSV's header has the runout export's ``angle_deg`` and ``radius_um`` columns."""
+    table = read_csv_table(path, what="measurement file", dialect=dialect, max_bytes=MAX_CSV_BYTES)
+    return "angle_deg" in table.columns and "radius_um" in table.columns
+
+
+def read_runout(path: str | Path, *, dialect: str = "standard") -> Measurements:
+    """Read a runout export and return its measurements with the orders by FFT (module docstring).
+
+    Raises
+    ------
+    InputError
+        One line naming ``file:line: column``: a missing column, a value that is not a number, fewer than
+        2 (MIN_ORDERS + 1) samples, an angle given twice, or samples not equally spaced over 360 deg.
+    """
+    table = read_csv_table(path, what="runout file", dialect=dialect, max_bytes=MAX_CSV_BYTES)
+    for name in RUNOUT_COLUMNS:
+        if name not in table.columns:
+            raise InputError(
+                f"{table.path}:1: {name}: missing column '{name}' (runout export: {', '.join(RUNOUT_COLUMNS)})"
+            )
+    if not table.rows:
+        raise InputError(f"{table.path}: the runout file has a header but no samples")
+    numbers = {}
+    for name in RUNOUT_COLUMNS[1:]:
+        cells = table.column(name)
+        values = np.array([parse_number(c, table.dialect) for c in cells], dtype=float)
+        bad = np.flatnonzero(~np.isfinite(values))
+        if bad.size:
+            i = int(bad[0])
+            raise InputError(f"{table.where(i, table.original_names[name])}: {name} must be a number, got {cells[i]!r}")
+        numbers[name] = values
+    ids = [c.strip() for c in table.column("wheelset_id")]
+    dates = table.column("measured_on") if "measured_on" in table.columns else [""] * len(ids)
+    groups: dict[tuple[str, str], list[int]] = {}
+    for i, key in enumerate(zip(ids, dates, strict=True)):
+        groups.setdefault(key, []).append(i)
+    rows, spectra = [], []
+    need = 2 * (MIN_ORDERS + 1)
+    for (ident, date), members in groups.items():
+        index = np.asarray(members)
+        angles = numbers["angle_deg"][index] % 360.0
+        order = np.argsort(angles, kind="stable")
+        where = table.where(int(index[order[0]]), table.original_names["angle_deg"])
+        label = f"wheelset '{ident}'" + (f" on {date}" if date else "")
+        if index.size < need:
+            raise InputError(
+                f"{where}: {label}: {index.size} samples, at least {need} equally spaced are needed for orders "
+                f"1..{MIN_ORDERS}"
+            )
+        step = 360.0 / index.size
+        expected = np.arange(index.size) * step
+        sorted_angles = angles[order]
+        off = np.flatnonzero(np.abs(sorted_angles - (expected + sorted_angles[0])) > ANGLE_TOLERANCE_DEG)
+        if off.size:
+            j = int(off[0])
+            line = table.where(int(index[order[j]]), table.original_names["angle_deg"])
+            raise InputError(
+                f"{line}: {label}: samples are not equally spaced over 360 deg ({index.size} samples: every "
+                f"{step:g} deg expected, this one at {sorted_angles[j]:g} deg; a sample missing or given twice?)"
+            )
+        first = int(index[0])
+        for name in ("diameter_mm", "speed_kmh", "km_since_reprofile"):
+            if np.ptp(numbers[name][index]) > 0:
+                raise InputError(
+                    f"{table.where(first, table.original_names[name])}: {label}: {name} differs between samples"
+                )
+        spectra.append(order_amplitudes_db(numbers["radius_um"][index][order]))
+        rows.append((ident, date or None, first))
+    count = min(s.size for s in spectra)
+    amplitudes = np.array([s[:count] for s in spectra])
+    firsts = [r[2] for r in rows]
+    out = Measurements.from_arrays(
+        [r[0] for r in rows],
+        numbers["diameter_mm"][firsts],
+        numbers["speed_kmh"][firsts],
+        numbers["km_since_reprofile"][firsts],
+        np.round(amplitudes, 2),
+        measured_on=[None if r[1] is None else _date(r[1], table, r[2]) for r in rows],
+    )
+    out.frame["line"] = np.asarray([table.lines[i] for i in firsts], dtype=int)
+    out.path = table.path
+    return out
+
+
+def _date(cell: str, table, row: int):
+    import datetime as dt
+
+    try:
+        return dt.date.fromisoformat(cell)
+    except ValueError:
+        raise InputError(f"{table.where(row, 'measured_on')}: measured_on must be an ISO date, got {cell!r}") from None
