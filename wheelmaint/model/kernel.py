@@ -224,7 +224,15 @@ def _wear_projection_matrix(degree: int) -> np.ndarray:
 _WEAR_FROM_STAGES = _wear_projection_matrix(_WEAR_DEGREE)
 #: The stages whose depth enters the projection (b_s != 0).
 _WEAR_STAGES = tuple(int(s) for s in np.flatnonzero(_DOP853_B))
-# short names for the unrolled stage sums of _drive
+#: The same stages as an array (the final sum of _drive runs over them: b_s != 0).
+_WEAR_STAGES_ARRAY = np.array(_WEAR_STAGES, dtype=np.int64)
+#: The nonzero a_sj of each stage s: their columns j in order (zero-padded) and how many.
+_A_COUNT = np.array([np.count_nonzero(row) for row in _DOP853_A], dtype=np.int64)
+_A_COLUMNS = np.zeros((_DOP853_STAGES, _DOP853_STAGES), dtype=np.int64)
+for _s in range(1, _DOP853_STAGES):
+    _A_COLUMNS[_s, : _A_COUNT[_s]] = np.flatnonzero(_DOP853_A[_s])
+del _s
+# short names for the stage sums of _drive
 _A, _B, _C = _DOP853_A, _DOP853_B, _DOP853_C
 
 
@@ -372,8 +380,8 @@ def _drive(x0, t0, dt, n_steps, p, profile, record_stride, wear, method):
     for step in range(n_steps):
         t = t0 + step * dt
         if method == _DOP853:
-            # x <- x + dt sum_s b_s k_s, k_s = f(t + c_s dt, x + dt sum_{j<s} a_sj k_j), written out
-            # over the nonzero a_sj (unrolled, this runs ~8 % faster than loops over the tableau)
+            # x <- x + dt sum_s b_s k_s, k_s = f(t + c_s dt, x + dt sum_{j<s} a_sj k_j), summed over
+            # the nonzero a_sj in column order (the same operations, bit for bit, as the sums written out)
             wt = p[P_THETA0] + p[P_OMEGA] * t
             cw = math.cos(wt)
             sw = math.sin(wt)
@@ -383,104 +391,25 @@ def _drive(x0, t0, dt, n_steps, p, profile, record_stride, wear, method):
             fz, fy, vry = rhs_into_turned(t, x, p, profile, k[0], cw, sw)
             if book_wear:
                 depth[0] = _stage_depth(fy, vry, p)
+            for s in range(1, _DOP853_STAGES):
+                first = _A_COLUMNS[s, 0]
+                for i in range(n_states):
+                    tmp[i] = _A[s, first] * k[first, i]
+                for j in _A_COLUMNS[s, 1 : _A_COUNT[s]]:
+                    for i in range(n_states):
+                        tmp[i] += _A[s, j] * k[j, i]
+                for i in range(n_states):
+                    tmp[i] = x[i] + dt * tmp[i]
+                _, fy, vry = rhs_into_turned(t + _C[s] * dt, tmp, p, profile, k[s], turn_cos[s], turn_sin[s])
+                if book_wear and _B[s] != 0.0:
+                    depth[s] = _stage_depth(fy, vry, p)
             for i in range(n_states):
-                tmp[i] = x[i] + dt * (_A[1, 0] * k[0, i])
-            rhs_into_turned(t + _C[1] * dt, tmp, p, profile, k[1], turn_cos[1], turn_sin[1])
+                tmp[i] = _B[0] * k[0, i]
+            for s in _WEAR_STAGES_ARRAY[1:]:
+                for i in range(n_states):
+                    tmp[i] += _B[s] * k[s, i]
             for i in range(n_states):
-                tmp[i] = x[i] + dt * (_A[2, 0] * k[0, i] + _A[2, 1] * k[1, i])
-            rhs_into_turned(t + _C[2] * dt, tmp, p, profile, k[2], turn_cos[2], turn_sin[2])
-            for i in range(n_states):
-                tmp[i] = x[i] + dt * (_A[3, 0] * k[0, i] + _A[3, 2] * k[2, i])
-            rhs_into_turned(t + _C[3] * dt, tmp, p, profile, k[3], turn_cos[3], turn_sin[3])
-            for i in range(n_states):
-                tmp[i] = x[i] + dt * (_A[4, 0] * k[0, i] + _A[4, 2] * k[2, i] + _A[4, 3] * k[3, i])
-            rhs_into_turned(t + _C[4] * dt, tmp, p, profile, k[4], turn_cos[4], turn_sin[4])
-            for i in range(n_states):
-                tmp[i] = x[i] + dt * (_A[5, 0] * k[0, i] + _A[5, 3] * k[3, i] + _A[5, 4] * k[4, i])
-            _, fy, vry = rhs_into_turned(t + _C[5] * dt, tmp, p, profile, k[5], turn_cos[5], turn_sin[5])
-            if book_wear:
-                depth[5] = _stage_depth(fy, vry, p)
-            for i in range(n_states):
-                tmp[i] = x[i] + dt * (_A[6, 0] * k[0, i] + _A[6, 3] * k[3, i] + _A[6, 4] * k[4, i] + _A[6, 5] * k[5, i])
-            _, fy, vry = rhs_into_turned(t + _C[6] * dt, tmp, p, profile, k[6], turn_cos[6], turn_sin[6])
-            if book_wear:
-                depth[6] = _stage_depth(fy, vry, p)
-            for i in range(n_states):
-                tmp[i] = x[i] + dt * (
-                    _A[7, 0] * k[0, i]
-                    + _A[7, 3] * k[3, i]
-                    + _A[7, 4] * k[4, i]
-                    + _A[7, 5] * k[5, i]
-                    + _A[7, 6] * k[6, i]
-                )
-            _, fy, vry = rhs_into_turned(t + _C[7] * dt, tmp, p, profile, k[7], turn_cos[7], turn_sin[7])
-            if book_wear:
-                depth[7] = _stage_depth(fy, vry, p)
-            for i in range(n_states):
-                tmp[i] = x[i] + dt * (
-                    _A[8, 0] * k[0, i]
-                    + _A[8, 3] * k[3, i]
-                    + _A[8, 4] * k[4, i]
-                    + _A[8, 5] * k[5, i]
-                    + _A[8, 6] * k[6, i]
-                    + _A[8, 7] * k[7, i]
-                )
-            _, fy, vry = rhs_into_turned(t + _C[8] * dt, tmp, p, profile, k[8], turn_cos[8], turn_sin[8])
-            if book_wear:
-                depth[8] = _stage_depth(fy, vry, p)
-            for i in range(n_states):
-                tmp[i] = x[i] + dt * (
-                    _A[9, 0] * k[0, i]
-                    + _A[9, 3] * k[3, i]
-                    + _A[9, 4] * k[4, i]
-                    + _A[9, 5] * k[5, i]
-                    + _A[9, 6] * k[6, i]
-                    + _A[9, 7] * k[7, i]
-                    + _A[9, 8] * k[8, i]
-                )
-            _, fy, vry = rhs_into_turned(t + _C[9] * dt, tmp, p, profile, k[9], turn_cos[9], turn_sin[9])
-            if book_wear:
-                depth[9] = _stage_depth(fy, vry, p)
-            for i in range(n_states):
-                tmp[i] = x[i] + dt * (
-                    _A[10, 0] * k[0, i]
-                    + _A[10, 3] * k[3, i]
-                    + _A[10, 4] * k[4, i]
-                    + _A[10, 5] * k[5, i]
-                    + _A[10, 6] * k[6, i]
-                    + _A[10, 7] * k[7, i]
-                    + _A[10, 8] * k[8, i]
-                    + _A[10, 9] * k[9, i]
-                )
-            _, fy, vry = rhs_into_turned(t + _C[10] * dt, tmp, p, profile, k[10], turn_cos[10], turn_sin[10])
-            if book_wear:
-                depth[10] = _stage_depth(fy, vry, p)
-            for i in range(n_states):
-                tmp[i] = x[i] + dt * (
-                    _A[11, 0] * k[0, i]
-                    + _A[11, 3] * k[3, i]
-                    + _A[11, 4] * k[4, i]
-                    + _A[11, 5] * k[5, i]
-                    + _A[11, 6] * k[6, i]
-                    + _A[11, 7] * k[7, i]
-                    + _A[11, 8] * k[8, i]
-                    + _A[11, 9] * k[9, i]
-                    + _A[11, 10] * k[10, i]
-                )
-            _, fy, vry = rhs_into_turned(t + _C[11] * dt, tmp, p, profile, k[11], turn_cos[11], turn_sin[11])
-            if book_wear:
-                depth[11] = _stage_depth(fy, vry, p)
-            for i in range(n_states):
-                x[i] += dt * (
-                    _B[0] * k[0, i]
-                    + _B[5] * k[5, i]
-                    + _B[6] * k[6, i]
-                    + _B[7] * k[7, i]
-                    + _B[8] * k[8, i]
-                    + _B[9] * k[9, i]
-                    + _B[10] * k[10, i]
-                    + _B[11] * k[11, i]
-                )
+                x[i] += dt * tmp[i]
             if book_wear:
                 _deposit_wear_cubic(t, depth, p, wear, dt)
         else:
