@@ -44,8 +44,7 @@ def excess(recorded: dict, measured: dict, tolerances: dict) -> float:
     worst = 0.0
     for quantity, value in recorded["values"].items():
         got = measured["values"][quantity]
-        stated = tolerances[quantity]
-        allowed = stated["atol"] + stated["rtol"] * abs(value)
+        allowed = fp.allowance(quantity, value, tolerances)
         if value != value or got != got:  # NaN
             continue
         worst = max(worst, abs(got - value) / allowed if allowed else float("inf") * (got != value))

@@ -16,7 +16,7 @@ import pandas as pd
 from ..model.state import YW
 from ..parameters import KN, VehicleParameters
 from ..units import beta_from_speed, kmh_to_ms, ms_to_kmh
-from .stability import HopfBand, hopf_band, stability_at
+from .stability import AtSpeed, HopfBand, hopf_band, stability_at
 from .timedomain import LimitCycle, limit_cycle
 
 __all__ = [
@@ -37,7 +37,7 @@ def damping_ratio(vehicle: VehicleParameters) -> float:
 
 
 @dataclass(frozen=True)
-class FixedFrequency:
+class FixedFrequency(AtSpeed):
     """f2 at one speed, by eigenvalues and by simulation, with the band it sits in."""
 
     speed_ms: float
@@ -46,10 +46,6 @@ class FixedFrequency:
     growth_rate: float  # [1/s], > 0 inside the band
     band: HopfBand | None
     cycle: LimitCycle | None = field(default=None, repr=False)
-
-    @property
-    def speed_kmh(self) -> float:
-        return ms_to_kmh(self.speed_ms)
 
     @property
     def in_band(self) -> bool:

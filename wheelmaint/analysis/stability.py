@@ -42,6 +42,7 @@ from ..parameters import VehicleParameters
 from ..units import beta_from_speed, kmh_to_ms, ms_to_kmh
 
 __all__ = [
+    "AtSpeed",
     "Equilibrium",
     "StabilityResult",
     "HopfBand",
@@ -170,8 +171,25 @@ def routh_hurwitz(coefficients: tuple[float, ...]) -> tuple[bool, np.ndarray]:
     return bool(np.all(minors > 0.0)), minors
 
 
+class AtSpeed:
+    """What a result at one running speed ``speed_ms`` [m/s] derives from it: the speed in km/h and
+    the paper's beta (the results of the analyses share these)."""
+
+    speed_ms: float
+
+    @property
+    def speed_kmh(self) -> float:
+        """The running speed [km/h]."""
+        return ms_to_kmh(self.speed_ms)
+
+    @property
+    def beta(self) -> float:
+        """The speed as the paper's beta [-]."""
+        return beta_from_speed(self.speed_ms)
+
+
 @dataclass(frozen=True)
-class StabilityResult:
+class StabilityResult(AtSpeed):
     """Linear stability at one running speed."""
 
     speed_ms: float
@@ -183,14 +201,6 @@ class StabilityResult:
     stable_by_routh_hurwitz: bool
     growth_rate: float  # largest real part of the lateral mode [1/s]
     frequency_hz: float  # imaginary part of the lateral oscillatory pair / 2 pi [Hz]
-
-    @property
-    def speed_kmh(self) -> float:
-        return ms_to_kmh(self.speed_ms)
-
-    @property
-    def beta(self) -> float:
-        return beta_from_speed(self.speed_ms)
 
 
 def stability_at(vehicle: VehicleParameters, speed_ms: float) -> StabilityResult:

@@ -21,8 +21,8 @@ from ..model.kinematics import rotation_frequency_hz
 from ..model.profile import DEFAULT_PROFILE_POINTS, polygon_profile
 from ..model.state import YW, YW_DOT, ZB, ZF, ZW, RunConditions, pack_parameters
 from ..parameters import VehicleParameters
-from ..units import beta_from_speed, ms_to_kmh
-from .stability import steady_sliding_equilibrium
+from ..units import ms_to_kmh
+from .stability import AtSpeed, steady_sliding_equilibrium
 
 __all__ = [
     "DEFAULT_TIME_STEP_S",
@@ -253,7 +253,7 @@ def peak_frequency(
 
 
 @dataclass(frozen=True)
-class LimitCycle:
+class LimitCycle(AtSpeed):
     """Steady lateral response at one speed, measured on the last ``window_s`` of a simulation."""
 
     speed_ms: float
@@ -268,14 +268,6 @@ class LimitCycle:
     min_fz: float
     duration_s: float = float("nan")  # simulated time used [s]
     settled: bool = True  # False when max_duration_s cut the settling short (near a band edge)
-
-    @property
-    def speed_kmh(self) -> float:
-        return ms_to_kmh(self.speed_ms)
-
-    @property
-    def beta(self) -> float:
-        return beta_from_speed(self.speed_ms)
 
 
 #: A lateral velocity amplitude above this fraction of the steady creepage velocity counts as

@@ -50,6 +50,7 @@ from .growth import GrowthSettings, cache_dir, measure_growth
 __all__ = [
     "FINGERPRINT_FORMAT",
     "TOLERANCES",
+    "allowance",
     "plan_probes",
     "measure_probes",
     "compare_probes",
@@ -290,13 +291,22 @@ def _label(probe: dict[str, Any]) -> str:
     return f"{probe['probe']}({', '.join(f'{k}={v}' for k, v in spec.items())})"
 
 
+def allowance(quantity: str, recorded: float, tolerances: dict[str, Any] | None = None) -> float:
+    """The change of ``quantity`` from its ``recorded`` value that still passes: atol + rtol |recorded|.
+
+    ``tolerances`` are those a fingerprint states (quantity -> ``{"rtol": .., "atol": ..}``), else
+    :data:`TOLERANCES`; an indexed quantity (``mode_abs_per_s[3]``) takes its name's.
+    """
+    name = quantity.split("[")[0]
+    stated = (tolerances or {}).get(name)
+    rtol, atol = (stated["rtol"], stated["atol"]) if stated else TOLERANCES[name]
+    return atol + rtol * abs(recorded)
+
+
 def _differs(quantity: str, recorded: float, new: float, tolerances: dict[str, Any] | None = None) -> bool:
     if math.isnan(recorded) or math.isnan(new):
         return math.isnan(recorded) != math.isnan(new)
-    name = quantity.split("[")[0]  # mode_abs_per_s[3] -> mode_abs_per_s
-    stated = (tolerances or {}).get(name)
-    rtol, atol = (stated["rtol"], stated["atol"]) if stated else TOLERANCES[name]
-    return abs(new - recorded) > atol + rtol * abs(recorded)
+    return abs(new - recorded) > allowance(quantity, recorded, tolerances)
 
 
 def compare_probes(
