@@ -84,8 +84,7 @@ def test_every_public_name_resolves_and_is_documented(name):
 
 
 def test_table_like_results_have_to_frame():
-    # WearResult has none: it lives in the physics code, and the growth atlas is keyed by that code
-    for name in ("FleetPlan", "RiskMap", "GrowthAtlas", "Measurements"):
+    for name in ("FleetPlan", "RiskMap", "GrowthAtlas", "Measurements", "WearResult"):
         assert callable(getattr(getattr(wheelmaint, name), "to_frame", None)), name
 
 

@@ -127,3 +127,20 @@ def test_bad_wear_inputs_are_input_errors(crh3):
         run_wear(crh3, [Stage(80.0, 0)])
     with pytest.raises(InputError):
         run_wear(crh3, [Stage(80.0, 10)], settings=WearSettings(acceleration=0.0))
+
+
+def test_a_wear_result_as_a_table_holds_its_spectra_and_stages(crh3):
+    result = run_wear(crh3, [Stage(300 / 3.6, 3), Stage(250 / 3.6, 2)], settings=WearSettings(acceleration=2e4))
+    frame = result.to_frame()
+    assert len(frame) == (result.revolutions + 1) * 100
+    assert list(frame.columns) == [
+        "revolution", "stage", "speed_kmh", "mean_wear_um", "order", "amplitude_um", "phase_rad"
+    ]  # fmt: skip
+    at = frame.set_index(["revolution", "order"])
+    n0 = int(crh3.n0)
+    for k in range(result.revolutions + 1):
+        assert at.loc[(k, n0), "amplitude_um"] == pytest.approx(abs(result.spectra[k, n0]) * 1e6, rel=1e-14)
+        assert at.loc[(k, n0), "phase_rad"] == pytest.approx(np.angle(result.spectra[k, n0]), rel=1e-14)
+        assert at.loc[(k, 1), "mean_wear_um"] == result.mean_wear_m[k] * 1e6
+    assert list(frame.groupby("revolution")["stage"].first()) == [0, 0, 0, 0, 1, 1]
+    assert_allclose(frame.groupby("stage")["speed_kmh"].first(), [300.0, 250.0])

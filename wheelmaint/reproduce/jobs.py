@@ -26,8 +26,7 @@ from ..analysis.timedomain import (
 )
 from ..model.kinematics import order_ratio, rotation_frequency_hz
 from ..model.state import YW, YW_DOT
-from ..parameters import VehicleParameters
-from ..wear.evolution import MAX_REPORTED_ORDER, Stage, profile_spectrum, run_wear
+from ..wear.evolution import MAX_REPORTED_ORDER, Stage, WearResult, run_wear
 from .plan import COHERENCE_THRESHOLD, COHERENCE_WINDOW_REVOLUTIONS, GROWTH_INDEX_THRESHOLD, POLYGON_MIN_ORDER
 
 __all__ = [
@@ -43,7 +42,6 @@ __all__ = [
     "FLOOR_RING_HZ",
     "Trajectory",
     "DecayRun",
-    "WearRecord",
     "StageOutcome",
     "stage_outcomes",
 ]
@@ -237,44 +235,15 @@ def decay_job(args) -> DecayRun:
 # --- wear ---------------------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
-class WearRecord:
-    """A wear run, revolution by revolution: the complex order spectrum (orders 0..100) after each
-    revolution, so that both the growth and the coherence of every order can be measured.
+def wear_job(args) -> WearResult:
+    """(vehicle, [(speed_ms, revolutions), ...], WearSettings) -> :class:`~wheelmaint.wear.evolution.WearResult`.
 
-    ``spectra[k, m]``: peak-amplitude Fourier coefficient of order m after k revolutions [m];
-    ``mean_wear_m[k]``: uniform radial wear after k revolutions [m]; ``stages``: the logical stages.
-    """
-
-    vehicle: VehicleParameters
-    stages: list[Stage]
-    spectra: np.ndarray
-    mean_wear_m: np.ndarray
-    calibration_factor: float
-    service_km: float
-
-    @property
-    def revolutions(self) -> int:
-        return int(self.spectra.shape[0] - 1)
-
-    @property
-    def amplitudes_m(self) -> np.ndarray:
-        return np.abs(self.spectra)
-
-
-def wear_job(args) -> WearRecord:
-    """(vehicle, [(speed_ms, revolutions), ...], WearSettings) -> :class:`WearRecord`.
-
-    Runs :func:`~wheelmaint.wear.evolution.run_wear` with every revolution as a stage of its own
-    (the same simulation as one long stage: state and profile carry over), to read the profile
-    after every revolution.
+    Runs :func:`~wheelmaint.wear.evolution.run_wear` through the stages; its ``spectra`` hold the
+    complex order spectrum after every revolution, so that both the growth and the coherence of
+    every order can be measured (worker job: module level, picklable).
     """
     vehicle, stages, settings = args
-    stages = [Stage(v, int(n)) for v, n in stages]
-    result = run_wear(vehicle, [Stage(s.speed_ms, 1) for s in stages for _ in range(s.revolutions)], settings=settings)
-    profiles = [result.initial_profile] + list(result.stage_profiles)
-    spectra = np.array([profile_spectrum(p, MAX_REPORTED_ORDER) for p in profiles])
-    return WearRecord(vehicle, stages, spectra, result.mean_wear_m.copy(), result.calibration_factor, result.service_km)
+    return run_wear(vehicle, [Stage(v, int(n)) for v, n in stages], settings=settings)
 
 
 @dataclass(frozen=True)
@@ -370,7 +339,7 @@ def _deposits(spectra: np.ndarray, mean_wear_m: np.ndarray, initial_order: int) 
     return np.median(steps, axis=0) * 1e6, float(np.median(depth))
 
 
-def stage_outcomes(record: WearRecord, f2_hz: float | None = None) -> list[StageOutcome]:
+def stage_outcomes(record: WearResult, f2_hz: float | None = None) -> list[StageOutcome]:
     """One :class:`StageOutcome` per stage. ``f2_hz`` defaults to the eigenvalue f2 at each stage's speed."""
     vehicle = record.vehicle
     ends = np.cumsum([s.revolutions for s in record.stages])

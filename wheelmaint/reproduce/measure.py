@@ -25,14 +25,13 @@ from ..analysis.timedomain import LimitCycle, bifurcation_table
 from ..model.kinematics import wheel_angular_speed
 from ..parameters import KN, MN, VehicleParameters
 from ..units import kmh_to_ms, ms_to_kmh, speed_from_beta
-from ..wear.evolution import WearSettings
+from ..wear.evolution import WearResult, WearSettings
 from .jobs import (
     DecayRun,
     Runner,
     SpectrumRun,
     StageOutcome,
     Trajectory,
-    WearRecord,
     decay_job,
     limit_cycle_job,
     spectrum_job,
@@ -92,7 +91,7 @@ class WearStudy:
     parameters: dict[str, list[tuple[float, StageOutcome]]]  # Figures 5-8: key -> [(value in YAML units, outcome)]
     paper_speeds: list[StageOutcome]  # Figure 9, at plan.section5_speeds_kmh (n with the simulated f2)
     model_speeds: list[StageOutcome]  # Figure 9, at the speeds where n = plan.model_orders
-    two_stage: list[tuple[str, WearRecord, list[StageOutcome]]]  # Figure 10: (label, record, stages), paper first
+    two_stage: list[tuple[str, WearResult, list[StageOutcome]]]  # Figure 10: (label, record, stages), paper first
 
 
 @dataclass(frozen=True)

@@ -28,6 +28,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -40,6 +41,9 @@ from ..model.profile import DEFAULT_PROFILE_POINTS, profile_spectrum
 from ..model.state import RunConditions, pack_parameters
 from ..parameters import VehicleParameters
 from ..units import ms_to_kmh
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = [
     "WearSettings",
@@ -140,6 +144,37 @@ class WearResult:
     def amplitudes_m(self) -> np.ndarray:
         """|c_m| per revolution and order [m] (rows: revolutions 0..N, columns: orders 0..100)."""
         return np.abs(self.spectra)
+
+    def to_frame(self) -> pd.DataFrame:
+        """The run as a table, one row per revolution and order: ``revolution`` (0: the initial
+        profile), ``stage`` (index into :attr:`stages`), ``speed_kmh``, ``mean_wear_um`` (uniform
+        radial wear so far), ``order`` (1..100), ``amplitude_um`` and ``phase_rad`` of the order's
+        coefficient (``spectra``).
+
+        Returns
+        -------
+        pandas.DataFrame
+            ``(revolutions + 1) x 100`` rows, revolution-major.
+        """
+        import pandas as pd
+
+        revolutions = np.arange(self.spectra.shape[0])
+        stage = np.concatenate(([0], self.stage_of_revolution)).astype(int)
+        speeds = np.array([s.speed_kmh for s in self.stages])[stage]
+        orders = np.arange(1, self.spectra.shape[1])
+        coefficients = self.spectra[:, 1:]
+        repeat = orders.size
+        return pd.DataFrame(
+            {
+                "revolution": np.repeat(revolutions, repeat),
+                "stage": np.repeat(stage, repeat),
+                "speed_kmh": np.repeat(speeds, repeat),
+                "mean_wear_um": np.repeat(self.mean_wear_m * 1e6, repeat),
+                "order": np.tile(orders, revolutions.size),
+                "amplitude_um": np.abs(coefficients).ravel() * 1e6,
+                "phase_rad": np.angle(coefficients).ravel(),
+            }
+        )
 
     def order_amplitudes_m(self, profile: np.ndarray | None = None) -> np.ndarray:
         """Amplitude of orders 1..100 of a profile (default: the final one) [m]."""
