@@ -11,6 +11,11 @@ seeded and deterministic, so the shipped file is exactly what this script writes
 
     python examples/make_measurements.py                      # data/example-measurements.csv
     python examples/make_measurements.py --wheelsets 1000 --true-f2-hz 590 --unit um --out /tmp/m.csv
+    python examples/make_measurements.py --vehicle crh3-modal --out data/example-measurements-modal.csv
+
+The last is the same campaign (same wheelsets, seed and true f2) made under the other reading of the
+lateral modal mass (325 kg instead of 1,627 kg, docs/decisions.md): its growth curves come from the
+shipped crh3-modal atlas.
 
 Growth curves come from the growth atlas (``--atlas``: shipped, a file, or none to measure them;
 without a shipped atlas "shipped" measures them, with the package's growth settings, which is what
@@ -36,6 +41,7 @@ OUT = Path(__file__).resolve().parents[1] / "data" / "example-measurements.csv"
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=OUT, help="CSV to write (default: %(default)s)")
+    parser.add_argument("--vehicle", default="crh3", help="parameter set (preset or vehicle YAML) of the curves")
     parser.add_argument("--wheelsets", type=int, default=300)
     parser.add_argument("--true-f2-hz", type=float, default=DEFAULTS["true_f2_hz"])
     parser.add_argument("--levels-kmh", type=float, nargs="+", default=list(DEFAULTS["levels_kmh"]))
@@ -49,7 +55,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--csv-dialect", choices=("standard", "eu"), default="standard")
     args = parser.parse_args(argv)
     measurements = wm.synthetic_campaign(
-        wm.load_vehicle("crh3"),
+        wm.load_vehicle(args.vehicle),
         wheelsets=args.wheelsets,
         true_f2_hz=args.true_f2_hz,
         levels_kmh=args.levels_kmh,

@@ -102,7 +102,15 @@ def _non_negative(key, attr, scale, description, affects, upper=None):
 PARAMETER_SPECS: tuple[ParamSpec, ...] = (
     _positive("car_body_mass_kg", "mb", 1.0, "1/8 car body mass mb", "vertical dynamics", 1e7),
     _positive("frame_mass_kg", "mf", 1.0, "1/4 bogie frame mass mf", "vertical dynamics", 1e6),
-    _positive("wheelset_mass_kg", "mw", 1.0, "1/2 wheelset mass mw", "all wheelset modes, fixed frequency", 1e5),
+    _positive("wheelset_mass_kg", "mw", 1.0, "1/2 wheelset mass mw", "vertical and longitudinal wheelset modes", 1e5),
+    _positive(
+        "lateral_modal_mass_kg",
+        "my",
+        1.0,
+        "modal mass my of the lateral wheelset mode at f2",
+        "fixed frequency f2 (with ky), growth rate and window width",
+        1e5,
+    ),
     _positive("secondary_stiffness_MN_per_m", "k2", MN, "secondary vertical stiffness k2", "vertical dynamics", 1e4),
     _non_negative("secondary_damping_kNs_per_m", "c2", KN, "secondary vertical damping c2", "vertical dynamics", 1e5),
     _positive("primary_stiffness_MN_per_m", "k1", MN, "primary vertical stiffness k1", "vertical dynamics", 1e4),
@@ -249,6 +257,9 @@ PARAMETER_SPECS: tuple[ParamSpec, ...] = (
 )
 
 SPEC_BY_KEY: dict[str, ParamSpec] = {spec.key: spec for spec in PARAMETER_SPECS}
+#: The YAML key of the lateral modal mass. A vehicle file without it takes the wheelset mass (the
+#: Table 1 reading, see docs/decisions.md), the meaning such files had.
+LATERAL_MODAL_MASS_KEY = "lateral_modal_mass_kg"
 SPEC_BY_ATTR: dict[str, ParamSpec] = {spec.attr: spec for spec in PARAMETER_SPECS}
 VALID_SOURCES = (
     "Table 1",
@@ -272,6 +283,7 @@ class VehicleParameters:
     mb: float
     mf: float
     mw: float
+    my: float
     k2: float
     c2: float
     k1: float
@@ -348,8 +360,16 @@ class VehicleParameters:
         return new
 
     def digest(self) -> str:
-        """Short SHA-256 of the parameter values: the cache and manifest key of a parameter set."""
-        payload = json.dumps(self.yaml_values(), sort_keys=True).encode()
+        """Short SHA-256 of the parameter values: the cache and manifest key of a parameter set.
+
+        The lateral modal mass enters only when it differs from the wheelset mass (the Table 1
+        reading, which every parameter set had before the modal mass was its own parameter), so
+        the key of such a set, and of the atlases built for it, is what it was.
+        """
+        values = self.yaml_values()
+        if self.my == self.mw:
+            del values[LATERAL_MODAL_MASS_KEY]
+        payload = json.dumps(values, sort_keys=True).encode()
         return hashlib.sha256(payload).hexdigest()[:16]
 
 
@@ -482,6 +502,12 @@ def _vehicle_from_document(doc) -> VehicleParameters:
             raise InputError(f"{where}: {key}: {problem}")
         values[spec.attr] = float(value) * spec.scale
         provenance[spec.key] = {"source": source, "note": note}
+    if "my" not in values and "mw" in values:
+        values["my"] = values["mw"]
+        provenance[LATERAL_MODAL_MASS_KEY] = {
+            "source": "Table 1",
+            "note": "not in the file: the Table 1 reading, the lateral modal mass equals wheelset_mass_kg",
+        }
     missing = [spec.key for spec in PARAMETER_SPECS if spec.attr not in values]
     if missing:
         raise InputError(f"{doc.where('parameters')}: missing parameter(s): {', '.join(missing)}")

@@ -1,8 +1,10 @@
 """Calibration of the parameters the paper does not give, to the results it reports.
 
-The paper gives no lateral stiffness ky or damping cy that reproduce its own results: with
-mw = 1627 kg its ky sweep (2250-6570 MN/m) gives lateral frequencies of 190-320 Hz, not the
-reported f2 = 586.2 Hz. wheelmaint therefore calibrates, reproducibly:
+The paper gives no lateral stiffness ky or damping cy that reproduce its own results: with a
+lateral modal mass equal to the wheelset mass (1627 kg, Table 1) its ky sweep (2250-6570 MN/m)
+gives lateral frequencies of 190-320 Hz, not the reported f2 = 586.2 Hz; a modal mass of
+166-484 kg puts 586.2 Hz inside the sweep (docs/decisions.md). wheelmaint calibrates under
+the vehicle's ``lateral_modal_mass_kg``, reproducibly:
 
 - ``lateral_stiffness_MN_per_m`` (ky) to the fixed frequency f2: the lateral eigenvalue pair's
   frequency at the fastest-growing speed of the Hopf band;
@@ -29,7 +31,7 @@ from ..errors import InputError, ModelError
 from ..parameters import DEG, KN, MN, VehicleParameters
 from .stability import hopf_band, stability_at
 
-__all__ = ["CalibrationTargets", "CalibrationResult", "calibrate", "CALIBRATED_KEYS"]
+__all__ = ["CalibrationTargets", "CalibrationResult", "calibrate", "CALIBRATED_KEYS", "PAPER_KY_RANGE", "ky_range_note"]
 
 CALIBRATED_KEYS = ("lateral_stiffness_MN_per_m", "lateral_damping_kNs_per_m", "yaw_angle_deg")
 #: Significant digits written for calibrated values (rounding changes f2 by < 1e-4 Hz).
@@ -61,6 +63,32 @@ class CalibrationResult:
     achieved_lower_beta: float
     achieved_upper_beta: float
     iterations: int
+
+
+#: The lateral stiffness range the paper sweeps (Section 4.2.2). [N/m]
+PAPER_KY_RANGE = (2250.0 * MN, 6570.0 * MN)
+
+
+def ky_range_note(vehicle: VehicleParameters) -> str:
+    """What the paper's ky sweep gives under ``vehicle``'s lateral modal mass, for the ky note.
+
+    Parameters
+    ----------
+    vehicle : VehicleParameters
+        Its ``my`` (lateral modal mass) sets the undamped frequencies sqrt(ky / my) / 2 pi.
+
+    Returns
+    -------
+    str
+        E.g. "the paper's ky range 2250-6570 MN/m gives only 190-320 Hz with my = 1627 kg".
+    """
+    lo, hi = (math.sqrt(k / vehicle.my) / (2.0 * math.pi) for k in PAPER_KY_RANGE)
+    inside = PAPER_KY_RANGE[0] <= vehicle.ky <= PAPER_KY_RANGE[1]
+    verdict = "inside it" if inside else "outside it"
+    return (
+        f"the paper's ky range {PAPER_KY_RANGE[0] / MN:.0f}-{PAPER_KY_RANGE[1] / MN:.0f} MN/m gives "
+        f"{lo:.0f}-{hi:.0f} Hz with lateral_modal_mass_kg = {vehicle.my:g}; this ky is {verdict}"
+    )
 
 
 def _round(value: float, digits: int = CALIBRATED_DIGITS) -> float:
@@ -127,7 +155,7 @@ def calibrate(
     provenance["lateral_stiffness_MN_per_m"] = {
         "source": "calibrated",
         "note": f"to f2 = {targets.fixed_frequency_hz:g} Hz (lateral eigenvalue pair at the band's peak growth); "
-        "the paper's ky range 2250-6570 MN/m gives only 190-320 Hz with mw = 1627 kg",
+        + ky_range_note(current),
     }
     provenance["lateral_damping_kNs_per_m"] = {
         "source": "calibrated",
@@ -144,6 +172,7 @@ def calibrate(
         "produced_by": (
             f"wheelmaint calibrate --fixed-frequency-hz {targets.fixed_frequency_hz:g} "
             f"--lower-beta {targets.lower_beta:g} --upper-beta {targets.upper_beta:g}"
+            + ("" if current.my == current.mw else f" --set lateral_modal_mass_kg={current.my:g}")
         ),
         "targets": {
             "fixed_frequency_hz": float(targets.fixed_frequency_hz),

@@ -32,8 +32,8 @@ __all__ = [
 
 
 def damping_ratio(vehicle: VehicleParameters) -> float:
-    """xi = cy / (2 sqrt(mw ky)) of Section 4.1. [-]"""
-    return vehicle.cy / (2.0 * math.sqrt(vehicle.mw * vehicle.ky))
+    """xi = cy / (2 sqrt(my ky)) of Section 4.1, my the lateral modal mass. [-]"""
+    return vehicle.cy / (2.0 * math.sqrt(vehicle.my * vehicle.ky))
 
 
 @dataclass(frozen=True)
@@ -132,7 +132,7 @@ def critical_curves(
     p0_table = pd.DataFrame(rows)
     rows = []
     for xi in ratios:
-        cy = 2.0 * float(xi) * math.sqrt(vehicle.mw * vehicle.ky)
+        cy = 2.0 * float(xi) * math.sqrt(vehicle.my * vehicle.ky)
         lo, hi = _edges_row(vehicle.replace(cy=cy))
         rows.append(
             {"damping_ratio": float(xi), "lateral_damping_kNs_per_m": cy / KN, "lower_beta": lo, "upper_beta": hi}

@@ -15,15 +15,20 @@ triangular and its eigenvalues are those of the three diagonal blocks:
 - lateral 3x3 (yw, yw_dot, s): decides stability. Its characteristic polynomial is
 
   .. math:: \\lambda^3 + a_1 \\lambda^2 + a_2 \\lambda + a_3, \\quad
-     a_1 = \\frac{c_y - \\sigma_1 g_w}{m_w} - g_s, \\quad
-     a_2 = \\frac{k_y - c_y g_s - \\sigma_0 g_w}{m_w}, \\quad
-     a_3 = -\\frac{g_s k_y}{m_w}
+     a_1 = \\frac{c_y - \\sigma_1 g_w}{m_y} - g_s, \\quad
+     a_2 = \\frac{k_y - c_y g_s - \\sigma_0 g_w}{m_y}, \\quad
+     a_3 = -\\frac{g_s k_y}{m_y}
 
   with :math:`g_s = \\partial\\dot s/\\partial s = -\\sigma_0 |v_{ry}| / (\\mu_y F_z)` and
   :math:`g_w = \\partial\\dot s/\\partial \\dot y_w = -v_{ry} \\mu_y'(v_{ry}) / \\mu_y`. The falling
   Stribeck curve makes g_w > 0, so the bristle damping sigma1 feeds energy into the lateral mode:
   a negative damping sigma1 g_w that beats cy inside the Hopf band. Routh-Hurwitz for the cubic:
   a1 > 0, a3 > 0 and a1 a2 - a3 > 0; a Hopf bifurcation is where a1 a2 - a3 = 0.
+
+  m_y is the lateral modal mass (``lateral_modal_mass_kg``), not the rigid wheelset mass m_w.
+  Where the bristle pole is slow (|g_s| much below the lateral frequency) and sigma0 << ky,
+  a1 a2 - a3 ~ (ky / my) (cy - sigma1 g_w) / my: the band edges (cy = sigma1 g_w) do not depend on my,
+  the growth rate inside the band scales as 1/my.
 """
 
 from __future__ import annotations
@@ -129,11 +134,12 @@ def jacobian(vehicle: VehicleParameters, speed_ms: float) -> np.ndarray:
     g_s, g_w, g_fz = _bristle_partials(vehicle, eq)
     s0, s1 = vehicle.sigma0, vehicle.sigma1
     J[8, 9] = 1.0
-    J[9, 4] = s1 * g_fz * kr / mw
-    J[9, 5] = s1 * g_fz * cr / mw
-    J[9, 8] = -vehicle.ky / mw
-    J[9, 9] = (s1 * g_w - vehicle.cy) / mw
-    J[9, 10] = (s0 + s1 * g_s) / mw
+    my = vehicle.my
+    J[9, 4] = s1 * g_fz * kr / my
+    J[9, 5] = s1 * g_fz * cr / my
+    J[9, 8] = -vehicle.ky / my
+    J[9, 9] = (s1 * g_w - vehicle.cy) / my
+    J[9, 10] = (s0 + s1 * g_s) / my
     J[10, 4] = g_fz * kr
     J[10, 5] = g_fz * cr
     J[10, 9] = g_w
@@ -145,10 +151,10 @@ def lateral_characteristic_coefficients(vehicle: VehicleParameters, speed_ms: fl
     """(a1, a2, a3) of the lateral block's monic cubic (module docstring). [1/s, 1/s^2, 1/s^3]"""
     eq = steady_sliding_equilibrium(vehicle, speed_ms)
     g_s, g_w, _ = _bristle_partials(vehicle, eq)
-    mw = vehicle.mw
-    a1 = (vehicle.cy - vehicle.sigma1 * g_w) / mw - g_s
-    a2 = (vehicle.ky - vehicle.cy * g_s - vehicle.sigma0 * g_w) / mw
-    a3 = -g_s * vehicle.ky / mw
+    my = vehicle.my
+    a1 = (vehicle.cy - vehicle.sigma1 * g_w) / my - g_s
+    a2 = (vehicle.ky - vehicle.cy * g_s - vehicle.sigma0 * g_w) / my
+    a3 = -g_s * vehicle.ky / my
     return a1, a2, a3
 
 

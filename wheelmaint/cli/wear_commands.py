@@ -361,6 +361,15 @@ def windows(
     workers: WorkersOption = None,
     vehicle: VehicleOption = "crh3",
     sets: SetOption = None,
+    compare_vehicle: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--compare-vehicle",
+            help="Also compute the windows under another parameter set (preset or vehicle YAML, repeatable), e.g. "
+            "crh3-modal, the other reading of the lateral modal mass; writes windows_by_reading.csv and prints the "
+            "windows side by side. Curves from its shipped atlas, measured otherwise.",
+        ),
+    ] = None,
     json_out: JsonOption = False,
 ) -> None:
     """Integer-division windows over the wheel life, for every order family (n, 2n, 3n) at each speed level.
@@ -397,7 +406,7 @@ def windows(
         from ..planning.defaults import RiskThresholds, mid_life_diameter_mm
         from ..planning.planner import compute_windows
         from ..planning.speed import SpeedProfile
-        from ..planning.windows import window_sensitivity
+        from ..planning.windows import window_sensitivity, windows_by_reading
         from ..wear.atlas import curves_for
 
         law = str(wear_law)
@@ -434,6 +443,28 @@ def windows(
                     workers=workers,
                     progress=update,
                 ).curves
+            compared = {params.name: (params, table)}
+            for other_name in compare_vehicle or []:
+                other = load_vehicle_with_overrides(other_name, sets)
+                if other.name in compared:
+                    raise InputError(f"--compare-vehicle {other_name}: '{other.name}' is already in the comparison")
+                other_table, *_ = compute_windows(
+                    other,
+                    speed_kmh,
+                    wear_law=law,
+                    fixed_frequency_hz=fixed_frequency_hz,
+                    fixed_frequency_sd_hz=fixed_frequency_sd_hz,
+                    profile=profile,
+                    thresholds=thresholds,
+                    radial_wear_mm_per_10k_km=wear_rate_mm_per_10k_km,
+                    workers=workers,
+                    progress=update,
+                    new_diameter_mm=new_diameter_mm,
+                    limit_diameter_mm=limit_diameter_mm,
+                    atlas=None if atlas == "none" else "shipped",
+                )
+                compared[other.name] = (other, other_table)
+        by_reading = windows_by_reading(compared) if compare_vehicle else None
         sensitivity_table = (
             window_sensitivity(
                 params,
@@ -450,6 +481,7 @@ def windows(
         _write_windows_outputs(
             table,
             sensitivity_table,
+            by_reading,
             curves,
             out,
             new_diameter_mm,
@@ -516,7 +548,9 @@ def _curve_table(curves):
     return pd.DataFrame(rows, columns=columns)
 
 
-def _write_windows_outputs(table, sensitivity, curves, out, new_mm, limit_mm, profile, json_out, manifest) -> None:
+def _write_windows_outputs(
+    table, sensitivity, by_reading, curves, out, new_mm, limit_mm, profile, json_out, manifest
+) -> None:
     from ..io.atomic import OutputDir
     from ..io.tables import csv_text, records
     from ..plots import plot_growth_curves, plot_life_chart
@@ -525,6 +559,8 @@ def _write_windows_outputs(table, sensitivity, curves, out, new_mm, limit_mm, pr
         staged.write_text("windows.csv", csv_text(table))
         if sensitivity is not None:
             staged.write_text("window_sensitivity.csv", csv_text(sensitivity))
+        if by_reading is not None:
+            staged.write_text("windows_by_reading.csv", csv_text(by_reading))
         staged.write_text("growth_vs_detuning.csv", csv_text(_curve_table(curves)))
         plot_life_chart(table, staged.path("life_chart.png"), new_mm, limit_mm)
         plot_growth_curves(curves, staged.path("growth_vs_detuning.png"), profile)
@@ -538,6 +574,8 @@ def _write_windows_outputs(table, sensitivity, curves, out, new_mm, limit_mm, pr
         }
         if sensitivity is not None:
             payload["sensitivity"] = records(sensitivity)
+        if by_reading is not None:
+            payload["windows_by_reading"] = records(by_reading)
         print_json(payload)
         return
     from rich.markup import escape
@@ -565,10 +603,39 @@ def _write_windows_outputs(table, sensitivity, curves, out, new_mm, limit_mm, pr
     c.print(view)
     if table.empty:
         c.print("no window: nowhere over the life is polygon growth likely enough")
+    if by_reading is not None:
+        c.print(_readings_view(by_reading))
     if "sensitivity" in manifest["extra"]:
         c.print("window_sensitivity.csv: the edges at f2 known exactly, both wear laws, +-0 to 3 km/h")
     c.print(f"growth curves: {manifest['extra']['growth_source']}")
     c.print(f"wrote {len(staged.written)} files to {out}")
+
+
+def _readings_view(by_reading):
+    """The windows of each parameter set side by side: one row per level, family and order."""
+    from rich.markup import escape
+    from rich.table import Table
+
+    from ..wear.curves import family_name
+
+    names = list(dict.fromkeys(by_reading["vehicle"]))
+    masses = dict(zip(by_reading["vehicle"], by_reading["lateral_modal_mass_kg"], strict=True))
+    view = Table(title="Windows under each reading of the lateral modal mass (window [mm], width [mm], risk)")
+    for column in ("speed [km/h]", "family", "order", *(f"{n} ({masses[n]:g} kg)" for n in names)):
+        view.add_column(escape(column))
+    for (speed, family, order), rows in by_reading.groupby(["speed_kmh", "family", "order"], sort=False):
+        cells = []
+        for n in names:
+            mine = rows[rows["vehicle"] == n]
+            cells.append(
+                "; ".join(
+                    f"{r.window_from_mm:.1f}-{r.window_to_mm:.1f} ({r.window_width_mm:.1f}) {r.risk}"
+                    for r in mine.itertuples()
+                )
+                or "-"
+            )
+        view.add_row(f"{speed:g}", family_name(int(family)), str(int(order)), *cells)
+    return view
 
 
 @app.command("risk-map")

@@ -6,7 +6,7 @@ Physical signs (the state-space form eq. 9 of the paper has lost its minus signs
     mf zf'' + c2 (zf' - zb') + k2 (zf - zb) + c1 (zf' - zw') + k1 (zf - zw) = 0
     mw zw'' + c1 (zw' - zf') + k1 (zw - zf) + (Fz - P0) = mw ew omega^2 cos(omega t)
     mw xw'' + cx xw' + kx xw = mw ew omega^2 sin(omega t) + Fx
-    mw yw'' + cy yw' + ky yw = Fy
+    my yw'' + cy yw' + ky yw = Fy          (my: the lateral modal mass)
     s' = vry - sigma0 s |vry| / Fvr
 
 Vertical coordinates point down from static equilibrium, so P0 balances gravity and no m g
@@ -50,6 +50,7 @@ from .state import (
     P_MUM,
     P_MUS,
     P_MW,
+    P_MY,
     P_OMEGA,
     P_P0,
     P_PHI,
@@ -129,7 +130,7 @@ def rhs_into_turned(t, x, p, profile, dx, cos_wt, sin_wt):
     dx[XW] = x[XW_DOT]
     dx[XW_DOT] = (unbalance * sin_wt + fx - p[P_CX] * x[XW_DOT] - p[P_KX] * x[XW]) / p[P_MW]
     dx[YW] = x[YW_DOT]
-    dx[YW_DOT] = (fy - p[P_CY] * x[YW_DOT] - p[P_KY] * x[YW]) / p[P_MW]
+    dx[YW_DOT] = (fy - p[P_CY] * x[YW_DOT] - p[P_KY] * x[YW]) / p[P_MY]
     dx[S] = sdot
     return fz, fy, vry
 

@@ -78,8 +78,9 @@ N_STATES = 11
     P_WEAR_LAW,
     P_WEAR_SCALE,
     P_THETA0,
-) = range(38)
-N_PACKED = 38
+    P_MY,
+) = range(39)
+N_PACKED = 39
 
 #: Floor of the normal force used in the LuGre law, as a fraction of P0: guards F_vr against
 #: division by zero at loss of contact (model-spec); the friction force is still mu*Fz -> small.
@@ -123,4 +124,5 @@ def pack_parameters(vehicle: VehicleParameters, run: RunConditions) -> np.ndarra
     p[P_WEAR_LAW] = wear_law_code(run.wear_law)
     p[P_WEAR_SCALE] = run.wear_scale
     p[P_THETA0] = run.theta0
+    p[P_MY] = vehicle.my
     return p

@@ -80,6 +80,8 @@ class RiskThresholds:
     high_probability: the plan acts where the probability of high-risk growth reaches this [-].
     measured_polygon_db: a measured polygon at or above this is flagged [dB re 1 um].
     wear_law_weights: weights over the wear laws for the probabilities (None: the fleet's law only).
+    lateral_reading_weights: weights over readings of the lateral modal mass, keyed by the name of
+        each reading's parameter set (the fleet's own vehicle among them; None: that one only).
     """
 
     high_efolds_per_mm: float = 2.0
@@ -88,6 +90,7 @@ class RiskThresholds:
     high_probability: float = HIGH_PROBABILITY
     measured_polygon_db: float = MEASURED_POLYGON_DB
     wear_law_weights: dict[str, float] | None = None
+    lateral_reading_weights: dict[str, float] | None = None
 
 
 def mid_life_diameter_mm(new_diameter_mm: float, limit_diameter_mm: float) -> float:

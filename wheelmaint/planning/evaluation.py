@@ -37,6 +37,8 @@ from .windows import DIAMETER_STEP_MM, FamilyGrowth, family_growth, family_growt
 __all__ = [
     "FrequencyBelief",
     "Scenario",
+    "ScenarioKey",
+    "scenario_parts",
     "RiskWindow",
     "LevelEvaluation",
     "evaluate_level",
@@ -89,11 +91,24 @@ class FrequencyBelief:
 
 @dataclass(frozen=True)
 class Scenario:
-    """One scenario: a wear law and an f2 offset from the nominal value [Hz], with its probability."""
+    """One scenario: a wear law, a reading of the lateral modal mass and an f2 offset from the nominal
+    value [Hz], with its probability. ``reading`` is the name of the parameter set of a weighed
+    reading (``risk.lateral_reading_weights``), "" for the plan's own vehicle."""
 
     wear_law: str
     f2_offset_hz: float
     weight: float
+    reading: str = ""
+
+
+#: A key of :func:`evaluate_level`'s curves: a wear law, or (wear law, reading) for the curves of a
+#: weighed reading of the lateral modal mass (another parameter set, see ``risk.lateral_reading_weights``).
+ScenarioKey = str | tuple[str, str]
+
+
+def scenario_parts(key: ScenarioKey) -> tuple[str, str]:
+    """(wear law, reading) of a scenario key; the reading is "" for the plan's own vehicle."""
+    return (key, "") if isinstance(key, str) else key
 
 
 @dataclass(frozen=True)
@@ -154,6 +169,31 @@ class LevelEvaluation:
     def weights(self) -> np.ndarray:
         w = np.array([s.weight for s in self.scenarios])
         return w / w.sum()
+
+    def risk_code_of(self, keep: np.ndarray) -> np.ndarray:
+        """The risk code (0 low, 1 medium, 2 high) of the grid from the scenarios where ``keep`` is
+        true only (weights renormalised): e.g. the plan's own reading of the lateral modal mass."""
+        w = self.weights * keep
+        w = (w / w.sum())[:, None]
+        filled = np.nan_to_num(self.worst, nan=-np.inf)
+        p_high = np.sum(w * (filled >= self.thresholds.high_efolds_per_mm), axis=0)
+        p_growth = np.sum(w * (filled > self.thresholds.medium_efolds_per_mm), axis=0)
+        q = self.thresholds.high_probability - 1e-12
+        code = np.where(p_high >= q, 2, np.where(p_growth >= q, 1, 0)).astype(np.int8)
+        return _absorb_slivers(code, SLIVER_POINTS)
+
+    def width_from_readings_mm(self, window: RiskWindow) -> float:
+        """How much of ``window``'s width [mm] the weighed readings of the lateral modal mass add: its
+        width less the part of it that is as risky under the plan's own reading alone (0 with one reading)."""
+        own = np.array([s.reading == "" for s in self.scenarios])
+        if own.all() or not own.any():
+            return 0.0
+        level = 2 if window.risk == "high" else 1
+        code = self.risk_code_of(own)
+        step = self.grid_mm[1] - self.grid_mm[0]
+        inside = (self.grid_mm >= window.from_mm - 1e-9) & (self.grid_mm <= window.to_mm + 1e-9)
+        kept = float(np.count_nonzero(inside & (code >= level))) * step
+        return max(0.0, (window.to_mm - window.from_mm) - min(kept, window.to_mm - window.from_mm))
 
     def growth_quantile(self, q: float) -> np.ndarray:
         """The fastest family's growth exceeded with probability 1 - q at each grid point [1/mm]
@@ -323,17 +363,20 @@ def _integral(d: np.ndarray, g: np.ndarray) -> np.ndarray:
 def evaluate_level(
     vehicle: VehicleParameters,
     level_kmh: float,
-    curves_by_law: dict[str, list[GrowthCurve]],
-    law_weights: dict[str, float],
+    curves_by_law: dict[ScenarioKey, list[GrowthCurve]],
+    law_weights: dict[ScenarioKey, float],
     belief: FrequencyBelief,
     profile: SpeedProfile,
     thresholds: RiskThresholds,
     grid_mm: np.ndarray,
 ) -> LevelEvaluation:
-    """Evaluate one level over ``grid_mm`` in every scenario of f2 and the wear laws.
+    """Evaluate one level over ``grid_mm`` in every scenario of f2, the wear laws and the readings of
+    the lateral modal mass.
 
-    ``curves_by_law`` holds each law's curves at this level, the main law first; ``law_weights``
-    their probabilities (normalised).
+    ``curves_by_law`` holds each law's curves at this level, the main law first, keyed by the law or
+    by (law, reading) for a weighed reading's curves (:data:`ScenarioKey`); ``law_weights`` their
+    probabilities (normalised). Every key's curves share the vehicle's kinematics (diameter, yaw angle):
+    readings differ in the lateral modal mass and stiffness only.
     """
     offsets, f2_weights = belief.nodes()
     main = next(iter(curves_by_law))
@@ -341,11 +384,12 @@ def evaluate_level(
     total = sum(law_weights[law] for law in curves_by_law)
     scenarios, worst, cumulative, nominal = [], [], [], []
     frequencies = nominal_hz + np.asarray(offsets, dtype=float)
-    for law, curves in curves_by_law.items():
+    for key, curves in curves_by_law.items():
+        law, reading = scenario_parts(key)
         groups = group_curves(curves)
         cache: dict = {}
         scenarios += [
-            Scenario(law, float(offset), law_weights[law] / total * float(w))
+            Scenario(law, float(offset), law_weights[key] / total * float(w), reading)
             for offset, w in zip(offsets, f2_weights, strict=True)
         ]
         # every f2 scenario at once, one family at a time: (scenarios, grid) arrays
@@ -357,7 +401,7 @@ def evaluate_level(
         filled = np.nan_to_num(np.stack(growth), nan=-np.inf).max(axis=0)
         worst.append(np.where(np.isfinite(filled), filled, np.nan).astype(np.float32))
         cumulative.append(np.stack(integral, axis=1).astype(np.float32))
-        if law == main:
+        if key == main:
             nominal = [
                 family_growth(vehicle, g, grid_mm, profile=profile, fixed_frequency_hz=nominal_hz, averaged_cache=cache)
                 for g in groups

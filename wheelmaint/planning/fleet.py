@@ -102,6 +102,7 @@ RISK_KEYS = (
     "high_probability",
     "measured_polygon_db",
     "wear_law_weights",
+    "lateral_reading_weights",
 )
 PLANNING_KEYS = ("horizon_km", "reprofile_margin_mm")
 PROFILE_KEYS = ("uniform_kmh", "sd_kmh", "histogram_csv")
@@ -201,6 +202,8 @@ class Fleet:
     csv_dialect: str = "standard"
     structure_source: str = "columns"
     extra_columns: tuple[str, ...] = ()
+    #: the parameter sets of risk.lateral_reading_weights by name (the fleet's own vehicle among them)
+    lateral_readings: dict[str, VehicleParameters] = field(default_factory=dict)
 
     @property
     def fixed_frequency_hz(self) -> float | None:
@@ -337,7 +340,7 @@ def load_fleet(path: str | Path, *, csv_dialect: str | None = None) -> Fleet:
     if law not in WEAR_LAWS:
         raise InputError(f"{doc.where('wear', 'law')}: wear.law must be one of {', '.join(WEAR_LAWS)}, got {law!r}")
 
-    risk = _risk(doc, _mapping(doc, data.get("risk"), "risk"))
+    risk, readings = _risk(doc, _mapping(doc, data.get("risk"), "risk"), vehicle)
     planning = _mapping(doc, data.get("planning"), "planning")
     _check_keys(doc, planning, PLANNING_KEYS, "planning")
     horizon = _number(doc, planning.get("horizon_km", HORIZON_KM), "planning", "horizon_km")
@@ -392,6 +395,7 @@ def load_fleet(path: str | Path, *, csv_dialect: str | None = None) -> Fleet:
         km_per_day=km_per_day,
         start_date=start,
         risk=risk,
+        lateral_readings=readings,
         horizon_km=horizon,
         reprofile_margin_mm=margin,
         input_files=tuple(inputs),
@@ -435,7 +439,7 @@ def _wheel(doc: YamlDocument, wheel: dict) -> tuple[float, float]:
     return new_mm, limit_mm
 
 
-def _risk(doc: YamlDocument, data: dict) -> RiskThresholds:
+def _risk(doc: YamlDocument, data: dict, vehicle: VehicleParameters) -> tuple[RiskThresholds, dict]:
     _check_keys(doc, data, RISK_KEYS, "risk")
     defaults = RiskThresholds()
     high = _number(
@@ -460,7 +464,57 @@ def _risk(doc: YamlDocument, data: dict) -> RiskThresholds:
         doc, data.get("measured_polygon_db", MEASURED_POLYGON_DB), "risk", "measured_polygon_db", positive=False
     )
     weights = _law_weights(doc, data.get("wear_law_weights"))
-    return RiskThresholds(high, medium, reference, probability, measured_db, weights)
+    reading_weights, readings = _reading_weights(doc, data.get("lateral_reading_weights"), vehicle)
+    return RiskThresholds(high, medium, reference, probability, measured_db, weights, reading_weights), readings
+
+
+#: What a reading of the lateral modal mass may change against the fleet's vehicle: the mass and the
+#: parameters calibrated under it (ky to f2, cy and psi to the band; docs/decisions.md).
+READING_KEYS = ("lateral_modal_mass_kg", "lateral_stiffness_MN_per_m", "lateral_damping_kNs_per_m", "yaw_angle_deg")
+
+
+def _reading_weights(
+    doc: YamlDocument, value: Any, vehicle: VehicleParameters
+) -> tuple[dict[str, float] | None, dict[str, VehicleParameters]]:
+    """risk.lateral_reading_weights: {preset or vehicle file: weight} -> (weights by parameter-set name,
+    the parameter sets by name). Each must be the fleet's vehicle but for :data:`READING_KEYS`."""
+    if value is None:
+        return None, {}
+    where = doc.where("risk", "lateral_reading_weights")
+    mapping = _mapping(doc, value, "risk", "lateral_reading_weights")
+    weights: dict[str, float] = {}
+    readings: dict[str, VehicleParameters] = {}
+    own = vehicle.yaml_values()
+    for key, w in mapping.items():
+        item = doc.where("risk", "lateral_reading_weights", key)
+        weight = _number(doc, w, "risk", "lateral_reading_weights", str(key), allow_zero=True)
+        text = str(key)
+        try:
+            reading = (
+                vehicle
+                if text == vehicle.name
+                else load_vehicle(doc.path.parent / text if text.endswith((".yaml", ".yml")) else text)
+            )
+        except InputError as exc:
+            raise InputError(f"{item}: risk.lateral_reading_weights: {exc}") from None
+        other = reading.yaml_values()
+        differ = [k for k in own if k not in READING_KEYS and own[k] != other[k]]
+        if differ:
+            raise InputError(
+                f"{item}: risk.lateral_reading_weights: '{text}' differs from the fleet's vehicle '{vehicle.name}' in "
+                f"{', '.join(differ)}; a reading may differ only in {', '.join(READING_KEYS)}"
+            )
+        name = vehicle.name if reading.digest() == vehicle.digest() else reading.name
+        if name in weights:
+            raise InputError(f"{item}: risk.lateral_reading_weights: '{name}' is given twice")
+        weights[name] = weight
+        readings[name] = reading
+    if not weights.get(vehicle.name, 0.0) > 0:
+        raise InputError(
+            f"{where}: risk.lateral_reading_weights must give the fleet's vehicle '{vehicle.name}' a weight above "
+            "zero (its curves are the plan's nominal scenario; set vehicle: to the reading you hold likeliest)"
+        )
+    return weights, readings
 
 
 def _law_weights(doc: YamlDocument, value: Any) -> dict[str, float] | None:

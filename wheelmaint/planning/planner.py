@@ -52,7 +52,15 @@ from ..wear.atlas import CurveSet, curves_for
 from ..wear.curves import GrowthCurve, family_name
 from ..wear.growth import GrowthSettings
 from .defaults import CAMPAIGN_SD_HZ, F2_MODEL_UNCERTAINTY, RiskThresholds, mid_life_diameter_mm
-from .evaluation import FrequencyBelief, LevelEvaluation, evaluate_level, planning_grid, weighted_quantiles
+from .evaluation import (
+    FrequencyBelief,
+    LevelEvaluation,
+    ScenarioKey,
+    evaluate_level,
+    planning_grid,
+    scenario_parts,
+    weighted_quantiles,
+)
 from .fleet import Fleet
 from .speed import SpeedProfile
 from .turning import TurningSolution, forbidden_targets, solve_turning
@@ -193,15 +201,17 @@ def plan_fleet(
     """
     vehicle = fleet.vehicle
     settings = GrowthSettings(wear_law=fleet.wear_law) if settings is None else settings
-    laws = _law_weights(fleet, settings.wear_law)
+    laws = _scenario_weights(fleet, settings.wear_law)
     levels = list(fleet.speed_levels_kmh)
-    curve_sets: dict[str, CurveSet] = {}
-    for law in laws:
-        curve_sets[law] = curves_for(
-            vehicle,
+    curve_sets: dict[ScenarioKey, CurveSet] = {}
+    for key in laws:
+        law, reading = scenario_parts(key)
+        curve_sets[key] = curves_for(
+            fleet.lateral_readings[reading] if reading else vehicle,
             levels,
             wear_law=law,
-            atlas=fleet.atlas,
+            # a weighed reading answers from its own shipped atlas (or is measured, as the fleet's "atlas: none")
+            atlas=fleet.atlas if not reading or fleet.atlas is None else "shipped",
             settings=replace(settings, wear_law=law),
             reference_diameter_m=mid_life_diameter_mm(fleet.new_diameter_mm, fleet.limit_diameter_mm) / 1e3,
             workers=workers,
@@ -371,6 +381,20 @@ def _law_weights(fleet: Fleet, main: str) -> dict[str, float]:
         return {main: 1.0}
     ordered = {main: weights.get(main, 0.0)} | {law: w for law, w in weights.items() if law != main}
     return {law: w for law, w in ordered.items() if w > 0} or {main: 1.0}
+
+
+def _scenario_weights(fleet: Fleet, main: str) -> dict[ScenarioKey, float]:
+    """The wear-law weights times the weights of the readings of the lateral modal mass
+    (``risk.lateral_reading_weights``): the fleet's own vehicle keyed by the law alone, first."""
+    laws = _law_weights(fleet, main)
+    readings = fleet.risk.lateral_reading_weights
+    if not readings:
+        return {law: w for law, w in laws.items()}
+    own = fleet.vehicle.name
+    share = {own: readings[own]} | {r: w for r, w in readings.items() if r != own and w > 0}
+    return {
+        law if reading == own else (law, reading): lw * rw for law, lw in laws.items() for reading, rw in share.items()
+    }
 
 
 @dataclass(frozen=True)
@@ -1015,14 +1039,17 @@ def _turning_text(r, when: str, cut: float, in_window: bool, held: bool) -> str:
 
 def _driver_text(context: _Context) -> str:
     belief = context.belief
-    laws = {s.wear_law for e in context.evaluations.values() for s in e.scenarios}
-    if belief.sd_hz > 0 and len(laws) > 1:
-        return f"; drivers: f2 uncertainty (sd {belief.sd_hz:.2g} Hz) and the wear law weights"
+    scenarios = [s for e in context.evaluations.values() for s in e.scenarios if s.weight > 0]
+    drivers = []
     if belief.sd_hz > 0:
-        return f"; driver: f2 uncertainty (sd {belief.sd_hz:.2g} Hz)"
-    if len(laws) > 1:
-        return "; driver: the wear law weights"
-    return ""
+        drivers.append(f"f2 uncertainty (sd {belief.sd_hz:.2g} Hz)")
+    if len({s.wear_law for s in scenarios}) > 1:
+        drivers.append("the wear law weights")
+    if len({s.reading for s in scenarios}) > 1:
+        drivers.append("the lateral modal mass readings")
+    if not drivers:
+        return ""
+    return ("; drivers: " if len(drivers) > 1 else "; driver: ") + " and ".join(drivers)
 
 
 # --- trainsets and notes -------------------------------------------------------------------------
@@ -1150,6 +1177,7 @@ def windows_frame(
                     "window_from_mm": w.from_mm,
                     "window_to_mm": w.to_mm,
                     "window_width_mm": w.to_mm - w.from_mm,
+                    "width_from_lateral_readings_mm": evaluation.width_from_readings_mm(w),
                     "risk": w.risk,
                     "peak_growth_efolds_per_mm": w.peak_growth_efolds_per_mm,
                     "peak_p_high": w.peak_p_high,
@@ -1177,6 +1205,7 @@ WINDOWS_COLUMNS = (
     "window_from_mm",
     "window_to_mm",
     "window_width_mm",
+    "width_from_lateral_readings_mm",
     "risk",
     "peak_growth_efolds_per_mm",
     "peak_p_high",

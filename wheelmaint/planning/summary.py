@@ -83,6 +83,17 @@ def assumptions(result: FleetPlan) -> pd.DataFrame:
         law += " (probabilities weighted over " + ", ".join(f"{k} {v:g}" for k, v in risk.wear_law_weights.items())
         law += ")"
     rows += [("wear law", law), ("growth curves", result.growth_source)]
+    if risk.lateral_reading_weights:
+        rows.append(
+            (
+                "lateral modal mass",
+                "probabilities weighted over the readings "
+                + ", ".join(
+                    f"{name} ({fleet.lateral_readings[name].my:g} kg) {w:g}"
+                    for name, w in risk.lateral_reading_weights.items()
+                ),
+            )
+        )
     for level in fleet.speed_levels_kmh:
         rows.append((f"speed profile at {level:g} km/h", fleet.profile_for(level).label))
     rows += [

@@ -45,6 +45,7 @@ from .defaults import LIMIT_DIAMETER_MM, NEW_DIAMETER_MM, RADIUS_LOSS_MM_PER_10K
 from .speed import SpeedProfile, constant_speed
 
 __all__ = [
+    "windows_by_reading",
     "DIAMETER_STEP_MM",
     "FamilyGrowth",
     "Window",
@@ -455,3 +456,34 @@ def _sensitivity_row(law, speed, dv, w: Window | None, thresholds: RiskThreshold
         "peak_growth_efolds_per_mm": w.peak_efolds_per_mm if w else nan,
         "risk": ("high" if w.peak_efolds_per_mm >= thresholds.high_efolds_per_mm else "medium") if w else "none",
     }
+
+
+def windows_by_reading(tables: dict[str, tuple[VehicleParameters, pd.DataFrame]]) -> pd.DataFrame:
+    """The windows tables of several parameter sets (readings of the lateral modal mass) in one table.
+
+    Parameters
+    ----------
+    tables : dict
+        {name: (parameter set, its windows table as :func:`~wheelmaint.planning.planner.compute_windows`
+        returns it)}, the first the reference.
+
+    Returns
+    -------
+    DataFrame
+        ``vehicle``, ``lateral_modal_mass_kg``, ``lateral_stiffness_MN_per_m``, then the windows columns;
+        sorted by level, family, order and diameter so that each order's windows under every reading sit
+        together.
+    """
+    frames = []
+    for rank, (name, (vehicle, table)) in enumerate(tables.items()):
+        frame = table.copy()
+        frame.insert(0, "lateral_stiffness_MN_per_m", vehicle.value_in_yaml_units("lateral_stiffness_MN_per_m"))
+        frame.insert(0, "lateral_modal_mass_kg", vehicle.value_in_yaml_units("lateral_modal_mass_kg"))
+        frame.insert(0, "vehicle", name)
+        frame["_rank"] = rank
+        frames.append(frame)
+    out = pd.concat(frames, ignore_index=True)
+    levels = list(dict.fromkeys(out["speed_kmh"]))
+    out["_level"] = out["speed_kmh"].map({v: i for i, v in enumerate(levels)})
+    out = out.sort_values(["_level", "family", "order", "_rank", "window_from_mm"], kind="stable")
+    return out.drop(columns=["_rank", "_level"]).reset_index(drop=True)

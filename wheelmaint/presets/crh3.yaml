@@ -17,7 +17,8 @@ calibration:
 parameters:
   car_body_mass_kg: {value: 40384.0, source: Table 1, note: mb; a 1/8 share of the car body}
   frame_mass_kg: {value: 2056.0, source: Table 1, note: mf; a 1/4 share of the bogie frame}
-  wheelset_mass_kg: {value: 1627.0, source: Table 1, note: mw; a 1/2 wheelset; modal mass of all three wheelset modes}
+  wheelset_mass_kg: {value: 1627.0, source: Table 1, note: mw; a 1/2 wheelset; mass of the vertical and longitudinal wheelset modes}
+  lateral_modal_mass_kg: {value: 1627.0, source: Table 1, note: 'my, the mass of the lateral mode at f2; the Table 1 reading (the rigid 1/2 wheelset); the modal reading is 325 kg (crh3-modal), see docs/decisions.md'}
   secondary_stiffness_MN_per_m: {value: 0.8, source: Table 1, note: k2}
   secondary_damping_kNs_per_m: {value: 30.0, source: Table 1, note: c2}
   primary_stiffness_MN_per_m: {value: 2.08, source: Table 1, note: k1}
@@ -29,7 +30,7 @@ parameters:
   mass_eccentricity_um: {value: 1.0, source: Table 1, note: ew; drives the f1 line}
   longitudinal_stiffness_MN_per_m: {value: 15.0, source: assumed, note: 'kx, not given; primary longitudinal positioning class value; the longitudinal mode does not feed back into lateral stability or wear'}
   longitudinal_damping_kNs_per_m: {value: 20.0, source: assumed, note: 'cx, not given; affects the longitudinal mode only'}
-  lateral_stiffness_MN_per_m: {value: 22069.44, source: calibrated, note: to f2 = 586.2 Hz (lateral eigenvalue pair at the band's peak growth); the paper's ky range 2250-6570 MN/m gives only 190-320 Hz with mw = 1627 kg}
+  lateral_stiffness_MN_per_m: {value: 22069.44, source: calibrated, note: to f2 = 586.2 Hz (lateral eigenvalue pair at the band's peak growth); the paper's ky range 2250-6570 MN/m gives 187-320 Hz with lateral_modal_mass_kg = 1627; this ky is outside it}
   lateral_damping_kNs_per_m: {value: 68.57127, source: calibrated, note: 'with yaw_angle_deg, to the Hopf band edges beta = 0.6 and 2.1 at P0 = 80 kN; sets the band width through cy/sigma1'}
   yaw_angle_deg: {value: 0.2491609, source: calibrated, note: 'with lateral_damping_kNs_per_m, to the band edges; sets the band position through tan(psi)/vs (Section 4 gives 0.3 deg; vs kept at 0.2 m/s)'}
   creep_a: {value: 0.53, source: Section 2.2, note: a of eq. 2 (ref. 26)}

@@ -1,0 +1,121 @@
+"""The readings of the lateral modal mass in a plan (risk.lateral_reading_weights) and the growth map."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+from conftest import synthetic_growth_table
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from wheelmaint.errors import InputError
+from wheelmaint.parameters import load_vehicle
+from wheelmaint.planning.fleet import load_fleet
+from wheelmaint.planning.planner import plan_fleet
+from wheelmaint.planning.readings import fit_growth_map
+from wheelmaint.wear import atlas as atlas_module
+from wheelmaint.wear.atlas import write_atlas
+
+STRETCH = 4.0  # the synthetic modal reading: the Table 1 shape 4 times wider in detuning
+
+FLEET = """\
+vehicle: crh3
+atlas: ATLAS
+speed_levels_kmh: [300]
+fixed_frequency_hz: {value: 586.2, sd_hz: 0}
+wheel: {new_diameter_mm: 920, limit_diameter_mm: 830}
+wear: {radius_loss_mm_per_10k_km: 0.05}
+risk: {lateral_reading_weights: WEIGHTS}
+wheelsets:
+  - {id: A-1, diameter_mm: 915.6, speed_kmh: 300, km_since_reprofile: 85000}
+  - {id: A-2, diameter_mm: 870.0, speed_kmh: 300, km_since_reprofile: 1000}
+"""
+
+
+@pytest.fixture(scope="module")
+def atlases(tmp_path_factory):
+    """Synthetic atlases of both readings at 300 km/h (analytic curves; the modal one STRETCH times wider)."""
+    folder = tmp_path_factory.mktemp("reading-atlases")
+    table1, modal = load_vehicle("crh3"), load_vehicle("crh3-modal")
+    a = write_atlas(folder / "crh3.sqlite", table1, synthetic_growth_table(table1, [300.0], laws=("paper",)))
+    wide = synthetic_growth_table(modal, [300.0], laws=("paper",))
+    shape = {1: (20.0, 0.05, 0.05), 2: (6.0, 0.01, 0.01), 3: (0.0, 0.0, 0.01)}
+    for family, (peak, centre, width) in shape.items():
+        rows = (wide["family"] == family) & np.isfinite(wide["efolds_per_mm"])
+        d = wide.loc[rows, "nominal_detuning"]
+        wide.loc[rows, "efolds_per_mm"] = peak * np.exp(-(((d - STRETCH * centre) / (STRETCH * width)) ** 2)) - 2.0
+    b = write_atlas(folder / "crh3-modal-atlas.sqlite", modal, wide)
+    return a, b
+
+
+def _fleet(tmp_path, atlases, monkeypatch, weights: str):
+    monkeypatch.setattr(atlas_module, "_shipped_paths", lambda: [atlases[1].path])
+    path = tmp_path / "fleet.yaml"
+    path.write_text(FLEET.replace("ATLAS", str(atlases[0].path)).replace("WEIGHTS", weights))
+    return path
+
+
+def test_probabilities_integrate_over_the_readings(tmp_path, atlases, monkeypatch):
+    # law of total probability: with weights 0.3 / 0.7 the probability of high growth at every diameter is
+    # 0.3 x (Table 1 alone) + 0.7 x (modal alone)
+    mixed = plan_fleet(load_fleet(_fleet(tmp_path, atlases, monkeypatch, "{crh3: 0.3, crh3-modal: 0.7}")), value=False)
+    alone = plan_fleet(load_fleet(_fleet(tmp_path, atlases, monkeypatch, "{crh3: 1}")), value=False)
+    modal_fleet = tmp_path / "modal.yaml"
+    modal_fleet.write_text(
+        FLEET.replace("vehicle: crh3", "vehicle: crh3-modal")
+        .replace("ATLAS", str(atlases[1].path))
+        .replace("risk: {lateral_reading_weights: WEIGHTS}\n", "")
+    )
+    modal = plan_fleet(load_fleet(modal_fleet), value=False)
+    e_mixed, e_alone, e_modal = (r.evaluations[300.0] for r in (mixed, alone, modal))
+    expected = 0.3 * e_alone.p_high_now + 0.7 * e_modal.p_high_now
+    assert e_mixed.p_high_now == pytest.approx(expected, abs=1e-9)
+    assert {s.reading for s in e_mixed.scenarios} == {"", "crh3-modal"}
+    # the reading adds width: every window's share from it lies in [0, width], and the wider reading adds some
+    w = mixed.windows
+    assert (
+        (w["width_from_lateral_readings_mm"] >= 0)
+        & (w["width_from_lateral_readings_mm"] <= w["window_width_mm"] + 1e-9)
+    ).all()
+    assert w["width_from_lateral_readings_mm"].max() > 1.0
+    assert (alone.windows["width_from_lateral_readings_mm"] == 0).all()
+
+
+@pytest.mark.parametrize(
+    "weights, pattern",
+    [
+        ("{crh3: 0, crh3-modal: 1}", r"must give the fleet's vehicle 'crh3' a weight above zero"),
+        ("{crh3: 1, crh9: 1}", r"lateral_reading_weights.*unknown vehicle preset 'crh9'"),
+        ("{crh3: 1, crh3-modal: -1}", r"risk.lateral_reading_weights.crh3-modal must be >= 0|must be > 0"),
+        ("{crh3: 1, OTHER: 1}", r"differs from the fleet's vehicle 'crh3' in wheel_load_kN"),
+    ],
+)
+def test_a_bad_reading_is_one_line_naming_the_field(tmp_path, atlases, monkeypatch, weights, pattern):
+    other = tmp_path / "heavier.yaml"
+    text = Path(load_vehicle("crh3").origin).read_text(encoding="utf-8")
+    text = text.replace("wheel_load_kN: {value: 80.0", "wheel_load_kN: {value: 90.0")
+    other.write_text(text.replace("name: crh3", "name: heavier"))
+    path = _fleet(tmp_path, atlases, monkeypatch, weights.replace("OTHER", str(other)))
+    with pytest.raises(InputError) as info:
+        load_fleet(path)
+    message = str(info.value)
+    assert "\n" not in message and str(path) in message
+    assert re.search(pattern, message), message
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.floats(1.5, 6.0), st.floats(0.5, 2.0))
+def test_the_growth_map_recovers_a_stretch_and_an_amplitude(stretch, amplitude):
+    # a Table-1-like curve (negative below the integer, a narrow positive band above it), stretched and scaled
+    d_ref = np.linspace(-0.5, 0.5, 401)
+    g_ref = 20.0 * np.exp(-(((d_ref - 0.03) / 0.03) ** 2)) - 10.0 * np.exp(-(((d_ref + 0.03) / 0.03) ** 2)) - 1.0
+    d = np.array([-0.1, -0.03, -0.01, 0.01, 0.02, 0.03, 0.05, 0.1, 0.15, 0.2])
+    g = amplitude * np.interp(d / stretch, d_ref, g_ref)
+    s, a, rms, plain, plain_rms = fit_growth_map(d_ref, g_ref, d, g)
+    assert s == pytest.approx(stretch, abs=0.02)
+    assert a == pytest.approx(amplitude, rel=0.02)
+    assert rms < 0.05 * amplitude * 20.0
+    assert plain_rms >= rms
