@@ -3,7 +3,6 @@ window moves to the other side of its integer (docs/model.md, "Eq. 15 in a consi
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
@@ -15,6 +14,7 @@ from wheelmaint.model.kinematics import diameter_for_order
 from wheelmaint.model.profile import polygon_profile
 from wheelmaint.parameters import load_vehicle
 from wheelmaint.units import kmh_to_ms
+from wheelmaint.wear import evolution
 from wheelmaint.wear.evolution import Stage, run_wear, spin_up
 from wheelmaint.wear.growth import GrowthSettings
 
@@ -30,38 +30,51 @@ def test_a_radius_bump_raises_the_contact_force():
     assert vertical_contact_force(0.0, 0.0, +bump, 0.0, p0, kr, cr) < p0
 
 
-def _growth(delta: float, printed: bool) -> float:
-    """The seeded +-a growth of order 19 at family-1 detuning ``delta`` [e-folds per mm of radial wear]."""
+def _growth(delta: float, printed: bool, monkeypatch) -> float:
+    """The seeded +-a growth of order 19 at family-1 detuning ``delta`` [e-folds per mm of radial wear].
+
+    ``printed``: eq. 15 with the paper's sign, the booked depth added to the radius. The wear run passes
+    ``profile - booked`` to its low-pass filter once per revolution; the emulation keeps the profile of the
+    revolution before and hands the filter ``profile + booked`` instead (the product has no such switch).
+    """
     vehicle = load_vehicle("crh3")
     f2 = stability_at(vehicle.replace(diameter=0.86), SPEED_MS).frequency_hz
     diameter = float(diameter_for_order(vehicle, SPEED_MS, ORDER + delta, f2))
     wheel = vehicle.replace(diameter=diameter, a0=0.0)
     settings = GrowthSettings(min_revolutions=60)  # 6 beats at |delta| = 0.1
     revolutions = settings.revolutions_for(delta)
-    wear = dataclasses.replace(settings.wear_settings(revolutions, diameter), printed_eq15_sign=printed)
+    wear = settings.wear_settings(revolutions, diameter)
     x0 = spin_up(wheel, SPEED_MS, np.zeros(wear.profile_points), wear)
-    runs = [
-        run_wear(
-            wheel,
-            [Stage(SPEED_MS, revolutions)],
-            initial_profile=polygon_profile(ORDER, s * 1e-6),
-            settings=wear,
-            start_state=x0,
+    runs = []
+    for sign in (1.0, -1.0):
+        seed = polygon_profile(ORDER, sign * 1e-6)
+        if printed:
+            state = {"profile": seed - seed.mean()}
+            low_pass = evolution._low_pass
+
+            def flipped(worn, max_order, state=state, low_pass=low_pass):
+                booked = state["profile"] - worn
+                out = low_pass(state["profile"] + booked, max_order)
+                state["profile"] = out[0]
+                return out
+
+            monkeypatch.setattr(evolution, "_low_pass", flipped)
+        runs.append(
+            run_wear(wheel, [Stage(SPEED_MS, revolutions)], initial_profile=seed, settings=wear, start_state=x0)
         )
-        for s in (1.0, -1.0)
-    ]
+        monkeypatch.undo()
     odd = 0.5 * (runs[0].spectra[:, ORDER] - runs[1].spectra[:, ORDER])
-    worn_mm = 0.5 * (runs[0].total_removed_m + runs[1].total_removed_m) * 1e3
+    worn_mm = 0.5 * (runs[0].total_removed_m + runs[1].total_removed_m) * 1e3  # uniform wear: the same either way
     return math.log(abs(odd[-1]) / abs(odd[0])) / worn_mm
 
 
-def test_printed_sign_mirrors_the_window_to_the_other_side_of_the_integer():
+def test_printed_sign_mirrors_the_window_to_the_other_side_of_the_integer(monkeypatch):
     # consistent sign: order 19 grows just above n = 19 (its window) and is worn away just below it
-    above, below = _growth(+0.1, printed=False), _growth(-0.1, printed=False)
+    above, below = _growth(+0.1, False, monkeypatch), _growth(-0.1, False, monkeypatch)
     assert above > 0.5 and below < -0.5
     # printed sign: the wear adds what it should remove, so the linear growth changes sign (to within
     # 10 %: the seeds' second-order effect on the limit cycle does not flip) and the window is below n = 19
-    above_p, below_p = _growth(+0.1, printed=True), _growth(-0.1, printed=True)
+    above_p, below_p = _growth(+0.1, True, monkeypatch), _growth(-0.1, True, monkeypatch)
     assert above_p == pytest.approx(-above, rel=0.1)
     assert below_p == pytest.approx(-below, rel=0.1)
     assert below_p > 0.5 and above_p < -0.5

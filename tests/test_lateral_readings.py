@@ -119,3 +119,23 @@ def test_the_growth_map_recovers_a_stretch_and_an_amplitude(stretch, amplitude):
     assert a == pytest.approx(amplitude, rel=0.02)
     assert rms < 0.05 * amplitude * 20.0
     assert plain_rms >= rms
+
+
+@pytest.mark.parametrize("truth", ["crh3", "crh3-modal"])
+def test_a_campaign_prefers_the_reading_it_was_made_under(atlases, truth):
+    # a synthetic campaign grown by one reading's curves: the other reading's curves explain it worse,
+    # decisively, whichever reading made it; f2 comes out the same under both (the width identifies my)
+    from wheelmaint.planning.campaign import synthetic_campaign
+    from wheelmaint.planning.readings import reading_log_likelihoods
+    from wheelmaint.planning.speed import SpeedProfile
+
+    paths = {"crh3": atlases[0].path, "crh3-modal": atlases[1].path}
+    readings = {name: load_vehicle(name) for name in paths}
+    campaign = synthetic_campaign(
+        readings[truth], wheelsets=150, levels_kmh=(300.0,), atlas=paths[truth], seed=7, true_f2_hz=584.0
+    )
+    result = reading_log_likelihoods(campaign, readings, profile=SpeedProfile.uniform(1.0), atlas=paths)
+    assert result.preferred == truth
+    assert abs(result.ln_likelihood_ratio["crh3-modal"]) >= np.log(100.0)
+    assert result.best_fixed_frequency_hz["crh3"] == pytest.approx(584.0, abs=1.5)
+    assert result.as_dict()["wheelsets"] == result.wheelsets > 100

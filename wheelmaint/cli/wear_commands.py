@@ -618,9 +618,9 @@ def _readings_view(by_reading):
 
     from ..wear.curves import family_name
 
-    names = list(dict.fromkeys(by_reading["vehicle"]))
+    names = list(dict.fromkeys(by_reading.sort_values("reading_rank", kind="stable")["vehicle"]))
     masses = dict(zip(by_reading["vehicle"], by_reading["lateral_modal_mass_kg"], strict=True))
-    view = Table(title="Windows under each reading of the lateral modal mass (window [mm], width [mm], risk)")
+    view = Table(title=escape("Windows under each reading of the lateral modal mass (window [mm] (width [mm]) risk)"))
     for column in ("speed [km/h]", "family", "order", *(f"{n} ({masses[n]:g} kg)" for n in names)):
         view.add_column(escape(column))
     for (speed, family, order), rows in by_reading.groupby(["speed_kmh", "family", "order"], sort=False):

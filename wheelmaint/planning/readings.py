@@ -26,7 +26,7 @@ from ..errors import InputError
 from ..parameters import VehicleParameters
 from ..wear.atlas import curves_for
 from .defaults import RADIUS_LOSS_MM_PER_10K_KM
-from .fitting import DECISIVE_LIKELIHOOD_RATIO, FrequencyScan, _paths, blur_diameter, fit_frequency
+from .fitting import DECISIVE_LIKELIHOOD_RATIO, FrequencyScan, _paths, blur_diameter, fit_frequency, resolve_atlas
 from .measurements import Measurements
 from .speed import SpeedProfile
 
@@ -168,9 +168,11 @@ def reading_log_likelihoods(
     readings : mapping of str to VehicleParameters
         Name -> parameter set (e.g. ``{"crh3": load_vehicle("crh3"), "crh3-modal": ...}``); they must
         share the kinematics (diameter, yaw angle).
-    wear_law, profile, radius_loss_mm_per_10k_km, scan, atlas, workers
-        As :func:`~wheelmaint.planning.fitting.fit_frequency`; each reading's curves come from its own
-        shipped atlas (``atlas="shipped"``) or are measured.
+    wear_law, profile, radius_loss_mm_per_10k_km, scan, workers
+        As :func:`~wheelmaint.planning.fitting.fit_frequency`.
+    atlas
+        Where the curves come from, as ``fit_frequency`` takes it, for every reading ("shipped": each
+        reading's own shipped atlas, or measured), or a mapping reading name -> that.
 
     Returns
     -------
@@ -183,11 +185,15 @@ def reading_log_likelihoods(
     for name in names[1:]:
         if not math.isclose(readings[name].psi, first.psi, rel_tol=1e-6):
             raise InputError(f"reading '{name}' has another yaw angle than '{names[0]}': the wear paths would differ")
+
+    def source(name: str):
+        return atlas.get(name, "shipped") if isinstance(atlas, Mapping) else atlas
+
     fit = fit_frequency(
         measurements,
         first,
         wear_law=wear_law,
-        atlas=atlas,
+        atlas=source(names[0]),
         profile=profile,
         radius_loss_mm_per_10k_km=radius_loss_mm_per_10k_km,
         scan=scan,
@@ -202,7 +208,10 @@ def reading_log_likelihoods(
     amplitudes = measurements.amplitudes_db[rows]
     profiles: dict[str, np.ndarray] = {names[0]: fit.wheelset_ln_likelihood.sum(axis=0)}
     for name in names[1:]:
-        curve_set = curves_for(readings[name], levels, wear_law=wear_law, atlas=atlas, workers=workers)
+        chosen, settings = resolve_atlas(source(name))
+        curve_set = curves_for(
+            readings[name], levels, wear_law=wear_law, atlas=chosen, settings=settings, workers=workers
+        )
         paths = _paths(readings[name], curve_set, measurements, rows, grid, profile, radius_loss_mm_per_10k_km)
         values = paths.log_likelihood(amplitudes, grid, fit.observation)
         profiles[name] = blur_diameter(values, grid, paths.end_mm, fit.observation.diameter_sd_mm).sum(axis=0)

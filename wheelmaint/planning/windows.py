@@ -470,20 +470,20 @@ def windows_by_reading(tables: dict[str, tuple[VehicleParameters, pd.DataFrame]]
     Returns
     -------
     DataFrame
-        ``vehicle``, ``lateral_modal_mass_kg``, ``lateral_stiffness_MN_per_m``, then the windows columns;
-        sorted by level, family, order and diameter so that each order's windows under every reading sit
-        together.
+        ``vehicle``, ``reading_rank`` (0 for the reference, then in the order given),
+        ``lateral_modal_mass_kg``, ``lateral_stiffness_MN_per_m``, then the windows columns; sorted by
+        level, family, order and diameter so that each order's windows under every reading sit together.
     """
     frames = []
     for rank, (name, (vehicle, table)) in enumerate(tables.items()):
         frame = table.copy()
         frame.insert(0, "lateral_stiffness_MN_per_m", vehicle.value_in_yaml_units("lateral_stiffness_MN_per_m"))
         frame.insert(0, "lateral_modal_mass_kg", vehicle.value_in_yaml_units("lateral_modal_mass_kg"))
+        frame.insert(0, "reading_rank", rank)
         frame.insert(0, "vehicle", name)
-        frame["_rank"] = rank
         frames.append(frame)
     out = pd.concat(frames, ignore_index=True)
     levels = list(dict.fromkeys(out["speed_kmh"]))
     out["_level"] = out["speed_kmh"].map({v: i for i, v in enumerate(levels)})
-    out = out.sort_values(["_level", "family", "order", "_rank", "window_from_mm"], kind="stable")
-    return out.drop(columns=["_rank", "_level"]).reset_index(drop=True)
+    out = out.sort_values(["_level", "family", "order", "reading_rank", "window_from_mm"], kind="stable")
+    return out.drop(columns=["_level"]).reset_index(drop=True)

@@ -73,9 +73,6 @@ class WearSettings:
     kick_fraction: initial lateral velocity kick / creepage velocity [-].
     method: integration kernel of the spin-up and the wear runs, "rk4" or "dop853" (books the wear
         through each step, accurate at a 10x larger step, see :mod:`wheelmaint.model.kernel`).
-    printed_eq15_sign: apply eq. (15) with the paper's printed sign, ``z0(t) = z0(t - T) - dr(t)``
-        under eq. (5)'s z0 = -r, i.e. the booked depth *added* to the radius (False, the default:
-        wear removes radius, docs/model.md). Only for showing what the printed sign does.
     """
 
     acceleration: float = 1.0e4
@@ -87,7 +84,6 @@ class WearSettings:
     spinup_s: float | None = None
     kick_fraction: float = DEFAULT_KICK_FRACTION
     method: str = "dop853"
-    printed_eq15_sign: bool = False
 
     def check(self) -> None:
         if not (self.acceleration > 0 and math.isfinite(self.acceleration)):
@@ -333,8 +329,7 @@ def run_wear(
             min_fz = min(min_fz, fz_min)
             x = traj[-1].copy()
             mean_depth = booked.mean()
-            worn = profile + booked if settings.printed_eq15_sign else profile - booked
-            profile, spectra[k + 1] = _low_pass(worn, settings.filter_max_order)
+            profile, spectra[k + 1] = _low_pass(profile - booked, settings.filter_max_order)
             k += 1
             mean_wear[k] = mean_wear[k - 1] + mean_depth
             stage_index[k - 1] = s_index
