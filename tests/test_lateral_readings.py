@@ -15,10 +15,11 @@ from wheelmaint.errors import InputError
 from wheelmaint.parameters import load_vehicle
 from wheelmaint.planning.fleet import load_fleet
 from wheelmaint.planning.planner import plan_fleet
-from wheelmaint.planning.readings import fit_growth_map
+from wheelmaint.planning.readings import GROWTH_MAPS, fit_growth_map
 from wheelmaint.wear import atlas as atlas_module
-from wheelmaint.wear.atlas import write_atlas
+from wheelmaint.wear.atlas import load_atlas, write_atlas
 
+PRESETS = Path(__file__).resolve().parents[1] / "wheelmaint" / "presets"
 STRETCH = 4.0  # the synthetic modal reading: the Table 1 shape 4 times wider in detuning
 
 FLEET = """\
@@ -139,3 +140,25 @@ def test_a_campaign_prefers_the_reading_it_was_made_under(atlases, truth):
     assert abs(result.ln_likelihood_ratio["crh3-modal"]) >= np.log(100.0)
     assert result.best_fixed_frequency_hz["crh3"] == pytest.approx(584.0, abs=1.5)
     assert result.as_dict()["wheelsets"] == result.wheelsets > 100
+
+
+@pytest.mark.parametrize("recorded", GROWTH_MAPS, ids=lambda m: f"{m.reading}-{m.speed_kmh:g}")
+def test_the_recorded_growth_maps_are_those_of_the_shipped_atlases(recorded):
+    # the two shipped atlases' tables (read directly: the figures are data, whichever code reads them)
+    reference = load_atlas(PRESETS / "crh3-atlas.sqlite").table
+    other = load_atlas(PRESETS / f"{recorded.reading}-atlas.sqlite").table
+
+    def curve(table):
+        at = table[
+            (table["speed_kmh"] == recorded.speed_kmh)
+            & (table["wear_law"] == "paper")
+            & (table["family"] == recorded.family)
+        ].sort_values("nominal_detuning")
+        return at["detuning"].to_numpy(), at["efolds_per_mm"].to_numpy()
+
+    s, a, rms, plain, plain_rms = fit_growth_map(*curve(reference), *curve(other))
+    assert (s, a, rms, plain, plain_rms) == pytest.approx(
+        (recorded.stretch, recorded.amplitude, recorded.rms_efolds_per_mm, recorded.amplitude_only,
+         recorded.amplitude_only_rms_efolds_per_mm), abs=0.006
+    )  # fmt: skip
+    assert load_vehicle(recorded.reading).my == recorded.lateral_modal_mass_kg

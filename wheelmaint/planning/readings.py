@@ -63,9 +63,15 @@ class GrowthMap:
     amplitude_only_rms_efolds_per_mm: float
 
 
-#: Measured (the shipped atlases of both readings, family n, law paper; ``bench/lateral_modal_mass.py``
-#: measures the same at chosen detunings). The Table 1 reading maps to itself (stretch 1, amplitude 1).
-GROWTH_MAPS: tuple[GrowthMap, ...] = ()
+#: Measured: :func:`fit_growth_map` of the shipped crh3-modal atlas's curves against the shipped crh3
+#: atlas's, family n, law paper, all 29 detunings (a test recomputes them from the two files;
+#: ``bench/lateral_modal_mass.py`` measures points at chosen detunings). Neither an amplitude scale nor a
+#: stretch maps one reading onto the other near the integer (the rms are 9-21 e-folds per mm against
+#: peaks of 40-75): the modal reading needs its own curves. The Table 1 reading maps to itself.
+GROWTH_MAPS: tuple[GrowthMap, ...] = (
+    GrowthMap("crh3-modal", 325.0, 300.0, 1, 3.63, 1.28, 9.13, 1.36, 20.33),
+    GrowthMap("crh3-modal", 325.0, 250.0, 1, 3.30, 1.20, 11.28, 1.28, 20.72),
+)
 
 
 def _periodic(detunings: np.ndarray, values: np.ndarray, at: np.ndarray) -> np.ndarray:
