@@ -133,6 +133,8 @@ class ClaimRecord:
     wear_law: bool = False  # its value depends on the wear law: evaluated once per law
     args: Mapping = field(default_factory=dict)  # keyword arguments of the function
     notes: Mapping[str, str] = field(default_factory=dict)  # note templates by key; the function picks one
+    #: a calibration target (or fixed by one): it agrees because the parameters were fitted to it, and tests nothing
+    by_construction: bool = False
 
     @classmethod
     def from_mapping(cls, entry: Mapping) -> ClaimRecord:
@@ -236,6 +238,7 @@ def claims_table(evaluations: list[Evaluation], laws: tuple[str, ...]) -> pd.Dat
             "paper": record.paper,
             "criterion": record.criterion.text(record.args),
             "depends_on_wear_law": "yes" if record.wear_law else "no",
+            "by_construction": "yes" if record.by_construction else "no",
         }
         row.update(_columns(main, ""))
         for law in laws:

@@ -56,7 +56,7 @@ def plot_critical_xi(by_cy: pd.DataFrame, by_ky: pd.DataFrame, path: Path) -> No
         ax.fill_between(
             table["damping_ratio"], table["lower_beta"], table["upper_beta"], color="C3", alpha=0.15, label="unstable"
         )
-        ax.set_xlabel("damping ratio xi = cy / (2 sqrt(mw ky)) [-]")
+        ax.set_xlabel("damping ratio xi = cy / (2 sqrt(my ky)) [-]")
         ax.set_title(f"Fig. 3b: xi varied {how}")
         ax.legend(fontsize=8)
     axes[0].set_ylabel("speed ratio beta [-]")

@@ -115,8 +115,9 @@ def band_edge(m: Measurements, law, edge: str) -> Finding:
 
 
 @finding
-def edge_against_load(m: Measurements, law, edge: str) -> Finding:
-    """Change of a band edge ("lower": beta1, "upper": beta2) over the wheel loads of Figure 3a. [beta]"""
+def edge_against_load(m: Measurements, law, edge: str, relative: bool = False) -> Finding:
+    """Change of a band edge ("lower": beta1, "upper": beta2) over the wheel loads of Figure 3a [beta], or with
+    ``relative`` that change as a share of the band width (what a reader sees on the figure) [-]."""
     p0, width = m.critical["p0"], m.band.upper_beta - m.band.lower_beta
     change = {e: float(p0[f"{e}_beta"].iloc[-1] - p0[f"{e}_beta"].iloc[0]) for e in ("lower", "upper")}
     loads = f"{p0['wheel_load_kN'].iloc[0]:g} -> {p0['wheel_load_kN'].iloc[-1]:g} kN"
@@ -126,7 +127,7 @@ def edge_against_load(m: Measurements, law, edge: str) -> Finding:
         "fraction": f"{abs(change[edge]) / width:.1e}",
         "widening": f"{(change['upper'] - change['lower']) / width:.2%}",
     }
-    return Finding(change[edge], text, facts=facts)
+    return Finding(change[edge] / width if relative else change[edge], text, facts=facts)
 
 
 @finding
@@ -167,7 +168,7 @@ def eigenvalue_f2(m: Measurements, law) -> Finding:
 def eigenvalue_f2_spread(m: Measurements, law) -> Finding:
     """Relative spread of the eigenvalue f2 across the band (value: its range in Hz). [-]"""
     f = m.f2_across_band["eigenvalue_f2_hz"]
-    estimate = math.sqrt(m.vehicle.ky / m.vehicle.mw) / (2 * math.pi)
+    estimate = math.sqrt(m.vehicle.ky / m.vehicle.my) / (2 * math.pi)
     text = f"{f.min():.2f} - {f.max():.2f} Hz at {len(f)} speeds in the band"
     return Finding(spread(f), text, number=float(np.ptp(f)), facts={"estimate": f"{estimate:.2f}"})
 
@@ -216,11 +217,14 @@ def amplitude_peak(m: Measurements, law, beta: float) -> Finding:
         a, b, c = amplitude[k - 1 : k + 2]
         peak += 0.5 * float(betas[k + 1] - betas[k]) * (a - c) / (a - 2 * b + c)
     at = float(np.interp(beta, betas, amplitude))
+    top = np.asarray(betas)[amplitude >= (1.0 - AMPLITUDE_SPREAD_LIMIT) * amplitude[k]]
     text = (
-        f"greatest at beta = {peak:.2f} ({amplitude[k]:.1f} um); at beta {beta:g}: {at:.1f} um "
+        f"greatest at beta = {peak:.2f} ({amplitude[k]:.1f} um), within {AMPLITUDE_SPREAD_LIMIT:.0%} of it over "
+        f"beta {top.min():.2f} - {top.max():.2f}; at beta {beta:g}: {at:.1f} um "
         f"({at / amplitude[k]:.0%} of the maximum)"
     )
-    return Finding(peak, text, facts={"growth_peak": f"{beta_from_speed(m.band.peak_speed_ms):.2f}"})
+    facts = {"growth_peak": f"{beta_from_speed(m.band.peak_speed_ms):.2f}", "top": f"{top.min():.2f} - {top.max():.2f}"}
+    return Finding(1.0 - at / float(amplitude[k]), text, number=peak, facts=facts)
 
 
 @finding
@@ -435,9 +439,9 @@ def f2_at_paper_lateral_stiffness(m: Measurements, law, f2_hz: float, tolerance_
     """Some ky of the paper's range gives the paper's f2. Value: the highest f2 of the range. [Hz]"""
     f2 = _paper_range(m, "ky")["dominant_frequency_hz"].to_numpy()
     ky = m.plan.ky_paper_MN
-    expected = [math.sqrt(k * MN / m.vehicle.mw) / (2 * math.pi) for k in (ky[0], ky[-1])]
-    text = f"{f2.min():.0f} - {f2.max():.0f} Hz (simulated); sqrt(ky/mw)/2pi = {expected[0]:.0f} - {expected[1]:.0f} Hz"
-    facts = {"ky_needed": f"{m.vehicle.mw * (2 * math.pi * f2_hz) ** 2 / MN:.0f}"}
+    expected = [math.sqrt(k * MN / m.vehicle.my) / (2 * math.pi) for k in (ky[0], ky[-1])]
+    text = f"{f2.min():.0f} - {f2.max():.0f} Hz (simulated); sqrt(ky/my)/2pi = {expected[0]:.0f} - {expected[1]:.0f} Hz"
+    facts = {"ky_needed": f"{m.vehicle.my * (2 * math.pi * f2_hz) ** 2 / MN:.0f}", "my": f"{m.vehicle.my:g}"}
     return Finding(bool(np.any(np.abs(f2 - f2_hz) <= tolerance_hz)), text, number=float(f2.max()), facts=facts)
 
 
@@ -447,7 +451,7 @@ def amplitude_falls_with_lateral_stiffness(m: Measurements, law) -> Finding:
     paper = _paper_range(m, "ky")
     amp = paper["amplitude_um"].to_numpy()
     text = _trend_text(paper[STUDIED["ky"].column], amp, "ky MN/m", "amplitude um")
-    return Finding(bool(amp[-1] < amp[0]), text, number=amp[-1] / amp[0] - 1.0)
+    return Finding(float(amp[-1] / amp[0] - 1.0), text)
 
 
 @finding
@@ -505,41 +509,48 @@ def polygon_line_against_f2_line(m: Measurements, law) -> Finding:
 
 @finding
 def initial_polygon_wear_rises(m: Measurements, law) -> Finding:
-    """|Change of the initial polygon's order| over the wear run rises at every step of kR. Value: last/first."""
+    """The initial polygon's order grows over the wear run, and more at every step of kR (signed: a polygon the
+    wear removes is not "more visible"). Value: the change at the stiffest fastener [um]."""
     summary = wear_summary("kr", m.wear[law].parameters["kr"])
-    change = summary["initial_order_change_um"].abs().to_numpy()
+    change = summary["initial_order_change_um"].to_numpy()
     order = int(m.vehicle.n0)
-    text = _trend_text(summary[STUDIED["kr"].column], change, "kR MN/m", f"|change of order {order}| um", "{:.3g}")
-    return Finding(bool(np.all(np.diff(change) > 0)), text, number=change[-1] / change[0], facts={"n0": f"{order}"})
+    text = _trend_text(summary[STUDIED["kr"].column], change, "kR MN/m", f"change of order {order} um", "{:+.3g}")
+    flips = int(np.count_nonzero(np.diff(np.sign(change))))
+    sign = (
+        f"the change changes sign {flips} time(s) over the kR range: |change| would hide it"
+        if flips
+        else ("it grows at every kR" if change[0] > 0 else "the wear removes it at every kR")
+    )
+    holds = bool(np.all(change > 0) and np.all(np.diff(change) > 0))
+    return Finding(holds, text, number=float(change[-1]), facts={"n0": f"{order}", "sign": sign})
 
 
 # --- Section 5, Figures 9 and 10: integer division ----------------------------------------------
 
 
 @finding
-def risky_diameters(m: Measurements, law, tolerance_mm: float) -> Finding:
-    """Centres of the life orders at the life speed against the paper's diameters. Value: the first centre. [mm]"""
+def section5_frequencies(m: Measurements, law, f2_hz: float, tolerance_hz: float) -> Finding:
+    """The fixed frequencies Section 5's numbers imply (its integer speeds, its risky diameters) against the f2 it
+    states: one inconsistency, one finding. Value: the mean frequency the integer speeds imply. [Hz]"""
     plan = m.plan
+    implied = implied_frequencies(m)["implied_f_hz"]
+    by_diameter = implied.iloc[: len(plan.life_orders)]
+    by_speed = implied.iloc[len(plan.life_orders) :]
     centres = risky_diameters_mm(m)
-    pairs = list(zip(plan.life_orders, plan.life_paper_diameters_mm, strict=True))
-    implied = implied_frequencies(m).iloc[: len(pairs)]["implied_f_hz"]
-    first, paper_first = pairs[0]
+    text = (
+        f"stated {f2_hz:g} Hz; the integer speeds imply {by_speed.min():.1f} - {by_speed.max():.1f} Hz, the risky "
+        f"diameters {' and '.join(f'{f:.1f}' for f in by_diameter)} Hz; at the model's f2 = "
+        f"{m.f2_at[plan.life_speed_kmh]:.2f} Hz the risky diameters are "
+        + " / ".join(f"{centres[k]:.1f}" for k in plan.life_orders)
+        + " mm"
+    )
     facts = {
-        "implied": " and ".join(f"{f:.2f}" for f in implied),
+        "by_speed": f"{by_speed.mean():.1f}",
+        "by_diameter": " and ".join(f"{f:.1f}" for f in by_diameter),
         "f2": f"{m.f2_at[plan.life_speed_kmh]:.2f}",
-        "offset": f"{centres[first] - paper_first:+.1f}",
     }
-    text = " / ".join(f"{centres[k]:.1f}" for k in plan.life_orders) + " mm"
-    ok = all(abs(centres[k] - d) <= tolerance_mm for k, d in pairs)
-    return Finding(ok, text, number=centres[first], facts=facts)
-
-
-@finding
-def frequency_of_integer_speeds(m: Measurements, law, f2_hz: float, tolerance_hz: float) -> Finding:
-    """The fixed frequencies the paper's integer speeds imply, against its f2. Value: their mean. [Hz]"""
-    implied = implied_frequencies(m).iloc[len(m.plan.life_orders) :]["implied_f_hz"]
-    text = f"these speeds imply f = {implied.min():.1f} - {implied.max():.1f} Hz"
-    return Finding(bool(np.all(np.abs(implied - f2_hz) <= tolerance_hz)), text, number=float(implied.mean()))
+    ok = bool(np.all(np.abs(implied - f2_hz) <= tolerance_hz))
+    return Finding(ok, text, number=float(by_speed.mean()), facts=facts)
 
 
 @finding

@@ -338,7 +338,7 @@ def _edges_via_ky(vehicle: VehicleParameters, damping_ratios) -> pd.DataFrame:
     """Band edges with the damping ratio varied through ky at fixed cy (f2 moves with it)."""
     rows = []
     for xi in damping_ratios:
-        ky = (vehicle.cy / (2.0 * xi)) ** 2 / vehicle.mw
+        ky = (vehicle.cy / (2.0 * xi)) ** 2 / vehicle.my
         band = hopf_band(vehicle.replace(ky=ky), search_to_kmh=3000.0)
         rows.append(
             {

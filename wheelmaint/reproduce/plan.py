@@ -54,8 +54,13 @@ POLYGON_MIN_ORDER = 4
 #: A band edge read off one of the paper's figures agrees within this (in beta = v / 50 m/s).
 BAND_EDGE_TOLERANCE = 0.02
 
+#: A change of a curve is visible on the paper's figure when it is at least this share of the plotted range
+#: (the band width for a band edge): about a line width on a figure 8 cm high.
+VISIBLE_CHANGE_FRACTION = 0.02
+
 #: The thresholds above by name: claims.yaml names them in its criteria, the report lists them.
 THRESHOLDS = {
+    "VISIBLE_CHANGE_FRACTION": VISIBLE_CHANGE_FRACTION,
     "COHERENCE_THRESHOLD": COHERENCE_THRESHOLD,
     "GROWTH_INDEX_THRESHOLD": GROWTH_INDEX_THRESHOLD,
     "LINE_TO_FLOOR_THRESHOLD": LINE_TO_FLOOR_THRESHOLD,

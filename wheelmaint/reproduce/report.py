@@ -143,7 +143,10 @@ def _summary_values(m: Measurements, table: pd.DataFrame, run: RunInfo) -> dict[
         verdicts = verdict_under(table, law)
         headline = " (headline)" if law == m.headline_law else ""
         agree, differ = int((verdicts == AGREES).sum()), int((verdicts == DIFFERS).sum())
-        counts.append(f"wear law '{law}'{headline}: **{agree} agree, {differ} differ**")
+        built = int(((verdicts == AGREES) & (table["by_construction"] == "yes")).sum())
+        counts.append(
+            f"wear law '{law}'{headline}: **{agree} agree, {differ} differ** ({built} of the agreeing by construction)"
+        )
     changed = _law_dependent_verdicts(m, table)
     return {
         "title": run.title,
@@ -200,6 +203,7 @@ def _law_columns(m: Measurements, table: pd.DataFrame) -> pd.DataFrame:
     """claim, paper, then wheelmaint's value and verdict per wear law (headline first)."""
     depends = table["depends_on_wear_law"] == "yes"
     frame = table[["claim", "paper"]].copy()
+    frame["claim"] = frame["claim"].where(table["by_construction"] != "yes", frame["claim"] + " [by construction]")
     for law in m.laws:
         if law == m.headline_law:
             frame[f"wheelmaint [{law}]"], frame[f"verdict [{law}]"] = table["wheelmaint"], table["verdict"]
@@ -406,7 +410,7 @@ def _calibration_text(vehicle) -> str:
     achieved = ", ".join(f"{k} = {v}" for k, v in (calibration.get("achieved") or {}).items())
     return (
         f"Calibrated entries were produced by `{calibration.get('produced_by', 'wheelmaint calibrate')}`: targets "
-        f"{targets}; achieved {achieved}. ky sets f2 (the lateral mode, f2 ~ sqrt(ky/mw)/2pi); cy and the yaw angle "
+        f"{targets}; achieved {achieved}. ky sets f2 (the lateral mode, f2 ~ sqrt(ky/my)/2pi); cy and the yaw angle "
         "psi set the two band edges (cy the width through cy / sigma1, psi the position through tan(psi) / vs). The "
         "paper gives none of ky, cy in a form consistent with its f2 and band, so these are calibrated, not taken "
         "from it (see the ky rows of Figure 6)."
