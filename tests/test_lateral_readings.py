@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import json
 import re
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 from conftest import synthetic_growth_table
 from hypothesis import given, settings
@@ -162,3 +164,23 @@ def test_the_recorded_growth_maps_are_those_of_the_shipped_atlases(recorded):
          recorded.amplitude_only_rms_efolds_per_mm), abs=0.006
     )  # fmt: skip
     assert load_vehicle(recorded.reading).my == recorded.lateral_modal_mass_kg
+
+
+def test_windows_command_compares_the_readings_side_by_side(atlases, monkeypatch, capsys, tmp_path):
+    from wheelmaint.cli.app import main
+
+    monkeypatch.setattr(atlas_module, "_shipped_paths", lambda: [atlases[1].path])
+    out = tmp_path / "w"
+    argv = ["windows", "--speed-kmh", "300", "--fixed-frequency-hz", "586.2", "--atlas", str(atlases[0].path)]
+    with pytest.raises(SystemExit) as info:
+        main(argv + ["--compare-vehicle", "crh3-modal", "--no-sensitivity", "--out", str(out), "--json"])
+    assert info.value.code == 0, capsys.readouterr().err
+    table = pd.read_csv(out / "windows_by_reading.csv")
+    assert set(zip(table["vehicle"], table["reading_rank"], strict=True)) == {("crh3", 0), ("crh3-modal", 1)}
+    assert set(table["lateral_modal_mass_kg"]) == {1627.0, 325.0}
+    own = pd.read_csv(out / "windows.csv")
+    assert len(table[table["vehicle"] == "crh3"]) == len(own)
+    width = table.groupby("vehicle")["window_width_mm"].sum()
+    assert width["crh3-modal"] > 2.0 * width["crh3"]  # the wider synthetic reading
+    payload = json.loads(capsys.readouterr().out)
+    assert len(payload["windows_by_reading"]) == len(table)

@@ -418,20 +418,21 @@ def windows(
         )
         options = dict(new_diameter_mm=new_diameter_mm, limit_diameter_mm=limit_diameter_mm, atlas=atlas_choice(atlas))
         progress, update = progress_bar("measuring growth against detuning", 1)
+        # what every parameter set's windows are computed with (the compared ones answer from their own atlas)
+        same = dict(
+            wear_law=law,
+            fixed_frequency_hz=fixed_frequency_hz,
+            fixed_frequency_sd_hz=fixed_frequency_sd_hz,
+            profile=profile,
+            thresholds=thresholds,
+            radial_wear_mm_per_10k_km=wear_rate_mm_per_10k_km,
+            workers=workers,
+            progress=update,
+            new_diameter_mm=new_diameter_mm,
+            limit_diameter_mm=limit_diameter_mm,
+        )
         with progress:
-            table, curves, belief, growth_source = compute_windows(
-                params,
-                speed_kmh,
-                wear_law=law,
-                fixed_frequency_hz=fixed_frequency_hz,
-                fixed_frequency_sd_hz=fixed_frequency_sd_hz,
-                profile=profile,
-                thresholds=thresholds,
-                radial_wear_mm_per_10k_km=wear_rate_mm_per_10k_km,
-                workers=workers,
-                progress=update,
-                **options,
-            )
+            table, curves, belief, growth_source = compute_windows(params, speed_kmh, **same, atlas=options["atlas"])
             curves_by_law = {law: curves}
             for other in (w for w in WEAR_LAWS if w != law and sensitivity):
                 curves_by_law[other] = curves_for(
@@ -449,19 +450,7 @@ def windows(
                 if other.name in compared:
                     raise InputError(f"--compare-vehicle {other_name}: '{other.name}' is already in the comparison")
                 other_table, *_ = compute_windows(
-                    other,
-                    speed_kmh,
-                    wear_law=law,
-                    fixed_frequency_hz=fixed_frequency_hz,
-                    fixed_frequency_sd_hz=fixed_frequency_sd_hz,
-                    profile=profile,
-                    thresholds=thresholds,
-                    radial_wear_mm_per_10k_km=wear_rate_mm_per_10k_km,
-                    workers=workers,
-                    progress=update,
-                    new_diameter_mm=new_diameter_mm,
-                    limit_diameter_mm=limit_diameter_mm,
-                    atlas=None if atlas == "none" else "shipped",
+                    other, speed_kmh, **same, atlas=None if atlas == "none" else "shipped"
                 )
                 compared[other.name] = (other, other_table)
         by_reading = windows_by_reading(compared) if compare_vehicle else None
