@@ -138,7 +138,8 @@ def _header_hint(name: str, columns: list[str], original: dict[str, str]) -> str
 def canonical_header(header: list[str], where: Callable[[int], str]) -> tuple[list[str], dict[str, str]]:
     """Lower-case, stripped column names and the names as written; ``where(j)`` locates column j (0-based)
     in the message refusing an empty or repeated name."""
-    columns, original = [], {}
+    columns: list[str] = []
+    original: dict[str, str] = {}
     for position, raw in enumerate(header):
         name = raw.strip().lower()
         if not name:
