@@ -134,7 +134,7 @@ def test_unknown_preset(capsys, tmp_path, command):
 
 def test_unknown_preset_far_from_any_lists_the_presets(capsys):
     line = assert_usage_error(*run(capsys, ["params", "--vehicle", "zzz"]))
-    assert line == "wheelmaint: error: unknown vehicle preset 'zzz'; presets: crh3"
+    assert line == "wheelmaint: error: unknown vehicle preset 'zzz'; presets: crh3, crh3-modal"
 
 
 @pytest.mark.parametrize("command", COMMANDS)
@@ -307,7 +307,7 @@ def test_params_json_succeeds(capsys):
     assert payload["vehicle"] == "crh3"
     values = {row["key"]: row["value"] for row in payload["parameters"]}
     assert values["lateral_damping_kNs_per_m"] == 50.0
-    assert len(values) == 35
+    assert len(values) == 36  # 35 and the lateral modal mass (issue 28)
 
 
 # --- the real console script ----------------------------------------------------------------------------------------
