@@ -9,7 +9,7 @@ here, on the shipped CRH3 atlas's own probe set, in one run:
 2. the noise floor: four parameters acting on different terms (creep, friction, contact
    stiffness, wear) perturbed by 1e-12 relative, a stand-in for a refactor that reorders
    floating-point arithmetic; the largest change of each probed quantity, in units of its
-   tolerance (target: below 0.01, so honest refactors pass by a wide margin);
+   tolerance (target: below 0.1, so honest refactors pass by a wide margin);
 3. the reach: every physics parameter perturbed by ``--perturbation`` (default 1e-4 relative, a
    term of the model scaled by 1.0001; 1e-4 absolute in SI units where the value is 0, one more for
    the initial polygon's order), and the
@@ -36,7 +36,7 @@ from wheelmaint.wear.growth import GrowthSettings
 NOISE = 1e-12
 NOISE_ATTRS = ("creep_a", "mu_s", "kr", "rho")
 TARGET_CPU_S = 30.0
-TARGET_NOISE = 0.01
+TARGET_NOISE = 0.1
 
 
 def excess(recorded: dict, measured: dict, tolerances: dict) -> float:

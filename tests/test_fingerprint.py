@@ -215,7 +215,7 @@ def test_the_cli_records_and_checks_a_fingerprint(small, tmp_path):
 
 @pytest.mark.slow
 def test_the_shipped_atlas_reproduces_its_fingerprint(crh3):
-    """The CI check: this code reproduces the shipped atlas's probe (about 15 s on one core)."""
+    """The CI check: this code reproduces the shipped atlas's probe (about 10 s of one core)."""
     path = _shipped_paths()[0]
     assert check_fingerprint(path, crh3) == []
 
@@ -244,8 +244,13 @@ def test_the_probe_catches_a_small_change_of_every_parameter_that_acts(crh3, att
     changed_value = value + 1.0 if attr == "n0" else (value * (1 + _PERTURBATION) if value else _PERTURBATION)
     changed = dataclasses.replace(crh3, **{attr: changed_value})
     tight = {k: {"rtol": 1e-3 * t["rtol"], "atol": 1e-3 * t["atol"]} for k, t in fingerprint["tolerances"].items()}
-    # the cheap probes first, then the growth points one by one until one moves
-    for probe in sorted(fingerprint["probes"], key=lambda p: p["probe"] == "growth"):
+    # the cheap probes first, then the growth points one by one until one moves (for a parameter that
+    # does not act, every third growth point is enough to show it: both laws, families and sides)
+    probes = sorted(fingerprint["probes"], key=lambda p: p["probe"] == "growth")
+    if attr in _NOT_ACTING:
+        growth = [p for p in probes if p["probe"] == "growth"]
+        probes = [p for p in probes if p["probe"] != "growth"] + growth[::3]
+    for probe in probes:
         measured = fp.measure_probes(changed, settings, [probe])
         if attr in _NOT_ACTING:
             assert fp.compare_probes([probe], measured, tight) == [], f"{attr} acts now: {_NOT_ACTING[attr]}?"

@@ -155,9 +155,10 @@ def fingerprint(
 ) -> None:
     """Record the model's behavioural fingerprint in an atlas, or check this wheelmaint against it.
 
-    The probe (f2, the Hopf band, short growth points of every family and wear law on both sides of the integer, a
-    short time-domain run; about 15 s) must first reproduce the atlas's own points where they coincide; it is then
-    stored with its tolerances in the atlas's provenance, the growth table untouched. Later code may use the atlas
+    The probe (f2 and every mode, the Hopf band, short growth points of every family and wear law on both sides of
+    the integer, a short time-domain run; about 10 s of one core) must first reproduce the atlas's own points where
+    they coincide; it is then stored with its tolerances in the atlas's provenance, the growth table untouched.
+    Later code may use the atlas
     while it reproduces the probe (docs/decisions.md).
     """
     with handled_errors():

@@ -12,8 +12,8 @@ reproduce within stated tolerances (:data:`TOLERANCES`):
   creep and friction slopes, eqs. 1-14);
 - ``band``: the Hopf band's edges [km/h] and its peak growth rate [1/s] (the Routh-Hurwitz margin);
 - ``growth``: short growth points on the atlas's own grid, with its settings: families n, 2n, 3n
-  (both classes), both wear laws, both sides of the integer (detunings near -0.02 and +0.02, and
-  near +-0.005 for order n), at two speeds inside the band; each gives n, e-folds per mm, the phase
+  (both classes), both wear laws, both sides of the integer (detunings near -0.03 and +0.03), at
+  two speeds inside the band; each gives n, e-folds per mm, the phase
   drift and the seed-free accumulation (the DOP853 kernel, the wear laws and their booking, the
   profile filter, spin-up and wear feedback, eqs. 15-20);
 - ``cycle``: a short RK4 run from the kick on the vehicle's initial polygon, its lateral amplitude
@@ -64,11 +64,11 @@ __all__ = [
 FINGERPRINT_FORMAT = 1
 
 #: Tolerance of each probed quantity: (rtol, atol); a value passes when
-#: ``|new - recorded| <= atol + rtol |recorded|``. Refactors that only reorder floating-point
-#: arithmetic move these quantities by about 1e-12 (linear) and 1e-10 (growth) relative
-#: (``bench/fingerprint.py``); the tolerances sit three orders above that noise and, for growth,
-#: four orders below the method's own error (about 1 %, ``docs/decisions.md``), so code that passes
-#: gives an atlas no rebuild could tell apart in any decision.
+#: ``|new - recorded| <= atol + rtol |recorded|``. A parameter changed by 1e-12, a stand-in for a
+#: refactor that reorders floating-point arithmetic, moves them by less than 0.04 of these
+#: tolerances (growth: 2e-6 of them; ``bench/fingerprint.py``), while the growth tolerance is four
+#: orders below the method's own error (about 1 %, ``docs/decisions.md``): code that passes gives an
+#: atlas no rebuild could tell apart in any decision.
 TOLERANCES: dict[str, tuple[float, float]] = {
     "f2_hz": (1e-9, 0.0),
     "growth_rate_per_s": (1e-9, 1e-9),
@@ -86,8 +86,11 @@ TOLERANCES: dict[str, tuple[float, float]] = {
 }
 
 #: The growth probes' detunings: the grid detuning nearest each of these (both sides of the integer).
-_SIDE_DETUNINGS = (-0.02, 0.02)
-_NEAR_DETUNINGS = (0.005, -0.005)
+#: A measuring run lasts max(300, ceil(6 / |k n - m|)) revolutions (GrowthSettings.revolutions_for);
+#: where 6 / |k n - m| is an integer (every grid detuning from -0.02 to 0.02) a change of n by
+#: rounding can add a revolution and move the growth by ~1e-2. At |k n - m| >= 0.03 the run is the
+#: minimum 300 revolutions whatever the rounding, so the probe is as stable as the physics.
+_SIDE_DETUNINGS = (-0.03, 0.03)
 #: Length of the time-domain probe [s] and the window its amplitude is taken over [s].
 _CYCLE_DURATION_S = 0.3
 _CYCLE_WINDOW_S = 0.05
@@ -189,9 +192,6 @@ def plan_probes(vehicle: VehicleParameters, grid: dict[str, Any], points: Sequen
             first, second = (a, b) if (i + j) % 2 == 0 else (b, a)
             wanted.append((law, k, coincident, _nearest(detunings, _SIDE_DETUNINGS[0]), first))
             wanted.append((law, k, coincident, _nearest(detunings, _SIDE_DETUNINGS[1]), second))
-    if 1 in families:
-        for law, target, speed in zip((laws[0], laws[-1]), _NEAR_DETUNINGS, (a, b), strict=True):
-            wanted.append((law, 1, True, _nearest(detunings, target), speed))
     by_key = {(p.wear_law, p.family, bool(p.coincident), p.nominal_detuning, p.speed_kmh): p for p in points}
     for key in dict.fromkeys(wanted):  # in order, once each
         point = by_key.get(key)
