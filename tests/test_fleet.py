@@ -122,11 +122,46 @@ def test_csv_problems_name_the_row_and_field(tmp_path):
 
 
 def test_inline_and_csv_wheelsets_combine_and_duplicates_across_them_fail(tmp_path):
-    (tmp_path / "ws.csv").write_text("id,diameter_mm,speed_kmh\nB-1,900,300\n")
+    (tmp_path / "ws.csv").write_text("id,diameter_mm,speed_kmh,km_since_reprofile\nB-1,900,300,0\n")
     fleet = load_fleet(write(tmp_path, BASE + "wheelsets_csv: ws.csv\n"))
     assert list(fleet.wheelsets["id"]) == ["A-1", "A-2", "B-1"]
-    (tmp_path / "ws.csv").write_text("id,diameter_mm,speed_kmh\nA-1,900,300\n")
+    (tmp_path / "ws.csv").write_text("id,diameter_mm,speed_kmh,km_since_reprofile\nA-1,900,300,0\n")
     assert "duplicate wheelset id 'A-1'" in error_of(tmp_path / "fleet.yaml")
+
+
+def test_a_missing_or_empty_km_since_reprofile_is_refused_with_file_line_and_column(tmp_path):
+    """Planning a wheel from 0 km since its turning moves its next turning by months: never silently."""
+    (tmp_path / "ws.csv").write_text("id,diameter_mm,speed_kmh\nB-1,900,300\n")
+    message = error_of(write(tmp_path, BASE + "wheelsets_csv: ws.csv\n"))
+    assert message.startswith(f"{tmp_path / 'ws.csv'}:1: missing column 'km_since_reprofile'")
+    (tmp_path / "ws.csv").write_text("id,diameter_mm,speed_kmh,km_since_reprofile\nB-1,900,300,12\nB-2,900,300,\n")
+    message = error_of(tmp_path / "fleet.yaml")
+    assert message.startswith(f"{tmp_path / 'ws.csv'}:3: wheelset 'B-2': km_since_reprofile is empty")
+    inline = BASE.replace(", km_since_reprofile: 1000}", "}")
+    message = error_of(write(tmp_path, inline))
+    assert "km_since_reprofile" in message and "fleet.yaml:" in message and "A-2" in message
+
+
+def test_a_fleet_that_lacks_km_since_reprofile_states_its_default_and_the_plan_counts_it(tmp_path):
+    (tmp_path / "ws.csv").write_text("id,diameter_mm,speed_kmh,km_since_reprofile\nB-1,900,300,12\nB-2,900,300,\n")
+    text = BASE.replace(", km_since_reprofile: 1000}", "}") + "wheelsets_csv: ws.csv\n"
+    fleet = load_fleet(write(tmp_path, text + "wheelset_defaults: {km_since_reprofile: 100000}\n"))
+    km = dict(zip(fleet.wheelsets["id"], fleet.wheelsets["km_since_reprofile"], strict=True))
+    assert km == {"A-1": 85000.0, "A-2": 100000.0, "B-1": 12.0, "B-2": 100000.0}
+    assert fleet.defaulted == {"km_since_reprofile": 2}
+    assert "wheelset_defaults.km_since_reprofil" in error_of(
+        write(tmp_path, text + "wheelset_defaults: {km_since_reprofil: 1}\n")
+    )
+
+
+def test_a_level_above_the_vehicle_maximum_operating_speed_is_refused(tmp_path):
+    message = error_of(
+        write(tmp_path, BASE.replace("speed_levels_kmh: [300, 250]", "speed_levels_kmh: [300, 250, 400]"))
+    )
+    assert (
+        "fleet.yaml:2: speed_levels_kmh.2 = 400 km/h is above the crh3 maximum operating speed of 350 km/h" in message
+    )
+    assert load_fleet(write(tmp_path, BASE.replace("[300, 250]", "[350, 300, 250]"))).speed_levels_kmh[0] == 350.0
 
 
 def test_a_diameter_outside_the_life_is_not_an_input_error(tmp_path):

@@ -195,9 +195,12 @@ def _print_trainsets(c, result) -> None:
 def _when(row) -> str:
     import math
 
+    visit = "" if row["visit"] != row["visit"] else f"visit {int(row['visit'])}: "
     if row["recommended_action"] == "unscheduled turning":
-        text = f"{row['unscheduled_from_km']:,.0f}-{row['unscheduled_to_km']:,.0f} km"
-    elif math.isfinite(row["next_turning_km"]):
+        text = f"{visit}{row['unscheduled_from_km']:,.0f}-{row['unscheduled_to_km']:,.0f} km"
+    elif row["recommended_action"] == "replace" and visit:
+        text = f"{visit}{row['replace_from_km']:,.0f}-{row['replace_km']:,.0f} km"
+    elif math.isfinite(row["next_turning_km"]) and row["diameter_mm"] > row["diameter_at_horizon_mm"] - 1e9:
         text = f"next turning, {row['next_turning_km']:,.0f} km"
     else:
         text = "now"

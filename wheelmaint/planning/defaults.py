@@ -15,6 +15,8 @@ __all__ = [
     "BOGIE_DIFFERENCE_MM",
     "CAR_DIFFERENCE_MM",
     "UNSCHEDULED_WINDOW_KM",
+    "LATHE_WHEELSETS_PER_VISIT",
+    "VISIT_EQUIVALENT_MM",
     "HIGH_PROBABILITY",
     "F2_MODEL_UNCERTAINTY",
     "MEASURED_POLYGON_DB",
@@ -54,6 +56,14 @@ CAR_DIFFERENCE_MM = 4.0
 #: How long before the last safe km an unscheduled turning may be done [km] (about 8 days at
 #: 2,500 km/day): the range a planner needs to find lathe time.
 UNSCHEDULED_WINDOW_KM = 20_000.0
+#: The most wheelsets one off-schedule lathe visit turns or replaces: an underfloor wheel lathe turns a
+#: wheelset in about 30 minutes, so 16 is one 8-hour night shift (assumption; set your depot's figure
+#: with turning.lathe_wheelsets_per_visit). Wheelsets due beyond it come to a further visit.
+LATHE_WHEELSETS_PER_VISIT = 16
+#: What the level choice counts one off-routine lathe visit as, in mm of wheel diameter: one routine
+#: cut (assumption: a visit takes the trainset out of service about as long as it takes to turn one
+#: more wheelset; set with turning.visit_equivalent_mm).
+VISIT_EQUIVALENT_MM = 3.0
 #: The probability of high-risk growth from which the plan acts (risk.high_probability).
 HIGH_PROBABILITY = 0.2
 #: Uncertainty of the model's f2 when no measurement constrains it, as a fraction of f2 (a standard

@@ -36,6 +36,7 @@ from .defaults import (
     CAR_DIFFERENCE_MM,
     HIGH_PROBABILITY,
     HORIZON_KM,
+    LATHE_WHEELSETS_PER_VISIT,
     LIMIT_DIAMETER_MM,
     MEASURED_POLYGON_DB,
     NEW_DIAMETER_MM,
@@ -45,6 +46,7 @@ from .defaults import (
     SPEED_VARIATION_KMH,
     TURNING_INTERVAL_KM,
     UNSCHEDULED_WINDOW_KM,
+    VISIT_EQUIVALENT_MM,
     RiskThresholds,
 )
 from .speed import SpeedProfile
@@ -82,7 +84,11 @@ TOP_KEYS = (
     "csv_dialect",
     "wheelsets",
     "wheelsets_csv",
+    "wheelset_defaults",
 )
+#: Wheelset fields a fleet file may give a fleet-wide default for (``wheelset_defaults``), where its
+#: maintenance system really lacks them: the plan notes every wheelset that took it.
+WHEELSET_DEFAULT_KEYS = ("km_since_reprofile",)
 WHEEL_KEYS = ("new_diameter_mm", "limit_diameter_mm")
 WEAR_KEYS = ("radius_loss_mm_per_10k_km", "km_per_day", "start_date", "law")
 TURNING_KEYS = (
@@ -93,6 +99,8 @@ TURNING_KEYS = (
     "bogie_difference_mm",
     "car_difference_mm",
     "unscheduled_window_km",
+    "lathe_wheelsets_per_visit",
+    "visit_equivalent_mm",
 )
 STRUCTURE_KEYS = ("id_pattern", "axles_per_bogie")
 RISK_KEYS = (
@@ -138,7 +146,9 @@ class TurningCycle:
     scheduled turning (otherwise interval_km - km_since_reprofile of its most-run wheelset);
     bogie_difference_mm / car_difference_mm: the largest diameter differences allowed within a
     bogie and within a car after a turning [mm]; unscheduled_window_km: how long before the last
-    safe km an unscheduled turning may be done [km].
+    safe km an unscheduled turning may be done [km]; lathe_wheelsets_per_visit: the most wheelsets
+    one off-schedule lathe visit turns or replaces; visit_equivalent_mm: what the level choice counts
+    one off-routine visit as [mm of diameter].
     """
 
     interval_km: float = TURNING_INTERVAL_KM
@@ -148,6 +158,8 @@ class TurningCycle:
     bogie_difference_mm: float = BOGIE_DIFFERENCE_MM
     car_difference_mm: float = CAR_DIFFERENCE_MM
     unscheduled_window_km: float = UNSCHEDULED_WINDOW_KM
+    lathe_wheelsets_per_visit: int = LATHE_WHEELSETS_PER_VISIT
+    visit_equivalent_mm: float = VISIT_EQUIVALENT_MM
 
 
 @dataclass(frozen=True)
@@ -201,6 +213,9 @@ class Fleet:
     csv_dialect: str = "standard"
     structure_source: str = "columns"
     extra_columns: tuple[str, ...] = ()
+    #: the fleet file's wheelset_defaults, and how many wheelsets took each (the plan notes them)
+    wheelset_defaults: dict[str, float] = field(default_factory=dict)
+    defaulted: dict[str, int] = field(default_factory=dict)
 
     @property
     def fixed_frequency_hz(self) -> float | None:
@@ -316,6 +331,7 @@ def load_fleet(path: str | Path, *, csv_dialect: str | None = None) -> Fleet:
 
     vehicle = _load_fleet_vehicle(doc, data.get("vehicle", "crh3"))
     levels_kmh = _levels(doc, data["speed_levels_kmh"])
+    _check_max_speed(doc, levels_kmh, vehicle)
     new_mm, limit_mm = _wheel(doc, _mapping(doc, data["wheel"], "wheel"))
     wear = _mapping(doc, data["wear"], "wear")
     _check_keys(doc, wear, WEAR_KEYS, "wear")
@@ -362,12 +378,13 @@ def load_fleet(path: str | Path, *, csv_dialect: str | None = None) -> Fleet:
     if measurements is not None:
         inputs.append(measurements)
 
+    defaults = _wheelset_defaults(doc, data.get("wheelset_defaults"))
     frames: list[pd.DataFrame] = []
     if "wheelsets" in data:
-        frames.append(_inline_wheelsets(doc, data["wheelsets"]))
+        frames.append(_inline_wheelsets(doc, data["wheelsets"], defaults))
     if "wheelsets_csv" in data:
         resolved = _resolve(doc, data["wheelsets_csv"], "wheelsets_csv")
-        frames.append(_csv_wheelsets(resolved, dialect))
+        frames.append(_csv_wheelsets(resolved, dialect, defaults))
         inputs.append(resolved)
     wheelsets = pd.concat(frames, ignore_index=True) if len(frames) > 1 else frames[0]
     if wheelsets.empty:
@@ -376,6 +393,8 @@ def load_fleet(path: str | Path, *, csv_dialect: str | None = None) -> Fleet:
     wheelsets, source = _structure(doc, structure, wheelsets)
     _check_wheelsets(doc, wheelsets, levels_kmh)
     _check_above_new(wheelsets, new_mm)
+    defaulted = {key: int(wheelsets[f"_default_{key}"].fillna(False).astype(bool).sum()) for key in defaults}
+    wheelsets = wheelsets.drop(columns=[c for c in wheelsets.columns if c.startswith("_default_")])
     extra = tuple(c for c in wheelsets.columns if c not in WHEELSET_COLUMNS + STRUCTURE_COLUMNS + ("_where",))
     wheelsets = wheelsets.drop(columns=["_where"])
     _check_turning_trainsets(doc, turning, wheelsets)
@@ -403,6 +422,8 @@ def load_fleet(path: str | Path, *, csv_dialect: str | None = None) -> Fleet:
         csv_dialect=dialect,
         structure_source=source,
         extra_columns=extra,
+        wheelset_defaults=defaults,
+        defaulted=defaulted,
     )
 
 
@@ -417,6 +438,20 @@ def _levels(doc: YamlDocument, levels: Any) -> tuple[float, ...]:
     if len(set(values)) != len(values):
         raise InputError(f"{doc.where('speed_levels_kmh')}: speed_levels_kmh lists a level twice")
     return values
+
+
+def _check_max_speed(doc: YamlDocument, levels_kmh: tuple[float, ...], vehicle: VehicleParameters) -> None:
+    """A level above the vehicle's maximum operating speed is refused: the plan may not recommend it."""
+    top = vehicle.max_operating_speed_kmh
+    if top is None:
+        return
+    for i, level in enumerate(levels_kmh):
+        if level > top + 1e-9:
+            source = (vehicle.header.get("operation") or {}).get("source", "the vehicle file")
+            raise InputError(
+                f"{doc.where('speed_levels_kmh', i)}: speed_levels_kmh.{i} = {level:g} km/h is above the "
+                f"{vehicle.name} maximum operating speed of {top:g} km/h ({source})"
+            )
 
 
 def _wheel(doc: YamlDocument, wheel: dict) -> tuple[float, float]:
@@ -537,8 +572,28 @@ def _turning(doc: YamlDocument, data: dict) -> TurningCycle:
     if both:
         name = sorted(both)[0]
         raise InputError(f"{doc.where('turning', 'next_date', name)}: trainset '{name}' has both next_km and next_date")
+    capacity = _number(
+        doc, data.get("lathe_wheelsets_per_visit", LATHE_WHEELSETS_PER_VISIT), "turning", "lathe_wheelsets_per_visit"
+    )
+    if capacity != int(capacity) or capacity > 10_000:
+        raise InputError(
+            f"{doc.where('turning', 'lathe_wheelsets_per_visit')}: turning.lathe_wheelsets_per_visit must be a whole "
+            f"number of wheelsets (1-10,000), got {capacity:g}"
+        )
+    visit_mm = _number(
+        doc, data.get("visit_equivalent_mm", VISIT_EQUIVALENT_MM), "turning", "visit_equivalent_mm", allow_zero=True
+    )
+    _plausible(doc.where("turning", "visit_equivalent_mm"), "turning.visit_equivalent_mm", visit_mm, "difference_mm")
     return TurningCycle(
-        interval, cut, next_km, next_date, diffs["bogie_difference_mm"], diffs["car_difference_mm"], window
+        interval,
+        cut,
+        next_km,
+        next_date,
+        diffs["bogie_difference_mm"],
+        diffs["car_difference_mm"],
+        window,
+        int(capacity),
+        visit_mm,
     )
 
 
@@ -643,7 +698,22 @@ def _load_fleet_vehicle(doc: YamlDocument, value: Any) -> VehicleParameters:
 # --- wheelsets -----------------------------------------------------------------------------------
 
 
-def _inline_wheelsets(doc: YamlDocument, items: Any) -> pd.DataFrame:
+def _wheelset_defaults(doc: YamlDocument, value: Any) -> dict[str, float]:
+    """``wheelset_defaults: {km_since_reprofile: N}``: what a wheelset that lacks the field takes."""
+    data = _mapping(doc, value, "wheelset_defaults")
+    _check_keys(doc, data, WHEELSET_DEFAULT_KEYS, "wheelset_defaults")
+    out = {}
+    for key, number in data.items():
+        out[key] = _number(doc, number, "wheelset_defaults", key, allow_zero=True)
+        _plausible(doc.where("wheelset_defaults", key), f"wheelset_defaults.{key}", out[key], key)
+    return out
+
+
+def _missing_hint(key: str) -> str:
+    return f" (state it, or give the fleet file 'wheelset_defaults: {{{key}: ...}}' where it is really unknown)"
+
+
+def _inline_wheelsets(doc: YamlDocument, items: Any, defaults: dict[str, float]) -> pd.DataFrame:
     if not isinstance(items, list):
         raise InputError(
             f"{doc.where('wheelsets')}: wheelsets must be a list of {{id, diameter_mm, speed_kmh, km_since_reprofile}}"
@@ -653,7 +723,7 @@ def _inline_wheelsets(doc: YamlDocument, items: Any) -> pd.DataFrame:
         where = doc.where("wheelsets", i)
         if not isinstance(item, dict):
             raise InputError(f"{where}: wheelsets[{i}] must be a mapping with {', '.join(WHEELSET_COLUMNS)}")
-        row = _wheelset_row(item, _locator(doc, i, item.get("id", f"#{i + 1}")))
+        row = _wheelset_row(item, _locator(doc, i, item.get("id", f"#{i + 1}")), defaults)
         row["_where"] = where
         rows.append(row)
     return pd.DataFrame(rows)
@@ -668,7 +738,7 @@ def _locator(doc: YamlDocument, index: int, label: Any) -> Callable[[str], str]:
     return where
 
 
-def _wheelset_row(item: dict, where: Callable[[str], str]) -> dict:
+def _wheelset_row(item: dict, where: Callable[[str], str], defaults: dict[str, float]) -> dict:
     for key in item:
         if key not in _KNOWN_FIELDS:
             _refuse_near_miss(str(key), item, where)
@@ -681,8 +751,15 @@ def _wheelset_row(item: dict, where: Callable[[str], str]) -> dict:
     row: dict[str, Any] = {"id": str(ident).strip()}
     if not row["id"]:
         raise InputError(f"{where('id')}: id is empty")
+    for key in defaults:
+        row[f"_default_{key}"] = key not in item or item[key] is None or item[key] == ""
+    missing = item.get("km_since_reprofile") is None or item.get("km_since_reprofile") == ""
+    if missing and "km_since_reprofile" not in defaults:
+        raise InputError(
+            f"{where('km_since_reprofile')}: missing field 'km_since_reprofile'{_missing_hint('km_since_reprofile')}"
+        )
     for key, allow_zero in (("diameter_mm", False), ("speed_kmh", False), ("km_since_reprofile", True)):
-        value = item.get(key, 0.0 if key == "km_since_reprofile" else None)
+        value = defaults[key] if key in defaults and row.get(f"_default_{key}") else item.get(key)
         if isinstance(value, str):
             try:
                 value = float(value)
@@ -719,7 +796,7 @@ def _refuse_near_miss(name: str, present, where: Callable[[str], str]) -> None:
         raise InputError(f"{where(name)}: unknown field '{name}' (did you mean '{near[0]}'?)")
 
 
-def _csv_wheelsets(path: Path, dialect: str) -> pd.DataFrame:
+def _csv_wheelsets(path: Path, dialect: str, defaults: dict[str, float]) -> pd.DataFrame:
     table = read_csv_table(path, what="wheelsets CSV", dialect=dialect, max_bytes=MAX_CSV_BYTES)
     for column in ("id", "diameter_mm", "speed_kmh"):
         if column not in table.columns:
@@ -734,12 +811,30 @@ def _csv_wheelsets(path: Path, dialect: str) -> pd.DataFrame:
     out = pd.DataFrame({"id": ids})
     out["diameter_mm"] = parse_numbers(table, "diameter_mm", minimum=0.0, allow_zero=False, label=label)
     out["speed_kmh"] = parse_numbers(table, "speed_kmh", minimum=0.0, allow_zero=False, label=label)
+    default = defaults.get("km_since_reprofile")
     if "km_since_reprofile" in table.columns:
+        empty = np.array([c.strip() == "" for c in table.column("km_since_reprofile")], dtype=bool)
+        if empty.any() and default is None:
+            i = int(np.argmax(empty))
+            raise InputError(
+                f"{table.where(i)}: {label(i)}: {table.original_names['km_since_reprofile']} is empty"
+                + _missing_hint("km_since_reprofile")
+            )
         out["km_since_reprofile"] = parse_numbers(
-            table, "km_since_reprofile", minimum=0.0, allow_empty=True, empty_value=0.0, label=label
+            table,
+            "km_since_reprofile",
+            minimum=0.0,
+            allow_empty=True,
+            empty_value=math.nan if default is None else default,
+            label=label,
         )
+    elif default is None:
+        raise InputError(f"{path}:1: missing column 'km_since_reprofile'" + _missing_hint("km_since_reprofile"))
     else:
-        out["km_since_reprofile"] = 0.0
+        empty = np.ones(len(out), dtype=bool)
+        out["km_since_reprofile"] = default
+    if default is not None:
+        out["_default_km_since_reprofile"] = empty
     for key in ("diameter_mm", "speed_kmh", "km_since_reprofile"):
         low, high, why = PLAUSIBLE[key]
         bad = ~((out[key] >= low) & (out[key] <= high))

@@ -367,7 +367,7 @@ def _simple_table(table_id: str, caption: str, frame: pd.DataFrame, columns: Seq
                 cells.append(f"<td>{_e(text)}</td>")
             elif isinstance(value, int | float | np.number) and not isinstance(value, bool):
                 finite = math.isfinite(float(value))
-                text = f"{value:,}" if isinstance(value, int | np.integer) else (f"{float(value):g}" if finite else "")
+                text = people_number(value) if finite else ""
                 data_v = f' data-v="{float(value)!r}"' if finite else ""
                 cells.append(f'<td class="wm-num"{data_v}>{_e(text)}</td>')
             elif column == "risk":
@@ -404,6 +404,7 @@ _TRAINSET_COLUMNS = (
     ("recommended_speed_kmh", "run at [km/h]"),
     ("high_probability_wheelsets", "wheelsets at p_high"),
     ("off_routine_turnings", "off-routine turnings"),
+    ("off_routine_visits", "off-routine visits"),
     ("unscheduled_turnings", "unscheduled"),
     ("deeper_turnings", "deeper"),
     ("replacements", "replacements"),
@@ -421,6 +422,71 @@ _VALUE_COLUMNS = (
     ("mean_amplitude_at_turning_um", "mean polygon at turning [um]"),
     ("max_amplitude_at_turning_um", "max polygon at turning [um]"),
 )
+
+
+def people_number(value) -> str:
+    """A number as a person reads it: thousands separated, no exponent (2,038,932 not 2.03893e+06),
+    at most 3 decimals (the tables are rounded as the CSVs before they get here)."""
+    number = float(value)
+    if isinstance(value, int | np.integer) or abs(number) >= 1000 or number == int(number):
+        return f"{number:,.0f}"
+    text = f"{number:,.3f}".rstrip("0").rstrip(".")
+    return text if text not in ("-0", "") else "0"
+
+
+_VISIT_COLUMNS = (
+    ("visit", "visit"),
+    ("trainset", "trainset"),
+    ("from_date", "from"),
+    ("to_date", "by"),
+    ("from_km", "from [km]"),
+    ("to_km", "by [km]"),
+    ("wheelsets", "wheelsets"),
+    ("turned", "turned"),
+    ("replaced", "replaced"),
+    ("total_cut_mm", "total cut [mm]"),
+    ("wheelset_ids", "wheelsets at this visit"),
+)
+_WORK_COLUMNS = (
+    ("wheelset_id", "wheelset"),
+    ("trainset", "trainset"),
+    ("recommended_action", "action"),
+    ("visit", "visit"),
+    ("action_date", "due by"),
+    ("action_km", "due in [km]"),
+    ("diameter_mm", "D now [mm]"),
+)
+#: Wheelsets listed on the first screen, under the visits (every one is in the action table below).
+WORK_ROWS = 15
+
+
+def _work(result: FleetPlan) -> str:
+    """The first screen: the lathe visits off the schedule (visits.csv), soonest first, then the
+    wheelsets in the order they are due (the first :data:`WORK_ROWS`)."""
+    plan = result.plan.iloc[urgency_order(result.plan)]
+    acting = plan[plan["recommended_action"] != "keep"].head(WORK_ROWS)
+    visits = result.visits
+    none = "<p>No lathe visit off the schedule over the horizon.</p>" if not len(visits) else ""
+    return (
+        '<section id="work"><h2>Work of the coming weeks</h2>'
+        + (
+            none
+            or _simple_table(
+                "wm-visits", "Lathe visits off the schedule, soonest first (visits.csv)", visits, _VISIT_COLUMNS
+            )
+        )
+        + (
+            _simple_table(
+                "wm-work",
+                f"The first {len(acting)} wheelsets to act on, most urgent first (all of them under Actions)",
+                acting,
+                _WORK_COLUMNS,
+            )
+            if len(acting)
+            else "<p>No wheelset needs more than its routine turning.</p>"
+        )
+        + "</section>"
+    )
 
 
 def _count_table(table_id: str, caption: str, kind: str, counts: Mapping[str, int]) -> str:
@@ -489,7 +555,7 @@ def _head(title: str) -> str:
 
 
 _NAV = (
-    '<nav class="wm-nav"><a href="#summary">Summary</a> <a href="#chart">Life chart</a> '
+    '<nav class="wm-nav"><a href="#work">Work</a> <a href="#summary">Summary</a> <a href="#chart">Life chart</a> '
     '<a href="#actions">Actions</a> <a href="#windows">Windows</a> <a href="#trainsets">Trainsets</a> '
     '<a href="#value">Value</a> <a href="#wm-assumptions">Assumptions</a></nav>'
 )
@@ -550,10 +616,12 @@ def plan_html(
     parts = [
         _head(title),
         f'<body><header><h1>{_e(title)}</h1><p class="wm-meta">{total:,} wheelsets{_e(as_of)}; wheelmaint '
-        f"{_e(__version__)}. The same tables: plan.csv, risk.csv, windows.csv, trainsets.csv, value.csv and "
+        f"{_e(__version__)}. The same tables: plan.csv, visits.csv, turnings.csv, risk.csv, windows.csv, "
+        "trainsets.csv, value.csv and "
         "plan.xlsx beside this file.</p></header>",
         _NAV,
-        f'<main><section id="summary"><h2>Summary</h2>{_counts(result, _assumptions(result))}{notes}</section>',
+        f"<main>{_work(result)}",
+        f'<section id="summary"><h2>Summary</h2>{_counts(result, _assumptions(result))}{notes}</section>',
         f'<section id="chart"><h2>Life chart</h2>{_chart(chart_png)}</section>',
         f'<section id="actions"><h2>Actions</h2>{_NOSCRIPT}{_controls(data)}{_action_table(data, total)}{_PAGER}',
         '</section><section id="detail" hidden aria-live="polite"></section>',

@@ -12,26 +12,34 @@ Decision logic (also in the README, "How the plan decides"):
    ``risk.high_efolds_per_mm`` reaches ``risk.high_probability``, *medium* where the probability
    of growth at all does, *low* otherwise. The windows are the runs of one risk: the same
    evaluation.
-3. **The diameter path.** Natural wear until the trainset's next scheduled turning (given, or the
-   routine interval after its most-run wheelset's last turning), then the turned diameter, then
-   natural wear again. Over ``planning.horizon_km`` this gives each wheelset's e-folds in every
-   scenario, hence ``p_high``: the probability of growing faster than the high threshold over the
-   horizon, and ``p_growth``.
-4. **Speed level per trainset.** A trainset runs at one level. The plan prefers, in this order, the
-   level with the fewest wheelsets at ``p_high >= risk.high_probability``; then the fewest
-   turnings off the routine (unscheduled, or deeper than the routine cut); then the least extra
-   diameter cut; then the fewest expected e-folds per wheelset. It keeps the current level unless
-   another is better on the first two, or spares at least 0.5 mm of extra cut or 0.5 e-folds per
-   wheelset. The wheelsets that drive the choice are named.
-5. **Turning.** At the next scheduled turning each wheelset is turned to the largest diameter at
-   least the routine cut below its diameter then, such that the following interval runs outside
-   the high-risk windows of its trainset's level, and the bogie and car limits hold
-   (:mod:`wheelmaint.planning.turning`). Where a wheel would enter a high-risk window before its
-   scheduled turning, it gets an **unscheduled turning** within a km (and date) range that ends
-   before the window. Where the next turning would cross the worn-out limit: **replace** at the
-   next turning (now, at or below the limit).
-6. **Actions**, one per wheelset: replace, unscheduled turning, turn at next scheduled turning to
-   D (deeper than routine), change speed level (the trainset's), keep.
+3. **The diameter path** (:mod:`wheelmaint.planning.path`, one history per wheelset): natural wear
+   until the trainset's next scheduled turning (given, or the routine interval after its most-run
+   wheelset's last turning), the turned diameter, natural wear again, with every off-schedule turning
+   and replacement in it. A wheel is **due** off the schedule where it would reach the worn-out limit
+   or enter a high-risk window before its turning, or carries a measured polygon. A trainset's due
+   wheels come to one **lathe visit** (every wheel due within ``turning.unscheduled_window_km`` of the
+   first, up to ``turning.lathe_wheelsets_per_visit``), whose km range fits every wheel in it. Every
+   turning event (visit or scheduled) turns the bogie and car mates the limits require, and replaces
+   a wheel that a turning would leave below the limit. The invariants (no wheel below the limit
+   before its replacement; bogies and cars within their limits after every event; one history) are
+   checked on every plan. Over ``planning.horizon_km`` the path gives each wheelset's e-folds in
+   every scenario, hence ``p_high``: the probability of growing faster than the high threshold over
+   the horizon, and ``p_growth``.
+4. **Speed level per trainset.** A trainset runs at one level. The plan prefers the level with the
+   fewest wheelsets at ``p_high >= risk.high_probability``; then the lowest cost in mm of diameter:
+   the extra diameter its turnings remove beyond the window-blind routine path, plus
+   ``turning.visit_equivalent_mm`` for each off-routine lathe visit. It keeps the current level
+   unless another is better on the first, or costs at least 0.5 mm less; two options equal on both
+   are equal (the level is not changed for fewer expected e-folds alone). The wheelsets that drive
+   the choice are named.
+5. **Turning.** At each turning each wheelset is turned to the largest diameter at least the routine
+   cut below its diameter then, such that the following interval runs outside the high-risk windows
+   of its trainset's level, and the bogie and car limits hold
+   (:mod:`wheelmaint.planning.turning`).
+6. **Actions**, one per wheelset, the first that applies: replace (now, at a lathe visit, or at the
+   next turning), unscheduled turning (at a lathe visit), turn at next scheduled turning to D (deeper
+   than the routine path), change speed level (the trainset's), keep. Every action states its
+   trigger and its km and date; ``turnings.csv`` and ``visits.csv`` list every event and visit.
 """
 
 from __future__ import annotations
@@ -54,8 +62,8 @@ from ..wear.growth import GrowthSettings
 from .defaults import CAMPAIGN_SD_HZ, F2_MODEL_UNCERTAINTY, RiskThresholds, mid_life_diameter_mm
 from .evaluation import FrequencyBelief, LevelEvaluation, evaluate_level, planning_grid, weighted_quantiles
 from .fleet import Fleet
+from .path import EVENT_KINDS, PathRules, WheelPaths, check_invariants, plan_paths
 from .speed import SpeedProfile
-from .turning import TurningSolution, forbidden_targets, solve_turning
 
 __all__ = [
     "FleetPlan",
@@ -99,6 +107,8 @@ class FleetPlan:
     belief: FrequencyBelief | None = None
     evaluations: dict[float, LevelEvaluation] = field(default_factory=dict, repr=False)
     notes: list[str] = field(default_factory=list)
+    turnings: pd.DataFrame = field(default_factory=pd.DataFrame)
+    visits: pd.DataFrame = field(default_factory=pd.DataFrame)
 
     def attention(self, n: int = 10) -> pd.DataFrame:
         """The wheelsets that need action first (replace, unscheduled, deeper turning, level; soonest first)."""
@@ -112,9 +122,8 @@ class FleetPlan:
     def work_list(self) -> pd.DataFrame:
         """The depot's work: wheelsets to replace, to turn off the schedule, or to turn deeper than routine,
         soonest first (a speed-level change is the operator's, not the depot's)."""
-        work = self.plan[~self.plan["recommended_action"].isin(["keep", "change speed level"])]
-        soon = work["unscheduled_to_km"].fillna(work["next_turning_km"]).fillna(0.0)
-        return work.assign(_soon=soon).sort_values(["_soon", "wheelset_id"]).drop(columns="_soon")
+        ordered = self.plan.iloc[urgency_order(self.plan)]
+        return ordered[~ordered["recommended_action"].isin(["keep", "change speed level"])]
 
     def action_counts(self) -> dict[str, int]:
         """How many wheelsets get each action (every action listed, zero included)."""
@@ -130,14 +139,22 @@ def action_kind(action: str) -> str:
 
 
 def urgency_order(plan: pd.DataFrame) -> np.ndarray:
-    """Row positions of ``plan`` in the order a planner works through them: by action (replace,
-    unscheduled turning, deeper turning, change of level, keep), then soonest due, then wheelset id.
-    The wheelsets needing action come first (:meth:`FleetPlan.attention`)."""
+    """Row positions of ``plan`` in the order a planner works through them: first the wheelsets at or
+    below the limit and those in a high-risk window now that need action, then the lathe visits'
+    wheelsets by the date of their visit, then the rest by the date of their action
+    (``action_km``: never infinite; a wheelset with no next turning is due now), then by action and
+    wheelset id. The wheelsets needing action come first (:meth:`FleetPlan.attention`)."""
     rank = {a: i for i, a in enumerate(ACTIONS)}
-    key = plan["recommended_action"].map(lambda a: rank[action_kind(a)]).to_numpy()
-    soon = plan["unscheduled_to_km"].fillna(plan["next_turning_km"]).fillna(np.inf).to_numpy()
+    kind = plan["recommended_action"].map(action_kind)
+    key = kind.map(rank).to_numpy()
+    acting = (kind != "keep").to_numpy()
+    soon = np.nan_to_num(plan["action_km"].to_numpy(dtype=float), nan=0.0)
+    replace_now = (kind == "replace").to_numpy() & (soon <= 0)
+    now = replace_now | (acting & (plan["current_risk"] == "high").to_numpy())
+    at_visit = plan["visit"].notna().to_numpy()
+    group = np.where(now, 0, np.where(at_visit, 1, np.where(acting, 2, 3)))
     ids = plan["wheelset_id"].astype(str).to_numpy()
-    return np.lexsort((ids, soon, key))
+    return np.lexsort((ids, key, soon, group))
 
 
 # --- the fixed frequency --------------------------------------------------------------------------
@@ -228,11 +245,13 @@ def plan_fleet(
         )
         for lv in levels
     }
-    context = _Context(fleet, evaluations, belief, _turning_cycle(fleet))
+    polygon = _measured_flags(fleet.wheelsets, measured)
+    due_now = np.where(polygon, fleet.turning.unscheduled_window_km, np.inf)
+    context = _Context(fleet, evaluations, belief, _turning_cycle(fleet, due_now))
     per_level = {lv: _level_paths(context, lv) for lv in levels}
     risk = _risk_table(context, per_level, settings.wear_law)
     chosen, trainsets = _choose_levels(context, per_level)
-    plan = _plan_table(context, per_level, chosen, measured)
+    plan, turnings, visits = _plan_table(context, per_level, chosen, measured)
     windows = windows_frame(
         evaluations,
         new_diameter_mm=fleet.new_diameter_mm,
@@ -259,6 +278,7 @@ def plan_fleet(
         belief,
         evaluations,
     )
+    result.turnings, result.visits = turnings, visits
     result.trainsets = _trainset_table(result, trainsets)
     result.notes = _notes(result) + (measured.notes if measured is not None else [])
     if belief.value_hz is None and belief.sd_hz > 0:
@@ -327,7 +347,7 @@ def _measured_polygons(fleet: Fleet) -> _Measured | None:
     if unknown:
         shown = ", ".join(unknown[:5]) + (f" and {len(unknown) - 5} more" if len(unknown) > 5 else "")
         notes.append(
-            f"warning: {fleet.measurements_csv.name} measures {len(unknown)} wheelsets that are not "
+            f"warning: {fleet.measurements_csv.name} measures {_count(len(unknown), 'wheelset')} not "
             "in the fleet "
             f"({shown}); they are left out."
         )
@@ -357,10 +377,10 @@ def _campaign_note(context: _Context, per_level, curve_sets, laws) -> str:
     }
     sharper = _Context(fleet, evaluations, sharp, context.cycle)  # the same cycle: it does not depend on f2
     then = sum(int((np.nan_to_num(_level_paths(sharper, lv).p_high) >= q - 1e-12).sum()) for lv in evaluations)
-    pairs = "wheelset-level pair" if then == 1 else "wheelset-level pairs"
     return (
         f"A roundness campaign (wheelmaint fit-frequency) would sharpen this plan: with f2 known to "
-        f"+-{CAMPAIGN_SD_HZ:g} Hz (what a campaign of about 300 wheelsets gives), {then} {pairs} would be at "
+        f"+-{CAMPAIGN_SD_HZ:g} Hz (what a campaign of about 300 wheelsets gives), "
+        f"{_count(then, 'wheelset-level pair')} would be at "
         f"p_high >= {q:g} instead of {now} now, re-planned at the model's f2."
     )
 
@@ -376,33 +396,41 @@ def _law_weights(fleet: Fleet, main: str) -> dict[str, float]:
 @dataclass(frozen=True)
 class _Cycle:
     """What the turning cycle gives every wheelset whatever the level: the km to its next scheduled
-    turning, its diameter then, and the window-blind routine turning (bogie and car matching only)."""
+    turning, its diameter then, and the window-blind routine path (limits, bogie and car matching
+    only: what a depot does without the model)."""
 
     next_km: np.ndarray
     pre_mm: np.ndarray
     at_limit: np.ndarray
-    routine: TurningSolution
+    rules: PathRules
+    due_now_km: np.ndarray  # a measured polygon: turned within the unscheduled range (inf: none)
+    routine: WheelPaths
 
 
-def _turning_cycle(fleet: Fleet) -> _Cycle:
+def _turning_cycle(fleet: Fleet, due_now_km: np.ndarray | None = None) -> _Cycle:
     d = fleet.wheelsets["diameter_mm"].to_numpy(dtype=float)
     next_km = _next_turning_km(fleet)
     pre = d - next_km * fleet.diameter_drop_per_km()
     at_limit = d <= fleet.limit_diameter_mm
-    routine = solve_turning(pre, ~at_limit, fleet.turning.cut_mm, np.empty((0, 2)), **_turning_groups(fleet))
-    return _Cycle(next_km, pre, at_limit, routine)
+    rules = PathRules.from_fleet(fleet)
+    due = np.full(d.shape, np.inf) if due_now_km is None else due_now_km
+    routine = _paths(fleet, next_km, np.empty((0, 2)), rules, np.full(d.shape, np.inf))
+    return _Cycle(next_km, pre, at_limit, rules, due, routine)
 
 
-def _turning_groups(fleet: Fleet) -> dict:
-    """The bogie and car labels and limits solve_turning takes, for the whole fleet."""
-    ws, turning = fleet.wheelsets, fleet.turning
-    return dict(
-        bogie=ws["bogie"].to_numpy(),
-        car=ws["car"].to_numpy(),
-        bogie_limit_mm=turning.bogie_difference_mm,
-        car_limit_mm=turning.car_difference_mm,
-        limit_mm=fleet.limit_diameter_mm,
-    )
+def _paths(fleet: Fleet, next_km: np.ndarray, high: np.ndarray, rules: PathRules, due_now_km: np.ndarray) -> WheelPaths:
+    """Every wheelset's path (:func:`~wheelmaint.planning.path.plan_paths`), checked: a path that breaks
+    an invariant is a bug, never a plan."""
+    ws = fleet.wheelsets
+    d = ws["diameter_mm"].to_numpy(dtype=float)
+    labels = ws["trainset"].to_numpy(), ws["bogie"].to_numpy(), ws["car"].to_numpy()
+    paths = plan_paths(d, *labels, next_km, high, rules, due_now_km=due_now_km)
+    problems = check_invariants(paths, d, *labels, rules)
+    if problems:
+        raise RuntimeError(
+            f"the planned paths break {len(problems)} invariant(s), first: {problems[0]} (please report this)"
+        )
+    return paths
 
 
 @dataclass
@@ -427,23 +455,21 @@ class _Context:
 
 @dataclass
 class _LevelPaths:
-    """One level: each wheelset's diameter path over the horizon and what the model says along it."""
+    """One level: each wheelset's path over the horizon and what the model says along it."""
 
     level: float
     evaluation: LevelEvaluation
     next_turning_km: np.ndarray
-    pre_turning_mm: np.ndarray
-    solution: TurningSolution
-    entry_mm: np.ndarray  # where the path first meets a high window before the turning (NaN: it does not)
-    entry_window: np.ndarray  # index into high_intervals of that window (-1: none)
-    efolds: np.ndarray  # (scenarios, wheelsets) over the horizon
+    paths: WheelPaths
+    efolds: np.ndarray  # (scenarios, wheelsets) over the horizon, along the planned path
     p_high: np.ndarray
     p_growth: np.ndarray
     expected: np.ndarray
     low90: np.ndarray
     high90: np.ndarray
-    extra_cut_mm: np.ndarray
+    extra_cut_mm: np.ndarray  # diameter the path's turnings remove beyond the routine path's [mm]
     high: np.ndarray  # the level's high-risk windows (N, 2)
+    trigger_p_high: np.ndarray  # the largest probability of high growth on the unturned path to the turning
 
 
 def _next_turning_km(fleet: Fleet) -> np.ndarray:
@@ -464,50 +490,25 @@ def _next_turning_km(fleet: Fleet) -> np.ndarray:
     return km
 
 
-def _first_entry(high: np.ndarray, upper: np.ndarray, lower: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Where a path from ``upper`` down to ``lower`` first meets a high window, and which (NaN/-1: none)."""
-    if high.size == 0:
-        return np.full(upper.shape, np.nan), np.full(upper.shape, -1)
-    lo, hi = high[None, :, 0], high[None, :, 1]
-    met = np.where((lo < upper[:, None]) & (hi > lower[:, None]), np.minimum(hi, upper[:, None]), -np.inf)
-    pick = np.argmax(met, axis=1)
-    value = met[np.arange(upper.size), pick]
-    found = np.isfinite(value)
-    return np.where(found, value, np.nan), np.where(found, pick, -1)
-
-
 def _level_paths(context: _Context, level: float) -> _LevelPaths:
     fleet, evaluation, cycle = context.fleet, context.evaluations[level], context.cycle
     d = fleet.wheelsets["diameter_mm"].to_numpy(dtype=float)
-    next_km, pre, at_limit = cycle.next_km, cycle.pre_mm, cycle.at_limit
     high = evaluation.high_intervals()
-    forbidden = forbidden_targets(high, context.interval_drop_mm, fleet.reprofile_margin_mm)
-    solution = solve_turning(pre, ~at_limit, fleet.turning.cut_mm, forbidden, **_turning_groups(fleet))
-    horizon = fleet.horizon_km
-    within = next_km < horizon
-    end_first = np.where(within, pre, d - horizon * context.diameter_drop_per_km)
-    rest = np.maximum(horizon - next_km, 0.0) * context.diameter_drop_per_km
-    target = np.where(within & ~solution.replace, solution.target_mm, end_first)
-    segments = [(d, end_first), (target, target - np.where(within & ~solution.replace, rest, 0.0))]
-    efolds = evaluation.path_efolds(segments)
-    radial_mm = horizon * context.diameter_drop_per_km / 2.0
+    paths = _paths(fleet, cycle.next_km, high, cycle.rules, cycle.due_now_km)
+    efolds = evaluation.path_efolds(paths.segments)
+    radial_mm = fleet.horizon_km * context.diameter_drop_per_km / 2.0
     weights = evaluation.weights
     p_high = weights @ (efolds >= fleet.risk.high_efolds_per_mm * radial_mm)
     p_growth = weights @ (efolds > fleet.risk.medium_efolds_per_mm * radial_mm)
     expected = weights @ efolds
     low90, high90 = weighted_quantiles(efolds, weights, (0.05, 0.95))
-    entry, which = _first_entry(high, d, pre)
-    # deeper than the window-blind routine would turn it (which matches bogies and cars as well)
-    extra = np.where(solution.turned & ~solution.replace, cycle.routine.target_mm - solution.target_mm, 0.0)
-    p_high = np.where(at_limit, np.nan, p_high)
+    extra = _cuts(paths, d.size) - _cuts(cycle.routine, d.size)
+    p_high = np.where(cycle.at_limit, np.nan, p_high)
     return _LevelPaths(
         level,
         evaluation,
-        next_km,
-        pre,
-        solution,
-        entry,
-        which,
+        cycle.next_km,
+        paths,
         efolds,
         p_high,
         p_growth,
@@ -516,7 +517,34 @@ def _level_paths(context: _Context, level: float) -> _LevelPaths:
         high90,
         np.maximum(extra, 0.0),
         high,
+        _peak_p_high(evaluation, d, cycle.pre_mm, np.isfinite(paths.unturned_entry_mm)),
     )
+
+
+def _cuts(paths: WheelPaths, n: int) -> np.ndarray:
+    """Diameter every wheelset's turnings remove over the horizon [mm]."""
+    out = np.zeros(n)
+    for e in paths.events:
+        if e.kind != "replace":
+            out[e.row] += e.cut_mm
+    return out
+
+
+def _peak_p_high(evaluation: LevelEvaluation, upper: np.ndarray, lower: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """The largest probability of high-risk growth at any diameter a wheel passes from ``upper`` down to
+    ``lower`` (the unturned path to its next turning): what makes a window high, so an unscheduled
+    turning's trigger and its probability come from the same path."""
+    grid = evaluation.grid_mm
+    p_now, _ = evaluation.probabilities_at(grid)
+    lo = np.searchsorted(grid, np.minimum(lower, upper), side="left")
+    hi = np.searchsorted(grid, upper, side="right")
+    csum = np.asarray(p_now, dtype=float)
+    out = np.zeros(upper.shape)
+    for i in np.flatnonzero(rows):
+        a, b = lo[i], hi[i]
+        if b > a:
+            out[i] = float(csum[a:b].max())
+    return out
 
 
 # --- risk ----------------------------------------------------------------------------------------
@@ -576,26 +604,34 @@ def _risk_table(context: _Context, per_level: dict[float, _LevelPaths], wear_law
 
 
 def _level_scores(context: _Context, paths: _LevelPaths) -> pd.DataFrame:
+    """Per trainset at one level: wheelsets at p_high >= the threshold, off-routine turnings and
+    visits, the extra diameter cut [mm] and the expected e-folds, against the routine path."""
     fleet = context.fleet
     ws = fleet.wheelsets
     q = fleet.risk.high_probability
-    live = ~paths.solution.replace
-    unscheduled = np.isfinite(paths.entry_mm) & live
+    live = np.isnan(paths.paths.replaced_km)
+    unscheduled = np.zeros(len(ws), dtype=bool)
+    unscheduled[list(paths.paths.first_unscheduled)] = True
     deeper = paths.extra_cut_mm > _EXTRA_CUT_MM
     frame = pd.DataFrame(
         {
             "trainset": ws["trainset"].to_numpy(),
             "high": (np.nan_to_num(paths.p_high) >= q - 1e-12) & live,
             "off_routine": unscheduled | deeper,
-            "extra_cut": np.where(live, paths.extra_cut_mm, 0.0),
+            "extra_cut": paths.extra_cut_mm,
             "efolds": np.where(live, paths.expected, 0.0),
         }
     )
     grouped = frame.groupby("trainset", sort=False)
+    visits = pd.Series([v.trainset for v in paths.paths.visits], dtype=object).value_counts()
+    routine = pd.Series([v.trainset for v in context.cycle.routine.visits], dtype=object).value_counts()
+    names = grouped.size().index
+    off_visits = (visits.reindex(names, fill_value=0) - routine.reindex(names, fill_value=0)).clip(lower=0)
     return pd.DataFrame(
         {
             "high": grouped["high"].sum(),
             "off_routine": grouped["off_routine"].sum(),
+            "visits": off_visits,
             "extra_cut": grouped["extra_cut"].sum(),
             "efolds": grouped["efolds"].mean(),
             "wheelsets": grouped.size(),
@@ -614,12 +650,13 @@ def _choose_levels(context: _Context, per_level: dict[float, _LevelPaths]) -> tu
     current = ws.groupby("trainset", sort=False)["speed_kmh"].agg(lambda s: s.mode().iloc[0]).reindex(trainsets)
     mixed = ws.groupby("trainset", sort=False)["speed_kmh"].nunique().reindex(trainsets) > 1
     by_name = {lv: scores[lv].to_dict("index") for lv in levels}  # plain dicts: one lookup per trainset
+    visit_mm = fleet.turning.visit_equivalent_mm
     chosen, rows = {}, []
     for name in trainsets:
         here = float(current[name])
-        best = here
+        best = here if here in by_name else levels[0]
         for lv in levels:
-            if _better(by_name[lv][name], by_name[best][name], best == here):
+            if _better(by_name[lv][name], by_name[best][name], best == here, visit_mm):
                 best = lv
         chosen[name] = best
         rows.append(
@@ -631,7 +668,7 @@ def _choose_levels(context: _Context, per_level: dict[float, _LevelPaths]) -> tu
                 **{
                     f"{key}_at_{lv:g}": by_name[lv][name][key]
                     for lv in levels
-                    for key in ("high", "off_routine", "extra_cut", "efolds")
+                    for key in ("high", "off_routine", "visits", "extra_cut", "efolds")
                 },
             }
         )
@@ -639,20 +676,22 @@ def _choose_levels(context: _Context, per_level: dict[float, _LevelPaths]) -> tu
     return level_of, pd.DataFrame(rows)
 
 
-def _better(candidate: Mapping[str, float], incumbent: Mapping[str, float], incumbent_is_current: bool) -> bool:
-    """Whether ``candidate`` beats ``incumbent`` (with the hysteresis in favour of the current level)."""
-    for key in ("high", "off_routine"):
-        if candidate[key] != incumbent[key]:
-            return bool(candidate[key] < incumbent[key])
-    cut_margin = _TIE_CUT_MM if incumbent_is_current else 0.0
-    if abs(candidate["extra_cut"] - incumbent["extra_cut"]) > 1e-9:
-        return (
-            bool(candidate["extra_cut"] < incumbent["extra_cut"] - cut_margin)
-            if cut_margin
-            else bool(candidate["extra_cut"] < incumbent["extra_cut"])
-        )
-    margin = _TIE_EFOLDS if incumbent_is_current else 0.0
-    return bool(candidate["efolds"] < incumbent["efolds"] - margin)
+def _cost_mm(score: Mapping[str, float], visit_mm: float) -> float:
+    """What a level costs a trainset off the routine [mm of diameter]: the extra diameter cut, plus
+    ``visit_mm`` for every off-routine lathe visit."""
+    return float(score["extra_cut"]) + visit_mm * float(score["visits"])
+
+
+def _better(
+    candidate: Mapping[str, float], incumbent: Mapping[str, float], incumbent_is_current: bool, visit_mm: float
+) -> bool:
+    """Whether ``candidate`` beats ``incumbent``: fewer wheelsets at p_high >= the threshold, else a
+    lower cost in mm (:func:`_cost_mm`), by at least ``_TIE_CUT_MM`` against the current level. Two
+    options equal in both are equal: the level is not changed for fewer expected e-folds alone."""
+    if candidate["high"] != incumbent["high"]:
+        return bool(candidate["high"] < incumbent["high"])
+    margin = _TIE_CUT_MM if incumbent_is_current else 1e-9
+    return _cost_mm(candidate, visit_mm) < _cost_mm(incumbent, visit_mm) - margin
 
 
 # --- the plan table ------------------------------------------------------------------------------
@@ -671,7 +710,7 @@ def _dates(fleet: Fleet, km) -> np.ndarray:
     return out
 
 
-def _take(per_level: dict[float, _LevelPaths], level_of: np.ndarray, getter) -> np.ndarray:
+def _take(per_level: Mapping[float, object], level_of: np.ndarray, getter) -> np.ndarray:
     """Per wheelset, ``getter(paths)`` at its level."""
     out = None
     for lv, paths in per_level.items():
@@ -684,61 +723,96 @@ def _take(per_level: dict[float, _LevelPaths], level_of: np.ndarray, getter) -> 
     return out  # type: ignore[return-value]
 
 
+def _path_columns(lp: _LevelPaths, fleet: Fleet, n: int) -> dict[str, np.ndarray]:
+    """Each wheelset's path at one level read into plan.csv's columns (NaN where it has no such event)."""
+    paths = lp.paths
+    rate = fleet.diameter_drop_per_km()
+    d = fleet.wheelsets["diameter_mm"].to_numpy(dtype=float)
+    nan = np.full(n, np.nan)
+    out = {
+        key: nan.copy() for key in ("u_km", "u_from_km", "u_pre", "u_to", "u_due", "s_pre", "s_to", "r_km", "r_from_km")
+    }
+    out |= {"u_visit": np.full(n, -1), "r_visit": np.full(n, -1), "turnings": np.zeros(n, dtype=int)}
+    out |= {key: np.full(n, "", dtype=object) for key in ("u_trigger", "s_trigger", "r_trigger", "path")}
+    texts: list[list[str]] = [[] for _ in range(n)]
+    for e in paths.events:
+        i = e.row
+        if e.kind == "replace":
+            texts[i].append(f"{e.km:.0f} km replace at {e.from_mm:.2f} mm")
+        else:
+            texts[i].append(f"{e.km:.0f} km {e.kind} {e.from_mm:.2f}>{e.to_mm:.2f} mm")
+            out["turnings"][i] += 1
+    for i, e in paths.first_unscheduled.items():
+        v = paths.visits[e.visit]
+        out["u_km"][i], out["u_from_km"][i], out["u_pre"][i], out["u_to"][i] = e.km, v.from_km, e.from_mm, e.to_mm
+        out["u_due"][i], out["u_visit"][i], out["u_trigger"][i] = e.due_km, e.visit, e.trigger
+    for i, e in paths.first_scheduled.items():
+        out["s_pre"][i], out["s_to"][i], out["s_trigger"][i] = e.from_mm, e.to_mm, e.trigger
+    for i, e in paths.replacement.items():
+        out["r_km"][i], out["r_trigger"][i], out["r_visit"][i] = e.km, e.trigger, e.visit
+        out["r_from_km"][i] = paths.visits[e.visit].from_km if e.visit >= 0 else e.km
+    # the diameter at the next scheduled turning, as the path has it (after an unscheduled turning)
+    next_km = lp.next_turning_km
+    base_mm = np.where(np.isfinite(out["u_to"]) & (out["u_km"] <= next_km), out["u_to"], d)
+    base_km = np.where(np.isfinite(out["u_to"]) & (out["u_km"] <= next_km), out["u_km"], 0.0)
+    reach = base_mm - (next_km - base_km) * rate
+    gone_before = np.isfinite(out["r_km"]) & (out["r_km"] < next_km)
+    out["s_pre"] = np.where(np.isfinite(out["s_pre"]), out["s_pre"], np.where(gone_before, np.nan, reach))
+    out["path"] = np.array(["; ".join(t) for t in texts], dtype=object)
+    out["end_mm"] = np.where(np.isnan(paths.replaced_km), paths.end_mm, np.nan)
+    return out
+
+
 def _plan_table(
     context: _Context, per_level: dict[float, _LevelPaths], level_of: np.ndarray, measured: _Measured | None = None
-) -> pd.DataFrame:
+) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
+    """plan.csv (one row per wheelset), turnings.csv and visits.csv, all read from the paths at each
+    trainset's chosen level."""
     fleet = context.fleet
     ws = fleet.wheelsets
+    n = len(ws)
     d = ws["diameter_mm"].to_numpy(dtype=float)
     current = ws["speed_kmh"].to_numpy(dtype=float)
-    turning = fleet.turning
     q = fleet.risk.high_probability
-    margin = fleet.reprofile_margin_mm
+    turnings, visits, number = _chosen_events(fleet, per_level, level_of)
 
     def at(getter):
         return _take(per_level, level_of, getter)
 
-    next_km = at(lambda p: p.next_turning_km)
-    pre = at(lambda p: p.pre_turning_mm)
-    target = at(lambda p: p.solution.target_mm)
-    replace_next = at(lambda p: p.solution.replace)
-    in_window = at(lambda p: p.solution.in_window)
-    held = at(lambda p: p.solution.held_by_group)
-    extra = at(lambda p: p.extra_cut_mm)
+    cols = {lv: _path_columns(lp, fleet, n) for lv, lp in per_level.items()}
+    c = {key: _take(cols, level_of, lambda x, key=key: x[key]) for key in next(iter(cols.values()))}
+    visit_no = {
+        key: np.array([number.get((lv, int(v)), -1) for lv, v in zip(level_of, c[key], strict=True)])
+        for key in ("u_visit", "r_visit")
+    }
+    next_km = context.cycle.next_km
     p_high = at(lambda p: p.p_high)
     p_growth = at(lambda p: p.p_growth)
     expected = at(lambda p: p.expected)
-    entry = at(lambda p: p.entry_mm)
-    which = at(lambda p: p.entry_window)
+    extra = at(lambda p: p.extra_cut_mm)
+    peak = at(lambda p: p.trigger_p_high)
     risk_now = _take(per_level, current, lambda p: p.evaluation.risk_at(d))
     risk_then = at(lambda p: p.evaluation.risk_at(d))
     growth_now = np.full(d.shape, np.nan)
     family_now = np.zeros(d.shape, dtype=int)
     order_now = np.zeros(d.shape, dtype=int)
+    p_now = np.full(d.shape, np.nan)
+    p_any_now = np.full(d.shape, np.nan)
     for lv, paths in per_level.items():
         g, k, m = paths.evaluation.nominal_growth_at(d)
+        ph, pg = paths.evaluation.probabilities_at(d)
         mask = current == lv
         growth_now[mask], family_now[mask], order_now[mask] = g[mask], k[mask], m[mask]
-
-    at_limit = d <= fleet.limit_diameter_mm
-    replace_action = at_limit | replace_next
-    polygon = _measured_flags(ws, measured)
-    unscheduled = ((np.isfinite(entry) & (entry > pre)) | polygon) & ~replace_action
-    latest = np.where(unscheduled, context.km_for_drop(d - (np.nan_to_num(entry, nan=-np.inf) + margin)), np.nan)
-    # a measured polygon is turned off within the unscheduled window, whatever the model says
-    latest = np.where(polygon & unscheduled, np.minimum(latest, turning.unscheduled_window_km), latest)
-    earliest = np.where(unscheduled, np.maximum(latest - turning.unscheduled_window_km, 0.0), np.nan)
-    # the unscheduled turning: one wheel (its bogie and car mates join where the limits need them)
-    u_target = np.full(d.shape, np.nan)
-    u_cut = np.full(d.shape, np.nan)
-    for lv, paths in per_level.items():
-        mask = unscheduled & (level_of == lv)
-        if mask.any():
-            u_target[mask], u_cut[mask] = _unscheduled_targets(context, paths, mask, latest)
-    deeper = (extra > _EXTRA_CUT_MM) & ~replace_action & ~unscheduled
+        p_now[mask], p_any_now[mask] = ph[mask], pg[mask]
+    replaced = np.isfinite(c["r_km"])
+    unscheduled = np.isfinite(c["u_km"])
+    replace_first = replaced & (~unscheduled | (c["r_km"] <= np.nan_to_num(c["u_km"], nan=np.inf)))
+    cut_next = c["s_pre"] - c["s_to"]
+    # deeper than the window-blind routine (which matches bogies and cars too) would turn it
+    deeper = np.isfinite(cut_next) & (extra > _EXTRA_CUT_MM)
     changed = level_of != current
     action = np.where(
-        replace_action,
+        replace_first,
         "replace",
         np.where(
             unscheduled,
@@ -746,17 +820,15 @@ def _plan_table(
             np.where(deeper, "turn at next scheduled turning", np.where(changed, "change speed level", "keep")),
         ),
     )
-    turn_to = np.where(replace_action, np.nan, target)
     action = np.array(
         [
             f"turn at next scheduled turning to {t:.2f} mm" if a == "turn at next scheduled turning" else a
-            for a, t in zip(action, turn_to, strict=True)
+            for a, t in zip(action, c["s_to"], strict=True)
         ],
         dtype=object,
     )
     next_high = _next_high_windows(per_level, level_of, d)
     km_to_window = np.where(np.isfinite(next_high["to"]), context.km_for_drop(d - next_high["to"]), np.nan)
-    recommended = np.where(replace_action, np.nan, level_of)
     frame = pd.DataFrame(
         {
             "wheelset_id": ws["id"].to_numpy(),
@@ -768,26 +840,45 @@ def _plan_table(
             "current_speed_kmh": current,
             "current_risk": risk_now,
             "current_growth_efolds_per_mm": growth_now,
+            "current_p_high": p_now,
+            "current_p_growth": p_any_now,
             "worst_order": np.where(np.isfinite(growth_now), order_now, 0),
             "worst_family": np.where(np.isfinite(growth_now), family_now, 0),
-            "recommended_speed_kmh": recommended,
-            "risk_at_recommended": np.where(replace_action, "", risk_then),
+            "recommended_speed_kmh": np.where(replace_first, np.nan, level_of),
+            "risk_at_recommended": np.where(replace_first, "", risk_then),
             "p_high": p_high,
             "p_growth": p_growth,
             "efolds_over_horizon": expected,
             "recommended_action": action,
-            "next_turning_km": np.where(at_limit, np.nan, next_km),
-            "next_turning_date": _dates(fleet, np.where(at_limit, np.nan, next_km)),
-            "diameter_at_next_turning_mm": np.where(at_limit, np.nan, pre),
-            "turn_to_diameter_mm": turn_to,
-            "cut_mm": np.where(replace_action, np.nan, pre - target),
-            "extra_cut_mm": np.where(replace_action, np.nan, np.maximum(extra, 0.0)),
-            "unscheduled_from_km": earliest,
-            "unscheduled_to_km": latest,
-            "unscheduled_from_date": _dates(fleet, earliest),
-            "unscheduled_to_date": _dates(fleet, latest),
-            "unscheduled_turn_to_diameter_mm": u_target,
-            "unscheduled_cut_mm": u_cut,
+            "action_km": _action_km(action, c, next_km),
+            "action_date": _dates(fleet, _action_km(action, c, next_km)),
+            "visit": np.where(replace_first, visit_no["r_visit"], visit_no["u_visit"]) + 1,
+            "unscheduled_from_km": c["u_from_km"],
+            "unscheduled_to_km": c["u_km"],
+            "unscheduled_from_date": _dates(fleet, c["u_from_km"]),
+            "unscheduled_to_date": _dates(fleet, c["u_km"]),
+            "unscheduled_due_km": c["u_due"],
+            "diameter_at_unscheduled_mm": c["u_pre"],
+            "unscheduled_turn_to_diameter_mm": c["u_to"],
+            "unscheduled_cut_mm": c["u_pre"] - c["u_to"],
+            "unscheduled_trigger": c["u_trigger"],
+            "peak_p_high_before_turning": np.where(c["u_trigger"] == "window", peak, np.nan),
+            "next_turning_km": next_km,
+            "next_turning_date": _dates(fleet, next_km),
+            "diameter_at_next_turning_mm": c["s_pre"],
+            "turn_to_diameter_mm": c["s_to"],
+            "cut_mm": cut_next,
+            "scheduled_trigger": c["s_trigger"],
+            "extra_cut_mm": extra,
+            "replace_from_km": c["r_from_km"],
+            "replace_km": c["r_km"],
+            "replace_date": _dates(fleet, c["r_km"]),
+            "replace_trigger": c["r_trigger"],
+            "turnings_over_horizon": c["turnings"],
+            "diameter_at_horizon_mm": c["end_mm"],
+            "diameter_wear_mm_per_10k_km": np.full(n, fleet.diameter_drop_per_km() * 1e4),
+            "horizon_km": np.full(n, fleet.horizon_km),
+            "path": c["path"],
             "next_window_order": next_high["order"],
             "next_window_family": next_high["family"],
             "next_window_from_mm": next_high["from"],
@@ -796,12 +887,88 @@ def _plan_table(
             "date_of_next_window": _dates(fleet, km_to_window),
         }
     )
+    frame["visit"] = frame["visit"].where(frame["visit"] > 0)
     if measured is not None:
-        frame = _with_measurements(frame, per_level, current, measured, polygon)
-    frame["reason"] = _reasons(context, frame, per_level, level_of, in_window, held, entry, which, q)
+        frame = _with_measurements(frame, per_level, current, measured, _measured_flags(ws, measured))
+    frame["reason"] = _reasons(context, frame, per_level, level_of, q)
     for column in fleet.extra_columns:
         frame[column] = ws[column].to_numpy()
-    return frame
+    return frame, turnings, visits
+
+
+def _action_km(action: np.ndarray, c: dict, next_km: np.ndarray) -> np.ndarray:
+    """Km from now by which each wheelset's action is due: the end of its visit's range, or its next
+    scheduled turning (0: now)."""
+    kind = np.array([action_kind(a) for a in action], dtype=object)
+    km = np.where(kind == "replace", c["r_km"], np.where(kind == "unscheduled turning", c["u_km"], next_km))
+    return np.nan_to_num(np.asarray(km, dtype=float), nan=0.0)
+
+
+def _chosen_events(fleet: Fleet, per_level, level_of) -> tuple[pd.DataFrame, pd.DataFrame, dict]:
+    """turnings.csv and visits.csv at each trainset's chosen level, and the visits' numbers
+    ((level, index at that level) -> number in visits.csv)."""
+    ws = fleet.wheelsets
+    ids, names = ws["id"].to_numpy(), ws["trainset"].to_numpy()
+    chosen_of = dict(zip(names, level_of, strict=True))
+    frames, visit_rows = [], []
+    for lv, lp in per_level.items():
+        table = lp.paths.frame(ids, names)
+        keep = table["trainset"].map(chosen_of).to_numpy() == lv
+        frames.append(table.assign(_visit=table["visit"] - 1, _level=lv)[keep])
+        for i, v in enumerate(lp.paths.visits):
+            if chosen_of.get(v.trainset) == lv:
+                visit_rows.append((v.to_km, str(v.trainset), lv, i, v))
+    visit_rows.sort(key=lambda r: (r[0], r[1], r[3]))
+    number = {(lv, i): k for k, (_, _, lv, i, _) in enumerate(visit_rows)}
+    visits = pd.DataFrame(
+        [
+            {
+                "visit": k + 1,
+                "trainset": v.trainset,
+                "from_km": v.from_km,
+                "to_km": v.to_km,
+                "from_date": None,
+                "to_date": None,
+                "wheelsets": len(v.rows),
+                "turned": len(v.rows) - v.replacements,
+                "replaced": v.replacements,
+                "total_cut_mm": v.total_cut_mm,
+                "wheelset_ids": " ".join(str(ids[r]) for r in v.rows),
+            }
+            for k, (_, _, _, _, v) in enumerate(visit_rows)
+        ],
+        columns=VISITS_COLUMNS,
+    )
+    visits["from_date"] = _dates(fleet, visits["from_km"].to_numpy(dtype=float))
+    visits["to_date"] = _dates(fleet, visits["to_km"].to_numpy(dtype=float))
+    turnings = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
+    turnings["visit"] = [
+        number[(lv, int(i))] + 1 if np.isfinite(i) and i >= 0 else np.nan
+        for lv, i in zip(turnings["_level"], turnings["_visit"].to_numpy(dtype=float), strict=True)
+    ]
+    turnings = turnings.drop(columns=["_visit", "_level"])
+    turnings.insert(4, "date", _dates(fleet, turnings["at_km"].to_numpy(dtype=float)))
+    order = {k: i for i, k in enumerate(EVENT_KINDS)}
+    turnings = turnings.assign(_k=turnings["kind"].map(order)).sort_values(
+        ["at_km", "_k", "trainset", "wheelset_id"], kind="stable"
+    )
+    return turnings.drop(columns="_k").reset_index(drop=True), visits, number
+
+
+#: The columns of visits.csv.
+VISITS_COLUMNS = (
+    "visit",
+    "trainset",
+    "from_km",
+    "to_km",
+    "from_date",
+    "to_date",
+    "wheelsets",
+    "turned",
+    "replaced",
+    "total_cut_mm",
+    "wheelset_ids",
+)
 
 
 def _measured_flags(ws: pd.DataFrame, measured: _Measured | None) -> np.ndarray:
@@ -829,38 +996,6 @@ def _with_measurements(frame, per_level, current, measured: _Measured, polygon) 
             model_order[mask] = np.where(np.isfinite(g) & (g > 0), orders, np.nan)
     frame["model_growing_order_at_measurement"] = model_order
     return frame
-
-
-def _unscheduled_targets(context: _Context, paths: _LevelPaths, mask: np.ndarray, latest: np.ndarray):
-    """Targets and cuts of unscheduled turnings at ``latest`` km (one per wheel; mates join as needed)."""
-    fleet = context.fleet
-    ws = fleet.wheelsets
-    d = ws["diameter_mm"].to_numpy(dtype=float)
-    forbidden = forbidden_targets(paths.high, context.interval_drop_mm, fleet.reprofile_margin_mm)
-    cars, bogies = ws["car"].to_numpy(), ws["bogie"].to_numpy()
-    rows_of_car = ws.groupby("car", sort=False).indices  # each car's rows, found once (not per wheel)
-    targets = np.full(mask.sum(), np.nan)
-    cuts = np.full(mask.sum(), np.nan)
-    for j, i in enumerate(np.flatnonzero(mask)):
-        car = rows_of_car[cars[i]]
-        pre = d[car] - latest[i] * context.diameter_drop_per_km
-        turned = car == i
-        solution = solve_turning(
-            pre,
-            turned,
-            fleet.turning.cut_mm,
-            forbidden,
-            bogies[car],
-            cars[car],
-            bogie_limit_mm=fleet.turning.bogie_difference_mm,
-            car_limit_mm=fleet.turning.car_difference_mm,
-            limit_mm=fleet.limit_diameter_mm,
-        )
-        k = int(np.flatnonzero(turned)[0])
-        if not solution.replace[k]:
-            targets[j] = solution.target_mm[k]
-            cuts[j] = pre[k] - solution.target_mm[k]
-    return targets, cuts
 
 
 def _next_high_windows(per_level: dict[float, _LevelPaths], level_of: np.ndarray, d: np.ndarray) -> dict:
@@ -908,11 +1043,11 @@ def _iso_date_in_brackets(value: pd.Timestamp) -> str:
     return f" ({value.date().isoformat()})"  # cached: a fleet has few distinct turning dates
 
 
-def _reasons(context, frame, per_level, level_of, in_window, held, entry, which, q) -> list[str]:
+def _reasons(context, frame, per_level, level_of, q) -> list[str]:
     fleet = context.fleet
     limit = fleet.limit_diameter_mm
-    cut = fleet.turning.cut_mm
     driver = _driver_text(context)
+    belief = context.belief
     rows = frame.to_dict("records")
     out = []
     for i, r in enumerate(rows):
@@ -925,7 +1060,8 @@ def _reasons(context, frame, per_level, level_of, in_window, held, entry, which,
             parts.append(
                 f"Diameter {dia:.2f} mm is above the new-wheel {fleet.new_diameter_mm:g} mm; check the measurement."
             )
-        parts.append(_now_text(r))
+        evaluation = per_level[r["current_speed_kmh"]].evaluation
+        parts.append(_now_text(r, evaluation, belief, fleet.risk))
         if r.get("measured_polygon"):
             parts.append(
                 f"Measured {r['measured_peak_db']:.1f} dB re 1 um at order {int(r['measured_peak_order'])}"
@@ -937,58 +1073,114 @@ def _reasons(context, frame, per_level, level_of, in_window, held, entry, which,
             parts.append(f"Trainset {r['trainset']} should run at {level:g} km/h (trainsets.csv gives why).")
         if np.isfinite(r["p_high"]):
             parts.append(
-                f"Over the next {fleet.horizon_km:,.0f} km at {level:g} km/h: p_high {r['p_high']:.2f}, "
-                f"p_growth {r['p_growth']:.2f}, {r['efolds_over_horizon']:+.1f} e-folds expected{driver}."
+                f"Over the next {fleet.horizon_km:,.0f} km at {level:g} km/h, along the planned path (its turnings "
+                f"included): p_high {r['p_high']:.2f}, p_growth {r['p_growth']:.2f}, "
+                f"{r['efolds_over_horizon']:+.1f} e-folds expected{driver}."
             )
-        when = _km_text(r["next_turning_km"]) + _date_text(r["next_turning_date"])
-        action = r["recommended_action"]
-        if action == "replace":
-            parts.append(
-                f"Its next turning ({when}) at {r['diameter_at_next_turning_mm']:.2f} mm less the {cut:g} mm "
-                f"routine cut would leave it below the {limit:g} mm limit: replace at the next turning."
-            )
-        elif action == "unscheduled turning" and which[i] < 0:
-            target = r["unscheduled_turn_to_diameter_mm"]
-            parts.append(
-                f"Turn it {_range_text(r)} to remove the measured polygon"
-                + (f", to {target:.2f} mm." if np.isfinite(target) else ".")
-            )
-        elif action == "unscheduled turning":
-            window = per_level[level].high[int(which[i])]
-            parts.append(
-                f"It enters the high-risk window {window[0]:.2f}-{window[1]:.2f} mm "
-                f"{_km_text(context.km_for_drop(dia - entry[i]))}, "
-                f"before its scheduled turning ({when}): turn it {_range_text(r)}"
-                + (
-                    f" to {r['unscheduled_turn_to_diameter_mm']:.2f} mm ({r['unscheduled_cut_mm']:.2f} mm cut)."
-                    if np.isfinite(r["unscheduled_turn_to_diameter_mm"])
-                    else "."
-                )
-            )
-        else:
-            parts.append(_turning_text(r, when, cut, bool(in_window[i]), bool(held[i])))
+        parts += _action_texts(r, i, fleet, per_level[level], q)
         out.append(" ".join(parts))
     return out
 
 
-def _range_text(r) -> str:
-    """When to do an unscheduled turning: 'now (date)' or 'between A and B km from now (dates)'."""
-    if r["unscheduled_to_km"] <= 0:
-        dates = "" if pd.isna(r["unscheduled_from_date"]) else f" ({pd.Timestamp(r['unscheduled_from_date']).date()})"
-        return f"now{dates}"
-    return f"between {r['unscheduled_from_km']:,.0f} and {r['unscheduled_to_km']:,.0f} km from now{_range_dates(r)}"
+def _action_texts(r, row: int, fleet: Fleet, lp: _LevelPaths, q: float) -> list[str]:
+    """What happens to the wheel over the horizon, event by event, each with its trigger."""
+    limit, cut = fleet.limit_diameter_mm, fleet.turning.cut_mm
+    texts = []
+    when = _km_text(r["next_turning_km"]) + _date_text(r["next_turning_date"])
+    visit = "" if pd.isna(r["visit"]) else f"at lathe visit {int(r['visit'])} (visits.csv), "
+    trigger = r["unscheduled_trigger"]
+    if np.isfinite(r["unscheduled_to_km"]):
+        span = _range_text(
+            r["unscheduled_from_km"], r["unscheduled_to_km"], r["unscheduled_from_date"], r["unscheduled_to_date"]
+        )
+        turn = (
+            f"turn it {visit}{span}, "
+            f"from {r['diameter_at_unscheduled_mm']:.2f} to {r['unscheduled_turn_to_diameter_mm']:.2f} mm "
+            f"({r['unscheduled_cut_mm']:.2f} mm cut{_cut_words(r['unscheduled_cut_mm'], cut)})."
+        )
+        if trigger == "window":
+            window = lp.high[int(lp.paths.unturned_window[row])]
+            texts.append(
+                "Without an unscheduled turning it would enter the high-risk window "
+                f"{window[0]:.2f}-{window[1]:.2f} mm "
+                f"{_km_text(r['unscheduled_due_km'] + fleet.reprofile_margin_mm / fleet.diameter_drop_per_km())}, "
+                f"before its scheduled turning ({when}); on that path the probability of growth at "
+                f">= {fleet.risk.high_efolds_per_mm:g} e-folds/mm reaches {r['peak_p_high_before_turning']:.2f} "
+                f"(>= {q:g}, which makes the window high). Trigger: entry into a high-risk window within the horizon: "
+                + turn
+            )
+        elif trigger == "measured polygon":
+            texts.append("Trigger: the measured polygon: " + turn)
+        elif trigger in ("bogie mate", "car mate"):
+            group = "bogie" if trigger == "bogie mate" else "car"
+            lim = fleet.turning.bogie_difference_mm if group == "bogie" else fleet.turning.car_difference_mm
+            texts.append(
+                f"Trigger: a {group} mate turned off the schedule; the {lim:g} mm {group} limit requires this wheel "
+                "to be turned with it: " + turn
+            )
+        elif trigger == "limit":
+            texts.append("Trigger: it would reach the limit before its turning: " + turn)
+    if np.isfinite(r["replace_km"]):
+        texts.append(_replace_text(r, fleet, when))
+    elif np.isfinite(r["turn_to_diameter_mm"]):
+        texts.append(_turning_text(r, when, cut, r["scheduled_trigger"]))
+    elif np.isfinite(r["next_turning_km"]) and r["next_turning_km"] >= fleet.horizon_km:
+        texts.append(f"Its next scheduled turning ({when}) lies beyond the {fleet.horizon_km:,.0f} km horizon.")
+    del limit
+    return texts
 
 
-def _range_dates(r) -> str:
-    if pd.isna(r["unscheduled_from_date"]):
-        return ""
-    a = pd.Timestamp(r["unscheduled_from_date"]).date().isoformat()
-    b = pd.Timestamp(r["unscheduled_to_date"]).date().isoformat()
-    return f" ({a} to {b})"
+def _cut_words(cut_mm: float, routine_mm: float) -> str:
+    """', the routine cut' only where the cut is the routine cut; else how much more it is."""
+    if abs(cut_mm - routine_mm) <= _EXTRA_CUT_MM:
+        return ", the routine cut"
+    return f", {cut_mm - routine_mm:.2f} mm more than the {routine_mm:g} mm routine cut"
 
 
-def _now_text(r) -> str:
+def _replace_text(r, fleet: Fleet, when: str) -> str:
+    limit, cut = fleet.limit_diameter_mm, fleet.turning.cut_mm
+    trigger = r["replace_trigger"]
+    at = _km_text(r["replace_km"]) + _date_text(r["replace_date"])
+    if pd.isna(r["visit"]) or r["replace_km"] == r["next_turning_km"]:
+        return (
+            f"At its next scheduled turning ({when}) it is at {r['diameter_at_next_turning_mm']:.2f} mm: a turning "
+            f"of at least the {cut:g} mm routine cut would leave it below the {limit:g} mm limit, or below it "
+            "before the turning after: replace it at the next turning."
+        )
+    span = _range_text(
+        r["replace_from_km"], r["replace_km"], _dates(fleet, [r["replace_from_km"]])[0], r["replace_date"]
+    )
+    if trigger == "limit":
+        reach = r["diameter_mm"] - limit
+        return (
+            f"It would reach the {limit:g} mm limit after {reach / fleet.diameter_drop_per_km():,.0f} km, before its "
+            f"next scheduled turning ({when}): replace it at lathe visit {int(r['visit'])} (visits.csv), {span}."
+        )
+    return (
+        f"A turning at lathe visit {int(r['visit'])} ({at}) would leave it below the {limit:g} mm limit before its "
+        f"next turning: replace it then, {span}."
+    )
+
+
+def _range_text(from_km, to_km, from_date, to_date) -> str:
+    """When to do an off-schedule job: 'now (date)' or 'between A and B km from now (dates)'."""
+    if to_km <= 0:
+        return f"now{_date_text(from_date)}"
+    dates = ""
+    if not (pd.isna(from_date) or pd.isna(to_date)):
+        dates = f" ({pd.Timestamp(from_date).date().isoformat()} to {pd.Timestamp(to_date).date().isoformat()})"
+    return f"between {from_km:,.0f} and {to_km:,.0f} km from now{dates}"
+
+
+def _now_text(r, evaluation: LevelEvaluation, belief: FrequencyBelief, risk: RiskThresholds) -> str:
+    """The risk now, and what set its class: the nominal growth, or where f2 (or the wear law) is
+    uncertain, the probability that set the class."""
     level, g = r["current_speed_kmh"], r["current_growth_efolds_per_mm"]
+    if not evaluation.in_band:
+        return (
+            f"At {level:g} km/h the model predicts no polygon growth: the speed is outside the model's vibration "
+            "(Hopf) band, where the wheelset's lateral vibration is not self-excited."
+        )
     if not math.isfinite(g):
         return (
             f"At {level:g} km/h there is no polygon growth here (no self-excited vibration, or orders "
@@ -996,21 +1188,45 @@ def _now_text(r) -> str:
         )
     name = _family_name(r["worst_family"])
     verb = "grows" if g > 0 else "is worn away"
-    return (
-        f"At {level:g} km/h the fastest polygon here, order {r['worst_order']} ({name}), {verb} at {g:+.2f} "
-        f"e-folds/mm ({r['current_risk']} risk now)."
+    risk_now = r["current_risk"]
+    head = f"At {level:g} km/h the fastest polygon here, order {r['worst_order']} ({name}), {verb}"
+    uncertain = len(evaluation.scenarios) > 1
+    if not uncertain:
+        return f"{head} at {g:+.2f} e-folds/mm: {risk_now} risk now."
+    what = f"with f2 uncertain by {belief.sd_hz:.2g} Hz" if belief.sd_hz > 0 else "over the wear laws"
+    p_high, p_growth = r["current_p_high"], r["current_p_growth"]
+    if risk_now == "high":
+        why = (
+            f"{what} it grows at >= {risk.high_efolds_per_mm:g} e-folds/mm in {100 * p_high:.0f} % of scenarios "
+            f"(>= {100 * risk.high_probability:.0f} %): high risk now"
+        )
+    elif risk_now == "medium":
+        why = (
+            f"{what} it grows in {100 * p_growth:.0f} % of scenarios (>= {100 * risk.high_probability:.0f} %), "
+            f"at >= {risk.high_efolds_per_mm:g} e-folds/mm in {100 * p_high:.0f} %: medium risk now"
+        )
+    else:
+        why = (
+            f"{what} it grows in {100 * p_growth:.0f} % of scenarios (below {100 * risk.high_probability:.0f} %): "
+            "low risk now"
+        )
+    joint = ", and " if (g > 0) == (risk_now != "low") else ", but "
+    return f"{head} at the model's f2 ({g:+.2f} e-folds/mm){joint}{why}."
+
+
+def _turning_text(r, when: str, cut: float, trigger: str) -> str:
+    target, total = r["turn_to_diameter_mm"], r["cut_mm"]
+    head = (
+        f"Next scheduled turning {when}: from {r['diameter_at_next_turning_mm']:.2f} to {target:.2f} mm "
+        f"({total:.2f} mm cut{_cut_words(total, cut)}"
     )
-
-
-def _turning_text(r, when: str, cut: float, in_window: bool, held: bool) -> str:
-    target, total, extra = r["turn_to_diameter_mm"], r["cut_mm"], r["extra_cut_mm"]
-    head = f"Next scheduled turning {when}: turn to {target:.2f} mm ({total:.2f} mm cut"
-    if in_window:
+    if trigger == "in window":
         return head + "); no target above the limit keeps the next interval out of a high-risk window."
-    if extra > _EXTRA_CUT_MM:
-        why = "to match its bogie or car" if held else "so that the next interval runs outside the high-risk windows"
-        return head + f", {extra:.2f} mm more than the {cut:g} mm routine cut, {why})."
-    return head + ", the routine cut; the next interval runs outside the high-risk windows)."
+    if trigger == "deeper: bogie or car":
+        return head + ", to match its bogie or car)."
+    if trigger == "deeper: window":
+        return head + ", so that the next interval runs outside the high-risk windows)."
+    return head + "; the next interval runs outside the high-risk windows)."
 
 
 def _driver_text(context: _Context) -> str:
@@ -1050,13 +1266,14 @@ def _trainset_table(result: FleetPlan, scores: pd.DataFrame) -> pd.DataFrame:
                 "recommended_speed_kmh": level,
                 "high_probability_wheelsets": int(s[f"high_at_{level:g}"]),
                 "off_routine_turnings": int(s[f"off_routine_at_{level:g}"]),
+                "off_routine_visits": int(s[f"visits_at_{level:g}"]),
                 "extra_cut_mm": float(s[f"extra_cut_at_{level:g}"]),
                 "unscheduled_turnings": int(kinds.at[name, "unscheduled turning"]),
                 "deeper_turnings": int(kinds.at[name, "turn at next scheduled turning"]),
                 "replacements": int(kinds.at[name, "replace"]),
                 "next_turning_km": float(next_km[name]),
                 "next_turning_date": next_date[name],
-                "reason": _trainset_reason(s, here, level, drivers, result.fleet.speed_levels_kmh, q),
+                "reason": _trainset_reason(s, here, level, drivers, result, q),
                 "driving_wheelsets": " ".join(drivers),
             }
         )
@@ -1077,19 +1294,31 @@ def _drivers(risk: pd.DataFrame, q: float, most: int = 5) -> dict[tuple[str, flo
     }
 
 
-def _trainset_reason(s: pd.Series, here: float, level: float, drivers: list[str], levels, q: float) -> str:
+def _trainset_reason(s: pd.Series, here: float, level: float, drivers: list[str], result: FleetPlan, q: float) -> str:
+    fleet = result.fleet
+    visit_mm = fleet.turning.visit_equivalent_mm
+
     def summary(lv: float) -> str:
+        band = "" if result.evaluations[lv].in_band else " (outside the model's Hopf band: no growth predicted)"
+        visits = int(s[f"visits_at_{lv:g}"])
+        cost = float(s[f"extra_cut_at_{lv:g}"]) + visit_mm * visits
         return (
-            f"{lv:g} km/h: {int(s[f'high_at_{lv:g}'])} wheelsets at p_high >= {q:g}, "
-            f"{int(s[f'off_routine_at_{lv:g}'])} turnings off the routine, {s[f'extra_cut_at_{lv:g}']:.1f} mm extra "
-            f"cut, {s[f'efolds_at_{lv:g}']:+.1f} e-folds per wheelset"
+            f"{lv:g} km/h{band}: {_count(int(s[f'high_at_{lv:g}']), 'wheelset')} at p_high >= {q:g}, "
+            f"{_count(int(s[f'off_routine_at_{lv:g}']), 'turning')} off the routine in "
+            f"{_count(visits, 'off-routine lathe visit')}, {s[f'extra_cut_at_{lv:g}']:.1f} mm extra cut "
+            f"({cost:.1f} mm with {visit_mm:g} mm per visit)"
         )
 
     who = f" Driven by {', '.join(drivers)}." if drivers else ""
     if level == here:
-        others = "; ".join(summary(lv) for lv in levels if lv != here)
+        others = "; ".join(summary(lv) for lv in fleet.speed_levels_kmh if lv != here)
         return f"Keep {here:g} km/h ({summary(here)}); " + (f"against {others}." if others else "the only level.") + who
     return f"Change to {level:g} km/h ({summary(level)}) from {summary(here)}.{who}"
+
+
+def _count(n: int, noun: str) -> str:
+    """'1 wheelset', '2 wheelsets': a count that agrees in number."""
+    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
 
 
 def _notes(result: FleetPlan) -> list[str]:
@@ -1108,6 +1337,21 @@ def _notes(result: FleetPlan) -> list[str]:
         notes.append(
             f"f2 is the model's with a {100 * F2_MODEL_UNCERTAINTY:g} % uncertainty (sd {belief.sd_hz:.1f} Hz): "
             f"a window's centre is known only to about {mid_mm * belief.sd_hz / f2_hz:.0f} mm."
+        )
+    for key, count in fleet.defaulted.items():
+        if count:
+            notes.append(
+                f"{_count(count, 'wheelset')} had no {key}: the fleet file's wheelset_defaults.{key} = "
+                f"{fleet.wheelset_defaults[key]:,.0f} was used, which sets the next turning of their trainsets "
+                "where turning.next_km or next_date does not."
+            )
+    outside = [lv for lv, e in result.evaluations.items() if not e.in_band]
+    if outside and result.band is not None:
+        notes.append(
+            f"{', '.join(f'{lv:g}' for lv in outside)} km/h lie outside the model's vibration (Hopf) band "
+            f"({result.band.lower_kmh:.0f}-{result.band.upper_kmh:.0f} km/h): the model predicts no polygon growth "
+            "there, "
+            "which is not the same as knowing there is none."
         )
     if fleet.speed_variation_kmh == 0 and not fleet.speed_profiles:
         notes.append(

@@ -1,5 +1,5 @@
-"""Writing a fleet plan: risk.csv, plan.csv, windows.csv, the life chart, plan.html, plan.xlsx and a
-manifest, atomically."""
+"""Writing a fleet plan: risk.csv, plan.csv, windows.csv, visits.csv, turnings.csv, the life chart,
+plan.html, plan.xlsx and a manifest, atomically."""
 
 from __future__ import annotations
 
@@ -49,6 +49,8 @@ def write_plan(
             ("risk.csv", result.risk),
             ("windows.csv", result.windows),
             ("trainsets.csv", result.trainsets),
+            ("visits.csv", result.visits),
+            ("turnings.csv", result.turnings),
             ("value.csv", result.value),
         ):
             if len(table.columns):

@@ -39,18 +39,16 @@ def risk_counts(plan: pd.DataFrame) -> dict[str, int]:
 
 
 def due(plan: pd.DataFrame, start_date=None) -> tuple[np.ndarray, np.ndarray]:
-    """When each wheelset's action is due: (km from now [km], date [datetime64[ns]]).
-
-    An unscheduled turning is due at the end of its range (``unscheduled_to_km``), everything else at
-    the next scheduled turning; a wheelset at or below the limit (no next turning) is due now: 0 km,
-    at ``start_date`` (NaT without one).
+    """When each wheelset's action is due: (km from now [km], date [datetime64[ns]]), the plan's
+    ``action_km`` and ``action_date``: the end of its lathe visit's range for a replacement or an
+    unscheduled turning, else its next scheduled turning; a wheelset at or below the limit is due now
+    (0 km, at ``start_date``; NaT without one).
     """
-    unscheduled = plan["recommended_action"].to_numpy() == "unscheduled turning"
-    km = np.where(unscheduled, plan["unscheduled_to_km"], plan["next_turning_km"]).astype(float)
-    date = np.where(unscheduled, plan["unscheduled_to_date"], plan["next_turning_date"]).astype("datetime64[ns]")
-    now = ~np.isfinite(km)
-    km[now] = 0.0
-    date[now] = np.datetime64(start_date, "ns") if start_date is not None else np.datetime64("NaT")
+    km = plan["action_km"].to_numpy(dtype=float).copy()
+    date = plan["action_date"].to_numpy().astype("datetime64[ns]")
+    km[~np.isfinite(km)] = 0.0
+    if start_date is not None:
+        date = np.where(np.isnat(date), np.datetime64(start_date, "ns"), date)
     return km, date
 
 

@@ -1,6 +1,6 @@
 """plan.xlsx: the tables of a plan report as one workbook a planner opens in a spreadsheet.
 
-One sheet per table (plan, risk, windows, trainsets, value, assumptions), the same values as the
+One sheet per table (plan, visits, turnings, risk, windows, trainsets, value, assumptions), the same values as the
 CSVs (:mod:`wheelmaint.io.workbook`), risk and action cells coloured like plan.html.
 """
 
@@ -15,7 +15,7 @@ from .summary import ACTION_COLOURS, RISK_COLOURS, action_kind, assumptions
 __all__ = ["plan_workbook", "SHEETS"]
 
 #: The sheets of plan.xlsx, in order (a table without columns, e.g. value when not computed, is left out).
-SHEETS = ("plan", "risk", "windows", "trainsets", "value", "assumptions")
+SHEETS = ("plan", "visits", "turnings", "risk", "windows", "trainsets", "value", "assumptions")
 _RISK_COLUMNS = ("current_risk", "risk_at_recommended", "risk")
 
 
@@ -32,6 +32,8 @@ def plan_workbook(result: FleetPlan) -> bytes:
     the plan's start date, or 1980-01-01 without one)."""
     tables = {
         "plan": result.plan,
+        "visits": result.visits,
+        "turnings": result.turnings,
         "risk": result.risk,
         "windows": result.windows,
         "trainsets": result.trainsets,

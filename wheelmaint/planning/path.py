@@ -1,0 +1,664 @@
+"""The turning path: every wheelset's diameter history over the planning horizon at one speed level,
+as a list of turning events, with the trainsets' lathe visits.
+
+The path is the plan's one reading of what happens to a wheel (``turnings.csv``, ``visits.csv``,
+and the columns of ``plan.csv`` are read from it; ``p_high`` is computed along it):
+
+1. A wheel wears by natural wear (``drop_per_km`` of diameter per km) from its diameter now.
+2. Before each scheduled turning of its trainset (the next one, then every ``interval_km``), a wheel
+   is **due** off the schedule where its path would
+
+   - reach the worn-out limit before that turning (due at the km it reaches it),
+   - enter a high-risk window (due ``margin_mm`` of diameter above its upper edge),
+   - carry a measured polygon (due within ``unscheduled_window_km``, at the start only).
+
+3. **Lathe visits.** A trainset's due wheels are turned at one visit: the visit comes at the earliest
+   due km ``k`` of the trainset, and every wheel due by ``k + unscheduled_window_km`` is turned then
+   (so ``k`` lies in every member's own range ``[due - unscheduled_window_km, due]``), up to
+   ``lathe_wheelsets_per_visit`` wheelsets. Wheels due later come to a later visit.
+4. **Every turning event** (a visit, or a scheduled turning) is solved by
+   :func:`~wheelmaint.planning.turning.solve_turning`: each turned wheel to its window-avoiding target
+   at least the routine cut below its diameter then; bogie and car mates are turned as well where the
+   limits require it, until every bogie and car that holds a turned wheel is within its limits. A
+   wheel is **replaced** instead where a turning would leave it below the limit, where it would reach
+   the limit before its next scheduled turning, or where it is due because of the limit. A replaced
+   wheelset leaves the plan: its replacement is fitted to match its bogie and car (not planned here).
+
+Everything here is plain numpy on arrays of the fleet's rows, so that another policy (a cost-optimal
+one, say) can call :func:`plan_paths` with its own targets' rules.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+
+from .turning import TurningSolution, forbidden_targets, solve_turning
+
+__all__ = [
+    "PathRules",
+    "TurningEvent",
+    "Visit",
+    "WheelPaths",
+    "plan_paths",
+    "check_invariants",
+    "EVENT_KINDS",
+]
+
+#: Kinds of turning event, in the order a day's work is done.
+EVENT_KINDS = ("replace", "unscheduled turning", "scheduled turning")
+_TOLERANCE_MM = 1e-6
+_MAX_EVENTS_PER_TRAINSET = 200
+
+
+@dataclass(frozen=True)
+class PathRules:
+    """What a path follows [SI-free engineering units: mm and km, as the fleet file states them].
+
+    ``drop_per_km``: diameter natural wear removes per km [mm/km]; ``interval_km``: the routine
+    turning interval; ``cut_mm``: the routine cut; ``bogie_limit_mm``/``car_limit_mm``: the largest
+    diameter differences within a bogie and a car after a turning; ``limit_mm``: the worn-out
+    diameter; ``margin_mm``: how far above a high window's upper edge a wheel is turned at the latest;
+    ``horizon_km``: how far the path runs; ``unscheduled_window_km``: how early before its due km a
+    wheel may be turned; ``lathe_wheelsets_per_visit``: the most wheelsets one visit turns or replaces.
+    """
+
+    drop_per_km: float
+    interval_km: float
+    cut_mm: float
+    bogie_limit_mm: float
+    car_limit_mm: float
+    limit_mm: float
+    margin_mm: float
+    horizon_km: float
+    unscheduled_window_km: float
+    lathe_wheelsets_per_visit: int
+
+    @property
+    def interval_drop_mm(self) -> float:
+        """Diameter natural wear removes over one routine interval [mm]."""
+        return self.interval_km * self.drop_per_km
+
+    @classmethod
+    def from_fleet(cls, fleet) -> PathRules:
+        """The rules of a :class:`~wheelmaint.planning.fleet.Fleet`."""
+        t = fleet.turning
+        return cls(
+            fleet.diameter_drop_per_km(),
+            t.interval_km,
+            t.cut_mm,
+            t.bogie_difference_mm,
+            t.car_difference_mm,
+            fleet.limit_diameter_mm,
+            fleet.reprofile_margin_mm,
+            fleet.horizon_km,
+            t.unscheduled_window_km,
+            t.lathe_wheelsets_per_visit,
+        )
+
+
+@dataclass(frozen=True)
+class TurningEvent:
+    """One wheelset at one turning event.
+
+    ``row``: the wheelset's row in the fleet; ``kind``: one of :data:`EVENT_KINDS`; ``km``: km from
+    now; ``from_mm``/``to_mm``: its diameter before and after (``to_mm`` NaN for a replacement);
+    ``visit``: the visit's number in :attr:`WheelPaths.visits` (-1: a scheduled turning); ``trigger``:
+    why it is turned or replaced (``"window"``, ``"limit"``, ``"measured polygon"``, ``"bogie mate"``,
+    ``"car mate"``, ``"routine"``, ``"deeper: window"``, ``"deeper: bogie or car"``, ``"in window"``,
+    ``"below limit after turning"``); ``due_km``: the km by which its own trigger required it (NaN
+    where it has none of its own: a mate or a scheduled turning).
+    """
+
+    row: int
+    kind: str
+    km: float
+    from_mm: float
+    to_mm: float
+    visit: int
+    trigger: str
+    due_km: float = float("nan")
+
+    @property
+    def cut_mm(self) -> float:
+        """Diameter the turning removes [mm] (NaN for a replacement)."""
+        return self.from_mm - self.to_mm
+
+
+@dataclass(frozen=True)
+class Visit:
+    """One lathe visit of a trainset off its schedule: it may come between ``from_km`` and ``to_km``
+    (every wheel's own range holds it); ``rows``: the wheelsets turned or replaced then."""
+
+    trainset: str
+    from_km: float
+    to_km: float
+    rows: tuple[int, ...]
+    total_cut_mm: float
+    replacements: int
+
+
+@dataclass(frozen=True)
+class WheelPaths:
+    """The paths of every wheelset at one level.
+
+    ``events``: every turning event over the horizon, in order of km; ``visits``: the off-schedule
+    lathe visits; ``segments``: the wear segments [(upper_mm, lower_mm), ...], each an array over the
+    fleet's rows (a zero-length segment where a wheel has fewer), for
+    :meth:`~wheelmaint.planning.evaluation.LevelEvaluation.path_efolds`; ``replaced_km``: km at
+    which each wheelset is replaced (NaN: not within the horizon); ``end_mm``: diameter at the end of
+    the horizon (or at replacement); ``scheduled``: the first scheduled turning's solution, fleet-wide
+    (the planner's column of the next turning); ``unturned_entry_mm``/``unturned_window``: where the
+    path without any off-schedule turning first meets a high window before the next scheduled
+    turning, and which (NaN / -1: it does not).
+    """
+
+    events: tuple[TurningEvent, ...]
+    visits: tuple[Visit, ...]
+    segments: list[tuple[np.ndarray, np.ndarray]]
+    replaced_km: np.ndarray
+    end_mm: np.ndarray
+    unturned_entry_mm: np.ndarray
+    unturned_window: np.ndarray
+    scheduled_km: np.ndarray
+    first_unscheduled: dict[int, TurningEvent] = field(default_factory=dict)
+    first_scheduled: dict[int, TurningEvent] = field(default_factory=dict)
+    replacement: dict[int, TurningEvent] = field(default_factory=dict)
+
+    def frame(self, ids, trainsets) -> pd.DataFrame:
+        """The events as a table (``turnings.csv``): one row per wheelset and event."""
+        ids, trainsets = np.asarray(ids), np.asarray(trainsets)
+        rows = [
+            {
+                "wheelset_id": ids[e.row],
+                "trainset": trainsets[e.row],
+                "kind": e.kind,
+                "at_km": e.km,
+                "from_diameter_mm": e.from_mm,
+                "to_diameter_mm": e.to_mm,
+                "cut_mm": e.cut_mm,
+                "visit": e.visit + 1 if e.visit >= 0 else np.nan,
+                "trigger": e.trigger,
+                "due_km": e.due_km,
+            }
+            for e in self.events
+        ]
+        columns = [
+            "wheelset_id",
+            "trainset",
+            "kind",
+            "at_km",
+            "from_diameter_mm",
+            "to_diameter_mm",
+            "cut_mm",
+            "visit",
+            "trigger",
+            "due_km",
+        ]
+        return pd.DataFrame(rows, columns=columns)
+
+
+def first_entry(high: np.ndarray, upper: np.ndarray, lower: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Where a path from ``upper`` down to ``lower`` first meets a high window, and which (NaN/-1: none)."""
+    upper, lower = np.asarray(upper, dtype=float), np.asarray(lower, dtype=float)
+    if high.size == 0:
+        return np.full(upper.shape, np.nan), np.full(upper.shape, -1)
+    lo, hi = high[None, :, 0], high[None, :, 1]
+    met = np.where((lo < upper[:, None]) & (hi > lower[:, None]), np.minimum(hi, upper[:, None]), -np.inf)
+    pick = np.argmax(met, axis=1)
+    value = met[np.arange(upper.size), pick]
+    found = np.isfinite(value)
+    return np.where(found, value, np.nan), np.where(found, pick, -1)
+
+
+def solve_event(
+    pre_mm: np.ndarray,
+    turned: np.ndarray,
+    active: np.ndarray,
+    forbidden: np.ndarray,
+    bogie: np.ndarray,
+    car: np.ndarray,
+    rules: PathRules,
+) -> TurningSolution:
+    """One turning event, with every bogie and car that holds a turned wheel brought within its
+    limits: a group still outside them after :func:`~wheelmaint.planning.turning.solve_turning` (its
+    mates that are not turned already differ by more than the limit) is turned whole. ``active``: the
+    wheels still in service (a replaced one is out of its groups)."""
+    pre_mm = np.asarray(pre_mm, dtype=float)
+    sel = np.flatnonzero(active)
+    want = (np.asarray(turned, dtype=bool) & active)[sel]
+    codes = {"bogie": _codes(bogie[sel]), "car": _codes(car[sel])}
+    limits = {"bogie": rules.bogie_limit_mm, "car": rules.car_limit_mm}
+    for _ in range(4):
+        solution = solve_turning(
+            pre_mm[sel],
+            want,
+            rules.cut_mm,
+            forbidden,
+            bogie[sel],
+            car[sel],
+            bogie_limit_mm=rules.bogie_limit_mm,
+            car_limit_mm=rules.car_limit_mm,
+            limit_mm=rules.limit_mm,
+        )
+        live = ~solution.replace
+        grow = np.zeros(sel.size, dtype=bool)
+        for key, code in codes.items():
+            wide = _group_spread(code, solution.target_mm, live) > limits[key] + _TOLERANCE_MM
+            grow |= wide & _group_any(code, solution.turned & live) & live
+        grow &= ~solution.turned
+        if not grow.any():
+            break
+        want = solution.turned | grow
+    n = pre_mm.size
+
+    def spread(values, fill):
+        out = np.full(n, fill, dtype=np.asarray(values).dtype)
+        out[sel] = values
+        return out
+
+    target = pre_mm.copy()
+    target[sel] = solution.target_mm
+    return TurningSolution(
+        spread(solution.turned, False),
+        target,
+        spread(solution.own_best_mm, np.nan),
+        spread(solution.replace, False),
+        spread(solution.in_window, False),
+        spread(solution.held_by_group, False),
+    )
+
+
+def _codes(labels) -> np.ndarray:
+    """Integer group codes; a missing label is a group of its own."""
+    codes = pd.factorize(np.asarray(labels), use_na_sentinel=True)[0]
+    missing = codes < 0
+    codes[missing] = codes.max(initial=-1) + 1 + np.arange(missing.sum())
+    return codes
+
+
+def _group_spread(codes: np.ndarray, values: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    """Per element, max - min of ``values`` over the masked members of its group (0: none)."""
+    size = codes.max(initial=-1) + 1
+    high = np.full(size, -np.inf)
+    low = np.full(size, np.inf)
+    np.maximum.at(high, codes[mask], values[mask])
+    np.minimum.at(low, codes[mask], values[mask])
+    width = np.where(np.isfinite(high) & np.isfinite(low), high - low, 0.0)
+    return width[codes]
+
+
+def _group_any(codes: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    """Per element, whether any member of its group is in ``mask``."""
+    hit = np.zeros(codes.max(initial=-1) + 1, dtype=bool)
+    hit[codes[mask]] = True
+    return hit[codes]
+
+
+def plan_paths(
+    diameter_mm: np.ndarray,
+    trainset: np.ndarray,
+    bogie: np.ndarray,
+    car: np.ndarray,
+    next_turning_km: np.ndarray,
+    high_mm: np.ndarray,
+    rules: PathRules,
+    *,
+    due_now_km: np.ndarray | None = None,
+) -> WheelPaths:
+    """Every wheelset's path over the horizon at one level (the module docstring gives the rules).
+
+    Parameters
+    ----------
+    diameter_mm : array
+        Each wheelset's diameter now [mm].
+    trainset, bogie, car : array
+        Group labels (bogies and cars lie within one trainset).
+    next_turning_km : array
+        Km from now to each wheelset's trainset's next scheduled turning [km].
+    high_mm : (N, 2) array
+        The level's high-risk windows [mm].
+    rules : PathRules
+    due_now_km : array, optional
+        Km by which a wheelset must be turned whatever the model says (a measured polygon; inf: none).
+
+    Returns
+    -------
+    WheelPaths
+    """
+    d0 = np.asarray(diameter_mm, dtype=float)
+    n = d0.size
+    trainset = np.asarray(trainset)
+    bogie, car = np.asarray(bogie), np.asarray(car)
+    next_km = np.asarray(next_turning_km, dtype=float)
+    urgent = np.full(n, np.inf) if due_now_km is None else np.asarray(due_now_km, dtype=float)
+    forbidden = forbidden_targets(
+        np.asarray(high_mm, dtype=float).reshape(-1, 2), rules.interval_drop_mm, rules.margin_mm
+    )
+    high = np.asarray(high_mm, dtype=float).reshape(-1, 2)
+    entry0, which0 = first_entry(high, d0, d0 - next_km * rules.drop_per_km)
+    state = _State(n, d0)
+    simple = _simple_rows(d0, next_km, entry0, urgent, trainset, bogie, car, high, forbidden, rules)
+    if simple.any():  # every trainset with nothing due off its schedule: all at once
+        _simulate(np.flatnonzero(simple), d0, trainset, bogie, car, next_km, urgent, high, forbidden, rules, state)
+    rest = np.flatnonzero(~simple)
+    for rows in pd.Series(rest).groupby(trainset[rest], sort=False).indices.values():
+        _simulate(rest[rows], d0, trainset, bogie, car, next_km, urgent, high, forbidden, rules, state)
+    return state.result(rules, entry0, which0, next_km)
+
+
+class _State:
+    """What the simulation accumulates over the fleet."""
+
+    def __init__(self, n: int, d0: np.ndarray) -> None:
+        self.events: list[TurningEvent] = []
+        self.visits: list[Visit] = []
+        self.segments: list[list[tuple[float, float]]] = [[] for _ in range(n)]
+        self.replaced_km = np.full(n, np.nan)
+        self.end_mm = d0.copy()
+
+    def result(self, rules: PathRules, entry0, which0, next_km) -> WheelPaths:
+        order = {k: i for i, k in enumerate(EVENT_KINDS)}
+        events = sorted(self.events, key=lambda e: (e.km, order[e.kind], e.row))
+        count = max((len(s) for s in self.segments), default=0) or 1
+        segments = []
+        for j in range(count):
+            pick = [s[j] if j < len(s) else (self.end_mm[i], self.end_mm[i]) for i, s in enumerate(self.segments)]
+            pair = np.array(pick, dtype=float).reshape(-1, 2)
+            segments.append((pair[:, 0].copy(), pair[:, 1].copy()))
+        first_u: dict[int, TurningEvent] = {}
+        first_s: dict[int, TurningEvent] = {}
+        replacement: dict[int, TurningEvent] = {}
+        for e in events:
+            if e.kind == "unscheduled turning":
+                first_u.setdefault(e.row, e)
+            elif e.kind == "scheduled turning":
+                first_s.setdefault(e.row, e)
+            else:
+                replacement.setdefault(e.row, e)
+                self.replaced_km[e.row] = e.km
+        return WheelPaths(
+            tuple(events),
+            tuple(self.visits),
+            segments,
+            self.replaced_km,
+            self.end_mm,
+            entry0,
+            which0,
+            next_km,
+            first_u,
+            first_s,
+            replacement,
+        )
+
+
+def _scheduled_solution(pre, turning, alive, sched, forbidden, b, c, rules: PathRules):
+    """A scheduled turning of the wheels ``turning`` at their ``sched`` km: the solution, and the wheels
+    replaced (a turning would leave them below the limit, or below it before their next turning
+    within the horizon)."""
+    solution = solve_event(pre, turning, alive, forbidden, b, c, rules)
+    next_end = np.minimum(sched + rules.interval_km, rules.horizon_km)
+    short = solution.target_mm - (next_end - sched) * rules.drop_per_km < rules.limit_mm - _TOLERANCE_MM
+    replace = turning & (solution.replace | short)
+    if (replace & ~solution.replace).any():  # the remaining wheels matched again without them
+        solution = solve_event(pre, turning & ~replace, alive & ~replace, forbidden, b, c, rules)
+    return solution, replace
+
+
+def _simple_rows(d0, next_km, entry0, urgent, trainset, bogie, car, high, forbidden, rules: PathRules) -> np.ndarray:
+    """Rows of the trainsets with nothing due off their schedule over the horizon (one scheduled
+    turning at most, nothing to meet before or after it): their paths can be run together."""
+    pre = d0 - np.minimum(next_km, rules.horizon_km) * rules.drop_per_km
+    due = (pre < rules.limit_mm) | np.isfinite(entry0) | np.isfinite(urgent)
+    due |= (next_km < rules.horizon_km) & (next_km + rules.interval_km < rules.horizon_km)
+    turning = (next_km < rules.horizon_km) & ~due
+    if turning.any():
+        solution, replace = _scheduled_solution(pre, turning, ~due, next_km, forbidden, bogie, car, rules)
+        after = solution.target_mm - np.maximum(rules.horizon_km - next_km, 0.0) * rules.drop_per_km
+        entry, _ = first_entry(high, solution.target_mm, after)
+        due |= turning & ~replace & ((after < rules.limit_mm) | (np.isfinite(entry) & ~solution.in_window))
+    return ~pd.Series(due).groupby(trainset, sort=False).transform("any").to_numpy()
+
+
+def _simulate(idx, d0, trainset, bogie, car, next_km, urgent, high, forbidden, rules: PathRules, state: _State) -> None:
+    """Run the wheels ``idx`` over the horizon: one trainset, or trainsets with nothing due off their
+    schedule (their scheduled turnings come at different km but are solved together, which is the
+    same as one by one, since bogies and cars lie within a trainset)."""
+    d = d0[idx].copy()
+    m = idx.size
+    rate = rules.drop_per_km
+    alive = np.ones(m, dtype=bool)
+    skip_window = np.zeros(m, dtype=bool)  # its last turning could not avoid a window
+    t = np.zeros(m)  # km each wheel has run to
+    sched = next_km[idx].copy()  # its trainset's next scheduled turning
+    urgent_left = urgent[idx].copy()
+    b, c = bogie[idx], car[idx]
+    name = str(trainset[idx[0]])
+    for _ in range(_MAX_EVENTS_PER_TRAINSET):
+        if not alive.any():
+            break
+        seg_end = np.minimum(sched, rules.horizon_km)
+        lower = d - (seg_end - t) * rate
+        entry, _ = first_entry(high, d, lower)
+        due = np.full(m, np.inf)
+        why = np.full(m, "", dtype=object)
+        due_win = t + np.maximum(d - (np.nan_to_num(entry) + rules.margin_mm), 0.0) / rate
+        due_lim = t + np.maximum(d - rules.limit_mm, 0.0) / rate
+        for mask, value, text in (
+            (alive & ~skip_window & np.isfinite(entry), due_win, "window"),
+            (alive & np.isfinite(urgent_left), urgent_left, "measured polygon"),
+            (alive & (lower < rules.limit_mm - _TOLERANCE_MM), due_lim, "limit"),
+        ):
+            earlier = mask & (value <= due)
+            due = np.where(earlier, value, due)
+            why = np.where(earlier, text, why)
+        due = np.where(due < seg_end, np.maximum(due, t), np.inf)
+        if np.isfinite(due).any():
+            k = float(due.min())
+            members = np.flatnonzero(np.isfinite(due) & (due <= k + rules.unscheduled_window_km))
+            members = members[np.argsort(due[members], kind="stable")][: max(rules.lathe_wheelsets_per_visit, 1)]
+            since = float(t[alive].max())
+            _wear(idx, d, t, np.full(m, k), alive, rate, state)
+            members = _visit(
+                idx, d, k, since, members, due, why, alive, skip_window, sched, b, c, forbidden, rules, name, state
+            )
+            urgent_left[members] = np.inf
+            continue
+        _wear(idx, d, t, seg_end, alive, rate, state)
+        turning = alive & (sched < rules.horizon_km)
+        if not turning.any():
+            break
+        _scheduled(idx, d, sched, turning, alive, skip_window, b, c, forbidden, rules, state)
+        urgent_left[:] = np.inf
+        sched = np.where(turning, sched + rules.interval_km, sched)
+    state.end_mm[idx] = np.where(alive, d, state.end_mm[idx])
+
+
+def _wear(idx, d, t, until, alive, rate, state: _State) -> None:
+    run = np.where(alive, np.maximum(until - t, 0.0), 0.0)
+    for j in np.flatnonzero(alive & (run > 0)):
+        state.segments[idx[j]].append((float(d[j]), float(d[j] - run[j] * rate)))
+    d -= run * rate
+    t[:] = np.where(alive, np.maximum(until, t), t)
+
+
+def _visit(idx, d, k, since, members, due, why, alive, skip_window, sched, b, c, forbidden, rules, name, state):
+    """An off-schedule visit at ``k`` km: replace or turn ``members``; mates join where the limits need."""
+    pre = d.copy()
+    cap = max(rules.lathe_wheelsets_per_visit, 1)
+    while True:
+        solution, replace, turn = _solve_visit(pre, k, members, why, alive, sched, b, c, forbidden, rules)
+        if ((solution.turned & alive) | replace).sum() <= cap or members.size == 1:
+            break
+        members = members[:-1]  # the latest due waits for the next visit
+    own = set(members.tolist())
+    number = len(state.visits)
+    rows: list[int] = []
+    cut_total = 0.0
+    for j in np.flatnonzero(replace):
+        trigger = str(why[j]) if j in own else "below limit after turning"
+        state.events.append(
+            TurningEvent(int(idx[j]), "replace", k, float(pre[j]), float("nan"), number, trigger, float(due[j]))
+        )
+        rows.append(int(idx[j]))
+    starters = set(np.flatnonzero(turn).tolist())
+    for j in np.flatnonzero(solution.turned & alive & ~replace):
+        if j in own:
+            trigger, own_due = str(why[j]), float(due[j])
+        else:
+            trigger, own_due = _mate_kind(int(j), starters, b), float("nan")
+        state.events.append(
+            TurningEvent(
+                int(idx[j]),
+                "unscheduled turning",
+                k,
+                float(pre[j]),
+                float(solution.target_mm[j]),
+                number,
+                trigger,
+                own_due,
+            )
+        )
+        rows.append(int(idx[j]))
+        cut_total += float(pre[j] - solution.target_mm[j])
+        d[j] = solution.target_mm[j]
+        skip_window[j] = bool(solution.in_window[j])
+    # the visit may come from the latest member's earliest km (and not before the last event) to k
+    earliest = max(float(np.max(due[members])) - rules.unscheduled_window_km, since, 0.0)
+    state.visits.append(Visit(name, min(earliest, k), k, tuple(rows), cut_total, int(replace.sum())))
+    alive &= ~replace
+    return members
+
+
+def _solve_visit(pre, k, members, why, alive, sched, b, c, forbidden, rules: PathRules):
+    """The turnings and replacements of a visit of ``members`` at ``k`` km."""
+    replace = np.zeros(pre.size, dtype=bool)
+    replace[members] = (why[members] == "limit") | (pre[members] - rules.cut_mm < rules.limit_mm)
+    turn = np.zeros(pre.size, dtype=bool)
+    turn[members] = ~replace[members]
+    next_end = np.minimum(sched, rules.horizon_km)
+    for _ in range(4):
+        solution = solve_event(pre, turn, alive & ~replace, forbidden, b, c, rules)
+        # a wheel that would wear below the limit before its next scheduled turning is replaced now
+        short = solution.target_mm - (next_end - k) * rules.drop_per_km < rules.limit_mm - _TOLERANCE_MM
+        new = alive & ~replace & (solution.replace | (solution.turned & short))
+        if not new.any():
+            break
+        replace |= new
+        turn &= ~replace
+    return solution, replace & alive, turn
+
+
+def _mate_kind(j: int, starters: set, b) -> str:
+    """Whether a wheel joined a visit as a bogie mate of a wheel that was due, or as a car mate."""
+    return "bogie mate" if any(b[i] == b[j] for i in starters) else "car mate"
+
+
+def _scheduled(idx, d, sched, turning, alive, skip_window, b, c, forbidden, rules: PathRules, state: _State) -> None:
+    pre = d.copy()
+    solution, replace = _scheduled_solution(pre, turning, alive, sched, forbidden, b, c, rules)
+    routine = pre - rules.cut_mm
+    for j in np.flatnonzero(turning):
+        if replace[j]:
+            state.events.append(
+                TurningEvent(int(idx[j]), "replace", float(sched[j]), float(pre[j]), float("nan"), -1, "limit")
+            )
+            alive[j] = False
+            continue
+        target = float(solution.target_mm[j])
+        if solution.in_window[j]:
+            trigger = "in window"
+        elif target < routine[j] - 0.005:
+            trigger = "deeper: bogie or car" if solution.held_by_group[j] else "deeper: window"
+        else:
+            trigger = "routine"
+        state.events.append(
+            TurningEvent(int(idx[j]), "scheduled turning", float(sched[j]), float(pre[j]), target, -1, trigger)
+        )
+        d[j] = target
+        skip_window[j] = bool(solution.in_window[j])
+
+
+def check_invariants(
+    paths: WheelPaths,
+    diameter_mm: np.ndarray,
+    trainset: np.ndarray,
+    bogie: np.ndarray,
+    car: np.ndarray,
+    rules: PathRules,
+) -> list[str]:
+    """What the paths break, in words (empty: nothing). Rows are the fleet's row numbers.
+
+    - one history per wheelset: every event starts from the diameter the path before it leaves;
+    - no wheelset is below the limit at any km before its replacement (nor at the horizon's end);
+    - no turning removes less than the routine cut;
+    - after every turning event, the wheels in service of every bogie and car that holds a turned
+      wheel are within the bogie and car limits;
+    - a visit's range is not empty and lies in every member's own range.
+    """
+    d0 = np.asarray(diameter_mm, dtype=float)
+    trainset = np.asarray(trainset)
+    problems: list[str] = []
+    rate = rules.drop_per_km
+    last_mm, last_km = d0.copy(), np.zeros(d0.size)
+    out = np.zeros(d0.size, dtype=bool)
+    by_trainset: dict[object, list[TurningEvent]] = {}
+    for e in paths.events:
+        by_trainset.setdefault(trainset[e.row], []).append(e)
+    rows_of = pd.Series(np.arange(d0.size)).groupby(trainset, sort=False).indices
+    for name, events in by_trainset.items():
+        rows = rows_of[name]
+        codes = {"bogie": (_codes(bogie[rows]), rules.bogie_limit_mm), "car": (_codes(car[rows]), rules.car_limit_mm)}
+        kms = sorted({e.km for e in events})
+        for km in kms:
+            batch = [e for e in events if e.km == km]
+            turned = np.zeros(rows.size, dtype=bool)
+            for e in batch:
+                if out[e.row]:
+                    problems.append(f"row {e.row}: {e.kind} at {km:,.0f} km after its replacement")
+                    continue
+                expected = last_mm[e.row] - (km - last_km[e.row]) * rate
+                if abs(expected - e.from_mm) > 1e-6:
+                    problems.append(
+                        f"row {e.row}: {e.kind} at {km:,.0f} km starts from {e.from_mm:.3f} mm; its path is at "
+                        f"{expected:.3f} mm"
+                    )
+                if e.from_mm < rules.limit_mm - 1e-6 and km > 0:
+                    problems.append(f"row {e.row}: at {e.from_mm:.3f} mm, below the limit, at {km:,.0f} km")
+                if e.kind == "replace":
+                    out[e.row] = True
+                    continue
+                if e.cut_mm < rules.cut_mm - 1e-6:
+                    problems.append(f"row {e.row}: cut {e.cut_mm:.3f} mm, less than the routine {rules.cut_mm:g} mm")
+                last_mm[e.row], last_km[e.row] = e.to_mm, km
+                turned[np.searchsorted(rows, e.row)] = True
+            now = last_mm[rows] - (km - last_km[rows]) * rate
+            live = ~out[rows]
+            for what, (code, limit) in codes.items():
+                wide = (_group_spread(code, now, live) > limit + 1e-6) & _group_any(code, turned) & live
+                if wide.any():
+                    j = int(np.flatnonzero(wide)[0])
+                    problems.append(
+                        f"{what} {bogie[rows][j] if what == 'bogie' else car[rows][j]}: "
+                        f"{_group_spread(code, now, live)[j]:.2f} mm apart after the turning at {km:,.0f} km "
+                        f"(limit {limit:g} mm)"
+                    )
+    final = last_mm - (rules.horizon_km - last_km) * rate
+    for row in np.flatnonzero(~out & (final < rules.limit_mm - 1e-6)):
+        problems.append(f"row {row}: below the limit ({final[row]:.3f} mm) by the end of the horizon, not replaced")
+    for v in paths.visits:
+        if v.from_km > v.to_km + 1e-9:
+            problems.append(
+                f"visit of {v.trainset} at {v.to_km:,.0f} km: range {v.from_km:,.0f}-{v.to_km:,.0f} km is empty"
+            )
+    for e in paths.events:
+        if e.visit >= 0 and np.isfinite(e.due_km):
+            v = paths.visits[e.visit]
+            if not (e.due_km - rules.unscheduled_window_km - 1e-6 <= v.from_km and v.to_km <= e.due_km + 1e-6):
+                problems.append(
+                    f"row {e.row}: visit {v.from_km:,.0f}-{v.to_km:,.0f} km outside its own range "
+                    f"(due {e.due_km:,.0f} km)"
+                )
+    return problems
