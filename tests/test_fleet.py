@@ -162,6 +162,8 @@ def test_a_level_above_the_vehicle_maximum_operating_speed_is_refused(tmp_path):
         "fleet.yaml:2: speed_levels_kmh.2 = 400 km/h is above the crh3 maximum operating speed of 350 km/h" in message
     )
     assert load_fleet(write(tmp_path, BASE.replace("[300, 250]", "[350, 300, 250]"))).speed_levels_kmh[0] == 350.0
+    stated = BASE.replace("[300, 250]", "[400, 300, 250]") + "max_operating_speed_kmh: 420\n"
+    assert load_fleet(write(tmp_path, stated)).speed_levels_kmh[0] == 400.0
 
 
 def test_a_diameter_outside_the_life_is_not_an_input_error(tmp_path):

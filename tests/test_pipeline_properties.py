@@ -71,26 +71,34 @@ def fleet_texts(draw):
     return "\n".join(lines) + "\n"
 
 
-def _no_unscheduled_target(p):
-    """No unscheduled turning, or its routine cut at the latest km would cross the limit (0.01 mm: rounding)."""
-    at_latest = p["diameter_mm"] - p["unscheduled_to_km"] * p["_drop_per_km"] - p["_cut"]
-    return (p["recommended_action"] != "unscheduled turning") | (at_latest < p["_limit"] + 0.01)
+def _no_scheduled_turning(p):
+    """No scheduled turning within the horizon: it lies beyond it, or the wheel is replaced by then."""
+    return (p["next_turning_km"] >= p["horizon_km"]) | p["replace_km"].notna()
+
+
+def _not(action):
+    return lambda p: p["recommended_action"] != action
 
 
 MAY_BE_EMPTY = {
-    "recommended_speed_kmh": lambda p: p["recommended_action"] == "replace",
-    "turn_to_diameter_mm": lambda p: p["recommended_action"] == "replace",
-    "cut_mm": lambda p: p["recommended_action"] == "replace",
-    "extra_cut_mm": lambda p: p["recommended_action"] == "replace",
-    "next_turning_km": lambda p: p["diameter_mm"] <= p["_limit"],
-    "diameter_at_next_turning_mm": lambda p: p["diameter_mm"] <= p["_limit"],
+    "recommended_speed_kmh": _not("replace"),
+    "turn_to_diameter_mm": _no_scheduled_turning,
+    "cut_mm": _no_scheduled_turning,
+    "diameter_at_next_turning_mm": lambda p: p["replace_km"] < p["next_turning_km"],
     "p_high": lambda p: p["diameter_mm"] <= p["_limit"],
     "current_growth_efolds_per_mm": lambda p: p["worst_family"] == 0,
-    "unscheduled_from_km": lambda p: p["recommended_action"] != "unscheduled turning",
-    "unscheduled_to_km": lambda p: p["recommended_action"] != "unscheduled turning",
-    # an unscheduled turning whose cut would cross the limit has no target (the wheel is replaced instead)
-    "unscheduled_turn_to_diameter_mm": lambda p: _no_unscheduled_target(p),
-    "unscheduled_cut_mm": lambda p: _no_unscheduled_target(p),
+    "visit": _not("unscheduled turning"),
+    "unscheduled_from_km": _not("unscheduled turning"),
+    "unscheduled_to_km": _not("unscheduled turning"),
+    "diameter_at_unscheduled_mm": _not("unscheduled turning"),
+    "unscheduled_turn_to_diameter_mm": _not("unscheduled turning"),
+    "unscheduled_cut_mm": _not("unscheduled turning"),
+    # a wheel turned as a bogie or car mate has no due km of its own
+    "unscheduled_due_km": lambda p: p["unscheduled_trigger"].isin(["", "bogie mate", "car mate"]),
+    "peak_p_high_before_turning": lambda p: p["unscheduled_trigger"] != "window",
+    "replace_from_km": lambda p: p["replace_km"].isna() & (p["recommended_action"] != "replace"),
+    "replace_km": _not("replace"),
+    "diameter_at_horizon_mm": lambda p: p["replace_km"].notna(),
     "next_window_order": lambda p: p["next_window_to_mm"].isna(),
     "next_window_family": lambda p: p["next_window_to_mm"].isna(),
     "next_window_from_mm": lambda p: p["next_window_to_mm"].isna(),
@@ -120,8 +128,7 @@ def _check_plan(result) -> None:
         else:
             assert not empty.any(), column
     trainsets = result.trainsets
-    # a trainset whose every wheelset is replaced now has no next turning
-    assert not (trainsets["next_turning_km"].isna() & (trainsets["replacements"] != trainsets["wheelsets"])).any()
+    assert np.isfinite(plan["action_km"].to_numpy(dtype=float)).all()  # never infinite, never missing
     for table in (result.risk, trainsets.drop(columns=["next_turning_km"]), result.value):
         numeric = table.select_dtypes("number")
         skip = [c for c in numeric if c.startswith(("growth_", "p_high", "efolds_over"))]
@@ -155,7 +162,7 @@ def test_a_life_with_no_integer_order_plans(synthetic_atlas, tmp_path):
     path.write_text(f"vehicle: crh3\natlas: {synthetic_atlas.path}\nspeed_levels_kmh: [300]\n"
                     "fixed_frequency_hz: {value: 586.2, sd_hz: 0}\n"
                     "wheel: {new_diameter_mm: 920, limit_diameter_mm: 917}\nwear: {radius_loss_mm_per_10k_km: 0.05}\n"
-                    "wheelsets:\n  - {id: A, diameter_mm: 918.5, speed_kmh: 300}\n")  # fmt: skip
+                    "wheelsets:\n  - {id: A, diameter_mm: 918.5, speed_kmh: 300, km_since_reprofile: 0}\n")  # fmt: skip
     result = plan_fleet(load_fleet(path))
     _check_plan(result)
     assert math.isfinite(result.plan["efolds_over_horizon"].iloc[0])
@@ -173,7 +180,8 @@ def test_a_life_with_no_integer_order_plans(synthetic_atlas, tmp_path):
 def test_physically_meaningless_or_unsafe_input_is_refused_at_load(tmp_path, text, fragment):
     base = (
         "vehicle: crh3\nspeed_levels_kmh: [300]\nwheel: {new_diameter_mm: 920, limit_diameter_mm: 830}\n"
-        "wear: {radius_loss_mm_per_10k_km: 0.05}\nwheelsets:\n  - {id: A, diameter_mm: 900, speed_kmh: 300}\n"
+        "wear: {radius_loss_mm_per_10k_km: 0.05}\n"
+        "wheelsets:\n  - {id: A, diameter_mm: 900, speed_kmh: 300, km_since_reprofile: 0}\n"
     )
     if text.startswith("speed_levels_kmh"):
         body = base.replace("speed_levels_kmh: [300]\n", text)

@@ -177,7 +177,9 @@ def test_written_report_is_complete_deterministic_and_spreadsheet_safe(example, 
         "plan.xlsx",
         "risk.csv",
         "trainsets.csv",
+        "turnings.csv",
         "value.csv",
+        "visits.csv",
         "windows.csv",
     ]
     for name in names:

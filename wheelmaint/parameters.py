@@ -347,14 +347,6 @@ class VehicleParameters:
         _check_cross_fields(new, where=origin)
         return new
 
-    @property
-    def max_operating_speed_kmh(self) -> float | None:
-        """The highest speed the vehicle may be run at in service [km/h] (the vehicle file's
-        ``operation.max_operating_speed_kmh``; None where it states none)."""
-        operation = self.header.get("operation") or {}
-        value = operation.get("max_operating_speed_kmh")
-        return None if value is None else float(value)
-
     def digest(self) -> str:
         """Short SHA-256 of the parameter values: the cache and manifest key of a parameter set."""
         payload = json.dumps(self.yaml_values(), sort_keys=True).encode()
@@ -460,7 +452,7 @@ def _vehicle_from_document(doc) -> VehicleParameters:
     data = doc.data
     if not isinstance(data, dict):
         raise InputError(f"{doc.path}: vehicle file must be a mapping with a 'parameters' section")
-    allowed_top = {"name", "description", "reference", "calibration", "operation", "parameters"}
+    allowed_top = {"name", "description", "reference", "calibration", "parameters"}
     for key in data:
         if key not in allowed_top:
             near = difflib.get_close_matches(str(key), allowed_top, n=1)
@@ -494,37 +486,11 @@ def _vehicle_from_document(doc) -> VehicleParameters:
     if missing:
         raise InputError(f"{doc.where('parameters')}: missing parameter(s): {', '.join(missing)}")
     header = {k: data[k] for k in ("description", "reference", "calibration") if k in data}
-    if "operation" in data:
-        header["operation"] = _operation(doc, data["operation"])
     vehicle = VehicleParameters(
         **values, name=str(data.get("name", doc.path.stem)), provenance=provenance, origin=str(doc.path), header=header
     )
     _check_cross_fields(vehicle, where=str(doc.path))
     return vehicle
-
-
-#: Keys of a vehicle file's ``operation`` block: how the vehicle may be run (not model parameters, so
-#: not part of the parameter set's digest).
-OPERATION_KEYS = ("max_operating_speed_kmh", "source")
-
-
-def _operation(doc, value: Any) -> dict[str, Any]:
-    """The ``operation`` block: ``{max_operating_speed_kmh: N, source: TEXT}``, checked."""
-    where = doc.where("operation")
-    if not isinstance(value, dict):
-        raise InputError(f"{where}: operation must be a mapping {{max_operating_speed_kmh: N, source: TEXT}}")
-    for key in value:
-        if key not in OPERATION_KEYS:
-            near = difflib.get_close_matches(str(key), OPERATION_KEYS, n=1)
-            hint = f" (did you mean '{near[0]}'?)" if near else f"; allowed: {', '.join(OPERATION_KEYS)}"
-            raise InputError(f"{doc.where('operation', key)}: unknown key '{key}'{hint}")
-    speed = value.get("max_operating_speed_kmh")
-    if isinstance(speed, bool) or not isinstance(speed, int | float) or not (20.0 <= float(speed) <= 450.0):
-        raise InputError(
-            f"{doc.where('operation', 'max_operating_speed_kmh') if 'max_operating_speed_kmh' in value else where}: "
-            f"operation.max_operating_speed_kmh must be a speed of 20-450 km/h, got {speed!r}"
-        )
-    return {"max_operating_speed_kmh": float(speed), "source": str(value.get("source", "unspecified"))}
 
 
 def vehicle_to_yaml_dict(vehicle: VehicleParameters) -> dict[str, Any]:

@@ -38,6 +38,7 @@ from .defaults import (
     HORIZON_KM,
     LATHE_WHEELSETS_PER_VISIT,
     LIMIT_DIAMETER_MM,
+    MAX_OPERATING_SPEED_KMH,
     MEASURED_POLYGON_DB,
     NEW_DIAMETER_MM,
     RADIUS_LOSS_MM_PER_10K_KM,
@@ -85,6 +86,7 @@ TOP_KEYS = (
     "wheelsets",
     "wheelsets_csv",
     "wheelset_defaults",
+    "max_operating_speed_kmh",
 )
 #: Wheelset fields a fleet file may give a fleet-wide default for (``wheelset_defaults``), where its
 #: maintenance system really lacks them: the plan notes every wheelset that took it.
@@ -331,7 +333,8 @@ def load_fleet(path: str | Path, *, csv_dialect: str | None = None) -> Fleet:
 
     vehicle = _load_fleet_vehicle(doc, data.get("vehicle", "crh3"))
     levels_kmh = _levels(doc, data["speed_levels_kmh"])
-    _check_max_speed(doc, levels_kmh, vehicle)
+    max_speed = _max_speed(doc, data, vehicle)
+    _check_max_speed(doc, levels_kmh, vehicle, max_speed)
     new_mm, limit_mm = _wheel(doc, _mapping(doc, data["wheel"], "wheel"))
     wear = _mapping(doc, data["wear"], "wear")
     _check_keys(doc, wear, WEAR_KEYS, "wear")
@@ -440,17 +443,25 @@ def _levels(doc: YamlDocument, levels: Any) -> tuple[float, ...]:
     return values
 
 
-def _check_max_speed(doc: YamlDocument, levels_kmh: tuple[float, ...], vehicle: VehicleParameters) -> None:
+def _max_speed(doc: YamlDocument, data: dict, vehicle: VehicleParameters) -> tuple[float, str] | None:
+    """The vehicle's maximum operating speed [km/h] and its source: the fleet file's
+    ``max_operating_speed_kmh``, else the shipped vehicle's (:data:`MAX_OPERATING_SPEED_KMH`)."""
+    if "max_operating_speed_kmh" in data:
+        value = _number(doc, data["max_operating_speed_kmh"], "max_operating_speed_kmh")
+        _plausible(doc.where("max_operating_speed_kmh"), "max_operating_speed_kmh", value, "speed_kmh")
+        return value, "the fleet file's max_operating_speed_kmh"
+    return MAX_OPERATING_SPEED_KMH.get(vehicle.name)
+
+
+def _check_max_speed(doc: YamlDocument, levels_kmh, vehicle: VehicleParameters, top) -> None:
     """A level above the vehicle's maximum operating speed is refused: the plan may not recommend it."""
-    top = vehicle.max_operating_speed_kmh
     if top is None:
         return
     for i, level in enumerate(levels_kmh):
-        if level > top + 1e-9:
-            source = (vehicle.header.get("operation") or {}).get("source", "the vehicle file")
+        if level > top[0] + 1e-9:
             raise InputError(
                 f"{doc.where('speed_levels_kmh', i)}: speed_levels_kmh.{i} = {level:g} km/h is above the "
-                f"{vehicle.name} maximum operating speed of {top:g} km/h ({source})"
+                f"{vehicle.name} maximum operating speed of {top[0]:g} km/h ({top[1]})"
             )
 
 
@@ -753,13 +764,10 @@ def _wheelset_row(item: dict, where: Callable[[str], str], defaults: dict[str, f
         raise InputError(f"{where('id')}: id is empty")
     for key in defaults:
         row[f"_default_{key}"] = key not in item or item[key] is None or item[key] == ""
-    missing = item.get("km_since_reprofile") is None or item.get("km_since_reprofile") == ""
-    if missing and "km_since_reprofile" not in defaults:
-        raise InputError(
-            f"{where('km_since_reprofile')}: missing field 'km_since_reprofile'{_missing_hint('km_since_reprofile')}"
-        )
     for key, allow_zero in (("diameter_mm", False), ("speed_kmh", False), ("km_since_reprofile", True)):
         value = defaults[key] if key in defaults and row.get(f"_default_{key}") else item.get(key)
+        if value is None or value == "":
+            raise InputError(f"{where(key)}: missing field '{key}'{_missing_hint(key)}")
         if isinstance(value, str):
             try:
                 value = float(value)

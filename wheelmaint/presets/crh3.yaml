@@ -14,9 +14,6 @@ calibration:
     fixed_frequency_hz: 586.2
     lower_beta: 0.6
     upper_beta: 2.1
-operation:
-  max_operating_speed_kmh: 350
-  source: design maximum operating speed of the CRH3C (Siemens Velaro CN), run at 350 km/h in service from 2008 (Beijing-Tianjin intercity); not from the paper
 parameters:
   car_body_mass_kg: {value: 40384.0, source: Table 1, note: mb; a 1/8 share of the car body}
   frame_mass_kg: {value: 2056.0, source: Table 1, note: mf; a 1/4 share of the bogie frame}
