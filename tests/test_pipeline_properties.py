@@ -81,7 +81,7 @@ def _not(action):
 
 
 MAY_BE_EMPTY = {
-    "recommended_speed_kmh": _not("replace"),
+    "recommended_speed_kmh": lambda p: p["recommended_action"] == "replace",
     "turn_to_diameter_mm": _no_scheduled_turning,
     "cut_mm": _no_scheduled_turning,
     "diameter_at_next_turning_mm": lambda p: p["replace_km"] < p["next_turning_km"],

@@ -87,7 +87,14 @@ def test_the_target_avoids_the_next_window_when_a_cut_within_the_limits_can(exam
             assert "no target above the limit" in row["reason"], row["wheelset_id"]
     assert (plan["cut_mm"] >= example.fleet.turning.cut_mm - 1e-9).all()
     deeper = plan[plan["recommended_action"].str.startswith("turn at next scheduled turning")]
-    assert len(deeper) > 0 and (deeper["extra_cut_mm"] > 0).all()
+    assert (deeper["extra_cut_mm"] > 0).all()
+    # with f2 known, moving CR3-003 and CR3-004 to 250 km/h costs no extra diameter, where keeping 300 km/h
+    # needs deeper turnings: the level choice weighs mm, so no deeper turning is left (issue 21)
+    assert set(
+        example.trainsets.loc[
+            example.trainsets["recommended_speed_kmh"] != example.trainsets["current_speed_kmh"], "extra_cut_mm"
+        ]
+    ) <= {0.0}
 
 
 @pytest.mark.parametrize("which", ["example", "calibrated"])
@@ -188,7 +195,7 @@ def test_written_report_is_complete_deterministic_and_spreadsheet_safe(example, 
     assert manifest["wear_law"] == "paper" and manifest["parameter_set_hash"] == example.fleet.vehicle.digest()
     plan = pd.read_csv(tmp_path / "a" / "plan.csv")
     assert plan["diameter_mm"].map(lambda x: round(x, 2) == x).all()  # rounded to 0.01 mm
-    assert plan["next_turning_km"].dropna().map(float.is_integer).all()  # to 1 km
+    assert plan["next_turning_km"].dropna().map(lambda km: float(km).is_integer()).all()  # to 1 km
 
 
 def _cli(args, cwd):

@@ -48,7 +48,7 @@ CHROMIUM_ARGS = [
     "--disable-sync",
     "--no-first-run",
 ]
-TABLES = ("plan", "risk", "windows", "trainsets", "value")
+TABLES = ("plan", "visits", "turnings", "risk", "windows", "trainsets", "value")
 
 
 # --- one plan and its report for the module ------------------------------------------------------
@@ -92,10 +92,16 @@ def _plan_numbers(plan_csv: pd.DataFrame) -> pd.DataFrame:
 
 
 def _urgency(frame: pd.DataFrame) -> list[str]:
-    """Wheelset ids in the order the page lists them first: action, soonest, id."""
+    """Wheelset ids in the order the page lists them first: replacements due now and actions in a
+    high-risk window now, then the lathe visits' wheelsets, then the other actions, then keep; each
+    by the km the action is due (never infinite), action and id."""
     rank = frame["kind"].map({a: i for i, a in enumerate(ACTIONS)})
-    soon = frame["unscheduled_to_km"].fillna(frame["next_turning_km"]).fillna(np.inf)
-    return list(frame.assign(_r=rank, _s=soon).sort_values(["_r", "_s", "wheelset_id"])["wheelset_id"])
+    soon = frame["action_km"].astype(float)
+    acting = frame["kind"] != "keep"
+    now = ((frame["kind"] == "replace") & (soon <= 0)) | (acting & (frame["current_risk"] == "high"))
+    group = np.where(now, 0, np.where(frame["visit"].notna(), 1, np.where(acting, 2, 3)))
+    ordered = frame.assign(_g=group, _r=rank, _s=soon).sort_values(["_g", "_s", "_r", "wheelset_id"])
+    return list(ordered["wheelset_id"])
 
 
 # --- plan.xlsx -----------------------------------------------------------------------------------
@@ -130,6 +136,7 @@ def test_the_workbook_has_the_values_of_the_csvs(report, result):
         assert list(rows[0]) == list(csv.columns), name
         assert len(rows) - 1 == len(csv), name
         for i, (expected, got) in enumerate(zip(csv.itertuples(index=False), rows[1:], strict=True)):
+            got = tuple(got) + (None,) * (len(csv.columns) - len(got))  # a row ends at its last filled cell
             bad = [(c, e, g) for c, e, g in zip(csv.columns, expected, got, strict=True) if not _same_cell(e, g)]
             assert not bad, f"{name} row {i + 2}: {bad[:3]}"
     sheet = list(book["assumptions"].iter_rows(values_only=True))
