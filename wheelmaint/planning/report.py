@@ -1,5 +1,5 @@
-"""Writing a fleet plan: risk.csv, plan.csv, windows.csv, the life chart, plan.html, plan.xlsx and a
-manifest, atomically."""
+"""Writing a fleet plan: risk.csv, plan.csv, windows.csv, visits.csv, turnings.csv, the life chart,
+plan.html, plan.xlsx and a manifest, atomically."""
 
 from __future__ import annotations
 
@@ -49,7 +49,7 @@ def write_plan(
 
     ``out`` is a directory, or an :class:`~wheelmaint.io.atomic.OutputDir` already entered: the files are
     then staged in it and published when its block ends (after whatever else must succeed first).
-    ``outputs`` chooses what is written (:data:`~wheelmaint.planning.fleet.OUTPUTS`: "csv" the five
+    ``outputs`` chooses what is written (:data:`~wheelmaint.planning.fleet.OUTPUTS`: "csv" the seven
     CSVs, "html" plan.html, "xlsx" plan.xlsx, "png" life_chart.png; default the fleet's
     ``outputs``, all unless the fleet file says otherwise); manifest.json is always written.
     Beside the CSVs: plan.html (:mod:`wheelmaint.planning.html`, with the life chart inline when
@@ -75,6 +75,8 @@ def _stage_plan(
             ("risk.csv", result.risk),
             ("windows.csv", result.windows),
             ("trainsets.csv", result.trainsets),
+            ("visits.csv", result.visits),
+            ("turnings.csv", result.turnings),
             ("value.csv", result.value),
         ):
             if len(table.columns):
