@@ -199,7 +199,7 @@ def test_the_cli_records_and_checks_a_fingerprint(small, tmp_path):
         [exe, "atlas", "fingerprint", "--check", str(copy)], capture_output=True, text=True, timeout=300
     )
     assert done.returncode == 0, done.stderr
-    assert "reproduces the atlas's fingerprint" in done.stdout
+    assert "reproduces the atlas's fingerprint" in " ".join(done.stdout.split())
     with sqlite3.connect(copy) as connection:  # a fingerprint no code reproduces
         stored = json.loads(connection.execute("SELECT value FROM meta WHERE key = 'fingerprint'").fetchone()[0])
         stored["probes"][0]["values"]["f2_hz"] += 1.0

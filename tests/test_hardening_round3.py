@@ -40,6 +40,7 @@ vehicle: crh3
 speed_levels_kmh: [300, 250]
 wheel: {new_diameter_mm: 920, limit_diameter_mm: 830}
 wear: {radius_loss_mm_per_10k_km: 0.05}
+wheelset_defaults: {km_since_reprofile: 0}  # these cases are about ids and files, not the turning history
 """
 
 

@@ -18,7 +18,7 @@ from wheelmaint.planning.report import write_plan
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "configs" / "fleet-example.yaml"
-CSVS = {"plan.csv", "risk.csv", "windows.csv", "trainsets.csv", "value.csv"}
+CSVS = {"plan.csv", "visits.csv", "turnings.csv", "risk.csv", "windows.csv", "trainsets.csv", "value.csv"}
 FILES = {"csv": CSVS, "html": {"plan.html"}, "xlsx": {"plan.xlsx"}, "png": {"life_chart.png"}}
 
 

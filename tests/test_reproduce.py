@@ -52,7 +52,11 @@ def test_quick_reproduction_computes_every_claim_and_writes_every_figure(quick_r
 
     html = (quick_run / "report.html").read_text(encoding="utf-8")
     assert html.count('src="data:image/png;base64,') == len(figures)
-    assert all(f"<td>{escape(claim)}</td>" in html for claim in claims["claim"])
+    shown = [
+        c + (" [by construction]" if b == "yes" else "")
+        for c, b in zip(claims["claim"], claims["by_construction"], strict=True)
+    ]
+    assert all(f"<td>{escape(claim)}</td>" in html for claim in shown)
 
 
 def test_law_dependent_claims_carry_a_value_and_a_verdict_per_wear_law(quick_run):
