@@ -66,6 +66,15 @@ def fit_frequency_command(
             "in the diameter bins with the most information), from this fit's own uncertainty.",
         ),
     ] = None,
+    compare_reading: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--compare-reading",
+            help="Also weigh the campaign under another reading of the vehicle (a preset such as crh3-modal, "
+            "the lateral modal mass of 325 kg, or a vehicle YAML; repeatable): fit.json's reading_comparison "
+            "gives each reading's ln likelihood, the ratio to --vehicle's and which reading the data prefer.",
+        ),
+    ] = None,
     json_out: JsonOption = False,
 ) -> None:
     """Fit the fixed frequency f2 to measured polygon spectra, with the model's growth curves.
@@ -117,14 +126,57 @@ def fit_frequency_command(
             from ..planning.fit_checks import planned_half_width_hz
 
             fit.campaign_sizing["planned"] = planned_half_width_hz(fit.campaign_sizing, plan_campaign)
-        written = _write_report(fit, params, measurements_csv, out, csv_dialect)
+        extra = {}
+        if compare_reading:
+            comparison = _compare_readings(
+                measurements,
+                str(vehicle),
+                params,
+                compare_reading,
+                str(wear_law),
+                atlas_choice(atlas),
+                profile,
+                radius_loss_mm_per_10k_km,
+                workers,
+            )
+            extra["reading_comparison"] = comparison.as_dict()
+        written = _write_report(fit, params, measurements_csv, out, csv_dialect, extra)
         if json_out:
-            print_json({**fit.as_dict(), "files": [str(p) for p in written]})
+            print_json({**fit.as_dict(), **extra, "files": [str(p) for p in written]})
             return
         _print_summary(fit, out, written)
+        if "reading_comparison" in extra:
+            _print_comparison(extra["reading_comparison"])
 
 
-def _write_report(fit, vehicle, source: Path, out: Path, csv_dialect) -> list[Path]:
+def _compare_readings(measurements, name, params, others, wear_law, atlas, profile, radius_loss, workers):
+    """The campaign's ln likelihood under --vehicle and each --compare-reading (planning.readings)."""
+    from ..planning.readings import reading_log_likelihoods
+
+    readings = {name: params, **{other: load_vehicle_with_overrides(other, None) for other in others}}
+    progress, update = progress_bar("weighing the readings", 1)
+    with progress:
+        comparison = reading_log_likelihoods(
+            measurements,
+            readings,
+            wear_law=wear_law,
+            profile=profile,
+            radius_loss_mm_per_10k_km=radius_loss,
+            atlas={name: atlas, **{other: "shipped" for other in others}},
+            workers=workers,
+        )
+        update(1, 1)
+    return comparison
+
+
+def _print_comparison(block: dict) -> None:
+    c = console()
+    ratios = ", ".join(f"{k} {v:+.1f}" for k, v in block["ln_likelihood_ratio_to_first"].items())
+    preferred = block["preferred"] or "neither decisively"
+    c.print(f"readings of the vehicle, ln likelihood ratio to the first: {ratios}; the data prefer {preferred}")
+
+
+def _write_report(fit, vehicle, source: Path, out: Path, csv_dialect, extra: dict | None = None) -> list[Path]:
     import json
 
     from ..io.atomic import OutputDir
@@ -141,7 +193,7 @@ def _write_report(fit, vehicle, source: Path, out: Path, csv_dialect) -> list[Pa
             csv_text(fit.predictive_table, dialect=str(csv_dialect) if csv_dialect else "standard"),
         )
         plot_likelihood_profile(fit, staged.path("likelihood_profile.png"))
-        staged.write_text("fit.json", json.dumps(to_jsonable(fit.as_dict()), indent=2) + "\n")
+        staged.write_text("fit.json", json.dumps(to_jsonable({**fit.as_dict(), **(extra or {})}), indent=2) + "\n")
         write_manifest(
             staged,
             vehicle,
