@@ -160,15 +160,33 @@ def error_of(path: Path) -> str:
 @pytest.mark.parametrize(
     "cells, pattern",
     [
-        ({"A3": "B-2", "B3": "nine hundred", "C3": 300}, r"ws\.xlsx:Sheet1!B3: wheelset 'B-2': diameter_mm must be"),
-        ({"A3": "B-2", "B3": "900,5", "C3": 300}, r"ws\.xlsx:Sheet1!B3: .*'900,5' \(a decimal comma: .*csv-dialect eu"),
-        ({"A3": "B-2", "B3": 9000.0, "C3": 300}, r"ws\.xlsx:Sheet1!B3: wheelset 'B-2': diameter_mm = 9000 is not"),
-        ({"A3": "B-2", "B3": 900.0, "C3": True}, r"ws\.xlsx:Sheet1!C3: wheelset 'B-2': speed_kmh must be .*'TRUE'"),
-        ({"A3": None, "B3": 900.0, "C3": 300}, r"ws\.xlsx:Sheet1!A3: id is empty"),
-        ({"A3": "B-2", "B3": 900.0, "C3": 300, "F3": "x"}, r"ws\.xlsx:Sheet1!F3: 'x' stands right of the header"),
+        (
+            {"A3": "B-2", "B3": "nine hundred", "C3": 300, "D3": 1000},
+            r"ws\.xlsx:Sheet1!B3: wheelset 'B-2': diameter_mm must be",
+        ),
+        (
+            {"A3": "B-2", "B3": "900,5", "C3": 300, "D3": 1000},
+            r"ws\.xlsx:Sheet1!B3: .*'900,5' \(a decimal comma: .*csv-dialect eu",
+        ),
+        (
+            {"A3": "B-2", "B3": 9000.0, "C3": 300, "D3": 1000},
+            r"ws\.xlsx:Sheet1!B3: wheelset 'B-2': diameter_mm = 9000 is not",
+        ),
+        (
+            {"A3": "B-2", "B3": 900.0, "C3": True, "D3": 1000},
+            r"ws\.xlsx:Sheet1!C3: wheelset 'B-2': speed_kmh must be .*'TRUE'",
+        ),
+        ({"A3": None, "B3": 900.0, "C3": 300, "D3": 1000}, r"ws\.xlsx:Sheet1!A3: id is empty"),
+        (
+            {"A3": "B-2", "B3": 900.0, "C3": 300, "D3": 1000, "F3": "x"},
+            r"ws\.xlsx:Sheet1!F3: 'x' stands right of the header",
+        ),
         ({"B1": "Diameter"}, r"ws\.xlsx:Sheet1!A1: missing column 'diameter_mm' \(is 'Diameter' meant"),
-        ({"E1": "Speed_KMH"}, r"ws\.xlsx:Sheet1!E1: column 'Speed_KMH' appears twice"),
-        ({"A3": "B-1", "B3": 900.0, "C3": 300}, r"ws\.xlsx:Sheet1!A3.*duplicate wheelset id 'B-1'"),
+        (
+            {"E1": "Speed_KMH"},
+            r"ws\.xlsx:Sheet1!E1: column 5 \('Speed_KMH'\) has the name of column 3 \(a column given twice\)",
+        ),
+        ({"A3": "B-1", "B3": 900.0, "C3": 300, "D3": 1000}, r"ws\.xlsx:Sheet1!A3.*duplicate wheelset id 'B-1'"),
     ],
 )
 def test_every_problem_names_file_sheet_and_cell(tmp_path, cells, pattern):

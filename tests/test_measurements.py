@@ -182,7 +182,7 @@ BAD_HEADERS = [
     ("wheelset_id,measured_on,diameter_mm,speed_kmh,km_since_reprofile,note", 0, r"m\.csv:1: no order columns"),
     (HEADER.replace("order_20_db", "order_20_um,order_20_db"), N + 1,
      r"m\.csv:1: order_20_db: order 20 is given twice"),
-    (HEADER + ",order_5_db", N + 1, r"m\.csv:1: column \d+ has the name of column \d+"),
+    (HEADER + ",order_5_db", N + 1, r"m\.csv:1: column \d+ \('order_5_db'\) has the name of column \d+"),
     (HEADER.replace("order_7_db", "order_70_db"), N, r"m\.csv:1: order_7_db: order 7 is missing"),
     (HEADER.split(",order_20_db")[0], 19, r"m\.csv:1: order_20_db: the spectra give orders 1\.\.19, at least 1\.\.20"),
     (HEADER.replace("order_3_db", "order3_db"), N, r"m\.csv:1: order3_db: not an order column"),

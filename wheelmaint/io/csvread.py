@@ -146,7 +146,8 @@ def canonical_header(header: list[str], where: Callable[[int], str]) -> tuple[li
             raise InputError(f"{where(position)}: column {position + 1} has no name")
         if name in original:
             raise InputError(
-                f"{where(position)}: column {position + 1} has the name of column {columns.index(name) + 1} "
+                f"{where(position)}: column {position + 1} ('{raw.strip()}') has the name of column "
+                f"{columns.index(name) + 1} "
                 "(a column given twice)"
             )
         columns.append(name)
