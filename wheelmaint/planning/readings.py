@@ -12,6 +12,10 @@ f2, cy and psi; what differs is the width of every growth curve in detuning.
 - :func:`reading_log_likelihoods` tells which reading a roundness campaign prefers: each reading's
   profile log-likelihood over f2 on the same wheelsets, with the same observation model, and the
   likelihood ratio of each against the first.
+- :func:`stretch_profile` *estimates* the reading: the campaign's log-likelihood over the detuning
+  stretch s of the Table 1 curves (the map of :data:`GROWTH_MAPS`: s = 1 is Table 1, s = 3.3-3.6 the
+  modal reading), profiled jointly with f2, with its 90 % interval and the lateral modal mass the
+  stretch corresponds to (:func:`stretch_to_modal_mass_kg`, through the two measured readings).
 """
 
 from __future__ import annotations
@@ -24,9 +28,18 @@ import numpy as np
 
 from ..errors import InputError
 from ..parameters import VehicleParameters
-from ..wear.atlas import curves_for
+from ..wear.atlas import CurveSet, curves_for
+from ..wear.curves import GrowthCurve
 from .defaults import RADIUS_LOSS_MM_PER_10K_KM
-from .fitting import DECISIVE_LIKELIHOOD_RATIO, FrequencyScan, _paths, blur_diameter, fit_frequency, resolve_atlas
+from .fitting import (
+    CHI2_HALF,
+    DECISIVE_LIKELIHOOD_RATIO,
+    FrequencyScan,
+    _paths,
+    blur_diameter,
+    fit_frequency,
+    resolve_atlas,
+)
 from .measurements import Measurements
 from .speed import SpeedProfile
 
@@ -37,6 +50,12 @@ __all__ = [
     "fit_growth_map",
     "ReadingComparison",
     "reading_log_likelihoods",
+    "STRETCH_GRID",
+    "TABLE1_MASS_KG",
+    "StretchEstimate",
+    "stretched_curves",
+    "stretch_to_modal_mass_kg",
+    "stretch_profile",
 ]
 
 #: The stated readings of the lateral modal mass: name -> shipped parameter set.
@@ -137,9 +156,11 @@ class ReadingComparison:
     ln_likelihood_ratio: dict[str, float]
     preferred: str | None
     wheelsets: int
+    estimate: StretchEstimate | None = None
 
     def as_dict(self) -> dict:
         """What a fit.json ``reading_comparison`` block would carry."""
+        estimate = {"stretch_estimate": self.estimate.as_dict()} if self.estimate is not None else {}
         return {
             "ln_likelihood": {k: round(v, 3) for k, v in self.ln_likelihood.items()},
             "best_fixed_frequency_hz": {k: round(v, 3) for k, v in self.best_fixed_frequency_hz.items()},
@@ -147,6 +168,7 @@ class ReadingComparison:
             "preferred": self.preferred,
             "decisive_ratio": DECISIVE_LIKELIHOOD_RATIO,
             "wheelsets": self.wheelsets,
+            **estimate,
         }
 
 
@@ -160,6 +182,7 @@ def reading_log_likelihoods(
     scan: FrequencyScan = FrequencyScan(),
     atlas="shipped",
     workers: int | None = None,
+    estimate: bool = True,
 ) -> ReadingComparison:
     """The profile log-likelihood over f2 of a campaign under each reading, and their ratios.
 
@@ -179,6 +202,10 @@ def reading_log_likelihoods(
     atlas
         Where the curves come from, as ``fit_frequency`` takes it, for every reading ("shipped": each
         reading's own shipped atlas, or measured), or a mapping reading name -> that.
+    estimate
+        Also estimate the reading: :func:`stretch_profile` of the first reading's curves, on the same
+        wheelsets, f2 grid and observation model (only when the first reading is Table 1's mass, from
+        which the stretch is measured).
 
     Returns
     -------
@@ -226,4 +253,190 @@ def reading_log_likelihoods(
     ratio = {name: best[name] - best[names[0]] for name in names}
     ranked = sorted(best, key=lambda n: best[n], reverse=True)
     decisive = best[ranked[0]] - best[ranked[1]] >= math.log(DECISIVE_LIKELIHOOD_RATIO)
-    return ReadingComparison(best, where, ratio, ranked[0] if decisive else None, len(rows))
+    found = None
+    if estimate and math.isclose(first.my, TABLE1_MASS_KG, rel_tol=1e-6):
+        chosen, settings = resolve_atlas(source(names[0]))
+        base = curves_for(first, levels, wear_law=wear_law, atlas=chosen, settings=settings, workers=workers)
+
+        def ln_likelihood(stretch: float, curve_set: CurveSet) -> np.ndarray:
+            paths = _paths(first, curve_set, measurements, rows, grid, profile, radius_loss_mm_per_10k_km)
+            values = paths.log_likelihood(amplitudes, grid, fit.observation)
+            return blur_diameter(values, grid, paths.end_mm, fit.observation.diameter_sd_mm).sum(axis=0)
+
+        found = stretch_profile(base, ln_likelihood, grid, first.my)
+    return ReadingComparison(best, where, ratio, ranked[0] if decisive else None, len(rows), found)
+
+
+# --- estimating the reading: the detuning stretch, profiled jointly with f2 -------------------------------
+
+#: Table 1's wheelset mass: the stretch 1 of :data:`GROWTH_MAPS` [kg].
+TABLE1_MASS_KG = 1627.0
+#: Candidate stretches of :func:`stretch_profile`: 0.7 (a mass above Table 1's) to 8 (about 200 kg), geometric.
+STRETCH_GRID = np.geomspace(0.7, 8.0, 37)
+
+
+def _map_for(speed_kmh: float) -> GrowthMap:
+    """The measured modal map of the level nearest ``speed_kmh``."""
+    return min(GROWTH_MAPS, key=lambda g: abs(g.speed_kmh - speed_kmh))
+
+
+def _exponents(speed_kmh: float) -> tuple[float, float]:
+    """(p, q) of stretch = (m_table1 / my)^p and amplitude = stretch^q, through the level's two readings."""
+    g = _map_for(speed_kmh)
+    p = math.log(g.stretch) / math.log(TABLE1_MASS_KG / g.lateral_modal_mass_kg)
+    return p, math.log(g.amplitude) / math.log(g.stretch)
+
+
+def stretch_to_modal_mass_kg(stretch: float, speed_kmh: float = 300.0) -> float:
+    """The lateral modal mass a detuning stretch corresponds to [kg].
+
+    Interpolated (a power law) through the two measured readings of :data:`GROWTH_MAPS` at the nearest
+    level: stretch 1 at Table 1's 1,627 kg and the modal reading's stretch at 325 kg. Outside 325-1,627 kg
+    it is an extrapolation.
+    """
+    p, _ = _exponents(speed_kmh)
+    return TABLE1_MASS_KG * float(stretch) ** (-1.0 / p)
+
+
+def stretched_curves(curve_set: CurveSet, stretch: float) -> CurveSet:
+    """The curve set with every curve stretched in detuning, ``g_s(delta) = stretch^q g(delta / stretch)``.
+
+    The amplitude exponent q and the stretch come from the measured modal map of the curve's level
+    (:data:`GROWTH_MAPS`, family n). Families 2n and 3n are stretched alike: the map was measured on
+    family n only, and the resonance width scales with the lateral mode's damping ratio whatever the
+    harmonic (an assumption, docs/decisions.md). The stretched curve is sampled where the original was,
+    at those detunings times the stretch (so no resolution is lost next to the integer) and at the
+    period's ends, -0.5 and 0.5.
+    """
+    curves = []
+    for c in curve_set.curves:
+        _, q = _exponents(c.speed_kmh)
+        d = np.asarray(c.detunings, dtype=float)
+        at = np.unique(np.concatenate((d, d * stretch, [-0.5, 0.5 - 1e-9])))
+        at = at[(at >= -0.5) & (at < 0.5)]  # one period; the next order's resonance begins beyond it
+        values = float(stretch) ** q * c.growth(at / stretch)
+        curves.append(
+            GrowthCurve(
+                speed_ms=c.speed_ms,
+                order=c.order,
+                model_frequency_hz=c.model_frequency_hz,
+                in_band=c.in_band,
+                detunings=at,
+                efolds_per_mm=values,
+                family=c.family,
+                wear_law=c.wear_law,
+                resolved=c.resolved,
+                source=f"{c.source}, stretched x {stretch:.3g}",
+                coincident=c.coincident,
+            )
+        )
+    note = f"{curve_set.note}; stretched x {stretch:.3g} in detuning"
+    return CurveSet(curves, curve_set.from_atlas, curve_set.measured, curve_set.atlas, note)
+
+
+@dataclass(frozen=True)
+class StretchEstimate:
+    """The reading estimated from a campaign: the detuning stretch s of the reference curves, profiled with f2.
+
+    ``stretches`` and ``ln_likelihood`` (each the maximum over the f2 grid) give the profile; ``estimate``
+    and ``interval`` (90 %, ln L within CHI2_HALF of its maximum) the stretch; ``fixed_frequency_hz`` the
+    f2 at the estimate; ``modal_mass_kg`` the same as lateral modal masses (:func:`stretch_to_modal_mass_kg`;
+    a larger stretch is a smaller mass). ``at_edge`` says that the interval reaches the grid's end.
+    """
+
+    stretches: np.ndarray
+    ln_likelihood: np.ndarray
+    estimate: float
+    interval: tuple[float, float]
+    fixed_frequency_hz: float
+    modal_mass_kg: float
+    modal_mass_interval_kg: tuple[float, float]
+    reference_mass_kg: float
+    at_edge: bool
+
+    def as_dict(self) -> dict:
+        """The fit.json block."""
+        return {
+            "parameter": "detuning stretch of the reference reading's growth curves (1: the reference itself)",
+            "estimate": round(self.estimate, 3),
+            "interval_90": [round(self.interval[0], 3), round(self.interval[1], 3)],
+            "fixed_frequency_hz_at_estimate": round(self.fixed_frequency_hz, 3),
+            "lateral_modal_mass_kg": round(self.modal_mass_kg, 0),
+            "lateral_modal_mass_interval_90_kg": [round(v, 0) for v in self.modal_mass_interval_kg],
+            "reference_lateral_modal_mass_kg": self.reference_mass_kg,
+            "interval_reaches_grid_edge": self.at_edge,
+            "profile": {
+                f"{s:.4g}": round(float(v), 3) for s, v in zip(self.stretches, self.ln_likelihood, strict=True)
+            },
+            "mass_from_stretch": "power law through Table 1 (stretch 1) and the modal reading (GROWTH_MAPS)",
+        }
+
+
+def stretch_profile(
+    base: CurveSet,
+    ln_likelihood,
+    grid: np.ndarray,
+    reference_mass_kg: float,
+    stretches=STRETCH_GRID,
+) -> StretchEstimate:
+    """Profile a campaign's log-likelihood over the detuning stretch of ``base``, jointly with f2.
+
+    Parameters
+    ----------
+    base : CurveSet
+        The reference reading's curves (Table 1's: the stretch is measured from them).
+    ln_likelihood : callable
+        (stretch, stretched CurveSet) -> the campaign's ln L on ``grid`` (summed over wheelsets) [-].
+    grid : ndarray
+        The f2 grid [Hz].
+    reference_mass_kg : float
+        The reference reading's lateral modal mass [kg]; must be Table 1's 1,627 kg, where the stretch is 1.
+    stretches : array_like
+        Candidate stretches (ascending) [-].
+
+    Returns
+    -------
+    StretchEstimate
+    """
+    if not math.isclose(reference_mass_kg, TABLE1_MASS_KG, rel_tol=1e-6):
+        raise InputError(
+            f"the reading estimate stretches Table 1's curves (lateral modal mass {TABLE1_MASS_KG:g} kg); "
+            f"this vehicle's is {reference_mass_kg:g} kg: compare from --vehicle crh3"
+        )
+    s = np.asarray(stretches, dtype=float)
+    values = np.array([ln_likelihood(float(x), stretched_curves(base, float(x))) for x in s])  # [stretch, f2]
+    profile = values.max(axis=1)
+    k = int(np.argmax(profile))
+    if 0 < k < s.size - 1:  # parabola in ln s through the best three
+        x, y = np.log(s[k - 1 : k + 2]), profile[k - 1 : k + 2]
+        denominator = y[0] - 2 * y[1] + y[2]
+        best = math.exp(x[1] + 0.5 * (x[1] - x[0]) * (y[0] - y[2]) / denominator) if denominator < 0 else s[k]
+    else:
+        best = float(s[k])
+    inside = profile >= profile.max() - CHI2_HALF
+    low, high = _crossing(s, profile, inside, k, -1), _crossing(s, profile, inside, k, +1)
+    speed = base.curves[0].speed_kmh if base.curves else 300.0
+    return StretchEstimate(
+        stretches=s,
+        ln_likelihood=profile,
+        estimate=float(best),
+        interval=(low, high),
+        fixed_frequency_hz=float(grid[int(np.argmax(values[k]))]),
+        modal_mass_kg=stretch_to_modal_mass_kg(best, speed),
+        modal_mass_interval_kg=(stretch_to_modal_mass_kg(high, speed), stretch_to_modal_mass_kg(low, speed)),
+        reference_mass_kg=float(reference_mass_kg),
+        at_edge=bool(inside[0] or inside[-1]),
+    )
+
+
+def _crossing(s: np.ndarray, profile: np.ndarray, inside: np.ndarray, k: int, step: int) -> float:
+    """Where the profile falls CHI2_HALF below its maximum, walking from k in direction ``step`` (log-linear)."""
+    level = profile.max() - CHI2_HALF
+    j = k
+    while 0 <= j + step < s.size and inside[j + step]:
+        j += step
+    if not 0 <= j + step < s.size:
+        return float(s[j])
+    a, b = j, j + step
+    t = (profile[a] - level) / (profile[a] - profile[b])
+    return float(math.exp(math.log(s[a]) + t * (math.log(s[b]) - math.log(s[a]))))
