@@ -72,7 +72,8 @@ def fit_frequency_command(
             "--compare-reading",
             help="Also weigh the campaign under another reading of the vehicle (a preset such as crh3-modal, "
             "the lateral modal mass of 325 kg, or a vehicle YAML; repeatable): fit.json's reading_comparison "
-            "gives each reading's ln likelihood, the ratio to --vehicle's and which reading the data prefer.",
+            "gives each reading's ln likelihood, the ratio to --vehicle's and which reading the data prefer, and "
+            "(with --vehicle at Table 1's mass) an estimate of the reading with its 90 % interval.",
         ),
     ] = None,
     json_out: JsonOption = False,
@@ -174,6 +175,14 @@ def _print_comparison(block: dict) -> None:
     ratios = ", ".join(f"{k} {v:+.1f}" for k, v in block["ln_likelihood_ratio_to_first"].items())
     preferred = block["preferred"] or "neither decisively"
     c.print(f"readings of the vehicle, ln likelihood ratio to the first: {ratios}; the data prefer {preferred}")
+    estimate = block.get("stretch_estimate")
+    if estimate:
+        low, high = estimate["interval_90"]
+        mass_low, mass_high = estimate["lateral_modal_mass_interval_90_kg"]
+        c.print(
+            f"reading estimated: detuning stretch {estimate['estimate']:.2f} (90 % {low:.2f}-{high:.2f}), a lateral "
+            f"modal mass of about {estimate['lateral_modal_mass_kg']:.0f} kg ({mass_low:.0f}-{mass_high:.0f} kg)"
+        )
 
 
 def _write_report(fit, vehicle, source: Path, out: Path, csv_dialect, extra: dict | None = None) -> list[Path]:

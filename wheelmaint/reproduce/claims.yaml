@@ -476,7 +476,8 @@
   note: >-
     one inconsistency, not eight: the speeds imply about ${by_speed} Hz, the diameters ${by_diameter} Hz, the text
     states ${f2_hz} Hz. What happens at each of these speeds under the model's f2 (${f2} Hz) is in the table of
-    Figure 9; the integer-division rule itself is tested at the model's own integer and half-integer speeds below
+    Figure 9; the integer-division rule itself is tested at the model's own integer speeds and at the paper's own
+    non-integer n (its speed ratios) below
   cause: paper
 
 # --- Figure 9: wear at constant speed -----------------------------------------------------------
@@ -517,32 +518,44 @@
   paper: accumulates
   compute: integer_orders_grow
   wear_law: true
-  criterion: {holds: order n grows at every integer n}
-  note: "grown: coherence >= ${COHERENCE_THRESHOLD} and growth index >= ${GROWTH_INDEX_THRESHOLD}"
+  criterion: {holds: order n grows (seeded) on one side of every integer n at least}
+  note: >-
+    grown: the order's seeded (+-a) growth, measured as the wear atlas measures it, exceeds
+    ${SEEDED_GROWTH_THRESHOLD} e-folds per mm of radial wear. It changes sign at the integer itself, so it is
+    measured either side of it at the paper's resolution (its speeds are stated to 0.1 km/h: n within
+    N x ${PAPER_SPEED_ROUNDING_KMH} / v of N)
 
-- id: fig9-half-integer-neighbours-quiet
+- id: fig9-non-integer-neighbours-quiet
   figure: Fig. 9
   section: figure9
-  claim: At non-integer n the orders next to n do not accumulate (model's half-integer speeds)
+  claim: >-
+    At non-integer n the orders next to n do not accumulate (the paper's non-integer n: 18.53, 22.47, 28.52 beside
+    its 299.9, 247.0, 194.0 km/h, run at the model's f2)
   paper: no accumulation
   compute: neighbours_of_half_integer_quiet
   wear_law: true
-  criterion: {holds: neither order next to n grows at any half-integer n}
-  note: the integer-division rule holds for the orders next to n
+  criterion: {holds: neither order next to n grows (seeded) at any of the paper's non-integer n}
+  note: >-
+    grown: seeded growth above ${SEEDED_GROWTH_THRESHOLD} e-folds per mm; the paper's n at its non-integer speeds is
+    the n of its neighbouring integer speed times their speed ratio (n scales as 1 / v)
 
-- id: fig9-half-integer-no-polygon
+- id: fig9-non-integer-no-polygon
   figure: Fig. 9
   section: figure9
-  claim: At non-integer n the wheel shows only a superposition of harmonics, no polygon (any order 4-100, model's half-integer speeds)
+  claim: >-
+    At non-integer n the wheel shows only a superposition of harmonics, no polygon (the orders the wear can excite:
+    next to n, nearest 2n and 3n; the paper's non-integer n 18.53, 22.47, 28.52, run at the model's f2)
   paper: no polygon
   compute: half_integer_no_polygon
   wear_law: true
-  criterion: {holds: no polygon order grows at any half-integer n}
+  criterion: {holds: no order next to n or nearest 2n or 3n grows (seeded) at any of the paper's non-integer n}
   note:
-    default: "the wear carries f2 and its harmonics; at half-integer n, 2n is an integer: ${orders_2n}"
+    default: >-
+      the wear carries f2 and its harmonics, so order 2n is tested at the paper's own detuning 2n - m (not where
+      2n is an integer): ${orders_2n}
     grown_2n: >-
-      the wear carries f2 and its harmonics; at half-integer n, 2n is an integer: ${orders_2n}. Under the
-      '${law}' law polygons of order 2n = ${grown_2n} form at speeds the paper calls safe
+      the wear carries f2 and its harmonics, so order 2n is tested at the paper's own detuning 2n - m: ${orders_2n}.
+      Under the '${law}' law the order nearest 2n = ${grown_2n} grows at speeds the paper calls safe
 
 - id: fig9-order-is-n
   figure: Fig. 9
@@ -566,7 +579,7 @@
   compute: first_stage_polygon
   args: {path: paper}
   wear_law: true
-  criterion: &forms {holds: order 18 grows in stage 1}
+  criterion: &forms {holds: order 18 grows (seeded) at the stage 1 speed}
   note: &not_formed
     default: ""
     not_formed: n = ${n} is not near ${order} in the model at this speed
@@ -596,7 +609,7 @@
   compute: no_new_order_off_integer
   args: {path: paper}
   wear_law: true
-  criterion: &no_new_order {holds: no order other than 18 grows in stage 2}
+  criterion: &no_new_order {holds: no order other than 18 next to n or nearest 2n or 3n grows (seeded) at the stage 2 speed}
   note: &near_integer_2n
     default: ""
     near_integer_2n: "2n = ${two_n} is near an integer: ${order_2n}"
@@ -610,7 +623,7 @@
   compute: target_order_grows
   args: {path: paper}
   wear_law: true
-  criterion: &target_grows {holds: order 22 grows in stage 2}
+  criterion: &target_grows {holds: order 22 grows (seeded) at the stage 2 speed}
   note: &target_note
     default: ""
     below_first: the ${target}nd grows but stays below the ${order}th after ${revolutions} revolutions
@@ -631,7 +644,7 @@
 - id: fig10b-model-order-fades
   figure: Fig. 10b
   section: figure10
-  claim: At the non-integer second speed (n = 22.5) the 18th order fades (model's speeds)
+  claim: At the non-integer second speed (n = 22.47, the paper's 247.0 km/h beside 252.3) the 18th order fades (model's speeds)
   paper: fades
   compute: first_stage_polygon_fades
   args: {path: model}
@@ -642,7 +655,7 @@
 - id: fig10b-model-no-new-order
   figure: Fig. 10b
   section: figure10
-  claim: At the non-integer second speed no new obvious order develops (model's speeds)
+  claim: At the non-integer second speed (n = 22.47) no new obvious order develops (model's speeds)
   paper: none
   compute: no_new_order_off_integer
   args: {path: model}

@@ -19,10 +19,11 @@ from ..analysis.timedomain import SELF_EXCITED_VELOCITY_FRACTION
 from ..parameters import MN
 from ..units import beta_from_speed, ms_to_kmh, speed_from_beta
 from ..wear.evolution import MAX_REPORTED_ORDER
+from ..wear.growth import GrowthPoint
 from .claims import Finding
 from .jobs import FLOOR_RING_HZ, LINE_HALF_WIDTH_HZ, StageOutcome, um
-from .measure import STUDIED, Measurements
-from .plan import AMPLITUDE_SPREAD_LIMIT, FREQUENCY_SPREAD_LIMIT, POLYGON_SPREAD_LIMIT
+from .measure import STUDIED, Measurements, WearStudy, candidate_orders, integer_sides, seeded_key
+from .plan import AMPLITUDE_SPREAD_LIMIT, FREQUENCY_SPREAD_LIMIT, POLYGON_SPREAD_LIMIT, SEEDED_GROWTH_THRESHOLD
 from .tables import (
     edge_table,
     implied_frequencies,
@@ -73,14 +74,67 @@ def accumulation_text(o: StageOutcome, exclude: Sequence[int] = ()) -> str:
     return f"no order grew coherently (largest growth {o.describe(o.leading_order(exclude))})"
 
 
-def _order_2n_text(o: StageOutcome, n: float) -> str:
-    """Whether order 2n (an integer at half-integer n) grew in a stage."""
-    k = int(round(2 * n))
+def seeded_grew(p: GrowthPoint) -> bool:
+    """An order grew: its seeded (+-a) growth exceeds SEEDED_GROWTH_THRESHOLD e-folds per mm."""
+    return bool(p.self_excited and p.resolved and p.efolds_per_mm > SEEDED_GROWTH_THRESHOLD)
+
+
+def seeded_rate(p: GrowthPoint) -> float:
+    """The seeded growth [e-folds per mm], -inf where nothing vibrates (no growth of any order). [1/mm]"""
+    return float(p.efolds_per_mm) if p.self_excited and p.resolved else -math.inf
+
+
+def seeded_text(p: GrowthPoint) -> str:
+    """One seeded measurement in words: order, family detuning k n - m, growth with its sign."""
+    family = "" if p.family == 1 else f", family {p.family}n"
+    if not p.self_excited:
+        return f"order {p.order}: no vibration, no growth"
+    if not p.resolved:
+        return f"order {p.order}: above the profile filter, no growth"
+    return (
+        f"order {p.order} ({'grew' if seeded_grew(p) else 'did not grow'}: {p.efolds_per_mm:+.1f} e-folds/mm at "
+        f"delta = {p.detuning:+.3f}{family})"
+    )
+
+
+def _seeded_candidates(study: WearStudy, speed_kmh: float, exclude: Sequence[int] = ()) -> list[GrowthPoint]:
+    """The seeded growth of every order the wear at a stage's speed can excite (candidate_orders), less ``exclude``."""
+    key = seeded_key(speed_kmh, 0, 0)[0]
+    n = next(p.order_ratio for k, p in study.seeded.items() if k[0] == key)
+    return [study.seeded_at(speed_kmh, k, f) for k, f in candidate_orders(n) if k not in exclude]
+
+
+def _integer_points(m: Measurements, law: str, n: float, order: int, family: int = 1) -> tuple[GrowthPoint, ...]:
+    """The seeded growth of ``order`` just below and just above the integer n (the paper's resolution)."""
+    return tuple(m.wear[law].seeded_at(kmh, order, family) for kmh in integer_sides(m.located, n))
+
+
+def _integer_grew(points: Sequence[GrowthPoint]) -> bool:
+    """Grown at an integer n: on either side of it (the seeded growth changes sign at the integer itself)."""
+    return any(seeded_grew(p) for p in points)
+
+
+def _integer_text(points: Sequence[GrowthPoint]) -> str:
+    below, above = points
+    return (
+        f"order {below.order} {'grew' if _integer_grew(points) else 'did not grow'}: {below.efolds_per_mm:+.1f} "
+        f"e-folds/mm at delta = {below.detuning:+.4f}, {above.efolds_per_mm:+.1f} at {above.detuning:+.4f}"
+    )
+
+
+def _seeded_accumulation(points: Sequence[GrowthPoint]) -> str:
+    grown = [p for p in points if seeded_grew(p)]
+    shown = grown or sorted(points, key=seeded_rate, reverse=True)[:1]
+    head = "grown (seeded): " if grown else "no order grew (seeded; fastest: "
+    return head + "; ".join(seeded_text(p) for p in shown) + ("" if grown else ")")
+
+
+def _order_2n_text(study: WearStudy, o: StageOutcome) -> str:
+    """The seeded growth of the order nearest 2n at a stage's speed, at its own detuning 2n - m."""
+    k = int(round(2 * o.n))
     if k > MAX_REPORTED_ORDER:
         return f"order {k} lies above order {MAX_REPORTED_ORDER}"
-    return (
-        f"order {k} {'grew' if o.grew(k) else 'did not grow'} (index {o.index(k):.2g}, coherence {o.coherence[k]:.2f})"
-    )
+    return seeded_text(study.seeded_at(o.speed_kmh, k, 2))
 
 
 def _trend_text(x, y, unit_x: str, unit_y: str, fmt_y: str = "{:.1f}") -> str:
@@ -560,7 +614,10 @@ def paper_speed(m: Measurements, law, speed_kmh: float) -> Finding:
     i = plan.section5_speeds_kmh.index(speed_kmh)
     row = paper_speeds_table(m, law).iloc[i]
     o = m.wear[law].paper_speeds[i]
-    says, status, accumulates = row["paper_says"], row["model_status"], bool(row["accumulates"])
+    says, status = row["paper_says"], row["model_status"]
+    study = m.wear[law]
+    seeded = _seeded_candidates(study, o.speed_kmh) if says == "no vibration" else []
+    accumulates = any(seeded_grew(p) for p in seeded) if says == "no vibration" else bool(row["accumulates"])
     if says == "integer":
         ok = accumulates
     elif says == "non-integer":
@@ -579,7 +636,8 @@ def paper_speed(m: Measurements, law, speed_kmh: float) -> Finding:
         "families": ", ".join(f"{k * o.n:.2f}" for k in (1, 2, 3)),
         "beta": f"{row['beta']:.3f}",
     }
-    text = f"n = {row['model_n']:.3f} ({status}); {accumulation_text(o)}"
+    growth = _seeded_accumulation(seeded) if seeded else accumulation_text(o)
+    text = f"n = {row['model_n']:.3f} ({status}); {growth}"
     return Finding(ok, text, number=float(row["model_n"]), facts=facts, note=note)
 
 
@@ -590,34 +648,47 @@ def _model_speed_runs(m: Measurements, law: str, integer: bool) -> list[tuple[fl
 
 @finding
 def integer_orders_grow(m: Measurements, law) -> Finding:
-    """Order n grows at each integer n of the model's own speeds. Value: the smallest growth index. [-]"""
-    runs = _model_speed_runs(m, law, integer=True)
-    text = "; ".join(f"n = {n:g}: {o.describe(int(n))}" for n, o in runs)
-    return Finding(all(o.grew(int(n)) for n, o in runs), text, number=min(o.index(int(n)) for n, o in runs))
+    """Order n grows (seeded) at each integer n of the model's own speeds, on either side of the integer at the
+    paper's resolution. Value: the smallest of the larger growths. [1/mm]"""
+    runs = [(n, _integer_points(m, law, n, int(n))) for n, _ in _model_speed_runs(m, law, integer=True)]
+    text = "; ".join(f"n = {n:g}: {_integer_text(ps)}" for n, ps in runs)
+    number = min(max(seeded_rate(p) for p in ps) for _, ps in runs)
+    return Finding(all(_integer_grew(ps) for _, ps in runs), text, number=number)
 
 
 @finding
 def neighbours_of_half_integer_quiet(m: Measurements, law) -> Finding:
-    """At each half-integer n the two orders next to n do not grow. Value: their largest growth index. [-]"""
-    near = [(n, o, (int(math.floor(n)), int(math.ceil(n)))) for n, o in _model_speed_runs(m, law, integer=False)]
-    text = "; ".join(f"n = {n:g}: " + ", ".join(o.describe(k) for k in ks) for n, o, ks in near)
-    ok = not any(o.grew(k) for n, o, ks in near for k in ks)
-    return Finding(ok, text, number=max(o.index(k) for n, o, ks in near for k in ks))
+    """At each of the paper's non-integer n the two orders next to n do not grow (seeded). Value: their largest
+    growth. [1/mm]"""
+    study = m.wear[law]
+    near = [
+        (n, [study.seeded_at(o.speed_kmh, k, 1) for k in (int(math.floor(n)), int(math.ceil(n)))])
+        for n, o in _model_speed_runs(m, law, integer=False)
+    ]
+    text = "; ".join(f"n = {n:g}: " + ", ".join(seeded_text(p) for p in ps) for n, ps in near)
+    ok = not any(seeded_grew(p) for _, ps in near for p in ps)
+    return Finding(ok, text, number=max(seeded_rate(p) for _, ps in near for p in ps))
 
 
 @finding
 def half_integer_no_polygon(m: Measurements, law) -> Finding:
-    """No polygon order grows at a half-integer n. Value: the largest growth index of the leading order. [-]"""
-    half = _model_speed_runs(m, law, integer=False)
-    grown_2n = [f"{2 * n:g}" for n, o in half if 2 * n <= MAX_REPORTED_ORDER and o.grew(int(round(2 * n)))]
+    """No polygon order the wear can excite (orders next to n, nearest 2n and 3n) grows (seeded) at the paper's
+    non-integer n. Value: the largest growth. [1/mm]"""
+    study = m.wear[law]
+    runs = [(n, o, _seeded_candidates(study, o.speed_kmh)) for n, o in _model_speed_runs(m, law, integer=False)]
+    grown_2n = [f"{2 * n:.2f}" for n, o, _ in runs if 2 * n <= MAX_REPORTED_ORDER and _grew_2n(study, o)]
     facts = {
-        "orders_2n": "; ".join(f"n = {n:g}: {_order_2n_text(o, n)}" for n, o in half),
+        "orders_2n": "; ".join(f"n = {n:g} (2n = {2 * n:.2f}): {_order_2n_text(study, o)}" for n, o, _ in runs),
         "grown_2n": ", ".join(grown_2n) or "none",
     }
-    text = "; ".join(f"n = {n:g}: {accumulation_text(o)}" for n, o in half)
-    ok = not any(o.accumulates() for n, o in half)
-    number = max(o.index(o.leading_order()) for n, o in half)
+    text = "; ".join(f"n = {n:g}: {_seeded_accumulation(ps)}" for n, _, ps in runs)
+    ok = not any(seeded_grew(p) for _, _, ps in runs for p in ps)
+    number = max(seeded_rate(p) for _, _, ps in runs for p in ps)
     return Finding(ok, text, number=number, facts=facts, note="grown_2n" if grown_2n else "default")
+
+
+def _grew_2n(study: WearStudy, o: StageOutcome) -> bool:
+    return seeded_grew(study.seeded_at(o.speed_kmh, int(round(2 * o.n)), 2))
 
 
 @finding
@@ -628,7 +699,11 @@ def leading_order_is_n(m: Measurements, law) -> Finding:
         f"n = {n:g}: leading order {lead} ({o.end_um[lead]:.2f} um; order {int(n)}: {o.end_um[int(n)]:.2f} um)"
         for n, o, lead in leads
     )
-    facts = {"orders_2n": "; ".join(f"n = {n:g}: {_order_2n_text(o, n)}" for n, o, _ in leads)}
+    facts = {
+        "orders_2n": "; ".join(
+            f"n = {n:g}: {_integer_text(_integer_points(m, law, n, 2 * int(n), 2))}" for n, _, _ in leads
+        )
+    }
     return Finding(all(lead == int(n) for n, o, lead in leads), text, number=float(leads[0][2]), facts=facts)
 
 
@@ -645,13 +720,23 @@ def _stage_facts(m: Measurements, o: StageOutcome) -> dict[str, str]:
 
 @finding
 def first_stage_polygon(m: Measurements, law, path: str) -> Finding:
-    """The first stage's order grows in stage 1. Value: its growth index. [-]"""
+    """The first stage's order grows (seeded) in stage 1. Value: its largest seeded growth. [1/mm]"""
     (stage1, _), _ = _two_stage(m, law, path)
     first = int(m.plan.stage_first_order)
-    formed = stage1.grew(first)
-    text = f"{stage1.speed_kmh:.1f} km/h, n = {stage1.n:.3f}; {stage1.describe(first)}; {accumulation_text(stage1)}"
+    points = _stage_points(m, law, path, stage1, m.plan.stage_first_order, first)
+    formed = _integer_grew(points)
+    growth = _integer_text(points) if len(points) == 2 else seeded_text(points[0])
+    text = f"{stage1.speed_kmh:.1f} km/h, n = {stage1.n:.3f}; {growth}; after the run {stage1.describe(first)}"
     note = "default" if formed else "not_formed"
-    return Finding(formed, text, number=stage1.index(first), facts=_stage_facts(m, stage1), note=note)
+    return Finding(formed, text, number=max(map(seeded_rate, points)), facts=_stage_facts(m, stage1), note=note)
+
+
+def _stage_points(m: Measurements, law: str, path: str, o: StageOutcome, n: float, order: int) -> tuple:
+    """The seeded growth judging a Figure 10 stage: either side of the integer n on the model's path, at the
+    stage's own speed on the paper's."""
+    if path == "model":
+        return _integer_points(m, law, n, order)
+    return (m.wear[law].seeded_at(o.speed_kmh, order, 1),)
 
 
 @finding
@@ -659,7 +744,7 @@ def first_stage_polygon_fades(m: Measurements, law, path: str) -> Finding:
     """At the non-integer second speed the first stage's polygon (if it formed) shrinks. Value: end/start. [-]"""
     (stage1, stage2), _ = _two_stage(m, law, path)
     first = int(m.plan.stage_first_order)
-    formed = stage1.grew(first)
+    formed = _integer_grew(_stage_points(m, law, path, stage1, m.plan.stage_first_order, first))
     ratio = stage2.end_um[first] / stage2.start_um[first]
     per_mm = math.log(ratio) / (stage2.mean_wear_um / 1e3) if 0 < ratio < math.inf else math.nan
     text = (
@@ -680,12 +765,15 @@ def no_new_order_off_integer(m: Measurements, law, path: str) -> Finding:
     """At the non-integer second speed no order other than the first stage's grows. Value: largest index. [-]"""
     (_, stage2), _ = _two_stage(m, law, path)
     first = int(m.plan.stage_first_order)
+    study = m.wear[law]
     two_n = 2 * stage2.n
     near_integer_2n = abs(two_n - round(two_n)) < 0.1
-    facts = {"two_n": f"{two_n:.2f}", "order_2n": _order_2n_text(stage2, stage2.n)}
-    number = stage2.index(stage2.leading_order([first]))
+    facts = {"two_n": f"{two_n:.2f}", "order_2n": _order_2n_text(study, stage2)}
+    points = _seeded_candidates(study, stage2.speed_kmh, [first])
+    number = max(seeded_rate(p) for p in points)
     note = "near_integer_2n" if near_integer_2n else "default"
-    return Finding(not stage2.accumulates([first]), accumulation_text(stage2, [first]), number, facts, note)
+    text = f"{stage2.speed_kmh:.1f} km/h, n = {stage2.n:.2f}; {_seeded_accumulation(points)}"
+    return Finding(not any(seeded_grew(p) for p in points), text, number, facts, note)
 
 
 @finding
@@ -693,11 +781,14 @@ def target_order_grows(m: Measurements, law, path: str) -> Finding:
     """At the integer second speed the target order grows. Value: its growth index. [-]"""
     _, (_, stage2) = _two_stage(m, law, path)
     first, target = int(m.plan.stage_first_order), integer_second_order(m)
-    grew = stage2.grew(target)
+    points = _stage_points(m, law, path, stage2, float(target), target)
+    grew = _integer_grew(points)
+    growth = _integer_text(points) if len(points) == 2 else seeded_text(points[0])
     text = (
-        f"{stage2.speed_kmh:.1f} km/h, n = {stage2.n:.2f}; {stage2.describe(target)}; order {first}: "
+        f"{stage2.speed_kmh:.1f} km/h, n = {stage2.n:.2f}; {growth}; after the run "
+        f"{stage2.describe(target)}; order {first}: "
         f"{um(stage2.start_um[first])} -> {um(stage2.end_um[first])} um"
     )
     note = "not_grown" if not grew else ("below_first" if stage2.end_um[target] < stage2.end_um[first] else "default")
     facts = {**_stage_facts(m, stage2), "revolutions": f"{stage2.revolutions}"}
-    return Finding(grew, text, number=stage2.index(target), facts=facts, note=note)
+    return Finding(grew, text, number=max(map(seeded_rate, points)), facts=facts, note=note)

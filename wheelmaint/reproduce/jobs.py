@@ -27,6 +27,7 @@ from ..analysis.timedomain import (
 from ..model.kinematics import order_ratio, rotation_frequency_hz
 from ..model.state import YW, YW_DOT
 from ..wear.evolution import MAX_REPORTED_ORDER, Stage, WearResult, run_wear
+from ..wear.growth import GrowthPoint, measure_growth
 from .plan import COHERENCE_THRESHOLD, COHERENCE_WINDOW_REVOLUTIONS, GROWTH_INDEX_THRESHOLD, POLYGON_MIN_ORDER
 
 __all__ = [
@@ -36,6 +37,7 @@ __all__ = [
     "trajectory_job",
     "decay_job",
     "wear_job",
+    "growth_job",
     "SpectrumRun",
     "um",
     "LINE_HALF_WIDTH_HZ",
@@ -244,6 +246,13 @@ def wear_job(args) -> WearResult:
     """
     vehicle, stages, settings = args
     return run_wear(vehicle, [Stage(v, int(n)) for v, n in stages], settings=settings)
+
+
+def growth_job(args) -> GrowthPoint:
+    """(vehicle, speed_ms, diameter_m, order, family, GrowthSettings) -> the seeded (+-a) growth of the order
+    (:func:`~wheelmaint.wear.growth.measure_growth`, measured in this run: no cache)."""
+    vehicle, speed_ms, diameter_m, order, family, settings = args
+    return measure_growth(vehicle, speed_ms, diameter_m, order, settings, family=family, use_cache=False)
 
 
 @dataclass(frozen=True)

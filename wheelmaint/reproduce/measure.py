@@ -22,10 +22,11 @@ from scipy.optimize import brentq
 from ..analysis.frequency import critical_curves, damping_ratio, frequency_across_band
 from ..analysis.stability import HopfBand, hopf_band, stability_at
 from ..analysis.timedomain import LimitCycle, bifurcation_table
-from ..model.kinematics import wheel_angular_speed
+from ..model.kinematics import order_ratio, wheel_angular_speed
 from ..parameters import KN, MN, VehicleParameters
 from ..units import kmh_to_ms, ms_to_kmh, speed_from_beta
-from ..wear.evolution import WearResult, WearSettings
+from ..wear.evolution import MAX_REPORTED_ORDER, WearResult, WearSettings
+from ..wear.growth import GrowthPoint, GrowthSettings
 from .jobs import (
     DecayRun,
     Runner,
@@ -33,15 +34,27 @@ from .jobs import (
     StageOutcome,
     Trajectory,
     decay_job,
+    growth_job,
     limit_cycle_job,
     spectrum_job,
     stage_outcomes,
     trajectory_job,
     wear_job,
 )
-from .plan import ReproducePlan
+from .plan import POLYGON_MIN_ORDER, ReproducePlan, integer_resolution
 
-__all__ = ["Measurements", "WearStudy", "Studied", "STUDIED", "measure", "calibrated_values", "critical_damping_kNs"]
+__all__ = [
+    "Measurements",
+    "WearStudy",
+    "Studied",
+    "STUDIED",
+    "measure",
+    "calibrated_values",
+    "critical_damping_kNs",
+    "seeded_key",
+    "candidate_orders",
+    "integer_sides",
+]
 
 #: Options of the limit cycles: parameter studies (Figures 5-8), the f2 of Section 5, Figure 4a's sweep.
 PARAMETER_CYCLE_S = 2.0
@@ -92,6 +105,12 @@ class WearStudy:
     paper_speeds: list[StageOutcome]  # Figure 9, at plan.section5_speeds_kmh (n with the simulated f2)
     model_speeds: list[StageOutcome]  # Figure 9, at the speeds where n = plan.model_orders
     two_stage: list[tuple[str, WearResult, list[StageOutcome]]]  # Figure 10: (label, record, stages), paper first
+    #: the seeded (+-a) growth of the orders the Figure 9 and 10 claims name: seeded_key(...) -> point
+    seeded: dict[tuple[float, int, int], GrowthPoint]
+
+    def seeded_at(self, speed_kmh: float, order: int, family: int = 1) -> GrowthPoint:
+        """The seeded growth of ``order`` (family ``family``) at a stage's speed [km/h]."""
+        return self.seeded[seeded_key(speed_kmh, order, family)]
 
 
 @dataclass(frozen=True)
@@ -366,6 +385,50 @@ def _ky_scan(vehicle: VehicleParameters, plan: ReproducePlan) -> pd.DataFrame:
 # --- wear ---------------------------------------------------------------------------------------
 
 
+def seeded_key(speed_kmh: float, order: int, family: int) -> tuple[float, int, int]:
+    """Key of a seeded growth measurement: (speed [km/h] to 1e-6, order, family)."""
+    return (round(float(speed_kmh), 6), int(order), int(family))
+
+
+def candidate_orders(n: float) -> list[tuple[int, int]]:
+    """The (order, family) pairs the wear at ratio n can excite: the two orders either side of n (family 1) and
+    the order nearest k n for k = 2, 3 (the wear's harmonics), polygon orders 4-100 only."""
+    pairs = [(int(math.floor(n)), 1), (int(math.ceil(n)), 1), (int(round(2 * n)), 2), (int(round(3 * n)), 3)]
+    seen: list[tuple[int, int]] = []
+    for pair in pairs:
+        if POLYGON_MIN_ORDER <= pair[0] <= MAX_REPORTED_ORDER and pair not in seen:
+            seen.append(pair)
+    return seen
+
+
+def integer_sides(located, order: float) -> tuple[float, float]:
+    """The speeds [km/h] at which n = order - e and order + e, from the located speed of n = order (n scales as
+    1 / v; e: :func:`~wheelmaint.reproduce.plan.integer_resolution`)."""
+    speed_kmh, e = ms_to_kmh(located[order][0]), integer_resolution(order)
+    return speed_kmh * order / (order - e), speed_kmh * order / (order + e)
+
+
+def _seeded_probes(vehicle: VehicleParameters, plan: ReproducePlan, located, paper_paths) -> list[tuple]:
+    """The (speed [km/h], order, family) of every seeded growth the Figure 9 and 10 claims judge by."""
+    says = zip(plan.section5_speeds_kmh, plan.section5_paper_says, strict=True)
+    quiet = [v for v, said in says if said == "no vibration"]
+    other = [ms_to_kmh(located[m][0]) for m in plan.model_orders if not float(m).is_integer()]
+    paper = sorted({v for path in paper_paths for v in path})
+    probes: list[tuple[float, int, int]] = []
+    for kmh in [*quiet, *other, *paper]:
+        speed = kmh_to_ms(kmh)
+        n = float(order_ratio(vehicle, speed, vehicle.diameter, stability_at(vehicle, speed).frequency_hz))
+        probes += [(kmh, order, family) for order, family in candidate_orders(n)]
+    for order in (m for m in plan.model_orders if float(m).is_integer()):  # either side of the integer
+        for kmh in integer_sides(located, order):
+            probes += [(kmh, int(order), 1), (kmh, 2 * int(order), 2)]
+    first = int(plan.stage_first_order)
+    target = next(int(x) for x in plan.stage_second_orders if float(x).is_integer())
+    probes += [(v1, first, 1) for v1, _ in paper_paths] + [(v2, target, 1) for _, v2 in paper_paths]
+    unique = {seeded_key(*p): p for p in probes}
+    return list(unique.values())
+
+
 def _wear_call(vehicle, stages_kmh_revs, settings: WearSettings) -> tuple[Callable, Any]:
     """A wear job: [(speed_kmh, revolutions), ...]."""
     return (wear_job, (vehicle, [(kmh_to_ms(v), int(n)) for v, n in stages_kmh_revs], settings))
@@ -375,6 +438,11 @@ def _wear_cost(call) -> float:
     """Simulated time of a wear job, the longest first in the batch. [s]"""
     vehicle, stages, _ = call[1]
     return sum(n * 2.0 * math.pi / wheel_angular_speed(vehicle, v) for v, n in stages)
+
+
+def _growth_cost(vehicle: VehicleParameters, speed_kmh: float, settings: GrowthSettings) -> float:
+    """Simulated time of a seeded growth measurement at most (two runs at the revolution cap). [s]"""
+    return 2 * settings.max_revolutions * 2.0 * math.pi / wheel_angular_speed(vehicle, kmh_to_ms(speed_kmh))
 
 
 def _measure_wear(vehicle, plan: ReproducePlan, runner: Runner, settings, located, paper_paths, model_paths, f2_at):
@@ -392,6 +460,11 @@ def _measure_wear(vehicle, plan: ReproducePlan, runner: Runner, settings, locate
         }
         for name, group in calls.items():
             batch.add(f"{law}:{name}", group, [_wear_cost(c) for c in group])
+    probes = _seeded_probes(vehicle, plan, located, paper_paths)
+    for law in settings:
+        growth = GrowthSettings(wear_law=law, max_revolutions=plan.seeded_max_revolutions)
+        jobs = [(growth_job, (vehicle, kmh_to_ms(v), vehicle.diameter, k, f, growth)) for v, k, f in probes]
+        batch.add(f"{law}:seeded", jobs, [_growth_cost(vehicle, v, growth) for v, _, _ in probes])
     results = batch.run(runner)
     labels = [f"paper: {v1} -> {v2} km/h" for v1, v2 in paper_paths] + [
         f"model: n = {plan.stage_first_order:g} -> {m:g} ({v1:.2f} -> {v2:.2f} km/h)"
@@ -419,5 +492,6 @@ def _measure_wear(vehicle, plan: ReproducePlan, runner: Runner, settings, locate
             two_stage=[
                 (label, r, stage_outcomes(r)) for label, r in zip(labels, results[f"{law}:two_stage"], strict=True)
             ],
+            seeded={seeded_key(*p): g for p, g in zip(probes, results[f"{law}:seeded"], strict=True)},
         )
     return studies

@@ -17,6 +17,11 @@ __all__ = [
     "ReproducePlan",
     "plan_for",
     "GROWTH_INDEX_THRESHOLD",
+    "SEEDED_GROWTH_THRESHOLD",
+    "QUICK_SEEDED_MAX_REVOLUTIONS",
+    "paper_detuned_order",
+    "PAPER_SPEED_ROUNDING_KMH",
+    "integer_resolution",
     "COHERENCE_THRESHOLD",
     "COHERENCE_WINDOW_REVOLUTIONS",
     "LINE_TO_FLOOR_THRESHOLD",
@@ -41,6 +46,23 @@ COHERENCE_THRESHOLD = 0.1
 #: polygon that has grown saturates, and its later wobble would dilute the measure in long runs.
 COHERENCE_WINDOW_REVOLUTIONS = 150
 GROWTH_INDEX_THRESHOLD = 1e-3
+#: Where a claim says an order *grew* (or did not), the verdict is the order's seeded growth rate: the
+#: +-a seed measurement of the wear atlas (:func:`wheelmaint.wear.growth.measure_growth`: the part of the
+#: order's change linear in a seed, so a pattern that only beats, or the limit cycle's own seed-free wear,
+#: does not count). An order grew when that rate exceeds SEEDED_GROWTH_THRESHOLD e-folds per mm of radial
+#: wear: a factor e over 1 mm of radial wear, about one reprofiling interval at the crh3 wear rate
+#: (0.05 mm per 10,000 km: 200,000 km). A rate at or below it (negative: the contact wears the order away)
+#: is "did not grow"; the sign is reported with every rate.
+SEEDED_GROWTH_THRESHOLD = 1.0
+#: The paper states its speeds to 0.1 km/h, so its "n = N" at an integer speed v means n within
+#: N x PAPER_SPEED_ROUNDING_KMH / v of N (18: +-0.0029, 22: +-0.0044, 28: +-0.0071). The seeded growth
+#: changes sign at the integer itself (strongly negative just below it, positive just above: the
+#: window lies on one side, docs/model.md), so "order N grows at integer n" is tested on both sides of
+#: the integer at that resolution, and holds when it grows on either.
+PAPER_SPEED_ROUNDING_KMH = 0.05
+#: Under --quick the seeded measurements cap their runs at this many revolutions (the full run: the
+#: atlas's own 6,000): the beat 1/|delta| is still covered six times for |delta| >= 0.005.
+QUICK_SEEDED_MAX_REVOLUTIONS = 1200
 #: A spectral line counts as present when it stands this many times above the local spectrum floor.
 LINE_TO_FLOOR_THRESHOLD = 10.0
 #: "No effect" on a frequency: relative spread (max - min) / mean below this.
@@ -63,12 +85,37 @@ THRESHOLDS = {
     "VISIBLE_CHANGE_FRACTION": VISIBLE_CHANGE_FRACTION,
     "COHERENCE_THRESHOLD": COHERENCE_THRESHOLD,
     "GROWTH_INDEX_THRESHOLD": GROWTH_INDEX_THRESHOLD,
+    "SEEDED_GROWTH_THRESHOLD": SEEDED_GROWTH_THRESHOLD,
     "LINE_TO_FLOOR_THRESHOLD": LINE_TO_FLOOR_THRESHOLD,
     "FREQUENCY_SPREAD_LIMIT": FREQUENCY_SPREAD_LIMIT,
     "AMPLITUDE_SPREAD_LIMIT": AMPLITUDE_SPREAD_LIMIT,
     "POLYGON_SPREAD_LIMIT": POLYGON_SPREAD_LIMIT,
     "BAND_EDGE_TOLERANCE": BAND_EDGE_TOLERANCE,
+    "PAPER_SPEED_ROUNDING_KMH": PAPER_SPEED_ROUNDING_KMH,
 }
+
+
+def paper_detuned_order(order: float, integer_kmh: float, other_kmh: float) -> float:
+    """The n the paper's own numbers give at its non-integer speed ``other_kmh``, beside the speed it calls
+    n = ``order`` (``integer_kmh``): at fixed f2 and diameter n = f2 pi D cos(psi) / v scales as 1 / v. [-]"""
+    return order * integer_kmh / other_kmh
+
+
+def integer_resolution(order: float) -> float:
+    """How near the integer the paper's "n = ``order``" is, from the rounding of its integer speed. [-]"""
+    speed = next(v for n, v, _ in PAPER_NON_INTEGER if n == order)
+    return order * PAPER_SPEED_ROUNDING_KMH / speed
+
+
+#: Section 5's non-integer speeds beside its integer ones: (order, integer speed, non-integer speed) [km/h].
+PAPER_NON_INTEGER = ((18.0, 308.7, 299.9), (22.0, 252.3, 247.0), (28.0, 197.6, 194.0))
+#: The paper's orders and its own detunings at its non-integer speeds: n = 18.528, 22.472, 28.520
+#: (2n = 37.06, 44.94, 57.04: 2n - m = +0.056, -0.056, +0.040), run at the model's f2.
+MODEL_ORDERS = tuple(
+    x
+    for order, v_int, v_other in PAPER_NON_INTEGER
+    for x in (order, round(paper_detuned_order(order, v_int, v_other), 4))
+)
 
 
 @dataclass(frozen=True)
@@ -114,16 +161,17 @@ class ReproducePlan:
         "no vibration",
     )
     section5_stated_orders: tuple[tuple[float, int], ...] = ((308.7, 18), (252.3, 22))  # (speed km/h, order)
-    model_orders: tuple[float, ...] = (18.0, 18.5, 22.0, 22.5, 28.0, 28.5)  # the paper's orders, at the model's f2
+    model_orders: tuple[float, ...] = MODEL_ORDERS  # the paper's orders and detunings, at the model's f2
     stage_first_kmh: float = 308.7  # Figure 10
     stage_second_kmh: tuple[float, ...] = (247.0, 252.3)
     stage_first_order: float = 18.0
-    stage_second_orders: tuple[float, ...] = (22.5, 22.0)
+    stage_second_orders: tuple[float, ...] = (MODEL_ORDERS[3], 22.0)  # 247.0 and 252.3 km/h in the paper's n
     life_speed_kmh: float = 300.0  # Section 5: 915.1 / 869.4 mm
     life_orders: tuple[int, ...] = (20, 19)
     life_paper_diameters_mm: tuple[float, ...] = (915.1, 869.4)
     ky_scan_MN: tuple[float, float, int] = (100.0, 1.0e6, 200)  # linear scan for Hopf points in ky
     frequency_iterations: int = 2  # speed = f2 pi D cos psi / n, f2 simulated there, repeated
+    seeded_max_revolutions: int = 6000  # cap of the seeded growth runs (GrowthSettings.max_revolutions)
 
     def sweeps(self, calibrated: dict[str, float], critical_cy_kNs: float) -> dict[str, list[float]]:
         """Parameter values of Figures 5-8 in YAML units (kN s/m, MN/m, kN/m), the calibrated value included.
@@ -174,7 +222,10 @@ class ReproducePlan:
             + len(self.model_orders)
             + 2 * len(self.stage_second_kmh)
         )
-        return cycles + wear_laws * wear
+        # seeded growth: about 4 orders at each quiet paper speed, model speed and Figure 10 paper speed, + 3
+        quiet = sum(says == "no vibration" for says in self.section5_paper_says)
+        seeded = 4 * (quiet + len(self.model_orders) + 1 + len(self.stage_second_kmh)) + 3
+        return cycles + wear_laws * (wear + seeded)
 
 
 def _values(paper: Sequence[float], grid: Sequence[float], calibrated: float) -> list[float]:
@@ -195,6 +246,7 @@ def plan_for(quick: bool) -> ReproducePlan:
             ky_sweep_points=4,
             ky_wear_MN=(2250.0, 6570.0),
             edge_max_duration_s=20.0,
+            seeded_max_revolutions=QUICK_SEEDED_MAX_REVOLUTIONS,
         )
     return ReproducePlan(
         quick=False, revolutions=500, bifurcation_betas=tuple(np.round(np.arange(0.5, 2.5 + 1e-9, 0.02), 6))

@@ -30,13 +30,15 @@ from ..model.kinematics import rotation_frequency_hz
 from ..units import kmh_to_ms, speed_from_beta
 from ..wear.evolution import MAX_REPORTED_ORDER, WearSettings
 from .claims import AGREES, CAUSES, DIFFERS, verdict_under
+from .findings import seeded_grew
 from .jobs import StageOutcome
-from .measure import BIFURCATION_CYCLE, KICK_FRACTION, SPECTRUM_WINDOW_S, Measurements
+from .measure import BIFURCATION_CYCLE, KICK_FRACTION, SPECTRUM_WINDOW_S, Measurements, WearStudy
 from .plan import (
     COHERENCE_THRESHOLD,
     COHERENCE_WINDOW_REVOLUTIONS,
     GROWTH_INDEX_THRESHOLD,
     POLYGON_MIN_ORDER,
+    SEEDED_GROWTH_THRESHOLD,
     THRESHOLDS,
 )
 from .tables import (
@@ -229,29 +231,31 @@ def _claim_tables(m: Measurements, table: pd.DataFrame) -> dict[str, str]:
 
 
 def _law_values(m: Measurements) -> dict[str, str]:
-    """What this run found at the model's integer and half-integer speeds, per wear law."""
+    """What this run found at the model's integer speeds and at the paper's non-integer n, per wear law."""
     runs = list(enumerate(m.plan.model_orders))
     integer = [i for i, n in runs if float(n).is_integer()]
-    half = [i for i, n in runs if not float(n).is_integer()]
+    other = [i for i, n in runs if not float(n).is_integer()]
     values = {
         "integer_orders": ", ".join(f"{m.plan.model_orders[i]:g}" for i in integer),
-        "half_orders": ", ".join(f"{m.plan.model_orders[i]:g}" for i in half),
+        "half_orders": ", ".join(f"{m.plan.model_orders[i]:g}" for i in other),
     }
     for law in m.laws:
         outcomes = m.wear[law].model_speeds
         values[f"leading_orders_{law}"] = ", ".join(f"{outcomes[i].leading_order()}" for i in integer)
-        values[f"half_integer_2n_{law}"] = _order_2n_summary([(m.plan.model_orders[i], outcomes[i]) for i in half])
+        values[f"half_integer_2n_{law}"] = _order_2n_summary(m.wear[law], [outcomes[i] for i in other])
     return values
 
 
-def _order_2n_summary(runs: list[tuple[float, StageOutcome]]) -> str:
-    """Growth index of order 2n at each half-integer n, and which of them grew."""
-    inside = [(int(round(2 * n)), o) for n, o in runs if 2 * n <= MAX_REPORTED_ORDER]
-    grown = [k for k, o in inside if o.grew(k)]
+def _order_2n_summary(study: WearStudy, outcomes: list[StageOutcome]) -> str:
+    """Seeded growth of the order nearest 2n at each of the paper's non-integer n, and which of them grew."""
+    points = [study.seeded_at(o.speed_kmh, int(round(2 * o.n)), 2) for o in outcomes if 2 * o.n <= MAX_REPORTED_ORDER]
+    grown = [p.order for p in points if seeded_grew(p)]
     return (
-        f"order 2n = {', '.join(str(k) for k, _ in inside)} reaches a growth index of "
-        f"{', '.join(f'{o.index(k):.2g}' for k, o in inside)} "
-        f"({'grown: ' + ', '.join(map(str, grown)) if grown else 'none grown'})"
+        "the order nearest 2n, "
+        + ", ".join(f"{p.order} at 2n - m = {p.detuning:+.3f}" for p in points)
+        + ", grows at "
+        + ", ".join(f"{p.efolds_per_mm:+.1f}" for p in points)
+        + f" e-folds per mm (seeded; {'grown: ' + ', '.join(map(str, grown)) if grown else 'none grown'})"
     )
 
 
@@ -298,6 +302,8 @@ def _wear_values(m: Measurements) -> dict[str, str]:
         "coherence_threshold": f"{COHERENCE_THRESHOLD:g}",
         "detuned_coherence": f"{1.0 / (window * math.sin(math.pi * 0.1)):.3f}",
         "growth_index_threshold": f"{GROWTH_INDEX_THRESHOLD:g}",
+        "seeded_growth_threshold": f"{SEEDED_GROWTH_THRESHOLD:g}",
+        "seeded_max_revolutions": f"{plan.seeded_max_revolutions}",
         "forced_indices": forced_indices,
         "forced_beta": ", ".join(f"{b:g}" for b in outside),
         "polygon_min_order": f"{POLYGON_MIN_ORDER}",
@@ -386,6 +392,7 @@ def _appendix_values(m: Measurements, run: RunInfo) -> dict[str, str]:
         ("ky grid points (+ the paper's range)", plan.ky_sweep_points),
         ("wear settings (headline law)", s),
         ("coherence window (first revolutions of a stage)", COHERENCE_WINDOW_REVOLUTIONS),
+        ("seeded growth: most revolutions per run", plan.seeded_max_revolutions),
         *THRESHOLDS.items(),
     ]
     timing = [{"part": label, "wall_s": round(t, 1)} for label, t in run.timings]
