@@ -582,7 +582,7 @@
   criterion: &forms {holds: order 18 grows (seeded) at the stage 1 speed}
   note: &not_formed
     default: ""
-    not_formed: n = ${n} is not near ${order} in the model at this speed
+    not_formed: order ${order} does not grow (seeded) at n = ${n} in the model at this speed
   cause: frequency
 
 - id: fig10b-paper-order-fades
@@ -627,7 +627,7 @@
   note: &target_note
     default: ""
     below_first: the ${target}nd grows but stays below the ${order}th after ${revolutions} revolutions
-    not_grown: n = ${n} is not ${target} in the model at this speed
+    not_grown: order ${target} does not grow (seeded) at n = ${n} in the model at this speed
   cause: frequency
 
 - id: fig10a-model-order-forms

@@ -117,7 +117,8 @@ def _integer_grew(points: Sequence[GrowthPoint]) -> bool:
 def _integer_text(points: Sequence[GrowthPoint]) -> str:
     below, above = points
     return (
-        f"order {below.order} {'grew' if _integer_grew(points) else 'did not grow'}: {below.efolds_per_mm:+.1f} "
+        f"order {below.order} {'grew (on one side)' if _integer_grew(points) else 'did not grow'}: "
+        f"{below.efolds_per_mm:+.1f} "
         f"e-folds/mm at delta = {below.detuning:+.4f}, {above.efolds_per_mm:+.1f} at {above.detuning:+.4f}"
     )
 
