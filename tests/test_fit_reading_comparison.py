@@ -1,6 +1,7 @@
 """fit-frequency --compare-reading: the campaign decides between the two readings of the lateral modal
 mass (issue 28, item 3). The example campaign was made under Table 1's mass (preset crh3), the modal
-one under 325 kg (preset crh3-modal); each must prefer its own reading decisively (ln LR > ln 100)."""
+one under 325 kg (preset crh3-modal); each must prefer its own reading decisively (ln LR > ln 100), and the
+reading estimated from each must lie near the one it was made with."""
 
 from __future__ import annotations
 
@@ -33,3 +34,13 @@ def test_each_campaign_prefers_the_reading_it_was_made_with(tmp_path, campaign, 
     ratio = block["ln_likelihood"][made_with] - block["ln_likelihood"][other]
     assert ratio > math.log(block["decisive_ratio"])
     assert abs(block["best_fixed_frequency_hz"][made_with] - 581.0) < 0.5  # both campaigns: true f2 581 Hz
+    # the reading estimated (the detuning stretch of Table 1's curves, profiled with f2): Table 1's campaign
+    # contains stretch 1 in its 90 % interval; the modal campaign's mass comes out within 15 % of the 325 kg it
+    # was made with (343 kg, 329-359 kg: the stretch map misses the modal curve near the integer, GROWTH_MAPS)
+    estimate = block["stretch_estimate"]
+    low, high = estimate["interval_90"]
+    assert low <= estimate["estimate"] <= high and not estimate["interval_reaches_grid_edge"]
+    if made_with == "crh3":
+        assert low <= 1.0 <= high
+    else:
+        assert abs(estimate["lateral_modal_mass_kg"] - 325.0) < 0.15 * 325.0 and low > 2.0
