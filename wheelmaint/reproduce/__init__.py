@@ -7,7 +7,7 @@ on, and renders ``report_template.md`` into ``report.md`` and a self-contained `
 (:mod:`.report`). Nothing is looked up and nothing is tuned to a printed figure. Where the
 paper's numbers contradict each other (the fixed frequency implied by 915.1/869.4 mm and by the
 Section 5 speeds), the report shows the arithmetic, and it tests the integer-division claims at
-the paper's speeds and at the model's own integer and half-integer speeds.
+the paper's speeds, at the model's own integer speeds and at the paper's own non-integer n.
 
 >>> from wheelmaint.reproduce import reproduce      # doctest: +SKIP
 >>> result = reproduce("paper-check", quick=True)    # doctest: +SKIP

@@ -245,7 +245,7 @@ def _fig9_model(m, law: str, path: Path) -> None:
     outcomes = m.wear[law].model_speeds
     labels = [f"n = {n:g}: {o.speed_kmh:.2f} km/h" for n, o in zip(m.plan.model_orders, outcomes, strict=True)]
     title = (
-        _wear_title("Fig. 9 at the model's integer and half-integer speeds", law)
+        _wear_title("Fig. 9 at the model's integer speeds and the paper's non-integer n", law)
         + f", {m.plan.revolutions} revolutions"
     )
     plot_order_spectra(outcomes, labels, path, title, columns=3)
@@ -287,5 +287,5 @@ FIGURE_FILES = {
     "fig9_paper_speeds_{law}.png": _fig9_paper,
     "fig9_model_speeds_{law}.png": _fig9_model,
     "fig10_paper_speeds_{law}.png": _fig10("paper", "Fig. 10 at the paper's speeds"),
-    "fig10_model_speeds_{law}.png": _fig10("model", "Fig. 10 at the model's own speeds (n integer / half-integer)"),
+    "fig10_model_speeds_{law}.png": _fig10("model", "Fig. 10 at the model's own speeds (n integer / paper's other n)"),
 }

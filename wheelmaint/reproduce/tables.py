@@ -186,7 +186,7 @@ def _order_columns(o: StageOutcome, order: int | None, name: str) -> dict:
 
 
 def model_speeds_table(m: Measurements, law: str) -> pd.DataFrame:
-    """Figure 9 at the model's own integer and half-integer speeds under one wear law."""
+    """Figure 9 at the model's own integer speeds and the paper's non-integer n under one wear law."""
     rows = []
     for n, o in zip(m.plan.model_orders, m.wear[law].model_speeds, strict=True):
         speed, f2 = m.located[n]
