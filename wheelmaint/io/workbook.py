@@ -1,19 +1,22 @@
-"""Excel workbooks of tables (xlsxwriter, streaming): one sheet per table, the values of the CSVs,
-reproducible bytes.
+"""Excel workbooks of tables: one sheet per table, the values of the CSVs, reproducible bytes.
 
 Each sheet has its header row frozen and an auto-filter over the table; numbers are rounded exactly
 as in the CSVs (:func:`~wheelmaint.io.tables.round_for_output`, then the CSVs' 8 significant digits
 for columns no unit rule names); dates are real Excel dates (``yyyy-mm-dd``), missing values empty
-cells. Text is always stored as text, never as a formula, so cells a spreadsheet would execute need
-no quote character here (the CSVs add one). Cells of chosen columns are filled by their value
-(e.g. risk "high" red).
+cells. Text is always stored as text (inline strings), never as a formula, so cells a spreadsheet
+would execute need no quote character here (the CSVs add one). Cells of chosen columns are filled by
+their value (e.g. risk "high" red).
 
-Written row by row in xlsxwriter's constant-memory mode (each row goes to disk as it is written, so
-memory does not grow with the table). Styles are made once per column kind and colour (a handful per
-workbook), never per cell.
+The workbook's parts are written here as SpreadsheetML (ECMA-376), column by column with numpy: each
+distinct value of a column is formatted and escaped once, every cell of the column is then an index
+into those fragments, and the rows are joined from them in blocks of rows (so memory does not grow
+with the whole sheet's text). The markup is the one xlsxwriter writes in its constant-memory mode
+(inline strings, the same styles, widths, panes, filters and document properties), at a small part of
+its cost per cell: the choice and its measurement are in docs/decisions.md. Styles are made once per
+column kind and colour (a handful per workbook), never per cell.
 
 The same tables give the same bytes: the workbook's created and modified dates are the ``stamp``
-passed in, and every member of the zip archive carries xlsxwriter's fixed time stamp (1980-01-01).
+passed in, and every member of the zip archive carries the fixed time stamp 1980-01-01.
 """
 
 from __future__ import annotations
@@ -21,7 +24,10 @@ from __future__ import annotations
 import datetime as dt
 import io
 import math
+import re
+import zipfile
 from collections.abc import Callable, Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -39,10 +45,69 @@ _DATE_FORMAT = "yyyy-mm-dd"
 _EPOCH = np.datetime64("1899-12-30", "D")  # Excel's serial day 0 (1900 date system, after 1900-03-01)
 
 
+#: Rows joined and compressed at a time: bounds the text held in memory (a few MB per block).
+_BLOCK_ROWS = 5_000
+#: Deflate level of the archive's members: 1, the fastest; SpreadsheetML is repetitive enough that
+#: level 6 (zlib's default, xlsxwriter's) makes the file about 15 % smaller at about 4x the time.
+_DEFLATE_LEVEL = 1
+_MAIN_NS = "http://schemas.openxmlformats.org/spreadsheetml/2006/main"
+_REL_NS = "http://schemas.openxmlformats.org/officeDocument/2006/relationships"
+_PKG_REL_NS = "http://schemas.openxmlformats.org/package/2006/relationships"
+_XML_HEAD = '<?xml version="1.0" encoding="UTF-8" standalone="yes"?>\n'
+_CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f]")
+_ESCAPED_CONTROL = re.compile(r"(_x[0-9a-fA-F]{4}_)")
+# style indices (cellXfs) of the workbook: 0 default, 1 bold header, 2 date, 3.. one fill per colour
+_BOLD, _DATE = 1, 2
+
+
+@dataclass
+class _Column:
+    """One typed column: kind ("number", "date", "bool", "text"), values and where they are missing."""
+
+    kind: str
+    values: np.ndarray
+    missing: np.ndarray
+
+
 def _significant8(values: np.ndarray) -> np.ndarray:
-    """``values`` as the CSVs print them (``%.8g``), back as floats; vectorised for large columns."""
-    text = np.char.mod(FLOAT_FORMAT, values)
-    return text.astype(float) + 0.0
+    """``values`` as the CSVs print them (``%.8g``), back as floats; each distinct value formatted once."""
+    if not values.size:
+        return values.astype(float)
+    distinct, inverse = np.unique(values, return_inverse=True)
+    text = np.char.mod(FLOAT_FORMAT, distinct)
+    return (text.astype(float) + 0.0)[inverse.reshape(values.shape)]
+
+
+def _typed_columns(frame: pd.DataFrame) -> list[_Column]:
+    """The cells of ``frame`` column by column, rounded like the CSVs (:func:`excel_columns`)."""
+    rounded = round_for_output(frame)
+    out: list[_Column] = []
+    for name in rounded.columns:
+        series = rounded[name]
+        if pd.api.types.is_datetime64_any_dtype(series):
+            days = series.to_numpy(dtype="datetime64[D]")
+            missing = np.isnat(days)
+            serial = np.where(missing, 0, (days - _EPOCH).astype(np.int64))
+            out.append(_Column("date", serial, missing))
+        elif pd.api.types.is_bool_dtype(series):
+            values = series.to_numpy(dtype=bool)
+            out.append(_Column("bool", values, np.zeros(len(values), dtype=bool)))
+        elif pd.api.types.is_integer_dtype(series):
+            values = series.to_numpy(dtype=np.int64)
+            out.append(_Column("number", values, np.zeros(len(values), dtype=bool)))
+        elif pd.api.types.is_float_dtype(series):
+            values = series.to_numpy(dtype=float)
+            finite = np.isfinite(values)
+            printed = np.zeros(len(values))
+            printed[finite] = _significant8(values[finite])
+            out.append(_Column("number", printed, ~finite))
+        else:
+            objects = series.to_numpy(dtype=object)
+            missing = np.fromiter((_missing(v) for v in objects), dtype=bool, count=len(objects))
+            text = np.array([v if isinstance(v, str) else str(_plain(v)) for v in objects], dtype=object)
+            text[missing] = ""
+            out.append(_Column("text", text, missing))
+    return out
 
 
 def excel_columns(frame: pd.DataFrame) -> list[tuple[str, list[Any]]]:
@@ -52,27 +117,12 @@ def excel_columns(frame: pd.DataFrame) -> list[tuple[str, list[Any]]]:
     Numbers are rounded like the CSVs (:func:`~wheelmaint.io.tables.round_for_output`, then 8
     significant digits).
     """
-    rounded = round_for_output(frame)
     out: list[tuple[str, list[Any]]] = []
-    for name in rounded.columns:
-        series = rounded[name]
-        if pd.api.types.is_datetime64_any_dtype(series):
-            days = series.to_numpy(dtype="datetime64[D]")
-            serial = (days - _EPOCH).astype(float)
-            serial[np.isnat(days)] = np.nan
-            out.append(("date", [None if math.isnan(v) else v for v in serial.tolist()]))
-        elif pd.api.types.is_bool_dtype(series):
-            out.append(("bool", [bool(v) for v in series.tolist()]))
-        elif pd.api.types.is_integer_dtype(series):
-            out.append(("number", [int(v) for v in series.tolist()]))
-        elif pd.api.types.is_float_dtype(series):
-            values = series.to_numpy(dtype=float)
-            finite = np.isfinite(values)
-            printed = np.where(finite, values, 0.0)
-            printed[finite] = _significant8(values[finite])
-            out.append(("number", [v if ok else None for v, ok in zip(printed.tolist(), finite.tolist(), strict=True)]))
-        else:
-            out.append(("text", [None if _missing(v) else _plain(v) for v in series.tolist()]))
+    for column in _typed_columns(frame):
+        values = column.values.tolist()
+        if column.kind == "date":
+            values = [float(v) for v in values]
+        out.append((column.kind, [None if m else v for v, m in zip(values, column.missing.tolist(), strict=True)]))
     return out
 
 
@@ -88,63 +138,242 @@ def _missing(value) -> bool:
     return value is None or value is pd.NaT or (isinstance(value, float) and not math.isfinite(value))
 
 
-def _width(name: str, values: list) -> float:
-    texts = [name] + [str(v) for v in values[:_WIDTH_SAMPLE] if v is not None]
-    return min(max(len(t) for t in texts) + 2, _MAX_WIDTH)
+def _width(name: str, texts: list[str]) -> float:
+    """Column width [characters] from its header and first values (as xlsxwriter stores an integer width)."""
+    chars = min(max(len(t) for t in [name, *texts]) + 2, _MAX_WIDTH)
+    pixels = int(chars * 7 + 0.5) + 5  # Calibri 11: 7 px per digit, 5 px padding
+    return (pixels * 256 // 7) / 256.0
 
 
-def _add_sheet(book, title: str, frame: pd.DataFrame, fills: Mapping[str, Fill], formats: dict) -> None:
-    """One sheet: header, column widths, frozen header, auto-filter, then the rows in order."""
-    sheet = book.add_worksheet(title)
+def _column_letters(j: int) -> str:
+    """Excel's name of the 0-based column ``j`` (0 -> A, 26 -> AA)."""
+    letters = ""
+    j += 1
+    while j:
+        j, rest = divmod(j - 1, 26)
+        letters = chr(65 + rest) + letters
+    return letters
+
+
+def _escape(text: str) -> str:
+    """Text for an inline string's <t> element: control characters as _xHHHH_ (and a literal _xHHHH_
+    kept literal), then &, < and > escaped; as xlsxwriter writes them."""
+    if "_x" in text:
+        text = _ESCAPED_CONTROL.sub(r"_x005F\1", text)
+    if _CONTROL.search(text):
+        text = _CONTROL.sub(lambda m: f"_x{ord(m.group(0)):04X}_", text)
+    return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+
+
+def _attribute(text: str) -> str:
+    return text.replace("&", "&amp;").replace('"', "&quot;").replace("<", "&lt;").replace(">", "&gt;")
+
+
+def _inline(text: str, style: int) -> str:
+    """The tail of an inline-string cell (after its reference's row number) holding ``text``."""
+    s = f' s="{style}"' if style else ""
+    space = ' xml:space="preserve"' if text[:1].isspace() or text[-1:].isspace() else ""
+    return f'"{s} t="inlineStr"><is><t{space}>{_escape(text)}</t></is></c>'
+
+
+def _cell_tails(column: _Column, fill: Fill | None, styles: dict[str, int]) -> np.ndarray:
+    """Every cell of ``column`` after its reference's row number (``'" t="b"><v>1</v></c>'`` ...), "" where missing:
+    each distinct value made once, the cells indices into them."""
+    values = column.values
+    if column.kind == "text":
+        codes, distinct = pd.factorize(values)
+        pieces = [_inline(t, _fill_style(fill, t, styles)) for t in distinct.tolist()]
+    else:
+        distinct, codes = np.unique(values, return_inverse=True)
+        codes = codes.reshape(values.shape)
+        if column.kind == "bool":
+            pieces = [f'" t="b"><v>{int(v)}</v></c>' for v in distinct.tolist()]
+        elif column.kind == "date":
+            pieces = [f'" s="{_DATE}"><v>{v}</v></c>' for v in distinct.tolist()]
+        else:  # the shortest text that reads back as the same double; a whole number without ".0"
+            pieces = [f'"><v>{_number_text(v)}</v></c>' for v in distinct.tolist()]
+    table = np.array(pieces + [""], dtype=object)
+    return table[np.where(column.missing, len(pieces), codes)]
+
+
+def _number_text(value: float) -> str:
+    text = repr(value)
+    return text[:-2] if text.endswith(".0") else text
+
+
+def _fill_style(fill: Fill | None, text: str, styles: dict[str, int]) -> int:
+    colour = fill(text) if fill is not None else None
+    if not colour:
+        return 0
+    return styles.setdefault(colour.upper(), 3 + len(styles))
+
+
+def _sheet_parts(title: str, frame: pd.DataFrame, fills: Mapping[str, Fill], styles: dict[str, int], selected: bool):
+    """The worksheet's XML as a sequence of text pieces (the rows in blocks)."""
     names = [str(c) for c in frame.columns]
-    columns = excel_columns(frame)
-    n_rows = len(frame)
-    sheet.freeze_panes(1, 0)
-    for j, (name, (kind, values)) in enumerate(zip(names, columns, strict=True)):
-        sample = values[:_WIDTH_SAMPLE]
-        if kind == "date":
-            sample = ["yyyy-mm-dd"] if any(v is not None for v in sample) else []
-        sheet.set_column(j, j, _width(name, sample))
-    if names:
-        sheet.autofilter(0, 0, n_rows, len(names) - 1)
-    for j, name in enumerate(names):
-        sheet.write_string(0, j, name, formats["bold"])
-    # one writer per column: (method, values, format per value or one format); empty cells are skipped
-    writers = []
-    for j, (name, (kind, values)) in enumerate(zip(names, columns, strict=True)):
-        if kind == "text":
-            fill = fills.get(name)
-            styles = None
-            if fill is not None:
-                colours = {v: fill(v) for v in dict.fromkeys(values) if isinstance(v, str)}
-                styles = {v: _fill_format(book, formats, c) for v, c in colours.items() if c}
-            values = [v if v is None or isinstance(v, str) else str(v) for v in values]
-            writers.append((j, sheet.write_string, values, styles, None))
-        elif kind == "date":
-            writers.append((j, sheet.write_number, values, None, formats["date"]))
-        elif kind == "bool":
-            writers.append((j, sheet.write_boolean, values, None, None))
+    columns = _typed_columns(frame)
+    n_rows, n_cols = len(frame), len(names)
+    letters = [_column_letters(j) for j in range(n_cols)]
+    last = f"{letters[-1]}{n_rows + 1}" if n_cols else "A1"
+    widths = []
+    for j, (name, column) in enumerate(zip(names, columns, strict=True)):
+        head = column.values[:_WIDTH_SAMPLE][~column.missing[:_WIDTH_SAMPLE]]
+        if column.kind == "date":
+            texts = [_DATE_FORMAT] if head.size else []
+        elif column.kind == "bool":
+            texts = [str(bool(v)) for v in head.tolist()]
         else:
-            writers.append((j, sheet.write_number, values, None, None))
-    for i in range(n_rows):
-        row = i + 1
-        for j, write, values, styles, style in writers:
-            value = values[i]
-            if value is None:
-                continue
-            if styles is not None:
-                write(row, j, value, styles.get(value))
-            elif style is not None:
-                write(row, j, value, style)
-            else:
-                write(row, j, value)
+            texts = [str(v) for v in head.tolist()]
+        widths.append(f'<col min="{j + 1}" max="{j + 1}" width="{_width(name, texts):.16g}" customWidth="1"/>')
+    tab = ' tabSelected="1"' if selected else ""
+    yield (
+        f'{_XML_HEAD}<worksheet xmlns="{_MAIN_NS}" xmlns:r="{_REL_NS}"><dimension ref="A1:{last}"/>'
+        f'<sheetViews><sheetView{tab} workbookViewId="0"><pane ySplit="1" topLeftCell="A2" activePane="bottomLeft" '
+        'state="frozen"/><selection pane="bottomLeft"/></sheetView></sheetViews><sheetFormatPr defaultRowHeight="15"/>'
+        + (f"<cols>{''.join(widths)}</cols>" if widths else "")
+        + "<sheetData>"
+    )
+    if n_cols:
+        header = "".join(f'<c r="{c}1{_inline(name, _BOLD)}' for c, name in zip(letters, names, strict=True))
+        yield f'<row r="1" spans="1:{n_cols}">{header}</row>'
+    tails = [_cell_tails(column, fills.get(name), styles) for name, column in zip(names, columns, strict=True)]
+    empty = [t == "" for t in tails]
+    for start in range(0, n_rows, _BLOCK_ROWS):
+        stop = min(start + _BLOCK_ROWS, n_rows)
+        rows = np.array([str(r) for r in range(start + 2, stop + 2)], dtype=object)
+        block = np.empty((stop - start, n_cols + 2), dtype=object)
+        block[:, 0] = '<row r="' + rows + f'" spans="1:{n_cols}">'
+        for j, (letter, tail, skip) in enumerate(zip(letters, tails, empty, strict=True)):
+            cells = (f'<c r="{letter}' + rows) + tail[start:stop]
+            block[:, j + 1] = np.where(skip[start:stop], "", cells)
+        block[:, -1] = "</row>"
+        yield "".join(block.ravel().tolist())
+    yield "</sheetData>" + (f'<autoFilter ref="A1:{last}"/>' if n_cols else "")
+    yield '<pageMargins left="0.7" right="0.7" top="0.75" bottom="0.75" header="0.3" footer="0.3"/></worksheet>'
 
 
-def _fill_format(book, formats: dict, colour: str):
-    key = ("fill", colour)
-    if key not in formats:
-        formats[key] = book.add_format({"pattern": 1, "bg_color": f"#{colour}"})
-    return formats[key]
+def _styles_xml(styles: dict[str, int]) -> str:
+    font = '<sz val="11"/><color theme="1"/><name val="Calibri"/><family val="2"/><scheme val="minor"/>'
+    fills = "".join(
+        f'<fill><patternFill patternType="solid"><fgColor rgb="FF{c}"/><bgColor indexed="64"/></patternFill></fill>'
+        for c in styles
+    )
+    xfs = "".join(
+        f'<xf numFmtId="0" fontId="0" fillId="{2 + k}" borderId="0" xfId="0" applyFill="1"/>'
+        for k in range(len(styles))
+    )
+    return (
+        f'{_XML_HEAD}<styleSheet xmlns="{_MAIN_NS}"><numFmts count="1"><numFmt numFmtId="164" formatCode="'
+        f'{_DATE_FORMAT}"/></numFmts><fonts count="2"><font>{font}</font><font><b/>{font}</font></fonts>'
+        f'<fills count="{2 + len(styles)}"><fill><patternFill patternType="none"/></fill><fill><patternFill '
+        f'patternType="gray125"/></fill>{fills}</fills><borders count="1"><border><left/><right/><top/><bottom/>'
+        '<diagonal/></border></borders><cellStyleXfs count="1"><xf numFmtId="0" fontId="0" fillId="0" borderId="0"/>'
+        f'</cellStyleXfs><cellXfs count="{3 + len(styles)}"><xf numFmtId="0" fontId="0" fillId="0" borderId="0" '
+        'xfId="0"/><xf numFmtId="0" fontId="1" fillId="0" borderId="0" xfId="0" applyFont="1"/><xf numFmtId="164" '
+        f'fontId="0" fillId="0" borderId="0" xfId="0" applyNumberFormat="1"/>{xfs}</cellXfs><cellStyles count="1">'
+        '<cellStyle name="Normal" xfId="0" builtinId="0"/></cellStyles><dxfs count="0"/><tableStyles count="0" '
+        'defaultTableStyle="TableStyleMedium9" defaultPivotStyle="PivotStyleLight16"/></styleSheet>'
+    )
+
+
+def _quoted_sheet(name: str) -> str:
+    """A sheet name as a formula refers to it (quoted unless plain)."""
+    return name if re.fullmatch(r"[A-Za-z_][A-Za-z0-9_.]*", name) else "'" + name.replace("'", "''") + "'"
+
+
+def _workbook_xml(sheets: Mapping[str, pd.DataFrame]) -> str:
+    entries = "".join(
+        f'<sheet name="{_attribute(name)}" sheetId="{k + 1}" r:id="rId{k + 1}"/>' for k, name in enumerate(sheets)
+    )
+    filters = []
+    for k, (name, frame) in sorted(enumerate(sheets.items()), key=lambda item: item[1][0]):
+        if len(frame.columns):
+            ref = f"$A$1:${_column_letters(len(frame.columns) - 1)}${len(frame) + 1}"
+            filters.append(
+                f'<definedName name="_xlnm._FilterDatabase" localSheetId="{k}" hidden="1">'
+                f"{_escape(_quoted_sheet(name))}!{ref}</definedName>"
+            )
+    names = f"<definedNames>{''.join(filters)}</definedNames>" if filters else ""
+    return (
+        f'{_XML_HEAD}<workbook xmlns="{_MAIN_NS}" xmlns:r="{_REL_NS}"><workbookPr/><bookViews><workbookView '
+        f'xWindow="240" yWindow="15" windowWidth="16095" windowHeight="9660"/></bookViews><sheets>{entries}</sheets>'
+        f'{names}<calcPr calcId="124519" fullCalcOnLoad="1"/></workbook>'
+    )
+
+
+def _package_parts(sheets: Mapping[str, pd.DataFrame], stamp: dt.datetime, title: str, creator: str) -> dict:
+    n = len(sheets)
+    kind = "application/vnd.openxmlformats-officedocument"
+    overrides = [
+        ("/docProps/app.xml", f"{kind}.extended-properties+xml"),
+        ("/docProps/core.xml", "application/vnd.openxmlformats-package.core-properties+xml"),
+        ("/xl/styles.xml", f"{kind}.spreadsheetml.styles+xml"),
+        ("/xl/workbook.xml", f"{kind}.spreadsheetml.sheet.main+xml"),
+    ] + [(f"/xl/worksheets/sheet{k + 1}.xml", f"{kind}.spreadsheetml.worksheet+xml") for k in range(n)]
+    types = (
+        f'{_XML_HEAD}<Types xmlns="http://schemas.openxmlformats.org/package/2006/content-types"><Default '
+        'Extension="rels" ContentType="application/vnd.openxmlformats-package.relationships+xml"/><Default '
+        'Extension="xml" ContentType="application/xml"/>'
+        + "".join(f'<Override PartName="{p}" ContentType="{t}"/>' for p, t in overrides)
+        + "</Types>"
+    )
+    office = "http://schemas.openxmlformats.org/officeDocument/2006/relationships"
+    root_rels = (
+        f'{_XML_HEAD}<Relationships xmlns="{_PKG_REL_NS}"><Relationship Id="rId1" Type="{office}/officeDocument" '
+        f'Target="xl/workbook.xml"/><Relationship Id="rId2" Type="{_PKG_REL_NS}/metadata/core-properties" '
+        f'Target="docProps/core.xml"/><Relationship Id="rId3" Type="{office}/extended-properties" '
+        'Target="docProps/app.xml"/></Relationships>'
+    )
+    book_rels = (
+        f'{_XML_HEAD}<Relationships xmlns="{_PKG_REL_NS}">'
+        + "".join(
+            f'<Relationship Id="rId{k + 1}" Type="{office}/worksheet" Target="worksheets/sheet{k + 1}.xml"/>'
+            for k in range(n)
+        )
+        + f'<Relationship Id="rId{n + 1}" Type="{office}/styles" Target="styles.xml"/></Relationships>'
+    )
+    when = stamp.strftime("%Y-%m-%dT%H:%M:%SZ")
+    core = (
+        f'{_XML_HEAD}<cp:coreProperties xmlns:cp="http://schemas.openxmlformats.org/package/2006/metadata/'
+        'core-properties" xmlns:dc="http://purl.org/dc/elements/1.1/" xmlns:dcterms="http://purl.org/dc/terms/" '
+        'xmlns:dcmitype="http://purl.org/dc/dcmitype/" xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance">'
+        + (f"<dc:title>{_escape(title)}</dc:title>" if title else "")
+        + f"<dc:creator>{_escape(creator)}</dc:creator><cp:lastModifiedBy>{_escape(creator)}</cp:lastModifiedBy>"
+        f'<dcterms:created xsi:type="dcterms:W3CDTF">{when}</dcterms:created><dcterms:modified '
+        f'xsi:type="dcterms:W3CDTF">{when}</dcterms:modified></cp:coreProperties>'
+    )
+    parts = "".join(f"<vt:lpstr>{_escape(name)}</vt:lpstr>" for name in sheets)
+    app = (
+        f'{_XML_HEAD}<Properties xmlns="http://schemas.openxmlformats.org/officeDocument/2006/extended-properties" '
+        'xmlns:vt="http://schemas.openxmlformats.org/officeDocument/2006/docPropsVTypes"><Application>Microsoft Excel'
+        '</Application><DocSecurity>0</DocSecurity><ScaleCrop>false</ScaleCrop><HeadingPairs><vt:vector size="2" '
+        'baseType="variant"><vt:variant><vt:lpstr>Worksheets</vt:lpstr></vt:variant><vt:variant>'
+        f'<vt:i4>{n}</vt:i4></vt:variant></vt:vector></HeadingPairs><TitlesOfParts><vt:vector size="{n}" '
+        f'baseType="lpstr">{parts}</vt:vector></TitlesOfParts><LinksUpToDate>false</LinksUpToDate><SharedDoc>false'
+        "</SharedDoc><HyperlinksChanged>false</HyperlinksChanged><AppVersion>12.0000</AppVersion></Properties>"
+    )
+    return {
+        "[Content_Types].xml": types,
+        "_rels/.rels": root_rels,
+        "docProps/app.xml": app,
+        "docProps/core.xml": core,
+        "xl/workbook.xml": _workbook_xml(sheets),
+        "xl/_rels/workbook.xml.rels": book_rels,
+    }
+
+
+def _member(archive: zipfile.ZipFile, name: str, pieces) -> None:
+    """One archive member from text pieces, streamed, with the fixed time stamp and deflate level."""
+    info = zipfile.ZipInfo(name, date_time=(1980, 1, 1, 0, 0, 0))
+    info.compress_type = zipfile.ZIP_DEFLATED
+    info.external_attr = 0o600 << 16
+    if hasattr(info, "compress_level"):  # Python >= 3.13
+        info.compress_level = _DEFLATE_LEVEL
+    else:
+        info._compresslevel = _DEFLATE_LEVEL  # type: ignore[attr-defined]
+    with archive.open(info, "w", force_zip64=True) as member:
+        for piece in [pieces] if isinstance(pieces, str) else pieces:
+            member.write(piece.encode("utf-8"))
 
 
 def workbook_bytes(
@@ -173,20 +402,15 @@ def workbook_bytes(
     bytes
         The .xlsx file.
     """
-    import xlsxwriter
-
     buffer = io.BytesIO()
-    options = {
-        "constant_memory": True,
-        "strings_to_formulas": False,
-        "strings_to_urls": False,
-        "strings_to_numbers": False,
-        "default_date_format": _DATE_FORMAT,
-    }
-    book = xlsxwriter.Workbook(buffer, options)
-    book.set_properties({"title": title, "author": creator, "created": stamp})
-    formats = {"bold": book.add_format({"bold": True}), "date": book.add_format({"num_format": _DATE_FORMAT})}
-    for name, frame in sheets.items():
-        _add_sheet(book, name, frame, fills or {}, formats)
-    book.close()
+    styles: dict[str, int] = {}  # fill colour -> style index, in order of first use
+    with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as archive:
+        parts = _package_parts(sheets, stamp, title, creator)
+        for name in ("[Content_Types].xml", "_rels/.rels", "docProps/app.xml", "docProps/core.xml"):
+            _member(archive, name, parts[name])
+        _member(archive, "xl/workbook.xml", parts["xl/workbook.xml"])
+        _member(archive, "xl/_rels/workbook.xml.rels", parts["xl/_rels/workbook.xml.rels"])
+        for k, (name, frame) in enumerate(sheets.items()):
+            _member(archive, f"xl/worksheets/sheet{k + 1}.xml", _sheet_parts(name, frame, fills or {}, styles, k == 0))
+        _member(archive, "xl/styles.xml", _styles_xml(styles))
     return buffer.getvalue()
