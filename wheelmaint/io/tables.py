@@ -23,7 +23,7 @@ import pandas as pd
 
 from .csvread import dialect_format
 
-__all__ = ["csv_text", "write_csv", "FLOAT_FORMAT", "neutralise_cell", "round_for_output", "records"]
+__all__ = ["csv_text", "write_csv", "FLOAT_FORMAT", "float_texts", "neutralise_cell", "round_for_output", "records"]
 
 #: Floats of columns no rule names are written with 8 significant digits.
 FLOAT_FORMAT = "%.8g"
@@ -87,6 +87,8 @@ def csv_text(frame: pd.DataFrame, *, dialect: str = "standard", rounded: bool = 
             safe[column] = series.dt.strftime("%Y-%m-%d").where(series.notna(), "")
         elif series.dtype == object or pd.api.types.is_string_dtype(series):
             safe[column] = series.map(neutralise_cell)
+        elif pd.api.types.is_float_dtype(series):
+            safe[column] = float_texts(series.to_numpy(dtype=float), fmt.decimal)
     safe.columns = [neutralise_cell(str(name)) for name in safe.columns]  # headers are cells too
     # Python's csv module quotes a field that holds a character of the line terminator, but not a bare CR
     # when the terminator is LF (a CR from an old Mac Excel would then end the row in a reader). Written
@@ -96,6 +98,23 @@ def csv_text(frame: pd.DataFrame, *, dialect: str = "standard", rounded: bool = 
         index=False, float_format=FLOAT_FORMAT, lineterminator="\r\n", sep=fmt.delimiter, decimal=fmt.decimal
     )
     return _lf_row_ends(text)
+
+
+def float_texts(values: np.ndarray, decimal: str = ".") -> np.ndarray:
+    """``values`` as a CSV writes them: :data:`FLOAT_FORMAT`, ``decimal`` as the decimal mark, "" for NaN.
+
+    Each distinct value is formatted once (a plan's columns repeat most of their values), so a column
+    of 100,000 floats costs a few milliseconds; the text is the one pandas writes with
+    ``float_format=FLOAT_FORMAT, decimal=decimal``.
+    """
+    out = np.full(values.shape, "", dtype=object)
+    present = ~np.isnan(values)
+    bits, inverse = np.unique(values[present].view(np.int64), return_inverse=True)  # -0.0 is not 0.0 here
+    texts = [FLOAT_FORMAT % v for v in bits.view(float).tolist()]
+    if decimal != ".":
+        texts = [t.replace(".", decimal, 1) for t in texts]
+    out[present] = np.array(texts, dtype=object)[inverse.reshape(-1)] if texts else out[present]
+    return out
 
 
 def _lf_row_ends(text: str) -> str:
