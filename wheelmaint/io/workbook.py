@@ -103,8 +103,12 @@ def _typed_columns(frame: pd.DataFrame) -> list[_Column]:
             out.append(_Column("number", printed, ~finite))
         else:
             objects = series.to_numpy(dtype=object)
-            missing = np.fromiter((_missing(v) for v in objects), dtype=bool, count=len(objects))
-            text = np.array([v if isinstance(v, str) else str(_plain(v)) for v in objects], dtype=object)
+            if pd.api.types.infer_dtype(objects, skipna=True) in ("string", "empty"):  # text and None/NaN only
+                missing = pd.isna(objects)
+                text = objects.copy()
+            else:
+                missing = np.fromiter((_missing(v) for v in objects), dtype=bool, count=len(objects))
+                text = np.array([v if isinstance(v, str) else str(_plain(v)) for v in objects], dtype=object)
             text[missing] = ""
             out.append(_Column("text", text, missing | (text == "")))  # an empty text is an empty cell
     return out

@@ -25,7 +25,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.stats import norm
+from scipy.special import ndtri  # the normal quantile; scipy.stats costs ~1 s of import at every start
 
 from ..model.kinematics import diameter_for_order
 from ..parameters import VehicleParameters
@@ -71,7 +71,7 @@ class FrequencyBelief:
         if self.sd_hz <= 0:
             return np.zeros(1), np.ones(1)
         q = (np.arange(F2_NODES) + 0.5) / F2_NODES
-        return self.sd_hz * norm.ppf(q), np.full(F2_NODES, 1.0 / F2_NODES)
+        return self.sd_hz * ndtri(q), np.full(F2_NODES, 1.0 / F2_NODES)
 
     def nominal_at(self, model_hz: float) -> float:
         """The nominal f2 at a level whose model f2 is ``model_hz`` [Hz]."""

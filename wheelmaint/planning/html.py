@@ -143,8 +143,22 @@ def _json_number(value, digits: int | None = None):
 
 def _iso(values) -> list:
     """ISO dates of a datetime64 column (None for NaT)."""
-    out = pd.to_datetime(pd.Series(values))
-    return [None if pd.isna(v) else v.date().isoformat() for v in out]
+    days = pd.to_datetime(pd.Series(values)).to_numpy(dtype="datetime64[D]")
+    text = np.datetime_as_string(days, unit="D").astype(object)
+    text[np.isnat(days)] = None
+    return text.tolist()
+
+
+def _json_numbers(values: np.ndarray) -> list:
+    """:func:`_json_number` of every value of a numeric array, vectorised."""
+    array = np.asarray(values, dtype=float)
+    finite = np.isfinite(array)
+    whole = finite & (np.abs(array) < 1e15)
+    whole[whole] = array[whole] == np.trunc(array[whole])
+    out = np.array(array.tolist(), dtype=object)
+    out[whole] = np.array(array[whole].astype(np.int64).tolist() + [None], dtype=object)[:-1]
+    out[~finite] = None
+    return out.tolist()
 
 
 def _column(values) -> list:
@@ -153,7 +167,7 @@ def _column(values) -> list:
     if np.issubdtype(array.dtype, np.datetime64):
         return _iso(array)
     if np.issubdtype(array.dtype, np.number):
-        return [_json_number(v) for v in array.tolist()]
+        return _json_numbers(array)
     return ["" if v is None or (isinstance(v, float) and math.isnan(v)) else str(v) for v in array.tolist()]
 
 
@@ -223,12 +237,10 @@ def _trainsets_json(result: FleetPlan) -> dict:
     if not len(table):
         return {}
     rounded = round_for_output(table)
-    dates = _iso(rounded["next_turning_date"])
-    out = {}
-    for r, date in zip(rounded.itertuples(), dates, strict=True):
-        levels = [_json_number(r.current_speed_kmh), _json_number(r.recommended_speed_kmh)]
-        out[str(r.trainset)] = levels + [_json_number(r.next_turning_km), date]
-    return out
+    columns = [_json_numbers(rounded[c].to_numpy()) for c in ("current_speed_kmh", "recommended_speed_kmh")]
+    columns += [_json_numbers(rounded["next_turning_km"].to_numpy()), _iso(rounded["next_turning_date"])]
+    names = [str(t) for t in rounded["trainset"].tolist()]
+    return {name: list(values) for name, values in zip(names, zip(*columns, strict=True), strict=True)}
 
 
 def page_data(result: FleetPlan, measurements: Mapping[str, MeasuredSpectrum] | None = None) -> dict:
