@@ -379,7 +379,8 @@ def run_command(fleet: Path, out: Path, env: dict, extra: list[str] | None = Non
     files = sum(stages.get(name, 0.0) for name in FILE_STAGES)
     stages["publish/other"] = stages.get("write", 0.0) - files
     stages["start"] = wall - sum(stages.get(k, 0.0) for k in ("load", "plan", "write", "console"))
-    return {"wall": wall, "rss": usage.ru_maxrss * 1024, "stages": stages}
+    cpu = usage.ru_utime + usage.ru_stime  # the process's CPU time: what the command costs whatever the load
+    return {"wall": wall, "cpu": cpu, "rss": usage.ru_maxrss * 1024, "stages": stages}
 
 
 def _command_env(tmp: Path) -> dict:
@@ -394,11 +395,13 @@ def _command_env(tmp: Path) -> dict:
     return env
 
 
-_COLUMNS = ("wall", "start", "load", "plan") + FILE_STAGES + ("publish/other", "console")
+_COLUMNS = ("wall", "cpu", "start", "load", "plan") + FILE_STAGES + ("publish/other", "console")
 
 
 def command_part(sizes, groupings, cold: bool = True, program: Path = WHEELMAINT) -> tuple[bool, str]:
-    """The whole command at each size and grouping: a cold run (empty caches) and a warm one."""
+    """The whole command at each size and grouping: a cold run (empty caches) and a warm one. Without
+    the cold run, one untimed plan of the README example warms the fresh caches first (matplotlib's font
+    cache above all), so "warm" is warm either way."""
     print(
         f"Part 0: the whole command, {program} plan FLEET --out DIR, each stage timed "
         f"(WHEELMAINT_STAGE_LOG); {os.cpu_count()} CPUs; load {_load()}",
@@ -422,10 +425,14 @@ def command_part(sizes, groupings, cold: bool = True, program: Path = WHEELMAINT
                 fleet = write_fleet_file(n, grouping, tmp / "fleet")
                 env = _command_env(tmp)
                 runs = (["cold"] if cold else []) + ["warm"]
+                if not cold:
+                    run_command(EXAMPLE, tmp / "warm-up", env, program=program)
                 for run in runs:
                     r = run_command(fleet, tmp / f"report-{run}", env, program=program)
-                    cells = "".join(f"{r['stages'].get(c, r['wall'] if c == 'wall' else 0.0):>10.2f}" for c in _COLUMNS)
-                    print(f"{f'{n:,} {grouping}':<22}{run:>5}{cells}{_mb(r['rss']):>10}", flush=True)
+                    cells = "".join(
+                        f"{r['stages'].get(c, r[c] if c in ('wall', 'cpu') else 0.0):>10.2f}" for c in _COLUMNS
+                    )
+                    print(f"{f'{n:,} {grouping}':<22}{run:>5}{cells}{_mb(r['rss']):>10}  load {_load()}", flush=True)
                     if run == "warm":
                         beyond = r["wall"] - r["stages"]["plan"] - r["stages"]["load"] - r["stages"]["start"]
                         target = COMMAND_TARGET_S.get(n)

@@ -74,8 +74,8 @@ def _significant8(values: np.ndarray) -> np.ndarray:
     if not values.size:
         return values.astype(float)
     distinct, inverse = np.unique(values, return_inverse=True)
-    text = np.char.mod(FLOAT_FORMAT, distinct)
-    return (text.astype(float) + 0.0)[inverse.reshape(values.shape)]
+    printed = np.array([float(FLOAT_FORMAT % v) for v in distinct.tolist()]) + 0.0
+    return printed[inverse.reshape(values.shape)]
 
 
 def _typed_columns(frame: pd.DataFrame) -> list[_Column]:
@@ -164,9 +164,11 @@ def _escape(text: str) -> str:
     kept literal), then &, < and > escaped; as xlsxwriter writes them."""
     if "_x" in text:
         text = _ESCAPED_CONTROL.sub(r"_x005F\1", text)
-    if _CONTROL.search(text):
+    if not text.isprintable() and _CONTROL.search(text):  # printable text has no control character
         text = _CONTROL.sub(lambda m: f"_x{ord(m.group(0)):04X}_", text)
-    return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+    if "&" in text or "<" in text or ">" in text:
+        text = text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+    return text
 
 
 def _attribute(text: str) -> str:
