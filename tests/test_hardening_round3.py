@@ -373,6 +373,18 @@ def test_an_interrupt_while_the_workbook_is_written_is_one_line(tmp_path, capsys
     assert not (tmp_path / "r").exists()
 
 
+def test_a_failure_in_the_workbook_worker_is_one_line_and_nothing_is_published(tmp_path, capsys, monkeypatch):
+    import wheelmaint.planning.workbook as workbook
+
+    def broken(result):
+        raise OSError("disk full")
+
+    monkeypatch.setattr(workbook, "plan_workbook", broken)  # the forked worker inherits the patch
+    code, out, err = run(capsys, ["plan", str(write_fleet(tmp_path, SMALL_FLEET)), "--out", str(tmp_path / "r")])
+    assert code == 1 and err.count("\n") == 1 and "Traceback" not in err and "disk full" in err, err
+    assert not (tmp_path / "r").exists()
+
+
 # --- 5. atlas values are checked at load ---------------------------------------------------------------------------
 
 

@@ -3,6 +3,7 @@ plan.html, plan.xlsx and a manifest, atomically."""
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pandas as pd
@@ -67,8 +68,77 @@ def write_plan(
 def _stage_plan(
     result: FleetPlan, staged: OutputDir, figure: bool, command_line: list[str] | None, chosen: set[str]
 ) -> None:
-    """Every chosen file of the report, into the staging directory of ``staged``."""
+    """Every chosen file of the report, into the staging directory of ``staged``; plan.xlsx in a worker
+    process beside the others (:func:`_start_workbook`) where there is a second core."""
     dialect = result.fleet.csv_dialect
+    worker = None
+    if "xlsx" in chosen and (os.cpu_count() or 1) > 1:
+        worker = _start_workbook(result, staged.path("plan.xlsx"))
+    try:
+        _stage_files(result, staged, figure, command_line, chosen, dialect)
+    except BaseException:
+        if worker is not None:
+            worker[0].kill()
+            worker[0].join()
+        raise
+    if worker is not None:
+        with stage("plan.xlsx (waiting)"):
+            _finish_workbook(*worker)
+    elif "xlsx" in chosen:
+        from .workbook import plan_workbook
+
+        with stage("plan.xlsx"):
+            staged.write_bytes("plan.xlsx", plan_workbook(result))
+
+
+def _start_workbook(result: FleetPlan, path: Path):
+    """Fork a process that writes plan.xlsx to ``path`` while this one writes the other files (the
+    workbook is the costliest file: at 100,000 wheelsets about 11 M cells). Returns (process, the
+    end of the pipe its outcome comes through)."""
+    import multiprocessing
+
+    context = multiprocessing.get_context("fork")  # the child shares the plan, copy-on-write, unpickled
+    reader, writer = context.Pipe(duplex=False)
+    process = context.Process(target=_workbook_worker, args=(result, path, writer), daemon=True)
+    process.start()
+    writer.close()
+    return process, reader
+
+
+def _workbook_worker(result: FleetPlan, path: Path, outcome) -> None:
+    """In the worker: write plan.xlsx, then send None, or the exception that stopped it."""
+    from .workbook import plan_workbook
+
+    try:
+        with stage("plan.xlsx"):
+            path.write_bytes(plan_workbook(result))
+        outcome.send(None)
+    except BaseException as exc:  # sent to the parent, which raises it (an interrupt included)
+        try:
+            outcome.send(exc)
+        except Exception:  # an exception that does not pickle
+            outcome.send(RuntimeError(f"writing plan.xlsx failed: {type(exc).__name__}: {exc}"))
+    finally:
+        outcome.close()
+
+
+def _finish_workbook(process, outcome) -> None:
+    """Wait for the workbook's worker; raise what stopped it, if anything did."""
+    try:
+        error = outcome.recv()
+    except EOFError:  # the worker died without a word (killed, out of memory)
+        error = RuntimeError("writing plan.xlsx failed: its worker process ended without a result")
+    finally:
+        outcome.close()
+    process.join()
+    if error is not None:
+        raise error
+
+
+def _stage_files(
+    result: FleetPlan, staged: OutputDir, figure: bool, command_line: list[str] | None, chosen: set[str], dialect: str
+) -> None:
+    """The CSVs, manifest.json, the life chart and plan.html into the staging directory."""
     if "csv" in chosen:
         for name, table in (
             ("plan.csv", result.plan),
@@ -95,11 +165,6 @@ def _stage_plan(
 
         with stage("plan.html"):
             staged.write_text("plan.html", plan_html(result, chart_png=chart))
-    if "xlsx" in chosen:
-        from .workbook import plan_workbook
-
-        with stage("plan.xlsx"):
-            staged.write_bytes("plan.xlsx", plan_workbook(result))
 
 
 def _life_chart(result: FleetPlan, path: Path) -> bytes:
