@@ -11,7 +11,7 @@ The workbook's parts are written here as SpreadsheetML (ECMA-376), column by col
 distinct value of a column is formatted and escaped once, every cell of the column is then an index
 into those fragments, and the rows are joined from them in blocks of rows (so memory does not grow
 with the whole sheet's text). The markup is the one xlsxwriter writes in its constant-memory mode
-(inline strings, the same styles, widths, panes, filters and document properties), at a small part of
+(inline strings, the same styles, widths, panes, filters and document properties; no theme part), at a small part of
 its cost per cell: the choice and its measurement are in docs/decisions.md. Styles are made once per
 column kind and colour (a handful per workbook), never per cell.
 
@@ -259,7 +259,7 @@ def _sheet_parts(title: str, frame: pd.DataFrame, fills: Mapping[str, Fill], sty
 
 
 def _styles_xml(styles: dict[str, int]) -> str:
-    font = '<sz val="11"/><color theme="1"/><name val="Calibri"/><family val="2"/><scheme val="minor"/>'
+    font = '<sz val="11"/><name val="Calibri"/><family val="2"/>'  # no theme part: no theme colour or scheme
     fills = "".join(
         f'<fill><patternFill patternType="solid"><fgColor rgb="FF{c}"/><bgColor indexed="64"/></patternFill></fill>'
         for c in styles
