@@ -76,8 +76,6 @@ def _expected(frame: pd.DataFrame) -> list[list]:
             v = values[i]
             if v is not None and kind == "date":
                 v = dt.datetime(1899, 12, 30) + dt.timedelta(days=v)
-            if v == "":
-                v = None
             row.append(v)
         rows.append(row)
     return rows

@@ -110,7 +110,7 @@ def _typed_columns(frame: pd.DataFrame) -> list[_Column]:
                 missing = np.fromiter((_missing(v) for v in objects), dtype=bool, count=len(objects))
                 text = np.array([v if isinstance(v, str) else str(_plain(v)) for v in objects], dtype=object)
             text[missing] = ""
-            out.append(_Column("text", text, missing | (text == "")))  # an empty text is an empty cell
+            out.append(_Column("text", text, missing))
     return out
 
 
