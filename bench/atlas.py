@@ -37,8 +37,8 @@ def _load() -> str:
 
 
 def shipped_part() -> tuple[float, int]:
+    from wheelmaint.atlas.store import atlas_summary, shipped_atlas
     from wheelmaint.parameters import load_vehicle
-    from wheelmaint.wear.atlas import atlas_summary, shipped_atlas
 
     atlas = shipped_atlas(load_vehicle("crh3"))
     summary = atlas_summary(atlas)
@@ -52,7 +52,7 @@ def shipped_part() -> tuple[float, int]:
 
 
 def _build(vehicle, settings, out: Path) -> float:
-    from wheelmaint.wear.atlas import build_atlas
+    from wheelmaint.atlas.store import build_atlas
 
     start = time.perf_counter()
     build_atlas(vehicle, out, [SPEED_KMH], wear_laws=["paper"], families=[1], settings=settings, workers=WORKERS,
@@ -61,8 +61,8 @@ def _build(vehicle, settings, out: Path) -> float:
 
 
 def side_by_side() -> float:
+    from wheelmaint.atlas.store import load_atlas
     from wheelmaint.parameters import load_vehicle
-    from wheelmaint.wear.atlas import load_atlas
     from wheelmaint.wear.curves import DEFAULT_DETUNINGS
     from wheelmaint.wear.growth import GrowthSettings
 
@@ -74,7 +74,7 @@ def side_by_side() -> float:
     with tempfile.TemporaryDirectory(prefix="wheelmaint-bench-atlas-") as tmp:
         folder = Path(tmp)
         os.environ["WHEELMAINT_CACHE_DIR"] = str(folder / "cache")  # no cached growth point is reused
-        from wheelmaint.wear.atlas import build_atlas
+        from wheelmaint.atlas.store import build_atlas
 
         build_atlas(vehicle, folder / "warm.sqlite", [SPEED_KMH], wear_laws=["paper"], families=[1],
                     detunings=[0.3], settings=rk4, workers=1, convergence=False)  # fmt: skip

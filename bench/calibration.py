@@ -108,7 +108,7 @@ def simulate_futures(vehicle, groups, level_kmh: float, d_mm: float, sd_hz: floa
 def scenario(sd_hz: float) -> bool:
     """Plan the synthetic fleet with f2 known to +- sd_hz, simulate its futures, print the reliability table."""
     import wheelmaint as wm
-    from wheelmaint.wear.atlas import curves_for
+    from wheelmaint.atlas.store import curves_for
     from wheelmaint.wear.curves import group_curves
 
     start = time.perf_counter()

@@ -4,7 +4,7 @@ The atlas's growth points (and so every window and risk) rest on two numerical c
 :class:`~wheelmaint.wear.growth.GrowthSettings`: how many revolutions a run covers (at least
 ``beat_periods`` beats 1/|k n - m| of the vibration against the polygon, at the matching acceleration
 factor) and how much radial wear one run accumulates (``radial_wear_um``). This re-measures points of
-the atlas grid with each doubled (:func:`wheelmaint.wear.atlas.convergence_variants`), for every order
+the atlas grid with each doubled (:func:`wheelmaint.atlas.store.convergence_variants`), for every order
 family (n, 2n, 3n) and class (for 2n and 3n: orders divisible by k, "coincident", and the others) under
 both wear laws, at the atlas's middle grid speed (270 km/h), at detunings k n - m = -0.02, 0.0025,
 0.01 and 0.05. Every point is measured afresh (no cache); 2 local workers.
@@ -58,9 +58,9 @@ def measure(vehicle, points, settings) -> list[float]:
 
 
 def main() -> None:
+    from wheelmaint.atlas.store import atlas_points, convergence_variants
     from wheelmaint.laws.wear import WEAR_LAWS
     from wheelmaint.parameters import load_vehicle
-    from wheelmaint.wear.atlas import atlas_points, convergence_variants
     from wheelmaint.wear.growth import FAMILIES, GrowthSettings
 
     vehicle = load_vehicle("crh3")
@@ -135,7 +135,7 @@ def main() -> None:
 
 def other_families_growth(vehicle, point) -> float:
     """The fastest growth of the other families at the point's diameter, from the shipped atlas [1/mm]."""
-    from wheelmaint.wear.atlas import curves_for
+    from wheelmaint.atlas.store import curves_for
     from wheelmaint.wear.growth import FAMILIES
 
     curves = _curves(vehicle, point.wear_law, curves_for)

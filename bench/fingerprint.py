@@ -28,9 +28,9 @@ import argparse
 import dataclasses
 import time
 
+from wheelmaint.atlas.store import _shipped_paths, load_atlas
 from wheelmaint.parameters import load_vehicle
 from wheelmaint.wear import fingerprint as fp
-from wheelmaint.wear.atlas import _shipped_paths, load_atlas
 from wheelmaint.wear.growth import GrowthSettings
 
 NOISE = 1e-12

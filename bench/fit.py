@@ -34,7 +34,7 @@ def _example():
 
 
 def _atlas(vehicle, choice: str):
-    from wheelmaint.wear.atlas import build_atlas, load_atlas, shipped_atlas
+    from wheelmaint.atlas.store import build_atlas, load_atlas, shipped_atlas
     from wheelmaint.wear.growth import GrowthSettings
 
     if choice != "shipped":

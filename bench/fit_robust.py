@@ -110,7 +110,7 @@ QUICK = {"baseline", "floor -12 dB hard", "floor -5 dB power", "roughness 0.1 um
 
 
 def _curves(vehicle, atlas, levels):
-    from wheelmaint.wear.atlas import curves_for
+    from wheelmaint.atlas.store import curves_for
 
     return curves_for(vehicle, sorted(levels), wear_law="paper", atlas=atlas, settings=atlas.settings)
 
@@ -260,8 +260,8 @@ def main() -> None:
     parser.add_argument("--only", default="", help="run the knob values whose name contains this text")
     args = parser.parse_args()
 
+    from wheelmaint.atlas.store import shipped_atlas
     from wheelmaint.parameters import load_vehicle
-    from wheelmaint.wear.atlas import shipped_atlas
 
     vehicle = load_vehicle("crh3")
     atlas = shipped_atlas(vehicle)

@@ -37,8 +37,8 @@ def synthetic_growth_table(vehicle, speeds_kmh, laws=("paper", "energy")):
     import pandas as pd
 
     from wheelmaint.analysis.stability import stability_at
+    from wheelmaint.atlas.store import atlas_points
     from wheelmaint.units import kmh_to_ms
-    from wheelmaint.wear.atlas import atlas_points
 
     rows = []
     shape = {1: (20.0, 0.05, 0.05), 2: (6.0, 0.01, 0.01), 3: (0.0, 0.0, 0.01)}
@@ -64,7 +64,7 @@ def synthetic_growth_table(vehicle, speeds_kmh, laws=("paper", "energy")):
 @pytest.fixture(scope="session")
 def synthetic_atlas(crh3, tmp_path_factory):
     """A complete atlas file of analytic growth over 20-450 km/h for CRH3 (fast pipeline tests)."""
-    from wheelmaint.wear.atlas import write_atlas
+    from wheelmaint.atlas.store import write_atlas
 
     speeds = [float(v) for v in range(20, 451, 10)]
     path = tmp_path_factory.mktemp("synthetic-atlas") / "synthetic.sqlite"

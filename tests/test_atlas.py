@@ -14,9 +14,7 @@ import pandas as pd
 import pytest
 from numpy.testing import assert_allclose
 
-from wheelmaint.errors import InputError, ModelError
-from wheelmaint.units import kmh_to_ms
-from wheelmaint.wear.atlas import (
+from wheelmaint.atlas.store import (
     GROWTH_COLUMNS,
     atlas_points,
     build_atlas,
@@ -25,6 +23,8 @@ from wheelmaint.wear.atlas import (
     model_version,
     shipped_atlas,
 )
+from wheelmaint.errors import InputError, ModelError
+from wheelmaint.units import kmh_to_ms
 from wheelmaint.wear.curves import growth_curves
 from wheelmaint.wear.growth import GrowthSettings, measure_growth
 

@@ -16,16 +16,10 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from wheelmaint.atlas import store as atlas_module
+from wheelmaint.atlas.store import _shipped_paths, build_atlas, check_fingerprint, load_atlas, record_fingerprint
 from wheelmaint.errors import ModelError
-from wheelmaint.wear import atlas as atlas_module
 from wheelmaint.wear import fingerprint as fp
-from wheelmaint.wear.atlas import (
-    _shipped_paths,
-    build_atlas,
-    check_fingerprint,
-    load_atlas,
-    record_fingerprint,
-)
 from wheelmaint.wear.growth import GrowthSettings
 
 FAST = GrowthSettings(min_revolutions=60, max_revolutions=240, radial_wear_um=10.0)

@@ -18,6 +18,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from wheelmaint.atlas.store import shipped_atlas
 from wheelmaint.cli.app import main
 from wheelmaint.errors import InputError
 from wheelmaint.planning.fit_checks import (
@@ -32,7 +33,6 @@ from wheelmaint.planning.fitting import fit_frequency
 from wheelmaint.planning.measurements import Measurements, read_measurements
 from wheelmaint.planning.observation import PRIORS, ObservationModel, estimate_observation
 from wheelmaint.planning.speed import SpeedProfile
-from wheelmaint.wear.atlas import shipped_atlas
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "data" / "example-measurements.csv"

@@ -20,6 +20,7 @@ import pandas as pd
 import pytest
 from numpy.testing import assert_allclose
 
+from wheelmaint.atlas.store import build_atlas, curves_for, shipped_atlas
 from wheelmaint.cli.app import main
 from wheelmaint.errors import InputError
 from wheelmaint.laws.wear import WEAR_LAWS
@@ -34,7 +35,6 @@ from wheelmaint.planning.fitting import (
 from wheelmaint.planning.measurements import Measurements
 from wheelmaint.planning.speed import SpeedProfile
 from wheelmaint.planning.windows import family_growth
-from wheelmaint.wear.atlas import build_atlas, curves_for, shipped_atlas
 from wheelmaint.wear.growth import GrowthSettings
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -378,7 +378,7 @@ def test_an_interrupt_while_the_workbook_is_written_is_one_line(tmp_path, capsys
 
 @pytest.fixture(scope="module")
 def tiny_atlas(crh3, tmp_path_factory):
-    from wheelmaint.wear.atlas import shipped_atlas, write_atlas
+    from wheelmaint.atlas.store import shipped_atlas, write_atlas
 
     table = shipped_atlas(crh3).table
     table = table[(table["speed_kmh"] == 300.0) & (table["wear_law"] == "paper")]
@@ -388,7 +388,7 @@ def tiny_atlas(crh3, tmp_path_factory):
 def _edited(tiny_atlas, tmp_path, sql, *values):
     import shutil
 
-    from wheelmaint.wear.atlas import _read_table, _table_digest
+    from wheelmaint.atlas.store import _read_table, _table_digest
 
     path = tmp_path / "edited.sqlite"
     shutil.copy(tiny_atlas.path, path)
@@ -419,7 +419,7 @@ def _edited(tiny_atlas, tmp_path, sql, *values):
     ],
 )
 def test_atlas_values_are_checked_at_load(tiny_atlas, tmp_path, capsys, sql, value, message):
-    from wheelmaint.wear.atlas import load_atlas
+    from wheelmaint.atlas.store import load_atlas
 
     path = _edited(tiny_atlas, tmp_path, sql, value)
     with pytest.raises(InputError, match=message):
@@ -429,14 +429,14 @@ def test_atlas_values_are_checked_at_load(tiny_atlas, tmp_path, capsys, sql, val
 
 
 def test_the_shipped_atlas_passes_its_value_checks(crh3):
-    from wheelmaint.wear.atlas import ATLAS_RANGES, shipped_atlas
+    from wheelmaint.atlas.store import ATLAS_RANGES, shipped_atlas
 
     table = shipped_atlas(crh3).table
     assert table["efolds_per_mm"].abs().max() < 0.1 * ATLAS_RANGES["efolds_per_mm"][2]  # the bound is loose
 
 
 def test_atlas_build_refuses_a_foreign_sqlite_file(crh3, tmp_path, capsys):
-    from wheelmaint.wear.atlas import build_atlas
+    from wheelmaint.atlas.store import build_atlas
 
     path = tmp_path / "depot.db"
     with sqlite3.connect(path) as connection:
@@ -468,7 +468,7 @@ def test_atlas_build_refuses_a_foreign_sqlite_file(crh3, tmp_path, capsys):
     ],
 )
 def test_bad_and_untrusted_scheduler_addresses_exit_2(crh3, tmp_path, capsys, address, message):
-    from wheelmaint.wear.atlas import build_atlas
+    from wheelmaint.atlas.store import build_atlas
 
     out = tmp_path / "a.sqlite"
     with pytest.raises(InputError, match=message):
@@ -479,7 +479,7 @@ def test_bad_and_untrusted_scheduler_addresses_exit_2(crh3, tmp_path, capsys, ad
 
 
 def test_a_trusted_remote_scheduler_is_accepted_past_the_address_check():
-    from wheelmaint.wear.atlas import check_scheduler_address
+    from wheelmaint.atlas.store import check_scheduler_address
 
     assert check_scheduler_address("tcp://192.0.2.1:8786", trust_scheduler=True) == ("tcp", "192.0.2.1", 8786)
     assert check_scheduler_address("tcp://localhost:8786")[0] == "tcp"
@@ -516,7 +516,7 @@ class _Listener:
 @pytest.mark.parametrize("reply", [None, b"HTTP/1.1 400 Bad Request\r\n\r\n"], ids=["silent", "http"])
 def test_a_port_that_is_not_dask_is_given_up_quickly_and_leaves_no_atlas(crh3, tmp_path, reply):
     pytest.importorskip("distributed")
-    from wheelmaint.wear.atlas import SCHEDULER_TIMEOUT_S, build_atlas
+    from wheelmaint.atlas.store import SCHEDULER_TIMEOUT_S, build_atlas
 
     listener = _Listener(reply)
     out = tmp_path / "a.sqlite"
@@ -600,7 +600,7 @@ def test_sigterm_stops_a_pool_within_2_s(tmp_path):
 
 @pytest.mark.slow
 def test_an_interrupted_convergence_phase_resumes_and_a_rerun_keeps_the_record(crh3, tmp_path, monkeypatch):
-    from wheelmaint.wear import atlas as atlas_module
+    from wheelmaint.atlas import store as atlas_module
     from wheelmaint.wear.growth import GrowthSettings
 
     fast = GrowthSettings(min_revolutions=60, max_revolutions=240, radial_wear_um=10.0)
@@ -718,7 +718,7 @@ def test_a_real_atlas_build_stops_at_once_and_its_workers_with_it(tmp_path, sig)
         assert time.perf_counter() - start < 2.0
         assert build.returncode == 130 and "finished points are kept" in err and "Traceback" not in err
     assert _gone(workers, 3.0), "workers outlived the build"
-    from wheelmaint.wear.atlas import load_atlas
+    from wheelmaint.atlas.store import load_atlas
 
     with pytest.raises(InputError, match="unfinished"):
         load_atlas(out)

@@ -13,13 +13,13 @@ from conftest import synthetic_growth_table
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from wheelmaint.atlas import store as atlas_module
+from wheelmaint.atlas.store import load_atlas, write_atlas
 from wheelmaint.errors import InputError
 from wheelmaint.parameters import load_vehicle
 from wheelmaint.planning.fleet import load_fleet
 from wheelmaint.planning.planner import plan_fleet
 from wheelmaint.planning.readings import GROWTH_MAPS, fit_growth_map
-from wheelmaint.wear import atlas as atlas_module
-from wheelmaint.wear.atlas import load_atlas, write_atlas
 
 PRESETS = Path(__file__).resolve().parents[1] / "wheelmaint" / "presets"
 STRETCH = 4.0  # the synthetic modal reading: the Table 1 shape 4 times wider in detuning

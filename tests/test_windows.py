@@ -184,7 +184,7 @@ def test_orders_above_the_profile_filter_do_not_grow(crh3):
 
 def test_the_paper_law_window_at_300_kmh_starts_at_the_integer_and_is_millimetres_wide(crh3):
     """The issue's check: order 20 at 300 km/h under eq. 19, f2 = 586.2 Hz, constant speed."""
-    from wheelmaint.wear.atlas import curves_for
+    from wheelmaint.atlas.store import curves_for
 
     found = curves_for(crh3, [300.0], wear_law="paper")
     table = windows_table(life_windows(crh3, found.curves, fixed_frequency_hz=586.2))

@@ -44,8 +44,8 @@ _API = {
     "HopfBand": "analysis.stability",
     "hopf_band": "analysis.stability",
     "GrowthCurve": "wear.curves",
-    "GrowthAtlas": "wear.atlas",
-    "load_atlas": "wear.atlas",
+    "GrowthAtlas": "atlas.store",
+    "load_atlas": "atlas.store",
     "RiskMap": "planning.riskmap",
     "risk_map": "planning.riskmap",
     # wear runs

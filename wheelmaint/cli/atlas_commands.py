@@ -102,9 +102,9 @@ def build(
     with handled_errors(f"interrupted; the finished points are kept in {out}: rerun to resume"):
         import numpy as np
 
+        from ..atlas.store import TlsFiles, atlas_summary, build_atlas
         from ..errors import InputError
         from ..laws.wear import WEAR_LAWS
-        from ..wear.atlas import TlsFiles, atlas_summary, build_atlas
 
         if not (0 < from_kmh <= to_kmh) or not step_kmh > 0:
             raise InputError("need 0 < --from-kmh <= --to-kmh and --step-kmh > 0")
@@ -156,7 +156,7 @@ def show(
     """Summarise an atlas: its grid, wear laws and families, completeness, and provenance (parameter set, model
     version, settings, build, convergence)."""
     with handled_errors():
-        from ..wear.atlas import atlas_summary, load_atlas
+        from ..atlas.store import atlas_summary, load_atlas
 
         summary = atlas_summary(load_atlas(atlas_file, allow_incomplete=True))
         if json_out:
@@ -194,9 +194,9 @@ def fingerprint(
     while it reproduces the probe (docs/decisions.md).
     """
     with handled_errors():
+        from ..atlas.store import check_fingerprint, record_fingerprint
         from ..errors import ModelError
         from ..parameters import load_vehicle
-        from ..wear.atlas import check_fingerprint, record_fingerprint
         from ..wear.fingerprint import model_version
 
         params = None if vehicle is None else load_vehicle(vehicle)

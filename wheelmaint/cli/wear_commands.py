@@ -402,12 +402,12 @@ def windows(
         if threshold_efolds_per_mm > high_risk_efolds_per_mm:
             raise InputError("--threshold-efolds-per-mm must not exceed --high-risk-efolds-per-mm")
         params = load_vehicle_with_overrides(vehicle, sets)
+        from ..atlas.store import curves_for
         from ..laws.wear import WEAR_LAWS
         from ..planning.defaults import RiskThresholds, mid_life_diameter_mm
         from ..planning.planner import compute_windows
         from ..planning.speed import SpeedProfile
         from ..planning.windows import window_sensitivity, windows_by_reading
-        from ..wear.atlas import curves_for
 
         law = str(wear_law)
         profile = SpeedProfile.uniform(speed_variation_kmh)

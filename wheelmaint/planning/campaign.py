@@ -17,10 +17,10 @@ from pathlib import Path
 
 import numpy as np
 
+from ..atlas.store import curves_for
 from ..io.atomic import atomic_write_text
 from ..io.tables import csv_text
 from ..parameters import VehicleParameters
-from ..wear.atlas import curves_for
 from .fitting import ObservationModel, WearPaths, resolve_atlas
 from .measurements import Measurements
 from .speed import SpeedProfile

@@ -20,7 +20,7 @@ D = (m + delta) c with c = v / (k pi f2 cos psi) [mm] (linear in delta), the e-f
 with G the antiderivative of the speed-averaged growth curve
 (:meth:`~wheelmaint.wear.curves.GrowthCurve.averaged`) and r the radius. Order m belongs to
 family k only while it is the family's nearest order, |k n - m| <= 0.5: the path is clipped to
-that part. The curves come from the growth atlas (:func:`~wheelmaint.wear.atlas.curves_for`).
+that part. The curves come from the growth atlas (:func:`~wheelmaint.atlas.store.curves_for`).
 
 Modelling choices (:class:`ObservationModel`, each with its value)
 ------------------------------------------------------------------
@@ -133,11 +133,11 @@ import numpy as np
 import pandas as pd
 from scipy.special import ndtri
 
+from ..atlas.store import CurveSet, GrowthAtlas, curves_for, load_atlas
 from ..errors import InputError
 from ..laws.wear import DEFAULT_WEAR_LAW, WEAR_LAWS
 from ..model.kinematics import diameter_for_order, order_ratio
 from ..parameters import VehicleParameters
-from ..wear.atlas import CurveSet, GrowthAtlas, curves_for, load_atlas
 from ..wear.curves import DELTA_GRID, DELTA_STEP, GrowthCurve
 from ..wear.growth import GrowthSettings
 from .defaults import F2_MODEL_UNCERTAINTY, RADIUS_LOSS_MM_PER_10K_KM
@@ -312,7 +312,7 @@ class WearPaths:
     vehicle
         Parameter set (kinematics: cos psi).
     curve_set
-        Growth curves at every level of ``speeds_kmh`` (:func:`~wheelmaint.wear.atlas.curves_for`).
+        Growth curves at every level of ``speeds_kmh`` (:func:`~wheelmaint.atlas.store.curves_for`).
     speeds_kmh, diameters_mm, km_since_reprofile
         Per wheelset: level [km/h], diameter now [mm], running since reprofiling [km].
     n_orders
@@ -896,7 +896,7 @@ def _name(measurements: Measurements) -> str:
 
 
 def resolve_atlas(atlas) -> tuple[GrowthAtlas | str | None, GrowthSettings | None]:
-    """(atlas, growth settings) for :func:`~wheelmaint.wear.atlas.curves_for`: "shipped" and None as they
+    """(atlas, growth settings) for :func:`~wheelmaint.atlas.store.curves_for`: "shipped" and None as they
     are (the package's settings), an atlas or a path loaded, with the growth settings it was measured with."""
     if atlas is None or (isinstance(atlas, str) and atlas == "shipped"):
         return atlas, None

@@ -53,10 +53,10 @@ import numpy as np
 import pandas as pd
 
 from ..analysis.stability import HopfBand, hopf_band
+from ..atlas.store import CurveSet, curves_for
 from ..laws.wear import DEFAULT_WEAR_LAW
 from ..model.kinematics import order_ratio, rotation_frequency_hz
 from ..units import kmh_to_ms
-from ..wear.atlas import CurveSet, curves_for
 from ..wear.curves import GrowthCurve, family_name
 from ..wear.growth import GrowthSettings
 from .defaults import CAMPAIGN_SD_HZ, F2_MODEL_UNCERTAINTY, RiskThresholds, mid_life_diameter_mm
@@ -1529,7 +1529,7 @@ def compute_windows(
     new_diameter_mm, limit_diameter_mm, radial_wear_mm_per_10k_km : float, optional
         The wheel life [mm] and the natural tread wear [mm of radius per 10,000 km].
     atlas, workers, progress
-        Where the growth curves come from, as :func:`~wheelmaint.wear.atlas.curves_for`.
+        Where the growth curves come from, as :func:`~wheelmaint.atlas.store.curves_for`.
 
     Returns
     -------

@@ -22,9 +22,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..atlas.store import curves_for
 from ..errors import InputError
 from ..parameters import VehicleParameters
-from ..wear.atlas import curves_for
 from .defaults import RADIUS_LOSS_MM_PER_10K_KM
 from .fitting import DECISIVE_LIKELIHOOD_RATIO, FrequencyScan, _paths, blur_diameter, fit_frequency, resolve_atlas
 from .measurements import Measurements

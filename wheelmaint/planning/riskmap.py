@@ -1,7 +1,7 @@
 """Polygon growth over running speed x wheel diameter: the risk map.
 
 At each speed the growth-against-detuning curve of every order family is measured once from the
-model (from the growth atlas where one covers the speed, :mod:`wheelmaint.wear.atlas`), and
+model (from the growth atlas where one covers the speed, :mod:`wheelmaint.atlas.store`), and
 every diameter is then read off it (:func:`~wheelmaint.planning.windows.family_growth`). The map
 shows the fastest-growing family at each point.
 """
@@ -16,10 +16,10 @@ import numpy as np
 import pandas as pd
 
 from ..analysis.stability import HopfBand, hopf_band
+from ..atlas.store import GrowthAtlas, curves_for
 from ..model.kinematics import diameter_for_order, order_ratio
 from ..parameters import VehicleParameters
 from ..units import kmh_to_ms
-from ..wear.atlas import GrowthAtlas, curves_for
 from ..wear.curves import GrowthCurve, group_curves
 from ..wear.growth import FAMILIES, GrowthSettings
 from .speed import SpeedProfile
@@ -79,7 +79,7 @@ def risk_map(
     profile : SpeedProfile, optional
         How the speed is held (default: constant).
     settings, families, atlas, workers, progress
-        As :func:`~wheelmaint.wear.atlas.curves_for`: where the growth curves come from.
+        As :func:`~wheelmaint.atlas.store.curves_for`: where the growth curves come from.
 
     Returns
     -------

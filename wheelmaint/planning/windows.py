@@ -10,7 +10,7 @@ from the model:
    family's detunings delta = k n - m and stated in e-folds per mm of radial wear; one curve serves
    every order of its class (for k = 2, 3: orders coincident with an integer n, and orders
    between). The curves come from a growth atlas where one covers the speed
-   (:mod:`wheelmaint.wear.atlas`), and are measured otherwise.
+   (:mod:`wheelmaint.atlas.store`), and are measured otherwise.
 2. **Speed profile.** In service the speed is distributed about the level
    (:class:`~wheelmaint.planning.speed.SpeedProfile`), and delta with it (by about -m dv / v).
    Growth in e-folds adds up over the running, so the effective growth is g averaged over the

@@ -1,6 +1,6 @@
 """The model's behavioural fingerprint: when an atlas is valid for this code.
 
-An atlas (:mod:`wheelmaint.wear.atlas`) holds growth measured by the physics code of the day. It
+An atlas (:mod:`wheelmaint.atlas.store`) holds growth measured by the physics code of the day. It
 stays valid for later code exactly as long as that code still *computes the same thing*, whatever
 its text. The fingerprint says so by behaviour: a small probe set, measured by the code that made
 the atlas and stored in the atlas's provenance (``meta["fingerprint"]``), which later code must
@@ -164,7 +164,7 @@ def plan_probes(vehicle: VehicleParameters, grid: dict[str, Any], points: Sequen
         The atlas grid: ``speeds_kmh``, ``wear_laws``, ``families``, ``detunings``,
         ``reference_diameter_mm``.
     points : sequence of AtlasPoint
-        The grid's points (:func:`~wheelmaint.wear.atlas.atlas_points`); the growth probes are
+        The grid's points (:func:`~wheelmaint.atlas.store.atlas_points`); the growth probes are
         chosen among them, so the atlas's own table holds their values.
 
     Returns
@@ -348,7 +348,7 @@ def compare_with_table(probes: Sequence[dict[str, Any]], table) -> list[str]:
     probes : sequence of dict
         Measured probes (:func:`measure_probes`).
     table : pandas.DataFrame
-        The atlas's growth table (:data:`~wheelmaint.wear.atlas.GROWTH_COLUMNS`).
+        The atlas's growth table (:data:`~wheelmaint.atlas.store.GROWTH_COLUMNS`).
 
     Returns
     -------

@@ -53,9 +53,9 @@ from ..laws.wear import WEAR_LAWS
 from ..model.kinematics import diameter_for_order, order_ratio
 from ..parameters import VehicleParameters
 from ..units import kmh_to_ms
-from .curves import DEFAULT_DETUNINGS, GrowthCurve, growth_curves, reference_orders
-from .evolution import WearSettings
-from .fingerprint import (
+from ..wear.curves import DEFAULT_DETUNINGS, GrowthCurve, growth_curves, reference_orders
+from ..wear.evolution import WearSettings
+from ..wear.fingerprint import (
     FINGERPRINT_FORMAT,
     TOLERANCES,
     compare_probes,
@@ -66,7 +66,7 @@ from .fingerprint import (
     model_version,
     plan_probes,
 )
-from .growth import FAMILIES, GrowthPoint, GrowthSettings, measure_growth
+from ..wear.growth import FAMILIES, GrowthPoint, GrowthSettings, measure_growth
 
 __all__ = [
     "ATLAS_FORMAT",
