@@ -161,7 +161,7 @@ def _curves(vehicle, law, curves_for):
 
 
 def risk_class(growth: np.ndarray) -> np.ndarray:
-    from wheelmaint.planning.defaults import RiskThresholds
+    from wheelmaint.fleet.defaults import RiskThresholds
 
     t = RiskThresholds()
     return np.where(growth >= t.high_efolds_per_mm, "high", np.where(growth > t.medium_efolds_per_mm, "medium", "none"))

@@ -56,9 +56,9 @@ def main() -> None:
     parser.add_argument("--wheelsets", type=int, default=1000)
     args = parser.parse_args()
 
+    from wheelmaint.fleet.speed import SpeedProfile
     from wheelmaint.parameters import load_vehicle
     from wheelmaint.planning.fitting import fit_frequency
-    from wheelmaint.planning.speed import SpeedProfile
 
     vehicle = load_vehicle("crh3")
     atlas, source = _atlas(vehicle, args.atlas)

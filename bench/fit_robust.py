@@ -206,7 +206,7 @@ def _family_curves(curve_set, levels, k):
 
 
 def _profile(knobs: Knobs):
-    from wheelmaint.planning.speed import SpeedProfile
+    from wheelmaint.fleet.speed import SpeedProfile
 
     if knobs.speed == "constant":
         return SpeedProfile.uniform(0.0)

@@ -122,7 +122,7 @@ def _load_once(browser, path: Path) -> tuple[float, float, int]:
 def main() -> int:
     from playwright.sync_api import sync_playwright
 
-    from wheelmaint.planning.fleet import load_fleet
+    from wheelmaint.fleet.loader import load_fleet
 
     if not Path(CHROMIUM).exists():
         print(f"{CHROMIUM} is missing (apt-get install chromium): nothing measured")

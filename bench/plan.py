@@ -71,7 +71,7 @@ CARS, AXLES = 8, 4
 
 def make_fleet(n: int, base=None):
     """The example fleet with ``n`` generated wheelsets in trainsets of 32 (deterministic: seeded per size)."""
-    from wheelmaint.planning.fleet import load_fleet
+    from wheelmaint.fleet.loader import load_fleet
 
     base = load_fleet(EXAMPLE) if base is None else base
     rng = np.random.default_rng([SEED, n])
@@ -185,7 +185,7 @@ def _mb(b: float) -> str:
 
 
 def scale_part() -> tuple[bool, str]:
-    from wheelmaint.planning.fleet import load_fleet
+    from wheelmaint.fleet.loader import load_fleet
 
     example = load_fleet(EXAMPLE)
     print(

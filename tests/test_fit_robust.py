@@ -21,6 +21,7 @@ from hypothesis import strategies as st
 from wheelmaint.atlas.store import shipped_atlas
 from wheelmaint.cli.app import main
 from wheelmaint.errors import InputError
+from wheelmaint.fleet.speed import SpeedProfile
 from wheelmaint.planning.fit_checks import (
     bootstrap_frequencies,
     campaign_sizing,
@@ -32,7 +33,6 @@ from wheelmaint.planning.fit_checks import (
 from wheelmaint.planning.fitting import fit_frequency
 from wheelmaint.planning.measurements import Measurements, read_measurements
 from wheelmaint.planning.observation import PRIORS, ObservationModel, estimate_observation
-from wheelmaint.planning.speed import SpeedProfile
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "data" / "example-measurements.csv"

@@ -23,6 +23,7 @@ from numpy.testing import assert_allclose
 from wheelmaint.atlas.store import build_atlas, curves_for, shipped_atlas
 from wheelmaint.cli.app import main
 from wheelmaint.errors import InputError
+from wheelmaint.fleet.speed import SpeedProfile
 from wheelmaint.laws.wear import WEAR_LAWS
 from wheelmaint.planning.fitting import (
     DB_PER_NEPER,
@@ -33,7 +34,6 @@ from wheelmaint.planning.fitting import (
     resolve_atlas,
 )
 from wheelmaint.planning.measurements import Measurements
-from wheelmaint.planning.speed import SpeedProfile
 from wheelmaint.planning.windows import family_growth
 from wheelmaint.wear.growth import GrowthSettings
 

@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from wheelmaint.errors import InputError
-from wheelmaint.planning.fleet import load_fleet
+from wheelmaint.fleet.loader import load_fleet
 
 ROOT = Path(__file__).resolve().parents[1]
 BASE = """\

@@ -19,8 +19,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from wheelmaint.errors import InputError
+from wheelmaint.fleet.loader import load_fleet
 from wheelmaint.io.xlsxread import cell_name, read_sheet_table
-from wheelmaint.planning.fleet import load_fleet
 
 xlsxwriter = pytest.importorskip("xlsxwriter")
 

@@ -100,7 +100,7 @@ def test_bad_arguments(capsys, tmp_path, argv):
 
 @pytest.mark.slow
 def test_a_million_row_wheelset_csv_loads(tmp_path):
-    from wheelmaint.planning.fleet import load_fleet
+    from wheelmaint.fleet.loader import load_fleet
 
     n = 1_000_000
     rng = np.random.default_rng(1)

@@ -29,9 +29,9 @@ from hypothesis import strategies as st
 
 from wheelmaint.cli.app import main
 from wheelmaint.errors import InputError
+from wheelmaint.fleet.loader import load_fleet, structure_label
 from wheelmaint.io.atomic import OutputDir
 from wheelmaint.io.tables import csv_text
-from wheelmaint.planning.fleet import load_fleet, structure_label
 
 REPO = Path(__file__).resolve().parents[1]
 

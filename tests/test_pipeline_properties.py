@@ -18,7 +18,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from wheelmaint.errors import InputError
-from wheelmaint.planning.fleet import load_fleet
+from wheelmaint.fleet.loader import load_fleet
 from wheelmaint.planning.planner import ACTIONS, plan_fleet
 from wheelmaint.planning.report import write_plan
 

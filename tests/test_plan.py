@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from wheelmaint.planning.fleet import load_fleet
+from wheelmaint.fleet.loader import load_fleet
 from wheelmaint.planning.planner import ACTIONS, plan_fleet
 from wheelmaint.planning.report import write_plan
 

@@ -28,8 +28,8 @@ import pandas as pd
 import pytest
 from browsers import find_chromium, launch_args, skip_reason
 
+from wheelmaint.fleet.loader import load_fleet
 from wheelmaint.io.tables import neutralise_cell
-from wheelmaint.planning.fleet import load_fleet
 from wheelmaint.planning.html import STATIC_ROWS, MeasuredSpectrum, compact, page_data, plan_html, unpack_data
 from wheelmaint.planning.planner import ACTIONS, plan_fleet
 from wheelmaint.planning.report import write_plan

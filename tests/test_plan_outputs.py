@@ -12,7 +12,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from wheelmaint.errors import InputError
-from wheelmaint.planning.fleet import OUTPUTS, load_fleet, parse_outputs
+from wheelmaint.fleet.loader import OUTPUTS, load_fleet, parse_outputs
 from wheelmaint.planning.planner import plan_fleet, urgency_order
 from wheelmaint.planning.report import write_plan
 

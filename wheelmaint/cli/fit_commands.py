@@ -91,10 +91,10 @@ def fit_frequency_command(
     """
     with handled_errors():
         from ..errors import InputError
+        from ..fleet.loader import PLAUSIBLE
+        from ..fleet.speed import SpeedProfile
         from ..planning.fitting import fit_frequency
-        from ..planning.fleet import PLAUSIBLE
         from ..planning.measurements import read_measurements
-        from ..planning.speed import SpeedProfile
 
         if workers is not None and workers < 1:
             raise InputError(f"--workers must be at least 1, got {workers}")

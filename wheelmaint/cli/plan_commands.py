@@ -90,8 +90,8 @@ def plan(
     with handled_errors():
         from .._stages import stage
         from ..errors import InputError
+        from ..fleet.loader import load_fleet
         from ..io.atomic import OutputDir
-        from ..planning.fleet import load_fleet
         from ..planning.planner import plan_fleet
         from ..planning.report import write_plan
 
@@ -104,7 +104,7 @@ def plan(
         if atlas is not None:
             fleet = dataclasses.replace(fleet, atlas=atlas_choice(atlas))
         if outputs is not None:
-            from ..planning.fleet import parse_outputs
+            from ..fleet.loader import parse_outputs
 
             fleet = dataclasses.replace(fleet, outputs=parse_outputs(outputs, "--outputs"))
         if sets:

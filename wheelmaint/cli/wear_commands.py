@@ -7,13 +7,8 @@ from typing import Annotated
 
 import typer
 
-from ..planning.defaults import (
-    LIMIT_DIAMETER_MM,
-    NEW_DIAMETER_MM,
-    RADIUS_LOSS_MM_PER_10K_KM,
-    SPEED_VARIATION_KMH,
-)
-from ..planning.defaults import RiskThresholds as _Thresholds
+from ..fleet.defaults import LIMIT_DIAMETER_MM, NEW_DIAMETER_MM, RADIUS_LOSS_MM_PER_10K_KM, SPEED_VARIATION_KMH
+from ..fleet.defaults import RiskThresholds as _Thresholds
 from ..units import kmh_to_ms
 from .app import app
 from .common import (
@@ -403,10 +398,10 @@ def windows(
             raise InputError("--threshold-efolds-per-mm must not exceed --high-risk-efolds-per-mm")
         params = load_vehicle_with_overrides(vehicle, sets)
         from ..atlas.store import curves_for
+        from ..fleet.defaults import RiskThresholds, mid_life_diameter_mm
+        from ..fleet.speed import SpeedProfile
         from ..laws.wear import WEAR_LAWS
-        from ..planning.defaults import RiskThresholds, mid_life_diameter_mm
         from ..planning.planner import compute_windows
-        from ..planning.speed import SpeedProfile
         from ..planning.windows import window_sensitivity, windows_by_reading
 
         law = str(wear_law)
@@ -681,8 +676,8 @@ def risk_map_command(
         params = load_vehicle_with_overrides(vehicle, sets)
         import numpy as np
 
+        from ..fleet.speed import SpeedProfile
         from ..planning.riskmap import risk_map
-        from ..planning.speed import SpeedProfile
         from ..plots import plot_risk_map
         from ..wear.growth import GrowthSettings
 

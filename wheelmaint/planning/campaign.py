@@ -18,12 +18,12 @@ from pathlib import Path
 import numpy as np
 
 from ..atlas.store import curves_for
+from ..fleet.speed import SpeedProfile
 from ..io.atomic import atomic_write_text
 from ..io.tables import csv_text
 from ..parameters import VehicleParameters
 from .fitting import ObservationModel, WearPaths, resolve_atlas
 from .measurements import Measurements
-from .speed import SpeedProfile
 
 __all__ = ["synthetic_campaign", "write_measurements", "TRUE_F2_HZ", "SPEED_VARIATION_KMH"]
 

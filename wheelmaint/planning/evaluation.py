@@ -27,11 +27,11 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.stats import norm
 
+from ..fleet.defaults import F2_MODEL_UNCERTAINTY, RiskThresholds
+from ..fleet.speed import SpeedProfile
 from ..model.kinematics import diameter_for_order
 from ..parameters import VehicleParameters
 from ..wear.curves import GrowthCurve, group_curves
-from .defaults import F2_MODEL_UNCERTAINTY, RiskThresholds
-from .speed import SpeedProfile
 from .windows import DIAMETER_STEP_MM, FamilyGrowth, family_growth, family_growth_scenarios
 
 __all__ = [
@@ -80,7 +80,7 @@ class FrequencyBelief:
     @classmethod
     def from_inputs(cls, value_hz: float | None, sd_hz: float | None, model_hz: float) -> FrequencyBelief:
         """The belief a fleet file or command line states: a measured value (sd 0 unless given), or the
-        model's f2 with the stated model uncertainty (:data:`~wheelmaint.planning.defaults.F2_MODEL_UNCERTAINTY`)."""
+        model's f2 with the stated model uncertainty (:data:`~wheelmaint.fleet.defaults.F2_MODEL_UNCERTAINTY`)."""
         if value_hz is not None:
             sd = 0.0 if sd_hz is None else float(sd_hz)
             return cls(float(value_hz), sd, f"measured {value_hz:g} Hz, sd {sd:g} Hz")

@@ -45,7 +45,7 @@ growth-curve amplitude scale (1.0: the atlas's curves); see "Estimated, not assu
   finite amplitude, and a polygon deep enough takes the contact out of the linear regime. An
   order stops growing at ``saturation_db`` = 30 dB re 1 um (32 um; field polygons of orders
   19-24 on CRH-class EMUs are reported at 10-100 um, and a depot acts at 20 dB,
-  :data:`~wheelmaint.planning.defaults.MEASURED_POLYGON_DB`), with a spread of
+  :data:`~wheelmaint.fleet.defaults.MEASURED_POLYGON_DB`), with a spread of
   ``saturation_sd_db`` = 4 dB between wheelsets. The cap holds along the path: a polygon that
   saturated and was then worn away (the path crossed the integer into the decaying side) decays
   from the cap, so its amplitude is min(L0 + E, S - drawdown), drawdown the e-folds lost after
@@ -81,7 +81,7 @@ one degree of freedom) around it, and ``sd = width / 3.29`` (the normal sd with 
 interval). :func:`fit_frequency` refuses (:class:`~wheelmaint.errors.InputError`) data that cannot
 single out one f2: fewer than :data:`MIN_WHEELSETS` usable wheelsets; an interval that touches
 the scan's edge; an sd above :data:`MAX_SD_FRACTION` of f2 (half the model's own stated
-uncertainty, :data:`~wheelmaint.planning.defaults.F2_MODEL_UNCERTAINTY`: a fit no better would
+uncertainty, :data:`~wheelmaint.fleet.defaults.F2_MODEL_UNCERTAINTY`: a fit no better would
 hardly change a plan); and aliasing: a separate f2 (more than :data:`ALIAS_SEPARATION_HZ` away)
 with a likelihood within a factor :data:`DECISIVE_LIKELIHOOD_RATIO` of the best.
 
@@ -135,17 +135,17 @@ from scipy.special import ndtri
 
 from ..atlas.store import CurveSet, GrowthAtlas, curves_for, load_atlas
 from ..errors import InputError
+from ..fleet.defaults import F2_MODEL_UNCERTAINTY, RADIUS_LOSS_MM_PER_10K_KM
+from ..fleet.loader import PLAUSIBLE
+from ..fleet.speed import SpeedProfile, constant_speed
 from ..laws.wear import DEFAULT_WEAR_LAW, WEAR_LAWS
 from ..model.kinematics import diameter_for_order, order_ratio
 from ..parameters import VehicleParameters
 from ..wear.curves import DELTA_GRID, DELTA_STEP, GrowthCurve
 from ..wear.growth import GrowthSettings
-from .defaults import F2_MODEL_UNCERTAINTY, RADIUS_LOSS_MM_PER_10K_KM
 from .fit_checks import bootstrap_frequencies, campaign_sizing, growth_scale_summary, predictive_check, profile_shape
-from .fleet import PLAUSIBLE
 from .measurements import Measurements, chronological_order
 from .observation import DB_PER_NEPER, ESTIMATED, PRIORS, ObservationModel, estimate_observation
-from .speed import SpeedProfile, constant_speed
 from .windows import averaged_curve
 
 __all__ = [

@@ -16,7 +16,7 @@ Other columns are carried along as text. The file is a spreadsheet CSV
 without BOM, CRLF or LF, blank rows skipped, semicolon files refused unless read with
 ``--csv-dialect eu``). Every problem is one :class:`~wheelmaint.errors.InputError` line naming
 ``file:line: column``: implausible or missing values (ranges of
-:data:`~wheelmaint.planning.fleet.PLAUSIBLE`; amplitudes :data:`AMPLITUDE_RANGE_DB` and
+:data:`~wheelmaint.fleet.loader.PLAUSIBLE`; amplitudes :data:`AMPLITUDE_RANGE_DB` and
 :data:`AMPLITUDE_RANGE_UM`), missing, duplicated or misnamed order columns, and km since
 reprofiling going backwards for one wheelset (in date order when every row of the wheelset has a
 date, else in file order).
@@ -35,8 +35,8 @@ import numpy as np
 import pandas as pd
 
 from ..errors import InputError
+from ..fleet.loader import MAX_CSV_BYTES, PLAUSIBLE, Fleet
 from ..io.csvread import CsvTable, parse_number, read_csv_table
-from .fleet import MAX_CSV_BYTES, PLAUSIBLE, Fleet
 
 __all__ = [
     "AMPLITUDE_RANGE_DB",

@@ -83,7 +83,7 @@ class PathRules:
 
     @classmethod
     def from_fleet(cls, fleet) -> PathRules:
-        """The rules of a :class:`~wheelmaint.planning.fleet.Fleet`."""
+        """The rules of a :class:`~wheelmaint.fleet.loader.Fleet`."""
         t = fleet.turning
         return cls(
             fleet.diameter_drop_per_km(),

@@ -54,12 +54,14 @@ import pandas as pd
 
 from ..analysis.stability import HopfBand, hopf_band
 from ..atlas.store import CurveSet, curves_for
+from ..fleet.defaults import CAMPAIGN_SD_HZ, F2_MODEL_UNCERTAINTY, RiskThresholds, mid_life_diameter_mm
+from ..fleet.loader import Fleet, structure_label
+from ..fleet.speed import SpeedProfile
 from ..laws.wear import DEFAULT_WEAR_LAW
 from ..model.kinematics import order_ratio, rotation_frequency_hz
 from ..units import kmh_to_ms
 from ..wear.curves import GrowthCurve, family_name
 from ..wear.growth import GrowthSettings
-from .defaults import CAMPAIGN_SD_HZ, F2_MODEL_UNCERTAINTY, RiskThresholds, mid_life_diameter_mm
 from .evaluation import (
     FrequencyBelief,
     LevelEvaluation,
@@ -69,9 +71,7 @@ from .evaluation import (
     scenario_parts,
     weighted_quantiles,
 )
-from .fleet import Fleet, structure_label
 from .path import EVENT_KINDS, PathRules, WheelPaths, check_invariants, plan_paths
-from .speed import SpeedProfile
 
 __all__ = [
     "FleetPlan",
@@ -196,7 +196,7 @@ def plan_fleet(
     Parameters
     ----------
     fleet : Fleet
-        From :func:`~wheelmaint.planning.fleet.load_fleet`.
+        From :func:`~wheelmaint.fleet.loader.load_fleet`.
     settings : GrowthSettings, optional
         How growth is measured where the atlas lacks a curve; default: the package's settings
         under the fleet's wear law.
@@ -1536,10 +1536,10 @@ def compute_windows(
     (DataFrame, list of GrowthCurve, FrequencyBelief, str)
         The windows table (columns :data:`WINDOWS_COLUMNS`, as the plan's ``windows.csv``), the
         growth curves, the f2 belief and where the curves came from. Defaults are a fleet file's
-        (``wheelmaint.planning.defaults``).
+        (``wheelmaint.fleet.defaults``).
     """
-    from .defaults import LIMIT_DIAMETER_MM, NEW_DIAMETER_MM, RADIUS_LOSS_MM_PER_10K_KM
-    from .speed import constant_speed
+    from ..fleet.defaults import LIMIT_DIAMETER_MM, NEW_DIAMETER_MM, RADIUS_LOSS_MM_PER_10K_KM
+    from ..fleet.speed import constant_speed
 
     new_mm = NEW_DIAMETER_MM if new_diameter_mm is None else new_diameter_mm
     limit_mm = LIMIT_DIAMETER_MM if limit_diameter_mm is None else limit_diameter_mm

@@ -24,11 +24,11 @@ import numpy as np
 
 from ..atlas.store import curves_for
 from ..errors import InputError
+from ..fleet.defaults import RADIUS_LOSS_MM_PER_10K_KM
+from ..fleet.speed import SpeedProfile
 from ..parameters import VehicleParameters
-from .defaults import RADIUS_LOSS_MM_PER_10K_KM
 from .fitting import DECISIVE_LIKELIHOOD_RATIO, FrequencyScan, _paths, blur_diameter, fit_frequency, resolve_atlas
 from .measurements import Measurements
-from .speed import SpeedProfile
 
 __all__ = [
     "STATED_READINGS",

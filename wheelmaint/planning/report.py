@@ -49,7 +49,7 @@ def write_plan(
 
     ``out`` is a directory, or an :class:`~wheelmaint.io.atomic.OutputDir` already entered: the files are
     then staged in it and published when its block ends (after whatever else must succeed first).
-    ``outputs`` chooses what is written (:data:`~wheelmaint.planning.fleet.OUTPUTS`: "csv" the seven
+    ``outputs`` chooses what is written (:data:`~wheelmaint.fleet.loader.OUTPUTS`: "csv" the seven
     CSVs, "html" plan.html, "xlsx" plan.xlsx, "png" life_chart.png; default the fleet's
     ``outputs``, all unless the fleet file says otherwise); manifest.json is always written.
     Beside the CSVs: plan.html (:mod:`wheelmaint.planning.html`, with the life chart inline when

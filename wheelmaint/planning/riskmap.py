@@ -17,12 +17,12 @@ import pandas as pd
 
 from ..analysis.stability import HopfBand, hopf_band
 from ..atlas.store import GrowthAtlas, curves_for
+from ..fleet.speed import SpeedProfile
 from ..model.kinematics import diameter_for_order, order_ratio
 from ..parameters import VehicleParameters
 from ..units import kmh_to_ms
 from ..wear.curves import GrowthCurve, group_curves
 from ..wear.growth import FAMILIES, GrowthSettings
-from .speed import SpeedProfile
 from .windows import family_growth
 
 __all__ = ["RiskMap", "risk_map"]

@@ -19,8 +19,8 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
+from ..fleet.loader import MAX_CSV_BYTES
 from ..io.csvread import parse_number, read_csv_table
-from .fleet import MAX_CSV_BYTES
 from .measurements import AMPLITUDE_RANGE_DB, MIN_ORDERS, Measurements
 
 __all__ = ["RUNOUT_COLUMNS", "is_runout_file", "order_amplitudes_db", "read_runout"]

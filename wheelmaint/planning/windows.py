@@ -12,7 +12,7 @@ from the model:
    between). The curves come from a growth atlas where one covers the speed
    (:mod:`wheelmaint.atlas.store`), and are measured otherwise.
 2. **Speed profile.** In service the speed is distributed about the level
-   (:class:`~wheelmaint.planning.speed.SpeedProfile`), and delta with it (by about -m dv / v).
+   (:class:`~wheelmaint.fleet.speed.SpeedProfile`), and delta with it (by about -m dv / v).
    Growth in e-folds adds up over the running, so the effective growth is g averaged over the
    profile: a convolution in delta, one per order.
 3. **Window.** A window is an interval of diameters where the effective growth exceeds the
@@ -36,13 +36,13 @@ import numpy as np
 import pandas as pd
 
 from ..errors import InputError
+from ..fleet.defaults import LIMIT_DIAMETER_MM, NEW_DIAMETER_MM, RADIUS_LOSS_MM_PER_10K_KM, RiskThresholds
+from ..fleet.speed import SpeedProfile, constant_speed
 from ..laws.wear import DEFAULT_WEAR_LAW
 from ..model.kinematics import diameter_for_order, order_ratio
 from ..parameters import VehicleParameters
 from ..wear.curves import DELTA_GRID, DELTA_STEP, GrowthCurve, group_curves
 from ..wear.evolution import WearSettings
-from .defaults import LIMIT_DIAMETER_MM, NEW_DIAMETER_MM, RADIUS_LOSS_MM_PER_10K_KM, RiskThresholds
-from .speed import SpeedProfile, constant_speed
 
 __all__ = [
     "windows_by_reading",

@@ -177,7 +177,7 @@ class FrequencyInput:
     """What the fleet file says about the fixed frequency f2.
 
     value_hz: a measured f2 (None: the model's); sd_hz: its standard deviation (None: the stated
-    model uncertainty, :data:`~wheelmaint.planning.defaults.F2_MODEL_UNCERTAINTY` of f2); from_csv:
+    model uncertainty, :data:`~wheelmaint.fleet.defaults.F2_MODEL_UNCERTAINTY` of f2); from_csv:
     a roundness campaign to fit f2 from when the plan runs.
     """
 

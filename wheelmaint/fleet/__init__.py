@@ -1,0 +1,9 @@
+"""The fleet as the depot describes it: the fleet file, its defaults, structure and speed profiles.
+
+Owns :mod:`.loader` (reading and checking the fleet file, the wheelset list, the structure),
+:mod:`.defaults` (the planning defaults a fleet file may override, each with its reason) and
+:mod:`.speed` (speed profiles about a level).
+
+May import: ``model``, ``laws``, ``analysis``, ``wear``, ``atlas``, ``io`` and the top-level modules.
+Nothing above it (calibration, planning, report, cli) is imported here.
+"""
