@@ -28,7 +28,7 @@ TARGET_S = 10.0
 
 
 def _example():
-    from wheelmaint.planning import campaign
+    from wheelmaint.calibration import campaign
 
     return campaign
 
@@ -56,9 +56,9 @@ def main() -> None:
     parser.add_argument("--wheelsets", type=int, default=1000)
     args = parser.parse_args()
 
+    from wheelmaint.calibration.fitting import fit_frequency
     from wheelmaint.fleet.speed import SpeedProfile
     from wheelmaint.parameters import load_vehicle
-    from wheelmaint.planning.fitting import fit_frequency
 
     vehicle = load_vehicle("crh3")
     atlas, source = _atlas(vehicle, args.atlas)

@@ -117,7 +117,7 @@ def _curves(vehicle, atlas, levels):
 
 def generate(vehicle, curve_set, knobs: Knobs, f2_hz: float, rng: np.random.Generator, n_orders: int = 60):
     """One campaign (Measurements) grown by this module's own code (module docstring)."""
-    from wheelmaint.planning.measurements import Measurements
+    from wheelmaint.calibration.measurements import Measurements
 
     w = knobs.wheelsets
     levels = rng.choice(np.asarray(knobs.levels), size=w)
@@ -214,8 +214,8 @@ def _profile(knobs: Knobs):
 
 
 def run_one(vehicle, atlas, curve_set, model_hz, knobs: Knobs, seed: int) -> dict:
+    from wheelmaint.calibration.fitting import fit_frequency
     from wheelmaint.errors import InputError
-    from wheelmaint.planning.fitting import fit_frequency
 
     rng = np.random.default_rng(seed)
     truth = float(model_hz * (1.0 + rng.uniform(-F2_SPAN, F2_SPAN)))

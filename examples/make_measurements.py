@@ -6,7 +6,7 @@ Its spectrum is the model's: every order starts from lathe roughness (random per
 is worn away along the wear path by the growth curves at a chosen TRUE f2 (not the model's), with
 the saturation, measurement noise and floor, and the diameter's measurement error, of the fit's
 observation model
-(:class:`wheelmaint.planning.fitting.ObservationModel`), plus a few spurious peaks (outliers). It is
+(:class:`wheelmaint.calibration.fitting.ObservationModel`), plus a few spurious peaks (outliers). It is
 seeded and deterministic, so the shipped file is exactly what this script writes:
 
     python examples/make_measurements.py                      # data/example-measurements.csv

@@ -1,7 +1,7 @@
 """The f2 fit on campaigns it was not made with: the observation model estimated from the data, the
 interval's parts, the refusals of campaigns without signal, the checks the fit makes of itself.
 
-Unit tests of :mod:`wheelmaint.planning.observation` and :mod:`wheelmaint.planning.fit_checks` run on
+Unit tests of :mod:`wheelmaint.calibration.observation` and :mod:`wheelmaint.calibration.fit_checks` run on
 arrays drawn here (seconds). The whole-fit tests use the shipped atlas (skipped without it); the
 robustness against an independent generator is ``bench/fit_robust.py``'s.
 """
@@ -19,10 +19,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from wheelmaint.atlas.store import shipped_atlas
-from wheelmaint.cli.app import main
-from wheelmaint.errors import InputError
-from wheelmaint.fleet.speed import SpeedProfile
-from wheelmaint.planning.fit_checks import (
+from wheelmaint.calibration.fit_checks import (
     bootstrap_frequencies,
     campaign_sizing,
     growth_scale_summary,
@@ -30,9 +27,12 @@ from wheelmaint.planning.fit_checks import (
     predictive_check,
     profile_shape,
 )
-from wheelmaint.planning.fitting import fit_frequency
-from wheelmaint.planning.measurements import Measurements, read_measurements
-from wheelmaint.planning.observation import PRIORS, ObservationModel, estimate_observation
+from wheelmaint.calibration.fitting import fit_frequency
+from wheelmaint.calibration.measurements import Measurements, read_measurements
+from wheelmaint.calibration.observation import PRIORS, ObservationModel, estimate_observation
+from wheelmaint.cli.app import main
+from wheelmaint.errors import InputError
+from wheelmaint.fleet.speed import SpeedProfile
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "data" / "example-measurements.csv"
@@ -299,7 +299,7 @@ def _write_runout(path: Path, rows: list[str]) -> Path:
 )
 def test_the_fft_gives_the_peak_amplitude_of_each_order(order, amplitude, phase, samples):
     """r = 5 um eccentricity-free offset + a cos(k theta + phi) + 0.1 um at order 3: order k reads 20 log10 a."""
-    from wheelmaint.planning.runout import order_amplitudes_db
+    from wheelmaint.calibration.runout import order_amplitudes_db
 
     theta = 2.0 * np.pi * np.arange(samples) / samples
     r = 5.0 + amplitude * np.cos(order * theta + phase) + (0.1 * np.cos(3 * theta) if order != 3 else 0.0)
@@ -311,7 +311,7 @@ def test_the_fft_gives_the_peak_amplitude_of_each_order(order, amplitude, phase,
 
 
 def test_a_runout_export_is_read_as_measurements(tmp_path):
-    from wheelmaint.planning.runout import read_runout
+    from wheelmaint.calibration.runout import read_runout
 
     theta = np.arange(360) * 1.0
     rows = []
@@ -333,7 +333,7 @@ def test_a_runout_export_is_read_as_measurements(tmp_path):
     ],
 )
 def test_uneven_or_missing_samples_are_refused_with_a_reason(tmp_path, change, message):
-    from wheelmaint.planning.runout import read_runout
+    from wheelmaint.calibration.runout import read_runout
 
     theta = change(np.arange(360) * 1.0)
     path = _write_runout(tmp_path / "runout.csv", _runout_rows("W0", np.cos(np.radians(20 * theta)), theta))

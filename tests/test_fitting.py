@@ -1,6 +1,6 @@
 """The f2 fit: recovery of a true f2 that is not the model's, refusals, the likelihood, the command.
 
-Campaigns come from ``wheelmaint.planning.campaign`` (as ``examples/make_measurements.py``:
+Campaigns come from ``wheelmaint.calibration.campaign`` (as ``examples/make_measurements.py``:
 the model's own growth along each wear path, lathe roughness, saturation, noise, floor and
 outliers). The growth curves come from the shipped CRH3 atlas where it covers 250 and 300 km/h
 under both laws, else from a small atlas built once for this module with cut-down growth
@@ -21,11 +21,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 from wheelmaint.atlas.store import build_atlas, curves_for, shipped_atlas
-from wheelmaint.cli.app import main
-from wheelmaint.errors import InputError
-from wheelmaint.fleet.speed import SpeedProfile
-from wheelmaint.laws.wear import WEAR_LAWS
-from wheelmaint.planning.fitting import (
+from wheelmaint.calibration.fitting import (
     DB_PER_NEPER,
     FrequencyScan,
     ObservationModel,
@@ -33,7 +29,11 @@ from wheelmaint.planning.fitting import (
     fit_frequency,
     resolve_atlas,
 )
-from wheelmaint.planning.measurements import Measurements
+from wheelmaint.calibration.measurements import Measurements
+from wheelmaint.cli.app import main
+from wheelmaint.errors import InputError
+from wheelmaint.fleet.speed import SpeedProfile
+from wheelmaint.laws.wear import WEAR_LAWS
 from wheelmaint.planning.windows import family_growth
 from wheelmaint.wear.growth import GrowthSettings
 
@@ -46,7 +46,7 @@ TRUE_F2_HZ = 581.0
 PROFILE = SpeedProfile.uniform(1.0)
 
 
-from wheelmaint.planning import campaign as make  # noqa: E402  (the generator of examples/make_measurements.py)
+from wheelmaint.calibration import campaign as make  # noqa: E402  (the generator of examples/make_measurements.py)
 
 
 @pytest.fixture(scope="module")
@@ -350,7 +350,7 @@ def test_a_semicolon_campaign_is_fitted_with_the_eu_dialect(crh3, atlas, example
 def test_the_shipped_example_campaign(crh3):
     """data/example-measurements.csv is what examples/make_measurements.py writes: 300 wheelsets, 60 orders.
     With the shipped atlas it fits to the true 581 Hz."""
-    from wheelmaint.planning.measurements import read_measurements
+    from wheelmaint.calibration.measurements import read_measurements
 
     m = read_measurements(ROOT / "data" / "example-measurements.csv")
     assert len(m) == 300 and m.n_orders == 60 and set(m.speeds_kmh) == {250.0, 300.0}
@@ -372,7 +372,7 @@ def test_a_profile_per_level_as_the_fleet_file_gives_them(crh3, atlas, example, 
 def test_the_interval_alias_and_width_rules_on_known_profiles():
     """A parabola gives the chi-squared interval; a second peak within a ratio of 100 is an alias; a wide one is
     refused (these rules read only the profile)."""
-    from wheelmaint.planning import fitting
+    from wheelmaint.calibration import fitting
 
     grid = FrequencyScan().grid(586.2)
     curvature = 50.0  # ln L = -curvature (f - 581)^2: sd 0.1 Hz

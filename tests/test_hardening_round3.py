@@ -217,7 +217,7 @@ def test_a_file_a_fleet_names_is_not_echoed(tmp_path):
         with pytest.raises(InputError) as info:
             fleet = load_fleet(path)
             if key == "measurements_csv":
-                from wheelmaint.planning.measurements import read_measurements
+                from wheelmaint.calibration.measurements import read_measurements
 
                 read_measurements(fleet.measurements_csv)
         assert "hunter2" not in str(info.value) and "SECRET" not in str(info.value)

@@ -15,11 +15,11 @@ from hypothesis import strategies as st
 
 from wheelmaint.atlas import store as atlas_module
 from wheelmaint.atlas.store import load_atlas, write_atlas
+from wheelmaint.calibration.readings import GROWTH_MAPS, fit_growth_map
 from wheelmaint.errors import InputError
 from wheelmaint.fleet.loader import load_fleet
 from wheelmaint.parameters import load_vehicle
 from wheelmaint.planning.planner import plan_fleet
-from wheelmaint.planning.readings import GROWTH_MAPS, fit_growth_map
 
 PRESETS = Path(__file__).resolve().parents[1] / "wheelmaint" / "presets"
 STRETCH = 4.0  # the synthetic modal reading: the Table 1 shape 4 times wider in detuning
@@ -128,9 +128,9 @@ def test_the_growth_map_recovers_a_stretch_and_an_amplitude(stretch, amplitude):
 def test_a_campaign_prefers_the_reading_it_was_made_under(atlases, truth):
     # a synthetic campaign grown by one reading's curves: the other reading's curves explain it worse,
     # decisively, whichever reading made it; f2 comes out the same under both (the width identifies my)
+    from wheelmaint.calibration.campaign import synthetic_campaign
+    from wheelmaint.calibration.readings import reading_log_likelihoods
     from wheelmaint.fleet.speed import SpeedProfile
-    from wheelmaint.planning.campaign import synthetic_campaign
-    from wheelmaint.planning.readings import reading_log_likelihoods
 
     paths = {"crh3": atlases[0].path, "crh3-modal": atlases[1].path}
     readings = {name: load_vehicle(name) for name in paths}

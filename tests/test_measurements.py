@@ -15,10 +15,10 @@ from hypothesis import HealthCheck, Phase, find, given, settings
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 
+from wheelmaint.calibration import measurements as measurements_module
+from wheelmaint.calibration.measurements import Measurements, read_measurements, wheelsets_not_in_fleet
 from wheelmaint.cli.app import main
 from wheelmaint.errors import InputError
-from wheelmaint.planning import measurements as measurements_module
-from wheelmaint.planning.measurements import Measurements, read_measurements, wheelsets_not_in_fleet
 
 N = 24
 HEADER = "wheelset_id,measured_on,diameter_mm,speed_kmh,km_since_reprofile," + ",".join(

@@ -32,12 +32,12 @@ _API = {
     "SpeedProfile": "fleet.speed",
     "RiskThresholds": "fleet.defaults",
     # roundness measurements and the f2 fit
-    "Measurements": "planning.measurements",
-    "read_measurements": "planning.measurements",
-    "FrequencyFit": "planning.fitting",
-    "fit_frequency": "planning.fitting",
-    "synthetic_campaign": "planning.campaign",
-    "write_measurements": "planning.campaign",
+    "Measurements": "calibration.measurements",
+    "read_measurements": "calibration.measurements",
+    "FrequencyFit": "calibration.fitting",
+    "fit_frequency": "calibration.fitting",
+    "synthetic_campaign": "calibration.campaign",
+    "write_measurements": "calibration.campaign",
     # the model: frequency, band, growth
     "FixedFrequency": "analysis.frequency",
     "fixed_frequency": "analysis.frequency",

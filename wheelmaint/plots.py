@@ -539,11 +539,11 @@ def _step(values: np.ndarray) -> float:
 def plot_likelihood_profile(fit, path: Path, *, depth: float = 30.0) -> None:
     """The profile of ln L over f2 (relative to its best) with the fit, its 90 % interval and the model's f2.
 
-    ``fit`` is a :class:`~wheelmaint.planning.fitting.FrequencyFit`. Left: the whole scan, with the other
+    ``fit`` is a :class:`~wheelmaint.calibration.fitting.FrequencyFit`. Left: the whole scan, with the other
     wear law's profile where the fit compared them (relative to the same best); right: the neighbourhood
     of the fit, ``depth`` below the best.
     """
-    from .planning.fitting import CHI2_HALF, CONFIDENCE
+    from .calibration.fitting import CHI2_HALF, CONFIDENCE
 
     plt = pyplot()
     table = fit.profile

@@ -90,11 +90,11 @@ def fit_frequency_command(
     with exit code 2.
     """
     with handled_errors():
+        from ..calibration.fitting import fit_frequency
+        from ..calibration.measurements import read_measurements
         from ..errors import InputError
         from ..fleet.loader import PLAUSIBLE
         from ..fleet.speed import SpeedProfile
-        from ..planning.fitting import fit_frequency
-        from ..planning.measurements import read_measurements
 
         if workers is not None and workers < 1:
             raise InputError(f"--workers must be at least 1, got {workers}")
@@ -105,7 +105,7 @@ def fit_frequency_command(
             raise InputError(f"--speed-variation-kmh {speed_variation_kmh:g} is not plausible ({why})")
         profile = SpeedProfile.uniform(speed_variation_kmh)
         params = load_vehicle_with_overrides(vehicle, None)
-        from ..planning.runout import is_runout_file, read_runout
+        from ..calibration.runout import is_runout_file, read_runout
 
         dialect = str(csv_dialect) if csv_dialect else "standard"
         reader = read_runout if is_runout_file(measurements_csv, dialect=dialect) else read_measurements
@@ -123,7 +123,7 @@ def fit_frequency_command(
                 progress=update,
             )
         if plan_campaign is not None:
-            from ..planning.fit_checks import planned_half_width_hz
+            from ..calibration.fit_checks import planned_half_width_hz
 
             fit.campaign_sizing["planned"] = planned_half_width_hz(fit.campaign_sizing, plan_campaign)
         extra = {}
@@ -150,8 +150,8 @@ def fit_frequency_command(
 
 
 def _compare_readings(measurements, name, params, others, wear_law, atlas, profile, radius_loss, workers):
-    """The campaign's ln likelihood under --vehicle and each --compare-reading (planning.readings)."""
-    from ..planning.readings import reading_log_likelihoods
+    """The campaign's ln likelihood under --vehicle and each --compare-reading (calibration.readings)."""
+    from ..calibration.readings import reading_log_likelihoods
 
     readings = {name: params, **{other: load_vehicle_with_overrides(other, None) for other in others}}
     progress, update = progress_bar("weighing the readings", 1)

@@ -302,8 +302,8 @@ def plan_fleet(
 
 def _fit_from_campaign(fleet: Fleet, wear_law: str, workers: int | None) -> tuple[float, float, str]:
     """fixed_frequency_from: fit f2 to the roundness campaign the fleet file names."""
-    from .fitting import fit_frequency
-    from .measurements import read_measurements
+    from ..calibration.fitting import fit_frequency
+    from ..calibration.measurements import read_measurements
 
     path = fleet.frequency.from_csv
     assert path is not None
@@ -342,7 +342,7 @@ _MEASURED_MIN_ORDER = 4
 def _measured_polygons(fleet: Fleet) -> _Measured | None:
     if fleet.measurements_csv is None:
         return None
-    from .measurements import read_measurements, wheelsets_not_in_fleet
+    from ..calibration.measurements import read_measurements, wheelsets_not_in_fleet
 
     campaign = read_measurements(fleet.measurements_csv, dialect=fleet.csv_dialect)
     frame = campaign.frame.copy()

@@ -1,7 +1,7 @@
 """What the f2 fit checks about itself: the wheelset bootstrap, the profile's shape, the
 posterior-predictive check, the growth scale's profile and the campaign's sizing.
 
-Pure functions of the fit's arrays (:func:`~wheelmaint.planning.fitting.fit_frequency` calls them),
+Pure functions of the fit's arrays (:func:`~wheelmaint.calibration.fitting.fit_frequency` calls them),
 each returning what ``fit.json`` reports.
 """
 

@@ -5,7 +5,7 @@ reprofiling (within the wheel life); natural tread wear takes it to the measured
 spectrum is the model's: every order starts from lathe roughness (random per order), grows or is
 worn away along the wear path by the growth curves at a chosen TRUE f2, with the saturation,
 measurement noise and floor and the diameter's measurement error of the fit's observation model
-(:class:`~wheelmaint.planning.fitting.ObservationModel`), plus a few spurious peaks (outliers).
+(:class:`~wheelmaint.calibration.fitting.ObservationModel`), plus a few spurious peaks (outliers).
 Seeded and deterministic.
 """
 
@@ -72,7 +72,7 @@ def synthetic_campaign(
     Returns
     -------
     Measurements
-        As :func:`~wheelmaint.planning.measurements.read_measurements` returns them (amplitudes in
+        As :func:`~wheelmaint.calibration.measurements.read_measurements` returns them (amplitudes in
         dB re 1 um); :func:`write_measurements` writes them as a measurement CSV.
     """
     if observation is None:

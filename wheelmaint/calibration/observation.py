@@ -11,7 +11,7 @@ of the amplitudes are outliers, uniform over -60..+60 dB.
 None of these is a constant the campaign must share. Every parameter has a prior: a stated range
 (:data:`PRIORS`), uniform within it; :func:`estimate_observation` finds the values that explain the
 campaign best at a given f2 (maximum likelihood within the ranges) and their standard errors from the
-curvature of the log likelihood. :func:`~wheelmaint.planning.fitting.fit_frequency` profiles f2 over
+curvature of the log likelihood. :func:`~wheelmaint.calibration.fitting.fit_frequency` profiles f2 over
 them.
 
 The floor is modelled as a **hard floor** (a reading at the floor is the floor plus noise). A device

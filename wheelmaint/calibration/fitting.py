@@ -26,7 +26,7 @@ Modelling choices (:class:`ObservationModel`, each with its value)
 ------------------------------------------------------------------
 The values below are the observation model's **starting values**: every one but the outlier range
 and the diameter's uncertainty is estimated from the campaign within a stated prior range
-(:mod:`~wheelmaint.planning.observation`, ``PRIORS``), profiled jointly with f2, together with a
+(:mod:`~wheelmaint.calibration.observation`, ``PRIORS``), profiled jointly with f2, together with a
 growth-curve amplitude scale (1.0: the atlas's curves); see "Estimated, not assumed" below.
 
 - **Lathe roughness** (the starting amplitude of each order after reprofiling): independent per
@@ -94,7 +94,7 @@ Estimated, not assumed (issue 20)
 The observation model is profiled (pilot scans at 0.2 Hz, the model estimated at the best peaks,
 repeated until f2 settles); the growth scale is profiled jointly with f2 within 3 Hz of the best f2.
 The interval is the wider of the profile-likelihood interval and a wheelset bootstrap's 5-95 %
-(:func:`~wheelmaint.planning.fit_checks.bootstrap_frequencies`: the spread of a misspecified
+(:func:`~wheelmaint.calibration.fit_checks.bootstrap_frequencies`: the spread of a misspecified
 likelihood), with the window edges' detuning uncertainty (sd :data:`DETUNING_SHIFT_SD`) added in
 quadrature and, where the wear laws cannot be told apart, the other law's best f2. Refused besides:
 no signal (every amplitude equal, or the best ln L less than :data:`NO_SIGNAL_LN_RATIO` above no
@@ -141,12 +141,12 @@ from ..fleet.speed import SpeedProfile, constant_speed
 from ..laws.wear import DEFAULT_WEAR_LAW, WEAR_LAWS
 from ..model.kinematics import diameter_for_order, order_ratio
 from ..parameters import VehicleParameters
+from ..planning.windows import averaged_curve
 from ..wear.curves import DELTA_GRID, DELTA_STEP, GrowthCurve
 from ..wear.growth import GrowthSettings
 from .fit_checks import bootstrap_frequencies, campaign_sizing, growth_scale_summary, predictive_check, profile_shape
 from .measurements import Measurements, chronological_order
 from .observation import DB_PER_NEPER, ESTIMATED, PRIORS, ObservationModel, estimate_observation
-from .windows import averaged_curve
 
 __all__ = [
     "ALIAS_SEPARATION_HZ",
@@ -568,7 +568,7 @@ def fit_frequency(
     Parameters
     ----------
     measurements
-        The campaign (:func:`~wheelmaint.planning.measurements.read_measurements`).
+        The campaign (:func:`~wheelmaint.calibration.measurements.read_measurements`).
     vehicle
         Parameter set the growth curves belong to.
     wear_law
@@ -591,8 +591,8 @@ def fit_frequency(
         Raise :class:`~wheelmaint.errors.InputError` when the data cannot single out one f2
         (else the refusal is returned in ``FrequencyFit.refusal``).
     estimate
-        Estimate the observation model from the campaign (:func:`~wheelmaint.planning.observation.
-        estimate_observation`, within the priors :data:`~wheelmaint.planning.observation.PRIORS`);
+        Estimate the observation model from the campaign (:func:`~wheelmaint.calibration.observation.
+        estimate_observation`, within the priors :data:`~wheelmaint.calibration.observation.PRIORS`);
         False holds ``observation`` (after :func:`calibrated_observation`) fixed.
     growth_scale
         Hold the growth-curve amplitude scale at this value [-] instead of estimating it (1.0: the

@@ -163,7 +163,7 @@ def reading_log_likelihoods(
 ) -> ReadingComparison:
     """The profile log-likelihood over f2 of a campaign under each reading, and their ratios.
 
-    The f2 fit (:func:`~wheelmaint.planning.fitting.fit_frequency`) under the first reading chooses
+    The f2 fit (:func:`~wheelmaint.calibration.fitting.fit_frequency`) under the first reading chooses
     the wheelsets and calibrates the observation model; every other reading's curves are evaluated on
     the same wheelsets, f2 grid and observation model, so the ratios compare the readings alone.
 
@@ -175,7 +175,7 @@ def reading_log_likelihoods(
         Name -> parameter set (e.g. ``{"crh3": load_vehicle("crh3"), "crh3-modal": ...}``); they must
         share the kinematics (diameter, yaw angle).
     wear_law, profile, radius_loss_mm_per_10k_km, scan, workers
-        As :func:`~wheelmaint.planning.fitting.fit_frequency`.
+        As :func:`~wheelmaint.calibration.fitting.fit_frequency`.
     atlas
         Where the curves come from, as ``fit_frequency`` takes it, for every reading ("shipped": each
         reading's own shipped atlas, or measured), or a mapping reading name -> that.
