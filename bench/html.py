@@ -25,7 +25,7 @@ import sys
 from pathlib import Path
 
 # This file is bench/html.py: its folder, first on sys.path when run as a script, would shadow the
-# standard library's html module (which matplotlib and wheelmaint.planning.html import).
+# standard library's html module (which matplotlib and wheelmaint.report.page import).
 sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != Path(__file__).resolve().parent]
 
 import dataclasses  # noqa: E402
@@ -88,7 +88,7 @@ def big_fleet(base, n: int = N_BIG):
 
 def _report(label: str, fleet, folder: Path, value: bool) -> dict:
     from wheelmaint.planning.planner import plan_fleet
-    from wheelmaint.planning.report import write_plan
+    from wheelmaint.report.writer import write_plan
 
     start = time.perf_counter()
     result = plan_fleet(fleet, value=value)

@@ -362,7 +362,7 @@ def test_json_into_a_full_stdout_exits_1_and_publishes_nothing(tmp_path):
 
 
 def test_an_interrupt_while_the_workbook_is_written_is_one_line(tmp_path, capsys, monkeypatch):
-    import wheelmaint.planning.workbook as workbook
+    import wheelmaint.report.workbook as workbook
 
     def interrupted(result):
         raise KeyboardInterrupt

@@ -20,7 +20,7 @@ from hypothesis import strategies as st
 from wheelmaint.errors import InputError
 from wheelmaint.fleet.loader import load_fleet
 from wheelmaint.planning.planner import ACTIONS, plan_fleet
-from wheelmaint.planning.report import write_plan
+from wheelmaint.report.writer import write_plan
 
 EXAMPLES = int(
     __import__("os").environ.get("WHEELMAINT_PIPELINE_EXAMPLES", 40)

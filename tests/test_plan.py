@@ -13,7 +13,7 @@ import pytest
 
 from wheelmaint.fleet.loader import load_fleet
 from wheelmaint.planning.planner import ACTIONS, plan_fleet
-from wheelmaint.planning.report import write_plan
+from wheelmaint.report.writer import write_plan
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "configs" / "fleet-example.yaml"

@@ -30,11 +30,11 @@ from browsers import find_chromium, launch_args, skip_reason
 
 from wheelmaint.fleet.loader import load_fleet
 from wheelmaint.io.tables import neutralise_cell
-from wheelmaint.planning.html import STATIC_ROWS, MeasuredSpectrum, compact, page_data, plan_html, unpack_data
 from wheelmaint.planning.planner import ACTIONS, plan_fleet
-from wheelmaint.planning.report import write_plan
-from wheelmaint.planning.summary import ACTION_COLOURS, RISK_COLOURS, action_kind, assumptions
-from wheelmaint.planning.workbook import plan_workbook
+from wheelmaint.report.page import STATIC_ROWS, MeasuredSpectrum, compact, page_data, plan_html, unpack_data
+from wheelmaint.report.summary import ACTION_COLOURS, RISK_COLOURS, action_kind, assumptions
+from wheelmaint.report.workbook import plan_workbook
+from wheelmaint.report.writer import write_plan
 
 pytestmark = pytest.mark.integration  # whole reports, a headless browser
 

@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 from wheelmaint.errors import InputError
 from wheelmaint.fleet.loader import OUTPUTS, load_fleet, parse_outputs
 from wheelmaint.planning.planner import plan_fleet, urgency_order
-from wheelmaint.planning.report import write_plan
+from wheelmaint.report.writer import write_plan
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "configs" / "fleet-example.yaml"
@@ -67,7 +67,7 @@ def test_the_console_trainset_table_is_capped_in_urgency_order(result):
     from rich.console import Console
 
     from wheelmaint.cli.plan_commands import _print_trainsets
-    from wheelmaint.planning.summary import trainsets_by_urgency
+    from wheelmaint.report.summary import trainsets_by_urgency
 
     ordered = trainsets_by_urgency(result)
     first = list(dict.fromkeys(result.plan["trainset"].to_numpy()[urgency_order(result.plan)]))

@@ -26,7 +26,7 @@ _API = {
     "load_fleet": "fleet.loader",
     "FleetPlan": "planning.planner",
     "plan_fleet": "planning.planner",
-    "write_plan": "planning.report",
+    "write_plan": "report.writer",
     "write_csv": "io.tables",
     "compute_windows": "planning.planner",
     "SpeedProfile": "fleet.speed",

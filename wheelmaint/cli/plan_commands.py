@@ -93,7 +93,7 @@ def plan(
         from ..fleet.loader import load_fleet
         from ..io.atomic import OutputDir
         from ..planning.planner import plan_fleet
-        from ..planning.report import write_plan
+        from ..report.writer import write_plan
 
         if workers is not None and workers < 1:
             raise InputError(f"--workers must be at least 1, got {workers}")
@@ -139,7 +139,7 @@ def _json_payload(result, written) -> dict:
 
 
 def _summary(result) -> dict:
-    from ..planning.summary import risk_counts
+    from ..report.summary import risk_counts
 
     fleet = result.fleet
     plan = result.plan
@@ -201,7 +201,7 @@ def _print_trainsets(c, result, n: int = _CONSOLE_ROWS) -> None:
     from rich.markup import escape
     from rich.table import Table
 
-    from ..planning.summary import trainsets_by_urgency
+    from ..report.summary import trainsets_by_urgency
 
     ordered = trainsets_by_urgency(result)
     shown = ordered.head(n)

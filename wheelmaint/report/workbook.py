@@ -1,15 +1,15 @@
 """plan.xlsx: the tables of a plan report as one workbook a planner opens in a spreadsheet.
 
 One sheet per table (plan, visits, turnings, risk, windows, trainsets, value, assumptions), the same values as the
-CSVs (:mod:`wheelmaint.io.workbook`), risk and action cells coloured like plan.html.
+CSVs (:mod:`wheelmaint.io.xlsxwrite`), risk and action cells coloured like plan.html.
 """
 
 from __future__ import annotations
 
 import datetime as dt
 
-from ..io.workbook import workbook_bytes
-from .planner import FleetPlan
+from ..io.xlsxwrite import workbook_bytes
+from ..planning.planner import FleetPlan
 from .summary import ACTION_COLOURS, RISK_COLOURS, action_kind, assumptions
 
 __all__ = ["plan_workbook", "SHEETS"]

@@ -32,7 +32,7 @@ import numpy as np
 import pandas as pd
 
 from ..io.tables import round_for_output
-from .planner import ACTIONS, FleetPlan
+from ..planning.planner import ACTIONS, FleetPlan
 from .summary import (
     ACTION_COLOURS,
     RISK_COLOURS,
@@ -555,7 +555,7 @@ def _chart(chart_png: bytes | None) -> str:
 
 
 def _asset(name: str) -> str:
-    return (resources.files("wheelmaint.planning") / "assets" / name).read_text(encoding="utf-8")
+    return (resources.files("wheelmaint.report") / "assets" / name).read_text(encoding="utf-8")
 
 
 def _palette_css() -> str:

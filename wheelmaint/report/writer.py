@@ -11,7 +11,7 @@ from .._stages import stage
 from ..io.atomic import OutputDir
 from ..io.manifest import build_manifest, manifest_text
 from ..io.tables import csv_text
-from .planner import FleetPlan
+from ..planning.planner import FleetPlan
 
 __all__ = ["write_plan", "manifest"]
 
@@ -52,8 +52,8 @@ def write_plan(
     ``outputs`` chooses what is written (:data:`~wheelmaint.fleet.loader.OUTPUTS`: "csv" the seven
     CSVs, "html" plan.html, "xlsx" plan.xlsx, "png" life_chart.png; default the fleet's
     ``outputs``, all unless the fleet file says otherwise); manifest.json is always written.
-    Beside the CSVs: plan.html (:mod:`wheelmaint.planning.html`, with the life chart inline when
-    ``figure``) and plan.xlsx (:mod:`wheelmaint.planning.workbook`).
+    Beside the CSVs: plan.html (:mod:`wheelmaint.report.page`, with the life chart inline when
+    ``figure``) and plan.xlsx (:mod:`wheelmaint.report.workbook`).
     """
     chosen = set(result.fleet.outputs if outputs is None else outputs)
     if isinstance(out, OutputDir):
@@ -91,7 +91,7 @@ def _stage_plan(
         if "png" not in chosen:
             staged.path("life_chart.png").unlink()
     if "html" in chosen:
-        from .html import plan_html
+        from .page import plan_html
 
         with stage("plan.html"):
             staged.write_text("plan.html", plan_html(result, chart_png=chart))

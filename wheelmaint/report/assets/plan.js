@@ -4,7 +4,7 @@
 (async function () {
   "use strict";
   const SVG = "http://www.w3.org/2000/svg";
-  // the data block is gzip + base64 (wheelmaint.planning.html.packed_data): inflated here, offline
+  // the data block is gzip + base64 (wheelmaint.report.page.packed_data): inflated here, offline
   async function loadData() {
     const raw = atob(document.getElementById("wm-data").textContent.trim());
     const bytes = new Uint8Array(raw.length);
@@ -16,7 +16,7 @@
   const C = {};
   D.cols.forEach((k, i) => { C[k] = i; });
   const ROWS = D.rows;
-  // undo wheelmaint.planning.html.compact: text columns by index, reasons as lists of sentences
+  // undo wheelmaint.report.page.compact: text columns by index, reasons as lists of sentences
   for (const key in D.dict) {
     const j = C[key], values = D.dict[key];
     for (const r of ROWS) r[j] = values[r[j]];
@@ -34,7 +34,7 @@
   const state = { search: "", trainset: "", car: "", risk: "", action: "", date: "", key: null, dir: 1, page: 0, size: 50 };
   let view = ROWS.map((_, i) => i);
 
-  // --- formatting: the same as wheelmaint.planning.html.cell_text ---------------------------------
+  // --- formatting: the same as wheelmaint.report.page.cell_text ---------------------------------
   function kindOf(action) { return action.indexOf(TURN) === 0 ? TURN : action; }
   function empty(v) { return v === null || v === undefined || v === ""; }
   function text(kind, v) {

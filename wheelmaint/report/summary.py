@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .planner import FleetPlan, action_kind, urgency_order
+from ..planning.planner import FleetPlan, action_kind, urgency_order
 
 __all__ = [
     "RISKS",

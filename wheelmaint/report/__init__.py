@@ -1,0 +1,10 @@
+"""Every output of a plan: the CSV tables and their writer, the page and its assets, the workbook,
+the console summary.
+
+Owns :mod:`.writer` (``write_plan``: the report directory, published atomically), :mod:`.page`
+(plan.html, with ``assets/``), :mod:`.workbook` (plan.xlsx) and :mod:`.summary` (the console summary,
+the assumptions table and the colours shared by page and workbook).
+
+May import: everything below it (``model`` ... ``planning``), ``io`` and the top-level modules
+(``plots`` for the life chart). Only ``cli`` sits above it.
+"""
