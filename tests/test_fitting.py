@@ -32,9 +32,9 @@ from wheelmaint.calibration.fitting import (
 from wheelmaint.calibration.measurements import Measurements
 from wheelmaint.cli.app import main
 from wheelmaint.errors import InputError
+from wheelmaint.fleet.diameter_growth import family_growth
 from wheelmaint.fleet.speed import SpeedProfile
 from wheelmaint.laws.wear import WEAR_LAWS
-from wheelmaint.planning.windows import family_growth
 from wheelmaint.wear.growth import GrowthSettings
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -232,7 +232,7 @@ def test_aliasing_is_refused_naming_both_values(crh3, atlas):
 def test_efolds_from_the_antiderivative_match_the_integral_along_the_path(
     crh3, atlas, speed_kmh, start_mm, km, profile
 ):
-    """E_m = (c/2)(G(delta0) - G(delta1)) against windows.family_growth's integral of g over the radius."""
+    """E_m = (c/2)(G(delta0) - G(delta1)) against diameter_growth.family_growth's integral of g over the radius."""
     chosen, settings = resolve_atlas(atlas)
     curves = curves_for(crh3, [speed_kmh], wear_law="paper", atlas=chosen, settings=settings)
     end_mm = start_mm - 2 * 0.05 * km / 1e4

@@ -11,9 +11,10 @@ from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 
 from wheelmaint.fleet.defaults import RiskThresholds
+from wheelmaint.fleet.diameter_growth import family_growth
 from wheelmaint.fleet.speed import SpeedProfile
 from wheelmaint.model.kinematics import diameter_for_order
-from wheelmaint.planning.windows import family_growth, life_windows, window_sensitivity, windows_table
+from wheelmaint.planning.windows import life_windows, window_sensitivity, windows_table
 from wheelmaint.wear.curves import DELTA_GRID, GrowthCurve, group_curves, growth_curves, reference_orders
 from wheelmaint.wear.growth import GrowthSettings
 

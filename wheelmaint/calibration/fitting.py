@@ -136,12 +136,12 @@ from scipy.special import ndtri
 from ..atlas.store import CurveSet, GrowthAtlas, curves_for, load_atlas
 from ..errors import InputError
 from ..fleet.defaults import F2_MODEL_UNCERTAINTY, RADIUS_LOSS_MM_PER_10K_KM
+from ..fleet.diameter_growth import averaged_curve
 from ..fleet.loader import PLAUSIBLE
 from ..fleet.speed import SpeedProfile, constant_speed
 from ..laws.wear import DEFAULT_WEAR_LAW, WEAR_LAWS
 from ..model.kinematics import diameter_for_order, order_ratio
 from ..parameters import VehicleParameters
-from ..planning.windows import averaged_curve
 from ..wear.curves import DELTA_GRID, DELTA_STEP, GrowthCurve
 from ..wear.growth import GrowthSettings
 from .fit_checks import bootstrap_frequencies, campaign_sizing, growth_scale_summary, predictive_check, profile_shape

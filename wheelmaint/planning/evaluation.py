@@ -2,7 +2,7 @@
 window and decision of a plan is read from.
 
 For a level the evaluation holds, on a fine diameter grid, the effective growth of every order
-family (:func:`~wheelmaint.planning.windows.family_growth`, speed profile included) in each of a
+family (:func:`~wheelmaint.fleet.diameter_growth.family_growth`, speed profile included) in each of a
 set of *scenarios*: a value of the fixed frequency f2 drawn from what is known of it
 (:class:`FrequencyBelief`) under a wear law (one, or several with weights). From the scenarios:
 
@@ -28,11 +28,11 @@ import numpy as np
 from scipy.stats import norm
 
 from ..fleet.defaults import F2_MODEL_UNCERTAINTY, RiskThresholds
+from ..fleet.diameter_growth import DIAMETER_STEP_MM, FamilyGrowth, family_growth, family_growth_scenarios
 from ..fleet.speed import SpeedProfile
 from ..model.kinematics import diameter_for_order
 from ..parameters import VehicleParameters
 from ..wear.curves import GrowthCurve, group_curves
-from .windows import DIAMETER_STEP_MM, FamilyGrowth, family_growth, family_growth_scenarios
 
 __all__ = [
     "FrequencyBelief",

@@ -2,7 +2,7 @@
 
 At each speed the growth-against-detuning curve of every order family is measured once from the
 model (from the growth atlas where one covers the speed, :mod:`wheelmaint.atlas.store`), and
-every diameter is then read off it (:func:`~wheelmaint.planning.windows.family_growth`). The map
+every diameter is then read off it (:func:`~wheelmaint.fleet.diameter_growth.family_growth`). The map
 shows the fastest-growing family at each point.
 """
 
@@ -17,13 +17,13 @@ import pandas as pd
 
 from ..analysis.stability import HopfBand, hopf_band
 from ..atlas.store import GrowthAtlas, curves_for
+from ..fleet.diameter_growth import family_growth
 from ..fleet.speed import SpeedProfile
 from ..model.kinematics import diameter_for_order, order_ratio
 from ..parameters import VehicleParameters
 from ..units import kmh_to_ms
 from ..wear.curves import GrowthCurve, group_curves
 from ..wear.growth import FAMILIES, GrowthSettings
-from .windows import family_growth
 
 __all__ = ["RiskMap", "risk_map"]
 
