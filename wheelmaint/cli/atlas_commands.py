@@ -7,7 +7,6 @@ from typing import Annotated
 
 import typer
 
-from .app import app
 from .common import (
     JsonOption,
     SetOption,
@@ -18,6 +17,7 @@ from .common import (
     print_json,
     progress_bar,
 )
+from .root import app
 
 atlas_app = typer.Typer(
     help="The growth atlas: the model's polygon growth precomputed over speed for one parameter set, so that "

@@ -7,7 +7,6 @@ from typing import Annotated
 
 import typer
 
-from .app import app
 from .common import (
     AtlasOption,
     CsvDialectOption,
@@ -22,6 +21,7 @@ from .common import (
     print_json,
     progress_bar,
 )
+from .root import app
 
 
 @app.command("fit-frequency")

@@ -11,7 +11,6 @@ import typer
 
 from ..io.manifest import parameter_rows
 from ..units import kmh_to_ms, ms_to_kmh
-from .app import app
 from .common import (
     JsonOption,
     OutOption,
@@ -25,6 +24,7 @@ from .common import (
     require_positive,
     write_manifest,
 )
+from .root import app
 
 
 def _band_dict(band) -> dict | None:

@@ -9,7 +9,6 @@ from typing import Annotated
 
 import typer
 
-from .app import app
 from .common import (
     FleetCsvDialectOption,
     JsonOption,
@@ -22,6 +21,7 @@ from .common import (
     progress_bar,
     stdout_checked,
 )
+from .root import app
 
 #: Below this console width the table of wheelsets becomes a list (ids are never truncated).
 _LIST_BELOW_COLUMNS = 100

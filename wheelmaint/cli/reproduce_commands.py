@@ -6,8 +6,8 @@ from typing import Annotated
 
 import typer
 
-from .app import app
 from .common import OutOption, WearLaw, console, handled_errors, progress_bar
+from .root import app
 
 HeadlineWearLawOption = Annotated[
     WearLaw,

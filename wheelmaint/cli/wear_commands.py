@@ -10,7 +10,6 @@ import typer
 from ..fleet.defaults import LIMIT_DIAMETER_MM, NEW_DIAMETER_MM, RADIUS_LOSS_MM_PER_10K_KM, SPEED_VARIATION_KMH
 from ..fleet.defaults import RiskThresholds as _Thresholds
 from ..units import kmh_to_ms
-from .app import app
 from .common import (
     AtlasOption,
     JsonOption,
@@ -28,6 +27,7 @@ from .common import (
     require_positive,
     write_manifest,
 )
+from .root import app
 
 FixedFrequencyOption = Annotated[
     float | None,
