@@ -9,7 +9,7 @@ from typing import Annotated
 
 import typer
 
-from ..io.manifest import parameter_rows
+from ..parameters import parameter_rows
 from ..units import kmh_to_ms, ms_to_kmh
 from .common import (
     JsonOption,

@@ -9,23 +9,7 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
-__all__ = ["build_manifest", "manifest_text", "file_sha256", "parameter_rows"]
-
-
-def parameter_rows(vehicle) -> list[dict]:
-    """Every parameter of ``vehicle`` in its YAML unit, with where its value comes from and what it affects."""
-    from ..parameters import PARAMETER_SPECS
-
-    return [
-        {
-            "key": spec.key,
-            "value": vehicle.value_in_yaml_units(spec.key),
-            "source": vehicle.provenance.get(spec.key, {}).get("source", "unspecified"),
-            "affects": spec.affects,
-            "note": vehicle.provenance.get(spec.key, {}).get("note", ""),
-        }
-        for spec in PARAMETER_SPECS
-    ]
+__all__ = ["build_manifest", "manifest_text", "file_sha256"]
 
 
 def file_sha256(path: Path) -> str:
