@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import os
 import sys
+from typing import Any
 
 from . import (  # noqa: F401  (importing a command module registers its commands on app)
     atlas_commands,
@@ -24,7 +25,7 @@ from .root import COMMANDS, _SectionedGroup, app
 def _file_commands() -> None:
     """Put each registered command under its heading with its summary (from :data:`COMMANDS`)."""
     where = {name: (panel, summary) for panel, commands in COMMANDS for name, summary in commands.items()}
-    infos = [*app.registered_commands, *app.registered_groups]
+    infos: list[Any] = [*app.registered_commands, *app.registered_groups]
     for info in infos:
         name = info.name or info.callback.__name__.replace("_", "-")
         if name in where:  # a command not in COMMANDS is listed last, under "Commands" (a test flags it)

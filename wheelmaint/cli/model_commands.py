@@ -352,7 +352,7 @@ def bifurcation(
         with progress:
             cycles = bifurcation_sweep(
                 params_,
-                kmh_to_ms(speeds_kmh),
+                list(kmh_to_ms(speeds_kmh)),
                 duration_s=duration_s,
                 workers=workers,
                 progress=update,

@@ -56,8 +56,8 @@ class RiskMap:
 
 def risk_map(
     vehicle: VehicleParameters,
-    speeds_kmh: Sequence[float],
-    diameters_mm: Sequence[float],
+    speeds_kmh: Sequence[float] | np.ndarray,
+    diameters_mm: Sequence[float] | np.ndarray,
     *,
     fixed_frequency_hz: float | None = None,
     profile: SpeedProfile | None = None,

@@ -29,7 +29,7 @@ windows, the risk of each wheelset and the plan, so that they cannot disagree.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -256,7 +256,7 @@ def windows_table(
 
 def window_sensitivity(
     vehicle: VehicleParameters,
-    curves_by_law: dict[str, Sequence[GrowthCurve]],
+    curves_by_law: Mapping[str, Sequence[GrowthCurve]],
     *,
     variations_kmh: Sequence[float] = SENSITIVITY_VARIATIONS_KMH,
     new_diameter_mm: float = NEW_DIAMETER_MM,

@@ -632,7 +632,7 @@ def leading_order_is_n(m: Measurements, law) -> Finding:
     return Finding(all(lead == int(n) for n, o, lead in leads), text, number=float(leads[0][2]), facts=facts)
 
 
-def _two_stage(m: Measurements, law: str, path: str) -> tuple[tuple[StageOutcome, StageOutcome], ...]:
+def _two_stage(m: Measurements, law: str, path: str) -> tuple[tuple[StageOutcome, ...], ...]:
     """Figure 10's outcomes for the "paper" or the "model" paths: (non-integer second stage, integer second stage)."""
     k = len(m.paper_paths)
     runs = [tuple(outcomes) for _, _, outcomes in m.wear[law].two_stage]

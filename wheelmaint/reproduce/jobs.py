@@ -222,7 +222,7 @@ def decay_job(args) -> DecayRun:
     The amplitude is measured on 0.05-0.25 s after the start and on the last 0.2 s.
     """
     vehicle, speed_ms, label, start, max_duration_s = args
-    x0 = initial_state(vehicle, speed_ms, float(start)) if np.isscalar(start) else np.asarray(start, dtype=float)
+    x0 = initial_state(vehicle, speed_ms, float(start)) if np.ndim(start) == 0 else np.asarray(start, dtype=float)
     rate = float(stability_at(vehicle, speed_ms).growth_rate)
     duration = settling_duration(vehicle, speed_ms, 2.0, max_duration_s)
     result = simulate(vehicle, speed_ms, duration, x0=x0)

@@ -166,11 +166,11 @@ class _Batch:
         self.names: list[str] = []
         self.costs: list[float] = []
 
-    def add(self, name: str, calls, cost: float = 0.0) -> None:
+    def add(self, name: str, calls, cost: float | list[float] = 0.0) -> None:
         calls = list(calls)
         self.calls += calls
         self.names += [name] * len(calls)
-        self.costs += [cost] * len(calls) if np.isscalar(cost) else list(cost)
+        self.costs += list(cost) if isinstance(cost, list) else [cost] * len(calls)
 
     def run(self, runner: Runner) -> dict[str, list]:
         results: dict[str, list] = {}

@@ -177,7 +177,7 @@ class ReproducePlan:
         return cycles + wear_laws * wear
 
 
-def _values(paper: Sequence[float], grid: Sequence[float], calibrated: float) -> list[float]:
+def _values(paper: Sequence[float], grid: Sequence[float] | np.ndarray, calibrated: float) -> list[float]:
     """Sorted distinct values of the paper's list, a grid and the calibrated value (8 significant digits)."""
     merged = [float(f"{x:.8g}") for x in (*paper, *grid, calibrated)]
     return sorted(set(merged))

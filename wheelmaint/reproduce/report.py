@@ -497,6 +497,7 @@ def _html_bullets(lines: list[str]) -> str:
 
 def _html_figure(lines: list[str], read_bytes: Callable[[str], bytes]) -> str:
     match = re.match(r"!\[([^\]]*)\]\(([^)]+)\)", lines[0])
+    assert match is not None, lines[0]  # called for a block that starts with "![" (our own template)
     alt, png = match.group(1), match.group(2)
     data = base64.b64encode(read_bytes(png)).decode("ascii")
     caption = " ".join(line.strip() for line in lines[1:])
@@ -508,7 +509,9 @@ def _html_figure(lines: list[str], read_bytes: Callable[[str], bytes]) -> str:
 
 def _blocks(markdown: str) -> list[list[str]]:
     """The Markdown's blocks (fenced code kept whole, blank lines and all)."""
-    blocks, current, fenced = [], [], False
+    blocks: list[list[str]] = []
+    current: list[str] = []
+    fenced = False
     for line in markdown.split("\n"):
         if line.startswith("```"):
             fenced = not fenced

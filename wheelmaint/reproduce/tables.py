@@ -180,7 +180,7 @@ def paper_speeds_table(m: Measurements, law: str) -> pd.DataFrame:
 def _order_columns(o: StageOutcome, order: int | None, name: str) -> dict:
     inside = order is not None and order <= MAX_REPORTED_ORDER
     return {
-        f"growth_index_{name}": o.index(order) if inside else math.nan,
+        f"growth_index_{name}": o.index(order) if inside and order is not None else math.nan,
         f"coherence_{name}": o.coherence[order] if inside else math.nan,
     }
 
