@@ -397,12 +397,15 @@ def windows(
         if threshold_efolds_per_mm > high_risk_efolds_per_mm:
             raise InputError("--threshold-efolds-per-mm must not exceed --high-risk-efolds-per-mm")
         params = load_vehicle_with_overrides(vehicle, sets)
-        from ..atlas.store import curves_for
-        from ..fleet.defaults import RiskThresholds, mid_life_diameter_mm
+        compared = [params]
+        for other_name in compare_vehicle or []:
+            other = load_vehicle_with_overrides(other_name, sets)
+            if other.name in {v.name for v in compared}:
+                raise InputError(f"--compare-vehicle {other_name}: '{other.name}' is already in the comparison")
+            compared.append(other)
+        from ..fleet.defaults import RiskThresholds
         from ..fleet.speed import SpeedProfile
-        from ..laws.wear import WEAR_LAWS
-        from ..planning.planner import compute_windows
-        from ..planning.windows import window_sensitivity, windows_by_reading
+        from ..planning.windows_study import windows_study
 
         law = str(wear_law)
         profile = SpeedProfile.uniform(speed_variation_kmh)
@@ -411,61 +414,30 @@ def windows(
             medium_efolds_per_mm=threshold_efolds_per_mm,
             high_probability=high_probability,
         )
-        options = dict(new_diameter_mm=new_diameter_mm, limit_diameter_mm=limit_diameter_mm, atlas=atlas_choice(atlas))
         progress, update = progress_bar("measuring growth against detuning", 1)
-        # what every parameter set's windows are computed with (the compared ones answer from their own atlas)
-        same = dict(
-            wear_law=law,
-            fixed_frequency_hz=fixed_frequency_hz,
-            fixed_frequency_sd_hz=fixed_frequency_sd_hz,
-            profile=profile,
-            thresholds=thresholds,
-            radial_wear_mm_per_10k_km=wear_rate_mm_per_10k_km,
-            workers=workers,
-            progress=update,
-            new_diameter_mm=new_diameter_mm,
-            limit_diameter_mm=limit_diameter_mm,
-        )
         with progress:
-            table, curves, belief, growth_source = compute_windows(params, speed_kmh, **same, atlas=options["atlas"])
-            curves_by_law = {law: curves}
-            for other in (w for w in WEAR_LAWS if w != law and sensitivity):
-                curves_by_law[other] = curves_for(
-                    params,
-                    speed_kmh,
-                    wear_law=other,
-                    atlas=options["atlas"],
-                    reference_diameter_m=mid_life_diameter_mm(new_diameter_mm, limit_diameter_mm) / 1e3,
-                    workers=workers,
-                    progress=update,
-                ).curves
-            compared = {params.name: (params, table)}
-            for other_name in compare_vehicle or []:
-                other = load_vehicle_with_overrides(other_name, sets)
-                if other.name in compared:
-                    raise InputError(f"--compare-vehicle {other_name}: '{other.name}' is already in the comparison")
-                other_table, *_ = compute_windows(
-                    other, speed_kmh, **same, atlas=None if atlas == "none" else "shipped"
-                )
-                compared[other.name] = (other, other_table)
-        by_reading = windows_by_reading(compared) if compare_vehicle else None
-        sensitivity_table = (
-            window_sensitivity(
+            study = windows_study(
                 params,
-                curves_by_law,
+                speed_kmh,
+                wear_law=law,
+                fixed_frequency_hz=fixed_frequency_hz,
+                fixed_frequency_sd_hz=fixed_frequency_sd_hz,
+                profile=profile,
+                thresholds=thresholds,
                 new_diameter_mm=new_diameter_mm,
                 limit_diameter_mm=limit_diameter_mm,
-                threshold_efolds_per_mm=threshold_efolds_per_mm,
-                thresholds=thresholds,
-                fixed_frequency_hz=fixed_frequency_hz,
+                radial_wear_mm_per_10k_km=wear_rate_mm_per_10k_km,
+                sensitivity=sensitivity,
+                compare=compared[1:],
+                atlas=atlas_choice(atlas),
+                workers=workers,
+                progress=update,
             )
-            if sensitivity
-            else None
-        )
+        curves = study.curves
         _write_windows_outputs(
-            table,
-            sensitivity_table,
-            by_reading,
+            study.table,
+            study.sensitivity,
+            study.by_reading,
             curves,
             out,
             new_diameter_mm,
@@ -480,8 +452,8 @@ def windows(
                 "extra": {
                     "wear_law": law,
                     "speed_profile": profile.as_dict(),
-                    "growth_source": growth_source,
-                    "fixed_frequency": belief.source,
+                    "growth_source": study.growth_source,
+                    "fixed_frequency": study.belief.source,
                     **({"sensitivity": True} if sensitivity else {}),
                 },
             },

@@ -1,0 +1,136 @@
+"""The windows of a vehicle at some speed levels, with their sensitivity and a comparison of parameter sets:
+everything ``wheelmaint windows`` computes, as a library call (:func:`windows_study`).
+
+The command line only checks its options, calls :func:`windows_study` and writes the result.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import pandas as pd
+
+from ..atlas.store import curves_for
+from ..fleet.defaults import RiskThresholds, mid_life_diameter_mm
+from ..fleet.speed import SpeedProfile
+from ..laws.wear import DEFAULT_WEAR_LAW, WEAR_LAWS
+from ..parameters import VehicleParameters
+from ..wear.curves import GrowthCurve
+from .evaluation import FrequencyBelief
+from .planner import compute_windows
+from .windows import window_sensitivity, windows_by_reading
+
+__all__ = ["WindowsStudy", "windows_study"]
+
+
+@dataclass(frozen=True)
+class WindowsStudy:
+    """What :func:`windows_study` returns.
+
+    ``table`` is the windows table (as a plan's ``windows.csv``), ``curves`` the growth curves behind it,
+    ``belief`` the f2 belief, ``growth_source`` where the curves came from; ``sensitivity`` the window
+    edges under both wear laws and several speed variations (None when not asked for); ``by_reading`` the
+    windows of every compared parameter set side by side (None without a comparison).
+    """
+
+    table: pd.DataFrame
+    curves: list[GrowthCurve]
+    belief: FrequencyBelief
+    growth_source: str
+    sensitivity: pd.DataFrame | None
+    by_reading: pd.DataFrame | None
+
+
+def windows_study(
+    vehicle: VehicleParameters,
+    speeds_kmh: Sequence[float],
+    *,
+    wear_law: str = DEFAULT_WEAR_LAW,
+    fixed_frequency_hz: float | None = None,
+    fixed_frequency_sd_hz: float | None = None,
+    profile: SpeedProfile,
+    thresholds: RiskThresholds,
+    new_diameter_mm: float,
+    limit_diameter_mm: float,
+    radial_wear_mm_per_10k_km: float,
+    sensitivity: bool = True,
+    compare: Sequence[VehicleParameters] = (),
+    atlas="shipped",
+    workers: int | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> WindowsStudy:
+    """The windows of ``vehicle`` at ``speeds_kmh``, exactly as a plan computes them, with their sensitivity.
+
+    Parameters
+    ----------
+    vehicle : VehicleParameters
+    speeds_kmh : sequence of float
+        Speed levels [km/h].
+    wear_law, fixed_frequency_hz, fixed_frequency_sd_hz, profile, thresholds, new_diameter_mm,
+    limit_diameter_mm, radial_wear_mm_per_10k_km
+        As :func:`~wheelmaint.planning.planner.compute_windows`.
+    sensitivity : bool
+        Also measure the curves of the other wear law and tabulate the window edges under both laws
+        and several speed variations (:func:`~wheelmaint.planning.windows.window_sensitivity`).
+    compare : sequence of VehicleParameters
+        Other parameter sets (e.g. the other reading of the lateral modal mass) whose windows are
+        computed with the same settings; their curves come from their own shipped atlas (measured
+        with ``atlas=None``).
+    atlas, workers, progress
+        Where the growth curves come from, as :func:`~wheelmaint.atlas.store.curves_for`.
+
+    Returns
+    -------
+    WindowsStudy
+    """
+    same: dict[str, Any] = dict(  # what every parameter set's windows are computed with
+        wear_law=wear_law,
+        fixed_frequency_hz=fixed_frequency_hz,
+        fixed_frequency_sd_hz=fixed_frequency_sd_hz,
+        profile=profile,
+        thresholds=thresholds,
+        radial_wear_mm_per_10k_km=radial_wear_mm_per_10k_km,
+        workers=workers,
+        progress=progress,
+        new_diameter_mm=new_diameter_mm,
+        limit_diameter_mm=limit_diameter_mm,
+    )
+    table, curves, belief, growth_source = compute_windows(vehicle, speeds_kmh, **same, atlas=atlas)
+    curves_by_law: dict[str, list[GrowthCurve]] = {wear_law: curves}
+    for other in (w for w in WEAR_LAWS if w != wear_law and sensitivity):
+        curves_by_law[other] = curves_for(
+            vehicle,
+            speeds_kmh,
+            wear_law=other,
+            atlas=atlas,
+            reference_diameter_m=mid_life_diameter_mm(new_diameter_mm, limit_diameter_mm) / 1e3,
+            workers=workers,
+            progress=progress,
+        ).curves
+    compared = {vehicle.name: (vehicle, table)}
+    for other_vehicle in compare:
+        other_table, *_ = compute_windows(other_vehicle, speeds_kmh, **same, atlas=None if atlas is None else "shipped")
+        compared[other_vehicle.name] = (other_vehicle, other_table)
+    sensitivity_table = (
+        window_sensitivity(
+            vehicle,
+            curves_by_law,
+            new_diameter_mm=new_diameter_mm,
+            limit_diameter_mm=limit_diameter_mm,
+            threshold_efolds_per_mm=thresholds.medium_efolds_per_mm,
+            thresholds=thresholds,
+            fixed_frequency_hz=fixed_frequency_hz,
+        )
+        if sensitivity
+        else None
+    )
+    return WindowsStudy(
+        table=table,
+        curves=curves,
+        belief=belief,
+        growth_source=growth_source,
+        sensitivity=sensitivity_table,
+        by_reading=windows_by_reading(compared) if compare else None,
+    )
