@@ -8,7 +8,7 @@
   3-4); per trainset one speed level, one km since turning and one base diameter over 830-920 mm
   with a spread of +-1.5 mm within it; seeded. Planned with ``plan_fleet(fleet, value=False)``.
 * Both reports are written with ``write_plan`` (timed: the HTML and the workbook are part of it).
-* **Load time.** One Chromium (``/usr/bin/chromium``, headless, the flags of tests/test_plan_html.py)
+* **Load time.** One Chromium (``/usr/bin/chromium``, headless, the flags of tests/report/test_plan_html.py)
   opens each ``plan.html`` from disk in a fresh page, ``REPEATS`` times, alternating the two
   files; timed from ``page.goto`` until the page's script has run (``html[data-ready]``, set at the
   end of plan.js: the table rendered, the filters filled). The median is reported, and the in-page

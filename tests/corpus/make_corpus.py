@@ -1,6 +1,6 @@
 """Write the bad-input corpus (run from the repository root: python tests/corpus/make_corpus.py).
 
-Each file is one way a depot's input can be wrong. tests/test_hardening.py feeds every one to
+Each file is one way a depot's input can be wrong. tests/system/test_hardening.py feeds every one to
 the command line and expects one line on stderr, exit code 2, no traceback and no report.
 """
 

@@ -35,7 +35,7 @@ Error: at the order it books, the deposit's error is second order in the cubic's
 component sees the square of the projection error): for a wave turning phi rad per step, 1e-6 at
 phi = 1.44 (f2 at 4e-4 s), 2.5e-4 at 2.9 (2 f2), 5e-3 at 4.3 (3 f2), falling as phi^8; the cubic's
 first-order error is booked as aliases at orders m +- k x (steps per revolution), ~5e-5 of the
-wave at phi = 1.44 (``tests/test_wear_booking.py``). At such steps the trajectory limits instead:
+wave at phi = 1.44 (``tests/model/test_wear_booking.py``). At such steps the trajectory limits instead:
 at 4e-4 s DOP853 shifts f2 by -7.5e-4 Hz and the limit-cycle amplitude by -6e-4 (RK4 at 4e-5 s:
 -2.3e-3 Hz, -2.8e-4), and growth figures are within 1 % of the converged ones (3 % at 4.5e-4 s,
 10 % at 5e-4 s). Cost: a DOP853 step with wear costs ~3 RK4 steps, so a revolution at 4e-4 s
@@ -79,7 +79,7 @@ METHOD_ORDER = {"integrate": 4, "integrate_high_order": 8}
 
 # DOP853: the 12 stages of the 8th-order solution, transcribed from
 # scipy/integrate/_ivp/dop853_coefficients.py (scipy 1.17; Hairer, Norsett & Wanner, Solving
-# Ordinary Differential Equations I, 2nd ed., Section II.10). tests/test_kernel_methods.py checks
+# Ordinary Differential Equations I, 2nd ed., Section II.10). tests/model/test_kernel_methods.py checks
 # them against the installed scipy. Row s of _DOP853_A holds a[s, 0..s-1] (zero-padded).
 _DOP853_STAGES = 12
 _DOP853_C = np.array(

@@ -15,7 +15,7 @@ from wheelmaint.errors import InputError
 from wheelmaint.io.yamlio import YamlDocument, load_yaml
 from wheelmaint.parameters import load_vehicle
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 PRESET_TEXT = (REPO / "configs" / "crh3.yaml").read_text(encoding="utf-8")
 
 

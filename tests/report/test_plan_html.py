@@ -38,7 +38,7 @@ from wheelmaint.report.writer import write_plan
 
 pytestmark = pytest.mark.integration  # whole reports, a headless browser
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "configs" / "fleet-example.yaml"
 TABLES = ("plan", "visits", "turnings", "risk", "windows", "trainsets", "value")
 

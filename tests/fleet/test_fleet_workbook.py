@@ -24,7 +24,7 @@ from wheelmaint.io.xlsxread import cell_name, read_sheet_table
 
 xlsxwriter = pytest.importorskip("xlsxwriter")
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE_CSV = ROOT / "data" / "fleet-example-wheelsets.csv"
 HEAD = """\
 vehicle: crh3

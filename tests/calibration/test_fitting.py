@@ -37,7 +37,7 @@ from wheelmaint.fleet.speed import SpeedProfile
 from wheelmaint.laws.wear import WEAR_LAWS
 from wheelmaint.wear.growth import GrowthSettings
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 FAST = GrowthSettings(min_revolutions=60, max_revolutions=240, radial_wear_um=10.0)
 DETUNINGS = (-0.15, -0.03, -0.01, -0.0025, 0.0025, 0.01, 0.05, 0.15, 0.3)
 LEVELS = (250.0, 300.0)

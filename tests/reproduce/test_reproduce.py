@@ -19,7 +19,7 @@ pytestmark = [pytest.mark.integration, pytest.mark.slow]  # the quick reproducti
 
 #: The claim table of a --quick run: id, figure, claim text and the verdict under each wear law (no floating values:
 #: they vary slightly across machines).
-STORED_CLAIMS = Path(__file__).parent / "data" / "reproduce_claims_quick.csv"
+STORED_CLAIMS = Path(__file__).parents[1] / "data" / "reproduce_claims_quick.csv"
 VERDICTS = {"agrees", "differs"}
 
 

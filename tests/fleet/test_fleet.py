@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from wheelmaint.errors import InputError
 from wheelmaint.fleet.loader import load_fleet
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 BASE = """\
 vehicle: crh3
 speed_levels_kmh: [300, 250]

@@ -10,7 +10,7 @@ from wheelmaint.analysis.calibration import CalibrationTargets, calibrate
 from wheelmaint.analysis.stability import hopf_band, stability_at
 from wheelmaint.parameters import load_vehicle, vehicle_to_yaml_text
 
-SHIPPED = Path(__file__).resolve().parents[1] / "configs" / "crh3.yaml"
+SHIPPED = Path(__file__).resolve().parents[2] / "configs" / "crh3.yaml"
 
 
 def test_rerunning_the_calibration_reproduces_the_shipped_file(crh3):

@@ -17,7 +17,7 @@ from wheelmaint.model.state import YW_DOT, RunConditions, pack_parameters
 from wheelmaint.parameters import load_vehicle
 from wheelmaint.units import kmh_to_ms
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 PRESET_TEXT = (REPO / "configs" / "crh3.yaml").read_text(encoding="utf-8")
 
 

@@ -21,7 +21,7 @@ from wheelmaint.fleet.loader import load_fleet
 from wheelmaint.parameters import load_vehicle
 from wheelmaint.planning.planner import plan_fleet
 
-PRESETS = Path(__file__).resolve().parents[1] / "wheelmaint" / "presets"
+PRESETS = Path(__file__).resolve().parents[2] / "wheelmaint" / "presets"
 STRETCH = 4.0  # the synthetic modal reading: the Table 1 shape 4 times wider in detuning
 
 FLEET = """\

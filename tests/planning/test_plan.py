@@ -15,7 +15,7 @@ from wheelmaint.fleet.loader import load_fleet
 from wheelmaint.planning.planner import ACTIONS, plan_fleet
 from wheelmaint.report.writer import write_plan
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "configs" / "fleet-example.yaml"
 
 

@@ -16,7 +16,7 @@ from wheelmaint.fleet.loader import OUTPUTS, load_fleet, parse_outputs
 from wheelmaint.planning.planner import plan_fleet, urgency_order
 from wheelmaint.report.writer import write_plan
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "configs" / "fleet-example.yaml"
 CSVS = {"plan.csv", "visits.csv", "turnings.csv", "risk.csv", "windows.csv", "trainsets.csv", "value.csv"}
 FILES = {"csv": CSVS, "html": {"plan.html"}, "xlsx": {"plan.xlsx"}, "png": {"life_chart.png"}}

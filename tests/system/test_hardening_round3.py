@@ -33,7 +33,7 @@ from wheelmaint.fleet.loader import load_fleet, structure_label
 from wheelmaint.io.atomic import OutputDir
 from wheelmaint.io.tables import csv_text
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 
 FLEET_HEAD = """\
 vehicle: crh3

@@ -27,7 +27,7 @@ from wheelmaint.reproduce.claims import (
 from wheelmaint.reproduce.findings import FINDINGS
 from wheelmaint.reproduce.report import TEMPLATE_FILE, markdown_to_html, render_template
 
-STORED_CLAIMS = Path(__file__).parent / "data" / "reproduce_claims_quick.csv"
+STORED_CLAIMS = Path(__file__).parents[1] / "data" / "reproduce_claims_quick.csv"
 
 
 @pytest.fixture(scope="module")

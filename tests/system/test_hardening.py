@@ -19,7 +19,7 @@ import pytest
 
 from wheelmaint.cli.app import main
 
-CORPUS = Path(__file__).resolve().parent / "corpus"
+CORPUS = Path(__file__).resolve().parents[1] / "corpus"
 SUPPORT_FILES = {"vehicle-negative-mass.yaml"}  # a vehicle file that a fleet case points at
 FLEET_CASES = sorted(p.name for p in (CORPUS / "fleet").glob("*.yaml") if p.name not in SUPPORT_FILES)
 VEHICLE_CASES = sorted(p.name for p in (CORPUS / "vehicle").glob("*.yaml"))

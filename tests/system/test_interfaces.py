@@ -24,7 +24,7 @@ from click.testing import CliRunner
 import wheelmaint
 from wheelmaint.cli.app import _expand_multi_value_options, app
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 README = (REPO / "README.md").read_text(encoding="utf-8")
 GROUP = typer.main.get_command(app)
 

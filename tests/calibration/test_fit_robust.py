@@ -34,7 +34,7 @@ from wheelmaint.cli.app import main
 from wheelmaint.errors import InputError
 from wheelmaint.fleet.speed import SpeedProfile
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "data" / "example-measurements.csv"
 
 

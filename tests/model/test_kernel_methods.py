@@ -84,7 +84,7 @@ def test_high_order_kernel_agrees_with_rk4_at_small_dt(crh3):
 def test_rk4_booking_converges_at_first_order_to_the_high_order_booking(crh3):
     """One revolution with wear on (wear scale 1, as wheelmaint.wear.evolution calibrates). RK4 books
     the depth at the start of each step (a left-point rule, first order in dt); DOP853 integrates it
-    through the step (tests/test_wear_booking.py). At the wear run's own step (2e-5 s) and half of it,
+    through the step (tests/model/test_wear_booking.py). At the wear run's own step (2e-5 s) and half of it,
     RK4's booking approaches DOP853's at first order: the difference halves with the step."""
     x0 = _developed_state(crh3)
     n, dt = _steps_per_revolution(crh3, SPEED, 2e-5)  # the RK4 wear step before DOP853 became the default

@@ -24,7 +24,7 @@ from wheelmaint.parameters import (
     vehicle_to_yaml_text,
 )
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 CONFIG = REPO / "configs" / "crh3.yaml"
 PRESET_TEXT = CONFIG.read_text(encoding="utf-8")
 SPEC_KEYS = [spec.key for spec in PARAMETER_SPECS]

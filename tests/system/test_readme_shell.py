@@ -28,7 +28,7 @@ import pytest
 
 pytestmark = [pytest.mark.slow, pytest.mark.integration]
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 MARK = "@@wheelmaint-readme-line"
 
 #: Lines not run as written, and why: by pattern of the line, then by wheelmaint command.
@@ -39,11 +39,11 @@ NOT_RUN_LINES = (
 )
 NOT_RUN_COMMANDS = {
     "atlas build": "an atlas build measures thousands of points (the shipped one took 42 minutes)",
-    "reproduce": "runs the paper's figures: minutes (tests/test_reproduce.py checks it)",
+    "reproduce": "runs the paper's figures: minutes (tests/reproduce/test_reproduce.py checks it)",
     "wear": "a wear simulation: minutes on 2 busy cores",
     "bifurcation": "time-domain runs at 16 speeds: minutes",
-    "stability": "a model run of about half a minute on 2 busy cores (tests/test_cli_commands.py runs it)",
-    "risk-map": "a model run of about half a minute on 2 busy cores (tests/test_cli_commands.py runs it)",
+    "stability": "a model run of about half a minute on 2 busy cores (tests/cli/test_cli_commands.py runs it)",
+    "risk-map": "a model run of about half a minute on 2 busy cores (tests/cli/test_cli_commands.py runs it)",
     "frequency": "compiles the integration kernels: one to two minutes from a fresh install",
 }
 WHAT_IF = "a what-if vehicle has no atlas: every growth curve is measured, minutes"

@@ -1,6 +1,6 @@
 """A new user's first hour: help that starts with the planning commands and says each summary
 whole, help texts that name only their command's inputs, and browser tests that find Chromium and
-say how to get it. (The README run line by line in a fresh shell: tests/test_readme_shell.py.)"""
+say how to get it. (The README run line by line in a fresh shell: tests/system/test_readme_shell.py.)"""
 
 from __future__ import annotations
 

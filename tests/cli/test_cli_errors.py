@@ -12,10 +12,10 @@ import pytest
 
 from wheelmaint.cli.app import app, main
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 PRESET_TEXT = (REPO / "configs" / "crh3.yaml").read_text(encoding="utf-8")
-# Commands that take --vehicle and --set; `plan` reads its vehicle from the fleet file (tests/test_plan.py),
-# `reproduce` always runs the shipped CRH3 set (tests/test_reproduce.py).
+# Commands that take --vehicle and --set; `plan` reads its vehicle from the fleet file (tests/planning/test_plan.py),
+# `reproduce` always runs the shipped CRH3 set (tests/reproduce/test_reproduce.py).
 COMMANDS = ["frequency", "params", "stability", "bifurcation", "calibrate", "wear", "windows", "risk-map"]
 ALL_COMMANDS = COMMANDS + ["plan", "reproduce", "atlas", "fit-frequency"]
 
