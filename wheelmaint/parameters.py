@@ -25,7 +25,6 @@ from .errors import InputError
 __all__ = [
     "ParamSpec",
     "PARAMETER_SPECS",
-    "parameter_rows",
     "VehicleParameters",
     "load_vehicle",
     "list_presets",
@@ -554,17 +553,3 @@ def vehicle_to_yaml_text(vehicle: VehicleParameters) -> str:
         flow = yaml.safe_dump(entry, sort_keys=False, default_flow_style=True, width=10000, allow_unicode=True).strip()
         lines.append(f"  {key}: {flow}")
     return "\n".join(lines) + "\n"
-
-
-def parameter_rows(vehicle) -> list[dict]:
-    """Every parameter of ``vehicle`` in its YAML unit, with where its value comes from and what it affects."""
-    return [
-        {
-            "key": spec.key,
-            "value": vehicle.value_in_yaml_units(spec.key),
-            "source": vehicle.provenance.get(spec.key, {}).get("source", "unspecified"),
-            "affects": spec.affects,
-            "note": vehicle.provenance.get(spec.key, {}).get("note", ""),
-        }
-        for spec in PARAMETER_SPECS
-    ]

@@ -9,7 +9,7 @@ from typing import Annotated
 
 import typer
 
-from ..parameters import parameter_rows
+from ..report.parameters import parameter_rows
 from ..units import kmh_to_ms, ms_to_kmh
 from .common import (
     JsonOption,

@@ -2,8 +2,9 @@
 the console summary.
 
 Owns :mod:`.writer` (``write_plan``: the report directory, published atomically), :mod:`.page`
-(plan.html, with ``assets/``), :mod:`.workbook` (plan.xlsx) and :mod:`.summary` (the console summary,
-the assumptions table and the colours shared by page and workbook).
+(plan.html, with ``assets/``), :mod:`.workbook` (plan.xlsx), :mod:`.summary` (the console summary,
+the assumptions table and the colours shared by page and workbook) and :mod:`.parameters` (the parameter
+set as a table, for ``wheelmaint params`` and ``reproduce``).
 
 May import: everything below it (``model`` ... ``planning``), ``io`` and the top-level modules
 (``plots`` for the life chart). Only ``cli`` sits above it.

@@ -26,7 +26,7 @@ import pandas as pd
 
 from ..analysis.timedomain import SETTLING_E_FOLDS
 from ..model.kinematics import rotation_frequency_hz
-from ..parameters import parameter_rows
+from ..report.parameters import parameter_rows
 from ..units import kmh_to_ms, speed_from_beta
 from ..wear.evolution import MAX_REPORTED_ORDER, WearSettings
 from .claims import AGREES, CAUSES, DIFFERS, verdict_under
