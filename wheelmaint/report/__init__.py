@@ -7,5 +7,5 @@ the assumptions table and the colours shared by page and workbook) and :mod:`.pa
 set as a table, for ``wheelmaint params`` and ``reproduce``).
 
 May import: everything below it (``model`` ... ``planning``), ``io`` and the top-level modules
-(``plots`` for the life chart). Only ``cli`` sits above it.
+(``plots`` for the life chart). Only ``reproduce`` and ``cli`` sit above it.
 """
