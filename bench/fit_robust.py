@@ -110,14 +110,14 @@ QUICK = {"baseline", "floor -12 dB hard", "floor -5 dB power", "roughness 0.1 um
 
 
 def _curves(vehicle, atlas, levels):
-    from wheelmaint.wear.atlas import curves_for
+    from wheelmaint.atlas.store import curves_for
 
     return curves_for(vehicle, sorted(levels), wear_law="paper", atlas=atlas, settings=atlas.settings)
 
 
 def generate(vehicle, curve_set, knobs: Knobs, f2_hz: float, rng: np.random.Generator, n_orders: int = 60):
     """One campaign (Measurements) grown by this module's own code (module docstring)."""
-    from wheelmaint.planning.measurements import Measurements
+    from wheelmaint.calibration.measurements import Measurements
 
     w = knobs.wheelsets
     levels = rng.choice(np.asarray(knobs.levels), size=w)
@@ -206,7 +206,7 @@ def _family_curves(curve_set, levels, k):
 
 
 def _profile(knobs: Knobs):
-    from wheelmaint.planning.speed import SpeedProfile
+    from wheelmaint.fleet.speed import SpeedProfile
 
     if knobs.speed == "constant":
         return SpeedProfile.uniform(0.0)
@@ -214,8 +214,8 @@ def _profile(knobs: Knobs):
 
 
 def run_one(vehicle, atlas, curve_set, model_hz, knobs: Knobs, seed: int) -> dict:
+    from wheelmaint.calibration.fitting import fit_frequency
     from wheelmaint.errors import InputError
-    from wheelmaint.planning.fitting import fit_frequency
 
     rng = np.random.default_rng(seed)
     truth = float(model_hz * (1.0 + rng.uniform(-F2_SPAN, F2_SPAN)))
@@ -260,8 +260,8 @@ def main() -> None:
     parser.add_argument("--only", default="", help="run the knob values whose name contains this text")
     args = parser.parse_args()
 
+    from wheelmaint.atlas.store import shipped_atlas
     from wheelmaint.parameters import load_vehicle
-    from wheelmaint.wear.atlas import shipped_atlas
 
     vehicle = load_vehicle("crh3")
     atlas = shipped_atlas(vehicle)

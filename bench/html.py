@@ -8,7 +8,7 @@
   3-4); per trainset one speed level, one km since turning and one base diameter over 830-920 mm
   with a spread of +-1.5 mm within it; seeded. Planned with ``plan_fleet(fleet, value=False)``.
 * Both reports are written with ``write_plan`` (timed: the HTML and the workbook are part of it).
-* **Load time.** One Chromium (``/usr/bin/chromium``, headless, the flags of tests/test_plan_html.py)
+* **Load time.** One Chromium (``/usr/bin/chromium``, headless, the flags of tests/report/test_plan_html.py)
   opens each ``plan.html`` from disk in a fresh page, ``REPEATS`` times, alternating the two
   files; timed from ``page.goto`` until the page's script has run (``html[data-ready]``, set at the
   end of plan.js: the table rendered, the filters filled). The median is reported, and the in-page
@@ -25,7 +25,7 @@ import sys
 from pathlib import Path
 
 # This file is bench/html.py: its folder, first on sys.path when run as a script, would shadow the
-# standard library's html module (which matplotlib and wheelmaint.planning.html import).
+# standard library's html module (which matplotlib and wheelmaint.report.page import).
 sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != Path(__file__).resolve().parent]
 
 import dataclasses  # noqa: E402
@@ -88,7 +88,7 @@ def big_fleet(base, n: int = N_BIG):
 
 def _report(label: str, fleet, folder: Path, value: bool) -> dict:
     from wheelmaint.planning.planner import plan_fleet
-    from wheelmaint.planning.report import write_plan
+    from wheelmaint.report.writer import write_plan
 
     start = time.perf_counter()
     result = plan_fleet(fleet, value=value)
@@ -122,7 +122,7 @@ def _load_once(browser, path: Path) -> tuple[float, float, int]:
 def main() -> int:
     from playwright.sync_api import sync_playwright
 
-    from wheelmaint.planning.fleet import load_fleet
+    from wheelmaint.fleet.loader import load_fleet
 
     if not Path(CHROMIUM).exists():
         print(f"{CHROMIUM} is missing (apt-get install chromium): nothing measured")

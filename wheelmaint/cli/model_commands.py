@@ -9,9 +9,8 @@ from typing import Annotated
 
 import typer
 
-from ..io.manifest import parameter_rows
+from ..report.parameters import parameter_rows
 from ..units import kmh_to_ms, ms_to_kmh
-from .app import app
 from .common import (
     JsonOption,
     OutOption,
@@ -25,6 +24,7 @@ from .common import (
     require_positive,
     write_manifest,
 )
+from .root import app
 
 
 def _band_dict(band) -> dict | None:
@@ -352,7 +352,7 @@ def bifurcation(
         with progress:
             cycles = bifurcation_sweep(
                 params_,
-                kmh_to_ms(speeds_kmh),
+                list(kmh_to_ms(speeds_kmh)),
                 duration_s=duration_s,
                 workers=workers,
                 progress=update,

@@ -9,7 +9,6 @@ from typing import Annotated
 
 import typer
 
-from .app import app
 from .common import (
     FleetCsvDialectOption,
     JsonOption,
@@ -22,6 +21,7 @@ from .common import (
     progress_bar,
     stdout_checked,
 )
+from .root import app
 
 #: Below this console width the table of wheelsets becomes a list (ids are never truncated).
 _LIST_BELOW_COLUMNS = 100
@@ -90,10 +90,10 @@ def plan(
     with handled_errors():
         from .._stages import stage
         from ..errors import InputError
+        from ..fleet.loader import load_fleet
         from ..io.atomic import OutputDir
-        from ..planning.fleet import load_fleet
         from ..planning.planner import plan_fleet
-        from ..planning.report import write_plan
+        from ..report.writer import write_plan
 
         if workers is not None and workers < 1:
             raise InputError(f"--workers must be at least 1, got {workers}")
@@ -104,7 +104,7 @@ def plan(
         if atlas is not None:
             fleet = dataclasses.replace(fleet, atlas=atlas_choice(atlas))
         if outputs is not None:
-            from ..planning.fleet import parse_outputs
+            from ..fleet.loader import parse_outputs
 
             fleet = dataclasses.replace(fleet, outputs=parse_outputs(outputs, "--outputs"))
         if sets:
@@ -139,7 +139,7 @@ def _json_payload(result, written) -> dict:
 
 
 def _summary(result) -> dict:
-    from ..planning.summary import risk_counts
+    from ..report.summary import risk_counts
 
     fleet = result.fleet
     plan = result.plan
@@ -201,7 +201,7 @@ def _print_trainsets(c, result, n: int = _CONSOLE_ROWS) -> None:
     from rich.markup import escape
     from rich.table import Table
 
-    from ..planning.summary import trainsets_by_urgency
+    from ..report.summary import trainsets_by_urgency
 
     ordered = trainsets_by_urgency(result)
     shown = ordered.head(n)

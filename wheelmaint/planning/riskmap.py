@@ -1,8 +1,8 @@
 """Polygon growth over running speed x wheel diameter: the risk map.
 
 At each speed the growth-against-detuning curve of every order family is measured once from the
-model (from the growth atlas where one covers the speed, :mod:`wheelmaint.wear.atlas`), and
-every diameter is then read off it (:func:`~wheelmaint.planning.windows.family_growth`). The map
+model (from the growth atlas where one covers the speed, :mod:`wheelmaint.atlas.store`), and
+every diameter is then read off it (:func:`~wheelmaint.fleet.diameter_growth.family_growth`). The map
 shows the fastest-growing family at each point.
 """
 
@@ -16,14 +16,14 @@ import numpy as np
 import pandas as pd
 
 from ..analysis.stability import HopfBand, hopf_band
+from ..atlas.store import GrowthAtlas, curves_for
+from ..fleet.diameter_growth import family_growth
+from ..fleet.speed import SpeedProfile
 from ..model.kinematics import diameter_for_order, order_ratio
 from ..parameters import VehicleParameters
 from ..units import kmh_to_ms
-from ..wear.atlas import GrowthAtlas, curves_for
 from ..wear.curves import GrowthCurve, group_curves
 from ..wear.growth import FAMILIES, GrowthSettings
-from .speed import SpeedProfile
-from .windows import family_growth
 
 __all__ = ["RiskMap", "risk_map"]
 
@@ -56,8 +56,8 @@ class RiskMap:
 
 def risk_map(
     vehicle: VehicleParameters,
-    speeds_kmh: Sequence[float],
-    diameters_mm: Sequence[float],
+    speeds_kmh: Sequence[float] | np.ndarray,
+    diameters_mm: Sequence[float] | np.ndarray,
     *,
     fixed_frequency_hz: float | None = None,
     profile: SpeedProfile | None = None,
@@ -79,7 +79,7 @@ def risk_map(
     profile : SpeedProfile, optional
         How the speed is held (default: constant).
     settings, families, atlas, workers, progress
-        As :func:`~wheelmaint.wear.atlas.curves_for`: where the growth curves come from.
+        As :func:`~wheelmaint.atlas.store.curves_for`: where the growth curves come from.
 
     Returns
     -------

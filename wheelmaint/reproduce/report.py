@@ -25,8 +25,8 @@ import numpy as np
 import pandas as pd
 
 from ..analysis.timedomain import SETTLING_E_FOLDS
-from ..io.manifest import parameter_rows
 from ..model.kinematics import rotation_frequency_hz
+from ..report.parameters import parameter_rows
 from ..units import kmh_to_ms, speed_from_beta
 from ..wear.evolution import MAX_REPORTED_ORDER, WearSettings
 from .claims import AGREES, CAUSES, DIFFERS, verdict_under
@@ -504,6 +504,7 @@ def _html_bullets(lines: list[str]) -> str:
 
 def _html_figure(lines: list[str], read_bytes: Callable[[str], bytes]) -> str:
     match = re.match(r"!\[([^\]]*)\]\(([^)]+)\)", lines[0])
+    assert match is not None, lines[0]  # called for a block that starts with "![" (our own template)
     alt, png = match.group(1), match.group(2)
     data = base64.b64encode(read_bytes(png)).decode("ascii")
     caption = " ".join(line.strip() for line in lines[1:])
@@ -515,7 +516,9 @@ def _html_figure(lines: list[str], read_bytes: Callable[[str], bytes]) -> str:
 
 def _blocks(markdown: str) -> list[list[str]]:
     """The Markdown's blocks (fenced code kept whole, blank lines and all)."""
-    blocks, current, fenced = [], [], False
+    blocks: list[list[str]] = []
+    current: list[str] = []
+    fenced = False
     for line in markdown.split("\n"):
         if line.startswith("```"):
             fenced = not fenced

@@ -1,0 +1,187 @@
+"""Writing a fleet plan: risk.csv, plan.csv, windows.csv, visits.csv, turnings.csv, the life chart,
+plan.html, plan.xlsx and a manifest, atomically."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pandas as pd
+
+from .._stages import stage
+from ..io.atomic import OutputDir
+from ..io.manifest import build_manifest, manifest_text
+from ..io.tables import csv_text
+from ..planning.planner import FleetPlan
+
+__all__ = ["write_plan", "manifest"]
+
+
+def manifest(result: FleetPlan, command_line: list[str] | None = None) -> dict:
+    """What produced a report: version, parameters and their hash, f2 and its source, the wear law,
+    the speed profile and the input hashes."""
+    fleet = result.fleet
+    return build_manifest(
+        fleet.vehicle,
+        fixed_frequency_hz={f"{k:g} km/h": round(float(v), 6) for k, v in result.frequency_hz.items()},
+        frequency_source=result.frequency_source,
+        input_files=list(fleet.input_files),
+        extra={
+            "wear_law": result.wear_law,
+            "fixed_frequency_belief": result.belief.source if result.belief else result.frequency_source,
+            "speed_profiles": {f"{lv:g} km/h": fleet.profile_for(lv).as_dict() for lv in fleet.speed_levels_kmh},
+            "growth_source": result.growth_source,
+            "wheelsets": int(len(result.plan)),
+            "notes": result.notes,
+        },
+        command_line=command_line,
+    )
+
+
+def write_plan(
+    result: FleetPlan,
+    out: str | Path | OutputDir,
+    *,
+    figure: bool = True,
+    command_line: list[str] | None = None,
+    outputs: tuple[str, ...] | None = None,
+) -> list[Path]:
+    """Write the report to ``out`` (all files or none, published as one set). Returns the paths of its files.
+
+    ``out`` is a directory, or an :class:`~wheelmaint.io.atomic.OutputDir` already entered: the files are
+    then staged in it and published when its block ends (after whatever else must succeed first).
+    ``outputs`` chooses what is written (:data:`~wheelmaint.fleet.loader.OUTPUTS`: "csv" the seven
+    CSVs, "html" plan.html, "xlsx" plan.xlsx, "png" life_chart.png; default the fleet's
+    ``outputs``, all unless the fleet file says otherwise); manifest.json is always written.
+    Beside the CSVs: plan.html (:mod:`wheelmaint.report.page`, with the life chart inline when
+    ``figure``) and plan.xlsx (:mod:`wheelmaint.report.workbook`).
+    """
+    chosen = set(result.fleet.outputs if outputs is None else outputs)
+    if isinstance(out, OutputDir):
+        _stage_plan(result, out, figure, command_line, chosen)
+        return [out.target / name for name in out.staged_names()]
+    with OutputDir(out) as staged:
+        _stage_plan(result, staged, figure, command_line, chosen)
+    return staged.written
+
+
+def _stage_plan(
+    result: FleetPlan, staged: OutputDir, figure: bool, command_line: list[str] | None, chosen: set[str]
+) -> None:
+    """Every chosen file of the report, into the staging directory of ``staged``; plan.xlsx in a worker
+    process beside the others (:func:`_start_workbook`) where there is a second core."""
+    dialect = result.fleet.csv_dialect
+    worker = None
+    if "xlsx" in chosen and (os.cpu_count() or 1) > 1:
+        worker = _start_workbook(result, staged.path("plan.xlsx"))
+    try:
+        _stage_files(result, staged, figure, command_line, chosen, dialect)
+    except BaseException:
+        if worker is not None:
+            worker[0].kill()
+            worker[0].join()
+        raise
+    if worker is not None:
+        with stage("plan.xlsx (waiting)"):
+            _finish_workbook(*worker)
+    elif "xlsx" in chosen:
+        from .workbook import plan_workbook
+
+        with stage("plan.xlsx"):
+            staged.write_bytes("plan.xlsx", plan_workbook(result))
+
+
+def _start_workbook(result: FleetPlan, path: Path):
+    """Fork a process that writes plan.xlsx to ``path`` while this one writes the other files (the
+    workbook is the costliest file: at 100,000 wheelsets about 11 M cells). Returns (process, the
+    end of the pipe its outcome comes through)."""
+    import multiprocessing
+
+    context = multiprocessing.get_context("fork")  # the child shares the plan, copy-on-write, unpickled
+    reader, writer = context.Pipe(duplex=False)
+    process = context.Process(target=_workbook_worker, args=(result, path, writer), daemon=True)
+    process.start()
+    writer.close()
+    return process, reader
+
+
+def _workbook_worker(result: FleetPlan, path: Path, outcome) -> None:
+    """In the worker: write plan.xlsx, then send None, or the exception that stopped it."""
+    from .workbook import plan_workbook
+
+    try:
+        with stage("plan.xlsx"):
+            path.write_bytes(plan_workbook(result))
+        outcome.send(None)
+    except BaseException as exc:  # sent to the parent, which raises it (an interrupt included)
+        try:
+            outcome.send(exc)
+        except Exception:  # an exception that does not pickle
+            outcome.send(RuntimeError(f"writing plan.xlsx failed: {type(exc).__name__}: {exc}"))
+    finally:
+        outcome.close()
+
+
+def _finish_workbook(process, outcome) -> None:
+    """Wait for the workbook's worker; raise what stopped it, if anything did."""
+    try:
+        error = outcome.recv()
+    except EOFError:  # the worker died without a word (killed, out of memory)
+        error = RuntimeError("writing plan.xlsx failed: its worker process ended without a result")
+    finally:
+        outcome.close()
+    process.join()
+    if error is not None:
+        raise error
+
+
+def _stage_files(
+    result: FleetPlan, staged: OutputDir, figure: bool, command_line: list[str] | None, chosen: set[str], dialect: str
+) -> None:
+    """The CSVs, manifest.json, the life chart and plan.html into the staging directory."""
+    if "csv" in chosen:
+        for name, table in (
+            ("plan.csv", result.plan),
+            ("risk.csv", result.risk),
+            ("windows.csv", result.windows),
+            ("trainsets.csv", result.trainsets),
+            ("visits.csv", result.visits),
+            ("turnings.csv", result.turnings),
+            ("value.csv", result.value),
+        ):
+            if len(table.columns):
+                with stage(name):
+                    staged.write_text(name, csv_text(table, dialect=dialect))
+    with stage("manifest.json"):
+        staged.write_text("manifest.json", manifest_text(manifest(result, command_line)))
+    chart = None
+    if figure and chosen & {"png", "html"}:  # the page inlines the chart
+        with stage("life_chart.png"):
+            chart = _life_chart(result, staged.path("life_chart.png"))
+        if "png" not in chosen:
+            staged.path("life_chart.png").unlink()
+    if "html" in chosen:
+        from .page import plan_html
+
+        with stage("plan.html"):
+            staged.write_text("plan.html", plan_html(result, chart_png=chart))
+
+
+def _life_chart(result: FleetPlan, path: Path) -> bytes:
+    """Draw the life chart to ``path`` (each wheelset at the level the plan gives its trainset; its level
+    now where the plan gives none: a trainset whose wheelsets are all replaced). Returns the PNG."""
+    from ..plots import plot_life_chart
+
+    plan = result.plan
+    points = pd.DataFrame(
+        {
+            "wheelset_id": plan["wheelset_id"].to_numpy(),
+            "trainset": plan["trainset"].to_numpy(),
+            "speed_kmh": plan["recommended_speed_kmh"].fillna(plan["current_speed_kmh"]).to_numpy(),
+            "diameter_mm": plan["diameter_mm"].to_numpy(),
+            "action": plan["recommended_action"].to_numpy(),
+            "flagged": (plan["recommended_action"] != "keep").to_numpy() | (plan["current_risk"] == "high").to_numpy(),
+        }
+    )
+    plot_life_chart(result.windows, path, result.fleet.new_diameter_mm, result.fleet.limit_diameter_mm, fleet=points)
+    return path.read_bytes()
