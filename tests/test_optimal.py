@@ -60,9 +60,8 @@ def test_programme_rate_is_the_brute_force_minimum(eur, turning, replacement):
     policy = solve_life_policy(polygon, interval_drop_mm=DROP, interval_km=KM, cut_mm=CUT, limit_mm=LIMIT, costs=costs)
     expected = _brute_force_rate(polygon, costs, stride=5)
     assert policy.rate_eur_per_km == pytest.approx(expected, rel=1e-9, abs=1e-12)
-    assert policy.value_eur[0] == pytest.approx(0.0, abs=1e-6 * (1.0 + abs(policy.stage_eur).max()))
-    path, cost, km = policy.life()
-    assert cost / km == pytest.approx(policy.rate_eur_per_km, rel=1e-12)
+    assert policy.value_eur[0] == pytest.approx(0.0, abs=1e-6 * (1.0 + abs(policy.cost_eur).max()))
+    path = policy.nominal_path()
     assert all(b <= a - DROP - CUT + 1e-9 for a, b in zip(path, path[1:], strict=False))
     assert path[-1] - DROP >= LIMIT - 1e-9
 
@@ -75,7 +74,7 @@ def test_without_polygon_cost_the_optimum_is_the_routine_policy():
     optimal, routine = solve_life_policy(polygon, **args), routine_life(polygon, **args)
     assert optimal.rate_eur_per_km == pytest.approx(routine.rate_eur_per_km, rel=1e-12)
     # 920 mm down by 5 mm an interval while the interval ends at or above 830: 18 intervals
-    assert optimal.life()[0] == routine.life()[0] == [920.0 - 5.0 * k for k in range(18)]
+    assert optimal.nominal_path() == routine.nominal_path() == [920.0 - 5.0 * k for k in range(18)]
 
 
 def test_a_costly_band_of_targets_is_stepped_over_when_it_pays():
@@ -84,7 +83,7 @@ def test_a_costly_band_of_targets_is_stepped_over_when_it_pays():
     eur = np.where((target < 895.2) & (target > 893.0), 1e6, 0.0)  # the routine path hits 895.0
     args = dict(interval_drop_mm=DROP, interval_km=KM, cut_mm=CUT, limit_mm=LIMIT, costs=costs)
     optimal, routine = solve_life_policy(_polygon(target, eur), **args), routine_life(_polygon(target, eur), **args)
-    path = np.array(optimal.life()[0])
+    path = np.array(optimal.nominal_path())
     assert not np.any((path < 895.2) & (path > 893.0))
     assert optimal.rate_eur_per_km < routine.rate_eur_per_km
 
@@ -123,3 +122,39 @@ def test_interval_cost_of_a_constant_growth_is_the_analytic_exposure():
                                                                   polygon_hard_limit_um=20.0))  # fmt: skip
     assert hard.p_forced[0] == 1.0
     assert hard.exposure_km[0] < out.exposure_km[0]
+
+
+def test_wear_spread_keeps_slack_for_fast_wheels_and_its_rate_is_the_simulated_one():
+    costs = Costs()
+    sd = 0.15
+    target = target_grid(920.0, LIMIT, DROP, CUT, wear_rate_sd=sd)
+    assert target[-1] < LIMIT + DROP  # a slow-wearing wheel can run an interval from below limit + drop
+    zeros = _polygon(target, np.zeros(target.size))
+    args = dict(interval_drop_mm=DROP, interval_km=KM, cut_mm=CUT, limit_mm=LIMIT, costs=costs, wear_rate_sd=sd)
+    optimal, routine = solve_life_policy(zeros, **args), routine_life(zeros, **args)
+    assert optimal.rate_eur_per_km <= routine.rate_eur_per_km + 1e-15
+    # the expected rate is what a Monte Carlo of the same three-node wear process gives
+    nodes = optimal.wear_nodes
+    rng = np.random.default_rng(3)
+    costs_total = km_total = 0.0
+    for _ in range(3000):
+        j, cost, km = 0, 0.0, 0.0
+        while True:
+            q = rng.choice(len(nodes), p=[w for _, w in nodes])
+            drop = DROP * nodes[q][0]
+            t = target[j]
+            if t - drop < LIMIT:
+                cost += costs.replacement_eur + costs.diameter_eur_per_mm * (t - LIMIT)
+                km += KM * (t - LIMIT) / drop
+                break
+            cost += costs.diameter_eur_per_mm * drop
+            km += KM
+            nxt = int(optimal.choice[j, q])
+            if nxt < 0:
+                cost += costs.replacement_eur + costs.diameter_eur_per_mm * (t - drop - LIMIT)
+                break
+            cost += costs.wheelset_turning_eur + costs.diameter_eur_per_mm * (t - drop - target[nxt])
+            j = nxt
+        costs_total += cost
+        km_total += km
+    assert costs_total / km_total == pytest.approx(optimal.rate_eur_per_km, rel=0.01)

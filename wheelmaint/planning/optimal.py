@@ -29,13 +29,22 @@ The grid runs down from the new diameter in steps that divide W + cut exactly, s
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
 from .costs import Costs
 
-__all__ = ["IntervalCosts", "interval_costs", "LifePolicy", "solve_life_policy", "routine_life", "target_grid"]
+__all__ = [
+    "IntervalCosts",
+    "interval_costs",
+    "LifePolicy",
+    "solve_life_policy",
+    "fixed_policy_life",
+    "routine_life",
+    "target_grid",
+]
 
 _GRID_STEP_MM = 0.05
 _SAMPLES_PER_INTERVAL = 41
@@ -58,14 +67,17 @@ class IntervalCosts:
     polygon_eur: np.ndarray
 
 
-def target_grid(new_mm: float, limit_mm: float, interval_drop_mm: float, cut_mm: float) -> np.ndarray:
-    """The targets of the programme, descending from ``new_mm`` to the lowest one whose interval ends at
-    or above ``limit_mm``, in steps near 0.05 mm that divide ``interval_drop_mm + cut_mm`` exactly [mm]."""
+def target_grid(
+    new_mm: float, limit_mm: float, interval_drop_mm: float, cut_mm: float, wear_rate_sd: float = 0.0
+) -> np.ndarray:
+    """The targets of the programme, descending from ``new_mm`` in steps near 0.05 mm that divide
+    ``interval_drop_mm + cut_mm`` exactly, down to the lowest one whose interval can end at or above
+    ``limit_mm`` (at the slowest wear node of ``wear_rate_sd``) [mm]."""
     stride = interval_drop_mm + cut_mm
     if stride <= 0.0:
         raise ValueError("interval drop plus routine cut must be positive")
     step = stride / max(1, round(stride / _GRID_STEP_MM))
-    lowest = limit_mm + interval_drop_mm
+    lowest = limit_mm + interval_drop_mm * min(f for f, _ in _lognormal_nodes(wear_rate_sd))
     count = int(math.floor((new_mm - lowest) / step + 1e-9)) + 1
     return new_mm - step * np.arange(max(count, 0))
 
@@ -81,6 +93,8 @@ def interval_costs(
     cut_mm: float,
     roughness_um: float,
     costs: Costs,
+    roughness_sd_db: float = 0.0,
+    wear_rate_sd: float = 0.0,
 ) -> IntervalCosts:
     """Expected polygon cost of the interval after a turning to each target.
 
@@ -92,7 +106,11 @@ def interval_costs(
         start [e-folds]: a polygon of family k gains ``cumulative(upper) - cumulative(lower)`` e-folds
         while the wheel wears from ``upper`` to ``lower`` (``LevelEvaluation.cumulative``).
     weights : (S,) scenario probabilities (normalised here).
-    roughness_um : the amplitude a turning leaves [um] (the lathe roughness).
+    roughness_um : the median amplitude a turning leaves [um] (the lathe roughness).
+    roughness_sd_db : its lognormal spread between turnings [dB] (0: always ``roughness_um``).
+    wear_rate_sd : the lognormal spread of a wheel's natural wear rate about the fleet's [-]: the
+        interval then ends anywhere near ``T - interval_drop_mm``, so a target that only just clears a
+        window is not rated as safe as one with room to spare.
 
     The amplitude after wearing from T to x is ``roughness_um * exp(max_k gained_k)`` (the fastest
     family; a family that decays stays below the roughness). It is sampled at 41 points over the
@@ -103,20 +121,30 @@ def interval_costs(
     w = np.asarray(weights, dtype=float)
     w = w / w.sum()
     fractions = np.linspace(0.0, 1.0, _SAMPLES_PER_INTERVAL)
-    diameters = targets[:, None] - interval_drop_mm * fractions[None, :]  # (T, N)
-    at = _interpolate(grid_mm, cumulative, diameters.ravel()).reshape(*cumulative.shape[:2], *diameters.shape)
-    gained = (at[..., :1] - at).max(axis=1)  # (S, T, N): e-folds since the turning, fastest family
-    log_amplitude = math.log(roughness_um) + gained
-    above_exposure = log_amplitude > math.log(costs.polygon_exposure_um)
-    at_hard = log_amplitude >= math.log(costs.polygon_hard_limit_um)
-    forced = at_hard.any(axis=-1)  # (S, T)
-    before_forced = np.cumsum(at_hard, axis=-1) == 0
-    exposure_share = (above_exposure & before_forced).mean(axis=-1)
-    exposure_km = w @ (exposure_share * interval_km)
-    p_forced = w @ forced
+    exposure_km = np.zeros(targets.size)
+    p_forced = np.zeros(targets.size)
+    for wear_factor, wear_weight in _lognormal_nodes(wear_rate_sd):
+        diameters = targets[:, None] - interval_drop_mm * wear_factor * fractions[None, :]  # (T, N)
+        at = _interpolate(grid_mm, cumulative, diameters.ravel()).reshape(*cumulative.shape[:2], *diameters.shape)
+        gained = (at[..., :1] - at).max(axis=1)  # (S, T, N): e-folds since the turning, fastest family
+        for roughness_factor, roughness_weight in _lognormal_nodes(roughness_sd_db * math.log(10.0) / 20.0):
+            log_amplitude = math.log(roughness_um * roughness_factor) + gained
+            above_exposure = log_amplitude > math.log(costs.polygon_exposure_um)
+            at_hard = log_amplitude >= math.log(costs.polygon_hard_limit_um)
+            before_forced = np.cumsum(at_hard, axis=-1) == 0
+            weight = wear_weight * roughness_weight
+            exposure_km += weight * (w @ ((above_exposure & before_forced).mean(axis=-1) * interval_km))
+            p_forced += weight * (w @ at_hard.any(axis=-1))
     forced_eur = costs.lathe_visit_eur + costs.wheelset_turning_eur + cut_mm * costs.diameter_eur_per_mm
     polygon_eur = exposure_km * costs.polygon_eur_per_km + p_forced * forced_eur
     return IntervalCosts(targets, exposure_km, p_forced, polygon_eur)
+
+
+def _lognormal_nodes(sd: float) -> list[tuple[float, float]]:
+    """Three-point Gauss-Hermite nodes of a lognormal factor exp(N(0, sd)) with their weights."""
+    if sd <= 0.0:
+        return [(1.0, 1.0)]
+    return [(math.exp(-math.sqrt(3.0) * sd), 1.0 / 6.0), (1.0, 2.0 / 3.0), (math.exp(math.sqrt(3.0) * sd), 1.0 / 6.0)]
 
 
 def _interpolate(grid_mm: np.ndarray, cumulative: np.ndarray, d_mm: np.ndarray) -> np.ndarray:
@@ -130,20 +158,25 @@ def _interpolate(grid_mm: np.ndarray, cumulative: np.ndarray, d_mm: np.ndarray) 
 
 @dataclass(frozen=True)
 class LifePolicy:
-    """The optimal policy over a wheel's life on the target grid (:func:`solve_life_policy`).
+    """A policy over a wheel's life on the target grid, with what it costs (:func:`solve_life_policy`).
 
-    ``target_mm`` (J,): the grid, descending from the new diameter; ``next_index`` (J,): the index of
-    the next target after the interval from each target (-1: replace at the end of that interval);
-    ``value_eur`` (J,): the cost of the rest of the life from a turning to each target, each km
-    charged at ``rate_eur_per_km`` (so ``value_eur[0]``, a new wheel, is 0 at the optimum);
-    ``rate_eur_per_km``: the cost per km of a life under the policy, per wheelset.
+    ``target_mm`` (J,): the grid, descending from the new diameter; ``choice`` (J, Q): the index of the
+    next target after the interval from each target, for each node of the wear rate (-1: replaced);
+    ``value_eur`` (J,): the expected cost of the rest of the life from a turning to each target, each
+    km charged at ``rate_eur_per_km`` (``value_eur[0]``, a new wheel, is 0 at the optimum);
+    ``cost_eur``/``km``/``exposure_km`` (J,): the expected cost, km, and km with a polygon above the
+    exposure amplitude, of the rest of the life under the policy;
+    ``rate_eur_per_km``: the cost per km of a life, per wheelset, ``cost_eur[0] / km[0]``.
     """
 
     target_mm: np.ndarray
-    next_index: np.ndarray
+    choice: np.ndarray
     value_eur: np.ndarray
+    cost_eur: np.ndarray
+    km: np.ndarray
+    exposure_km: np.ndarray
     rate_eur_per_km: float
-    stage_eur: np.ndarray
+    wear_nodes: tuple[tuple[float, float], ...]
     interval_drop_mm: float
     interval_km: float
     cut_mm: float
@@ -153,71 +186,118 @@ class LifePolicy:
     def next_target_mm(self, pre_mm: np.ndarray) -> np.ndarray:
         """The best target for wheels whose diameter at the coming turning is ``pre_mm`` (NaN: replace).
 
-        For a bogie or a car turned to one common target, pass the group's lowest diameter: the sum of
-        the mates' costs differs from one wheel's only by terms that do not depend on the target.
+        The candidates are the routine target ``pre - cut`` itself (its value interpolated on the grid,
+        so a wheel off the grid is not cut deeper than the routine for the grid's sake) and every grid
+        target below it. For a bogie or a car turned to one common target, pass the group's lowest
+        diameter: the sum of the mates' costs differs from one wheel's only by terms that do not depend
+        on the target.
         """
         pre = np.atleast_1d(np.asarray(pre_mm, dtype=float))
         p = self.costs.diameter_eur_per_mm
         turn = self.value_eur - p * self.target_mm  # (J,), descending targets
         best_from = _suffix_argmin(turn)
-        first = np.searchsorted(-self.target_mm, -(pre - self.cut_mm) - 1e-9, side="left")
-        feasible = first < self.target_mm.size
+        routine = pre - self.cut_mm
+        first = _first_at_or_below(self.target_mm, routine)
+        on_grid = first < self.target_mm.size
         j = best_from[np.minimum(first, self.target_mm.size - 1)]
-        turn_cost = self.costs.wheelset_turning_eur + p * pre + turn[j]
+        grid_turn = np.where(on_grid, turn[j], np.inf)
+        routine_ok = routine >= self.target_mm[-1] - 1e-9
+        routine_value = np.interp(-routine, -self.target_mm, self.value_eur)
+        routine_turn = np.where(routine_ok, routine_value - p * routine, np.inf)
+        target = np.where(routine_turn <= grid_turn, routine, self.target_mm[j])
+        turn_cost = self.costs.wheelset_turning_eur + p * pre + np.minimum(routine_turn, grid_turn)
         replace_cost = self.costs.replacement_eur + p * (pre - self.limit_mm)
-        return np.where(feasible & (turn_cost <= replace_cost), self.target_mm[j], np.nan)
+        return np.where(np.isfinite(turn_cost) & (turn_cost <= replace_cost), target, np.nan)
 
-    def life(self, start_index: int = 0) -> tuple[list[float], float, float]:
-        """The targets a wheel turned to ``target_mm[start_index]`` follows, its cost [EUR] and km."""
-        path, cost, j = [], 0.0, start_index
+    def nominal_path(self) -> list[float]:
+        """The targets a new wheel follows when it wears at exactly the nominal rate [mm]."""
+        q = int(np.argmin([abs(f - 1.0) for f, _ in self.wear_nodes]))
+        path, j = [], 0
         while j >= 0:
             path.append(float(self.target_mm[j]))
-            cost += float(self.stage_eur[j])
-            nxt = int(self.next_index[j])
-            cost += _transition_eur(self, j, nxt)
-            j = nxt
-        return path, cost, len(path) * self.interval_km
+            j = int(self.choice[j, q])
+        return path
 
 
-def _transition_eur(policy: LifePolicy, j: int, nxt: int) -> float:
-    end = policy.target_mm[j] - policy.interval_drop_mm
-    p = policy.costs.diameter_eur_per_mm
-    if nxt < 0:
-        return policy.costs.replacement_eur + p * (end - policy.limit_mm)
-    return policy.costs.wheelset_turning_eur + p * (end - policy.target_mm[nxt])
+def _first_at_or_below(descending: np.ndarray, x) -> np.ndarray:
+    """Index of the first entry of a descending grid at or below x (len(grid) where none is)."""
+    return np.searchsorted(-descending, -np.asarray(x, dtype=float) - 1e-9, side="left")
 
 
 def _suffix_argmin(values: np.ndarray) -> np.ndarray:
-    """For each i, the index of the smallest of values[i:] (the first one on ties)."""
+    """For each i, the index of the smallest of values[i:] (the first one on ties, within rounding)."""
     out = np.empty(values.size, dtype=int)
     best = values.size - 1
     for i in range(values.size - 1, -1, -1):
-        if values[i] <= values[best]:
+        if values[i] <= values[best] + 1e-9 * (1.0 + abs(values[i])):
             best = i
         out[i] = best
     return out
 
 
-def _programme(stage_eur: np.ndarray, target_mm: np.ndarray, rate: float, stride: int, *, drop_mm: float,
-               limit_mm: float, costs: Costs) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
-    """Solve V for one trial rate, backwards from the lowest target: (value, next index)."""
+def _programme(
+    polygon_eur: np.ndarray,
+    target_mm: np.ndarray,
+    rate_eur_per_km: float,
+    nodes: tuple[tuple[float, float], ...],
+    *,
+    drop_mm: float,
+    interval_km: float,
+    cut_mm: float,
+    limit_mm: float,
+    costs: Costs,
+    exposure_km: np.ndarray,
+    target_of: Callable[[float], float] | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """One backward pass from the lowest target: (value at the trial rate, expected cost, expected km,
+    expected km above the exposure amplitude, choice). ``target_of``: a fixed policy's target for a
+    wheel at a diameter (the grid target at or below it is taken; NaN: replace) instead of the best."""
     n = target_mm.size
     p = costs.diameter_eur_per_mm
-    value = np.empty(n)
-    nxt = np.full(n, -1)
-    best_turn, best_index = math.inf, -1  # min over j' >= j + stride of value[j'] - p * target[j']
+    value, cost, km, exposed = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    choice = np.full((n, len(nodes)), -1)
+    suffix_value = np.full(n + 1, math.inf)  # min over j' >= i of value[j'] - p * target[j']
+    suffix_index = np.full(n + 1, -1)
     for j in range(n - 1, -1, -1):
-        k = j + stride
-        if k < n:
-            candidate = value[k] - p * target_mm[k]
-            if candidate <= best_turn:
-                best_turn, best_index = candidate, k
-        end = target_mm[j] - drop_mm
-        replace = costs.replacement_eur + p * (end - limit_mm)
-        turn = costs.wheelset_turning_eur + p * end + best_turn if best_index >= 0 else math.inf
-        value[j] = stage_eur[j] - rate + min(replace, turn)
-        nxt[j] = best_index if turn < replace else -1
-    return value, nxt
+        t = target_mm[j]
+        v = c = k = e = 0.0
+        for q, (factor, weight) in enumerate(nodes):
+            drop = drop_mm * factor
+            end = t - drop
+            if end < limit_mm:  # reaches the limit within the interval: replaced when it does
+                run = interval_km * (t - limit_mm) / drop
+                step_cost = costs.replacement_eur + p * (t - limit_mm)
+                v += weight * (step_cost - rate_eur_per_km * run)
+                c += weight * step_cost
+                k += weight * run
+                continue
+            replace = costs.replacement_eur + p * (end - limit_mm)
+            if target_of is None:
+                nxt = int(suffix_index[_first_at_or_below(target_mm, end - cut_mm)])
+            else:
+                wanted = min(target_of(end), end - cut_mm)
+                first = int(_first_at_or_below(target_mm, wanted)) if math.isfinite(wanted) else n
+                nxt = first if first < n else -1
+            turn = costs.wheelset_turning_eur + p * (end - target_mm[nxt]) + value[nxt] if nxt >= 0 else math.inf
+            wear = p * drop
+            if nxt >= 0 and (target_of is not None or turn < replace):
+                choice[j, q] = nxt
+                v += weight * (wear - rate_eur_per_km * interval_km + turn)
+                c += weight * (wear + costs.wheelset_turning_eur + p * (end - target_mm[nxt]) + cost[nxt])
+                k += weight * (interval_km + km[nxt])
+                e += weight * exposed[nxt]
+            else:
+                v += weight * (wear - rate_eur_per_km * interval_km + replace)
+                c += weight * (wear + replace)
+                k += weight * interval_km
+        value[j], cost[j], km[j], exposed[j] = v + polygon_eur[j], c + polygon_eur[j], k, e + exposure_km[j]
+        candidate = value[j] - p * t
+        # on a tie (within rounding) the larger target wins: never cut deeper for nothing
+        if candidate <= suffix_value[j + 1] + 1e-9 * (1.0 + abs(candidate)):
+            suffix_value[j], suffix_index[j] = candidate, j
+        else:
+            suffix_value[j], suffix_index[j] = suffix_value[j + 1], suffix_index[j + 1]
+    return value, cost, km, exposed, choice
 
 
 def solve_life_policy(
@@ -228,41 +308,68 @@ def solve_life_policy(
     cut_mm: float,
     limit_mm: float,
     costs: Costs,
+    wear_rate_sd: float = 0.0,
 ) -> LifePolicy:
     """The turning targets that minimise the expected cost per km over a wheel's life (module docstring).
 
-    ``polygon`` must be computed on :func:`target_grid` (descending from the new diameter). The
-    natural wear of each interval is priced with the stage, every transition by :func:`_transition_eur`.
+    ``polygon`` must be computed on :func:`target_grid` (descending from the new diameter).
+    ``wear_rate_sd``: the lognormal spread of the wheel's natural wear rate [-], on three
+    Gauss-Hermite nodes: an interval then ends at one of three diameters, and a wheel whose interval
+    would cross the limit is replaced when it reaches it.
     """
-    target = polygon.target_mm
-    step = target[0] - target[1] if target.size > 1 else 1.0
-    stride = round((interval_drop_mm + cut_mm) / step)
-    stage = polygon.polygon_eur + costs.diameter_eur_per_mm * interval_drop_mm
+    nodes = tuple(_lognormal_nodes(wear_rate_sd))
     rate = 0.0
     for _ in range(_MAX_DINKELBACH_STEPS):
-        value, nxt = _programme(stage, target, rate * interval_km, stride, drop_mm=interval_drop_mm,
-                                limit_mm=limit_mm, costs=costs)  # fmt: skip
-        policy = LifePolicy(target, nxt, value, rate, stage, interval_drop_mm, interval_km, cut_mm, limit_mm, costs)
-        _, cost, km = policy.life()
-        new_rate = cost / km
+        out = _programme(polygon.polygon_eur, polygon.target_mm, rate, nodes, exposure_km=polygon.exposure_km,
+                         drop_mm=interval_drop_mm, interval_km=interval_km, cut_mm=cut_mm, limit_mm=limit_mm,
+                         costs=costs)  # fmt: skip
+        new_rate = float(out[1][0] / out[2][0])
         if abs(new_rate - rate) <= 1e-12 * max(1.0, abs(rate)):
             break
         rate = new_rate
-    return LifePolicy(target, nxt, value, new_rate, stage, interval_drop_mm, interval_km, cut_mm, limit_mm, costs)
+    return _policy(polygon, out, new_rate, nodes, interval_drop_mm, interval_km, cut_mm, limit_mm, costs)
 
 
-def routine_life(polygon: IntervalCosts, *, interval_drop_mm: float, interval_km: float, cut_mm: float,
-                 limit_mm: float, costs: Costs) -> LifePolicy:  # fmt: skip
-    """The routine policy on the same grid and prices: always the routine cut, replaced when the next
-    interval would end below the limit. Its ``rate_eur_per_km`` is the baseline the optimum beats."""
-    target = polygon.target_mm
-    step = target[0] - target[1] if target.size > 1 else 1.0
-    stride = round((interval_drop_mm + cut_mm) / step)
-    index = np.arange(target.size) + stride
-    nxt = np.where(index < target.size, index, -1)
-    stage = polygon.polygon_eur + costs.diameter_eur_per_mm * interval_drop_mm
-    policy = LifePolicy(target, nxt, np.zeros(target.size), 0.0, stage, interval_drop_mm, interval_km, cut_mm,
-                        limit_mm, costs)  # fmt: skip
-    _, cost, km = policy.life()
-    return LifePolicy(target, nxt, np.zeros(target.size), cost / km, stage, interval_drop_mm, interval_km, cut_mm,
+def fixed_policy_life(
+    polygon: IntervalCosts,
+    target_of: Callable[[float], float],
+    *,
+    interval_drop_mm: float,
+    interval_km: float,
+    cut_mm: float,
+    limit_mm: float,
+    costs: Costs,
+    wear_rate_sd: float = 0.0,
+) -> LifePolicy:
+    """A fixed policy's life on the same grid, prices and wear nodes: at each turning the target
+    ``target_of(diameter)`` (at most the routine target; the grid target at or below it; NaN or
+    below the grid: replaced). Its ``rate_eur_per_km`` is what the optimum is compared with."""
+    nodes = tuple(_lognormal_nodes(wear_rate_sd))
+    out = _programme(polygon.polygon_eur, polygon.target_mm, 0.0, nodes, exposure_km=polygon.exposure_km,
+                     target_of=target_of, drop_mm=interval_drop_mm, interval_km=interval_km, cut_mm=cut_mm,
+                     limit_mm=limit_mm, costs=costs)  # fmt: skip
+    return _policy(polygon, out, float(out[1][0] / out[2][0]), nodes, interval_drop_mm, interval_km, cut_mm,
+                   limit_mm, costs)  # fmt: skip
+
+
+def routine_life(
+    polygon: IntervalCosts,
+    *,
+    interval_drop_mm: float,
+    interval_km: float,
+    cut_mm: float,
+    limit_mm: float,
+    costs: Costs,
+    wear_rate_sd: float = 0.0,
+) -> LifePolicy:
+    """The routine policy (always the routine cut) as a :func:`fixed_policy_life`."""
+    return fixed_policy_life(polygon, lambda d: d - cut_mm, interval_drop_mm=interval_drop_mm,
+                             interval_km=interval_km, cut_mm=cut_mm, limit_mm=limit_mm, costs=costs,
+                             wear_rate_sd=wear_rate_sd)  # fmt: skip
+
+
+def _policy(polygon: IntervalCosts, out: tuple, rate: float, nodes: tuple, drop_mm: float, interval_km: float,
+            cut_mm: float, limit_mm: float, costs: Costs) -> LifePolicy:  # fmt: skip
+    value, cost, km, exposed, choice = out
+    return LifePolicy(polygon.target_mm, choice, value, cost, km, exposed, rate, nodes, drop_mm, interval_km, cut_mm,
                       limit_mm, costs)  # fmt: skip

@@ -1,0 +1,268 @@
+"""Turning policies compared out of sample: routine, rule and life-optimal, on futures drawn from the belief.
+
+For each level of a fleet file the plan's own evaluation (``plan_fleet``) gives the growth curves, the
+belief in f2 and the high-risk windows. Three policies decide, at each scheduled turning, the target of
+a wheel from its diameter then:
+
+- **routine**: the routine cut;
+- **rule**: today's planner's turning rule, one wheel at a time (the largest target at or below the
+  routine one whose next interval stays out of the high-risk windows, ``turning.best_targets``);
+- **optimal**: the life-optimal programme (``planning/optimal.py``), solved on the evaluation's 41 f2
+  scenarios, the lathe roughness and the wear-rate spread each on three Gauss-Hermite nodes.
+
+Each policy then runs whole wheel lives in futures it was not solved on: f2 drawn from the belief's
+normal distribution (not its 41 nodes; the growth recomputed at each draw), each wheel's natural wear
+rate scaled by a lognormal factor (sd 15 %), the lathe roughness after each turning lognormal around
+0.5 um (sd 5 dB, the fit's prior). The polygon grows with the drawn f2's growth along the diameter; a
+polygon reaching the hard limit forces a turning at once (a visit, the routine cut), which restarts the
+interval. Reported per policy: the cost per km of a life [EUR per wheelset-km] and its parts, km per
+life, mm turned off per 10,000 km, forced visits per life, km with a polygon above the exposure
+amplitude per 10,000 km, and the largest polygon; the mean and the 5-95 % range over the futures.
+This is a wheel-level comparison: bogie and car limits, lathe capacity and rosters are not simulated.
+
+Run: ``.venv/bin/python bench/policies.py [FLEET.yaml ...] [--futures 400] [--seed 1]`` (about a minute
+per fleet). Default: both example fleets.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from wheelmaint.planning.costs import Costs
+from wheelmaint.planning.fleet import load_fleet
+from wheelmaint.planning.optimal import (
+    fixed_policy_life,
+    interval_costs,
+    routine_life,
+    solve_life_policy,
+    target_grid,
+)
+from wheelmaint.planning.planner import plan_fleet
+from wheelmaint.planning.turning import best_targets, forbidden_targets
+from wheelmaint.planning.windows import family_growth_scenarios
+
+ROOT = Path(__file__).resolve().parents[1]
+FLEETS = [ROOT / "configs" / "fleet-example.yaml", ROOT / "configs" / "fleet-example-calibrated.yaml"]
+ROUGHNESS_UM = 0.5
+ROUGHNESS_SD_DB = 5.0
+WEAR_RATE_SD = 0.15
+STEPS_PER_INTERVAL = 200
+
+
+@dataclass
+class Life:
+    cost_eur: float = 0.0
+    km: float = 0.0
+    cut_mm: float = 0.0
+    forced: int = 0
+    exposure_km: float = 0.0
+    max_um: float = 0.0
+
+
+def simulate_life(decide, grid, cumulative, *, new_mm, limit_mm, drop_per_km, interval_km, cut_mm, costs, rng):
+    """One wheel's life in one future: ``cumulative`` (K, G) is the drawn f2's growth integral per family."""
+    life, d = Life(), new_mm
+    steps = np.arange(1, STEPS_PER_INTERVAL + 1) / STEPS_PER_INTERVAL
+    hard, exposure = math.log(costs.polygon_hard_limit_um), math.log(costs.polygon_exposure_um)
+    remaining_km = interval_km
+    while True:
+        km = remaining_km * steps
+        diameters = d - drop_per_km * km
+        gained = np.max([np.interp(d, grid, c) - np.interp(diameters, grid, c) for c in cumulative], axis=0)
+        log_amplitude = math.log(_roughness(rng)) + gained
+        at_hard = np.flatnonzero(log_amplitude >= hard)
+        stop = at_hard[0] if at_hard.size else steps.size - 1
+        run_km = km[stop]
+        life.max_um = max(life.max_um, float(np.exp(log_amplitude[: stop + 1].max())))
+        life.exposure_km += float(np.count_nonzero(log_amplitude[: stop + 1] > exposure)) * remaining_km / steps.size
+        life.km += run_km
+        worn = drop_per_km * run_km
+        life.cost_eur += costs.diameter_eur_per_mm * worn
+        d -= worn
+        if at_hard.size and d - cut_mm - drop_per_km * interval_km >= limit_mm:
+            # forced turning at once: a visit and the routine cut; the next interval starts from it
+            life.forced += 1
+            life.cut_mm += cut_mm
+            life.cost_eur += costs.lathe_visit_eur + costs.wheelset_turning_eur + costs.diameter_eur_per_mm * cut_mm
+            d -= cut_mm
+            remaining_km = interval_km
+            continue
+        if at_hard.size:  # too near the limit for a forced turning: the wheel is replaced now
+            target = math.nan
+        else:
+            target = decide(d)
+        if not np.isfinite(target) or target - drop_per_km * interval_km < limit_mm - 1e-9:
+            life.cost_eur += costs.replacement_eur + costs.diameter_eur_per_mm * (d - limit_mm)
+            life.cost_eur += costs.polygon_eur_per_km * life.exposure_km
+            return life
+        life.cut_mm += d - target
+        life.cost_eur += costs.wheelset_turning_eur + costs.diameter_eur_per_mm * (d - target)
+        d, remaining_km = target, interval_km
+
+
+def _roughness(rng) -> float:
+    return ROUGHNESS_UM * 10.0 ** (rng.normal(0.0, ROUGHNESS_SD_DB) / 20.0)
+
+
+FACTOR_NODES = 17  # wear-rate classes the optimal policy is solved for (+-2.5 sd, about 4.7 % apart)
+
+
+def _polygon(fleet, evaluation, drop_mm: float, costs: Costs):
+    targets = target_grid(fleet.new_diameter_mm, fleet.limit_diameter_mm, drop_mm, fleet.turning.cut_mm)
+    return interval_costs(
+        targets, evaluation.grid_mm, evaluation.cumulative, evaluation.weights, interval_drop_mm=drop_mm,
+        interval_km=fleet.turning.interval_km, cut_mm=fleet.turning.cut_mm, roughness_um=ROUGHNESS_UM, costs=costs,
+        roughness_sd_db=ROUGHNESS_SD_DB,
+    )  # fmt: skip
+
+
+def _life_args(fleet, drop_mm: float, costs: Costs) -> dict:
+    t = fleet.turning
+    return dict(interval_drop_mm=drop_mm, interval_km=t.interval_km, cut_mm=t.cut_mm, limit_mm=fleet.limit_diameter_mm,
+                costs=costs)  # fmt: skip
+
+
+def rule_target(fleet, evaluation, drop_mm: float):
+    """Today's planner's turning rule for one wheel: the largest target at or below the routine one
+    whose next interval stays out of the high-risk windows (the routine target where none is safe)."""
+    forbidden = forbidden_targets(evaluation.high_intervals(), drop_mm, fleet.reprofile_margin_mm)
+    cut, limit = fleet.turning.cut_mm, fleet.limit_diameter_mm
+
+    def decide(pre: float) -> float:
+        own = float(best_targets(np.array([pre - cut]), forbidden)[0])
+        return own if own - drop_mm >= limit else pre - cut
+
+    return decide
+
+
+def in_model(fleet, evaluation, costs: Costs) -> dict:
+    """The three policies in the programme's own model, at the fleet's wear rate."""
+    drop = 2.0 * fleet.radius_loss_mm_per_10k_km / 1e4 * fleet.turning.interval_km
+    polygon, args = _polygon(fleet, evaluation, drop, costs), _life_args(fleet, drop, costs)
+    return {
+        "routine": routine_life(polygon, **args),
+        "rule": fixed_policy_life(polygon, rule_target(fleet, evaluation, drop), **args),
+        "optimal": solve_life_policy(polygon, **args),
+    }
+
+
+def compare_level(fleet, evaluation, *, futures: int, seed: int, costs: Costs):
+    turning = fleet.turning
+    drop_per_km = 2.0 * fleet.radius_loss_mm_per_10k_km / 1e4
+    cut = turning.cut_mm
+    # the optimal policy knows each wheel's own wear rate, as a depot does from its diameter history
+    factors = np.exp(np.linspace(-2.5, 2.5, FACTOR_NODES) * WEAR_RATE_SD)
+    optimal = []
+    for f in factors:
+        drop = drop_per_km * f * turning.interval_km
+        optimal.append(solve_life_policy(_polygon(fleet, evaluation, drop, costs), **_life_args(fleet, drop, costs)))
+    rng = np.random.default_rng(seed)
+    sd = float(np.sqrt(np.sum(evaluation.weights * np.array([s.f2_offset_hz for s in evaluation.scenarios]) ** 2)))
+    draws = evaluation.nominal_hz + rng.normal(0.0, sd, futures)
+    profile = fleet.profile_for(evaluation.speed_kmh)
+    per_family = [
+        family_growth_scenarios(evaluation.vehicle, fg.curves, evaluation.grid_mm, draws, profile=profile)[1]
+        for fg in evaluation.nominal
+    ]
+    names = ("routine", "rule", "optimal")
+    results: dict[str, list] = {name: [] for name in names}
+    for i in range(futures):
+        cumulative = [c[i] for c in per_family]
+        wear_factor = math.exp(rng.normal(0.0, WEAR_RATE_SD))
+        policy = optimal[int(np.argmin(np.abs(np.log(factors / wear_factor))))]
+        decisions = {
+            "routine": lambda pre: pre - cut,
+            "rule": rule_target(fleet, evaluation, drop_per_km * wear_factor * turning.interval_km),
+            "optimal": lambda pre, policy=policy: float(policy.next_target_mm(np.array([pre]))[0]),
+        }
+        s = int(rng.integers(0, 2**32))  # common random numbers: each policy meets the same lathe roughness
+        for name in names:
+            results[name].append(
+                simulate_life(
+                    decisions[name],
+                    evaluation.grid_mm,
+                    cumulative,
+                    new_mm=fleet.new_diameter_mm,
+                    limit_mm=fleet.limit_diameter_mm,
+                    drop_per_km=drop_per_km * wear_factor,
+                    interval_km=turning.interval_km,
+                    cut_mm=cut,
+                    costs=costs,
+                    rng=np.random.default_rng(s),
+                )  # fmt: skip
+            )
+    return results
+
+
+def _row(name: str, lives: list[Life]) -> str:
+    def stat(values, fmt):
+        v = np.asarray(values, dtype=float)
+        lo, hi = np.percentile(v, [5, 95])
+        return f"{fmt.format(v.mean())} ({fmt.format(lo)}-{fmt.format(hi)})"
+
+    rate = [lf.cost_eur / lf.km * 1e3 for lf in lives]
+    return " | ".join(
+        [
+            name,
+            stat(rate, "{:.3f}"),
+            stat([lf.km / 1e3 for lf in lives], "{:,.0f}"),
+            stat([lf.cut_mm / lf.km * 1e4 for lf in lives], "{:.2f}"),
+            stat([lf.forced for lf in lives], "{:.2f}"),
+            stat([lf.exposure_km / lf.km * 1e4 for lf in lives], "{:.0f}"),
+            stat([lf.max_um for lf in lives], "{:.1f}"),
+        ]
+    )
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("fleets", nargs="*", type=Path, default=FLEETS)
+    parser.add_argument("--futures", type=int, default=400)
+    parser.add_argument("--seed", type=int, default=1)
+    args = parser.parse_args(argv)
+    costs = Costs()
+    header = (
+        "| policy | EUR per 1,000 wheelset-km | km per life [1,000 km] | mm cut per 10,000 km | forced visits per "
+        "life | km above 10 um per 10,000 km | largest polygon [um] |"
+    )
+    for path in args.fleets:
+        fleet = load_fleet(path)
+        plan = plan_fleet(fleet)
+        for level, evaluation in plan.evaluations.items():
+            model = in_model(fleet, evaluation, costs)
+            results = compare_level(fleet, evaluation, futures=args.futures, seed=args.seed, costs=costs)
+            print(f"\n### {path.name}, {level:g} km/h")
+            print("In the programme's own model (the fleet's wear rate):")
+            print("| policy | EUR per 1,000 wheelset-km | km per life [1,000 km] | km above 10 um per 10,000 km |")
+            print("| --- | ---: | ---: | ---: |")
+            for name, lp in model.items():
+                print(f"| {name} | {lp.rate_eur_per_km * 1e3:.4f} | {lp.km[0] / 1e3:,.0f} | "
+                      f"{lp.exposure_km[0] / lp.km[0] * 1e4:.1f} |")  # fmt: skip
+            print(f"\nOut of sample ({args.futures} futures; mean and 5-95 %):")
+            print(header)
+            print("| --- | ---: | ---: | ---: | ---: | ---: | ---: |")
+            for name, lives in results.items():
+                print("| " + _row(name, lives) + " |")
+            # the fleet's cost per km is a ratio of sums (renewal reward), not the mean of each life's ratio
+            mean = {n: sum(lf.cost_eur for lf in lv) / sum(lf.km for lf in lv) for n, lv in results.items()}
+            optimal_rates = np.array([lf.cost_eur / lf.km for lf in results["optimal"]])
+            paired = optimal_rates - np.array([lf.cost_eur / lf.km for lf in results["rule"]])
+            se = paired.std() / len(paired) ** 0.5
+            verdict = "PASS" if mean["optimal"] <= mean["rule"] + 1e-12 else "MISS"
+            print(
+                f"optimal against rule: {(mean['optimal'] / mean['rule'] - 1) * 100:+.1f} % expected cost per km "
+                f"(paired difference per life {paired.mean() * 1e3:+.4f} +- {se * 1e3:.4f} "
+                f"EUR per 1,000 km, optimal better in "
+                f"{np.mean(paired < 0) * 100:.0f} % of futures): {verdict} (target: not worse)"
+            )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
