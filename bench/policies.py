@@ -110,22 +110,20 @@ def _roughness(rng) -> float:
     return ROUGHNESS_UM * 10.0 ** (rng.normal(0.0, ROUGHNESS_SD_DB) / 20.0)
 
 
-FACTOR_NODES = 17  # wear-rate classes the optimal policy is solved for (+-2.5 sd, about 4.7 % apart)
-
-
 def _polygon(fleet, evaluation, drop_mm: float, costs: Costs):
-    targets = target_grid(fleet.new_diameter_mm, fleet.limit_diameter_mm, drop_mm, fleet.turning.cut_mm)
+    t = fleet.turning
+    targets = target_grid(fleet.new_diameter_mm, fleet.limit_diameter_mm, drop_mm, t.cut_mm, wear_rate_sd=WEAR_RATE_SD)
     return interval_costs(
         targets, evaluation.grid_mm, evaluation.cumulative, evaluation.weights, interval_drop_mm=drop_mm,
         interval_km=fleet.turning.interval_km, cut_mm=fleet.turning.cut_mm, roughness_um=ROUGHNESS_UM, costs=costs,
-        roughness_sd_db=ROUGHNESS_SD_DB,
+        roughness_sd_db=ROUGHNESS_SD_DB, wear_rate_sd=WEAR_RATE_SD,
     )  # fmt: skip
 
 
 def _life_args(fleet, drop_mm: float, costs: Costs) -> dict:
     t = fleet.turning
     return dict(interval_drop_mm=drop_mm, interval_km=t.interval_km, cut_mm=t.cut_mm, limit_mm=fleet.limit_diameter_mm,
-                costs=costs)  # fmt: skip
+                costs=costs, wear_rate_sd=WEAR_RATE_SD)  # fmt: skip
 
 
 def rule_target(fleet, evaluation, drop_mm: float):
@@ -156,12 +154,9 @@ def compare_level(fleet, evaluation, *, futures: int, seed: int, costs: Costs):
     turning = fleet.turning
     drop_per_km = 2.0 * fleet.radius_loss_mm_per_10k_km / 1e4
     cut = turning.cut_mm
-    # the optimal policy knows each wheel's own wear rate, as a depot does from its diameter history
-    factors = np.exp(np.linspace(-2.5, 2.5, FACTOR_NODES) * WEAR_RATE_SD)
-    optimal = []
-    for f in factors:
-        drop = drop_per_km * f * turning.interval_km
-        optimal.append(solve_life_policy(_polygon(fleet, evaluation, drop, costs), **_life_args(fleet, drop, costs)))
+    # the optimal policy knows the fleet's wear rate and its spread, not each wheel's own rate
+    drop = drop_per_km * turning.interval_km
+    optimal = solve_life_policy(_polygon(fleet, evaluation, drop, costs), **_life_args(fleet, drop, costs))
     rng = np.random.default_rng(seed)
     sd = float(np.sqrt(np.sum(evaluation.weights * np.array([s.f2_offset_hz for s in evaluation.scenarios]) ** 2)))
     draws = evaluation.nominal_hz + rng.normal(0.0, sd, futures)
@@ -175,11 +170,10 @@ def compare_level(fleet, evaluation, *, futures: int, seed: int, costs: Costs):
     for i in range(futures):
         cumulative = [c[i] for c in per_family]
         wear_factor = math.exp(rng.normal(0.0, WEAR_RATE_SD))
-        policy = optimal[int(np.argmin(np.abs(np.log(factors / wear_factor))))]
         decisions = {
             "routine": lambda pre: pre - cut,
             "rule": rule_target(fleet, evaluation, drop_per_km * wear_factor * turning.interval_km),
-            "optimal": lambda pre, policy=policy: float(policy.next_target_mm(np.array([pre]))[0]),
+            "optimal": lambda pre: float(optimal.next_target_mm(np.array([pre]))[0]),
         }
         s = int(rng.integers(0, 2**32))  # common random numbers: each policy meets the same lathe roughness
         for name in names:
@@ -198,6 +192,49 @@ def compare_level(fleet, evaluation, *, futures: int, seed: int, costs: Costs):
                 )  # fmt: skip
             )
     return results
+
+
+PARETO_PRICES = (0.0, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0)
+
+
+def pareto(fleet, evaluation, costs: Costs) -> list[tuple[float, float, float]]:
+    """(polygon price [EUR/km], km per life [km], km above the exposure amplitude per 10,000 km) of the
+    optimal policy for each price of :data:`PARETO_PRICES`, in the programme's own model."""
+    out = []
+    for price in PARETO_PRICES:
+        policy = in_model(fleet, evaluation, costs.with_polygon_price(price))["optimal"]
+        out.append((price, float(policy.km[0]), float(policy.exposure_km[0] / policy.km[0] * 1e4)))
+    return out
+
+
+def plot_pareto(fronts: dict, png: Path) -> None:
+    """Wheel life against polygon exposure for each level: the optimum's front over the polygon price,
+    with the routine and the rule marked."""
+    # run as a script, this folder is first on the path, and bench/html.py would shadow the standard
+    # library's html, which matplotlib imports
+    here = Path(__file__).resolve().parent
+    sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != here]
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7.5, 4.8), layout="constrained")
+    for (label, front, marks), colour in zip(fronts.values(), ("C0", "C1", "C2", "C3"), strict=False):
+        km = [f[1] / 1e3 for f in front]
+        exposure = [f[2] for f in front]
+        ax.plot(km, exposure, "-o", color=colour, ms=4, label=f"{label}: optimum as the polygon price rises")
+        for price, x, y in front[1::2]:
+            ax.annotate(f"{price:g}", (x / 1e3, y), textcoords="offset points", xytext=(4, 4), fontsize=7, color=colour)
+        for name, marker in (("routine", "s"), ("rule", "^")):
+            x, y = marks[name]
+            ax.plot([x / 1e3], [y], marker, color=colour, mfc="none", ms=9, label=f"{label}: {name}")
+    ax.set_xlabel("wheel life [1,000 km per wheelset]")
+    ax.set_ylabel("km with a polygon above 10 um per 10,000 km")
+    ax.set_title("What polygon exposure costs in wheel life (labels: polygon price, EUR per wheelset-km)", fontsize=9)
+    ax.legend(fontsize=7)
+    fig.savefig(png, dpi=130)
+    plt.close(fig)
 
 
 def _row(name: str, lives: list[Life]) -> str:
@@ -225,7 +262,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("fleets", nargs="*", type=Path, default=FLEETS)
     parser.add_argument("--futures", type=int, default=400)
     parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--pareto", type=Path, help="also write the Pareto figure (PNG) of the first fleet's levels")
+    parser.add_argument("--model-only", action="store_true", help="skip the out-of-sample simulation")
     args = parser.parse_args(argv)
+    fronts: dict = {}
     costs = Costs()
     header = (
         "| policy | EUR per 1,000 wheelset-km | km per life [1,000 km] | mm cut per 10,000 km | forced visits per "
@@ -236,7 +276,9 @@ def main(argv: list[str] | None = None) -> int:
         plan = plan_fleet(fleet)
         for level, evaluation in plan.evaluations.items():
             model = in_model(fleet, evaluation, costs)
-            results = compare_level(fleet, evaluation, futures=args.futures, seed=args.seed, costs=costs)
+            if args.pareto is not None and path == args.fleets[0]:
+                marks = {n: (lp.km[0], lp.exposure_km[0] / lp.km[0] * 1e4) for n, lp in model.items()}
+                fronts[level] = (f"{level:g} km/h", pareto(fleet, evaluation, costs), marks)
             print(f"\n### {path.name}, {level:g} km/h")
             print("In the programme's own model (the fleet's wear rate):")
             print("| policy | EUR per 1,000 wheelset-km | km per life [1,000 km] | km above 10 um per 10,000 km |")
@@ -244,6 +286,9 @@ def main(argv: list[str] | None = None) -> int:
             for name, lp in model.items():
                 print(f"| {name} | {lp.rate_eur_per_km * 1e3:.4f} | {lp.km[0] / 1e3:,.0f} | "
                       f"{lp.exposure_km[0] / lp.km[0] * 1e4:.1f} |")  # fmt: skip
+            if args.model_only:
+                continue
+            results = compare_level(fleet, evaluation, futures=args.futures, seed=args.seed, costs=costs)
             print(f"\nOut of sample ({args.futures} futures; mean and 5-95 %):")
             print(header)
             print("| --- | ---: | ---: | ---: | ---: | ---: | ---: |")
@@ -261,6 +306,9 @@ def main(argv: list[str] | None = None) -> int:
                 f"EUR per 1,000 km, optimal better in "
                 f"{np.mean(paired < 0) * 100:.0f} % of futures): {verdict} (target: not worse)"
             )
+    if fronts:
+        plot_pareto(fronts, args.pareto)
+        print(f"\nPareto figure: {args.pareto}")
     return 0
 
 
