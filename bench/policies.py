@@ -26,26 +26,31 @@ per fleet). Default: both example fleets.
 
 from __future__ import annotations
 
-import argparse
-import math
 import sys
-from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
+# run as a script, this folder comes first on the path, and bench/html.py would shadow the standard
+# library's html (which matplotlib and others import)
+sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != Path(__file__).resolve().parent]
 
-from wheelmaint.planning.costs import Costs
-from wheelmaint.planning.fleet import load_fleet
-from wheelmaint.planning.optimal import (
+import argparse  # noqa: E402
+import math  # noqa: E402
+from dataclasses import dataclass  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+from wheelmaint.planning.costs import Costs  # noqa: E402
+from wheelmaint.planning.fleet import load_fleet  # noqa: E402
+from wheelmaint.planning.optimal import (  # noqa: E402
     fixed_policy_life,
     interval_costs,
     routine_life,
     solve_life_policy,
     target_grid,
 )
-from wheelmaint.planning.planner import plan_fleet
-from wheelmaint.planning.turning import best_targets, forbidden_targets
-from wheelmaint.planning.windows import family_growth_scenarios
+from wheelmaint.planning.planner import plan_fleet  # noqa: E402
+from wheelmaint.planning.turning import best_targets, forbidden_targets  # noqa: E402
+from wheelmaint.planning.windows import family_growth_scenarios  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 FLEETS = [ROOT / "configs" / "fleet-example.yaml", ROOT / "configs" / "fleet-example-calibrated.yaml"]
@@ -210,10 +215,6 @@ def pareto(fleet, evaluation, costs: Costs) -> list[tuple[float, float, float]]:
 def plot_pareto(fronts: dict, png: Path) -> None:
     """Wheel life against polygon exposure for each level: the optimum's front over the polygon price,
     with the routine and the rule marked."""
-    # run as a script, this folder is first on the path, and bench/html.py would shadow the standard
-    # library's html, which matplotlib imports
-    here = Path(__file__).resolve().parent
-    sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != here]
     import matplotlib
 
     matplotlib.use("Agg")

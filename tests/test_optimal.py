@@ -130,7 +130,8 @@ def test_wear_spread_keeps_slack_for_fast_wheels_and_its_rate_is_the_simulated_o
     target = target_grid(920.0, LIMIT, DROP, CUT, wear_rate_sd=sd)
     assert target[-1] < LIMIT + DROP  # a slow-wearing wheel can run an interval from below limit + drop
     zeros = _polygon(target, np.zeros(target.size))
-    args = dict(interval_drop_mm=DROP, interval_km=KM, cut_mm=CUT, limit_mm=LIMIT, costs=costs, wear_rate_sd=sd)
+    args = dict(interval_drop_mm=DROP, interval_km=KM, cut_mm=CUT, limit_mm=LIMIT, costs=costs, wear_rate_sd=sd,
+                wear_rate_persists=False)  # fmt: skip
     optimal, routine = solve_life_policy(zeros, **args), routine_life(zeros, **args)
     assert optimal.rate_eur_per_km <= routine.rate_eur_per_km + 1e-15
     # the expected rate is what a Monte Carlo of the same three-node wear process gives
@@ -158,3 +159,22 @@ def test_wear_spread_keeps_slack_for_fast_wheels_and_its_rate_is_the_simulated_o
         costs_total += cost
         km_total += km
     assert costs_total / km_total == pytest.approx(optimal.rate_eur_per_km, rel=0.01)
+
+
+def test_persistent_and_independent_wear_rates_both_beat_the_routine_under_their_own_dynamics():
+    # with a window to avoid, the independent-interval model spends end-of-life slack that a persistent
+    # rate needs; both stay no worse than the routine policy under their own dynamics
+    costs = Costs()
+    target = target_grid(920.0, LIMIT, DROP, CUT, wear_rate_sd=0.15)
+    eur = np.where((target < 880.2) & (target > 878.0), 300.0, 0.0)
+    polygon = _polygon(target, eur)
+    for persists in (False, True):
+        args = dict(interval_drop_mm=DROP, interval_km=KM, cut_mm=CUT, limit_mm=LIMIT, costs=costs, wear_rate_sd=0.15,
+                    wear_rate_persists=persists)  # fmt: skip
+        optimal, routine = solve_life_policy(polygon, **args), routine_life(polygon, **args)
+        assert optimal.rate_eur_per_km <= routine.rate_eur_per_km + 1e-15
+    independent = solve_life_policy(polygon, interval_drop_mm=DROP, interval_km=KM, cut_mm=CUT, limit_mm=LIMIT,
+                                    costs=costs, wear_rate_sd=0.15, wear_rate_persists=False)  # fmt: skip
+    persistent = solve_life_policy(polygon, interval_drop_mm=DROP, interval_km=KM, cut_mm=CUT, limit_mm=LIMIT,
+                                   costs=costs, wear_rate_sd=0.15, wear_rate_persists=True)  # fmt: skip
+    assert persistent.km[0] != independent.km[0]  # the dynamics differ

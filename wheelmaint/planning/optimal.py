@@ -248,6 +248,7 @@ def _programme(
     costs: Costs,
     exposure_km: np.ndarray,
     target_of: Callable[[float], float] | None = None,
+    persistent_sd: float = 0.0,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """One backward pass from the lowest target: (value at the trial rate, expected cost, expected km,
     expected km above the exposure amplitude, choice). ``target_of``: a fixed policy's target for a
@@ -258,9 +259,14 @@ def _programme(
     choice = np.full((n, len(nodes)), -1)
     suffix_value = np.full(n + 1, math.inf)  # min over j' >= i of value[j'] - p * target[j']
     suffix_index = np.full(n + 1, -1)
+    stride_mm = drop_mm + cut_mm
     for j in range(n - 1, -1, -1):
         t = target_mm[j]
         v = c = k = e = 0.0
+        if persistent_sd > 0.0:
+            # a wheel's wear rate persists: the spread of the wear still to come grows with the intervals left
+            left = max(1.0, (t - limit_mm) / stride_mm)
+            nodes = tuple(_lognormal_nodes(persistent_sd * math.sqrt(left)))
         for q, (factor, weight) in enumerate(nodes):
             drop = drop_mm * factor
             end = t - drop
@@ -309,20 +315,26 @@ def solve_life_policy(
     limit_mm: float,
     costs: Costs,
     wear_rate_sd: float = 0.0,
+    wear_rate_persists: bool = True,
 ) -> LifePolicy:
     """The turning targets that minimise the expected cost per km over a wheel's life (module docstring).
 
     ``polygon`` must be computed on :func:`target_grid` (descending from the new diameter).
-    ``wear_rate_sd``: the lognormal spread of the wheel's natural wear rate [-], on three
-    Gauss-Hermite nodes: an interval then ends at one of three diameters, and a wheel whose interval
-    would cross the limit is replaced when it reaches it.
+    ``wear_rate_sd``: the lognormal spread of the wheel's natural wear rate about the fleet's [-], on
+    three Gauss-Hermite nodes: an interval then ends at one of three diameters, and a wheel whose
+    interval would cross the limit is replaced when it reaches it. ``wear_rate_persists``: a wheel
+    keeps its rate over its life, so the spread of the wear still to come is that of the rate times
+    the intervals left, not of independent intervals; the programme then spreads each interval's end
+    by ``wear_rate_sd * sqrt(intervals left)``, which gives the remaining wear the spread of a
+    persistent rate. Without it the programme spends the slack that a fast-wearing wheel needs at the
+    end of its life.
     """
     nodes = tuple(_lognormal_nodes(wear_rate_sd))
     rate = 0.0
     for _ in range(_MAX_DINKELBACH_STEPS):
         out = _programme(polygon.polygon_eur, polygon.target_mm, rate, nodes, exposure_km=polygon.exposure_km,
                          drop_mm=interval_drop_mm, interval_km=interval_km, cut_mm=cut_mm, limit_mm=limit_mm,
-                         costs=costs)  # fmt: skip
+                         costs=costs, persistent_sd=wear_rate_sd if wear_rate_persists else 0.0)  # fmt: skip
         new_rate = float(out[1][0] / out[2][0])
         if abs(new_rate - rate) <= 1e-12 * max(1.0, abs(rate)):
             break
@@ -340,6 +352,7 @@ def fixed_policy_life(
     limit_mm: float,
     costs: Costs,
     wear_rate_sd: float = 0.0,
+    wear_rate_persists: bool = True,
 ) -> LifePolicy:
     """A fixed policy's life on the same grid, prices and wear nodes: at each turning the target
     ``target_of(diameter)`` (at most the routine target; the grid target at or below it; NaN or
@@ -347,7 +360,8 @@ def fixed_policy_life(
     nodes = tuple(_lognormal_nodes(wear_rate_sd))
     out = _programme(polygon.polygon_eur, polygon.target_mm, 0.0, nodes, exposure_km=polygon.exposure_km,
                      target_of=target_of, drop_mm=interval_drop_mm, interval_km=interval_km, cut_mm=cut_mm,
-                     limit_mm=limit_mm, costs=costs)  # fmt: skip
+                     limit_mm=limit_mm, costs=costs,
+                     persistent_sd=wear_rate_sd if wear_rate_persists else 0.0)  # fmt: skip
     return _policy(polygon, out, float(out[1][0] / out[2][0]), nodes, interval_drop_mm, interval_km, cut_mm,
                    limit_mm, costs)  # fmt: skip
 
@@ -361,11 +375,12 @@ def routine_life(
     limit_mm: float,
     costs: Costs,
     wear_rate_sd: float = 0.0,
+    wear_rate_persists: bool = True,
 ) -> LifePolicy:
     """The routine policy (always the routine cut) as a :func:`fixed_policy_life`."""
     return fixed_policy_life(polygon, lambda d: d - cut_mm, interval_drop_mm=interval_drop_mm,
                              interval_km=interval_km, cut_mm=cut_mm, limit_mm=limit_mm, costs=costs,
-                             wear_rate_sd=wear_rate_sd)  # fmt: skip
+                             wear_rate_sd=wear_rate_sd, wear_rate_persists=wear_rate_persists)  # fmt: skip
 
 
 def _policy(polygon: IntervalCosts, out: tuple, rate: float, nodes: tuple, drop_mm: float, interval_km: float,
