@@ -181,3 +181,34 @@ def test_risk_map_marks_no_vibration_and_not_computed_apart_from_zero_growth(cap
     assert not [p for p in hatched if covers(p, 300.0)], "zero growth is coloured, not hatched"
     colour_bar = [ax for ax in fig.axes if "e-folds per mm" in ax.get_ylabel()]
     assert colour_bar, "a colour bar in e-folds per mm"
+
+
+def test_life_chart_order_labels_stay_inside_the_plot_and_do_not_overlap(captured, tmp_path):
+    """Orders close together, some centred outside the diameter range, at two levels: every "n=" label
+    drawn lies inside the axes, clear of the legend and of every other label."""
+    orders = np.arange(14, 40)
+    windows = pd.DataFrame(
+        {
+            "speed_kmh": np.repeat([300.0, 250.0], orders.size),
+            "family": 1,
+            "order": np.tile(orders, 2),
+            "centre_diameter_mm": np.tile(np.linspace(800.0, 950.0, orders.size), 2),  # 6 mm apart, some outside
+            "window_from_mm": np.nan,
+            "window_to_mm": np.nan,
+            "risk": "low",
+        }
+    )
+    plots.plot_life_chart(windows, tmp_path / "life.png", 920.0, 830.0)
+    fig = captured[0]
+    ax = fig.axes[0]
+    renderer = fig.canvas.get_renderer()
+    labels = [t for t in ax.texts if t.get_text().startswith("n=")]
+    assert len(labels) >= 4
+    inside = ax.get_window_extent(renderer)
+    boxes = [t.get_window_extent(renderer) for t in labels]
+    legend = ax.get_legend().get_window_extent(renderer)
+    for i, a in enumerate(boxes):
+        assert inside.x0 <= a.x0 and a.x1 <= inside.x1 and inside.y0 <= a.y0 and a.y1 <= inside.y1
+        assert not a.overlaps(legend)
+        for b in boxes[i + 1 :]:
+            assert not a.overlaps(b)

@@ -162,8 +162,28 @@ def test_a_level_above_the_vehicle_maximum_operating_speed_is_refused(tmp_path):
         "fleet.yaml:2: speed_levels_kmh.2 = 400 km/h is above the crh3 maximum operating speed of 350 km/h" in message
     )
     assert load_fleet(write(tmp_path, BASE.replace("[300, 250]", "[350, 300, 250]"))).speed_levels_kmh[0] == 350.0
-    stated = BASE.replace("[300, 250]", "[400, 300, 250]") + "max_operating_speed_kmh: 420\n"
-    assert load_fleet(write(tmp_path, stated)).speed_levels_kmh[0] == 400.0
+    # the fleet file may lower the vehicle's maximum (a line's limit), never raise it
+    lowered = BASE + "max_operating_speed_kmh: 280\n"
+    message = error_of(write(tmp_path, lowered))
+    assert "speed_levels_kmh.0 = 300 km/h is above the crh3 maximum operating speed of 280 km/h" in message
+    assert "the fleet file's max_operating_speed_kmh" in message
+    raised = error_of(write(tmp_path, BASE + "max_operating_speed_kmh: 420\n"))
+    assert re.search(r"fleet.yaml:\d+: max_operating_speed_kmh = 420 km/h is above the crh3 vehicle's", raised)
+
+
+def test_the_maximum_operating_speed_comes_from_the_vehicle_file(tmp_path):
+    """A vehicle file of its own states its maximum; without one the fleet file may state it."""
+    vehicle = (ROOT / "configs" / "crh3.yaml").read_text()
+    (tmp_path / "v.yaml").write_text(vehicle.replace("{value: 350.0,", "{value: 240.0,"))
+    message = error_of(write(tmp_path, BASE.replace("vehicle: crh3", "vehicle: v.yaml")))
+    expected = "fleet.yaml:2: speed_levels_kmh.0 = 300 km/h is above the crh3 maximum operating speed of 240 km/h"
+    assert expected in message
+    assert "vehicle file's service.max_operating_speed_kmh" in message
+    start, end = vehicle.index("service:"), vehicle.index("parameters:")
+    (tmp_path / "v.yaml").write_text(vehicle[:start] + vehicle[end:])
+    free = BASE.replace("vehicle: crh3", "vehicle: v.yaml").replace("[300, 250]", "[400, 300, 250]")
+    assert load_fleet(write(tmp_path, free)).speed_levels_kmh[0] == 400.0
+    assert "400 km/h is above" in error_of(write(tmp_path, free + "max_operating_speed_kmh: 350\n"))
 
 
 def test_a_diameter_outside_the_life_is_not_an_input_error(tmp_path):

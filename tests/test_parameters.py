@@ -69,7 +69,8 @@ def _si_values(vehicle: VehicleParameters) -> dict[str, float]:
 def test_schema_keys_and_attrs_are_unique_and_cover_the_dataclass():
     assert len(set(SPEC_KEYS)) == len(SPEC_KEYS)
     assert len(set(SI_ATTRS)) == len(SI_ATTRS)
-    value_fields = {f.name for f in dataclasses.fields(VehicleParameters)} - {"name", "provenance", "origin", "header"}
+    not_parameters = {"name", "provenance", "origin", "header", "max_operating_speed"}  # labels; a service limit
+    value_fields = {f.name for f in dataclasses.fields(VehicleParameters)} - not_parameters
     assert set(SI_ATTRS) == value_fields
 
 
@@ -478,3 +479,60 @@ def test_parse_overrides_non_numbers_are_input_errors(text):
 def test_parse_overrides_unknown_keys_are_input_errors(key):
     with pytest.raises(InputError, match="unknown parameter"):
         parse_overrides([f"{key}=1"])
+
+
+# --- the service section: the maximum operating speed (issue 21) ---------------------------------
+
+
+@pytest.mark.parametrize(("preset", "digest"), [("crh3", "db14685a73c07a9a"), ("crh3-modal", "85232a6e9b35253b")])
+def test_the_maximum_operating_speed_is_the_vehicles_and_leaves_the_digest_alone(preset, digest):
+    """The presets state 350 km/h; the digest (the key of the shipped atlases) is the one they had
+    before the vehicle file had a service section, and no service limit enters it."""
+    vehicle = load_vehicle(preset)
+    assert vehicle.max_operating_speed * 3.6 == pytest.approx(350.0, rel=1e-12)
+    assert vehicle.digest() == digest
+    assert dataclasses.replace(vehicle, max_operating_speed=100.0).digest() == digest
+
+
+def test_a_vehicle_file_without_a_service_section_states_no_maximum(tmp_path):
+    text = CONFIG.read_text()
+    start, end = text.index("service:"), text.index("parameters:")
+    path = tmp_path / "v.yaml"
+    path.write_text(text[:start] + text[end:])
+    vehicle = load_vehicle(path)
+    assert math.isnan(vehicle.max_operating_speed)
+    assert vehicle.digest() == load_vehicle("crh3").digest()
+
+
+@pytest.mark.parametrize(
+    ("entry", "fragment"),
+    [
+        ("{value: 900}", "service.max_operating_speed_kmh: must be within 20-600 km/h, got 900"),
+        ("{value: fast}", "service.max_operating_speed_kmh: must be a number of km/h"),
+        ("{value: 350, unit: kmh}", "unknown field(s) ['unit']"),
+        ("{source: assumed}", "missing 'value'"),
+    ],
+)
+def test_a_bad_maximum_operating_speed_names_its_line(tmp_path, entry, fragment):
+    text = CONFIG.read_text()
+    line = next(s for s in text.splitlines() if s.startswith("  max_operating_speed_kmh:"))
+    number = text.splitlines().index(line) + 1
+    path = tmp_path / "v.yaml"
+    path.write_text(text.replace(line, f"  max_operating_speed_kmh: {entry}"))
+    with pytest.raises(InputError) as info:
+        load_vehicle(path)
+    assert f"v.yaml:{number}:" in str(info.value) and fragment in str(info.value)
+
+
+def test_an_unknown_service_key_is_refused_with_a_suggestion(tmp_path):
+    text = CONFIG.read_text().replace("  max_operating_speed_kmh:", "  max_operating_sped_kmh:")
+    path = tmp_path / "v.yaml"
+    path.write_text(text)
+    with pytest.raises(InputError, match="did you mean 'max_operating_speed_kmh'"):
+        load_vehicle(path)
+
+
+def test_the_service_section_survives_a_round_trip_through_the_vehicle_file(tmp_path):
+    path = tmp_path / "v.yaml"
+    path.write_text(vehicle_to_yaml_text(load_vehicle("crh3")))
+    assert load_vehicle(path).max_operating_speed == load_vehicle("crh3").max_operating_speed

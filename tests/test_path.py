@@ -67,7 +67,10 @@ def test_the_invariants_hold_on_generated_fleets(trainsets, cars, seed, band, sp
     for number, v in enumerate(paths.visits):
         own = [e for e in paths.events if e.visit == number and np.isfinite(e.due_km)]
         assert own  # a visit comes because a wheel is due
-        assert len(v.rows) <= capacity or len(own) == 1  # only one due wheel's mates may exceed it
+        assert v.shifts == -(-len(v.rows) // capacity)  # a visit over capacity takes consecutive shifts
+    # a trainset never has two visits at one km: the second would be the first's next shift
+    starts = [(v.trainset, round(v.to_km, 6)) for v in paths.visits]
+    assert len(starts) == len(set(starts))
     # a wheel that is due is turned or replaced at or before its due km
     for e in paths.events:
         if np.isfinite(e.due_km):
@@ -119,7 +122,9 @@ def test_a_trainsets_due_wheels_come_to_one_visit_and_the_next_turning_follows_f
     assert check_invariants(paths, d, names, bogie, car, RULES) == []
 
 
-def test_the_visit_capacity_splits_a_visit():
+def test_work_beyond_the_capacity_is_one_visit_over_consecutive_shifts():
+    """8 wheels due at once with 3 a shift: one visit of 3 shifts at one km (not 3 visits on one day),
+    every wheel inside its own range."""
     n = 8
     names, car, bogie = (
         np.array(["T"] * n),
@@ -129,7 +134,7 @@ def test_the_visit_capacity_splits_a_visit():
     d = np.full(n, 905.0)
     rules = PathRules(**{**RULES.__dict__, "lathe_wheelsets_per_visit": 3})
     paths = plan_paths(d, names, bogie, car, np.full(n, 90_000.0), np.array([[904.0, 904.5]]), rules)
-    assert [len(v.rows) for v in paths.visits] == [3, 3, 2]
+    assert [(len(v.rows), v.shifts) for v in paths.visits] == [(8, 3)]
     assert check_invariants(paths, d, names, bogie, car, rules) == []
 
 

@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from .errors import InputError
+from .units import KMH
 
 __all__ = [
     "ParamSpec",
@@ -31,6 +32,7 @@ __all__ = [
     "parse_overrides",
     "vehicle_to_yaml_dict",
     "vehicle_to_yaml_text",
+    "SERVICE_KEYS",
 ]
 
 MN = 1e6
@@ -261,6 +263,10 @@ SPEC_BY_KEY: dict[str, ParamSpec] = {spec.key: spec for spec in PARAMETER_SPECS}
 #: Table 1 reading, see docs/decisions.md), the meaning such files had.
 LATERAL_MODAL_MASS_KEY = "lateral_modal_mass_kg"
 SPEC_BY_ATTR: dict[str, ParamSpec] = {spec.attr: spec for spec in PARAMETER_SPECS}
+#: The vehicle file's ``service`` section: limits of the vehicle in service that are not model
+#: parameters. They never enter :meth:`VehicleParameters.digest` nor the model, so a growth atlas stays
+#: keyed by the physics alone. Each key maps to (lowest, highest) plausible value in its YAML unit.
+SERVICE_KEYS: dict[str, tuple[float, float]] = {"max_operating_speed_kmh": (20.0, 600.0)}
 VALID_SOURCES = (
     "Table 1",
     "Section 2.1",
@@ -320,6 +326,10 @@ class VehicleParameters:
     provenance: Mapping[str, Mapping[str, str]] = field(default_factory=dict, compare=False, hash=False)
     origin: str = ""
     header: Mapping[str, Any] = field(default_factory=dict, compare=False, hash=False)
+    #: The highest speed the vehicle may run at in service [m/s] (the vehicle file's
+    #: ``service.max_operating_speed_kmh``; NaN: not stated). A service limit, not a model parameter:
+    #: it is not in :meth:`digest`.
+    max_operating_speed: float = field(default=math.nan, compare=False, hash=False)
 
     @property
     def radius(self) -> float:
@@ -362,7 +372,8 @@ class VehicleParameters:
     def digest(self) -> str:
         """Short SHA-256 of the parameter values: the cache and manifest key of a parameter set.
 
-        The lateral modal mass enters only when it differs from the wheelset mass (the Table 1
+        The ``service`` limits (the maximum operating speed) are not model parameters and never enter
+        it. The lateral modal mass enters only when it differs from the wheelset mass (the Table 1
         reading, which every parameter set had before the modal mass was its own parameter), so
         the key of such a set, and of the atlases built for it, is what it was.
         """
@@ -472,7 +483,7 @@ def _vehicle_from_document(doc) -> VehicleParameters:
     data = doc.data
     if not isinstance(data, dict):
         raise InputError(f"{doc.path}: vehicle file must be a mapping with a 'parameters' section")
-    allowed_top = {"name", "description", "reference", "calibration", "parameters"}
+    allowed_top = {"name", "description", "reference", "calibration", "service", "parameters"}
     for key in data:
         if key not in allowed_top:
             near = difflib.get_close_matches(str(key), allowed_top, n=1)
@@ -511,12 +522,49 @@ def _vehicle_from_document(doc) -> VehicleParameters:
     missing = [spec.key for spec in PARAMETER_SPECS if spec.attr not in values]
     if missing:
         raise InputError(f"{doc.where('parameters')}: missing parameter(s): {', '.join(missing)}")
-    header = {k: data[k] for k in ("description", "reference", "calibration") if k in data}
+    header = {k: data[k] for k in ("description", "reference", "calibration", "service") if k in data}
     vehicle = VehicleParameters(
-        **values, name=str(data.get("name", doc.path.stem)), provenance=provenance, origin=str(doc.path), header=header
+        **values,
+        name=str(data.get("name", doc.path.stem)),
+        provenance=provenance,
+        origin=str(doc.path),
+        header=header,
+        max_operating_speed=_service_speed(doc, data.get("service")),
     )
     _check_cross_fields(vehicle, where=str(doc.path))
     return vehicle
+
+
+def _service_speed(doc, service: Any) -> float:
+    """The maximum operating speed [m/s] of a vehicle file's ``service`` section (NaN: not stated)."""
+    if service is None:
+        return math.nan
+    if not isinstance(service, dict):
+        raise InputError(f"{doc.where('service')}: 'service' must be a mapping, e.g. max_operating_speed_kmh: 350")
+    for key in service:
+        if key not in SERVICE_KEYS:
+            near = difflib.get_close_matches(str(key), SERVICE_KEYS, n=1)
+            hint = f" (did you mean '{near[0]}'?)" if near else f"; allowed: {', '.join(SERVICE_KEYS)}"
+            raise InputError(f"{doc.where('service', key)}: service.{key}: unknown key{hint}")
+    key = "max_operating_speed_kmh"
+    if key not in service:
+        return math.nan
+    entry = service[key]
+    where = doc.where("service", key)
+    if isinstance(entry, dict):
+        unknown = set(entry) - {"value", "source", "note"}
+        if unknown:
+            allowed = "allowed: value, source, note"
+            raise InputError(f"{where}: service.{key}: unknown field(s) {sorted(unknown)}; {allowed}")
+        if "value" not in entry:
+            raise InputError(f"{where}: service.{key}: missing 'value'")
+        entry = entry["value"]
+    low, high = SERVICE_KEYS[key]
+    if isinstance(entry, bool) or not isinstance(entry, (int, float)) or not math.isfinite(entry):
+        raise InputError(f"{where}: service.{key}: must be a number of km/h, got {entry!r}")
+    if not low <= entry <= high:
+        raise InputError(f"{where}: service.{key}: must be within {low:g}-{high:g} km/h, got {entry:g}")
+    return float(entry) * KMH
 
 
 def vehicle_to_yaml_dict(vehicle: VehicleParameters) -> dict[str, Any]:
@@ -540,6 +588,7 @@ def vehicle_to_yaml_text(vehicle: VehicleParameters) -> str:
 
     data = vehicle_to_yaml_dict(vehicle)
     entries = data.pop("parameters")
+    service = data.pop("service", None)
     lines = [
         "# wheelmaint vehicle parameter set. Units are in the key names; every entry names its source",
         "# (Table 1 / Section N of Dong & Cao 2024, calibrated, assumed, literature) and what it is.",
@@ -548,6 +597,11 @@ def vehicle_to_yaml_text(vehicle: VehicleParameters) -> str:
     lines.append(
         yaml.safe_dump(data, sort_keys=False, default_flow_style=False, width=1000, allow_unicode=True).rstrip()
     )
+    if isinstance(service, dict):
+        lines.append("service:")
+        for key, entry in service.items():
+            flow = yaml.safe_dump(entry, sort_keys=False, default_flow_style=True, width=10000, allow_unicode=True)
+            lines.append(f"  {key}: {flow.strip()}")
     lines.append("parameters:")
     for key, entry in entries.items():
         flow = yaml.safe_dump(entry, sort_keys=False, default_flow_style=True, width=10000, allow_unicode=True).strip()

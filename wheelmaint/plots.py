@@ -260,6 +260,7 @@ _FAMILY_LANE = {1: 0.2, 2: 0.0, 3: -0.2}
 LIFE_CHART_BIN_MM = 0.5
 _DENSITY_BASE = -0.46  # the density band of a level row: from here ...
 _DENSITY_HEIGHT = 0.17  # ... this high at the tallest bin (below the 3n lane at -0.2 +- 0.08)
+_ORDER_LABEL = "wm-order-label"  # the gid of an order's label ("n=18") on the life chart
 _LABEL_TIERS = (-0.27, -0.13, 0.07, 0.27)  # heights of the label rows within a level row
 
 
@@ -314,7 +315,11 @@ def plot_life_chart(
             lane = row + _FAMILY_LANE.get(family, 0.0)
             if family == 1:
                 ax.plot([w.centre_diameter_mm] * 2, [row - 0.4, row + 0.4], color="0.6", lw=0.7, zorder=1)
-                ax.text(w.centre_diameter_mm, row + 0.42, f"n={int(w.order)}", ha="center", fontsize=7)
+                if lo_mm + 1.0 < w.centre_diameter_mm < hi_mm - 1.0:  # a label outside the plot is not drawn
+                    label = ax.text(
+                        w.centre_diameter_mm, row + 0.42, f"n={int(w.order)}", ha="center", fontsize=7, clip_on=True
+                    )
+                    label.set_gid(_ORDER_LABEL)
             if np.isfinite(w.window_from_mm):
                 risk = str(getattr(w, "risk", "medium"))
                 width = max(w.window_to_mm - w.window_from_mm, 0.15)
@@ -444,21 +449,27 @@ def _label_flagged(ax, fleet: pd.DataFrame, levels: list, max_labels: int) -> No
 
 
 def _drop_overlapping_labels(fig, ax) -> None:
-    """Remove any label (annotation) whose drawn box overlaps one drawn before it (the width guess of
+    """Remove any label that would not be read: an order's label ("n=18") or a flagged trainset's
+    annotation whose drawn box leaves the plot, or overlaps the legend or a label kept before it (the
+    orders' labels first, then the annotations, most urgent first; the width guess of
     :func:`_label_flagged` may be off for a font or a long id)."""
     from matplotlib.text import Annotation
 
-    labels = [t for t in ax.texts if isinstance(t, Annotation)]
-    if len(labels) < 2:
+    orders = [t for t in ax.texts if t.get_gid() == _ORDER_LABEL]
+    labels = orders + [t for t in ax.texts if isinstance(t, Annotation)]
+    if not labels:
         return
     with warnings.catch_warnings():
         warnings.filterwarnings("ignore", message="Tight layout not applied", category=UserWarning)
         fig.tight_layout()  # as save_figure lays it out: the boxes are measured where they will be drawn
     renderer = fig.canvas.get_renderer()
-    kept: list = []
+    inside = ax.get_window_extent(renderer)
+    legend = ax.get_legend()
+    kept: list = [legend.get_window_extent(renderer)] if legend is not None else []
     for label in labels:
         box = label.get_window_extent(renderer)
-        if any(box.overlaps(other) for other in kept):
+        within = inside.x0 <= box.x0 and box.x1 <= inside.x1 and inside.y0 <= box.y0 and box.y1 <= inside.y1
+        if not within or any(box.overlaps(other) for other in kept):
             label.remove()
         else:
             kept.append(box)

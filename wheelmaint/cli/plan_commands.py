@@ -228,14 +228,24 @@ def _print_trainsets(c, result, n: int = _CONSOLE_ROWS) -> None:
         c.print(f"{rest:,} more in trainsets.csv (every trainset, with its reason)")
 
 
+def _km_range(from_km: float, to_km: float) -> str:
+    """A visit's km range for people: "now", "now-8,000 km", "at 12,750 km" or "12,750-32,750 km"."""
+    low, high = round(from_km), round(to_km)
+    if high <= 0:
+        return "now"
+    if low <= 0:
+        return f"now-{high:,} km"
+    return f"at {high:,} km" if low == high else f"{low:,}-{high:,} km"
+
+
 def _when(row) -> str:
     import math
 
     visit = "" if row["visit"] != row["visit"] else f"visit {int(row['visit'])}: "
     if row["recommended_action"] == "unscheduled turning":
-        text = f"{visit}{row['unscheduled_from_km']:,.0f}-{row['unscheduled_to_km']:,.0f} km"
+        text = visit + _km_range(row["unscheduled_from_km"], row["unscheduled_to_km"])
     elif row["recommended_action"] == "replace" and visit:
-        text = f"{visit}{row['replace_from_km']:,.0f}-{row['replace_km']:,.0f} km"
+        text = visit + _km_range(row["replace_from_km"], row["replace_km"])
     elif math.isfinite(row["next_turning_km"]) and row["diameter_mm"] > row["diameter_at_horizon_mm"] - 1e9:
         text = f"next turning, {row['next_turning_km']:,.0f} km"
     else:

@@ -3,7 +3,8 @@
 Rounding (by the unit in the column name; the README states it once):
 
 - diameters and other lengths in mm (``*_mm``): 0.01 mm;
-- distances in km (``*_km``): 1 km;
+- distances in km (``*_km``): 1 km; wear rates per 10,000 km: 6 significant digits in mm
+  (``*_mm_per_10k_km``, so a path rebuilds from them), 3 in um (``*_um_per_10k_km``);
 - growth (``*efolds*``, ``growth_*``) and amplitudes in um (``*_um``): 3 significant digits;
 - probabilities (``p_*``): 0.001;
 - frequencies (``*_hz``): 0.01 Hz; speeds (``*_kmh``): 0.1 km/h;
@@ -46,11 +47,15 @@ def _significant(values: np.ndarray, digits: int) -> np.ndarray:
 
 def _rule(column: str):
     name = column.lower()
+    if name.endswith("_mm_per_10k_km"):  # a wear rate: precise enough that a path rebuilds from it
+        return ("significant", 6)
+    if name.endswith("_um_per_10k_km"):
+        return ("significant", 3)
     if name.endswith("_mm"):
         return ("decimals", 2)
     if name.endswith("_km"):
         return ("decimals", 0)
-    if "efolds" in name or name.startswith("growth_") or name.endswith("_um") or name.endswith("_um_per_10k_km"):
+    if "efolds" in name or name.startswith("growth_") or name.endswith("_um"):
         return ("significant", 3)
     if name.startswith("p_") or name.startswith("peak_p_") or name == "high_probability":
         return ("decimals", 3)

@@ -17,7 +17,6 @@ __all__ = [
     "UNSCHEDULED_WINDOW_KM",
     "LATHE_WHEELSETS_PER_VISIT",
     "VISIT_EQUIVALENT_MM",
-    "MAX_OPERATING_SPEED_KMH",
     "HIGH_PROBABILITY",
     "F2_MODEL_UNCERTAINTY",
     "MEASURED_POLYGON_DB",
@@ -57,21 +56,11 @@ CAR_DIFFERENCE_MM = 4.0
 #: How long before the last safe km an unscheduled turning may be done [km] (about 8 days at
 #: 2,500 km/day): the range a planner needs to find lathe time.
 UNSCHEDULED_WINDOW_KM = 20_000.0
-#: The most wheelsets one off-schedule lathe visit turns or replaces: an underfloor wheel lathe turns a
-#: wheelset in about 30 minutes, so 16 is one 8-hour night shift (assumption; set your depot's figure
-#: with turning.lathe_wheelsets_per_visit). Wheelsets due beyond it come to a further visit.
+#: The most wheelsets one lathe shift of an off-schedule visit turns or replaces: an underfloor wheel
+#: lathe turns a wheelset in about 30 minutes, so 16 is one 8-hour night shift (assumption; set your
+#: depot's figure with turning.lathe_wheelsets_per_visit). A visit with more due work keeps the
+#: trainset at the depot over consecutive shifts (it runs no km between them).
 LATHE_WHEELSETS_PER_VISIT = 16
-#: The highest speed each shipped vehicle may run at in service [km/h], with its source: a speed level
-#: above it is refused at load. (Kept here, not in the vehicle file, because the vehicle loader's source
-#: is part of the model version: changing it would invalidate the shipped growth atlas.) A fleet file
-#: states another with max_operating_speed_kmh.
-MAX_OPERATING_SPEED_KMH: dict[str, tuple[float, str]] = {
-    "crh3": (
-        350.0,
-        "the CRH3C (Siemens Velaro CN) maximum operating speed in service (350 km/h from 2008, "
-        "Beijing-Tianjin); not from the paper",
-    ),
-}
 #: What the level choice counts one off-routine lathe visit as, in mm of wheel diameter: one routine
 #: cut (assumption: a visit takes the trainset out of service about as long as it takes to turn one
 #: more wheelset; set with turning.visit_equivalent_mm).

@@ -32,6 +32,7 @@ from ..io.xlsxread import is_workbook, read_sheet_table
 from ..io.yamlio import YamlDocument, load_yaml
 from ..laws.wear import DEFAULT_WEAR_LAW, WEAR_LAWS
 from ..parameters import VehicleParameters, load_vehicle
+from ..units import ms_to_kmh
 from .defaults import (
     BOGIE_DIFFERENCE_MM,
     CAR_DIFFERENCE_MM,
@@ -39,7 +40,6 @@ from .defaults import (
     HORIZON_KM,
     LATHE_WHEELSETS_PER_VISIT,
     LIMIT_DIAMETER_MM,
-    MAX_OPERATING_SPEED_KMH,
     MEASURED_POLYGON_DB,
     NEW_DIAMETER_MM,
     RADIUS_LOSS_MM_PER_10K_KM,
@@ -157,8 +157,8 @@ class TurningCycle:
     bogie_difference_mm / car_difference_mm: the largest diameter differences allowed within a
     bogie and within a car after a turning [mm]; unscheduled_window_km: how long before the last
     safe km an unscheduled turning may be done [km]; lathe_wheelsets_per_visit: the most wheelsets
-    one off-schedule lathe visit turns or replaces; visit_equivalent_mm: what the level choice counts
-    one off-routine visit as [mm of diameter].
+    one lathe shift of an off-schedule visit turns or replaces (more take consecutive shifts);
+    visit_equivalent_mm: what the level choice counts one off-routine visit as [mm of diameter].
     """
 
     interval_km: float = TURNING_INTERVAL_KM
@@ -496,17 +496,29 @@ def _levels(doc: YamlDocument, levels: Any) -> tuple[float, ...]:
 
 
 def _max_speed(doc: YamlDocument, data: dict, vehicle: VehicleParameters) -> tuple[float, str] | None:
-    """The vehicle's maximum operating speed [km/h] and its source: the fleet file's
-    ``max_operating_speed_kmh``, else the shipped vehicle's (:data:`MAX_OPERATING_SPEED_KMH`)."""
-    if "max_operating_speed_kmh" in data:
-        value = _number(doc, data["max_operating_speed_kmh"], "max_operating_speed_kmh")
-        _plausible(doc.where("max_operating_speed_kmh"), "max_operating_speed_kmh", value, "speed_kmh")
-        return value, "the fleet file's max_operating_speed_kmh"
-    return MAX_OPERATING_SPEED_KMH.get(vehicle.name)
+    """The fleet's maximum operating speed [km/h] and its source (None: none stated).
+
+    The vehicle file's ``service.max_operating_speed_kmh`` is the vehicle's; the fleet file's
+    ``max_operating_speed_kmh`` may state a lower one (a line's or an operator's limit), or one for a
+    vehicle file that states none, never a higher one than the vehicle's."""
+    top = vehicle.max_operating_speed
+    own = round(float(ms_to_kmh(top)), 9) if math.isfinite(top) else None
+    if "max_operating_speed_kmh" not in data:
+        return None if own is None else (own, f"the {vehicle.name} vehicle file's service.max_operating_speed_kmh")
+    where = doc.where("max_operating_speed_kmh")
+    value = _number(doc, data["max_operating_speed_kmh"], "max_operating_speed_kmh")
+    _plausible(where, "max_operating_speed_kmh", value, "speed_kmh")
+    if own is not None and value > own + 1e-9:
+        raise InputError(
+            f"{where}: max_operating_speed_kmh = {value:g} km/h is above the {vehicle.name} vehicle's maximum "
+            f"operating speed of {own:g} km/h (its vehicle file's service.max_operating_speed_kmh); the fleet "
+            "file may only lower it"
+        )
+    return value, "the fleet file's max_operating_speed_kmh"
 
 
 def _check_max_speed(doc: YamlDocument, levels_kmh, vehicle: VehicleParameters, top) -> None:
-    """A level above the vehicle's maximum operating speed is refused: the plan may not recommend it."""
+    """A level above the maximum operating speed is refused: the plan may not recommend it."""
     if top is None:
         return
     for i, level in enumerate(levels_kmh):

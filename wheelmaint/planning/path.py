@@ -14,8 +14,11 @@ and the columns of ``plan.csv`` are read from it; ``p_high`` is computed along i
 
 3. **Lathe visits.** A trainset's due wheels are turned at one visit: the visit comes at the earliest
    due km ``k`` of the trainset, and every wheel due by ``k + unscheduled_window_km`` is turned then
-   (so ``k`` lies in every member's own range ``[due - unscheduled_window_km, due]``), up to
-   ``lathe_wheelsets_per_visit`` wheelsets. Wheels due later come to a later visit.
+   (so ``k`` lies in every member's own range ``[due - unscheduled_window_km, due]``). Wheels due
+   later come to a later visit. A visit with more wheelsets than ``lathe_wheelsets_per_visit`` (one
+   lathe shift's work) keeps the trainset at the depot over consecutive shifts (``Visit.shifts``):
+   it runs no km between them, so every wheel is still turned within its own range, and the trainset
+   comes to the lathe once.
 4. **Every turning event** (a visit, or a scheduled turning) is solved by
    :func:`~wheelmaint.planning.turning.solve_turning`: each turned wheel to its window-avoiding target
    at least the routine cut below its diameter then; bogie and car mates are turned as well where the
@@ -43,6 +46,7 @@ __all__ = [
     "Visit",
     "WheelPaths",
     "plan_paths",
+    "checked_paths",
     "check_invariants",
     "EVENT_KINDS",
 ]
@@ -130,7 +134,9 @@ class TurningEvent:
 @dataclass(frozen=True)
 class Visit:
     """One lathe visit of a trainset off its schedule: it may come between ``from_km`` and ``to_km``
-    (every wheel's own range holds it); ``rows``: the wheelsets turned or replaced then."""
+    (every wheel's own range holds it); ``rows``: the wheelsets turned or replaced then; ``shifts``:
+    the consecutive lathe shifts it takes (``lathe_wheelsets_per_visit`` wheelsets a shift; the
+    trainset stays at the depot between them and runs no km)."""
 
     trainset: str
     from_km: float
@@ -138,6 +144,7 @@ class Visit:
     rows: tuple[int, ...]
     total_cut_mm: float
     replacements: int
+    shifts: int = 1
 
 
 @dataclass(frozen=True)
@@ -349,6 +356,28 @@ def plan_paths(
     return state.result(rules, entry0, which0, next_km)
 
 
+def checked_paths(
+    diameter_mm: np.ndarray,
+    trainset: np.ndarray,
+    bogie: np.ndarray,
+    car: np.ndarray,
+    next_turning_km: np.ndarray,
+    high_mm: np.ndarray,
+    rules: PathRules,
+    *,
+    due_now_km: np.ndarray | None = None,
+) -> WheelPaths:
+    """:func:`plan_paths`, checked by :func:`check_invariants`: a path that breaks an invariant is a
+    bug, never a plan (RuntimeError). The parameters are :func:`plan_paths`'s."""
+    paths = plan_paths(diameter_mm, trainset, bogie, car, next_turning_km, high_mm, rules, due_now_km=due_now_km)
+    problems = check_invariants(paths, diameter_mm, trainset, bogie, car, rules)
+    if problems:
+        raise RuntimeError(
+            f"the planned paths break {len(problems)} invariant(s), first: {problems[0]} (please report this)"
+        )
+    return paths
+
+
 class _State:
     """What the simulation accumulates over the fleet."""
 
@@ -458,7 +487,7 @@ def _simulate(idx, d0, trainset, bogie, car, next_km, urgent, high, forbidden, r
         if np.isfinite(due).any():
             k = float(due.min())
             members = np.flatnonzero(np.isfinite(due) & (due <= k + rules.unscheduled_window_km))
-            members = members[np.argsort(due[members], kind="stable")][: max(rules.lathe_wheelsets_per_visit, 1)]
+            members = members[np.argsort(due[members], kind="stable")]
             since = float(t[alive].max())
             _wear(idx, d, t, np.full(m, k), alive, rate, state)
             members = _visit(
@@ -487,12 +516,7 @@ def _wear(idx, d, t, until, alive, rate, state: _State) -> None:
 def _visit(idx, d, k, since, members, due, why, alive, skip_window, sched, b, c, forbidden, rules, name, state):
     """An off-schedule visit at ``k`` km: replace or turn ``members``; mates join where the limits need."""
     pre = d.copy()
-    cap = max(rules.lathe_wheelsets_per_visit, 1)
-    while True:
-        solution, replace, turn = _solve_visit(pre, k, members, why, alive, sched, b, c, forbidden, rules)
-        if ((solution.turned & alive) | replace).sum() <= cap or members.size == 1:
-            break
-        members = members[:-1]  # the latest due waits for the next visit
+    solution, replace, turn = _solve_visit(pre, k, members, why, alive, sched, b, c, forbidden, rules)
     own = set(members.tolist())
     number = len(state.visits)
     rows: list[int] = []
@@ -527,7 +551,8 @@ def _visit(idx, d, k, since, members, due, why, alive, skip_window, sched, b, c,
         skip_window[j] = bool(solution.in_window[j])
     # the visit may come from the latest member's earliest km (and not before the last event) to k
     earliest = max(float(np.max(due[members])) - rules.unscheduled_window_km, since, 0.0)
-    state.visits.append(Visit(name, min(earliest, k), k, tuple(rows), cut_total, int(replace.sum())))
+    shifts = -(-len(rows) // max(rules.lathe_wheelsets_per_visit, 1))
+    state.visits.append(Visit(name, min(earliest, k), k, tuple(rows), cut_total, int(replace.sum()), shifts))
     alive &= ~replace
     return members
 

@@ -18,7 +18,8 @@ Decision logic (also in the README, "How the plan decides"):
    and replacement in it. A wheel is **due** off the schedule where it would reach the worn-out limit
    or enter a high-risk window before its turning, or carries a measured polygon. A trainset's due
    wheels come to one **lathe visit** (every wheel due within ``turning.unscheduled_window_km`` of the
-   first, up to ``turning.lathe_wheelsets_per_visit``), whose km range fits every wheel in it. Every
+   first, over as many lathe shifts of ``turning.lathe_wheelsets_per_visit`` as it needs), whose km
+   range fits every wheel in it. Every
    turning event (visit or scheduled) turns the bogie and car mates the limits require, and replaces
    a wheel that a turning would leave below the limit. The invariants (no wheel below the limit
    before its replacement; bogies and cars within their limits after every event; one history) are
@@ -70,7 +71,7 @@ from .evaluation import (
     weighted_quantiles,
 )
 from .fleet import Fleet, structure_label
-from .path import EVENT_KINDS, PathRules, WheelPaths, check_invariants, plan_paths
+from .path import EVENT_KINDS, PathRules, WheelPaths, checked_paths
 from .speed import SpeedProfile
 
 __all__ = [
@@ -296,7 +297,7 @@ def plan_fleet(
     if value:
         from .value import value_comparison
 
-        result.value = value_comparison(result)
+        result.value = value_comparison(result, context.cycle.due_now_km)
     return result
 
 
@@ -443,18 +444,11 @@ def _turning_cycle(fleet: Fleet, due_now_km: np.ndarray | None = None) -> _Cycle
 
 
 def _paths(fleet: Fleet, next_km: np.ndarray, high: np.ndarray, rules: PathRules, due_now_km: np.ndarray) -> WheelPaths:
-    """Every wheelset's path (:func:`~wheelmaint.planning.path.plan_paths`), checked: a path that breaks
-    an invariant is a bug, never a plan."""
+    """Every wheelset's path (:func:`~wheelmaint.planning.path.checked_paths`)."""
     ws = fleet.wheelsets
     d = ws["diameter_mm"].to_numpy(dtype=float)
     labels = ws["trainset"].to_numpy(), ws["bogie"].to_numpy(), ws["car"].to_numpy()
-    paths = plan_paths(d, *labels, next_km, high, rules, due_now_km=due_now_km)
-    problems = check_invariants(paths, d, *labels, rules)
-    if problems:
-        raise RuntimeError(
-            f"the planned paths break {len(problems)} invariant(s), first: {problems[0]} (please report this)"
-        )
-    return paths
+    return checked_paths(d, *labels, next_km, high, rules, due_now_km=due_now_km)
 
 
 @dataclass
@@ -964,6 +958,7 @@ def _chosen_events(fleet: Fleet, per_level, level_of) -> tuple[pd.DataFrame, pd.
                 "from_date": None,
                 "to_date": None,
                 "wheelsets": len(v.rows),
+                "lathe_shifts": v.shifts,
                 "turned": len(v.rows) - v.replacements,
                 "replaced": v.replacements,
                 "total_cut_mm": v.total_cut_mm,
@@ -998,6 +993,7 @@ VISITS_COLUMNS = (
     "from_date",
     "to_date",
     "wheelsets",
+    "lathe_shifts",
     "turned",
     "replaced",
     "total_cut_mm",

@@ -1,26 +1,32 @@
-"""The value of a plan: the fleet's remaining life simulated under the plan's policy and under a
-window-blind routine, with the same natural wear, turning interval and model growth.
+"""The value of a plan: the fleet's remaining life under the plan's policy and under a window-blind
+routine, with the same natural wear, turning interval and model growth.
 
-- **plan**: every trainset runs at its recommended level; at every turning each wheelset is turned
-  to the window-avoiding target of :mod:`wheelmaint.planning.turning` (bogie and car limits held);
-  wheels the plan gives an unscheduled turning get it first.
-- **routine**: levels unchanged; every turning removes the routine cut, deeper only where a bogie or
-  car mate needs it (the same diameter limits as the plan, blind to the windows).
+Both policies are run by the plan's own turning path (:func:`~wheelmaint.planning.path.plan_paths`,
+the one home of the turning simulation), over a horizon long enough for every wheelset to be
+replaced (natural wear alone takes it to the worn-out limit within it):
 
-Both start from today's diameters and run turning cycle after turning cycle (the trainset's next
-scheduled turning, then every ``turning.interval_km``) until each wheelset is replaced (its next
-turning would leave it below the worn-out limit). Growth is the nominal model's (f2 at its nominal
-value, the main wear law): e-folds gained in windows in each interval (growth > 0 only), and the
-amplitude a polygon starting at ``risk.reference_polygon_um`` reaches by the turning that ends the
-interval (a turning removes it).
+- **plan**: every trainset at its recommended level, the paths avoiding that level's high-risk
+  windows (window-avoiding targets, unscheduled visits where a path would run into a window, a
+  measured polygon turned within the unscheduled range), exactly as ``turnings.csv`` does over the
+  planning horizon;
+- **routine**: levels unchanged, the paths blind to the windows (the routine cut, deeper only
+  where a bogie or car mate needs it; a visit only where a wheel would reach the limit before its
+  turning): what a depot does without the model.
+
+A wheelset's life ends at its replacement. Growth is the nominal model's (f2 at its nominal value,
+the main wear law): e-folds gained in windows over each interval between two turnings (growth > 0
+only), and the amplitude a polygon starting at ``risk.reference_polygon_um`` reaches by the
+turning that ends the interval (a turning removes it).
 """
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pandas as pd
 
-from .turning import forbidden_targets, solve_turning
+from .path import PathRules, WheelPaths, checked_paths
 
 __all__ = ["value_comparison", "VALUE_COLUMNS"]
 
@@ -33,119 +39,82 @@ VALUE_COLUMNS = (
     "km_per_mm_of_diameter",
     "turnings",
     "unscheduled_turnings",
+    "lathe_visits_off_schedule",
     "efolds_in_windows",
     "efolds_in_windows_per_interval",
     "mean_amplitude_at_turning_um",
     "max_amplitude_at_turning_um",
     "intervals_growing_over_1_efold",
 )
-_MAX_CYCLES = 200
+_TOLERANCE_MM = 1e-6
 
 
-def value_comparison(result) -> pd.DataFrame:
-    """One row per policy (plan, routine) with the figures of :data:`VALUE_COLUMNS`."""
-    rows = [{"policy": policy, **_simulate(result, policy)} for policy in ("plan", "routine")]
+def value_comparison(result, due_now_km: np.ndarray | None = None) -> pd.DataFrame:
+    """One row per policy (plan, routine) with the figures of :data:`VALUE_COLUMNS`.
+
+    Parameters
+    ----------
+    result : PlanResult
+        The plan (its fleet, per-wheelset table and level evaluations).
+    due_now_km : array, optional
+        Km by which a wheelset must be turned whatever the model says (a measured polygon; inf: none),
+        as the plan had it; the plan's policy turns it, the routine does not know of it.
+
+    Returns
+    -------
+    DataFrame
+        Rows ``plan`` and ``routine``; km, mm and um in the column names.
+    """
+    rows = [{"policy": policy, **_simulate(result, policy, due_now_km)} for policy in ("plan", "routine")]
     return pd.DataFrame(rows, columns=list(VALUE_COLUMNS))
 
 
-def _simulate(result, policy: str) -> dict:
-    fleet = result.fleet
-    plan = result.plan
+def _life_rules(fleet, d0: np.ndarray) -> PathRules:
+    """The fleet's path rules over a horizon by which natural wear alone takes every wheel to the limit."""
+    rules = PathRules.from_fleet(fleet)
+    life_km = float(np.max(d0 - rules.limit_mm, initial=0.0)) / rules.drop_per_km
+    return dataclasses.replace(rules, horizon_km=max(life_km, 0.0) + rules.interval_km)
+
+
+def _simulate(result, policy: str, due_now_km: np.ndarray | None) -> dict:
+    fleet, plan = result.fleet, result.plan
     ws = fleet.wheelsets
-    turning = fleet.turning
-    drop_per_km = fleet.diameter_drop_per_km()
-    interval_drop = turning.interval_km * drop_per_km
-    d = ws["diameter_mm"].to_numpy(dtype=float).copy()
-    start = d.copy()
-    n = d.size
+    d0 = ws["diameter_mm"].to_numpy(dtype=float)
+    n = d0.size
     if policy == "plan":
         level = plan["recommended_speed_kmh"].fillna(plan["current_speed_kmh"]).to_numpy(dtype=float)
     else:
         level = ws["speed_kmh"].to_numpy(dtype=float)
-    alive = d > fleet.limit_diameter_mm
-    km_run = np.zeros(n)
-    turned_off = 0.0
-    turnings = 0
-    unscheduled = 0
-    efolds, amplitudes = [], []
-    evaluations = result.evaluations
-    forbidden = {
-        lv: forbidden_targets(e.high_intervals(), interval_drop, fleet.reprofile_margin_mm)
-        for lv, e in evaluations.items()
-    }
-    bogie, car = ws["bogie"].to_numpy(), ws["car"].to_numpy()
-    a0 = fleet.risk.reference_polygon_um
-
-    def wear(until_km: np.ndarray, mask: np.ndarray) -> None:
-        """Run the wheels of ``mask`` for ``until_km`` km, booking exposure, stopping at the limit."""
-        upper = d.copy()
-        room = np.maximum(d - fleet.limit_diameter_mm, 0.0) / drop_per_km
-        run = np.where(mask, np.minimum(until_km, room), 0.0)
-        lower = d - run * drop_per_km
-        for lv, evaluation in evaluations.items():
-            sel = mask & (level == lv)
-            if sel.any():
-                gained = evaluation.exposure(upper[sel], lower[sel])
-                efolds.extend(gained.tolist())
-                amplitudes.extend((a0 * np.exp(gained)).tolist())
-        km_run[mask] += run[mask]
-        d[mask] = lower[mask]
-
-    def turn(mask: np.ndarray, routine_only: bool) -> np.ndarray:
-        """Turn the wheels of ``mask``; returns the wheels replaced instead."""
-        nonlocal turned_off, turnings
-        replaced = mask & (d - turning.cut_mm < fleet.limit_diameter_mm)
-        target = d - turning.cut_mm
-        for lv in evaluations:
-            sel = mask & (level == lv) & ~replaced
-            if sel.any():
-                avoid = np.empty((0, 2)) if routine_only else forbidden[lv]
-                solution = solve_turning(
-                    d[sel],
-                    np.ones(sel.sum(), dtype=bool),
-                    turning.cut_mm,
-                    avoid,
-                    bogie[sel],
-                    car[sel],
-                    bogie_limit_mm=turning.bogie_difference_mm,
-                    car_limit_mm=turning.car_difference_mm,
-                    limit_mm=fleet.limit_diameter_mm,
-                )
-                target[sel] = np.where(solution.replace, -np.inf, solution.target_mm)
-        replaced |= mask & ~np.isfinite(target)
-        done = mask & ~replaced
-        turned_off += float(np.sum(d[done] - target[done]))
-        turnings += int(done.sum())
-        d[done] = target[done]
-        return replaced
-
-    # the plan's unscheduled turnings come first, at the end of their km ranges
-    if policy == "plan":
-        first = plan["unscheduled_to_km"].to_numpy(dtype=float)
-        early = alive & np.isfinite(first)
-        if early.any():
-            wear(np.where(early, first, 0.0), early)
-            before = d.copy()
-            replaced = turn(early, routine_only=False)
-            alive &= ~replaced
-            unscheduled = int((early & ~replaced & (d < before)).sum())
-            elapsed = np.where(early, first, 0.0)
-        else:
-            elapsed = np.zeros(n)
-    else:
-        elapsed = np.zeros(n)
+    rules = _life_rules(fleet, d0)
     next_km = plan["next_turning_km"].fillna(0.0).to_numpy(dtype=float)
-    wait = np.maximum(next_km - elapsed, 0.0)
-    for _ in range(_MAX_CYCLES):
-        if not alive.any():
-            break
-        wear(wait, alive)
-        replaced = turn(alive, routine_only=(policy == "routine"))
-        alive &= ~replaced & (d > fleet.limit_diameter_mm)
-        wait = np.full(n, turning.interval_km)
-    gained = np.asarray(efolds)
-    amplitude = np.asarray(amplitudes)
-    spent = float(np.sum(start - np.maximum(d, fleet.limit_diameter_mm)))
+    urgent = np.full(n, np.inf) if due_now_km is None or policy != "plan" else np.asarray(due_now_km, dtype=float)
+    labels = ws["trainset"].to_numpy(), ws["bogie"].to_numpy(), ws["car"].to_numpy()
+    km_run = np.zeros(n)
+    end_mm = d0.copy()
+    turned_off, turnings, unscheduled, visits = 0.0, 0, 0, 0
+    efolds: list[np.ndarray] = []
+    for lv, evaluation in result.evaluations.items():
+        rows = np.flatnonzero(level == lv)
+        if rows.size == 0:
+            continue
+        high = evaluation.high_intervals() if policy == "plan" else np.empty((0, 2))
+        trainset, bogie, car = (x[rows] for x in labels)
+        paths = checked_paths(d0[rows], trainset, bogie, car, next_km[rows], high, rules, due_now_km=urgent[rows])
+        km_run[rows] = np.where(np.isfinite(paths.replaced_km), paths.replaced_km, rules.horizon_km)
+        end_mm[rows] = paths.end_mm
+        for row, e in paths.replacement.items():  # a replaced wheel's life ends at the diameter it left at
+            end_mm[rows[row]] = e.from_mm
+        turned = [e for e in paths.events if e.kind != "replace"]
+        turned_off += float(sum(e.cut_mm for e in turned))
+        turnings += len(turned)
+        unscheduled += sum(e.kind == "unscheduled turning" for e in turned)
+        visits += len(paths.visits)
+        upper, lower = _intervals(paths)
+        efolds.append(evaluation.exposure(upper, lower))
+    gained = np.concatenate(efolds) if efolds else np.empty(0)
+    amplitude = fleet.risk.reference_polygon_um * np.exp(gained)
+    km_run = np.where(d0 > rules.limit_mm, km_run, 0.0)  # a wheel at the limit now runs no km
+    spent = float(np.sum(d0 - np.maximum(end_mm, rules.limit_mm)))
     return {
         "wheelsets": int(n),
         "km_run_total": float(km_run.sum()),
@@ -153,10 +122,31 @@ def _simulate(result, policy: str) -> dict:
         "diameter_turned_off_mm": turned_off,
         "km_per_mm_of_diameter": float(km_run.sum() / spent) if spent > 0 else 0.0,  # no life left: no km
         "turnings": turnings,
-        "unscheduled_turnings": unscheduled,
+        "unscheduled_turnings": int(unscheduled),
+        "lathe_visits_off_schedule": visits,
         "efolds_in_windows": float(gained.sum()),
         "efolds_in_windows_per_interval": float(gained.mean()) if gained.size else 0.0,
         "mean_amplitude_at_turning_um": float(amplitude.mean()) if amplitude.size else 0.0,
         "max_amplitude_at_turning_um": float(amplitude.max()) if amplitude.size else 0.0,
         "intervals_growing_over_1_efold": int((gained > 1.0).sum()),
     }
+
+
+def _intervals(paths: WheelPaths) -> tuple[np.ndarray, np.ndarray]:
+    """The (upper, lower) diameters [mm] of every wheel's intervals between two turnings: the path's wear
+    segments, joined where one begins at the diameter the one before it ends (no turning between)."""
+    uppers: list[np.ndarray] = []
+    lowers: list[np.ndarray] = []
+    start = np.full(paths.end_mm.size, np.nan)
+    end = np.full(paths.end_mm.size, np.nan)
+    for upper, lower in paths.segments:
+        real = upper > lower + _TOLERANCE_MM * 1e-3
+        broken = real & np.isfinite(end) & (np.abs(upper - end) > _TOLERANCE_MM)
+        uppers.append(start[broken])
+        lowers.append(end[broken])
+        start = np.where(real & ~np.isfinite(end) | broken, upper, start)
+        end = np.where(real, lower, end)
+    done = np.isfinite(end)
+    uppers.append(start[done])
+    lowers.append(end[done])
+    return np.concatenate(uppers), np.concatenate(lowers)

@@ -14,6 +14,8 @@ calibration:
     fixed_frequency_hz: 586.2
     lower_beta: 0.6
     upper_beta: 2.1
+service:
+  max_operating_speed_kmh: {value: 350.0, source: literature, note: 'the CRH3C (Siemens Velaro CN) maximum operating speed in service, 350 km/h from 2008 (Beijing-Tianjin); not from the paper; a fleet speed level above it is refused'}
 parameters:
   car_body_mass_kg: {value: 40384.0, source: Table 1, note: mb; a 1/8 share of the car body}
   frame_mass_kg: {value: 2056.0, source: Table 1, note: mf; a 1/4 share of the bogie frame}

@@ -37,15 +37,26 @@
   // --- formatting: the same as wheelmaint.planning.html.cell_text ---------------------------------
   function kindOf(action) { return action.indexOf(TURN) === 0 ? TURN : action; }
   function empty(v) { return v === null || v === undefined || v === ""; }
+  // numbers for people: thousands separators, a fixed number of decimals, never an exponent
+  function num(v, digits) {
+    return Number(v).toLocaleString("en-US", { minimumFractionDigits: digits, maximumFractionDigits: digits });
+  }
   function text(kind, v) {
     if (empty(v)) return "-";
     switch (kind) {
-      case "mm": return v.toFixed(2);
-      case "kmh": return String(v);
-      case "km": return v <= 0 ? "now" : Math.round(v).toLocaleString("en-US");
-      case "p": return v.toFixed(3);
-      default: return String(v);
+      case "mm": return num(v, 2);
+      case "kmh": return Number(v).toLocaleString("en-US", { maximumFractionDigits: 1 });
+      case "km": return v <= 0 ? "now" : num(Math.round(v), 0);
+      case "p": return num(v, 3);
+      default: return typeof v === "number" ? v.toLocaleString("en-US", { maximumFractionDigits: 3 }) : String(v);
     }
+  }
+  // a km range: "now", "now to 8,000 km", "in 12,750 km" or "in 12,750-32,750 km"
+  function kmRange(from, to) {
+    const low = Math.round(from), high = Math.round(to);
+    if (high <= 0) return "now";
+    if (low <= 0) return "now to " + num(high, 0) + " km";
+    return "in " + (low === high ? num(high, 0) : num(low, 0) + "-" + num(high, 0)) + " km";
   }
   function el(tag, attrs, parent, content) {
     const node = document.createElement(tag);
@@ -253,11 +264,11 @@
   function axes(s, box, xs, ys, xlab, ylab) {
     for (const t of ys.ticks) {
       svg("line", { class: "wm-grid", x1: box.l, x2: box.r, y1: ys.f(t), y2: ys.f(t) }, s);
-      svg("text", { x: box.l - 4, y: ys.f(t) + 4, "text-anchor": "end" }, s, String(+t.toFixed(2)));
+      svg("text", { x: box.l - 4, y: ys.f(t) + 4, "text-anchor": "end" }, s, text("", +t.toFixed(2)));
     }
     for (const t of xs.ticks) {
       svg("line", { class: "wm-axis", x1: xs.f(t), x2: xs.f(t), y1: box.b, y2: box.b + 4 }, s);
-      svg("text", { x: xs.f(t), y: box.b + 16, "text-anchor": "middle" }, s, String(+t.toFixed(2)));
+      svg("text", { x: xs.f(t), y: box.b + 16, "text-anchor": "middle" }, s, text("", +t.toFixed(2)));
     }
     svg("rect", { x: box.l, y: box.t, width: box.r - box.l, height: box.b - box.t, fill: "none", class: "wm-axis" }, s);
     svg("text", { x: (box.l + box.r) / 2, y: box.b + 29, "text-anchor": "middle" }, s, xlab);
@@ -302,7 +313,7 @@
     const label = "Growth of the fastest polygon family against diameter at " + level.kmh + " km/h near wheelset " + r[C.id];
     const s = frame(parent, label, W, H);
     svg("title", null, s, label);
-    for (const w of level.windows) if (w[1] > lo && w[0] < hi) band(s, xs, box, w[0], w[1], "wm-w-" + w[2], w[2] + "-risk window, order " + w[4] + " (family " + w[3] + "n): " + w[0].toFixed(2) + "-" + w[1].toFixed(2) + " mm");
+    for (const w of level.windows) if (w[1] > lo && w[0] < hi) band(s, xs, box, w[0], w[1], "wm-w-" + w[2], w[2] + "-risk window, order " + w[4] + " (family " + w[3] + "n): " + num(w[0], 2) + "-" + num(w[1], 2) + " mm");
     axes(s, box, xs, ys, "diameter [mm] (worn towards the right)", "growth [e-folds/mm]");
     svg("line", { class: "wm-th-high", x1: box.l, x2: box.r, y1: ys.f(D.high), y2: ys.f(D.high) }, s);
     svg("line", { class: "wm-th-medium", x1: box.l, x2: box.r, y1: ys.f(D.medium), y2: ys.f(D.medium) }, s);
@@ -330,10 +341,10 @@
         const x1 = xs.f(Math.min(r[C.nw_to], hi)), x2 = xs.f(Math.max(r[C.nw_from], lo));
         if (x2 > x1) svg("rect", { class: "wm-next", x: x1, y: box.t + 1, width: x2 - x1, height: box.b - box.t - 2 }, s);
       }
-      if (!empty(r[C.turn_to])) vline(s, xs, box, r[C.turn_to], "wm-target", "turn to " + r[C.turn_to].toFixed(2), 1);
+      if (!empty(r[C.turn_to])) vline(s, xs, box, r[C.turn_to], "wm-target", "turn to " + num(r[C.turn_to], 2), 1);
       else if (kind === "replace" && !empty(r[C.pre])) vline(s, xs, box, r[C.pre], "wm-target", "replace", 1);
     }
-    vline(s, xs, box, d, "wm-now", "now " + d.toFixed(2), 0);
+    vline(s, xs, box, d, "wm-now", "now " + num(d, 2), 0);
     return s;
   }
   function spectrumPlot(parent, m, id) {
@@ -391,10 +402,10 @@
     fact(dl, "diameter then [mm]", text("mm", r[C.pre]));
     if (!empty(r[C.u_to_km])) {
       const dates = empty(r[C.u_from_date]) ? "" : " (" + r[C.u_from_date] + " to " + r[C.u_to_date] + ")";
-      fact(dl, "unscheduled turning", "in " + text("km", r[C.u_from_km]) + "-" + text("km", r[C.u_to_km]) + " km" + dates);
+      fact(dl, "unscheduled turning", kmRange(r[C.u_from_km], r[C.u_to_km]) + dates);
     }
     fact(dl, "turn to / cut [mm]", text("mm", r[C.turn_to]) + " / " + text("mm", r[C.cut]));
-    if (!empty(r[C.nw_from])) fact(dl, "next high-risk window [mm]", r[C.nw_from].toFixed(2) + "-" + r[C.nw_to].toFixed(2) + " (order " + r[C.nw_order] + "), reached " + when(r[C.nw_km], r[C.nw_date]));
+    if (!empty(r[C.nw_from])) fact(dl, "next high-risk window [mm]", num(r[C.nw_from], 2) + "-" + num(r[C.nw_to], 2) + " (order " + r[C.nw_order] + "), reached " + when(r[C.nw_km], r[C.nw_date]));
     el("p", { class: "wm-reason-full" }, box, r[C.reason]);
     el("h3", null, box, "Growth against diameter near the wheel, at each level");
     for (const level of D.levels) {
@@ -402,7 +413,7 @@
       if (level.kmh === r[C.now]) tags.push("runs now");
       if (level.kmh === r[C.rec]) tags.push("the plan's level");
       const lv = String(level.kmh);
-      el("p", null, box, level.kmh + " km/h" + (tags.length ? " (" + tags.join(", ") + ")" : "") + ": f2 " + level.hz + " Hz; risk now " +
+      el("p", null, box, text("kmh", level.kmh) + " km/h" + (tags.length ? " (" + tags.join(", ") + ")" : "") + ": f2 " + num(level.hz, 2) + " Hz; risk now " +
         (r[C["risk@" + lv]] || "-") + ", p_high over the horizon " + text("p", r[C["p_high@" + lv]]) + ".");
       const planned = level.kmh === (empty(r[C.rec]) ? r[C.now] : r[C.rec]);
       growthPlot(box, r, level, planned).dataset.level = lv;
