@@ -148,3 +148,35 @@ def test_check_invariants_finds_a_wheel_left_below_the_limit():
         paths.scheduled_km,
     )  # fmt: skip
     assert any("below the limit" in p for p in check_invariants(broken, d, names, bogie, car, RULES))
+
+
+@settings(max_examples=30, deadline=None)
+@given(
+    trainsets=st.integers(2, 5),
+    seed=st.integers(0, 10_000),
+    band=st.tuples(st.floats(830.5, 915.0), st.floats(0.0, 8.0)),
+    high=windows,
+    horizon=st.sampled_from([100_000.0, 900_000.0]),
+)
+def test_trainsets_planned_together_have_the_paths_they_have_alone(trainsets, seed, band, high, horizon):
+    """Trainsets run in one batch (and leave it when one comes due off its schedule) get the events,
+    visits and wear segments each gets planned on its own."""
+    rules = PathRules(**{**RULES.__dict__, "horizon_km": horizon})
+    names, bogie, car, d, next_km = _fleet(trainsets, 2, seed, band[0], band[0] + band[1], 1.0)
+    together = plan_paths(d, names, bogie, car, next_km, high, rules)
+
+    def key(e, rows):
+        return (rows[e.row], e.kind, round(e.km, 6), round(e.from_mm, 9), e.trigger)
+
+    alone, visits = [], []
+    for name in np.unique(names):
+        rows = np.flatnonzero(names == name)
+        paths = plan_paths(d[rows], names[rows], bogie[rows], car[rows], next_km[rows], high, rules)
+        alone += [key(e, rows) for e in paths.events]
+        visits += [(v.trainset, round(v.to_km, 6), len(v.rows)) for v in paths.visits]
+        for (u1, l1), (u2, l2) in zip(together.segments, paths.segments, strict=False):
+            np.testing.assert_allclose(u1[rows], u2)
+            np.testing.assert_allclose(l1[rows], l2)
+    assert sorted(key(e, np.arange(d.size)) for e in together.events) == sorted(alone)
+    assert sorted((v.trainset, round(v.to_km, 6), len(v.rows)) for v in together.visits) == sorted(visits)
+    assert check_invariants(together, d, names, bogie, car, rules) == []

@@ -350,7 +350,11 @@ def plan_paths(
     simple = _simple_rows(d0, next_km, entry0, urgent, trainset, bogie, car, high, forbidden, rules)
     if simple.any():  # every trainset with nothing due off its schedule: all at once
         _simulate(np.flatnonzero(simple), d0, trainset, bogie, car, next_km, urgent, high, forbidden, rules, state)
-    rest = np.flatnonzero(~simple)
+    rest = np.flatnonzero(~simple & ~np.isfinite(urgent))
+    if rest.size:  # the others together, until one of them is due off its schedule: it leaves the batch
+        left = _simulate(rest, d0, trainset, bogie, car, next_km, urgent, high, forbidden, rules, state, batch=True)
+        rest = rest[left]
+    rest = np.union1d(rest, np.flatnonzero(~simple & np.isfinite(urgent)))
     for rows in pd.Series(rest).groupby(trainset[rest], sort=False).indices.values():
         _simulate(rest[rows], d0, trainset, bogie, car, next_km, urgent, high, forbidden, rules, state)
     return state.result(rules, entry0, which0, next_km)
@@ -384,19 +388,27 @@ class _State:
     def __init__(self, n: int, d0: np.ndarray) -> None:
         self.events: list[TurningEvent] = []
         self.visits: list[Visit] = []
-        self.segments: list[list[tuple[float, float]]] = [[] for _ in range(n)]
+        self.chunks: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []  # (rows, upper_mm, lower_mm)
         self.replaced_km = np.full(n, np.nan)
         self.end_mm = d0.copy()
 
     def result(self, rules: PathRules, entry0, which0, next_km) -> WheelPaths:
         order = {k: i for i, k in enumerate(EVENT_KINDS)}
         events = sorted(self.events, key=lambda e: (e.km, order[e.kind], e.row))
-        count = max((len(s) for s in self.segments), default=0) or 1
+        # each row's segments in the order they were run: the j-th of every row side by side
+        rows = np.concatenate([c[0] for c in self.chunks]) if self.chunks else np.empty(0, dtype=int)
+        upper = np.concatenate([c[1] for c in self.chunks]) if self.chunks else np.empty(0)
+        lower = np.concatenate([c[2] for c in self.chunks]) if self.chunks else np.empty(0)
+        order = np.argsort(rows, kind="stable")
+        first = np.searchsorted(rows[order], rows[order], side="left")
+        ordinal = np.empty(rows.size, dtype=int)
+        ordinal[order] = np.arange(rows.size) - first
         segments = []
-        for j in range(count):
-            pick = [s[j] if j < len(s) else (self.end_mm[i], self.end_mm[i]) for i, s in enumerate(self.segments)]
-            pair = np.array(pick, dtype=float).reshape(-1, 2)
-            segments.append((pair[:, 0].copy(), pair[:, 1].copy()))
+        for j in range(int(ordinal.max(initial=0)) + 1):
+            at = ordinal == j
+            up, low = self.end_mm.copy(), self.end_mm.copy()
+            up[rows[at]], low[rows[at]] = upper[at], lower[at]
+            segments.append((up, low))
         first_u: dict[int, TurningEvent] = {}
         first_s: dict[int, TurningEvent] = {}
         replacement: dict[int, TurningEvent] = {}
@@ -451,10 +463,18 @@ def _simple_rows(d0, next_km, entry0, urgent, trainset, bogie, car, high, forbid
     return ~pd.Series(due).groupby(trainset, sort=False).transform("any").to_numpy()
 
 
-def _simulate(idx, d0, trainset, bogie, car, next_km, urgent, high, forbidden, rules: PathRules, state: _State) -> None:
+def _simulate(
+    idx, d0, trainset, bogie, car, next_km, urgent, high, forbidden, rules: PathRules, state: _State, batch=False
+) -> np.ndarray:
     """Run the wheels ``idx`` over the horizon: one trainset, or trainsets with nothing due off their
     schedule (their scheduled turnings come at different km but are solved together, which is the
-    same as one by one, since bogies and cars lie within a trainset)."""
+    same as one by one, since bogies and cars lie within a trainset).
+
+    With ``batch``, a trainset of ``idx`` that comes due off its schedule leaves the batch, and its
+    events so far are taken back: returns which of ``idx`` left (to be run one trainset at a time)."""
+    events_before, chunks_before = len(state.events), len(state.chunks)
+    left = np.zeros(idx.size, dtype=bool)
+    codes = pd.factorize(trainset[idx])[0] if batch else np.zeros(idx.size, dtype=int)
     d = d0[idx].copy()
     m = idx.size
     rate = rules.drop_per_km
@@ -465,7 +485,7 @@ def _simulate(idx, d0, trainset, bogie, car, next_km, urgent, high, forbidden, r
     urgent_left = urgent[idx].copy()
     b, c = bogie[idx], car[idx]
     name = str(trainset[idx[0]])
-    for _ in range(_MAX_EVENTS_PER_TRAINSET):
+    for _ in range(_MAX_EVENTS_PER_TRAINSET + int(codes.max(initial=0)) + 1):
         if not alive.any():
             break
         seg_end = np.minimum(sched, rules.horizon_km)
@@ -484,6 +504,11 @@ def _simulate(idx, d0, trainset, bogie, car, next_km, urgent, high, forbidden, r
             due = np.where(earlier, value, due)
             why = np.where(earlier, text, why)
         due = np.where(due < seg_end, np.maximum(due, t), np.inf)
+        if batch and np.isfinite(due).any():
+            out = np.isin(codes, codes[np.isfinite(due)])
+            left |= out & alive
+            alive &= ~out
+            continue
         if np.isfinite(due).any():
             k = float(due.min())
             members = np.flatnonzero(np.isfinite(due) & (due <= k + rules.unscheduled_window_km))
@@ -502,13 +527,26 @@ def _simulate(idx, d0, trainset, bogie, car, next_km, urgent, high, forbidden, r
         _scheduled(idx, d, sched, turning, alive, skip_window, b, c, forbidden, rules, state)
         urgent_left[:] = np.inf
         sched = np.where(turning, sched + rules.interval_km, sched)
+    else:
+        left |= alive & batch  # the batch did not end: run its last trainsets one by one
+        alive &= ~left
     state.end_mm[idx] = np.where(alive, d, state.end_mm[idx])
+    if left.any():  # take back what the batch did to the trainsets that left it
+        gone = np.zeros(state.end_mm.size, dtype=bool)
+        gone[idx[left]] = True
+        state.events[events_before:] = [e for e in state.events[events_before:] if not gone[e.row]]
+        for i in range(chunks_before, len(state.chunks)):
+            rows, upper, lower = state.chunks[i]
+            keep = ~gone[rows]
+            state.chunks[i] = (rows[keep], upper[keep], lower[keep])
+    return left
 
 
 def _wear(idx, d, t, until, alive, rate, state: _State) -> None:
     run = np.where(alive, np.maximum(until - t, 0.0), 0.0)
-    for j in np.flatnonzero(alive & (run > 0)):
-        state.segments[idx[j]].append((float(d[j]), float(d[j] - run[j] * rate)))
+    moving = alive & (run > 0)
+    if moving.any():
+        state.chunks.append((idx[moving], d[moving].copy(), d[moving] - run[moving] * rate))
     d -= run * rate
     t[:] = np.where(alive, np.maximum(until, t), t)
 
@@ -585,25 +623,24 @@ def _scheduled(idx, d, sched, turning, alive, skip_window, b, c, forbidden, rule
     pre = d.copy()
     solution, replace = _scheduled_solution(pre, turning, alive, sched, forbidden, b, c, rules)
     routine = pre - rules.cut_mm
-    for j in np.flatnonzero(turning):
-        if replace[j]:
-            state.events.append(
-                TurningEvent(int(idx[j]), "replace", float(sched[j]), float(pre[j]), float("nan"), -1, "limit")
-            )
-            alive[j] = False
-            continue
-        target = float(solution.target_mm[j])
-        if solution.in_window[j]:
-            trigger = "in window"
-        elif target < routine[j] - 0.005:
-            trigger = "deeper: bogie or car" if solution.held_by_group[j] else "deeper: window"
-        else:
-            trigger = "routine"
-        state.events.append(
-            TurningEvent(int(idx[j]), "scheduled turning", float(sched[j]), float(pre[j]), target, -1, trigger)
-        )
-        d[j] = target
-        skip_window[j] = bool(solution.in_window[j])
+    gone = turning & replace
+    nan = float("nan")
+    state.events.extend(
+        TurningEvent(row, "replace", km, mm, nan, -1, "limit")
+        for row, km, mm in zip(idx[gone].tolist(), sched[gone].tolist(), pre[gone].tolist(), strict=True)
+    )
+    alive &= ~gone
+    done = turning & ~replace
+    target = solution.target_mm
+    deeper = np.where(solution.held_by_group, "deeper: bogie or car", "deeper: window")
+    trigger = np.where(solution.in_window, "in window", np.where(target < routine - 0.005, deeper, "routine"))
+    columns = (idx[done], sched[done], pre[done], target[done], trigger[done])
+    state.events.extend(
+        TurningEvent(row, "scheduled turning", km, mm, to, -1, why)
+        for row, km, mm, to, why in zip(*(c.tolist() for c in columns), strict=True)
+    )
+    d[done] = target[done]
+    skip_window[done] = solution.in_window[done]
 
 
 def check_invariants(

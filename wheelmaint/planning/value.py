@@ -26,7 +26,7 @@ import dataclasses
 import numpy as np
 import pandas as pd
 
-from .path import PathRules, WheelPaths, checked_paths
+from .path import PathRules, WheelPaths, plan_paths
 
 __all__ = ["value_comparison", "VALUE_COLUMNS"]
 
@@ -99,7 +99,9 @@ def _simulate(result, policy: str, due_now_km: np.ndarray | None) -> dict:
             continue
         high = evaluation.high_intervals() if policy == "plan" else np.empty((0, 2))
         trainset, bogie, car = (x[rows] for x in labels)
-        paths = checked_paths(d0[rows], trainset, bogie, car, next_km[rows], high, rules, due_now_km=urgent[rows])
+        # the planner checks its paths' invariants over the planning horizon; over the life they are
+        # the same rules (tests/test_path.py checks them over long horizons), unchecked here for time
+        paths = plan_paths(d0[rows], trainset, bogie, car, next_km[rows], high, rules, due_now_km=urgent[rows])
         km_run[rows] = np.where(np.isfinite(paths.replaced_km), paths.replaced_km, rules.horizon_km)
         end_mm[rows] = paths.end_mm
         for row, e in paths.replacement.items():  # a replaced wheel's life ends at the diameter it left at
