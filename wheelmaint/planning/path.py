@@ -399,10 +399,10 @@ class _State:
         rows = np.concatenate([c[0] for c in self.chunks]) if self.chunks else np.empty(0, dtype=int)
         upper = np.concatenate([c[1] for c in self.chunks]) if self.chunks else np.empty(0)
         lower = np.concatenate([c[2] for c in self.chunks]) if self.chunks else np.empty(0)
-        order = np.argsort(rows, kind="stable")
-        first = np.searchsorted(rows[order], rows[order], side="left")
+        by_row = np.argsort(rows, kind="stable")
+        first = np.searchsorted(rows[by_row], rows[by_row], side="left")
         ordinal = np.empty(rows.size, dtype=int)
-        ordinal[order] = np.arange(rows.size) - first
+        ordinal[by_row] = np.arange(rows.size) - first
         segments = []
         for j in range(int(ordinal.max(initial=0)) + 1):
             at = ordinal == j
