@@ -34,6 +34,7 @@ one, say) can call :func:`plan_paths` with its own targets' rules.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 import pandas as pd
@@ -103,8 +104,7 @@ class PathRules:
         )
 
 
-@dataclass(frozen=True)
-class TurningEvent:
+class TurningEvent(NamedTuple):
     """One wheelset at one turning event.
 
     ``row``: the wheelset's row in the fleet; ``kind``: one of :data:`EVENT_KINDS`; ``km``: km from
@@ -394,7 +394,8 @@ class _State:
 
     def result(self, rules: PathRules, entry0, which0, next_km) -> WheelPaths:
         order = {k: i for i, k in enumerate(EVENT_KINDS)}
-        events = sorted(self.events, key=lambda e: (e.km, order[e.kind], e.row))
+        ranks = np.array([(e.km, order[e.kind], e.row) for e in self.events], dtype=float).reshape(-1, 3)
+        events = [self.events[i] for i in np.lexsort((ranks[:, 2], ranks[:, 1], ranks[:, 0]))]  # km, kind, row
         # each row's segments in the order they were run: the j-th of every row side by side
         rows = np.concatenate([c[0] for c in self.chunks]) if self.chunks else np.empty(0, dtype=int)
         upper = np.concatenate([c[1] for c in self.chunks]) if self.chunks else np.empty(0)
