@@ -393,9 +393,10 @@ class _State:
         self.end_mm = d0.copy()
 
     def result(self, rules: PathRules, entry0, which0, next_km) -> WheelPaths:
-        order = {k: i for i, k in enumerate(EVENT_KINDS)}
-        ranks = np.array([(e.km, order[e.kind], e.row) for e in self.events], dtype=float).reshape(-1, 3)
-        events = [self.events[i] for i in np.lexsort((ranks[:, 2], ranks[:, 1], ranks[:, 0]))]  # km, kind, row
+        # by km, then as they happened: a wheel turned at a visit and replaced at a scheduled turning the
+        # same km keeps that order (a trainset's events are recorded in the order they happen)
+        km = np.array([e.km for e in self.events], dtype=float)
+        events = [self.events[i] for i in np.argsort(km, kind="stable")]
         # each row's segments in the order they were run: the j-th of every row side by side
         rows = np.concatenate([c[0] for c in self.chunks]) if self.chunks else np.empty(0, dtype=int)
         upper = np.concatenate([c[1] for c in self.chunks]) if self.chunks else np.empty(0)
