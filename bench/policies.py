@@ -39,8 +39,9 @@ from dataclasses import dataclass  # noqa: E402
 
 import numpy as np  # noqa: E402
 
-from wheelmaint.planning.costs import Costs  # noqa: E402
+from wheelmaint.fleet.diameter_growth import family_growth_scenarios  # noqa: E402
 from wheelmaint.fleet.loader import load_fleet  # noqa: E402
+from wheelmaint.planning.costs import Costs  # noqa: E402
 from wheelmaint.planning.optimal import (  # noqa: E402
     fixed_policy_life,
     interval_costs,
@@ -50,7 +51,6 @@ from wheelmaint.planning.optimal import (  # noqa: E402
 )
 from wheelmaint.planning.planner import plan_fleet  # noqa: E402
 from wheelmaint.planning.turning import best_targets, forbidden_targets  # noqa: E402
-from wheelmaint.fleet.diameter_growth import family_growth_scenarios  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 FLEETS = [ROOT / "configs" / "fleet-example.yaml", ROOT / "configs" / "fleet-example-calibrated.yaml"]

@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from wheelmaint.errors import InputError
+from wheelmaint.atlas.store import CurveSet
 from wheelmaint.calibration.fitting import CHI2_HALF
 from wheelmaint.calibration.readings import (
     GROWTH_MAPS,
@@ -19,8 +19,8 @@ from wheelmaint.calibration.readings import (
     stretch_to_modal_mass_kg,
     stretched_curves,
 )
+from wheelmaint.errors import InputError
 from wheelmaint.units import kmh_to_ms
-from wheelmaint.atlas.store import CurveSet
 from wheelmaint.wear.curves import GrowthCurve
 
 DETUNINGS = np.array([-0.35, -0.2, -0.1, -0.05, -0.02, -0.01, 0.0, 0.01, 0.02, 0.05, 0.1, 0.2, 0.35, 0.5])
