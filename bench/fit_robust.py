@@ -24,6 +24,13 @@ The generator, per campaign:
   wheelsets with one spurious peak of 10-40 dB; optionally an earlier measurement of a third of
   the wheelsets at 60 % of their km (the fitter must use the latest).
 
+Campaign styles the fitter's observation model does not have: a floor that varies per wheelset
+(normal in dB, sd 6 dB: devices or set-ups differ), orders that grow without bound and are read
+through a soft cap (a = cap tanh(a_linear / cap)), and polygons grown with the crh3-modal atlas's
+curves (the lateral modal mass read as 325 kg) while the fitter uses the crh3 reading (1,627 kg);
+those rows, and the baseline, are also weighed under both readings (what ``--compare-reading``
+reports) and the preferred reading printed.
+
 No-information campaigns (no growth at all, every amplitude equal, every order under the floor)
 must be refused; their refusals are counted apart.
 
@@ -68,6 +75,8 @@ class Knobs:
     wheelsets: int = 300
     growth: bool = True  # False: no polygon grows (pure lathe roughness)
     flat: bool = False  # every amplitude equal
+    floor_spread_db: float = 0.0  # the floor varies per wheelset: N(floor_db, this) [dB]
+    reading: str = "crh3"  # the parameter set whose atlas grows the polygons ("crh3-modal": 325 kg)
 
 
 GRID: list[tuple[str, Knobs]] = [
@@ -97,6 +106,13 @@ GRID: list[tuple[str, Knobs]] = [
     ("2n growth off", Knobs(second_family=False)),
     ("50 wheelsets", Knobs(wheelsets=50)),
     ("1000 wheelsets", Knobs(wheelsets=1000)),
+    # campaign styles the fitter's observation model does not have
+    ("floor per wheelset sd 6 dB", Knobs(floor_db=-12.0, floor_spread_db=6.0)),
+    ("floor per wheelset, power", Knobs(floor_db=-10.0, floor_spread_db=6.0, floor_kind="power")),
+    ("saturation 25 um soft cap", Knobs(saturation_um=25.0, saturation_kind="tanh")),
+    # the lateral modal mass read as 325 kg (crh3-modal) by the truth, 1,627 kg by the fitter
+    ("grown crh3-modal", Knobs(reading="crh3-modal")),
+    ("grown crh3-modal, 1 level", Knobs(reading="crh3-modal", levels=(300.0,))),
 ]
 #: Campaigns that hold no information on f2: refusal is the right answer.
 NO_INFORMATION: list[tuple[str, Knobs]] = [
@@ -104,7 +120,8 @@ NO_INFORMATION: list[tuple[str, Knobs]] = [
     ("every amplitude equal", Knobs(flat=True)),
     ("every order under the floor", Knobs(floor_db=20.0, roughness_um=0.3)),
 ]
-QUICK = {"baseline", "floor -12 dB hard", "floor -5 dB power", "roughness 0.1 um", "roughness 1.5 um",
+QUICK = {"baseline", "floor per wheelset sd 6 dB", "saturation 25 um soft cap", "grown crh3-modal",
+         "floor -12 dB hard", "floor -5 dB power", "roughness 0.1 um", "roughness 1.5 um",
          "roughness spread 0.8", "noise 3 dB", "saturation 20 um gradual", "wear spread 30 %", "speed constant",
          "speed normal sd 1", "repeated measurements", "2n growth off", "50 wheelsets"}  # fmt: skip
 
@@ -163,6 +180,8 @@ def generate(vehicle, curve_set, knobs: Knobs, f2_hz: float, rng: np.random.Gene
         gain = rate_ln * dr[:, None]
         if knobs.saturation_kind == "abrupt":
             ln_a = np.where(gain > 0, np.minimum(ln_a + gain, np.maximum(ln_cap, ln_a)), ln_a + gain)
+        elif knobs.saturation_kind == "tanh":  # unbounded growth, read through a soft cap at the end
+            ln_a = np.minimum(ln_a + gain, 40.0)
         else:
             soft = np.where(gain > 0, gain * np.clip(1.0 - np.exp(2.0 * (ln_a - ln_cap)), 0.0, 1.0), gain)
             ln_a = ln_a + soft
@@ -170,9 +189,17 @@ def generate(vehicle, curve_set, knobs: Knobs, f2_hz: float, rng: np.random.Gene
             earlier = ln_a.copy()
     measured = end + rng.normal(0.0, 0.2, w)
 
-    def read(ln_amplitude):
+    floor_db = np.full((w, 1), knobs.floor_db)
+    if knobs.floor_spread_db > 0:
+        floor_db = floor_db + knobs.floor_spread_db * rng.normal(0.0, 1.0, (w, 1))
+
+    def read(ln_amplitude, rows=None):
+        rows = np.arange(w) if rows is None else rows
         a = np.exp(ln_amplitude)
-        floor = 10.0 ** (knobs.floor_db / 20.0)
+        if knobs.saturation_kind == "tanh":
+            cap = np.exp(ln_cap[rows])
+            a = cap * np.tanh(a / cap)
+        floor = 10.0 ** (floor_db[rows] / 20.0)
         shown = np.maximum(a, floor) if knobs.floor_kind == "hard" else np.sqrt(a**2 + floor**2)
         db = 20.0 * np.log10(shown) + rng.normal(0.0, knobs.noise_db, shown.shape)
         spike = np.flatnonzero(rng.random(w) < 0.02)
@@ -192,7 +219,7 @@ def generate(vehicle, curve_set, knobs: Knobs, f2_hz: float, rng: np.random.Gene
         diameters = np.concatenate((early_d, diameters))
         speeds = np.concatenate((levels[third], speeds))
         kms = np.concatenate((np.round(0.6 * km[third]), kms))
-        values = np.vstack((read(earlier[third]), values))
+        values = np.vstack((read(earlier[third], third), values))
     return Measurements.from_arrays(ids, diameters, speeds, kms, values)
 
 
@@ -213,19 +240,29 @@ def _profile(knobs: Knobs):
     return SpeedProfile.uniform(1.0) if knobs.speed == "uniform" else SpeedProfile.normal(1.0)
 
 
-def run_one(vehicle, atlas, curve_set, model_hz, knobs: Knobs, seed: int) -> dict:
+def run_one(vehicle, atlas, curve_sets, model_hz, knobs: Knobs, seed: int, *, compare: bool = False) -> dict:
+    """Grow one campaign (with the curves of ``knobs.reading``) and fit it under the crh3 reading; with
+    ``compare``, also weigh it under both readings of the lateral modal mass."""
     from wheelmaint.errors import InputError
     from wheelmaint.planning.fitting import fit_frequency
 
     rng = np.random.default_rng(seed)
     truth = float(model_hz * (1.0 + rng.uniform(-F2_SPAN, F2_SPAN)))
-    campaign = generate(vehicle, curve_set, knobs, truth, rng)
+    campaign = generate(vehicle, curve_sets[knobs.reading], knobs, truth, rng)
     started = time.perf_counter()
+    preferred = _preferred_reading(campaign, vehicle, knobs) if compare else None
     try:
         fit = fit_frequency(campaign, vehicle, atlas=atlas, profile=_profile(knobs), compare_laws=False)
     except InputError as error:
-        return {"truth": truth, "refused": True, "reason": str(error), "seconds": time.perf_counter() - started}
+        return {
+            "truth": truth,
+            "refused": True,
+            "reason": str(error),
+            "preferred": preferred,
+            "seconds": time.perf_counter() - started,
+        }
     return {
+        "preferred": preferred,
         "truth": truth,
         "refused": False,
         "value": fit.value_hz,
@@ -235,6 +272,21 @@ def run_one(vehicle, atlas, curve_set, model_hz, knobs: Knobs, seed: int) -> dic
         "growth_scale": fit.growth_scale.get("value"),
         "seconds": time.perf_counter() - started,
     }
+
+
+def _preferred_reading(campaign, vehicle, knobs: Knobs) -> str:
+    """Which reading of the lateral modal mass the campaign prefers (what ``--compare-reading`` reports)."""
+    from wheelmaint.errors import InputError
+    from wheelmaint.parameters import load_vehicle
+    from wheelmaint.planning.readings import reading_log_likelihoods
+
+    try:
+        comparison = reading_log_likelihoods(
+            campaign, {"crh3": vehicle, "crh3-modal": load_vehicle("crh3-modal")}, profile=_profile(knobs)
+        )
+    except InputError as error:
+        return f"not compared ({str(error)[:60]})"
+    return comparison.preferred or "neither"
 
 
 def summarise(results: list[dict]) -> dict:
@@ -268,6 +320,11 @@ def main() -> None:
     if atlas is None:
         raise SystemExit("this bench needs the shipped atlas")
     curve_set = _curves(vehicle, atlas, (250.0, 300.0))
+    modal = load_vehicle("crh3-modal")
+    modal_atlas = shipped_atlas(modal)
+    if modal_atlas is None:
+        raise SystemExit("this bench needs the shipped crh3-modal atlas")
+    curve_sets = {"crh3": curve_set, "crh3-modal": _curves(modal, modal_atlas, (250.0, 300.0))}
     model_hz = float(np.mean([c.model_frequency_hz for c in curve_set.at(300.0) if c.family == 1]))
     grid = [(name, k) for name, k in GRID if (not args.quick or name in QUICK)]
     if args.only:
@@ -279,8 +336,10 @@ def main() -> None:
     columns = f"{'n':>3s} {'bias Hz':>8s} {'RMS Hz':>7s} {'cover':>6s} {'refused':>8s} {'misses':>6s} {'+-Hz':>6s}"
     print(f"{'knob':28s} {columns}")
     for index, (name, knobs) in enumerate(grid):
+        compare = knobs.reading != "crh3" or name == "baseline"
         results = [
-            run_one(vehicle, atlas, curve_set, model_hz, knobs, args.seed + 1000 * index + j) for j in range(per)
+            run_one(vehicle, atlas, curve_sets, model_hz, knobs, args.seed + 1000 * index + j, compare=compare)
+            for j in range(per)
         ]
         pooled.extend(results)
         s = summarise(results)
@@ -293,8 +352,14 @@ def main() -> None:
         for r in results:
             if r["refused"]:
                 print(f"    refused: {r['reason'][:160]}")
+            elif abs(r["value"] - r["truth"]) > 1.0 or not r["low"] <= r["truth"] <= r["high"]:
+                print(
+                    f"    missed: truth {r['truth']:.2f} Hz, fit {r['value']:.2f} ({r['low']:.2f}-{r['high']:.2f}) Hz"
+                )
+        if compare:
+            print(f"    reading preferred (--compare-reading): {', '.join(str(r['preferred']) for r in results)}")
     for name, knobs in [] if args.only else NO_INFORMATION:
-        r = run_one(vehicle, atlas, curve_set, model_hz, knobs, args.seed + 99)
+        r = run_one(vehicle, atlas, curve_sets, model_hz, knobs, args.seed + 99)
         quiet.append(r)
         print(
             f"{name:28s} refused: {'yes' if r['refused'] else 'NO'}"

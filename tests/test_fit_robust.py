@@ -339,3 +339,211 @@ def test_uneven_or_missing_samples_are_refused_with_a_reason(tmp_path, change, m
     path = _write_runout(tmp_path / "runout.csv", _runout_rows("W0", np.cos(np.radians(20 * theta)), theta))
     with pytest.raises(InputError, match=message):
         read_runout(path)
+
+
+# --- the floor's two modes ---------------------------------------------------------------------------------------
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    mean=st.floats(-25.0, 15.0),
+    floor=st.floats(-30.0, 0.0),
+    roughness_sd=st.floats(1.0, 8.0),
+    noise=st.floats(0.3, 4.0),
+    efolds=st.floats(0.0, 4.0),
+)
+def test_the_power_floor_likelihood_is_a_density(mean, floor, roughness_sd, noise, efolds):
+    """The delta-method likelihood of a floor that adds power integrates to 1 within 6 % (its approximation's
+    stated accuracy; the hard floor's is exact) over -80..+80 dB, for any roughness, floor, noise and growth."""
+    model = ObservationModel(
+        roughness_mean_db=mean,
+        roughness_sd_db=roughness_sd,
+        noise_sd_db=noise,
+        floor_db=floor,
+        outlier_fraction=1e-9,
+        outlier_low_db=-80.0,
+        outlier_high_db=80.0,
+        floor_mode="power",
+    )
+    y = np.arange(-80.0, 80.0, 0.01)
+    total = float(np.exp(model.log_likelihood(y, efolds, 0.0)).sum() * 0.01)
+    assert total == pytest.approx(1.0, abs=0.06)
+    hard = float(np.exp(replace(model, floor_mode="hard").log_likelihood(y, efolds, 0.0)).sum() * 0.01)
+    assert hard == pytest.approx(1.0, abs=1e-3)
+
+
+def test_the_power_floor_reads_the_sum_of_powers():
+    """r(x) = 10 log10(10^(x/10) + 10^(F/10)): 3.01 dB above the floor at the floor, x far above it."""
+    from wheelmaint.planning.observation import power_floor_reading_db
+
+    assert power_floor_reading_db(-10.0, -10.0) == pytest.approx(-10.0 + 10.0 * np.log10(2.0), abs=1e-9)
+    assert power_floor_reading_db(30.0, -10.0) == pytest.approx(30.0, abs=1e-3)
+    assert power_floor_reading_db(-60.0, -10.0) == pytest.approx(-10.0, abs=1e-4)
+
+
+@pytest.mark.parametrize("mode", ["hard", "power"])
+def test_the_floor_mode_the_data_were_drawn_with_is_preferred(mode):
+    """Amplitudes drawn near a -5 dB floor under one mode: estimate_floor_mode prefers that mode decisively and
+    recovers the floor to 1.5 dB."""
+    from wheelmaint.planning.observation import estimate_floor_mode
+
+    rng = np.random.default_rng(11)
+    efolds, drawdown = _efolds(rng, rows=300)
+    truth = ObservationModel(roughness_mean_db=-6.0, floor_db=-5.0, noise_sd_db=1.0, floor_mode=mode)
+    y = np.round(truth.sample(efolds, drawdown, rng), 1)
+    free = ("roughness_mean_db", "roughness_sd_db", "noise_sd_db", "floor_db", "growth_scale")
+    model, report = estimate_floor_mode(y, efolds, drawdown, ObservationModel(), free=free, errors=False)
+    modes = report["floor_mode"]
+    assert modes["preferred"] == mode and model.floor_mode == mode
+    assert modes["decisive"] and modes["ln_likelihood_ratio"] > np.log(100.0)
+    assert model.floor_db == pytest.approx(-5.0, abs=1.5)
+
+
+# --- the one-row-of-N export and the campaign reader ------------------------------------------------------------
+
+
+def _write_sample_rows(path: Path, radii: np.ndarray, *, first: int = 0, blank: tuple[int, int] | None = None) -> Path:
+    n = radii.shape[1]
+    header = "wheelset_id,measured_on,diameter_mm,speed_kmh,km_since_reprofile," + ",".join(
+        f"radius_{j}_um" for j in range(first, first + n)
+    )
+    lines = [header]
+    for i, row in enumerate(radii):
+        cells = [f"{r:.6f}" for r in row]
+        if blank is not None and blank[0] == i:
+            cells[blank[1]] = ""
+        lines.append(f"W{i},2026-03-02,{870.0 + i},300,120000," + ",".join(cells))
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return path
+
+
+@settings(max_examples=15, deadline=None)
+@given(
+    orders=st.lists(st.integers(1, 60), min_size=1, max_size=4, unique=True),
+    amplitude=st.floats(0.05, 100.0),
+    samples=st.sampled_from([128, 200, 360, 512]),
+    first=st.sampled_from([0, 1]),
+)
+def test_one_row_of_samples_gives_the_orders_by_the_same_fft(tmp_path_factory, orders, amplitude, samples, first):
+    """Each row is a profile of known orders (amplitude a, 2a, ...): order k reads 20 log10 of its amplitude, the
+    same as the long export of the same samples; the other orders read the -60 dB bottom of the range."""
+    from wheelmaint.planning.runout import read_campaign, read_runout
+
+    theta = 2.0 * np.pi * np.arange(samples) / samples
+    radii = np.array([
+        sum((j + 1) * amplitude * np.cos(k * theta + 0.3 * j + i) for j, k in enumerate(orders)) + 10.0
+        for i in range(2)
+    ])  # fmt: skip
+    folder = tmp_path_factory.mktemp("rows")
+    found = read_campaign(_write_sample_rows(folder / "rows.csv", radii, first=first))
+    assert found.n_orders == samples // 2 - 1 and list(found.lines) == [2, 3]
+    for j, k in enumerate(orders):
+        assert found.amplitudes_db[:, k - 1] == pytest.approx(20.0 * np.log10((j + 1) * amplitude), abs=0.01)
+    quiet = [k for k in range(1, 61) if k not in orders]
+    assert np.all(found.amplitudes_db[:, np.asarray(quiet) - 1] <= max(-60.0, 20.0 * np.log10(amplitude) - 100.0))
+    angles = np.degrees(theta)
+    rows = _runout_rows("W0", radii[0], angles)
+    long = read_runout(_write_runout(folder / "long.csv", rows))
+    assert long.amplitudes_db[0] == pytest.approx(found.amplitudes_db[0], abs=0.011)
+
+
+@pytest.mark.parametrize(
+    ("make", "message"),
+    [
+        (lambda p, r: _write_sample_rows(p, r, blank=(1, 17)), r"rows.csv:3: radius_17_um: sample is missing"),
+        (lambda p, r: _write_sample_rows(p, r[:, :30]), r"rows.csv:1: radius_0_um: 30 samples, at least 42"),
+        (lambda p, r: _write_sample_rows(p, r, first=2), r"rows.csv:1: radius_2_um: .* numbered from radius_0_um"),
+    ],
+)
+def test_a_one_row_export_with_missing_samples_is_refused(tmp_path, make, message):
+    from wheelmaint.planning.runout import read_campaign
+
+    theta = 2.0 * np.pi * np.arange(180) / 180
+    radii = np.array([np.cos(20 * theta), np.cos(22 * theta)])
+    with pytest.raises(InputError, match=message):
+        read_campaign(make(tmp_path / "rows.csv", radii))
+
+
+def test_a_gap_in_the_sample_numbering_is_refused(tmp_path):
+    from wheelmaint.planning.runout import read_campaign
+
+    path = _write_sample_rows(tmp_path / "rows.csv", np.ones((2, 100)))
+    text = path.read_text(encoding="utf-8").replace("radius_50_um", "radius_150_um")
+    path.write_text(text, encoding="utf-8")
+    with pytest.raises(InputError, match=r"rows.csv:1: radius_50_um: missing column"):
+        read_campaign(path)
+
+
+def test_the_campaign_reader_reads_order_columns_as_they_are():
+    from wheelmaint.planning.runout import read_campaign
+
+    direct, read = read_measurements(EXAMPLE), read_campaign(EXAMPLE)
+    assert np.array_equal(direct.amplitudes_db, read.amplitudes_db) and list(direct.lines) == list(read.lines)
+
+
+def _as_sample_rows(campaign: Measurements, path: Path, samples: int = 128) -> Path:
+    """A campaign's order amplitudes written as the device's one-row export: radii sum_k a_k cos(k theta + phi_k)."""
+    rng = np.random.default_rng(2)
+    theta = 2.0 * np.pi * np.arange(samples) / samples
+    orders = np.arange(1, campaign.n_orders + 1)
+    amplitude = 10.0 ** (campaign.amplitudes_db / 20.0)
+    phases = rng.uniform(0.0, 2.0 * np.pi, amplitude.shape)
+    radii = np.einsum("wk,wkj->wj", amplitude, np.cos(orders[None, :, None] * theta + phases[:, :, None]))
+    table = campaign.file_table()
+    meta = table[[c for c in table.columns if not c.startswith("order_")]].copy()
+    for j in range(samples):
+        meta[f"radius_{j}_um"] = np.round(radii[:, j], 5)
+    meta.to_csv(path, index=False)
+    return path
+
+
+def _plan_fleet(tmp_path: Path, campaign: Path) -> Path:
+    fleet = (ROOT / "configs" / "fleet-example-calibrated.yaml").read_text(encoding="utf-8")
+    fleet = fleet.replace("../data/example-measurements.csv", str(campaign))
+    fleet = fleet.replace("../data/fleet-example-wheelsets.csv", str(ROOT / "data" / "fleet-example-wheelsets.csv"))
+    path = tmp_path / "fleet.yaml"
+    path.write_text(fleet, encoding="utf-8")
+    return path
+
+
+@pytest.mark.slow
+@pytest.mark.integration
+def test_a_plan_reads_its_campaign_from_the_devices_one_row_export(tmp_path, capsys):
+    """fixed_frequency_from naming the example campaign as the one-row export: the plan's f2 is the fit of the
+    order columns (the same orders, to 0.01 dB)."""
+    campaign = _as_sample_rows(read_measurements(EXAMPLE), tmp_path / "rows.csv")
+    from wheelmaint.planning.runout import read_campaign
+
+    found = read_campaign(campaign)
+    assert np.abs(found.amplitudes_db - read_measurements(EXAMPLE).amplitudes_db).max() < 0.02
+    main(["plan", str(_plan_fleet(tmp_path, campaign)), "--out", str(tmp_path / "report"), "--json"])
+    out = json.loads(capsys.readouterr().out)
+    text = json.dumps(out)
+    assert "fitted from rows.csv" in text and len(found) == len(read_measurements(EXAMPLE))
+
+
+@pytest.mark.slow
+@pytest.mark.integration
+def test_a_plan_whose_runout_campaign_fit_is_refused_is_refused(tmp_path, capsys):
+    """fixed_frequency_from naming a long runout export of pure lathe noise: exit 2 with the fit's reason."""
+    rng = np.random.default_rng(8)
+    example = read_measurements(EXAMPLE)
+    noise = Measurements.from_arrays(
+        example.ids, example.diameters_mm, example.speeds_kmh, example.km_since_reprofile,
+        np.round(rng.normal(-6.0, 5.0, example.amplitudes_db.shape), 1),
+    )  # fmt: skip
+    rows_file = _as_sample_rows(noise, tmp_path / "rows.csv")
+    table = pd.read_csv(rows_file)
+    samples = [c for c in table.columns if c.startswith("radius_")]
+    long = table.melt(
+        id_vars=[c for c in table.columns if c not in samples], value_vars=samples, value_name="radius_um"
+    )
+    long["angle_deg"] = long.pop("variable").str.extract(r"(\d+)", expand=False).astype(int) * 360.0 / len(samples)
+    long = long.drop(columns=["measured_on"]) if long["measured_on"].isna().all() else long
+    campaign = tmp_path / "runout.csv"
+    long.to_csv(campaign, index=False)
+    with pytest.raises(SystemExit) as info:
+        main(["plan", str(_plan_fleet(tmp_path, campaign)), "--out", str(tmp_path / "report")])
+    assert info.value.code == 2
+    assert "no signal to fit f2" in capsys.readouterr().err
+    assert not (tmp_path / "report").exists()

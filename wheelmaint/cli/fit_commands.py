@@ -31,7 +31,7 @@ def fit_frequency_command(
         typer.Argument(
             help="Measurement CSV: wheelset_id, measured_on, diameter_mm, speed_kmh, km_since_reprofile, "
             "order_1_db ... order_N_db (N >= 20; or order_K_um); or the device's runout export (angle_deg, "
-            "radius_um per sample: orders by FFT).",
+            "radius_um per sample, or one row of N samples radius_0_um ... radius_<N-1>_um: orders by FFT).",
             show_default=False,
         ),
     ],
@@ -93,7 +93,6 @@ def fit_frequency_command(
         from ..errors import InputError
         from ..planning.fitting import fit_frequency
         from ..planning.fleet import PLAUSIBLE
-        from ..planning.measurements import read_measurements
         from ..planning.speed import SpeedProfile
 
         if workers is not None and workers < 1:
@@ -105,11 +104,10 @@ def fit_frequency_command(
             raise InputError(f"--speed-variation-kmh {speed_variation_kmh:g} is not plausible ({why})")
         profile = SpeedProfile.uniform(speed_variation_kmh)
         params = load_vehicle_with_overrides(vehicle, None)
-        from ..planning.runout import is_runout_file, read_runout
+        from ..planning.runout import read_campaign
 
         dialect = str(csv_dialect) if csv_dialect else "standard"
-        reader = read_runout if is_runout_file(measurements_csv, dialect=dialect) else read_measurements
-        measurements = reader(measurements_csv, dialect=dialect)
+        measurements = read_campaign(measurements_csv, dialect=dialect)
         progress, update = progress_bar("measuring growth curves", 1)
         with progress:
             fit = fit_frequency(

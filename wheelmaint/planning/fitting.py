@@ -144,7 +144,14 @@ from .defaults import F2_MODEL_UNCERTAINTY, RADIUS_LOSS_MM_PER_10K_KM
 from .fit_checks import bootstrap_frequencies, campaign_sizing, growth_scale_summary, predictive_check, profile_shape
 from .fleet import PLAUSIBLE
 from .measurements import Measurements, chronological_order
-from .observation import DB_PER_NEPER, ESTIMATED, PRIORS, ObservationModel, estimate_observation
+from .observation import (
+    DB_PER_NEPER,
+    ESTIMATED,
+    PRIORS,
+    ObservationModel,
+    estimate_floor_mode,
+    estimate_observation,
+)
 from .speed import SpeedProfile, constant_speed
 from .windows import averaged_curve
 
@@ -776,7 +783,8 @@ def _profile_nuisances(paths, amplitudes, grid, start: ObservationModel, free) -
     if not free:
         return start, {"estimated": False}
     pilot = grid[::PILOT_STRIDE]
-    model, previous, history = start, None, []
+    model, previous = start, None
+    history: list[float] = []
     report: dict = {}
     for _ in range(PILOT_ROUNDS):
         blur = max(model.diameter_sd_mm, PILOT_BLUR_MM)
@@ -789,12 +797,17 @@ def _profile_nuisances(paths, amplitudes, grid, start: ObservationModel, free) -
                 chosen = (f, candidate, found)
         assert chosen is not None
         f, model, report = chosen
+        if not history:  # the floor's mode, decided once at the first round's best peak
+            efolds, drawdown = paths.efolds(f)
+            model, report = estimate_floor_mode(amplitudes, efolds, drawdown, model, free=free, errors=False)
         history.append(round(f, 3))
         if previous is not None and abs(f - previous) < 0.5:
             break
         previous = f
     efolds, drawdown = paths.efolds(f)
+    model, modes = estimate_floor_mode(amplitudes, efolds, drawdown, model, free=free, errors=False)
     model, report = estimate_observation(amplitudes, efolds, drawdown, model, free=free)  # with its errors
+    report["floor_mode"] = modes["floor_mode"]
     return model, {"estimated": True, **report, "pilot_fixed_frequency_hz": history}
 
 
@@ -851,7 +864,7 @@ def _signal(amplitudes, best_ln_likelihood: float, model: ObservationModel, free
     zeros = np.zeros_like(amplitudes)
     null_free = tuple(n for n in free if n != "growth_scale")
     if null_free:
-        _, found = estimate_observation(amplitudes, zeros, zeros, model, free=null_free, errors=False)
+        _, found = estimate_floor_mode(amplitudes, zeros, zeros, model, free=null_free, errors=False)
         null = found["ln_likelihood"]
     else:
         null = float(model.log_likelihood(amplitudes, zeros, zeros).sum())

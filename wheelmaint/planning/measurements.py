@@ -151,8 +151,11 @@ class Measurements:
         amplitudes_db,
         *,
         measured_on: Sequence[dt.date | None] | None = None,
+        path: Path | None = None,
+        lines: Sequence[int] | None = None,
     ) -> Measurements:
-        """Measurements built in Python (e.g. a synthetic campaign), checked like a file's rows."""
+        """Measurements built in Python (e.g. a synthetic campaign, or a runout export's orders), checked like
+        a file's rows; ``path`` and ``lines`` (each row's line in it) locate a message."""
         amplitudes = np.asarray(amplitudes_db, dtype=float)
         ids = [str(i).strip() for i in wheelset_ids]
         rows = len(ids)
@@ -166,10 +169,10 @@ class Measurements:
                 "diameter_mm": np.asarray(diameters_mm, dtype=float),
                 "speed_kmh": np.asarray(speeds_kmh, dtype=float),
                 "km_since_reprofile": np.asarray(km_since_reprofile, dtype=float),
-                "line": np.arange(1, rows + 1),
+                "line": np.arange(1, rows + 1) if lines is None else np.asarray(lines, dtype=int),
             }
         )
-        out = cls(frame, amplitudes, ("db",) * amplitudes.shape[1], None)
+        out = cls(frame, amplitudes, ("db",) * amplitudes.shape[1], None if path is None else Path(path))
         _check_orders_count(amplitudes.shape[1], "amplitudes_db")
         where = lambda i, column=None: out.where(i, column)  # noqa: E731
         for i, ident in enumerate(ids):

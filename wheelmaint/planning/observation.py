@@ -14,9 +14,18 @@ campaign best at a given f2 (maximum likelihood within the ranges) and their sta
 curvature of the log likelihood. :func:`~wheelmaint.planning.fitting.fit_frequency` profiles f2 over
 them.
 
-The floor is modelled as a **hard floor** (a reading at the floor is the floor plus noise). A device
-whose floor adds power (10 log10(10^(x/10) + 10^(F/10))) reads up to 3 dB above the floor near it;
-the estimated floor and noise absorb that (the validation bench runs both kinds).
+The floor has two modes (``floor_mode``), and the campaign says which it prefers
+(:func:`estimate_floor_mode`: both estimated, the higher maximised ln L kept, the ratio reported):
+
+- ``"hard"``: the device reads max(x, F) (a reading at the floor is the floor plus noise);
+- ``"power"``: the floor adds power, r(x) = 10 log10(10^(x/10) + 10^(F/10)) (up to 3.01 dB above the
+  floor near it, x itself far above it). The likelihood is closed form by the delta method: x above
+  the floor reads r(x) >= F + 3.01, linearised at x0 = max(z, F) with z = 10 log10(10^(y/10) -
+  10^(F/10)) (the reading with the floor's power subtracted), so x reads as x0 + J (y - r(x0)) with
+  the noise scaled by J = 1 / r'(x0) (1..2; density times J); x below the floor reads F + c(x),
+  c(x) = 10 log10(1 + 10^((x - F)/10)) in 0..3.01 dB, taken at the truncated normal's mean with its
+  sd through c'. It integrates to 1 within a few per cent (a test checks it); the bench checks the
+  whole.
 """
 
 from __future__ import annotations
@@ -30,7 +39,16 @@ from scipy.special import log_ndtr
 
 from .measurements import AMPLITUDE_RANGE_DB
 
-__all__ = ["DB_PER_NEPER", "ESTIMATED", "PRIORS", "ObservationModel", "estimate_observation"]
+__all__ = [
+    "DB_PER_NEPER",
+    "ESTIMATED",
+    "FLOOR_MODES",
+    "PRIORS",
+    "ObservationModel",
+    "estimate_floor_mode",
+    "estimate_observation",
+    "power_floor_reading_db",
+]
 
 #: dB per e-fold of amplitude: 20 / ln 10.
 DB_PER_NEPER = 20.0 / math.log(10.0)
@@ -48,6 +66,10 @@ PRIORS: dict[str, tuple[float, float, str]] = {
     "growth_scale": (0.4, 2.5, "the atlas's growth curves are known to their convergence record and to the "
                      "lateral modal mass (window width ~ 1/mass): 1.0 is the atlas's reading"),
 }  # fmt: skip
+#: How the device's floor acts: "hard" (max(x, F)) or "power" (adds in power; module docstring).
+FLOOR_MODES = ("hard", "power")
+#: A floor-mode ln likelihood ratio at least this large (ln 100) is decisive.
+_DECISIVE_LN = math.log(100.0)
 #: The parameters :func:`estimate_observation` estimates (the outlier range and the diameter's
 #: uncertainty stay fixed).
 ESTIMATED = tuple(PRIORS)
@@ -64,7 +86,8 @@ class ObservationModel:
     noise_sd_db: measurement noise [dB]; floor_db: measurement floor [dB re 1 um] (a hard floor);
     outlier_fraction: share of amplitudes the model need not explain [-], spread uniformly over
     outlier_low_db..outlier_high_db [dB re 1 um]; diameter_sd_mm: uncertainty of a measured diameter [mm];
-    growth_scale: multiplier on the growth curves' e-folds [-] (1.0: the atlas's reading).
+    growth_scale: multiplier on the growth curves' e-folds [-] (1.0: the atlas's reading); floor_mode:
+    "hard" or "power" (:data:`FLOOR_MODES`, module docstring).
     """
 
     roughness_mean_db: float = -6.0
@@ -78,6 +101,7 @@ class ObservationModel:
     outlier_high_db: float = AMPLITUDE_RANGE_DB[1]
     diameter_sd_mm: float = 0.2
     growth_scale: float = 1.0
+    floor_mode: str = "hard"
 
     def log_likelihood(self, y_db, efolds, drawdown_efolds) -> np.ndarray:
         """ln p(y | E, drawdown) of measured amplitudes y [dB re 1 um] (arrays broadcast).
@@ -90,6 +114,14 @@ class ObservationModel:
         gain = DB_PER_NEPER * self.growth_scale
         mu = self.roughness_mean_db + gain * np.asarray(efolds, dtype=float)
         cap = self.saturation_db - gain * np.asarray(drawdown_efolds, dtype=float)
+        model = self._hard(y, mu, cap) if self.floor_mode == "hard" else self._power(y, mu, cap)
+        eps = self.outlier_fraction
+        inside = (y >= self.outlier_low_db) & (y <= self.outlier_high_db)
+        outlier = np.where(inside, math.log(eps / (self.outlier_high_db - self.outlier_low_db)), -np.inf)
+        return np.logaddexp(math.log1p(-eps) + model, outlier)
+
+    def _hard(self, y: np.ndarray, mu: np.ndarray, cap: np.ndarray) -> np.ndarray:
+        """ln p(y) of the model part (no outliers), hard floor."""
         s0, sm, floor = self.roughness_sd_db, self.noise_sd_db, self.floor_db
         ssat = math.hypot(sm, self.saturation_sd_db)
         st = math.hypot(s0, sm)
@@ -102,29 +134,63 @@ class ObservationModel:
             s_post = s0 * sm / st
             between = _log_normal(y, mu, st) + _log_diff_ndtr((cap_c - m_post) / s_post, (floor - m_post) / s_post)
             model = np.logaddexp(np.logaddexp(at_floor, saturated), between)
-        model = np.where(above, model, _log_normal(y, floor, sm))
-        eps = self.outlier_fraction
-        inside = (y >= self.outlier_low_db) & (y <= self.outlier_high_db)
-        outlier = np.where(inside, math.log(eps / (self.outlier_high_db - self.outlier_low_db)), -np.inf)
-        return np.logaddexp(math.log1p(-eps) + model, outlier)
+        return np.where(above, model, _log_normal(y, floor, sm))
+
+    def _power(self, y: np.ndarray, mu: np.ndarray, cap: np.ndarray) -> np.ndarray:
+        """ln p(y) of the model part (no outliers), a floor that adds power (module docstring)."""
+        s0, sm, floor = self.roughness_sd_db, self.noise_sd_db, self.floor_db
+        ssat = math.hypot(sm, self.saturation_sd_db)
+        above = cap > floor
+        cap_c = np.where(above, cap, floor + 1e-6)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            # x below the floor reads F + c(x): c at the truncated normal's mean, its sd through c'
+            b = (floor - mu) / s0
+            ln_below = log_ndtr(b)
+            ratio = np.exp(_log_normal(b, 0.0, 1.0) - ln_below)  # phi(b) / Phi(b)
+            mean_below = mu - s0 * ratio
+            sd_below = s0 * np.sqrt(np.clip(1.0 - b * ratio - ratio**2, 0.0, 1.0))
+            rel = 10.0 ** (np.minimum(mean_below - floor, 0.0) / 10.0)
+            lift = 10.0 * np.log10(1.0 + rel)
+            slope = rel / (1.0 + rel)
+            at_floor = ln_below + _log_normal(y, floor + lift, np.hypot(sm, slope * sd_below))
+            saturated = log_ndtr((mu - cap_c) / s0) + _log_normal(y, power_floor_reading_db(cap_c, floor), ssat)
+            # x between the floor and the cap (it reads r(x) >= F + 3.01): r linearised at x0 = max(z, F),
+            # z = r^-1(y) the reading with the floor's power subtracted; x ~ x0 + J (y - r(x0)), J = 1 / r'(x0)
+            excess = 10.0 ** ((y - floor) / 10.0)
+            x0 = np.where(excess > 2.0, floor + 10.0 * np.log10(np.maximum(excess - 1.0, 1.0)), floor)
+            e0 = 10.0 ** ((x0 - floor) / 10.0)
+            jac = (1.0 + e0) / e0
+            z = x0 + jac * (y - power_floor_reading_db(x0, floor))
+            se = sm * jac
+            st = np.hypot(s0, se)
+            m_post = (mu * se**2 + z * s0**2) / st**2
+            s_post = s0 * se / st
+            between = np.log(jac) + _log_normal(z, mu, st)
+            between = between + _log_diff_ndtr((cap_c - m_post) / s_post, (floor - m_post) / s_post)
+            model = np.logaddexp(np.logaddexp(at_floor, saturated), between)
+        low = power_floor_reading_db(np.minimum(mu, cap), floor)
+        return np.where(above, model, _log_normal(y, low, sm))
 
     def sample(self, efolds, drawdown_efolds, rng: np.random.Generator) -> np.ndarray:
         """Amplitudes [dB re 1 um] drawn from the model (synthetic campaigns; no outliers).
 
-        Each order's saturation level is drawn apart (spread ``saturation_sd_db``); the floor adds
-        in power (10 log10(10^(x/10) + 10^(F/10))), which the likelihood approximates by a hard floor.
+        Each order's saturation level is drawn apart (spread ``saturation_sd_db``); the floor acts as
+        ``floor_mode`` says (hard: max(x, F); power: 10 log10(10^(x/10) + 10^(F/10))).
         """
         e = np.asarray(efolds, dtype=float)
         gain = DB_PER_NEPER * self.growth_scale
         start = rng.normal(self.roughness_mean_db, self.roughness_sd_db, e.shape)
         cap = rng.normal(self.saturation_db, self.saturation_sd_db, e.shape)
         level = np.minimum(start + gain * e, cap - gain * np.asarray(drawdown_efolds, dtype=float))
-        read = 10.0 * np.log10(10.0 ** (level / 10.0) + 10.0 ** (self.floor_db / 10.0))
+        if self.floor_mode == "hard":
+            read = np.maximum(level, self.floor_db)
+        else:
+            read = power_floor_reading_db(level, self.floor_db)
         noisy = read + rng.normal(0.0, self.noise_sd_db, e.shape)
         return np.clip(noisy, *AMPLITUDE_RANGE_DB)
 
     def predictive(self, efolds, drawdown_efolds, rng: np.random.Generator) -> np.ndarray:
-        """Amplitudes [dB re 1 um] drawn from the likelihood itself (hard floor, outliers): the
+        """Amplitudes [dB re 1 um] drawn from the likelihood itself (its floor mode, outliers): the
         posterior-predictive check's replicates."""
         e = np.asarray(efolds, dtype=float)
         gain = DB_PER_NEPER * self.growth_scale
@@ -132,7 +198,11 @@ class ObservationModel:
         cap = self.saturation_db - gain * np.asarray(drawdown_efolds, dtype=float)
         grown = start + gain * e
         saturated = grown > cap
-        level = np.maximum(self.floor_db, np.minimum(grown, cap))
+        level = np.minimum(grown, cap)
+        if self.floor_mode == "hard":
+            level = np.maximum(self.floor_db, level)
+        else:
+            level = power_floor_reading_db(level, self.floor_db)
         spread = np.where(saturated, math.hypot(self.noise_sd_db, self.saturation_sd_db), self.noise_sd_db)
         read = level + rng.normal(0.0, 1.0, e.shape) * spread
         wild = rng.random(e.shape) < self.outlier_fraction
@@ -143,8 +213,15 @@ class ObservationModel:
         return asdict(self)
 
 
+def power_floor_reading_db(level_db, floor_db: float):
+    """What a device whose floor adds power reads for an amplitude [dB re 1 um]:
+    10 log10(10^(x/10) + 10^(F/10)), computed as F + 10 log10(1 + 10^((x - F)/10)) (no overflow)."""
+    excess = np.asarray(level_db, dtype=float) - floor_db
+    return floor_db + np.logaddexp(0.0, excess * (math.log(10.0) / 10.0)) * (10.0 / math.log(10.0))
+
+
 def _log_normal(y, mean, sd):
-    return -0.5 * ((y - mean) / sd) ** 2 - math.log(sd * math.sqrt(2.0 * math.pi))
+    return -0.5 * ((y - mean) / sd) ** 2 - np.log(sd * math.sqrt(2.0 * math.pi))
 
 
 def _log_diff_ndtr(hi, lo):
@@ -232,7 +309,8 @@ def estimate_observation(
     x0 = np.clip(np.array([getattr(start, n) for n in names]), low + 1e-3 * span, high - 1e-3 * span)
 
     def model_at(u: np.ndarray) -> ObservationModel:
-        return replace(start, **{n: float(v) for n, v in zip(names, low + u * span, strict=True)})
+        values: dict = {n: float(v) for n, v in zip(names, low + u * span, strict=True)}
+        return replace(start, **values)
 
     def objective(u: np.ndarray) -> float:
         value = -float(model_at(u).log_likelihood(y, e, d) @ w) / read
@@ -253,6 +331,52 @@ def estimate_observation(
         }
     total = float(best.log_likelihood(np.asarray(y_db, float), efolds, drawdown_efolds).sum())
     return best, {"parameters": report, "ln_likelihood": total, "amplitudes_read": int(read)}
+
+
+def estimate_floor_mode(
+    y_db: np.ndarray,
+    efolds: np.ndarray,
+    drawdown_efolds: np.ndarray,
+    start: ObservationModel,
+    *,
+    free: tuple[str, ...] = ESTIMATED,
+    errors: bool = True,
+) -> tuple[ObservationModel, dict]:
+    """:func:`estimate_observation` under each floor mode (:data:`FLOOR_MODES`); the one whose maximised
+    ln L is higher is returned (the two have the same parameters, so their ln L ratio is the evidence).
+    Each mode's search starts from ``start``'s floor or the amplitudes' 5th percentile, whichever explains
+    them better (a floor far from the data leaves the likelihood flat in it: a local optimum).
+
+    Returns the estimated model and :func:`estimate_observation`'s report with ``floor_mode``:
+    ``preferred``, ``ln_likelihood`` per mode, ``ln_likelihood_ratio`` (preferred over the other),
+    ``decisive`` (ratio >= ln 100) and ``floor_db`` per mode.
+    """
+    found = {}
+    y = np.asarray(y_db, dtype=float)
+    low, high, _ = PRIORS["floor_db"]
+    floors = {start.floor_db, float(np.clip(np.percentile(y, 5.0), low, high))}  # the data's bottom: a floor?
+    for mode in FLOOR_MODES:
+        candidates = [replace(start, floor_mode=mode, floor_db=f) for f in sorted(floors)]
+        if "floor_db" in free and len(candidates) > 1:  # start in the better basin (one evaluation each)
+            scores = [float(c.log_likelihood(y, efolds, drawdown_efolds).sum()) for c in candidates]
+            candidates = [candidates[int(np.argmax(scores))]]
+        found[mode] = estimate_observation(y, efolds, drawdown_efolds, candidates[-1], free=free, errors=errors)
+    ranked = sorted(FLOOR_MODES, key=lambda m: found[m][1]["ln_likelihood"], reverse=True)
+    ratio = found[ranked[0]][1]["ln_likelihood"] - found[ranked[1]][1]["ln_likelihood"]
+    model, report = found[ranked[0]]
+    report = {
+        **report,
+        "floor_mode": {
+            "preferred": ranked[0],
+            "ln_likelihood": {m: round(found[m][1]["ln_likelihood"], 3) for m in FLOOR_MODES},
+            "ln_likelihood_ratio": round(float(ratio), 3),
+            "decisive": bool(ratio >= _DECISIVE_LN),
+            "floor_db": {m: round(found[m][0].floor_db, 3) for m in FLOOR_MODES},
+            "how": "the observation model estimated under a hard floor (max(x, F)) and a floor that adds power "
+            "(10 log10(10^(x/10) + 10^(F/10))); the mode with the higher maximised ln likelihood is used",
+        },
+    }
+    return model, report
 
 
 def _standard_errors(objective, u: np.ndarray, span: np.ndarray, count: int) -> list[float | None]:

@@ -303,11 +303,11 @@ def plan_fleet(
 def _fit_from_campaign(fleet: Fleet, wear_law: str, workers: int | None) -> tuple[float, float, str]:
     """fixed_frequency_from: fit f2 to the roundness campaign the fleet file names."""
     from .fitting import fit_frequency
-    from .measurements import read_measurements
+    from .runout import read_campaign
 
     path = fleet.frequency.from_csv
     assert path is not None
-    campaign = read_measurements(path, dialect=fleet.csv_dialect)
+    campaign = read_campaign(path, dialect=fleet.csv_dialect)  # order columns or the device's runout export
     fit = fit_frequency(
         campaign,
         fleet.vehicle,

@@ -5,6 +5,12 @@ angle_deg, radius_um`` (``measured_on`` optional). The samples of one measuremen
 date) must be N >= 2 (MIN_ORDERS + 1) equally spaced angles over one revolution (spacing 360 / N deg,
 each angle once, read to 0.01 deg); an uneven or missing sample is refused with its line.
 
+Or one row per measurement with its N samples as columns (the export "one row of N equally spaced
+samples"): ``wheelset_id, measured_on, diameter_mm, speed_kmh, km_since_reprofile, radius_0_um ...
+radius_<N-1>_um`` (``measured_on`` optional; numbering from 1 is read too), sample j at 360 j / N deg;
+a sample column missing from the numbering, or an empty or non-number sample, is refused with its
+``file:line: column``. :func:`read_campaign` reads any of the three formats (order columns too).
+
 Normalisation: with r_j the N radii [um] at angles 2 pi j / N, X_k = sum_j r_j exp(-2 pi i j k / N)
 and the amplitude of order k is the **peak amplitude** of its sinusoid, 2 |X_k| / N [um]; in dB re 1 um,
 20 log10 of it (the order columns' unit; below 1 nm it reads -60 dB). A radius profile
@@ -14,6 +20,7 @@ order is not: its phase is lost).
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -21,11 +28,22 @@ import numpy as np
 from ..errors import InputError
 from ..io.csvread import parse_number, read_csv_table
 from .fleet import MAX_CSV_BYTES
-from .measurements import AMPLITUDE_RANGE_DB, MIN_ORDERS, Measurements
+from .measurements import AMPLITUDE_RANGE_DB, MIN_ORDERS, Measurements, read_measurements
 
-__all__ = ["RUNOUT_COLUMNS", "is_runout_file", "order_amplitudes_db", "read_runout"]
+__all__ = [
+    "RUNOUT_COLUMNS",
+    "is_runout_file",
+    "order_amplitudes_db",
+    "read_campaign",
+    "read_runout",
+    "read_sample_rows",
+]
 
 RUNOUT_COLUMNS = ("wheelset_id", "diameter_mm", "speed_kmh", "km_since_reprofile", "angle_deg", "radius_um")
+#: A sample column of the one-row export: radius_<j>_um.
+SAMPLE_COLUMN = re.compile(r"^radius_(\d+)_um$")
+#: The one-row export's columns besides the samples (measured_on optional).
+ROW_COLUMNS = ("wheelset_id", "diameter_mm", "speed_kmh", "km_since_reprofile")
 #: Angles are read to this [deg].
 ANGLE_TOLERANCE_DEG = 0.01
 
@@ -46,6 +64,95 @@ def is_runout_file(path: str | Path, *, dialect: str = "standard") -> bool:
     """Whether a CSV's header has the runout export's ``angle_deg`` and ``radius_um`` columns."""
     table = read_csv_table(path, what="measurement file", dialect=dialect, max_bytes=MAX_CSV_BYTES)
     return "angle_deg" in table.columns and "radius_um" in table.columns
+
+
+def read_campaign(path: str | Path, *, dialect: str = "standard") -> Measurements:
+    """A measurement campaign in any format the fit reads: order columns
+    (:func:`~wheelmaint.planning.measurements.read_measurements`), the long runout export
+    (:func:`read_runout`) or one row of N samples per measurement (:func:`read_sample_rows`), told
+    apart by the header."""
+    table = read_csv_table(path, what="measurement file", dialect=dialect, max_bytes=MAX_CSV_BYTES)
+    if "angle_deg" in table.columns and "radius_um" in table.columns:
+        return read_runout(path, dialect=dialect)
+    if any(SAMPLE_COLUMN.match(c) for c in table.columns):
+        return read_sample_rows(path, dialect=dialect)
+    return read_measurements(path, dialect=dialect)
+
+
+def read_sample_rows(path: str | Path, *, dialect: str = "standard") -> Measurements:
+    """Read the one-row-of-N-samples export and return its measurements with the orders by FFT (module
+    docstring: the same normalisation as :func:`read_runout`).
+
+    Raises
+    ------
+    InputError
+        One line naming ``file:line: column``: a missing column, a gap in the sample numbering, fewer than
+        2 (MIN_ORDERS + 1) samples, an empty sample or a value that is not a number.
+    """
+    table = read_csv_table(path, what="runout file", dialect=dialect, max_bytes=MAX_CSV_BYTES)
+    for name in ROW_COLUMNS:
+        if name not in table.columns:
+            raise InputError(
+                f"{table.header_where()}: {name}: missing column '{name}' (one-row runout export: "
+                f"{', '.join(ROW_COLUMNS)}, radius_0_um ... radius_<N-1>_um)"
+            )
+    numbered = {int(m.group(1)): c for c in table.columns if (m := SAMPLE_COLUMN.match(c))}
+    first = min(numbered)
+    need = 2 * (MIN_ORDERS + 1)
+    if first not in (0, 1):
+        raise InputError(
+            f"{table.header_where()}: {table.original_names[numbered[first]]}: the samples must be numbered from "
+            "radius_0_um (or radius_1_um) up"
+        )
+    count = max(numbered) - first + 1
+    gap = next((j for j in range(first, first + count) if j not in numbered), None)
+    if gap is not None:
+        raise InputError(
+            f"{table.header_where()}: radius_{gap}_um: missing column: the {count} samples "
+            f"radius_{first}_um..radius_{first + count - 1}_um must be equally spaced over 360 deg, every one given"
+        )
+    if count < need:
+        raise InputError(
+            f"{table.header_where()}: radius_{first}_um: {count} samples, at least {need} equally spaced are needed "
+            f"for orders 1..{MIN_ORDERS}"
+        )
+    if not table.rows:
+        raise InputError(f"{table.path}: the runout file has a header but no measurements")
+    columns = [numbered[j] for j in range(first, first + count)]
+    radii = np.empty((len(table.rows), count))
+    for j, name in enumerate(columns):
+        cells = table.column(name)
+        values = np.array([parse_number(c, table.dialect) for c in cells], dtype=float)
+        bad = np.flatnonzero(~np.isfinite(values))
+        if bad.size:
+            i = int(bad[0])
+            what = (
+                "is missing (every one of the N samples must be given)"
+                if not cells[i]
+                else f"must be a number, got {cells[i]!r}"
+            )
+            raise InputError(f"{table.where(i, table.original_names[name])}: sample {what}")
+        radii[:, j] = values
+    meta = {}
+    for name in ROW_COLUMNS[1:]:
+        cells = table.column(name)
+        values = np.array([parse_number(c, table.dialect) for c in cells], dtype=float)
+        bad = np.flatnonzero(~np.isfinite(values))
+        if bad.size:
+            i = int(bad[0])
+            raise InputError(f"{table.where(i, table.original_names[name])}: {name} must be a number, got {cells[i]!r}")
+        meta[name] = values
+    dates = table.column("measured_on") if "measured_on" in table.columns else [""] * len(table.rows)
+    return Measurements.from_arrays(
+        [c.strip() for c in table.column("wheelset_id")],
+        meta["diameter_mm"],
+        meta["speed_kmh"],
+        meta["km_since_reprofile"],
+        np.round(np.array([order_amplitudes_db(r) for r in radii]), 2),
+        measured_on=[_date(d, table, i) if d else None for i, d in enumerate(dates)],
+        path=table.path,
+        lines=table.lines,
+    )
 
 
 def read_runout(path: str | Path, *, dialect: str = "standard") -> Measurements:
@@ -114,17 +221,16 @@ def read_runout(path: str | Path, *, dialect: str = "standard") -> Measurements:
     count = min(s.size for s in spectra)
     amplitudes = np.array([s[:count] for s in spectra])
     firsts = [r[2] for r in rows]
-    out = Measurements.from_arrays(
+    return Measurements.from_arrays(
         [r[0] for r in rows],
         numbers["diameter_mm"][firsts],
         numbers["speed_kmh"][firsts],
         numbers["km_since_reprofile"][firsts],
         np.round(amplitudes, 2),
         measured_on=[None if r[1] is None else _date(r[1], table, r[2]) for r in rows],
+        path=table.path,
+        lines=[table.lines[i] for i in firsts],
     )
-    out.frame["line"] = np.asarray([table.lines[i] for i in firsts], dtype=int)
-    out.path = table.path
-    return out
 
 
 def _date(cell: str, table, row: int):
