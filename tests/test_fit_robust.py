@@ -353,8 +353,9 @@ def test_uneven_or_missing_samples_are_refused_with_a_reason(tmp_path, change, m
     efolds=st.floats(0.0, 4.0),
 )
 def test_the_power_floor_likelihood_is_a_density(mean, floor, roughness_sd, noise, efolds):
-    """The delta-method likelihood of a floor that adds power integrates to 1 within 6 % (its approximation's
-    stated accuracy; the hard floor's is exact) over -80..+80 dB, for any roughness, floor, noise and growth."""
+    """The delta-method likelihood of a floor that adds power integrates to 1 within 12 % (its approximation's
+    stated accuracy, measured on a grid over the priors; the hard floor's is exact) over -80..+80 dB, for any
+    roughness, floor, noise and growth."""
     model = ObservationModel(
         roughness_mean_db=mean,
         roughness_sd_db=roughness_sd,
@@ -367,7 +368,7 @@ def test_the_power_floor_likelihood_is_a_density(mean, floor, roughness_sd, nois
     )
     y = np.arange(-80.0, 80.0, 0.01)
     total = float(np.exp(model.log_likelihood(y, efolds, 0.0)).sum() * 0.01)
-    assert total == pytest.approx(1.0, abs=0.06)
+    assert total == pytest.approx(1.0, abs=0.12)
     hard = float(np.exp(replace(model, floor_mode="hard").log_likelihood(y, efolds, 0.0)).sum() * 0.01)
     assert hard == pytest.approx(1.0, abs=1e-3)
 

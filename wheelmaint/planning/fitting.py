@@ -209,6 +209,14 @@ PILOT_ROUNDS = 4
 #: The growth scale is profiled within this distance of the best f2 [Hz], at these multiples of its estimate.
 FINE_HALF_WIDTH_HZ = 3.0
 SCALE_FACTORS = (0.7, 0.8, 0.9, 1.0, 1.1, 1.25, 1.4)
+#: The proper profile: the observation model re-estimated every REPROFILE_STEP_HZ within REPROFILE_HALF_WIDTH_HZ
+#: of the best f2 [Hz].
+REPROFILE_STEP_HZ = 0.5
+REPROFILE_HALF_WIDTH_HZ = 1.0
+#: The wheelsets' tread-wear-rate spreads profiled [-] (within PRIORS["wear_rate_spread"]), and the f2 region
+#: about the pilot's best f2 they are profiled over [Hz].
+WEAR_RATE_SPREADS = (0.0, 0.1, 0.2, 0.3, 0.45)
+SPREAD_HALF_WIDTH_HZ = 1.0
 #: sd of the window edges' position in detuning k n - m (the systematic part of the interval).
 DETUNING_SHIFT_SD = 0.004
 #: Elements per block of the vectorised likelihood (bounds the memory to some tens of MB).
@@ -331,6 +339,11 @@ class WearPaths:
         (a mapping level [km/h] -> profile; levels it lacks run at constant speed). Default: constant.
     radius_loss_mm_per_10k_km
         Natural tread wear [mm of radius per 10,000 km].
+    wear_rate_spread
+        Relative sd of each wheelset's own tread-wear rate about ``radius_loss_mm_per_10k_km`` [-]: its
+        diameter at reprofiling is uncertain by 2 q spread K / 1e4 [mm], growing with km.
+        :meth:`log_likelihood` integrates it out by 3-point Gauss-Hermite quadrature (rates q (1 - sqrt 3
+        spread), q, q (1 + sqrt 3 spread), weights 1/6, 2/3, 1/6: exact for a normal's moments to 5th order).
     """
 
     def __init__(
@@ -345,11 +358,16 @@ class WearPaths:
         *,
         profile: SpeedProfile | Mapping[float, SpeedProfile] | None = None,
         radius_loss_mm_per_10k_km: float = RADIUS_LOSS_MM_PER_10K_KM,
+        wear_rate_spread: float = 0.0,
     ):
         self.vehicle = vehicle
+        self.wear_rate_spread = float(wear_rate_spread)
         self.speeds_kmh = np.asarray(speeds_kmh, dtype=float)
         self.end_mm = np.asarray(diameters_mm, dtype=float)
         self.start_mm = start_diameters_mm(self.end_mm, km_since_reprofile, radius_loss_mm_per_10k_km)
+        self._km = np.asarray(km_since_reprofile, dtype=float)
+        self._rate = float(radius_loss_mm_per_10k_km)
+        self._curve_set = curve_set
         self.n_orders = int(n_orders)
         self.profile = profile
         low, high = frequency_range_hz
@@ -369,6 +387,7 @@ class WearPaths:
                 hi = int(np.floor(k * order_ratio(vehicle, v, self.start_mm[rows].max() / 1e3, high) + 0.5))
                 built.append(_family_table(group, range(lo, hi + 1), self.n_orders, profile_at(profile, level)))
             self.tables[float(level)] = built
+        self.nodes: list[tuple[float, WearPaths]] = self._spread_nodes()
 
     def informative(self) -> np.ndarray:
         """Per wheelset: whether it ran at all and one of its orders at some scanned f2 is measured and grows
@@ -427,10 +446,47 @@ class WearPaths:
                     drawdown[rows[r], m[valid] - 1] += d[valid]
         return efolds, drawdown
 
+    def _spread_nodes(self) -> list[tuple[float, WearPaths]]:
+        """The quadrature's outer nodes (weight, paths at another wear rate); none without a spread."""
+        if self.wear_rate_spread <= 0:
+            return []
+        nodes = []
+        for z in (-math.sqrt(3.0), math.sqrt(3.0)):
+            rate = self._rate * max(0.05, 1.0 + z * self.wear_rate_spread)
+            paths = WearPaths(
+                self.vehicle, self._curve_set, self.speeds_kmh, self.end_mm, self._km, self.n_orders,
+                self.frequency_range_hz, profile=self.profile, radius_loss_mm_per_10k_km=rate,
+            )  # fmt: skip
+            nodes.append((1.0 / 6.0, paths))
+        return nodes
+
+    def with_spread(self, wear_rate_spread: float) -> WearPaths:
+        """These paths with another wear-rate spread [-] (the same wheelsets and tables at the central rate)."""
+        if wear_rate_spread == self.wear_rate_spread:
+            return self
+        import copy
+
+        other = copy.copy(self)
+        other.wear_rate_spread = float(wear_rate_spread)
+        other.nodes = other._spread_nodes()
+        return other
+
     def log_likelihood(
         self, amplitudes_db: np.ndarray, frequencies_hz: np.ndarray, observation: ObservationModel
     ) -> np.ndarray:
-        """ln L of each wheelset's spectrum at each f2: (wheelsets x f2), amplitudes [dB re 1 um]."""
+        """ln L of each wheelset's spectrum at each f2: (wheelsets x f2), amplitudes [dB re 1 um]; with a
+        wear-rate spread, integrated over each wheelset's wear rate (class docstring)."""
+        central = self._log_likelihood(amplitudes_db, frequencies_hz, observation)
+        if not self.nodes:
+            return central
+        terms = [central + math.log(2.0 / 3.0)]
+        for weight, paths in self.nodes:
+            terms.append(paths._log_likelihood(amplitudes_db, frequencies_hz, observation) + math.log(weight))
+        return np.logaddexp.reduce(np.stack(terms), axis=0)
+
+    def _log_likelihood(
+        self, amplitudes_db: np.ndarray, frequencies_hz: np.ndarray, observation: ObservationModel
+    ) -> np.ndarray:
         y = np.asarray(amplitudes_db, dtype=float)
         f_all = np.asarray(frequencies_hz, dtype=float)
         base = observation.log_likelihood(y, 0.0, 0.0)  # every order at its lathe roughness
@@ -506,6 +562,7 @@ class FrequencyFit:
     wheelset_ln_likelihood: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)), repr=False)
     estimates: dict = field(default_factory=dict)
     growth_scale: dict = field(default_factory=dict)
+    wear_rate_spread: dict = field(default_factory=dict)
     interval: dict = field(default_factory=dict)
     profile_shape: dict = field(default_factory=dict)
     predictive: dict = field(default_factory=dict)
@@ -539,6 +596,7 @@ class FrequencyFit:
             "observation_model": self.observation.as_dict(),
             "observation_estimates": self.estimates,
             "growth_scale": self.growth_scale,
+            "wear_rate_spread": self.wear_rate_spread,
             "interval": self.interval,
             "profile_shape": self.profile_shape,
             "predictive_check": self.predictive,
@@ -645,6 +703,9 @@ def fit_frequency(
     if growth_scale is not None:
         start = replace(start, growth_scale=float(growth_scale))
     used_model, estimates = _profile_nuisances(paths, amplitudes, grid, start, free)
+    wear_spread = _wear_spread_profile(paths, amplitudes, grid, used_model, estimates, estimate)
+    paths = paths.with_spread(wear_spread["value"])
+    used_model = replace(used_model, wear_rate_spread=float(wear_spread["value"]))
     per_wheelset = blur_diameter(
         paths.log_likelihood(amplitudes, grid, used_model), grid, paths.end_mm, used_model.diameter_sd_mm
     )
@@ -663,6 +724,12 @@ def fit_frequency(
         per_wheelset = per_wheelset.copy()
         per_wheelset[:, inside] = tensor[at_best_scale, :, np.arange(fine.size)].T
         best, profile_low, profile_high, alias = _summarise(grid, ll)
+    partial = (round(profile_low, 3), round(profile_high, 3))
+    ll, nuisance_profile = _reprofile_nuisances(paths, amplitudes, grid, best, used_model, free, ll)
+    if nuisance_profile.get("applied"):
+        best, profile_low, profile_high, alias = _summarise(grid, ll)
+        nuisance_profile["partial_profile_interval_hz"] = list(partial)
+        nuisance_profile["proper_profile_interval_hz"] = [round(profile_low, 3), round(profile_high, 3)]
     boot_hz, _ = bootstrap_frequencies(tensor, fine)
     shape = profile_shape(fine, ll_fine.max(axis=0), boot_hz, (profile_low, profile_high), float(grid[best]))
     value = float(grid[best])
@@ -704,6 +771,7 @@ def fit_frequency(
         quiet_orders=quiet,
         wheelset_ln_likelihood=per_wheelset,
         estimates=estimates,
+        wear_rate_spread=wear_spread,
         growth_scale=growth_scale_summary(scales, ll_fine.max(axis=1), CHI2_HALF)
         if scales.size > 1
         else {"value": float(used_model.growth_scale), "fixed": True, "note": "held fixed (growth_scale given)"},
@@ -714,6 +782,7 @@ def fit_frequency(
             "statistical_high_hz": round(stat_high, 3),
             "systematic": systematic,
             "wear_law_widened": law_widened is not None,
+            "nuisance_profile": nuisance_profile,
             "how": "statistical part: the wider of the profile-likelihood interval and the wheelset bootstrap's "
             "5-95 %; the systematic part (the window edges' detuning) added in quadrature on each side; widened "
             "to the other wear law's best f2 where the data cannot tell the laws apart",
@@ -809,6 +878,75 @@ def _profile_nuisances(paths, amplitudes, grid, start: ObservationModel, free) -
     model, report = estimate_observation(amplitudes, efolds, drawdown, model, free=free)  # with its errors
     report["floor_mode"] = modes["floor_mode"]
     return model, {"estimated": True, **report, "pilot_fixed_frequency_hz": history}
+
+
+def _reprofile_nuisances(paths, amplitudes, grid, best: int, model: ObservationModel, free, ll: np.ndarray):
+    """The profile made proper near its maximum: the observation model re-estimated at f2 points every
+    :data:`REPROFILE_STEP_HZ` within :data:`REPROFILE_HALF_WIDTH_HZ` of the best f2 (warm-started from the
+    neighbour nearer the best), and the gain in ln L over the model held at its estimate added to the
+    profile (interpolated between the points; zero outside them)."""
+    if not free:
+        return ll, {"applied": False, "reason": "the observation model is held"}
+    centre = float(grid[best])
+    offsets = np.arange(-REPROFILE_HALF_WIDTH_HZ, REPROFILE_HALF_WIDTH_HZ + 1e-9, REPROFILE_STEP_HZ)
+    points = np.clip(centre + offsets, grid[0], grid[-1])
+    gains = np.zeros(points.size)
+    middle = int(np.argmin(np.abs(offsets)))
+    for order in (range(middle, points.size), range(middle, -1, -1)):  # outwards, each way
+        current = model
+        for i in order:
+            efolds, drawdown = paths.efolds(float(points[i]))
+            held = float(model.log_likelihood(amplitudes, efolds, drawdown).sum())
+            current, found = estimate_observation(amplitudes, efolds, drawdown, current, free=free, errors=False)
+            gains[i] = max(gains[i], found["ln_likelihood"] - held, 0.0)
+    inside = (grid >= points[0] - 1e-9) & (grid <= points[-1] + 1e-9)
+    out = ll.copy()
+    out[inside] += np.interp(grid[inside], points, gains)
+    return out, {
+        "applied": True,
+        "points_hz": [round(float(f), 3) for f in points],
+        "ln_likelihood_gain": [round(float(g), 3) for g in gains],
+        "how": "the observation model re-estimated at each point (warm starts outwards from the best f2); the ln "
+        "likelihood gained over the model held at its estimate is added to the profile",
+    }
+
+
+def _wear_spread_profile(paths, amplitudes, grid, model: ObservationModel, estimates: dict, estimate: bool) -> dict:
+    """The wheelsets' tread-wear-rate spread profiled jointly with f2: the profile ln L (maximised over f2
+    within :data:`SPREAD_HALF_WIDTH_HZ` of the pilot's best f2, the observation model held) at each of
+    :data:`WEAR_RATE_SPREADS`; its maximum is used, with its chi-squared interval (prior: PRIORS)."""
+    low, high, why = PRIORS["wear_rate_spread"]
+    if not estimate:
+        value = float(np.clip(model.wear_rate_spread, low, high))
+        return {"value": value, "fixed": True, "prior": [low, high], "note": "held (observation not estimated)"}
+    pilots = estimates.get("pilot_fixed_frequency_hz") or [float(np.median(grid))]
+    region = grid[np.abs(grid - pilots[-1]) <= SPREAD_HALF_WIDTH_HZ + 1e-9]
+    spreads = np.asarray(WEAR_RATE_SPREADS)
+    ll = np.array(
+        [
+            blur_diameter(
+                paths.with_spread(float(v)).log_likelihood(amplitudes, region, model),
+                region,
+                paths.end_mm,
+                model.diameter_sd_mm,
+            )
+            .sum(axis=0)
+            .max()
+            for v in spreads
+        ]
+    )
+    summary = growth_scale_summary(spreads, ll, CHI2_HALF)
+    return {
+        "value": summary["value"],
+        "low": summary["low"],
+        "high": summary["high"],
+        "at_scan_edge": summary["at_scan_edge"],
+        "spreads": summary["scales"],
+        "profile_ln_likelihood": summary["profile_ln_likelihood"],
+        "prior": [low, high],
+        "note": "relative sd of each wheelset's tread-wear rate (its diameter at reprofiling uncertain by "
+        f"2 q spread K / 1e4 mm), integrated out of every wheelset's likelihood; prior: {why}",
+    }
 
 
 def _growth_scale_profile(paths, amplitudes, grid, best: int, model: ObservationModel, free_scale: bool):

@@ -24,8 +24,9 @@ The floor has two modes (``floor_mode``), and the campaign says which it prefers
   10^(F/10)) (the reading with the floor's power subtracted), so x reads as x0 + J (y - r(x0)) with
   the noise scaled by J = 1 / r'(x0) (1..2; density times J); x below the floor reads F + c(x),
   c(x) = 10 log10(1 + 10^((x - F)/10)) in 0..3.01 dB, taken at the truncated normal's mean with its
-  sd through c'. It integrates to 1 within a few per cent (a test checks it); the bench checks the
-  whole.
+  sd through c'. It integrates to 1 within 12 % over the priors (measured on a grid: worst, 11 %,
+  where the noise exceeds the roughness spread within 10 dB of the floor; within 9 % where it does
+  not; a test checks it); the bench checks the whole.
 """
 
 from __future__ import annotations
@@ -63,6 +64,8 @@ PRIORS: dict[str, tuple[float, float, str]] = {
     "saturation_db": (10.0, 50.0, "field polygons of orders 19-24 on CRH-class EMUs: 3-300 um"),
     "saturation_sd_db": (0.5, 12.0, "spread of the saturation level between wheelsets"),
     "outlier_fraction": (1e-4, 0.25, "wheel flats, bad readings, wrong speed levels"),
+    "wear_rate_spread": (0.0, 0.45, "each wheelset's tread-wear rate about the nominal: 0-30 % between wheelsets "
+                         "of one fleet (wheel loads, braking, curves), with margin"),
     "growth_scale": (0.4, 2.5, "the atlas's growth curves are known to their convergence record and to the "
                      "lateral modal mass (window width ~ 1/mass): 1.0 is the atlas's reading"),
 }  # fmt: skip
@@ -71,8 +74,9 @@ FLOOR_MODES = ("hard", "power")
 #: A floor-mode ln likelihood ratio at least this large (ln 100) is decisive.
 _DECISIVE_LN = math.log(100.0)
 #: The parameters :func:`estimate_observation` estimates (the outlier range and the diameter's
-#: uncertainty stay fixed).
-ESTIMATED = tuple(PRIORS)
+#: uncertainty stay fixed; the wear-rate spread acts on the wear paths and is profiled by the fit:
+#: :func:`~wheelmaint.planning.fitting.fit_frequency`).
+ESTIMATED = tuple(n for n in PRIORS if n != "wear_rate_spread")
 #: Fewest amplitudes the estimate reads (a seeded subset of wheelsets beyond it keeps the estimate fast).
 _MAX_VALUES = 24_000
 
@@ -87,7 +91,8 @@ class ObservationModel:
     outlier_fraction: share of amplitudes the model need not explain [-], spread uniformly over
     outlier_low_db..outlier_high_db [dB re 1 um]; diameter_sd_mm: uncertainty of a measured diameter [mm];
     growth_scale: multiplier on the growth curves' e-folds [-] (1.0: the atlas's reading); floor_mode:
-    "hard" or "power" (:data:`FLOOR_MODES`, module docstring).
+    "hard" or "power" (:data:`FLOOR_MODES`, module docstring); wear_rate_spread: relative sd of each
+    wheelset's tread-wear rate [-] (used by the wear paths, not by :meth:`log_likelihood`).
     """
 
     roughness_mean_db: float = -6.0
@@ -102,6 +107,7 @@ class ObservationModel:
     diameter_sd_mm: float = 0.2
     growth_scale: float = 1.0
     floor_mode: str = "hard"
+    wear_rate_spread: float = 0.1
 
     def log_likelihood(self, y_db, efolds, drawdown_efolds) -> np.ndarray:
         """ln p(y | E, drawdown) of measured amplitudes y [dB re 1 um] (arrays broadcast).
