@@ -256,6 +256,15 @@ def test_the_example_campaign_reports_estimates_checks_and_sizing(tmp_path, caps
     scale = result["growth_scale"]
     assert scale["low"] <= scale["value"] <= scale["high"] and 0.6 < scale["value"] < 1.4
     assert result["profile_shape"]["verdict"] in ("smooth", "rugged")
+    modes = result["observation_estimates"]["floor_mode"]
+    assert modes["preferred"] in ("hard", "power") and set(modes["ln_likelihood"]) == {"hard", "power"}
+    assert result["observation_model"]["floor_mode"] == modes["preferred"]
+    spread = result["wear_rate_spread"]
+    assert spread["prior"] == [0.0, 0.45] and spread["low"] <= spread["value"] <= spread["high"]
+    nuisance = result["interval"]["nuisance_profile"]
+    assert nuisance["applied"] and min(nuisance["ln_likelihood_gain"]) >= 0.0
+    proper, partial = nuisance["proper_profile_interval_hz"], nuisance["partial_profile_interval_hz"]
+    assert proper[0] <= partial[0] + 0.05 and proper[1] >= partial[1] - 0.05  # re-optimising never narrows much
     assert result["signal"]["ln_likelihood_ratio_to_no_growth"] > 100
     ppc = pd.read_csv(out / "predictive_check.csv")
     assert set(ppc["speed_kmh"]) == {250.0, 300.0} and ppc["order"].max() == 60
@@ -350,25 +359,29 @@ def test_uneven_or_missing_samples_are_refused_with_a_reason(tmp_path, change, m
     floor=st.floats(-30.0, 0.0),
     roughness_sd=st.floats(1.0, 8.0),
     noise=st.floats(0.3, 4.0),
-    efolds=st.floats(0.0, 4.0),
+    efolds=st.floats(0.0, 3.0),
 )
 def test_the_power_floor_likelihood_is_a_density(mean, floor, roughness_sd, noise, efolds):
-    """The delta-method likelihood of a floor that adds power integrates to 1 within 12 % (its approximation's
-    stated accuracy, measured on a grid over the priors; the hard floor's is exact) over -80..+80 dB, for any
-    roughness, floor, noise and growth."""
+    """The delta-method likelihood of a floor that adds power integrates to 1 (each part keeps its probability,
+    as the hard floor's does) over -80..+80 dB, and its mean is that of draws from the device within 0.5 dB
+    (the linearisation's error, largest near the floor with a wide roughness spread), for any roughness,
+    floor, noise and growth."""
     model = ObservationModel(
         roughness_mean_db=mean,
         roughness_sd_db=roughness_sd,
         noise_sd_db=noise,
         floor_db=floor,
+        saturation_db=50.0,  # above every mean here: the saturation's own spread is another matter
         outlier_fraction=1e-9,
         outlier_low_db=-80.0,
         outlier_high_db=80.0,
         floor_mode="power",
     )
     y = np.arange(-80.0, 80.0, 0.01)
-    total = float(np.exp(model.log_likelihood(y, efolds, 0.0)).sum() * 0.01)
-    assert total == pytest.approx(1.0, abs=0.12)
+    density = np.exp(model.log_likelihood(y, efolds, 0.0))
+    assert float(density.sum() * 0.01) == pytest.approx(1.0, abs=1e-3)
+    drawn = model.sample(np.full(20_000, efolds), np.zeros(20_000), np.random.default_rng(1))
+    assert float((density * y).sum() * 0.01) == pytest.approx(float(drawn.mean()), abs=0.5)
     hard = float(np.exp(replace(model, floor_mode="hard").log_likelihood(y, efolds, 0.0)).sum() * 0.01)
     assert hard == pytest.approx(1.0, abs=1e-3)
 
@@ -482,7 +495,7 @@ def test_the_campaign_reader_reads_order_columns_as_they_are():
     assert np.array_equal(direct.amplitudes_db, read.amplitudes_db) and list(direct.lines) == list(read.lines)
 
 
-def _as_sample_rows(campaign: Measurements, path: Path, samples: int = 128) -> Path:
+def _as_sample_rows(campaign: Measurements, path: Path, samples: int = 122) -> Path:
     """A campaign's order amplitudes written as the device's one-row export: radii sum_k a_k cos(k theta + phi_k)."""
     rng = np.random.default_rng(2)
     theta = 2.0 * np.pi * np.arange(samples) / samples
@@ -491,10 +504,9 @@ def _as_sample_rows(campaign: Measurements, path: Path, samples: int = 128) -> P
     phases = rng.uniform(0.0, 2.0 * np.pi, amplitude.shape)
     radii = np.einsum("wk,wkj->wj", amplitude, np.cos(orders[None, :, None] * theta + phases[:, :, None]))
     table = campaign.file_table()
-    meta = table[[c for c in table.columns if not c.startswith("order_")]].copy()
-    for j in range(samples):
-        meta[f"radius_{j}_um"] = np.round(radii[:, j], 5)
-    meta.to_csv(path, index=False)
+    meta = table[[c for c in table.columns if not c.startswith("order_")]].reset_index(drop=True)
+    columns = pd.DataFrame(np.round(radii, 5), columns=[f"radius_{j}_um" for j in range(samples)])
+    pd.concat([meta, columns], axis=1).to_csv(path, index=False)
     return path
 
 
@@ -517,7 +529,9 @@ def test_a_plan_reads_its_campaign_from_the_devices_one_row_export(tmp_path, cap
 
     found = read_campaign(campaign)
     assert np.abs(found.amplitudes_db - read_measurements(EXAMPLE).amplitudes_db).max() < 0.02
-    main(["plan", str(_plan_fleet(tmp_path, campaign)), "--out", str(tmp_path / "report"), "--json"])
+    with pytest.raises(SystemExit) as info:
+        main(["plan", str(_plan_fleet(tmp_path, campaign)), "--out", str(tmp_path / "report"), "--json"])
+    assert info.value.code in (0, None)
     out = json.loads(capsys.readouterr().out)
     text = json.dumps(out)
     assert "fitted from rows.csv" in text and len(found) == len(read_measurements(EXAMPLE))

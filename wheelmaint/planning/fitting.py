@@ -725,6 +725,7 @@ def fit_frequency(
         per_wheelset[:, inside] = tensor[at_best_scale, :, np.arange(fine.size)].T
         best, profile_low, profile_high, alias = _summarise(grid, ll)
     partial = (round(profile_low, 3), round(profile_high, 3))
+    held_best = float(ll.max())  # the signal test's figure: calibrated on the profile with the model held
     ll, nuisance_profile = _reprofile_nuisances(paths, amplitudes, grid, best, used_model, free, ll)
     if nuisance_profile.get("applied"):
         best, profile_low, profile_high, alias = _summarise(grid, ll)
@@ -748,7 +749,7 @@ def fit_frequency(
     sd = (high_hz - low_hz) / (2.0 * _Z)
     efolds, drawdown = paths.efolds(value)
     ppc_table, ppc = predictive_check(used_model, amplitudes, efolds, drawdown, paths.speeds_kmh)
-    signal = _signal(amplitudes, float(ll.max()), used_model, free)
+    signal = _signal(amplitudes, held_best, used_model, free)
     information = _information(per_wheelset, grid, best, measurements, rows, paths)
     fit = FrequencyFit(
         value_hz=value,

@@ -20,13 +20,13 @@ The floor has two modes (``floor_mode``), and the campaign says which it prefers
 - ``"hard"``: the device reads max(x, F) (a reading at the floor is the floor plus noise);
 - ``"power"``: the floor adds power, r(x) = 10 log10(10^(x/10) + 10^(F/10)) (up to 3.01 dB above the
   floor near it, x itself far above it). The likelihood is closed form by the delta method: x above
-  the floor reads r(x) >= F + 3.01, linearised at x0 = max(z, F) with z = 10 log10(10^(y/10) -
-  10^(F/10)) (the reading with the floor's power subtracted), so x reads as x0 + J (y - r(x0)) with
-  the noise scaled by J = 1 / r'(x0) (1..2; density times J); x below the floor reads F + c(x),
-  c(x) = 10 log10(1 + 10^((x - F)/10)) in 0..3.01 dB, taken at the truncated normal's mean with its
-  sd through c'. It integrates to 1 within 12 % over the priors (measured on a grid: worst, 11 %,
-  where the noise exceeds the roughness spread within 10 dB of the floor; within 9 % where it does
-  not; a test checks it); the bench checks the whole.
+  the floor reads r(x) >= F + 3.01, linearised at x_l, the mean of x above the floor (slope r'(x_l)
+  in 1/2..1), so the part of N(mu, s0) between the floor and the cap maps to a normal truncated with
+  the same probability, read with the noise (the hard floor's formula in the reading's units); x
+  below the floor reads F + c(x), c(x) = 10 log10(1 + 10^((x - F)/10)) in 0..3.01 dB, taken at the
+  truncated normal's mean with its sd through c'. Each part keeps its probability, so the likelihood
+  integrates to 1 (a test checks it); its shape is first order in r's curvature within ~10 dB of the
+  floor (a test checks its mean against draws); the bench checks the whole.
 """
 
 from __future__ import annotations
@@ -157,22 +157,24 @@ class ObservationModel:
             sd_below = s0 * np.sqrt(np.clip(1.0 - b * ratio - ratio**2, 0.0, 1.0))
             rel = 10.0 ** (np.minimum(mean_below - floor, 0.0) / 10.0)
             lift = 10.0 * np.log10(1.0 + rel)
-            slope = rel / (1.0 + rel)
-            at_floor = ln_below + _log_normal(y, floor + lift, np.hypot(sm, slope * sd_below))
+            at_floor = ln_below + _log_normal(y, floor + lift, np.hypot(sm, rel / (1.0 + rel) * sd_below))
             saturated = log_ndtr((mu - cap_c) / s0) + _log_normal(y, power_floor_reading_db(cap_c, floor), ssat)
-            # x between the floor and the cap (it reads r(x) >= F + 3.01): r linearised at x0 = max(z, F),
-            # z = r^-1(y) the reading with the floor's power subtracted; x ~ x0 + J (y - r(x0)), J = 1 / r'(x0)
-            excess = 10.0 ** ((y - floor) / 10.0)
-            x0 = np.where(excess > 2.0, floor + 10.0 * np.log10(np.maximum(excess - 1.0, 1.0)), floor)
-            e0 = 10.0 ** ((x0 - floor) / 10.0)
-            jac = (1.0 + e0) / e0
-            z = x0 + jac * (y - power_floor_reading_db(x0, floor))
-            se = sm * jac
-            st = np.hypot(s0, se)
-            m_post = (mu * se**2 + z * s0**2) / st**2
-            s_post = s0 * se / st
-            between = np.log(jac) + _log_normal(z, mu, st)
-            between = between + _log_diff_ndtr((cap_c - m_post) / s_post, (floor - m_post) / s_post)
+            # x between the floor and the cap (it reads r(x) >= F + 3.01): r linearised at x_l, the mean of x
+            # above the floor (r' = slope there, 1/2..1), so that x ~ N(mu, s0) on (F, cap) maps to u ~ N(mu_u,
+            # slope s0) on (lo_u, cap_u) with the same truncation probability; u read with the noise
+            lam = np.exp(_log_normal(b, 0.0, 1.0) - log_ndtr(-b))  # phi(b) / (1 - Phi(b))
+            x_l = np.minimum(mu + s0 * lam, cap_c)
+            e_l = 10.0 ** ((x_l - floor) / 10.0)
+            slope = e_l / (1.0 + e_l)
+            r_l = power_floor_reading_db(x_l, floor)
+            mu_u = r_l + slope * (mu - x_l)
+            s_u = slope * s0
+            lo_u = r_l + slope * (floor - x_l)
+            cap_u = r_l + slope * (cap_c - x_l)
+            st = np.hypot(s_u, sm)
+            m_post = (mu_u * sm**2 + y * s_u**2) / st**2
+            s_post = s_u * sm / st
+            between = _log_normal(y, mu_u, st) + _log_diff_ndtr((cap_u - m_post) / s_post, (lo_u - m_post) / s_post)
             model = np.logaddexp(np.logaddexp(at_floor, saturated), between)
         low = power_floor_reading_db(np.minimum(mu, cap), floor)
         return np.where(above, model, _log_normal(y, low, sm))
