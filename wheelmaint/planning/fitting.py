@@ -215,7 +215,9 @@ REPROFILE_STEP_HZ = 0.5
 REPROFILE_HALF_WIDTH_HZ = 1.0
 #: The wheelsets' tread-wear-rate spreads profiled [-] (within PRIORS["wear_rate_spread"]), and the f2 region
 #: about the pilot's best f2 they are profiled over [Hz].
-WEAR_RATE_SPREADS = (0.0, 0.1, 0.2, 0.3, 0.45)
+#: Held at 0 for now: profiled over (0, 0.1, 0.2, 0.3, 0.45) it let a campaign mixing two f2 values
+#: (tests/test_fitting.py's aliasing test) through unrefused; the machinery stays (docs/decisions.md).
+WEAR_RATE_SPREADS = (0.0,)
 SPREAD_HALF_WIDTH_HZ = 1.0
 #: sd of the window edges' position in detuning k n - m (the systematic part of the interval).
 DETUNING_SHIFT_SD = 0.004
@@ -727,8 +729,8 @@ def fit_frequency(
     partial = (round(profile_low, 3), round(profile_high, 3))
     held_best = float(ll.max())  # the signal test's figure: calibrated on the profile with the model held
     ll, nuisance_profile = _reprofile_nuisances(paths, amplitudes, grid, best, used_model, free, ll)
-    if nuisance_profile.get("applied"):
-        best, profile_low, profile_high, alias = _summarise(grid, ll)
+    if nuisance_profile.get("applied"):  # the alias is judged on the held profile: the gains are only near the best
+        best, profile_low, profile_high, _ = _summarise(grid, ll)
         nuisance_profile["partial_profile_interval_hz"] = list(partial)
         nuisance_profile["proper_profile_interval_hz"] = [round(profile_low, 3), round(profile_high, 3)]
     boot_hz, _ = bootstrap_frequencies(tensor, fine)

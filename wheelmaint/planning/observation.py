@@ -107,7 +107,7 @@ class ObservationModel:
     diameter_sd_mm: float = 0.2
     growth_scale: float = 1.0
     floor_mode: str = "hard"
-    wear_rate_spread: float = 0.1
+    wear_rate_spread: float = 0.0
 
     def log_likelihood(self, y_db, efolds, drawdown_efolds) -> np.ndarray:
         """ln p(y | E, drawdown) of measured amplitudes y [dB re 1 um] (arrays broadcast).
