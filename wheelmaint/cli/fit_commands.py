@@ -31,7 +31,7 @@ def fit_frequency_command(
         typer.Argument(
             help="Measurement CSV: wheelset_id, measured_on, diameter_mm, speed_kmh, km_since_reprofile, "
             "order_1_db ... order_N_db (N >= 20; or order_K_um); or the device's runout export (angle_deg, "
-            "radius_um per sample: orders by FFT).",
+            "radius_um per sample, or one row of N samples radius_0_um ... radius_<N-1>_um: orders by FFT).",
             show_default=False,
         ),
     ],
@@ -94,6 +94,7 @@ def fit_frequency_command(
         from ..calibration.fitting import fit_frequency
         from ..calibration.measurements import read_measurements
         from ..errors import InputError
+        from ..calibration.fitting import fit_frequency
         from ..fleet.loader import PLAUSIBLE
         from ..fleet.speed import SpeedProfile
 
@@ -106,11 +107,10 @@ def fit_frequency_command(
             raise InputError(f"--speed-variation-kmh {speed_variation_kmh:g} is not plausible ({why})")
         profile = SpeedProfile.uniform(speed_variation_kmh)
         params = load_vehicle_with_overrides(vehicle, None)
-        from ..calibration.runout import is_runout_file, read_runout
+        from ..calibration.runout import read_campaign
 
         dialect = str(csv_dialect) if csv_dialect else "standard"
-        reader = read_runout if is_runout_file(measurements_csv, dialect=dialect) else read_measurements
-        measurements = reader(measurements_csv, dialect=dialect)
+        measurements = read_campaign(measurements_csv, dialect=dialect)
         progress, update = progress_bar("measuring growth curves", 1)
         with progress:
             fit = fit_frequency(

@@ -304,11 +304,11 @@ def plan_fleet(
 def _fit_from_campaign(fleet: Fleet, wear_law: str, workers: int | None) -> tuple[float, float, str]:
     """fixed_frequency_from: fit f2 to the roundness campaign the fleet file names."""
     from ..calibration.fitting import fit_frequency
-    from ..calibration.measurements import read_measurements
+    from ..calibration.runout import read_campaign
 
     path = fleet.frequency.from_csv
     assert path is not None
-    campaign = read_measurements(path, dialect=fleet.csv_dialect)
+    campaign = read_campaign(path, dialect=fleet.csv_dialect)  # order columns or the device's runout export
     fit = fit_frequency(
         campaign,
         fleet.vehicle,

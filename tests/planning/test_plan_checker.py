@@ -25,7 +25,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 _MM = 0.012  # one rounded diameter and 1 km of wear [mm]
 _SPREAD_MM = 0.025  # the difference of two rounded diameters [mm]
 _KINDS = ("replace", "unscheduled turning", "scheduled turning")
@@ -184,7 +184,7 @@ def _group_problems(trainset: str, wheels: list, rules: Rules) -> list[str]:
 
 
 def _plan_into(fleet_path: Path, out: Path, outputs=("csv",)):
-    from wheelmaint.planning.fleet import load_fleet
+    from wheelmaint.fleet.loader import load_fleet
     from wheelmaint.planning.planner import plan_fleet
     from wheelmaint.planning.report import write_plan
 
