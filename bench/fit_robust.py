@@ -243,6 +243,7 @@ def _profile(knobs: Knobs):
 def run_one(vehicle, atlas, curve_sets, model_hz, knobs: Knobs, seed: int, *, compare: bool = False) -> dict:
     """Grow one campaign (with the curves of ``knobs.reading``) and fit it under the crh3 reading; with
     ``compare``, also weigh it under both readings of the lateral modal mass."""
+    from wheelmaint.calibration.fitting import fit_frequency
     from wheelmaint.errors import InputError
 
     rng = np.random.default_rng(seed)
@@ -275,9 +276,9 @@ def run_one(vehicle, atlas, curve_sets, model_hz, knobs: Knobs, seed: int, *, co
 
 def _preferred_reading(campaign, vehicle, knobs: Knobs) -> str:
     """Which reading of the lateral modal mass the campaign prefers (what ``--compare-reading`` reports)."""
+    from wheelmaint.calibration.readings import reading_log_likelihoods
     from wheelmaint.errors import InputError
     from wheelmaint.parameters import load_vehicle
-    from wheelmaint.calibration.readings import reading_log_likelihoods
 
     try:
         comparison = reading_log_likelihoods(

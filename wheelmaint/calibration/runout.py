@@ -28,7 +28,6 @@ import numpy as np
 from ..errors import InputError
 from ..fleet.loader import MAX_CSV_BYTES
 from ..io.csvread import parse_number, read_csv_table
-from ..fleet.loader import MAX_CSV_BYTES
 from .measurements import AMPLITUDE_RANGE_DB, MIN_ORDERS, Measurements, read_measurements
 
 __all__ = [

@@ -92,9 +92,7 @@ def fit_frequency_command(
     """
     with handled_errors():
         from ..calibration.fitting import fit_frequency
-        from ..calibration.measurements import read_measurements
         from ..errors import InputError
-        from ..calibration.fitting import fit_frequency
         from ..fleet.loader import PLAUSIBLE
         from ..fleet.speed import SpeedProfile
 
