@@ -40,7 +40,8 @@ import numpy as np
 import wheelmaint
 from wheelmaint.analysis.timedomain import settling_duration
 from wheelmaint.planning.riskmap import risk_map
-from wheelmaint.planning.windows import DEFAULT_DETUNINGS, growth_curves, life_windows
+from wheelmaint.planning.windows import life_windows
+from wheelmaint.wear.curves import DEFAULT_DETUNINGS, growth_curves
 from wheelmaint.wear.evolution import Stage, WearSettings, run_wear
 from wheelmaint.wear.growth import GrowthSettings
 

@@ -186,7 +186,7 @@ def _group_problems(trainset: str, wheels: list, rules: Rules) -> list[str]:
 def _plan_into(fleet_path: Path, out: Path, outputs=("csv",)):
     from wheelmaint.fleet.loader import load_fleet
     from wheelmaint.planning.planner import plan_fleet
-    from wheelmaint.planning.report import write_plan
+    from wheelmaint.report.writer import write_plan
 
     fleet = load_fleet(fleet_path)
     result = plan_fleet(fleet, value=False)
