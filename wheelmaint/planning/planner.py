@@ -45,8 +45,6 @@ Decision logic (also in the README, "How the plan decides"):
 
 from __future__ import annotations
 
-import functools
-import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 
@@ -55,13 +53,13 @@ import pandas as pd
 
 from ..analysis.stability import HopfBand, hopf_band
 from ..atlas.store import CurveSet, curves_for
-from ..fleet.defaults import CAMPAIGN_SD_HZ, F2_MODEL_UNCERTAINTY, RiskThresholds, mid_life_diameter_mm
+from ..fleet.defaults import CAMPAIGN_SD_HZ, RiskThresholds, mid_life_diameter_mm
 from ..fleet.loader import Fleet, structure_label
 from ..fleet.speed import SpeedProfile
 from ..laws.wear import DEFAULT_WEAR_LAW
 from ..model.kinematics import order_ratio, rotation_frequency_hz
 from ..units import kmh_to_ms
-from ..wear.curves import GrowthCurve, family_name
+from ..wear.curves import GrowthCurve
 from ..wear.growth import GrowthSettings
 from .evaluation import (
     FrequencyBelief,
@@ -73,6 +71,14 @@ from .evaluation import (
     weighted_quantiles,
 )
 from .path import EVENT_KINDS, PathRules, WheelPaths, checked_paths
+from .reasons import (
+    EXTRA_CUT_MM,
+    campaign_note,
+    plan_notes,
+    trainset_reason,
+    unknown_wheelsets_note,
+    wheelset_reasons,
+)
 
 __all__ = [
     "FleetPlan",
@@ -89,7 +95,6 @@ __all__ = [
 ACTIONS = ("replace", "unscheduled turning", "turn at next scheduled turning", "change speed level", "keep")
 _TIE_EFOLDS = 0.5  # a level change must spare at least this many e-folds per wheelset (about 40 % less growth)
 _TIE_CUT_MM = 0.5  # ... or this much extra diameter cut over the trainset
-_EXTRA_CUT_MM = 0.005  # a target deeper than routine by more than this is a decision, not round-off
 
 
 @dataclass
@@ -291,7 +296,8 @@ def plan_fleet(
     )
     result.turnings, result.visits = turnings, visits
     result.trainsets = _trainset_table(result, trainsets)
-    result.notes = _notes(result) + (measured.notes if measured is not None else [])
+    result.notes = plan_notes(fleet, belief, evaluations, result.band)
+    result.notes += measured.notes if measured is not None else []
     if belief.value_hz is None and belief.sd_hz > 0:
         result.notes.append(_campaign_note(context, per_level, curve_sets, laws))
     if value:
@@ -356,12 +362,7 @@ def _measured_polygons(fleet: Fleet) -> _Measured | None:
     unknown = wheelsets_not_in_fleet(campaign, fleet)
     notes = []
     if unknown:
-        shown = ", ".join(unknown[:5]) + (f" and {len(unknown) - 5} more" if len(unknown) > 5 else "")
-        notes.append(
-            f"warning: {fleet.measurements_csv.name} measures {_count(len(unknown), 'wheelset')} not "
-            "in the fleet "
-            f"({shown}); they are left out."
-        )
+        notes.append(unknown_wheelsets_note(fleet.measurements_csv.name, unknown))
     columns = ["measured_on", "measured_diameter_mm", "measured_peak_order", "measured_peak_db"]
     return _Measured(frame[columns], fleet.risk.measured_polygon_db, notes)
 
@@ -388,12 +389,7 @@ def _campaign_note(context: _Context, per_level, curve_sets, laws) -> str:
     }
     sharper = _Context(fleet, evaluations, sharp, context.cycle)  # the same cycle: it does not depend on f2
     then = sum(int((np.nan_to_num(_level_paths(sharper, lv).p_high) >= q - 1e-12).sum()) for lv in evaluations)
-    return (
-        f"A roundness campaign (wheelmaint fit-frequency) would sharpen this plan: with f2 known to "
-        f"+-{CAMPAIGN_SD_HZ:g} Hz (what a campaign of about 300 wheelsets gives), "
-        f"{_count(then, 'wheelset-level pair')} would be at "
-        f"p_high >= {q:g} instead of {now} now, re-planned at the model's f2."
-    )
+    return campaign_note(now, then, q, CAMPAIGN_SD_HZ)
 
 
 def _law_weights(fleet: Fleet, main: str) -> dict[str, float]:
@@ -630,7 +626,7 @@ def _level_scores(context: _Context, paths: _LevelPaths) -> pd.DataFrame:
     live = np.isnan(paths.paths.replaced_km)
     unscheduled = np.zeros(len(ws), dtype=bool)
     unscheduled[list(paths.paths.first_unscheduled)] = True
-    deeper = paths.extra_cut_mm > _EXTRA_CUT_MM
+    deeper = paths.extra_cut_mm > EXTRA_CUT_MM
     frame = pd.DataFrame(
         {
             "trainset": ws["trainset"].to_numpy(),
@@ -801,7 +797,6 @@ def _plan_table(
     n = len(ws)
     d = ws["diameter_mm"].to_numpy(dtype=float)
     current = ws["speed_kmh"].to_numpy(dtype=float)
-    q = fleet.risk.high_probability
     turnings, visits, number = _chosen_events(fleet, per_level, level_of)
 
     def at(getter):
@@ -837,7 +832,7 @@ def _plan_table(
     replace_first = replaced & (~unscheduled | (c["r_km"] <= np.nan_to_num(c["u_km"], nan=np.inf)))
     cut_next = c["s_pre"] - c["s_to"]
     # deeper than the window-blind routine (which matches bogies and cars too) would turn it
-    deeper = np.isfinite(cut_next) & (extra > _EXTRA_CUT_MM)
+    deeper = np.isfinite(cut_next) & (extra > EXTRA_CUT_MM)
     changed = level_of != current
     action = np.where(
         replace_first,
@@ -918,10 +913,34 @@ def _plan_table(
     frame["visit"] = frame["visit"].where(frame["visit"] > 0)
     if measured is not None:
         frame = _with_measurements(frame, per_level, current, measured, _measured_flags(ws, measured))
-    frame["reason"] = _reasons(context, frame, per_level, level_of, q)
+    frame["reason"] = wheelset_reasons(
+        frame,
+        fleet=fleet,
+        evaluations=context.evaluations,
+        belief=context.belief,
+        level_of=level_of,
+        entered_window=_entered_windows(per_level, level_of, c["u_trigger"], c["u_km"]),
+        replace_from_date=_dates(fleet, c["r_from_km"]),
+    )
     for column in fleet.extra_columns:
         frame[column] = ws[column].to_numpy()
     return frame, turnings, visits
+
+
+def _entered_windows(
+    per_level: dict[float, _LevelPaths], level_of: np.ndarray, trigger: np.ndarray, unscheduled_km: np.ndarray
+) -> list[tuple[float, float] | None]:
+    """Per wheelset, the high-risk window [mm] whose entry triggers its unscheduled turning (None: another
+    trigger, or no unscheduled turning)."""
+    out: list[tuple[float, float] | None] = []
+    for row, (lv, why, km) in enumerate(zip(level_of, trigger, unscheduled_km, strict=True)):
+        if why == "window" and np.isfinite(km):
+            lp = per_level[lv]
+            lo, hi = lp.high[int(lp.paths.unturned_window[row])]
+            out.append((float(lo), float(hi)))
+        else:
+            out.append(None)
+    return out
 
 
 def _action_km(action: np.ndarray, c: dict, next_km: np.ndarray) -> np.ndarray:
@@ -1056,224 +1075,6 @@ def _next_high_windows(per_level: dict[float, _LevelPaths], level_of: np.ndarray
 # --- reasons --------------------------------------------------------------------------------------
 
 
-def _family_name(k: float) -> str:
-    return family_name(int(k)) if np.isfinite(k) and k else "-"
-
-
-def _km_text(km: float) -> str:
-    return "now" if km <= 0 else f"in {km:,.0f} km"
-
-
-def _date_text(value) -> str:
-    return "" if pd.isna(value) else _iso_date_in_brackets(pd.Timestamp(value))
-
-
-@functools.lru_cache(maxsize=4096)
-def _iso_date_in_brackets(value: pd.Timestamp) -> str:
-    return f" ({value.date().isoformat()})"  # cached: a fleet has few distinct turning dates
-
-
-def _reasons(context, frame, per_level, level_of, q) -> list[str]:
-    fleet = context.fleet
-    limit = fleet.limit_diameter_mm
-    driver = _driver_text(context)
-    belief = context.belief
-    rows = frame.to_dict("records")
-    out = []
-    for i, r in enumerate(rows):
-        parts = []
-        dia = r["diameter_mm"]
-        if dia <= limit:
-            out.append(f"Diameter {dia:.2f} mm is at or below the {limit:g} mm limit: replace the wheelset now.")
-            continue
-        if dia > fleet.new_diameter_mm:
-            parts.append(
-                f"Diameter {dia:.2f} mm is above the new-wheel {fleet.new_diameter_mm:g} mm; check the measurement."
-            )
-        evaluation = per_level[r["current_speed_kmh"]].evaluation
-        parts.append(_now_text(r, evaluation, belief, fleet.risk))
-        if r.get("measured_polygon"):
-            parts.append(
-                f"Measured {r['measured_peak_db']:.1f} dB re 1 um at order {int(r['measured_peak_order'])}"
-                f"{_date_text(r['measured_on'])}: a grown polygon, flagged from the measurement "
-                "itself."
-            )
-        level = level_of[i]
-        if level != r["current_speed_kmh"]:
-            parts.append(f"Trainset {r['trainset']} should run at {level:g} km/h (trainsets.csv gives why).")
-        if np.isfinite(r["p_high"]):
-            parts.append(
-                f"Over the next {fleet.horizon_km:,.0f} km at {level:g} km/h, along the planned path (its turnings "
-                f"included): p_high {r['p_high']:.2f}, p_growth {r['p_growth']:.2f}, "
-                f"{r['efolds_over_horizon']:+.1f} e-folds expected{driver}."
-            )
-        parts += _action_texts(r, i, fleet, per_level[level], q)
-        out.append(" ".join(parts))
-    return out
-
-
-def _action_texts(r, row: int, fleet: Fleet, lp: _LevelPaths, q: float) -> list[str]:
-    """What happens to the wheel over the horizon, event by event, each with its trigger."""
-    limit, cut = fleet.limit_diameter_mm, fleet.turning.cut_mm
-    texts = []
-    when = _km_text(r["next_turning_km"]) + _date_text(r["next_turning_date"])
-    visit = "" if pd.isna(r["visit"]) else f"at lathe visit {int(r['visit'])} (visits.csv), "
-    trigger = r["unscheduled_trigger"]
-    if np.isfinite(r["unscheduled_to_km"]):
-        span = _range_text(
-            r["unscheduled_from_km"], r["unscheduled_to_km"], r["unscheduled_from_date"], r["unscheduled_to_date"]
-        )
-        turn = (
-            f"turn it {visit}{span}, "
-            f"from {r['diameter_at_unscheduled_mm']:.2f} to {r['unscheduled_turn_to_diameter_mm']:.2f} mm "
-            f"({r['unscheduled_cut_mm']:.2f} mm cut{_cut_words(r['unscheduled_cut_mm'], cut)})."
-        )
-        if trigger == "window":
-            window = lp.high[int(lp.paths.unturned_window[row])]
-            texts.append(
-                "Without an unscheduled turning it would enter the high-risk window "
-                f"{window[0]:.2f}-{window[1]:.2f} mm "
-                f"{_km_text(r['unscheduled_due_km'] + fleet.reprofile_margin_mm / fleet.diameter_drop_per_km())}, "
-                f"before its scheduled turning ({when}); on that path the probability of growth at "
-                f">= {fleet.risk.high_efolds_per_mm:g} e-folds/mm reaches {r['peak_p_high_before_turning']:.2f} "
-                f"(>= {q:g}, which makes the window high). Trigger: entry into a high-risk window within the horizon: "
-                + turn
-            )
-        elif trigger == "measured polygon":
-            texts.append("Trigger: the measured polygon: " + turn)
-        elif trigger in ("bogie mate", "car mate"):
-            group = "bogie" if trigger == "bogie mate" else "car"
-            lim = fleet.turning.bogie_difference_mm if group == "bogie" else fleet.turning.car_difference_mm
-            texts.append(
-                f"Trigger: a {group} mate turned off the schedule; the {lim:g} mm {group} limit requires this wheel "
-                "to be turned with it: " + turn
-            )
-        elif trigger == "limit":
-            texts.append("Trigger: it would reach the limit before its turning: " + turn)
-    if np.isfinite(r["replace_km"]):
-        texts.append(_replace_text(r, fleet, when))
-    elif np.isfinite(r["turn_to_diameter_mm"]):
-        texts.append(_turning_text(r, when, cut, r["scheduled_trigger"]))
-    elif np.isfinite(r["next_turning_km"]) and r["next_turning_km"] >= fleet.horizon_km:
-        texts.append(f"Its next scheduled turning ({when}) lies beyond the {fleet.horizon_km:,.0f} km horizon.")
-    del limit
-    return texts
-
-
-def _cut_words(cut_mm: float, routine_mm: float) -> str:
-    """', the routine cut' only where the cut is the routine cut; else how much more it is."""
-    if abs(cut_mm - routine_mm) <= _EXTRA_CUT_MM:
-        return ", the routine cut"
-    return f", {cut_mm - routine_mm:.2f} mm more than the {routine_mm:g} mm routine cut"
-
-
-def _replace_text(r, fleet: Fleet, when: str) -> str:
-    limit, cut = fleet.limit_diameter_mm, fleet.turning.cut_mm
-    trigger = r["replace_trigger"]
-    at = _km_text(r["replace_km"]) + _date_text(r["replace_date"])
-    if pd.isna(r["visit"]) or r["replace_km"] == r["next_turning_km"]:
-        return (
-            f"At its next scheduled turning ({when}) it is at {r['diameter_at_next_turning_mm']:.2f} mm: a turning "
-            f"of at least the {cut:g} mm routine cut would leave it below the {limit:g} mm limit, or below it "
-            "before the turning after: replace it at the next turning."
-        )
-    span = _range_text(
-        r["replace_from_km"], r["replace_km"], _dates(fleet, [r["replace_from_km"]])[0], r["replace_date"]
-    )
-    if trigger == "limit":
-        reach = r["diameter_mm"] - limit
-        return (
-            f"It would reach the {limit:g} mm limit after {reach / fleet.diameter_drop_per_km():,.0f} km, before its "
-            f"next scheduled turning ({when}): replace it at lathe visit {int(r['visit'])} (visits.csv), {span}."
-        )
-    return (
-        f"A turning at lathe visit {int(r['visit'])} ({at}) would leave it below the {limit:g} mm limit before its "
-        f"next turning: replace it then, {span}."
-    )
-
-
-def _range_text(from_km, to_km, from_date, to_date) -> str:
-    """When to do an off-schedule job: 'now (date)' or 'between A and B km from now (dates)'."""
-    if to_km <= 0:
-        return f"now{_date_text(from_date)}"
-    dates = ""
-    if not (pd.isna(from_date) or pd.isna(to_date)):
-        dates = f" ({pd.Timestamp(from_date).date().isoformat()} to {pd.Timestamp(to_date).date().isoformat()})"
-    return f"between {from_km:,.0f} and {to_km:,.0f} km from now{dates}"
-
-
-def _now_text(r, evaluation: LevelEvaluation, belief: FrequencyBelief, risk: RiskThresholds) -> str:
-    """The risk now, and what set its class: the nominal growth, or where f2 (or the wear law) is
-    uncertain, the probability that set the class."""
-    level, g = r["current_speed_kmh"], r["current_growth_efolds_per_mm"]
-    if not evaluation.in_band:
-        return (
-            f"At {level:g} km/h the model predicts no polygon growth: the speed is outside the model's vibration "
-            "(Hopf) band, where the wheelset's lateral vibration is not self-excited."
-        )
-    if not math.isfinite(g):
-        return (
-            f"At {level:g} km/h there is no polygon growth here (no self-excited vibration, or orders "
-            "above the filter)."
-        )
-    name = _family_name(r["worst_family"])
-    verb = "grows" if g > 0 else "is worn away"
-    risk_now = r["current_risk"]
-    head = f"At {level:g} km/h the fastest polygon here, order {r['worst_order']} ({name}), {verb}"
-    uncertain = len(evaluation.scenarios) > 1
-    if not uncertain:
-        return f"{head} at {g:+.2f} e-folds/mm: {risk_now} risk now."
-    what = f"with f2 uncertain by {belief.sd_hz:.2g} Hz" if belief.sd_hz > 0 else "over the wear laws"
-    p_high, p_growth = r["current_p_high"], r["current_p_growth"]
-    if risk_now == "high":
-        why = (
-            f"{what} it grows at >= {risk.high_efolds_per_mm:g} e-folds/mm in {100 * p_high:.0f} % of scenarios "
-            f"(>= {100 * risk.high_probability:.0f} %): high risk now"
-        )
-    elif risk_now == "medium":
-        why = (
-            f"{what} it grows in {100 * p_growth:.0f} % of scenarios (>= {100 * risk.high_probability:.0f} %), "
-            f"at >= {risk.high_efolds_per_mm:g} e-folds/mm in {100 * p_high:.0f} %: medium risk now"
-        )
-    else:
-        why = (
-            f"{what} it grows in {100 * p_growth:.0f} % of scenarios (below {100 * risk.high_probability:.0f} %): "
-            "low risk now"
-        )
-    joint = ", and " if (g > 0) == (risk_now != "low") else ", but "
-    return f"{head} at the model's f2 ({g:+.2f} e-folds/mm){joint}{why}."
-
-
-def _turning_text(r, when: str, cut: float, trigger: str) -> str:
-    target, total = r["turn_to_diameter_mm"], r["cut_mm"]
-    head = (
-        f"Next scheduled turning {when}: from {r['diameter_at_next_turning_mm']:.2f} to {target:.2f} mm "
-        f"({total:.2f} mm cut{_cut_words(total, cut)}"
-    )
-    if trigger == "in window":
-        return head + "); no target above the limit keeps the next interval out of a high-risk window."
-    if trigger == "deeper: bogie or car":
-        return head + ", to match its bogie or car)."
-    if trigger == "deeper: window":
-        return head + ", so that the next interval runs outside the high-risk windows)."
-    return head + "; the next interval runs outside the high-risk windows)."
-
-
-def _driver_text(context: _Context) -> str:
-    belief = context.belief
-    scenarios = [s for e in context.evaluations.values() for s in e.scenarios if s.weight > 0]
-    drivers = []
-    if belief.sd_hz > 0:
-        drivers.append(f"f2 uncertainty (sd {belief.sd_hz:.2g} Hz)")
-    if len({s.wear_law for s in scenarios}) > 1:
-        drivers.append("the wear law weights")
-    if len({s.reading for s in scenarios}) > 1:
-        drivers.append("the lateral modal mass readings")
-    if not drivers:
-        return ""
-    return ("; drivers: " if len(drivers) > 1 else "; driver: ") + " and ".join(drivers)
-
-
 # --- trainsets and notes -------------------------------------------------------------------------
 
 
@@ -1295,7 +1096,16 @@ def _trainset_table(result: FleetPlan, scores: pd.DataFrame) -> pd.DataFrame:
     reasons, driving = [], []
     for s in records:
         drivers = drivers_at.get((s["trainset"], s["current_speed_kmh"]), [])
-        reasons.append(_trainset_reason(s, s["current_speed_kmh"], s["recommended_speed_kmh"], drivers, result, q))
+        reasons.append(
+            trainset_reason(
+                s,
+                here=s["current_speed_kmh"],
+                level=s["recommended_speed_kmh"],
+                drivers=drivers,
+                fleet=result.fleet,
+                evaluations=result.evaluations,
+            )
+        )
         driving.append(" ".join(drivers))
     recommended = scores["recommended_speed_kmh"].to_numpy(dtype=float)
 
@@ -1344,73 +1154,6 @@ def _drivers(risk: pd.DataFrame, q: float, most: int = 5) -> dict[tuple[str, flo
     ):
         out.setdefault((trainset, level), []).append(wheelset)
     return out
-
-
-def _trainset_reason(s: Mapping, here: float, level: float, drivers: list[str], result: FleetPlan, q: float) -> str:
-    fleet = result.fleet
-    visit_mm = fleet.turning.visit_equivalent_mm
-
-    def summary(lv: float) -> str:
-        band = "" if result.evaluations[lv].in_band else " (outside the model's Hopf band: no growth predicted)"
-        visits = int(s[f"visits_at_{lv:g}"])
-        cost = float(s[f"extra_cut_at_{lv:g}"]) + visit_mm * visits
-        return (
-            f"{lv:g} km/h{band}: {_count(int(s[f'high_at_{lv:g}']), 'wheelset')} at p_high >= {q:g}, "
-            f"{_count(int(s[f'off_routine_at_{lv:g}']), 'turning')} off the routine in "
-            f"{_count(visits, 'off-routine lathe visit')}, {s[f'extra_cut_at_{lv:g}']:.1f} mm extra cut "
-            f"({cost:.1f} mm with {visit_mm:g} mm per visit)"
-        )
-
-    who = f" Driven by {', '.join(drivers)}." if drivers else ""
-    if level == here:
-        others = "; ".join(summary(lv) for lv in fleet.speed_levels_kmh if lv != here)
-        return f"Keep {here:g} km/h ({summary(here)}); " + (f"against {others}." if others else "the only level.") + who
-    return f"Change to {level:g} km/h ({summary(level)}) from {summary(here)}.{who}"
-
-
-def _count(n: int, noun: str) -> str:
-    """'1 wheelset', '2 wheelsets': a count that agrees in number."""
-    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
-
-
-def _notes(result: FleetPlan) -> list[str]:
-    notes = []
-    fleet = result.fleet
-    belief = result.belief
-    if fleet.structure_source == "none":
-        notes.append(
-            "No trainset is given (columns or structure.id_pattern): every wheelset is treated as its own "
-            "trainset, and levels are recommended per wheelset."
-        )
-    if belief is not None and belief.value_hz is None and belief.sd_hz > 0:
-        # a centre D moves by D * sd / f2 for an f2 error of sd (D = v m / (pi f2)); at mid-life here
-        mid_mm = mid_life_diameter_mm(fleet.new_diameter_mm, fleet.limit_diameter_mm)
-        f2_hz = next(iter(result.evaluations.values())).nominal_hz
-        notes.append(
-            f"f2 is the model's with a {100 * F2_MODEL_UNCERTAINTY:g} % uncertainty (sd {belief.sd_hz:.1f} Hz): "
-            f"a window's centre is known only to about {mid_mm * belief.sd_hz / f2_hz:.0f} mm."
-        )
-    for key, count in fleet.defaulted.items():
-        if count:
-            notes.append(
-                f"{_count(count, 'wheelset')} had no {key}: the fleet file's wheelset_defaults.{key} = "
-                f"{fleet.wheelset_defaults[key]:,.0f} was used, which sets the next turning of their trainsets "
-                "where turning.next_km or next_date does not."
-            )
-    outside = [lv for lv, e in result.evaluations.items() if not e.in_band]
-    if outside and result.band is not None:
-        notes.append(
-            f"{', '.join(f'{lv:g}' for lv in outside)} km/h lie outside the model's vibration (Hopf) band "
-            f"({result.band.lower_kmh:.0f}-{result.band.upper_kmh:.0f} km/h): the model predicts no polygon growth "
-            "there, "
-            "which is not the same as knowing there is none."
-        )
-    if fleet.speed_variation_kmh == 0 and not fleet.speed_profiles:
-        notes.append(
-            "The plan assumes the levels are held exactly (speed_variation_kmh 0): state the fleet's speed "
-            "profile, or a +- band, to average the growth over it."
-        )
-    return notes
 
 
 # --- the windows table ---------------------------------------------------------------------------
