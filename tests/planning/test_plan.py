@@ -12,7 +12,7 @@ import pandas as pd
 import pytest
 
 from wheelmaint.fleet.loader import load_fleet
-from wheelmaint.planning.planner import ACTIONS, plan_fleet
+from wheelmaint.planning.planner import ACTIONS, Action, plan_fleet
 from wheelmaint.report.writer import write_plan
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -53,6 +53,17 @@ def test_every_action_is_one_of_the_five(example):
     assert kinds <= set(ACTIONS)
     assert sum(example.action_counts().values()) == len(example.plan) == 192
     assert example.plan["reason"].str.len().min() > 40
+
+
+def test_the_plan_keeps_each_action_as_an_enum_matching_its_text(calibrated):
+    actions = calibrated.actions
+    assert list(actions.index) == list(calibrated.plan.index)
+    assert all(isinstance(a, Action) for a in actions)
+    texts = calibrated.plan["recommended_action"]
+    assert all(t == a.text(d) for t, a, d in zip(texts, actions, calibrated.plan["turn_to_diameter_mm"], strict=True))
+    counts = calibrated.action_counts()
+    assert counts[Action.UNSCHEDULED] == int((texts == "unscheduled turning").sum()) > 0
+    assert sum(counts.values()) == len(texts)
 
 
 def test_a_trainset_is_never_split(example):

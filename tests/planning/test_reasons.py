@@ -7,6 +7,7 @@ import re
 from hypothesis import given
 from hypothesis import strategies as st
 
+from wheelmaint.planning.planner import ACTIONS, Action, action_kind
 from wheelmaint.planning.reasons import campaign_note, count_text, unknown_wheelsets_note
 
 
@@ -35,3 +36,16 @@ def test_campaign_note_states_both_counts(now, then, q, sd_hz):
     text = campaign_note(now, then, q, sd_hz)
     assert f"+-{sd_hz:g} Hz" in text
     assert re.search(rf"\b{then} wheelset-level pairs? would be at p_high >= {q:g} instead of {now} now", text)
+
+
+def test_action_texts_and_order():
+    assert ACTIONS == ("replace", "unscheduled turning", "turn at next scheduled turning", "change speed level", "keep")
+    assert tuple(Action) == ACTIONS  # str-valued: a member equals the text plan.csv shows
+    assert Action.DEEPER.text(912.754) == "turn at next scheduled turning to 912.75 mm"
+    assert Action.KEEP.text(float("nan")) == "keep"
+    assert str(Action.UNSCHEDULED) == "unscheduled turning"
+
+
+@given(st.floats(min_value=700.0, max_value=1000.0, allow_nan=False), st.sampled_from(list(Action)))
+def test_action_kind_reads_back_what_action_text_writes(target_mm, action):
+    assert action_kind(action.text(target_mm)) == action

@@ -241,10 +241,12 @@ def _km_range(from_km: float, to_km: float) -> str:
 def _when(row) -> str:
     import math
 
+    from ..planning.planner import Action
+
     visit = "" if row["visit"] != row["visit"] else f"visit {int(row['visit'])}: "
-    if row["recommended_action"] == "unscheduled turning":
+    if row["recommended_action"] == Action.UNSCHEDULED:
         text = visit + _km_range(row["unscheduled_from_km"], row["unscheduled_to_km"])
-    elif row["recommended_action"] == "replace" and visit:
+    elif row["recommended_action"] == Action.REPLACE and visit:
         text = visit + _km_range(row["replace_from_km"], row["replace_km"])
     elif math.isfinite(row["next_turning_km"]) and row["diameter_mm"] > row["diameter_at_horizon_mm"] - 1e9:
         text = f"next turning, {row['next_turning_km']:,.0f} km"
@@ -256,9 +258,11 @@ def _when(row) -> str:
 def _turn_to(row) -> str:
     import math
 
+    from ..planning.planner import Action
+
     value = (
         row["unscheduled_turn_to_diameter_mm"]
-        if row["recommended_action"] == "unscheduled turning"
+        if row["recommended_action"] == Action.UNSCHEDULED
         else (row["turn_to_diameter_mm"])
     )
     return f"{value:.2f}" if math.isfinite(value) else "-"
@@ -268,8 +272,10 @@ def _print_attention(c, result, n: int = _CONSOLE_ROWS) -> None:
     from rich.markup import escape
     from rich.table import Table
 
+    from ..planning.planner import Action
+
     plan = result.plan
-    needing = int((plan["recommended_action"] != "keep").sum())
+    needing = int((plan["recommended_action"] != Action.KEEP).sum())
     first = result.attention(n)
     if not len(first):
         c.print("No wheelset needs more than its routine turning.")

@@ -45,6 +45,7 @@ Decision logic (also in the README, "How the plan decides"):
 
 from __future__ import annotations
 
+import enum
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 
@@ -81,6 +82,7 @@ from .reasons import (
 )
 
 __all__ = [
+    "Action",
     "FleetPlan",
     "plan_fleet",
     "ACTIONS",
@@ -92,7 +94,27 @@ __all__ = [
     "WINDOWS_COLUMNS",
 ]
 
-ACTIONS = ("replace", "unscheduled turning", "turn at next scheduled turning", "change speed level", "keep")
+
+class Action(enum.StrEnum):
+    """What the plan does with a wheelset, most urgent first; the value is the text ``plan.csv`` shows.
+
+    A member is a ``str`` equal to its text, so ``plan["recommended_action"] == Action.KEEP`` compares
+    the CSV's column with it directly.
+    """
+
+    REPLACE = "replace"
+    UNSCHEDULED = "unscheduled turning"
+    DEEPER = "turn at next scheduled turning"
+    LEVEL = "change speed level"
+    KEEP = "keep"
+
+    def text(self, target_mm: float) -> str:
+        """The action as ``plan.csv`` writes it: a deeper turning names its target diameter [mm]."""
+        return f"{self.value} to {target_mm:.2f} mm" if self is Action.DEEPER else self.value
+
+
+#: The actions' texts, most urgent first (:class:`Action`).
+ACTIONS = tuple(a.value for a in Action)
 _TIE_EFOLDS = 0.5  # a level change must spare at least this many e-folds per wheelset (about 40 % less growth)
 _TIE_CUT_MM = 0.5  # ... or this much extra diameter cut over the trainset
 
@@ -101,7 +123,8 @@ _TIE_CUT_MM = 0.5  # ... or this much extra diameter cut over the trainset
 class FleetPlan:
     """The outcome of :func:`plan_fleet`: DataFrames a planner script can filter and write.
 
-    ``plan``: one row per wheelset; ``risk``: one per wheelset and level; ``windows``: the risk
+    ``plan``: one row per wheelset; ``actions``: the :class:`Action` of each (indexed as ``plan``);
+    ``risk``: one per wheelset and level; ``windows``: the risk
     windows of every level; ``trainsets``: one row per trainset; ``value``: the plan's policy against
     a window-blind routine over the remaining life. ``evaluations`` holds the model per level.
     """
@@ -123,11 +146,12 @@ class FleetPlan:
     notes: list[str] = field(default_factory=list)
     turnings: pd.DataFrame = field(default_factory=pd.DataFrame)
     visits: pd.DataFrame = field(default_factory=pd.DataFrame)
+    actions: pd.Series = field(default_factory=lambda: pd.Series(dtype=object))
 
     def attention(self, n: int = 10) -> pd.DataFrame:
         """The wheelsets that need action first (replace, unscheduled, deeper turning, level; soonest first)."""
         ordered = self.plan.iloc[urgency_order(self.plan)]
-        return ordered[ordered["recommended_action"] != "keep"].head(n)
+        return ordered[ordered["recommended_action"] != Action.KEEP].head(n)
 
     def to_frame(self) -> pd.DataFrame:
         """The plan: one row per wheelset (:attr:`plan`)."""
@@ -137,19 +161,21 @@ class FleetPlan:
         """The depot's work: wheelsets to replace, to turn off the schedule, or to turn deeper than routine,
         soonest first (a speed-level change is the operator's, not the depot's)."""
         ordered = self.plan.iloc[urgency_order(self.plan)]
-        return ordered[~ordered["recommended_action"].isin(["keep", "change speed level"])]
+        return ordered[~ordered["recommended_action"].isin([Action.KEEP.value, Action.LEVEL.value])]
 
     def action_counts(self) -> dict[str, int]:
         """How many wheelsets get each action (every action listed, zero included)."""
-        kinds = self.plan["recommended_action"].map(action_kind).value_counts()
-        return {a: int(kinds.get(a, 0)) for a in ACTIONS}
+        return {a.value: int((self.actions == a).sum()) for a in Action}
 
 
 def action_kind(action: str) -> str:
-    """The action without its target ("turn at next scheduled turning to 912.75 mm" -> "turn at next
-    scheduled turning"): one of :data:`ACTIONS`."""
+    """The kind of an action text read from a plan table ("turn at next scheduled turning to 912.75 mm"
+    -> "turn at next scheduled turning"): one of :data:`ACTIONS`.
+
+    For a table read back from ``plan.csv``; the planner itself keeps the kinds (:attr:`FleetPlan.actions`)
+    and never reads them from the text."""
     text = str(action)
-    return "turn at next scheduled turning" if text.startswith("turn at next scheduled turning") else text
+    return Action.DEEPER.value if text.startswith(Action.DEEPER.value) else text
 
 
 def urgency_order(plan: pd.DataFrame) -> np.ndarray:
@@ -267,7 +293,7 @@ def plan_fleet(
     per_level = {lv: _level_paths(context, lv) for lv in levels}
     risk = _risk_table(context, per_level, settings.wear_law)
     chosen, trainsets = _choose_levels(context, per_level)
-    plan, turnings, visits = _plan_table(context, per_level, chosen, measured)
+    plan, actions, turnings, visits = _plan_table(context, per_level, chosen, measured)
     windows = windows_frame(
         evaluations,
         new_diameter_mm=fleet.new_diameter_mm,
@@ -294,7 +320,7 @@ def plan_fleet(
         belief,
         evaluations,
     )
-    result.turnings, result.visits = turnings, visits
+    result.turnings, result.visits, result.actions = turnings, visits, actions
     result.trainsets = _trainset_table(result, trainsets)
     result.notes = plan_notes(fleet, belief, evaluations, result.band)
     result.notes += measured.notes if measured is not None else []
@@ -789,9 +815,9 @@ def _path_columns(lp: _LevelPaths, fleet: Fleet, n: int) -> dict[str, np.ndarray
 
 def _plan_table(
     context: _Context, per_level: dict[float, _LevelPaths], level_of: np.ndarray, measured: _Measured | None = None
-) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
-    """plan.csv (one row per wheelset), turnings.csv and visits.csv, all read from the paths at each
-    trainset's chosen level."""
+) -> tuple[pd.DataFrame, pd.Series, pd.DataFrame, pd.DataFrame]:
+    """plan.csv (one row per wheelset), the :class:`Action` of each wheelset (indexed as plan.csv),
+    turnings.csv and visits.csv, all read from the paths at each trainset's chosen level."""
     fleet = context.fleet
     ws = fleet.wheelsets
     n = len(ws)
@@ -834,22 +860,11 @@ def _plan_table(
     # deeper than the window-blind routine (which matches bogies and cars too) would turn it
     deeper = np.isfinite(cut_next) & (extra > EXTRA_CUT_MM)
     changed = level_of != current
-    action = np.where(
-        replace_first,
-        "replace",
-        np.where(
-            unscheduled,
-            "unscheduled turning",
-            np.where(deeper, "turn at next scheduled turning", np.where(changed, "change speed level", "keep")),
-        ),
-    )
-    action = np.array(
-        [
-            f"turn at next scheduled turning to {t:.2f} mm" if a == "turn at next scheduled turning" else a
-            for a, t in zip(action, c["s_to"], strict=True)
-        ],
-        dtype=object,
-    )
+    # the first that applies, in the order of Action
+    kind = np.array(list(Action), dtype=object)[
+        np.select([replace_first, unscheduled, deeper, changed], [0, 1, 2, 3], default=4)
+    ]
+    action = np.array([k.text(t) for k, t in zip(kind, c["s_to"], strict=True)], dtype=object)
     next_high = _next_high_windows(per_level, level_of, d)
     km_to_window = np.where(np.isfinite(next_high["to"]), context.km_for_drop(d - next_high["to"]), np.nan)
     frame = pd.DataFrame(
@@ -873,8 +888,8 @@ def _plan_table(
             "p_growth": p_growth,
             "efolds_over_horizon": expected,
             "recommended_action": action,
-            "action_km": _action_km(action, c, next_km),
-            "action_date": _dates(fleet, _action_km(action, c, next_km)),
+            "action_km": _action_km(kind, c, next_km),
+            "action_date": _dates(fleet, _action_km(kind, c, next_km)),
             "visit": np.where(replace_first, visit_no["r_visit"], visit_no["u_visit"]) + 1,
             "unscheduled_from_km": c["u_from_km"],
             "unscheduled_to_km": c["u_km"],
@@ -924,7 +939,7 @@ def _plan_table(
     )
     for column in fleet.extra_columns:
         frame[column] = ws[column].to_numpy()
-    return frame, turnings, visits
+    return frame, pd.Series(kind, index=frame.index, name="action", dtype=object), turnings, visits
 
 
 def _entered_windows(
@@ -943,11 +958,10 @@ def _entered_windows(
     return out
 
 
-def _action_km(action: np.ndarray, c: dict, next_km: np.ndarray) -> np.ndarray:
-    """Km from now by which each wheelset's action is due: the end of its visit's range, or its next
-    scheduled turning (0: now)."""
-    kind = np.array([action_kind(a) for a in action], dtype=object)
-    km = np.where(kind == "replace", c["r_km"], np.where(kind == "unscheduled turning", c["u_km"], next_km))
+def _action_km(kind: np.ndarray, c: dict, next_km: np.ndarray) -> np.ndarray:
+    """Km from now by which each wheelset's action (:class:`Action`) is due: the end of its visit's range,
+    or its next scheduled turning (0: now)."""
+    km = np.where(kind == Action.REPLACE, c["r_km"], np.where(kind == Action.UNSCHEDULED, c["u_km"], next_km))
     return np.nan_to_num(np.asarray(km, dtype=float), nan=0.0)
 
 
@@ -1082,8 +1096,8 @@ def _trainset_table(result: FleetPlan, scores: pd.DataFrame) -> pd.DataFrame:
     plan = result.plan
     q = result.fleet.risk.high_probability
     by_name = plan.groupby("trainset", sort=False)
-    kinds = pd.crosstab(plan["trainset"], plan["recommended_action"].map(action_kind)).reindex(
-        columns=["unscheduled turning", "turn at next scheduled turning", "replace"], fill_value=0
+    kinds = pd.crosstab(plan["trainset"], result.actions.map(str)).reindex(
+        columns=[Action.UNSCHEDULED.value, Action.DEEPER.value, Action.REPLACE.value], fill_value=0
     )
     names = scores["trainset"]
     wheelsets = by_name.size().reindex(names).to_numpy()
@@ -1126,9 +1140,9 @@ def _trainset_table(result: FleetPlan, scores: pd.DataFrame) -> pd.DataFrame:
             "off_routine_turnings": at_recommended("off_routine").astype(int),
             "off_routine_visits": at_recommended("visits").astype(int),
             "extra_cut_mm": at_recommended("extra_cut"),
-            "unscheduled_turnings": kinds["unscheduled turning"].to_numpy().astype(int),
-            "deeper_turnings": kinds["turn at next scheduled turning"].to_numpy().astype(int),
-            "replacements": kinds["replace"].to_numpy().astype(int),
+            "unscheduled_turnings": kinds[Action.UNSCHEDULED.value].to_numpy().astype(int),
+            "deeper_turnings": kinds[Action.DEEPER.value].to_numpy().astype(int),
+            "replacements": kinds[Action.REPLACE.value].to_numpy().astype(int),
             "next_turning_km": next_km,
             "next_turning_date": pd.to_datetime(next_date),
             "reason": reasons,

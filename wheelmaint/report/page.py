@@ -32,7 +32,7 @@ import numpy as np
 import pandas as pd
 
 from ..io.tables import round_for_output
-from ..planning.planner import ACTIONS, FleetPlan
+from ..planning.planner import ACTIONS, Action, FleetPlan
 from .summary import (
     ACTION_COLOURS,
     RISK_COLOURS,
@@ -177,7 +177,7 @@ def _table_frame(result: FleetPlan) -> pd.DataFrame:
     order = urgency_order(plan)
     plan = plan.iloc[order].reset_index(drop=True)
     due_km, due_date = due(plan, result.fleet.start_date)
-    unscheduled = plan["recommended_action"].to_numpy() == "unscheduled turning"
+    unscheduled = plan["recommended_action"].to_numpy() == Action.UNSCHEDULED
     frame = pd.DataFrame(
         {
             "id": plan["wheelset_id"].astype(str).to_numpy(),
@@ -496,7 +496,7 @@ def _work(result: FleetPlan) -> str:
     """The first screen: the lathe visits off the schedule (visits.csv), soonest first, then the
     wheelsets in the order they are due (the first :data:`WORK_ROWS`)."""
     plan = result.plan.iloc[urgency_order(result.plan)]
-    acting = plan[plan["recommended_action"] != "keep"].head(WORK_ROWS)
+    acting = plan[plan["recommended_action"] != Action.KEEP].head(WORK_ROWS)
     visits = result.visits
     none = "<p>No lathe visit off the schedule over the horizon.</p>" if not len(visits) else ""
     return (

@@ -12,7 +12,7 @@ from .._stages import stage
 from ..io.atomic import OutputDir
 from ..io.manifest import build_manifest, manifest_text
 from ..io.tables import csv_text
-from ..planning.planner import FleetPlan
+from ..planning.planner import Action, FleetPlan
 
 __all__ = ["write_plan", "manifest"]
 
@@ -180,7 +180,8 @@ def _life_chart(result: FleetPlan, path: Path) -> bytes:
             "speed_kmh": plan["recommended_speed_kmh"].fillna(plan["current_speed_kmh"]).to_numpy(),
             "diameter_mm": plan["diameter_mm"].to_numpy(),
             "action": plan["recommended_action"].to_numpy(),
-            "flagged": (plan["recommended_action"] != "keep").to_numpy() | (plan["current_risk"] == "high").to_numpy(),
+            "flagged": (plan["recommended_action"] != Action.KEEP).to_numpy()
+            | (plan["current_risk"] == "high").to_numpy(),
         }
     )
     plot_life_chart(result.windows, path, result.fleet.new_diameter_mm, result.fleet.limit_diameter_mm, fleet=points)
