@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import subprocess
 import sys
@@ -12,7 +13,7 @@ import pandas as pd
 import pytest
 
 from wheelmaint.fleet.loader import load_fleet
-from wheelmaint.planning.planner import ACTIONS, Action, plan_fleet
+from wheelmaint.planning.planner import ACTIONS, Action, FleetPlan, plan_fleet
 from wheelmaint.report.writer import write_plan
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -53,6 +54,17 @@ def test_every_action_is_one_of_the_five(example):
     assert kinds <= set(ACTIONS)
     assert sum(example.action_counts().values()) == len(example.plan) == 192
     assert example.plan["reason"].str.len().min() > 40
+
+
+def test_a_plan_is_frozen_and_built_by_keyword(calibrated):
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        calibrated.notes = ()  # type: ignore[misc]
+    assert isinstance(calibrated.notes, tuple)
+    with pytest.raises(TypeError):
+        FleetPlan(calibrated.fleet, calibrated.risk)  # type: ignore[misc]
+    changed = dataclasses.replace(calibrated, notes=("one note",))
+    assert changed.notes == ("one note",) and calibrated.notes != changed.notes
+    assert changed.plan is calibrated.plan
 
 
 def test_the_plan_keeps_each_action_as_an_enum_matching_its_text(calibrated):

@@ -119,7 +119,7 @@ _TIE_EFOLDS = 0.5  # a level change must spare at least this many e-folds per wh
 _TIE_CUT_MM = 0.5  # ... or this much extra diameter cut over the trainset
 
 
-@dataclass
+@dataclass(frozen=True, kw_only=True, eq=False)
 class FleetPlan:
     """The outcome of :func:`plan_fleet`: DataFrames a planner script can filter and write.
 
@@ -127,6 +127,9 @@ class FleetPlan:
     ``risk``: one per wheelset and level; ``windows``: the risk
     windows of every level; ``trainsets``: one row per trainset; ``value``: the plan's policy against
     a window-blind routine over the remaining life. ``evaluations`` holds the model per level.
+
+    Frozen and built by keyword: :func:`plan_fleet` computes every part first, and a changed plan is a
+    new one (:func:`dataclasses.replace`).
     """
 
     fleet: Fleet
@@ -143,7 +146,7 @@ class FleetPlan:
     value: pd.DataFrame = field(default_factory=pd.DataFrame)
     belief: FrequencyBelief | None = None
     evaluations: dict[float, LevelEvaluation] = field(default_factory=dict, repr=False)
-    notes: list[str] = field(default_factory=list)
+    notes: tuple[str, ...] = ()
     turnings: pd.DataFrame = field(default_factory=pd.DataFrame)
     visits: pd.DataFrame = field(default_factory=pd.DataFrame)
     actions: pd.Series = field(default_factory=lambda: pd.Series(dtype=object))
@@ -304,32 +307,34 @@ def plan_fleet(
         wear_law=settings.wear_law,
         belief=belief,
     )
-    result = FleetPlan(
-        fleet,
-        risk,
-        plan,
-        windows,
-        main.curves,
-        {lv: e.nominal_hz for lv, e in evaluations.items()},
-        belief.source,
-        hopf_band(vehicle),
-        settings.wear_law,
-        main.note,
-        trainsets,
-        pd.DataFrame(),
-        belief,
-        evaluations,
-    )
-    result.turnings, result.visits, result.actions = turnings, visits, actions
-    result.trainsets = _trainset_table(result, trainsets)
-    result.notes = plan_notes(fleet, belief, evaluations, result.band)
-    result.notes += measured.notes if measured is not None else []
+    band = hopf_band(vehicle)
+    notes = plan_notes(fleet, belief, evaluations, band) + (measured.notes if measured is not None else [])
     if belief.value_hz is None and belief.sd_hz > 0:
-        result.notes.append(_campaign_note(context, per_level, curve_sets, laws))
+        notes.append(_campaign_note(context, per_level, curve_sets, laws))
+    result = FleetPlan(
+        fleet=fleet,
+        risk=risk,
+        plan=plan,
+        actions=actions,
+        windows=windows,
+        curves=main.curves,
+        frequency_hz={lv: e.nominal_hz for lv, e in evaluations.items()},
+        frequency_source=belief.source,
+        band=band,
+        wear_law=settings.wear_law,
+        growth_source=main.note,
+        trainsets=_trainset_table(plan, actions, risk, fleet, evaluations, trainsets),
+        belief=belief,
+        evaluations=evaluations,
+        notes=tuple(notes),
+        turnings=turnings,
+        visits=visits,
+    )
     if value:
         from .value import value_comparison
 
-        result.value = value_comparison(result, context.cycle.due_now_km)
+        # the comparison reads the plan itself: a second, complete plan rather than one changed in place
+        result = replace(result, value=value_comparison(result, context.cycle.due_now_km))
     return result
 
 
@@ -358,7 +363,7 @@ def _fit_from_campaign(fleet: Fleet, wear_law: str, workers: int | None) -> tupl
     return fit.value_hz, fit.sd_hz, source
 
 
-@dataclass
+@dataclass(frozen=True, eq=False)
 class _Measured:
     """The latest measurement of each fleet wheelset that has one, and what it shows."""
 
@@ -473,7 +478,7 @@ def _paths(fleet: Fleet, next_km: np.ndarray, high: np.ndarray, rules: PathRules
     return checked_paths(d, *labels, next_km, high, rules, due_now_km=due_now_km)
 
 
-@dataclass
+@dataclass(frozen=True, eq=False)
 class _Context:
     fleet: Fleet
     evaluations: dict[float, LevelEvaluation]
@@ -493,7 +498,7 @@ class _Context:
         return self.fleet.turning.interval_km * self.diameter_drop_per_km
 
 
-@dataclass
+@dataclass(frozen=True, eq=False)
 class _LevelPaths:
     """One level: each wheelset's path over the horizon and what the model says along it."""
 
@@ -1092,11 +1097,18 @@ def _next_high_windows(per_level: dict[float, _LevelPaths], level_of: np.ndarray
 # --- trainsets and notes -------------------------------------------------------------------------
 
 
-def _trainset_table(result: FleetPlan, scores: pd.DataFrame) -> pd.DataFrame:
-    plan = result.plan
-    q = result.fleet.risk.high_probability
+def _trainset_table(
+    plan: pd.DataFrame,
+    actions: pd.Series,
+    risk: pd.DataFrame,
+    fleet: Fleet,
+    evaluations: Mapping[float, LevelEvaluation],
+    scores: pd.DataFrame,
+) -> pd.DataFrame:
+    """trainsets.csv: one row per trainset, its level, what its wheelsets get there, and why."""
+    q = fleet.risk.high_probability
     by_name = plan.groupby("trainset", sort=False)
-    kinds = pd.crosstab(plan["trainset"], result.actions.map(str)).reindex(
+    kinds = pd.crosstab(plan["trainset"], actions.map(str)).reindex(
         columns=[Action.UNSCHEDULED.value, Action.DEEPER.value, Action.REPLACE.value], fill_value=0
     )
     names = scores["trainset"]
@@ -1104,7 +1116,7 @@ def _trainset_table(result: FleetPlan, scores: pd.DataFrame) -> pd.DataFrame:
     next_km = by_name["next_turning_km"].min().reindex(names).to_numpy(dtype=float)
     next_date = by_name["next_turning_date"].min().reindex(names).to_numpy()
     kinds = kinds.reindex(names.to_numpy())
-    drivers_at = _drivers(result.risk, q)
+    drivers_at = _drivers(risk, q)
     columns = list(scores.columns)
     records = [dict(zip(columns, r, strict=True)) for r in zip(*(scores[c].tolist() for c in columns), strict=True)]
     reasons, driving = [], []
@@ -1116,8 +1128,8 @@ def _trainset_table(result: FleetPlan, scores: pd.DataFrame) -> pd.DataFrame:
                 here=s["current_speed_kmh"],
                 level=s["recommended_speed_kmh"],
                 drivers=drivers,
-                fleet=result.fleet,
-                evaluations=result.evaluations,
+                fleet=fleet,
+                evaluations=evaluations,
             )
         )
         driving.append(" ".join(drivers))
