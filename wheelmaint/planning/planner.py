@@ -45,7 +45,6 @@ Decision logic (also in the README, "How the plan decides"):
 
 from __future__ import annotations
 
-import enum
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 
@@ -62,6 +61,7 @@ from ..model.kinematics import order_ratio, rotation_frequency_hz
 from ..units import kmh_to_ms
 from ..wear.curves import GrowthCurve
 from ..wear.growth import GrowthSettings
+from .actions import ACTIONS, Action, action_kind
 from .evaluation import (
     FrequencyBelief,
     LevelEvaluation,
@@ -71,12 +71,12 @@ from .evaluation import (
     scenario_parts,
     weighted_quantiles,
 )
+from .levels import choose_levels, trainset_table
 from .path import EVENT_KINDS, PathRules, WheelPaths, checked_paths
 from .reasons import (
     EXTRA_CUT_MM,
     campaign_note,
     plan_notes,
-    trainset_reason,
     unknown_wheelsets_note,
     wheelset_reasons,
 )
@@ -93,30 +93,6 @@ __all__ = [
     "compute_windows",
     "WINDOWS_COLUMNS",
 ]
-
-
-class Action(enum.StrEnum):
-    """What the plan does with a wheelset, most urgent first; the value is the text ``plan.csv`` shows.
-
-    A member is a ``str`` equal to its text, so ``plan["recommended_action"] == Action.KEEP`` compares
-    the CSV's column with it directly.
-    """
-
-    REPLACE = "replace"
-    UNSCHEDULED = "unscheduled turning"
-    DEEPER = "turn at next scheduled turning"
-    LEVEL = "change speed level"
-    KEEP = "keep"
-
-    def text(self, target_mm: float) -> str:
-        """The action as ``plan.csv`` writes it: a deeper turning names its target diameter [mm]."""
-        return f"{self.value} to {target_mm:.2f} mm" if self is Action.DEEPER else self.value
-
-
-#: The actions' texts, most urgent first (:class:`Action`).
-ACTIONS = tuple(a.value for a in Action)
-_TIE_EFOLDS = 0.5  # a level change must spare at least this many e-folds per wheelset (about 40 % less growth)
-_TIE_CUT_MM = 0.5  # ... or this much extra diameter cut over the trainset
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
@@ -169,16 +145,6 @@ class FleetPlan:
     def action_counts(self) -> dict[str, int]:
         """How many wheelsets get each action (every action listed, zero included)."""
         return {a.value: int((self.actions == a).sum()) for a in Action}
-
-
-def action_kind(action: str) -> str:
-    """The kind of an action text read from a plan table ("turn at next scheduled turning to 912.75 mm"
-    -> "turn at next scheduled turning"): one of :data:`ACTIONS`.
-
-    For a table read back from ``plan.csv``; the planner itself keeps the kinds (:attr:`FleetPlan.actions`)
-    and never reads them from the text."""
-    text = str(action)
-    return Action.DEEPER.value if text.startswith(Action.DEEPER.value) else text
 
 
 def urgency_order(plan: pd.DataFrame) -> np.ndarray:
@@ -295,7 +261,7 @@ def plan_fleet(
     context = _Context(fleet, evaluations, belief, _turning_cycle(fleet, due_now))
     per_level = {lv: _level_paths(context, lv) for lv in levels}
     risk = _risk_table(context, per_level, settings.wear_law)
-    chosen, trainsets = _choose_levels(context, per_level)
+    chosen, trainsets = choose_levels(fleet, context.cycle.routine, per_level)
     plan, actions, turnings, visits = _plan_table(context, per_level, chosen, measured)
     windows = windows_frame(
         evaluations,
@@ -323,7 +289,7 @@ def plan_fleet(
         band=band,
         wear_law=settings.wear_law,
         growth_source=main.note,
-        trainsets=_trainset_table(plan, actions, risk, fleet, evaluations, trainsets),
+        trainsets=trainset_table(plan, actions, risk, fleet, evaluations, trainsets),
         belief=belief,
         evaluations=evaluations,
         notes=tuple(notes),
@@ -643,110 +609,6 @@ def _risk_table(context: _Context, per_level: dict[float, _LevelPaths], wear_law
     out["_level"] = out["speed_kmh"].map(order)
     out["_row"] = np.tile(np.arange(len(ws)), len(per_level))
     return out.sort_values(["_row", "_level"]).drop(columns=["_row", "_level"]).reset_index(drop=True)
-
-
-# --- the speed level of each trainset -------------------------------------------------------------
-
-
-def _level_scores(context: _Context, paths: _LevelPaths) -> pd.DataFrame:
-    """Per trainset at one level: wheelsets at p_high >= the threshold, off-routine turnings and
-    visits, the extra diameter cut [mm] and the expected e-folds, against the routine path."""
-    fleet = context.fleet
-    ws = fleet.wheelsets
-    q = fleet.risk.high_probability
-    live = np.isnan(paths.paths.replaced_km)
-    unscheduled = np.zeros(len(ws), dtype=bool)
-    unscheduled[list(paths.paths.first_unscheduled)] = True
-    deeper = paths.extra_cut_mm > EXTRA_CUT_MM
-    frame = pd.DataFrame(
-        {
-            "trainset": ws["trainset"].to_numpy(),
-            "high": (np.nan_to_num(paths.p_high) >= q - 1e-12) & live,
-            "off_routine": unscheduled | deeper,
-            "extra_cut": paths.extra_cut_mm,
-            "efolds": np.where(live, paths.expected, 0.0),
-        }
-    )
-    grouped = frame.groupby("trainset", sort=False)
-    visits = pd.Series([v.trainset for v in paths.paths.visits], dtype=object).value_counts()
-    routine = pd.Series([v.trainset for v in context.cycle.routine.visits], dtype=object).value_counts()
-    names = grouped.size().index
-    off_visits = (visits.reindex(names, fill_value=0) - routine.reindex(names, fill_value=0)).clip(lower=0)
-    return pd.DataFrame(
-        {
-            "high": grouped["high"].sum(),
-            "off_routine": grouped["off_routine"].sum(),
-            "visits": off_visits,
-            "extra_cut": grouped["extra_cut"].sum(),
-            "efolds": grouped["efolds"].mean(),
-            "wheelsets": grouped.size(),
-        }
-    )
-
-
-def _choose_levels(context: _Context, per_level: dict[float, _LevelPaths]) -> tuple[np.ndarray, pd.DataFrame]:
-    """One level per trainset (the rule of the module docstring). Returns each wheelset's level and a
-    table of the trainsets' scores."""
-    fleet = context.fleet
-    ws = fleet.wheelsets
-    levels = list(per_level)
-    scores = {lv: _level_scores(context, per_level[lv]) for lv in levels}
-    trainsets = scores[levels[0]].index
-    current = _modal_level(ws).reindex(trainsets).to_numpy(dtype=float).tolist()
-    mixed = (ws.groupby("trainset", sort=False)["speed_kmh"].nunique().reindex(trainsets) > 1).tolist()
-    keys = ("high", "off_routine", "visits", "extra_cut", "efolds")
-    visit_mm = fleet.turning.visit_equivalent_mm
-    by_level = {}  # plain dicts per trainset and level, in the order of ``trainsets``: no pandas look-up
-    for lv in levels:
-        assert scores[lv].index.equals(trainsets)
-        by_level[lv] = [
-            dict(zip(keys, r, strict=True)) for r in zip(*(scores[lv][k].tolist() for k in keys), strict=True)
-        ]
-    recommended = []
-    for i, here in enumerate(current):
-        best = here if here in by_level else levels[0]
-        for lv in levels:
-            if _better(by_level[lv][i], by_level[best][i], best == here, visit_mm):
-                best = lv
-        recommended.append(best)
-    table = pd.DataFrame(
-        {
-            "trainset": trainsets.to_numpy(),
-            "current_speed_kmh": current,
-            "mixed_levels": np.asarray(mixed, dtype=bool),
-            "recommended_speed_kmh": recommended,
-            **{f"{key}_at_{lv:g}": scores[lv][key].to_numpy() for lv in levels for key in keys},
-        }
-    )
-    level_of = ws["trainset"].map(dict(zip(trainsets, recommended, strict=True))).to_numpy(dtype=float)
-    return level_of, table
-
-
-def _modal_level(ws: pd.DataFrame) -> pd.Series:
-    """Each trainset's level now: the most common speed of its wheelsets, the lowest of equally common
-    ones (what ``Series.mode().iloc[0]`` gives), in one sort rather than a call per trainset."""
-    counts = ws.groupby(["trainset", "speed_kmh"], sort=False).size().rename("n").reset_index()
-    counts = counts.sort_values(["n", "speed_kmh"], ascending=[False, True], kind="stable")
-    first = counts.drop_duplicates("trainset")
-    return pd.Series(first["speed_kmh"].to_numpy(dtype=float), index=first["trainset"].to_numpy())
-
-
-def _cost_mm(score: Mapping[str, float], visit_mm: float) -> float:
-    """What a level costs a trainset off the routine [mm of diameter]: the extra diameter cut, plus
-    ``visit_mm`` for every off-routine lathe visit."""
-    return float(score["extra_cut"]) + visit_mm * float(score["visits"])
-
-
-def _better(
-    candidate: Mapping[str, float], incumbent: Mapping[str, float], incumbent_is_current: bool, visit_mm: float
-) -> bool:
-    """Whether ``candidate`` beats ``incumbent``: fewer wheelsets at p_high >= the threshold, else a
-    lower cost in mm (:func:`_cost_mm`), by at least ``_TIE_CUT_MM`` against the current level. Two
-    options equal in both are equal: the level is not changed for fewer expected e-folds alone."""
-    if candidate["high"] != incumbent["high"]:
-        return bool(candidate["high"] < incumbent["high"])
-    margin = _TIE_CUT_MM if incumbent_is_current else 1e-9
-    return _cost_mm(candidate, visit_mm) < _cost_mm(incumbent, visit_mm) - margin
 
 
 # --- the plan table ------------------------------------------------------------------------------
@@ -1088,97 +950,6 @@ def _next_high_windows(per_level: dict[float, _LevelPaths], level_of: np.ndarray
             ("family", np.array([w.family for w in wins], dtype=float)),
         ):
             out[key][mask] = np.where(found, values[pick], np.nan)
-    return out
-
-
-# --- reasons --------------------------------------------------------------------------------------
-
-
-# --- trainsets and notes -------------------------------------------------------------------------
-
-
-def _trainset_table(
-    plan: pd.DataFrame,
-    actions: pd.Series,
-    risk: pd.DataFrame,
-    fleet: Fleet,
-    evaluations: Mapping[float, LevelEvaluation],
-    scores: pd.DataFrame,
-) -> pd.DataFrame:
-    """trainsets.csv: one row per trainset, its level, what its wheelsets get there, and why."""
-    q = fleet.risk.high_probability
-    by_name = plan.groupby("trainset", sort=False)
-    kinds = pd.crosstab(plan["trainset"], actions.map(str)).reindex(
-        columns=[Action.UNSCHEDULED.value, Action.DEEPER.value, Action.REPLACE.value], fill_value=0
-    )
-    names = scores["trainset"]
-    wheelsets = by_name.size().reindex(names).to_numpy()
-    next_km = by_name["next_turning_km"].min().reindex(names).to_numpy(dtype=float)
-    next_date = by_name["next_turning_date"].min().reindex(names).to_numpy()
-    kinds = kinds.reindex(names.to_numpy())
-    drivers_at = _drivers(risk, q)
-    columns = list(scores.columns)
-    records = [dict(zip(columns, r, strict=True)) for r in zip(*(scores[c].tolist() for c in columns), strict=True)]
-    reasons, driving = [], []
-    for s in records:
-        drivers = drivers_at.get((s["trainset"], s["current_speed_kmh"]), [])
-        reasons.append(
-            trainset_reason(
-                s,
-                here=s["current_speed_kmh"],
-                level=s["recommended_speed_kmh"],
-                drivers=drivers,
-                fleet=fleet,
-                evaluations=evaluations,
-            )
-        )
-        driving.append(" ".join(drivers))
-    recommended = scores["recommended_speed_kmh"].to_numpy(dtype=float)
-
-    def at_recommended(key: str) -> np.ndarray:
-        out = np.zeros(len(scores))
-        for lv in dict.fromkeys(recommended.tolist()):
-            chosen = recommended == lv
-            out[chosen] = scores[f"{key}_at_{lv:g}"].to_numpy(dtype=float)[chosen]
-        return out
-
-    return pd.DataFrame(
-        {
-            "trainset": names.to_numpy(),
-            "wheelsets": wheelsets.astype(int),
-            "current_speed_kmh": scores["current_speed_kmh"].to_numpy(dtype=float),
-            "recommended_speed_kmh": recommended,
-            "high_probability_wheelsets": at_recommended("high").astype(int),
-            "off_routine_turnings": at_recommended("off_routine").astype(int),
-            "off_routine_visits": at_recommended("visits").astype(int),
-            "extra_cut_mm": at_recommended("extra_cut"),
-            "unscheduled_turnings": kinds[Action.UNSCHEDULED.value].to_numpy().astype(int),
-            "deeper_turnings": kinds[Action.DEEPER.value].to_numpy().astype(int),
-            "replacements": kinds[Action.REPLACE.value].to_numpy().astype(int),
-            "next_turning_km": next_km,
-            "next_turning_date": pd.to_datetime(next_date),
-            "reason": reasons,
-            "driving_wheelsets": driving,
-        }
-    )
-
-
-def _drivers(risk: pd.DataFrame, q: float, most: int = 5) -> dict[tuple[str, float], list[str]]:
-    """The wheelsets that drive each trainset's level, by (trainset, level): the highest p_high there.
-
-    A trainset's reason names its drivers at the level it leaves (or keeps)."""
-    ranked = risk[risk["p_high"] >= min(q, 0.05)].sort_values(
-        ["p_high", "efolds_over_horizon"], ascending=False, kind="stable"
-    )
-    top = ranked.groupby(["trainset", "speed_kmh"], sort=False).head(most)
-    out: dict[tuple[str, float], list[str]] = {}
-    for trainset, level, wheelset in zip(
-        top["trainset"].astype(str).tolist(),
-        top["speed_kmh"].astype(float).tolist(),
-        top["wheelset_id"].tolist(),
-        strict=True,
-    ):
-        out.setdefault((trainset, level), []).append(wheelset)
     return out
 
 

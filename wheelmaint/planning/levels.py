@@ -1,0 +1,267 @@
+"""The speed level of each trainset: its scores at every level, the choice, its drivers, the table.
+
+A trainset runs at one level. The plan prefers the level with the fewest wheelsets at
+``p_high >= risk.high_probability``; then the lowest cost in mm of diameter: the extra diameter its
+turnings remove beyond the window-blind routine path, plus ``turning.visit_equivalent_mm`` for each
+off-routine lathe visit. It keeps the current level unless another is better on the first, or costs at
+least :data:`TIE_CUT_MM` less (the planner's module docstring, step 4, and the README).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Protocol
+
+import numpy as np
+import pandas as pd
+
+from ..fleet.loader import Fleet
+from .actions import Action
+from .evaluation import LevelEvaluation
+from .path import WheelPaths
+from .reasons import EXTRA_CUT_MM, trainset_reason
+
+__all__ = ["TIE_CUT_MM", "LevelOutcome", "level_scores", "choose_levels", "trainset_table"]
+
+#: A level change must cost at least this much less diameter over the trainset [mm] where the
+#: number of wheelsets at p_high >= the threshold is equal.
+TIE_CUT_MM = 0.5
+
+
+class LevelOutcome(Protocol):
+    """What one level gives every wheelset: its path, and the model's probabilities along it."""
+
+    @property
+    def paths(self) -> WheelPaths: ...
+
+    @property
+    def p_high(self) -> np.ndarray: ...
+
+    @property
+    def expected(self) -> np.ndarray: ...
+
+    @property
+    def extra_cut_mm(self) -> np.ndarray: ...
+
+
+def level_scores(fleet: Fleet, routine: WheelPaths, paths: LevelOutcome) -> pd.DataFrame:
+    """Per trainset at one level: wheelsets at p_high >= the threshold, off-routine turnings and
+    visits, the extra diameter cut [mm] and the expected e-folds, against the routine path."""
+    ws = fleet.wheelsets
+    q = fleet.risk.high_probability
+    live = np.isnan(paths.paths.replaced_km)
+    unscheduled = np.zeros(len(ws), dtype=bool)
+    unscheduled[list(paths.paths.first_unscheduled)] = True
+    deeper = paths.extra_cut_mm > EXTRA_CUT_MM
+    frame = pd.DataFrame(
+        {
+            "trainset": ws["trainset"].to_numpy(),
+            "high": (np.nan_to_num(paths.p_high) >= q - 1e-12) & live,
+            "off_routine": unscheduled | deeper,
+            "extra_cut": paths.extra_cut_mm,
+            "efolds": np.where(live, paths.expected, 0.0),
+        }
+    )
+    grouped = frame.groupby("trainset", sort=False)
+    visits = pd.Series([v.trainset for v in paths.paths.visits], dtype=object).value_counts()
+    routine_visits = pd.Series([v.trainset for v in routine.visits], dtype=object).value_counts()
+    names = grouped.size().index
+    off_visits = (visits.reindex(names, fill_value=0) - routine_visits.reindex(names, fill_value=0)).clip(lower=0)
+    return pd.DataFrame(
+        {
+            "high": grouped["high"].sum(),
+            "off_routine": grouped["off_routine"].sum(),
+            "visits": off_visits,
+            "extra_cut": grouped["extra_cut"].sum(),
+            "efolds": grouped["efolds"].mean(),
+            "wheelsets": grouped.size(),
+        }
+    )
+
+
+def choose_levels(
+    fleet: Fleet, routine: WheelPaths, per_level: Mapping[float, LevelOutcome]
+) -> tuple[np.ndarray, pd.DataFrame]:
+    """One level per trainset (the rule of the module docstring).
+
+    Parameters
+    ----------
+    fleet : Fleet
+        The fleet planned (its wheelsets, current speeds and ``turning.visit_equivalent_mm``).
+    routine : WheelPaths
+        The window-blind routine path, against which off-routine visits are counted.
+    per_level : mapping of float to LevelOutcome
+        Each allowed level [km/h] and every wheelset's path and probabilities there.
+
+    Returns
+    -------
+    level_of : numpy.ndarray
+        Each wheelset's recommended level [km/h] (its trainset's).
+    scores : pandas.DataFrame
+        One row per trainset: its current and recommended level and its scores at every level.
+    """
+    ws = fleet.wheelsets
+    levels = list(per_level)
+    scores = {lv: level_scores(fleet, routine, per_level[lv]) for lv in levels}
+    trainsets = scores[levels[0]].index
+    current = _modal_level(ws).reindex(trainsets).to_numpy(dtype=float).tolist()
+    mixed = (ws.groupby("trainset", sort=False)["speed_kmh"].nunique().reindex(trainsets) > 1).tolist()
+    keys = ("high", "off_routine", "visits", "extra_cut", "efolds")
+    visit_mm = fleet.turning.visit_equivalent_mm
+    by_level = {}  # plain dicts per trainset and level, in the order of ``trainsets``: no pandas look-up
+    for lv in levels:
+        assert scores[lv].index.equals(trainsets)
+        by_level[lv] = [
+            dict(zip(keys, r, strict=True)) for r in zip(*(scores[lv][k].tolist() for k in keys), strict=True)
+        ]
+    recommended = []
+    for i, here in enumerate(current):
+        best = here if here in by_level else levels[0]
+        for lv in levels:
+            if _better(by_level[lv][i], by_level[best][i], best == here, visit_mm):
+                best = lv
+        recommended.append(best)
+    table = pd.DataFrame(
+        {
+            "trainset": trainsets.to_numpy(),
+            "current_speed_kmh": current,
+            "mixed_levels": np.asarray(mixed, dtype=bool),
+            "recommended_speed_kmh": recommended,
+            **{f"{key}_at_{lv:g}": scores[lv][key].to_numpy() for lv in levels for key in keys},
+        }
+    )
+    level_of = ws["trainset"].map(dict(zip(trainsets, recommended, strict=True))).to_numpy(dtype=float)
+    return level_of, table
+
+
+def _modal_level(ws: pd.DataFrame) -> pd.Series:
+    """Each trainset's level now: the most common speed of its wheelsets, the lowest of equally common
+    ones (what ``Series.mode().iloc[0]`` gives), in one sort rather than a call per trainset."""
+    counts = ws.groupby(["trainset", "speed_kmh"], sort=False).size().rename("n").reset_index()
+    counts = counts.sort_values(["n", "speed_kmh"], ascending=[False, True], kind="stable")
+    first = counts.drop_duplicates("trainset")
+    return pd.Series(first["speed_kmh"].to_numpy(dtype=float), index=first["trainset"].to_numpy())
+
+
+def _cost_mm(score: Mapping[str, float], visit_mm: float) -> float:
+    """What a level costs a trainset off the routine [mm of diameter]: the extra diameter cut, plus
+    ``visit_mm`` for every off-routine lathe visit."""
+    return float(score["extra_cut"]) + visit_mm * float(score["visits"])
+
+
+def _better(
+    candidate: Mapping[str, float], incumbent: Mapping[str, float], incumbent_is_current: bool, visit_mm: float
+) -> bool:
+    """Whether ``candidate`` beats ``incumbent``: fewer wheelsets at p_high >= the threshold, else a
+    lower cost in mm (:func:`_cost_mm`), by at least ``TIE_CUT_MM`` against the current level. Two
+    options equal in both are equal: the level is not changed for fewer expected e-folds alone."""
+    if candidate["high"] != incumbent["high"]:
+        return bool(candidate["high"] < incumbent["high"])
+    margin = TIE_CUT_MM if incumbent_is_current else 1e-9
+    return _cost_mm(candidate, visit_mm) < _cost_mm(incumbent, visit_mm) - margin
+
+
+def trainset_table(
+    plan: pd.DataFrame,
+    actions: pd.Series,
+    risk: pd.DataFrame,
+    fleet: Fleet,
+    evaluations: Mapping[float, LevelEvaluation],
+    scores: pd.DataFrame,
+) -> pd.DataFrame:
+    """trainsets.csv: one row per trainset, its level, what its wheelsets get there, and why.
+
+    Parameters
+    ----------
+    plan : pandas.DataFrame
+        The plan table (one row per wheelset).
+    actions : pandas.Series
+        The :class:`~wheelmaint.planning.actions.Action` of each wheelset, indexed as ``plan``.
+    risk : pandas.DataFrame
+        The risk table (wheelset x level), from which the driving wheelsets are named.
+    fleet : Fleet
+        The fleet planned.
+    evaluations : mapping of float to LevelEvaluation
+        The model at each level.
+    scores : pandas.DataFrame
+        The trainsets' scores from :func:`choose_levels`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The columns of trainsets.csv.
+    """
+    q = fleet.risk.high_probability
+    by_name = plan.groupby("trainset", sort=False)
+    kinds = pd.crosstab(plan["trainset"], actions.map(str)).reindex(
+        columns=[Action.UNSCHEDULED.value, Action.DEEPER.value, Action.REPLACE.value], fill_value=0
+    )
+    names = scores["trainset"]
+    wheelsets = by_name.size().reindex(names).to_numpy()
+    next_km = by_name["next_turning_km"].min().reindex(names).to_numpy(dtype=float)
+    next_date = by_name["next_turning_date"].min().reindex(names).to_numpy()
+    kinds = kinds.reindex(names.to_numpy())
+    drivers_at = _drivers(risk, q)
+    columns = list(scores.columns)
+    records = [dict(zip(columns, r, strict=True)) for r in zip(*(scores[c].tolist() for c in columns), strict=True)]
+    reasons, driving = [], []
+    for s in records:
+        drivers = drivers_at.get((s["trainset"], s["current_speed_kmh"]), [])
+        reasons.append(
+            trainset_reason(
+                s,
+                here=s["current_speed_kmh"],
+                level=s["recommended_speed_kmh"],
+                drivers=drivers,
+                fleet=fleet,
+                evaluations=evaluations,
+            )
+        )
+        driving.append(" ".join(drivers))
+    recommended = scores["recommended_speed_kmh"].to_numpy(dtype=float)
+
+    def at_recommended(key: str) -> np.ndarray:
+        out = np.zeros(len(scores))
+        for lv in dict.fromkeys(recommended.tolist()):
+            chosen = recommended == lv
+            out[chosen] = scores[f"{key}_at_{lv:g}"].to_numpy(dtype=float)[chosen]
+        return out
+
+    return pd.DataFrame(
+        {
+            "trainset": names.to_numpy(),
+            "wheelsets": wheelsets.astype(int),
+            "current_speed_kmh": scores["current_speed_kmh"].to_numpy(dtype=float),
+            "recommended_speed_kmh": recommended,
+            "high_probability_wheelsets": at_recommended("high").astype(int),
+            "off_routine_turnings": at_recommended("off_routine").astype(int),
+            "off_routine_visits": at_recommended("visits").astype(int),
+            "extra_cut_mm": at_recommended("extra_cut"),
+            "unscheduled_turnings": kinds[Action.UNSCHEDULED.value].to_numpy().astype(int),
+            "deeper_turnings": kinds[Action.DEEPER.value].to_numpy().astype(int),
+            "replacements": kinds[Action.REPLACE.value].to_numpy().astype(int),
+            "next_turning_km": next_km,
+            "next_turning_date": pd.to_datetime(next_date),
+            "reason": reasons,
+            "driving_wheelsets": driving,
+        }
+    )
+
+
+def _drivers(risk: pd.DataFrame, q: float, most: int = 5) -> dict[tuple[str, float], list[str]]:
+    """The wheelsets that drive each trainset's level, by (trainset, level): the highest p_high there.
+
+    A trainset's reason names its drivers at the level it leaves (or keeps)."""
+    ranked = risk[risk["p_high"] >= min(q, 0.05)].sort_values(
+        ["p_high", "efolds_over_horizon"], ascending=False, kind="stable"
+    )
+    top = ranked.groupby(["trainset", "speed_kmh"], sort=False).head(most)
+    out: dict[tuple[str, float], list[str]] = {}
+    for trainset, level, wheelset in zip(
+        top["trainset"].astype(str).tolist(),
+        top["speed_kmh"].astype(float).tolist(),
+        top["wheelset_id"].tolist(),
+        strict=True,
+    ):
+        out.setdefault((trainset, level), []).append(wheelset)
+    return out
