@@ -225,6 +225,7 @@ _NOT_ACTING = {
     "bw": "a scale of the wear work, cancelled by the calibration",
     "kw_severe": "the wear work stays below the severe-wear threshold at the probe points",
     "ww_threshold": "the wear work stays below the severe-wear threshold at the probe points",
+    "max_operating_speed": "a service limit on the fleet file's speed levels, not a model parameter",
 }
 
 

@@ -1257,8 +1257,11 @@ def _refusal(fit: FrequencyFit, grid: np.ndarray, wheelsets: int) -> str | None:
             "check the measuring device and its units"
         )
     ratio = fit.signal.get("ln_likelihood_ratio_to_no_growth")
-    if ratio is not None and 0.0 <= ratio < NO_SIGNAL_LN_RATIO:
-        if fit.signal.get("share_at_floor", 0.0) > 0.95 and fit.signal.get("amplitude_sd_db", 99.0) < 3.0:
+    flat = fit.signal.get("amplitude_sd_db", 99.0) < 3.0
+    if ratio is not None and (0.0 <= ratio < NO_SIGNAL_LN_RATIO or (flat and ratio < NO_SIGNAL_LN_RATIO)):
+        # a flat campaign (every order within a few dB, as at a device's floor) holds no signal, whatever
+        # shape its profile takes: a multi-modal profile would be the symptom, not the diagnosis
+        if fit.signal.get("share_at_floor", 0.0) > 0.95 and flat:
             what = f"every order reads at the device's floor ({fit.observation.floor_db:.1f} dB re 1 um)"
         else:
             what = "no order stands out of the lathe roughness"

@@ -229,7 +229,7 @@ def _suffix_argmin(values: np.ndarray) -> np.ndarray:
     out = np.empty(values.size, dtype=int)
     best = values.size - 1
     for i in range(values.size - 1, -1, -1):
-        if values[i] <= values[best] + 1e-9 * (1.0 + abs(values[i])):
+        if values[i] <= values[best] + 1e-12 * (1.0 + abs(values[i])):
             best = i
         out[i] = best
     return out
@@ -299,7 +299,7 @@ def _programme(
         value[j], cost[j], km[j], exposed[j] = v + polygon_eur[j], c + polygon_eur[j], k, e + exposure_km[j]
         candidate = value[j] - p * t
         # on a tie (within rounding) the larger target wins: never cut deeper for nothing
-        if candidate <= suffix_value[j + 1] + 1e-9 * (1.0 + abs(candidate)):
+        if candidate <= suffix_value[j + 1] + 1e-12 * (1.0 + abs(candidate)):
             suffix_value[j], suffix_index[j] = candidate, j
         else:
             suffix_value[j], suffix_index[j] = suffix_value[j + 1], suffix_index[j + 1]
