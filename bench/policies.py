@@ -43,6 +43,7 @@ from wheelmaint.fleet.diameter_growth import family_growth_scenarios  # noqa: E4
 from wheelmaint.fleet.loader import load_fleet  # noqa: E402
 from wheelmaint.planning.costs import Costs  # noqa: E402
 from wheelmaint.planning.optimal import (  # noqa: E402
+    LifeRules,
     fixed_policy_life,
     interval_costs,
     routine_life,
@@ -125,10 +126,9 @@ def _polygon(fleet, evaluation, drop_mm: float, costs: Costs):
     )  # fmt: skip
 
 
-def _life_args(fleet, drop_mm: float, costs: Costs) -> dict:
+def _life_rules(fleet, drop_mm: float) -> LifeRules:
     t = fleet.turning
-    return dict(interval_drop_mm=drop_mm, interval_km=t.interval_km, cut_mm=t.cut_mm, limit_mm=fleet.limit_diameter_mm,
-                costs=costs, wear_rate_sd=WEAR_RATE_SD)  # fmt: skip
+    return LifeRules(drop_mm, t.interval_km, t.cut_mm, fleet.limit_diameter_mm, wear_rate_sd=WEAR_RATE_SD)
 
 
 def rule_target(fleet, evaluation, drop_mm: float):
@@ -147,11 +147,11 @@ def rule_target(fleet, evaluation, drop_mm: float):
 def in_model(fleet, evaluation, costs: Costs) -> dict:
     """The three policies in the programme's own model, at the fleet's wear rate."""
     drop = 2.0 * fleet.radius_loss_mm_per_10k_km / 1e4 * fleet.turning.interval_km
-    polygon, args = _polygon(fleet, evaluation, drop, costs), _life_args(fleet, drop, costs)
+    polygon, rules = _polygon(fleet, evaluation, drop, costs), _life_rules(fleet, drop)
     return {
-        "routine": routine_life(polygon, **args),
-        "rule": fixed_policy_life(polygon, rule_target(fleet, evaluation, drop), **args),
-        "optimal": solve_life_policy(polygon, **args),
+        "routine": routine_life(polygon, rules, costs),
+        "rule": fixed_policy_life(polygon, rules, costs, rule_target(fleet, evaluation, drop)),
+        "optimal": solve_life_policy(polygon, rules, costs),
     }
 
 
@@ -161,7 +161,7 @@ def compare_level(fleet, evaluation, *, futures: int, seed: int, costs: Costs):
     cut = turning.cut_mm
     # the optimal policy knows the fleet's wear rate and its spread, not each wheel's own rate
     drop = drop_per_km * turning.interval_km
-    optimal = solve_life_policy(_polygon(fleet, evaluation, drop, costs), **_life_args(fleet, drop, costs))
+    optimal = solve_life_policy(_polygon(fleet, evaluation, drop, costs), _life_rules(fleet, drop), costs)
     rng = np.random.default_rng(seed)
     sd = float(np.sqrt(np.sum(evaluation.weights * np.array([s.f2_offset_hz for s in evaluation.scenarios]) ** 2)))
     draws = evaluation.nominal_hz + rng.normal(0.0, sd, futures)

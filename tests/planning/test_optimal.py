@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 from wheelmaint.planning.costs import Costs
 from wheelmaint.planning.optimal import (
     IntervalCosts,
+    LifeRules,
     interval_costs,
     routine_life,
     solve_life_policy,
@@ -19,6 +20,7 @@ from wheelmaint.planning.optimal import (
 )
 
 DROP, CUT, KM, LIMIT = 2.0, 3.0, 200_000.0, 830.0
+RULES = LifeRules(interval_drop_mm=DROP, interval_km=KM, cut_mm=CUT, limit_mm=LIMIT)
 
 
 def _polygon(target: np.ndarray, eur: np.ndarray) -> IntervalCosts:
@@ -57,7 +59,7 @@ def test_programme_rate_is_the_brute_force_minimum(eur, turning, replacement):
     costs = Costs(wheelset_turning_eur=turning, replacement_eur=replacement)
     target = 850.0 - np.arange(19.0)  # down to limit + drop = 832
     polygon = _polygon(target, np.asarray(eur[: target.size]))
-    policy = solve_life_policy(polygon, interval_drop_mm=DROP, interval_km=KM, cut_mm=CUT, limit_mm=LIMIT, costs=costs)
+    policy = solve_life_policy(polygon, RULES, costs)
     expected = _brute_force_rate(polygon, costs, stride=5)
     assert policy.rate_eur_per_km == pytest.approx(expected, rel=1e-9, abs=1e-12)
     assert policy.value_eur[0] == pytest.approx(0.0, abs=1e-6 * (1.0 + abs(policy.cost_eur).max()))
@@ -70,8 +72,7 @@ def test_without_polygon_cost_the_optimum_is_the_routine_policy():
     costs = Costs(polygon_eur_per_km=0.0)
     target = target_grid(920.0, LIMIT, DROP, CUT)
     polygon = _polygon(target, np.zeros(target.size))
-    args = dict(interval_drop_mm=DROP, interval_km=KM, cut_mm=CUT, limit_mm=LIMIT, costs=costs)
-    optimal, routine = solve_life_policy(polygon, **args), routine_life(polygon, **args)
+    optimal, routine = solve_life_policy(polygon, RULES, costs), routine_life(polygon, RULES, costs)
     assert optimal.rate_eur_per_km == pytest.approx(routine.rate_eur_per_km, rel=1e-12)
     # 920 mm down by 5 mm an interval while the interval ends at or above 830: 18 intervals
     assert optimal.nominal_path() == routine.nominal_path() == [920.0 - 5.0 * k for k in range(18)]
@@ -81,8 +82,8 @@ def test_a_costly_band_of_targets_is_stepped_over_when_it_pays():
     costs = Costs()
     target = target_grid(920.0, LIMIT, DROP, CUT)
     eur = np.where((target < 895.2) & (target > 893.0), 1e6, 0.0)  # the routine path hits 895.0
-    args = dict(interval_drop_mm=DROP, interval_km=KM, cut_mm=CUT, limit_mm=LIMIT, costs=costs)
-    optimal, routine = solve_life_policy(_polygon(target, eur), **args), routine_life(_polygon(target, eur), **args)
+    polygon = _polygon(target, eur)
+    optimal, routine = solve_life_policy(polygon, RULES, costs), routine_life(polygon, RULES, costs)
     path = np.array(optimal.nominal_path())
     assert not np.any((path < 895.2) & (path > 893.0))
     assert optimal.rate_eur_per_km < routine.rate_eur_per_km
@@ -98,8 +99,7 @@ def test_grid_steps_divide_the_routine_stride():
 def test_next_target_of_a_group_and_replacement():
     costs = Costs()
     target = target_grid(920.0, LIMIT, DROP, CUT)
-    policy = solve_life_policy(_polygon(target, np.zeros(target.size)), interval_drop_mm=DROP, interval_km=KM,
-                               cut_mm=CUT, limit_mm=LIMIT, costs=costs)  # fmt: skip
+    policy = solve_life_policy(_polygon(target, np.zeros(target.size)), RULES, costs)
     out = policy.next_target_mm(np.array([900.0, 833.0]))
     assert out[0] == pytest.approx(897.0)  # routine cut, on the grid
     assert math.isnan(out[1])  # 830 would be the target: the next interval ends below the limit
@@ -130,9 +130,8 @@ def test_wear_spread_keeps_slack_for_fast_wheels_and_its_rate_is_the_simulated_o
     target = target_grid(920.0, LIMIT, DROP, CUT, wear_rate_sd=sd)
     assert target[-1] < LIMIT + DROP  # a slow-wearing wheel can run an interval from below limit + drop
     zeros = _polygon(target, np.zeros(target.size))
-    args = dict(interval_drop_mm=DROP, interval_km=KM, cut_mm=CUT, limit_mm=LIMIT, costs=costs, wear_rate_sd=sd,
-                wear_rate_persists=False)  # fmt: skip
-    optimal, routine = solve_life_policy(zeros, **args), routine_life(zeros, **args)
+    rules = LifeRules(DROP, KM, CUT, LIMIT, wear_rate_sd=sd, wear_rate_persists=False)
+    optimal, routine = solve_life_policy(zeros, rules, costs), routine_life(zeros, rules, costs)
     assert optimal.rate_eur_per_km <= routine.rate_eur_per_km + 1e-15
     # the expected rate is what a Monte Carlo of the same three-node wear process gives
     nodes = optimal.wear_nodes
@@ -169,12 +168,9 @@ def test_persistent_and_independent_wear_rates_both_beat_the_routine_under_their
     eur = np.where((target < 880.2) & (target > 878.0), 300.0, 0.0)
     polygon = _polygon(target, eur)
     for persists in (False, True):
-        args = dict(interval_drop_mm=DROP, interval_km=KM, cut_mm=CUT, limit_mm=LIMIT, costs=costs, wear_rate_sd=0.15,
-                    wear_rate_persists=persists)  # fmt: skip
-        optimal, routine = solve_life_policy(polygon, **args), routine_life(polygon, **args)
+        rules = LifeRules(DROP, KM, CUT, LIMIT, wear_rate_sd=0.15, wear_rate_persists=persists)
+        optimal, routine = solve_life_policy(polygon, rules, costs), routine_life(polygon, rules, costs)
         assert optimal.rate_eur_per_km <= routine.rate_eur_per_km + 1e-15
-    independent = solve_life_policy(polygon, interval_drop_mm=DROP, interval_km=KM, cut_mm=CUT, limit_mm=LIMIT,
-                                    costs=costs, wear_rate_sd=0.15, wear_rate_persists=False)  # fmt: skip
-    persistent = solve_life_policy(polygon, interval_drop_mm=DROP, interval_km=KM, cut_mm=CUT, limit_mm=LIMIT,
-                                   costs=costs, wear_rate_sd=0.15, wear_rate_persists=True)  # fmt: skip
+    independent = solve_life_policy(polygon, LifeRules(DROP, KM, CUT, LIMIT, 0.15, wear_rate_persists=False), costs)
+    persistent = solve_life_policy(polygon, LifeRules(DROP, KM, CUT, LIMIT, 0.15, wear_rate_persists=True), costs)
     assert persistent.km[0] != independent.km[0]  # the dynamics differ

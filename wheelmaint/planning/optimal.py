@@ -40,6 +40,7 @@ __all__ = [
     "IntervalCosts",
     "interval_costs",
     "LifePolicy",
+    "LifeRules",
     "solve_life_policy",
     "fixed_policy_life",
     "routine_life",
@@ -177,10 +178,7 @@ class LifePolicy:
     exposure_km: np.ndarray
     rate_eur_per_km: float
     wear_nodes: tuple[tuple[float, float], ...]
-    interval_drop_mm: float
-    interval_km: float
-    cut_mm: float
-    limit_mm: float
+    rules: LifeRules
     costs: Costs
 
     def next_target_mm(self, pre_mm: np.ndarray) -> np.ndarray:
@@ -196,7 +194,7 @@ class LifePolicy:
         p = self.costs.diameter_eur_per_mm
         turn = self.value_eur - p * self.target_mm  # (J,), descending targets
         best_from = _suffix_argmin(turn)
-        routine = pre - self.cut_mm
+        routine = pre - self.rules.cut_mm
         first = _first_at_or_below(self.target_mm, routine)
         on_grid = first < self.target_mm.size
         j = best_from[np.minimum(first, self.target_mm.size - 1)]
@@ -206,7 +204,7 @@ class LifePolicy:
         routine_turn = np.where(routine_ok, routine_value - p * routine, np.inf)
         target = np.where(routine_turn <= grid_turn, routine, self.target_mm[j])
         turn_cost = self.costs.wheelset_turning_eur + p * pre + np.minimum(routine_turn, grid_turn)
-        replace_cost = self.costs.replacement_eur + p * (pre - self.limit_mm)
+        replace_cost = self.costs.replacement_eur + p * (pre - self.rules.limit_mm)
         return np.where(np.isfinite(turn_cost) & (turn_cost <= replace_cost), target, np.nan)
 
     def nominal_path(self) -> list[float]:
@@ -236,23 +234,19 @@ def _suffix_argmin(values: np.ndarray) -> np.ndarray:
 
 
 def _programme(
-    polygon_eur: np.ndarray,
-    target_mm: np.ndarray,
-    rate_eur_per_km: float,
-    nodes: tuple[tuple[float, float], ...],
-    *,
-    drop_mm: float,
-    interval_km: float,
-    cut_mm: float,
-    limit_mm: float,
+    polygon: IntervalCosts,
+    rules: LifeRules,
     costs: Costs,
-    exposure_km: np.ndarray,
+    rate_eur_per_km: float,
     target_of: Callable[[float], float] | None = None,
-    persistent_sd: float = 0.0,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """One backward pass from the lowest target: (value at the trial rate, expected cost, expected km,
     expected km above the exposure amplitude, choice). ``target_of``: a fixed policy's target for a
     wheel at a diameter (the grid target at or below it is taken; NaN: replace) instead of the best."""
+    target_mm, polygon_eur, exposure_km = polygon.target_mm, polygon.polygon_eur, polygon.exposure_km
+    drop_mm, interval_km, cut_mm, limit_mm = rules.interval_drop_mm, rules.interval_km, rules.cut_mm, rules.limit_mm
+    nodes = _wear_nodes(rules)
+    persistent_sd = rules.wear_rate_sd if rules.wear_rate_persists else 0.0
     n = target_mm.size
     p = costs.diameter_eur_per_mm
     value, cost, km, exposed = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
@@ -306,85 +300,62 @@ def _programme(
     return value, cost, km, exposed, choice
 
 
-def solve_life_policy(
-    polygon: IntervalCosts,
-    *,
-    interval_drop_mm: float,
-    interval_km: float,
-    cut_mm: float,
-    limit_mm: float,
-    costs: Costs,
-    wear_rate_sd: float = 0.0,
-    wear_rate_persists: bool = True,
-) -> LifePolicy:
+@dataclass(frozen=True)
+class LifeRules:
+    """What a wheel's life follows [mm, km]: the diameter natural wear removes in an interval
+    (``interval_drop_mm``) of ``interval_km``, the routine cut, the worn-out limit, and the spread
+    of the wheel's natural wear rate about the fleet's (``wear_rate_sd``, lognormal, on three
+    Gauss-Hermite nodes: an interval then ends at one of three diameters, and a wheel whose interval
+    would cross the limit is replaced when it reaches it).
+
+    ``wear_rate_persists``: a wheel keeps its rate over its life, so the spread of the wear still to
+    come is that of the rate times the intervals left, not of independent intervals; each interval's
+    end is then spread by ``wear_rate_sd * sqrt(intervals left)``. Without it the programme spends
+    the slack that a fast-wearing wheel needs at the end of its life.
+    """
+
+    interval_drop_mm: float
+    interval_km: float
+    cut_mm: float
+    limit_mm: float
+    wear_rate_sd: float = 0.0
+    wear_rate_persists: bool = True
+
+
+def solve_life_policy(polygon: IntervalCosts, rules: LifeRules, costs: Costs) -> LifePolicy:
     """The turning targets that minimise the expected cost per km over a wheel's life (module docstring).
 
     ``polygon`` must be computed on :func:`target_grid` (descending from the new diameter).
-    ``wear_rate_sd``: the lognormal spread of the wheel's natural wear rate about the fleet's [-], on
-    three Gauss-Hermite nodes: an interval then ends at one of three diameters, and a wheel whose
-    interval would cross the limit is replaced when it reaches it. ``wear_rate_persists``: a wheel
-    keeps its rate over its life, so the spread of the wear still to come is that of the rate times
-    the intervals left, not of independent intervals; the programme then spreads each interval's end
-    by ``wear_rate_sd * sqrt(intervals left)``, which gives the remaining wear the spread of a
-    persistent rate. Without it the programme spends the slack that a fast-wearing wheel needs at the
-    end of its life.
     """
-    nodes = tuple(_lognormal_nodes(wear_rate_sd))
     rate = 0.0
     for _ in range(_MAX_DINKELBACH_STEPS):
-        out = _programme(polygon.polygon_eur, polygon.target_mm, rate, nodes, exposure_km=polygon.exposure_km,
-                         drop_mm=interval_drop_mm, interval_km=interval_km, cut_mm=cut_mm, limit_mm=limit_mm,
-                         costs=costs, persistent_sd=wear_rate_sd if wear_rate_persists else 0.0)  # fmt: skip
+        out = _programme(polygon, rules, costs, rate)
         new_rate = float(out[1][0] / out[2][0])
         if abs(new_rate - rate) <= 1e-12 * max(1.0, abs(rate)):
             break
         rate = new_rate
-    return _policy(polygon, out, new_rate, nodes, interval_drop_mm, interval_km, cut_mm, limit_mm, costs)
+    return _policy(polygon, rules, costs, out, new_rate)
 
 
 def fixed_policy_life(
-    polygon: IntervalCosts,
-    target_of: Callable[[float], float],
-    *,
-    interval_drop_mm: float,
-    interval_km: float,
-    cut_mm: float,
-    limit_mm: float,
-    costs: Costs,
-    wear_rate_sd: float = 0.0,
-    wear_rate_persists: bool = True,
+    polygon: IntervalCosts, rules: LifeRules, costs: Costs, target_of: Callable[[float], float]
 ) -> LifePolicy:
     """A fixed policy's life on the same grid, prices and wear nodes: at each turning the target
     ``target_of(diameter)`` (at most the routine target; the grid target at or below it; NaN or
     below the grid: replaced). Its ``rate_eur_per_km`` is what the optimum is compared with."""
-    nodes = tuple(_lognormal_nodes(wear_rate_sd))
-    out = _programme(polygon.polygon_eur, polygon.target_mm, 0.0, nodes, exposure_km=polygon.exposure_km,
-                     target_of=target_of, drop_mm=interval_drop_mm, interval_km=interval_km, cut_mm=cut_mm,
-                     limit_mm=limit_mm, costs=costs,
-                     persistent_sd=wear_rate_sd if wear_rate_persists else 0.0)  # fmt: skip
-    return _policy(polygon, out, float(out[1][0] / out[2][0]), nodes, interval_drop_mm, interval_km, cut_mm,
-                   limit_mm, costs)  # fmt: skip
+    out = _programme(polygon, rules, costs, 0.0, target_of=target_of)
+    return _policy(polygon, rules, costs, out, float(out[1][0] / out[2][0]))
 
 
-def routine_life(
-    polygon: IntervalCosts,
-    *,
-    interval_drop_mm: float,
-    interval_km: float,
-    cut_mm: float,
-    limit_mm: float,
-    costs: Costs,
-    wear_rate_sd: float = 0.0,
-    wear_rate_persists: bool = True,
-) -> LifePolicy:
+def routine_life(polygon: IntervalCosts, rules: LifeRules, costs: Costs) -> LifePolicy:
     """The routine policy (always the routine cut) as a :func:`fixed_policy_life`."""
-    return fixed_policy_life(polygon, lambda d: d - cut_mm, interval_drop_mm=interval_drop_mm,
-                             interval_km=interval_km, cut_mm=cut_mm, limit_mm=limit_mm, costs=costs,
-                             wear_rate_sd=wear_rate_sd, wear_rate_persists=wear_rate_persists)  # fmt: skip
+    return fixed_policy_life(polygon, rules, costs, lambda d: d - rules.cut_mm)
 
 
-def _policy(polygon: IntervalCosts, out: tuple, rate: float, nodes: tuple, drop_mm: float, interval_km: float,
-            cut_mm: float, limit_mm: float, costs: Costs) -> LifePolicy:  # fmt: skip
+def _policy(polygon: IntervalCosts, rules: LifeRules, costs: Costs, out: tuple, rate: float) -> LifePolicy:
     value, cost, km, exposed, choice = out
-    return LifePolicy(polygon.target_mm, choice, value, cost, km, exposed, rate, nodes, drop_mm, interval_km, cut_mm,
-                      limit_mm, costs)  # fmt: skip
+    return LifePolicy(polygon.target_mm, choice, value, cost, km, exposed, rate, _wear_nodes(rules), rules, costs)
+
+
+def _wear_nodes(rules: LifeRules) -> tuple[tuple[float, float], ...]:
+    return tuple(_lognormal_nodes(rules.wear_rate_sd))
