@@ -562,9 +562,11 @@ def _visit(idx, d, k, since, members, due, why, alive, skip_window, sched, b, c,
     rows: list[int] = []
     cut_total = 0.0
     for j in np.flatnonzero(replace):
-        trigger = str(why[j]) if j in own else "below limit after turning"
+        # a mate replaced because turning it would leave it below the limit joined for its mates, not by
+        # its own due km (as a turned mate, its due_km is NaN)
+        trigger, own_due = (str(why[j]), float(due[j])) if j in own else ("below limit after turning", float("nan"))
         state.events.append(
-            TurningEvent(int(idx[j]), "replace", k, float(pre[j]), float("nan"), number, trigger, float(due[j]))
+            TurningEvent(int(idx[j]), "replace", k, float(pre[j]), float("nan"), number, trigger, own_due)
         )
         rows.append(int(idx[j]))
     starters = set(np.flatnonzero(turn).tolist())
