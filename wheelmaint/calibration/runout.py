@@ -133,15 +133,7 @@ def read_sample_rows(path: str | Path, *, dialect: str = "standard") -> Measurem
             )
             raise InputError(f"{table.where(i, table.original_names[name])}: sample {what}")
         radii[:, j] = values
-    meta = {}
-    for name in ROW_COLUMNS[1:]:
-        cells = table.column(name)
-        values = np.array([parse_number(c, table.dialect) for c in cells], dtype=float)
-        bad = np.flatnonzero(~np.isfinite(values))
-        if bad.size:
-            i = int(bad[0])
-            raise InputError(f"{table.where(i, table.original_names[name])}: {name} must be a number, got {cells[i]!r}")
-        meta[name] = values
+    meta = _number_columns(table, ROW_COLUMNS[1:])
     dates = table.column("measured_on") if "measured_on" in table.columns else [""] * len(table.rows)
     return Measurements.from_arrays(
         [c.strip() for c in table.column("wheelset_id")],
@@ -172,15 +164,7 @@ def read_runout(path: str | Path, *, dialect: str = "standard") -> Measurements:
             )
     if not table.rows:
         raise InputError(f"{table.path}: the runout file has a header but no samples")
-    numbers = {}
-    for name in RUNOUT_COLUMNS[1:]:
-        cells = table.column(name)
-        values = np.array([parse_number(c, table.dialect) for c in cells], dtype=float)
-        bad = np.flatnonzero(~np.isfinite(values))
-        if bad.size:
-            i = int(bad[0])
-            raise InputError(f"{table.where(i, table.original_names[name])}: {name} must be a number, got {cells[i]!r}")
-        numbers[name] = values
+    numbers = _number_columns(table, RUNOUT_COLUMNS[1:])
     ids = [c.strip() for c in table.column("wheelset_id")]
     dates = table.column("measured_on") if "measured_on" in table.columns else [""] * len(ids)
     groups: dict[tuple[str, str], list[int]] = {}
@@ -240,3 +224,17 @@ def _date(cell: str, table, row: int):
         return dt.date.fromisoformat(cell)
     except ValueError:
         raise InputError(f"{table.where(row, 'measured_on')}: measured_on must be an ISO date, got {cell!r}") from None
+
+
+def _number_columns(table, names) -> dict[str, np.ndarray]:
+    """Each named column as numbers; the first cell that is not one is refused with its line."""
+    out = {}
+    for name in names:
+        cells = table.column(name)
+        values = np.array([parse_number(c, table.dialect) for c in cells], dtype=float)
+        bad = np.flatnonzero(~np.isfinite(values))
+        if bad.size:
+            i = int(bad[0])
+            raise InputError(f"{table.where(i, table.original_names[name])}: {name} must be a number, got {cells[i]!r}")
+        out[name] = values
+    return out
