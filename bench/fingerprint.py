@@ -28,7 +28,8 @@ import argparse
 import dataclasses
 import time
 
-from wheelmaint.atlas.store import _shipped_paths, load_atlas
+from wheelmaint.atlas.reader import _shipped_paths
+from wheelmaint.atlas.store import load_atlas
 from wheelmaint.parameters import load_vehicle
 from wheelmaint.wear import fingerprint as fp
 from wheelmaint.wear.growth import GrowthSettings

@@ -13,7 +13,7 @@ from conftest import synthetic_growth_table
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from wheelmaint.atlas import store as atlas_module
+from wheelmaint.atlas import reader as atlas_reader
 from wheelmaint.atlas.store import load_atlas, write_atlas
 from wheelmaint.calibration.readings import GROWTH_MAPS, fit_growth_map
 from wheelmaint.errors import InputError
@@ -55,7 +55,7 @@ def atlases(tmp_path_factory):
 
 
 def _fleet(tmp_path, atlases, monkeypatch, weights: str):
-    monkeypatch.setattr(atlas_module, "_shipped_paths", lambda: [atlases[1].path])
+    monkeypatch.setattr(atlas_reader, "_shipped_paths", lambda: [atlases[1].path])
     path = tmp_path / "fleet.yaml"
     path.write_text(FLEET.replace("ATLAS", str(atlases[0].path)).replace("WEIGHTS", weights))
     return path
@@ -169,7 +169,7 @@ def test_the_recorded_growth_maps_are_those_of_the_shipped_atlases(recorded):
 def test_windows_command_compares_the_readings_side_by_side(atlases, monkeypatch, capsys, tmp_path):
     from wheelmaint.cli.app import main
 
-    monkeypatch.setattr(atlas_module, "_shipped_paths", lambda: [atlases[1].path])
+    monkeypatch.setattr(atlas_reader, "_shipped_paths", lambda: [atlases[1].path])
     out = tmp_path / "w"
     argv = ["windows", "--speed-kmh", "300", "--fixed-frequency-hz", "586.2", "--atlas", str(atlases[0].path)]
     with pytest.raises(SystemExit) as info:

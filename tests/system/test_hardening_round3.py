@@ -400,7 +400,7 @@ def tiny_atlas(crh3, tmp_path_factory):
 def _edited(tiny_atlas, tmp_path, sql, *values):
     import shutil
 
-    from wheelmaint.atlas.store import _read_table, _table_digest
+    from wheelmaint.atlas.database import _read_table, _table_digest
 
     path = tmp_path / "edited.sqlite"
     shutil.copy(tiny_atlas.path, path)
@@ -612,7 +612,7 @@ def test_sigterm_stops_a_pool_within_2_s(tmp_path):
 
 @pytest.mark.slow
 def test_an_interrupted_convergence_phase_resumes_and_a_rerun_keeps_the_record(crh3, tmp_path, monkeypatch):
-    from wheelmaint.atlas import store as atlas_module
+    from wheelmaint.atlas import build as atlas_module
     from wheelmaint.wear.growth import GrowthSettings
 
     fast = GrowthSettings(min_revolutions=60, max_revolutions=240, radial_wear_um=10.0)

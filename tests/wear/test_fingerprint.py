@@ -16,8 +16,9 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from wheelmaint.atlas import store as atlas_module
-from wheelmaint.atlas.store import _shipped_paths, build_atlas, check_fingerprint, load_atlas, record_fingerprint
+from wheelmaint.atlas import validity as validity_module
+from wheelmaint.atlas.reader import _shipped_paths
+from wheelmaint.atlas.store import build_atlas, check_fingerprint, load_atlas, record_fingerprint
 from wheelmaint.errors import ModelError
 from wheelmaint.wear import fingerprint as fp
 from wheelmaint.wear.growth import GrowthSettings
@@ -161,21 +162,21 @@ def test_recording_keeps_the_table_and_refuses_code_that_does_not_reproduce_it(c
     assert fp.compare_with_table(recorded["probes"], after.table) == []
     assert recorded["verified_model_versions"] == [fp.model_version()]
     # a second record with other (behaviour-preserving) code keeps the values and adds the version
-    monkeypatch.setattr(atlas_module, "model_version", lambda: "0" * 16)
+    monkeypatch.setattr(validity_module, "model_version", lambda: "0" * 16)
     again = record_fingerprint(copy, crh3)
     assert again["probes"] == recorded["probes"] and set(again["verified_model_versions"]) == {
         "0" * 16,
         fp.model_version(),
     }
     # code that does not reproduce the table's own points: refused, the file untouched
-    real = atlas_module.measure_probes
+    real = validity_module.measure_probes
 
     def drifted(*args, **kwargs):
         out = real(*args, **kwargs)
         out[-2]["values"]["seed_free_um_per_mm"] *= 1.0 + 1e-4
         return out
 
-    monkeypatch.setattr(atlas_module, "measure_probes", drifted)
+    monkeypatch.setattr(validity_module, "measure_probes", drifted)
     with sqlite3.connect(copy) as connection:
         connection.execute("DELETE FROM meta WHERE key = 'fingerprint'")
     data = copy.read_bytes()
