@@ -167,3 +167,24 @@ def test_rk4_result_does_not_depend_on_the_shared_driver(crh3):
     expected = x0 + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
     traj = integrate(x0, t, dt, 1, p, profile, 1, np.zeros(1))[0]
     assert_allclose(traj[1], expected, rtol=1e-13, atol=1e-18)
+
+
+@pytest.mark.parametrize("method", METHODS, ids=lambda m: m.__name__)
+def test_a_kernel_returns_a_named_integration_that_unpacks_as_before(crh3, method):
+    """integrate's result names its four parts, and is still the tuple callers unpack."""
+    from wheelmaint.model.kernel import Integration
+
+    x0 = initial_state(crh3, SPEED, 0.3)
+    dt, steps, stride = 2e-5, 40, 10
+    result = _run(method, crh3, x0, dt, steps * dt, stride * dt)
+    assert isinstance(result, Integration) and result._fields == (
+        "trajectory",
+        "steps_done",
+        "min_fz",
+        "contact_lost_steps",
+    )
+    trajectory, done, min_fz, lost = result
+    assert trajectory is result.trajectory and result.trajectory.shape == (steps // stride + 1, x0.size)
+    assert_array_equal(result.trajectory[0], x0)
+    assert done == result.steps_done == steps and lost == result.contact_lost_steps == 0
+    assert min_fz == result.min_fz and min_fz > 0.0

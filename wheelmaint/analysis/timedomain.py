@@ -16,7 +16,7 @@ from .._jit import njit
 from .._parallel import default_workers, parallel_map  # noqa: F401  (default_workers re-exported)
 from ..errors import InputError, ModelError
 from ..model.equations import contact_state, rhs
-from ..model.kernel import integrate, integrate_high_order
+from ..model.kernel import KERNELS
 from ..model.kinematics import rotation_frequency_hz
 from ..model.profile import DEFAULT_PROFILE_POINTS, polygon_profile
 from ..model.state import YW, YW_DOT, ZB, ZF, ZW, RunConditions, pack_parameters
@@ -176,10 +176,9 @@ def simulate(
     x0 = initial_state(vehicle, speed_ms) if x0 is None else np.asarray(x0, dtype=float)
     profile = initial_profile(vehicle) if profile is None else np.ascontiguousarray(profile, dtype=float)
     n_steps = int(round(duration_s / dt))
-    kernels = {"rk4": integrate, "dop853": integrate_high_order}
-    if method not in kernels:
-        raise InputError(f"integration method must be one of {sorted(kernels)}, got {method!r}")
-    traj, done, min_fz, lost = kernels[method](x0, t0, dt, n_steps, p, profile, record_stride, np.zeros(1))
+    if method not in KERNELS:
+        raise InputError(f"integration method must be one of {sorted(KERNELS)}, got {method!r}")
+    traj, done, min_fz, lost = KERNELS[method](x0, t0, dt, n_steps, p, profile, record_stride, np.zeros(1))
     if done < n_steps:
         raise ModelError(
             f"simulation diverged at t = {t0 + done * dt:.4f} s, {ms_to_kmh(speed_ms):.1f} km/h, parameter set "

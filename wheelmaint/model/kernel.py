@@ -46,6 +46,7 @@ sin taken by angle addition within the step (2 trigonometric calls per step inst
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -65,7 +66,7 @@ from .state import (
     P_WW_THRESHOLD,
 )
 
-__all__ = ["integrate", "integrate_high_order", "DIVERGENCE_LIMIT", "METHOD_ORDER", "KERNELS"]
+__all__ = ["Integration", "integrate", "integrate_high_order", "DIVERGENCE_LIMIT", "METHOD_ORDER", "KERNELS"]
 
 #: States beyond this magnitude are taken as divergence (metres, m/s): a wheelset ten metres
 #: off or at 10 m/s relative to its equilibrium is no longer the modelled physics.
@@ -73,6 +74,21 @@ DIVERGENCE_LIMIT = 10.0
 
 _RK4 = 0
 _DOP853 = 1
+
+
+class Integration(NamedTuple):
+    """What :func:`integrate` and :func:`integrate_high_order` return (a tuple, so it also unpacks
+    as ``trajectory, steps_done, min_fz, contact_lost_steps``)."""
+
+    #: States every ``record_stride`` steps including the start (rows; columns as :mod:`.state`).
+    trajectory: np.ndarray
+    #: Steps completed: less than ``n_steps`` when the state diverged (:data:`DIVERGENCE_LIMIT`).
+    steps_done: int
+    #: The smallest normal force seen [N] (taken at the start of each step).
+    min_fz: float
+    #: Steps with Fz <= 0 (contact lost).
+    contact_lost_steps: int
+
 
 #: Nominal order of each public integrator.
 METHOD_ORDER = {"integrate": 4, "integrate_high_order": 8}
@@ -447,12 +463,13 @@ def _drive(x0, t0, dt, n_steps, p, profile, record_stride, wear, method):
 def integrate(x0, t0, dt, n_steps, p, profile, record_stride, wear):
     """Integrate from (t0, x0) for n_steps of dt [s] with RK4.
 
-    Returns ``(trajectory, steps_done, min_fz, contact_lost_steps)``: states every
-    ``record_stride`` steps including the start (rows), the number of steps completed (less than
-    n_steps when the state diverged), the smallest normal force seen [N], and the number of steps
-    with Fz <= 0. Wear is accumulated into ``wear`` when the run's wear scale is > 0.
+    Returns an :class:`Integration` ``(trajectory, steps_done, min_fz, contact_lost_steps)``: states
+    every ``record_stride`` steps including the start (rows), the number of steps completed (less
+    than n_steps when the state diverged), the smallest normal force seen [N], and the number of
+    steps with Fz <= 0. Wear is accumulated into ``wear`` when the run's wear scale is > 0.
     """
-    return _drive(x0, t0, dt, n_steps, p, profile, record_stride, wear, _RK4)
+    trajectory, steps_done, min_fz, lost = _drive(x0, t0, dt, n_steps, p, profile, record_stride, wear, _RK4)
+    return Integration(trajectory, steps_done, min_fz, lost)
 
 
 @njit
@@ -464,7 +481,8 @@ def integrate_high_order(x0, t0, dt, n_steps, p, profile, record_stride, wear):
     right-hand-side evaluations instead of 4. Wear is booked through each step from the stages'
     contact evaluations (module docstring), accurate at the large steps the method allows.
     """
-    return _drive(x0, t0, dt, n_steps, p, profile, record_stride, wear, _DOP853)
+    trajectory, steps_done, min_fz, lost = _drive(x0, t0, dt, n_steps, p, profile, record_stride, wear, _DOP853)
+    return Integration(trajectory, steps_done, min_fz, lost)
 
 
 #: The kernels by method name, as the wear settings name them (``WearSettings.method``).
