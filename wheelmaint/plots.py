@@ -5,9 +5,19 @@ from __future__ import annotations
 import warnings
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pandas as pd
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from .analysis.stability import HopfBand
+    from .calibration.fitting import FrequencyFit
+    from .fleet.speed import SpeedProfile
+    from .wear.curves import GrowthCurve
+    from .wear.evolution import WearResult
 
 __all__ = [
     "plot_stability",
@@ -21,7 +31,7 @@ __all__ = [
 ]
 
 
-def pyplot():
+def pyplot() -> Any:
     """matplotlib.pyplot on the non-interactive Agg backend (imported on first use)."""
     import matplotlib
 
@@ -31,7 +41,7 @@ def pyplot():
     return plt
 
 
-def save_figure(fig, path: Path, dpi: int = 130) -> None:
+def save_figure(fig: Figure, path: Path, dpi: int = 130) -> None:
     """Save a figure reproducibly (no creation time in the metadata) and free it, also on failure.
 
     Tight layout is best effort: on a crowded figure (a life of a fraction of a mm full of labels)
@@ -131,7 +141,7 @@ def plot_spectrum(
     save_figure(fig, path)
 
 
-def plot_wear_run(result, path_prefix: Path, orders_to_follow: Sequence[int] = ()) -> list[Path]:
+def plot_wear_run(result: WearResult, path_prefix: Path, orders_to_follow: Sequence[int] = ()) -> list[Path]:
     """Polar profile, order spectrum (um and dB re 1 um) and growth of the leading orders."""
     plt = pyplot()
     paths = []
@@ -181,7 +191,7 @@ def plot_wear_run(result, path_prefix: Path, orders_to_follow: Sequence[int] = (
     return paths
 
 
-def plot_growth_curves(curves, path: Path, profile=None) -> None:
+def plot_growth_curves(curves: Sequence[GrowthCurve], path: Path, profile: SpeedProfile | None = None) -> None:
     """Growth against each family's detuning k n - m, per speed level (the window physics).
 
     One panel per order family; model points, their interpolation, and (dashed) the growth
@@ -285,7 +295,9 @@ def plot_life_chart(
         New and worn-out diameters [mm].
     fleet
         Optional wheelsets: speed_kmh (the level each is drawn at: the plan's level for its
-        trainset), diameter_mm and action, and optionally wheelset_id, trainset and flagged. They are
+        trainset), diameter_mm and action (each wheelset's :class:`~wheelmaint.planning.actions.Action`,
+        or its value: one of ``ACTIONS``, never the text ``plan.csv`` shows, which is not parsed
+        back), and optionally wheelset_id, trainset and flagged. They are
         drawn as a density over diameter in each level's row (wheelsets per
         :data:`LIFE_CHART_BIN_MM` mm, stacked by action, the most urgent at the bottom), above the
         windows, so 100,000 wheelsets read as well as 100. Flagged wheelsets are labelled, one label
@@ -296,7 +308,7 @@ def plot_life_chart(
 
     The legend lists only what the chart shows.
     """
-    from .planning.planner import ACTIONS, action_kind
+    from .planning.actions import ACTIONS
     from .wear.curves import family_name
 
     plt = pyplot()
@@ -337,11 +349,7 @@ def plot_life_chart(
         for family, offset in _FAMILY_LANE.items():
             ax.text(limit_mm - 1.5, row + offset, family_name(family), fontsize=6, va="center", color="0.4")
     if fleet is not None and len(fleet):
-        kinds = (
-            fleet["action"].map(_kind_of(action_kind)).to_numpy(dtype=object)
-            if "action" in fleet
-            else np.full(len(fleet), "keep", dtype=object)
-        )
+        kinds = _action_kinds(fleet)
         speeds = fleet["speed_kmh"].to_numpy(dtype=float)
         diameters = np.clip(fleet["diameter_mm"].to_numpy(dtype=float), lo_mm, hi_mm - 1e-9)
         counts: dict[int, dict[str, np.ndarray]] = {}
@@ -383,22 +391,24 @@ def plot_life_chart(
     save_figure(fig, path)
 
 
-def _kind_of(action_kind):
-    """``action_kind`` memoised per distinct action text (a fleet repeats a handful of actions)."""
-    cache: dict[str, str] = {}
+def _action_kinds(fleet: pd.DataFrame) -> np.ndarray:
+    """Each wheelset's action kind (its ``action`` column, an :class:`~wheelmaint.planning.actions.Action`
+    or its value; "keep" without the column), as plain strings; any other value is refused."""
+    from .planning.actions import ACTIONS
 
-    def kind(action: str) -> str:
-        if action not in cache:
-            cache[action] = action_kind(action)
-        return cache[action]
-
-    return kind
+    if "action" not in fleet:
+        return np.full(len(fleet), "keep", dtype=object)
+    kinds = np.array([str(a) for a in fleet["action"].to_numpy()], dtype=object)
+    unknown = sorted(set(kinds) - set(ACTIONS))
+    if unknown:
+        raise ValueError(f"fleet['action'] holds {unknown[0]!r}, not an action kind (one of {', '.join(ACTIONS)})")
+    return kinds
 
 
 def _label_flagged(ax, fleet: pd.DataFrame, levels: list, max_labels: int) -> None:
     """Label the flagged wheelsets, one label per trainset (its id, and how many are flagged), most
     urgent first, in the first label row where it does not overlap a label already placed."""
-    from .planning.planner import ACTIONS, action_kind
+    from .planning.actions import ACTIONS
 
     if "flagged" not in fleet or "wheelset_id" not in fleet:
         return
@@ -406,7 +416,7 @@ def _label_flagged(ax, fleet: pd.DataFrame, levels: list, max_labels: int) -> No
     if not len(flagged):
         return
     rank = {a: i for i, a in enumerate(ACTIONS)}
-    kind = flagged["action"].map(_kind_of(action_kind)) if "action" in flagged else pd.Series("keep", flagged.index)
+    kind = pd.Series(_action_kinds(flagged), flagged.index)
     group = flagged["trainset"] if "trainset" in flagged else flagged["wheelset_id"]
     frame = pd.DataFrame(
         {
@@ -476,7 +486,11 @@ def _drop_overlapping_labels(fig, ax) -> None:
 
 
 def plot_risk_map(
-    table: pd.DataFrame, path: Path, band=None, order_lines=None, clip_efolds_per_mm: float = 10.0
+    table: pd.DataFrame,
+    path: Path,
+    band: HopfBand | None = None,
+    order_lines: Sequence[tuple[int, np.ndarray, np.ndarray]] | None = None,
+    clip_efolds_per_mm: float = 10.0,
 ) -> None:
     """Heat map of growth over speed x diameter, with integer-order lines and the Hopf band.
 
@@ -547,7 +561,7 @@ def _step(values: np.ndarray) -> float:
     return float(np.min(np.diff(values))) if values.size > 1 else 10.0
 
 
-def plot_likelihood_profile(fit, path: Path, *, depth: float = 30.0) -> None:
+def plot_likelihood_profile(fit: FrequencyFit, path: Path, *, depth: float = 30.0) -> None:
     """The profile of ln L over f2 (relative to its best) with the fit, its 90 % interval and the model's f2.
 
     ``fit`` is a :class:`~wheelmaint.calibration.fitting.FrequencyFit`. Left: the whole scan, with the other

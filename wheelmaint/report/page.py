@@ -37,7 +37,6 @@ from .summary import (
     ACTION_COLOURS,
     RISK_COLOURS,
     RISKS,
-    action_kind,
     assumptions,
     due,
     risk_counts,
@@ -188,6 +187,7 @@ def _table_frame(result: FleetPlan) -> pd.DataFrame:
             "risk": plan["current_risk"].astype(str).to_numpy(),
             "rec": plan["recommended_speed_kmh"].to_numpy(),
             "action": plan["recommended_action"].astype(str).to_numpy(),
+            "kind": result.actions.astype(str).to_numpy()[order],
             "due_km": np.round(due_km),
             "due_date": due_date,
             "turn_to": np.where(unscheduled, plan["unscheduled_turn_to_diameter_mm"], plan["turn_to_diameter_mm"]),
@@ -334,18 +334,18 @@ def cell_text(kind: str, value) -> str:
     return str(value)
 
 
-def _badge(kind: str, text: str) -> str:
-    key = action_kind(text) if kind == "action" else text
-    slug = key.replace(" ", "-")
+def _badge(kind: str, text: str, key: str | None = None) -> str:
+    """A risk or action badge: its text, coloured by ``key`` (an action's kind; the text itself otherwise)."""
+    slug = (text if key is None else key).replace(" ", "-")
     return f'<span class="wm-badge wm-{kind}-{_e(slug)}">{_e(text) or "-"}</span>'
 
 
-def _static_cell(kind: str, value) -> str:
+def _static_cell(kind: str, value, key: str | None = None) -> str:
     text = cell_text(kind, value)
     if kind == "id":
         return f'<th scope="row"><a href="#ws={_e(_url_quote(text))}">{_e(text)}</a></th>'
     if kind in ("risk", "action"):
-        return f'<td class="wm-badge-cell">{_badge(kind, text)}</td>'
+        return f'<td class="wm-badge-cell">{_badge(kind, text, key)}</td>'
     if kind == "reason":
         return f'<td class="wm-reason"><div title="{_e(text)}">{_e(text)}</div></td>'
     numeric = kind in ("mm", "kmh", "km", "p")
@@ -367,7 +367,10 @@ def _action_table(data: dict, total: int) -> str:
     )
     body = []
     for row in data["rows"][:STATIC_ROWS]:
-        cells = "".join(_static_cell(kind, row[index[k]]) for k, _, kind in TABLE_COLUMNS)
+        row_kind = row[keys.index("kind")]
+        cells = "".join(
+            _static_cell(kind, row[index[k]], row_kind if kind == "action" else None) for k, _, kind in TABLE_COLUMNS
+        )
         body.append(f"<tr>{cells}</tr>")
     shown = min(total, STATIC_ROWS)
     note = (

@@ -10,7 +10,7 @@ import datetime as dt
 
 from ..io.xlsxwrite import workbook_bytes
 from ..planning.planner import FleetPlan
-from .summary import ACTION_COLOURS, RISK_COLOURS, action_kind, assumptions
+from .summary import ACTION_COLOURS, RISK_COLOURS, assumptions
 
 __all__ = ["plan_workbook", "SHEETS"]
 
@@ -21,10 +21,6 @@ _RISK_COLUMNS = ("current_risk", "risk_at_recommended", "risk")
 
 def _risk_fill(value: str) -> str | None:
     return RISK_COLOURS.get(value)
-
-
-def _action_fill(value: str) -> str | None:
-    return ACTION_COLOURS.get(action_kind(value))
 
 
 def plan_workbook(result: FleetPlan) -> bytes:
@@ -40,7 +36,13 @@ def plan_workbook(result: FleetPlan) -> bytes:
         "value": result.value,
         "assumptions": assumptions(result),
     }
-    fills = {name: _risk_fill for name in _RISK_COLUMNS} | {"recommended_action": _action_fill}
+    # an action cell's colour is its kind's: the plan's Action of the wheelset, not read from the text
+    kinds = dict(zip(result.plan["recommended_action"].astype(str), result.actions.astype(str), strict=True))
+
+    def action_fill(value: str) -> str | None:
+        return ACTION_COLOURS.get(kinds.get(value, ""))
+
+    fills = {name: _risk_fill for name in _RISK_COLUMNS} | {"recommended_action": action_fill}
     start = result.fleet.start_date
     stamp = dt.datetime(start.year, start.month, start.day) if start else dt.datetime(1980, 1, 1)
     return workbook_bytes(

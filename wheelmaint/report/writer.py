@@ -179,7 +179,7 @@ def _life_chart(result: FleetPlan, path: Path) -> bytes:
             "trainset": plan["trainset"].to_numpy(),
             "speed_kmh": plan["recommended_speed_kmh"].fillna(plan["current_speed_kmh"]).to_numpy(),
             "diameter_mm": plan["diameter_mm"].to_numpy(),
-            "action": plan["recommended_action"].to_numpy(),
+            "action": result.actions.to_numpy(),
             "flagged": (plan["recommended_action"] != Action.KEEP).to_numpy()
             | (plan["current_risk"] == "high").to_numpy(),
         }

@@ -25,7 +25,6 @@
   const KIND_RANK = {};
   D.actions.forEach((a, i) => { KIND_RANK[a] = i; });
   const RISK_RANK = { high: 0, medium: 1, low: 2 };
-  const TURN = "turn at next scheduled turning";
   const byId = new Map(ROWS.map((r, i) => [r[C.id], i]));
   const $ = (id) => document.getElementById(id);
   const table = $("wm-actions");
@@ -35,7 +34,6 @@
   let view = ROWS.map((_, i) => i);
 
   // --- formatting: the same as wheelmaint.report.page.cell_text ---------------------------------
-  function kindOf(action) { return action.indexOf(TURN) === 0 ? TURN : action; }
   function empty(v) { return v === null || v === undefined || v === ""; }
   // numbers for people: thousands separators, a fixed number of decimals, never an exponent
   function num(v, digits) {
@@ -65,8 +63,9 @@
     if (parent) parent.appendChild(node);
     return node;
   }
-  function badge(kind, value, parent) {
-    const key = kind === "action" ? kindOf(value) : value;
+  // an action badge is coloured by the row's kind (the plan's Action), never read from its text
+  function badge(kind, value, parent, key) {
+    if (key === undefined) key = value;
     return el("span", { class: "wm-badge wm-" + kind + "-" + key.replace(/ /g, "-") }, parent, value || "-");
   }
   function cell(tr, col, row) {
@@ -75,7 +74,7 @@
       const th = el("th", { scope: "row" }, tr);
       el("a", { href: "#ws=" + encodeURIComponent(v) }, th, v);
     } else if (col.kind === "risk" || col.kind === "action") {
-      badge(col.kind, v, el("td", { class: "wm-badge-cell" }, tr));
+      badge(col.kind, v, el("td", { class: "wm-badge-cell" }, tr), col.kind === "action" ? row[C.kind] : v);
     } else {
       const numeric = ["mm", "kmh", "km", "p"].indexOf(col.kind) >= 0;
       const td = el("td", { class: numeric ? "wm-num" : "wm-" + col.kind }, tr);
@@ -90,7 +89,7 @@
     if (state.car && r[C.car] !== state.car) return false;
     if (state.risk && r[C.risk] !== state.risk) return false;
     if (state.action) {
-      const kind = kindOf(r[C.action]);
+      const kind = r[C.kind];
       if (state.action === "needs action" ? kind === "keep" : kind !== state.action) return false;
     }
     if (state.date && (empty(r[C.due_date]) || r[C.due_date] > state.date)) return false;
@@ -109,7 +108,7 @@
   function compare(a, b) {
     const ra = ROWS[a], rb = ROWS[b];
     if (state.key === "action") {
-      const ka = KIND_RANK[kindOf(ra[C.action])], kb = KIND_RANK[kindOf(rb[C.action])];
+      const ka = KIND_RANK[ra[C.kind]], kb = KIND_RANK[rb[C.kind]];
       if (ka !== kb) return (ka - kb) * state.dir;
     }
     const va = sortValue(state.key, ra), vb = sortValue(state.key, rb);
@@ -327,7 +326,7 @@
     if (path) svg("path", { class: "wm-curve", d: path }, s);
     const d = r[C.d];
     if (planned) {
-      const kind = kindOf(r[C.action]);
+      const kind = r[C.kind];
       if (kind === "unscheduled turning" && !empty(r[C.u_to_km])) {
         const from = d - r[C.u_from_km] * D.drop_mm_per_km, to = d - r[C.u_to_km] * D.drop_mm_per_km;
         band(s, xs, box, d, from, "wm-wear", "natural wear until the unscheduled turning range", true);
@@ -482,7 +481,7 @@
           el(w[0] === "id" ? "th" : "td", w[2] === "text" && w[0] === "action" ? null : { class: "wm-nowrap" }, tr, v);
         }
         el("td", { class: "wm-done" }, tr, "");
-        if (kindOf(r[C.action]) === "keep") continue; // the reason of an action goes with it
+        if (r[C.kind] === "keep") continue; // the reason of an action goes with it
         const why = el("tr", { class: "wm-why" }, body);
         el("td", { class: "wm-reason", colspan: String(WORK.length + 1) }, why, r[C.reason]);
       }
