@@ -6,12 +6,19 @@ import contextlib
 import json
 import math
 import sys
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from enum import StrEnum
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
+
+if TYPE_CHECKING:
+    from rich.console import Console
+    from rich.progress import Progress
+
+    from ..io.atomic import OutputDir
+    from ..parameters import VehicleParameters
 
 VehicleOption = Annotated[
     str,
@@ -45,7 +52,7 @@ AtlasOption = Annotated[
 ]
 
 
-def atlas_choice(value: str):
+def atlas_choice(value: str) -> str | Path | None:
     """The ``--atlas`` value as curves_for takes it: "shipped", None or a path."""
     return None if value == "none" else (value if value == "shipped" else Path(value))
 
@@ -147,7 +154,7 @@ def _silence_stdout() -> None:
         os.close(devnull)
 
 
-def load_vehicle_with_overrides(vehicle: str, sets: list[str] | None):
+def load_vehicle_with_overrides(vehicle: str, sets: list[str] | None) -> VehicleParameters:
     from ..parameters import load_vehicle, parse_overrides
 
     params = load_vehicle(vehicle)
@@ -185,13 +192,13 @@ def print_json(payload: dict) -> None:
     sys.stdout.flush()
 
 
-def console():
+def console() -> Console:
     from rich.console import Console
 
     return Console()
 
 
-def progress_bar(description: str, total: int):
+def progress_bar(description: str, total: int) -> tuple[Progress, Callable[[int, int], None]]:
     """A rich progress bar on stderr; returns (progress context, callback(done, total))."""
     from rich.console import Console
     from rich.progress import (
@@ -224,7 +231,7 @@ def progress_bar(description: str, total: int):
     return progress, update
 
 
-def write_manifest(staged, vehicle, **fields) -> None:
+def write_manifest(staged: OutputDir, vehicle: VehicleParameters, **fields: Any) -> None:
     """Add manifest.json (version, parameters and hash, f2 and source, inputs, command line) to a report."""
     from ..io.manifest import build_manifest, manifest_text
 

@@ -17,6 +17,8 @@ __all__ = ["vertical_contact_force"]
 
 
 @njit
-def vertical_contact_force(zw, zw_dot, z0, z0_dot, p0, kr, cr):
+def vertical_contact_force(
+    zw: float, zw_dot: float, z0: float, z0_dot: float, p0: float, kr: float, cr: float
+) -> float:
     """Fz of eq. (5). zw, z0 [m]; zw_dot, z0_dot [m/s]; p0 [N]; kr [N/m]; cr [N s/m]. [N]"""
     return p0 + cr * (zw_dot - z0_dot) + kr * (zw - z0)

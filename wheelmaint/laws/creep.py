@@ -18,7 +18,7 @@ __all__ = ["longitudinal_friction_coefficient", "longitudinal_friction_slope"]
 
 
 @njit
-def longitudinal_friction_coefficient(vrx, a, b, c, d):
+def longitudinal_friction_coefficient(vrx: float, a: float, b: float, c: float, d: float) -> float:
     """Friction coefficient mu_x(vrx) of eq. (2), odd extension. vrx [m/s], b and d [s/m]. [-]"""
     speed = abs(vrx)
     mu = a * math.exp(-b * speed) - c * math.exp(-d * speed)
@@ -26,7 +26,7 @@ def longitudinal_friction_coefficient(vrx, a, b, c, d):
 
 
 @njit
-def longitudinal_friction_slope(vrx, a, b, c, d):
+def longitudinal_friction_slope(vrx: float, a: float, b: float, c: float, d: float) -> float:
     """d mu_x / d vrx of the odd-extended law (even in vrx). [s/m]"""
     speed = abs(vrx)
     return -a * b * math.exp(-b * speed) + c * d * math.exp(-d * speed)

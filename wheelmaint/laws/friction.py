@@ -26,13 +26,13 @@ __all__ = [
 
 
 @njit
-def stribeck_friction_coefficient(vry, mu_s, mu_m, vs, phi):
+def stribeck_friction_coefficient(vry: float, mu_s: float, mu_m: float, vs: float, phi: float) -> float:
     """Steady friction coefficient mu_y(vry) of eq. (4). vry, vs [m/s]. [-]"""
     return mu_s + (mu_m - mu_s) * math.exp(-(abs(vry / vs) ** phi))
 
 
 @njit
-def stribeck_friction_slope(vry, mu_s, mu_m, vs, phi):
+def stribeck_friction_slope(vry: float, mu_s: float, mu_m: float, vs: float, phi: float) -> float:
     """d mu_y / d vry for vry > 0 (odd in vry; zero at vry = 0 for phi > 1). [s/m]"""
     x = abs(vry / vs)
     if x == 0.0:
@@ -42,12 +42,12 @@ def stribeck_friction_slope(vry, mu_s, mu_m, vs, phi):
 
 
 @njit
-def lugre_bristle_rate(s, vry, fvr, sigma0):
+def lugre_bristle_rate(s: float, vry: float, fvr: float, sigma0: float) -> float:
     """Bristle deflection rate ds/dt of eq. (4). s [m], vry [m/s], fvr [N] > 0. [m/s]"""
     return vry - sigma0 * s * abs(vry) / fvr
 
 
 @njit
-def lugre_force(s, sdot, sigma0, sigma1):
+def lugre_force(s: float, sdot: float, sigma0: float, sigma1: float) -> float:
     """Lateral creep force Fy = sigma0 s + sigma1 ds/dt of eq. (4) with sigma2 = 0. [N]"""
     return sigma0 * s + sigma1 * sdot

@@ -55,7 +55,7 @@ def wear_law_code(law: str) -> int:
 
 
 @njit
-def wear_work_density(fy, vry, speed, bw, law):
+def wear_work_density(fy: float, vry: float, speed: float, bw: float, law: int) -> float:
     """Wear work per unit tread area for one passage through the contact. [J/m^2]
 
     fy [N], vry [m/s], speed (running speed v) [m/s], bw [m]; ``law`` is :data:`WEAR_LAW_PAPER`
@@ -68,7 +68,7 @@ def wear_work_density(fy, vry, speed, bw, law):
 
 
 @njit
-def wear_depth_per_passage(ww, kw_mild, kw_severe, ww_threshold, rho):
+def wear_depth_per_passage(ww: float, kw_mild: float, kw_severe: float, ww_threshold: float, rho: float) -> float:
     """Radial wear depth Delta r = Kw(Ww) Ww / rho of eqs. (17), (19), never negative. [m]"""
     kw = kw_mild if ww <= ww_threshold else kw_severe
     return kw * abs(ww) / rho

@@ -77,7 +77,9 @@ __all__ = ["contact_state", "rhs_into", "rhs_into_turned", "rhs"]
 
 
 @njit
-def contact_state(t, x, p, profile):
+def contact_state(
+    t: float, x: np.ndarray, p: np.ndarray, profile: np.ndarray
+) -> tuple[float, float, float, float, float, float]:
     """Contact quantities at time t [s] for state x.
 
     Returns ``(fz, fx, fy, vrx, vry, sdot)``: normal force [N] (eq. 5), longitudinal creep
@@ -101,7 +103,7 @@ def contact_state(t, x, p, profile):
 
 
 @njit
-def rhs_into(t, x, p, profile, dx):
+def rhs_into(t: float, x: np.ndarray, p: np.ndarray, profile: np.ndarray, dx: np.ndarray) -> tuple[float, float, float]:
     """Write dx/dt of the 11-state model into ``dx``.
 
     Returns ``(fz, fy, vry)`` at (t, x): normal force [N], lateral creep force [N] and lateral
@@ -112,7 +114,9 @@ def rhs_into(t, x, p, profile, dx):
 
 
 @njit(inline="always")
-def rhs_into_turned(t, x, p, profile, dx, cos_wt, sin_wt):
+def rhs_into_turned(
+    t: float, x: np.ndarray, p: np.ndarray, profile: np.ndarray, dx: np.ndarray, cos_wt: float, sin_wt: float
+) -> tuple[float, float, float]:
     """:func:`rhs_into` with the cosine and sine of the wheel angle theta0 + omega t given, for a
     kernel that gets them cheaper (by angle addition within a step). Same returns."""
     fz, fx, fy, vrx, vry, sdot = contact_state(t, x, p, profile)

@@ -460,7 +460,16 @@ def _drive(x0, t0, dt, n_steps, p, profile, record_stride, wear, method):
 
 
 @njit
-def integrate(x0, t0, dt, n_steps, p, profile, record_stride, wear):
+def integrate(
+    x0: np.ndarray,
+    t0: float,
+    dt: float,
+    n_steps: int,
+    p: np.ndarray,
+    profile: np.ndarray,
+    record_stride: int,
+    wear: np.ndarray,
+) -> Integration:
     """Integrate from (t0, x0) for n_steps of dt [s] with RK4.
 
     Returns an :class:`Integration` ``(trajectory, steps_done, min_fz, contact_lost_steps)``: states
@@ -473,7 +482,16 @@ def integrate(x0, t0, dt, n_steps, p, profile, record_stride, wear):
 
 
 @njit
-def integrate_high_order(x0, t0, dt, n_steps, p, profile, record_stride, wear):
+def integrate_high_order(
+    x0: np.ndarray,
+    t0: float,
+    dt: float,
+    n_steps: int,
+    p: np.ndarray,
+    profile: np.ndarray,
+    record_stride: int,
+    wear: np.ndarray,
+) -> Integration:
     """Integrate from (t0, x0) for n_steps of dt [s] with the fixed-step 8th-order DOP853 tableau.
 
     Same arguments, return values and divergence handling as :func:`integrate` (Fz, its minimum

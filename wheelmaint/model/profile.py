@@ -34,7 +34,7 @@ def polygon_profile(
 
 
 @njit
-def profile_value_and_slope(profile, theta):
+def profile_value_and_slope(profile: np.ndarray, theta: float) -> tuple[float, float]:
     """r(theta) [m] and dr/dtheta [m/rad] by periodic Catmull-Rom interpolation."""
     n = profile.shape[0]
     u = (theta / (2.0 * math.pi)) % 1.0 * n

@@ -3,6 +3,8 @@ wheelsets, and what the plan assumed, in words. plan.html and plan.xlsx both rea
 
 from __future__ import annotations
 
+import datetime as dt
+
 import numpy as np
 import pandas as pd
 
@@ -39,7 +41,7 @@ def risk_counts(plan: pd.DataFrame) -> dict[str, int]:
     return {r: int(counts.get(r, 0)) for r in RISKS}
 
 
-def due(plan: pd.DataFrame, start_date=None) -> tuple[np.ndarray, np.ndarray]:
+def due(plan: pd.DataFrame, start_date: dt.date | None = None) -> tuple[np.ndarray, np.ndarray]:
     """When each wheelset's action is due: (km from now [km], date [datetime64[ns]]), the plan's
     ``action_km`` and ``action_date``: the end of its lathe visit's range for a replacement or an
     unscheduled turning, else its next scheduled turning; a wheelset at or below the limit is due now

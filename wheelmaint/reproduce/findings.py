@@ -10,10 +10,11 @@ claims.yaml; :data:`FINDINGS` maps the names claims.yaml uses to these functions
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 
 import numpy as np
 import pandas as pd
+from numpy.typing import ArrayLike
 
 from ..analysis.timedomain import SELF_EXCITED_VELOCITY_FRACTION
 from ..parameters import MN
@@ -49,14 +50,14 @@ def finding(func: Callable[..., Finding]) -> Callable[..., Finding]:
 # --- helpers ------------------------------------------------------------------------------------
 
 
-def spread(values) -> float:
+def spread(values: Iterable[float]) -> float:
     """Relative spread (max - min) / |mean| of a sequence. [-]"""
     values = [float(v) for v in values]
     mean = sum(values) / len(values)
     return (max(values) - min(values)) / abs(mean) if mean else float("inf")
 
 
-def supercritical_fit(offsets, amplitudes_m) -> tuple[float, float]:
+def supercritical_fit(offsets: ArrayLike, amplitudes_m: ArrayLike) -> tuple[float, float]:
     """Fit amplitude^2 = s d + c over distances d into the unstable side; returns (s, d0 = -c/s).
 
     A supercritical Hopf point has amplitude^2 linear in the distance, vanishing at the edge (d0 ~ 0);
@@ -162,7 +163,7 @@ def _excited(m: Measurements) -> pd.Series:
 
 
 @finding
-def band_edge(m: Measurements, law, edge: str) -> Finding:
+def band_edge(m: Measurements, law: str | None, edge: str) -> Finding:
     """A Hopf band edge at P0 = 80 kN ("lower" or "upper"). [beta]"""
     beta, kmh = (m.band.lower_beta, m.band.lower_kmh) if edge == "lower" else (m.band.upper_beta, m.band.upper_kmh)
     note, facts = _calibration(m)
@@ -170,7 +171,7 @@ def band_edge(m: Measurements, law, edge: str) -> Finding:
 
 
 @finding
-def edge_against_load(m: Measurements, law, edge: str, relative: bool = False) -> Finding:
+def edge_against_load(m: Measurements, law: str | None, edge: str, relative: bool = False) -> Finding:
     """Change of a band edge ("lower": beta1, "upper": beta2) over the wheel loads of Figure 3a [beta], or with
     ``relative`` that change as a share of the band width (what a reader sees on the figure) [-]."""
     p0, width = m.critical["p0"], m.band.upper_beta - m.band.lower_beta
@@ -186,7 +187,7 @@ def edge_against_load(m: Measurements, law, edge: str, relative: bool = False) -
 
 
 @finding
-def band_against_damping_via_cy(m: Measurements, law) -> Finding:
+def band_against_damping_via_cy(m: Measurements, law: str | None) -> Finding:
     """Largest move of a band edge as xi varies through cy (Figure 3b). [beta]"""
     xi, ratios = m.critical["xi"], m.damping_ratios
     move = max(np.ptp(xi["lower_beta"]), np.ptp(xi["upper_beta"]))
@@ -198,7 +199,7 @@ def band_against_damping_via_cy(m: Measurements, law) -> Finding:
 
 
 @finding
-def band_against_damping_via_ky(m: Measurements, law) -> Finding:
+def band_against_damping_via_ky(m: Measurements, law: str | None) -> Finding:
     """Largest move of a band edge as xi varies through ky at fixed cy (Figure 3b). [beta]"""
     t = m.critical_via_ky
     move = max(np.ptp(t["lower_beta"]), np.ptp(t["upper_beta"]))
@@ -211,7 +212,7 @@ def band_against_damping_via_ky(m: Measurements, law) -> Finding:
 
 
 @finding
-def eigenvalue_f2(m: Measurements, law) -> Finding:
+def eigenvalue_f2(m: Measurements, law: str | None) -> Finding:
     """f2 of the unstable eigenvalue pair at the band's fastest-growing speed. [Hz]"""
     f2 = m.band.frequency_at_peak_hz
     note, facts = _calibration(m)
@@ -220,7 +221,7 @@ def eigenvalue_f2(m: Measurements, law) -> Finding:
 
 
 @finding
-def eigenvalue_f2_spread(m: Measurements, law) -> Finding:
+def eigenvalue_f2_spread(m: Measurements, law: str | None) -> Finding:
     """Relative spread of the eigenvalue f2 across the band (value: its range in Hz). [-]"""
     f = m.f2_across_band["eigenvalue_f2_hz"]
     estimate = math.sqrt(m.vehicle.ky / m.vehicle.my) / (2 * math.pi)
@@ -229,7 +230,7 @@ def eigenvalue_f2_spread(m: Measurements, law) -> Finding:
 
 
 @finding
-def phase_portraits(m: Measurements, law, sustained_ratio: float) -> Finding:
+def phase_portraits(m: Measurements, law: str | None, sustained_ratio: float) -> Finding:
     """Amplitude at the end of each kicked run over that after the kick: sustained inside the band only."""
     ratios = {beta_from_speed(t.speed_ms): t.envelope_ratio() for t in m.trajectories}
     inside = {b: r for b, r in ratios.items() if m.band.contains_ms(speed_from_beta(b))}
@@ -245,7 +246,7 @@ def phase_portraits(m: Measurements, law, sustained_ratio: float) -> Finding:
 
 
 @finding
-def self_excited_range(m: Measurements, law, margin: float) -> Finding:
+def self_excited_range(m: Measurements, law: str | None, margin: float) -> Finding:
     """Self-excited exactly inside the paper's band (beyond ``margin`` of its edges). Value: speeds excited."""
     table, excited = m.bifurcation, _excited(m)
     beta = table["beta"]
@@ -263,7 +264,7 @@ def self_excited_range(m: Measurements, law, margin: float) -> Finding:
 
 
 @finding
-def amplitude_peak(m: Measurements, law, beta: float) -> Finding:
+def amplitude_peak(m: Measurements, law: str | None, beta: float) -> Finding:
     """Speed ratio of the largest limit-cycle amplitude (parabola through the top three points). [beta]"""
     betas, amplitude = m.bifurcation["beta"], m.bifurcation["amplitude_um"].to_numpy()
     k = int(np.argmax(amplitude))
@@ -283,14 +284,14 @@ def amplitude_peak(m: Measurements, law, beta: float) -> Finding:
 
 
 @finding
-def limit_cycle_f2(m: Measurements, law) -> Finding:
+def limit_cycle_f2(m: Measurements, law: str | None) -> Finding:
     """Mean f2 of the self-excited limit cycles of Figure 4a. [Hz]"""
     f2 = m.bifurcation.loc[_excited(m), "dominant_frequency_hz"]
     return Finding(f2.mean(), f"mean {f2.mean():.2f} Hz over {len(f2)} self-excited speeds")
 
 
 @finding
-def limit_cycle_f2_spread(m: Measurements, law) -> Finding:
+def limit_cycle_f2_spread(m: Measurements, law: str | None) -> Finding:
     """Relative spread of the limit-cycle f2 over the self-excited speeds (value: range in Hz). [-]"""
     excited = _excited(m)
     f2, beta = m.bifurcation.loc[excited, "dominant_frequency_hz"], m.bifurcation["beta"][excited]
@@ -307,7 +308,7 @@ def _settling_text(m: Measurements) -> str:
 
 
 @finding
-def lower_edge_kind(m: Measurements, law, tolerance_kmh: float) -> Finding:
+def lower_edge_kind(m: Measurements, law: str | None, tolerance_kmh: float) -> Finding:
     """Supercritical at beta1: amplitude^2 rises linearly into the band from zero at the edge. Value: the zero."""
     offsets = m.plan.edge_offsets_kmh
     slope, zero = supercritical_fit(offsets, [c.amplitude_m for c in m.lower_edge_cycles])
@@ -317,7 +318,7 @@ def lower_edge_kind(m: Measurements, law, tolerance_kmh: float) -> Finding:
 
 
 @finding
-def upper_edge_kind(m: Measurements, law, tolerance_kmh: float) -> Finding:
+def upper_edge_kind(m: Measurements, law: str | None, tolerance_kmh: float) -> Finding:
     """Subcritical at beta2: a large vibration survives above it, or the amplitude jumps at it. Value: the
     largest final over initial amplitude of the starts above beta2."""
     slope, zero = supercritical_fit(m.plan.edge_offsets_kmh, [c.amplitude_m for c in m.upper_edge_cycles])
@@ -336,7 +337,7 @@ def upper_edge_kind(m: Measurements, law, tolerance_kmh: float) -> Finding:
 
 
 @finding
-def frequency_components(m: Measurements, law) -> Finding:
+def frequency_components(m: Measurements, law: str | None) -> Finding:
     """The weakest of the f1, 3 f1 and f2 lines over the spectrum floor, at every speed of Figure 4b. [-]"""
     ratio = min(min(r.line_to_floor.values()) for r in m.spectra)
     worst = min(m.spectra, key=lambda r: min(r.line_to_floor.values()))
@@ -359,7 +360,7 @@ def frequency_components(m: Measurements, law) -> Finding:
 
 
 @finding
-def harmonic_wear_in_band(m: Measurements, law) -> Finding:
+def harmonic_wear_in_band(m: Measurements, law: str) -> Finding:
     """The smaller in-band modulation depth of the wear over the largest one outside the band. [-]"""
     betas, outcomes = m.plan.wear_betas, m.wear[law].against_speed
     depth = {b: o.modulation_depth for b, o in zip(betas, outcomes, strict=True)}
@@ -379,7 +380,7 @@ def harmonic_wear_in_band(m: Measurements, law) -> Finding:
 
 
 @finding
-def hopf_in_lateral_damping(m: Measurements, law, tolerance_percent: float) -> Finding:
+def hopf_in_lateral_damping(m: Measurements, law: str | None, tolerance_percent: float) -> Finding:
     """Self-excited at the paper's smallest cy, and amplitude^2 vanishing linearly at the Hopf point in cy."""
     table, column, cy = m.sweeps["cy"], STUDIED["cy"].column, min(m.plan.cy_paper_kNs)
     at_paper = table[table[column] == cy].iloc[0]
@@ -401,7 +402,7 @@ def _paper_range(m: Measurements, key: str) -> pd.DataFrame:
 
 
 @finding
-def amplitude_against_lateral_damping(m: Measurements, law) -> Finding:
+def amplitude_against_lateral_damping(m: Measurements, law: str | None) -> Finding:
     """Relative change of the limit-cycle amplitude from the paper's smallest to its largest cy. [-]"""
     table, column, cy = m.sweeps["cy"], STUDIED["cy"].column, m.calibrated["cy"]
     paper = _paper_range(m, "cy")
@@ -433,7 +434,7 @@ _AXIS = {"cy": "cy kN s/m", "ky": "ky MN/m"}
 
 
 @finding
-def polygon_order_constant(m: Measurements, law, key: str) -> Finding:
+def polygon_order_constant(m: Measurements, law: str, key: str) -> Finding:
     """The order of the largest wear per revolution is the same over the paper's range."""
     rows, facts = _wear_over_paper_range(m, law, key)
     orders = rows["deposit_order"].tolist()
@@ -444,7 +445,7 @@ def polygon_order_constant(m: Measurements, law, key: str) -> Finding:
 
 
 @finding
-def polygon_order_rises(m: Measurements, law, key: str) -> Finding:
+def polygon_order_rises(m: Measurements, law: str, key: str) -> Finding:
     """The order of the largest wear per revolution never falls and ends higher over the paper's range."""
     rows, facts = _wear_over_paper_range(m, law, key)
     orders = rows["deposit_order"].to_numpy()
@@ -457,7 +458,7 @@ def polygon_order_rises(m: Measurements, law, key: str) -> Finding:
 
 
 @finding
-def polygon_depth_trend(m: Measurements, law, key: str, rises: bool) -> Finding:
+def polygon_depth_trend(m: Measurements, law: str, key: str, rises: bool) -> Finding:
     """The depth per revolution of the most-written order is larger (``rises``) or smaller at the end of the paper's
     range. Value: its relative change. [-]"""
     rows, facts = _wear_over_paper_range(m, law, key)
@@ -468,7 +469,7 @@ def polygon_depth_trend(m: Measurements, law, key: str, rises: bool) -> Finding:
 
 
 @finding
-def hopf_points_in_lateral_stiffness(m: Measurements, law) -> Finding:
+def hopf_points_in_lateral_stiffness(m: Measurements, law: str | None) -> Finding:
     """Sign changes of the linear growth rate over the ky scan."""
     scan = m.ky_scan
     rates = scan["growth_rate_per_s"].to_numpy()
@@ -481,7 +482,7 @@ def hopf_points_in_lateral_stiffness(m: Measurements, law) -> Finding:
 
 
 @finding
-def f2_rises_with_lateral_stiffness(m: Measurements, law) -> Finding:
+def f2_rises_with_lateral_stiffness(m: Measurements, law: str | None) -> Finding:
     """f2 rises at every step of the paper's ky range. Value: its rise. [Hz]"""
     paper = _paper_range(m, "ky")
     f2 = paper["dominant_frequency_hz"].to_numpy()
@@ -490,7 +491,7 @@ def f2_rises_with_lateral_stiffness(m: Measurements, law) -> Finding:
 
 
 @finding
-def f2_at_paper_lateral_stiffness(m: Measurements, law, f2_hz: float, tolerance_hz: float) -> Finding:
+def f2_at_paper_lateral_stiffness(m: Measurements, law: str | None, f2_hz: float, tolerance_hz: float) -> Finding:
     """Some ky of the paper's range gives the paper's f2. Value: the highest f2 of the range. [Hz]"""
     f2 = _paper_range(m, "ky")["dominant_frequency_hz"].to_numpy()
     ky = m.plan.ky_paper_MN
@@ -501,7 +502,7 @@ def f2_at_paper_lateral_stiffness(m: Measurements, law, f2_hz: float, tolerance_
 
 
 @finding
-def amplitude_falls_with_lateral_stiffness(m: Measurements, law) -> Finding:
+def amplitude_falls_with_lateral_stiffness(m: Measurements, law: str | None) -> Finding:
     """The limit-cycle amplitude is smaller at the end of the paper's ky range. Value: relative change. [-]"""
     paper = _paper_range(m, "ky")
     amp = paper["amplitude_um"].to_numpy()
@@ -510,7 +511,7 @@ def amplitude_falls_with_lateral_stiffness(m: Measurements, law) -> Finding:
 
 
 @finding
-def limit_cycle_unchanged(m: Measurements, law, key: str) -> Finding:
+def limit_cycle_unchanged(m: Measurements, law: str | None, key: str) -> Finding:
     """Spreads of f2 and of the limit-cycle amplitude over the parameter's values. Value: amplitude spread. [-]"""
     table = m.sweeps[key]
     f2, amp = table["dominant_frequency_hz"], table["amplitude_um"]
@@ -523,7 +524,7 @@ def limit_cycle_unchanged(m: Measurements, law, key: str) -> Finding:
 
 
 @finding
-def polygon_unchanged(m: Measurements, law, key: str) -> Finding:
+def polygon_unchanged(m: Measurements, law: str, key: str) -> Finding:
     """One most-written order and a small spread of its depth over the parameter's values. Value: the spread. [-]"""
     summary = wear_summary(key, m.wear[law].parameters[key])
     orders, depth = summary["deposit_order"].tolist(), summary["deposit_depth"]
@@ -536,7 +537,7 @@ def polygon_unchanged(m: Measurements, law, key: str) -> Finding:
 
 
 @finding
-def f2_spread(m: Measurements, law, key: str, paper_range: bool = False) -> Finding:
+def f2_spread(m: Measurements, law: str | None, key: str, paper_range: bool = False) -> Finding:
     """Relative spread of the limit-cycle f2 over the values of a parameter (or over the paper's range only). [-]"""
     f2 = (_paper_range(m, key) if paper_range else m.sweeps[key])["dominant_frequency_hz"]
     text = f"f2 {f2.min():.2f} - {f2.max():.2f} Hz" + ("" if paper_range else f" (spread {spread(f2):.2%})")
@@ -544,7 +545,7 @@ def f2_spread(m: Measurements, law, key: str, paper_range: bool = False) -> Find
 
 
 @finding
-def polygon_line_rises_with_fastener_stiffness(m: Measurements, law) -> Finding:
+def polygon_line_rises_with_fastener_stiffness(m: Measurements, law: str | None) -> Finding:
     """The 3 f1 line rises at every step of kR. Value: last over first. [-]"""
     table = m.sweeps["kr"]
     line = table["amplitude_3f1_um"].to_numpy()
@@ -553,7 +554,7 @@ def polygon_line_rises_with_fastener_stiffness(m: Measurements, law) -> Finding:
 
 
 @finding
-def polygon_line_against_f2_line(m: Measurements, law) -> Finding:
+def polygon_line_against_f2_line(m: Measurements, law: str | None) -> Finding:
     """At the stiffest fastener, the 3 f1 line against the f2 line. Value: their ratio. [-]"""
     top = m.sweeps["kr"].iloc[-1]
     line, f2 = top["amplitude_3f1_um"], top["amplitude_f2_um"]
@@ -563,7 +564,7 @@ def polygon_line_against_f2_line(m: Measurements, law) -> Finding:
 
 
 @finding
-def initial_polygon_wear_rises(m: Measurements, law) -> Finding:
+def initial_polygon_wear_rises(m: Measurements, law: str) -> Finding:
     """The initial polygon's order grows over the wear run, and more at every step of kR (signed: a polygon the
     wear removes is not "more visible"). Value: the change at the stiffest fastener [um]."""
     summary = wear_summary("kr", m.wear[law].parameters["kr"])
@@ -584,7 +585,7 @@ def initial_polygon_wear_rises(m: Measurements, law) -> Finding:
 
 
 @finding
-def section5_frequencies(m: Measurements, law, f2_hz: float, tolerance_hz: float) -> Finding:
+def section5_frequencies(m: Measurements, law: str | None, f2_hz: float, tolerance_hz: float) -> Finding:
     """The fixed frequencies Section 5's numbers imply (its integer speeds, its risky diameters) against the f2 it
     states: one inconsistency, one finding. Value: the mean frequency the integer speeds imply. [Hz]"""
     plan = m.plan
@@ -609,7 +610,7 @@ def section5_frequencies(m: Measurements, law, f2_hz: float, tolerance_hz: float
 
 
 @finding
-def paper_speed(m: Measurements, law, speed_kmh: float) -> Finding:
+def paper_speed(m: Measurements, law: str, speed_kmh: float) -> Finding:
     """What the wear does at one of Section 5's speeds, against what the paper says happens there. Value: n."""
     plan = m.plan
     i = plan.section5_speeds_kmh.index(speed_kmh)
@@ -648,7 +649,7 @@ def _model_speed_runs(m: Measurements, law: str, integer: bool) -> list[tuple[fl
 
 
 @finding
-def integer_orders_grow(m: Measurements, law) -> Finding:
+def integer_orders_grow(m: Measurements, law: str) -> Finding:
     """Order n grows (seeded) at each integer n of the model's own speeds, on either side of the integer at the
     paper's resolution. Value: the smallest of the larger growths. [1/mm]"""
     runs = [(n, _integer_points(m, law, n, int(n))) for n, _ in _model_speed_runs(m, law, integer=True)]
@@ -658,7 +659,7 @@ def integer_orders_grow(m: Measurements, law) -> Finding:
 
 
 @finding
-def neighbours_of_half_integer_quiet(m: Measurements, law) -> Finding:
+def neighbours_of_half_integer_quiet(m: Measurements, law: str) -> Finding:
     """At each of the paper's non-integer n the two orders next to n do not grow (seeded). Value: their largest
     growth. [1/mm]"""
     study = m.wear[law]
@@ -672,7 +673,7 @@ def neighbours_of_half_integer_quiet(m: Measurements, law) -> Finding:
 
 
 @finding
-def half_integer_no_polygon(m: Measurements, law) -> Finding:
+def half_integer_no_polygon(m: Measurements, law: str) -> Finding:
     """No polygon order the wear can excite (orders next to n, nearest 2n and 3n) grows (seeded) at the paper's
     non-integer n. Value: the largest growth. [1/mm]"""
     study = m.wear[law]
@@ -693,7 +694,7 @@ def _grew_2n(study: WearStudy, o: StageOutcome) -> bool:
 
 
 @finding
-def leading_order_is_n(m: Measurements, law) -> Finding:
+def leading_order_is_n(m: Measurements, law: str) -> Finding:
     """At each integer n of the model's own speeds the leading order is n. Value: the first leading order."""
     leads = [(n, o, o.leading_order()) for n, o in _model_speed_runs(m, law, integer=True)]
     text = "; ".join(
@@ -720,7 +721,7 @@ def _stage_facts(m: Measurements, o: StageOutcome) -> dict[str, str]:
 
 
 @finding
-def first_stage_polygon(m: Measurements, law, path: str) -> Finding:
+def first_stage_polygon(m: Measurements, law: str, path: str) -> Finding:
     """The first stage's order grows (seeded) in stage 1. Value: its largest seeded growth. [1/mm]"""
     (stage1, _), _ = _two_stage(m, law, path)
     first = int(m.plan.stage_first_order)
@@ -741,7 +742,7 @@ def _stage_points(m: Measurements, law: str, path: str, o: StageOutcome, n: floa
 
 
 @finding
-def first_stage_polygon_fades(m: Measurements, law, path: str) -> Finding:
+def first_stage_polygon_fades(m: Measurements, law: str, path: str) -> Finding:
     """At the non-integer second speed the first stage's polygon (if it formed) shrinks. Value: end/start. [-]"""
     (stage1, stage2), _ = _two_stage(m, law, path)
     first = int(m.plan.stage_first_order)
@@ -762,7 +763,7 @@ def first_stage_polygon_fades(m: Measurements, law, path: str) -> Finding:
 
 
 @finding
-def no_new_order_off_integer(m: Measurements, law, path: str) -> Finding:
+def no_new_order_off_integer(m: Measurements, law: str, path: str) -> Finding:
     """At the non-integer second speed no order other than the first stage's grows. Value: largest index. [-]"""
     (_, stage2), _ = _two_stage(m, law, path)
     first = int(m.plan.stage_first_order)
@@ -778,7 +779,7 @@ def no_new_order_off_integer(m: Measurements, law, path: str) -> Finding:
 
 
 @finding
-def target_order_grows(m: Measurements, law, path: str) -> Finding:
+def target_order_grows(m: Measurements, law: str, path: str) -> Finding:
     """At the integer second speed the target order grows. Value: its growth index. [-]"""
     _, (_, stage2) = _two_stage(m, law, path)
     first, target = int(m.plan.stage_first_order), integer_second_order(m)

@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -26,8 +27,9 @@ from ..analysis.timedomain import (
 )
 from ..model.kinematics import order_ratio, rotation_frequency_hz
 from ..model.state import YW, YW_DOT
-from ..wear.evolution import MAX_REPORTED_ORDER, Stage, WearResult, run_wear
-from ..wear.growth import GrowthPoint, measure_growth
+from ..parameters import VehicleParameters
+from ..wear.evolution import MAX_REPORTED_ORDER, Stage, WearResult, WearSettings, run_wear
+from ..wear.growth import GrowthPoint, GrowthSettings, measure_growth
 from .plan import COHERENCE_THRESHOLD, COHERENCE_WINDOW_REVOLUTIONS, GROWTH_INDEX_THRESHOLD, POLYGON_MIN_ORDER
 
 __all__ = [
@@ -112,7 +114,7 @@ def _call(pair):
 # --- limit cycles and trajectories -----------------------------------------------------------------
 
 
-def limit_cycle_job(args) -> LimitCycle:
+def limit_cycle_job(args: tuple[VehicleParameters, float, dict[str, Any]]) -> LimitCycle:
     """(vehicle, speed_ms, options dict) -> :func:`~wheelmaint.analysis.timedomain.limit_cycle` (settled)."""
     vehicle, speed_ms, options = args
     return limit_cycle(vehicle, speed_ms, settle=True, **options)
@@ -150,7 +152,7 @@ def _line(freqs, amplitude, f, width=LINE_HALF_WIDTH_HZ):
     return line, line / floor if floor > 0 else float("inf")
 
 
-def spectrum_job(args) -> SpectrumRun:
+def spectrum_job(args: tuple[VehicleParameters, float, float, float]) -> SpectrumRun:
     """(vehicle, speed_ms, window_s, max_hz): settle, then the spectrum of yw over the last window_s."""
     vehicle, speed_ms, window_s, max_hz = args
     duration = settling_duration(vehicle, speed_ms, 2.0, 20.0) + window_s
@@ -184,7 +186,7 @@ class Trajectory:
         return float(np.ptp(self.y[-n:]) / np.ptp(self.y[:n]))
 
 
-def trajectory_job(args) -> Trajectory:
+def trajectory_job(args: tuple[VehicleParameters, float, float, float, int]) -> Trajectory:
     """(vehicle, speed_ms, duration_s, kick_fraction, record_stride) -> :class:`Trajectory`."""
     vehicle, speed_ms, duration_s, kick, stride = args
     x0 = initial_state(vehicle, speed_ms, kick)
@@ -218,7 +220,7 @@ def _half_ptp(y: np.ndarray) -> float:
     return 0.5 * float(y.max() - y.min())
 
 
-def decay_job(args) -> DecayRun:
+def decay_job(args: tuple[VehicleParameters, float, str, float | np.ndarray, float]) -> DecayRun:
     """(vehicle, speed_ms, start label, x0 or kick fraction, max duration): run 8 e-folds of the linear rate.
 
     The amplitude is measured on 0.05-0.25 s after the start and on the last 0.2 s.
@@ -237,7 +239,7 @@ def decay_job(args) -> DecayRun:
 # --- wear ---------------------------------------------------------------------------------------
 
 
-def wear_job(args) -> WearResult:
+def wear_job(args: tuple[VehicleParameters, Sequence[tuple[float, float]], WearSettings]) -> WearResult:
     """(vehicle, [(speed_ms, revolutions), ...], WearSettings) -> :class:`~wheelmaint.wear.evolution.WearResult`.
 
     Runs :func:`~wheelmaint.wear.evolution.run_wear` through the stages; its ``spectra`` hold the
@@ -248,7 +250,7 @@ def wear_job(args) -> WearResult:
     return run_wear(vehicle, [Stage(v, int(n)) for v, n in stages], settings=settings)
 
 
-def growth_job(args) -> GrowthPoint:
+def growth_job(args: tuple[VehicleParameters, float, float, int, int, GrowthSettings]) -> GrowthPoint:
     """(vehicle, speed_ms, diameter_m, order, family, GrowthSettings) -> the seeded (+-a) growth of the order
     (:func:`~wheelmaint.wear.growth.measure_growth`, measured in this run: no cache)."""
     vehicle, speed_ms, diameter_m, order, family, settings = args
