@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
@@ -28,6 +28,11 @@ from .common import (
     write_manifest,
 )
 from .root import app
+
+if TYPE_CHECKING:
+    from ..fleet.speed import SpeedProfile
+    from ..parameters import VehicleParameters
+    from ..planning.windows_study import WindowsStudy
 
 FixedFrequencyOption = Annotated[
     float | None,
@@ -298,6 +303,57 @@ def _family_text(k: int) -> str:
     return "no family" if k == 0 else family_name(k)
 
 
+# --- the windows command's options ---------------------------------------------------------------
+
+FixedFrequencySdOption = Annotated[
+    float | None,
+    typer.Option(
+        "--fixed-frequency-sd-hz",
+        help="Standard deviation of f2 [Hz]: 0 with --fixed-frequency-hz unless given; without a measured f2 "
+        "the model's f2 carries a 1 % uncertainty, as in a plan. The windows are then where high-risk growth "
+        "is at least --high-probability likely.",
+    ),
+]
+HighProbabilityOption = Annotated[
+    float,
+    typer.Option(
+        "--high-probability", help="Probability from which a diameter is in a window (risk.high_probability)."
+    ),
+]
+ThresholdOption = Annotated[
+    float,
+    typer.Option(
+        "--threshold-efolds-per-mm",
+        help="Growth above which a diameter is inside a window [e-folds per mm of radial wear] (a plan's "
+        "risk.medium_efolds_per_mm).",
+    ),
+]
+HighRiskOption = Annotated[
+    float,
+    typer.Option(
+        "--high-risk-efolds-per-mm",
+        help="Peak growth from which a window is high risk [e-folds per mm] (risk.high_efolds_per_mm).",
+    ),
+]
+SensitivityOption = Annotated[
+    bool,
+    typer.Option(
+        "--sensitivity/--no-sensitivity",
+        help="Also write window_sensitivity.csv: the window edges under both wear laws for speed variations "
+        "of 0, 0.5, 1, 2 and 3 km/h (measures the other law too).",
+    ),
+]
+CompareVehicleOption = Annotated[
+    list[str] | None,
+    typer.Option(
+        "--compare-vehicle",
+        help="Also compute the windows under another parameter set (preset or vehicle YAML, repeatable), e.g. "
+        "crh3-modal, the other reading of the lateral modal mass; writes windows_by_reading.csv and prints the "
+        "windows side by side. Curves from its shipped atlas, measured otherwise.",
+    ),
+]
+
+
 @app.command()
 def windows(
     out: OutOption,
@@ -305,21 +361,8 @@ def windows(
         list[float], typer.Option("--speed-kmh", help="Speed levels [km/h], e.g. --speed-kmh 300 250.")
     ],
     fixed_frequency_hz: FixedFrequencyOption = None,
-    fixed_frequency_sd_hz: Annotated[
-        float | None,
-        typer.Option(
-            "--fixed-frequency-sd-hz",
-            help="Standard deviation of f2 [Hz]: 0 with --fixed-frequency-hz unless given; without a measured f2 "
-            "the model's f2 carries a 1 % uncertainty, as in a plan. The windows are then where high-risk growth "
-            "is at least --high-probability likely.",
-        ),
-    ] = None,
-    high_probability: Annotated[
-        float,
-        typer.Option(
-            "--high-probability", help="Probability from which a diameter is in a window (risk.high_probability)."
-        ),
-    ] = DEFAULT_THRESHOLDS.high_probability,
+    fixed_frequency_sd_hz: FixedFrequencySdOption = None,
+    high_probability: HighProbabilityOption = DEFAULT_THRESHOLDS.high_probability,
     speed_variation_kmh: SpeedVariationOption = SPEED_VARIATION_KMH,
     wear_law: WearLawOption = WearLaw.paper,
     wear_rate_mm_per_10k_km: WearRateOption = RADIUS_LOSS_MM_PER_10K_KM,
@@ -329,42 +372,14 @@ def windows(
     limit_diameter_mm: Annotated[
         float, typer.Option("--limit-diameter-mm", help="Worn-out limit diameter [mm].")
     ] = LIMIT_DIAMETER_MM,
-    threshold_efolds_per_mm: Annotated[
-        float,
-        typer.Option(
-            "--threshold-efolds-per-mm",
-            help="Growth above which a diameter is inside a window [e-folds per mm of radial wear] (a plan's "
-            "risk.medium_efolds_per_mm).",
-        ),
-    ] = DEFAULT_THRESHOLDS.medium_efolds_per_mm,
-    high_risk_efolds_per_mm: Annotated[
-        float,
-        typer.Option(
-            "--high-risk-efolds-per-mm",
-            help="Peak growth from which a window is high risk [e-folds per mm] (risk.high_efolds_per_mm).",
-        ),
-    ] = DEFAULT_THRESHOLDS.high_efolds_per_mm,
-    sensitivity: Annotated[
-        bool,
-        typer.Option(
-            "--sensitivity/--no-sensitivity",
-            help="Also write window_sensitivity.csv: the window edges under both wear laws for speed variations "
-            "of 0, 0.5, 1, 2 and 3 km/h (measures the other law too).",
-        ),
-    ] = True,
+    threshold_efolds_per_mm: ThresholdOption = DEFAULT_THRESHOLDS.medium_efolds_per_mm,
+    high_risk_efolds_per_mm: HighRiskOption = DEFAULT_THRESHOLDS.high_efolds_per_mm,
+    sensitivity: SensitivityOption = True,
     atlas: AtlasOption = "shipped",
     workers: WorkersOption = None,
     vehicle: VehicleOption = "crh3",
     sets: SetOption = None,
-    compare_vehicle: Annotated[
-        list[str] | None,
-        typer.Option(
-            "--compare-vehicle",
-            help="Also compute the windows under another parameter set (preset or vehicle YAML, repeatable), e.g. "
-            "crh3-modal, the other reading of the lateral modal mass; writes windows_by_reading.csv and prints the "
-            "windows side by side. Curves from its shipped atlas, measured otherwise.",
-        ),
-    ] = None,
+    compare_vehicle: CompareVehicleOption = None,
     json_out: JsonOption = False,
 ) -> None:
     """Integer-division windows over the wheel life, for every order family (n, 2n, 3n) at each speed level.
@@ -377,39 +392,23 @@ def windows(
     repeated run is instant. The defaults are a plan's defaults, so this windows.csv and a plan's agree.
     """
     with handled_errors():
-        for name, value in (
-            ("--fixed-frequency-hz", fixed_frequency_hz),
-            ("--wear-rate-mm-per-10k-km", wear_rate_mm_per_10k_km),
-            ("--new-diameter-mm", new_diameter_mm),
-            ("--limit-diameter-mm", limit_diameter_mm),
-        ):
-            require_positive(name, value)
-        for v in speed_kmh:
-            require_positive("--speed-kmh", v)
-        from ..errors import InputError
-
-        if not limit_diameter_mm < new_diameter_mm:
-            raise InputError(
-                f"--limit-diameter-mm ({limit_diameter_mm:g}) must be below --new-diameter-mm ({new_diameter_mm:g})"
-            )
-        if speed_variation_kmh < 0:
-            raise InputError(f"--speed-variation-kmh must be >= 0, got {speed_variation_kmh:g}")
-        if threshold_efolds_per_mm > high_risk_efolds_per_mm:
-            raise InputError("--threshold-efolds-per-mm must not exceed --high-risk-efolds-per-mm")
-        params = load_vehicle_with_overrides(vehicle, sets)
-        compared = [params]
-        for other_name in compare_vehicle or []:
-            other = load_vehicle_with_overrides(other_name, sets)
-            if other.name in {v.name for v in compared}:
-                raise InputError(f"--compare-vehicle {other_name}: '{other.name}' is already in the comparison")
-            compared.append(other)
-        from ..fleet.defaults import RiskThresholds
+        _check_windows_options(
+            speed_kmh,
+            fixed_frequency_hz=fixed_frequency_hz,
+            wear_rate_mm_per_10k_km=wear_rate_mm_per_10k_km,
+            new_diameter_mm=new_diameter_mm,
+            limit_diameter_mm=limit_diameter_mm,
+            speed_variation_kmh=speed_variation_kmh,
+            threshold_efolds_per_mm=threshold_efolds_per_mm,
+            high_risk_efolds_per_mm=high_risk_efolds_per_mm,
+        )
+        params, *others = _compared_vehicles(vehicle, compare_vehicle or [], sets)
         from ..fleet.speed import SpeedProfile
         from ..planning.windows_study import windows_study
 
         law = str(wear_law)
         profile = SpeedProfile.uniform(speed_variation_kmh)
-        thresholds = RiskThresholds(
+        thresholds = _Thresholds(
             high_efolds_per_mm=high_risk_efolds_per_mm,
             medium_efolds_per_mm=threshold_efolds_per_mm,
             high_probability=high_probability,
@@ -428,36 +427,83 @@ def windows(
                 limit_diameter_mm=limit_diameter_mm,
                 radial_wear_mm_per_10k_km=wear_rate_mm_per_10k_km,
                 sensitivity=sensitivity,
-                compare=compared[1:],
+                compare=others,
                 atlas=atlas_choice(atlas),
                 workers=workers,
                 progress=update,
             )
-        curves = study.curves
-        _write_windows_outputs(
-            study.table,
-            study.sensitivity,
-            study.by_reading,
-            curves,
-            out,
-            new_diameter_mm,
-            limit_diameter_mm,
-            profile,
-            json_out,
-            manifest={
-                "vehicle": params,
-                "fixed_frequency_hz": fixed_frequency_hz
-                or {f"{c.speed_kmh:g} km/h": c.model_frequency_hz for c in curves if c.family == 1},
-                "frequency_source": "measured" if fixed_frequency_hz else "model",
-                "extra": {
-                    "wear_law": law,
-                    "speed_profile": profile.as_dict(),
-                    "growth_source": study.growth_source,
-                    "fixed_frequency": study.belief.source,
-                    **({"sensitivity": True} if sensitivity else {}),
-                },
-            },
+        manifest = _windows_manifest(study, params, fixed_frequency_hz, law, profile, sensitivity)
+        _write_windows_outputs(study, out, new_diameter_mm, limit_diameter_mm, profile, json_out, manifest)
+
+
+def _windows_manifest(
+    study: WindowsStudy,
+    params: VehicleParameters,
+    fixed_frequency_hz: float | None,
+    law: str,
+    profile: SpeedProfile,
+    sensitivity: bool,
+) -> dict[str, Any]:
+    """What manifest.json of the windows command records: the vehicle, f2 and its source, the settings."""
+    return {
+        "vehicle": params,
+        "fixed_frequency_hz": fixed_frequency_hz
+        or {f"{c.speed_kmh:g} km/h": c.model_frequency_hz for c in study.curves if c.family == 1},
+        "frequency_source": "measured" if fixed_frequency_hz else "model",
+        "extra": {
+            "wear_law": law,
+            "speed_profile": profile.as_dict(),
+            "growth_source": study.growth_source,
+            "fixed_frequency": study.belief.source,
+            **({"sensitivity": True} if sensitivity else {}),
+        },
+    }
+
+
+def _check_windows_options(
+    speed_kmh: list[float],
+    *,
+    fixed_frequency_hz: float | None,
+    wear_rate_mm_per_10k_km: float,
+    new_diameter_mm: float,
+    limit_diameter_mm: float,
+    speed_variation_kmh: float,
+    threshold_efolds_per_mm: float,
+    high_risk_efolds_per_mm: float,
+) -> None:
+    """Refuse (:class:`~wheelmaint.errors.InputError`, naming the option) what the windows command cannot use."""
+    from ..errors import InputError
+
+    for name, value in (
+        ("--fixed-frequency-hz", fixed_frequency_hz),
+        ("--wear-rate-mm-per-10k-km", wear_rate_mm_per_10k_km),
+        ("--new-diameter-mm", new_diameter_mm),
+        ("--limit-diameter-mm", limit_diameter_mm),
+    ):
+        require_positive(name, value)
+    for v in speed_kmh:
+        require_positive("--speed-kmh", v)
+    if not limit_diameter_mm < new_diameter_mm:
+        raise InputError(
+            f"--limit-diameter-mm ({limit_diameter_mm:g}) must be below --new-diameter-mm ({new_diameter_mm:g})"
         )
+    if speed_variation_kmh < 0:
+        raise InputError(f"--speed-variation-kmh must be >= 0, got {speed_variation_kmh:g}")
+    if threshold_efolds_per_mm > high_risk_efolds_per_mm:
+        raise InputError("--threshold-efolds-per-mm must not exceed --high-risk-efolds-per-mm")
+
+
+def _compared_vehicles(vehicle: str, others: list[str], sets: list[str] | None) -> list[VehicleParameters]:
+    """The parameter set of ``--vehicle`` and then each ``--compare-vehicle`` one (each at most once)."""
+    from ..errors import InputError
+
+    compared = [load_vehicle_with_overrides(vehicle, sets)]
+    for other_name in others:
+        other = load_vehicle_with_overrides(other_name, sets)
+        if other.name in {v.name for v in compared}:
+            raise InputError(f"--compare-vehicle {other_name}: '{other.name}' is already in the comparison")
+        compared.append(other)
+    return compared
 
 
 def _curve_table(curves):
@@ -505,8 +551,15 @@ def _curve_table(curves):
 
 
 def _write_windows_outputs(
-    table, sensitivity, by_reading, curves, out, new_mm, limit_mm, profile, json_out, manifest
+    study: WindowsStudy,
+    out: Path,
+    new_mm: float,
+    limit_mm: float,
+    profile: SpeedProfile,
+    json_out: bool,
+    manifest: dict[str, Any],
 ) -> None:
+    table, sensitivity, by_reading, curves = study.table, study.sensitivity, study.by_reading, study.curves
     from ..io.atomic import OutputDir
     from ..io.tables import csv_text, records
     from ..plots import plot_growth_curves, plot_life_chart
