@@ -3,9 +3,11 @@ fleets, and the lathe visits, checked against the rules of the module docstring.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from wheelmaint.planning.path import PathRules, check_invariants, plan_paths
@@ -180,3 +182,30 @@ def test_trainsets_planned_together_have_the_paths_they_have_alone(trainsets, se
     assert sorted(key(e, np.arange(d.size)) for e in together.events) == sorted(alone)
     assert sorted((v.trainset, round(v.to_km, 6), len(v.rows)) for v in together.visits) == sorted(visits)
     assert check_invariants(together, d, names, bogie, car, rules) == []
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 10_000), shift=st.floats(0.01, 3.0), pick=st.integers(0, 10_000))
+def test_check_invariants_finds_a_broken_history_and_a_bogie_out_of_its_limit(seed, shift, pick):
+    """An event moved off its wheel's path breaks the one history; a turned wheel left ``bogie_limit_mm``
+    + 1 mm above its bogie mate breaks the bogie limit (the check runs over all events at once)."""
+    names, bogie, car, d, next_km = _fleet(3, 2, seed, 880.0, 900.0, 0.5)
+    paths = plan_paths(d, names, bogie, car, next_km, np.empty((0, 2)), RULES)
+    assert check_invariants(paths, d, names, bogie, car, RULES) == []
+    turned = [i for i, e in enumerate(paths.events) if e.kind != "replace"]
+    assume(turned)
+    i = turned[pick % len(turned)]
+    e = paths.events[i]
+
+    def with_event(new):
+        events = paths.events[:i] + (new,) + paths.events[i + 1 :]
+        return replace(paths, events=events)
+
+    moved = check_invariants(with_event(e._replace(from_mm=e.from_mm + shift)), d, names, bogie, car, RULES)
+    assert any(f"row {e.row}: " in p and "starts from" in p for p in moved)
+    mates = [j for j in range(d.size) if bogie[j] == bogie[e.row] and j != e.row]
+    assume(mates and not any(ev.kind == "replace" and ev.row in mates for ev in paths.events))
+    # the mates are within the limit of it after the event: lifted by twice the limit + 1 mm, it is not
+    lifted = e._replace(to_mm=e.to_mm + 2 * RULES.bogie_limit_mm + 1.0)
+    problems = check_invariants(with_event(lifted), d, names, bogie, car, RULES)
+    assert any(p.startswith(f"bogie {bogie[e.row]}:") and f"{e.km:,.0f} km" in p for p in problems)
