@@ -355,8 +355,8 @@ def plan_paths(
         left = _simulate(rest, d0, trainset, bogie, car, next_km, urgent, high, forbidden, rules, state, batch=True)
         rest = rest[left]
     rest = np.union1d(rest, np.flatnonzero(~simple & np.isfinite(urgent)))
-    for rows in pd.Series(rest).groupby(trainset[rest], sort=False).indices.values():
-        _simulate(rest[rows], d0, trainset, bogie, car, next_km, urgent, high, forbidden, rules, state)
+    if rest.size:  # the trainsets due off their schedule: together, each at its own visits
+        _simulate(rest, d0, trainset, bogie, car, next_km, urgent, high, forbidden, rules, state, one_by_one=True)
     return state.result(rules, entry0, which0, next_km)
 
 
@@ -466,29 +466,49 @@ def _simple_rows(d0, next_km, entry0, urgent, trainset, bogie, car, high, forbid
 
 
 def _simulate(
-    idx, d0, trainset, bogie, car, next_km, urgent, high, forbidden, rules: PathRules, state: _State, batch=False
+    idx,
+    d0,
+    trainset,
+    bogie,
+    car,
+    next_km,
+    urgent,
+    high,
+    forbidden,
+    rules: PathRules,
+    state: _State,
+    batch=False,
+    one_by_one=False,
 ) -> np.ndarray:
-    """Run the wheels ``idx`` over the horizon: one trainset, or trainsets with nothing due off their
-    schedule (their scheduled turnings come at different km but are solved together, which is the
-    same as one by one, since bogies and cars lie within a trainset).
+    """Run the wheels ``idx`` (in row order) over the horizon, every trainset among them at once: each
+    step, every trainset with a wheel due off its schedule comes to its lathe visit; when none has, all
+    wear to their next scheduled turnings and are turned (bogies and cars lie within a trainset, so this
+    is the same as one trainset after another, and the events and visits are recorded in that order).
 
-    With ``batch``, a trainset of ``idx`` that comes due off its schedule leaves the batch, and its
-    events so far are taken back: returns which of ``idx`` left (to be run one trainset at a time)."""
-    events_before, chunks_before = len(state.events), len(state.chunks)
+    With ``batch`` (trainsets with nothing due off their schedule so far), a trainset of ``idx`` that
+    comes due off its schedule leaves the batch instead, and its events so far are taken back: returns
+    which of ``idx`` left (to be run without ``batch``). With ``one_by_one``, the events and visits are
+    recorded in the order that running one trainset after another would record them."""
+    events_before, chunks_before, visits_before = len(state.events), len(state.chunks), len(state.visits)
     left = np.zeros(idx.size, dtype=bool)
-    codes = pd.factorize(trainset[idx])[0] if batch else np.zeros(idx.size, dtype=int)
+    codes = pd.factorize(trainset[idx])[0]
+    n_ts = int(codes.max(initial=-1)) + 1
     d = d0[idx].copy()
     m = idx.size
     rate = rules.drop_per_km
     alive = np.ones(m, dtype=bool)
+    running = np.ones(m, dtype=bool)  # its trainset has events to come
+    steps = np.zeros(n_ts, dtype=int)  # events per trainset so far (at most _MAX_EVENTS_PER_TRAINSET + 1)
     skip_window = np.zeros(m, dtype=bool)  # its last turning could not avoid a window
     t = np.zeros(m)  # km each wheel has run to
     sched = next_km[idx].copy()  # its trainset's next scheduled turning
     urgent_left = urgent[idx].copy()
     b, c = bogie[idx], car[idx]
-    name = str(trainset[idx[0]])
-    for _ in range(_MAX_EVENTS_PER_TRAINSET + int(codes.max(initial=0)) + 1):
-        if not alive.any():
+    bogies = _codes(b)
+    visit_codes: list[int] = []  # the trainset of each visit recorded here
+    for _ in range(_MAX_EVENTS_PER_TRAINSET + n_ts if batch else np.iinfo(np.int64).max):
+        act = alive & running
+        if not act.any():
             break
         seg_end = np.minimum(sched, rules.horizon_km)
         lower = d - (seg_end - t) * rate
@@ -498,9 +518,9 @@ def _simulate(
         due_win = t + np.maximum(d - (np.nan_to_num(entry) + rules.margin_mm), 0.0) / rate
         due_lim = t + np.maximum(d - rules.limit_mm, 0.0) / rate
         for mask, value, text in (
-            (alive & ~skip_window & np.isfinite(entry), due_win, "window"),
-            (alive & np.isfinite(urgent_left), urgent_left, "measured polygon"),
-            (alive & (lower < rules.limit_mm - _TOLERANCE_MM), due_lim, "limit"),
+            (act & ~skip_window & np.isfinite(entry), due_win, "window"),
+            (act & np.isfinite(urgent_left), urgent_left, "measured polygon"),
+            (act & (lower < rules.limit_mm - _TOLERANCE_MM), due_lim, "limit"),
         ):
             earlier = mask & (value <= due)
             due = np.where(earlier, value, due)
@@ -512,23 +532,33 @@ def _simulate(
             alive &= ~out
             continue
         if np.isfinite(due).any():
-            k = float(due.min())
-            members = np.flatnonzero(np.isfinite(due) & (due <= k + rules.unscheduled_window_km))
-            members = members[np.argsort(due[members], kind="stable")]
-            since = float(t[alive].max())
-            _wear(idx, d, t, np.full(m, k), alive, rate, state)
-            members = _visit(
-                idx, d, k, since, members, due, why, alive, skip_window, sched, b, c, forbidden, rules, name, state
-            )
+            first_due = np.full(n_ts, np.inf)
+            np.minimum.at(first_due, codes, due)
+            k = first_due[codes]  # each trainset's visit (inf: none now)
+            visiting = act & np.isfinite(k)
+            members = np.isfinite(due) & (due <= k + rules.unscheduled_window_km)
+            since = np.full(n_ts, -np.inf)
+            np.maximum.at(since, codes[act], t[act])
+            _wear(idx, d, t, np.where(visiting, k, t), visiting, rate, state)
+            visit_codes += _visits(idx, codes, bogies, d, first_due, since, members, due, why, visiting, alive,
+                                   skip_window, sched, b, c, forbidden, rules, trainset, state)  # fmt: skip
             urgent_left[members] = np.inf
-            continue
-        _wear(idx, d, t, seg_end, alive, rate, state)
-        turning = alive & (sched < rules.horizon_km)
-        if not turning.any():
-            break
-        _scheduled(idx, d, sched, turning, alive, skip_window, b, c, forbidden, rules, state)
-        urgent_left[:] = np.inf
-        sched = np.where(turning, sched + rules.interval_km, sched)
+            steps[np.unique(codes[visiting])] += 1
+        else:
+            _wear(idx, d, t, seg_end, act, rate, state)
+            turning = act & (sched < rules.horizon_km)
+            turns = np.zeros(n_ts, dtype=bool)
+            turns[codes[turning]] = True
+            running &= turns[codes]  # a trainset with no turning left is done
+            if not (alive & running).any() and not turning.any():
+                break
+            if turning.any():
+                _scheduled(idx, d, sched, turning, alive, skip_window, b, c, forbidden, rules, state)
+            urgent_left[turns[codes]] = np.inf
+            sched = np.where(turning, sched + rules.interval_km, sched)
+            steps[np.unique(codes[act])] += 1
+        if not batch:
+            running &= steps[codes] <= _MAX_EVENTS_PER_TRAINSET
     else:
         left |= alive & batch  # the batch did not end: run its last trainsets one by one
         alive &= ~left
@@ -541,7 +571,31 @@ def _simulate(
             rows, upper, lower = state.chunks[i]
             keep = ~gone[rows]
             state.chunks[i] = (rows[keep], upper[keep], lower[keep])
+    if one_by_one:
+        _in_trainset_order(state, events_before, visits_before, idx, codes, visit_codes)
     return left
+
+
+def _in_trainset_order(state: _State, events_before: int, visits_before: int, idx, codes, visit_codes) -> None:
+    """The events and visits recorded since ``events_before``/``visits_before`` in the order one
+    trainset after another would have recorded them (by trainset, first appearance in ``idx``, then
+    as they came), the events' visit numbers with them."""
+    code_of = np.zeros(state.end_mm.size, dtype=np.int64)
+    code_of[idx] = codes
+    events = state.events[events_before:]
+    if len(events) > 1:
+        rows = np.fromiter((e.row for e in events), dtype=np.int64, count=len(events))
+        state.events[events_before:] = [events[i] for i in np.argsort(code_of[rows], kind="stable")]
+    visits = state.visits[visits_before:]
+    if len(visits) > 1:
+        order = np.argsort(np.asarray(visit_codes), kind="stable")
+        state.visits[visits_before:] = [visits[i] for i in order]
+        number = np.empty(order.size, dtype=np.int64)
+        number[order] = np.arange(order.size) + visits_before
+        state.events[events_before:] = [
+            e._replace(visit=int(number[e.visit - visits_before])) if e.visit >= visits_before else e
+            for e in state.events[events_before:]
+        ]
 
 
 def _wear(idx, d, t, until, alive, rate, state: _State) -> None:
@@ -553,50 +607,56 @@ def _wear(idx, d, t, until, alive, rate, state: _State) -> None:
     t[:] = np.where(alive, np.maximum(until, t), t)
 
 
-def _visit(idx, d, k, since, members, due, why, alive, skip_window, sched, b, c, forbidden, rules, name, state):
-    """An off-schedule visit at ``k`` km: replace or turn ``members``; mates join where the limits need."""
+def _visits(idx, codes, bogies, d, first_due, since, members, due, why, visiting, alive, skip_window, sched, b, c,
+            forbidden, rules, trainset, state) -> list[int]:  # fmt: skip
+    """Off-schedule visits, each visiting trainset's at its ``first_due`` km: replace or turn its
+    ``members``; mates join where the limits need. ``alive`` loses the replaced wheels. Returns the
+    trainset code of each visit recorded."""
     pre = d.copy()
-    solution, replace, turn = _solve_visit(pre, k, members, why, alive, sched, b, c, forbidden, rules)
-    own = set(members.tolist())
-    number = len(state.visits)
-    rows: list[int] = []
-    cut_total = 0.0
-    for j in np.flatnonzero(replace):
-        # a mate replaced because turning it would leave it below the limit joined for its mates, not by
-        # its own due km (as a turned mate, its due_km is NaN)
-        trigger, own_due = (str(why[j]), float(due[j])) if j in own else ("below limit after turning", float("nan"))
-        state.events.append(
-            TurningEvent(int(idx[j]), "replace", k, float(pre[j]), float("nan"), number, trigger, own_due)
-        )
-        rows.append(int(idx[j]))
-    starters = set(np.flatnonzero(turn).tolist())
-    for j in np.flatnonzero(solution.turned & alive & ~replace):
-        if j in own:
-            trigger, own_due = str(why[j]), float(due[j])
-        else:
-            trigger, own_due = _mate_kind(int(j), starters, b), float("nan")
-        state.events.append(
-            TurningEvent(
-                int(idx[j]),
-                "unscheduled turning",
-                k,
-                float(pre[j]),
-                float(solution.target_mm[j]),
-                number,
-                trigger,
-                own_due,
+    k = first_due[codes]
+    solution, replace, turn = _solve_visit(pre, k, members, why, visiting, sched, b, c, forbidden, rules)
+    turned = solution.turned & visiting & ~replace
+    # a bogie mate of a wheel turned from the start, or else a car mate
+    start = np.zeros(int(bogies.max(initial=-1)) + 1, dtype=bool)
+    start[bogies[turn]] = True
+    mate = np.where(start[bogies], "bogie mate", "car mate")
+    # a mate replaced because turning it would leave it below the limit joined for its mates, not by
+    # its own due km (as a turned mate, its due_km is NaN)
+    trigger = np.where(members, why, np.where(replace, "below limit after turning", mate))
+    own_due = np.where(members, due, np.nan)
+    last_due = np.full(first_due.size, -np.inf)
+    np.maximum.at(last_due, codes[members], due[members])
+    row_of = np.zeros(first_due.size, dtype=np.int64)
+    row_of[codes] = idx  # a row of each trainset, for its name
+    j = np.concatenate([np.flatnonzero(replace), np.flatnonzero(turned)])
+    j = j[np.lexsort((np.arange(j.size), codes[j]))]  # by trainset: its replacements, then its turnings
+    visiting_codes = np.unique(codes[visiting])
+    bounds = np.searchsorted(codes[j], visiting_codes, side="left").tolist() + [j.size]
+    for n, code in enumerate(visiting_codes.tolist()):
+        at = float(first_due[code])
+        number = len(state.visits)
+        rows: list[int] = []
+        cut_total, replaced = 0.0, 0
+        for i in j[bounds[n] : bounds[n + 1]].tolist():
+            to_mm = float("nan") if replace[i] else float(solution.target_mm[i])
+            kind = "replace" if replace[i] else "unscheduled turning"
+            state.events.append(
+                TurningEvent(int(idx[i]), kind, at, float(pre[i]), to_mm, number, str(trigger[i]), float(own_due[i]))
             )
-        )
-        rows.append(int(idx[j]))
-        cut_total += float(pre[j] - solution.target_mm[j])
-        d[j] = solution.target_mm[j]
-        skip_window[j] = bool(solution.in_window[j])
-    # the visit may come from the latest member's earliest km (and not before the last event) to k
-    earliest = max(float(np.max(due[members])) - rules.unscheduled_window_km, since, 0.0)
-    shifts = -(-len(rows) // max(rules.lathe_wheelsets_per_visit, 1))
-    state.visits.append(Visit(name, min(earliest, k), k, tuple(rows), cut_total, int(replace.sum()), shifts))
+            if replace[i]:
+                replaced += 1
+            else:
+                cut_total += float(pre[i] - solution.target_mm[i])
+            rows.append(int(idx[i]))
+        # the visit may come from the latest member's earliest km (and not before the last event) to k
+        earliest = max(float(last_due[code]) - rules.unscheduled_window_km, float(since[code]), 0.0)
+        shifts = -(-len(rows) // max(rules.lathe_wheelsets_per_visit, 1))
+        name = str(trainset[row_of[code]])
+        state.visits.append(Visit(name, min(earliest, at), at, tuple(rows), cut_total, replaced, shifts))
+    d[turned] = solution.target_mm[turned]
+    skip_window[turned] = solution.in_window[turned]
     alive &= ~replace
-    return members
+    return visiting_codes.tolist()
 
 
 def _solve_visit(pre, k, members, why, alive, sched, b, c, forbidden, rules: PathRules):
@@ -616,11 +676,6 @@ def _solve_visit(pre, k, members, why, alive, sched, b, c, forbidden, rules: Pat
         replace |= new
         turn &= ~replace
     return solution, replace & alive, turn
-
-
-def _mate_kind(j: int, starters: set, b) -> str:
-    """Whether a wheel joined a visit as a bogie mate of a wheel that was due, or as a car mate."""
-    return "bogie mate" if any(b[i] == b[j] for i in starters) else "car mate"
 
 
 def _scheduled(idx, d, sched, turning, alive, skip_window, b, c, forbidden, rules: PathRules, state: _State) -> None:
