@@ -1,0 +1,160 @@
+"""One speed level's paths: the turning cycle every level shares, each wheelset's checked path over the
+horizon at a level (:mod:`wheelmaint.planning.path`) and what the model says along it (``p_high``,
+``p_growth``, the e-folds and their 90 % range, the extra cut against the routine path)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..fleet.loader import Fleet
+from .evaluation import FrequencyBelief, LevelEvaluation, weighted_quantiles
+from .path import PathRules, WheelPaths, checked_paths
+
+
+@dataclass(frozen=True)
+class _Cycle:
+    """What the turning cycle gives every wheelset whatever the level: the km to its next scheduled
+    turning, its diameter then, and the window-blind routine path (limits, bogie and car matching
+    only: what a depot does without the model)."""
+
+    next_km: np.ndarray
+    pre_mm: np.ndarray
+    at_limit: np.ndarray
+    rules: PathRules
+    due_now_km: np.ndarray  # a measured polygon: turned within the unscheduled range (inf: none)
+    routine: WheelPaths
+
+
+def _turning_cycle(fleet: Fleet, due_now_km: np.ndarray | None = None) -> _Cycle:
+    d = fleet.wheelsets["diameter_mm"].to_numpy(dtype=float)
+    next_km = _next_turning_km(fleet)
+    pre = d - next_km * fleet.diameter_drop_per_km()
+    at_limit = d <= fleet.limit_diameter_mm
+    rules = PathRules.from_fleet(fleet)
+    due = np.full(d.shape, np.inf) if due_now_km is None else due_now_km
+    routine = _paths(fleet, next_km, np.empty((0, 2)), rules, np.full(d.shape, np.inf))
+    return _Cycle(next_km, pre, at_limit, rules, due, routine)
+
+
+def _paths(fleet: Fleet, next_km: np.ndarray, high: np.ndarray, rules: PathRules, due_now_km: np.ndarray) -> WheelPaths:
+    """Every wheelset's path (:func:`~wheelmaint.planning.path.checked_paths`)."""
+    ws = fleet.wheelsets
+    d = ws["diameter_mm"].to_numpy(dtype=float)
+    labels = ws["trainset"].to_numpy(), ws["bogie"].to_numpy(), ws["car"].to_numpy()
+    return checked_paths(d, *labels, next_km, high, rules, due_now_km=due_now_km)
+
+
+@dataclass(frozen=True, eq=False)
+class _Context:
+    fleet: Fleet
+    evaluations: dict[float, LevelEvaluation]
+    belief: FrequencyBelief
+    cycle: _Cycle
+
+    @property
+    def diameter_drop_per_km(self) -> float:
+        """Diameter natural wear removes per km [mm/km]."""
+        return self.fleet.diameter_drop_per_km()
+
+    def km_for_drop(self, drop_mm) -> np.ndarray:
+        return np.maximum(np.asarray(drop_mm, dtype=float), 0.0) / self.diameter_drop_per_km
+
+    @property
+    def interval_drop_mm(self) -> float:
+        return self.fleet.turning.interval_km * self.diameter_drop_per_km
+
+
+@dataclass(frozen=True, eq=False)
+class _LevelPaths:
+    """One level: each wheelset's path over the horizon and what the model says along it."""
+
+    level: float
+    evaluation: LevelEvaluation
+    next_turning_km: np.ndarray
+    paths: WheelPaths
+    efolds: np.ndarray  # (scenarios, wheelsets) over the horizon, along the planned path
+    p_high: np.ndarray
+    p_growth: np.ndarray
+    expected: np.ndarray
+    low90: np.ndarray
+    high90: np.ndarray
+    extra_cut_mm: np.ndarray  # diameter the path's turnings remove beyond the routine path's [mm]
+    high: np.ndarray  # the level's high-risk windows (N, 2)
+    trigger_p_high: np.ndarray  # the largest probability of high growth on the unturned path to the turning
+
+
+def _next_turning_km(fleet: Fleet) -> np.ndarray:
+    """Km from now to each wheelset's trainset's next scheduled turning (0: due now)."""
+    ws = fleet.wheelsets
+    turning = fleet.turning
+    most_run = ws.groupby("trainset")["km_since_reprofile"].transform("max").to_numpy(dtype=float)
+    km = np.maximum(turning.interval_km - most_run, 0.0)
+    given = ws["trainset"].map(turning.next_km).to_numpy(dtype=float)
+    km = np.where(np.isfinite(given), given, km)
+    if turning.next_date and fleet.start_date and fleet.km_per_day:
+        days = (
+            ws["trainset"]
+            .map(lambda t: (turning.next_date[t] - fleet.start_date).days if t in turning.next_date else np.nan)
+            .to_numpy(dtype=float)
+        )
+        km = np.where(np.isfinite(days), np.maximum(days, 0.0) * fleet.km_per_day, km)
+    return km
+
+
+def _level_paths(context: _Context, level: float) -> _LevelPaths:
+    fleet, evaluation, cycle = context.fleet, context.evaluations[level], context.cycle
+    d = fleet.wheelsets["diameter_mm"].to_numpy(dtype=float)
+    high = evaluation.high_intervals()
+    paths = _paths(fleet, cycle.next_km, high, cycle.rules, cycle.due_now_km)
+    efolds = evaluation.path_efolds(paths.segments)
+    radial_mm = fleet.horizon_km * context.diameter_drop_per_km / 2.0
+    weights = evaluation.weights
+    p_high = weights @ (efolds >= fleet.risk.high_efolds_per_mm * radial_mm)
+    p_growth = weights @ (efolds > fleet.risk.medium_efolds_per_mm * radial_mm)
+    expected = weights @ efolds
+    low90, high90 = weighted_quantiles(efolds, weights, (0.05, 0.95))
+    extra = _cuts(paths, d.size) - _cuts(cycle.routine, d.size)
+    p_high = np.where(cycle.at_limit, np.nan, p_high)
+    return _LevelPaths(
+        level,
+        evaluation,
+        cycle.next_km,
+        paths,
+        efolds,
+        p_high,
+        p_growth,
+        expected,
+        low90,
+        high90,
+        np.maximum(extra, 0.0),
+        high,
+        _peak_p_high(evaluation, d, cycle.pre_mm, np.isfinite(paths.unturned_entry_mm)),
+    )
+
+
+def _cuts(paths: WheelPaths, n: int) -> np.ndarray:
+    """Diameter every wheelset's turnings remove over the horizon [mm]."""
+    out = np.zeros(n)
+    for e in paths.events:
+        if e.kind != "replace":
+            out[e.row] += e.cut_mm
+    return out
+
+
+def _peak_p_high(evaluation: LevelEvaluation, upper: np.ndarray, lower: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """The largest probability of high-risk growth at any diameter a wheel passes from ``upper`` down to
+    ``lower`` (the unturned path to its next turning): what makes a window high, so an unscheduled
+    turning's trigger and its probability come from the same path."""
+    grid = evaluation.grid_mm
+    p_now, _ = evaluation.probabilities_at(grid)
+    lo = np.searchsorted(grid, np.minimum(lower, upper), side="left")
+    hi = np.searchsorted(grid, upper, side="right")
+    csum = np.asarray(p_now, dtype=float)
+    out = np.zeros(upper.shape)
+    for i in np.flatnonzero(rows):
+        a, b = lo[i], hi[i]
+        if b > a:
+            out[i] = float(csum[a:b].max())
+    return out

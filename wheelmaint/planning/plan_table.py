@@ -1,0 +1,330 @@
+"""``plan.csv`` (one row per wheelset and its action), ``turnings.csv`` and ``visits.csv``, read from the
+paths at each trainset's chosen speed level."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+import pandas as pd
+
+from ..fleet.loader import Fleet, structure_label
+from .actions import Action
+from .level_paths import _Context, _LevelPaths
+from .measured import _Measured, _measured_flags, _with_measurements
+from .path import EVENT_KINDS
+from .reasons import EXTRA_CUT_MM, wheelset_reasons
+
+# --- the plan table ------------------------------------------------------------------------------
+
+
+def _dates(fleet: Fleet, km) -> np.ndarray:
+    """Dates [datetime64[ns]] at which the fleet has run ``km`` from the start date (NaT without one)."""
+    km = np.asarray(km, dtype=float)
+    if not (fleet.km_per_day and fleet.start_date):
+        return np.full(km.shape, np.datetime64("NaT"), dtype="datetime64[ns]")
+    days = np.where(np.isfinite(km), np.floor(km / fleet.km_per_day), np.nan)
+    start = np.datetime64(fleet.start_date, "D")
+    out = np.full(km.shape, np.datetime64("NaT"), dtype="datetime64[ns]")
+    ok = np.isfinite(days)
+    out[ok] = (start + days[ok].astype("timedelta64[D]")).astype("datetime64[ns]")
+    return out
+
+
+def _take(per_level: Mapping[float, object], level_of: np.ndarray, getter) -> np.ndarray:
+    """Per wheelset, ``getter(paths)`` at its level."""
+    out = None
+    for lv, paths in per_level.items():
+        values = np.asarray(getter(paths))
+        if out is None:
+            out = np.empty(values.shape, dtype=values.dtype if values.dtype != object else object)
+            out[...] = values
+        mask = level_of == lv
+        out[mask] = values[mask]
+    return out  # type: ignore[return-value]
+
+
+def _path_columns(lp: _LevelPaths, fleet: Fleet, n: int) -> dict[str, np.ndarray]:
+    """Each wheelset's path at one level read into plan.csv's columns (NaN where it has no such event)."""
+    paths = lp.paths
+    rate = fleet.diameter_drop_per_km()
+    d = fleet.wheelsets["diameter_mm"].to_numpy(dtype=float)
+    nan = np.full(n, np.nan)
+    out = {
+        key: nan.copy() for key in ("u_km", "u_from_km", "u_pre", "u_to", "u_due", "s_pre", "s_to", "r_km", "r_from_km")
+    }
+    out |= {"u_visit": np.full(n, -1), "r_visit": np.full(n, -1), "turnings": np.zeros(n, dtype=int)}
+    out |= {key: np.full(n, "", dtype=object) for key in ("u_trigger", "s_trigger", "r_trigger", "path")}
+    texts: list[list[str]] = [[] for _ in range(n)]
+    for e in paths.events:
+        i = e.row
+        if e.kind == "replace":
+            texts[i].append(f"{e.km:.0f} km replace at {e.from_mm:.2f} mm")
+        else:
+            texts[i].append(f"{e.km:.0f} km {e.kind} {e.from_mm:.2f}>{e.to_mm:.2f} mm")
+            out["turnings"][i] += 1
+    for i, e in paths.first_unscheduled.items():
+        v = paths.visits[e.visit]
+        out["u_km"][i], out["u_from_km"][i], out["u_pre"][i], out["u_to"][i] = e.km, v.from_km, e.from_mm, e.to_mm
+        out["u_due"][i], out["u_visit"][i], out["u_trigger"][i] = e.due_km, e.visit, e.trigger
+    for i, e in paths.first_scheduled.items():
+        out["s_pre"][i], out["s_to"][i], out["s_trigger"][i] = e.from_mm, e.to_mm, e.trigger
+    for i, e in paths.replacement.items():
+        out["r_km"][i], out["r_trigger"][i], out["r_visit"][i] = e.km, e.trigger, e.visit
+        out["r_from_km"][i] = paths.visits[e.visit].from_km if e.visit >= 0 else e.km
+    # the diameter at the next scheduled turning, as the path has it (after an unscheduled turning)
+    next_km = lp.next_turning_km
+    base_mm = np.where(np.isfinite(out["u_to"]) & (out["u_km"] <= next_km), out["u_to"], d)
+    base_km = np.where(np.isfinite(out["u_to"]) & (out["u_km"] <= next_km), out["u_km"], 0.0)
+    reach = base_mm - (next_km - base_km) * rate
+    gone_before = np.isfinite(out["r_km"]) & (out["r_km"] < next_km)
+    out["s_pre"] = np.where(np.isfinite(out["s_pre"]), out["s_pre"], np.where(gone_before, np.nan, reach))
+    out["path"] = np.array(["; ".join(t) for t in texts], dtype=object)
+    out["end_mm"] = np.where(np.isnan(paths.replaced_km), paths.end_mm, np.nan)
+    return out
+
+
+def _plan_table(
+    context: _Context, per_level: dict[float, _LevelPaths], level_of: np.ndarray, measured: _Measured | None = None
+) -> tuple[pd.DataFrame, pd.Series, pd.DataFrame, pd.DataFrame]:
+    """plan.csv (one row per wheelset), the :class:`Action` of each wheelset (indexed as plan.csv),
+    turnings.csv and visits.csv, all read from the paths at each trainset's chosen level."""
+    fleet = context.fleet
+    ws = fleet.wheelsets
+    n = len(ws)
+    d = ws["diameter_mm"].to_numpy(dtype=float)
+    current = ws["speed_kmh"].to_numpy(dtype=float)
+    turnings, visits, number = _chosen_events(fleet, per_level, level_of)
+
+    def at(getter):
+        return _take(per_level, level_of, getter)
+
+    cols = {lv: _path_columns(lp, fleet, n) for lv, lp in per_level.items()}
+    c = {key: _take(cols, level_of, lambda x, key=key: x[key]) for key in next(iter(cols.values()))}
+    visit_no = {
+        key: np.array([number.get((lv, int(v)), -1) for lv, v in zip(level_of, c[key], strict=True)])
+        for key in ("u_visit", "r_visit")
+    }
+    next_km = context.cycle.next_km
+    p_high = at(lambda p: p.p_high)
+    p_growth = at(lambda p: p.p_growth)
+    expected = at(lambda p: p.expected)
+    extra = at(lambda p: p.extra_cut_mm)
+    peak = at(lambda p: p.trigger_p_high)
+    risk_now = _take(per_level, current, lambda p: p.evaluation.risk_at(d))
+    risk_then = at(lambda p: p.evaluation.risk_at(d))
+    growth_now = np.full(d.shape, np.nan)
+    family_now = np.zeros(d.shape, dtype=int)
+    order_now = np.zeros(d.shape, dtype=int)
+    p_now = np.full(d.shape, np.nan)
+    p_any_now = np.full(d.shape, np.nan)
+    for lv, paths in per_level.items():
+        g, k, m = paths.evaluation.nominal_growth_at(d)
+        ph, pg = paths.evaluation.probabilities_at(d)
+        mask = current == lv
+        growth_now[mask], family_now[mask], order_now[mask] = g[mask], k[mask], m[mask]
+        p_now[mask], p_any_now[mask] = ph[mask], pg[mask]
+    replaced = np.isfinite(c["r_km"])
+    unscheduled = np.isfinite(c["u_km"])
+    replace_first = replaced & (~unscheduled | (c["r_km"] <= np.nan_to_num(c["u_km"], nan=np.inf)))
+    cut_next = c["s_pre"] - c["s_to"]
+    # deeper than the window-blind routine (which matches bogies and cars too) would turn it
+    deeper = np.isfinite(cut_next) & (extra > EXTRA_CUT_MM)
+    changed = level_of != current
+    # the first that applies, in the order of Action
+    kind = np.array(list(Action), dtype=object)[
+        np.select([replace_first, unscheduled, deeper, changed], [0, 1, 2, 3], default=4)
+    ]
+    action = np.array([k.text(t) for k, t in zip(kind, c["s_to"], strict=True)], dtype=object)
+    next_high = _next_high_windows(per_level, level_of, d)
+    km_to_window = np.where(np.isfinite(next_high["to"]), context.km_for_drop(d - next_high["to"]), np.nan)
+    frame = pd.DataFrame(
+        {
+            "wheelset_id": ws["id"].to_numpy(),
+            "trainset": ws["trainset"].to_numpy(),
+            "car": [structure_label(key) for key in ws["car"]],  # keys are tuples; text only in outputs
+            "bogie": [structure_label(key) for key in ws["bogie"]],
+            "diameter_mm": d,
+            "km_since_reprofile": ws["km_since_reprofile"].to_numpy(dtype=float),
+            "current_speed_kmh": current,
+            "current_risk": risk_now,
+            "current_growth_efolds_per_mm": growth_now,
+            "current_p_high": p_now,
+            "current_p_growth": p_any_now,
+            "worst_order": np.where(np.isfinite(growth_now), order_now, 0),
+            "worst_family": np.where(np.isfinite(growth_now), family_now, 0),
+            "recommended_speed_kmh": np.where(replace_first, np.nan, level_of),
+            "risk_at_recommended": np.where(replace_first, "", risk_then),
+            "p_high": p_high,
+            "p_growth": p_growth,
+            "efolds_over_horizon": expected,
+            "recommended_action": action,
+            "action_km": _action_km(kind, c, next_km),
+            "action_date": _dates(fleet, _action_km(kind, c, next_km)),
+            "visit": np.where(replace_first, visit_no["r_visit"], visit_no["u_visit"]) + 1,
+            "unscheduled_from_km": c["u_from_km"],
+            "unscheduled_to_km": c["u_km"],
+            "unscheduled_from_date": _dates(fleet, c["u_from_km"]),
+            "unscheduled_to_date": _dates(fleet, c["u_km"]),
+            "unscheduled_due_km": c["u_due"],
+            "diameter_at_unscheduled_mm": c["u_pre"],
+            "unscheduled_turn_to_diameter_mm": c["u_to"],
+            "unscheduled_cut_mm": c["u_pre"] - c["u_to"],
+            "unscheduled_trigger": c["u_trigger"],
+            "peak_p_high_before_turning": np.where(c["u_trigger"] == "window", peak, np.nan),
+            "next_turning_km": next_km,
+            "next_turning_date": _dates(fleet, next_km),
+            "diameter_at_next_turning_mm": c["s_pre"],
+            "turn_to_diameter_mm": c["s_to"],
+            "cut_mm": cut_next,
+            "scheduled_trigger": c["s_trigger"],
+            "extra_cut_mm": extra,
+            "replace_from_km": c["r_from_km"],
+            "replace_km": c["r_km"],
+            "replace_date": _dates(fleet, c["r_km"]),
+            "replace_trigger": c["r_trigger"],
+            "turnings_over_horizon": c["turnings"],
+            "diameter_at_horizon_mm": c["end_mm"],
+            "diameter_wear_mm_per_10k_km": np.full(n, fleet.diameter_drop_per_km() * 1e4),
+            "horizon_km": np.full(n, fleet.horizon_km),
+            "path": c["path"],
+            "next_window_order": next_high["order"],
+            "next_window_family": next_high["family"],
+            "next_window_from_mm": next_high["from"],
+            "next_window_to_mm": next_high["to"],
+            "km_to_next_window": km_to_window,
+            "date_of_next_window": _dates(fleet, km_to_window),
+        }
+    )
+    frame["visit"] = frame["visit"].where(frame["visit"] > 0)
+    if measured is not None:
+        frame = _with_measurements(frame, per_level, current, measured, _measured_flags(ws, measured))
+    frame["reason"] = wheelset_reasons(
+        frame,
+        fleet=fleet,
+        evaluations=context.evaluations,
+        belief=context.belief,
+        level_of=level_of,
+        entered_window=_entered_windows(per_level, level_of, c["u_trigger"], c["u_km"]),
+        replace_from_date=_dates(fleet, c["r_from_km"]),
+    )
+    for column in fleet.extra_columns:
+        frame[column] = ws[column].to_numpy()
+    return frame, pd.Series(kind, index=frame.index, name="action", dtype=object), turnings, visits
+
+
+def _entered_windows(
+    per_level: dict[float, _LevelPaths], level_of: np.ndarray, trigger: np.ndarray, unscheduled_km: np.ndarray
+) -> list[tuple[float, float] | None]:
+    """Per wheelset, the high-risk window [mm] whose entry triggers its unscheduled turning (None: another
+    trigger, or no unscheduled turning)."""
+    out: list[tuple[float, float] | None] = []
+    for row, (lv, why, km) in enumerate(zip(level_of, trigger, unscheduled_km, strict=True)):
+        if why == "window" and np.isfinite(km):
+            lp = per_level[lv]
+            lo, hi = lp.high[int(lp.paths.unturned_window[row])]
+            out.append((float(lo), float(hi)))
+        else:
+            out.append(None)
+    return out
+
+
+def _action_km(kind: np.ndarray, c: dict, next_km: np.ndarray) -> np.ndarray:
+    """Km from now by which each wheelset's action (:class:`Action`) is due: the end of its visit's range,
+    or its next scheduled turning (0: now)."""
+    km = np.where(kind == Action.REPLACE, c["r_km"], np.where(kind == Action.UNSCHEDULED, c["u_km"], next_km))
+    return np.nan_to_num(np.asarray(km, dtype=float), nan=0.0)
+
+
+def _chosen_events(fleet: Fleet, per_level, level_of) -> tuple[pd.DataFrame, pd.DataFrame, dict]:
+    """turnings.csv and visits.csv at each trainset's chosen level, and the visits' numbers
+    ((level, index at that level) -> number in visits.csv)."""
+    ws = fleet.wheelsets
+    ids, names = ws["id"].to_numpy(), ws["trainset"].to_numpy()
+    chosen_of = dict(zip(names, level_of, strict=True))
+    frames, visit_rows = [], []
+    for lv, lp in per_level.items():
+        table = lp.paths.frame(ids, names)
+        keep = table["trainset"].map(chosen_of).to_numpy() == lv
+        frames.append(table.assign(_visit=table["visit"] - 1, _level=lv)[keep])
+        for i, v in enumerate(lp.paths.visits):
+            if chosen_of.get(v.trainset) == lv:
+                visit_rows.append((v.to_km, str(v.trainset), lv, i, v))
+    visit_rows.sort(key=lambda r: (r[0], r[1], r[3]))
+    number = {(lv, i): k for k, (_, _, lv, i, _) in enumerate(visit_rows)}
+    visits = pd.DataFrame(
+        [
+            {
+                "visit": k + 1,
+                "trainset": v.trainset,
+                "from_km": v.from_km,
+                "to_km": v.to_km,
+                "from_date": None,
+                "to_date": None,
+                "wheelsets": len(v.rows),
+                "lathe_shifts": v.shifts,
+                "turned": len(v.rows) - v.replacements,
+                "replaced": v.replacements,
+                "total_cut_mm": v.total_cut_mm,
+                "wheelset_ids": " ".join(str(ids[r]) for r in v.rows),
+            }
+            for k, (_, _, _, _, v) in enumerate(visit_rows)
+        ],
+        columns=VISITS_COLUMNS,
+    )
+    visits["from_date"] = _dates(fleet, visits["from_km"].to_numpy(dtype=float))
+    visits["to_date"] = _dates(fleet, visits["to_km"].to_numpy(dtype=float))
+    turnings = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
+    turnings["visit"] = [
+        number[(lv, int(i))] + 1 if np.isfinite(i) and i >= 0 else np.nan
+        for lv, i in zip(turnings["_level"], turnings["_visit"].to_numpy(dtype=float), strict=True)
+    ]
+    turnings = turnings.drop(columns=["_visit", "_level"])
+    turnings.insert(4, "date", _dates(fleet, turnings["at_km"].to_numpy(dtype=float)))
+    order = {k: i for i, k in enumerate(EVENT_KINDS)}
+    turnings = turnings.assign(_k=turnings["kind"].map(order)).sort_values(
+        ["at_km", "_k", "trainset", "wheelset_id"], kind="stable"
+    )
+    return turnings.drop(columns="_k").reset_index(drop=True), visits, number
+
+
+#: The columns of visits.csv.
+VISITS_COLUMNS = (
+    "visit",
+    "trainset",
+    "from_km",
+    "to_km",
+    "from_date",
+    "to_date",
+    "wheelsets",
+    "lathe_shifts",
+    "turned",
+    "replaced",
+    "total_cut_mm",
+    "wheelset_ids",
+)
+
+
+def _next_high_windows(per_level: dict[float, _LevelPaths], level_of: np.ndarray, d: np.ndarray) -> dict:
+    """The high-risk window each wheel is in or wears into next at its level (NaN: none below it)."""
+    out = {key: np.full(d.shape, np.nan) for key in ("from", "to", "order", "family")}
+    for lv, paths in per_level.items():
+        mask = level_of == lv
+        if not mask.any():
+            continue
+        wins = [w for w in paths.evaluation.windows() if w.risk == "high"]
+        if not wins:
+            continue
+        lo = np.array([w.from_mm for w in wins])
+        hi = np.array([w.to_mm for w in wins])
+        met = np.where(lo[None, :] < d[mask, None], np.minimum(hi[None, :], d[mask, None]), -np.inf)
+        pick = np.argmax(met, axis=1)
+        found = np.isfinite(met[np.arange(pick.size), pick])
+        for key, values in (
+            ("from", lo),
+            ("to", hi),
+            ("order", np.array([w.order for w in wins], dtype=float)),
+            ("family", np.array([w.family for w in wins], dtype=float)),
+        ):
+            out[key][mask] = np.where(found, values[pick], np.nan)
+    return out
