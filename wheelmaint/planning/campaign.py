@@ -7,8 +7,8 @@ import numpy as np
 
 from ..fleet.defaults import CAMPAIGN_SD_HZ
 from ..fleet.loader import Fleet
-from .evaluation import FrequencyBelief, evaluate_level
-from .level_paths import _Context, _level_paths
+from .evaluation import FrequencyBelief
+from .level_paths import _Context, _evaluate_levels, _level_paths
 from .reasons import campaign_note
 
 
@@ -44,19 +44,7 @@ def _campaign_note(context: _Context, per_level, curve_sets, laws) -> str:
     now = sum(int((np.nan_to_num(p.p_high) >= q - 1e-12).sum()) for p in per_level.values())
     sharp = FrequencyBelief(None, CAMPAIGN_SD_HZ, f"model, sd {CAMPAIGN_SD_HZ:g} Hz")
     grid = next(iter(context.evaluations.values())).grid_mm
-    evaluations = {
-        lv: evaluate_level(
-            fleet.vehicle,
-            lv,
-            {law: cs.at(lv) for law, cs in curve_sets.items()},
-            laws,
-            sharp,
-            fleet.profile_for(lv),
-            fleet.risk,
-            grid,
-        )
-        for lv in fleet.speed_levels_kmh
-    }
+    evaluations = _evaluate_levels(fleet, curve_sets, laws, sharp, grid)
     sharper = _Context(fleet, evaluations, sharp, context.cycle)  # the same cycle: it does not depend on f2
     then = sum(int((np.nan_to_num(_level_paths(sharper, lv).p_high) >= q - 1e-12).sum()) for lv in evaluations)
     return campaign_note(now, then, q, CAMPAIGN_SD_HZ)

@@ -9,8 +9,25 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..fleet.loader import Fleet
-from .evaluation import FrequencyBelief, LevelEvaluation, weighted_quantiles
+from .evaluation import FrequencyBelief, LevelEvaluation, evaluate_level, weighted_quantiles
 from .path import PathRules, WheelPaths, checked_paths
+
+
+def _evaluate_levels(fleet: Fleet, curve_sets: dict, laws: dict, belief: FrequencyBelief, grid: np.ndarray) -> dict:
+    """The model at each of the fleet's levels under ``belief`` (level -> :class:`LevelEvaluation`)."""
+    return {
+        lv: evaluate_level(
+            fleet.vehicle,
+            lv,
+            {law: cs.at(lv) for law, cs in curve_sets.items()},
+            laws,
+            belief,
+            fleet.profile_for(lv),
+            fleet.risk,
+            grid,
+        )
+        for lv in fleet.speed_levels_kmh
+    }
 
 
 @dataclass(frozen=True)

@@ -95,49 +95,17 @@ def _plan_table(
     d = ws["diameter_mm"].to_numpy(dtype=float)
     current = ws["speed_kmh"].to_numpy(dtype=float)
     turnings, visits, number = _chosen_events(fleet, per_level, level_of)
-
-    def at(getter):
-        return _take(per_level, level_of, getter)
-
     cols = {lv: _path_columns(lp, fleet, n) for lv, lp in per_level.items()}
     c = {key: _take(cols, level_of, lambda x, key=key: x[key]) for key in next(iter(cols.values()))}
     visit_no = {
         key: np.array([number.get((lv, int(v)), -1) for lv, v in zip(level_of, c[key], strict=True)])
         for key in ("u_visit", "r_visit")
     }
-    next_km = context.cycle.next_km
-    p_high = at(lambda p: p.p_high)
-    p_growth = at(lambda p: p.p_growth)
-    expected = at(lambda p: p.expected)
-    extra = at(lambda p: p.extra_cut_mm)
-    peak = at(lambda p: p.trigger_p_high)
-    risk_now = _take(per_level, current, lambda p: p.evaluation.risk_at(d))
-    risk_then = at(lambda p: p.evaluation.risk_at(d))
-    growth_now = np.full(d.shape, np.nan)
-    family_now = np.zeros(d.shape, dtype=int)
-    order_now = np.zeros(d.shape, dtype=int)
-    p_now = np.full(d.shape, np.nan)
-    p_any_now = np.full(d.shape, np.nan)
-    for lv, paths in per_level.items():
-        g, k, m = paths.evaluation.nominal_growth_at(d)
-        ph, pg = paths.evaluation.probabilities_at(d)
-        mask = current == lv
-        growth_now[mask], family_now[mask], order_now[mask] = g[mask], k[mask], m[mask]
-        p_now[mask], p_any_now[mask] = ph[mask], pg[mask]
-    replaced = np.isfinite(c["r_km"])
-    unscheduled = np.isfinite(c["u_km"])
-    replace_first = replaced & (~unscheduled | (c["r_km"] <= np.nan_to_num(c["u_km"], nan=np.inf)))
-    cut_next = c["s_pre"] - c["s_to"]
-    # deeper than the window-blind routine (which matches bogies and cars too) would turn it
-    deeper = np.isfinite(cut_next) & (extra > EXTRA_CUT_MM)
-    changed = level_of != current
-    # the first that applies, in the order of Action
-    kind = np.array(list(Action), dtype=object)[
-        np.select([replace_first, unscheduled, deeper, changed], [0, 1, 2, 3], default=4)
-    ]
+    extra = _take(per_level, level_of, lambda p: p.extra_cut_mm)
+    kind, replace_first = _action_kinds(c, extra, level_of, current)
+    now = _current_columns(per_level, current, d)
     action = np.array([k.text(t) for k, t in zip(kind, c["s_to"], strict=True)], dtype=object)
-    next_high = _next_high_windows(per_level, level_of, d)
-    km_to_window = np.where(np.isfinite(next_high["to"]), context.km_for_drop(d - next_high["to"]), np.nan)
+    action_km = _action_km(kind, c, context.cycle.next_km)
     frame = pd.DataFrame(
         {
             "wheelset_id": ws["id"].to_numpy(),
@@ -147,53 +115,19 @@ def _plan_table(
             "diameter_mm": d,
             "km_since_reprofile": ws["km_since_reprofile"].to_numpy(dtype=float),
             "current_speed_kmh": current,
-            "current_risk": risk_now,
-            "current_growth_efolds_per_mm": growth_now,
-            "current_p_high": p_now,
-            "current_p_growth": p_any_now,
-            "worst_order": np.where(np.isfinite(growth_now), order_now, 0),
-            "worst_family": np.where(np.isfinite(growth_now), family_now, 0),
+            **now,
             "recommended_speed_kmh": np.where(replace_first, np.nan, level_of),
-            "risk_at_recommended": np.where(replace_first, "", risk_then),
-            "p_high": p_high,
-            "p_growth": p_growth,
-            "efolds_over_horizon": expected,
+            "risk_at_recommended": np.where(
+                replace_first, "", _take(per_level, level_of, lambda p: p.evaluation.risk_at(d))
+            ),
+            "p_high": _take(per_level, level_of, lambda p: p.p_high),
+            "p_growth": _take(per_level, level_of, lambda p: p.p_growth),
+            "efolds_over_horizon": _take(per_level, level_of, lambda p: p.expected),
             "recommended_action": action,
-            "action_km": _action_km(kind, c, next_km),
-            "action_date": _dates(fleet, _action_km(kind, c, next_km)),
+            "action_km": action_km,
+            "action_date": _dates(fleet, action_km),
             "visit": np.where(replace_first, visit_no["r_visit"], visit_no["u_visit"]) + 1,
-            "unscheduled_from_km": c["u_from_km"],
-            "unscheduled_to_km": c["u_km"],
-            "unscheduled_from_date": _dates(fleet, c["u_from_km"]),
-            "unscheduled_to_date": _dates(fleet, c["u_km"]),
-            "unscheduled_due_km": c["u_due"],
-            "diameter_at_unscheduled_mm": c["u_pre"],
-            "unscheduled_turn_to_diameter_mm": c["u_to"],
-            "unscheduled_cut_mm": c["u_pre"] - c["u_to"],
-            "unscheduled_trigger": c["u_trigger"],
-            "peak_p_high_before_turning": np.where(c["u_trigger"] == "window", peak, np.nan),
-            "next_turning_km": next_km,
-            "next_turning_date": _dates(fleet, next_km),
-            "diameter_at_next_turning_mm": c["s_pre"],
-            "turn_to_diameter_mm": c["s_to"],
-            "cut_mm": cut_next,
-            "scheduled_trigger": c["s_trigger"],
-            "extra_cut_mm": extra,
-            "replace_from_km": c["r_from_km"],
-            "replace_km": c["r_km"],
-            "replace_date": _dates(fleet, c["r_km"]),
-            "replace_trigger": c["r_trigger"],
-            "turnings_over_horizon": c["turnings"],
-            "diameter_at_horizon_mm": c["end_mm"],
-            "diameter_wear_mm_per_10k_km": np.full(n, fleet.diameter_drop_per_km() * 1e4),
-            "horizon_km": np.full(n, fleet.horizon_km),
-            "path": c["path"],
-            "next_window_order": next_high["order"],
-            "next_window_family": next_high["family"],
-            "next_window_from_mm": next_high["from"],
-            "next_window_to_mm": next_high["to"],
-            "km_to_next_window": km_to_window,
-            "date_of_next_window": _dates(fleet, km_to_window),
+            **_event_columns(context, per_level, level_of, c, extra),
         }
     )
     frame["visit"] = frame["visit"].where(frame["visit"] > 0)
@@ -211,6 +145,93 @@ def _plan_table(
     for column in fleet.extra_columns:
         frame[column] = ws[column].to_numpy()
     return frame, pd.Series(kind, index=frame.index, name="action", dtype=object), turnings, visits
+
+
+def _action_kinds(c: dict, extra: np.ndarray, level_of: np.ndarray, current: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Each wheelset's :class:`Action` (the first that applies, in the order of Action), and whether its
+    replacement comes first (before any unscheduled turning)."""
+    replaced = np.isfinite(c["r_km"])
+    unscheduled = np.isfinite(c["u_km"])
+    replace_first = replaced & (~unscheduled | (c["r_km"] <= np.nan_to_num(c["u_km"], nan=np.inf)))
+    cut_next = c["s_pre"] - c["s_to"]
+    # deeper than the window-blind routine (which matches bogies and cars too) would turn it
+    deeper = np.isfinite(cut_next) & (extra > EXTRA_CUT_MM)
+    changed = level_of != current
+    kind = np.array(list(Action), dtype=object)[
+        np.select([replace_first, unscheduled, deeper, changed], [0, 1, 2, 3], default=4)
+    ]
+    return kind, replace_first
+
+
+def _current_columns(per_level: dict[float, _LevelPaths], current: np.ndarray, d: np.ndarray) -> dict:
+    """plan.csv's columns of each wheelset now, at its current level."""
+    growth_now = np.full(d.shape, np.nan)
+    family_now = np.zeros(d.shape, dtype=int)
+    order_now = np.zeros(d.shape, dtype=int)
+    p_now = np.full(d.shape, np.nan)
+    p_any_now = np.full(d.shape, np.nan)
+    for lv, paths in per_level.items():
+        g, k, m = paths.evaluation.nominal_growth_at(d)
+        ph, pg = paths.evaluation.probabilities_at(d)
+        mask = current == lv
+        growth_now[mask], family_now[mask], order_now[mask] = g[mask], k[mask], m[mask]
+        p_now[mask], p_any_now[mask] = ph[mask], pg[mask]
+    return {
+        "current_risk": _take(per_level, current, lambda p: p.evaluation.risk_at(d)),
+        "current_growth_efolds_per_mm": growth_now,
+        "current_p_high": p_now,
+        "current_p_growth": p_any_now,
+        "worst_order": np.where(np.isfinite(growth_now), order_now, 0),
+        "worst_family": np.where(np.isfinite(growth_now), family_now, 0),
+    }
+
+
+def _event_columns(
+    context: _Context, per_level: dict[float, _LevelPaths], level_of: np.ndarray, c: dict, extra: np.ndarray
+) -> dict:
+    """plan.csv's columns of each wheelset's events at its chosen level: its unscheduled turning, its next
+    scheduled turning, its replacement, the horizon and the next high-risk window."""
+    fleet = context.fleet
+    d = fleet.wheelsets["diameter_mm"].to_numpy(dtype=float)
+    n = d.size
+    next_km = context.cycle.next_km
+    peak = _take(per_level, level_of, lambda p: p.trigger_p_high)
+    next_high = _next_high_windows(per_level, level_of, d)
+    km_to_window = np.where(np.isfinite(next_high["to"]), context.km_for_drop(d - next_high["to"]), np.nan)
+    return {
+        "unscheduled_from_km": c["u_from_km"],
+        "unscheduled_to_km": c["u_km"],
+        "unscheduled_from_date": _dates(fleet, c["u_from_km"]),
+        "unscheduled_to_date": _dates(fleet, c["u_km"]),
+        "unscheduled_due_km": c["u_due"],
+        "diameter_at_unscheduled_mm": c["u_pre"],
+        "unscheduled_turn_to_diameter_mm": c["u_to"],
+        "unscheduled_cut_mm": c["u_pre"] - c["u_to"],
+        "unscheduled_trigger": c["u_trigger"],
+        "peak_p_high_before_turning": np.where(c["u_trigger"] == "window", peak, np.nan),
+        "next_turning_km": next_km,
+        "next_turning_date": _dates(fleet, next_km),
+        "diameter_at_next_turning_mm": c["s_pre"],
+        "turn_to_diameter_mm": c["s_to"],
+        "cut_mm": c["s_pre"] - c["s_to"],
+        "scheduled_trigger": c["s_trigger"],
+        "extra_cut_mm": extra,
+        "replace_from_km": c["r_from_km"],
+        "replace_km": c["r_km"],
+        "replace_date": _dates(fleet, c["r_km"]),
+        "replace_trigger": c["r_trigger"],
+        "turnings_over_horizon": c["turnings"],
+        "diameter_at_horizon_mm": c["end_mm"],
+        "diameter_wear_mm_per_10k_km": np.full(n, fleet.diameter_drop_per_km() * 1e4),
+        "horizon_km": np.full(n, fleet.horizon_km),
+        "path": c["path"],
+        "next_window_order": next_high["order"],
+        "next_window_family": next_high["family"],
+        "next_window_from_mm": next_high["from"],
+        "next_window_to_mm": next_high["to"],
+        "km_to_next_window": km_to_window,
+        "date_of_next_window": _dates(fleet, km_to_window),
+    }
 
 
 def _entered_windows(

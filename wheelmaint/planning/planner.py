@@ -60,8 +60,8 @@ from ..wear.curves import GrowthCurve
 from ..wear.growth import GrowthSettings
 from .actions import ACTIONS, Action, action_kind
 from .campaign import _campaign_note, _fit_from_campaign
-from .evaluation import FrequencyBelief, LevelEvaluation, ScenarioKey, evaluate_level, planning_grid, scenario_parts
-from .level_paths import _Context, _level_paths, _turning_cycle
+from .evaluation import FrequencyBelief, LevelEvaluation, ScenarioKey, planning_grid, scenario_parts
+from .level_paths import _Context, _evaluate_levels, _level_paths, _turning_cycle
 from .levels import choose_levels, trainset_table
 from .measured import _measured_flags, _measured_polygons
 from .plan_table import _plan_table
@@ -205,63 +205,20 @@ def plan_fleet(
         ``.plan`` (one row per wheelset), ``.risk`` (wheelset x level), ``.trainsets``,
         ``.windows``, ``.value`` (pandas DataFrames, units in the column names), ``.notes``.
     """
-    vehicle = fleet.vehicle
     settings = GrowthSettings(wear_law=fleet.wear_law) if settings is None else settings
     laws = _scenario_weights(fleet, settings.wear_law)
-    levels = list(fleet.speed_levels_kmh)
-    curve_sets: dict[ScenarioKey, CurveSet] = {}
-    for key in laws:
-        law, reading = scenario_parts(key)
-        curve_sets[key] = curves_for(
-            fleet.lateral_readings[reading] if reading else vehicle,
-            levels,
-            wear_law=law,
-            # a weighed reading answers from its own shipped atlas (or is measured, as the fleet's "atlas: none")
-            atlas=fleet.atlas if not reading or fleet.atlas is None else "shipped",
-            settings=replace(settings, wear_law=law),
-            reference_diameter_m=mid_life_diameter_mm(fleet.new_diameter_mm, fleet.limit_diameter_mm) / 1e3,
-            workers=workers,
-            progress=progress,
-        )
+    curve_sets = _curve_sets(fleet, laws, settings, workers, progress)
     main = curve_sets[settings.wear_law]
-    model_hz = float(np.mean([main.at(lv)[0].model_frequency_hz for lv in levels]))
-    if fitted_frequency is None and fleet.frequency.from_csv is not None:
-        fitted_frequency = _fit_from_campaign(fleet, settings.wear_law, workers)
-    belief = frequency_belief(fleet, model_hz, fitted_frequency)
+    belief = _belief(fleet, main, fitted_frequency, settings.wear_law, workers)
     measured = _measured_polygons(fleet)
-    d = fleet.wheelsets["diameter_mm"].to_numpy(dtype=float)
-    grid = planning_grid(min(fleet.limit_diameter_mm, float(d.min())), max(fleet.new_diameter_mm, float(d.max())))
-    evaluations = {
-        lv: evaluate_level(
-            vehicle,
-            lv,
-            {law: cs.at(lv) for law, cs in curve_sets.items()},
-            laws,
-            belief,
-            fleet.profile_for(lv),
-            fleet.risk,
-            grid,
-        )
-        for lv in levels
-    }
-    polygon = _measured_flags(fleet.wheelsets, measured)
-    due_now = np.where(polygon, fleet.turning.unscheduled_window_km, np.inf)
+    evaluations = _evaluate_levels(fleet, curve_sets, laws, belief, _grid(fleet))
+    due_now = np.where(_measured_flags(fleet.wheelsets, measured), fleet.turning.unscheduled_window_km, np.inf)
     context = _Context(fleet, evaluations, belief, _turning_cycle(fleet, due_now))
-    per_level = {lv: _level_paths(context, lv) for lv in levels}
+    per_level = {lv: _level_paths(context, lv) for lv in fleet.speed_levels_kmh}
     risk = _risk_table(context, per_level, settings.wear_law)
     chosen, trainsets = choose_levels(fleet, context.cycle.routine, per_level)
     plan, actions, turnings, visits = _plan_table(context, per_level, chosen, measured)
-    windows = windows_frame(
-        evaluations,
-        new_diameter_mm=fleet.new_diameter_mm,
-        limit_diameter_mm=fleet.limit_diameter_mm,
-        radial_wear_mm_per_10k_km=fleet.radius_loss_mm_per_10k_km,
-        thresholds=fleet.risk,
-        profiles={lv: fleet.profile_for(lv) for lv in levels},
-        wear_law=settings.wear_law,
-        belief=belief,
-    )
-    band = hopf_band(vehicle)
+    band = hopf_band(fleet.vehicle)
     notes = plan_notes(fleet, belief, evaluations, band) + (measured.notes if measured is not None else [])
     if belief.value_hz is None and belief.sd_hz > 0:
         notes.append(_campaign_note(context, per_level, curve_sets, laws))
@@ -270,7 +227,7 @@ def plan_fleet(
         risk=risk,
         plan=plan,
         actions=actions,
-        windows=windows,
+        windows=_fleet_windows(fleet, evaluations, settings.wear_law, belief),
         curves=main.curves,
         frequency_hz={lv: e.nominal_hz for lv, e in evaluations.items()},
         frequency_source=belief.source,
@@ -290,6 +247,66 @@ def plan_fleet(
         # the comparison reads the plan itself: a second, complete plan rather than one changed in place
         result = replace(result, value=value_comparison(result, context.cycle.due_now_km))
     return result
+
+
+def _belief(
+    fleet: Fleet, main: CurveSet, fitted: tuple[float, float, str] | None, wear_law: str, workers: int | None
+) -> FrequencyBelief:
+    """f2 as the plan assumes it: fitted (given, or from the campaign the fleet file names), measured,
+    or the model's (the mean over the levels) with its uncertainty."""
+    model_hz = float(np.mean([main.at(lv)[0].model_frequency_hz for lv in fleet.speed_levels_kmh]))
+    if fitted is None and fleet.frequency.from_csv is not None:
+        fitted = _fit_from_campaign(fleet, wear_law, workers)
+    return frequency_belief(fleet, model_hz, fitted)
+
+
+def _grid(fleet: Fleet) -> np.ndarray:
+    """The diameter grid [mm] of the plan: the wheel life, widened to every wheelset's diameter."""
+    d = fleet.wheelsets["diameter_mm"].to_numpy(dtype=float)
+    return planning_grid(min(fleet.limit_diameter_mm, float(d.min())), max(fleet.new_diameter_mm, float(d.max())))
+
+
+def _curve_sets(
+    fleet: Fleet,
+    laws: dict[ScenarioKey, float],
+    settings: GrowthSettings,
+    workers: int | None,
+    progress: Callable[[int, int], None] | None,
+) -> dict[ScenarioKey, CurveSet]:
+    """The growth curves of every scenario (wear law, reading of the lateral modal mass) at the fleet's
+    levels (:func:`~wheelmaint.atlas.store.curves_for`)."""
+    levels = list(fleet.speed_levels_kmh)
+    curve_sets: dict[ScenarioKey, CurveSet] = {}
+    for key in laws:
+        law, reading = scenario_parts(key)
+        curve_sets[key] = curves_for(
+            fleet.lateral_readings[reading] if reading else fleet.vehicle,
+            levels,
+            wear_law=law,
+            # a weighed reading answers from its own shipped atlas (or is measured, as the fleet's "atlas: none")
+            atlas=fleet.atlas if not reading or fleet.atlas is None else "shipped",
+            settings=replace(settings, wear_law=law),
+            reference_diameter_m=mid_life_diameter_mm(fleet.new_diameter_mm, fleet.limit_diameter_mm) / 1e3,
+            workers=workers,
+            progress=progress,
+        )
+    return curve_sets
+
+
+def _fleet_windows(
+    fleet: Fleet, evaluations: dict[float, LevelEvaluation], wear_law: str, belief: FrequencyBelief
+) -> pd.DataFrame:
+    """windows.csv of the plan (:func:`~wheelmaint.planning.windows_table.windows_frame`)."""
+    return windows_frame(
+        evaluations,
+        new_diameter_mm=fleet.new_diameter_mm,
+        limit_diameter_mm=fleet.limit_diameter_mm,
+        radial_wear_mm_per_10k_km=fleet.radius_loss_mm_per_10k_km,
+        thresholds=fleet.risk,
+        profiles={lv: fleet.profile_for(lv) for lv in fleet.speed_levels_kmh},
+        wear_law=wear_law,
+        belief=belief,
+    )
 
 
 def _law_weights(fleet: Fleet, main: str) -> dict[str, float]:
