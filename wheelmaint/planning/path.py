@@ -338,7 +338,8 @@ def plan_paths(
     d0 = np.asarray(diameter_mm, dtype=float)
     n = d0.size
     trainset = np.asarray(trainset)
-    bogie, car = np.asarray(bogie), np.asarray(car)
+    # the groups as integer codes once: every event groups by them (hashing tuple keys is slow)
+    bogie, car = _codes(np.asarray(bogie)), _codes(np.asarray(car))
     next_km = np.asarray(next_turning_km, dtype=float)
     urgent = np.full(n, np.inf) if due_now_km is None else np.asarray(due_now_km, dtype=float)
     forbidden = forbidden_targets(
