@@ -338,7 +338,8 @@ def plan_paths(
     d0 = np.asarray(diameter_mm, dtype=float)
     n = d0.size
     trainset = np.asarray(trainset)
-    bogie, car = np.asarray(bogie), np.asarray(car)
+    # the groups as integer codes once: every event groups by them (hashing tuple keys is slow)
+    bogie, car = _codes(np.asarray(bogie)), _codes(np.asarray(car))
     next_km = np.asarray(next_turning_km, dtype=float)
     urgent = np.full(n, np.inf) if due_now_km is None else np.asarray(due_now_km, dtype=float)
     forbidden = forbidden_targets(
@@ -355,8 +356,8 @@ def plan_paths(
         left = _simulate(rest, d0, trainset, bogie, car, next_km, urgent, high, forbidden, rules, state, batch=True)
         rest = rest[left]
     rest = np.union1d(rest, np.flatnonzero(~simple & np.isfinite(urgent)))
-    for rows in pd.Series(rest).groupby(trainset[rest], sort=False).indices.values():
-        _simulate(rest[rows], d0, trainset, bogie, car, next_km, urgent, high, forbidden, rules, state)
+    if rest.size:  # the trainsets due off their schedule: together, each at its own visits
+        _simulate(rest, d0, trainset, bogie, car, next_km, urgent, high, forbidden, rules, state, one_by_one=True)
     return state.result(rules, entry0, which0, next_km)
 
 
@@ -466,29 +467,49 @@ def _simple_rows(d0, next_km, entry0, urgent, trainset, bogie, car, high, forbid
 
 
 def _simulate(
-    idx, d0, trainset, bogie, car, next_km, urgent, high, forbidden, rules: PathRules, state: _State, batch=False
+    idx,
+    d0,
+    trainset,
+    bogie,
+    car,
+    next_km,
+    urgent,
+    high,
+    forbidden,
+    rules: PathRules,
+    state: _State,
+    batch=False,
+    one_by_one=False,
 ) -> np.ndarray:
-    """Run the wheels ``idx`` over the horizon: one trainset, or trainsets with nothing due off their
-    schedule (their scheduled turnings come at different km but are solved together, which is the
-    same as one by one, since bogies and cars lie within a trainset).
+    """Run the wheels ``idx`` (in row order) over the horizon, every trainset among them at once: each
+    step, every trainset with a wheel due off its schedule comes to its lathe visit; when none has, all
+    wear to their next scheduled turnings and are turned (bogies and cars lie within a trainset, so this
+    is the same as one trainset after another, and the events and visits are recorded in that order).
 
-    With ``batch``, a trainset of ``idx`` that comes due off its schedule leaves the batch, and its
-    events so far are taken back: returns which of ``idx`` left (to be run one trainset at a time)."""
-    events_before, chunks_before = len(state.events), len(state.chunks)
+    With ``batch`` (trainsets with nothing due off their schedule so far), a trainset of ``idx`` that
+    comes due off its schedule leaves the batch instead, and its events so far are taken back: returns
+    which of ``idx`` left (to be run without ``batch``). With ``one_by_one``, the events and visits are
+    recorded in the order that running one trainset after another would record them."""
+    events_before, chunks_before, visits_before = len(state.events), len(state.chunks), len(state.visits)
     left = np.zeros(idx.size, dtype=bool)
-    codes = pd.factorize(trainset[idx])[0] if batch else np.zeros(idx.size, dtype=int)
+    codes = pd.factorize(trainset[idx])[0]
+    n_ts = int(codes.max(initial=-1)) + 1
     d = d0[idx].copy()
     m = idx.size
     rate = rules.drop_per_km
     alive = np.ones(m, dtype=bool)
+    running = np.ones(m, dtype=bool)  # its trainset has events to come
+    steps = np.zeros(n_ts, dtype=int)  # events per trainset so far (at most _MAX_EVENTS_PER_TRAINSET + 1)
     skip_window = np.zeros(m, dtype=bool)  # its last turning could not avoid a window
     t = np.zeros(m)  # km each wheel has run to
     sched = next_km[idx].copy()  # its trainset's next scheduled turning
     urgent_left = urgent[idx].copy()
     b, c = bogie[idx], car[idx]
-    name = str(trainset[idx[0]])
-    for _ in range(_MAX_EVENTS_PER_TRAINSET + int(codes.max(initial=0)) + 1):
-        if not alive.any():
+    bogies = _codes(b)
+    visit_codes: list[int] = []  # the trainset of each visit recorded here
+    for _ in range(_MAX_EVENTS_PER_TRAINSET + n_ts if batch else np.iinfo(np.int64).max):
+        act = alive & running
+        if not act.any():
             break
         seg_end = np.minimum(sched, rules.horizon_km)
         lower = d - (seg_end - t) * rate
@@ -498,9 +519,9 @@ def _simulate(
         due_win = t + np.maximum(d - (np.nan_to_num(entry) + rules.margin_mm), 0.0) / rate
         due_lim = t + np.maximum(d - rules.limit_mm, 0.0) / rate
         for mask, value, text in (
-            (alive & ~skip_window & np.isfinite(entry), due_win, "window"),
-            (alive & np.isfinite(urgent_left), urgent_left, "measured polygon"),
-            (alive & (lower < rules.limit_mm - _TOLERANCE_MM), due_lim, "limit"),
+            (act & ~skip_window & np.isfinite(entry), due_win, "window"),
+            (act & np.isfinite(urgent_left), urgent_left, "measured polygon"),
+            (act & (lower < rules.limit_mm - _TOLERANCE_MM), due_lim, "limit"),
         ):
             earlier = mask & (value <= due)
             due = np.where(earlier, value, due)
@@ -512,23 +533,33 @@ def _simulate(
             alive &= ~out
             continue
         if np.isfinite(due).any():
-            k = float(due.min())
-            members = np.flatnonzero(np.isfinite(due) & (due <= k + rules.unscheduled_window_km))
-            members = members[np.argsort(due[members], kind="stable")]
-            since = float(t[alive].max())
-            _wear(idx, d, t, np.full(m, k), alive, rate, state)
-            members = _visit(
-                idx, d, k, since, members, due, why, alive, skip_window, sched, b, c, forbidden, rules, name, state
-            )
+            first_due = np.full(n_ts, np.inf)
+            np.minimum.at(first_due, codes, due)
+            k = first_due[codes]  # each trainset's visit (inf: none now)
+            visiting = act & np.isfinite(k)
+            members = np.isfinite(due) & (due <= k + rules.unscheduled_window_km)
+            since = np.full(n_ts, -np.inf)
+            np.maximum.at(since, codes[act], t[act])
+            _wear(idx, d, t, np.where(visiting, k, t), visiting, rate, state)
+            visit_codes += _visits(idx, codes, bogies, d, first_due, since, members, due, why, visiting, alive,
+                                   skip_window, sched, b, c, forbidden, rules, trainset, state)  # fmt: skip
             urgent_left[members] = np.inf
-            continue
-        _wear(idx, d, t, seg_end, alive, rate, state)
-        turning = alive & (sched < rules.horizon_km)
-        if not turning.any():
-            break
-        _scheduled(idx, d, sched, turning, alive, skip_window, b, c, forbidden, rules, state)
-        urgent_left[:] = np.inf
-        sched = np.where(turning, sched + rules.interval_km, sched)
+            steps[np.unique(codes[visiting])] += 1
+        else:
+            _wear(idx, d, t, seg_end, act, rate, state)
+            turning = act & (sched < rules.horizon_km)
+            turns = np.zeros(n_ts, dtype=bool)
+            turns[codes[turning]] = True
+            running &= turns[codes]  # a trainset with no turning left is done
+            if not (alive & running).any() and not turning.any():
+                break
+            if turning.any():
+                _scheduled(idx, d, sched, turning, alive, skip_window, b, c, forbidden, rules, state)
+            urgent_left[turns[codes]] = np.inf
+            sched = np.where(turning, sched + rules.interval_km, sched)
+            steps[np.unique(codes[act])] += 1
+        if not batch:
+            running &= steps[codes] <= _MAX_EVENTS_PER_TRAINSET
     else:
         left |= alive & batch  # the batch did not end: run its last trainsets one by one
         alive &= ~left
@@ -541,7 +572,31 @@ def _simulate(
             rows, upper, lower = state.chunks[i]
             keep = ~gone[rows]
             state.chunks[i] = (rows[keep], upper[keep], lower[keep])
+    if one_by_one:
+        _in_trainset_order(state, events_before, visits_before, idx, codes, visit_codes)
     return left
+
+
+def _in_trainset_order(state: _State, events_before: int, visits_before: int, idx, codes, visit_codes) -> None:
+    """The events and visits recorded since ``events_before``/``visits_before`` in the order one
+    trainset after another would have recorded them (by trainset, first appearance in ``idx``, then
+    as they came), the events' visit numbers with them."""
+    code_of = np.zeros(state.end_mm.size, dtype=np.int64)
+    code_of[idx] = codes
+    events = state.events[events_before:]
+    if len(events) > 1:
+        rows = np.fromiter((e.row for e in events), dtype=np.int64, count=len(events))
+        state.events[events_before:] = [events[i] for i in np.argsort(code_of[rows], kind="stable")]
+    visits = state.visits[visits_before:]
+    if len(visits) > 1:
+        order = np.argsort(np.asarray(visit_codes), kind="stable")
+        state.visits[visits_before:] = [visits[i] for i in order]
+        number = np.empty(order.size, dtype=np.int64)
+        number[order] = np.arange(order.size) + visits_before
+        state.events[events_before:] = [
+            e._replace(visit=int(number[e.visit - visits_before])) if e.visit >= visits_before else e
+            for e in state.events[events_before:]
+        ]
 
 
 def _wear(idx, d, t, until, alive, rate, state: _State) -> None:
@@ -553,50 +608,56 @@ def _wear(idx, d, t, until, alive, rate, state: _State) -> None:
     t[:] = np.where(alive, np.maximum(until, t), t)
 
 
-def _visit(idx, d, k, since, members, due, why, alive, skip_window, sched, b, c, forbidden, rules, name, state):
-    """An off-schedule visit at ``k`` km: replace or turn ``members``; mates join where the limits need."""
+def _visits(idx, codes, bogies, d, first_due, since, members, due, why, visiting, alive, skip_window, sched, b, c,
+            forbidden, rules, trainset, state) -> list[int]:  # fmt: skip
+    """Off-schedule visits, each visiting trainset's at its ``first_due`` km: replace or turn its
+    ``members``; mates join where the limits need. ``alive`` loses the replaced wheels. Returns the
+    trainset code of each visit recorded."""
     pre = d.copy()
-    solution, replace, turn = _solve_visit(pre, k, members, why, alive, sched, b, c, forbidden, rules)
-    own = set(members.tolist())
-    number = len(state.visits)
-    rows: list[int] = []
-    cut_total = 0.0
-    for j in np.flatnonzero(replace):
-        # a mate replaced because turning it would leave it below the limit joined for its mates, not by
-        # its own due km (as a turned mate, its due_km is NaN)
-        trigger, own_due = (str(why[j]), float(due[j])) if j in own else ("below limit after turning", float("nan"))
-        state.events.append(
-            TurningEvent(int(idx[j]), "replace", k, float(pre[j]), float("nan"), number, trigger, own_due)
-        )
-        rows.append(int(idx[j]))
-    starters = set(np.flatnonzero(turn).tolist())
-    for j in np.flatnonzero(solution.turned & alive & ~replace):
-        if j in own:
-            trigger, own_due = str(why[j]), float(due[j])
-        else:
-            trigger, own_due = _mate_kind(int(j), starters, b), float("nan")
-        state.events.append(
-            TurningEvent(
-                int(idx[j]),
-                "unscheduled turning",
-                k,
-                float(pre[j]),
-                float(solution.target_mm[j]),
-                number,
-                trigger,
-                own_due,
+    k = first_due[codes]
+    solution, replace, turn = _solve_visit(pre, k, members, why, visiting, sched, b, c, forbidden, rules)
+    turned = solution.turned & visiting & ~replace
+    # a bogie mate of a wheel turned from the start, or else a car mate
+    start = np.zeros(int(bogies.max(initial=-1)) + 1, dtype=bool)
+    start[bogies[turn]] = True
+    mate = np.where(start[bogies], "bogie mate", "car mate")
+    # a mate replaced because turning it would leave it below the limit joined for its mates, not by
+    # its own due km (as a turned mate, its due_km is NaN)
+    trigger = np.where(members, why, np.where(replace, "below limit after turning", mate))
+    own_due = np.where(members, due, np.nan)
+    last_due = np.full(first_due.size, -np.inf)
+    np.maximum.at(last_due, codes[members], due[members])
+    row_of = np.zeros(first_due.size, dtype=np.int64)
+    row_of[codes] = idx  # a row of each trainset, for its name
+    j = np.concatenate([np.flatnonzero(replace), np.flatnonzero(turned)])
+    j = j[np.lexsort((np.arange(j.size), codes[j]))]  # by trainset: its replacements, then its turnings
+    visiting_codes = np.unique(codes[visiting])
+    bounds = np.searchsorted(codes[j], visiting_codes, side="left").tolist() + [j.size]
+    for n, code in enumerate(visiting_codes.tolist()):
+        at = float(first_due[code])
+        number = len(state.visits)
+        rows: list[int] = []
+        cut_total, replaced = 0.0, 0
+        for i in j[bounds[n] : bounds[n + 1]].tolist():
+            to_mm = float("nan") if replace[i] else float(solution.target_mm[i])
+            kind = "replace" if replace[i] else "unscheduled turning"
+            state.events.append(
+                TurningEvent(int(idx[i]), kind, at, float(pre[i]), to_mm, number, str(trigger[i]), float(own_due[i]))
             )
-        )
-        rows.append(int(idx[j]))
-        cut_total += float(pre[j] - solution.target_mm[j])
-        d[j] = solution.target_mm[j]
-        skip_window[j] = bool(solution.in_window[j])
-    # the visit may come from the latest member's earliest km (and not before the last event) to k
-    earliest = max(float(np.max(due[members])) - rules.unscheduled_window_km, since, 0.0)
-    shifts = -(-len(rows) // max(rules.lathe_wheelsets_per_visit, 1))
-    state.visits.append(Visit(name, min(earliest, k), k, tuple(rows), cut_total, int(replace.sum()), shifts))
+            if replace[i]:
+                replaced += 1
+            else:
+                cut_total += float(pre[i] - solution.target_mm[i])
+            rows.append(int(idx[i]))
+        # the visit may come from the latest member's earliest km (and not before the last event) to k
+        earliest = max(float(last_due[code]) - rules.unscheduled_window_km, float(since[code]), 0.0)
+        shifts = -(-len(rows) // max(rules.lathe_wheelsets_per_visit, 1))
+        name = str(trainset[row_of[code]])
+        state.visits.append(Visit(name, min(earliest, at), at, tuple(rows), cut_total, replaced, shifts))
+    d[turned] = solution.target_mm[turned]
+    skip_window[turned] = solution.in_window[turned]
     alive &= ~replace
-    return members
+    return visiting_codes.tolist()
 
 
 def _solve_visit(pre, k, members, why, alive, sched, b, c, forbidden, rules: PathRules):
@@ -616,11 +677,6 @@ def _solve_visit(pre, k, members, why, alive, sched, b, c, forbidden, rules: Pat
         replace |= new
         turn &= ~replace
     return solution, replace & alive, turn
-
-
-def _mate_kind(j: int, starters: set, b) -> str:
-    """Whether a wheel joined a visit as a bogie mate of a wheel that was due, or as a car mate."""
-    return "bogie mate" if any(b[i] == b[j] for i in starters) else "car mate"
 
 
 def _scheduled(idx, d, sched, turning, alive, skip_window, b, c, forbidden, rules: PathRules, state: _State) -> None:
@@ -663,68 +719,175 @@ def check_invariants(
     - after every turning event, the wheels in service of every bogie and car that holds a turned
       wheel are within the bogie and car limits;
     - a visit's range is not empty and lies in every member's own range.
+
+    Every check runs on arrays over all events at once (no loop per trainset or event): a wheel's
+    events in order of km, then as listed, are its history.
     """
     d0 = np.asarray(diameter_mm, dtype=float)
-    trainset = np.asarray(trainset)
-    problems: list[str] = []
-    rate = rules.drop_per_km
+    ev = _EventArrays.of(paths.events)
+    problems = _history_problems(ev, d0, rules)
+    for what, labels, limit in (("bogie", bogie, rules.bogie_limit_mm), ("car", car, rules.car_limit_mm)):
+        problems += _group_problems(ev, d0, np.asarray(trainset), np.asarray(labels), what, limit, rules)
+    problems += _final_problems(ev, d0, rules)
+    problems += _visit_problems(paths, ev, rules)
+    return problems
+
+
+@dataclass(frozen=True)
+class _EventArrays:
+    """The events as arrays, sorted by wheel, then km, then as listed."""
+
+    row: np.ndarray
+    km: np.ndarray
+    from_mm: np.ndarray
+    to_mm: np.ndarray
+    replace: np.ndarray
+    kind: np.ndarray
+    after_out: np.ndarray  # an event of a wheel already replaced
+    first: np.ndarray  # index of the wheel's first event
+
+    @classmethod
+    def of(cls, events) -> _EventArrays:
+        n = len(events)
+        if n:
+            row, kind, km, from_mm, to_mm, *_ = zip(*events, strict=True)
+        else:
+            row = kind = km = from_mm = to_mm = ()
+        r = np.fromiter(row, dtype=np.int64, count=n)
+        k = np.fromiter(km, dtype=float, count=n)
+        order = np.lexsort((np.arange(n), k, r))
+        r, k = r[order], k[order]
+        kinds = np.array(kind, dtype=object)[order] if n else np.empty(0, dtype=object)
+        rep = kinds == "replace"
+        first = np.searchsorted(r, r, side="left")
+        done = np.cumsum(rep) - rep  # replacements before each event, fleet-wide
+        after_out = (done - done[first]) > 0
+        return cls(
+            r,
+            k,
+            np.fromiter(from_mm, dtype=float, count=n)[order],
+            np.fromiter(to_mm, dtype=float, count=n)[order],
+            rep,
+            kinds,
+            after_out,
+            first,
+        )
+
+
+def _history_problems(ev: _EventArrays, d0: np.ndarray, rules: PathRules) -> list[str]:
+    """One history per wheel, no event below the limit, no cut below the routine one."""
+    problems = [f"row {r}: {k} at {km:,.0f} km after its replacement" for r, k, km in _rows(ev, ev.after_out)]
+    i = np.arange(ev.row.size)
+    has_prev = i > ev.first
+    prev = np.maximum(i - 1, 0)
+    last_mm = np.where(has_prev, ev.to_mm[prev], d0[ev.row])
+    last_km = np.where(has_prev, ev.km[prev], 0.0)
+    expected = last_mm - (ev.km - last_km) * rules.drop_per_km
+    ok = ~ev.after_out
+    for j in np.flatnonzero(ok & (np.abs(expected - ev.from_mm) > 1e-6)):
+        problems.append(
+            f"row {ev.row[j]}: {ev.kind[j]} at {ev.km[j]:,.0f} km starts from {ev.from_mm[j]:.3f} mm; its path is "
+            f"at {expected[j]:.3f} mm"
+        )
+    for j in np.flatnonzero(ok & (ev.from_mm < rules.limit_mm - 1e-6) & (ev.km > 0)):
+        problems.append(f"row {ev.row[j]}: at {ev.from_mm[j]:.3f} mm, below the limit, at {ev.km[j]:,.0f} km")
+    short = ok & ~ev.replace & (ev.from_mm - ev.to_mm < rules.cut_mm - 1e-6)
+    for j in np.flatnonzero(short):
+        cut = ev.from_mm[j] - ev.to_mm[j]
+        problems.append(f"row {ev.row[j]}: cut {cut:.3f} mm, less than the routine {rules.cut_mm:g} mm")
+    return problems
+
+
+def _rows(ev: _EventArrays, mask: np.ndarray):
+    return zip(ev.row[mask].tolist(), ev.kind[mask].tolist(), ev.km[mask].tolist(), strict=True)
+
+
+def _group_problems(
+    ev: _EventArrays, d0: np.ndarray, trainset: np.ndarray, labels: np.ndarray, what: str, limit: float, rules
+) -> list[str]:
+    """After each km at which a trainset's wheels are turned, every bogie (or car) holding a turned
+    wheel: its wheels in service within ``limit`` of each other."""
+    turned = ~ev.replace & ~ev.after_out
+    if not turned.any():
+        return []
+    ts = pd.factorize(trainset)[0]
+    lab = _codes(labels)
+    group = pd.factorize(ts.astype(np.int64) * (int(lab.max(initial=0)) + 1) + lab)[0]
+    # the (group, km) pairs to check, and every member of each
+    pairs = np.unique(np.stack([group[ev.row[turned]], ev.km[turned]]), axis=1)
+    g, at_km = pairs[0].astype(np.int64), pairs[1]
+    members_of = np.argsort(group, kind="stable")
+    size = np.bincount(group, minlength=int(group.max()) + 1)
+    start = np.cumsum(size) - size
+    per_pair = size[g]
+    pair = np.repeat(np.arange(g.size), per_pair)
+    offset = np.arange(pair.size) - np.repeat(np.cumsum(per_pair) - per_pair, per_pair)
+    wheel = members_of[start[g][pair] + offset]
+    km = at_km[pair]
+    # each member's last event at or before that km (its events are sorted by km)
+    kms = np.unique(ev.km)
+    key_events = ev.row * kms.size + np.searchsorted(kms, ev.km)
+    key_query = wheel * kms.size + np.searchsorted(kms, km)
+    j = np.searchsorted(key_events, key_query, side="right") - 1
+    valid = j >= 0
+    jj = np.maximum(j, 0)
+    valid &= ev.row[jj] == wheel
+    done = np.cumsum(ev.replace)
+    replaced = valid & ((done[jj] - (done[ev.first[jj]] - ev.replace[ev.first[jj]])) > 0)
+    last_mm = np.where(valid, ev.to_mm[jj], d0[wheel])
+    last_km = np.where(valid, ev.km[jj], 0.0)
+    now = last_mm - (km - last_km) * rules.drop_per_km
+    live = ~replaced
+    high = np.maximum.reduceat(np.where(live, now, -np.inf), np.cumsum(per_pair) - per_pair)
+    low = np.minimum.reduceat(np.where(live, now, np.inf), np.cumsum(per_pair) - per_pair)
+    spread = np.where(np.isfinite(high) & np.isfinite(low), high - low, 0.0)
+    problems = []
+    for p in np.flatnonzero(spread > limit + 1e-6):
+        label = labels[members_of[start[g[p]]]]
+        problems.append(
+            f"{what} {label}: {spread[p]:.2f} mm apart after the turning at {at_km[p]:,.0f} km (limit {limit:g} mm)"
+        )
+    return problems
+
+
+def _final_problems(ev: _EventArrays, d0: np.ndarray, rules: PathRules) -> list[str]:
+    """No wheel in service below the limit at the horizon's end."""
     last_mm, last_km = d0.copy(), np.zeros(d0.size)
     out = np.zeros(d0.size, dtype=bool)
-    by_trainset: dict[object, list[TurningEvent]] = {}
-    for e in paths.events:
-        by_trainset.setdefault(trainset[e.row], []).append(e)
-    rows_of = pd.Series(np.arange(d0.size)).groupby(trainset, sort=False).indices
-    for name, events in by_trainset.items():
-        rows = rows_of[name]
-        codes = {"bogie": (_codes(bogie[rows]), rules.bogie_limit_mm), "car": (_codes(car[rows]), rules.car_limit_mm)}
-        kms = sorted({e.km for e in events})
-        for km in kms:
-            batch = [e for e in events if e.km == km]
-            turned = np.zeros(rows.size, dtype=bool)
-            for e in batch:
-                if out[e.row]:
-                    problems.append(f"row {e.row}: {e.kind} at {km:,.0f} km after its replacement")
-                    continue
-                expected = last_mm[e.row] - (km - last_km[e.row]) * rate
-                if abs(expected - e.from_mm) > 1e-6:
-                    problems.append(
-                        f"row {e.row}: {e.kind} at {km:,.0f} km starts from {e.from_mm:.3f} mm; its path is at "
-                        f"{expected:.3f} mm"
-                    )
-                if e.from_mm < rules.limit_mm - 1e-6 and km > 0:
-                    problems.append(f"row {e.row}: at {e.from_mm:.3f} mm, below the limit, at {km:,.0f} km")
-                if e.kind == "replace":
-                    out[e.row] = True
-                    continue
-                if e.cut_mm < rules.cut_mm - 1e-6:
-                    problems.append(f"row {e.row}: cut {e.cut_mm:.3f} mm, less than the routine {rules.cut_mm:g} mm")
-                last_mm[e.row], last_km[e.row] = e.to_mm, km
-                turned[np.searchsorted(rows, e.row)] = True
-            now = last_mm[rows] - (km - last_km[rows]) * rate
-            live = ~out[rows]
-            for what, (code, limit) in codes.items():
-                wide = (_group_spread(code, now, live) > limit + 1e-6) & _group_any(code, turned) & live
-                if wide.any():
-                    j = int(np.flatnonzero(wide)[0])
-                    problems.append(
-                        f"{what} {bogie[rows][j] if what == 'bogie' else car[rows][j]}: "
-                        f"{_group_spread(code, now, live)[j]:.2f} mm apart after the turning at {km:,.0f} km "
-                        f"(limit {limit:g} mm)"
-                    )
-    final = last_mm - (rules.horizon_km - last_km) * rate
-    for row in np.flatnonzero(~out & (final < rules.limit_mm - 1e-6)):
-        problems.append(f"row {row}: below the limit ({final[row]:.3f} mm) by the end of the horizon, not replaced")
-    for v in paths.visits:
-        if v.from_km > v.to_km + 1e-9:
-            problems.append(
-                f"visit of {v.trainset} at {v.to_km:,.0f} km: range {v.from_km:,.0f}-{v.to_km:,.0f} km is empty"
-            )
-    for e in paths.events:
-        if e.visit >= 0 and np.isfinite(e.due_km):
-            v = paths.visits[e.visit]
-            if not (e.due_km - rules.unscheduled_window_km - 1e-6 <= v.from_km and v.to_km <= e.due_km + 1e-6):
-                problems.append(
-                    f"row {e.row}: visit {v.from_km:,.0f}-{v.to_km:,.0f} km outside its own range "
-                    f"(due {e.due_km:,.0f} km)"
-                )
+    out[ev.row[ev.replace]] = True
+    turns = np.flatnonzero(~ev.replace & ~ev.after_out)  # each wheel's turnings in order
+    last = turns[np.r_[ev.row[turns][1:] != ev.row[turns][:-1], True]] if turns.size else turns
+    last_mm[ev.row[last]] = ev.to_mm[last]
+    last_km[ev.row[last]] = ev.km[last]
+    final = last_mm - (rules.horizon_km - last_km) * rules.drop_per_km
+    return [
+        f"row {row}: below the limit ({final[row]:.3f} mm) by the end of the horizon, not replaced"
+        for row in np.flatnonzero(~out & (final < rules.limit_mm - 1e-6))
+    ]
+
+
+def _visit_problems(paths: WheelPaths, ev: _EventArrays, rules: PathRules) -> list[str]:
+    """Every visit's range is not empty and lies in each of its own members' ranges."""
+    problems = [
+        f"visit of {v.trainset} at {v.to_km:,.0f} km: range {v.from_km:,.0f}-{v.to_km:,.0f} km is empty"
+        for v in paths.visits
+        if v.from_km > v.to_km + 1e-9
+    ]
+    n = len(paths.events)
+    if not n or not paths.visits:
+        return problems
+    _, _, _, _, _, visit, _, due = zip(*paths.events, strict=True)
+    number = np.fromiter(visit, dtype=np.int64, count=n)
+    due_km = np.fromiter(due, dtype=float, count=n)
+    own = (number >= 0) & np.isfinite(due_km)
+    from_km = np.array([v.from_km for v in paths.visits])
+    to_km = np.array([v.to_km for v in paths.visits])
+    k = np.where(own, number, 0)
+    inside = (due_km - rules.unscheduled_window_km - 1e-6 <= from_km[k]) & (to_km[k] <= due_km + 1e-6)
+    rows = [e.row for e in paths.events]
+    for i in np.flatnonzero(own & ~inside):
+        problems.append(
+            f"row {rows[i]}: visit {from_km[k[i]]:,.0f}-{to_km[k[i]]:,.0f} km outside its own range "
+            f"(due {due_km[i]:,.0f} km)"
+        )
     return problems
