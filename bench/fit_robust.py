@@ -28,8 +28,8 @@ Campaign styles the fitter's observation model does not have: a floor that varie
 (normal in dB, sd 6 dB: devices or set-ups differ), orders that grow without bound and are read
 through a soft cap (a = cap tanh(a_linear / cap)), and polygons grown with the crh3-modal atlas's
 curves (the lateral modal mass read as 325 kg) while the fitter uses the crh3 reading (1,627 kg);
-those rows, and the baseline, are also weighed under both readings (what ``--compare-reading``
-reports) and the preferred reading printed.
+every fit weighs its campaign under both readings (``reading`` in fit.json) and the row prints
+the reading preferred, its ln likelihood ratio and whether the interval was widened for it.
 
 No-information campaigns (no growth at all, every amplitude equal, every order under the floor)
 must be refused; their refusals are counted apart.
@@ -240,9 +240,9 @@ def _profile(knobs: Knobs):
     return SpeedProfile.uniform(1.0) if knobs.speed == "uniform" else SpeedProfile.normal(1.0)
 
 
-def run_one(vehicle, atlas, curve_sets, model_hz, knobs: Knobs, seed: int, *, compare: bool = False) -> dict:
-    """Grow one campaign (with the curves of ``knobs.reading``) and fit it under the crh3 reading; with
-    ``compare``, also weigh it under both readings of the lateral modal mass."""
+def run_one(vehicle, atlas, curve_sets, model_hz, knobs: Knobs, seed: int) -> dict:
+    """Grow one campaign (with the curves of ``knobs.reading``) and fit it under the crh3 reading (which weighs
+    the campaign under the crh3-modal reading too, and widens for it unless the data exclude it)."""
     from wheelmaint.calibration.fitting import fit_frequency
     from wheelmaint.errors import InputError
 
@@ -250,19 +250,12 @@ def run_one(vehicle, atlas, curve_sets, model_hz, knobs: Knobs, seed: int, *, co
     truth = float(model_hz * (1.0 + rng.uniform(-F2_SPAN, F2_SPAN)))
     campaign = generate(vehicle, curve_sets[knobs.reading], knobs, truth, rng)
     started = time.perf_counter()
-    preferred = _preferred_reading(campaign, vehicle, knobs) if compare else None
     try:
         fit = fit_frequency(campaign, vehicle, atlas=atlas, profile=_profile(knobs), compare_laws=False)
     except InputError as error:
-        return {
-            "truth": truth,
-            "refused": True,
-            "reason": str(error),
-            "preferred": preferred,
-            "seconds": time.perf_counter() - started,
-        }
+        return {"truth": truth, "refused": True, "reason": str(error), "seconds": time.perf_counter() - started}
     return {
-        "preferred": preferred,
+        "preferred": _preferred_reading(fit.reading),
         "truth": truth,
         "refused": False,
         "value": fit.value_hz,
@@ -270,23 +263,21 @@ def run_one(vehicle, atlas, curve_sets, model_hz, knobs: Knobs, seed: int, *, co
         "high": fit.high_hz,
         "shape": fit.profile_shape.get("verdict"),
         "growth_scale": fit.growth_scale.get("value"),
+        "wear_rate_spread": fit.wear_rate_spread.get("value"),
         "seconds": time.perf_counter() - started,
     }
 
 
-def _preferred_reading(campaign, vehicle, knobs: Knobs) -> str:
-    """Which reading of the lateral modal mass the campaign prefers (what ``--compare-reading`` reports)."""
-    from wheelmaint.calibration.readings import reading_log_likelihoods
-    from wheelmaint.errors import InputError
-    from wheelmaint.parameters import load_vehicle
-
-    try:
-        comparison = reading_log_likelihoods(
-            campaign, {"crh3": vehicle, "crh3-modal": load_vehicle("crh3-modal")}, profile=_profile(knobs)
-        )
-    except InputError as error:
-        return f"not compared ({str(error)[:60]})"
-    return comparison.preferred or "neither"
+def _preferred_reading(block: dict) -> str:
+    """Which reading of the lateral modal mass the fit's own weighing prefers, and whether it widened."""
+    if not block.get("weighed"):
+        return "not weighed"
+    ratio = block["ln_likelihood_ratio_other_to_vehicle"]
+    decisive = math.log(block["decisive_ratio"])
+    name = "neither"
+    if abs(ratio) >= decisive:
+        name = block["other_reading"] if ratio > 0 else block["vehicle_reading"]
+    return f"{name} ({ratio:+.0f}{', widened' if block['widened'] else ''})"
 
 
 def summarise(results: list[dict]) -> dict:
@@ -310,6 +301,7 @@ def main() -> None:
     parser.add_argument("--campaigns", type=int, default=3, help="campaigns per knob value (full grid)")
     parser.add_argument("--seed", type=int, default=2026)
     parser.add_argument("--only", default="", help="run the knob values whose name contains this text")
+    parser.add_argument("--part", default="1/1", help="K/N: run every N-th knob value from the K-th (parallel runs)")
     args = parser.parse_args()
 
     from wheelmaint.atlas.store import shipped_atlas
@@ -326,21 +318,21 @@ def main() -> None:
         raise SystemExit("this bench needs the shipped crh3-modal atlas")
     curve_sets = {"crh3": curve_set, "crh3-modal": _curves(modal, modal_atlas, (250.0, 300.0))}
     model_hz = float(np.mean([c.model_frequency_hz for c in curve_set.at(300.0) if c.family == 1]))
-    grid = [(name, k) for name, k in GRID if (not args.quick or name in QUICK)]
+    # seeds follow a knob value's place in GRID, so --only and --part runs repeat the full run's campaigns
+    grid = [(i, name, k) for i, (name, k) in enumerate(GRID) if (not args.quick or name in QUICK)]
     if args.only:
-        grid = [(name, k) for name, k in grid if args.only in name]
+        grid = [(i, name, k) for i, name, k in grid if args.only in name]
+    part, parts = (int(x) for x in args.part.split("/"))
+    grid = grid[part - 1 :: parts]
     per = 1 if args.quick else args.campaigns
     started = time.perf_counter()
     rows, pooled, quiet = [], [], []
     print(f"model f2 {model_hz:.2f} Hz; truths within +-{100 * F2_SPAN:g} %; {per} campaign(s) per knob value")
     columns = f"{'n':>3s} {'bias Hz':>8s} {'RMS Hz':>7s} {'cover':>6s} {'refused':>8s} {'misses':>6s} {'+-Hz':>6s}"
     print(f"{'knob':28s} {columns}")
-    for index, (name, knobs) in enumerate(grid):
-        compare = knobs.reading != "crh3" or name == "baseline"
-        results = [
-            run_one(vehicle, atlas, curve_sets, model_hz, knobs, args.seed + 1000 * index + j, compare=compare)
-            for j in range(per)
-        ]
+    for index, name, knobs in grid:
+        seeds = [args.seed + 1000 * index + j for j in range(per)]
+        results = [run_one(vehicle, atlas, curve_sets, model_hz, knobs, seed) for seed in seeds]
         pooled.extend(results)
         s = summarise(results)
         rows.append((name, s))
@@ -356,9 +348,10 @@ def main() -> None:
                 print(
                     f"    missed: truth {r['truth']:.2f} Hz, fit {r['value']:.2f} ({r['low']:.2f}-{r['high']:.2f}) Hz"
                 )
-        if compare:
-            print(f"    reading preferred (--compare-reading): {', '.join(str(r['preferred']) for r in results)}")
-    for name, knobs in [] if args.only else NO_INFORMATION:
+        readings = ", ".join(str(r.get("preferred", "refused")) for r in results)
+        spreads = ", ".join(f"{r['wear_rate_spread']:.2f}" for r in results if not r["refused"])
+        print(f"    reading preferred (ln LR crh3-modal to crh3): {readings}; wear-rate spread: {spreads}")
+    for name, knobs in [] if args.only or part != parts else NO_INFORMATION:
         r = run_one(vehicle, atlas, curve_sets, model_hz, knobs, args.seed + 99)
         quiet.append(r)
         print(

@@ -131,7 +131,6 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from scipy.special import ndtri
 
 from ..atlas.store import CurveSet, GrowthAtlas, curves_for, load_atlas
 from ..errors import InputError
@@ -145,6 +144,16 @@ from ..parameters import VehicleParameters
 from ..wear.curves import DELTA_GRID, DELTA_STEP, GrowthCurve
 from ..wear.growth import GrowthSettings
 from .fit_checks import bootstrap_frequencies, campaign_sizing, growth_scale_summary, predictive_check, profile_shape
+from .likelihood_profile import (
+    _Z,
+    ALIAS_SEPARATION_HZ,
+    CHI2_HALF,
+    CONFIDENCE,
+    DECISIVE_LIKELIHOOD_RATIO,
+    FrequencyScan,
+    _peaks,
+    _summarise,
+)
 from .measurements import Measurements, chronological_order
 from .observation import (
     DB_PER_NEPER,
@@ -154,6 +163,7 @@ from .observation import (
     estimate_floor_mode,
     estimate_observation,
 )
+from .reading_check import READING_PRESETS, other_reading, reading_interval
 
 __all__ = [
     "ALIAS_SEPARATION_HZ",
@@ -180,16 +190,8 @@ __all__ = [
 
 #: Fewest usable wheelsets a fit accepts.
 MIN_WHEELSETS = 20
-#: Confidence of the interval, and its half-width in normal standard deviations.
-CONFIDENCE = 0.90
-_Z = float(ndtri(0.5 + CONFIDENCE / 2.0))  # 1.645
-CHI2_HALF = 0.5 * _Z**2  # 1.353: ln L drop at the interval's edges (chi-squared, 1 dof, 90 %)
 #: Largest accepted sd of the fit as a fraction of f2: half the model's stated uncertainty.
 MAX_SD_FRACTION = 0.5 * F2_MODEL_UNCERTAINTY
-#: A likelihood ratio at least this large is decisive (aliasing, wear-law comparison).
-DECISIVE_LIKELIHOOD_RATIO = 100.0
-#: Runs of near-best f2 closer than this are one mode, not an alias [Hz].
-ALIAS_SEPARATION_HZ = 1.0
 #: Above this measurement noise [dB] (what the quiet orders show) a campaign is refused as too noisy.
 MAX_NOISE_DB = 8.0
 #: Quiet orders (for the roughness level and the noise) start at this order, and need this many values.
@@ -214,9 +216,9 @@ SCALE_FACTORS = (0.7, 0.8, 0.9, 1.0, 1.1, 1.25, 1.4)
 REPROFILE_STEP_HZ = 0.5
 REPROFILE_HALF_WIDTH_HZ = 1.0
 #: The wheelsets' tread-wear-rate spreads profiled [-] (within PRIORS["wear_rate_spread"]), and the f2 region
-#: about the pilot's best f2 they are profiled over [Hz].
-#: Held at 0 for now: profiled over (0, 0.1, 0.2, 0.3, 0.45) it let a campaign mixing two f2 values
-#: (tests/test_fitting.py's aliasing test) through unrefused; the machinery stays (docs/decisions.md).
+#: about the pilot's best f2 they are profiled over [Hz]. A spread widens every wheelset's likelihood and can
+#: merge two sub-fleets' f2 into one mode, so aliasing is judged on the profile at spread 0 as well
+#: (``wear_rate_spread.alias_at_spread_0`` in fit.json).
 WEAR_RATE_SPREADS = (0.0,)
 SPREAD_HALF_WIDTH_HZ = 1.0
 #: sd of the window edges' position in detuning k n - m (the systematic part of the interval).
@@ -513,19 +515,6 @@ class WearPaths:
 # --- the scan, the fit and its result ----------------------------------------------------------
 
 
-@dataclass(frozen=True)
-class FrequencyScan:
-    """The grid of candidate f2: the model's f2 +- ``fraction``, in steps of ``step_hz`` [Hz]."""
-
-    fraction: float = 0.05
-    step_hz: float = 0.05
-
-    def grid(self, model_hz: float) -> np.ndarray:
-        lo = math.ceil(model_hz * (1.0 - self.fraction) / self.step_hz)
-        hi = math.floor(model_hz * (1.0 + self.fraction) / self.step_hz)
-        return np.round(np.arange(lo, hi + 1) * self.step_hz, 9)
-
-
 @dataclass
 class FrequencyFit:
     """The fitted f2 and everything it rests on.
@@ -572,6 +561,7 @@ class FrequencyFit:
     signal: dict = field(default_factory=dict)
     convergence: dict = field(default_factory=dict)
     campaign_sizing: dict = field(default_factory=dict)
+    reading: dict = field(default_factory=dict)
 
     @property
     def interval_hz(self) -> tuple[float, float]:
@@ -600,6 +590,7 @@ class FrequencyFit:
             "growth_scale": self.growth_scale,
             "wear_rate_spread": self.wear_rate_spread,
             "interval": self.interval,
+            "reading": self.reading,
             "profile_shape": self.profile_shape,
             "predictive_check": self.predictive,
             "signal": self.signal,
@@ -627,6 +618,7 @@ def fit_frequency(
     check: bool = True,
     estimate: bool = True,
     growth_scale: float | None = None,
+    weigh_readings: bool = True,
     workers: int | None = None,
     progress: Callable[[int, int], None] | None = None,
 ) -> FrequencyFit:
@@ -664,6 +656,10 @@ def fit_frequency(
     growth_scale
         Hold the growth-curve amplitude scale at this value [-] instead of estimating it (1.0: the
         atlas's curves); :func:`ln_likelihood_at_growth_scale` uses it.
+    weigh_readings
+        Also weigh the campaign under the other stated reading of the lateral modal mass (``crh3`` and
+        ``crh3-modal``, from its shipped atlas) and widen the interval to cover that reading's f2 unless the
+        data exclude it decisively (:func:`_weigh_reading`; ``reading`` in fit.json).
     workers, progress
         For growth curves that must be measured (no atlas covers a level).
 
@@ -706,28 +702,21 @@ def fit_frequency(
         start = replace(start, growth_scale=float(growth_scale))
     used_model, estimates = _profile_nuisances(paths, amplitudes, grid, start, free)
     wear_spread = _wear_spread_profile(paths, amplitudes, grid, used_model, estimates, estimate)
-    paths = paths.with_spread(wear_spread["value"])
-    used_model = replace(used_model, wear_rate_spread=float(wear_spread["value"]))
-    per_wheelset = blur_diameter(
-        paths.log_likelihood(amplitudes, grid, used_model), grid, paths.end_mm, used_model.diameter_sd_mm
-    )
-    ll = per_wheelset.sum(axis=0)
-    best, low_hz, high_hz, alias = _summarise(grid, ll)
-    fine, scales, tensor = _growth_scale_profile(paths, amplitudes, grid, best, used_model, "growth_scale" in free)
+    held = _held_scan(paths, amplitudes, grid, used_model, "growth_scale" in free)
+    if wear_spread["value"] > 0:  # the spread's scan; the alias is judged at spread 0 as well
+        sharp = held
+        paths = paths.with_spread(wear_spread["value"])
+        spread_model = replace(used_model, wear_rate_spread=float(wear_spread["value"]))
+        held = _held_scan(paths, amplitudes, grid, spread_model, "growth_scale" in free)
+        wear_spread = {**wear_spread, "alias_at_spread_0": sharp.alias}
+        if held.alias is None and sharp.alias is not None:
+            held = replace(held, alias=_sharp_alias(sharp, float(grid[sharp.best]), float(grid[held.best])))
+    used_model, per_wheelset, ll, best, alias = held.model, held.per_wheelset, held.ll, held.best, held.alias
+    profile_low, profile_high, fine, scales, tensor = held.low_hz, held.high_hz, held.fine, held.scales, held.tensor
     ll_fine = tensor.sum(axis=1)  # (scales x fine f2)
-    s_best = int(np.argmax(ll_fine.max(axis=1)))
-    profile_low, profile_high = low_hz, high_hz
-    if scales.size > 1:  # in the fine region, the profile over f2 with the growth scale profiled out
-        used_model = replace(used_model, growth_scale=float(scales[s_best]))
-        inside = np.flatnonzero((grid >= fine[0] - 1e-9) & (grid <= fine[-1] + 1e-9))
-        at_best_scale = np.argmax(ll_fine, axis=0)
-        ll = ll.copy()
-        ll[inside] = ll_fine.max(axis=0)
-        per_wheelset = per_wheelset.copy()
-        per_wheelset[:, inside] = tensor[at_best_scale, :, np.arange(fine.size)].T
-        best, profile_low, profile_high, alias = _summarise(grid, ll)
     partial = (round(profile_low, 3), round(profile_high, 3))
     held_best = float(ll.max())  # the signal test's figure: calibrated on the profile with the model held
+    held_ll = ll
     ll, nuisance_profile = _reprofile_nuisances(paths, amplitudes, grid, best, used_model, free, ll)
     if nuisance_profile.get("applied"):  # the alias is judged on the held profile: the gains are only near the best
         best, profile_low, profile_high, _ = _summarise(grid, ll)
@@ -748,6 +737,12 @@ def fit_frequency(
     law_widened = _widen_for_law(comparison, low_hz, high_hz)
     if law_widened is not None:
         low_hz, high_hz = law_widened
+    reading = _weigh_reading(
+        vehicle, measurements, rows, levels, wear_law, grid, profile, radius_loss_mm_per_10k_km, used_model,
+        held_ll, (value, low_hz, high_hz), weigh_readings,
+    )  # fmt: skip
+    if reading.get("widened"):
+        low_hz, high_hz = reading["widened_interval_hz"]
     sd = (high_hz - low_hz) / (2.0 * _Z)
     efolds, drawdown = paths.efolds(value)
     ppc_table, ppc = predictive_check(used_model, amplitudes, efolds, drawdown, paths.speeds_kmh)
@@ -785,11 +780,14 @@ def fit_frequency(
             "statistical_high_hz": round(stat_high, 3),
             "systematic": systematic,
             "wear_law_widened": law_widened is not None,
+            "reading_widened": bool(reading.get("widened")),
             "nuisance_profile": nuisance_profile,
             "how": "statistical part: the wider of the profile-likelihood interval and the wheelset bootstrap's "
             "5-95 %; the systematic part (the window edges' detuning) added in quadrature on each side; widened "
-            "to the other wear law's best f2 where the data cannot tell the laws apart",
+            "to the other wear law's best f2 where the data cannot tell the laws apart, and to the other reading "
+            "of the lateral modal mass's interval unless the data exclude that reading (reading)",
         },
+        reading=reading,
         profile_shape=shape,
         predictive=ppc,
         predictive_table=ppc_table,
@@ -815,7 +813,13 @@ def ln_likelihood_at_growth_scale(
     readings of the modal mass (as two growth scales) is their log likelihood ratio. ``options`` go to
     :func:`fit_frequency` (atlas, profile, wear_law, ...); the fit is not refused here.
     """
-    options = {**options, "check": False, "compare_laws": False, "growth_scale": float(growth_scale)}
+    options = {
+        **options,
+        "check": False,
+        "compare_laws": False,
+        "weigh_readings": False,
+        "growth_scale": float(growth_scale),
+    }
     fit = fit_frequency(measurements, vehicle, **options)
     column = f"ln_likelihood_{fit.wear_law}"
     return float(fit.profile[column].max())
@@ -834,18 +838,6 @@ def _refuse_flat(amplitudes: np.ndarray, name: str, check: bool) -> None:
             f"{name}: no signal to fit f2: every amplitude is the same ({float(np.mean(amplitudes)):.2f} dB re 1 um, "
             f"spread {spread:.3f} dB): no order stands out; check the device's export"
         )
-
-
-def _peaks(grid: np.ndarray, ll: np.ndarray, count: int) -> list[float]:
-    """The ``count`` highest local maxima of a profile, at least :data:`ALIAS_SEPARATION_HZ` apart [Hz]."""
-    chosen: list[float] = []
-    for i in np.argsort(-ll):
-        f = float(grid[i])
-        if all(abs(f - c) >= ALIAS_SEPARATION_HZ for c in chosen):
-            chosen.append(f)
-        if len(chosen) == count:
-            break
-    return chosen
 
 
 def _profile_nuisances(paths, amplitudes, grid, start: ObservationModel, free) -> tuple[ObservationModel, dict]:
@@ -952,6 +944,55 @@ def _wear_spread_profile(paths, amplitudes, grid, model: ObservationModel, estim
     }
 
 
+@dataclass(frozen=True)
+class _HeldScan:
+    """The profile over f2 with the observation model held (the growth scale profiled within
+    :data:`FINE_HALF_WIDTH_HZ` of the best f2): the model at the best scale, per-wheelset and summed ln L on the
+    grid, the best index, the profile interval [Hz], the alias, and the fine region's (f2, scales, ln L tensor)."""
+
+    model: ObservationModel
+    per_wheelset: np.ndarray
+    ll: np.ndarray
+    best: int
+    low_hz: float
+    high_hz: float
+    alias: dict | None
+    fine: np.ndarray
+    scales: np.ndarray
+    tensor: np.ndarray
+
+
+def _held_scan(paths, amplitudes, grid, model: ObservationModel, free_scale: bool) -> _HeldScan:
+    """The scan over the whole grid at ``model``, then the growth scale profiled jointly with f2 near the best."""
+    per_wheelset = blur_diameter(
+        paths.log_likelihood(amplitudes, grid, model), grid, paths.end_mm, model.diameter_sd_mm
+    )
+    ll = per_wheelset.sum(axis=0)
+    best, low, high, alias = _summarise(grid, ll)
+    fine, scales, tensor = _growth_scale_profile(paths, amplitudes, grid, best, model, free_scale)
+    if scales.size > 1:  # in the fine region, the profile over f2 with the growth scale profiled out
+        ll_fine = tensor.sum(axis=1)  # (scales x fine f2)
+        model = replace(model, growth_scale=float(scales[int(np.argmax(ll_fine.max(axis=1)))]))
+        inside = np.flatnonzero((grid >= fine[0] - 1e-9) & (grid <= fine[-1] + 1e-9))
+        at_best_scale = np.argmax(ll_fine, axis=0)
+        ll = ll.copy()
+        ll[inside] = ll_fine.max(axis=0)
+        per_wheelset = per_wheelset.copy()
+        per_wheelset[:, inside] = tensor[at_best_scale, :, np.arange(fine.size)].T
+        best, low, high, alias = _summarise(grid, ll)
+    return _HeldScan(model, per_wheelset, ll, best, low, high, alias, fine, scales, tensor)
+
+
+def _sharp_alias(sharp: _HeldScan, sharp_hz: float, value_hz: float) -> dict:
+    """The alias found at wear-rate spread 0, as seen from the fit's f2: of that profile's two modes (its best
+    and its alias), the one farther from ``value_hz``, with that profile's likelihood ratio."""
+    assert sharp.alias is not None
+    modes = (sharp_hz, float(sharp.alias["fixed_frequency_hz"]))
+    other = max(modes, key=lambda f: abs(f - value_hz))
+    return {**sharp.alias, "fixed_frequency_hz": round(other, 3), "judged_at_wear_rate_spread": 0.0,
+            "modes_at_spread_0_hz": [round(f, 3) for f in sorted(modes)]}  # fmt: skip
+
+
 def _growth_scale_profile(paths, amplitudes, grid, best: int, model: ObservationModel, free_scale: bool):
     """(fine f2 grid, growth scales, ln L per scale, wheelset and f2): the region within
     :data:`FINE_HALF_WIDTH_HZ` of the best f2, at the scales :data:`SCALE_FACTORS` x the estimate."""
@@ -997,6 +1038,78 @@ def _widen_for_law(comparison: dict, low: float, high: float) -> tuple[float, fl
     values = list(comparison["best_fixed_frequency_hz"].values())
     new = (min(low, *values), max(high, *values))
     return new if new != (low, high) else None
+
+
+def _weigh_reading(
+    vehicle, measurements, rows, levels, wear_law, grid, profile, rate, model: ObservationModel,
+    held_ll: np.ndarray, fitted: tuple[float, float, float], enabled: bool,
+) -> dict:  # fmt: skip
+    """The campaign under the other reading of the lateral modal mass, and the interval it asks for.
+
+    The other reading's growth curves (its shipped atlas) are evaluated on the same wheelsets, f2 grid and
+    observation model, with the growth scale profiled (:data:`SCALE_FACTORS` x the fit's, on the pilot grid;
+    the full grid at the best), and compared by their profile maxima with the fit's own profile (observation
+    model held, as here). Unless the fit's reading is preferred by at least ln :data:`DECISIVE_LIKELIHOOD_RATIO`,
+    the interval is widened to cover the other reading's: its best f2 with the fit's own half-widths each side
+    (statistical and systematic), and its profile-likelihood interval. A reading the data exclude leaves the
+    interval as it is.
+    """
+    if not enabled:
+        return {"weighed": False, "reason": "not asked for"}
+    other = other_reading(vehicle)
+    if other is None:
+        return {"weighed": False, "reason": f"'{vehicle.name}' is not one of the stated readings {READING_PRESETS}"}
+    from ..atlas.store import shipped_atlas
+
+    atlas = shipped_atlas(other)
+    if atlas is None or not all(atlas.covers(v, wear_law) for v in levels):
+        return {"weighed": False, "reason": f"no shipped atlas of '{other.name}' covers these levels"}
+    curve_set = curves_for(other, levels, wear_law=wear_law, atlas=atlas, settings=atlas.settings)
+    paths = _paths(other, curve_set, measurements, rows, grid, profile, rate).with_spread(model.wear_rate_spread)
+    amplitudes = measurements.amplitudes_db[rows]
+    low_s, high_s, _ = PRIORS["growth_scale"]
+    scales = np.unique(np.clip(model.growth_scale * np.asarray(SCALE_FACTORS), low_s, high_s))
+    pilot = grid[::PILOT_STRIDE]
+
+    def profile_at_scale(f: np.ndarray, scale: float) -> np.ndarray:
+        trial = replace(model, growth_scale=float(scale))
+        return blur_diameter(paths.log_likelihood(amplitudes, f, trial), f, paths.end_mm, model.diameter_sd_mm).sum(0)
+
+    scale = float(scales[int(np.argmax([profile_at_scale(pilot, s).max() for s in scales]))])
+    ll = profile_at_scale(grid, scale)
+    best, other_low, other_high, _ = _summarise(grid, ll)
+    other_value = float(grid[best])
+    ratio = float(ll.max() - held_ll.max())  # the other reading's ln L over the fit's
+    widened, excluded, covers = reading_interval(fitted, other_value, (other_low, other_high), ratio)
+    if excluded:
+        verdict = f"the data exclude '{other.name}' (likelihood ratio above {DECISIVE_LIKELIHOOD_RATIO:g})"
+    elif ratio >= math.log(DECISIVE_LIKELIHOOD_RATIO):
+        verdict = (
+            f"the data prefer '{other.name}' decisively: the interval covers both readings' f2; fit with "
+            f"--vehicle {other.name} for that reading's own estimate"
+        )
+    else:
+        verdict = "the data cannot tell the readings apart: the interval covers both readings' f2"
+    return {
+        "weighed": True,
+        "vehicle_reading": vehicle.name,
+        "vehicle_lateral_modal_mass_kg": round(float(vehicle.my), 1),
+        "other_reading": other.name,
+        "other_lateral_modal_mass_kg": round(float(other.my), 1),
+        "other_fixed_frequency_hz": round(other_value, 3),
+        "other_profile_interval_hz": [round(other_low, 3), round(other_high, 3)],
+        "other_interval_hz": [round(covers[0], 3), round(covers[1], 3)],
+        "other_growth_scale": round(scale, 4),
+        "ln_likelihood_ratio_other_to_vehicle": round(ratio, 3),
+        "decisive_ratio": DECISIVE_LIKELIHOOD_RATIO,
+        "other_excluded": bool(excluded),
+        "widened": widened is not None,
+        "widened_interval_hz": None if widened is None else [round(widened[0], 3), round(widened[1], 3)],
+        "verdict": verdict,
+        "how": "the other reading's curves (its shipped atlas) on the same wheelsets, f2 grid and observation model, "
+        "the growth scale profiled; unless the data exclude it (ln likelihood ratio at most -ln 100) the interval "
+        "is widened to its best f2 with this fit's half-widths each side and to its profile-likelihood interval",
+    }
 
 
 def _signal(amplitudes, best_ln_likelihood: float, model: ObservationModel, free) -> dict:
@@ -1193,49 +1306,6 @@ def calibrated_observation(
 
 
 # --- the profile: estimate, interval, aliasing ---------------------------------------------------
-
-
-def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
-    """[start, stop) of each run of True."""
-    edges = np.flatnonzero(np.diff(np.concatenate(([0], mask.astype(np.int8), [0]))))
-    return list(zip(edges[::2].tolist(), edges[1::2].tolist(), strict=True))
-
-
-def _crossing(f: np.ndarray, ll: np.ndarray, inside: int, outside: int, level: float) -> float:
-    """f where ln L crosses ``level`` between grid points ``inside`` (above) and ``outside`` (below)."""
-    a, b = ll[inside], ll[outside]
-    t = 0.0 if a == b else (a - level) / (a - b)
-    return float(f[inside] + t * (f[outside] - f[inside]))
-
-
-def _summarise(f: np.ndarray, ll: np.ndarray) -> tuple[int, float, float, dict | None]:
-    """(index of the best f2, interval low and high [Hz], the alias or None)."""
-    best = int(np.argmax(ll))
-    top = ll[best]
-    near = _runs(ll >= top - math.log(DECISIVE_LIKELIHOOD_RATIO))
-    modes: list[list[tuple[int, int]]] = []
-    for run in near:  # runs closer than ALIAS_SEPARATION_HZ are one mode
-        if modes and f[run[0]] - f[modes[-1][-1][1] - 1] < ALIAS_SEPARATION_HZ:
-            modes[-1].append(run)
-        else:
-            modes.append([run])
-    main = next(m for m in modes if any(a <= best < b for a, b in m))
-    start, stop = main[0][0], main[-1][1]
-    inside = np.flatnonzero(ll[start:stop] >= top - CHI2_HALF) + start
-    i_lo, i_hi = int(inside.min()), int(inside.max())
-    low = float(f[i_lo]) if i_lo == 0 else _crossing(f, ll, i_lo, i_lo - 1, top - CHI2_HALF)
-    high = float(f[i_hi]) if i_hi == f.size - 1 else _crossing(f, ll, i_hi, i_hi + 1, top - CHI2_HALF)
-    alias = None
-    others = [m for m in modes if m is not main]
-    if others:
-        index = np.concatenate([np.arange(a, b) for m in others for a, b in m])
-        second = int(index[np.argmax(ll[index])])
-        alias = {
-            "fixed_frequency_hz": round(float(f[second]), 3),
-            "likelihood_ratio": round(float(math.exp(top - ll[second])), 2),
-            "ln_likelihood_ratio": round(float(top - ll[second]), 3),
-        }
-    return best, low, high, alias
 
 
 def _too_few(wheelsets: int, rejected) -> str:

@@ -232,6 +232,7 @@ def reading_log_likelihoods(
         scan=scan,
         compare_laws=False,
         check=False,
+        weigh_readings=False,
         workers=workers,
     )
     line_row = {int(line): i for i, line in enumerate(measurements.lines)}

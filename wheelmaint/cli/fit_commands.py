@@ -84,11 +84,13 @@ def fit_frequency_command(
     wear path since reprofiling (which orders grew, which were worn away); the profile over f2 gives the estimate
     and its 90 % interval. Writes likelihood_profile.csv, likelihood_profile.png, fit.json and manifest.json to
     --out, with predictive_check.csv (observed against fitted, per level and order). The observation model
-    (roughness, floor, noise, saturation, outliers, growth scale) is estimated from the campaign; fit.json gives
-    each estimate with its prior. Data without signal (no growth, every amplitude equal, every order at the
-    floor), with a multi-modal profile, or that cannot single out one f2 (too few usable wheelsets, too noisy, an
-    interval reaching the scan's edge or too wide, two f2 values explaining the data nearly as well) are refused
-    with exit code 2.
+    (roughness, floor, noise, saturation, outliers, growth scale, each wheelset's tread-wear-rate spread) is
+    estimated from the campaign; fit.json gives each estimate with its prior. Under crh3 or crh3-modal the campaign
+    is also weighed under the other reading of the lateral modal mass, and the interval covers that reading's f2
+    unless the data exclude it (fit.json: reading). Data without signal (no growth, every amplitude equal, every
+    order at the floor), with a multi-modal profile, or that cannot single out one f2 (too few usable wheelsets, too
+    noisy, an interval reaching the scan's edge or too wide, two f2 values explaining the data nearly as well) are
+    refused with exit code 2.
     """
     with handled_errors():
         from ..calibration.fitting import fit_frequency
@@ -244,5 +246,14 @@ def _print_summary(fit, out: Path, written) -> None:
         c.print(f"wear laws: {escape(comparison['verdict'])} (ln likelihood ratio {ratio:+.1f}, {of})")
     else:
         c.print(f"wear laws not compared: {escape(comparison.get('reason', ''))}")
+    reading = fit.reading
+    if reading.get("weighed"):
+        c.print(
+            f"lateral modal mass: {escape(reading['verdict'])} (ln likelihood ratio "
+            f"{reading['ln_likelihood_ratio_other_to_vehicle']:+.1f}; '{reading['other_reading']}' gives "
+            f"{reading['other_fixed_frequency_hz']:.2f} Hz)"
+        )
+    else:
+        c.print(f"lateral modal mass: the other reading not weighed ({escape(reading.get('reason', ''))})")
     c.print(f"growth curves: {escape(fit.growth_source)}")
     c.print(f"report written to {out}/ ({', '.join(p.name for p in written)})")
