@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
@@ -18,6 +19,7 @@ from hypothesis import strategies as st
 from wheelmaint.atlas.store import shipped_atlas
 from wheelmaint.calibration.campaign import synthetic_campaign
 from wheelmaint.calibration.fitting import DECISIVE_LIKELIHOOD_RATIO, fit_frequency
+from wheelmaint.calibration.measurements import Measurements
 from wheelmaint.calibration.reading_check import reading_interval
 from wheelmaint.fleet.speed import SpeedProfile
 from wheelmaint.parameters import load_vehicle
@@ -106,3 +108,37 @@ def test_a_vehicle_that_is_not_a_stated_reading_is_not_weighed(atlases):
     from dataclasses import replace
 
     assert other_reading(replace(crh3, name="my-emu")) is None
+
+
+# --- each wheelset's tread-wear rate ------------------------------------------------------------------------------
+
+
+def _with_wear_rate_spread(campaign: Measurements, spread: float, seed: int) -> Measurements:
+    """The campaign as if each wheelset wore at its own rate q (1 + spread z): the km reported is the km the
+    nominal rate would need for the wear it had, K / (1 + spread z), so the fitter's path at the nominal rate
+    is off by the wheelset's own factor."""
+    rng = np.random.default_rng(seed)
+    frame = campaign.frame.copy()
+    factor = np.clip(1.0 + spread * rng.normal(0.0, 1.0, len(frame)), 0.3, None)
+    frame["km_since_reprofile"] = np.round(frame["km_since_reprofile"].to_numpy(dtype=float) / factor)
+    return Measurements(frame, campaign.amplitudes_db, campaign.units, None)
+
+
+@pytest.mark.slow
+def test_the_wear_rate_spread_is_estimated_with_its_interval(atlases):
+    """A campaign whose wheelsets wear at rates 30 % apart: the spread's 90 % interval excludes 0 and f2 is
+    covered; the same campaign at the nominal rate: the interval contains 0 (within the grid's resolution)."""
+    crh3, _, atlas, _ = atlases
+    grown = synthetic_campaign(crh3, wheelsets=200, true_f2_hz=584.0, profile=PROFILE, atlas=atlas, seed=11)
+    spread = fit_frequency(
+        _with_wear_rate_spread(grown, 0.3, 3), crh3, atlas=atlas, profile=PROFILE, compare_laws=False,
+        weigh_readings=False,
+    )  # fmt: skip
+    found = spread.wear_rate_spread
+    assert not found.get("fixed") and found["prior"] == [0.0, 0.45] and len(found["spreads"]) > 1
+    assert found["low"] <= found["value"] <= found["high"] and found["low"] > 0.05, found
+    assert spread.observation.wear_rate_spread == found["value"]
+    assert spread.low_hz <= 584.0 <= spread.high_hz
+    nominal = fit_frequency(grown, crh3, atlas=atlas, profile=PROFILE, compare_laws=False, weigh_readings=False)
+    assert nominal.wear_rate_spread["low"] <= 0.1, nominal.wear_rate_spread
+    assert nominal.low_hz <= 584.0 <= nominal.high_hz

@@ -219,7 +219,7 @@ REPROFILE_HALF_WIDTH_HZ = 1.0
 #: about the pilot's best f2 they are profiled over [Hz]. A spread widens every wheelset's likelihood and can
 #: merge two sub-fleets' f2 into one mode, so aliasing is judged on the profile at spread 0 as well
 #: (``wear_rate_spread.alias_at_spread_0`` in fit.json).
-WEAR_RATE_SPREADS = (0.0,)
+WEAR_RATE_SPREADS = (0.0, 0.1, 0.2, 0.3, 0.45)
 SPREAD_HALF_WIDTH_HZ = 1.0
 #: sd of the window edges' position in detuning k n - m (the systematic part of the interval).
 DETUNING_SHIFT_SD = 0.004
