@@ -22,8 +22,9 @@ from ..fleet.speed import SpeedProfile
 from ..io.atomic import atomic_write_text
 from ..io.tables import csv_text
 from ..parameters import VehicleParameters
-from .fitting import ObservationModel, WearPaths, resolve_atlas
 from .measurements import Measurements
+from .observation import ObservationModel
+from .wear_paths import WearPaths, resolve_atlas
 
 __all__ = ["synthetic_campaign", "write_measurements", "TRUE_F2_HZ", "SPEED_VARIATION_KMH"]
 

@@ -5,15 +5,23 @@ mass"): Table 1's 1,627 kg (preset ``crh3``) and the modal 325 kg (``crh3-modal`
 they differ in the width of every growth curve in detuning, so a campaign grown under one and fitted under the
 other comes out some tenths of a Hz off with an interval that excludes the truth. The fit therefore weighs
 the campaign under the other reading too (``reading`` in fit.json) and, unless the data exclude it,
-widens its interval to cover that reading's (:func:`reading_interval`).
+widens its interval to cover that reading's (:func:`reading_interval`; the weighing itself is
+:func:`_weigh_reading`, which :func:`~wheelmaint.calibration.fitting.fit_frequency` calls).
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
+import numpy as np
+
+from ..atlas.store import curves_for
 from ..parameters import VehicleParameters, load_vehicle
-from .likelihood_profile import DECISIVE_LIKELIHOOD_RATIO
+from .likelihood_profile import DECISIVE_LIKELIHOOD_RATIO, _summarise
+from .nuisances import PILOT_STRIDE, SCALE_FACTORS
+from .observation import PRIORS, ObservationModel
+from .wear_paths import _paths, blur_diameter
 
 __all__ = ["READING_PRESETS", "other_reading", "reading_interval"]
 
@@ -69,3 +77,75 @@ def reading_interval(
     excluded = ln_ratio <= -math.log(DECISIVE_LIKELIHOOD_RATIO)
     union = (min(low, covers[0]), max(high, covers[1]))
     return (None if excluded or union == (low, high) else union), excluded, covers
+
+
+def _weigh_reading(
+    vehicle, measurements, rows, levels, wear_law, grid, profile, rate, model: ObservationModel,
+    held_ll: np.ndarray, fitted: tuple[float, float, float], enabled: bool,
+) -> dict:  # fmt: skip
+    """The campaign under the other reading of the lateral modal mass, and the interval it asks for.
+
+    The other reading's growth curves (its shipped atlas) are evaluated on the same wheelsets, f2 grid and
+    observation model, with the growth scale profiled (:data:`SCALE_FACTORS` x the fit's, on the pilot grid;
+    the full grid at the best), and compared by their profile maxima with the fit's own profile (observation
+    model held, as here). Unless the fit's reading is preferred by at least ln :data:`DECISIVE_LIKELIHOOD_RATIO`,
+    the interval is widened to cover the other reading's: its best f2 with the fit's own half-widths each side
+    (statistical and systematic), and its profile-likelihood interval. A reading the data exclude leaves the
+    interval as it is.
+    """
+    if not enabled:
+        return {"weighed": False, "reason": "not asked for"}
+    other = other_reading(vehicle)
+    if other is None:
+        return {"weighed": False, "reason": f"'{vehicle.name}' is not one of the stated readings {READING_PRESETS}"}
+    from ..atlas.store import shipped_atlas
+
+    atlas = shipped_atlas(other)
+    if atlas is None or not all(atlas.covers(v, wear_law) for v in levels):
+        return {"weighed": False, "reason": f"no shipped atlas of '{other.name}' covers these levels"}
+    curve_set = curves_for(other, levels, wear_law=wear_law, atlas=atlas, settings=atlas.settings)
+    paths = _paths(other, curve_set, measurements, rows, grid, profile, rate).with_spread(model.wear_rate_spread)
+    amplitudes = measurements.amplitudes_db[rows]
+    low_s, high_s, _ = PRIORS["growth_scale"]
+    scales = np.unique(np.clip(model.growth_scale * np.asarray(SCALE_FACTORS), low_s, high_s))
+    pilot = grid[::PILOT_STRIDE]
+
+    def profile_at_scale(f: np.ndarray, scale: float) -> np.ndarray:
+        trial = replace(model, growth_scale=float(scale))
+        return blur_diameter(paths.log_likelihood(amplitudes, f, trial), f, paths.end_mm, model.diameter_sd_mm).sum(0)
+
+    scale = float(scales[int(np.argmax([profile_at_scale(pilot, s).max() for s in scales]))])
+    ll = profile_at_scale(grid, scale)
+    best, other_low, other_high, _ = _summarise(grid, ll)
+    other_value = float(grid[best])
+    ratio = float(ll.max() - held_ll.max())  # the other reading's ln L over the fit's
+    widened, excluded, covers = reading_interval(fitted, other_value, (other_low, other_high), ratio)
+    if excluded:
+        verdict = f"the data exclude '{other.name}' (likelihood ratio above {DECISIVE_LIKELIHOOD_RATIO:g})"
+    elif ratio >= math.log(DECISIVE_LIKELIHOOD_RATIO):
+        verdict = (
+            f"the data prefer '{other.name}' decisively: the interval covers both readings' f2; fit with "
+            f"--vehicle {other.name} for that reading's own estimate"
+        )
+    else:
+        verdict = "the data cannot tell the readings apart: the interval covers both readings' f2"
+    return {
+        "weighed": True,
+        "vehicle_reading": vehicle.name,
+        "vehicle_lateral_modal_mass_kg": round(float(vehicle.my), 1),
+        "other_reading": other.name,
+        "other_lateral_modal_mass_kg": round(float(other.my), 1),
+        "other_fixed_frequency_hz": round(other_value, 3),
+        "other_profile_interval_hz": [round(other_low, 3), round(other_high, 3)],
+        "other_interval_hz": [round(covers[0], 3), round(covers[1], 3)],
+        "other_growth_scale": round(scale, 4),
+        "ln_likelihood_ratio_other_to_vehicle": round(ratio, 3),
+        "decisive_ratio": DECISIVE_LIKELIHOOD_RATIO,
+        "other_excluded": bool(excluded),
+        "widened": widened is not None,
+        "widened_interval_hz": None if widened is None else [round(widened[0], 3), round(widened[1], 3)],
+        "verdict": verdict,
+        "how": "the other reading's curves (its shipped atlas) on the same wheelsets, f2 grid and observation model, "
+        "the growth scale profiled; unless the data exclude it (ln likelihood ratio at most -ln 100) the interval "
+        "is widened to its best f2 with this fit's half-widths each side and to its profile-likelihood interval",
+    }

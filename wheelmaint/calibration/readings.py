@@ -32,16 +32,10 @@ from ..fleet.defaults import RADIUS_LOSS_MM_PER_10K_KM
 from ..fleet.speed import SpeedProfile
 from ..parameters import VehicleParameters
 from ..wear.curves import GrowthCurve
-from .fitting import (
-    CHI2_HALF,
-    DECISIVE_LIKELIHOOD_RATIO,
-    FrequencyScan,
-    _paths,
-    blur_diameter,
-    fit_frequency,
-    resolve_atlas,
-)
+from .fitting import fit_frequency
+from .likelihood_profile import CHI2_HALF, DECISIVE_LIKELIHOOD_RATIO, FrequencyScan
 from .measurements import Measurements
+from .wear_paths import _paths, blur_diameter, resolve_atlas
 
 __all__ = [
     "STATED_READINGS",
