@@ -432,12 +432,12 @@ def _interval(c: _Campaign, held: _HeldScan, free, compare_laws: bool, weigh_rea
     law_widened = _widen_for_law(comparison, low_hz, high_hz)
     if law_widened is not None:
         low_hz, high_hz = law_widened
-    reading = _weigh_reading(
+    reading, widened = _weigh_reading(
         c.vehicle, c.measurements, c.rows, c.levels, c.wear_law, grid, c.profile, c.rate, model, held.ll,
         (value, low_hz, high_hz), weigh_readings,
     )  # fmt: skip
-    if reading.get("widened"):
-        low_hz, high_hz = reading["widened_interval_hz"]
+    if widened is not None:
+        low_hz, high_hz = widened
     return _Interval(
         value, low_hz, high_hz, best, ll, profile_low, profile_high, stat_low, stat_high, systematic,
         nuisance_profile, shape, comparison, other_ll, law_widened is not None, reading,

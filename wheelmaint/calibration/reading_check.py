@@ -82,8 +82,9 @@ def reading_interval(
 def _weigh_reading(
     vehicle, measurements, rows, levels, wear_law, grid, profile, rate, model: ObservationModel,
     held_ll: np.ndarray, fitted: tuple[float, float, float], enabled: bool,
-) -> dict:  # fmt: skip
-    """The campaign under the other reading of the lateral modal mass, and the interval it asks for.
+) -> tuple[dict, tuple[float, float] | None]:  # fmt: skip
+    """The campaign under the other reading of the lateral modal mass, and the interval it asks for: (the
+    fit.json block, the widened interval [Hz] or None).
 
     The other reading's growth curves (its shipped atlas) are evaluated on the same wheelsets, f2 grid and
     observation model, with the growth scale profiled (:data:`SCALE_FACTORS` x the fit's, on the pilot grid;
@@ -94,15 +95,16 @@ def _weigh_reading(
     interval as it is.
     """
     if not enabled:
-        return {"weighed": False, "reason": "not asked for"}
+        return {"weighed": False, "reason": "not asked for"}, None
     other = other_reading(vehicle)
     if other is None:
-        return {"weighed": False, "reason": f"'{vehicle.name}' is not one of the stated readings {READING_PRESETS}"}
+        why = f"'{vehicle.name}' is not one of the stated readings {READING_PRESETS}"
+        return {"weighed": False, "reason": why}, None
     from ..atlas.store import shipped_atlas
 
     atlas = shipped_atlas(other)
     if atlas is None or not all(atlas.covers(v, wear_law) for v in levels):
-        return {"weighed": False, "reason": f"no shipped atlas of '{other.name}' covers these levels"}
+        return {"weighed": False, "reason": f"no shipped atlas of '{other.name}' covers these levels"}, None
     curve_set = curves_for(other, levels, wear_law=wear_law, atlas=atlas, settings=atlas.settings)
     paths = _paths(other, curve_set, measurements, rows, grid, profile, rate).with_spread(model.wear_rate_spread)
     amplitudes = measurements.amplitudes_db[rows]
@@ -129,7 +131,7 @@ def _weigh_reading(
         )
     else:
         verdict = "the data cannot tell the readings apart: the interval covers both readings' f2"
-    return {
+    block = {
         "weighed": True,
         "vehicle_reading": vehicle.name,
         "vehicle_lateral_modal_mass_kg": round(float(vehicle.my), 1),
@@ -149,3 +151,4 @@ def _weigh_reading(
         "the growth scale profiled; unless the data exclude it (ln likelihood ratio at most -ln 100) the interval "
         "is widened to its best f2 with this fit's half-widths each side and to its profile-likelihood interval",
     }
+    return block, widened
