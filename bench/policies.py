@@ -39,9 +39,9 @@ from dataclasses import dataclass  # noqa: E402
 
 import numpy as np  # noqa: E402
 
+from wheelmaint.fleet.costs import Costs  # noqa: E402
 from wheelmaint.fleet.diameter_growth import family_growth_scenarios  # noqa: E402
 from wheelmaint.fleet.loader import load_fleet  # noqa: E402
-from wheelmaint.planning.costs import Costs  # noqa: E402
 from wheelmaint.planning.optimal import (  # noqa: E402
     LifeRules,
     fixed_policy_life,

@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from wheelmaint.planning.costs import Costs
+from wheelmaint.fleet.costs import Costs
 from wheelmaint.planning.optimal import (
     IntervalCosts,
     LifeRules,

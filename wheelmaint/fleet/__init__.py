@@ -2,7 +2,9 @@
 
 Owns :mod:`.loader` (reading and checking the fleet file, the wheelset list, the structure),
 :mod:`.defaults` (the planning defaults a fleet file may override, each with its reason) and
-:mod:`.speed` (speed profiles about a level).
+:mod:`.speed` (speed profiles about a level),
+:mod:`.costs` (the prices of a plan's decisions) and :mod:`.economics` (the fleet file's ``costs:``,
+``policy:`` and route demand).
 
 May import: ``model``, ``laws``, ``analysis``, ``wear``, ``atlas``, ``io`` and the top-level modules.
 Nothing above it (calibration, planning, report, cli) is imported here.

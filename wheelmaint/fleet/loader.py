@@ -33,6 +33,7 @@ from ..io.yamlio import YamlDocument, load_yaml
 from ..laws.wear import DEFAULT_WEAR_LAW, WEAR_LAWS
 from ..parameters import VehicleParameters, load_vehicle
 from ..units import ms_to_kmh
+from .costs import Costs
 from .defaults import (
     BOGIE_DIFFERENCE_MM,
     CAR_DIFFERENCE_MM,
@@ -91,6 +92,8 @@ TOP_KEYS = (
     "wheelsets_xlsx",
     "wheelset_defaults",
     "max_operating_speed_kmh",
+    "costs",  # issue 25: prices (fleet/economics.py)
+    "policy",  # issue 25: rule | optimal | routine
 )
 #: The report outputs `wheelmaint plan` can write ("csv": plan, visits, turnings, risk, windows, trainsets, value.csv;
 #: "html": plan.html; "xlsx": plan.xlsx; "png": life_chart.png); manifest.json is always written.
@@ -232,6 +235,10 @@ class Fleet:
     #: the fleet file's wheelset_defaults, and how many wheelsets took each (the plan notes them)
     wheelset_defaults: dict[str, float] = field(default_factory=dict)
     defaulted: dict[str, int] = field(default_factory=dict)
+    #: issue 25 (fleet/economics.py): the prices, the turning policy, and each level's route demand
+    costs: Costs = field(default_factory=Costs)
+    policy: str = "rule"
+    level_demand: dict[float, int] | None = None
 
     @property
     def fixed_frequency_hz(self) -> float | None:
@@ -362,7 +369,9 @@ def load_fleet(path: str | Path, *, csv_dialect: str | None = None) -> Fleet:
         raise InputError(f"{doc.where('csv_dialect')}: csv_dialect must be one of {', '.join(CSV_DIALECTS)}")
 
     vehicle = _load_fleet_vehicle(doc, data.get("vehicle", "crh3"))
-    levels_kmh = _levels(doc, data["speed_levels_kmh"])
+    from . import economics  # here, not at the top: economics reads with this module's helpers
+
+    levels_kmh, demand = economics.levels_and_demand(doc, data["speed_levels_kmh"], _levels)
     max_speed = _max_speed(doc, data, vehicle)
     _check_max_speed(doc, levels_kmh, vehicle, max_speed)
     new_mm, limit_mm = _wheel(doc, _mapping(doc, data["wheel"], "wheel"))
@@ -435,6 +444,7 @@ def load_fleet(path: str | Path, *, csv_dialect: str | None = None) -> Fleet:
     extra = tuple(c for c in wheelsets.columns if c not in WHEELSET_COLUMNS + STRUCTURE_COLUMNS + ("_where",))
     wheelsets = wheelsets.drop(columns=["_where"])
     _check_turning_trainsets(doc, turning, wheelsets)
+    economics.check_demand(doc, demand, int(wheelsets["trainset"].nunique()))
     return Fleet(
         path=path,
         vehicle=vehicle,
@@ -463,6 +473,9 @@ def load_fleet(path: str | Path, *, csv_dialect: str | None = None) -> Fleet:
         extra_columns=extra,
         wheelset_defaults=defaults,
         defaulted=defaulted,
+        costs=economics.costs_from_mapping(doc, data.get("costs")),
+        policy=economics.policy_from_value(doc, data.get("policy")),
+        level_demand=demand,
     )
 
 

@@ -4,7 +4,7 @@ A wheel runs in intervals of ``interval_km`` between scheduled turnings. After a
 T it wears by natural wear from T down to T - W (W the diameter an interval removes). At the end of the
 interval it is turned again, to any target T' <= T - W - cut (at least the routine cut) that keeps the
 next interval above the limit (T' - W >= limit), or it is replaced. What a life costs
-(:class:`~wheelmaint.planning.costs.Costs`):
+(:class:`~wheelmaint.fleet.costs.Costs`):
 
 - each interval: the polygon it carries (:func:`interval_costs`: the expected km above the exposure
   amplitude, and the chance that the polygon reaches the hard limit and forces a turning), and the
@@ -34,7 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .costs import Costs
+from ..fleet.costs import Costs
 
 __all__ = [
     "IntervalCosts",

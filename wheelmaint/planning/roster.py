@@ -2,7 +2,7 @@
 
 A trainset cannot change level on its own: each level is a set of routes that needs a fixed number of
 trainsets (``speed_levels: {300: {trainsets: 4}, 250: {trainsets: 2}}``). Given each trainset's
-expected cost at each level (its plan there, priced by :class:`~wheelmaint.planning.costs.Costs`), the
+expected cost at each level (its plan there, priced by :class:`~wheelmaint.fleet.costs.Costs`), the
 levels are filled by a minimum-cost assignment: every level's demand becomes that many slots, and
 :func:`scipy.optimize.linear_sum_assignment` (the Hungarian method, exact) gives each trainset one
 slot. The demand must add up to the trainsets planned: a spare trainset is a level of its own in a

@@ -1,0 +1,118 @@
+"""The fleet file's economics: its prices (``costs:``), its turning policy (``policy:``) and the route
+demand of its speed levels (``speed_levels_kmh`` as a mapping).
+
+- ``costs:`` a mapping of :class:`~wheelmaint.fleet.costs.Costs` fields, each name with its unit
+  (``lathe_visit_eur: 4000``); a price not given keeps its default; an unknown name or a bad value is
+  refused with ``file:line: field``.
+- ``policy:`` one of :data:`POLICIES`: ``rule`` (the default: today's window-avoiding rule, which
+  keeps every plan made before prices existed unchanged), ``optimal`` (the life-optimal targets of
+  ``planning/optimal.py`` where their predicted saving clears the guard) or ``routine`` (the routine
+  cut, blind to the high-risk windows: what a depot does without the model).
+- ``speed_levels_kmh:`` either the list of levels (``[300, 250]``: each trainset may be planned at any
+  of them) or a mapping of each level to the trainsets its routes need
+  (``{300: {trainsets: 4}, 250: {trainsets: 2}}``): the plan then fills every level by a
+  minimum-cost assignment (``planning/roster.py``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import fields
+from typing import Any
+
+from ..errors import InputError
+from ..io.yamlio import YamlDocument
+from . import loader as _loader
+from .costs import Costs
+
+__all__ = [
+    "POLICIES",
+    "DEFAULT_POLICY",
+    "costs_from_mapping",
+    "policy_from_value",
+    "levels_and_demand",
+    "check_demand",
+]
+
+#: The turning policies a fleet file may choose.
+POLICIES = ("rule", "optimal", "routine")
+#: The policy of a fleet file that names none: the rule keeps plans made before prices existed
+#: byte-identical, and its windows are the plan's safety reading (docs/decisions.md, issue 25).
+DEFAULT_POLICY = "rule"
+_DEMAND_KEYS = ("trainsets",)
+
+
+def costs_from_mapping(doc: YamlDocument, value: Any) -> Costs:
+    """The fleet file's ``costs:`` as :class:`Costs` (missing: the defaults)."""
+    given = _loader._mapping(doc, value, "costs")
+    names = tuple(f.name for f in fields(Costs))
+    _loader._check_keys(doc, given, names, "costs")
+    prices = {key: _loader._number(doc, v, "costs", key, allow_zero=True) for key, v in given.items()}
+    try:
+        return Costs(**prices)
+    except ValueError as exc:  # the one rule between two prices
+        raise InputError(f"{doc.where('costs', 'polygon_hard_limit_um')}: costs: {exc}") from None
+
+
+def policy_from_value(doc: YamlDocument, value: Any) -> str:
+    """The fleet file's ``policy:`` (missing: :data:`DEFAULT_POLICY`)."""
+    if value is None:
+        return DEFAULT_POLICY
+    if not isinstance(value, str) or value.strip().lower() not in POLICIES:
+        raise InputError(f"{doc.where('policy')}: policy must be one of {', '.join(POLICIES)}, got {value!r}")
+    return value.strip().lower()
+
+
+def levels_and_demand(
+    doc: YamlDocument, value: Any, levels_of_list: Callable[[YamlDocument, Any], tuple[float, ...]]
+) -> tuple[tuple[float, ...], dict[float, int] | None]:
+    """The speed levels [km/h] and, where ``speed_levels_kmh`` is a mapping, the trainsets each needs.
+
+    ``levels_of_list`` reads the list form (the loader's own check of levels).
+    """
+    if not isinstance(value, dict):
+        return levels_of_list(doc, value), None
+    if not value:
+        return levels_of_list(doc, value), None  # the list reader's message for an empty value
+    levels: list[float] = []
+    demand: dict[float, int] = {}
+    for key, spec in value.items():
+        where = doc.where("speed_levels_kmh", str(key))
+        level = _level_key(where, key)
+        _loader._plausible(where, f"speed_levels_kmh.{key}", level, "speed_kmh")
+        if level in demand:
+            raise InputError(f"{where}: speed_levels_kmh lists {level:g} km/h twice")
+        if not isinstance(spec, dict) or "trainsets" not in spec:
+            raise InputError(f"{where}: speed_levels_kmh.{key} must be a mapping like {{trainsets: 4}}")
+        _loader._check_keys(doc, spec, _DEMAND_KEYS, "speed_levels_kmh", str(key))
+        count = spec["trainsets"]
+        if isinstance(count, bool) or not isinstance(count, int) or count < 0:
+            raise InputError(
+                f"{doc.where('speed_levels_kmh', str(key), 'trainsets')}: speed_levels_kmh.{key}.trainsets "
+                f"must be a whole number >= 0, got {count!r}"
+            )
+        levels.append(level)
+        demand[level] = count
+    return tuple(levels), demand
+
+
+def check_demand(doc: YamlDocument, demand: dict[float, int] | None, trainsets: int) -> None:
+    """Refuse a route demand that does not add up to the fleet's trainsets."""
+    if demand is None:
+        return
+    total = sum(demand.values())
+    if total != trainsets:
+        raise InputError(
+            f"{doc.where('speed_levels_kmh')}: speed_levels_kmh: the levels need {total} trainsets "
+            f"({', '.join(f'{lv:g} km/h: {n}' for lv, n in demand.items())}), the fleet has {trainsets}; "
+            "name a reserve as a level of its own"
+        )
+
+
+def _level_key(where: str, key: Any) -> float:
+    if isinstance(key, bool) or not isinstance(key, int | float):
+        raise InputError(f"{where}: speed_levels_kmh: a level must be a speed in km/h, got {key!r}")
+    level = float(key)
+    if not level > 0.0 or level != level or level == float("inf"):
+        raise InputError(f"{where}: speed_levels_kmh: a level must be a speed > 0 km/h, got {key!r}")
+    return level
