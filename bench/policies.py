@@ -8,7 +8,9 @@ a wheel from its diameter then:
 - **rule**: today's planner's turning rule, one wheel at a time (the largest target at or below the
   routine one whose next interval stays out of the high-risk windows, ``turning.best_targets``);
 - **optimal**: the life-optimal programme (``planning/optimal.py``), solved on the evaluation's 41 f2
-  scenarios, the lathe roughness and the wear-rate spread each on three Gauss-Hermite nodes.
+  scenarios, the lathe roughness and the wear-rate spread each on three Gauss-Hermite nodes;
+- **guarded**: the plan's ``policy: optimal`` (``planning/policy.py``): the optimum's targets only
+  where the predicted saving clears the guard, the routine cut elsewhere.
 
 Each policy then runs whole wheel lives in futures it was not solved on: f2 drawn from the belief's
 normal distribution (not its 41 nodes; the growth recomputed at each draw), each wheel's natural wear
@@ -34,6 +36,7 @@ from pathlib import Path
 sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != Path(__file__).resolve().parent]
 
 import argparse  # noqa: E402
+import dataclasses  # noqa: E402
 import math  # noqa: E402
 from dataclasses import dataclass  # noqa: E402
 
@@ -42,22 +45,20 @@ import numpy as np  # noqa: E402
 from wheelmaint.fleet.costs import Costs  # noqa: E402
 from wheelmaint.fleet.diameter_growth import family_growth_scenarios  # noqa: E402
 from wheelmaint.fleet.loader import load_fleet  # noqa: E402
-from wheelmaint.planning.optimal import (  # noqa: E402
-    LifeRules,
-    fixed_policy_life,
-    interval_costs,
-    routine_life,
-    solve_life_policy,
-    target_grid,
-)
+from wheelmaint.planning.optimal import fixed_policy_life, routine_life, solve_life_policy  # noqa: E402
 from wheelmaint.planning.planner import plan_fleet  # noqa: E402
-from wheelmaint.planning.turning import best_targets, forbidden_targets  # noqa: E402
+from wheelmaint.planning.policy import (  # noqa: E402
+    ROUGHNESS_SD_DB,
+    ROUGHNESS_UM,
+    WEAR_RATE_SD,
+    level_policy,
+    life_problem,
+    rule_target,
+)
+from wheelmaint.planning.turning import best_targets  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 FLEETS = [ROOT / "configs" / "fleet-example.yaml", ROOT / "configs" / "fleet-example-calibrated.yaml"]
-ROUGHNESS_UM = 0.5
-ROUGHNESS_SD_DB = 5.0
-WEAR_RATE_SD = 0.15
 STEPS_PER_INTERVAL = 200
 
 
@@ -116,38 +117,10 @@ def _roughness(rng) -> float:
     return ROUGHNESS_UM * 10.0 ** (rng.normal(0.0, ROUGHNESS_SD_DB) / 20.0)
 
 
-def _polygon(fleet, evaluation, drop_mm: float, costs: Costs):
-    t = fleet.turning
-    targets = target_grid(fleet.new_diameter_mm, fleet.limit_diameter_mm, drop_mm, t.cut_mm, wear_rate_sd=WEAR_RATE_SD)
-    return interval_costs(
-        targets, evaluation.grid_mm, evaluation.cumulative, evaluation.weights, interval_drop_mm=drop_mm,
-        interval_km=fleet.turning.interval_km, cut_mm=fleet.turning.cut_mm, roughness_um=ROUGHNESS_UM, costs=costs,
-        roughness_sd_db=ROUGHNESS_SD_DB, wear_rate_sd=WEAR_RATE_SD,
-    )  # fmt: skip
-
-
-def _life_rules(fleet, drop_mm: float) -> LifeRules:
-    t = fleet.turning
-    return LifeRules(drop_mm, t.interval_km, t.cut_mm, fleet.limit_diameter_mm, wear_rate_sd=WEAR_RATE_SD)
-
-
-def rule_target(fleet, evaluation, drop_mm: float):
-    """Today's planner's turning rule for one wheel: the largest target at or below the routine one
-    whose next interval stays out of the high-risk windows (the routine target where none is safe)."""
-    forbidden = forbidden_targets(evaluation.high_intervals(), drop_mm, fleet.reprofile_margin_mm)
-    cut, limit = fleet.turning.cut_mm, fleet.limit_diameter_mm
-
-    def decide(pre: float) -> float:
-        own = float(best_targets(np.array([pre - cut]), forbidden)[0])
-        return own if own - drop_mm >= limit else pre - cut
-
-    return decide
-
-
 def in_model(fleet, evaluation, costs: Costs) -> dict:
     """The three policies in the programme's own model, at the fleet's wear rate."""
-    drop = 2.0 * fleet.radius_loss_mm_per_10k_km / 1e4 * fleet.turning.interval_km
-    polygon, rules = _polygon(fleet, evaluation, drop, costs), _life_rules(fleet, drop)
+    polygon, rules = life_problem(fleet, evaluation, costs)
+    drop = rules.interval_drop_mm
     return {
         "routine": routine_life(polygon, rules, costs),
         "rule": fixed_policy_life(polygon, rules, costs, rule_target(fleet, evaluation, drop)),
@@ -160,8 +133,15 @@ def compare_level(fleet, evaluation, *, futures: int, seed: int, costs: Costs):
     drop_per_km = 2.0 * fleet.radius_loss_mm_per_10k_km / 1e4
     cut = turning.cut_mm
     # the optimal policy knows the fleet's wear rate and its spread, not each wheel's own rate
-    drop = drop_per_km * turning.interval_km
-    optimal = solve_life_policy(_polygon(fleet, evaluation, drop, costs), _life_rules(fleet, drop), costs)
+    optimal = solve_life_policy(*life_problem(fleet, evaluation, costs), costs)
+    # the plan's policy: the optimum where its predicted saving clears the guard, else the routine cut
+    forbidden = level_policy(dataclasses.replace(fleet, policy="optimal", costs=costs), evaluation).forbidden_mm
+    limit, interval_drop = fleet.limit_diameter_mm, drop_per_km * turning.interval_km
+
+    def guarded(pre: float) -> float:
+        own = float(best_targets(np.array([pre - cut]), forbidden)[0])
+        return own if own - interval_drop >= limit else pre - cut
+
     rng = np.random.default_rng(seed)
     sd = float(np.sqrt(np.sum(evaluation.weights * np.array([s.f2_offset_hz for s in evaluation.scenarios]) ** 2)))
     draws = evaluation.nominal_hz + rng.normal(0.0, sd, futures)
@@ -170,7 +150,7 @@ def compare_level(fleet, evaluation, *, futures: int, seed: int, costs: Costs):
         family_growth_scenarios(evaluation.vehicle, fg.curves, evaluation.grid_mm, draws, profile=profile)[1]
         for fg in evaluation.nominal
     ]
-    names = ("routine", "rule", "optimal")
+    names = ("routine", "rule", "optimal", "guarded")
     results: dict[str, list] = {name: [] for name in names}
     for i in range(futures):
         cumulative = [c[i] for c in per_family]
@@ -179,6 +159,7 @@ def compare_level(fleet, evaluation, *, futures: int, seed: int, costs: Costs):
             "routine": lambda pre: pre - cut,
             "rule": rule_target(fleet, evaluation, drop_per_km * wear_factor * turning.interval_km),
             "optimal": lambda pre: float(optimal.next_target_mm(np.array([pre]))[0]),
+            "guarded": guarded,
         }
         s = int(rng.integers(0, 2**32))  # common random numbers: each policy meets the same lathe roughness
         for name in names:
@@ -297,16 +278,17 @@ def main(argv: list[str] | None = None) -> int:
                 print("| " + _row(name, lives) + " |")
             # the fleet's cost per km is a ratio of sums (renewal reward), not the mean of each life's ratio
             mean = {n: sum(lf.cost_eur for lf in lv) / sum(lf.km for lf in lv) for n, lv in results.items()}
-            optimal_rates = np.array([lf.cost_eur / lf.km for lf in results["optimal"]])
-            paired = optimal_rates - np.array([lf.cost_eur / lf.km for lf in results["rule"]])
-            se = paired.std() / len(paired) ** 0.5
-            verdict = "PASS" if mean["optimal"] <= mean["rule"] + 1e-12 else "MISS"
-            print(
-                f"optimal against rule: {(mean['optimal'] / mean['rule'] - 1) * 100:+.1f} % expected cost per km "
-                f"(paired difference per life {paired.mean() * 1e3:+.4f} +- {se * 1e3:.4f} "
-                f"EUR per 1,000 km, optimal better in "
-                f"{np.mean(paired < 0) * 100:.0f} % of futures): {verdict} (target: not worse)"
-            )
+            for name in ("optimal", "guarded"):
+                rates = np.array([lf.cost_eur / lf.km for lf in results[name]])
+                paired = rates - np.array([lf.cost_eur / lf.km for lf in results["rule"]])
+                se = paired.std() / len(paired) ** 0.5
+                verdict = "PASS" if mean[name] <= mean["rule"] + 1e-12 else "MISS"
+                print(
+                    f"{name} against rule: {(mean[name] / mean['rule'] - 1) * 100:+.1f} % expected cost per km "
+                    f"(paired difference per life {paired.mean() * 1e3:+.4f} +- {se * 1e3:.4f} "
+                    f"EUR per 1,000 km, {name} better in "
+                    f"{np.mean(paired < 0) * 100:.0f} % of futures): {verdict} (target: not worse)"
+                )
     if fronts:
         plot_pareto(fronts, args.pareto)
         print(f"\nPareto figure: {args.pareto}")

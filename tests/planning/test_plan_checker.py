@@ -275,16 +275,17 @@ def odd_fleets(draw):
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("policy", ["rule", "optimal", "routine"])  # issue 25: every policy keeps the invariants
 @settings(
     max_examples=10,
     deadline=None,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
 )
-@given(odd_fleets())
-def test_the_checker_passes_generated_fleets_unlike_the_examples(synthetic_atlas, tmp_path_factory, case):
+@given(case=odd_fleets())
+def test_the_checker_passes_generated_fleets_unlike_the_examples(synthetic_atlas, tmp_path_factory, case, policy):
     fleet_text, csv_text = case
     folder = tmp_path_factory.mktemp("odd-fleet")
     (folder / "wheelsets.csv").write_text(csv_text)
-    (folder / "fleet.yaml").write_text(fleet_text.replace("ATLAS", str(synthetic_atlas.path)))
+    (folder / "fleet.yaml").write_text(fleet_text.replace("ATLAS", str(synthetic_atlas.path)) + f"policy: {policy}\n")
     _, rules = _plan_into(folder / "fleet.yaml", folder / "plan")
     assert check_plan(folder / "plan", rules) == []

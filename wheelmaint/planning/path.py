@@ -314,6 +314,7 @@ def plan_paths(
     rules: PathRules,
     *,
     due_now_km: np.ndarray | None = None,
+    forbidden_mm: np.ndarray | None = None,
 ) -> WheelPaths:
     """Every wheelset's path over the horizon at one level (the module docstring gives the rules).
 
@@ -330,6 +331,10 @@ def plan_paths(
     rules : PathRules
     due_now_km : array, optional
         Km by which a wheelset must be turned whatever the model says (a measured polygon; inf: none).
+    forbidden_mm : (M, 2) array, optional
+        The targets to avoid (open intervals, :func:`~wheelmaint.planning.turning.best_targets`) when a
+        turning policy other than the windows' sets them (``planning/policy.py``); default: the
+        targets whose next interval would touch a window of ``high_mm``.
 
     Returns
     -------
@@ -344,6 +349,8 @@ def plan_paths(
     forbidden = forbidden_targets(
         np.asarray(high_mm, dtype=float).reshape(-1, 2), rules.interval_drop_mm, rules.margin_mm
     )
+    if forbidden_mm is not None:
+        forbidden = np.asarray(forbidden_mm, dtype=float).reshape(-1, 2)
     high = np.asarray(high_mm, dtype=float).reshape(-1, 2)
     entry0, which0 = first_entry(high, d0, d0 - next_km * rules.drop_per_km)
     state = _State(n, d0)
@@ -370,10 +377,14 @@ def checked_paths(
     rules: PathRules,
     *,
     due_now_km: np.ndarray | None = None,
+    forbidden_mm: np.ndarray | None = None,
 ) -> WheelPaths:
     """:func:`plan_paths`, checked by :func:`check_invariants`: a path that breaks an invariant is a
     bug, never a plan (RuntimeError). The parameters are :func:`plan_paths`'s."""
-    paths = plan_paths(diameter_mm, trainset, bogie, car, next_turning_km, high_mm, rules, due_now_km=due_now_km)
+    paths = plan_paths(
+        diameter_mm, trainset, bogie, car, next_turning_km, high_mm, rules, due_now_km=due_now_km,
+        forbidden_mm=forbidden_mm,
+    )  # fmt: skip
     problems = check_invariants(paths, diameter_mm, trainset, bogie, car, rules)
     if problems:
         raise RuntimeError(

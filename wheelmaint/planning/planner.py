@@ -73,6 +73,7 @@ from .evaluation import (
 )
 from .levels import choose_levels, trainset_table
 from .path import EVENT_KINDS, PathRules, WheelPaths, checked_paths
+from .policy import level_policy
 from .reasons import (
     EXTRA_CUT_MM,
     campaign_note,
@@ -436,12 +437,14 @@ def _turning_cycle(fleet: Fleet, due_now_km: np.ndarray | None = None) -> _Cycle
     return _Cycle(next_km, pre, at_limit, rules, due, routine)
 
 
-def _paths(fleet: Fleet, next_km: np.ndarray, high: np.ndarray, rules: PathRules, due_now_km: np.ndarray) -> WheelPaths:
+def _paths(
+    fleet: Fleet, next_km: np.ndarray, high: np.ndarray, rules: PathRules, due_now_km: np.ndarray, forbidden=None
+) -> WheelPaths:
     """Every wheelset's path (:func:`~wheelmaint.planning.path.checked_paths`)."""
     ws = fleet.wheelsets
     d = ws["diameter_mm"].to_numpy(dtype=float)
     labels = ws["trainset"].to_numpy(), ws["bogie"].to_numpy(), ws["car"].to_numpy()
-    return checked_paths(d, *labels, next_km, high, rules, due_now_km=due_now_km)
+    return checked_paths(d, *labels, next_km, high, rules, due_now_km=due_now_km, forbidden_mm=forbidden)
 
 
 @dataclass(frozen=True, eq=False)
@@ -505,7 +508,8 @@ def _level_paths(context: _Context, level: float) -> _LevelPaths:
     fleet, evaluation, cycle = context.fleet, context.evaluations[level], context.cycle
     d = fleet.wheelsets["diameter_mm"].to_numpy(dtype=float)
     high = evaluation.high_intervals()
-    paths = _paths(fleet, cycle.next_km, high, cycle.rules, cycle.due_now_km)
+    turning = level_policy(fleet, evaluation)  # the fleet's policy: rule, optimal or routine (policy.py)
+    paths = _paths(fleet, cycle.next_km, turning.visit_high_mm, cycle.rules, cycle.due_now_km, turning.forbidden_mm)
     efolds = evaluation.path_efolds(paths.segments)
     radial_mm = fleet.horizon_km * context.diameter_drop_per_km / 2.0
     weights = evaluation.weights
