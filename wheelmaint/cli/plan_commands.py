@@ -314,6 +314,8 @@ def _print_value(c, result) -> None:
     from rich.markup import escape
     from rich.table import Table
 
+    from ..planning.value import saving_sentence
+
     value = result.value
     if not len(value):
         return
@@ -325,6 +327,7 @@ def _print_value(c, result) -> None:
         "turnings",
         "e-folds in windows",
         "mean / max polygon at turning [um]",
+        "cost [EUR per 1,000 wheelset-km]",
     ):
         table.add_column(escape(column), justify="right")  # "[mm]" is not rich markup
     for _, row in value.iterrows():
@@ -335,5 +338,7 @@ def _print_value(c, result) -> None:
             f"{row['turnings']:,}",
             f"{row['efolds_in_windows']:,.1f}",
             f"{row['mean_amplitude_at_turning_um']:.2f} / {row['max_amplitude_at_turning_um']:.1f}",
+            f"{row['cost_per_1000_wheelset_km_eur']:.3f}",
         )
     c.print(table)
+    c.print(escape(saving_sentence(value, result.fleet)))

@@ -89,8 +89,8 @@ def interval_costs(
     cumulative: np.ndarray,
     weights: np.ndarray,
     *,
-    interval_drop_mm: float,
-    interval_km: float,
+    interval_drop_mm: float | np.ndarray,
+    interval_km: float | np.ndarray,
     cut_mm: float,
     roughness_um: float,
     costs: Costs,
@@ -109,6 +109,8 @@ def interval_costs(
     weights : (S,) scenario probabilities (normalised here).
     roughness_um : the median amplitude a turning leaves [um] (the lathe roughness).
     roughness_sd_db : its lognormal spread between turnings [dB] (0: always ``roughness_um``).
+    interval_drop_mm, interval_km : the interval's wear [mm] and length [km]; one for every target, or
+        (T,) arrays (intervals of different lengths: ``planning/value.py`` prices a path's intervals).
     wear_rate_sd : the lognormal spread of a wheel's natural wear rate about the fleet's [-]: the
         interval then ends anywhere near ``T - interval_drop_mm``, so a target that only just clears a
         window is not rated as safe as one with room to spare.
@@ -119,13 +121,15 @@ def interval_costs(
     first sample at the hard limit (the turning it forces removes the polygon).
     """
     targets = np.asarray(target_mm, dtype=float)
+    drop_mm = np.broadcast_to(np.asarray(interval_drop_mm, dtype=float), targets.shape)
+    length_km = np.broadcast_to(np.asarray(interval_km, dtype=float), targets.shape)
     w = np.asarray(weights, dtype=float)
     w = w / w.sum()
     fractions = np.linspace(0.0, 1.0, _SAMPLES_PER_INTERVAL)
     exposure_km = np.zeros(targets.size)
     p_forced = np.zeros(targets.size)
     for wear_factor, wear_weight in _lognormal_nodes(wear_rate_sd):
-        diameters = targets[:, None] - interval_drop_mm * wear_factor * fractions[None, :]  # (T, N)
+        diameters = targets[:, None] - drop_mm[:, None] * wear_factor * fractions[None, :]  # (T, N)
         at = _interpolate(grid_mm, cumulative, diameters.ravel()).reshape(*cumulative.shape[:2], *diameters.shape)
         gained = (at[..., :1] - at).max(axis=1)  # (S, T, N): e-folds since the turning, fastest family
         for roughness_factor, roughness_weight in _lognormal_nodes(roughness_sd_db * math.log(10.0) / 20.0):
@@ -134,7 +138,7 @@ def interval_costs(
             at_hard = log_amplitude >= math.log(costs.polygon_hard_limit_um)
             before_forced = np.cumsum(at_hard, axis=-1) == 0
             weight = wear_weight * roughness_weight
-            exposure_km += weight * (w @ ((above_exposure & before_forced).mean(axis=-1) * interval_km))
+            exposure_km += weight * (w @ ((above_exposure & before_forced).mean(axis=-1) * length_km))
             p_forced += weight * (w @ at_hard.any(axis=-1))
     forced_eur = costs.lathe_visit_eur + costs.wheelset_turning_eur + cut_mm * costs.diameter_eur_per_mm
     polygon_eur = exposure_km * costs.polygon_eur_per_km + p_forced * forced_eur

@@ -26,9 +26,11 @@ import dataclasses
 import numpy as np
 import pandas as pd
 
+from .optimal import interval_costs
 from .path import PathRules, WheelPaths, plan_paths
+from .policy import ROUGHNESS_SD_DB, ROUGHNESS_UM, level_policy
 
-__all__ = ["value_comparison", "VALUE_COLUMNS"]
+__all__ = ["value_comparison", "saving_sentence", "intervals_of", "polygon_of_intervals", "life_rules", "VALUE_COLUMNS"]
 
 VALUE_COLUMNS = (
     "policy",
@@ -45,8 +47,19 @@ VALUE_COLUMNS = (
     "mean_amplitude_at_turning_um",
     "max_amplitude_at_turning_um",
     "intervals_growing_over_1_efold",
+    "replacements",
+    "polygon_exposure_km",
+    "forced_turnings_expected",
+    "cost_diameter_eur",
+    "cost_turnings_eur",
+    "cost_visits_eur",
+    "cost_replacements_eur",
+    "cost_polygon_eur",
+    "cost_total_eur",
+    "cost_per_1000_wheelset_km_eur",
 )
 _TOLERANCE_MM = 1e-6
+_INTERVALS_PER_BLOCK = 400  # intervals priced at once (memory: scenarios x families x block x samples)
 
 
 def value_comparison(result, due_now_km: np.ndarray | None = None) -> pd.DataFrame:
@@ -69,7 +82,32 @@ def value_comparison(result, due_now_km: np.ndarray | None = None) -> pd.DataFra
     return pd.DataFrame(rows, columns=list(VALUE_COLUMNS))
 
 
-def _life_rules(fleet, d0: np.ndarray) -> PathRules:
+def saving_sentence(value: pd.DataFrame, fleet) -> str:
+    """What the plan's policy saves against the routine, in EUR per wheelset-life and per year, in words.
+
+    The saving is the difference of the two costs per km (the policies run different km: a life's
+    cost per km is what a depot pays for each km it runs), times the plan's km per wheelset-life, and
+    times the fleet's km in a year where ``wear.km_per_day`` is given.
+    """
+    if len(value) < 2:
+        return ""
+    plan, routine = value.iloc[0], value.iloc[1]
+    rate = (routine["cost_per_1000_wheelset_km_eur"] - plan["cost_per_1000_wheelset_km_eur"]) / 1e3
+    per_life = rate * plan["km_run_per_wheelset"]
+    verb = "saves" if per_life >= 0 else "costs"
+    text = (
+        f"At the fleet's prices the plan's policy ({fleet.policy}) {verb} EUR {abs(per_life):,.0f} per wheelset-life "
+        f"against the routine (EUR {plan['cost_per_1000_wheelset_km_eur']:.3f} against "
+        f"{routine['cost_per_1000_wheelset_km_eur']:.3f} per 1,000 wheelset-km"
+    )
+    if fleet.km_per_day:
+        per_year = rate * fleet.km_per_day * 365.0 * int(plan["wheelsets"])
+        verb = "saved" if per_year >= 0 else "spent"
+        text += f"; EUR {abs(per_year):,.0f} a year {verb} at {fleet.km_per_day:,.0f} km a day"
+    return text + ")."
+
+
+def life_rules(fleet, d0: np.ndarray) -> PathRules:
     """The fleet's path rules over a horizon by which natural wear alone takes every wheel to the limit."""
     rules = PathRules.from_fleet(fleet)
     life_km = float(np.max(d0 - rules.limit_mm, initial=0.0)) / rules.drop_per_km
@@ -85,23 +123,30 @@ def _simulate(result, policy: str, due_now_km: np.ndarray | None) -> dict:
         level = plan["recommended_speed_kmh"].fillna(plan["current_speed_kmh"]).to_numpy(dtype=float)
     else:
         level = ws["speed_kmh"].to_numpy(dtype=float)
-    rules = _life_rules(fleet, d0)
+    rules = life_rules(fleet, d0)
     next_km = plan["next_turning_km"].fillna(0.0).to_numpy(dtype=float)
     urgent = np.full(n, np.inf) if due_now_km is None or policy != "plan" else np.asarray(due_now_km, dtype=float)
     labels = ws["trainset"].to_numpy(), ws["bogie"].to_numpy(), ws["car"].to_numpy()
     km_run = np.zeros(n)
     end_mm = d0.copy()
     turned_off, turnings, unscheduled, visits = 0.0, 0, 0, 0
+    replacements, exposure_km, forced_turnings = 0, 0.0, 0.0
     efolds: list[np.ndarray] = []
     for lv, evaluation in result.evaluations.items():
         rows = np.flatnonzero(level == lv)
         if rows.size == 0:
             continue
-        high = evaluation.high_intervals() if policy == "plan" else np.empty((0, 2))
+        if policy == "plan":  # the fleet's policy (rule, optimal or routine), as the plan's paths have it
+            turning = level_policy(fleet, evaluation)
+            high, forbidden = turning.visit_high_mm, turning.forbidden_mm
+        else:
+            high, forbidden = np.empty((0, 2)), None
         trainset, bogie, car = (x[rows] for x in labels)
         # the planner checks its paths' invariants over the planning horizon; over the life they are
         # the same rules (tests/test_path.py checks them over long horizons), unchecked here for time
-        paths = plan_paths(d0[rows], trainset, bogie, car, next_km[rows], high, rules, due_now_km=urgent[rows])
+        paths = plan_paths(
+            d0[rows], trainset, bogie, car, next_km[rows], high, rules, due_now_km=urgent[rows], forbidden_mm=forbidden
+        )
         km_run[rows] = np.where(np.isfinite(paths.replaced_km), paths.replaced_km, rules.horizon_km)
         end_mm[rows] = paths.end_mm
         for row, e in paths.replacement.items():  # a replaced wheel's life ends at the diameter it left at
@@ -111,12 +156,28 @@ def _simulate(result, policy: str, due_now_km: np.ndarray | None) -> dict:
         turnings += len(turned)
         unscheduled += sum(e.kind == "unscheduled turning" for e in turned)
         visits += len(paths.visits)
-        upper, lower = _intervals(paths)
+        upper, lower, _ = intervals_of(paths)
         efolds.append(evaluation.exposure(upper, lower))
+        replacements += int(np.isfinite(paths.replaced_km).sum())
+        exposed, forced = polygon_of_intervals(evaluation, upper, lower, rules, fleet.costs)
+        exposure_km += float(exposed.sum())
+        forced_turnings += float(forced.sum())
     gained = np.concatenate(efolds) if efolds else np.empty(0)
     amplitude = fleet.risk.reference_polygon_um * np.exp(gained)
     km_run = np.where(d0 > rules.limit_mm, km_run, 0.0)  # a wheel at the limit now runs no km
     spent = float(np.sum(d0 - np.maximum(end_mm, rules.limit_mm)))
+    costs = fleet.costs
+    forced_eur = costs.lathe_visit_eur + costs.wheelset_turning_eur + rules.cut_mm * costs.diameter_eur_per_mm
+    money = {
+        # every wheel is used down to the limit within the horizon (turned, worn or scrapped): its
+        # diameter is spent whatever the policy; what differs is the km it buys
+        "cost_diameter_eur": costs.diameter_eur_per_mm * float(np.sum(np.maximum(d0 - rules.limit_mm, 0.0))),
+        "cost_turnings_eur": costs.wheelset_turning_eur * turnings,
+        "cost_visits_eur": costs.lathe_visit_eur * visits,
+        "cost_replacements_eur": costs.replacement_eur * replacements,
+        "cost_polygon_eur": costs.polygon_eur_per_km * exposure_km + forced_eur * forced_turnings,
+    }
+    total = float(sum(money.values()))
     return {
         "wheelsets": int(n),
         "km_run_total": float(km_run.sum()),
@@ -131,14 +192,51 @@ def _simulate(result, policy: str, due_now_km: np.ndarray | None) -> dict:
         "mean_amplitude_at_turning_um": float(amplitude.mean()) if amplitude.size else 0.0,
         "max_amplitude_at_turning_um": float(amplitude.max()) if amplitude.size else 0.0,
         "intervals_growing_over_1_efold": int((gained > 1.0).sum()),
+        "replacements": replacements,
+        "polygon_exposure_km": exposure_km,
+        "forced_turnings_expected": forced_turnings,
+        **money,
+        "cost_total_eur": total,
+        "cost_per_1000_wheelset_km_eur": total / float(km_run.sum()) * 1e3 if km_run.sum() > 0 else 0.0,
     }
 
 
-def _intervals(paths: WheelPaths) -> tuple[np.ndarray, np.ndarray]:
-    """The (upper, lower) diameters [mm] of every wheel's intervals between two turnings: the path's wear
-    segments, joined where one begins at the diameter the one before it ends (no turning between)."""
+def polygon_of_intervals(
+    evaluation, upper: np.ndarray, lower: np.ndarray, rules: PathRules, costs
+) -> tuple[np.ndarray, np.ndarray]:
+    """Expected km with a polygon above ``costs.polygon_exposure_um``, and expected turnings forced by
+    one at ``costs.polygon_hard_limit_um``, over the intervals (upper, lower) [mm] of the paths, as
+    the life programme prices them (:func:`~wheelmaint.planning.optimal.interval_costs`: the
+    turning leaves the lathe roughness, spread as the programme has it; f2 over the level's
+    scenarios)."""
+    exposed, forced = np.zeros(upper.size), np.zeros(upper.size)
+    for start in range(0, upper.size, _INTERVALS_PER_BLOCK):
+        u, lo = upper[start : start + _INTERVALS_PER_BLOCK], lower[start : start + _INTERVALS_PER_BLOCK]
+        drop = np.maximum(u - lo, 0.0)
+        priced = interval_costs(
+            u,
+            evaluation.grid_mm,
+            evaluation.cumulative,
+            evaluation.weights,
+            interval_drop_mm=drop,
+            interval_km=drop / rules.drop_per_km,
+            cut_mm=rules.cut_mm,
+            roughness_um=ROUGHNESS_UM,
+            costs=costs,
+            roughness_sd_db=ROUGHNESS_SD_DB,
+        )
+        exposed[start : start + u.size] = priced.exposure_km
+        forced[start : start + u.size] = priced.p_forced
+    return exposed, forced
+
+
+def intervals_of(paths: WheelPaths) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The (upper, lower) diameters [mm] of every wheel's intervals between two turnings, and each
+    interval's wheel (its row): the path's wear segments, joined where one begins at the diameter the
+    one before it ends (no turning between)."""
     uppers: list[np.ndarray] = []
     lowers: list[np.ndarray] = []
+    rows: list[np.ndarray] = []
     start = np.full(paths.end_mm.size, np.nan)
     end = np.full(paths.end_mm.size, np.nan)
     for upper, lower in paths.segments:
@@ -146,9 +244,11 @@ def _intervals(paths: WheelPaths) -> tuple[np.ndarray, np.ndarray]:
         broken = real & np.isfinite(end) & (np.abs(upper - end) > _TOLERANCE_MM)
         uppers.append(start[broken])
         lowers.append(end[broken])
+        rows.append(np.flatnonzero(broken))
         start = np.where(real & ~np.isfinite(end) | broken, upper, start)
         end = np.where(real, lower, end)
     done = np.isfinite(end)
     uppers.append(start[done])
     lowers.append(end[done])
-    return np.concatenate(uppers), np.concatenate(lowers)
+    rows.append(np.flatnonzero(done))
+    return np.concatenate(uppers), np.concatenate(lowers), np.concatenate(rows)

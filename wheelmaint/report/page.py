@@ -453,6 +453,9 @@ _VALUE_COLUMNS = (
     ("efolds_in_windows", "e-folds in windows"),
     ("mean_amplitude_at_turning_um", "mean polygon at turning [um]"),
     ("max_amplitude_at_turning_um", "max polygon at turning [um]"),
+    ("polygon_exposure_km", "km above the exposure polygon [km]"),  # issue 25: the plan in money
+    ("cost_total_eur", "cost [EUR]"),
+    ("cost_per_1000_wheelset_km_eur", "cost [EUR per 1,000 wheelset-km]"),
 )
 
 
@@ -617,8 +620,17 @@ def _tables(result: FleetPlan) -> str:
             result.value,
             _VALUE_COLUMNS,
         )
+        + _saving(result)
         + "</section>"
     )
+
+
+def _saving(result: FleetPlan) -> str:
+    """Issue 25: what the plan's policy saves against the routine, in EUR (planning/value.py)."""
+    from ..planning.value import saving_sentence
+
+    sentence = saving_sentence(result.value, result.fleet) if "cost_total_eur" in result.value else ""
+    return f"<p>{_e(sentence)}</p>" if sentence else ""
 
 
 def _trainsets_section(result: FleetPlan) -> str:
