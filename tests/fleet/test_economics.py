@@ -121,3 +121,13 @@ def test_demand_must_add_up_to_the_trainsets(tmp_path_factory, fast, slow):
         assert load(tmp_path, text).level_demand == {300.0: fast, 250.0: slow}
     else:
         assert "the fleet has 2" in error_of(tmp_path, text)
+
+
+def test_the_shipped_demand_example_states_demand_prices_and_policy():
+    from pathlib import Path
+
+    fleet = load_fleet(Path(__file__).resolve().parents[2] / "configs" / "fleet-example-demand.yaml")
+    assert fleet.level_demand == {300.0: 4, 250.0: 2}
+    assert fleet.policy == "optimal"
+    assert fleet.costs.level_change_eur == 500.0
+    assert fleet.wheelsets["trainset"].nunique() == 6

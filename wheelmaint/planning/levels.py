@@ -244,6 +244,8 @@ def trainset_table(
             "next_turning_date": pd.to_datetime(next_date),
             "reason": reasons,
             "driving_wheelsets": driving,
+            # issue 25: under route demand, the trainset's roster swap or move (planning/demand.py)
+            **({"roster_change": scores["roster_change"].to_numpy()} if "roster_change" in scores else {}),
         }
     )
 

@@ -62,6 +62,7 @@ from ..units import kmh_to_ms
 from ..wear.curves import GrowthCurve
 from ..wear.growth import GrowthSettings
 from .actions import ACTIONS, Action, action_kind
+from .demand import route_demand
 from .evaluation import (
     FrequencyBelief,
     LevelEvaluation,
@@ -263,6 +264,7 @@ def plan_fleet(
     per_level = {lv: _level_paths(context, lv) for lv in levels}
     risk = _risk_table(context, per_level, settings.wear_law)
     chosen, trainsets = choose_levels(fleet, context.cycle.routine, per_level)
+    chosen, trainsets, roster = route_demand(fleet, per_level, chosen, trainsets)  # issue 25 (demand.py)
     plan, actions, turnings, visits = _plan_table(context, per_level, chosen, measured)
     windows = windows_frame(
         evaluations,
@@ -276,6 +278,7 @@ def plan_fleet(
     )
     band = hopf_band(vehicle)
     notes = plan_notes(fleet, belief, evaluations, band) + (measured.notes if measured is not None else [])
+    notes += [f"Route demand, roster change: {line}" for line in roster]
     if belief.value_hz is None and belief.sd_hz > 0:
         notes.append(_campaign_note(context, per_level, curve_sets, laws))
     result = FleetPlan(
