@@ -46,6 +46,7 @@ from wheelmaint.fleet.costs import Costs  # noqa: E402
 from wheelmaint.fleet.diameter_growth import family_growth_scenarios  # noqa: E402
 from wheelmaint.fleet.loader import load_fleet  # noqa: E402
 from wheelmaint.planning.optimal import fixed_policy_life, routine_life, solve_life_policy  # noqa: E402
+from wheelmaint.planning.pareto import pareto_front  # noqa: E402
 from wheelmaint.planning.planner import plan_fleet  # noqa: E402
 from wheelmaint.planning.policy import (  # noqa: E402
     ROUGHNESS_SD_DB,
@@ -56,6 +57,7 @@ from wheelmaint.planning.policy import (  # noqa: E402
     rule_target,
 )
 from wheelmaint.planning.turning import best_targets  # noqa: E402
+from wheelmaint.plots import plot_pareto_front  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 FLEETS = [ROOT / "configs" / "fleet-example.yaml", ROOT / "configs" / "fleet-example-calibrated.yaml"]
@@ -180,45 +182,6 @@ def compare_level(fleet, evaluation, *, futures: int, seed: int, costs: Costs):
     return results
 
 
-PARETO_PRICES = (0.0, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0)
-
-
-def pareto(fleet, evaluation, costs: Costs) -> list[tuple[float, float, float]]:
-    """(polygon price [EUR/km], km per life [km], km above the exposure amplitude per 10,000 km) of the
-    optimal policy for each price of :data:`PARETO_PRICES`, in the programme's own model."""
-    out = []
-    for price in PARETO_PRICES:
-        policy = in_model(fleet, evaluation, costs.with_polygon_price(price))["optimal"]
-        out.append((price, float(policy.km[0]), float(policy.exposure_km[0] / policy.km[0] * 1e4)))
-    return out
-
-
-def plot_pareto(fronts: dict, png: Path) -> None:
-    """Wheel life against polygon exposure for each level: the optimum's front over the polygon price,
-    with the routine and the rule marked."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(7.5, 4.8), layout="constrained")
-    for (label, front, marks), colour in zip(fronts.values(), ("C0", "C1", "C2", "C3"), strict=False):
-        km = [f[1] / 1e3 for f in front]
-        exposure = [f[2] for f in front]
-        ax.plot(km, exposure, "-o", color=colour, ms=4, label=f"{label}: optimum as the polygon price rises")
-        for price, x, y in front[1::2]:
-            ax.annotate(f"{price:g}", (x / 1e3, y), textcoords="offset points", xytext=(4, 4), fontsize=7, color=colour)
-        for name, marker in (("routine", "s"), ("rule", "^")):
-            x, y = marks[name]
-            ax.plot([x / 1e3], [y], marker, color=colour, mfc="none", ms=9, label=f"{label}: {name}")
-    ax.set_xlabel("wheel life [1,000 km per wheelset]")
-    ax.set_ylabel("km with a polygon above 10 um per 10,000 km")
-    ax.set_title("What polygon exposure costs in wheel life (labels: polygon price, EUR per wheelset-km)", fontsize=9)
-    ax.legend(fontsize=7)
-    fig.savefig(png, dpi=130)
-    plt.close(fig)
-
-
 def _row(name: str, lives: list[Life]) -> str:
     def stat(values, fmt):
         v = np.asarray(values, dtype=float)
@@ -247,20 +210,19 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--pareto", type=Path, help="also write the Pareto figure (PNG) of the first fleet's levels")
     parser.add_argument("--model-only", action="store_true", help="skip the out-of-sample simulation")
     args = parser.parse_args(argv)
-    fronts: dict = {}
-    costs = Costs()
+    fronts: list = []
     header = (
         "| policy | EUR per 1,000 wheelset-km | km per life [1,000 km] | mm cut per 10,000 km | forced visits per "
         "life | km above 10 um per 10,000 km | largest polygon [um] |"
     )
     for path in args.fleets:
         fleet = load_fleet(path)
-        plan = plan_fleet(fleet)
+        costs = fleet.costs  # the fleet file's prices (costs:), the defaults of Costs where it states none
+        plan = plan_fleet(fleet, value=False)
         for level, evaluation in plan.evaluations.items():
             model = in_model(fleet, evaluation, costs)
             if args.pareto is not None and path == args.fleets[0]:
-                marks = {n: (lp.km[0], lp.exposure_km[0] / lp.km[0] * 1e4) for n, lp in model.items()}
-                fronts[level] = (f"{level:g} km/h", pareto(fleet, evaluation, costs), marks)
+                fronts.append(pareto_front(fleet, evaluation))  # the plan's own front (planning/pareto.py)
             print(f"\n### {path.name}, {level:g} km/h")
             print("In the programme's own model (the fleet's wear rate):")
             print("| policy | EUR per 1,000 wheelset-km | km per life [1,000 km] | km above 10 um per 10,000 km |")
@@ -290,7 +252,7 @@ def main(argv: list[str] | None = None) -> int:
                     f"{np.mean(paired < 0) * 100:.0f} % of futures): {verdict} (target: not worse)"
                 )
     if fronts:
-        plot_pareto(fronts, args.pareto)
+        plot_pareto_front(fronts, args.pareto)
         print(f"\nPareto figure: {args.pareto}")
     return 0
 

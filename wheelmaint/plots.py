@@ -18,6 +18,7 @@ __all__ = [
     "plot_life_chart",
     "plot_risk_map",
     "plot_likelihood_profile",
+    "plot_pareto_front",
 ]
 
 
@@ -588,4 +589,32 @@ def plot_likelihood_profile(fit, path: Path, *, depth: float = 30.0) -> None:
         f"f2 = {fit.value_hz:.2f} Hz, {100 * CONFIDENCE:g} % interval {fit.low_hz:.2f}-{fit.high_hz:.2f} Hz"
     )
     axes[0].legend(loc="lower right", fontsize=8)
+    save_figure(fig, path)
+
+
+def plot_pareto_front(fronts, path: Path) -> None:
+    """Polygon exposure against diameter spent, per level: the life optimum's front over a sweep of the
+    polygon price (``planning/pareto.py``), with the routine, the rule and the optimum at the fleet's
+    price marked."""
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(7.5, 4.8))
+    colours = ("C0", "C1", "C2", "C3", "C4")
+    markers = {"routine": "s", "rule": "^", "optimum": "*"}
+    for front, colour in zip(fronts, colours * (1 + len(fronts) // len(colours)), strict=False):
+        label = f"{front.level_kmh:g} km/h"
+        ax.plot(front.diameter_mm_per_10k_km, front.exposure_km_per_10k_km, "-o", color=colour, ms=3,
+                label=f"{label}: optimum as the polygon price rises")  # fmt: skip
+        for price, x, y in list(zip(front.prices_eur_per_km, front.diameter_mm_per_10k_km,
+                                    front.exposure_km_per_10k_km, strict=True))[1::2]:  # fmt: skip
+            ax.annotate(f"{price:g}", (x, y), textcoords="offset points", xytext=(4, 4), fontsize=7, color=colour)
+        for name, (x, y) in front.marks.items():
+            price = f" (EUR {front.price_eur_per_km:g}/km)" if name == "optimum" else ""
+            fill = colour if name == "optimum" else "none"
+            ax.plot([x], [y], markers[name], color=colour, mfc=fill, ms=9, label=f"{label}: {name}{price}")
+    ax.set_xlabel("diameter spent [mm per 10,000 km]")
+    ax.set_ylabel("km with a polygon above the exposure amplitude per 10,000 km")
+    ax.set_title(
+        "What polygon exposure costs in wheel diameter (labels: polygon price, EUR per wheelset-km)", fontsize=9
+    )
+    ax.legend(fontsize=7)
     save_figure(fig, path)

@@ -104,7 +104,14 @@ def test_each_policy_sets_its_windows(policy):
     if policy == "routine":
         assert lp.forbidden_mm.size == 0
     if policy == "optimal":
-        lives = lp.lives
-        assert lives["optimum"].rate_eur_per_km <= lives["optimal"].rate_eur_per_km + 1e-15
-        assert lives["optimal"].rate_eur_per_km <= lives["routine"].rate_eur_per_km + 1e-12
-        assert lp.guard_eur == pytest.approx(0.005 * lives["optimum"].cost_eur[0])
+        from wheelmaint.planning.optimal import fixed_policy_life, routine_life
+        from wheelmaint.planning.policy import life_problem
+
+        polygon, rules = life_problem(fleet, evaluation, fleet.costs)
+        guarded = fixed_policy_life(
+            polygon, rules, fleet.costs, lambda d: float(best_targets(np.array([d - CUT]), lp.forbidden_mm)[0])
+        )
+        optimum = lp.lives["optimum"]
+        assert optimum.rate_eur_per_km <= guarded.rate_eur_per_km + 1e-15
+        assert guarded.rate_eur_per_km <= routine_life(polygon, rules, fleet.costs).rate_eur_per_km + 1e-12
+        assert lp.guard_eur == pytest.approx(0.005 * optimum.cost_eur[0])

@@ -38,9 +38,7 @@ from .optimal import (
     IntervalCosts,
     LifePolicy,
     LifeRules,
-    fixed_policy_life,
     interval_costs,
-    routine_life,
     solve_life_policy,
     target_grid,
 )
@@ -75,9 +73,9 @@ class LevelPolicy:
 
     ``visit_high_mm`` (N, 2): the windows whose entry makes a wheel due off its schedule;
     ``forbidden_mm`` (M, 2) or None: the targets to avoid (None: the windows', as the rule has it);
-    ``lives`` (optimal only; empty otherwise): ``routine``, ``rule``, the unguarded ``optimum`` and the
-    guarded ``optimal`` as :class:`LifePolicy` (expected cost per km, km and exposure of a new wheel's
-    life) in the programme's model at the fleet's prices;
+    ``lives`` (optimal only; empty otherwise): the unguarded ``optimum`` as :class:`LifePolicy`
+    (expected cost per km, km and exposure of a new wheel's life) in the programme's model at the
+    fleet's prices;
     ``guard_eur``: the optimal policy's guard [EUR per wheelset].
     """
 
@@ -178,13 +176,5 @@ def _level_policy(fleet, evaluation: LevelEvaluation, name: str) -> LevelPolicy:
     optimum = solve_life_policy(polygon, rules, costs)
     guard = GUARD_SHARE * float(optimum.cost_eur[0])
     forbidden = guarded_forbidden(optimum, guard)
-    cut = rules.cut_mm
-    lives = {
-        "routine": routine_life(polygon, rules, costs),
-        "rule": fixed_policy_life(polygon, rules, costs, rule_target(fleet, evaluation, rules.interval_drop_mm)),
-        "optimum": optimum,
-        "optimal": fixed_policy_life(
-            polygon, rules, costs, lambda d: float(best_targets(np.array([d - cut]), forbidden)[0])
-        ),
-    }
+    lives = {"optimum": optimum}
     return LevelPolicy(evaluation.speed_kmh, name, none, forbidden, lives, guard)

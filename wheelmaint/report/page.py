@@ -569,6 +569,21 @@ def _chart(chart_png: bytes | None) -> str:
     )
 
 
+def _pareto_section(result: FleetPlan, pareto_png: bytes | None) -> str:
+    """Issue 25: the trade of polygon exposure against diameter (pareto.png), where the policy is optimal."""
+    if not pareto_png:
+        return ""
+    uri = "data:image/png;base64," + base64.b64encode(pareto_png).decode("ascii")
+    return (
+        '<section id="pareto"><h2>Polygon against wheel life</h2>'
+        f'<figure id="wm-pareto"><img src="{uri}" alt="Pareto front: km with a polygon above '
+        f'{result.fleet.costs.polygon_exposure_um:g} um against mm of diameter spent, per level (pareto.png)">'
+        "<figcaption>For each level, the life-optimal turning targets as the price of polygon exposure rises "
+        "(labels: EUR per wheelset-km), with the routine, the rule and the optimum at the fleet's price marked: "
+        "no policy lies below and left of the front.</figcaption></figure></section>"
+    )
+
+
 def _asset(name: str) -> str:
     return (resources.files("wheelmaint.report") / "assets" / name).read_text(encoding="utf-8")
 
@@ -656,11 +671,13 @@ def plan_html(
     *,
     chart_png: bytes | None = None,
     measurements: Mapping[str, MeasuredSpectrum] | None = None,
+    pareto_png: bytes | None = None,
 ) -> str:
     """The text of plan.html for ``result`` (module docstring).
 
     ``chart_png``: the life chart (life_chart.png's bytes) to inline; ``measurements``: measured
-    spectra by wheelset id (none yet: every detail says "no measurement").
+    spectra by wheelset id (none yet: every detail says "no measurement"); ``pareto_png``: the Pareto
+    figure (pareto.png's bytes, issue 25), shown in a section of its own.
     """
     from .. import __version__
 
@@ -683,6 +700,7 @@ def plan_html(
         f'<section id="actions"><h2>Actions</h2>{_NOSCRIPT}{_controls(data)}{_action_table(data, total)}{_PAGER}',
         '</section><section id="detail" hidden aria-live="polite"></section>',
         _tables(result),
+        _pareto_section(result, pareto_png),
         '</main><div id="worklist"></div>',
         f'<script type="application/gzip+base64" id="wm-data">{packed_data(data)}</script>',
         f"<script>{_asset('plan.js')}</script></body></html>",

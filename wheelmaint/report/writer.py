@@ -160,11 +160,27 @@ def _stage_files(
             chart = _life_chart(result, staged.path("life_chart.png"))
         if "png" not in chosen:
             staged.path("life_chart.png").unlink()
+    pareto = _pareto(result, staged, chosen) if figure else None  # issue 25
     if "html" in chosen:
         from .page import plan_html
 
         with stage("plan.html"):
-            staged.write_text("plan.html", plan_html(result, chart_png=chart))
+            staged.write_text("plan.html", plan_html(result, chart_png=chart, pareto_png=pareto))
+
+
+def _pareto(result: FleetPlan, staged: OutputDir, chosen: set[str]) -> bytes | None:
+    """pareto.png (``planning/pareto.py``) where the fleet's policy is optimal; its bytes for the page."""
+    if result.fleet.policy != "optimal" or not chosen & {"png", "html"} or not result.evaluations:
+        return None
+    from ..planning.pareto import fronts_of
+    from ..plots import plot_pareto_front
+
+    with stage("pareto.png"):
+        plot_pareto_front(fronts_of(result), staged.path("pareto.png"))
+    data = staged.path("pareto.png").read_bytes()
+    if "png" not in chosen:
+        staged.path("pareto.png").unlink()
+    return data
 
 
 def _life_chart(result: FleetPlan, path: Path) -> bytes:
