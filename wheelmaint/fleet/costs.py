@@ -75,6 +75,11 @@ class Costs:
                 f"({self.polygon_exposure_um})"
             )
 
+    def forced_turning_eur(self, cut_mm: float) -> float:
+        """What a polygon at ``polygon_hard_limit_um`` costs when it forces a turning [EUR]: a visit, a
+        turning, and the routine cut ``cut_mm`` of diameter."""
+        return self.lathe_visit_eur + self.wheelset_turning_eur + cut_mm * self.diameter_eur_per_mm
+
     def with_polygon_price(self, eur_per_km: float) -> Costs:
         """The same prices with another price of polygon exposure (for the Pareto sweep)."""
         return Costs(**{**asdict(self), "polygon_eur_per_km": float(eur_per_km)})

@@ -48,7 +48,7 @@ def level_costs(fleet: Fleet, per_level: Mapping, trainsets: pd.Index) -> pd.Dat
     names = pd.Index(trainsets)
     codes = names.get_indexer(labels[0])
     rules = life_rules(fleet, d0)
-    forced_eur = costs.lathe_visit_eur + costs.wheelset_turning_eur + rules.cut_mm * costs.diameter_eur_per_mm
+    forced_eur = costs.forced_turning_eur(rules.cut_mm)
     spent: dict[float, np.ndarray] = {}
     run: dict[float, np.ndarray] = {}
     for level, outcome in per_level.items():

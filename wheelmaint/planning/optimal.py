@@ -140,7 +140,7 @@ def interval_costs(
             weight = wear_weight * roughness_weight
             exposure_km += weight * (w @ ((above_exposure & before_forced).mean(axis=-1) * length_km))
             p_forced += weight * (w @ at_hard.any(axis=-1))
-    forced_eur = costs.lathe_visit_eur + costs.wheelset_turning_eur + cut_mm * costs.diameter_eur_per_mm
+    forced_eur = costs.forced_turning_eur(cut_mm)
     polygon_eur = exposure_km * costs.polygon_eur_per_km + p_forced * forced_eur
     return IntervalCosts(targets, exposure_km, p_forced, polygon_eur)
 

@@ -51,7 +51,7 @@ def pareto_front(fleet, evaluation: LevelEvaluation, prices=PARETO_PRICES) -> Pa
     costs = fleet.costs
     polygon, rules = life_problem(fleet, evaluation, costs)
     usable = fleet.new_diameter_mm - fleet.limit_diameter_mm
-    forced_eur = costs.lathe_visit_eur + costs.wheelset_turning_eur + rules.cut_mm * costs.diameter_eur_per_mm
+    forced_eur = costs.forced_turning_eur(rules.cut_mm)
 
     def repriced(price: float):
         c = costs.with_polygon_price(price)

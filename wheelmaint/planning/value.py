@@ -167,7 +167,7 @@ def _simulate(result, policy: str, due_now_km: np.ndarray | None) -> dict:
     km_run = np.where(d0 > rules.limit_mm, km_run, 0.0)  # a wheel at the limit now runs no km
     spent = float(np.sum(d0 - np.maximum(end_mm, rules.limit_mm)))
     costs = fleet.costs
-    forced_eur = costs.lathe_visit_eur + costs.wheelset_turning_eur + rules.cut_mm * costs.diameter_eur_per_mm
+    forced_eur = costs.forced_turning_eur(rules.cut_mm)
     money = {
         # every wheel is used down to the limit within the horizon (turned, worn or scrapped): its
         # diameter is spent whatever the policy; what differs is the km it buys
