@@ -277,7 +277,7 @@ def odd_fleets(draw):
 @pytest.mark.slow
 @pytest.mark.parametrize("policy", ["rule", "optimal", "routine"])  # issue 25: every policy keeps the invariants
 @settings(
-    max_examples=10,
+    max_examples=5,  # per policy: 15 plans in all (10 before the policies, each plan 10-60 s on 2 loaded cores)
     deadline=None,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
 )
