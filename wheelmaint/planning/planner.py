@@ -60,6 +60,7 @@ from ..wear.curves import GrowthCurve
 from ..wear.growth import GrowthSettings
 from .actions import ACTIONS, Action, action_kind
 from .campaign import _campaign_note, _fit_from_campaign
+from .demand import route_demand
 from .evaluation import FrequencyBelief, LevelEvaluation, ScenarioKey, planning_grid, scenario_parts
 from .level_paths import _Context, _evaluate_levels, _level_paths, _turning_cycle
 from .levels import choose_levels, trainset_table
@@ -217,9 +218,11 @@ def plan_fleet(
     per_level = {lv: _level_paths(context, lv) for lv in fleet.speed_levels_kmh}
     risk = _risk_table(context, per_level, settings.wear_law)
     chosen, trainsets = choose_levels(fleet, context.cycle.routine, per_level)
+    chosen, trainsets, roster = route_demand(fleet, per_level, chosen, trainsets)  # issue 25 (demand.py)
     plan, actions, turnings, visits = _plan_table(context, per_level, chosen, measured)
     band = hopf_band(fleet.vehicle)
     notes = plan_notes(fleet, belief, evaluations, band) + (measured.notes if measured is not None else [])
+    notes += [f"Route demand, roster change: {line}" for line in roster]
     if belief.value_hz is None and belief.sd_hz > 0:
         notes.append(_campaign_note(context, per_level, curve_sets, laws))
     result = FleetPlan(

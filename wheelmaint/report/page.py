@@ -456,6 +456,9 @@ _VALUE_COLUMNS = (
     ("efolds_in_windows", "e-folds in windows"),
     ("mean_amplitude_at_turning_um", "mean polygon at turning [um]"),
     ("max_amplitude_at_turning_um", "max polygon at turning [um]"),
+    ("polygon_exposure_km", "km above the exposure polygon [km]"),  # issue 25: the plan in money
+    ("cost_total_eur", "cost [EUR]"),
+    ("cost_per_1000_wheelset_km_eur", "cost [EUR per 1,000 wheelset-km]"),
 )
 
 
@@ -569,6 +572,21 @@ def _chart(chart_png: bytes | None) -> str:
     )
 
 
+def _pareto_section(result: FleetPlan, pareto_png: bytes | None) -> str:
+    """Issue 25: the trade of polygon exposure against diameter (pareto.png), where the policy is optimal."""
+    if not pareto_png:
+        return ""
+    uri = "data:image/png;base64," + base64.b64encode(pareto_png).decode("ascii")
+    return (
+        '<section id="pareto"><h2>Polygon against wheel life</h2>'
+        f'<figure id="wm-pareto"><img src="{uri}" alt="Pareto front: km with a polygon above '
+        f'{result.fleet.costs.polygon_exposure_um:g} um against mm of diameter spent, per level (pareto.png)">'
+        "<figcaption>For each level, the life-optimal turning targets as the price of polygon exposure rises "
+        "(labels: EUR per wheelset-km), with the routine, the rule and the optimum at the fleet's price marked: "
+        "no policy lies below and left of the front.</figcaption></figure></section>"
+    )
+
+
 def _asset(name: str) -> str:
     return (resources.files("wheelmaint.report") / "assets" / name).read_text(encoding="utf-8")
 
@@ -620,8 +638,17 @@ def _tables(result: FleetPlan) -> str:
             result.value,
             _VALUE_COLUMNS,
         )
+        + _saving(result)
         + "</section>"
     )
+
+
+def _saving(result: FleetPlan) -> str:
+    """Issue 25: what the plan's policy saves against the routine, in EUR (planning/value.py)."""
+    from ..planning.value import saving_sentence
+
+    sentence = saving_sentence(result.value, result.fleet) if "cost_total_eur" in result.value else ""
+    return f"<p>{_e(sentence)}</p>" if sentence else ""
 
 
 def _trainsets_section(result: FleetPlan) -> str:
@@ -647,11 +674,13 @@ def plan_html(
     *,
     chart_png: bytes | None = None,
     measurements: Mapping[str, MeasuredSpectrum] | None = None,
+    pareto_png: bytes | None = None,
 ) -> str:
     """The text of plan.html for ``result`` (module docstring).
 
     ``chart_png``: the life chart (life_chart.png's bytes) to inline; ``measurements``: measured
-    spectra by wheelset id (none yet: every detail says "no measurement").
+    spectra by wheelset id (none yet: every detail says "no measurement"); ``pareto_png``: the Pareto
+    figure (pareto.png's bytes, issue 25), shown in a section of its own.
     """
     from .. import __version__
 
@@ -674,6 +703,7 @@ def plan_html(
         f'<section id="actions"><h2>Actions</h2>{_NOSCRIPT}{_controls(data)}{_action_table(data, total)}{_PAGER}',
         '</section><section id="detail" hidden aria-live="polite"></section>',
         _tables(result),
+        _pareto_section(result, pareto_png),
         '</main><div id="worklist"></div>',
         f'<script type="application/gzip+base64" id="wm-data">{packed_data(data)}</script>',
         f"<script>{_asset('plan.js')}</script></body></html>",
