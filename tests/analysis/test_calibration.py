@@ -13,6 +13,7 @@ from wheelmaint.parameters import load_vehicle, vehicle_to_yaml_text
 SHIPPED = Path(__file__).resolve().parents[2] / "configs" / "crh3.yaml"
 
 
+@pytest.mark.slow
 def test_rerunning_the_calibration_reproduces_the_shipped_file(crh3):
     result = calibrate(crh3)
     assert vehicle_to_yaml_text(result.vehicle) == SHIPPED.read_text()

@@ -85,6 +85,7 @@ def test_fixed_frequency_is_speed_independent_across_the_band(crh3, band):
     assert_allclose(frequencies, PAPER_F2_HZ, atol=1.0)
 
 
+@pytest.mark.slow
 def test_fixed_frequency_by_simulation_matches_eigenvalues(crh3):
     simulated = [fixed_frequency(crh3, v / 3.6).simulated_hz for v in (150.0, 250.0, 350.0)]
     assert_allclose(simulated, PAPER_F2_HZ, atol=1.0)
@@ -119,6 +120,7 @@ def test_time_domain_verdict_agrees_with_linear_stability(crh3, speed_kmh, expec
     assert (stability_at(crh3, speed_kmh / 3.6).growth_rate > 0) is expected
 
 
+@pytest.mark.slow
 def test_onset_is_supercritical(crh3, band):
     """Amplitude^2 grows linearly with distance past the lower edge (supercritical Hopf)."""
     offsets_kmh = np.array([2.0, 4.0, 6.0])

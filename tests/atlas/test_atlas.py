@@ -51,6 +51,7 @@ def small_atlas(crh3, tmp_path_factory):
     return _build(crh3, tmp_path_factory.mktemp("atlas") / "small.sqlite")
 
 
+@pytest.mark.slow
 def test_atlas_round_trips_and_pandas_reads_it(crh3, small_atlas):
     again = load_atlas(small_atlas.path)
     assert list(again.table.columns) == list(GROWTH_COLUMNS)
@@ -89,6 +90,7 @@ def test_interpolation_between_grid_speeds_matches_a_direct_measurement(crh3, sm
     assert interpolated.source == "atlas"
 
 
+@pytest.mark.slow
 def test_an_interrupted_build_resumes_to_the_same_table(crh3, small_atlas, tmp_path):
     out = tmp_path / "resumed.sqlite"
 
@@ -107,6 +109,7 @@ def test_an_interrupted_build_resumes_to_the_same_table(crh3, small_atlas, tmp_p
     assert resumed.complete
 
 
+@pytest.mark.slow
 def test_the_convergence_record_covers_every_family_and_class(crh3, tmp_path):
     atlas = build_atlas(
         crh3,
@@ -213,6 +216,7 @@ def atlas_vehicle(atlas):
     return load_vehicle("crh3")
 
 
+@pytest.mark.integration
 def test_the_cli_refuses_a_bad_atlas_with_exit_2(tmp_path):
     bad = tmp_path / "bad.sqlite"
     bad.write_text("not an atlas\n")

@@ -277,6 +277,7 @@ def test_the_example_campaign_reports_estimates_checks_and_sizing(tmp_path, caps
     assert (out / "fit.json").exists()
 
 
+@pytest.mark.slow
 def test_fixed_growth_scale_is_held(crh3, atlas):
     """growth_scale given: held, not estimated (what ln_likelihood_at_growth_scale uses)."""
     example = read_measurements(EXAMPLE)

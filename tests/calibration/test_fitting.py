@@ -82,6 +82,7 @@ def example_fit(crh3, atlas, example):
 # --- recovery --------------------------------------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_the_fit_recovers_a_true_f2_that_is_not_the_models(example_fit):
     """Synthetic campaign of 300 wheelsets at 300 and 250 km/h, true f2 581 Hz (the model's is 586.2 Hz)."""
     result = example_fit
@@ -107,6 +108,7 @@ def test_the_campaign_generated_under_the_paper_law_is_explained_better_by_it(ex
     assert "ln_likelihood_energy" in example_fit.profile.columns
 
 
+@pytest.mark.slow
 def test_wheelsets_with_no_polygon_carry_information(crh3, atlas, example):
     """Only the wheelsets whose spectrum has no order above 10 dB: they still rule out the model's f2."""
     quiet = np.flatnonzero(example.amplitudes_db.max(axis=1) < 10.0)
@@ -118,6 +120,7 @@ def test_wheelsets_with_no_polygon_carry_information(crh3, atlas, example):
     assert at_truth > -3.0 and at_model < -20.0
 
 
+@pytest.mark.slow
 def test_outliers_cannot_dominate(crh3, atlas, example, example_fit):
     """A tenth of the wheelsets get a 35 dB spike at a random order, two get wholly random spectra."""
     rng = np.random.default_rng(5)
@@ -131,6 +134,7 @@ def test_outliers_cannot_dominate(crh3, atlas, example, example_fit):
     assert abs(result.value_hz - example_fit.value_hz) <= 0.2
 
 
+@pytest.mark.slow
 def test_repeated_and_uninformative_rows_are_reported_not_used(crh3, atlas, example):
     """An earlier measurement of a wheelset is superseded; a wheelset with no running says nothing."""
     frame = example.frame.copy()
@@ -158,12 +162,14 @@ def test_a_campaign_too_small_is_refused(crh3, atlas):
         fit(crh3, atlas, campaign(crh3, atlas, wheelsets=12))
 
 
+@pytest.mark.slow
 def test_a_campaign_too_noisy_is_refused(crh3, atlas):
     noisy = campaign(crh3, atlas, wheelsets=150, observation=ObservationModel(noise_sd_db=15.0))
     with pytest.raises(InputError, match=r"too noisy to fit f2: .* 1[3-7]\.\d dB of measurement noise"):
         fit(crh3, atlas, noisy, compare_laws=False)
 
 
+@pytest.mark.slow
 def test_a_campaign_that_does_not_single_out_f2_is_refused(crh3, atlas):
     """Forty wheelsets, 5,000-8,000 km since reprofiling: the wear paths are too short to tell."""
     short = campaign(crh3, atlas, wheelsets=40, max_km=8_000.0)
@@ -178,6 +184,7 @@ def _join(*parts: Measurements) -> Measurements:
     return Measurements(frame, np.vstack([p.amplitudes_db for p in parts]), parts[0].units, None)
 
 
+@pytest.mark.slow
 def test_aliasing_is_refused_naming_both_values(crh3, atlas):
     """Two sub-fleets whose f2 differ (575 and 590 Hz, e.g. two wheelset types measured together), balanced
     so that neither explains the data better: the wheelsets of the 590 Hz sub-fleet are taken, strongest

@@ -280,6 +280,7 @@ def _csv_texts(draw) -> str:
     return bom + newline.join(separator.join(r) for r in [names, *rows])
 
 
+@pytest.mark.slow
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(text=_csv_texts(), dialect=st.sampled_from(["standard", "eu"]))
 def test_any_csv_text_loads_or_raises_input_error(tmp_path, text, dialect):

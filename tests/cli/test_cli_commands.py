@@ -17,6 +17,7 @@ def run(capsys, argv):
     return info.value.code, out, err
 
 
+@pytest.mark.slow
 def test_frequency_json_and_spectrum(capsys, tmp_path):
     code, out, err = run(capsys, ["frequency", "--speed-kmh", "300", "--json", "--out", str(tmp_path)])
     assert code == 0, err
@@ -30,6 +31,7 @@ def test_frequency_json_and_spectrum(capsys, tmp_path):
     assert (tmp_path / "spectrum.png").stat().st_size > 0
 
 
+@pytest.mark.slow
 def test_wear_command_writes_profile_spectrum_and_growth(capsys, tmp_path):
     code, out, err = run(
         capsys, ["wear", "--speed-kmh", "300", "--revolutions", "20", "--out", str(tmp_path), "--json"]
@@ -52,6 +54,7 @@ def test_wear_stage_syntax_errors(capsys, tmp_path):
     assert not (tmp_path / "x").exists()
 
 
+@pytest.mark.slow
 def test_stability_and_bifurcation_commands(capsys, tmp_path):
     code, out, err = run(capsys, ["stability", "--out", str(tmp_path / "s"), "--json"])
     assert code == 0, err

@@ -113,6 +113,7 @@ def test_help_via_console_script(tmp_path):
     assert result.stderr == ""
 
 
+@pytest.mark.integration
 def test_importing_the_cli_does_not_import_heavy_modules(tmp_path):
     code = (
         "import sys, wheelmaint.cli; "
@@ -313,6 +314,7 @@ def test_params_json_succeeds(capsys):
 # --- the real console script ----------------------------------------------------------------------------------------
 
 
+@pytest.mark.integration
 @pytest.mark.parametrize(
     ("args", "expected"),
     [
@@ -337,6 +339,7 @@ def test_console_script_usage_errors(tmp_path, args, expected):
     assert result.stderr == expected + "\n"
 
 
+@pytest.mark.integration
 def test_console_script_undecodable_argv_byte(tmp_path):
     # a non-UTF-8 byte in argv arrives as a lone surrogate; the error line must still be written
     result = run_subprocess(["params", "--set", "lateral_damping_kNs_per_m=\udcff"], tmp_path)
@@ -346,6 +349,7 @@ def test_console_script_undecodable_argv_byte(tmp_path):
     assert "lateral_damping_kNs_per_m: value " in result.stderr and "is not a number" in result.stderr
 
 
+@pytest.mark.integration
 def test_console_script_stability_bad_set_creates_nothing(tmp_path):
     out_dir = tmp_path / "report"
     result = run_subprocess(["stability", "--out", str(out_dir), "--set", "lateral_damping_kNs_per_m=abc"], tmp_path)
@@ -358,6 +362,7 @@ def test_console_script_stability_bad_set_creates_nothing(tmp_path):
 # --- known bugs -----------------------------------------------------------------------------------------------------
 
 
+@pytest.mark.integration
 def test_control_character_in_vehicle_file_is_a_usage_error(tmp_path):
     path = tmp_path / "bell.yaml"
     path.write_text(PRESET_TEXT.replace("name: crh3", "name: crh3\x07"), encoding="utf-8")

@@ -33,6 +33,7 @@ def at_speed(curves, kmh):
     return [c for c in curves if math.isclose(c.speed_kmh, kmh)]
 
 
+@pytest.mark.slow
 def test_every_family_has_its_integer_division_centres(crh3, coarse_curves):
     table = windows_table(life_windows(crh3, at_speed(coarse_curves, 300.0)))
     f2 = at_speed(coarse_curves, 300.0)[0].model_frequency_hz

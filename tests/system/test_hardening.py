@@ -190,6 +190,7 @@ def test_an_interrupted_run_leaves_the_previous_report_intact(tmp_path, sig):
         assert (out_dir / name).read_bytes() == data
 
 
+@pytest.mark.slow
 def test_nothing_is_written_outside_the_report_directory(capsys, tmp_path):
     before = set(tmp_path.iterdir())
     code, out, err = run(capsys, ["wear", "--speed-kmh", "300", "--revolutions", "5", "--out", str(tmp_path / "r")])

@@ -361,6 +361,7 @@ def test_json_into_a_full_stdout_exits_1_and_publishes_nothing(tmp_path):
     assert not out.exists() and sorted(p.name for p in tmp_path.iterdir()) == ["fleet.yaml"]
 
 
+@pytest.mark.slow
 def test_an_interrupt_while_the_workbook_is_written_is_one_line(tmp_path, capsys, monkeypatch):
     import wheelmaint.report.workbook as workbook
 
@@ -373,6 +374,7 @@ def test_an_interrupt_while_the_workbook_is_written_is_one_line(tmp_path, capsys
     assert not (tmp_path / "r").exists()
 
 
+@pytest.mark.slow
 def test_a_failure_in_the_workbook_worker_is_one_line_and_nothing_is_published(tmp_path, capsys, monkeypatch):
     import wheelmaint.report.workbook as workbook
 

@@ -13,6 +13,7 @@ import re
 import shlex
 import subprocess
 import sys
+import tomllib
 from pathlib import Path
 
 import pandas as pd
@@ -268,6 +269,10 @@ def test_ci_runs_the_readme_test_command_and_the_same_checks_as_pre_commit():
         line.strip() for line in README.splitlines() if "pytest" in line and line.strip().startswith("python3")
     )
     assert test_command in ci.splitlines(), "the README's test command is .ci/run's"
+    # the default selection (addopts) leaves the slow, integration and browser tests out; CI runs them all
+    addopts = tomllib.loads((REPO / "pyproject.toml").read_text(encoding="utf-8"))["tool"]["pytest"]["ini_options"]
+    assert "-m 'not slow and not integration and not browser'" in addopts["addopts"]
+    assert test_command.endswith('pytest -m "" -n 2'), "CI clears the default selection"
     hooks = yaml.safe_load((REPO / ".pre-commit-config.yaml").read_text(encoding="utf-8"))["repos"][0]["hooks"]
     for hook in hooks:
         assert hook["entry"] in ci, hook["entry"]

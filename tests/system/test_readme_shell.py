@@ -147,6 +147,7 @@ def test_the_parser_finds_the_set_up_and_marks_only_long_lines_not_run():
     )
 
 
+@pytest.mark.integration
 @pytest.mark.skipif(shutil.which("git") is None or shutil.which("bash") is None, reason="needs git and bash")
 def test_every_readme_line_runs_in_a_fresh_shell(tmp_path):
     lines = readme_lines((REPO / "README.md").read_text(encoding="utf-8"))
