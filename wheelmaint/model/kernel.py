@@ -76,6 +76,10 @@ _RK4 = 0
 _DOP853 = 1
 
 
+#: A float64 array (states, the packed parameters, the profile, the wear accumulator).
+Array = np.ndarray
+
+
 class Integration(NamedTuple):
     """What :func:`integrate` and :func:`integrate_high_order` return (a tuple, so it also unpacks
     as ``trajectory, steps_done, min_fz, contact_lost_steps``)."""
@@ -461,14 +465,7 @@ def _drive(x0, t0, dt, n_steps, p, profile, record_stride, wear, method):
 
 @njit
 def integrate(
-    x0: np.ndarray,
-    t0: float,
-    dt: float,
-    n_steps: int,
-    p: np.ndarray,
-    profile: np.ndarray,
-    record_stride: int,
-    wear: np.ndarray,
+    x0: Array, t0: float, dt: float, n_steps: int, p: Array, profile: Array, record_stride: int, wear: Array
 ) -> Integration:
     """Integrate from (t0, x0) for n_steps of dt [s] with RK4.
 
@@ -483,14 +480,7 @@ def integrate(
 
 @njit
 def integrate_high_order(
-    x0: np.ndarray,
-    t0: float,
-    dt: float,
-    n_steps: int,
-    p: np.ndarray,
-    profile: np.ndarray,
-    record_stride: int,
-    wear: np.ndarray,
+    x0: Array, t0: float, dt: float, n_steps: int, p: Array, profile: Array, record_stride: int, wear: Array
 ) -> Integration:
     """Integrate from (t0, x0) for n_steps of dt [s] with the fixed-step 8th-order DOP853 tableau.
 
