@@ -300,6 +300,8 @@ def test_the_scan_is_the_models_f2_plus_minus_five_percent():
 # --- the command -----------------------------------------------------------------------------------------------------
 
 
+@pytest.mark.integration
+@pytest.mark.slow
 def test_the_command_writes_the_profile_the_figure_and_fit_json(crh3, atlas, example, tmp_path, capsys):
     path = tmp_path / "m.csv"
     make.write_measurements(example, path, unit="um")
@@ -328,6 +330,8 @@ def test_the_command_writes_the_profile_the_figure_and_fit_json(crh3, atlas, exa
     assert header.startswith("fixed_frequency_hz,ln_likelihood_paper,")
 
 
+@pytest.mark.integration
+@pytest.mark.slow
 def test_a_refused_fit_exits_2_and_writes_nothing(crh3, atlas, tmp_path, capsys):
     path = tmp_path / "small.csv"
     make.write_measurements(campaign(crh3, atlas, wheelsets=40, max_km=8_000.0), path)
@@ -340,6 +344,7 @@ def test_a_refused_fit_exits_2_and_writes_nothing(crh3, atlas, tmp_path, capsys)
     assert not out.exists()
 
 
+@pytest.mark.slow
 def test_a_semicolon_campaign_is_fitted_with_the_eu_dialect(crh3, atlas, example, tmp_path, capsys):
     path = tmp_path / "eu.csv"
     make.write_measurements(example, path, dialect="eu")
@@ -354,6 +359,7 @@ def test_a_semicolon_campaign_is_fitted_with_the_eu_dialect(crh3, atlas, example
     assert ";" in (out / "likelihood_profile.csv").read_text().splitlines()[0]  # written in the dialect read
 
 
+@pytest.mark.slow
 def test_the_shipped_example_campaign(crh3):
     """data/example-measurements.csv is what examples/make_measurements.py writes: 300 wheelsets, 60 orders.
     With the shipped atlas it fits to the true 581 Hz."""
@@ -368,6 +374,7 @@ def test_the_shipped_example_campaign(crh3):
     assert abs(result.value_hz - TRUE_F2_HZ) <= 0.5 and result.low_hz <= TRUE_F2_HZ <= result.high_hz
 
 
+@pytest.mark.slow
 def test_a_profile_per_level_as_the_fleet_file_gives_them(crh3, atlas, example, example_fit):
     per_level = fit(crh3, atlas, example, compare_laws=False, profile={250.0: PROFILE, 300.0: PROFILE})
     assert_allclose(per_level.profile["ln_likelihood_paper"], example_fit.profile["ln_likelihood_paper"])

@@ -124,6 +124,7 @@ def test_the_growth_map_recovers_a_stretch_and_an_amplitude(stretch, amplitude):
     assert plain_rms >= rms
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("truth", ["crh3", "crh3-modal"])
 def test_a_campaign_prefers_the_reading_it_was_made_under(atlases, truth):
     # a synthetic campaign grown by one reading's curves: the other reading's curves explain it worse,

@@ -96,6 +96,7 @@ def test_calibrate_command_round_trip(capsys, tmp_path):
     assert json.loads(out)["fixed_frequency_eigenvalue_hz"] == pytest.approx(580.0, abs=0.1)
 
 
+@pytest.mark.integration
 def test_windows_and_risk_map_commands(capsys, tmp_path):
     argv = ["windows", "--speed-kmh", "300", "400", "--fixed-frequency-hz", "586.2", "--out", str(tmp_path / "w")]
     code, out, err = run(capsys, argv + ["--json"])

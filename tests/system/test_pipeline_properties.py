@@ -156,6 +156,7 @@ def test_any_fleet_that_loads_plans_and_writes(text, synthetic_atlas, tmp_path_f
     assert {p.name for p in written} >= {"plan.csv", "risk.csv", "windows.csv", "trainsets.csv", "manifest.json"}
 
 
+@pytest.mark.slow
 def test_a_life_with_no_integer_order_plans(synthetic_atlas, tmp_path):
     """920 -> 917 mm at 300 km/h holds no integer order: the windows table is empty, the plan still runs."""
     path = tmp_path / "narrow.yaml"

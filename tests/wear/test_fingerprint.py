@@ -104,6 +104,7 @@ def test_stated_tolerances_rule_over_the_code_defaults():
     assert fp.compare_probes(recorded, moved, {"lower_kmh": {"rtol": 0.0, "atol": 0.01}}) == []
 
 
+@pytest.mark.slow
 def test_a_refactor_that_keeps_behaviour_costs_one_probe_run_then_nothing(crh3, small, fresh_verdicts, monkeypatch):
     runs = []
     real = fp.measure_probes
