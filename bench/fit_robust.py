@@ -40,7 +40,9 @@ coverage >= 85 %, |bias| <= 0.3 Hz, confident misses 0, refusals <= 10 % outside
 no-information rows, and every no-information campaign refused.
 
 Run: ``.venv/bin/python bench/fit_robust.py --quick`` (one campaign per knob value, a few
-minutes on one core) or ``--campaigns 10`` for the full grid.
+minutes on one core) or ``--campaigns 10`` for the full grid; ``--part 1/2`` and ``--part 2/2`` in two
+processes split the grid (the no-information campaigns run in the last part). ``--seed S+1`` repeats the
+grid with each value's second campaign of ``--seed S --campaigns 2``.
 """
 
 from __future__ import annotations
