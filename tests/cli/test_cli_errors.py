@@ -17,7 +17,7 @@ PRESET_TEXT = (REPO / "configs" / "crh3.yaml").read_text(encoding="utf-8")
 # Commands that take --vehicle and --set; `plan` reads its vehicle from the fleet file (tests/planning/test_plan.py),
 # `reproduce` always runs the shipped CRH3 set (tests/reproduce/test_reproduce.py).
 COMMANDS = ["frequency", "params", "stability", "bifurcation", "calibrate", "wear", "windows", "risk-map"]
-ALL_COMMANDS = COMMANDS + ["plan", "reproduce", "atlas", "fit-frequency"]
+ALL_COMMANDS = COMMANDS + ["plan", "reproduce", "atlas", "fit-frequency", "schema"]
 
 
 def run(capsys, argv: list[str]) -> tuple[int, str, str]:

@@ -17,6 +17,7 @@ from . import (  # noqa: F401  (importing a command module registers its command
     model_commands,
     plan_commands,
     reproduce_commands,
+    schema_commands,
     wear_commands,
 )
 from .root import COMMANDS, _SectionedGroup, app

@@ -82,6 +82,7 @@ COMMANDS: tuple[tuple[str, dict[str, str]], ...] = (
         "Parameters, atlas and the paper",
         {
             "params": "Every parameter with its unit, value, source, effect.",
+            "schema": "The fleet file's JSON Schema, for an editor's YAML checks.",
             "calibrate": "Recompute ky, cy, psi from f2 and the band edges.",
             "atlas": "Build or summarise a growth atlas (precomputed growth).",
             "reproduce": "Reproduce Figures 3-10 and test the paper's claims.",

@@ -1,7 +1,9 @@
 """The fleet as the depot describes it: the fleet file, its defaults, structure and speed profiles.
 
-Owns :mod:`.loader` (reading and checking the fleet file, the wheelset list, the structure),
-:mod:`.defaults` (the planning defaults a fleet file may override, each with its reason) and
+Owns :mod:`.schema` (every key of the fleet file with its kind, default, unit, range and reason, the one
+validator that walks them, and their JSON Schema), :mod:`.loader` (reading the fleet file and the checks
+across keys), :mod:`.wheelsets` (the wheelset list and the structure), :mod:`.defaults` (the planning
+defaults a fleet file may override, each with its reason) and
 :mod:`.speed` (speed profiles about a level).
 
 May import: ``model``, ``laws``, ``analysis``, ``wear``, ``atlas``, ``io`` and the top-level modules.

@@ -1,0 +1,37 @@
+"""The schema command: the JSON Schema of the fleet file, for an editor's YAML language server."""
+
+from __future__ import annotations
+
+import enum
+from typing import Annotated
+
+import typer
+
+from .common import handled_errors, stdout_checked
+from .root import app
+
+
+class SchemaName(enum.StrEnum):
+    """The files wheelmaint publishes a schema of."""
+
+    fleet = "fleet"
+
+
+@app.command("schema")
+def schema_command(
+    name: Annotated[SchemaName, typer.Argument(help="The file to describe: 'fleet' (the fleet file).")],
+) -> None:
+    """Print the JSON Schema (draft 2020-12) of the fleet file, each key with its unit, range and reason.
+
+    Save it (`wheelmaint schema fleet > fleet.schema.json`) and put
+    `# yaml-language-server: $schema=fleet.schema.json` at the top of a fleet file: an editor with a YAML
+    language server then checks the file as it is typed. What needs several keys or the vehicle (a speed
+    level above its maximum speed, an f2 far from the model's) is checked by `wheelmaint plan` at load.
+    """
+    with handled_errors(), stdout_checked():
+        import json
+        import sys
+
+        from ..fleet.schema import json_schema
+
+        sys.stdout.write(json.dumps(json_schema(), indent=2, ensure_ascii=False) + "\n")
