@@ -27,7 +27,6 @@ from typing import Any
 import pandas as pd
 
 from ..errors import InputError
-from ..io.csvread import parse_numbers, read_csv_table
 from ..io.yamlio import YamlDocument, load_yaml
 from ..laws.wear import DEFAULT_WEAR_LAW
 from ..parameters import VehicleParameters, load_vehicle
@@ -61,7 +60,7 @@ from .schema import (
     resolve_path,
     suggest,
 )
-from .speed import SpeedProfile
+from .speed import SpeedProfile, read_speed_histogram
 from .wheelsets import (
     MAX_CSV_BYTES,
     NUMBER_FIELDS,
@@ -85,7 +84,6 @@ __all__ = [
     "PLAUSIBLE",
     "OUTPUTS",
     "parse_outputs",
-    "read_speed_histogram",
     "structure_label",
 ]
 
@@ -564,29 +562,6 @@ def _one_profile(doc, spec: dict, path, level, dialect, inputs: list[Path]) -> S
         inputs.append(raw)
         return read_speed_histogram(raw, level, dialect)
     return SpeedProfile.uniform(raw) if kind == "uniform_kmh" else SpeedProfile.normal(raw)
-
-
-def read_speed_histogram(path: Path, level_kmh: float, dialect: str = "standard") -> SpeedProfile:
-    """A speed histogram CSV (columns from_kmh, to_kmh, share: the share of distance per bin)."""
-    table = read_csv_table(
-        path, what="speed histogram CSV", required=("from_kmh", "to_kmh", "share"), dialect=dialect, max_bytes=5_000_000
-    )
-    if not table.rows:
-        raise InputError(f"{path}: speed histogram CSV has no bins")
-    lo = parse_numbers(table, "from_kmh", minimum=0.0, allow_zero=False)
-    hi = parse_numbers(table, "to_kmh", minimum=0.0, allow_zero=False)
-    share = parse_numbers(table, "share", minimum=0.0)
-    for i in range(len(lo)):
-        if not hi[i] > lo[i]:
-            raise InputError(f"{table.where(i)}: to_kmh ({hi[i]:g}) must be above from_kmh ({lo[i]:g})")
-        if abs(0.5 * (lo[i] + hi[i]) - level_kmh) > 0.3 * level_kmh:
-            raise InputError(
-                f"{table.where(i)}: bin {lo[i]:g}-{hi[i]:g} km/h is not plausible for the "
-                f"{level_kmh:g} km/h level (more than 30 % away)"
-            )
-    if not share.sum() > 0:
-        raise InputError(f"{path}: the shares of the speed histogram sum to zero")
-    return SpeedProfile.histogram(lo, hi, share, level_kmh, label=f"histogram {path.name}")
 
 
 def _load_fleet_vehicle(doc: YamlDocument, value: Any) -> VehicleParameters:

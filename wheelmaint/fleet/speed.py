@@ -18,12 +18,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
 from ..errors import InputError
+from ..io.csvread import parse_numbers, read_csv_table
 
-__all__ = ["SpeedProfile", "constant_speed"]
+__all__ = ["SpeedProfile", "constant_speed", "read_speed_histogram"]
 
 #: Samples of a continuous profile: enough that the discretised average is smooth at the detuning
 #: grid of the growth curves (1e-4).
@@ -121,3 +123,26 @@ def constant_speed() -> SpeedProfile:
 def _check_width(value: float, what: str) -> None:
     if not (math.isfinite(value) and value >= 0):
         raise InputError(f"{what} must be >= 0 km/h, got {value!r}")
+
+
+def read_speed_histogram(path: Path, level_kmh: float, dialect: str = "standard") -> SpeedProfile:
+    """A speed histogram CSV (columns from_kmh, to_kmh, share: the share of distance per bin)."""
+    table = read_csv_table(
+        path, what="speed histogram CSV", required=("from_kmh", "to_kmh", "share"), dialect=dialect, max_bytes=5_000_000
+    )
+    if not table.rows:
+        raise InputError(f"{path}: speed histogram CSV has no bins")
+    lo = parse_numbers(table, "from_kmh", minimum=0.0, allow_zero=False)
+    hi = parse_numbers(table, "to_kmh", minimum=0.0, allow_zero=False)
+    share = parse_numbers(table, "share", minimum=0.0)
+    for i in range(len(lo)):
+        if not hi[i] > lo[i]:
+            raise InputError(f"{table.where(i)}: to_kmh ({hi[i]:g}) must be above from_kmh ({lo[i]:g})")
+        if abs(0.5 * (lo[i] + hi[i]) - level_kmh) > 0.3 * level_kmh:
+            raise InputError(
+                f"{table.where(i)}: bin {lo[i]:g}-{hi[i]:g} km/h is not plausible for the "
+                f"{level_kmh:g} km/h level (more than 30 % away)"
+            )
+    if not share.sum() > 0:
+        raise InputError(f"{path}: the shares of the speed histogram sum to zero")
+    return SpeedProfile.histogram(lo, hi, share, level_kmh, label=f"histogram {path.name}")
