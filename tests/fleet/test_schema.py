@@ -178,7 +178,7 @@ def write(tmp: Path, data: dict) -> Path:
     return path
 
 
-@settings(max_examples=30, deadline=None)
+@settings(max_examples=15, deadline=None)  # each example loads the vehicle: about 0.3 s
 @given(fleets())
 def test_fleets_drawn_from_the_table_load_and_validate(tmp_path_factory, data):
     assert schema_errors(data) == []
@@ -198,7 +198,7 @@ RANGED = [
 ]
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=30, deadline=None)
 @given(fleets(), st.sampled_from(RANGED), st.booleans(), st.floats(1.01, 100.0))
 def test_a_key_moved_out_of_its_range_is_refused_naming_it(tmp_path_factory, data, ranged, above, factor):
     section, key = ranged

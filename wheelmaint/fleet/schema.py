@@ -42,6 +42,9 @@ __all__ = [
     "read_value",
     "suggest",
     "resolve_path",
+    "number",
+    "checked_number",
+    "plausible",
 ]
 
 
@@ -189,7 +192,11 @@ def resolve_path(doc: YamlDocument, value: Any, *path: Any) -> Path:
 
 def number(doc: YamlDocument, value: Any, *path: Any, sign: str = "positive") -> float:
     """A finite number (``sign``: "positive", "nonnegative" or "any"), else an error naming ``path``."""
-    name, where = _dotted(path), doc.where(*path)
+    return checked_number(doc.where(*path), _dotted(path), value, sign)
+
+
+def checked_number(where: str, name: str, value: Any, sign: str = "positive") -> float:
+    """:func:`number` for a value located by ``where`` (``file:line``) and called ``name`` in the message."""
     if isinstance(value, bool) or not isinstance(value, int | float):
         raise InputError(f"{where}: {name} must be a number, got {value!r}")
     try:

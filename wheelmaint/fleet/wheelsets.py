@@ -23,7 +23,7 @@ from ..io.csvread import CsvTable, parse_numbers, read_csv_table
 from ..io.text import cell_problem, id_problem
 from ..io.xlsxread import is_workbook, read_sheet_table
 from ..io.yamlio import YamlDocument
-from .schema import PLAUSIBLE, WHEELSET_FIELDS, plausible
+from .schema import PLAUSIBLE, WHEELSET_FIELDS, checked_number, plausible
 
 __all__ = [
     "WHEELSET_COLUMNS",
@@ -47,6 +47,7 @@ NEW_WHEEL_TOLERANCE_MM = 2.0
 #: Inline wheelset fields read as numbers; every other field (id, trainset, car, bogie, a depot's own
 #: columns) is text, read as the exact characters written.
 NUMBER_FIELDS = ("diameter_mm", "speed_kmh", "km_since_reprofile")
+_NUMBER_SPECS = tuple(k for k in WHEELSET_FIELDS if k.name in NUMBER_FIELDS)
 
 
 def _missing_hint(key: str) -> str:
@@ -99,7 +100,8 @@ def _wheelset_row(item: dict, where: Callable[[str], str], defaults: dict[str, f
     _check_text(where("id"), "id", row["id"])
     for key in defaults:
         row[f"_default_{key}"] = key not in item or item[key] is None or item[key] == ""
-    for key, allow_zero in (("diameter_mm", False), ("speed_kmh", False), ("km_since_reprofile", True)):
+    for spec in _NUMBER_SPECS:
+        key = spec.name
         value = defaults[key] if key in defaults and row.get(f"_default_{key}") else item.get(key)
         if value is None or value == "":
             raise InputError(f"{where(key)}: missing field '{key}'{_missing_hint(key)}")
@@ -108,16 +110,8 @@ def _wheelset_row(item: dict, where: Callable[[str], str], defaults: dict[str, f
                 value = float(value)
             except ValueError:
                 raise InputError(f"{where(key)}: {key} must be a number, got {value!r}") from None
-        if isinstance(value, bool) or not isinstance(value, int | float):
-            raise InputError(f"{where(key)}: {key} must be a number, got {value!r}")
-        try:
-            number = float(value)
-        except OverflowError:
-            raise InputError(f"{where(key)}: {key} is out of range") from None
-        if not math.isfinite(number) or number < 0 or (number == 0 and not allow_zero):
-            raise InputError(f"{where(key)}: {key} must be {'>= 0' if allow_zero else '> 0'}, got {value!r}")
-        plausible(where(key), key, number, key)
-        row[key] = number
+        assert spec.plausible is not None, key
+        row[key] = plausible(where(key), key, checked_number(where(key), key, value, spec.sign), spec.plausible)
     for key, value in item.items():
         if key in row:
             continue
