@@ -76,7 +76,7 @@ def test_a_minimal_fleet_loads(tmp_path):
         ("turning: {cut_mm: 1.0}", "turning: {cut_mm: 0}", r":9: turning.cut_mm must be > 0"),
         ("  start_date: 2026-12-01", "  start_date: soon", r":8: wear.start_date must be a date"),
         ("diameter_mm: 915.6", "diameter_mm: big", r":11: wheelset 'A-1': diameter_mm must be a number, got 'big'"),
-        ("diameter_mm: 915.6", "diameter_mm: .nan", r":11: wheelset 'A-1': diameter_mm must be > 0"),
+        ("diameter_mm: 915.6", "diameter_mm: .nan", r":11: wheelset 'A-1': diameter_mm must be finite, got nan"),
         ("diameter_mm: 915.6", "diameter_mm: -1", r":11: wheelset 'A-1': diameter_mm must be > 0"),
         ("speed_kmh: 300, km", "speed_kmh: 0, km", r":11: wheelset 'A-1': speed_kmh must be > 0"),
         ("speed_kmh: 300, km", "speed_kmh: 280, km", r"wheelset 'A-1': speed_kmh 280 is not one of speed_levels_kmh"),
