@@ -45,6 +45,11 @@ __all__ = [
     "number",
     "checked_number",
     "plausible",
+    "check_keys",
+    "as_mapping",
+    "date",
+    "key_schema",
+    "json_schema",
 ]
 
 
