@@ -2,9 +2,8 @@
 validator (:func:`read_section`) and exported as a JSON Schema (:func:`json_schema`, ``wheelmaint schema
 fleet``) so that an editor's YAML language server checks a fleet file as it is typed.
 
-The table is plain dataclass data (:class:`Key`), not a pydantic or msgspec model: docs/decisions.md,
-"Issue 24, item 3", gives the measurements that chose it (load time in a fresh process, and the error
-messages of five typical mistakes, which must keep the ``file:line: field`` of the YAML).
+The table is plain dataclass data (:class:`Key`), not a pydantic or msgspec model, chosen by load time
+and by the error messages of five typical mistakes (docs/decisions.md, "Issue 24, item 3").
 
 A key whose value needs more than the table can say (the wheelset list, which needs the wheelset
 defaults; the speed profiles, which need the levels) is a ``CUSTOM`` key: the table gives its reason
@@ -392,9 +391,8 @@ def key_schema(key: Key) -> dict[str, Any]:
 def json_schema() -> dict[str, Any]:
     """The fleet file as a JSON Schema (draft 2020-12), every key with its unit, range and reason.
 
-    An editor's YAML language server validates a fleet file against it as it is typed (README, "Fleet
-    file"). It states what one key can say; what needs several keys or the vehicle (a level above the
-    vehicle's maximum speed, an f2 far from the model's, a wheel above new) is checked at load.
+    An editor's YAML language server checks a fleet file with it as it is typed (README, "Fleet file");
+    what needs several keys or the vehicle is checked at load.
 
     Returns
     -------
