@@ -16,21 +16,21 @@ demand of its speed levels (``speed_levels_kmh`` as a mapping).
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import fields
 from typing import Any
 
 from ..errors import InputError
 from ..io.yamlio import YamlDocument
-from . import loader as _loader
-from .costs import Costs
+from .costs import COST_UNITS, Costs
 
 __all__ = [
     "POLICIES",
     "DEFAULT_POLICY",
     "costs_from_mapping",
+    "costs_schema",
     "policy_from_value",
     "levels_and_demand",
+    "route_demand_of",
     "check_demand",
 ]
 
@@ -41,59 +41,77 @@ POLICIES = ("rule", "optimal", "routine")
 DEFAULT_POLICY = "rule"
 _DEMAND_KEYS = ("trainsets",)
 
+# The checks come from fleet/schema.py, which lists these keys in its table and so imports this module:
+# they are imported where they are used, not at the top.
 
-def costs_from_mapping(doc: YamlDocument, value: Any) -> Costs:
+
+def costs_from_mapping(doc: YamlDocument, value: Any, path: tuple = ("costs",)) -> Costs:
     """The fleet file's ``costs:`` as :class:`Costs` (missing: the defaults)."""
-    given = _loader._mapping(doc, value, "costs")
-    names = tuple(f.name for f in fields(Costs))
-    _loader._check_keys(doc, given, names, "costs")
-    prices = {key: _loader._number(doc, v, "costs", key, allow_zero=True) for key, v in given.items()}
+    from .schema import as_mapping, check_keys, number
+
+    given = as_mapping(doc, value, *path)
+    check_keys(doc, given, tuple(f.name for f in fields(Costs)), *path)
+    prices = {key: number(doc, v, *path, key, sign="nonnegative") for key, v in given.items()}
     try:
         return Costs(**prices)
     except ValueError as exc:  # the one rule between two prices
-        raise InputError(f"{doc.where('costs', 'polygon_hard_limit_um')}: costs: {exc}") from None
+        raise InputError(f"{doc.where(*path, 'polygon_hard_limit_um')}: costs: {exc}") from None
 
 
-def policy_from_value(doc: YamlDocument, value: Any) -> str:
+def costs_schema() -> dict[str, Any]:
+    """The JSON Schema of ``costs:`` (each price with its unit and default)."""
+    return {
+        "type": ["object", "null"],
+        "additionalProperties": False,
+        "properties": {
+            f.name: {"type": "number", "minimum": 0, "default": f.default, "description": COST_UNITS[f.name]}
+            for f in fields(Costs)
+        },
+    }
+
+
+def policy_from_value(doc: YamlDocument, value: Any, path: tuple = ("policy",)) -> str:
     """The fleet file's ``policy:`` (missing: :data:`DEFAULT_POLICY`)."""
     if value is None:
         return DEFAULT_POLICY
     if not isinstance(value, str) or value.strip().lower() not in POLICIES:
-        raise InputError(f"{doc.where('policy')}: policy must be one of {', '.join(POLICIES)}, got {value!r}")
+        raise InputError(f"{doc.where(*path)}: policy must be one of {', '.join(POLICIES)}, got {value!r}")
     return value.strip().lower()
 
 
 def levels_and_demand(
-    doc: YamlDocument, value: Any, levels_of_list: Callable[[YamlDocument, Any], tuple[float, ...]]
-) -> tuple[tuple[float, ...], dict[float, int] | None]:
-    """The speed levels [km/h] and, where ``speed_levels_kmh`` is a mapping, the trainsets each needs.
+    doc: YamlDocument, value: dict, path: tuple = ("speed_levels_kmh",)
+) -> tuple[tuple[float, ...], dict[float, int]]:
+    """The speed levels [km/h] of ``speed_levels_kmh`` written as a mapping, and the trainsets each needs."""
+    from .schema import check_keys, plausible
 
-    ``levels_of_list`` reads the list form (the loader's own check of levels).
-    """
-    if not isinstance(value, dict):
-        return levels_of_list(doc, value), None
-    if not value:
-        return levels_of_list(doc, value), None  # the list reader's message for an empty value
     levels: list[float] = []
     demand: dict[float, int] = {}
     for key, spec in value.items():
-        where = doc.where("speed_levels_kmh", str(key))
+        where = doc.where(*path, str(key))
         level = _level_key(where, key)
-        _loader._plausible(where, f"speed_levels_kmh.{key}", level, "speed_kmh")
+        plausible(where, f"speed_levels_kmh.{key}", level, "speed_kmh")
         if level in demand:
             raise InputError(f"{where}: speed_levels_kmh lists {level:g} km/h twice")
         if not isinstance(spec, dict) or "trainsets" not in spec:
             raise InputError(f"{where}: speed_levels_kmh.{key} must be a mapping like {{trainsets: 4}}")
-        _loader._check_keys(doc, spec, _DEMAND_KEYS, "speed_levels_kmh", str(key))
+        check_keys(doc, spec, _DEMAND_KEYS, *path, str(key))
         count = spec["trainsets"]
         if isinstance(count, bool) or not isinstance(count, int) or count < 0:
             raise InputError(
-                f"{doc.where('speed_levels_kmh', str(key), 'trainsets')}: speed_levels_kmh.{key}.trainsets "
+                f"{doc.where(*path, str(key), 'trainsets')}: speed_levels_kmh.{key}.trainsets "
                 f"must be a whole number >= 0, got {count!r}"
             )
         levels.append(level)
         demand[level] = count
     return tuple(levels), demand
+
+
+def route_demand_of(doc: YamlDocument) -> dict[float, int] | None:
+    """Each level's route demand [trainsets] where the file writes ``speed_levels_kmh`` as a mapping
+    (None: the list form, a free choice of level)."""
+    value = doc.data.get("speed_levels_kmh")
+    return levels_and_demand(doc, value)[1] if isinstance(value, dict) and value else None
 
 
 def check_demand(doc: YamlDocument, demand: dict[float, int] | None, trainsets: int) -> None:
