@@ -25,10 +25,12 @@ from .costs import COST_UNITS, Costs
 
 __all__ = [
     "POLICIES",
+    "DEMAND_SCHEMA",
     "DEFAULT_POLICY",
     "costs_from_mapping",
     "costs_schema",
     "policy_from_value",
+    "speed_levels",
     "levels_and_demand",
     "route_demand_of",
     "check_demand",
@@ -40,6 +42,18 @@ POLICIES = ("rule", "optimal", "routine")
 #: byte-identical, and its windows are the plan's safety reading (docs/decisions.md, issue 25).
 DEFAULT_POLICY = "rule"
 _DEMAND_KEYS = ("trainsets",)
+#: ``speed_levels_kmh`` as a mapping: each level [km/h] with the trainsets its routes need (issue 25).
+DEMAND_SCHEMA: dict[str, Any] = {
+    "type": "object",
+    "minProperties": 1,
+    "propertyNames": {"pattern": "^[0-9]+([.][0-9]+)?$"},
+    "additionalProperties": {
+        "type": "object",
+        "required": ["trainsets"],
+        "additionalProperties": False,
+        "properties": {"trainsets": {"type": "integer", "minimum": 0}},
+    },
+}
 
 # The checks come from fleet/schema.py, which lists these keys in its table and so imports this module:
 # they are imported where they are used, not at the top.
@@ -77,6 +91,22 @@ def policy_from_value(doc: YamlDocument, value: Any, path: tuple = ("policy",)) 
     if not isinstance(value, str) or value.strip().lower() not in POLICIES:
         raise InputError(f"{doc.where(*path)}: policy must be one of {', '.join(POLICIES)}, got {value!r}")
     return value.strip().lower()
+
+
+def speed_levels(doc: YamlDocument, levels: Any, path: tuple = ("speed_levels_kmh",)) -> tuple[float, ...]:
+    """The speed levels [km/h] of ``speed_levels_kmh``: a list, or a mapping of each level to its route demand."""
+    from .schema import number, plausible
+
+    if isinstance(levels, dict) and levels:
+        return levels_and_demand(doc, levels, path)[0]
+    if not isinstance(levels, list) or not levels:
+        raise InputError(f"{doc.where(*path)}: speed_levels_kmh must be a non-empty list of speeds, e.g. [300, 250]")
+    values = tuple(number(doc, v, *path, i) for i, v in enumerate(levels))
+    for i, v in enumerate(values):
+        plausible(doc.where(*path, i), f"speed_levels_kmh.{i}", v, "speed_kmh")
+    if len(set(values)) != len(values):
+        raise InputError(f"{doc.where(*path)}: speed_levels_kmh lists a level twice")
+    return values
 
 
 def levels_and_demand(

@@ -531,19 +531,6 @@ def _wheelset_schema() -> dict[str, Any]:
     return out
 
 
-def _parse_levels(doc: YamlDocument, levels: Any, path: tuple) -> tuple[float, ...]:
-    if isinstance(levels, dict) and levels:  # each level with its route demand (issue 25)
-        return economics.levels_and_demand(doc, levels, path)[0]
-    if not isinstance(levels, list) or not levels:
-        raise InputError(f"{doc.where(*path)}: speed_levels_kmh must be a non-empty list of speeds, e.g. [300, 250]")
-    values = tuple(number(doc, v, *path, i) for i, v in enumerate(levels))
-    for i, v in enumerate(values):
-        plausible(doc.where(*path, i), f"speed_levels_kmh.{i}", v, "speed_kmh")
-    if len(set(values)) != len(values):
-        raise InputError(f"{doc.where(*path)}: speed_levels_kmh lists a level twice")
-    return values
-
-
 def _parse_atlas(doc: YamlDocument, value: Any, path: tuple) -> str | Path | None:
     if value is None or value == "none":
         return None
@@ -551,19 +538,6 @@ def _parse_atlas(doc: YamlDocument, value: Any, path: tuple) -> str | Path | Non
         return value
     return resolve_path(doc, value, *path)
 
-
-#: ``speed_levels_kmh`` as a mapping: each level [km/h] with the trainsets its routes need (issue 25).
-_DEMAND_SCHEMA: dict[str, Any] = {
-    "type": "object",
-    "minProperties": 1,
-    "propertyNames": {"pattern": "^[0-9]+([.][0-9]+)?$"},
-    "additionalProperties": {
-        "type": "object",
-        "required": ["trainsets"],
-        "additionalProperties": False,
-        "properties": {"trainsets": {"type": "integer", "minimum": 0}},
-    },
-}
 
 #: The fleet file's keys. The loader reads the CUSTOM ones without a parse function with their context.
 FLEET_KEYS: tuple[Key, ...] = (
@@ -582,9 +556,9 @@ FLEET_KEYS: tuple[Key, ...] = (
     Key("measurements_csv", Kind.PATH, "A roundness campaign: wheelsets with a measured polygon at or above "
         "risk.measured_polygon_db are flagged."),
     Key("speed_levels_kmh", Kind.CUSTOM, "The speed levels the operator may choose from.", "km/h",
-        required=True, parse=_parse_levels, schema={"anyOf": [{"type": "array", "minItems": 1, "uniqueItems": True,
-        "items": {"type": "number", "minimum": PLAUSIBLE["speed_kmh"][0], "maximum": PLAUSIBLE["speed_kmh"][1]}},
-        _DEMAND_SCHEMA]}),
+        required=True, parse=economics.speed_levels, schema={"anyOf": [{"type": "array", "minItems": 1,
+        "uniqueItems": True, "items": {"type": "number", "minimum": PLAUSIBLE["speed_kmh"][0],
+        "maximum": PLAUSIBLE["speed_kmh"][1]}}, economics.DEMAND_SCHEMA]}),
     _num("speed_variation_kmh", "km/h", "Uniform +- band of speed about each level (0: the paper's constant "
          "speed).", default=d.SPEED_VARIATION_KMH, sign="nonnegative", plausible="speed_sd_kmh"),
     Key("speed_profile", Kind.CUSTOM, "Per level (or 'default'): exactly one of uniform_kmh, sd_kmh, "
@@ -615,8 +589,6 @@ FLEET_KEYS: tuple[Key, ...] = (
          "an operator's limit).", plausible="speed_kmh"),
     Key("costs", Kind.CUSTOM, "The prices of the plan's decisions (EUR; each not given keeps its default).",
         parse=economics.costs_from_mapping, schema=economics.costs_schema()),
-    Key("policy", Kind.CUSTOM, "How turning targets are chosen: rule (the window-avoiding rule, the default), "
-        "optimal (the life-optimal targets where their saving clears the guard) or routine (the routine cut).",
-        parse=economics.policy_from_value,
-        schema={"anyOf": [{"enum": list(economics.POLICIES)}, {"type": "null"}]}),
+    Key("policy", Kind.CUSTOM, "Turning targets: rule (the default), optimal or routine (docs/decisions.md).",
+        parse=economics.policy_from_value, schema={"anyOf": [{"enum": list(economics.POLICIES)}, {"type": "null"}]}),
 )  # fmt: skip
