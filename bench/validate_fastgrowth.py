@@ -1,0 +1,129 @@
+"""Benchmark: the linear-response growth solver (``wheelmaint.wear.fastgrowth``) against the shipped
+atlas's time-domain measurements.
+
+Case: the shipped CRH3 atlas (``wheelmaint/presets/crh3-atlas.sqlite``, measured by spin-up plus two
+seeded DOP853 wear runs per point; data this code did not make). For each atlas point at the chosen
+speeds (default 250 and 300 km/h; ``--all-speeds`` for the whole grid), both wear laws, every family
+and every detuning of the grid, ``fast_growth`` is evaluated at the point's own diameter and order
+with the fallback switched off, so every point is the linearisation's own figure.
+
+Printed:
+
+* per speed, law and family: points, how many are within the issue's tolerance (10 % or 0.3
+  e-folds/mm, whichever is larger) among those with |k n - m| >= 0.01, the largest difference
+  there and where it sits (detuning, order), and the largest difference closer to the integer;
+* the worst points overall;
+* the wall time of the whole comparison (one orbit per speed and law, shared by every point).
+
+Targets, printed as PASS/MISS: every point with |k n - m| >= 0.01 within the tolerance.
+
+Run from the project root: ``.venv/bin/python bench/validate_fastgrowth.py`` (~20 s after the
+first compilation; ``--all-speeds`` ~2 min). Options: ``--speeds 250 300``, ``--all-speeds``,
+``--csv FILE`` (every point, fast against atlas).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sqlite3
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from wheelmaint.parameters import load_vehicle
+from wheelmaint.units import kmh_to_ms
+from wheelmaint.wear.fastgrowth import FastGrowthSettings, fast_growth
+
+ROOT = Path(__file__).resolve().parents[1]
+ATLAS = ROOT / "wheelmaint" / "presets" / "crh3-atlas.sqlite"
+RESOLVED_DETUNING = 0.01  # the issue's tolerance applies from here outwards
+
+
+def tolerance(atlas: np.ndarray) -> np.ndarray:
+    """The issue's tolerance: 10 % of the atlas figure or 0.3 e-folds/mm, whichever is larger."""
+    return np.maximum(0.3, 0.1 * np.abs(atlas))
+
+
+def compare(speeds_kmh: list[float] | None) -> pd.DataFrame:
+    """Every in-band, resolved atlas point at ``speeds_kmh`` (None: all) with its fast figure."""
+    with sqlite3.connect(ATLAS) as connection:
+        table = pd.read_sql_query("SELECT * FROM growth WHERE in_band = 1 AND resolved = 1", connection)
+    if speeds_kmh is not None:
+        table = table[table["speed_kmh"].isin(speeds_kmh)]
+    vehicle = load_vehicle("crh3")
+    settings = FastGrowthSettings(fallback_detuning=0.0)
+    fast = []
+    for row in table.itertuples(index=False):
+        point = fast_growth(
+            vehicle,
+            kmh_to_ms(row.speed_kmh),
+            row.diameter_mm / 1e3,
+            int(row.order),
+            family=int(row.family),
+            wear_law=row.wear_law,
+            settings=settings,
+        )
+        fast.append(point.efolds_per_mm)
+    table = table.assign(fast_efolds_per_mm=fast)
+    table["difference"] = table["fast_efolds_per_mm"] - table["efolds_per_mm"]
+    table["within"] = np.abs(table["difference"]) <= tolerance(table["efolds_per_mm"].to_numpy())
+    table["resolved_detuning"] = np.abs(table["detuning"]) >= RESOLVED_DETUNING
+    return table
+
+
+def summary(table: pd.DataFrame) -> pd.DataFrame:
+    rows = []
+    for (speed, law, family), group in table.groupby(["speed_kmh", "wear_law", "family"]):
+        far = group[group["resolved_detuning"]]
+        near = group[~group["resolved_detuning"]]
+        worst = far.loc[far["difference"].abs().idxmax()] if len(far) else None
+        rows.append(
+            {
+                "speed_kmh": speed,
+                "law": law,
+                "k": family,
+                "points": len(group),
+                "within_tol": f"{int(far['within'].sum())}/{len(far)}",
+                "max_diff_efolds_per_mm": None if worst is None else round(float(worst["difference"]), 3),
+                "at_detuning": None if worst is None else round(float(worst["detuning"]), 4),
+                "at_order": None if worst is None else int(worst["order"]),
+                "atlas_there": None if worst is None else round(float(worst["efolds_per_mm"]), 3),
+                "max_diff_near_integer": round(float(near["difference"].abs().max()), 3) if len(near) else None,
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--speeds", type=float, nargs="+", default=[250.0, 300.0])
+    parser.add_argument("--all-speeds", action="store_true")
+    parser.add_argument("--csv", type=Path)
+    args = parser.parse_args()
+    start = time.perf_counter()
+    table = compare(None if args.all_speeds else args.speeds)
+    elapsed = time.perf_counter() - start
+    with pd.option_context("display.width", 200, "display.max_rows", 500, "display.max_columns", 20):
+        print(summary(table).to_string(index=False))
+        far = table[table["resolved_detuning"]]
+        print("\nworst points with |k n - m| >= 0.01 (fast - atlas, e-folds/mm):")
+        cols = ["speed_kmh", "wear_law", "family", "order", "detuning", "efolds_per_mm", "fast_efolds_per_mm"]
+        print(
+            far.reindex(far["difference"].abs().sort_values(ascending=False).index)[cols]
+            .head(12)
+            .to_string(index=False)
+        )
+    passed = bool(far["within"].all())
+    print(f"\n{len(table)} points compared in {elapsed:.1f} s ({1e3 * elapsed / max(1, len(table)):.1f} ms per point)")
+    print(
+        f"target: every point with |k n - m| >= {RESOLVED_DETUNING} within 10 % or 0.3 e-folds/mm: "
+        f"{'PASS' if passed else 'MISS'} ({int(far['within'].sum())}/{len(far)})"
+    )
+    if args.csv:
+        table.to_csv(args.csv, index=False)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,93 @@
+"""The linear-response growth solver (issue 26): Floquet structure, the 1/delta phase pull near an
+integer, and agreement with the shipped atlas's time-domain measurements."""
+
+from __future__ import annotations
+
+import sqlite3
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from wheelmaint.analysis.stability import stability_at
+from wheelmaint.model.kinematics import diameter_for_order
+from wheelmaint.units import kmh_to_ms
+from wheelmaint.wear import fastgrowth
+from wheelmaint.wear.fastgrowth import FastGrowthSettings, cached_orbit, fast_growth, limit_cycle_orbit
+
+ROOT = Path(__file__).resolve().parents[2]
+ATLAS = ROOT / "wheelmaint" / "presets" / "crh3-atlas.sqlite"
+V300 = kmh_to_ms(300.0)
+NO_FALLBACK = FastGrowthSettings(fallback_detuning=0.0)
+
+
+def test_orbit_is_a_stable_limit_cycle_with_a_unit_floquet_multiplier(crh3):
+    orbit = cached_orbit(crh3, V300, "paper")
+    multipliers = orbit.floquet_multipliers
+    # the phase direction of an autonomous periodic orbit has multiplier 1; the rest are inside the unit circle
+    assert np.min(np.abs(multipliers - 1.0)) < 1e-6
+    others = multipliers[np.argsort(np.abs(multipliers - 1.0))[1:]]
+    assert np.all(np.abs(others) < 1.0)
+    # the limit cycle oscillates near the linear eigenvalue's frequency (a nonlinear shift of < 0.1 %)
+    assert orbit.frequency_hz == pytest.approx(stability_at(crh3, V300).frequency_hz, rel=1e-3)
+
+
+def test_orbit_does_not_depend_on_the_diameter(crh3):
+    a = limit_cycle_orbit(crh3, V300, 0.90, "paper")
+    b = limit_cycle_orbit(crh3, V300, 0.84, "paper")
+    assert a.period_s == pytest.approx(b.period_s, rel=1e-12)
+    assert a.mean_depth_m == pytest.approx(b.mean_depth_m, rel=1e-9)
+
+
+def _odd_part_times_detuning(vehicle, order: int, detuning: float) -> float:
+    f2 = stability_at(vehicle, V300).frequency_hz
+    rates = []
+    for sign in (1.0, -1.0):
+        diameter = float(diameter_for_order(vehicle, V300, order + sign * detuning, f2))
+        rates.append(fast_growth(vehicle, V300, diameter, order, settings=NO_FALLBACK).efolds_per_mm)
+    return 0.5 * (rates[0] - rates[1]) * detuning
+
+
+def test_phase_pull_grows_as_one_over_detuning_near_the_integer(crh3):
+    # the resonant (phase-pull) part of family 1 is odd in delta and ~ A / delta as delta -> 0
+    near = _odd_part_times_detuning(crh3, 19, 0.005)
+    nearer = _odd_part_times_detuning(crh3, 19, 0.0025)
+    assert near > 0.0
+    assert nearer == pytest.approx(near, rel=0.05)
+
+
+def test_below_the_fallback_detuning_the_time_domain_measures(crh3, monkeypatch):
+    called = []
+
+    def fake(vehicle, speed_ms, diameter_m, order, settings, *, family):
+        called.append((order, family, settings.wear_law))
+        return "time-domain"
+
+    monkeypatch.setattr(fastgrowth, "measure_growth", fake)
+    f2 = stability_at(crh3, V300).frequency_hz
+    diameter = float(diameter_for_order(crh3, V300, 19.002, f2))
+    assert fast_growth(crh3, V300, diameter, 19, wear_law="energy") == "time-domain"
+    assert called == [(19, 1, "energy")]
+
+
+def _atlas_rows(speed_kmh: float, family: int, detunings: tuple[float, ...]) -> list[tuple]:
+    with sqlite3.connect(ATLAS) as connection:
+        marks = ",".join("?" * len(detunings))
+        return connection.execute(
+            'SELECT wear_law, diameter_mm, "order", detuning, efolds_per_mm FROM growth WHERE speed_kmh = ? '
+            f"AND family = ? AND coincident = 1 AND nominal_detuning IN ({marks})",
+            (speed_kmh, family, *detunings),
+        ).fetchall()
+
+
+@pytest.mark.parametrize("speed_kmh", [250.0, 300.0])
+@pytest.mark.parametrize("family", [1, 2, 3])
+def test_growth_agrees_with_the_shipped_atlas(crh3, speed_kmh, family):
+    # the atlas was measured by time-domain wear runs, not by this code: the issue's tolerance is
+    # 10 % or 0.3 e-folds per mm, whichever is larger, for |k n - m| >= 0.01
+    rows = _atlas_rows(speed_kmh, family, (-0.25, -0.05, 0.02, 0.2))
+    assert len(rows) == 8
+    for law, diameter_mm, order, detuning, atlas in rows:
+        fast = fast_growth(crh3, kmh_to_ms(speed_kmh), diameter_mm / 1e3, order, family=family, wear_law=law)
+        assert fast.detuning == pytest.approx(detuning, abs=1e-6)
+        assert fast.efolds_per_mm == pytest.approx(atlas, abs=max(0.3, 0.1 * abs(atlas))), (law, detuning)

@@ -1,0 +1,464 @@
+"""Polygon growth from the limit cycle and its linearisation: no wear runs (issue 26).
+
+:func:`~wheelmaint.wear.growth.measure_growth` wears a seeded wheel for 300-6,000 revolutions and
+takes the part of the order-m coefficient that is odd in the seed. That odd part is, to first order
+in the seed and in the wear per revolution, a *linear* property of the limit cycle, and this module
+computes it from one limit-cycle period (the method is stated in ``docs/model.md``, "Fast growth
+from the linearised limit cycle"):
+
+1. **The limit cycle.** With the unbalance switched off (ew = 0: the 1 um eccentricity would make
+   the orbit quasi-periodic) and a round wheel the model is autonomous; its self-excited
+   oscillation at f2 is a periodic orbit x*(t) of period T. It is found by Newton shooting
+   (RK4 with ``steps_per_period`` steps, monodromy matrix M from the variational equations),
+   started from the spin-up state of :func:`~wheelmaint.wear.evolution.spin_up`.
+2. **The tangent-linear response to a polygon.** A profile perturbation r = Re(c e^{i m theta}),
+   theta = omega t, forces the variational equations y' = J(t) y + B(t) dr(t). The response that
+   persists is the Floquet steady state y(t) = e^{i Omega t} P(t) with Omega = m omega and P
+   T-periodic: y(0) solves (e^{i Omega T} I - M) y(0) = y_p(T), y_p the response over one
+   period from rest. The matrix is singular where e^{i Omega T} = 1, i.e. m f1 = k f2: the
+   neutral (phase) direction of the limit cycle resonates there, which is the phase pull
+   sigma ~ 1/delta of the free oscillation near an integer k n (delta = k n - m). The
+   non-resonant response and the resonant phase pull of every family k therefore come out of one
+   linear solve, without separating them.
+3. **The wear it books.** The linearised depth per passage dd(t) = (dd/dx) y + (dd/dr) dr
+   (eqs. 16-19) is booked at theta = omega t; what stays at order m after many revolutions is its
+   time average against e^{-i Omega t}, G = <dd e^{-i Omega t}> per unit c (the other products
+   land at non-integer orders and average out over the beats). The kernel's deposit onto the
+   profile grid (linear-interpolation basis) multiplies order m by sinc^2(pi m / N).
+4. **Growth.** Each revolution removes G c from c_m, and the mean depth per passage dbar; so the
+   order grows by -Re(G) / dbar e-folds per metre of radial wear and turns by -Im(G) / dbar rad
+   per metre, whatever the wear calibration or acceleration (both scale G and dbar alike).
+
+Derivatives of the right-hand side and of the wear depth are central differences (relative step
+1e-7 of the state's orbit amplitude; the profile direction at 1e-12 m), so the one right-hand side of
+:mod:`wheelmaint.model.equations` is the only statement of the physics.
+
+Where it breaks: within a few thousandths of an integer the seed locks the oscillation's phase
+(the response is no longer linear over a beat that long), and the seed-free pattern of the limit
+cycle's own wear, which the time-domain measurement subtracts, is not computed here
+(``seed_free_um_per_mm`` is NaN). :func:`fast_growth` therefore falls back to the time-domain
+measurement for ``|k n - m| < FALLBACK_DETUNING``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._jit import njit
+from ..analysis.stability import stability_at
+from ..errors import ModelError
+from ..laws.wear import wear_depth_per_passage, wear_law_code, wear_work_density
+from ..model.equations import rhs_into
+from ..model.kinematics import order_ratio, wheel_angular_speed
+from ..model.profile import DEFAULT_PROFILE_POINTS
+from ..model.state import (
+    N_STATES,
+    P_BW,
+    P_KW_MILD,
+    P_KW_SEVERE,
+    P_OMEGA,
+    P_RHO,
+    P_SPEED,
+    P_WEAR_LAW,
+    P_WW_THRESHOLD,
+    YW_DOT,
+    RunConditions,
+    pack_parameters,
+)
+from ..parameters import VehicleParameters
+from .evolution import WearSettings, spin_up
+from .growth import GrowthPoint, GrowthSettings, _check_family, measure_growth
+
+__all__ = [
+    "FALLBACK_DETUNING",
+    "FastGrowthSettings",
+    "LimitCycleOrbit",
+    "limit_cycle_orbit",
+    "cached_orbit",
+    "order_response",
+    "fast_growth",
+]
+
+#: Below this family detuning |k n - m| the fast solver hands the point to the time-domain
+#: measurement (phase locking; docs/decisions.md, "Issue 26").
+FALLBACK_DETUNING = 0.005
+
+
+@dataclass(frozen=True)
+class FastGrowthSettings:
+    """How the linearised growth is computed.
+
+    steps_per_period: RK4 steps per limit-cycle period (orbit, monodromy and forced response).
+    newton_tolerance: Newton shooting stops when |x(T) - x(0)| / orbit amplitude is below this.
+    max_newton: at most this many Newton steps.
+    fallback_detuning: |k n - m| below which the time-domain measurement is used.
+    """
+
+    steps_per_period: int = 80
+    newton_tolerance: float = 1e-9
+    max_newton: int = 8
+    fallback_detuning: float = FALLBACK_DETUNING
+
+
+@njit
+def _f(t, x, p, profile, out):
+    """dx/dt into ``out``; returns the unscaled wear depth per passage (eqs. 16-19) [m]."""
+    _, fy, vry = rhs_into(t, x, p, profile, out)
+    ww = wear_work_density(fy, vry, p[P_SPEED], p[P_BW], int(p[P_WEAR_LAW]))
+    return wear_depth_per_passage(ww, p[P_KW_MILD], p[P_KW_SEVERE], p[P_WW_THRESHOLD], p[P_RHO])
+
+
+@njit
+def _tangent(t, x, y, p, zero, q_plus, q_minus, q_step, forced, scale, out, work_a, work_b, xa, xb):
+    """Directional derivative of (f, depth) at (t, x) along state direction y (and, when
+    ``forced``, the profile direction q given as +-q_step q): writes J y (+ B q) into ``out`` and
+    returns d(depth)."""
+    norm = 0.0
+    for i in range(x.shape[0]):
+        a = abs(y[i]) / scale[i]
+        if a > norm:
+            norm = a
+    dd = 0.0
+    for i in range(x.shape[0]):
+        out[i] = 0.0
+    if norm > 0.0:
+        eps = 1e-7 / norm
+        for i in range(x.shape[0]):
+            xa[i] = x[i] + eps * y[i]
+            xb[i] = x[i] - eps * y[i]
+        da = _f(t, xa, p, zero, work_a)
+        db = _f(t, xb, p, zero, work_b)
+        for i in range(x.shape[0]):
+            out[i] = (work_a[i] - work_b[i]) / (2.0 * eps)
+        dd = (da - db) / (2.0 * eps)
+    if forced:
+        da = _f(t, x, p, q_plus, work_a)
+        db = _f(t, x, p, q_minus, work_b)
+        for i in range(x.shape[0]):
+            out[i] += (work_a[i] - work_b[i]) / (2.0 * q_step)
+        dd += (da - db) / (2.0 * q_step)
+    return dd
+
+
+@njit
+def _run(x0, y0, dt, n_steps, p, zero, q_plus, q_minus, q_step, forced_columns, scale):
+    """RK4 over ``n_steps`` of the orbit from x0 with tangent columns y0 (n_states x n_cols).
+
+    Column j is forced by profile direction ``q_plus[j] / q_step`` when ``forced_columns[j]``.
+    Returns (x at the end, columns at the end, depth at each step point (n_steps + 1),
+    d(depth) of each column at each step point (n_steps + 1, n_cols)).
+    """
+    n = x0.shape[0]
+    n_cols = y0.shape[1]
+    x = x0.copy()
+    y = y0.copy()
+    depth = np.empty(n_steps + 1)
+    ddepth = np.empty((n_steps + 1, n_cols))
+    kx = np.empty((4, n))
+    ky = np.empty((4, n, n_cols))
+    xs = np.empty(n)
+    ys = np.empty((n, n_cols))
+    col = np.empty(n)
+    out = np.empty(n)
+    work_a = np.empty(n)
+    work_b = np.empty(n)
+    xa = np.empty(n)
+    xb = np.empty(n)
+    stage_c = (0.0, 0.5, 0.5, 1.0)
+    for step in range(n_steps + 1):
+        t = step * dt
+        for s in range(4):
+            ts = t + stage_c[s] * dt
+            if s == 0:
+                for i in range(n):
+                    xs[i] = x[i]
+                    for j in range(n_cols):
+                        ys[i, j] = y[i, j]
+            else:
+                h = stage_c[s] * dt
+                for i in range(n):
+                    xs[i] = x[i] + h * kx[s - 1, i]
+                    for j in range(n_cols):
+                        ys[i, j] = y[i, j] + h * ky[s - 1, i, j]
+            d = _f(ts, xs, p, zero, out)
+            for i in range(n):
+                kx[s, i] = out[i]
+            for j in range(n_cols):
+                for i in range(n):
+                    col[i] = ys[i, j]
+                dd = _tangent(
+                    ts, xs, col, p, zero, q_plus[j], q_minus[j], q_step, forced_columns[j], scale,
+                    out, work_a, work_b, xa, xb,
+                )  # fmt: skip
+                for i in range(n):
+                    ky[s, i, j] = out[i]
+                if s == 0:
+                    ddepth[step, j] = dd
+            if s == 0:
+                depth[step] = d
+                if step == n_steps:
+                    break
+        if step == n_steps:
+            break
+        for i in range(n):
+            x[i] += dt / 6.0 * (kx[0, i] + 2.0 * kx[1, i] + 2.0 * kx[2, i] + kx[3, i])
+            for j in range(n_cols):
+                y[i, j] += dt / 6.0 * (ky[0, i, j] + 2.0 * ky[1, i, j] + 2.0 * ky[2, i, j] + ky[3, i, j])
+    return x, y, depth, ddepth
+
+
+@dataclass(frozen=True)
+class LimitCycleOrbit:
+    """The periodic orbit of the autonomous model (ew = 0, round wheel) at one speed and diameter.
+
+    period_s [s]; state0 the state at t = 0 [SI]; monodromy the Floquet matrix M [-];
+    homogeneous_ddepth d(depth)/dy(0) along the orbit at each of the period's step points
+    ((steps + 1) x 11) [m per unit state]; mean_depth_m the mean unscaled depth per passage [m];
+    scale the orbit amplitude of each state [SI]; packed the parameter vector it was run with.
+
+    The orbit does not depend on the wheel diameter: with ew = 0 and a round wheel the diameter
+    enters the right-hand side only through the creepage velocities omega R (1 - cos psi) and
+    omega R sin psi, and omega R = v / cos psi. One orbit serves every diameter at a speed; only
+    the polygon's forcing frequency m omega changes (tested).
+    """
+
+    vehicle: VehicleParameters
+    speed_ms: float
+    wear_law: str
+    period_s: float
+    steps: int
+    state0: np.ndarray
+    monodromy: np.ndarray
+    homogeneous_ddepth: np.ndarray
+    mean_depth_m: float
+    scale: np.ndarray
+    packed: np.ndarray
+
+    @property
+    def frequency_hz(self) -> float:
+        """Limit-cycle frequency 1 / T [Hz]."""
+        return 1.0 / self.period_s
+
+    @property
+    def floquet_multipliers(self) -> np.ndarray:
+        """Eigenvalues of the monodromy matrix, largest modulus first (one of them is 1)."""
+        mu = np.linalg.eigvals(self.monodromy)
+        return mu[np.argsort(-np.abs(mu))]
+
+
+_NO_PROFILE_DIRECTIONS = np.zeros((N_STATES, DEFAULT_PROFILE_POINTS))
+_NOT_FORCED = np.zeros(N_STATES, dtype=np.bool_)
+
+
+def _first_period(traj: np.ndarray, dt: float, guess_s: float) -> tuple[float, np.ndarray]:
+    """Period and the state at an upward crossing of the lateral velocity's mean, from a trajectory."""
+    v = traj[:, YW_DOT] - traj[:, YW_DOT].mean()
+    up = np.flatnonzero((v[:-1] < 0.0) & (v[1:] >= 0.0))
+    if up.size < 3:
+        raise ModelError("no limit cycle: the lateral oscillation does not cross its mean")
+    times = (up + v[up] / (v[up] - v[up + 1])) * dt
+    period = float(np.median(np.diff(times)))
+    if not 0.5 * guess_s < period < 2.0 * guess_s:
+        raise ModelError(f"limit-cycle period {period:.3g} s is far from the eigenvalue's {guess_s:.3g} s")
+    i = int(up[-2])
+    frac = float(times[-2] / dt - i)
+    return period, traj[i] + frac * (traj[i + 1] - traj[i])
+
+
+def limit_cycle_orbit(
+    vehicle: VehicleParameters,
+    speed_ms: float,
+    diameter_m: float,
+    wear_law: str,
+    settings: FastGrowthSettings = FastGrowthSettings(),
+) -> LimitCycleOrbit:
+    """The limit cycle of the round wheel at (v [m/s], D [m]) by Newton shooting, with its monodromy.
+
+    Raises ModelError when there is no self-excited oscillation to linearise about.
+    """
+    wheel = vehicle.replace(diameter=diameter_m, a0=0.0)
+    linear = stability_at(wheel, speed_ms)
+    if linear.growth_rate <= 0.0:
+        raise ModelError("no self-excited oscillation at this speed: nothing to linearise")
+    zero = np.zeros(DEFAULT_PROFILE_POINTS)
+    x_start = spin_up(wheel, speed_ms, zero, WearSettings())
+    autonomous = wheel.replace(ew=0.0)
+    p = pack_parameters(autonomous, RunConditions(speed_ms, wear_scale=1.0, wear_law=wear_law))
+    guess = 1.0 / float(linear.frequency_hz)
+    n = settings.steps_per_period
+    # a few periods at the orbit's step: the period, a state on a section, each state's amplitude
+    dt0 = guess / n
+    from ..model.kernel import integrate
+
+    traj, _, _, _ = integrate(x_start, 0.0, dt0, 6 * n, p, zero, 1, np.zeros(1))
+    period, x0 = _first_period(traj, dt0, guess)
+    scale = np.maximum(traj.max(axis=0) - traj.min(axis=0), 1e-12)
+    scale = np.maximum(scale, 1e-6 * scale.max())
+    eye = np.eye(N_STATES)
+    for _ in range(settings.max_newton):
+        dt = period / n
+        xt, m, depth, ddepth = _run(
+            x0, eye, dt, n, p, zero, _NO_PROFILE_DIRECTIONS, _NO_PROFILE_DIRECTIONS, 1.0, _NOT_FORCED, scale
+        )
+        residual = (xt - x0) / scale
+        if np.max(np.abs(residual)) < settings.newton_tolerance:
+            break
+        f_end = np.empty(N_STATES)
+        _f(period, xt, p, zero, f_end)
+        f0 = np.empty(N_STATES)
+        _f(0.0, x0, p, zero, f0)
+        # scaled unknowns: [M - I, f(x(T))] [dx; dT] = x0 - x(T), phase condition f(x0) . dx = 0
+        a = np.zeros((N_STATES + 1, N_STATES + 1))
+        a[:N_STATES, :N_STATES] = (m - eye) * scale[None, :] / scale[:, None]
+        a[:N_STATES, N_STATES] = f_end / scale * period
+        a[N_STATES, :N_STATES] = f0 * scale / np.linalg.norm(f0 * scale)
+        step = np.linalg.solve(a, np.concatenate((-residual, [0.0])))
+        x0 = x0 + step[:N_STATES] * scale
+        period = period * (1.0 + step[N_STATES])
+    else:
+        raise ModelError(f"limit-cycle shooting did not converge at {speed_ms * 3.6:.1f} km/h")
+    mean_depth = float(np.mean(depth[:-1]))  # trapezoid on a periodic integrand
+    if not mean_depth > 0.0:
+        raise ModelError("the limit cycle wears nothing: no growth to compute")
+    return LimitCycleOrbit(
+        vehicle=wheel,
+        speed_ms=float(speed_ms),
+        wear_law=wear_law,
+        period_s=float(period),
+        steps=n,
+        state0=x0,
+        monodromy=m,
+        homogeneous_ddepth=ddepth,
+        mean_depth_m=mean_depth,
+        scale=scale,
+        packed=p,
+    )
+
+
+_ORBITS: dict[tuple, LimitCycleOrbit] = {}
+_MAX_ORBITS = 256
+
+
+def cached_orbit(
+    vehicle: VehicleParameters, speed_ms: float, wear_law: str, settings: FastGrowthSettings = FastGrowthSettings()
+) -> LimitCycleOrbit:
+    """:func:`limit_cycle_orbit` at the vehicle's own diameter, kept in this process per parameter
+    set, speed, wear law and settings (the orbit is the same at every diameter, see
+    :class:`LimitCycleOrbit`)."""
+    key = (vehicle.replace(a0=0.0).digest(), round(float(speed_ms), 9), wear_law, settings)
+    orbit = _ORBITS.get(key)
+    if orbit is None:
+        if len(_ORBITS) >= _MAX_ORBITS:
+            _ORBITS.pop(next(iter(_ORBITS)))
+        orbit = limit_cycle_orbit(vehicle, speed_ms, vehicle.diameter, wear_law, settings)
+        _ORBITS[key] = orbit
+    return orbit
+
+
+#: Profile step of the forcing's central difference [m] (the seed of the time-domain runs is 1 um).
+_PROFILE_STEP_M = 1e-12
+
+
+def order_response(
+    orbit: LimitCycleOrbit, order: int, omega_rad_s: float, profile_points: int = DEFAULT_PROFILE_POINTS
+) -> complex:
+    """G: the order-``order`` wear per passage that a unit polygon Re(e^{i m theta}) books, per
+    unit of its coefficient, in the Floquet steady state (module docstring, steps 2-3) [m/m].
+
+    ``omega_rad_s`` is the wheel's angular speed at the point's diameter [rad/s].
+    """
+    theta = 2.0 * np.pi * np.arange(profile_points) / profile_points
+    directions = np.zeros((2, profile_points))
+    directions[0] = np.cos(order * theta)
+    directions[1] = np.sin(order * theta)
+    zero = np.zeros(profile_points)
+    n = orbit.steps
+    dt = orbit.period_s / n
+    packed = orbit.packed.copy()
+    packed[P_OMEGA] = omega_rad_s  # the contact's wheel angle theta = omega t at this diameter
+    _, y_end, _, dd = _run(
+        orbit.state0,
+        np.zeros((N_STATES, 2)),
+        dt,
+        n,
+        packed,
+        zero,
+        directions * _PROFILE_STEP_M,
+        -directions * _PROFILE_STEP_M,
+        _PROFILE_STEP_M,
+        np.ones(2, dtype=np.bool_),
+        orbit.scale,
+    )
+    omega = order * omega_rad_s
+    particular_end = y_end[:, 0] + 1j * y_end[:, 1]
+    particular_dd = dd[:, 0] + 1j * dd[:, 1]
+    start = np.linalg.solve(np.exp(1j * omega * orbit.period_s) * np.eye(N_STATES) - orbit.monodromy, particular_end)
+    response = orbit.homogeneous_ddepth @ start + particular_dd
+    t = dt * np.arange(n + 1)
+    integrand = response * np.exp(-1j * omega * t)  # periodic: the trapezoid rule is spectral
+    average = complex(np.mean(integrand[:-1]))
+    booking = np.sinc(order / profile_points) ** 2  # np.sinc(x) = sin(pi x) / (pi x)
+    return average * booking
+
+
+def fast_growth(
+    vehicle: VehicleParameters,
+    speed_ms: float,
+    diameter_m: float,
+    order: int | None = None,
+    *,
+    family: int = 1,
+    wear_law: str | None = None,
+    settings: FastGrowthSettings = FastGrowthSettings(),
+    growth_settings: GrowthSettings = GrowthSettings(),
+    orbit: LimitCycleOrbit | None = None,
+) -> GrowthPoint:
+    """Growth of polygon order ``order`` at (v [m/s], D [m]) from the linearised limit cycle.
+
+    Parameters
+    ----------
+    vehicle : VehicleParameters
+    speed_ms, diameter_m : float
+        Running speed [m/s] and wheel diameter [m].
+    order : int, optional
+        Polygon order m; default the integer nearest k n.
+    family : int
+        Order family k (1, 2, 3).
+    wear_law : str, optional
+        "paper" or "energy"; default ``growth_settings.wear_law``.
+    settings : FastGrowthSettings
+    growth_settings : GrowthSettings
+        The time-domain settings of the fallback (``|k n - m| < settings.fallback_detuning``).
+    orbit : LimitCycleOrbit, optional
+        A limit cycle already computed at this speed and law (default: :func:`cached_orbit`).
+
+    Returns
+    -------
+    GrowthPoint
+        As :func:`~wheelmaint.wear.growth.measure_growth` returns it; ``revolutions`` is 0 and
+        ``seed_free_um_per_mm`` NaN for a point computed here, a fallback point is the
+        time-domain measurement itself.
+    """
+    _check_family(family)
+    law = growth_settings.wear_law if wear_law is None else wear_law
+    wear_law_code(law)
+    wheel = vehicle.replace(diameter=diameter_m, a0=0.0)
+    linear = stability_at(wheel, speed_ms)
+    n = float(order_ratio(wheel, speed_ms, diameter_m, linear.frequency_hz))
+    m = int(round(family * n)) if order is None else int(order)
+    nan = float("nan")
+    if linear.growth_rate <= 0.0:
+        return GrowthPoint(speed_ms, diameter_m, m, n, False, nan, nan, 0.0, 0.0, 0, family)
+    if m > WearSettings().filter_max_order:
+        return GrowthPoint(speed_ms, diameter_m, m, n, True, nan, nan, 0.0, 0.0, 0, family, resolved=False)
+    if abs(family * n - m) < settings.fallback_detuning:
+        from dataclasses import replace
+
+        return measure_growth(vehicle, speed_ms, diameter_m, m, replace(growth_settings, wear_law=law), family=family)
+    if orbit is None:
+        orbit = cached_orbit(vehicle, speed_ms, law, settings)
+    g = order_response(orbit, m, float(wheel_angular_speed(wheel, speed_ms)))
+    per_m = -g / orbit.mean_depth_m  # per metre of radial wear
+    return GrowthPoint(speed_ms, diameter_m, m, n, True, per_m.real * 1e-3, per_m.imag * 1e-3, nan, 0.0, 0, family)
