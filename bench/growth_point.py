@@ -21,8 +21,16 @@ Targets, printed as PASS/MISS: new method >= 3x faster per point (total over the
 and growth within 2 % (with a floor of 0.02 e-folds/mm where the growth crosses zero) at all five
 detunings, against RK4 at 4e-5 s as asked, and against the converged reference.
 
+With ``--fast`` (issue 26) the bench instead times the linear-response solver
+(``wheelmaint.wear.fastgrowth.fast_growth``) against today's DOP853 time-domain point, side by side
+in one run, at the detunings above with |n - m| >= 0.01 (closer ones fall back to the time domain
+by design): a *cold* fast point (limit cycle found by shooting, then the response) and a *warm* one
+(the limit cycle of that speed already found, as in an atlas build or a plan, where every diameter
+and order at a speed shares it), their growth figures, and the ratios. Target, printed as PASS/MISS:
+>= 20x per point (<= 18 ms on one core).
+
 Run from the project root: ``.venv/bin/python bench/growth_point.py`` (~2 min; ~25 s with
-``--no-reference``). Options: ``--step`` (the new method's target step, default 4e-4 s),
+``--no-reference``; ~15 s with ``--fast``). Options: ``--step`` (the new method's target step, default 4e-4 s),
 ``--repeats`` (default 2).
 """
 
@@ -80,12 +88,69 @@ def limit_cycle(vehicle, speed, method, step, x0):
     return traj[::n], 0.5 * np.ptp(traj[-3 * n :, 8]), n * dt
 
 
+FAST_TARGET_RATIO = 20.0
+
+
+def fast_versus_time_domain(step: float, repeats: int) -> None:
+    """The issue-26 comparison: fast points (cold and warm) against DOP853 points, one run."""
+    from wheelmaint.wear import fastgrowth
+
+    vehicle = wheelmaint.load_vehicle("crh3")
+    speed = SPEED_KMH / 3.6
+    f2 = stability_at(vehicle, speed).frequency_hz
+    order = int(round(FAMILY * order_ratio(vehicle, speed, vehicle.diameter, f2)))
+    print(f"CRH3 at {SPEED_KMH:g} km/h, f2 = {f2:.3f} Hz, family {FAMILY}, order m = {order}, paper wear law")
+    print(f"load average at start: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    detunings = [d for d in DETUNINGS if abs(d) >= 0.01]
+    diameters = [float(diameter_for_order(vehicle, speed, (order + d) / FAMILY, f2)) for d in detunings]
+
+    def fast(diameter, cold):
+        if cold:
+            fastgrowth._ORBITS.clear()
+        t0 = time.perf_counter()
+        g = fastgrowth.fast_growth(vehicle, speed, diameter, order, family=FAMILY)
+        return g.efolds_per_mm, time.perf_counter() - t0
+
+    fast(diameters[0], True)  # compile (or load) outside the timing
+    point(vehicle, speed, diameters[0], order, "dop853", step)
+    totals = {"dop853": 0.0, "cold": 0.0, "warm": 0.0}
+    print(f"{'n - m':>7} {'DOP853 ms':>10} {'cold ms':>8} {'warm ms':>8} {'DOP853 g':>9} {'fast g':>8} {'diff %':>7}")
+    for d, diameter in zip(detunings, diameters, strict=True):
+        best = {key: float("inf") for key in totals}
+        for _ in range(repeats):  # interleaved, so the methods share the machine's load
+            g_td, t = point(vehicle, speed, diameter, order, "dop853", step)
+            best["dop853"] = min(best["dop853"], t)
+            g_fast, t = fast(diameter, True)
+            best["cold"] = min(best["cold"], t)
+            _, t = fast(diameter, False)
+            best["warm"] = min(best["warm"], t)
+        for key in totals:
+            totals[key] += best[key]
+        print(
+            f"{d:+7.3f} {1e3 * best['dop853']:10.1f} {1e3 * best['cold']:8.1f} {1e3 * best['warm']:8.2f} "
+            f"{g_td:+9.3f} {g_fast:+8.3f} {100 * relative(g_fast, g_td):+7.1f}"
+        )
+    points = len(detunings)
+    for key in ("cold", "warm"):
+        ratio = totals["dop853"] / totals[key]
+        per_point = 1e3 * totals[key] / points
+        verdict = "PASS" if ratio >= FAST_TARGET_RATIO else "MISS"
+        print(
+            f"{key} fast point: {per_point:.1f} ms, DOP853 point {1e3 * totals['dop853'] / points:.0f} ms: "
+            f"{ratio:.1f}x (target >= {FAST_TARGET_RATIO:g}x) {verdict}"
+        )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--step", type=float, default=DEFAULT_STEP, help="target step of the DOP853 method [s]")
     parser.add_argument("--repeats", type=int, default=2, help="timed runs per point and method (best is kept)")
     parser.add_argument("--no-reference", action="store_true", help="skip the converged RK4 reference (~90 s)")
+    parser.add_argument("--fast", action="store_true", help="time the linear-response solver against DOP853 instead")
     args = parser.parse_args()
+    if args.fast:
+        fast_versus_time_domain(args.step, args.repeats)
+        return
     new = ("dop853", args.step)
 
     vehicle = wheelmaint.load_vehicle("crh3")

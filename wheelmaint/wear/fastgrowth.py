@@ -61,6 +61,7 @@ from ..model.state import (
     P_OMEGA,
     P_RHO,
     P_SPEED,
+    P_VRY0,
     P_WEAR_LAW,
     P_WW_THRESHOLD,
     YW_DOT,
@@ -90,15 +91,20 @@ FALLBACK_DETUNING = 0.005
 class FastGrowthSettings:
     """How the linearised growth is computed.
 
-    steps_per_period: RK4 steps per limit-cycle period (orbit, monodromy and forced response).
+    steps_per_period: RK4 steps per limit-cycle period (orbit, monodromy and forced response);
+        80 is within 1e-4 of 320 in the response (``bench/growth_point.py``).
+    spinup_s: simulated time from the kick before the shooting starts [s]; Newton needs a state
+        near the cycle, not a settled one. If the shooting fails from there, it is retried from
+        the fully settled spin-up of :func:`~wheelmaint.wear.evolution.spin_up`.
     newton_tolerance: Newton shooting stops when |x(T) - x(0)| / orbit amplitude is below this.
     max_newton: at most this many Newton steps.
     fallback_detuning: |k n - m| below which the time-domain measurement is used.
     """
 
     steps_per_period: int = 80
-    newton_tolerance: float = 1e-9
-    max_newton: int = 8
+    spinup_s: float | None = 0.3
+    newton_tolerance: float = 1e-8
+    max_newton: int = 10
     fallback_detuning: float = FALLBACK_DETUNING
 
 
@@ -267,6 +273,65 @@ def _first_period(traj: np.ndarray, dt: float, guess_s: float) -> tuple[float, n
     return period, traj[i] + frac * (traj[i + 1] - traj[i])
 
 
+def _shoot(x_start, p, zero, guess, settings):
+    """Newton shooting for the periodic orbit from a state near it: (x0, T, M, depth, d(depth),
+    scale), or None when it does not converge to an oscillation."""
+    from ..model.kernel import integrate
+
+    n = settings.steps_per_period
+    # a few periods at the orbit's step: the period, a state on a section, each state's amplitude
+    dt0 = guess / n
+    traj, done, _, _ = integrate(x_start, 0.0, dt0, 6 * n, p, zero, 1, np.zeros(1))
+    if done < 6 * n:
+        return None
+    try:
+        period, x0 = _first_period(traj, dt0, guess)
+    except ModelError:
+        return None
+    scale = np.maximum(traj.max(axis=0) - traj.min(axis=0), 1e-12)
+    scale = np.maximum(scale, 1e-6 * scale.max())
+    eye = np.eye(N_STATES)
+    for _ in range(settings.max_newton):
+        dt = period / n
+        xt, m, depth, ddepth = _run(
+            x0, eye, dt, n, p, zero, _NO_PROFILE_DIRECTIONS, _NO_PROFILE_DIRECTIONS, 1.0, _NOT_FORCED, scale
+        )
+        residual = (xt - x0) / scale
+        if not np.all(np.isfinite(residual)):
+            return None
+        if np.max(np.abs(residual)) < settings.newton_tolerance:
+            # an oscillation, not the steady-sliding fixed point (which any period "closes")
+            if _lateral_amplitude(x0, p, zero, period, n) <= 1e-6 * abs(p[P_VRY0]):
+                return None
+            return x0, period, m, depth, ddepth, scale
+        f_end = np.empty(N_STATES)
+        _f(period, xt, p, zero, f_end)
+        f0 = np.empty(N_STATES)
+        _f(0.0, x0, p, zero, f0)
+        # scaled unknowns: [M - I, f(x(T))] [dx; dT] = x0 - x(T), phase condition f(x0) . dx = 0
+        a = np.zeros((N_STATES + 1, N_STATES + 1))
+        a[:N_STATES, :N_STATES] = (m - eye) * scale[None, :] / scale[:, None]
+        a[:N_STATES, N_STATES] = f_end / scale * period
+        a[N_STATES, :N_STATES] = f0 * scale / np.linalg.norm(f0 * scale)
+        try:
+            step = np.linalg.solve(a, np.concatenate((-residual, [0.0])))
+        except np.linalg.LinAlgError:
+            return None
+        x0 = x0 + step[:N_STATES] * scale
+        period = period * (1.0 + step[N_STATES])
+        if not 0.5 * guess < period < 2.0 * guess:
+            return None
+    return None
+
+
+def _lateral_amplitude(x0, p, zero, period, n) -> float:
+    """Peak-to-peak lateral velocity over one period of the orbit from x0 [m/s]."""
+    from ..model.kernel import integrate
+
+    traj, _, _, _ = integrate(x0, 0.0, period / n, n, p, zero, 1, np.zeros(1))
+    return float(np.ptp(traj[:, YW_DOT]))
+
+
 def limit_cycle_orbit(
     vehicle: VehicleParameters,
     speed_ms: float,
@@ -283,42 +348,18 @@ def limit_cycle_orbit(
     if linear.growth_rate <= 0.0:
         raise ModelError("no self-excited oscillation at this speed: nothing to linearise")
     zero = np.zeros(DEFAULT_PROFILE_POINTS)
-    x_start = spin_up(wheel, speed_ms, zero, WearSettings())
     autonomous = wheel.replace(ew=0.0)
     p = pack_parameters(autonomous, RunConditions(speed_ms, wear_scale=1.0, wear_law=wear_law))
     guess = 1.0 / float(linear.frequency_hz)
-    n = settings.steps_per_period
-    # a few periods at the orbit's step: the period, a state on a section, each state's amplitude
-    dt0 = guess / n
-    from ..model.kernel import integrate
-
-    traj, _, _, _ = integrate(x_start, 0.0, dt0, 6 * n, p, zero, 1, np.zeros(1))
-    period, x0 = _first_period(traj, dt0, guess)
-    scale = np.maximum(traj.max(axis=0) - traj.min(axis=0), 1e-12)
-    scale = np.maximum(scale, 1e-6 * scale.max())
-    eye = np.eye(N_STATES)
-    for _ in range(settings.max_newton):
-        dt = period / n
-        xt, m, depth, ddepth = _run(
-            x0, eye, dt, n, p, zero, _NO_PROFILE_DIRECTIONS, _NO_PROFILE_DIRECTIONS, 1.0, _NOT_FORCED, scale
-        )
-        residual = (xt - x0) / scale
-        if np.max(np.abs(residual)) < settings.newton_tolerance:
+    found = None
+    for spinup_s in dict.fromkeys((settings.spinup_s, None)):  # a short spin-up first, then a settled one
+        x_start = spin_up(wheel, speed_ms, zero, WearSettings(spinup_s=spinup_s))
+        found = _shoot(x_start, p, zero, guess, settings)
+        if found is not None:
             break
-        f_end = np.empty(N_STATES)
-        _f(period, xt, p, zero, f_end)
-        f0 = np.empty(N_STATES)
-        _f(0.0, x0, p, zero, f0)
-        # scaled unknowns: [M - I, f(x(T))] [dx; dT] = x0 - x(T), phase condition f(x0) . dx = 0
-        a = np.zeros((N_STATES + 1, N_STATES + 1))
-        a[:N_STATES, :N_STATES] = (m - eye) * scale[None, :] / scale[:, None]
-        a[:N_STATES, N_STATES] = f_end / scale * period
-        a[N_STATES, :N_STATES] = f0 * scale / np.linalg.norm(f0 * scale)
-        step = np.linalg.solve(a, np.concatenate((-residual, [0.0])))
-        x0 = x0 + step[:N_STATES] * scale
-        period = period * (1.0 + step[N_STATES])
-    else:
+    if found is None:
         raise ModelError(f"limit-cycle shooting did not converge at {speed_ms * 3.6:.1f} km/h")
+    x0, period, m, depth, ddepth, scale = found
     mean_depth = float(np.mean(depth[:-1]))  # trapezoid on a periodic integrand
     if not mean_depth > 0.0:
         raise ModelError("the limit cycle wears nothing: no growth to compute")
@@ -327,7 +368,7 @@ def limit_cycle_orbit(
         speed_ms=float(speed_ms),
         wear_law=wear_law,
         period_s=float(period),
-        steps=n,
+        steps=settings.steps_per_period,
         state0=x0,
         monodromy=m,
         homogeneous_ddepth=ddepth,
