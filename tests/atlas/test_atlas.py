@@ -265,3 +265,25 @@ def test_the_shipped_atlas_agrees_with_a_fresh_measurement(crh3):
     covered = atlas.speeds_kmh("paper")
     assert covered[0] <= 150.0 and covered[-1] >= 380.0
     assert set(atlas.wear_laws) == {"paper", "energy"}
+
+
+def test_a_fast_build_records_its_method_and_agrees_with_the_shipped_atlas(crh3, tmp_path):
+    # issue 26: the linear-response solver fills the grid; the shipped atlas (wear runs) is the reference
+    detunings = (-0.05, 0.05, 0.2)
+    atlas = build_atlas(
+        crh3, tmp_path / "fast.sqlite", (300.0,), wear_laws=("paper",), families=(1,), detunings=detunings,
+        workers=1, method="fast",
+    )  # fmt: skip
+    assert atlas.meta["build_method"] == "fast"
+    shipped = shipped_atlas(crh3)
+    assert shipped is not None
+    reference = shipped.table[(shipped.table["speed_kmh"] == 300.0) & (shipped.table["wear_law"] == "paper")]
+    for row in atlas.table.itertuples():
+        match = reference[(reference["family"] == row.family) & (reference["nominal_detuning"] == row.nominal_detuning)]
+        expected = float(match[match["coincident"] == row.coincident]["efolds_per_mm"].iloc[0])
+        assert row.efolds_per_mm == pytest.approx(expected, abs=max(0.3, 0.1 * abs(expected)))
+    with pytest.raises(InputError, match="build method"):  # resuming it by wear runs would mix the two
+        build_atlas(crh3, tmp_path / "fast.sqlite", (300.0,), wear_laws=("paper",), families=(1,),
+                    detunings=detunings, workers=1, convergence=False)  # fmt: skip
+    with pytest.raises(InputError, match="build method must be one of"):
+        build_atlas(crh3, tmp_path / "x.sqlite", (300.0,), method="harmonic")

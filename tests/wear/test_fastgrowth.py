@@ -59,7 +59,7 @@ def test_phase_pull_grows_as_one_over_detuning_near_the_integer(crh3):
 def test_below_the_fallback_detuning_the_time_domain_measures(crh3, monkeypatch):
     called = []
 
-    def fake(vehicle, speed_ms, diameter_m, order, settings, *, family):
+    def fake(vehicle, speed_ms, diameter_m, order, settings, *, family, use_cache):
         called.append((order, family, settings.wear_law))
         return "time-domain"
 

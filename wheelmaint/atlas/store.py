@@ -171,8 +171,13 @@ def _reference_mm(vehicle: VehicleParameters, reference_diameter_mm: float | Non
 
 
 def _measure_point(args) -> tuple[tuple, GrowthPoint]:
-    """Worker job: measure one atlas point (module level, picklable)."""
-    vehicle, point, settings = args
+    """Worker job: measure one atlas point (module level, picklable); a fourth item "fast" computes
+    it by the linear-response solver (:mod:`wheelmaint.atlas.fast`)."""
+    vehicle, point, settings, *method = args
+    if method and method[0] == "fast":
+        from .fast import measure_point_fast
+
+        return point.key, measure_point_fast(vehicle, point, settings)
     measured = measure_growth(
         vehicle,
         kmh_to_ms(point.speed_kmh),
@@ -582,8 +587,10 @@ def curves_for(
     (and cached) otherwise.
 
     ``atlas`` is an atlas, a path to one, ``"shipped"`` (the atlas shipped for this parameter set, if
-    any) or None (always measure). An atlas given explicitly must match the vehicle and model
-    version (else :class:`InputError`); the shipped one is simply not used when it does not.
+    any), None (always measure) or ``"fast"`` (no atlas: compute now by the linear-response solver,
+    :mod:`wheelmaint.wear.fastgrowth`, with the wear runs near the integer). An atlas given explicitly
+    must match the vehicle and model version (else :class:`InputError`); the shipped one is simply not
+    used when it does not.
     """
     settings = GrowthSettings(wear_law=wear_law) if settings is None else replace(settings, wear_law=wear_law)
     chosen: GrowthAtlas | None
@@ -591,7 +598,7 @@ def curves_for(
         chosen = shipped_atlas(vehicle)
         if chosen is not None and chosen.matches(vehicle, settings) is not None:
             chosen = None
-    elif atlas is None:
+    elif atlas is None or (isinstance(atlas, str) and atlas == "fast"):
         chosen = None
     else:
         chosen = atlas if isinstance(atlas, GrowthAtlas) else load_atlas(atlas)
@@ -613,11 +620,15 @@ def curves_for(
             settings=settings,
             workers=workers,
             progress=progress,
+            method="fast" if atlas == "fast" else "time-domain",
         )
         for v in to_measure:
             curves[v] = [c for c in measured if math.isclose(c.speed_ms, kmh_to_ms(v), rel_tol=1e-12)]
     ordered = [c for v in speeds for c in curves[v]]
-    return CurveSet(ordered, from_atlas, to_measure, chosen, _source_note(chosen, from_atlas, to_measure, vehicle))
+    note = _source_note(chosen, from_atlas, to_measure, vehicle)
+    if atlas == "fast":
+        note += " by the linear-response solver (wear runs within 0.01 of an integer order)"
+    return CurveSet(ordered, from_atlas, to_measure, chosen, note)
 
 
 def _source_note(atlas, from_atlas, measured, vehicle) -> str:
@@ -643,7 +654,9 @@ def _grid_meta(points: Sequence[AtlasPoint], families, detunings, reference_mm: 
     }
 
 
-def _open_for_build(path: Path, vehicle: VehicleParameters, settings: GrowthSettings, grid: dict) -> set[tuple]:
+def _open_for_build(
+    path: Path, vehicle: VehicleParameters, settings: GrowthSettings, grid: dict, method: str = "time-domain"
+) -> set[tuple]:
     """Create or reopen the file; check that a reopened one is the same build. Returns the finished keys."""
     fresh = not path.exists() or path.stat().st_size == 0
     if not fresh:
@@ -662,10 +675,12 @@ def _open_for_build(path: Path, vehicle: VehicleParameters, settings: GrowthSett
                 and meta.get("settings") == _settings_key(settings)
                 and meta.get("grid", {}).get("detunings") == grid["detunings"]
                 and meta.get("grid", {}).get("reference_diameter_mm") == grid["reference_diameter_mm"]
+                and meta.get("build_method", "time-domain") == method
             )
             if not same:
                 raise InputError(
-                    f"{path}: holds an atlas of another parameter set, model version, settings or detuning grid; "
+                    f"{path}: holds an atlas of another parameter set, model version, settings, detuning grid or "
+                    "build method; "
                     "give another --out"
                 )
             grid = {
@@ -676,7 +691,7 @@ def _open_for_build(path: Path, vehicle: VehicleParameters, settings: GrowthSett
             }
         _write_meta(
             connection,
-            _provenance(vehicle, settings, grid, complete=False),
+            _provenance(vehicle, settings, grid, complete=False, method=method),
         )
         connection.commit()
         done = connection.execute(f"SELECT {', '.join(_KEY)} FROM growth").fetchall()
@@ -719,9 +734,12 @@ def _store(connection: sqlite3.Connection, row: dict) -> None:
     connection.commit()  # one transaction per point: an interruption keeps every finished one
 
 
-def _provenance(vehicle: VehicleParameters, settings: GrowthSettings, grid: dict, *, complete: bool) -> dict:
+def _provenance(
+    vehicle: VehicleParameters, settings: GrowthSettings, grid: dict, *, complete: bool, method: str = "time-domain"
+) -> dict:
     """The atlas's record of what it was measured with (the file's meta table)."""
     return {
+        "build_method": method,
         "format": ATLAS_FORMAT,
         "vehicle": vehicle.name,
         "parameter_set_hash": vehicle.digest(),
@@ -749,6 +767,7 @@ def build_atlas(
     progress: Callable[[int, int], None] | None = None,
     trust_scheduler: bool = False,
     tls: TlsFiles | None = None,
+    method: str = "time-domain",
 ) -> GrowthAtlas:
     """Measure every point of the grid into the atlas file ``out`` (resumable; see the module docstring).
 
@@ -759,7 +778,14 @@ def build_atlas(
     ``convergence`` re-measures a few points of every law, family and class (at the middle grid speed)
     with twice the beats and twice the wear per run at the end, and records the differences in the
     provenance.
+    ``method`` "fast" computes the points by the linear-response solver (:mod:`wheelmaint.atlas.fast`;
+    local workers only, no convergence record: its variants are of the wear runs).
     """
+    from .fast import check_build_method
+
+    check_build_method(method)
+    if method == "fast" and scheduler:
+        raise InputError("--method fast runs on the local cores; leave out --scheduler")
     for law in wear_laws:
         if law not in WEAR_LAWS:
             raise InputError(f"wear law must be one of {', '.join(WEAR_LAWS)}, got {law!r}")
@@ -771,13 +797,16 @@ def build_atlas(
     grid = _grid_meta(points, families, detunings, reference_mm)
     client = _scheduler_client(scheduler, trust_scheduler, tls) if scheduler else None  # before the file exists
     try:
-        return _build(vehicle, path, points, grid, settings, workers, scheduler, client, convergence, progress)
+        convergence = convergence and method != "fast"
+        return _build(vehicle, path, points, grid, settings, workers, scheduler, client, convergence, progress, method)
     finally:
         if client is not None:
             client.close()
 
 
-def _build(vehicle, path, points, grid, settings, workers, scheduler, client, convergence, progress) -> GrowthAtlas:
+def _build(
+    vehicle, path, points, grid, settings, workers, scheduler, client, convergence, progress, method="time-domain"
+) -> GrowthAtlas:
     """The build proper: points, then the convergence record, then the checksum and ``complete``.
 
     The file says ``complete`` only at the very end, in the transaction that records the checksum: a build
@@ -785,7 +814,7 @@ def _build(vehicle, path, points, grid, settings, workers, scheduler, client, co
     the same arguments resumes it where it stopped. A rerun that measures no new point keeps the
     convergence record it finds.
     """
-    finished = _open_for_build(path, vehicle, settings, grid)
+    finished = _open_for_build(path, vehicle, settings, grid, method)
     todo = [p for p in points if p.key not in finished]
     by_key = {p.key: p for p in points}
     started = time.perf_counter()
@@ -796,7 +825,8 @@ def _build(vehicle, path, points, grid, settings, workers, scheduler, client, co
         meta = _read_meta(connection, path)
         _write_meta(connection, {"points_total": len(finished | {p.key for p in points}), "complete": False})
         connection.commit()
-        jobs = [(vehicle, p, settings) for p in todo]
+        # sorted by speed and law, so a worker's points share the fast solver's limit cycle
+        jobs = [(vehicle, p, settings, method) for p in sorted(todo, key=lambda p: (p.speed_kmh, p.wear_law))]
         results = _dask_results(jobs, client, scheduler) if client is not None else _local_results(jobs, workers)
         done = total - len(todo)
         for key, measured in results:
@@ -823,7 +853,7 @@ def _build(vehicle, path, points, grid, settings, workers, scheduler, client, co
         connection.commit()
         complete = bool(_read_meta(connection, path).get("complete"))
     _mark_verified(path, digest)
-    if complete:
+    if complete and method == "time-domain":  # the fingerprint pins the wear runs' figures
         record_fingerprint(path, vehicle)
     return load_atlas(path, allow_incomplete=True)
 

@@ -87,6 +87,15 @@ def build(
             "the wear per run and record the differences in the provenance.",
         ),
     ] = True,
+    method: Annotated[
+        str,
+        typer.Option(
+            "--method",
+            help="How each point is computed: time-domain (a spin-up and two seeded wear runs) or fast (the "
+            "linearised limit cycle, docs/model.md; points within 0.01 of an integer order still run in the time "
+            "domain).",
+        ),
+    ] = "time-domain",
     vehicle: VehicleOption = "crh3",
     sets: SetOption = None,
     json_out: JsonOption = False,
@@ -102,12 +111,14 @@ def build(
     with handled_errors(f"interrupted; the finished points are kept in {out}: rerun to resume"):
         import numpy as np
 
+        from ..atlas.fast import check_build_method
         from ..atlas.store import TlsFiles, atlas_summary, build_atlas
         from ..errors import InputError
         from ..laws.wear import WEAR_LAWS
 
         if not (0 < from_kmh <= to_kmh) or not step_kmh > 0:
             raise InputError("need 0 < --from-kmh <= --to-kmh and --step-kmh > 0")
+        check_build_method(method)
         if workers is not None and workers < 1:
             raise InputError(f"--workers must be at least 1, got {workers}")
         laws = list(wear_law or WEAR_LAWS)
@@ -138,6 +149,7 @@ def build(
                 tls=tls,
                 convergence=convergence,
                 progress=update,
+                method=method,
             )
         summary = atlas_summary(atlas)
         if json_out:

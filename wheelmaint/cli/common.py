@@ -46,8 +46,8 @@ AtlasOption = Annotated[
 
 
 def atlas_choice(value: str):
-    """The ``--atlas`` value as curves_for takes it: "shipped", None or a path."""
-    return None if value == "none" else (value if value == "shipped" else Path(value))
+    """The ``--atlas`` value as curves_for takes it: "shipped", "fast", None or a path."""
+    return None if value == "none" else (value if value in ("shipped", "fast") else Path(value))
 
 
 class CsvDialect(StrEnum):

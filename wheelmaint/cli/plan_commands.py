@@ -54,9 +54,9 @@ def plan(
         str | None,
         typer.Option(
             "--atlas",
-            metavar="shipped|none|FILE",
+            metavar="shipped|none|fast|FILE",
             help="Where the growth curves come from, overriding the fleet file's 'atlas': 'shipped', 'none' "
-            "(measure now) or an atlas file.",
+            "(measure now), 'fast' (compute now by the linear-response solver; docs/model.md) or an atlas file.",
         ),
     ] = None,
     sets: SetOption = None,

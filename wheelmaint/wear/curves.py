@@ -162,12 +162,14 @@ def growth_curves(
     settings: GrowthSettings = GrowthSettings(),
     workers: int | None = None,
     progress: Callable[[int, int], None] | None = None,
+    method: str = "time-domain",
 ) -> list[GrowthCurve]:
     """Measure g(delta) of each family at each speed (one parallel batch of cached points).
 
     Returns the curves speed by speed, family by family (for k = 2, 3 the coincident curve, then the
     one between). A curve whose order at the reference diameter is above the profile filter is not
-    measured (``resolved = False``).
+    measured (``resolved = False``). ``method`` "fast" computes the points by the linear-response
+    solver (:func:`~wheelmaint.wear.fastgrowth.fast_growth_many`; the time domain near the integer).
     """
     if settings.wear_law not in WEAR_LAWS:
         raise InputError(f"wear law must be one of {', '.join(WEAR_LAWS)}, got {settings.wear_law!r}")
@@ -185,7 +187,12 @@ def growth_curves(
                 layout.append((speed, k, m, coincident, f2, in_band, resolved))
                 if in_band and resolved:
                     jobs.extend((speed, diameter_for_order(vehicle, speed, (m + d) / k, f2), m, k) for d in detunings)
-    points = measure_growth_many(vehicle, jobs, settings, workers=workers, progress=progress) if jobs else []
+    if method == "fast":
+        from .fastgrowth import fast_growth_many
+
+        points = fast_growth_many(vehicle, jobs, settings, workers=workers, progress=progress) if jobs else []
+    else:
+        points = measure_growth_many(vehicle, jobs, settings, workers=workers, progress=progress) if jobs else []
     curves, cursor = [], 0
     for speed, k, m, coincident, f2, in_band, resolved in layout:
         if in_band and resolved:

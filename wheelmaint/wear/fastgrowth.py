@@ -37,11 +37,13 @@ Where it breaks: within a few thousandths of an integer the seed locks the oscil
 (the response is no longer linear over a beat that long), and the seed-free pattern of the limit
 cycle's own wear, which the time-domain measurement subtracts, is not computed here
 (``seed_free_um_per_mm`` is NaN). :func:`fast_growth` therefore falls back to the time-domain
-measurement for ``|k n - m| < FALLBACK_DETUNING``.
+measurement for ``|k n - m| < FALLBACK_DETUNING`` (0.01: where ``bench/validate_fastgrowth.py``
+shows the linearisation leaving the issue's tolerance).
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -70,7 +72,7 @@ from ..model.state import (
 )
 from ..parameters import VehicleParameters
 from .evolution import WearSettings, spin_up
-from .growth import GrowthPoint, GrowthSettings, _check_family, measure_growth
+from .growth import GrowthPoint, GrowthSettings, _check_family, measure_growth, measure_growth_many
 
 __all__ = [
     "FALLBACK_DETUNING",
@@ -80,11 +82,12 @@ __all__ = [
     "cached_orbit",
     "order_response",
     "fast_growth",
+    "fast_growth_many",
 ]
 
 #: Below this family detuning |k n - m| the fast solver hands the point to the time-domain
 #: measurement (phase locking; docs/decisions.md, "Issue 26").
-FALLBACK_DETUNING = 0.005
+FALLBACK_DETUNING = 0.01
 
 
 @dataclass(frozen=True)
@@ -455,6 +458,7 @@ def fast_growth(
     settings: FastGrowthSettings = FastGrowthSettings(),
     growth_settings: GrowthSettings = GrowthSettings(),
     orbit: LimitCycleOrbit | None = None,
+    use_cache: bool = True,
 ) -> GrowthPoint:
     """Growth of polygon order ``order`` at (v [m/s], D [m]) from the linearised limit cycle.
 
@@ -474,6 +478,8 @@ def fast_growth(
         The time-domain settings of the fallback (``|k n - m| < settings.fallback_detuning``).
     orbit : LimitCycleOrbit, optional
         A limit cycle already computed at this speed and law (default: :func:`cached_orbit`).
+    use_cache : bool
+        Whether a time-domain fallback point may come from (and goes to) the on-disk growth cache.
 
     Returns
     -------
@@ -497,9 +503,53 @@ def fast_growth(
     if abs(family * n - m) < settings.fallback_detuning:
         from dataclasses import replace
 
-        return measure_growth(vehicle, speed_ms, diameter_m, m, replace(growth_settings, wear_law=law), family=family)
+        return measure_growth(
+            vehicle, speed_ms, diameter_m, m, replace(growth_settings, wear_law=law), family=family, use_cache=use_cache
+        )
     if orbit is None:
         orbit = cached_orbit(vehicle, speed_ms, law, settings)
     g = order_response(orbit, m, float(wheel_angular_speed(wheel, speed_ms)))
     per_m = -g / orbit.mean_depth_m  # per metre of radial wear
     return GrowthPoint(speed_ms, diameter_m, m, n, True, per_m.real * 1e-3, per_m.imag * 1e-3, nan, 0.0, 0, family)
+
+
+def fast_growth_many(
+    vehicle: VehicleParameters,
+    points: Sequence[tuple],
+    settings: GrowthSettings = GrowthSettings(),
+    *,
+    fast_settings: FastGrowthSettings = FastGrowthSettings(),
+    workers: int | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> list[GrowthPoint]:
+    """:func:`fast_growth` at many points, as :func:`~wheelmaint.wear.growth.measure_growth_many` takes them.
+
+    Each point is (speed [m/s], diameter [m], order or None[, family]). The linearised points run in
+    this process (the points of a speed share one limit cycle); those within the fallback detuning
+    go to the time-domain measurement, in parallel on ``workers`` and cached on disk.
+    """
+    results: list[GrowthPoint | None] = [None] * len(points)
+    fallback: list[int] = []
+    for i, point in enumerate(points):
+        speed, diameter, order = float(point[0]), float(point[1]), point[2]
+        family = int(point[3]) if len(point) > 3 else 1
+        _check_family(family)
+        wheel = vehicle.replace(diameter=diameter, a0=0.0)
+        f2 = stability_at(wheel, speed).frequency_hz
+        n = float(order_ratio(wheel, speed, diameter, f2))
+        m = int(round(family * n)) if order is None else int(order)
+        if abs(family * n - m) < fast_settings.fallback_detuning:
+            fallback.append(i)
+        else:
+            results[i] = fast_growth(
+                vehicle, speed, diameter, m, family=family, settings=fast_settings, growth_settings=settings
+            )
+        if progress:
+            progress(i + 1 - len(fallback), len(points))
+    if fallback:
+        done = len(points) - len(fallback)
+        step = (lambda k, _n: progress(done + k, len(points))) if progress else None
+        measured = measure_growth_many(vehicle, [points[i] for i in fallback], settings, workers=workers, progress=step)
+        for i, measured_point in zip(fallback, measured, strict=True):
+            results[i] = measured_point
+    return results  # type: ignore[return-value]
