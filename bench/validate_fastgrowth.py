@@ -13,9 +13,14 @@ Printed:
   e-folds/mm, whichever is larger) among those with |k n - m| >= 0.01, the largest difference
   there and where it sits (detuning, order), and the largest difference closer to the integer;
 * the worst points overall;
+* window edges: per curve (speed, law, family, class), the diameters where the growth crosses the
+  example fleet's risk thresholds (0 and 2 e-folds/mm), by linear interpolation along the curve's
+  grid, from the atlas and from the fast solver *as plans use it* (the time-domain figure within
+  0.01 of the integer, where the solver falls back), paired in order; the largest shift in mm;
 * the wall time of the whole comparison (one orbit per speed and law, shared by every point).
 
-Targets, printed as PASS/MISS: every point with |k n - m| >= 0.01 within the tolerance.
+Targets, printed as PASS/MISS: every point with |k n - m| >= 0.01 within the tolerance; every window
+edge within 0.2 mm (and the same number of edges on every curve).
 
 Run from the project root: ``.venv/bin/python bench/validate_fastgrowth.py`` (~20 s after the
 first compilation; ``--all-speeds`` ~2 min). Options: ``--speeds 250 300``, ``--all-speeds``,
@@ -96,6 +101,47 @@ def summary(table: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+THRESHOLDS_EFOLDS_PER_MM = (0.0, 2.0)  # the example fleet's medium and high risk thresholds
+EDGE_TARGET_MM = 0.2
+
+
+def crossings(diameter_mm: np.ndarray, growth: np.ndarray, threshold: float) -> list[float]:
+    """Diameters [mm] where the growth crosses ``threshold``, by linear interpolation on the grid."""
+    order = np.argsort(diameter_mm)
+    d, g = diameter_mm[order], growth[order] - threshold
+    out = []
+    for i in range(len(d) - 1):
+        if g[i] == 0.0 or g[i] * g[i + 1] < 0.0:
+            out.append(float(d[i] - g[i] * (d[i + 1] - d[i]) / (g[i + 1] - g[i])))
+    return out
+
+
+def edges(table: pd.DataFrame) -> pd.DataFrame:
+    """Window edges of every curve, atlas against the fast solver with its fallback."""
+    as_planned = np.where(table["resolved_detuning"], table["fast_efolds_per_mm"], table["efolds_per_mm"])
+    table = table.assign(as_planned=as_planned)
+    rows = []
+    for (speed, law, family, coincident), curve in table.groupby(["speed_kmh", "wear_law", "family", "coincident"]):
+        for threshold in THRESHOLDS_EFOLDS_PER_MM:
+            d = curve["diameter_mm"].to_numpy()
+            atlas = crossings(d, curve["efolds_per_mm"].to_numpy(), threshold)
+            fast = crossings(d, curve["as_planned"].to_numpy(), threshold)
+            shift = max((abs(a - b) for a, b in zip(atlas, fast, strict=False)), default=0.0)
+            rows.append(
+                {
+                    "speed_kmh": speed,
+                    "law": law,
+                    "k": family,
+                    "coincident": coincident,
+                    "threshold": threshold,
+                    "edges_atlas": len(atlas),
+                    "edges_fast": len(fast),
+                    "max_shift_mm": round(shift, 3),
+                }
+            )
+    return pd.DataFrame(rows)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--speeds", type=float, nargs="+", default=[250.0, 300.0])
@@ -115,11 +161,21 @@ def main() -> None:
             .head(12)
             .to_string(index=False)
         )
+        window = edges(table)
+        print("\nwindow edges (diameters where the growth crosses 0 and 2 e-folds/mm), atlas against fast:")
+        print(window.to_string(index=False))
     passed = bool(far["within"].all())
+    edges_ok = bool(
+        ((window["edges_atlas"] == window["edges_fast"]) & (window["max_shift_mm"] <= EDGE_TARGET_MM)).all()
+    )
     print(f"\n{len(table)} points compared in {elapsed:.1f} s ({1e3 * elapsed / max(1, len(table)):.1f} ms per point)")
     print(
         f"target: every point with |k n - m| >= {RESOLVED_DETUNING} within 10 % or 0.3 e-folds/mm: "
         f"{'PASS' if passed else 'MISS'} ({int(far['within'].sum())}/{len(far)})"
+    )
+    print(
+        f"target: every window edge within {EDGE_TARGET_MM} mm, as many edges on every curve: "
+        f"{'PASS' if edges_ok else 'MISS'} (largest shift {window['max_shift_mm'].max():.3f} mm)"
     )
     if args.csv:
         table.to_csv(args.csv, index=False)

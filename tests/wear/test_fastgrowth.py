@@ -91,3 +91,21 @@ def test_growth_agrees_with_the_shipped_atlas(crh3, speed_kmh, family):
         fast = fast_growth(crh3, kmh_to_ms(speed_kmh), diameter_mm / 1e3, order, family=family, wear_law=law)
         assert fast.detuning == pytest.approx(detuning, abs=1e-6)
         assert fast.efolds_per_mm == pytest.approx(atlas, abs=max(0.3, 0.1 * abs(atlas))), (law, detuning)
+
+
+def test_many_points_keep_their_order_and_send_only_the_near_integer_ones_to_the_wear_runs(crh3, monkeypatch):
+    f2 = stability_at(crh3, V300).frequency_hz
+    points = [(V300, float(diameter_for_order(crh3, V300, 19 + d, f2)), 19, 1) for d in (0.1, 0.003, -0.05)]
+    sent = []
+
+    def fake_many(vehicle, chosen, settings, *, workers, progress):
+        sent.extend(chosen)
+        return ["time-domain"] * len(chosen)
+
+    monkeypatch.setattr(fastgrowth, "measure_growth_many", fake_many)
+    results = fastgrowth.fast_growth_many(crh3, points)
+    assert sent == [points[1]]
+    assert results[1] == "time-domain"
+    for i in (0, 2):
+        alone = fast_growth(crh3, V300, points[i][1], 19)
+        assert (results[i].efolds_per_mm, results[i].phase_rad_per_mm) == (alone.efolds_per_mm, alone.phase_rad_per_mm)
