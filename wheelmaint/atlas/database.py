@@ -221,9 +221,12 @@ def _store(connection: sqlite3.Connection, row: dict) -> None:
     connection.commit()  # one transaction per point: an interruption keeps every finished one
 
 
-def _provenance(vehicle: VehicleParameters, settings: GrowthSettings, grid: dict, *, complete: bool) -> dict:
+def _provenance(
+    vehicle: VehicleParameters, settings: GrowthSettings, grid: dict, *, complete: bool, method: str = "time-domain"
+) -> dict:
     """The atlas's record of what it was measured with (the file's meta table)."""
     return {
+        "build_method": method,
         "format": ATLAS_FORMAT,
         "vehicle": vehicle.name,
         "parameter_set_hash": vehicle.digest(),

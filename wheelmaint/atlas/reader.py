@@ -243,8 +243,10 @@ def curves_for(
     (and cached) otherwise.
 
     ``atlas`` is an atlas, a path to one, ``"shipped"`` (the atlas shipped for this parameter set, if
-    any) or None (always measure). An atlas given explicitly must match the vehicle and model
-    version (else :class:`InputError`); the shipped one is simply not used when it does not.
+    any), None (always measure) or ``"fast"`` (no atlas: compute now by the linear-response solver,
+    :mod:`wheelmaint.wear.fastgrowth`, with the wear runs near the integer). An atlas given explicitly
+    must match the vehicle and model version (else :class:`InputError`); the shipped one is simply not
+    used when it does not.
     """
     settings = GrowthSettings(wear_law=wear_law) if settings is None else replace(settings, wear_law=wear_law)
     chosen: GrowthAtlas | None
@@ -252,7 +254,7 @@ def curves_for(
         chosen = shipped_atlas(vehicle)
         if chosen is not None and chosen.matches(vehicle, settings) is not None:
             chosen = None
-    elif atlas is None:
+    elif atlas is None or (isinstance(atlas, str) and atlas == "fast"):
         chosen = None
     else:
         chosen = atlas if isinstance(atlas, GrowthAtlas) else load_atlas(atlas)
@@ -274,11 +276,15 @@ def curves_for(
             settings=settings,
             workers=workers,
             progress=progress,
+            method="fast" if atlas == "fast" else "time-domain",
         )
         for v in to_measure:
             curves[v] = [c for c in measured if math.isclose(c.speed_ms, kmh_to_ms(v), rel_tol=1e-12)]
     ordered = [c for v in speeds for c in curves[v]]
-    return CurveSet(ordered, from_atlas, to_measure, chosen, _source_note(chosen, from_atlas, to_measure, vehicle))
+    note = _source_note(chosen, from_atlas, to_measure, vehicle)
+    if atlas == "fast":
+        note += " by the linear-response solver (wear runs within 0.01 of an integer order)"
+    return CurveSet(ordered, from_atlas, to_measure, chosen, note)
 
 
 def _source_note(atlas, from_atlas, measured, vehicle) -> str:
