@@ -329,7 +329,8 @@ def _print_value(c, result) -> None:
         "mean / max polygon at turning [um]",
         "cost [EUR per 1,000 wheelset-km]",
     ):
-        table.add_column(escape(column), justify="right")  # "[mm]" is not rich markup
+        # as wide as its longest word, so a narrow terminal wraps the header and never cuts a word
+        table.add_column(escape(column), justify="right", min_width=max(map(len, column.split())))
     for _, row in value.iterrows():
         table.add_row(
             row["policy"],
