@@ -60,6 +60,11 @@ VALUE_COLUMNS = (
 )
 _TOLERANCE_MM = 1e-6
 _INTERVALS_PER_BLOCK = 400  # intervals priced at once (memory: scenarios x families x block x samples)
+#: Intervals are priced once per (start, wear) pair on this grid [mm] and shared by every wheel that has
+#: it, so the cost grows with a fleet's distinct intervals, not its wheelsets: the spacing of the 41
+#: samples of a routine 2 mm interval. On the calibrated example it moves the routine's exposure km by
+#: 0.3 % and its cost per km by 0.006 % against exact starts (docs/decisions.md, issue 25).
+_PRICE_STEP_MM = 0.05
 
 
 def value_comparison(result, due_now_km: np.ndarray | None = None) -> pd.DataFrame:
@@ -209,10 +214,18 @@ def polygon_of_intervals(
     the life programme prices them (:func:`~wheelmaint.planning.optimal.interval_costs`: the
     turning leaves the lathe roughness, spread as the programme has it; f2 over the level's
     scenarios)."""
+    keys = np.stack([np.rint(upper / _PRICE_STEP_MM), np.rint(np.maximum(upper - lower, 0.0) / _PRICE_STEP_MM)], 1)
+    distinct, inverse = np.unique(keys, axis=0, return_inverse=True)
+    exposed, forced = _price_intervals(
+        evaluation, distinct[:, 0] * _PRICE_STEP_MM, distinct[:, 1] * _PRICE_STEP_MM, rules, costs
+    )
+    return exposed[inverse.ravel()], forced[inverse.ravel()]
+
+
+def _price_intervals(evaluation, upper: np.ndarray, drop_mm: np.ndarray, rules: PathRules, costs):
     exposed, forced = np.zeros(upper.size), np.zeros(upper.size)
     for start in range(0, upper.size, _INTERVALS_PER_BLOCK):
-        u, lo = upper[start : start + _INTERVALS_PER_BLOCK], lower[start : start + _INTERVALS_PER_BLOCK]
-        drop = np.maximum(u - lo, 0.0)
+        u, drop = upper[start : start + _INTERVALS_PER_BLOCK], drop_mm[start : start + _INTERVALS_PER_BLOCK]
         priced = interval_costs(
             u,
             evaluation.grid_mm,
