@@ -165,6 +165,19 @@ def _cli(args, env=None, **kw):
     )
 
 
+def _wait_for_a_growth_point(process, cache: Path, timeout_s: float = 240.0) -> None:
+    """Wait until the run has measured a growth point (its cache holds a file), so the signal lands while
+    the model runs, not during start-up or the first compilation of the kernels (a loaded CI machine can
+    spend more than the 6 s this test used to wait there)."""
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        assert process.poll() is None, process.communicate()
+        if cache.exists() and any(p.is_file() for p in cache.rglob("*")):
+            return
+        time.sleep(0.2)
+    pytest.fail("the run measured no growth point within 240 s")
+
+
 @pytest.mark.integration
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
 def test_an_interrupted_run_leaves_the_previous_report_intact(tmp_path, sig):
@@ -179,8 +192,7 @@ def test_an_interrupted_run_leaves_the_previous_report_intact(tmp_path, sig):
         ["plan", str(CORPUS.parents[1] / "configs" / "fleet-example.yaml"), "--out", str(out_dir), "--atlas", "none"],
         env={"WHEELMAINT_CACHE_DIR": str(fresh_cache)},
     )
-    time.sleep(6.0)
-    assert process.poll() is None, process.communicate()
+    _wait_for_a_growth_point(process, fresh_cache)
     process.send_signal(sig)
     out, err = process.communicate(timeout=120)
     assert process.returncode == 130, err
