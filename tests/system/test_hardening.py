@@ -153,6 +153,13 @@ def test_loss_of_contact_is_reported(crh3):
         simulate(light, 300 / 3.6, 0.3)
 
 
+def _default_interrupt() -> None:
+    # A child inherits an ignored SIGINT, and a test process may have one (a library run earlier in the
+    # same pytest worker, such as a Dask cluster, can leave it so): a Ctrl-C from a terminal reaches a
+    # process whose SIGINT is the default, which is what these tests are about.
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _cli(args, env=None, **kw):
     exe = Path(sys.executable).with_name("wheelmaint")
     return subprocess.Popen(
@@ -161,6 +168,7 @@ def _cli(args, env=None, **kw):
         stderr=subprocess.PIPE,
         text=True,
         env={**os.environ, **(env or {})},
+        preexec_fn=_default_interrupt,  # noqa: PLW1509 - one signal call between fork and exec
         **kw,
     )
 
