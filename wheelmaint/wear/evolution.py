@@ -270,40 +270,8 @@ def spin_up(vehicle: VehicleParameters, speed_ms: float, profile: np.ndarray, se
     return traj[-1].copy()
 
 
-def run_wear(
-    vehicle: VehicleParameters,
-    stages: Sequence[Stage],
-    *,
-    initial_profile: np.ndarray | None = None,
-    settings: WearSettings = WearSettings(),
-    start_state: np.ndarray | None = None,
-    progress: Callable[[int, int], None] | None = None,
-) -> WearResult:
-    """Simulate the wear of the profile through ``stages`` (Figures 9 and 10), revolution by
-    revolution with the worn profile fed back into the vertical contact (eqs. 5, 15-19).
-
-    Parameters
-    ----------
-    vehicle : VehicleParameters
-    stages : sequence of Stage
-        Speed [m/s] and wheel revolutions of each stage, run in order.
-    initial_profile : ndarray, optional
-        Radius deviation r(theta) [m] on the settings' grid; default: the vehicle's initial polygon.
-    settings : WearSettings
-        Wear law, calibration to the natural wear rate, acceleration factor, kernel and filter.
-    start_state : ndarray, optional
-        A state at theta = 0 of the profile; skips the spin-up.
-    progress : callable, optional
-        ``progress(done, total)`` per revolution.
-
-    Returns
-    -------
-    WearResult
-        The profile after each stage (``stage_profiles``, radius deviation [m]), the complex
-        coefficient of every order 0..100 after every revolution (``spectra`` [m]), the uniform
-        radial wear after every revolution (``mean_wear_m`` [m]) and the wear calibration.
-    """
-    settings.check()
+def _check_stages(stages: Sequence[Stage]) -> None:
+    """Refuse an empty run, and a stage without a positive speed or a whole revolution."""
     if not stages:
         raise InputError("a wear run needs at least one stage")
     for stage in stages:
@@ -311,6 +279,13 @@ def run_wear(
             raise InputError(f"stage speed must be > 0 km/h, got {ms_to_kmh(stage.speed_ms):g}")
         if stage.revolutions < 1:
             raise InputError(f"stage revolutions must be >= 1, got {stage.revolutions}")
+
+
+def _start_profile(
+    vehicle: VehicleParameters, initial_profile: np.ndarray | None, settings: WearSettings
+) -> np.ndarray:
+    """The radius deviation a run starts from, without its mean [m]: ``initial_profile`` or the vehicle's
+    initial polygon on the settings' grid."""
     if initial_profile is None:
         from ..analysis.timedomain import initial_profile as polygon_of
 
@@ -319,24 +294,36 @@ def run_wear(
         profile = np.array(initial_profile, dtype=float)
         if profile.size != settings.profile_points:
             raise InputError(f"initial profile has {profile.size} points, settings ask for {settings.profile_points}")
-    profile = profile - profile.mean()
-    start_profile = profile.copy()
+    return profile - profile.mean()
 
-    first = stages[0]
-    if start_state is None:
-        x = spin_up(vehicle, first.speed_ms, profile, settings)
-    else:
-        x = np.array(start_state, dtype=float)
-    theta0 = 0.0  # spin-up runs whole revolutions: the contact is back at theta = 0
+
+def _wear_calibration(
+    vehicle: VehicleParameters, speed_ms: float, x: np.ndarray, profile: np.ndarray, settings: WearSettings
+) -> float:
+    """The factor on eq. (19)'s depth that makes the model wear at the settings' natural wear rate over one
+    revolution from state ``x`` at theta = 0 (1 without a rate). [-]"""
     if settings.wear_rate_mm_per_10k_km is None:
-        calibration = 1.0
-    else:
-        model_depth = _model_wear_per_revolution(vehicle, first.speed_ms, x, theta0, profile, settings)
-        if not model_depth > 0:
-            raise ModelError("the model wears nothing at this speed; cannot calibrate the wear coefficient")
-        calibration = service_wear_per_revolution_m(settings.wear_rate_mm_per_10k_km, vehicle.diameter) / model_depth
-    wear_scale = calibration * settings.acceleration
+        return 1.0
+    theta0 = 0.0  # spin-up runs whole revolutions: the contact is back at theta = 0
+    model_depth = _model_wear_per_revolution(vehicle, speed_ms, x, theta0, profile, settings)
+    if not model_depth > 0:
+        raise ModelError("the model wears nothing at this speed; cannot calibrate the wear coefficient")
+    return service_wear_per_revolution_m(settings.wear_rate_mm_per_10k_km, vehicle.diameter) / model_depth
 
+
+def _wear_revolutions(
+    vehicle: VehicleParameters,
+    stages: Sequence[Stage],
+    settings: WearSettings,
+    x: np.ndarray,
+    profile: np.ndarray,
+    calibration: float,
+    progress: Callable[[int, int], None] | None,
+) -> WearResult:
+    """Run ``stages`` revolution by revolution from state ``x`` and ``profile``, the worn and filtered profile
+    fed back into the contact after each revolution (eqs. 5, 15-19), and record the run."""
+    start_profile = profile.copy()
+    wear_scale = calibration * settings.acceleration
     total = sum(stage.revolutions for stage in stages)
     spectra = np.empty((total + 1, MAX_REPORTED_ORDER + 1), dtype=complex)
     spectra[0] = profile_spectrum(profile)
@@ -386,3 +373,49 @@ def run_wear(
         x,
         float(min_fz),
     )
+
+
+def run_wear(
+    vehicle: VehicleParameters,
+    stages: Sequence[Stage],
+    *,
+    initial_profile: np.ndarray | None = None,
+    settings: WearSettings = WearSettings(),
+    start_state: np.ndarray | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> WearResult:
+    """Simulate the wear of the profile through ``stages`` (Figures 9 and 10), revolution by
+    revolution with the worn profile fed back into the vertical contact (eqs. 5, 15-19).
+
+    Parameters
+    ----------
+    vehicle : VehicleParameters
+    stages : sequence of Stage
+        Speed [m/s] and wheel revolutions of each stage, run in order.
+    initial_profile : ndarray, optional
+        Radius deviation r(theta) [m] on the settings' grid; default: the vehicle's initial polygon.
+    settings : WearSettings
+        Wear law, calibration to the natural wear rate, acceleration factor, kernel and filter.
+    start_state : ndarray, optional
+        A state at theta = 0 of the profile; skips the spin-up.
+    progress : callable, optional
+        ``progress(done, total)`` per revolution.
+
+    Returns
+    -------
+    WearResult
+        The profile after each stage (``stage_profiles``, radius deviation [m]), the complex
+        coefficient of every order 0..100 after every revolution (``spectra`` [m]), the uniform
+        radial wear after every revolution (``mean_wear_m`` [m]) and the wear calibration.
+    """
+    settings.check()
+    _check_stages(stages)
+    profile = _start_profile(vehicle, initial_profile, settings)
+
+    first = stages[0]
+    if start_state is None:
+        x = spin_up(vehicle, first.speed_ms, profile, settings)
+    else:
+        x = np.array(start_state, dtype=float)
+    calibration = _wear_calibration(vehicle, first.speed_ms, x, profile, settings)
+    return _wear_revolutions(vehicle, stages, settings, x, profile, calibration, progress)
