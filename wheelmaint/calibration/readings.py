@@ -23,6 +23,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -205,15 +206,10 @@ def reading_log_likelihoods(
     -------
     ReadingComparison
     """
-    if len(readings) < 2:
-        raise InputError("comparing readings needs at least two parameter sets")
-    names = list(readings)
+    names = _check_readings(readings)
     first = readings[names[0]]
-    for name in names[1:]:
-        if not math.isclose(readings[name].psi, first.psi, rel_tol=1e-6):
-            raise InputError(f"reading '{name}' has another yaw angle than '{names[0]}': the wear paths would differ")
 
-    def source(name: str):
+    def source(name: str) -> Any:
         return atlas.get(name, "shipped") if isinstance(atlas, Mapping) else atlas
 
     fit = fit_frequency(
@@ -230,36 +226,49 @@ def reading_log_likelihoods(
         workers=workers,
     )
     line_row = {int(line): i for i, line in enumerate(measurements.lines)}
-    rows = [line_row[int(line)] for line in fit.used["line"]]
+    rows = [line_row[int(line)] for line in fit.used["line"]]  # the wheelsets the fit used
     grid = fit.profile["fixed_frequency_hz"].to_numpy(dtype=float)
     levels = sorted({float(v) for v in measurements.speeds_kmh[rows]})
-    amplitudes = measurements.amplitudes_db[rows]
-    profiles: dict[str, np.ndarray] = {names[0]: fit.wheelset_ln_likelihood.sum(axis=0)}
-    for name in names[1:]:
+
+    def along_f2(vehicle: VehicleParameters, curve_set: CurveSet) -> np.ndarray:
+        """The campaign's log-likelihood over ``grid`` under ``vehicle``'s curves, the fit's observation model."""
+        paths = _paths(vehicle, curve_set, measurements, rows, grid, profile, radius_loss_mm_per_10k_km)
+        values = paths.log_likelihood(measurements.amplitudes_db[rows], grid, fit.observation)
+        return blur_diameter(values, grid, paths.end_mm, fit.observation.diameter_sd_mm).sum(axis=0)
+
+    def curves(name: str) -> CurveSet:
         chosen, settings = resolve_atlas(source(name))
-        curve_set = curves_for(
-            readings[name], levels, wear_law=wear_law, atlas=chosen, settings=settings, workers=workers
-        )
-        paths = _paths(readings[name], curve_set, measurements, rows, grid, profile, radius_loss_mm_per_10k_km)
-        values = paths.log_likelihood(amplitudes, grid, fit.observation)
-        profiles[name] = blur_diameter(values, grid, paths.end_mm, fit.observation.diameter_sd_mm).sum(axis=0)
-    best = {name: float(ll.max()) for name, ll in profiles.items()}
-    where = {name: float(grid[int(np.argmax(ll))]) for name, ll in profiles.items()}
-    ratio = {name: best[name] - best[names[0]] for name in names}
-    ranked = sorted(best, key=lambda n: best[n], reverse=True)
-    decisive = best[ranked[0]] - best[ranked[1]] >= math.log(DECISIVE_LIKELIHOOD_RATIO)
+        return curves_for(readings[name], levels, wear_law=wear_law, atlas=chosen, settings=settings, workers=workers)
+
+    profiles = {names[0]: fit.wheelset_ln_likelihood.sum(axis=0)}
+    profiles.update({name: along_f2(readings[name], curves(name)) for name in names[1:]})
     found = None
     if estimate and math.isclose(first.my, TABLE1_MASS_KG, rel_tol=1e-6):
-        chosen, settings = resolve_atlas(source(names[0]))
-        base = curves_for(first, levels, wear_law=wear_law, atlas=chosen, settings=settings, workers=workers)
+        found = stretch_profile(curves(names[0]), lambda _stretch, c: along_f2(first, c), grid, first.my)
+    return _compare(profiles, grid, names[0], len(rows), found)
 
-        def ln_likelihood(stretch: float, curve_set: CurveSet) -> np.ndarray:
-            paths = _paths(first, curve_set, measurements, rows, grid, profile, radius_loss_mm_per_10k_km)
-            values = paths.log_likelihood(amplitudes, grid, fit.observation)
-            return blur_diameter(values, grid, paths.end_mm, fit.observation.diameter_sd_mm).sum(axis=0)
 
-        found = stretch_profile(base, ln_likelihood, grid, first.my)
-    return ReadingComparison(best, where, ratio, ranked[0] if decisive else None, len(rows), found)
+def _check_readings(readings: Mapping[str, VehicleParameters]) -> list[str]:
+    """The readings' names, once at least two share the first's yaw angle (the wear paths depend on it)."""
+    if len(readings) < 2:
+        raise InputError("comparing readings needs at least two parameter sets")
+    names = list(readings)
+    for name in names[1:]:
+        if not math.isclose(readings[name].psi, readings[names[0]].psi, rel_tol=1e-6):
+            raise InputError(f"reading '{name}' has another yaw angle than '{names[0]}': the wear paths would differ")
+    return names
+
+
+def _compare(
+    profiles: Mapping[str, np.ndarray], grid: np.ndarray, first: str, wheelsets: int, found: StretchEstimate | None
+) -> ReadingComparison:
+    """Each reading's best log-likelihood, its f2, its ratio to the first reading's, and the decisive one."""
+    best = {name: float(ll.max()) for name, ll in profiles.items()}
+    where = {name: float(grid[int(np.argmax(ll))]) for name, ll in profiles.items()}
+    ratio = {name: best[name] - best[first] for name in profiles}
+    ranked = sorted(best, key=lambda n: best[n], reverse=True)
+    decisive = best[ranked[0]] - best[ranked[1]] >= math.log(DECISIVE_LIKELIHOOD_RATIO)
+    return ReadingComparison(best, where, ratio, ranked[0] if decisive else None, wheelsets, found)
 
 
 # --- estimating the reading: the detuning stretch, profiled jointly with f2 -------------------------------
