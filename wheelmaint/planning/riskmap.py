@@ -104,38 +104,50 @@ def risk_map(
         progress=progress,
     )
     curves = [c for c in curve_set.curves if c.family in families]
-    frames = []
-    for speed_kmh in speeds_kmh:
-        at = [c for c in curve_set.at(speed_kmh) if c.family in families]
-        evaluated = [
-            family_growth(vehicle, g, diameters, profile=profile, fixed_frequency_hz=fixed_frequency_hz)
-            for g in group_curves(at)
-        ]
-        f = evaluated[0].frequency_hz
-        n = np.asarray(order_ratio(vehicle, kmh_to_ms(speed_kmh), diameters / 1e3, f))
-        growth = np.column_stack([fg.growth for fg in evaluated])
-        filled = np.nan_to_num(growth, nan=-np.inf)
-        pick = np.argmax(filled, axis=1)
-        rows = np.arange(diameters.size)
-        worst = growth[rows, pick]
-        in_band = at[0].in_band
-        status = np.where(np.isfinite(worst), "measured", "not resolved" if in_band else "no vibration")
-        frame = {
-            "speed_kmh": float(speed_kmh),
-            "diameter_mm": diameters,
-            "order_ratio": n,
-            "nearest_order": np.rint(n).astype(int),
-            "detuning": n - np.rint(n),
-            "in_hopf_band": in_band,
-        }
-        for fg in evaluated:
-            frame[f"growth_family{fg.family}_efolds_per_mm"] = fg.growth
-        frame["worst_family"] = np.where(np.isfinite(worst), np.array([fg.family for fg in evaluated])[pick], 0)
-        frame["worst_order"] = np.where(
-            np.isfinite(worst), np.column_stack([fg.orders for fg in evaluated])[rows, pick], 0
-        )
-        frame["growth_efolds_per_mm"] = worst
-        frame["status"] = status
-        frames.append(pd.DataFrame(frame))
+    frames = [
+        _speed_rows(vehicle, speed_kmh, curve_set.at(speed_kmh), diameters, families, profile, fixed_frequency_hz)
+        for speed_kmh in speeds_kmh
+    ]
     table = pd.concat(frames, ignore_index=True)
     return RiskMap(table, curves, hopf_band(vehicle), fixed_frequency_hz, vehicle, curve_set.note)
+
+
+def _speed_rows(
+    vehicle: VehicleParameters,
+    speed_kmh: float,
+    curves_at: Sequence[GrowthCurve],
+    diameters: np.ndarray,
+    families: Sequence[int],
+    profile: SpeedProfile | None,
+    fixed_frequency_hz: float | None,
+) -> pd.DataFrame:
+    """The map's rows at one speed: every diameter's order ratio, each family's growth and the worst."""
+    at = [c for c in curves_at if c.family in families]
+    evaluated = [
+        family_growth(vehicle, g, diameters, profile=profile, fixed_frequency_hz=fixed_frequency_hz)
+        for g in group_curves(at)
+    ]
+    f = evaluated[0].frequency_hz
+    n = np.asarray(order_ratio(vehicle, kmh_to_ms(speed_kmh), diameters / 1e3, f))
+    growth = np.column_stack([fg.growth for fg in evaluated])
+    filled = np.nan_to_num(growth, nan=-np.inf)
+    pick = np.argmax(filled, axis=1)
+    rows = np.arange(diameters.size)
+    worst = growth[rows, pick]
+    in_band = at[0].in_band
+    status = np.where(np.isfinite(worst), "measured", "not resolved" if in_band else "no vibration")
+    frame = {
+        "speed_kmh": float(speed_kmh),
+        "diameter_mm": diameters,
+        "order_ratio": n,
+        "nearest_order": np.rint(n).astype(int),
+        "detuning": n - np.rint(n),
+        "in_hopf_band": in_band,
+    }
+    for fg in evaluated:
+        frame[f"growth_family{fg.family}_efolds_per_mm"] = fg.growth
+    frame["worst_family"] = np.where(np.isfinite(worst), np.array([fg.family for fg in evaluated])[pick], 0)
+    frame["worst_order"] = np.where(np.isfinite(worst), np.column_stack([fg.orders for fg in evaluated])[rows, pick], 0)
+    frame["growth_efolds_per_mm"] = worst
+    frame["status"] = status
+    return pd.DataFrame(frame)

@@ -8,12 +8,13 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import pandas as pd
 
-from ..atlas.store import curves_for
-from ..fleet.defaults import RiskThresholds, mid_life_diameter_mm
+from ..atlas.store import GrowthAtlas
+from ..fleet.defaults import RiskThresholds
 from ..fleet.speed import SpeedProfile
 from ..laws.wear import DEFAULT_WEAR_LAW, WEAR_LAWS
 from ..parameters import VehicleParameters
@@ -21,6 +22,7 @@ from ..wear.curves import GrowthCurve
 from .evaluation import FrequencyBelief
 from .planner import compute_windows
 from .windows import window_sensitivity, windows_by_reading
+from .windows_table import mid_life_curves
 
 __all__ = ["WindowsStudy", "windows_study"]
 
@@ -57,7 +59,7 @@ def windows_study(
     radial_wear_mm_per_10k_km: float,
     sensitivity: bool = True,
     compare: Sequence[VehicleParameters] = (),
-    atlas="shipped",
+    atlas: GrowthAtlas | str | Path | None = "shipped",
     workers: int | None = None,
     progress: Callable[[int, int], None] | None = None,
 ) -> WindowsStudy:
@@ -92,40 +94,17 @@ def windows_study(
         profile=profile,
         thresholds=thresholds,
         radial_wear_mm_per_10k_km=radial_wear_mm_per_10k_km,
-        workers=workers,
-        progress=progress,
         new_diameter_mm=new_diameter_mm,
         limit_diameter_mm=limit_diameter_mm,
+        workers=workers,
+        progress=progress,
     )
     table, curves, belief, growth_source = compute_windows(vehicle, speeds_kmh, **same, atlas=atlas)
-    curves_by_law: dict[str, list[GrowthCurve]] = {wear_law: curves}
-    for other in (w for w in WEAR_LAWS if w != wear_law and sensitivity):
-        curves_by_law[other] = curves_for(
-            vehicle,
-            speeds_kmh,
-            wear_law=other,
-            atlas=atlas,
-            reference_diameter_m=mid_life_diameter_mm(new_diameter_mm, limit_diameter_mm) / 1e3,
-            workers=workers,
-            progress=progress,
-        ).curves
+    sensitivity_table = _law_sensitivity(vehicle, speeds_kmh, curves, same, atlas) if sensitivity else None
     compared = {vehicle.name: (vehicle, table)}
     for other_vehicle in compare:
         other_table, *_ = compute_windows(other_vehicle, speeds_kmh, **same, atlas=None if atlas is None else "shipped")
         compared[other_vehicle.name] = (other_vehicle, other_table)
-    sensitivity_table = (
-        window_sensitivity(
-            vehicle,
-            curves_by_law,
-            new_diameter_mm=new_diameter_mm,
-            limit_diameter_mm=limit_diameter_mm,
-            threshold_efolds_per_mm=thresholds.medium_efolds_per_mm,
-            thresholds=thresholds,
-            fixed_frequency_hz=fixed_frequency_hz,
-        )
-        if sensitivity
-        else None
-    )
     return WindowsStudy(
         table=table,
         curves=curves,
@@ -133,4 +112,31 @@ def windows_study(
         growth_source=growth_source,
         sensitivity=sensitivity_table,
         by_reading=windows_by_reading(compared) if compare else None,
+    )
+
+
+def _law_sensitivity(
+    vehicle: VehicleParameters,
+    speeds_kmh: Sequence[float],
+    curves: list[GrowthCurve],
+    same: dict[str, Any],
+    atlas: GrowthAtlas | str | Path | None,
+) -> pd.DataFrame:
+    """The window edges under both wear laws and several speed variations: ``curves`` are those of the
+    study's wear law, the other law's are measured (or read) with the same settings ``same``."""
+    new_mm, limit_mm = same["new_diameter_mm"], same["limit_diameter_mm"]
+    curves_by_law = {same["wear_law"]: curves}
+    for other in (w for w in WEAR_LAWS if w != same["wear_law"]):
+        found = mid_life_curves(
+            vehicle, speeds_kmh, other, atlas, new_mm, limit_mm, workers=same["workers"], progress=same["progress"]
+        )
+        curves_by_law[other] = found.curves
+    return window_sensitivity(
+        vehicle,
+        curves_by_law,
+        new_diameter_mm=new_mm,
+        limit_diameter_mm=limit_mm,
+        threshold_efolds_per_mm=same["thresholds"].medium_efolds_per_mm,
+        thresholds=same["thresholds"],
+        fixed_frequency_hz=same["fixed_frequency_hz"],
     )

@@ -3,15 +3,17 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from ..atlas.store import curves_for
+from ..atlas.store import CurveSet, GrowthAtlas, curves_for
 from ..fleet.defaults import RiskThresholds, mid_life_diameter_mm
 from ..fleet.speed import SpeedProfile
 from ..laws.wear import DEFAULT_WEAR_LAW
+from ..parameters import VehicleParameters
 from ..wear.curves import GrowthCurve
 from .evaluation import FrequencyBelief, LevelEvaluation, evaluate_level, planning_grid
 
@@ -93,6 +95,47 @@ WINDOWS_COLUMNS = (
 )
 
 
+def mid_life_curves(
+    vehicle: VehicleParameters,
+    speeds_kmh: Sequence[float],
+    wear_law: str,
+    atlas: GrowthAtlas | str | Path | None,
+    new_diameter_mm: float,
+    limit_diameter_mm: float,
+    *,
+    workers: int | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> CurveSet:
+    """The growth curves of ``vehicle`` at ``speeds_kmh`` under ``wear_law``, measured (or read from ``atlas``)
+    at the mid-life diameter between ``new_diameter_mm`` and ``limit_diameter_mm``, as the windows use them.
+
+    Parameters
+    ----------
+    vehicle : VehicleParameters
+    speeds_kmh : sequence of float
+        Speed levels [km/h].
+    wear_law : str
+        One of :data:`~wheelmaint.laws.wear.WEAR_LAWS`.
+    atlas, workers, progress
+        As :func:`~wheelmaint.atlas.store.curves_for`.
+    new_diameter_mm, limit_diameter_mm : float
+        The wheel's diameter range [mm].
+
+    Returns
+    -------
+    CurveSet
+    """
+    return curves_for(
+        vehicle,
+        speeds_kmh,
+        wear_law=wear_law,
+        atlas=atlas,
+        reference_diameter_m=mid_life_diameter_mm(new_diameter_mm, limit_diameter_mm) / 1e3,
+        workers=workers,
+        progress=progress,
+    )
+
+
 def compute_windows(
     vehicle,
     speeds_kmh,
@@ -145,15 +188,7 @@ def compute_windows(
     thresholds = RiskThresholds() if thresholds is None else thresholds
     profile = constant_speed() if profile is None else profile
     speeds = [float(v) for v in speeds_kmh]
-    found = curves_for(
-        vehicle,
-        speeds,
-        wear_law=wear_law,
-        atlas=atlas,
-        reference_diameter_m=mid_life_diameter_mm(new_mm, limit_mm) / 1e3,
-        workers=workers,
-        progress=progress,
-    )
+    found = mid_life_curves(vehicle, speeds, wear_law, atlas, new_mm, limit_mm, workers=workers, progress=progress)
     model_hz = float(np.mean([found.at(v)[0].model_frequency_hz for v in speeds]))
     belief = FrequencyBelief.from_inputs(fixed_frequency_hz, fixed_frequency_sd_hz, model_hz)
     grid = planning_grid(limit_mm, new_mm)
