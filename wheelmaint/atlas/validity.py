@@ -100,19 +100,7 @@ def record_fingerprint(path: str | Path, vehicle: VehicleParameters | None = Non
     chosen = _atlas_vehicle(atlas, vehicle)
     started = time.perf_counter()
     old = atlas.meta.get("fingerprint")
-    if old:
-        probes = old["probes"]
-    else:
-        grid = atlas.meta["grid"]
-        points = atlas_points(
-            chosen,
-            grid["speeds_kmh"],
-            grid["wear_laws"],
-            families=grid["families"],
-            detunings=grid["detunings"],
-            reference_diameter_mm=grid["reference_diameter_mm"],
-        )
-        probes = plan_probes(chosen, grid, points)
+    probes = old["probes"] if old else _grid_probes(chosen, atlas.meta["grid"])
     measured = measure_probes(chosen, atlas.settings, probes)
     problems = compare_with_table(measured, atlas.table)
     if old:
@@ -126,20 +114,43 @@ def record_fingerprint(path: str | Path, vehicle: VehicleParameters | None = Non
     if old:
         fingerprint = {**old, "verified_model_versions": sorted({*old.get("verified_model_versions", []), version})}
     else:
-        fingerprint = {
-            "format": FINGERPRINT_FORMAT,
-            "probes": measured,
-            "tolerances": {key: {"rtol": r, "atol": a} for key, (r, a) in TOLERANCES.items()},
-            "recorded_with": {
-                "model_version": version,
-                "wheelmaint": _version(),
-                "code": "wheelmaint.wear.fingerprint.measure_probes",
-                "created": dt.datetime.now(dt.UTC).replace(microsecond=0).isoformat(),
-                "probe_wall_s": round(time.perf_counter() - started, 1),
-            },
-            "verified_model_versions": [version],
-        }
-    target = atlas.path
+        fingerprint = _new_fingerprint(measured, version, round(time.perf_counter() - started, 1))
+    _write_fingerprint(atlas.path, fingerprint)
+    return fingerprint
+
+
+def _grid_probes(vehicle: VehicleParameters, grid: dict[str, Any]) -> list[dict[str, Any]]:
+    """The probe set of an atlas grid (``meta["grid"]``), for an atlas without a fingerprint."""
+    points = atlas_points(
+        vehicle,
+        grid["speeds_kmh"],
+        grid["wear_laws"],
+        families=grid["families"],
+        detunings=grid["detunings"],
+        reference_diameter_mm=grid["reference_diameter_mm"],
+    )
+    return plan_probes(vehicle, grid, points)
+
+
+def _new_fingerprint(measured: list[dict[str, Any]], version: str, probe_wall_s: float) -> dict[str, Any]:
+    """A first fingerprint: the measured probe, the tolerances, who recorded it and the model version."""
+    return {
+        "format": FINGERPRINT_FORMAT,
+        "probes": measured,
+        "tolerances": {key: {"rtol": r, "atol": a} for key, (r, a) in TOLERANCES.items()},
+        "recorded_with": {
+            "model_version": version,
+            "wheelmaint": _version(),
+            "code": "wheelmaint.wear.fingerprint.measure_probes",
+            "created": dt.datetime.now(dt.UTC).replace(microsecond=0).isoformat(),
+            "probe_wall_s": probe_wall_s,
+        },
+        "verified_model_versions": [version],
+    }
+
+
+def _write_fingerprint(target: Path, fingerprint: dict[str, Any]) -> None:
+    """Replace the atlas at ``target`` atomically by a copy whose provenance holds ``fingerprint``."""
     handle, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
     os.close(handle)
     try:
@@ -151,4 +162,3 @@ def record_fingerprint(path: str | Path, vehicle: VehicleParameters | None = Non
     except (OSError, sqlite3.Error) as exc:
         Path(name).unlink(missing_ok=True)
         raise InputError(f"{target}: cannot record the fingerprint: {exc}") from None
-    return fingerprint

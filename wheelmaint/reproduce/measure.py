@@ -11,7 +11,7 @@ are computed from.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -227,19 +227,7 @@ def measure(
     vibration.add("locate", _locate_calls(vehicle, orders, f2))
     first = vibration.run(runner)
 
-    f2 = _simulated_f2(orders, first["locate"])
-    second = _Batch()
-    start = f"limit-cycle state from {ms_to_kmh(below):.1f} km/h"
-    state = first["below"][0].final_state
-    second.add("from_cycle", [(decay_job, (vehicle, above, start, state, plan.edge_max_duration_s))])
-    if plan.frequency_iterations > 1:
-        second.add("locate", _locate_calls(vehicle, orders, f2))
-    follow_up = second.run(runner)
-    if plan.frequency_iterations > 1:
-        f2 = _simulated_f2(orders, follow_up["locate"])
-    for _ in range(2, plan.frequency_iterations):
-        f2 = _simulated_f2(orders, runner.run(_locate_calls(vehicle, orders, f2)))
-    located = {m: (_order_speed(vehicle, m, f2[m]), f2[m]) for m in orders}
+    located, follow_up = _locate_and_decay(vehicle, plan, runner, orders, first, above, below)
 
     cycles = first["section5"]
     f2_at = {
@@ -283,6 +271,34 @@ def measure(
         model_paths=model_paths,
         wear=wear,
     )
+
+
+def _locate_and_decay(
+    vehicle: VehicleParameters,
+    plan: ReproducePlan,
+    runner: Runner,
+    orders: Sequence[float],
+    first: dict[str, list],
+    above: float,
+    below: float,
+) -> tuple[dict[float, tuple[float, float]], dict[str, list]]:
+    """The second batch after ``first``: the decay above the band from the limit cycle at ``below`` [m/s], and
+    the speeds where n = each order, iterated on the simulated f2. Returns ({order: (speed [m/s], f2 [Hz])},
+    the second batch's results)."""
+    f2 = _simulated_f2(orders, first["locate"])
+    second = _Batch()
+    start = f"limit-cycle state from {ms_to_kmh(below):.1f} km/h"
+    state = first["below"][0].final_state
+    second.add("from_cycle", [(decay_job, (vehicle, above, start, state, plan.edge_max_duration_s))])
+    if plan.frequency_iterations > 1:
+        second.add("locate", _locate_calls(vehicle, orders, f2))
+    follow_up = second.run(runner)
+    if plan.frequency_iterations > 1:
+        f2 = _simulated_f2(orders, follow_up["locate"])
+    for _ in range(2, plan.frequency_iterations):
+        f2 = _simulated_f2(orders, runner.run(_locate_calls(vehicle, orders, f2)))
+    located = {m: (_order_speed(vehicle, m, f2[m]), f2[m]) for m in orders}
+    return located, follow_up
 
 
 def _bifurcation_speeds(plan: ReproducePlan) -> list[float]:
