@@ -13,7 +13,9 @@ from __future__ import annotations
 import functools
 import hashlib
 import os
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numba
 
@@ -51,7 +53,7 @@ if not os.environ.get("NUMBA_CACHE_DIR"):
     numba.config.CACHE_DIR = str(_numba_cache_root() / source_digest())  # type: ignore[attr-defined]
 
 
-def njit(func=None, **options):
+def njit(func: Callable[..., Any] | None = None, **options: Any) -> Any:
     """``numba.njit(cache=True)``; the pure-Python original stays at ``.py_func``."""
     options.setdefault("cache", True)
     if func is None:

@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -23,6 +24,11 @@ from ..model.state import YW, YW_DOT, ZB, ZF, ZW, RunConditions, pack_parameters
 from ..parameters import VehicleParameters
 from ..units import ms_to_kmh
 from .stability import AtSpeed, steady_sliding_equilibrium
+
+if TYPE_CHECKING:
+    import pandas as pd
+    from scipy.integrate._ivp.ivp import OdeResult
+
 
 __all__ = [
     "DEFAULT_TIME_STEP_S",
@@ -200,7 +206,7 @@ def simulate_reference(
     x0: np.ndarray | None = None,
     profile: np.ndarray | None = None,
     t_eval: np.ndarray | None = None,
-):
+) -> OdeResult:
     """Reference path: ``scipy.integrate.solve_ivp`` on the pure-Python right-hand side.
 
     Returns the ``solve_ivp`` result object. The default absolute tolerances scale with the
@@ -380,7 +386,7 @@ def bifurcation_sweep(
     return parallel_map(_limit_cycle_job, jobs, workers=workers, progress=progress)
 
 
-def bifurcation_table(cycles: Sequence[LimitCycle]):
+def bifurcation_table(cycles: Sequence[LimitCycle]) -> pd.DataFrame:
     """One row per speed: amplitude [um], dominant frequency [Hz] and the f1, 3 f1, f2 lines."""
     import pandas as pd
 

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..atlas.store import curves_for
+from ..atlas.store import GrowthAtlas, curves_for
 from ..fleet.speed import SpeedProfile
 from ..io.atomic import atomic_write_text
 from ..io.tables import csv_text
@@ -48,7 +48,7 @@ def synthetic_campaign(
     n_orders: int = N_ORDERS,
     seed: int = SEED,
     wear_law: str = "paper",
-    atlas="shipped",
+    atlas: GrowthAtlas | str | Path | None = "shipped",
     profile: SpeedProfile | None = None,
     radius_loss_mm_per_10k_km: float = 0.05,
     new_diameter_mm: float = 920.0,

@@ -59,7 +59,9 @@ def _clusters(values: np.ndarray) -> list[np.ndarray]:
     return np.split(ordered, cuts)
 
 
-def profile_shape(grid: np.ndarray, ll: np.ndarray, boot_hz: np.ndarray, profile_interval, best_hz: float) -> dict:
+def profile_shape(
+    grid: np.ndarray, ll: np.ndarray, boot_hz: np.ndarray, profile_interval: tuple[float, float], best_hz: float
+) -> dict:
     """Smooth, rugged or multi-modal: local maxima of the profile near the estimate and the bootstrap's clusters.
 
     ``verdict`` is "smooth" (the bootstrap agrees with the profile), "rugged" (local maxima or a

@@ -128,6 +128,7 @@ import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -505,7 +506,7 @@ def _result(c: _Campaign, held: _HeldScan, interval: _Interval, free, found: dic
 
 
 def ln_likelihood_at_growth_scale(
-    measurements: Measurements, vehicle: VehicleParameters, growth_scale: float, **options
+    measurements: Measurements, vehicle: VehicleParameters, growth_scale: float, **options: Any
 ) -> float:
     """The profile ln L of a campaign at a growth-curve amplitude scale [-]: maximised over f2 and the other
     observation parameters with the scale held at ``growth_scale`` (1.0: the atlas's curves).

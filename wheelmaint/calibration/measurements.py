@@ -33,6 +33,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from numpy.typing import ArrayLike
 
 from ..errors import InputError
 from ..fleet.loader import MAX_CSV_BYTES, PLAUSIBLE, Fleet
@@ -145,10 +146,10 @@ class Measurements:
     def from_arrays(
         cls,
         wheelset_ids: Sequence[str],
-        diameters_mm,
-        speeds_kmh,
-        km_since_reprofile,
-        amplitudes_db,
+        diameters_mm: ArrayLike,
+        speeds_kmh: ArrayLike,
+        km_since_reprofile: ArrayLike,
+        amplitudes_db: ArrayLike,
         *,
         measured_on: Sequence[dt.date | None] | None = None,
         path: Path | None = None,

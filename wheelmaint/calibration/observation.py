@@ -35,6 +35,7 @@ import math
 from dataclasses import asdict, dataclass, replace
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.optimize import minimize
 from scipy.special import log_ndtr
 
@@ -109,7 +110,7 @@ class ObservationModel:
     floor_mode: str = "hard"
     wear_rate_spread: float = 0.0
 
-    def log_likelihood(self, y_db, efolds, drawdown_efolds) -> np.ndarray:
+    def log_likelihood(self, y_db: ArrayLike, efolds: ArrayLike, drawdown_efolds: ArrayLike) -> np.ndarray:
         """ln p(y | E, drawdown) of measured amplitudes y [dB re 1 um] (arrays broadcast).
 
         The amplitude is x = max(F, min(L0 + k s E, S - k s drawdown)), L0 ~ N(mu0, s0), k = 8.686 dB,
@@ -179,7 +180,7 @@ class ObservationModel:
         low = power_floor_reading_db(np.minimum(mu, cap), floor)
         return np.where(above, model, _log_normal(y, low, sm))
 
-    def sample(self, efolds, drawdown_efolds, rng: np.random.Generator) -> np.ndarray:
+    def sample(self, efolds: ArrayLike, drawdown_efolds: ArrayLike, rng: np.random.Generator) -> np.ndarray:
         """Amplitudes [dB re 1 um] drawn from the model (synthetic campaigns; no outliers).
 
         Each order's saturation level is drawn apart (spread ``saturation_sd_db``); the floor acts as
@@ -197,7 +198,7 @@ class ObservationModel:
         noisy = read + rng.normal(0.0, self.noise_sd_db, e.shape)
         return np.clip(noisy, *AMPLITUDE_RANGE_DB)
 
-    def predictive(self, efolds, drawdown_efolds, rng: np.random.Generator) -> np.ndarray:
+    def predictive(self, efolds: ArrayLike, drawdown_efolds: ArrayLike, rng: np.random.Generator) -> np.ndarray:
         """Amplitudes [dB re 1 um] drawn from the likelihood itself (its floor mode, outliers): the
         posterior-predictive check's replicates."""
         e = np.asarray(efolds, dtype=float)
@@ -221,7 +222,7 @@ class ObservationModel:
         return asdict(self)
 
 
-def power_floor_reading_db(level_db, floor_db: float):
+def power_floor_reading_db(level_db: ArrayLike, floor_db: float) -> np.ndarray:
     """What a device whose floor adds power reads for an amplitude [dB re 1 um]:
     10 log10(10^(x/10) + 10^(F/10)), computed as F + 10 log10(1 + 10^((x - F)/10)) (no overflow)."""
     excess = np.asarray(level_db, dtype=float) - floor_db

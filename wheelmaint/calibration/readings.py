@@ -21,11 +21,12 @@ f2, cy and psi; what differs is the width of every growth curve in detuning.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..atlas.store import CurveSet, curves_for
 from ..errors import InputError
@@ -99,7 +100,12 @@ STRETCHES = np.linspace(1.0, 8.0, 701)
 
 
 def fit_growth_map(
-    reference_detunings, reference_efolds, detunings, efolds, *, stretches=STRETCHES
+    reference_detunings: ArrayLike,
+    reference_efolds: ArrayLike,
+    detunings: ArrayLike,
+    efolds: ArrayLike,
+    *,
+    stretches: np.ndarray = STRETCHES,
 ) -> tuple[float, float, float, float, float]:
     """Fit ``efolds ~ amplitude * reference(detunings / stretch)`` and ``efolds ~ a * reference(detunings)``.
 
@@ -175,7 +181,7 @@ def reading_log_likelihoods(
     profile: SpeedProfile | Mapping[float, SpeedProfile] | None = None,
     radius_loss_mm_per_10k_km: float = RADIUS_LOSS_MM_PER_10K_KM,
     scan: FrequencyScan = FrequencyScan(),
-    atlas="shipped",
+    atlas: Any = "shipped",
     workers: int | None = None,
     estimate: bool = True,
 ) -> ReadingComparison:
@@ -378,10 +384,10 @@ class StretchEstimate:
 
 def stretch_profile(
     base: CurveSet,
-    ln_likelihood,
+    ln_likelihood: Callable[[float, CurveSet], np.ndarray],
     grid: np.ndarray,
     reference_mass_kg: float,
-    stretches=STRETCH_GRID,
+    stretches: np.ndarray = STRETCH_GRID,
 ) -> StretchEstimate:
     """Profile a campaign's log-likelihood over the detuning stretch of ``base``, jointly with f2.
 

@@ -14,8 +14,10 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..atlas.store import CurveSet, GrowthAtlas, load_atlas
 from ..fleet.defaults import RADIUS_LOSS_MM_PER_10K_KM
@@ -123,7 +125,9 @@ def _profile_label(profile, levels: Sequence[float]) -> str:
     return "; ".join(f"{level} {label}" for level, label in labels.items())
 
 
-def start_diameters_mm(diameters_mm, km_since_reprofile, radius_loss_mm_per_10k_km: float) -> np.ndarray:
+def start_diameters_mm(
+    diameters_mm: ArrayLike, km_since_reprofile: ArrayLike, radius_loss_mm_per_10k_km: float
+) -> np.ndarray:
     """D0 = D + 2 q K / 1e4: the diameter at the last reprofiling [mm] from natural tread wear."""
     km = np.asarray(km_since_reprofile, dtype=float)
     return np.asarray(diameters_mm, dtype=float) + 2.0 * radius_loss_mm_per_10k_km * km / 1e4
@@ -318,7 +322,7 @@ class WearPaths:
         return out
 
 
-def resolve_atlas(atlas) -> tuple[GrowthAtlas | str | None, GrowthSettings | None]:
+def resolve_atlas(atlas: Any) -> tuple[GrowthAtlas | str | None, GrowthSettings | None]:
     """(atlas, growth settings) for :func:`~wheelmaint.atlas.store.curves_for`: "shipped" and None as they
     are (the package's settings), an atlas or a path loaded, with the growth settings it was measured with."""
     if atlas is None or (isinstance(atlas, str) and atlas == "shipped"):

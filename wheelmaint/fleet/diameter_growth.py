@@ -48,11 +48,11 @@ class FamilyGrowth:
     growth: np.ndarray
     cumulative_efolds: np.ndarray
 
-    def growth_at(self, diameter_mm) -> np.ndarray:
+    def growth_at(self, diameter_mm: float | np.ndarray) -> np.ndarray:
         """g_eff at any diameter [mm] within the grid (linear interpolation) [1/mm]."""
         return np.interp(diameter_mm, self.diameters_mm, self.growth)
 
-    def order_at(self, diameter_mm) -> np.ndarray:
+    def order_at(self, diameter_mm: float | np.ndarray) -> np.ndarray:
         """The family's order nearest k n at a diameter [mm]."""
         idx = np.clip(np.searchsorted(self.diameters_mm, diameter_mm), 0, self.diameters_mm.size - 1)
         return self.orders[idx]
@@ -79,7 +79,9 @@ def _periodic_interp(delta: np.ndarray, values: np.ndarray) -> np.ndarray:
     return values[i] * (1.0 - frac) + values[(i + 1) % values.size] * frac
 
 
-def averaged_curve(curves: list[GrowthCurve], order: int, profile: SpeedProfile, cache: dict | None):
+def averaged_curve(
+    curves: list[GrowthCurve], order: int, profile: SpeedProfile, cache: dict | None
+) -> np.ndarray | None:
     """The speed-averaged growth curve on DELTA_GRID that serves ``order`` (None where it cannot grow)."""
     curve = next((c for c in curves if c.serves(order)), None)
     if curve is None or not curve.grows or order > WearSettings().filter_max_order or order < 1:

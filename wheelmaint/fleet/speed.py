@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import InputError
 from ..io.csvread import parse_numbers, read_csv_table
@@ -73,7 +74,9 @@ class SpeedProfile:
         return cls(offsets, weights / weights.sum(), "normal", float(sd_kmh), f"normal, sd {sd_kmh:g} km/h")
 
     @classmethod
-    def histogram(cls, from_kmh, to_kmh, shares, level_kmh: float, label: str = "") -> SpeedProfile:
+    def histogram(
+        cls, from_kmh: ArrayLike, to_kmh: ArrayLike, shares: ArrayLike, level_kmh: float, label: str = ""
+    ) -> SpeedProfile:
         """Shares of distance per speed bin [from, to) in km/h, relative to ``level_kmh``.
 
         Shares need not sum to 1 (they are normalised); each bin is spread evenly over its width.

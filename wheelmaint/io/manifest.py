@@ -7,7 +7,23 @@ import json
 import sys
 from collections.abc import Iterable
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
+
+
+class ParameterSet(Protocol):
+    """What a manifest reads of a parameter set (:class:`~wheelmaint.parameters.VehicleParameters`, a floor
+    above this one): its name, the file it came from, its digest and its values in the vehicle file's units."""
+
+    @property
+    def name(self) -> str: ...
+
+    @property
+    def origin(self) -> str: ...
+
+    def digest(self) -> str: ...
+
+    def yaml_values(self) -> dict[str, float]: ...
+
 
 __all__ = ["build_manifest", "manifest_text", "file_sha256"]
 
@@ -17,7 +33,7 @@ def file_sha256(path: Path) -> str:
 
 
 def build_manifest(
-    vehicle,
+    vehicle: ParameterSet,
     *,
     fixed_frequency_hz: Any = None,
     frequency_source: str = "model",

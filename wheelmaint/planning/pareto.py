@@ -15,11 +15,18 @@ The interval costs are computed once per level: the polygon price enters them li
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from .evaluation import LevelEvaluation
 from .optimal import IntervalCosts, LifePolicy, fixed_policy_life, routine_life, solve_life_policy
 from .policy import life_problem, rule_target
+
+if TYPE_CHECKING:
+    from ..fleet.loader import Fleet
+    from .planner import FleetPlan
+
 
 __all__ = ["PARETO_PRICES", "ParetoFront", "pareto_front", "fronts_of"]
 
@@ -46,7 +53,7 @@ def _figures(life: LifePolicy, usable_mm: float) -> tuple[float, float]:
     return usable_mm / km * 1e4, float(life.exposure_km[0]) / km * 1e4
 
 
-def pareto_front(fleet, evaluation: LevelEvaluation, prices=PARETO_PRICES) -> ParetoFront:
+def pareto_front(fleet: Fleet, evaluation: LevelEvaluation, prices: Sequence[float] = PARETO_PRICES) -> ParetoFront:
     """The front of one level at the fleet's other prices (module docstring)."""
     costs = fleet.costs
     polygon, rules = life_problem(fleet, evaluation, costs)
@@ -81,6 +88,6 @@ def pareto_front(fleet, evaluation: LevelEvaluation, prices=PARETO_PRICES) -> Pa
     )
 
 
-def fronts_of(result) -> list[ParetoFront]:
+def fronts_of(result: FleetPlan) -> list[ParetoFront]:
     """Every level's front of a plan (its fleet and evaluations)."""
     return [pareto_front(result.fleet, e) for e in result.evaluations.values()]

@@ -28,7 +28,9 @@ The programme's inputs that the paper does not give are stated in docs/decisions
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -43,6 +45,10 @@ from .optimal import (
     target_grid,
 )
 from .turning import best_targets, forbidden_targets
+
+if TYPE_CHECKING:
+    from ..fleet.loader import Fleet
+
 
 __all__ = [
     "ROUGHNESS_UM",
@@ -87,7 +93,7 @@ class LevelPolicy:
     guard_eur: float
 
 
-def life_problem(fleet, evaluation: LevelEvaluation, costs: Costs) -> tuple[IntervalCosts, LifeRules]:
+def life_problem(fleet: Fleet, evaluation: LevelEvaluation, costs: Costs) -> tuple[IntervalCosts, LifeRules]:
     """The life programme of a level: each target's interval cost, and the rules a life follows."""
     t = fleet.turning
     drop = fleet.diameter_drop_per_km() * t.interval_km
@@ -108,7 +114,7 @@ def life_problem(fleet, evaluation: LevelEvaluation, costs: Costs) -> tuple[Inte
     return polygon, LifeRules(drop, t.interval_km, t.cut_mm, fleet.limit_diameter_mm, wear_rate_sd=WEAR_RATE_SD)
 
 
-def rule_target(fleet, evaluation: LevelEvaluation, drop_mm: float):
+def rule_target(fleet: Fleet, evaluation: LevelEvaluation, drop_mm: float) -> Callable[[float], float]:
     """The rule for one wheel, as a function of its diameter at the turning [mm]: the largest target at
     or below the routine one whose next interval (``drop_mm`` of wear) stays out of the high-risk
     windows; the routine target where that would leave the next interval below the limit."""
@@ -151,7 +157,7 @@ _RECENT: list[tuple[object, object, str, LevelPolicy]] = []  # the plan and its 
 _RECENT_SIZE = 8
 
 
-def level_policy(fleet, evaluation: LevelEvaluation, policy: str | None = None) -> LevelPolicy:
+def level_policy(fleet: Fleet, evaluation: LevelEvaluation, policy: str | None = None) -> LevelPolicy:
     """The turning policy of ``fleet`` (or ``policy``) at one level (module docstring)."""
     name = fleet.policy if policy is None else policy
     for f, e, n, found in _RECENT:

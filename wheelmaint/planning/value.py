@@ -22,6 +22,7 @@ turning that ends the interval (a turning removes it).
 from __future__ import annotations
 
 import dataclasses
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
@@ -29,6 +30,13 @@ import pandas as pd
 from .optimal import interval_costs
 from .path import PathRules, WheelPaths, plan_paths
 from .policy import ROUGHNESS_SD_DB, ROUGHNESS_UM, level_policy
+
+if TYPE_CHECKING:
+    from ..fleet.costs import Costs
+    from ..fleet.loader import Fleet
+    from .evaluation import LevelEvaluation
+    from .planner import FleetPlan
+
 
 __all__ = ["value_comparison", "saving_sentence", "intervals_of", "polygon_of_intervals", "life_rules", "VALUE_COLUMNS"]
 
@@ -67,7 +75,7 @@ _INTERVALS_PER_BLOCK = 400  # intervals priced at once (memory: scenarios x fami
 _PRICE_STEP_MM = 0.05
 
 
-def value_comparison(result, due_now_km: np.ndarray | None = None) -> pd.DataFrame:
+def value_comparison(result: FleetPlan, due_now_km: np.ndarray | None = None) -> pd.DataFrame:
     """One row per policy (plan, routine) with the figures of :data:`VALUE_COLUMNS`.
 
     Parameters
@@ -87,7 +95,7 @@ def value_comparison(result, due_now_km: np.ndarray | None = None) -> pd.DataFra
     return pd.DataFrame(rows, columns=list(VALUE_COLUMNS))
 
 
-def saving_sentence(value: pd.DataFrame, fleet) -> str:
+def saving_sentence(value: pd.DataFrame, fleet: Fleet) -> str:
     """What the plan's policy saves against the routine, in EUR per wheelset-life and per year, in words.
 
     The saving is the difference of the two costs per km (the policies run different km: a life's
@@ -112,7 +120,7 @@ def saving_sentence(value: pd.DataFrame, fleet) -> str:
     return text + ")."
 
 
-def life_rules(fleet, d0: np.ndarray) -> PathRules:
+def life_rules(fleet: Fleet, d0: np.ndarray) -> PathRules:
     """The fleet's path rules over a horizon by which natural wear alone takes every wheel to the limit."""
     rules = PathRules.from_fleet(fleet)
     life_km = float(np.max(d0 - rules.limit_mm, initial=0.0)) / rules.drop_per_km
@@ -207,7 +215,7 @@ def _simulate(result, policy: str, due_now_km: np.ndarray | None) -> dict:
 
 
 def polygon_of_intervals(
-    evaluation, upper: np.ndarray, lower: np.ndarray, rules: PathRules, costs
+    evaluation: LevelEvaluation, upper: np.ndarray, lower: np.ndarray, rules: PathRules, costs: Costs
 ) -> tuple[np.ndarray, np.ndarray]:
     """Expected km with a polygon above ``costs.polygon_exposure_um``, and expected turnings forced by
     one at ``costs.polygon_hard_limit_um``, over the intervals (upper, lower) [mm] of the paths, as

@@ -111,15 +111,10 @@ def mid_life_curves(
 
     Parameters
     ----------
-    vehicle : VehicleParameters
-    speeds_kmh : sequence of float
-        Speed levels [km/h].
-    wear_law : str
-        One of :data:`~wheelmaint.laws.wear.WEAR_LAWS`.
+    vehicle, speeds_kmh, wear_law, new_diameter_mm, limit_diameter_mm
+        As :func:`compute_windows` (speeds [km/h], diameters [mm]).
     atlas, workers, progress
         As :func:`~wheelmaint.atlas.store.curves_for`.
-    new_diameter_mm, limit_diameter_mm : float
-        The wheel's diameter range [mm].
 
     Returns
     -------
@@ -137,8 +132,8 @@ def mid_life_curves(
 
 
 def compute_windows(
-    vehicle,
-    speeds_kmh,
+    vehicle: VehicleParameters,
+    speeds_kmh: Sequence[float],
     *,
     wear_law: str = DEFAULT_WEAR_LAW,
     fixed_frequency_hz: float | None = None,
@@ -148,7 +143,7 @@ def compute_windows(
     new_diameter_mm: float | None = None,
     limit_diameter_mm: float | None = None,
     radial_wear_mm_per_10k_km: float | None = None,
-    atlas="shipped",
+    atlas: GrowthAtlas | str | Path | None = "shipped",
     workers: int | None = None,
     progress: Callable[[int, int], None] | None = None,
 ) -> tuple[pd.DataFrame, list[GrowthCurve], FrequencyBelief, str]:

@@ -18,11 +18,16 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from string import Template
+from typing import TYPE_CHECKING
 
 import pandas as pd
 import yaml
 
 from .plan import THRESHOLDS
+
+if TYPE_CHECKING:
+    from .measure import Measurements
+
 
 __all__ = [
     "AGREES",
@@ -207,7 +212,9 @@ class Evaluation:
         return self.record.note(self.finding, self.law)
 
 
-def evaluate(records: list[ClaimRecord], measurements, compute: Mapping[str, Callable]) -> list[Evaluation]:
+def evaluate(
+    records: list[ClaimRecord], measurements: Measurements, compute: Mapping[str, Callable]
+) -> list[Evaluation]:
     """Every record under every wear law it depends on; ``compute`` maps function names to findings functions."""
     evaluations = []
     for record in records:

@@ -6,11 +6,18 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
 
 from ..plots import plot_bifurcation, pyplot, save_figure
+
+if TYPE_CHECKING:
+    from ..analysis.stability import HopfBand
+    from ..wear.evolution import WearResult
+    from .jobs import SpectrumRun, StageOutcome, Trajectory
+
 
 __all__ = [
     "plot_critical_p0",
@@ -63,7 +70,7 @@ def plot_critical_xi(by_cy: pd.DataFrame, by_ky: pd.DataFrame, path: Path) -> No
     _save(fig, path)
 
 
-def plot_phase_portraits(trajectories, path: Path, frequency_hz: float) -> None:
+def plot_phase_portraits(trajectories: Sequence[Trajectory], path: Path, frequency_hz: float) -> None:
     """Figure 3c: lateral phase portraits (yw - yw_eq, yw_dot) from a kick, last two cycles bold."""
     plt = _pyplot()
     fig, axes = plt.subplots(1, len(trajectories), figsize=(3.3 * len(trajectories), 3.4))
@@ -80,7 +87,7 @@ def plot_phase_portraits(trajectories, path: Path, frequency_hz: float) -> None:
     _save(fig, path)
 
 
-def plot_bifurcation_beta(table: pd.DataFrame, band, path: Path) -> None:
+def plot_bifurcation_beta(table: pd.DataFrame, band: HopfBand, path: Path) -> None:
     """Figure 4a: limit-cycle amplitude and f2 against beta, with the linear band."""
     plot_bifurcation(
         table,
@@ -92,7 +99,7 @@ def plot_bifurcation_beta(table: pd.DataFrame, band, path: Path) -> None:
     )
 
 
-def plot_spectra(runs, path: Path) -> None:
+def plot_spectra(runs: Sequence[SpectrumRun], path: Path) -> None:
     """Figure 4b: spectra of the lateral response at several beta, f1, 3 f1, f2 marked."""
     plt = _pyplot()
     fig, axes = plt.subplots(len(runs), 1, figsize=(9, 1.9 * len(runs) + 0.6), sharex=True)
@@ -107,7 +114,9 @@ def plot_spectra(runs, path: Path) -> None:
     _save(fig, path)
 
 
-def plot_order_spectra(outcomes, labels: Sequence[str], path: Path, title: str, columns: int = 4) -> None:
+def plot_order_spectra(
+    outcomes: Sequence[StageOutcome], labels: Sequence[str], path: Path, title: str, columns: int = 4
+) -> None:
     """Order spectra of the profile at the end of wear stages (log scale), n, 2n and 3n marked."""
     plt = _pyplot()
     rows = int(np.ceil(len(outcomes) / columns))
@@ -163,7 +172,9 @@ def plot_parameter_response(
     _save(fig, path)
 
 
-def plot_two_stage(paths, path: Path, title: str) -> None:
+def plot_two_stage(
+    paths: Sequence[tuple[str, WearResult, Sequence[StageOutcome], Sequence[int]]], path: Path, title: str
+) -> None:
     """Figure 10: per two-stage path, the order spectra after each stage and the history of chosen orders.
 
     ``paths``: list of (label, WearResult, [StageOutcome, StageOutcome], orders to follow).

@@ -5,6 +5,7 @@ wear against speed (Figure 4c). Registered in :data:`~wheelmaint.reproduce.findi
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -63,27 +64,27 @@ def edge_against_load(m: Measurements, law: str | None, edge: str, relative: boo
     return Finding(change[edge] / width if relative else change[edge], text, facts=facts)
 
 
+def _edge_ranges(edges: pd.DataFrame, digits: int) -> tuple[Any, str]:
+    """The largest move of a band edge over the rows of ``edges`` [beta], and both edges' ranges in words."""
+    low, high = edges["lower_beta"], edges["upper_beta"]
+    move = max(np.ptp(low), np.ptp(high))
+    d = digits
+    return move, f"beta3 {low.min():.{d}f} - {low.max():.{d}f}, beta4 {high.min():.{d}f} - {high.max():.{d}f}"
+
+
 @finding
 def band_against_damping_via_cy(m: Measurements, law: str | None) -> Finding:
     """Largest move of a band edge as xi varies through cy (Figure 3b). [beta]"""
-    xi, ratios = m.critical["xi"], m.damping_ratios
-    move = max(np.ptp(xi["lower_beta"]), np.ptp(xi["upper_beta"]))
-    text = (
-        f"beta3 {xi['lower_beta'].min():.3f} - {xi['lower_beta'].max():.3f}, beta4 "
-        f"{xi['upper_beta'].min():.3f} - {xi['upper_beta'].max():.3f} for xi = {ratios[0]:.5f} - {ratios[-1]:.5f}"
-    )
-    return Finding(move, text)
+    ratios = m.damping_ratios
+    move, text = _edge_ranges(m.critical["xi"], 3)
+    return Finding(move, f"{text} for xi = {ratios[0]:.5f} - {ratios[-1]:.5f}")
 
 
 @finding
 def band_against_damping_via_ky(m: Measurements, law: str | None) -> Finding:
     """Largest move of a band edge as xi varies through ky at fixed cy (Figure 3b). [beta]"""
     t = m.critical_via_ky
-    move = max(np.ptp(t["lower_beta"]), np.ptp(t["upper_beta"]))
-    text = (
-        f"beta3 {t['lower_beta'].min():.4f} - {t['lower_beta'].max():.4f}, beta4 "
-        f"{t['upper_beta'].min():.4f} - {t['upper_beta'].max():.4f}"
-    )
+    move, text = _edge_ranges(t, 4)
     facts = {"f2_range": f"{t['f2_at_peak_hz'].min():.0f} - {t['f2_at_peak_hz'].max():.0f}"}
     return Finding(move, text, facts=facts)
 

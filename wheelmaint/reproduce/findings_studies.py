@@ -86,25 +86,26 @@ def _wear_over_paper_range(m: Measurements, law: str, key: str) -> tuple[pd.Data
 _AXIS = {"cy": "cy kN s/m", "ky": "ky MN/m"}
 
 
+def _deposit_orders(m: Measurements, law: str, key: str) -> tuple[pd.DataFrame, dict[str, str], np.ndarray, str]:
+    """The wear rows over the paper's range of ``key``, their facts, the order of the largest wear per revolution
+    in each, and that order along the range in words."""
+    rows, facts = _wear_over_paper_range(m, law, key)
+    orders = rows["deposit_order"].to_numpy()
+    what = "order of the largest wear per revolution"
+    return rows, facts, orders, _trend_text(rows[STUDIED[key].column], orders, _AXIS[key], what, "{:d}")
+
+
 @finding
 def polygon_order_constant(m: Measurements, law: str, key: str) -> Finding:
     """The order of the largest wear per revolution is the same over the paper's range."""
-    rows, facts = _wear_over_paper_range(m, law, key)
-    orders = rows["deposit_order"].tolist()
-    text = _trend_text(
-        rows[STUDIED[key].column], orders, _AXIS[key], "order of the largest wear per revolution", "{:d}"
-    )
-    return Finding(len(set(orders)) == 1, text, number=float(orders[0]), facts=facts)
+    _, facts, orders, text = _deposit_orders(m, law, key)
+    return Finding(len(set(orders.tolist())) == 1, text, number=float(orders[0]), facts=facts)
 
 
 @finding
 def polygon_order_rises(m: Measurements, law: str, key: str) -> Finding:
     """The order of the largest wear per revolution never falls and ends higher over the paper's range."""
-    rows, facts = _wear_over_paper_range(m, law, key)
-    orders = rows["deposit_order"].to_numpy()
-    text = _trend_text(
-        rows[STUDIED[key].column], orders, _AXIS[key], "order of the largest wear per revolution", "{:d}"
-    )
+    rows, facts, orders, text = _deposit_orders(m, law, key)
     facts = {**facts, "ns": ", ".join(f"{n:.2f}" for n in rows["order_ratio_n"])}
     ok = bool(np.all(np.diff(orders) >= 0) and orders[-1] > orders[0])
     return Finding(ok, text, number=float(orders[-1] - orders[0]), facts=facts)

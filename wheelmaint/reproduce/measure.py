@@ -11,7 +11,7 @@ are computed from.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -417,7 +417,7 @@ def candidate_orders(n: float) -> list[tuple[int, int]]:
     return seen
 
 
-def integer_sides(located, order: float) -> tuple[float, float]:
+def integer_sides(located: Mapping[float, tuple[float, float]], order: float) -> tuple[float, float]:
     """The speeds [km/h] at which n = order - e and order + e, from the located speed of n = order (n scales as
     1 / v; e: :func:`~wheelmaint.reproduce.plan.integer_resolution`)."""
     speed_kmh, e = ms_to_kmh(located[order][0]), integer_resolution(order)

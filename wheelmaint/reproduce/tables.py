@@ -8,7 +8,8 @@ wear law.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -39,7 +40,7 @@ __all__ = [
 NEAR = 0.05  # |n - m| below this is "near-integer", within this of 0.5 "near half-integer"
 
 
-def outcome_table(label_column: str, items) -> pd.DataFrame:
+def outcome_table(label_column: str, items: Sequence[tuple[Any, Sequence[StageOutcome]]]) -> pd.DataFrame:
     """Long table of order amplitudes per run and stage: [(label, [StageOutcome, ...]), ...]."""
     frames = []
     orders = np.arange(1, MAX_REPORTED_ORDER + 1)

@@ -37,7 +37,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..analysis.stability import hopf_band, stability_at
 from ..analysis.timedomain import simulate
@@ -46,6 +46,10 @@ from ..model.state import YW
 from ..parameters import VehicleParameters
 from ..units import kmh_to_ms
 from .growth import GrowthSettings, cache_dir, measure_growth
+
+if TYPE_CHECKING:
+    import pandas as pd
+
 
 __all__ = [
     "FINGERPRINT_FORMAT",
@@ -336,7 +340,7 @@ def compare_probes(
     return problems
 
 
-def compare_with_table(probes: Sequence[dict[str, Any]], table) -> list[str]:
+def compare_with_table(probes: Sequence[dict[str, Any]], table: pd.DataFrame) -> list[str]:
     """Where the probes coincide with atlas points, the stored values they do not reproduce.
 
     Growth probes are compared with their row (n, e-folds per mm, phase drift, seed-free
