@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import signal
 import tempfile
 
 import pytest
@@ -13,6 +14,27 @@ import pytest
 os.environ.setdefault("WHEELMAINT_CACHE_DIR", tempfile.mkdtemp(prefix="wheelmaint-test-cache-"))
 
 from wheelmaint.parameters import load_vehicle
+
+
+@pytest.fixture(autouse=True)
+def _sigint_left_as_found():
+    """Every test leaves SIGINT's handler as it found it (a child process inherits an ignored SIGINT, and
+    the interrupt tests of tests/system/test_hardening.py need a Ctrl-C to reach the command). A test that
+    changes it fails here, and the handler is put back for the tests after it.
+
+    No test was found to change it (the handler and the kernel's disposition checked around every test of
+    the default run and of the integration tests of tests/atlas/, tests/reproduce/, tests/cli/ and
+    tests/system/test_hardening_round3.py, with and without pytest-xdist, Dask's clusters included). A run
+    whose SIGINT is ignored from its start is another matter: a shell without job control starts a
+    background job (``pytest &`` in a script) with SIGINT ignored, POSIX's rule for background jobs, and
+    every process it starts inherits that; the hardening test's ``preexec_fn`` restores the default in
+    the command it interrupts."""
+    before = signal.getsignal(signal.SIGINT)
+    yield
+    after = signal.getsignal(signal.SIGINT)
+    if after is not before:
+        signal.signal(signal.SIGINT, before)
+        pytest.fail(f"the test left SIGINT's handler at {after!r} (it was {before!r})")
 
 
 @pytest.fixture(scope="session")

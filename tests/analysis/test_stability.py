@@ -113,7 +113,15 @@ def test_suspension_and_rail_hardly_change_the_fixed_frequency(crh3, attr, value
     assert np.ptp(frequencies) / np.mean(frequencies) < 0.005
 
 
-@pytest.mark.parametrize("speed_kmh, expected", [(90.0, False), (150.0, True), (300.0, True), (420.0, False)])
+@pytest.mark.parametrize(
+    "speed_kmh, expected",
+    [
+        pytest.param(90.0, False, marks=pytest.mark.slow),  # the slowest settling: over 10 s of CPU
+        (150.0, True),
+        (300.0, True),
+        (420.0, False),
+    ],
+)
 def test_time_domain_verdict_agrees_with_linear_stability(crh3, speed_kmh, expected):
     cycle = limit_cycle(crh3, speed_kmh / 3.6, kick_fraction=0.05)
     assert cycle.self_excited is expected

@@ -247,6 +247,7 @@ def test_a_lost_cluster_mid_run_keeps_what_was_finished(crh3, tmp_path):
     assert len(kept.table) >= 1
 
 
+@pytest.mark.slow  # over 10 s of CPU (issue 24: the default run under 90 s on 2 cores)
 def test_the_shipped_atlas_agrees_with_a_fresh_measurement(crh3):
     """Regenerate a sample of the shipped CRH3 atlas's points with the current code: equal to the bit."""
     atlas = shipped_atlas(crh3)
@@ -271,6 +272,7 @@ def test_the_shipped_atlas_agrees_with_a_fresh_measurement(crh3):
     assert set(atlas.wear_laws) == {"paper", "energy"}
 
 
+@pytest.mark.slow  # about 4 s of CPU: a build (issue 24: the default run under 90 s on 2 cores)
 def test_a_fast_build_records_its_method_and_agrees_with_the_shipped_atlas(crh3, tmp_path):
     # issue 26: the linear-response solver fills the grid; the shipped atlas (wear runs) is the reference
     detunings = (-0.05, 0.05, 0.2)

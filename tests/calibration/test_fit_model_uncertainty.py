@@ -100,6 +100,7 @@ def test_a_campaign_of_the_vehicles_reading_excludes_the_other(atlases):
     assert not fit.interval["reading_widened"] and fit.low_hz <= 583.0 <= fit.high_hz
 
 
+@pytest.mark.slow  # the only default test of the two readings' atlases, about 6 s of CPU (issue 24)
 def test_a_vehicle_that_is_not_a_stated_reading_is_not_weighed(atlases):
     from wheelmaint.calibration.reading_check import other_reading
 

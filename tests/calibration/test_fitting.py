@@ -101,6 +101,7 @@ def test_the_fit_recovers_a_true_f2_that_is_not_the_models(example_fit):
     assert profile["ln_likelihood_ratio_to_best"].max() == 0.0
 
 
+@pytest.mark.slow  # the only default test of example_fit, whose fit is over 10 s of CPU (issue 24)
 def test_the_campaign_generated_under_the_paper_law_is_explained_better_by_it(example_fit):
     comparison = example_fit.law_comparison
     assert comparison["compared"] is True

@@ -167,6 +167,7 @@ def test_the_recorded_growth_maps_are_those_of_the_shipped_atlases(recorded):
     assert load_vehicle(recorded.reading).my == recorded.lateral_modal_mass_kg
 
 
+@pytest.mark.slow  # about 3 s of CPU: the windows of two readings (issue 24: the default run under 90 s)
 def test_windows_command_compares_the_readings_side_by_side(atlases, monkeypatch, capsys, tmp_path):
     from wheelmaint.cli.app import main
 

@@ -88,6 +88,7 @@ def test_stability_and_bifurcation_commands(capsys, tmp_path):
     assert list(table["self_excited"]) == [False, True, True]
 
 
+@pytest.mark.slow  # over 10 s of CPU (issue 24: the default run under 90 s on 2 cores)
 def test_calibrate_command_round_trip(capsys, tmp_path):
     target = tmp_path / "mine.yaml"
     code, out, err = run(capsys, ["calibrate", "--fixed-frequency-hz", "580", "--output", str(target)])

@@ -6,6 +6,7 @@ from __future__ import annotations
 from types import SimpleNamespace
 
 import numpy as np
+import pytest
 
 from wheelmaint.fleet.costs import Costs
 from wheelmaint.planning.pareto import pareto_front
@@ -36,6 +37,7 @@ def _level():
     return fleet, evaluation
 
 
+@pytest.mark.slow  # about 4 s of CPU: a plan and its Pareto sweep (issue 24: the default run under 90 s)
 def test_exposure_per_km_falls_as_the_polygon_price_rises(tmp_path):
     """Each policy's cost per km is c + price * x (x its exposure per km): the minimiser's x cannot rise
     with the price. And no mark lies strictly below and left of the front's point at its own price."""

@@ -154,9 +154,10 @@ def test_loss_of_contact_is_reported(crh3):
 
 
 def _default_interrupt() -> None:
-    # A child inherits an ignored SIGINT, and a test process may have one (a library run earlier in the
-    # same pytest worker, such as a Dask cluster, can leave it so): a Ctrl-C from a terminal reaches a
-    # process whose SIGINT is the default, which is what these tests are about.
+    # A child inherits an ignored SIGINT, and a test process may have one: a shell without job control
+    # starts a background job (`pytest &` in a script) with SIGINT ignored, and every process below it
+    # inherits that (no test leaves it so: tests/conftest.py checks each one). A Ctrl-C from a terminal
+    # reaches a process whose SIGINT is the default, which is what these tests are about.
     signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
