@@ -31,7 +31,7 @@ from ..io.yamlio import YamlDocument, load_yaml
 from ..laws.wear import DEFAULT_WEAR_LAW
 from ..parameters import VehicleParameters, load_vehicle
 from ..units import ms_to_kmh
-from . import economics
+from . import economics, uncertainty
 from .costs import Costs
 from .defaults import (
     BOGIE_DIFFERENCE_MM,
@@ -184,6 +184,8 @@ class Fleet:
     costs: Costs = field(default_factory=Costs)
     policy: str = "rule"
     level_demand: dict[float, int] | None = None
+    #: issue 26, item 4 (fleet/uncertainty.py): vehicle-file key -> its standard deviation [% of its value]
+    vehicle_uncertainty: dict[str, float] = field(default_factory=dict)
 
     @property
     def fixed_frequency_hz(self) -> float | None:
@@ -274,6 +276,8 @@ def load_fleet(path: str | Path, *, csv_dialect: str | None = None) -> Fleet:
     extra = tuple(c for c in wheelsets.columns if c not in WHEELSET_COLUMNS + STRUCTURE_COLUMNS + ("_where",))
     demand = economics.route_demand_of(doc)
     economics.check_demand(doc, demand, int(wheelsets["trainset"].nunique()))
+    spread = values.get("vehicle_uncertainty") or {}
+    uncertainty.check_vehicle_uncertainty(doc, spread, vehicle, readings)
     return Fleet(
         path=path,
         vehicle=vehicle,
@@ -305,6 +309,7 @@ def load_fleet(path: str | Path, *, csv_dialect: str | None = None) -> Fleet:
         costs=values.get("costs") or Costs(),
         policy=values.get("policy") or economics.DEFAULT_POLICY,
         level_demand=demand,
+        vehicle_uncertainty=spread,
     )
 
 

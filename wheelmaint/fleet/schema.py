@@ -29,7 +29,7 @@ from ..io.csvread import CSV_DIALECTS
 from ..io.yamlio import YamlDocument
 from ..laws.wear import DEFAULT_WEAR_LAW, WEAR_LAWS
 from . import defaults as d
-from . import economics
+from . import economics, uncertainty
 
 __all__ = [
     "Kind",
@@ -591,4 +591,7 @@ FLEET_KEYS: tuple[Key, ...] = (
         parse=economics.costs_from_mapping, schema=economics.costs_schema()),
     Key("policy", Kind.CUSTOM, "Turning targets: rule (the default), optimal or routine (docs/decisions.md).",
         parse=economics.policy_from_value, schema={"anyOf": [{"enum": list(economics.POLICIES)}, {"type": "null"}]}),
+    Key("vehicle_uncertainty", Kind.CUSTOM, "Vehicle parameters known to a standard deviation (% of the value): "
+        "the plan integrates its risk over them too.", parse=uncertainty.parse_vehicle_uncertainty,
+        schema=uncertainty.vehicle_uncertainty_schema()),
 )  # fmt: skip
