@@ -49,14 +49,16 @@ MAX_PARAMETERS = 2
 #: The normal of each parameter is truncated at this many standard deviations (0.27 % of its mass beyond).
 TRUNCATION_SD = 3.0
 #: Vehicle-file keys that are not uncertain parameters of the plan, each with why.
+_INITIAL = "the initial polygon of eq. 5 is not part of the growth computation (round wheel)"
+_LONGITUDINAL = "the longitudinal mode does not feed the lateral one (block-triangular Jacobian)"
 NOT_UNCERTAIN: dict[str, str] = {
     "wheel_diameter_mm": "the plan takes each wheelset's own diameter",
     "mass_eccentricity_um": "the growth is computed on the autonomous limit cycle (ew = 0, docs/model.md)",
-    "initial_polygon_order": "the initial polygon of eq. 5 is not part of the growth computation (round wheel)",
-    "initial_polygon_amplitude_um": "the initial polygon of eq. 5 is not part of the growth computation (round wheel)",
-    "initial_polygon_phase_deg": "the initial polygon of eq. 5 is not part of the growth computation (round wheel)",
-    "longitudinal_stiffness_MN_per_m": "the longitudinal mode does not feed the lateral one (block-triangular Jacobian)",
-    "longitudinal_damping_kNs_per_m": "the longitudinal mode does not feed the lateral one (block-triangular Jacobian)",
+    "initial_polygon_order": _INITIAL,
+    "initial_polygon_amplitude_um": _INITIAL,
+    "initial_polygon_phase_deg": _INITIAL,
+    "longitudinal_stiffness_MN_per_m": _LONGITUDINAL,
+    "longitudinal_damping_kNs_per_m": _LONGITUDINAL,
     "wheel_density_kg_per_m3": "it scales the wear depth and the mean wear alike: growth per mm does not change",
 }
 #: The vehicle-file keys ``vehicle_uncertainty`` accepts: every key ``--set`` takes but :data:`NOT_UNCERTAIN`.
@@ -124,17 +126,23 @@ def vehicle_nodes(vehicle: VehicleParameters, sd_percent: dict[str, float]) -> l
             try:
                 moved = vehicle.with_overrides({key: value}, origin="vehicle_uncertainty")
             except InputError as exc:
-                raise InputError(f"{key}: the node at {sign * a:+.2f} sd ({value:g}) is not a valid vehicle: {exc}") from None
+                raise InputError(
+                    f"{key}: the node at {sign * a:+.2f} sd ({value:g}) is not a valid vehicle: {exc}"
+                ) from None
             name = f"{key} {sign * a:+.2f} sd"
             sides.append(VehicleNode(name, key, sign * a, value, w, replace(moved, name=f"{vehicle.name} ({name})")))
     centre = 1.0 - sum(n.weight for n in sides)
     if not centre > 0:
-        raise InputError(f"at most {MAX_PARAMETERS} uncertain parameters: the quadrature's centre weight is {centre:.3f}")
+        raise InputError(
+            f"at most {MAX_PARAMETERS} uncertain parameters: the quadrature's centre weight is {centre:.3f}"
+        )
     own = VehicleNode("", "", 0.0, math.nan, centre, vehicle)
     return [own, *sides]
 
 
-def parse_vehicle_uncertainty(doc: YamlDocument, value: Any, path: tuple = ("vehicle_uncertainty",)) -> dict[str, float]:
+def parse_vehicle_uncertainty(
+    doc: YamlDocument, value: Any, path: tuple = ("vehicle_uncertainty",)
+) -> dict[str, float]:
     """``vehicle_uncertainty:`` as {vehicle-file key: sd_percent}; every problem names file, line and field."""
     from .schema import as_mapping, check_keys, number, suggest
 

@@ -21,7 +21,7 @@ set of *scenarios*: a value of the fixed frequency f2 drawn from what is known o
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -93,22 +93,26 @@ class FrequencyBelief:
 class Scenario:
     """One scenario: a wear law, a reading of the lateral modal mass and an f2 offset from the nominal
     value [Hz], with its probability. ``reading`` is the name of the parameter set of a weighed
-    reading (``risk.lateral_reading_weights``), "" for the plan's own vehicle."""
+    reading (``risk.lateral_reading_weights``), "" for the plan's own vehicle; ``vehicle`` the name of a
+    vehicle scenario (``vehicle_uncertainty``, :mod:`~wheelmaint.planning.vehicle_scenarios`), "" for
+    the vehicle's own values."""
 
     wear_law: str
     f2_offset_hz: float
     weight: float
     reading: str = ""
+    vehicle: str = ""
 
 
 #: A key of :func:`evaluate_level`'s curves: a wear law, or (wear law, reading) for the curves of a
-#: weighed reading of the lateral modal mass (another parameter set, see ``risk.lateral_reading_weights``).
-ScenarioKey = str | tuple[str, str]
+#: weighed reading of the lateral modal mass (another parameter set, see ``risk.lateral_reading_weights``),
+#: or (wear law, "", vehicle scenario) for a parameter set of ``vehicle_uncertainty``.
+ScenarioKey = str | tuple[str, str] | tuple[str, str, str]
 
 
 def scenario_parts(key: ScenarioKey) -> tuple[str, str]:
     """(wear law, reading) of a scenario key; the reading is "" for the plan's own vehicle."""
-    return (key, "") if isinstance(key, str) else key
+    return (key, "") if isinstance(key, str) else (key[0], key[1])
 
 
 @dataclass(frozen=True)
@@ -369,14 +373,17 @@ def evaluate_level(
     profile: SpeedProfile,
     thresholds: RiskThresholds,
     grid_mm: np.ndarray,
+    vehicles: Mapping[ScenarioKey, VehicleParameters] | None = None,
 ) -> LevelEvaluation:
-    """Evaluate one level over ``grid_mm`` in every scenario of f2, the wear laws and the readings of
-    the lateral modal mass.
+    """Evaluate one level over ``grid_mm`` in every scenario of f2, the wear laws, the readings of
+    the lateral modal mass and the vehicle scenarios.
 
     ``curves_by_law`` holds each law's curves at this level, the main law first, keyed by the law or
     by (law, reading) for a weighed reading's curves (:data:`ScenarioKey`); ``law_weights`` their
     probabilities (normalised). Every key's curves share the vehicle's kinematics (diameter, yaw angle):
-    readings differ in the lateral modal mass and stiffness only.
+    readings differ in the lateral modal mass and stiffness only. A key in ``vehicles`` (a vehicle
+    scenario) is read with its own parameter set's kinematics, and its f2 is the nominal f2 moved by
+    the model's change in f2 from the main key's curves to its own.
     """
     offsets, f2_weights = belief.nodes()
     main = next(iter(curves_by_law))
@@ -384,17 +391,22 @@ def evaluate_level(
     total = sum(law_weights[law] for law in curves_by_law)
     scenarios, worst, cumulative, nominal = [], [], [], []
     frequencies = nominal_hz + np.asarray(offsets, dtype=float)
+    own = {} if vehicles is None else vehicles
     for key, curves in curves_by_law.items():
         law, reading = scenario_parts(key)
         groups = group_curves(curves)
         cache: dict = {}
+        shift = curves[0].model_frequency_hz - curves_by_law[main][0].model_frequency_hz if key in own else 0.0
+        named = key[2] if key in own else ""  # type: ignore[misc]
+        moved = np.asarray(offsets, dtype=float) + shift if key in own else offsets
         scenarios += [
-            Scenario(law, float(offset), law_weights[key] / total * float(w), reading)
-            for offset, w in zip(offsets, f2_weights, strict=True)
+            Scenario(law, float(offset), law_weights[key] / total * float(w), reading, named)
+            for offset, w in zip(moved, f2_weights, strict=True)
         ]
+        kinematics, hz = own.get(key, vehicle), (frequencies + shift if key in own else frequencies)
         # every f2 scenario at once, one family at a time: (scenarios, grid) arrays
         growth, integral = zip(
-            *(family_growth_scenarios(vehicle, g, grid_mm, frequencies, profile=profile, averaged_cache=cache)
+            *(family_growth_scenarios(kinematics, g, grid_mm, hz, profile=profile, averaged_cache=cache)
               for g in groups),
             strict=True,
         )  # fmt: skip

@@ -12,6 +12,7 @@ from ..fleet.loader import Fleet
 from .evaluation import FrequencyBelief, LevelEvaluation, evaluate_level, weighted_quantiles
 from .path import PathRules, WheelPaths, checked_paths
 from .policy import level_policy
+from .vehicle_scenarios import scenario_vehicles
 
 
 def _evaluate_levels(fleet: Fleet, curve_sets: dict, laws: dict, belief: FrequencyBelief, grid: np.ndarray) -> dict:
@@ -26,6 +27,7 @@ def _evaluate_levels(fleet: Fleet, curve_sets: dict, laws: dict, belief: Frequen
             fleet.profile_for(lv),
             fleet.risk,
             grid,
+            scenario_vehicles(fleet, curve_sets),  # issue 26, item 4: each vehicle scenario's f2 and kinematics
         )
         for lv in fleet.speed_levels_kmh
     }

@@ -68,6 +68,7 @@ from .measured import _measured_flags, _measured_polygons
 from .plan_table import _plan_table
 from .reasons import plan_notes
 from .risk_table import _risk_table
+from .vehicle_scenarios import vehicle_note, vehicle_share_columns, with_vehicle_scenarios
 from .windows_table import WINDOWS_COLUMNS, compute_windows, windows_frame
 
 __all__ = [
@@ -209,6 +210,7 @@ def plan_fleet(
     settings = GrowthSettings(wear_law=fleet.wear_law) if settings is None else settings
     laws = _scenario_weights(fleet, settings.wear_law)
     curve_sets = _curve_sets(fleet, laws, settings, workers, progress)
+    laws, curve_sets = with_vehicle_scenarios(fleet, laws, curve_sets, settings, workers, progress)  # issue 26.4
     main = curve_sets[settings.wear_law]
     belief = _belief(fleet, main, fitted_frequency, settings.wear_law, workers)
     measured = _measured_polygons(fleet)
@@ -216,13 +218,14 @@ def plan_fleet(
     due_now = np.where(_measured_flags(fleet.wheelsets, measured), fleet.turning.unscheduled_window_km, np.inf)
     context = _Context(fleet, evaluations, belief, _turning_cycle(fleet, due_now))
     per_level = {lv: _level_paths(context, lv) for lv in fleet.speed_levels_kmh}
-    risk = _risk_table(context, per_level, settings.wear_law)
+    risk = vehicle_share_columns(fleet, _risk_table(context, per_level, settings.wear_law), per_level)
     chosen, trainsets = choose_levels(fleet, context.cycle.routine, per_level)
     chosen, trainsets, roster = route_demand(fleet, per_level, chosen, trainsets)  # issue 25 (demand.py)
     plan, actions, turnings, visits = _plan_table(context, per_level, chosen, measured)
     band = hopf_band(fleet.vehicle)
     notes = plan_notes(fleet, belief, evaluations, band) + (measured.notes if measured is not None else [])
     notes += [f"Route demand, roster change: {line}" for line in roster]
+    notes += vehicle_note(fleet, risk, plan, curve_sets)  # issue 26, item 4 (vehicle_scenarios.py)
     if belief.value_hz is None and belief.sd_hz > 0:
         notes.append(_campaign_note(context, per_level, curve_sets, laws))
     result = FleetPlan(
