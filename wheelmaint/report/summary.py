@@ -105,6 +105,9 @@ def assumptions(result: FleetPlan) -> pd.DataFrame:
                 ),
             )
         )
+    if fleet.vehicle_uncertainty:  # issue 26, item 4 (planning/vehicle_scenarios.py)
+        spread = ", ".join(f"{k} {v:g}" for k, v in fleet.vehicle_uncertainty.items())
+        rows.append(("vehicle uncertainty: sd [% of the value]", spread))
     for level in fleet.speed_levels_kmh:
         rows.append((f"speed profile at {level:g} km/h", fleet.profile_for(level).label))
     rows += [
