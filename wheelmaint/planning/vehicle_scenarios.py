@@ -206,7 +206,8 @@ def vehicle_note(fleet: Fleet, risk: pd.DataFrame, plan: pd.DataFrame, curve_set
         f2.append(f"{lv:g} km/h {min(shifts):+.2f} to {max(shifts):+.2f} Hz")
     p, p0 = rows["p_high"].to_numpy(dtype=float), rows["p_high_vehicle_nominal"].to_numpy(dtype=float)
     return [
-        f"Vehicle uncertainty ({spread}; {len(nodes)} parameter sets, truncated-normal Gauss nodes): at the "
+        f"Vehicle uncertainty ({spread}; {len(nodes)} parameter sets at truncated-normal Gauss nodes, their curves "
+        "the vehicle's moved by the linear-response solver's change): at the "
         f"recommended levels {int(np.sum(p >= q - 1e-12))} wheelsets at p_high >= {q:g} with the vehicle "
         f"scenarios, {int(np.sum(p0 >= q - 1e-12))} with the vehicle at its own values; mean p_high "
         f"{p.mean() if p.size else 0.0:.3f} = {p0.mean() if p0.size else 0.0:.3f} from f2 and speed "
