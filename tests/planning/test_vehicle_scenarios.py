@@ -32,7 +32,13 @@ FLEET = {
     "risk": {"high_efolds_per_mm": 2.0, "medium_efolds_per_mm": 0.0, "high_probability": 0.2},
     "planning": {"horizon_km": 100000},
     "wheelsets": [
-        {"id": f"A-{i}", "trainset": f"T{i // 8}", "diameter_mm": round(float(d), 1), "speed_kmh": 300, "km_since_reprofile": 20000}
+        {
+            "id": f"A-{i}",
+            "trainset": f"T{i // 8}",
+            "diameter_mm": round(float(d), 1),
+            "speed_kmh": 300,
+            "km_since_reprofile": 20000,
+        }
         for i, d in enumerate(np.arange(833.0, 920.0, 1.7))  # across the life: through windows and between them
     ],
 }
