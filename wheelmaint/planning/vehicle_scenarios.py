@@ -203,7 +203,8 @@ def vehicle_note(fleet: Fleet, risk: pd.DataFrame, plan: pd.DataFrame, curve_set
     for lv in fleet.speed_levels_kmh:
         own = curve_sets[main].at(lv)[0].model_frequency_hz
         shifts = [curve_sets[(main, "", n.name)].at(lv)[0].model_frequency_hz - own for n in nodes[1:]]
-        f2.append(f"{lv:g} km/h {min(shifts):+.2f} to {max(shifts):+.2f} Hz")
+        low, high = (round(x, 2) + 0.0 for x in (min(shifts), max(shifts)))  # + 0.0: no "-0.00"
+        f2.append(f"{lv:g} km/h {low:+.2f} to {high:+.2f} Hz")
     p, p0 = rows["p_high"].to_numpy(dtype=float), rows["p_high_vehicle_nominal"].to_numpy(dtype=float)
     return [
         f"Vehicle uncertainty ({spread}; {len(nodes)} parameter sets at truncated-normal Gauss nodes, their curves "
