@@ -13,14 +13,19 @@ Printed:
   e-folds/mm, whichever is larger) among those with |k n - m| >= 0.01, the largest difference
   there and where it sits (detuning, order), and the largest difference closer to the integer;
 * the worst points overall;
+* the locking band: per |k n - m| up to 0.015 and class (family, coincident or between), the share
+  of points within the issue's tolerance, within 20 % or 0.3 e-folds/mm, and of the same risk class
+  (growth <= 0, between 0 and 2, >= 2 e-folds/mm), and whether the solver linearises there or falls
+  back to the wear runs (``FastGrowthSettings.falls_back``);
 * window edges: per curve (speed, law, family, class), the diameters where the growth crosses the
   example fleet's risk thresholds (0 and 2 e-folds/mm), by linear interpolation along the curve's
-  grid, from the atlas and from the fast solver *as plans use it* (the time-domain figure within
-  0.01 of the integer, where the solver falls back), paired in order; the largest shift in mm;
+  grid, from the atlas and from the fast solver *as plans use it* (the time-domain figure where
+  the solver falls back), paired in order; the largest shift in mm;
 * the wall time of the whole comparison (one orbit per speed and law, shared by every point).
 
-Targets, printed as PASS/MISS: every point with |k n - m| >= 0.01 within the tolerance; every window
-edge within 0.2 mm (and the same number of edges on every curve).
+Targets, printed as PASS/MISS: every point with |k n - m| >= 0.01 within the tolerance; every point
+the solver linearises closer to the integer within 20 % or 0.3 e-folds/mm, and of the atlas's risk
+class; every window edge within 0.2 mm (and the same number of edges on every curve).
 
 Run from the project root: ``.venv/bin/python bench/validate_fastgrowth.py`` (~20 s after the
 first compilation; ``--all-speeds`` ~2 min). Options: ``--speeds 250 300``, ``--all-speeds``,
@@ -44,11 +49,18 @@ from wheelmaint.wear.fastgrowth import FastGrowthSettings, fast_growth
 ROOT = Path(__file__).resolve().parents[1]
 ATLAS = ROOT / "wheelmaint" / "presets" / "crh3-atlas.sqlite"
 RESOLVED_DETUNING = 0.01  # the issue's tolerance applies from here outwards
+BAND_TOLERANCE = 0.2  # relative tolerance validated for the linearised points inside 0.01
+BAND_EDGE = 0.015  # the band table's outer |k n - m|
 
 
-def tolerance(atlas: np.ndarray) -> np.ndarray:
+def tolerance(atlas: np.ndarray, relative: float = 0.1) -> np.ndarray:
     """The issue's tolerance: 10 % of the atlas figure or 0.3 e-folds/mm, whichever is larger."""
-    return np.maximum(0.3, 0.1 * np.abs(atlas))
+    return np.maximum(0.3, relative * np.abs(atlas))
+
+
+def risk_class(growth: np.ndarray) -> np.ndarray:
+    """0, 1, 2 for growth <= 0, in (0, 2], above 2 e-folds/mm (the example fleet's thresholds)."""
+    return np.searchsorted(np.array(THRESHOLDS_EFOLDS_PER_MM), growth, side="left")
 
 
 def compare(speeds_kmh: list[float] | None) -> pd.DataFrame:
@@ -58,7 +70,8 @@ def compare(speeds_kmh: list[float] | None) -> pd.DataFrame:
     if speeds_kmh is not None:
         table = table[table["speed_kmh"].isin(speeds_kmh)]
     vehicle = load_vehicle("crh3")
-    settings = FastGrowthSettings(fallback_detuning=0.0)
+    settings = FastGrowthSettings(fallback_detuning=0.0, coincident_2n_fallback_detuning=0.0)
+    planned = FastGrowthSettings()
     fast = []
     for row in table.itertuples(index=False):
         point = fast_growth(
@@ -74,8 +87,40 @@ def compare(speeds_kmh: list[float] | None) -> pd.DataFrame:
     table = table.assign(fast_efolds_per_mm=fast)
     table["difference"] = table["fast_efolds_per_mm"] - table["efolds_per_mm"]
     table["within"] = np.abs(table["difference"]) <= tolerance(table["efolds_per_mm"].to_numpy())
+    table["within_band_tolerance"] = np.abs(table["difference"]) <= tolerance(
+        table["efolds_per_mm"].to_numpy(), BAND_TOLERANCE
+    )
+    table["same_class"] = risk_class(table["fast_efolds_per_mm"].to_numpy()) == risk_class(
+        table["efolds_per_mm"].to_numpy()
+    )
     table["resolved_detuning"] = np.abs(table["detuning"]) >= RESOLVED_DETUNING
+    table["linearised"] = [
+        not planned.falls_back(int(k), int(m), float(d))
+        for k, m, d in zip(table["family"], table["order"], table["detuning"], strict=True)
+    ]
     return table
+
+
+def band(table: pd.DataFrame) -> pd.DataFrame:
+    """The linearisation near the integer, per |k n - m| and class, against the atlas."""
+    near = table[np.abs(table["detuning"]) < BAND_EDGE + 1e-6]
+    near = near.assign(abs_detuning=np.round(np.abs(near["detuning"]), 4))
+    rows = []
+    for (detuning, family, coincident), group in near.groupby(["abs_detuning", "family", "coincident"]):
+        rows.append(
+            {
+                "abs_detuning": detuning,
+                "k": family,
+                "class": "coincident" if coincident or family == 1 else "between",
+                "points": len(group),
+                "within_10pct": round(float(group["within"].mean()), 2),
+                "within_20pct": round(float(group["within_band_tolerance"].mean()), 2),
+                "same_risk_class": round(float(group["same_class"].mean()), 2),
+                "largest_diff": round(float(group["difference"].abs().max()), 2),
+                "solver": "linearised" if group["linearised"].all() else "wear runs",
+            }
+        )
+    return pd.DataFrame(rows)
 
 
 def summary(table: pd.DataFrame) -> pd.DataFrame:
@@ -118,7 +163,7 @@ def crossings(diameter_mm: np.ndarray, growth: np.ndarray, threshold: float) -> 
 
 def edges(table: pd.DataFrame) -> pd.DataFrame:
     """Window edges of every curve, atlas against the fast solver with its fallback."""
-    as_planned = np.where(table["resolved_detuning"], table["fast_efolds_per_mm"], table["efolds_per_mm"])
+    as_planned = np.where(table["linearised"], table["fast_efolds_per_mm"], table["efolds_per_mm"])
     table = table.assign(as_planned=as_planned)
     rows = []
     for (speed, law, family, coincident), curve in table.groupby(["speed_kmh", "wear_law", "family", "coincident"]):
@@ -161,17 +206,28 @@ def main() -> None:
             .head(12)
             .to_string(index=False)
         )
+        print("\nthe locking band (fraction of points; the solver's choice there):")
+        print(band(table).to_string(index=False))
         window = edges(table)
         print("\nwindow edges (diameters where the growth crosses 0 and 2 e-folds/mm), atlas against fast:")
         print(window.to_string(index=False))
     passed = bool(far["within"].all())
+    inner = table[table["linearised"] & ~table["resolved_detuning"]]
+    inner_ok = inner["within_band_tolerance"] & inner["same_class"]
     edges_ok = bool(
         ((window["edges_atlas"] == window["edges_fast"]) & (window["max_shift_mm"] <= EDGE_TARGET_MM)).all()
     )
     print(f"\n{len(table)} points compared in {elapsed:.1f} s ({1e3 * elapsed / max(1, len(table)):.1f} ms per point)")
+    planned = far[far["linearised"]]
     print(
         f"target: every point with |k n - m| >= {RESOLVED_DETUNING} within 10 % or 0.3 e-folds/mm: "
-        f"{'PASS' if passed else 'MISS'} ({int(far['within'].sum())}/{len(far)})"
+        f"{'PASS' if passed else 'MISS'} ({int(far['within'].sum())}/{len(far)}; of those the solver "
+        f"linearises, the rest being wear runs: {int(planned['within'].sum())}/{len(planned)})"
+    )
+    print(
+        f"target: every linearised point with |k n - m| < {RESOLVED_DETUNING} within {BAND_TOLERANCE:.0%} or "
+        f"0.3 e-folds/mm and of the atlas's risk class: {'PASS' if inner_ok.all() else 'MISS'} "
+        f"({int(inner_ok.sum())}/{len(inner)}; same class {int(inner['same_class'].sum())}/{len(inner)})"
     )
     print(
         f"target: every window edge within {EDGE_TARGET_MM} mm, as many edges on every curve: "

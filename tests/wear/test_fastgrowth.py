@@ -18,7 +18,7 @@ from wheelmaint.wear.fastgrowth import FastGrowthSettings, cached_orbit, fast_gr
 ROOT = Path(__file__).resolve().parents[2]
 ATLAS = ROOT / "wheelmaint" / "presets" / "crh3-atlas.sqlite"
 V300 = kmh_to_ms(300.0)
-NO_FALLBACK = FastGrowthSettings(fallback_detuning=0.0)
+NO_FALLBACK = FastGrowthSettings(fallback_detuning=0.0, coincident_2n_fallback_detuning=0.0)
 
 
 def test_orbit_is_a_stable_limit_cycle_with_a_unit_floquet_multiplier(crh3):
@@ -68,6 +68,43 @@ def test_below_the_fallback_detuning_the_time_domain_measures(crh3, monkeypatch)
     diameter = float(diameter_for_order(crh3, V300, 19.002, f2))
     assert fast_growth(crh3, V300, diameter, 19, wear_law="energy") == "time-domain"
     assert called == [(19, 1, "energy")]
+
+
+def test_the_fallback_band_is_narrower_than_round_4s_except_for_coincident_2n():
+    rule = FastGrowthSettings()
+    # family 1 and the between class linearise from |k n - m| = 0.005 (the grid point itself, float
+    # noise included), closer to the integer the wear runs measure
+    assert not rule.falls_back(1, 19, 0.005 - 1e-14)
+    assert not rule.falls_back(2, 39, -0.0075)
+    assert not rule.falls_back(3, 57, 0.005)
+    assert rule.falls_back(1, 19, 0.0049)
+    assert rule.falls_back(3, 58, -0.0025)
+    # the coincident points of family 2 (even orders) fall back up to 0.015
+    assert rule.falls_back(2, 38, 0.01)
+    assert rule.falls_back(2, 38, -0.0149)
+    assert not rule.falls_back(2, 38, 0.015)
+    assert not rule.falls_back(2, 39, 0.01)
+
+
+@pytest.mark.parametrize("speed_kmh", [250.0, 300.0])
+def test_inside_0_01_the_linearised_points_agree_with_the_atlas(crh3, speed_kmh):
+    # the band the fast solver took over from the wear runs (|k n - m| = 0.005 and 0.0075, every
+    # family and class it linearises, both laws): within 20 % or 0.3 e-folds/mm of the atlas's
+    # time-domain figure and on the same side of the example fleet's thresholds (0 and 2 per mm)
+    rule = FastGrowthSettings()
+    with sqlite3.connect(ATLAS) as connection:
+        rows = connection.execute(
+            'SELECT wear_law, family, diameter_mm, "order", detuning, efolds_per_mm FROM growth WHERE speed_kmh = ? '
+            "AND in_band = 1 AND resolved = 1 AND ABS(nominal_detuning) IN (0.005, 0.0075)",
+            (speed_kmh,),
+        ).fetchall()
+    linearised = [row for row in rows if not rule.falls_back(row[1], row[3], row[4])]
+    assert len(linearised) == 32  # 2 laws x 4 detunings x 4 curves (k = 1; 2 between; 3 both)
+    for law, family, diameter_mm, order, detuning, atlas in linearised:
+        fast = fast_growth(crh3, kmh_to_ms(speed_kmh), diameter_mm / 1e3, order, family=family, wear_law=law)
+        assert fast.revolutions == 0  # the linearisation, not a wear run
+        assert fast.efolds_per_mm == pytest.approx(atlas, abs=max(0.3, 0.2 * abs(atlas))), (law, family, detuning)
+        assert np.searchsorted([0.0, 2.0], fast.efolds_per_mm) == np.searchsorted([0.0, 2.0], atlas)
 
 
 def _atlas_rows(speed_kmh: float, family: int, detunings: tuple[float, ...]) -> list[tuple]:

@@ -37,8 +37,10 @@ Where it breaks: within a few thousandths of an integer the seed locks the oscil
 (the response is no longer linear over a beat that long), and the seed-free pattern of the limit
 cycle's own wear, which the time-domain measurement subtracts, is not computed here
 (``seed_free_um_per_mm`` is NaN). :func:`fast_growth` therefore falls back to the time-domain
-measurement for ``|k n - m| < FALLBACK_DETUNING`` (0.01: where ``bench/validate_fastgrowth.py``
-shows the linearisation leaving the issue's tolerance).
+measurement for ``|k n - m| < FALLBACK_DETUNING`` (0.005), and for the coincident points of
+family 2 for ``|2 n - m| < COINCIDENT_2N_FALLBACK_DETUNING`` (0.015): where
+``bench/validate_fastgrowth.py`` (its band table) shows the linearisation leaving the tolerance over the
+atlas's 24 speeds (docs/decisions.md, "Issue 26, round 5").
 """
 
 from __future__ import annotations
@@ -76,6 +78,9 @@ from .growth import GrowthPoint, GrowthSettings, _check_family, measure_growth, 
 
 __all__ = [
     "FALLBACK_DETUNING",
+    "COINCIDENT_2N_FALLBACK_DETUNING",
+    "ForcedPeriod",
+    "forced_period",
     "FastGrowthSettings",
     "LimitCycleOrbit",
     "limit_cycle_orbit",
@@ -86,8 +91,11 @@ __all__ = [
 ]
 
 #: Below this family detuning |k n - m| the fast solver hands the point to the time-domain
-#: measurement (phase locking; docs/decisions.md, "Issue 26").
-FALLBACK_DETUNING = 0.01
+#: measurement (phase locking; docs/decisions.md, "Issue 26, round 5").
+FALLBACK_DETUNING = 0.005
+#: The coincident points of family 2 (order 2N where n is near N) fall back below this |2 n - m|:
+#: they sit at the fundamental's own detuning (2 n - m) / 2, inside its locking band.
+COINCIDENT_2N_FALLBACK_DETUNING = 0.015
 
 
 @dataclass(frozen=True)
@@ -102,6 +110,8 @@ class FastGrowthSettings:
     newton_tolerance: Newton shooting stops when |x(T) - x(0)| / orbit amplitude is below this.
     max_newton: at most this many Newton steps.
     fallback_detuning: |k n - m| below which the time-domain measurement is used.
+    coincident_2n_fallback_detuning: the same for the coincident points of family 2 (even orders
+        of family 2), whose linearisation leaves the tolerance further out.
     """
 
     steps_per_period: int = 80
@@ -109,6 +119,18 @@ class FastGrowthSettings:
     newton_tolerance: float = 1e-8
     max_newton: int = 10
     fallback_detuning: float = FALLBACK_DETUNING
+    coincident_2n_fallback_detuning: float = COINCIDENT_2N_FALLBACK_DETUNING
+
+    def falls_back(self, family: int, order: int, detuning: float) -> bool:
+        """Whether the point (family k, order m, k n - m) goes to the time-domain measurement.
+
+        The detuning is compared at 1e-6, so a grid point at the limit itself (0.005 up to float
+        noise) is linearised, as validated.
+        """
+        limit = self.fallback_detuning
+        if family == 2 and order % 2 == 0:
+            limit = max(limit, self.coincident_2n_fallback_detuning)
+        return round(abs(detuning), 6) < limit
 
 
 @njit
@@ -405,11 +427,30 @@ def cached_orbit(
 _PROFILE_STEP_M = 1e-12
 
 
-def order_response(
+@dataclass(frozen=True)
+class ForcedPeriod:
+    """One limit-cycle period of the tangent-linear response to a unit polygon e^{i m theta}.
+
+    particular_end: y_p(T), the response at the period's end from rest at its start [state per m];
+    homogeneous_booking: <d(depth)/dy(0) e^{-i Omega t}> over the period, the order-m wear a
+    tangent state at the period's start books during it [m per unit state];
+    particular_booking: <dd_p e^{-i Omega t}>, the order-m wear the forcing books during the period
+    from rest [m/m]; booking the grid deposit's sinc^2(pi m / N) [-]; omega_rad_s the forcing's
+    angular frequency Omega = m omega [rad/s].
+    """
+
+    order: int
+    omega_rad_s: float
+    particular_end: np.ndarray
+    homogeneous_booking: np.ndarray
+    particular_booking: complex
+    booking: float
+
+
+def forced_period(
     orbit: LimitCycleOrbit, order: int, omega_rad_s: float, profile_points: int = DEFAULT_PROFILE_POINTS
-) -> complex:
-    """G: the order-``order`` wear per passage that a unit polygon Re(e^{i m theta}) books, per
-    unit of its coefficient, in the Floquet steady state (module docstring, steps 2-3) [m/m].
+) -> ForcedPeriod:
+    """The forced tangent-linear equations over one period of ``orbit`` (module docstring, step 2).
 
     ``omega_rad_s`` is the wheel's angular speed at the point's diameter [rad/s].
     """
@@ -436,15 +477,30 @@ def order_response(
         orbit.scale,
     )
     omega = order * omega_rad_s
-    particular_end = y_end[:, 0] + 1j * y_end[:, 1]
-    particular_dd = dd[:, 0] + 1j * dd[:, 1]
-    start = np.linalg.solve(np.exp(1j * omega * orbit.period_s) * np.eye(N_STATES) - orbit.monodromy, particular_end)
-    response = orbit.homogeneous_ddepth @ start + particular_dd
-    t = dt * np.arange(n + 1)
-    integrand = response * np.exp(-1j * omega * t)  # periodic: the trapezoid rule is spectral
-    average = complex(np.mean(integrand[:-1]))
-    booking = np.sinc(order / profile_points) ** 2  # np.sinc(x) = sin(pi x) / (pi x)
-    return average * booking
+    # periodic integrands: the trapezoid rule over the period's n steps is spectral
+    turn = np.exp(-1j * omega * dt * np.arange(n))
+    return ForcedPeriod(
+        order=order,
+        omega_rad_s=omega,
+        particular_end=y_end[:, 0] + 1j * y_end[:, 1],
+        homogeneous_booking=turn @ orbit.homogeneous_ddepth[:-1] / n,
+        particular_booking=complex(turn @ (dd[:-1, 0] + 1j * dd[:-1, 1]) / n),
+        booking=float(np.sinc(order / profile_points) ** 2),  # np.sinc(x) = sin(pi x) / (pi x)
+    )
+
+
+def order_response(
+    orbit: LimitCycleOrbit, order: int, omega_rad_s: float, profile_points: int = DEFAULT_PROFILE_POINTS
+) -> complex:
+    """G: the order-``order`` wear per passage that a unit polygon Re(e^{i m theta}) books, per
+    unit of its coefficient, in the Floquet steady state (module docstring, steps 2-3) [m/m].
+
+    ``omega_rad_s`` is the wheel's angular speed at the point's diameter [rad/s].
+    """
+    forced = forced_period(orbit, order, omega_rad_s, profile_points)
+    turn = np.exp(1j * forced.omega_rad_s * orbit.period_s)
+    start = np.linalg.solve(turn * np.eye(N_STATES) - orbit.monodromy, forced.particular_end)
+    return complex(forced.homogeneous_booking @ start + forced.particular_booking) * forced.booking
 
 
 def fast_growth(
@@ -500,7 +556,7 @@ def fast_growth(
         return GrowthPoint(speed_ms, diameter_m, m, n, False, nan, nan, 0.0, 0.0, 0, family)
     if m > WearSettings().filter_max_order:
         return GrowthPoint(speed_ms, diameter_m, m, n, True, nan, nan, 0.0, 0.0, 0, family, resolved=False)
-    if abs(family * n - m) < settings.fallback_detuning:
+    if settings.falls_back(family, m, family * n - m):
         from dataclasses import replace
 
         return measure_growth(
@@ -538,7 +594,7 @@ def fast_growth_many(
         f2 = stability_at(wheel, speed).frequency_hz
         n = float(order_ratio(wheel, speed, diameter, f2))
         m = int(round(family * n)) if order is None else int(order)
-        if abs(family * n - m) < fast_settings.fallback_detuning:
+        if fast_settings.falls_back(family, m, family * n - m):
             fallback.append(i)
         else:
             results[i] = fast_growth(
