@@ -32,6 +32,20 @@ def test_orbit_is_a_stable_limit_cycle_with_a_unit_floquet_multiplier(crh3):
     assert orbit.frequency_hz == pytest.approx(stability_at(crh3, V300).frequency_hz, rel=1e-3)
 
 
+@pytest.mark.parametrize("law", ["paper", "energy"])
+def test_the_looser_chord_shooting_moves_the_growth_by_less_than_1e_4(crh3, law):
+    # the shooting's tolerance (1e-6 of each state's amplitude, chord Newton) against a tight 1e-10:
+    # the period map closes to the tolerance, and the growth of each family barely moves
+    tight = FastGrowthSettings(newton_tolerance=1e-10)
+    a = limit_cycle_orbit(crh3, V300, crh3.diameter, law)
+    b = limit_cycle_orbit(crh3, V300, crh3.diameter, law, tight)
+    assert a.period_s == pytest.approx(b.period_s, rel=1e-7)
+    for diameter, family in ((0.90, 1), (0.88, 2), (0.86, 3)):
+        loose = fast_growth(crh3, V300, diameter, family=family, wear_law=law, orbit=a, settings=NO_FALLBACK)
+        exact = fast_growth(crh3, V300, diameter, family=family, wear_law=law, orbit=b, settings=NO_FALLBACK)
+        assert loose.efolds_per_mm == pytest.approx(exact.efolds_per_mm, abs=1e-4)
+
+
 def test_orbit_does_not_depend_on_the_diameter(crh3):
     a = limit_cycle_orbit(crh3, V300, 0.90, "paper")
     b = limit_cycle_orbit(crh3, V300, 0.84, "paper")

@@ -107,8 +107,11 @@ class FastGrowthSettings:
     spinup_s: simulated time from the kick before the shooting starts [s]; Newton needs a state
         near the cycle, not a settled one. If the shooting fails from there, it is retried from
         the fully settled spin-up of :func:`~wheelmaint.wear.evolution.spin_up`.
-    newton_tolerance: Newton shooting stops when |x(T) - x(0)| / orbit amplitude is below this.
-    max_newton: at most this many Newton steps.
+    newton_tolerance: Newton shooting stops when |x(T) - x(0)| / orbit amplitude is below this;
+        1e-6 moves the growth by < 1e-5 e-folds/mm against 1e-10 (200, 300, 370 km/h, both laws,
+        families 1-3; ``tests/wear/test_fastgrowth.py``).
+    max_newton: at most this many periods with the monodromy (the shooting is a chord Newton:
+        one monodromy serves several orbit-only steps); at most four times as many chord steps.
     fallback_detuning: |k n - m| below which the time-domain measurement is used.
     coincident_2n_fallback_detuning: the same for the coincident points of family 2 (even orders
         of family 2), whose linearisation leaves the tolerance further out.
@@ -116,7 +119,7 @@ class FastGrowthSettings:
 
     steps_per_period: int = 80
     spinup_s: float | None = 0.3
-    newton_tolerance: float = 1e-8
+    newton_tolerance: float = 1e-6
     max_newton: int = 10
     fallback_detuning: float = FALLBACK_DETUNING
     coincident_2n_fallback_detuning: float = COINCIDENT_2N_FALLBACK_DETUNING
@@ -281,6 +284,7 @@ class LimitCycleOrbit:
 
 _NO_PROFILE_DIRECTIONS = np.zeros((N_STATES, DEFAULT_PROFILE_POINTS))
 _NOT_FORCED = np.zeros(N_STATES, dtype=np.bool_)
+_NO_COLUMNS = np.zeros((N_STATES, 0))
 
 
 def _first_period(traj: np.ndarray, dt: float, guess_s: float) -> tuple[float, np.ndarray]:
@@ -316,19 +320,46 @@ def _shoot(x_start, p, zero, guess, settings):
     scale = np.maximum(traj.max(axis=0) - traj.min(axis=0), 1e-12)
     scale = np.maximum(scale, 1e-6 * scale.max())
     eye = np.eye(N_STATES)
-    for _ in range(settings.max_newton):
+    # chord Newton: the monodromy of the first iterate serves the next steps (an orbit-only period
+    # each, 1/23 of a period with the 11 tangent columns); it is refreshed when the residual stops
+    # falling by half, and computed once more at the converged orbit for the response
+    m = eye
+    fresh = True
+    full_runs = chord_runs = 0
+    previous = np.inf
+    while True:
         dt = period / n
-        xt, m, depth, ddepth = _run(
-            x0, eye, dt, n, p, zero, _NO_PROFILE_DIRECTIONS, _NO_PROFILE_DIRECTIONS, 1.0, _NOT_FORCED, scale
-        )
+        if fresh:
+            xt, m, depth, ddepth = _run(
+                x0, eye, dt, n, p, zero, _NO_PROFILE_DIRECTIONS, _NO_PROFILE_DIRECTIONS, 1.0, _NOT_FORCED, scale
+            )
+            full_runs += 1
+        else:
+            xt = _run(x0, _NO_COLUMNS, dt, n, p, zero, _NO_PROFILE_DIRECTIONS[:0], _NO_PROFILE_DIRECTIONS[:0], 1.0,
+                      _NOT_FORCED[:0], scale)[0]  # fmt: skip
+            chord_runs += 1
+        fresh, was_fresh = False, fresh
         residual = (xt - x0) / scale
         if not np.all(np.isfinite(residual)):
             return None
-        if np.max(np.abs(residual)) < settings.newton_tolerance:
+        size = float(np.max(np.abs(residual)))
+        if size < settings.newton_tolerance:
+            if not was_fresh:
+                _, m, depth, ddepth = _run(
+                    x0, eye, dt, n, p, zero, _NO_PROFILE_DIRECTIONS, _NO_PROFILE_DIRECTIONS, 1.0, _NOT_FORCED, scale
+                )
             # an oscillation, not the steady-sliding fixed point (which any period "closes")
             if _lateral_amplitude(x0, p, zero, period, n) <= 1e-6 * abs(p[P_VRY0]):
                 return None
             return x0, period, m, depth, ddepth, scale
+        if not was_fresh and size > 0.5 * previous:  # the chord stalls: a fresh monodromy here
+            fresh = True
+            if full_runs >= settings.max_newton:
+                return None
+            continue
+        if chord_runs > 4 * settings.max_newton:
+            return None
+        previous = size
         f_end = np.empty(N_STATES)
         _f(period, xt, p, zero, f_end)
         f0 = np.empty(N_STATES)
@@ -346,7 +377,6 @@ def _shoot(x_start, p, zero, guess, settings):
         period = period * (1.0 + step[N_STATES])
         if not 0.5 * guess < period < 2.0 * guess:
             return None
-    return None
 
 
 def _lateral_amplitude(x0, p, zero, period, n) -> float:
