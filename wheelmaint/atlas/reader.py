@@ -283,7 +283,9 @@ def curves_for(
     ordered = [c for v in speeds for c in curves[v]]
     note = _source_note(chosen, from_atlas, to_measure, vehicle)
     if atlas == "fast":
-        note += " by the linear-response solver (wear runs within 0.01 of an integer order)"
+        from ..wear.fastgrowth import FALLBACK_NOTE
+
+        note += f" by the linear-response solver ({FALLBACK_NOTE})"
     return CurveSet(ordered, from_atlas, to_measure, chosen, note)
 
 

@@ -47,31 +47,19 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from .._jit import njit
 from ..analysis.stability import stability_at
 from ..errors import ModelError
-from ..laws.wear import wear_depth_per_passage, wear_law_code, wear_work_density
+from ..laws.wear import wear_law_code
 from ..model.equations import rhs_into
+from ..model.kernel import _stage_depth
 from ..model.kinematics import order_ratio, wheel_angular_speed
 from ..model.profile import DEFAULT_PROFILE_POINTS
-from ..model.state import (
-    N_STATES,
-    P_BW,
-    P_KW_MILD,
-    P_KW_SEVERE,
-    P_OMEGA,
-    P_RHO,
-    P_SPEED,
-    P_VRY0,
-    P_WEAR_LAW,
-    P_WW_THRESHOLD,
-    YW_DOT,
-    RunConditions,
-    pack_parameters,
-)
+from ..model.state import N_STATES, P_OMEGA, P_VRY0, YW_DOT, RunConditions, pack_parameters
 from ..parameters import VehicleParameters
 from .evolution import WearSettings, spin_up
 from .growth import GrowthPoint, GrowthSettings, _check_family, measure_growth, measure_growth_many
@@ -79,6 +67,7 @@ from .growth import GrowthPoint, GrowthSettings, _check_family, measure_growth, 
 __all__ = [
     "FALLBACK_DETUNING",
     "COINCIDENT_2N_FALLBACK_DETUNING",
+    "FALLBACK_NOTE",
     "ForcedPeriod",
     "forced_period",
     "FastGrowthSettings",
@@ -96,6 +85,11 @@ FALLBACK_DETUNING = 0.005
 #: The coincident points of family 2 (order 2N where n is near N) fall back below this |2 n - m|:
 #: they sit at the fundamental's own detuning (2 n - m) / 2, inside its locking band.
 COINCIDENT_2N_FALLBACK_DETUNING = 0.015
+#: Where the fast solver's figures are wear runs, as a plan's source note says it.
+FALLBACK_NOTE = (
+    f"wear runs within {FALLBACK_DETUNING:g} of an integer order, {COINCIDENT_2N_FALLBACK_DETUNING:g} for "
+    "family 2's coincident orders"
+)
 
 
 @dataclass(frozen=True)
@@ -138,10 +132,10 @@ class FastGrowthSettings:
 
 @njit
 def _f(t, x, p, profile, out):
-    """dx/dt into ``out``; returns the unscaled wear depth per passage (eqs. 16-19) [m]."""
+    """dx/dt into ``out``; returns the wear depth per passage (eqs. 16-19) as the kernel books it,
+    unscaled here (the orbit's parameters carry wear_scale 1) [m]."""
     _, fy, vry = rhs_into(t, x, p, profile, out)
-    ww = wear_work_density(fy, vry, p[P_SPEED], p[P_BW], int(p[P_WEAR_LAW]))
-    return wear_depth_per_passage(ww, p[P_KW_MILD], p[P_KW_SEVERE], p[P_WW_THRESHOLD], p[P_RHO])
+    return _stage_depth(fy, vry, p)
 
 
 @njit
@@ -302,9 +296,10 @@ def _first_period(traj: np.ndarray, dt: float, guess_s: float) -> tuple[float, n
     return period, traj[i] + frac * (traj[i + 1] - traj[i])
 
 
-def _shoot(x_start, p, zero, guess, settings):
-    """Newton shooting for the periodic orbit from a state near it: (x0, T, M, depth, d(depth),
-    scale), or None when it does not converge to an oscillation."""
+def _shoot(x_start, p, zero, guess, settings) -> dict[str, Any] | None:
+    """Newton shooting for the periodic orbit from a state near it: the orbit's fields of
+    :class:`LimitCycleOrbit` (state0, period_s, monodromy, homogeneous_ddepth, scale, mean_depth_m),
+    or None when it does not converge to an oscillation."""
     from ..model.kernel import integrate
 
     n = settings.steps_per_period
@@ -351,7 +346,8 @@ def _shoot(x_start, p, zero, guess, settings):
             # an oscillation, not the steady-sliding fixed point (which any period "closes")
             if _lateral_amplitude(x0, p, zero, period, n) <= 1e-6 * abs(p[P_VRY0]):
                 return None
-            return x0, period, m, depth, ddepth, scale
+            found = {"state0": x0, "period_s": float(period), "monodromy": m, "homogeneous_ddepth": ddepth}
+            return found | {"scale": scale, "mean_depth_m": float(np.mean(depth[:-1]))}  # trapezoid, periodic
         if not was_fresh and size > 0.5 * previous:  # the chord stalls: a fresh monodromy here
             fresh = True
             if full_runs >= settings.max_newton:
@@ -414,22 +410,10 @@ def limit_cycle_orbit(
             break
     if found is None:
         raise ModelError(f"limit-cycle shooting did not converge at {speed_ms * 3.6:.1f} km/h")
-    x0, period, m, depth, ddepth, scale = found
-    mean_depth = float(np.mean(depth[:-1]))  # trapezoid on a periodic integrand
-    if not mean_depth > 0.0:
+    if not found["mean_depth_m"] > 0.0:
         raise ModelError("the limit cycle wears nothing: no growth to compute")
     return LimitCycleOrbit(
-        vehicle=wheel,
-        speed_ms=float(speed_ms),
-        wear_law=wear_law,
-        period_s=float(period),
-        steps=settings.steps_per_period,
-        state0=x0,
-        monodromy=m,
-        homogeneous_ddepth=ddepth,
-        mean_depth_m=mean_depth,
-        scale=scale,
-        packed=p,
+        vehicle=wheel, speed_ms=float(speed_ms), wear_law=wear_law, steps=settings.steps_per_period, packed=p, **found
     )
 
 
