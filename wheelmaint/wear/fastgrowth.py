@@ -545,7 +545,7 @@ def fast_growth(
         "paper" or "energy"; default ``growth_settings.wear_law``.
     settings : FastGrowthSettings
     growth_settings : GrowthSettings
-        The time-domain settings of the fallback (``|k n - m| < settings.fallback_detuning``).
+        The time-domain settings of the fallback (where ``settings.falls_back``: near the integer).
     orbit : LimitCycleOrbit, optional
         A limit cycle already computed at this speed and law (default: :func:`cached_orbit`).
     use_cache : bool
