@@ -238,3 +238,21 @@ def test_a_key_can_be_delegated_to_its_own_parse_function(tmp_path):
     path.write_text("cost: {}\n", encoding="utf-8")
     with pytest.raises(InputError, match=r"f\.yaml:1: unknown key 'cost' \(did you mean 'costs'\?\)"):
         read_section(load_yaml(path), load_yaml(path).data, keys)
+
+
+@pytest.mark.parametrize(("value", "loaded"), [("fast", "fast"), ("shipped", "shipped"), ("none", None)])
+def test_the_atlas_key_takes_fast_in_the_schema_and_the_loader(tmp_path, value, loaded):
+    # issue 26: "atlas: fast" plans from the linear-response solver, as --atlas fast does
+    data = readme_fleet()
+    data["atlas"] = value
+    assert schema_errors(data) == []
+    fleet = (
+        "vehicle: crh3\nspeed_levels_kmh: [300]\nwheel: {new_diameter_mm: 920, limit_diameter_mm: 830}\n"
+        "wear: {radius_loss_mm_per_10k_km: 0.05}\nturning: {cut_mm: 1.0}\n"
+        "wheelsets:\n  - {id: A-1, diameter_mm: 915.6, speed_kmh: 300, km_since_reprofile: 85000}\n"
+    )
+    path = tmp_path / "fleet.yaml"
+    path.write_text(f"atlas: {value}\n{fleet}")
+    assert load_fleet(path).atlas == loaded
+    path.write_text(f"atlas: my-atlas.sqlite\n{fleet}")
+    assert load_fleet(path).atlas == tmp_path / "my-atlas.sqlite"

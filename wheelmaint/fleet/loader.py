@@ -165,7 +165,7 @@ class Fleet:
     input_files: tuple[Path, ...] = ()  # every file the fleet was read from (the manifest hashes them)
     wear_law: str = DEFAULT_WEAR_LAW
     #: the growth atlas to answer from: "shipped" (the one shipped for this parameter set, if any),
-    #: a path, or None (measure every curve)
+    #: a path, None (measure every curve) or "fast" (compute every curve by the linear-response solver)
     atlas: str | Path | None = "shipped"
     turning: TurningCycle = field(default_factory=TurningCycle)
     speed_profiles: dict[float, SpeedProfile] = field(default_factory=dict)

@@ -534,7 +534,7 @@ def _wheelset_schema() -> dict[str, Any]:
 def _parse_atlas(doc: YamlDocument, value: Any, path: tuple) -> str | Path | None:
     if value is None or value == "none":
         return None
-    if value == "shipped":
+    if value in ("shipped", "fast"):
         return value
     return resolve_path(doc, value, *path)
 
@@ -546,8 +546,8 @@ FLEET_KEYS: tuple[Key, ...] = (
     Key("vehicle", Kind.TEXT, "A shipped preset (crh3, crh3-modal) or a vehicle YAML path relative to this "
         "file (wheelmaint calibrate writes one).", default="crh3", expects="a preset name or a vehicle YAML path"),
     Key("atlas", Kind.CUSTOM, "The growth atlas: shipped (the one for this vehicle), none (measure the growth "
-        "now) or an atlas file.", default="shipped", parse=_parse_atlas,
-        schema={"anyOf": [{"enum": ["shipped", "none"]}, _PATH_SCHEMA, {"type": "null"}]}),
+        "now), fast (compute it now by the linear-response solver) or an atlas file.", default="shipped",
+        parse=_parse_atlas, schema={"anyOf": [{"enum": ["shipped", "none", "fast"]}, _PATH_SCHEMA, {"type": "null"}]}),
     Key("fixed_frequency_hz", Kind.CUSTOM, "A measured fixed frequency f2, or {value, sd_hz} (a bare number "
         "means sd 0); within +-20 % of the model's.", "Hz", keys=FREQUENCY_KEYS,
         schema={"anyOf": [{"type": "number", "exclusiveMinimum": 0}, _object_schema(FREQUENCY_KEYS)]}),
