@@ -37,45 +37,39 @@ Where it breaks: within a few thousandths of an integer the seed locks the oscil
 (the response is no longer linear over a beat that long), and the seed-free pattern of the limit
 cycle's own wear, which the time-domain measurement subtracts, is not computed here
 (``seed_free_um_per_mm`` is NaN). :func:`fast_growth` therefore falls back to the time-domain
-measurement for ``|k n - m| < FALLBACK_DETUNING`` (0.01: where ``bench/validate_fastgrowth.py``
-shows the linearisation leaving the issue's tolerance).
+measurement for ``|k n - m| < FALLBACK_DETUNING`` (0.005), and for the coincident points of
+family 2 for ``|2 n - m| < COINCIDENT_2N_FALLBACK_DETUNING`` (0.015): where
+``bench/validate_fastgrowth.py`` (its band table) shows the linearisation leaving the tolerance over the
+atlas's 24 speeds (docs/decisions.md, "Issue 26, round 5").
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from .._jit import njit
 from ..analysis.stability import stability_at
 from ..errors import ModelError
-from ..laws.wear import wear_depth_per_passage, wear_law_code, wear_work_density
+from ..laws.wear import wear_law_code
 from ..model.equations import rhs_into
+from ..model.kernel import _stage_depth
 from ..model.kinematics import order_ratio, wheel_angular_speed
 from ..model.profile import DEFAULT_PROFILE_POINTS
-from ..model.state import (
-    N_STATES,
-    P_BW,
-    P_KW_MILD,
-    P_KW_SEVERE,
-    P_OMEGA,
-    P_RHO,
-    P_SPEED,
-    P_VRY0,
-    P_WEAR_LAW,
-    P_WW_THRESHOLD,
-    YW_DOT,
-    RunConditions,
-    pack_parameters,
-)
+from ..model.state import N_STATES, P_OMEGA, P_VRY0, YW_DOT, RunConditions, pack_parameters
 from ..parameters import VehicleParameters
 from .evolution import WearSettings, spin_up
 from .growth import GrowthPoint, GrowthSettings, _check_family, measure_growth, measure_growth_many
 
 __all__ = [
     "FALLBACK_DETUNING",
+    "COINCIDENT_2N_FALLBACK_DETUNING",
+    "FALLBACK_NOTE",
+    "ForcedPeriod",
+    "forced_period",
     "FastGrowthSettings",
     "LimitCycleOrbit",
     "limit_cycle_orbit",
@@ -86,8 +80,16 @@ __all__ = [
 ]
 
 #: Below this family detuning |k n - m| the fast solver hands the point to the time-domain
-#: measurement (phase locking; docs/decisions.md, "Issue 26").
-FALLBACK_DETUNING = 0.01
+#: measurement (phase locking; docs/decisions.md, "Issue 26, round 5").
+FALLBACK_DETUNING = 0.005
+#: The coincident points of family 2 (order 2N where n is near N) fall back below this |2 n - m|:
+#: they sit at the fundamental's own detuning (2 n - m) / 2, inside its locking band.
+COINCIDENT_2N_FALLBACK_DETUNING = 0.015
+#: Where the fast solver's figures are wear runs, as a plan's source note says it.
+FALLBACK_NOTE = (
+    f"wear runs within {FALLBACK_DETUNING:g} of an integer order, {COINCIDENT_2N_FALLBACK_DETUNING:g} for "
+    "family 2's coincident orders"
+)
 
 
 @dataclass(frozen=True)
@@ -99,24 +101,41 @@ class FastGrowthSettings:
     spinup_s: simulated time from the kick before the shooting starts [s]; Newton needs a state
         near the cycle, not a settled one. If the shooting fails from there, it is retried from
         the fully settled spin-up of :func:`~wheelmaint.wear.evolution.spin_up`.
-    newton_tolerance: Newton shooting stops when |x(T) - x(0)| / orbit amplitude is below this.
-    max_newton: at most this many Newton steps.
+    newton_tolerance: Newton shooting stops when |x(T) - x(0)| / orbit amplitude is below this;
+        1e-6 moves the growth by < 1e-5 e-folds/mm against 1e-10 (200, 300, 370 km/h, both laws,
+        families 1-3; ``tests/wear/test_fastgrowth.py``).
+    max_newton: at most this many periods with the monodromy (the shooting is a chord Newton:
+        one monodromy serves several orbit-only steps); at most four times as many chord steps.
     fallback_detuning: |k n - m| below which the time-domain measurement is used.
+    coincident_2n_fallback_detuning: the same for the coincident points of family 2 (even orders
+        of family 2), whose linearisation leaves the tolerance further out.
     """
 
     steps_per_period: int = 80
     spinup_s: float | None = 0.3
-    newton_tolerance: float = 1e-8
+    newton_tolerance: float = 1e-6
     max_newton: int = 10
     fallback_detuning: float = FALLBACK_DETUNING
+    coincident_2n_fallback_detuning: float = COINCIDENT_2N_FALLBACK_DETUNING
+
+    def falls_back(self, family: int, order: int, detuning: float) -> bool:
+        """Whether the point (family k, order m, k n - m) goes to the time-domain measurement.
+
+        The detuning is compared at 1e-6, so a grid point at the limit itself (0.005 up to float
+        noise) is linearised, as validated.
+        """
+        limit = self.fallback_detuning
+        if family == 2 and order % 2 == 0:
+            limit = max(limit, self.coincident_2n_fallback_detuning)
+        return round(abs(detuning), 6) < limit
 
 
 @njit
 def _f(t, x, p, profile, out):
-    """dx/dt into ``out``; returns the unscaled wear depth per passage (eqs. 16-19) [m]."""
+    """dx/dt into ``out``; returns the wear depth per passage (eqs. 16-19) as the kernel books it,
+    unscaled here (the orbit's parameters carry wear_scale 1) [m]."""
     _, fy, vry = rhs_into(t, x, p, profile, out)
-    ww = wear_work_density(fy, vry, p[P_SPEED], p[P_BW], int(p[P_WEAR_LAW]))
-    return wear_depth_per_passage(ww, p[P_KW_MILD], p[P_KW_SEVERE], p[P_WW_THRESHOLD], p[P_RHO])
+    return _stage_depth(fy, vry, p)
 
 
 @njit
@@ -259,6 +278,7 @@ class LimitCycleOrbit:
 
 _NO_PROFILE_DIRECTIONS = np.zeros((N_STATES, DEFAULT_PROFILE_POINTS))
 _NOT_FORCED = np.zeros(N_STATES, dtype=np.bool_)
+_NO_COLUMNS = np.zeros((N_STATES, 0))
 
 
 def _first_period(traj: np.ndarray, dt: float, guess_s: float) -> tuple[float, np.ndarray]:
@@ -276,9 +296,10 @@ def _first_period(traj: np.ndarray, dt: float, guess_s: float) -> tuple[float, n
     return period, traj[i] + frac * (traj[i + 1] - traj[i])
 
 
-def _shoot(x_start, p, zero, guess, settings):
-    """Newton shooting for the periodic orbit from a state near it: (x0, T, M, depth, d(depth),
-    scale), or None when it does not converge to an oscillation."""
+def _shoot(x_start, p, zero, guess, settings) -> dict[str, Any] | None:
+    """Newton shooting for the periodic orbit from a state near it: the orbit's fields of
+    :class:`LimitCycleOrbit` (state0, period_s, monodromy, homogeneous_ddepth, scale, mean_depth_m),
+    or None when it does not converge to an oscillation."""
     from ..model.kernel import integrate
 
     n = settings.steps_per_period
@@ -294,19 +315,47 @@ def _shoot(x_start, p, zero, guess, settings):
     scale = np.maximum(traj.max(axis=0) - traj.min(axis=0), 1e-12)
     scale = np.maximum(scale, 1e-6 * scale.max())
     eye = np.eye(N_STATES)
-    for _ in range(settings.max_newton):
+    # chord Newton: the monodromy of the first iterate serves the next steps (an orbit-only period
+    # each, 1/23 of a period with the 11 tangent columns); it is refreshed when the residual stops
+    # falling by half, and computed once more at the converged orbit for the response
+    m = eye
+    fresh = True
+    full_runs = chord_runs = 0
+    previous = np.inf
+    while True:
         dt = period / n
-        xt, m, depth, ddepth = _run(
-            x0, eye, dt, n, p, zero, _NO_PROFILE_DIRECTIONS, _NO_PROFILE_DIRECTIONS, 1.0, _NOT_FORCED, scale
-        )
+        if fresh:
+            xt, m, depth, ddepth = _run(
+                x0, eye, dt, n, p, zero, _NO_PROFILE_DIRECTIONS, _NO_PROFILE_DIRECTIONS, 1.0, _NOT_FORCED, scale
+            )
+            full_runs += 1
+        else:
+            xt = _run(x0, _NO_COLUMNS, dt, n, p, zero, _NO_PROFILE_DIRECTIONS[:0], _NO_PROFILE_DIRECTIONS[:0], 1.0,
+                      _NOT_FORCED[:0], scale)[0]  # fmt: skip
+            chord_runs += 1
+        fresh, was_fresh = False, fresh
         residual = (xt - x0) / scale
         if not np.all(np.isfinite(residual)):
             return None
-        if np.max(np.abs(residual)) < settings.newton_tolerance:
+        size = float(np.max(np.abs(residual)))
+        if size < settings.newton_tolerance:
+            if not was_fresh:
+                _, m, depth, ddepth = _run(
+                    x0, eye, dt, n, p, zero, _NO_PROFILE_DIRECTIONS, _NO_PROFILE_DIRECTIONS, 1.0, _NOT_FORCED, scale
+                )
             # an oscillation, not the steady-sliding fixed point (which any period "closes")
             if _lateral_amplitude(x0, p, zero, period, n) <= 1e-6 * abs(p[P_VRY0]):
                 return None
-            return x0, period, m, depth, ddepth, scale
+            found = {"state0": x0, "period_s": float(period), "monodromy": m, "homogeneous_ddepth": ddepth}
+            return found | {"scale": scale, "mean_depth_m": float(np.mean(depth[:-1]))}  # trapezoid, periodic
+        if not was_fresh and size > 0.5 * previous:  # the chord stalls: a fresh monodromy here
+            fresh = True
+            if full_runs >= settings.max_newton:
+                return None
+            continue
+        if chord_runs > 4 * settings.max_newton:
+            return None
+        previous = size
         f_end = np.empty(N_STATES)
         _f(period, xt, p, zero, f_end)
         f0 = np.empty(N_STATES)
@@ -324,7 +373,6 @@ def _shoot(x_start, p, zero, guess, settings):
         period = period * (1.0 + step[N_STATES])
         if not 0.5 * guess < period < 2.0 * guess:
             return None
-    return None
 
 
 def _lateral_amplitude(x0, p, zero, period, n) -> float:
@@ -362,22 +410,10 @@ def limit_cycle_orbit(
             break
     if found is None:
         raise ModelError(f"limit-cycle shooting did not converge at {speed_ms * 3.6:.1f} km/h")
-    x0, period, m, depth, ddepth, scale = found
-    mean_depth = float(np.mean(depth[:-1]))  # trapezoid on a periodic integrand
-    if not mean_depth > 0.0:
+    if not found["mean_depth_m"] > 0.0:
         raise ModelError("the limit cycle wears nothing: no growth to compute")
     return LimitCycleOrbit(
-        vehicle=wheel,
-        speed_ms=float(speed_ms),
-        wear_law=wear_law,
-        period_s=float(period),
-        steps=settings.steps_per_period,
-        state0=x0,
-        monodromy=m,
-        homogeneous_ddepth=ddepth,
-        mean_depth_m=mean_depth,
-        scale=scale,
-        packed=p,
+        vehicle=wheel, speed_ms=float(speed_ms), wear_law=wear_law, steps=settings.steps_per_period, packed=p, **found
     )
 
 
@@ -405,11 +441,30 @@ def cached_orbit(
 _PROFILE_STEP_M = 1e-12
 
 
-def order_response(
+@dataclass(frozen=True)
+class ForcedPeriod:
+    """One limit-cycle period of the tangent-linear response to a unit polygon e^{i m theta}.
+
+    particular_end: y_p(T), the response at the period's end from rest at its start [state per m];
+    homogeneous_booking: <d(depth)/dy(0) e^{-i Omega t}> over the period, the order-m wear a
+    tangent state at the period's start books during it [m per unit state];
+    particular_booking: <dd_p e^{-i Omega t}>, the order-m wear the forcing books during the period
+    from rest [m/m]; booking the grid deposit's sinc^2(pi m / N) [-]; omega_rad_s the forcing's
+    angular frequency Omega = m omega [rad/s].
+    """
+
+    order: int
+    omega_rad_s: float
+    particular_end: np.ndarray
+    homogeneous_booking: np.ndarray
+    particular_booking: complex
+    booking: float
+
+
+def forced_period(
     orbit: LimitCycleOrbit, order: int, omega_rad_s: float, profile_points: int = DEFAULT_PROFILE_POINTS
-) -> complex:
-    """G: the order-``order`` wear per passage that a unit polygon Re(e^{i m theta}) books, per
-    unit of its coefficient, in the Floquet steady state (module docstring, steps 2-3) [m/m].
+) -> ForcedPeriod:
+    """The forced tangent-linear equations over one period of ``orbit`` (module docstring, step 2).
 
     ``omega_rad_s`` is the wheel's angular speed at the point's diameter [rad/s].
     """
@@ -436,15 +491,30 @@ def order_response(
         orbit.scale,
     )
     omega = order * omega_rad_s
-    particular_end = y_end[:, 0] + 1j * y_end[:, 1]
-    particular_dd = dd[:, 0] + 1j * dd[:, 1]
-    start = np.linalg.solve(np.exp(1j * omega * orbit.period_s) * np.eye(N_STATES) - orbit.monodromy, particular_end)
-    response = orbit.homogeneous_ddepth @ start + particular_dd
-    t = dt * np.arange(n + 1)
-    integrand = response * np.exp(-1j * omega * t)  # periodic: the trapezoid rule is spectral
-    average = complex(np.mean(integrand[:-1]))
-    booking = np.sinc(order / profile_points) ** 2  # np.sinc(x) = sin(pi x) / (pi x)
-    return average * booking
+    # periodic integrands: the trapezoid rule over the period's n steps is spectral
+    turn = np.exp(-1j * omega * dt * np.arange(n))
+    return ForcedPeriod(
+        order=order,
+        omega_rad_s=omega,
+        particular_end=y_end[:, 0] + 1j * y_end[:, 1],
+        homogeneous_booking=turn @ orbit.homogeneous_ddepth[:-1] / n,
+        particular_booking=complex(turn @ (dd[:-1, 0] + 1j * dd[:-1, 1]) / n),
+        booking=float(np.sinc(order / profile_points) ** 2),  # np.sinc(x) = sin(pi x) / (pi x)
+    )
+
+
+def order_response(
+    orbit: LimitCycleOrbit, order: int, omega_rad_s: float, profile_points: int = DEFAULT_PROFILE_POINTS
+) -> complex:
+    """G: the order-``order`` wear per passage that a unit polygon Re(e^{i m theta}) books, per
+    unit of its coefficient, in the Floquet steady state (module docstring, steps 2-3) [m/m].
+
+    ``omega_rad_s`` is the wheel's angular speed at the point's diameter [rad/s].
+    """
+    forced = forced_period(orbit, order, omega_rad_s, profile_points)
+    turn = np.exp(1j * forced.omega_rad_s * orbit.period_s)
+    start = np.linalg.solve(turn * np.eye(N_STATES) - orbit.monodromy, forced.particular_end)
+    return complex(forced.homogeneous_booking @ start + forced.particular_booking) * forced.booking
 
 
 def fast_growth(
@@ -475,7 +545,7 @@ def fast_growth(
         "paper" or "energy"; default ``growth_settings.wear_law``.
     settings : FastGrowthSettings
     growth_settings : GrowthSettings
-        The time-domain settings of the fallback (``|k n - m| < settings.fallback_detuning``).
+        The time-domain settings of the fallback (where ``settings.falls_back``: near the integer).
     orbit : LimitCycleOrbit, optional
         A limit cycle already computed at this speed and law (default: :func:`cached_orbit`).
     use_cache : bool
@@ -500,7 +570,7 @@ def fast_growth(
         return GrowthPoint(speed_ms, diameter_m, m, n, False, nan, nan, 0.0, 0.0, 0, family)
     if m > WearSettings().filter_max_order:
         return GrowthPoint(speed_ms, diameter_m, m, n, True, nan, nan, 0.0, 0.0, 0, family, resolved=False)
-    if abs(family * n - m) < settings.fallback_detuning:
+    if settings.falls_back(family, m, family * n - m):
         from dataclasses import replace
 
         return measure_growth(
@@ -538,7 +608,7 @@ def fast_growth_many(
         f2 = stability_at(wheel, speed).frequency_hz
         n = float(order_ratio(wheel, speed, diameter, f2))
         m = int(round(family * n)) if order is None else int(order)
-        if abs(family * n - m) < fast_settings.fallback_detuning:
+        if fast_settings.falls_back(family, m, family * n - m):
             fallback.append(i)
         else:
             results[i] = fast_growth(
