@@ -19,6 +19,7 @@ from . import (  # noqa: F401  (importing a command module registers its command
     reproduce_commands,
     schema_commands,
     wear_commands,
+    windows_commands,
 )
 from .root import COMMANDS, _SectionedGroup, app
 

@@ -7,16 +7,8 @@ from typing import Annotated
 
 import typer
 
-from .common import (
-    JsonOption,
-    SetOption,
-    VehicleOption,
-    console,
-    handled_errors,
-    load_vehicle_with_overrides,
-    print_json,
-    progress_bar,
-)
+from .common import console, handled_errors, load_vehicle_with_overrides, print_json, progress_bar
+from .options import JsonOption, SetOption, VehicleOption
 from .root import app
 
 atlas_app = typer.Typer(

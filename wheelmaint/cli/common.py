@@ -1,4 +1,4 @@
-"""Shared pieces of the commands: options, vehicle loading, error handling, output."""
+"""Shared pieces of the commands: vehicle loading, error handling, output (the options are in :mod:`.options`)."""
 
 from __future__ import annotations
 
@@ -7,9 +7,7 @@ import json
 import math
 import sys
 from collections.abc import Callable, Iterator
-from enum import StrEnum
-from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any
+from typing import TYPE_CHECKING, Any
 
 import typer
 
@@ -19,87 +17,6 @@ if TYPE_CHECKING:
 
     from ..io.atomic import OutputDir
     from ..parameters import VehicleParameters
-
-VehicleOption = Annotated[
-    str,
-    typer.Option(
-        "--vehicle",
-        help="Vehicle parameter set: a shipped preset name (crh3) or a vehicle YAML file.",
-        show_default=True,
-    ),
-]
-SetOption = Annotated[
-    list[str] | None,
-    typer.Option(
-        "--set",
-        metavar="KEY=VALUE",
-        help="Override one parameter for a what-if study, KEY as in the vehicle YAML "
-        "(e.g. --set lateral_damping_kNs_per_m=80). Repeatable.",
-    ),
-]
-JsonOption = Annotated[bool, typer.Option("--json", help="Print the answer as JSON on stdout (for scripts).")]
-OutOption = Annotated[Path, typer.Option("--out", help="Report directory; files are written atomically.")]
-
-
-AtlasOption = Annotated[
-    str,
-    typer.Option(
-        "--atlas",
-        metavar="shipped|none|FILE",
-        help="Where the growth curves come from: 'shipped' (the atlas shipped for this parameter set, measured "
-        "where it has none), 'none' (measure every curve now) or an atlas file (`wheelmaint atlas build`).",
-    ),
-]
-
-
-def atlas_choice(value: str) -> str | Path | None:
-    """The ``--atlas`` value as curves_for takes it: "shipped", "fast", None or a path."""
-    return None if value == "none" else (value if value in ("shipped", "fast") else Path(value))
-
-
-class CsvDialect(StrEnum):
-    """CSV dialects: standard (comma, decimal point) and eu (semicolon, decimal comma)."""
-
-    standard = "standard"
-    eu = "eu"
-
-
-_CSV_DIALECT_HELP = (
-    "CSV files read and written: 'standard' (comma, decimal point) or 'eu' (semicolon, decimal comma, as a German "
-    "or French Excel writes)."
-)
-#: --csv-dialect of a command that reads no fleet file (default: standard).
-CsvDialectOption = Annotated[
-    CsvDialect | None,
-    typer.Option("--csv-dialect", help=f"{_CSV_DIALECT_HELP} Default: standard.", case_sensitive=False),
-]
-#: --csv-dialect of ``plan``, whose fleet file may name its own.
-FleetCsvDialectOption = Annotated[
-    CsvDialect | None,
-    typer.Option(
-        "--csv-dialect",
-        help=f"{_CSV_DIALECT_HELP} Default: the fleet file's csv_dialect, else standard.",
-        case_sensitive=False,
-    ),
-]
-
-
-class WearLaw(StrEnum):
-    """The wear laws (see wheelmaint.laws.wear)."""
-
-    paper = "paper"
-    energy = "energy"
-
-
-WearLawOption = Annotated[
-    WearLaw,
-    typer.Option(
-        "--wear-law",
-        help="Wear law: 'paper' (eq. 19 as printed, Delta r = Kw Fy / (rho bw), the default) or 'energy' "
-        "(friction power Fy vry over the rolled area). Both are calibrated to the natural wear rate.",
-        case_sensitive=False,
-    ),
-]
 
 
 def err(message: str) -> None:

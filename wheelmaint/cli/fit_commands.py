@@ -7,20 +7,8 @@ from typing import Annotated
 
 import typer
 
-from .common import (
-    AtlasOption,
-    CsvDialectOption,
-    JsonOption,
-    VehicleOption,
-    WearLaw,
-    WearLawOption,
-    atlas_choice,
-    console,
-    handled_errors,
-    load_vehicle_with_overrides,
-    print_json,
-    progress_bar,
-)
+from .common import console, handled_errors, load_vehicle_with_overrides, print_json, progress_bar
+from .options import AtlasOption, CsvDialectOption, JsonOption, VehicleOption, WearLaw, WearLawOption, atlas_choice
 from .root import app
 
 

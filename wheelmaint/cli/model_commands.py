@@ -12,10 +12,6 @@ import typer
 from ..report.parameters import parameter_rows
 from ..units import kmh_to_ms, ms_to_kmh
 from .common import (
-    JsonOption,
-    OutOption,
-    SetOption,
-    VehicleOption,
     console,
     handled_errors,
     load_vehicle_with_overrides,
@@ -24,6 +20,7 @@ from .common import (
     require_positive,
     write_manifest,
 )
+from .options import JsonOption, OutOption, SetOption, VehicleOption
 from .root import app
 
 

@@ -9,18 +9,8 @@ from typing import Annotated
 
 import typer
 
-from .common import (
-    FleetCsvDialectOption,
-    JsonOption,
-    SetOption,
-    WearLaw,
-    atlas_choice,
-    console,
-    handled_errors,
-    print_json,
-    progress_bar,
-    stdout_checked,
-)
+from .common import console, handled_errors, print_json, progress_bar, stdout_checked
+from .options import FleetCsvDialectOption, JsonOption, SetOption, WearLaw, atlas_choice
 from .root import app
 
 #: Below this console width the table of wheelsets becomes a list (ids are never truncated).

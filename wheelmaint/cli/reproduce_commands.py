@@ -6,7 +6,8 @@ from typing import Annotated
 
 import typer
 
-from .common import OutOption, WearLaw, console, handled_errors, progress_bar
+from .common import console, handled_errors, progress_bar
+from .options import OutOption, WearLaw
 from .root import app
 
 HeadlineWearLawOption = Annotated[
