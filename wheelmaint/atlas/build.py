@@ -121,6 +121,22 @@ def _check_is_atlas(path: Path) -> None:
         )
 
 
+def check_wear_laws(wear_laws: Sequence[str] | None, *, name: str = "wear law") -> list[str]:
+    """The wear laws of a build: ``wear_laws``, or every law of :data:`~wheelmaint.laws.wear.WEAR_LAWS`
+    when None or empty.
+
+    Raises
+    ------
+    InputError
+        For a law that is not one of them (the message names it ``name``, e.g. ``--wear-law``).
+    """
+    laws = list(wear_laws or WEAR_LAWS)
+    for law in laws:
+        if law not in WEAR_LAWS:
+            raise InputError(f"{name} must be one of {', '.join(WEAR_LAWS)}, got {law!r}")
+    return laws
+
+
 def build_atlas(
     vehicle: VehicleParameters,
     out: str | Path,
@@ -156,9 +172,7 @@ def build_atlas(
     check_build_method(method)
     if method == "fast" and scheduler:
         raise InputError("--method fast runs on the local cores; leave out --scheduler")
-    for law in wear_laws:
-        if law not in WEAR_LAWS:
-            raise InputError(f"wear law must be one of {', '.join(WEAR_LAWS)}, got {law!r}")
+    check_wear_laws(wear_laws)
     path = Path(out)
     reference_mm = _reference_mm(vehicle, reference_diameter_mm)
     points = atlas_points(

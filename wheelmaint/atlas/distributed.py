@@ -43,6 +43,34 @@ class TlsFiles:
     key: Path
 
 
+def cluster_tls(
+    scheduler: str | None,
+    *,
+    trust_scheduler: bool = False,
+    ca_file: Path | None = None,
+    cert: Path | None = None,
+    key: Path | None = None,
+) -> TlsFiles | None:
+    """The TLS files of a build's connection to ``scheduler`` (None: plain tcp or local cores).
+
+    Raises
+    ------
+    InputError
+        When only some of the three files are given, or TLS files or ``trust_scheduler`` come without a
+        ``scheduler`` (the ``atlas build`` options ``--tls-ca-file``, ``--tls-cert``, ``--tls-key``,
+        ``--trust-scheduler``).
+    """
+    files = (ca_file, cert, key)
+    tls = None
+    if any(f is not None for f in files):
+        if ca_file is None or cert is None or key is None:
+            raise InputError("TLS needs all three of --tls-ca-file, --tls-cert and --tls-key")
+        tls = TlsFiles(ca_file, cert, key)
+    if scheduler is None and (tls is not None or trust_scheduler):
+        raise InputError("--trust-scheduler and --tls-* go with --scheduler")
+    return tls
+
+
 def check_scheduler_address(scheduler: str, *, trust_scheduler: bool = False) -> tuple[str, str, int]:
     """The (scheme, host, port) of a ``tcp://HOST:PORT`` or ``tls://HOST:PORT`` address.
 

@@ -22,6 +22,24 @@ from ..wear.growth import FAMILIES, GrowthPoint, measure_growth
 _REFERENCE_BELOW_NEW_MM = 45.0
 
 
+def grid_speeds_kmh(from_kmh: float, to_kmh: float, step_kmh: float) -> list[float]:
+    """The grid speeds of a build [km/h]: ``from_kmh`` to ``to_kmh`` inclusive (within half a step) in
+    steps of ``step_kmh``, each rounded to 1e-6 km/h so that a rerun finds the same keys.
+
+    Raises
+    ------
+    InputError
+        Unless 0 < ``from_kmh`` <= ``to_kmh`` and ``step_kmh`` > 0 (the ``atlas build`` options).
+    """
+    import numpy as np
+
+    from ..errors import InputError
+
+    if not (0 < from_kmh <= to_kmh) or not step_kmh > 0:
+        raise InputError("need 0 < --from-kmh <= --to-kmh and --step-kmh > 0")
+    return [round(float(v), 6) for v in np.arange(from_kmh, to_kmh + 0.5 * step_kmh, step_kmh)]
+
+
 @dataclass(frozen=True)
 class AtlasPoint:
     """One growth point of an atlas grid: where to measure, and its key."""

@@ -26,10 +26,10 @@ rest. Between grid speeds the curves are interpolated linearly in speed at each 
 from __future__ import annotations
 
 from ..wear.fingerprint import model_version
-from .build import build_atlas, convergence_variants, write_atlas
+from .build import build_atlas, check_wear_laws, convergence_variants, write_atlas
 from .database import ATLAS_FORMAT, ATLAS_RANGES, GROWTH_COLUMNS
-from .distributed import SCHEDULER_TIMEOUT_S, TlsFiles, check_scheduler_address
-from .points import AtlasPoint, atlas_points
+from .distributed import SCHEDULER_TIMEOUT_S, TlsFiles, check_scheduler_address, cluster_tls
+from .points import AtlasPoint, atlas_points, grid_speeds_kmh
 from .reader import CurveSet, GrowthAtlas, atlas_summary, curves_for, load_atlas, shipped_atlas
 from .validity import check_fingerprint, record_fingerprint
 
@@ -54,4 +54,7 @@ __all__ = [
     "SCHEDULER_TIMEOUT_S",
     "TlsFiles",
     "check_scheduler_address",
+    "check_wear_laws",
+    "cluster_tls",
+    "grid_speeds_kmh",
 ]

@@ -249,6 +249,24 @@ def campaign_sizing(
     }
 
 
+#: The largest campaign :func:`planned_half_width_hz` sizes [wheelsets] (``--plan-campaign``).
+MAX_PLANNED_WHEELSETS = 1_000_000
+
+
+def check_planned_campaign(wheelsets: int | None) -> None:
+    """Refuse a planned campaign size outside 1 .. :data:`MAX_PLANNED_WHEELSETS` (None: none planned).
+
+    Raises
+    ------
+    InputError
+        Naming the option, ``--plan-campaign``; checked before the fit, which takes minutes.
+    """
+    from ..errors import InputError
+
+    if wheelsets is not None and not 1 <= wheelsets <= MAX_PLANNED_WHEELSETS:
+        raise InputError(f"--plan-campaign must be 1..{MAX_PLANNED_WHEELSETS:,} wheelsets, got {wheelsets}")
+
+
 def planned_half_width_hz(sizing: dict, wheelsets: int) -> dict:
     """The 90 % half-width [Hz] a campaign of ``wheelsets`` would give, like the fitted one's wheelsets and in
     its best bins (:func:`campaign_sizing`'s rule)."""

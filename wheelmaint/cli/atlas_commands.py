@@ -7,7 +7,14 @@ from typing import Annotated
 
 import typer
 
-from .common import console, handled_errors, load_vehicle_with_overrides, print_json, progress_bar
+from .common import (
+    console,
+    handled_errors,
+    load_vehicle_with_overrides,
+    print_json,
+    require_workers,
+    with_progress,
+)
 from .options import JsonOption, SetOption, VehicleOption
 from .root import app
 
@@ -19,75 +26,89 @@ atlas_app = typer.Typer(
 app.add_typer(atlas_app, name="atlas")
 
 
+BuildOutOption = Annotated[
+    Path, typer.Option("--out", help="Atlas file to write (SQLite); an unfinished one is resumed.")
+]
+BuildWearLawOption = Annotated[
+    list[str] | None,
+    typer.Option("--wear-law", help="Wear law(s) to measure: paper, energy (repeatable; default: both)."),
+]
+ReferenceDiameterOption = Annotated[
+    float | None,
+    typer.Option(
+        "--reference-diameter-mm",
+        help="Diameter [mm] whose nearest orders the curves are measured at (default: 45 mm below the "
+        "vehicle's new diameter, mid-life for CRH3).",
+    ),
+]
+SchedulerOption = Annotated[
+    str | None,
+    typer.Option(
+        "--scheduler",
+        metavar="tcp://HOST:PORT",
+        help="Run the points on this Dask distributed scheduler (pip install 'wheelmaint[cluster]'), "
+        "tcp://HOST:PORT or tls://HOST:PORT; default: the local cores. A scheduler runs code on this "
+        "machine (Dask unpickles the results it sends back), so it must be trusted: only this machine "
+        "(loopback) is accepted unless --trust-scheduler is given.",
+    ),
+]
+TrustSchedulerOption = Annotated[
+    bool,
+    typer.Option(
+        "--trust-scheduler",
+        help="Accept a --scheduler on another machine: you trust it and every worker it runs, as they can "
+        "run code on this machine.",
+    ),
+]
+TlsCaFileOption = Annotated[
+    Path | None, typer.Option("--tls-ca-file", help="tls:// scheduler: the CA certificate that signed the scheduler's.")
+]
+TlsCertOption = Annotated[
+    Path | None, typer.Option("--tls-cert", help="tls:// scheduler: this client's certificate (PEM).")
+]
+TlsKeyOption = Annotated[
+    Path | None, typer.Option("--tls-key", help="tls:// scheduler: this client's private key (PEM).")
+]
+LocalWorkersOption = Annotated[
+    int | None, typer.Option("--workers", help="Local worker processes (default: all cores).")
+]
+ConvergenceOption = Annotated[
+    bool,
+    typer.Option(
+        "--convergence/--no-convergence",
+        help="Re-measure a few points with twice the beats and twice "
+        "the wear per run and record the differences in the provenance.",
+    ),
+]
+MethodOption = Annotated[
+    str,
+    typer.Option(
+        "--method",
+        help="How each point is computed: time-domain (a spin-up and two seeded wear runs) or fast (the "
+        "linearised limit cycle, docs/model.md; points within 0.01 of an integer order still run in the time "
+        "domain).",
+    ),
+]
+
+
 @atlas_app.command("build")
 def build(
-    out: Annotated[Path, typer.Option("--out", help="Atlas file to write (SQLite); an unfinished one is resumed.")],
+    out: BuildOutOption,
     from_kmh: Annotated[float, typer.Option("--from-kmh", help="Lowest grid speed [km/h].")] = 150.0,
     to_kmh: Annotated[float, typer.Option("--to-kmh", help="Highest grid speed [km/h].")] = 380.0,
     step_kmh: Annotated[
         float, typer.Option("--step-kmh", help="Grid step [km/h]; plans interpolate in between.")
     ] = 10.0,
-    wear_law: Annotated[
-        list[str] | None,
-        typer.Option("--wear-law", help="Wear law(s) to measure: paper, energy (repeatable; default: both)."),
-    ] = None,
-    reference_diameter_mm: Annotated[
-        float | None,
-        typer.Option(
-            "--reference-diameter-mm",
-            help="Diameter [mm] whose nearest orders the curves are measured at (default: 45 mm below the "
-            "vehicle's new diameter, mid-life for CRH3).",
-        ),
-    ] = None,
-    scheduler: Annotated[
-        str | None,
-        typer.Option(
-            "--scheduler",
-            metavar="tcp://HOST:PORT",
-            help="Run the points on this Dask distributed scheduler (pip install 'wheelmaint[cluster]'), "
-            "tcp://HOST:PORT or tls://HOST:PORT; default: the local cores. A scheduler runs code on this "
-            "machine (Dask unpickles the results it sends back), so it must be trusted: only this machine "
-            "(loopback) is accepted unless --trust-scheduler is given.",
-        ),
-    ] = None,
-    trust_scheduler: Annotated[
-        bool,
-        typer.Option(
-            "--trust-scheduler",
-            help="Accept a --scheduler on another machine: you trust it and every worker it runs, as they can "
-            "run code on this machine.",
-        ),
-    ] = False,
-    tls_ca_file: Annotated[
-        Path | None,
-        typer.Option("--tls-ca-file", help="tls:// scheduler: the CA certificate that signed the scheduler's."),
-    ] = None,
-    tls_cert: Annotated[
-        Path | None, typer.Option("--tls-cert", help="tls:// scheduler: this client's certificate (PEM).")
-    ] = None,
-    tls_key: Annotated[
-        Path | None, typer.Option("--tls-key", help="tls:// scheduler: this client's private key (PEM).")
-    ] = None,
-    workers: Annotated[
-        int | None, typer.Option("--workers", help="Local worker processes (default: all cores).")
-    ] = None,
-    convergence: Annotated[
-        bool,
-        typer.Option(
-            "--convergence/--no-convergence",
-            help="Re-measure a few points with twice the beats and twice "
-            "the wear per run and record the differences in the provenance.",
-        ),
-    ] = True,
-    method: Annotated[
-        str,
-        typer.Option(
-            "--method",
-            help="How each point is computed: time-domain (a spin-up and two seeded wear runs) or fast (the "
-            "linearised limit cycle, docs/model.md; points within 0.01 of an integer order still run in the time "
-            "domain).",
-        ),
-    ] = "time-domain",
+    wear_law: BuildWearLawOption = None,
+    reference_diameter_mm: ReferenceDiameterOption = None,
+    scheduler: SchedulerOption = None,
+    trust_scheduler: TrustSchedulerOption = False,
+    tls_ca_file: TlsCaFileOption = None,
+    tls_cert: TlsCertOption = None,
+    tls_key: TlsKeyOption = None,
+    workers: LocalWorkersOption = None,
+    convergence: ConvergenceOption = True,
+    method: MethodOption = "time-domain",
     vehicle: VehicleOption = "crh3",
     sets: SetOption = None,
     json_out: JsonOption = False,
@@ -101,53 +122,31 @@ def build(
     built, 2 bad input, 1 another failure, 130 interrupted (finished points are kept).
     """
     with handled_errors(f"interrupted; the finished points are kept in {out}: rerun to resume"):
-        import numpy as np
-
         from ..atlas.fast import check_build_method
-        from ..atlas.store import TlsFiles, atlas_summary, build_atlas
-        from ..errors import InputError
-        from ..laws.wear import WEAR_LAWS
+        from ..atlas.store import atlas_summary, build_atlas, check_wear_laws, cluster_tls, grid_speeds_kmh
 
-        if not (0 < from_kmh <= to_kmh) or not step_kmh > 0:
-            raise InputError("need 0 < --from-kmh <= --to-kmh and --step-kmh > 0")
+        speeds = grid_speeds_kmh(from_kmh, to_kmh, step_kmh)
         check_build_method(method)
-        if workers is not None and workers < 1:
-            raise InputError(f"--workers must be at least 1, got {workers}")
-        laws = list(wear_law or WEAR_LAWS)
-        for law in laws:
-            if law not in WEAR_LAWS:
-                raise InputError(f"--wear-law must be one of {', '.join(WEAR_LAWS)}, got {law!r}")
-        tls_files = [tls_ca_file, tls_cert, tls_key]
-        tls = None
-        if any(f is not None for f in tls_files):
-            if any(f is None for f in tls_files):
-                raise InputError("TLS needs all three of --tls-ca-file, --tls-cert and --tls-key")
-            tls = TlsFiles(*tls_files)  # type: ignore[arg-type]
-        if scheduler is None and (tls is not None or trust_scheduler):
-            raise InputError("--trust-scheduler and --tls-* go with --scheduler")
+        require_workers(workers)
+        laws = check_wear_laws(wear_law, name="--wear-law")
+        tls = cluster_tls(scheduler, trust_scheduler=trust_scheduler, ca_file=tls_ca_file, cert=tls_cert, key=tls_key)
         params = load_vehicle_with_overrides(vehicle, sets)
-        speeds = [round(float(v), 6) for v in np.arange(from_kmh, to_kmh + 0.5 * step_kmh, step_kmh)]
-        progress, update = progress_bar("measuring atlas points", 1)  # build_atlas reports the grid's size
-        with progress:
-            atlas = build_atlas(
-                params,
-                out,
-                speeds,
-                wear_laws=laws,
-                reference_diameter_mm=reference_diameter_mm,
-                workers=workers,
-                scheduler=scheduler,
-                trust_scheduler=trust_scheduler,
-                tls=tls,
-                convergence=convergence,
-                progress=update,
-                method=method,
-            )
-        summary = atlas_summary(atlas)
-        if json_out:
-            print_json(summary)
-            return
-        _print_summary(summary)
+        atlas = with_progress(  # build_atlas reports the grid's size
+            "measuring atlas points",
+            build_atlas,
+            params,
+            out,
+            speeds,
+            wear_laws=laws,
+            reference_diameter_mm=reference_diameter_mm,
+            workers=workers,
+            scheduler=scheduler,
+            trust_scheduler=trust_scheduler,
+            tls=tls,
+            convergence=convergence,
+            method=method,
+        )
+        _answer(atlas_summary(atlas), json_out)
 
 
 @atlas_app.command("show")
@@ -162,11 +161,7 @@ def show(
     with handled_errors():
         from ..atlas.store import atlas_summary, load_atlas
 
-        summary = atlas_summary(load_atlas(atlas_file, allow_incomplete=True))
-        if json_out:
-            print_json(summary)
-            return
-        _print_summary(summary)
+        _answer(atlas_summary(load_atlas(atlas_file, allow_incomplete=True)), json_out)
 
 
 @atlas_app.command("fingerprint")
@@ -226,6 +221,14 @@ def fingerprint(
             f"{atlas_file}: fingerprint of {len(fp['probes'])} probes ({values} values) recorded by model version "
             f"{fp['recorded_with']['model_version']}; verified with {', '.join(fp['verified_model_versions'])}"
         )
+
+
+def _answer(summary: dict, json_out: bool) -> None:
+    """An atlas's summary (:func:`~wheelmaint.atlas.reader.atlas_summary`) as JSON or as a table."""
+    if json_out:
+        print_json(summary)
+    else:
+        _print_summary(summary)
 
 
 def _print_summary(summary: dict) -> None:

@@ -7,7 +7,7 @@ import json
 import math
 import sys
 from collections.abc import Callable, Iterator
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import typer
 
@@ -17,6 +17,8 @@ if TYPE_CHECKING:
 
     from ..io.atomic import OutputDir
     from ..parameters import VehicleParameters
+
+T = TypeVar("T")
 
 
 def err(message: str) -> None:
@@ -80,11 +82,12 @@ def load_vehicle_with_overrides(vehicle: str, sets: list[str] | None) -> Vehicle
     return params
 
 
-def require_positive(name: str, value: float | None) -> None:
+def require_workers(workers: int | None) -> None:
+    """InputError unless ``--workers`` is left out (all cores) or at least 1."""
     from ..errors import InputError
 
-    if value is not None and not (value > 0 and math.isfinite(value)):
-        raise InputError(f"{name} must be a positive number, got {value:g}")
+    if workers is not None and workers < 1:
+        raise InputError(f"--workers must be at least 1, got {workers}")
 
 
 def to_jsonable(value: Any) -> Any:
@@ -146,6 +149,14 @@ def progress_bar(description: str, total: int) -> tuple[Progress, Callable[[int,
         progress.update(task, completed=done, total=total_now)
 
     return progress, update
+
+
+def with_progress(description: str, run: Callable[..., T], *args: Any, total: int = 1, **kwargs: Any) -> T:
+    """``run(*args, progress=update, **kwargs)`` under a progress bar on stderr (:func:`progress_bar`; ``run``
+    reports its own total where ``total`` is a placeholder)."""
+    progress, update = progress_bar(description, total)
+    with progress:
+        return run(*args, progress=update, **kwargs)
 
 
 def write_manifest(staged: OutputDir, vehicle: VehicleParameters, **fields: Any) -> None:

@@ -7,63 +7,79 @@ from typing import Annotated
 
 import typer
 
-from .common import console, handled_errors, load_vehicle_with_overrides, print_json, progress_bar
+from .common import (
+    console,
+    handled_errors,
+    load_vehicle_with_overrides,
+    print_json,
+    progress_bar,
+    require_workers,
+    with_progress,
+)
 from .options import AtlasOption, CsvDialectOption, JsonOption, VehicleOption, WearLaw, WearLawOption, atlas_choice
 from .root import app
+
+MeasurementsArgument = Annotated[
+    Path,
+    typer.Argument(
+        help="Measurement CSV: wheelset_id, measured_on, diameter_mm, speed_kmh, km_since_reprofile, "
+        "order_1_db ... order_N_db (N >= 20; or order_K_um); or the device's runout export (angle_deg, "
+        "radius_um per sample, or one row of N samples radius_0_um ... radius_<N-1>_um: orders by FFT).",
+        show_default=False,
+    ),
+]
+FitOutOption = Annotated[Path, typer.Option("--out", help="Report directory (written atomically).")]
+HeldSpeedVariationOption = Annotated[
+    float,
+    typer.Option(
+        "--speed-variation-kmh",
+        help="How closely the trains held their level since reprofiling, as a uniform +- band [km/h] "
+        "(give the value your plans use).",
+    ),
+]
+RadiusLossOption = Annotated[
+    float,
+    typer.Option(
+        "--radius-loss-mm-per-10k-km",
+        help="Natural tread wear [mm of radius per 10,000 km]: sets each wheelset's diameter at its reprofiling.",
+    ),
+]
+FitWorkersOption = Annotated[
+    int | None, typer.Option("--workers", help="Worker processes where curves must be measured.")
+]
+PlanCampaignOption = Annotated[
+    int | None,
+    typer.Option(
+        "--plan-campaign",
+        help="Also say what 90 % half-width a campaign of this many wheelsets would give (like these, and "
+        "in the diameter bins with the most information), from this fit's own uncertainty.",
+    ),
+]
+CompareReadingOption = Annotated[
+    list[str] | None,
+    typer.Option(
+        "--compare-reading",
+        help="Also weigh the campaign under another reading of the vehicle (a preset such as crh3-modal, "
+        "the lateral modal mass of 325 kg, or a vehicle YAML; repeatable): fit.json's reading_comparison "
+        "gives each reading's ln likelihood, the ratio to --vehicle's and which reading the data prefer, and "
+        "(with --vehicle at Table 1's mass) an estimate of the reading with its 90 % interval.",
+    ),
+]
 
 
 @app.command("fit-frequency")
 def fit_frequency_command(
-    measurements_csv: Annotated[
-        Path,
-        typer.Argument(
-            help="Measurement CSV: wheelset_id, measured_on, diameter_mm, speed_kmh, km_since_reprofile, "
-            "order_1_db ... order_N_db (N >= 20; or order_K_um); or the device's runout export (angle_deg, "
-            "radius_um per sample, or one row of N samples radius_0_um ... radius_<N-1>_um: orders by FFT).",
-            show_default=False,
-        ),
-    ],
-    out: Annotated[Path, typer.Option("--out", help="Report directory (written atomically).")] = Path("wheelmaint-fit"),
+    measurements_csv: MeasurementsArgument,
+    out: FitOutOption = Path("wheelmaint-fit"),
     vehicle: VehicleOption = "crh3",
     wear_law: WearLawOption = WearLaw.paper,
     atlas: AtlasOption = "shipped",
-    speed_variation_kmh: Annotated[
-        float,
-        typer.Option(
-            "--speed-variation-kmh",
-            help="How closely the trains held their level since reprofiling, as a uniform +- band [km/h] "
-            "(give the value your plans use).",
-        ),
-    ] = 0.0,
-    radius_loss_mm_per_10k_km: Annotated[
-        float,
-        typer.Option(
-            "--radius-loss-mm-per-10k-km",
-            help="Natural tread wear [mm of radius per 10,000 km]: sets each wheelset's diameter at its reprofiling.",
-        ),
-    ] = 0.05,
+    speed_variation_kmh: HeldSpeedVariationOption = 0.0,
+    radius_loss_mm_per_10k_km: RadiusLossOption = 0.05,
     csv_dialect: CsvDialectOption = None,
-    workers: Annotated[
-        int | None, typer.Option("--workers", help="Worker processes where curves must be measured.")
-    ] = None,
-    plan_campaign: Annotated[
-        int | None,
-        typer.Option(
-            "--plan-campaign",
-            help="Also say what 90 % half-width a campaign of this many wheelsets would give (like these, and "
-            "in the diameter bins with the most information), from this fit's own uncertainty.",
-        ),
-    ] = None,
-    compare_reading: Annotated[
-        list[str] | None,
-        typer.Option(
-            "--compare-reading",
-            help="Also weigh the campaign under another reading of the vehicle (a preset such as crh3-modal, "
-            "the lateral modal mass of 325 kg, or a vehicle YAML; repeatable): fit.json's reading_comparison "
-            "gives each reading's ln likelihood, the ratio to --vehicle's and which reading the data prefer, and "
-            "(with --vehicle at Table 1's mass) an estimate of the reading with its 90 % interval.",
-        ),
-    ] = None,
+    workers: FitWorkersOption = None,
+    plan_campaign: PlanCampaignOption = None,
+    compare_reading: CompareReadingOption = None,
     json_out: JsonOption = False,
 ) -> None:
     """Fit the fixed frequency f2 to measured polygon spectra, with the model's growth curves.
@@ -81,53 +97,28 @@ def fit_frequency_command(
     refused with exit code 2.
     """
     with handled_errors():
+        from ..calibration.fit_checks import check_planned_campaign, planned_half_width_hz
         from ..calibration.fitting import fit_frequency
-        from ..errors import InputError
-        from ..fleet.loader import PLAUSIBLE
-        from ..fleet.speed import SpeedProfile
-
-        if workers is not None and workers < 1:
-            raise InputError(f"--workers must be at least 1, got {workers}")
-        if plan_campaign is not None and not 1 <= plan_campaign <= 1_000_000:
-            raise InputError(f"--plan-campaign must be 1..1,000,000 wheelsets, got {plan_campaign}")
-        low, high, why = PLAUSIBLE["speed_sd_kmh"]
-        if not low <= speed_variation_kmh <= high:
-            raise InputError(f"--speed-variation-kmh {speed_variation_kmh:g} is not plausible ({why})")
-        profile = SpeedProfile.uniform(speed_variation_kmh)
-        params = load_vehicle_with_overrides(vehicle, None)
         from ..calibration.runout import read_campaign
 
-        dialect = str(csv_dialect) if csv_dialect else "standard"
-        measurements = read_campaign(measurements_csv, dialect=dialect)
-        progress, update = progress_bar("measuring growth curves", 1)
-        with progress:
-            fit = fit_frequency(
-                measurements,
-                params,
-                wear_law=str(wear_law),
-                atlas=atlas_choice(atlas),
-                profile=profile,
-                radius_loss_mm_per_10k_km=radius_loss_mm_per_10k_km,
-                workers=workers,
-                progress=update,
-            )
+        require_workers(workers)
+        check_planned_campaign(plan_campaign)
+        profile = _held_profile(speed_variation_kmh)
+        params = load_vehicle_with_overrides(vehicle, None)
+        measurements = read_campaign(measurements_csv, dialect=str(csv_dialect) if csv_dialect else "standard")
+        settings = dict(
+            wear_law=str(wear_law),
+            atlas=atlas_choice(atlas),
+            profile=profile,
+            radius_loss_mm_per_10k_km=radius_loss_mm_per_10k_km,
+            workers=workers,
+        )
+        fit = with_progress("measuring growth curves", fit_frequency, measurements, params, **settings)
         if plan_campaign is not None:
-            from ..calibration.fit_checks import planned_half_width_hz
-
             fit.campaign_sizing["planned"] = planned_half_width_hz(fit.campaign_sizing, plan_campaign)
         extra = {}
         if compare_reading:
-            comparison = _compare_readings(
-                measurements,
-                str(vehicle),
-                params,
-                compare_reading,
-                str(wear_law),
-                atlas_choice(atlas),
-                profile,
-                radius_loss_mm_per_10k_km,
-                workers,
-            )
+            comparison = _compare_readings(measurements, str(vehicle), params, compare_reading, **settings)
             extra["reading_comparison"] = comparison.as_dict()
         written = _write_report(fit, params, measurements_csv, out, csv_dialect, extra)
         if json_out:
@@ -138,21 +129,29 @@ def fit_frequency_command(
             _print_comparison(extra["reading_comparison"])
 
 
-def _compare_readings(measurements, name, params, others, wear_law, atlas, profile, radius_loss, workers):
-    """The campaign's ln likelihood under --vehicle and each --compare-reading (calibration.readings)."""
+def _held_profile(speed_variation_kmh: float):
+    """The speed profile of ``--speed-variation-kmh`` (uniform), refused outside the fleet file's plausible
+    speed spread (:data:`~wheelmaint.fleet.schema.PLAUSIBLE`, ``speed_sd_kmh``)."""
+    from ..errors import InputError
+    from ..fleet.schema import PLAUSIBLE
+    from ..fleet.speed import SpeedProfile
+
+    low, high, why = PLAUSIBLE["speed_sd_kmh"]
+    if not low <= speed_variation_kmh <= high:
+        raise InputError(f"--speed-variation-kmh {speed_variation_kmh:g} is not plausible ({why})")
+    return SpeedProfile.uniform(speed_variation_kmh)
+
+
+def _compare_readings(measurements, name: str, params, others: list[str], *, atlas, **settings):
+    """The campaign's ln likelihood under --vehicle and each --compare-reading (calibration.readings): the
+    other readings' curves from their shipped atlases, ``settings`` as the fit's."""
     from ..calibration.readings import reading_log_likelihoods
 
     readings = {name: params, **{other: load_vehicle_with_overrides(other, None) for other in others}}
     progress, update = progress_bar("weighing the readings", 1)
     with progress:
         comparison = reading_log_likelihoods(
-            measurements,
-            readings,
-            wear_law=wear_law,
-            profile=profile,
-            radius_loss_mm_per_10k_km=radius_loss,
-            atlas={name: atlas, **{other: "shipped" for other in others}},
-            workers=workers,
+            measurements, readings, atlas={name: atlas, **{other: "shipped" for other in others}}, **settings
         )
         update(1, 1)
     return comparison

@@ -9,6 +9,7 @@ from typing import Annotated
 
 import typer
 
+from ..errors import require_positive
 from ..report.parameters import parameter_rows
 from ..units import kmh_to_ms, ms_to_kmh
 from .common import (
@@ -16,11 +17,11 @@ from .common import (
     handled_errors,
     load_vehicle_with_overrides,
     print_json,
-    progress_bar,
-    require_positive,
+    require_workers,
+    with_progress,
     write_manifest,
 )
-from .options import JsonOption, OutOption, SetOption, VehicleOption
+from .options import JsonOption, OutOption, SetOption, VehicleOption, WorkersOption
 from .root import app
 
 
@@ -291,24 +292,27 @@ def _print_band(band) -> None:
         )
 
 
+DurationOption = Annotated[
+    float,
+    typer.Option(
+        "--duration-s",
+        help="Minimum simulated time per speed [s]; the last 0.5 s are measured. Extended (up to "
+        "--max-duration-s) near the band edges until the transient has settled.",
+    ),
+]
+
+
 @app.command()
 def bifurcation(
     out: OutOption,
     from_kmh: Annotated[float, typer.Option("--from-kmh", help="First speed [km/h].")] = 90.0,
     to_kmh: Annotated[float, typer.Option("--to-kmh", help="Last speed [km/h].")] = 450.0,
     step_kmh: Annotated[float, typer.Option("--step-kmh", help="Speed step [km/h].")] = 10.0,
-    duration_s: Annotated[
-        float,
-        typer.Option(
-            "--duration-s",
-            help="Minimum simulated time per speed [s]; the last 0.5 s are measured. Extended (up to "
-            "--max-duration-s) near the band edges until the transient has settled.",
-        ),
-    ] = 2.0,
+    duration_s: DurationOption = 2.0,
     max_duration_s: Annotated[
         float, typer.Option("--max-duration-s", help="Longest simulated time per speed [s].")
     ] = 20.0,
-    workers: Annotated[int | None, typer.Option("--workers", help="Worker processes (default: all cores).")] = None,
+    workers: WorkersOption = None,
     vehicle: VehicleOption = "crh3",
     sets: SetOption = None,
     json_out: JsonOption = False,
@@ -333,8 +337,7 @@ def bifurcation(
             raise InputError(f"--to-kmh ({to_kmh:g}) must not be below --from-kmh ({from_kmh:g})")
         if duration_s <= 0.5 or max_duration_s < duration_s:
             raise InputError("--duration-s must exceed the 0.5 s measuring window and not exceed --max-duration-s")
-        if workers is not None and workers < 1:
-            raise InputError(f"--workers must be at least 1, got {workers}")
+        require_workers(workers)
         params_ = load_vehicle_with_overrides(vehicle, sets)
         import numpy as np
 
@@ -345,16 +348,16 @@ def bifurcation(
         from ..plots import plot_bifurcation
 
         speeds_kmh = np.arange(from_kmh, to_kmh + 0.5 * step_kmh, step_kmh)
-        progress, update = progress_bar("simulating speeds", len(speeds_kmh))
-        with progress:
-            cycles = bifurcation_sweep(
-                params_,
-                list(kmh_to_ms(speeds_kmh)),
-                duration_s=duration_s,
-                workers=workers,
-                progress=update,
-                max_duration_s=max_duration_s,
-            )
+        cycles = with_progress(
+            "simulating speeds",
+            bifurcation_sweep,
+            params_,
+            list(kmh_to_ms(speeds_kmh)),
+            duration_s=duration_s,
+            workers=workers,
+            max_duration_s=max_duration_s,
+            total=len(speeds_kmh),
+        )
         table = bifurcation_table(cycles)
         band = hopf_band(params_)
         with OutputDir(out) as staged:

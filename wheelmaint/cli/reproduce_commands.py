@@ -6,8 +6,8 @@ from typing import Annotated
 
 import typer
 
-from .common import console, handled_errors, progress_bar
-from .options import OutOption, WearLaw
+from .common import console, handled_errors, require_workers, with_progress
+from .options import OutOption, WearLaw, WorkersOption
 from .root import app
 
 HeadlineWearLawOption = Annotated[
@@ -33,7 +33,7 @@ def reproduce_command(
             "every claim is still tested.",
         ),
     ] = False,
-    workers: Annotated[int | None, typer.Option("--workers", help="Worker processes (default: all cores).")] = None,
+    workers: WorkersOption = None,
     wear_law: HeadlineWearLawOption = WearLaw.paper,
 ) -> None:
     """Reproduce Figures 3-10 of Dong & Cao (2024) and test every quantitative claim of the paper.
@@ -45,15 +45,11 @@ def reproduce_command(
     run time.
     """
     with handled_errors():
-        from ..errors import InputError
-
-        if workers is not None and workers < 1:
-            raise InputError(f"--workers must be at least 1, got {workers}")
         from ..reproduce import reproduce
 
-        progress, update = progress_bar("reproducing Dong & Cao (2024): simulations", 1)
-        with progress:
-            result = reproduce(out, quick=quick, workers=workers, progress=update, wear_law=wear_law.value)
+        require_workers(workers)
+        description = "reproducing Dong & Cao (2024): simulations"
+        result = with_progress(description, reproduce, out, quick=quick, workers=workers, wear_law=wear_law.value)
         counts = "; ".join(
             f"wear law '{law}'{' (headline)' if law == result.wear_law else ''}: "
             f"{result.count('agrees', law)} agree, {result.count('differs', law)} differ"

@@ -7,14 +7,14 @@ from typing import Annotated
 
 import typer
 
+from ..errors import require_positive
 from ..units import kmh_to_ms
 from .common import (
     console,
     handled_errors,
     load_vehicle_with_overrides,
     print_json,
-    progress_bar,
-    require_positive,
+    with_progress,
     write_manifest,
 )
 from .options import JsonOption, OutOption, SetOption, VehicleOption, WearLaw, WearLawOption, WearRateOption
@@ -35,56 +35,63 @@ def _parse_stage(text: str):
     return stage
 
 
+ConstantSpeedOption = Annotated[
+    float | None, typer.Option("--speed-kmh", help="Constant running speed [km/h] (or give --stage).")
+]
+RevolutionsOption = Annotated[int, typer.Option("--revolutions", help="Wheel revolutions simulated at --speed-kmh.")]
+StageOption = Annotated[
+    list[str] | None,
+    typer.Option(
+        "--stage",
+        metavar="SPEED_KMH:REVOLUTIONS",
+        help="A speed stage, e.g. --stage 308.7:500 --stage 252.3:500 (Figure 10). Repeatable; replaces --speed-kmh.",
+    ),
+]
+DiameterOption = Annotated[
+    float | None, typer.Option("--diameter-mm", help="Wheel diameter [mm] (default: the vehicle's).")
+]
+InitialOrderOption = Annotated[
+    int | None, typer.Option("--initial-order", help="Order of the initial polygon (default: the vehicle's, 3).")
+]
+InitialAmplitudeOption = Annotated[
+    float | None, typer.Option("--initial-amplitude-um", help="Amplitude of the initial polygon [um].")
+]
+InitialPhaseOption = Annotated[
+    float | None, typer.Option("--initial-phase-deg", help="Phase of the initial polygon [deg].")
+]
+AccelerationOption = Annotated[
+    float,
+    typer.Option(
+        "--acceleration", help="Wear acceleration factor: one simulated revolution wears like this many in service."
+    ),
+]
+RoughnessOption = Annotated[
+    float,
+    typer.Option("--roughness-um", help="Report the service km until each leading order reaches this amplitude [um]."),
+]
+ProfilePointsOption = Annotated[
+    int,
+    typer.Option(
+        "--profile-points", help="Grid points around the wheel (720 resolves order 100 with 7 points per wave)."
+    ),
+]
+
+
 @app.command()
 def wear(
     out: OutOption,
-    speed_kmh: Annotated[
-        float | None, typer.Option("--speed-kmh", help="Constant running speed [km/h] (or give --stage).")
-    ] = None,
-    revolutions: Annotated[
-        int, typer.Option("--revolutions", help="Wheel revolutions simulated at --speed-kmh.")
-    ] = 500,
-    stage: Annotated[
-        list[str] | None,
-        typer.Option(
-            "--stage",
-            metavar="SPEED_KMH:REVOLUTIONS",
-            help="A speed stage, e.g. --stage 308.7:500 --stage 252.3:500 (Figure 10). Repeatable; replaces "
-            "--speed-kmh.",
-        ),
-    ] = None,
-    diameter_mm: Annotated[
-        float | None, typer.Option("--diameter-mm", help="Wheel diameter [mm] (default: the vehicle's).")
-    ] = None,
-    initial_order: Annotated[
-        int | None, typer.Option("--initial-order", help="Order of the initial polygon (default: the vehicle's, 3).")
-    ] = None,
-    initial_amplitude_um: Annotated[
-        float | None, typer.Option("--initial-amplitude-um", help="Amplitude of the initial polygon [um].")
-    ] = None,
-    initial_phase_deg: Annotated[
-        float | None, typer.Option("--initial-phase-deg", help="Phase of the initial polygon [deg].")
-    ] = None,
-    acceleration: Annotated[
-        float,
-        typer.Option(
-            "--acceleration", help="Wear acceleration factor: one simulated revolution wears like this many in service."
-        ),
-    ] = 1.0e4,
+    speed_kmh: ConstantSpeedOption = None,
+    revolutions: RevolutionsOption = 500,
+    stage: StageOption = None,
+    diameter_mm: DiameterOption = None,
+    initial_order: InitialOrderOption = None,
+    initial_amplitude_um: InitialAmplitudeOption = None,
+    initial_phase_deg: InitialPhaseOption = None,
+    acceleration: AccelerationOption = 1.0e4,
     wear_rate_mm_per_10k_km: WearRateOption = 0.05,
     wear_law: WearLawOption = WearLaw.paper,
-    roughness_um: Annotated[
-        float,
-        typer.Option(
-            "--roughness-um", help="Report the service km until each leading order reaches this amplitude [um]."
-        ),
-    ] = 1.0,
-    profile_points: Annotated[
-        int,
-        typer.Option(
-            "--profile-points", help="Grid points around the wheel (720 resolves order 100 with 7 points per wave)."
-        ),
-    ] = 720,
+    roughness_um: RoughnessOption = 1.0,
+    profile_points: ProfilePointsOption = 720,
     vehicle: VehicleOption = "crh3",
     sets: SetOption = None,
     json_out: JsonOption = False,
@@ -98,6 +105,7 @@ def wear(
     """
     with handled_errors():
         from ..errors import InputError
+        from ..wear.evolution import WearSettings, run_wear
 
         require_positive("--speed-kmh", speed_kmh)
         require_positive("--diameter-mm", diameter_mm)
@@ -105,24 +113,15 @@ def wear(
         require_positive("--wear-rate-mm-per-10k-km", wear_rate_mm_per_10k_km)
         if revolutions < 1:
             raise InputError(f"--revolutions must be >= 1, got {revolutions}")
-        overrides = list(sets or [])
-        for key, value in (
-            ("initial_polygon_order", initial_order),
-            ("initial_polygon_amplitude_um", initial_amplitude_um),
-            ("initial_polygon_phase_deg", initial_phase_deg),
-            ("wheel_diameter_mm", diameter_mm),
-        ):
-            if value is not None:
-                overrides.append(f"{key}={value}")
+        polygon = {
+            "initial_polygon_order": initial_order,
+            "initial_polygon_amplitude_um": initial_amplitude_um,
+            "initial_polygon_phase_deg": initial_phase_deg,
+            "wheel_diameter_mm": diameter_mm,
+        }
+        overrides = [*(sets or []), *(f"{key}={value}" for key, value in polygon.items() if value is not None)]
         params = load_vehicle_with_overrides(vehicle, overrides)
-        from ..wear.evolution import Stage, WearSettings, run_wear
-
-        if stage:
-            stages = [_parse_stage(s) for s in stage]
-        elif speed_kmh is not None:
-            stages = [Stage(kmh_to_ms(speed_kmh), revolutions)]
-        else:
-            raise InputError("give --speed-kmh or at least one --stage SPEED_KMH:REVOLUTIONS")
+        stages = _stages(stage, speed_kmh, revolutions)
         require_positive("--roughness-um", roughness_um)
         settings = WearSettings(
             acceleration=acceleration,
@@ -132,10 +131,22 @@ def wear(
         )
         settings.check()
         total = sum(s.revolutions for s in stages)
-        progress, update = progress_bar("wearing the wheel (revolutions)", total)
-        with progress:
-            result = run_wear(params, stages, settings=settings, progress=update)
+        result = with_progress(
+            "wearing the wheel (revolutions)", run_wear, params, stages, settings=settings, total=total
+        )
         _write_wear_outputs(result, out, json_out, roughness_um)
+
+
+def _stages(texts: list[str] | None, speed_kmh: float | None, revolutions: int) -> list:
+    """The run's stages: each ``--stage SPEED_KMH:REVOLUTIONS``, else ``--revolutions`` at ``--speed-kmh``."""
+    from ..errors import InputError
+    from ..wear.evolution import Stage
+
+    if texts:
+        return [_parse_stage(s) for s in texts]
+    if speed_kmh is not None:
+        return [Stage(kmh_to_ms(speed_kmh), revolutions)]
+    raise InputError("give --speed-kmh or at least one --stage SPEED_KMH:REVOLUTIONS")
 
 
 def _wear_tables(result):

@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
+from ..errors import require_nonnegative, require_positive
 from ..fleet.defaults import LIMIT_DIAMETER_MM, NEW_DIAMETER_MM, RADIUS_LOSS_MM_PER_10K_KM, SPEED_VARIATION_KMH
 from ..fleet.defaults import RiskThresholds as _Thresholds
 from .common import (
@@ -15,8 +16,7 @@ from .common import (
     handled_errors,
     load_vehicle_with_overrides,
     print_json,
-    progress_bar,
-    require_positive,
+    with_progress,
     write_manifest,
 )
 from .options import (
@@ -38,6 +38,7 @@ from .root import app
 if TYPE_CHECKING:
     from ..fleet.speed import SpeedProfile
     from ..parameters import VehicleParameters
+    from ..planning.riskmap import RiskMap
     from ..planning.windows_study import WindowsStudy
 
 DEFAULT_THRESHOLDS = _Thresholds()
@@ -152,25 +153,24 @@ def windows(
             medium_efolds_per_mm=threshold_efolds_per_mm,
             high_probability=high_probability,
         )
-        progress, update = progress_bar("measuring growth against detuning", 1)
-        with progress:
-            study = windows_study(
-                params,
-                speed_kmh,
-                wear_law=law,
-                fixed_frequency_hz=fixed_frequency_hz,
-                fixed_frequency_sd_hz=fixed_frequency_sd_hz,
-                profile=profile,
-                thresholds=thresholds,
-                new_diameter_mm=new_diameter_mm,
-                limit_diameter_mm=limit_diameter_mm,
-                radial_wear_mm_per_10k_km=wear_rate_mm_per_10k_km,
-                sensitivity=sensitivity,
-                compare=others,
-                atlas=atlas_choice(atlas),
-                workers=workers,
-                progress=update,
-            )
+        study = with_progress(
+            "measuring growth against detuning",
+            windows_study,
+            params,
+            speed_kmh,
+            wear_law=law,
+            fixed_frequency_hz=fixed_frequency_hz,
+            fixed_frequency_sd_hz=fixed_frequency_sd_hz,
+            profile=profile,
+            thresholds=thresholds,
+            new_diameter_mm=new_diameter_mm,
+            limit_diameter_mm=limit_diameter_mm,
+            radial_wear_mm_per_10k_km=wear_rate_mm_per_10k_km,
+            sensitivity=sensitivity,
+            compare=others,
+            atlas=atlas_choice(atlas),
+            workers=workers,
+        )
         manifest = _windows_manifest(study, params, fixed_frequency_hz, law, profile, sensitivity)
         _write_windows_outputs(study, out, new_diameter_mm, limit_diameter_mm, profile, json_out, manifest)
 
@@ -186,9 +186,7 @@ def _windows_manifest(
     """What manifest.json of the windows command records: the vehicle, f2 and its source, the settings."""
     return {
         "vehicle": params,
-        "fixed_frequency_hz": fixed_frequency_hz
-        or {f"{c.speed_kmh:g} km/h": c.model_frequency_hz for c in study.curves if c.family == 1},
-        "frequency_source": "measured" if fixed_frequency_hz else "model",
+        **_frequency_fields(fixed_frequency_hz, study.curves),
         "extra": {
             "wear_law": law,
             "speed_profile": profile.as_dict(),
@@ -226,8 +224,7 @@ def _check_windows_options(
         raise InputError(
             f"--limit-diameter-mm ({limit_diameter_mm:g}) must be below --new-diameter-mm ({new_diameter_mm:g})"
         )
-    if speed_variation_kmh < 0:
-        raise InputError(f"--speed-variation-kmh must be >= 0, got {speed_variation_kmh:g}")
+    require_nonnegative("--speed-variation-kmh", speed_variation_kmh)
     if threshold_efolds_per_mm > high_risk_efolds_per_mm:
         raise InputError("--threshold-efolds-per-mm must not exceed --high-risk-efolds-per-mm")
 
@@ -386,27 +383,31 @@ def _readings_view(by_reading):
     return view
 
 
+RiskMapStepOption = Annotated[
+    float,
+    typer.Option(
+        "--step-mm",
+        help="Diameter step [mm]; windows are fractions of a mm wide, so keep it fine (it costs nothing: "
+        "the model runs once per speed).",
+    ),
+]
+RiskMapSpeedsOption = Annotated[
+    int,
+    typer.Option(
+        "--speeds", help="Number of speeds from --from-kmh to --to-kmh (each costs one model curve, ~15 s cold)."
+    ),
+]
+
+
 @app.command("risk-map")
 def risk_map_command(
     out: OutOption,
     from_kmh: Annotated[float, typer.Option("--from-kmh", help="Lowest speed [km/h].")] = 200.0,
     to_kmh: Annotated[float, typer.Option("--to-kmh", help="Highest speed [km/h].")] = 350.0,
-    speeds: Annotated[
-        int,
-        typer.Option(
-            "--speeds", help="Number of speeds from --from-kmh to --to-kmh (each costs one model curve, ~15 s cold)."
-        ),
-    ] = 4,
+    speeds: RiskMapSpeedsOption = 4,
     from_mm: Annotated[float, typer.Option("--from-mm", help="Smallest diameter [mm].")] = 830.0,
     to_mm: Annotated[float, typer.Option("--to-mm", help="Largest diameter [mm].")] = 920.0,
-    step_mm: Annotated[
-        float,
-        typer.Option(
-            "--step-mm",
-            help="Diameter step [mm]; windows are fractions of a mm wide, so keep it fine (it costs nothing: "
-            "the model runs once per speed).",
-        ),
-    ] = 0.1,
+    step_mm: RiskMapStepOption = 0.1,
     fixed_frequency_hz: FixedFrequencyOption = None,
     speed_variation_kmh: SpeedVariationOption = SPEED_VARIATION_KMH,
     wear_law: WearLawOption = WearLaw.paper,
@@ -422,71 +423,55 @@ def risk_map_command(
     parameter set, so a repeated run is instant) and read off at every diameter. Writes risk_map.csv and risk_map.png.
     """
     with handled_errors():
-        from ..errors import InputError
-
-        for name, value in (
-            ("--from-kmh", from_kmh),
-            ("--to-kmh", to_kmh),
-            ("--from-mm", from_mm),
-            ("--to-mm", to_mm),
-            ("--step-mm", step_mm),
-            ("--fixed-frequency-hz", fixed_frequency_hz),
-        ):
-            require_positive(name, value)
-        if to_kmh < from_kmh or to_mm <= from_mm or speeds < 1:
-            raise InputError("need --from-kmh <= --to-kmh, --from-mm < --to-mm and --speeds >= 1")
-        if speed_variation_kmh < 0:
-            raise InputError(f"--speed-variation-kmh must be >= 0, got {speed_variation_kmh:g}")
-        params = load_vehicle_with_overrides(vehicle, sets)
-        import numpy as np
-
         from ..fleet.speed import SpeedProfile
-        from ..planning.riskmap import risk_map
-        from ..plots import plot_risk_map
+        from ..planning.riskmap import risk_map, risk_map_grid
         from ..wear.growth import GrowthSettings
 
-        speed_grid = np.linspace(from_kmh, to_kmh, speeds)
-        diameters = np.arange(from_mm, to_mm + 0.5 * step_mm, step_mm)
-        progress, update = progress_bar("measuring growth against detuning", 1)
-        with progress:
-            result = risk_map(
-                params,
-                speed_grid,
-                diameters,
-                fixed_frequency_hz=fixed_frequency_hz,
-                profile=SpeedProfile.uniform(speed_variation_kmh),
-                settings=GrowthSettings(wear_law=str(wear_law)),
-                atlas=atlas_choice(atlas),
-                workers=workers,
-                progress=update,
-            )
-        from ..io.atomic import OutputDir
-        from ..io.tables import csv_text
-
-        with OutputDir(out) as staged:
-            staged.write_text("risk_map.csv", csv_text(result.table))
-            plot_risk_map(result.table, staged.path("risk_map.png"), result.band, result.order_lines())
-            write_manifest(
-                staged,
-                params,
-                fixed_frequency_hz=fixed_frequency_hz
-                or {f"{c.speed_kmh:g} km/h": c.model_frequency_hz for c in result.curves if c.family == 1},
-                frequency_source="measured" if fixed_frequency_hz else "model",
-                extra={
-                    "wear_law": str(wear_law),
-                    "speed_variation_kmh": speed_variation_kmh,
-                    "growth_source": result.growth_source,
-                },
-            )
+        speed_grid, diameters = risk_map_grid(from_kmh, to_kmh, speeds, from_mm, to_mm, step_mm)
+        require_positive("--fixed-frequency-hz", fixed_frequency_hz)
+        require_nonnegative("--speed-variation-kmh", speed_variation_kmh)
+        params = load_vehicle_with_overrides(vehicle, sets)
+        result = with_progress(
+            "measuring growth against detuning",
+            risk_map,
+            params,
+            speed_grid,
+            diameters,
+            fixed_frequency_hz=fixed_frequency_hz,
+            profile=SpeedProfile.uniform(speed_variation_kmh),
+            settings=GrowthSettings(wear_law=str(wear_law)),
+            atlas=atlas_choice(atlas),
+            workers=workers,
+        )
+        manifest = {"wear_law": str(wear_law), "speed_variation_kmh": speed_variation_kmh}
+        written = _write_risk_map(result, out, manifest)
         if json_out:
-            print_json(
-                {
-                    "wear_law": str(wear_law),
-                    "resolution": {"speeds": int(speeds), "diameters": int(diameters.size)},
-                    "files": [str(p) for p in staged.written],
-                }
-            )
+            resolution = {"speeds": int(speeds), "diameters": int(diameters.size)}
+            print_json({"wear_law": str(wear_law), "resolution": resolution, "files": [str(p) for p in written]})
             return
         console().print(
-            f"risk map over {speeds} speeds x {diameters.size} diameters; wrote {len(staged.written)} files to {out}"
+            f"risk map over {speeds} speeds x {diameters.size} diameters; wrote {len(written)} files to {out}"
         )
+
+
+def _write_risk_map(result: RiskMap, out: Path, settings: dict[str, Any]) -> list[Path]:
+    """risk_map.csv, risk_map.png and manifest.json (f2 and its source, ``settings``, the curves' source)."""
+    from ..io.atomic import OutputDir
+    from ..io.tables import csv_text
+    from ..plots import plot_risk_map
+
+    with OutputDir(out) as staged:
+        staged.write_text("risk_map.csv", csv_text(result.table))
+        plot_risk_map(result.table, staged.path("risk_map.png"), result.band, result.order_lines())
+        write_manifest(staged, result.vehicle, **_frequency_fields(result.fixed_frequency_hz, result.curves),
+                       extra={**settings, "growth_source": result.growth_source})  # fmt: skip
+    return staged.written
+
+
+def _frequency_fields(fixed_frequency_hz: float | None, curves) -> dict[str, Any]:
+    """manifest.json's f2 and its source: the measured one, or the model's at each speed (family 1 curves)."""
+    return {
+        "fixed_frequency_hz": fixed_frequency_hz
+        or {f"{c.speed_kmh:g} km/h": c.model_frequency_hz for c in curves if c.family == 1},
+        "frequency_source": "measured" if fixed_frequency_hz else "model",
+    }

@@ -17,6 +17,7 @@ import pandas as pd
 
 from ..analysis.stability import HopfBand, hopf_band
 from ..atlas.store import GrowthAtlas, curves_for
+from ..errors import InputError, require_positive
 from ..fleet.diameter_growth import family_growth
 from ..fleet.speed import SpeedProfile
 from ..model.kinematics import diameter_for_order, order_ratio
@@ -25,7 +26,7 @@ from ..units import kmh_to_ms
 from ..wear.curves import GrowthCurve, group_curves
 from ..wear.growth import FAMILIES, GrowthSettings
 
-__all__ = ["RiskMap", "risk_map"]
+__all__ = ["RiskMap", "risk_map", "risk_map_grid"]
 
 
 @dataclass
@@ -52,6 +53,31 @@ class RiskMap:
             diameters = np.asarray(diameter_for_order(self.vehicle, kmh_to_ms(speeds), m, f)) * 1e3
             lines.append((m, speeds, diameters))
         return lines
+
+
+def risk_map_grid(
+    from_kmh: float, to_kmh: float, speeds: int, from_mm: float, to_mm: float, step_mm: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """The map's axes: ``speeds`` speeds from ``from_kmh`` to ``to_kmh`` [km/h], and diameters from
+    ``from_mm`` to ``to_mm`` (inclusive within half a step) in steps of ``step_mm`` [mm].
+
+    Raises
+    ------
+    InputError
+        Naming the ``risk-map`` option: a bound or step that is not a positive number, ``to_kmh`` below
+        ``from_kmh``, ``to_mm`` not above ``from_mm``, or fewer than one speed.
+    """
+    for name, value in (
+        ("--from-kmh", from_kmh),
+        ("--to-kmh", to_kmh),
+        ("--from-mm", from_mm),
+        ("--to-mm", to_mm),
+        ("--step-mm", step_mm),
+    ):
+        require_positive(name, value)
+    if to_kmh < from_kmh or to_mm <= from_mm or speeds < 1:
+        raise InputError("need --from-kmh <= --to-kmh, --from-mm < --to-mm and --speeds >= 1")
+    return np.linspace(from_kmh, to_kmh, speeds), np.arange(from_mm, to_mm + 0.5 * step_mm, step_mm)
 
 
 def risk_map(
