@@ -7,6 +7,7 @@ import json
 import math
 import sys
 from collections.abc import Callable, Iterator
+from pathlib import Path
 from typing import TYPE_CHECKING, Any, TypeVar
 
 import typer
@@ -157,6 +158,23 @@ def with_progress(description: str, run: Callable[..., T], *args: Any, total: in
     progress, update = progress_bar(description, total)
     with progress:
         return run(*args, progress=update, **kwargs)
+
+
+@contextlib.contextmanager
+def report(out: Path, vehicle: VehicleParameters, **manifest: Any) -> Iterator[OutputDir]:
+    """Stage the report directory ``out`` (:class:`~wheelmaint.io.atomic.OutputDir`): the block writes its
+    files into it; on leaving, manifest.json (:func:`write_manifest` with ``manifest``) is added last and
+    the report is published in one rename. A block that raises publishes nothing."""
+    from ..io.atomic import OutputDir
+
+    with OutputDir(out) as staged:
+        yield staged
+        write_manifest(staged, vehicle, **manifest)
+
+
+def print_written(written: list[Path], out: Path) -> None:
+    """The last line of a command that wrote a report: how many files, and where."""
+    console().print(f"wrote {len(written)} files to {out}")
 
 
 def write_manifest(staged: OutputDir, vehicle: VehicleParameters, **fields: Any) -> None:

@@ -175,12 +175,17 @@ def _print_comparison(block: dict) -> None:
 def _write_report(fit, vehicle, source: Path, out: Path, csv_dialect, extra: dict | None = None) -> list[Path]:
     import json
 
-    from ..io.atomic import OutputDir
     from ..io.tables import csv_text
     from ..plots import plot_likelihood_profile
-    from .common import to_jsonable, write_manifest
+    from .common import report, to_jsonable
 
-    with OutputDir(out) as staged:
+    with report(
+        out,
+        vehicle,
+        fixed_frequency_hz=round(fit.value_hz, 3),
+        frequency_source=f"fitted from {source.name}",
+        input_files=[source],
+    ) as staged:
         staged.write_text(
             "likelihood_profile.csv", csv_text(fit.profile, dialect=str(csv_dialect) if csv_dialect else "standard")
         )
@@ -190,13 +195,6 @@ def _write_report(fit, vehicle, source: Path, out: Path, csv_dialect, extra: dic
         )
         plot_likelihood_profile(fit, staged.path("likelihood_profile.png"))
         staged.write_text("fit.json", json.dumps(to_jsonable({**fit.as_dict(), **(extra or {})}), indent=2) + "\n")
-        write_manifest(
-            staged,
-            vehicle,
-            fixed_frequency_hz=round(fit.value_hz, 3),
-            frequency_source=f"fitted from {source.name}",
-            input_files=[source],
-        )
     return staged.written
 
 

@@ -17,9 +17,10 @@ from .common import (
     handled_errors,
     load_vehicle_with_overrides,
     print_json,
+    print_written,
+    report,
     require_workers,
     with_progress,
-    write_manifest,
 )
 from .options import JsonOption, OutOption, SetOption, VehicleOption, WorkersOption
 from .root import app
@@ -94,7 +95,6 @@ def _write_spectrum(params, speed_ms: float, out: Path) -> dict:
     import pandas as pd
 
     from ..analysis.frequency import lateral_spectrum
-    from ..io.atomic import OutputDir
     from ..io.tables import csv_text
     from ..plots import plot_spectrum
 
@@ -109,7 +109,13 @@ def _write_spectrum(params, speed_ms: float, out: Path) -> dict:
         "f2_hz": spec.fixed_frequency_hz,
         "f2_um": spec.line_amplitude_m(spec.fixed_frequency_hz) * 1e6,
     }
-    with OutputDir(out) as staged:
+    with report(
+        out,
+        params,
+        fixed_frequency_hz=spec.fixed_frequency_hz,
+        frequency_source="model (simulated)",
+        extra={"speed_kmh": ms_to_kmh(speed_ms)},
+    ) as staged:
         staged.write_text("spectrum.csv", csv_text(table))
         plot_spectrum(
             spec.frequency_hz,
@@ -118,13 +124,6 @@ def _write_spectrum(params, speed_ms: float, out: Path) -> dict:
             f1=spec.rotation_hz,
             f2=spec.fixed_frequency_hz,
             title=f"Lateral response at {ms_to_kmh(speed_ms):.1f} km/h",
-        )
-        write_manifest(
-            staged,
-            params,
-            fixed_frequency_hz=spec.fixed_frequency_hz,
-            frequency_source="model (simulated)",
-            extra={"speed_kmh": ms_to_kmh(speed_ms)},
         )
     return lines
 
@@ -262,24 +261,22 @@ def stability(
         params_ = load_vehicle_with_overrides(vehicle, sets)
         from ..analysis.frequency import critical_curves, growth_table
         from ..analysis.stability import hopf_band
-        from ..io.atomic import OutputDir
         from ..io.tables import csv_text
         from ..plots import plot_stability
 
         band = hopf_band(params_)
         growth = growth_table(params_, from_kmh, to_kmh)
         curves = critical_curves(params_)
-        with OutputDir(out) as staged:
+        with report(out, params_, **_band_manifest(band)) as staged:
             staged.write_text("growth_rate.csv", csv_text(growth))
             staged.write_text("critical_p0.csv", csv_text(curves["p0"]))
             staged.write_text("critical_xi.csv", csv_text(curves["xi"]))
             plot_stability(growth, curves, staged.path("stability.png"), title=f"vehicle '{params_.name}'")
-            _write_band_manifest(staged, params_, band)
         if json_out:
             print_json({"hopf_band": _band_dict(band), "files": [str(p) for p in staged.written]})
             return
         _print_band(band)
-        console().print(f"wrote {len(staged.written)} files to {out}")
+        print_written(staged.written, out)
 
 
 def _print_band(band) -> None:
@@ -343,7 +340,6 @@ def bifurcation(
 
         from ..analysis.stability import hopf_band
         from ..analysis.timedomain import bifurcation_sweep, bifurcation_table
-        from ..io.atomic import OutputDir
         from ..io.tables import csv_text
         from ..plots import plot_bifurcation
 
@@ -360,12 +356,11 @@ def bifurcation(
         )
         table = bifurcation_table(cycles)
         band = hopf_band(params_)
-        with OutputDir(out) as staged:
+        with report(out, params_, **_band_manifest(band)) as staged:
             staged.write_text("bifurcation.csv", csv_text(table))
             plot_bifurcation(
                 table, staged.path("bifurcation.png"), band=(band.lower_kmh, band.upper_kmh) if band else None
             )
-            _write_band_manifest(staged, params_, band)
         if json_out:
             print_json({"hopf_band": _band_dict(band), "rows": table.to_dict(orient="records")})
             return
@@ -377,7 +372,7 @@ def bifurcation(
                 f"{excited.loc[excited['amplitude_um'].idxmax(), 'speed_kmh']:.0f} km/h"
             )
         _print_band(band)
-        console().print(f"wrote {len(staged.written)} files to {out}")
+        print_written(staged.written, out)
 
 
 @app.command()
@@ -422,11 +417,9 @@ def calibrate(
         )
 
 
-def _write_band_manifest(staged, params_, band) -> None:
-    """The manifest of a report whose fixed frequency is the model's at the peak of the Hopf band."""
-    write_manifest(
-        staged,
-        params_,
-        fixed_frequency_hz=band.frequency_at_peak_hz if band else None,
-        frequency_source="model (eigenvalues)",
-    )
+def _band_manifest(band) -> dict:
+    """The manifest fields of a report whose fixed frequency is the model's at the peak of the Hopf band."""
+    return {
+        "fixed_frequency_hz": band.frequency_at_peak_hz if band else None,
+        "frequency_source": "model (eigenvalues)",
+    }

@@ -14,8 +14,9 @@ from .common import (
     handled_errors,
     load_vehicle_with_overrides,
     print_json,
+    print_written,
+    report,
     with_progress,
-    write_manifest,
 )
 from .options import JsonOption, OutOption, SetOption, VehicleOption, WearLaw, WearLawOption, WearRateOption
 from .root import app
@@ -190,7 +191,6 @@ def _wear_tables(result):
 def _write_wear_outputs(result, out: Path, json_out: bool, roughness_um: float) -> None:
     import numpy as np
 
-    from ..io.atomic import OutputDir
     from ..io.tables import csv_text
     from ..plots import plot_wear_run
 
@@ -199,22 +199,21 @@ def _write_wear_outputs(result, out: Path, json_out: bool, roughness_um: float) 
     leading = [int(m) for m in np.argsort(final)[::-1][:6] + 1]
     ratios = [result.order_ratio_at_stage(i) for i in range(len(result.stages))]  # one eigenvalue solve each
     n_last = ratios[-1]
-    with OutputDir(out) as staged:
+    with report(
+        out,
+        result.vehicle,
+        frequency_source="not used (wear dynamics come from the model)",
+        extra={
+            "stages": [{"speed_kmh": s.speed_kmh, "revolutions": s.revolutions} for s in result.stages],
+            "acceleration": result.settings.acceleration,
+            "wear_rate_mm_per_10k_km": result.settings.wear_rate_mm_per_10k_km,
+            "wear_law": result.settings.wear_law,
+        },
+    ) as staged:
         staged.write_text("profile.csv", csv_text(profile))
         staged.write_text("order_spectrum.csv", csv_text(spectrum))
         staged.write_text("growth.csv", csv_text(growth))
         plot_wear_run(result, staged.path("wear_"), orders_to_follow=leading)
-        write_manifest(
-            staged,
-            result.vehicle,
-            frequency_source="not used (wear dynamics come from the model)",
-            extra={
-                "stages": [{"speed_kmh": s.speed_kmh, "revolutions": s.revolutions} for s in result.stages],
-                "acceleration": result.settings.acceleration,
-                "wear_rate_mm_per_10k_km": result.settings.wear_rate_mm_per_10k_km,
-                "wear_law": result.settings.wear_law,
-            },
-        )
     summary = {
         "wear_law": result.settings.wear_law,
         "stages": [
@@ -259,7 +258,7 @@ def _write_wear_outputs(result, out: Path, json_out: bool, roughness_um: float) 
             for d in summary["leading_orders"]
         )
     )
-    out_console.print(f"wrote {len(staged.written)} files to {out}")
+    print_written(staged.written, out)
 
 
 def _family_of(order: int, n: float) -> tuple[int, float | None]:

@@ -16,8 +16,9 @@ from .common import (
     handled_errors,
     load_vehicle_with_overrides,
     print_json,
+    print_written,
+    report,
     with_progress,
-    write_manifest,
 )
 from .options import (
     AtlasOption,
@@ -296,11 +297,10 @@ def _write_windows_outputs(
     manifest: dict[str, Any],
 ) -> None:
     table, sensitivity, by_reading, curves = study.table, study.sensitivity, study.by_reading, study.curves
-    from ..io.atomic import OutputDir
     from ..io.tables import csv_text, records
     from ..plots import plot_growth_curves, plot_life_chart
 
-    with OutputDir(out) as staged:
+    with report(out, manifest.pop("vehicle"), **manifest) as staged:
         staged.write_text("windows.csv", csv_text(table))
         if sensitivity is not None:
             staged.write_text("window_sensitivity.csv", csv_text(sensitivity))
@@ -309,7 +309,6 @@ def _write_windows_outputs(
         staged.write_text("growth_vs_detuning.csv", csv_text(_curve_table(curves)))
         plot_life_chart(table, staged.path("life_chart.png"), new_mm, limit_mm)
         plot_growth_curves(curves, staged.path("growth_vs_detuning.png"), profile)
-        write_manifest(staged, manifest.pop("vehicle"), **manifest)
     if json_out:
         payload = {
             "wear_law": manifest["extra"]["wear_law"],
@@ -353,7 +352,7 @@ def _write_windows_outputs(
     if "sensitivity" in manifest["extra"]:
         c.print("window_sensitivity.csv: the edges at f2 known exactly, both wear laws, +-0 to 3 km/h")
     c.print(f"growth curves: {manifest['extra']['growth_source']}")
-    c.print(f"wrote {len(staged.written)} files to {out}")
+    print_written(staged.written, out)
 
 
 def _readings_view(by_reading):
@@ -456,15 +455,17 @@ def risk_map_command(
 
 def _write_risk_map(result: RiskMap, out: Path, settings: dict[str, Any]) -> list[Path]:
     """risk_map.csv, risk_map.png and manifest.json (f2 and its source, ``settings``, the curves' source)."""
-    from ..io.atomic import OutputDir
     from ..io.tables import csv_text
     from ..plots import plot_risk_map
 
-    with OutputDir(out) as staged:
+    with report(
+        out,
+        result.vehicle,
+        **_frequency_fields(result.fixed_frequency_hz, result.curves),
+        extra={**settings, "growth_source": result.growth_source},
+    ) as staged:
         staged.write_text("risk_map.csv", csv_text(result.table))
         plot_risk_map(result.table, staged.path("risk_map.png"), result.band, result.order_lines())
-        write_manifest(staged, result.vehicle, **_frequency_fields(result.fixed_frequency_hz, result.curves),
-                       extra={**settings, "growth_source": result.growth_source})  # fmt: skip
     return staged.written
 
 
