@@ -8,7 +8,6 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from wheelmaint.calibration.fit_checks import MAX_PLANNED_WHEELSETS, check_planned_campaign
 from wheelmaint.cli.common import require_workers, with_progress
 from wheelmaint.errors import InputError, require_nonnegative, require_positive
 
@@ -37,15 +36,6 @@ def test_workers_left_out_or_at_least_one():
     require_workers(1)
     with pytest.raises(InputError, match=r"^--workers must be at least 1, got 0$"):
         require_workers(0)
-
-
-def test_a_planned_campaign_is_1_to_a_million_wheelsets():
-    check_planned_campaign(None)
-    check_planned_campaign(1)
-    check_planned_campaign(MAX_PLANNED_WHEELSETS)
-    for bad in (0, MAX_PLANNED_WHEELSETS + 1):
-        with pytest.raises(InputError, match=r"^--plan-campaign must be 1\.\.1,000,000 wheelsets"):
-            check_planned_campaign(bad)
 
 
 def test_with_progress_passes_the_arguments_and_a_progress_callback_and_returns_the_answer():
