@@ -1,4 +1,4 @@
-"""Shared pieces of the commands: options, vehicle loading, error handling, output."""
+"""Shared pieces of the commands: vehicle loading, error handling, output (the options are in :mod:`.options`)."""
 
 from __future__ import annotations
 
@@ -7,9 +7,8 @@ import json
 import math
 import sys
 from collections.abc import Callable, Iterator
-from enum import StrEnum
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import typer
 
@@ -20,86 +19,7 @@ if TYPE_CHECKING:
     from ..io.atomic import OutputDir
     from ..parameters import VehicleParameters
 
-VehicleOption = Annotated[
-    str,
-    typer.Option(
-        "--vehicle",
-        help="Vehicle parameter set: a shipped preset name (crh3) or a vehicle YAML file.",
-        show_default=True,
-    ),
-]
-SetOption = Annotated[
-    list[str] | None,
-    typer.Option(
-        "--set",
-        metavar="KEY=VALUE",
-        help="Override one parameter for a what-if study, KEY as in the vehicle YAML "
-        "(e.g. --set lateral_damping_kNs_per_m=80). Repeatable.",
-    ),
-]
-JsonOption = Annotated[bool, typer.Option("--json", help="Print the answer as JSON on stdout (for scripts).")]
-OutOption = Annotated[Path, typer.Option("--out", help="Report directory; files are written atomically.")]
-
-
-AtlasOption = Annotated[
-    str,
-    typer.Option(
-        "--atlas",
-        metavar="shipped|none|FILE",
-        help="Where the growth curves come from: 'shipped' (the atlas shipped for this parameter set, measured "
-        "where it has none), 'none' (measure every curve now) or an atlas file (`wheelmaint atlas build`).",
-    ),
-]
-
-
-def atlas_choice(value: str) -> str | Path | None:
-    """The ``--atlas`` value as curves_for takes it: "shipped", "fast", None or a path."""
-    return None if value == "none" else (value if value in ("shipped", "fast") else Path(value))
-
-
-class CsvDialect(StrEnum):
-    """CSV dialects: standard (comma, decimal point) and eu (semicolon, decimal comma)."""
-
-    standard = "standard"
-    eu = "eu"
-
-
-_CSV_DIALECT_HELP = (
-    "CSV files read and written: 'standard' (comma, decimal point) or 'eu' (semicolon, decimal comma, as a German "
-    "or French Excel writes)."
-)
-#: --csv-dialect of a command that reads no fleet file (default: standard).
-CsvDialectOption = Annotated[
-    CsvDialect | None,
-    typer.Option("--csv-dialect", help=f"{_CSV_DIALECT_HELP} Default: standard.", case_sensitive=False),
-]
-#: --csv-dialect of ``plan``, whose fleet file may name its own.
-FleetCsvDialectOption = Annotated[
-    CsvDialect | None,
-    typer.Option(
-        "--csv-dialect",
-        help=f"{_CSV_DIALECT_HELP} Default: the fleet file's csv_dialect, else standard.",
-        case_sensitive=False,
-    ),
-]
-
-
-class WearLaw(StrEnum):
-    """The wear laws (see wheelmaint.laws.wear)."""
-
-    paper = "paper"
-    energy = "energy"
-
-
-WearLawOption = Annotated[
-    WearLaw,
-    typer.Option(
-        "--wear-law",
-        help="Wear law: 'paper' (eq. 19 as printed, Delta r = Kw Fy / (rho bw), the default) or 'energy' "
-        "(friction power Fy vry over the rolled area). Both are calibrated to the natural wear rate.",
-        case_sensitive=False,
-    ),
-]
+T = TypeVar("T")
 
 
 def err(message: str) -> None:
@@ -163,11 +83,12 @@ def load_vehicle_with_overrides(vehicle: str, sets: list[str] | None) -> Vehicle
     return params
 
 
-def require_positive(name: str, value: float | None) -> None:
+def require_workers(workers: int | None) -> None:
+    """InputError unless ``--workers`` is left out (all cores) or at least 1."""
     from ..errors import InputError
 
-    if value is not None and not (value > 0 and math.isfinite(value)):
-        raise InputError(f"{name} must be a positive number, got {value:g}")
+    if workers is not None and workers < 1:
+        raise InputError(f"--workers must be at least 1, got {workers}")
 
 
 def to_jsonable(value: Any) -> Any:
@@ -229,6 +150,31 @@ def progress_bar(description: str, total: int) -> tuple[Progress, Callable[[int,
         progress.update(task, completed=done, total=total_now)
 
     return progress, update
+
+
+def with_progress(description: str, run: Callable[..., T], *args: Any, total: int = 1, **kwargs: Any) -> T:
+    """``run(*args, progress=update, **kwargs)`` under a progress bar on stderr (:func:`progress_bar`; ``run``
+    reports its own total where ``total`` is a placeholder)."""
+    progress, update = progress_bar(description, total)
+    with progress:
+        return run(*args, progress=update, **kwargs)
+
+
+@contextlib.contextmanager
+def report(out: Path, vehicle: VehicleParameters, **manifest: Any) -> Iterator[OutputDir]:
+    """Stage the report directory ``out`` (:class:`~wheelmaint.io.atomic.OutputDir`): the block writes its
+    files into it; on leaving, manifest.json (:func:`write_manifest` with ``manifest``) is added last and
+    the report is published in one rename. A block that raises publishes nothing."""
+    from ..io.atomic import OutputDir
+
+    with OutputDir(out) as staged:
+        yield staged
+        write_manifest(staged, vehicle, **manifest)
+
+
+def print_written(written: list[Path], out: Path) -> None:
+    """The last line of a command that wrote a report: how many files, and where."""
+    console().print(f"wrote {len(written)} files to {out}")
 
 
 def write_manifest(staged: OutputDir, vehicle: VehicleParameters, **fields: Any) -> None:

@@ -9,21 +9,20 @@ from typing import Annotated
 
 import typer
 
+from ..errors import require_positive
 from ..report.parameters import parameter_rows
 from ..units import kmh_to_ms, ms_to_kmh
 from .common import (
-    JsonOption,
-    OutOption,
-    SetOption,
-    VehicleOption,
     console,
     handled_errors,
     load_vehicle_with_overrides,
     print_json,
-    progress_bar,
-    require_positive,
-    write_manifest,
+    print_written,
+    report,
+    require_workers,
+    with_progress,
 )
+from .options import JsonOption, OutOption, SetOption, VehicleOption, WorkersOption
 from .root import app
 
 
@@ -96,7 +95,6 @@ def _write_spectrum(params, speed_ms: float, out: Path) -> dict:
     import pandas as pd
 
     from ..analysis.frequency import lateral_spectrum
-    from ..io.atomic import OutputDir
     from ..io.tables import csv_text
     from ..plots import plot_spectrum
 
@@ -111,7 +109,13 @@ def _write_spectrum(params, speed_ms: float, out: Path) -> dict:
         "f2_hz": spec.fixed_frequency_hz,
         "f2_um": spec.line_amplitude_m(spec.fixed_frequency_hz) * 1e6,
     }
-    with OutputDir(out) as staged:
+    with report(
+        out,
+        params,
+        fixed_frequency_hz=spec.fixed_frequency_hz,
+        frequency_source="model (simulated)",
+        extra={"speed_kmh": ms_to_kmh(speed_ms)},
+    ) as staged:
         staged.write_text("spectrum.csv", csv_text(table))
         plot_spectrum(
             spec.frequency_hz,
@@ -120,13 +124,6 @@ def _write_spectrum(params, speed_ms: float, out: Path) -> dict:
             f1=spec.rotation_hz,
             f2=spec.fixed_frequency_hz,
             title=f"Lateral response at {ms_to_kmh(speed_ms):.1f} km/h",
-        )
-        write_manifest(
-            staged,
-            params,
-            fixed_frequency_hz=spec.fixed_frequency_hz,
-            frequency_source="model (simulated)",
-            extra={"speed_kmh": ms_to_kmh(speed_ms)},
         )
     return lines
 
@@ -264,24 +261,22 @@ def stability(
         params_ = load_vehicle_with_overrides(vehicle, sets)
         from ..analysis.frequency import critical_curves, growth_table
         from ..analysis.stability import hopf_band
-        from ..io.atomic import OutputDir
         from ..io.tables import csv_text
         from ..plots import plot_stability
 
         band = hopf_band(params_)
         growth = growth_table(params_, from_kmh, to_kmh)
         curves = critical_curves(params_)
-        with OutputDir(out) as staged:
+        with report(out, params_, **_band_manifest(band)) as staged:
             staged.write_text("growth_rate.csv", csv_text(growth))
             staged.write_text("critical_p0.csv", csv_text(curves["p0"]))
             staged.write_text("critical_xi.csv", csv_text(curves["xi"]))
             plot_stability(growth, curves, staged.path("stability.png"), title=f"vehicle '{params_.name}'")
-            _write_band_manifest(staged, params_, band)
         if json_out:
             print_json({"hopf_band": _band_dict(band), "files": [str(p) for p in staged.written]})
             return
         _print_band(band)
-        console().print(f"wrote {len(staged.written)} files to {out}")
+        print_written(staged.written, out)
 
 
 def _print_band(band) -> None:
@@ -294,24 +289,27 @@ def _print_band(band) -> None:
         )
 
 
+DurationOption = Annotated[
+    float,
+    typer.Option(
+        "--duration-s",
+        help="Minimum simulated time per speed [s]; the last 0.5 s are measured. Extended (up to "
+        "--max-duration-s) near the band edges until the transient has settled.",
+    ),
+]
+
+
 @app.command()
 def bifurcation(
     out: OutOption,
     from_kmh: Annotated[float, typer.Option("--from-kmh", help="First speed [km/h].")] = 90.0,
     to_kmh: Annotated[float, typer.Option("--to-kmh", help="Last speed [km/h].")] = 450.0,
     step_kmh: Annotated[float, typer.Option("--step-kmh", help="Speed step [km/h].")] = 10.0,
-    duration_s: Annotated[
-        float,
-        typer.Option(
-            "--duration-s",
-            help="Minimum simulated time per speed [s]; the last 0.5 s are measured. Extended (up to "
-            "--max-duration-s) near the band edges until the transient has settled.",
-        ),
-    ] = 2.0,
+    duration_s: DurationOption = 2.0,
     max_duration_s: Annotated[
         float, typer.Option("--max-duration-s", help="Longest simulated time per speed [s].")
     ] = 20.0,
-    workers: Annotated[int | None, typer.Option("--workers", help="Worker processes (default: all cores).")] = None,
+    workers: WorkersOption = None,
     vehicle: VehicleOption = "crh3",
     sets: SetOption = None,
     json_out: JsonOption = False,
@@ -336,36 +334,33 @@ def bifurcation(
             raise InputError(f"--to-kmh ({to_kmh:g}) must not be below --from-kmh ({from_kmh:g})")
         if duration_s <= 0.5 or max_duration_s < duration_s:
             raise InputError("--duration-s must exceed the 0.5 s measuring window and not exceed --max-duration-s")
-        if workers is not None and workers < 1:
-            raise InputError(f"--workers must be at least 1, got {workers}")
+        require_workers(workers)
         params_ = load_vehicle_with_overrides(vehicle, sets)
         import numpy as np
 
         from ..analysis.stability import hopf_band
         from ..analysis.timedomain import bifurcation_sweep, bifurcation_table
-        from ..io.atomic import OutputDir
         from ..io.tables import csv_text
         from ..plots import plot_bifurcation
 
         speeds_kmh = np.arange(from_kmh, to_kmh + 0.5 * step_kmh, step_kmh)
-        progress, update = progress_bar("simulating speeds", len(speeds_kmh))
-        with progress:
-            cycles = bifurcation_sweep(
-                params_,
-                list(kmh_to_ms(speeds_kmh)),
-                duration_s=duration_s,
-                workers=workers,
-                progress=update,
-                max_duration_s=max_duration_s,
-            )
+        cycles = with_progress(
+            "simulating speeds",
+            bifurcation_sweep,
+            params_,
+            list(kmh_to_ms(speeds_kmh)),
+            duration_s=duration_s,
+            workers=workers,
+            max_duration_s=max_duration_s,
+            total=len(speeds_kmh),
+        )
         table = bifurcation_table(cycles)
         band = hopf_band(params_)
-        with OutputDir(out) as staged:
+        with report(out, params_, **_band_manifest(band)) as staged:
             staged.write_text("bifurcation.csv", csv_text(table))
             plot_bifurcation(
                 table, staged.path("bifurcation.png"), band=(band.lower_kmh, band.upper_kmh) if band else None
             )
-            _write_band_manifest(staged, params_, band)
         if json_out:
             print_json({"hopf_band": _band_dict(band), "rows": table.to_dict(orient="records")})
             return
@@ -377,7 +372,7 @@ def bifurcation(
                 f"{excited.loc[excited['amplitude_um'].idxmax(), 'speed_kmh']:.0f} km/h"
             )
         _print_band(band)
-        console().print(f"wrote {len(staged.written)} files to {out}")
+        print_written(staged.written, out)
 
 
 @app.command()
@@ -422,11 +417,9 @@ def calibrate(
         )
 
 
-def _write_band_manifest(staged, params_, band) -> None:
-    """The manifest of a report whose fixed frequency is the model's at the peak of the Hopf band."""
-    write_manifest(
-        staged,
-        params_,
-        fixed_frequency_hz=band.frequency_at_peak_hz if band else None,
-        frequency_source="model (eigenvalues)",
-    )
+def _band_manifest(band) -> dict:
+    """The manifest fields of a report whose fixed frequency is the model's at the peak of the Hopf band."""
+    return {
+        "fixed_frequency_hz": band.frequency_at_peak_hz if band else None,
+        "frequency_source": "model (eigenvalues)",
+    }
