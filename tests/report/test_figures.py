@@ -20,7 +20,7 @@ def captured(monkeypatch):
     def keep(fig, path, dpi=130):
         figures.append(fig)
 
-    monkeypatch.setattr(plots, "save_figure", keep)
+    monkeypatch.setattr(plots.figure, "save_figure", keep)
     yield figures
     for fig in figures:
         plots.pyplot().close(fig)

@@ -2,7 +2,7 @@
 the console summary.
 
 Owns :mod:`.writer` (``write_plan``: the report directory, published atomically), :mod:`.page`
-(plan.html, with ``assets/``), :mod:`.workbook` (plan.xlsx), :mod:`.summary` (the console summary,
+(plan.html, with ``assets/``; its data block in :mod:`.page_data`), :mod:`.workbook` (plan.xlsx), :mod:`.summary` (the console summary,
 the assumptions table and the colours shared by page and workbook) and :mod:`.parameters` (the parameter
 set as a table, for ``wheelmaint params`` and ``reproduce``).
 
