@@ -42,6 +42,45 @@ def test_csv_text_of_floats_is_unchanged(values, dialect):
     assert csv_text(frame, dialect=dialect) == expected
 
 
+# CSV cells: text with the characters that need quoting or neutralising, and missing values
+csv_text_cells = st.one_of(
+    st.none(),
+    st.text(st.sampled_from(list("ab ,;\"\r\n=+-@\t'x1.")), max_size=6),
+)
+
+
+@st.composite
+def csv_tables(draw):
+    n = draw(st.integers(0, 8))
+
+    def column(strategy):
+        return draw(st.lists(strategy, min_size=n, max_size=n))
+
+    frame = pd.DataFrame(
+        {
+            "name": column(csv_text_cells),
+            "value_mm": np.array(column(plan_floats), dtype=float),
+            "ratio": np.array(column(plan_floats), dtype=float),
+            "count": np.array(column(st.integers(-(2**40), 2**40)), dtype=np.int64),
+            "flag": np.array(column(st.booleans()), dtype=bool),
+            "on": pd.to_datetime(column(st.one_of(st.none(), st.dates(dt.date(1950, 1, 1), dt.date(2200, 1, 1))))),
+            draw(st.sampled_from(["=sum", "plain", "a,b", 'q"t'])): column(csv_text_cells),
+        }
+    )
+    return frame.iloc[:, : draw(st.integers(2, frame.shape[1]))]
+
+
+@settings(max_examples=150, deadline=None)
+@given(csv_tables(), st.sampled_from(["standard", "eu"]))
+def test_csv_text_column_by_column_is_pandas_to_csv(frame, dialect):
+    """The column-wise CSV writer gives the bytes of the pandas writer it replaced, on any table."""
+    from wheelmaint.io.csvread import dialect_format
+    from wheelmaint.io.tables import _csv_text_by_pandas, round_for_output
+
+    fmt = dialect_format(dialect)
+    assert csv_text(frame, dialect=dialect) == _csv_text_by_pandas(round_for_output(frame), fmt.delimiter, fmt.decimal)
+
+
 # no control characters: Excel reads them back from _xHHHH_ escapes, openpyxl does not (the loader refuses them in ids)
 text = st.text(st.characters(codec="utf-8", exclude_categories=["Cs", "Cc"]), max_size=12)
 

@@ -32,6 +32,7 @@ from wheelmaint.fleet.loader import load_fleet
 from wheelmaint.io.tables import neutralise_cell
 from wheelmaint.planning.planner import ACTIONS, plan_fleet
 from wheelmaint.report.page import STATIC_ROWS, MeasuredSpectrum, compact, page_data, plan_html, unpack_data
+from wheelmaint.report.page_data import packed_data, page_block
 from wheelmaint.report.summary import ACTION_COLOURS, RISK_COLOURS, action_kind, assumptions
 from wheelmaint.report.workbook import plan_workbook
 from wheelmaint.report.writer import write_plan
@@ -533,3 +534,16 @@ def test_a_measured_spectrum_is_drawn_and_user_text_stays_text(browser, result, 
         assert set(s.requests) == {s.url}
     finally:
         s.close()
+
+
+def test_the_data_block_built_by_column_is_the_row_by_row_one(result):
+    """plan.html's block, built column by column, is byte for byte packed_data(page_data(...)), also with
+    reasons, text and missing values a plan rarely has (a shared sentence, quotes, an empty reason)."""
+    plan = result.plan.copy()
+    plan.loc[plan.index[:3], "reason"] = ["", 'Say "no". Then "yes".', 'Then "yes". Say "no".']
+    plan.loc[plan.index[3], "car"] = None
+    for case in (result, dataclasses.replace(result, plan=plan)):
+        data, block = page_block(case, head=5)
+        full = page_data(case)
+        assert block == packed_data(full)
+        assert data["rows"] == full["rows"][:5]

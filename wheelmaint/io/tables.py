@@ -83,9 +83,68 @@ def round_for_output(frame: pd.DataFrame) -> pd.DataFrame:
 
 
 def csv_text(frame: pd.DataFrame, *, dialect: str = "standard", rounded: bool = True) -> str:
-    """The CSV text of a table (module docstring); ``dialect`` "eu" writes semicolons and decimal commas."""
+    """The CSV text of a table (module docstring); ``dialect`` "eu" writes semicolons and decimal commas.
+
+    Built column by column: each column's cells become text at once (each distinct value formatted, quoted
+    and neutralised once), then the rows are joined. The text is the one pandas' ``to_csv`` writes with
+    this module's options (:func:`_csv_text_by_pandas`, which tables of other column types still take).
+    """
     fmt = dialect_format(dialect)
-    safe = round_for_output(frame) if rounded else frame.copy()
+    safe = round_for_output(frame) if rounded else frame
+    columns = [_column_cells(safe[c], fmt.delimiter, fmt.decimal) for c in safe.columns] if safe.shape[1] > 1 else None
+    if columns is None or any(c is None for c in columns):
+        return _csv_text_by_pandas(safe, fmt.delimiter, fmt.decimal)
+    header = fmt.delimiter.join(_quoted(neutralise_cell(str(name)), fmt.delimiter) for name in safe.columns)
+    body = "\n".join(map(fmt.delimiter.join, zip(*columns, strict=True)))
+    return header + "\n" + (body + "\n" if len(safe) else "")
+
+
+def _quoted(text: str, delimiter: str) -> str:
+    """A cell as Python's csv module writes it (minimal quoting, quotes doubled): quoted when it holds the
+    delimiter, a quote, CR or LF."""
+    if delimiter in text or '"' in text or "\n" in text or "\r" in text:
+        return '"' + text.replace('"', '""') + '"'
+    return text
+
+
+def _column_cells(series: pd.Series, delimiter: str, decimal: str) -> list[str] | None:
+    """The CSV cells of one column, as text (None for a column type only pandas' writer takes)."""
+    if pd.api.types.is_datetime64_any_dtype(series):  # ISO dates: nothing to quote or neutralise
+        return series.dt.strftime("%Y-%m-%d").where(series.notna(), "").tolist()
+    if pd.api.types.is_float_dtype(series):
+        return float_texts(series.to_numpy(dtype=float), decimal).tolist()  # digits and signs: never quoted
+    if pd.api.types.is_bool_dtype(series) and series.dtype == bool:
+        return np.where(series.to_numpy(), "True", "False").tolist()
+    if pd.api.types.is_integer_dtype(series) and isinstance(series.dtype, np.dtype):
+        return series.to_numpy().astype(str).tolist()
+    if not (series.dtype == object or pd.api.types.is_string_dtype(series)):
+        return None
+    texts = series.to_numpy(dtype=object)
+    if pd.api.types.infer_dtype(texts, skipna=True) not in ("string", "empty"):
+        return None
+    missing = pd.isna(texts)
+    present = texts[~missing].tolist()
+    # one search over the whole column finds whether any cell needs a quote or a neutralising quote
+    # (a NUL inside a cell can only make the search say yes, and the careful way below is then taken)
+    joined = "\x00" + "\x00".join(present)
+    if not _needs_care(joined, delimiter):
+        if not missing.any():
+            return present
+        return np.where(missing, "", texts).tolist()
+    codes, distinct = pd.factorize(texts, use_na_sentinel=True)
+    cells = [_quoted(neutralise_cell(v), delimiter) for v in distinct.tolist()]
+    return np.array(cells + [""], dtype=object)[codes].tolist()  # code -1 (missing): the last, ""
+
+
+def _needs_care(joined: str, delimiter: str) -> bool:
+    """Whether a cell of the joined column (each cell after a NUL) needs a quote (the delimiter, a quote, CR,
+    LF) or a neutralising quote (a formula's first character at its start)."""
+    return any(c in joined for c in (delimiter, '"', "\r", "\n")) or any("\x00" + c in joined for c in _FORMULA_START)
+
+
+def _csv_text_by_pandas(safe: pd.DataFrame, delimiter: str, decimal: str) -> str:
+    """:func:`csv_text` of an already rounded table through pandas' ``to_csv`` (the general, slower way)."""
+    safe = safe.copy()
     for column in safe.columns:
         series = safe[column]
         if pd.api.types.is_datetime64_any_dtype(series):
@@ -93,15 +152,13 @@ def csv_text(frame: pd.DataFrame, *, dialect: str = "standard", rounded: bool = 
         elif series.dtype == object or pd.api.types.is_string_dtype(series):
             safe[column] = series.map(neutralise_cell)
         elif pd.api.types.is_float_dtype(series):
-            safe[column] = float_texts(series.to_numpy(dtype=float), fmt.decimal)
+            safe[column] = float_texts(series.to_numpy(dtype=float), decimal)
     safe.columns = [neutralise_cell(str(name)) for name in safe.columns]  # headers are cells too
     # Python's csv module quotes a field that holds a character of the line terminator, but not a bare CR
     # when the terminator is LF (a CR from an old Mac Excel would then end the row in a reader). Written
     # with CRLF every field holding CR or LF is quoted; the row ends, which are the CRLFs outside quotes,
     # are then made LF again.
-    text = safe.to_csv(
-        index=False, float_format=FLOAT_FORMAT, lineterminator="\r\n", sep=fmt.delimiter, decimal=fmt.decimal
-    )
+    text = safe.to_csv(index=False, float_format=FLOAT_FORMAT, lineterminator="\r\n", sep=delimiter, decimal=decimal)
     return _lf_row_ends(text)
 
 

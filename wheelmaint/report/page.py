@@ -26,7 +26,7 @@ import pandas as pd
 
 from ..io.tables import round_for_output
 from ..planning.planner import ACTIONS, Action, FleetPlan
-from .page_data import TABLE_COLUMNS, MeasuredSpectrum, compact, packed_data, page_data, unpack_data
+from .page_data import TABLE_COLUMNS, MeasuredSpectrum, compact, packed_data, page_block, page_data, unpack_data
 from .summary import (
     ACTION_COLOURS,
     RISK_COLOURS,
@@ -428,7 +428,7 @@ def plan_html(
     """
     from .. import __version__
 
-    data = page_data(result, measurements)
+    data, block = page_block(result, measurements, head=STATIC_ROWS)  # the first rows: the static table
     total = len(result.plan)
     fleet = result.fleet
     title = f"Wheel plan: {fleet.path.name}"
@@ -449,7 +449,7 @@ def plan_html(
         _tables(result),
         _pareto_section(result, pareto_png),
         '</main><div id="worklist"></div>',
-        f'<script type="application/gzip+base64" id="wm-data">{packed_data(data)}</script>',
+        f'<script type="application/gzip+base64" id="wm-data">{block}</script>',
         f"<script>{_asset('plan.js')}</script></body></html>",
     ]
     return "\n".join(parts) + "\n"

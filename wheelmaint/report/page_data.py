@@ -14,6 +14,8 @@ import math
 import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from itertools import chain
+from json.encoder import encode_basestring as _encode_string
 
 import numpy as np
 import pandas as pd
@@ -22,7 +24,16 @@ from ..io.tables import round_for_output
 from ..planning.planner import ACTIONS, Action, FleetPlan
 from .summary import due, urgency_order
 
-__all__ = ["MeasuredSpectrum", "TABLE_COLUMNS", "GROWTH_STRIDE", "page_data", "compact", "packed_data", "unpack_data"]
+__all__ = [
+    "MeasuredSpectrum",
+    "TABLE_COLUMNS",
+    "GROWTH_STRIDE",
+    "page_data",
+    "page_block",
+    "compact",
+    "packed_data",
+    "unpack_data",
+]
 
 #: Every n-th point of an evaluation's diameter grid is embedded for the detail charts (0.005 mm grid:
 #: one point per 0.05 mm; the windows are drawn from their exact edges).
@@ -139,6 +150,8 @@ def _column(values) -> list:
         return _iso(array)
     if np.issubdtype(array.dtype, np.number):
         return _json_numbers(array)
+    if array.dtype == object and pd.api.types.infer_dtype(array, skipna=False) == "string":
+        return array.tolist()  # text only (the usual case): as it is
     return ["" if v is None or (isinstance(v, float) and math.isnan(v)) else str(v) for v in array.tolist()]
 
 
@@ -218,11 +231,23 @@ def _trainsets_json(result: FleetPlan) -> dict:
 def page_data(result: FleetPlan, measurements: Mapping[str, MeasuredSpectrum] | None = None) -> dict:
     """What the page's script reads: the rows of the action table (urgency order) with the detail
     columns, the model per level, the trainsets, thresholds and measurements."""
+    cols, columns = _page_columns(result)
+    return _page_dict(result, measurements, cols, [list(row) for row in zip(*columns, strict=True)])
+
+
+def _page_columns(result: FleetPlan) -> tuple[list[str], list[list]]:
+    """The keys of the page's rows and each column's values, as the embedded JSON holds them."""
     frame = _table_frame(result)
+    return list(frame.columns), [_column(frame[c]) for c in frame.columns]
+
+
+def _page_dict(
+    result: FleetPlan, measurements: Mapping[str, MeasuredSpectrum] | None, cols: list[str], rows: list | str
+) -> dict:
     fleet = result.fleet
     return {
-        "cols": list(frame.columns),
-        "rows": [list(row) for row in zip(*(_column(frame[c]) for c in frame.columns), strict=True)],
+        "cols": cols,
+        "rows": rows,
         "actions": list(ACTIONS),
         "levels": _levels_json(result),
         "trainsets": _trainsets_json(result),
@@ -277,6 +302,90 @@ def packed_data(data: dict) -> str:
     that could close the script element."""
     text = json.dumps(compact(data), separators=(",", ":"), ensure_ascii=False, allow_nan=False)
     return base64.b64encode(gzip.compress(text.encode("utf-8"), compresslevel=6, mtime=0)).decode("ascii")
+
+
+def page_block(
+    result: FleetPlan, measurements: Mapping[str, MeasuredSpectrum] | None = None, *, head: int = 0
+) -> tuple[dict, str]:
+    """(:func:`page_data` with only its first ``head`` rows, the page's data block): the block is
+    :func:`packed_data` of the whole :func:`page_data`, byte for byte, but its JSON is built column by
+    column (:func:`_compact_rows_json`) instead of row by row."""
+    cols, columns = _page_columns(result)
+    data = _page_dict(result, measurements, cols, _ROWS_MARK)
+    rows, extra = _compact_rows_json(cols, columns)
+    text = json.dumps(data | extra, separators=(",", ":"), ensure_ascii=False, allow_nan=False)
+    text = text.replace(json.dumps(_ROWS_MARK), rows, 1)  # "cols" comes first and holds no such text
+    block = base64.b64encode(gzip.compress(text.encode("utf-8"), compresslevel=6, mtime=0)).decode("ascii")
+    head_rows = [list(row) for row in zip(*(c[:head] for c in columns), strict=True)]
+    return data | {"rows": head_rows}, block
+
+
+#: Stands for the rows in the JSON of the rest of the data (a NUL: no text of a plan holds one).
+_ROWS_MARK = "\x00rows\x00"
+
+
+def _compact_rows_json(cols: list[str], columns: list[list]) -> tuple[str, dict]:
+    """The JSON text of :func:`compact`'s rows, and its "sentences" and "dict", from the columns: each
+    column's cells encoded at once (every distinct value once), then the rows joined."""
+    n = len(columns[0]) if columns else 0
+    cells: list[list[str]] = []
+    tables: dict[str, list[str]] = {}
+    sentences: list[str] = []
+    for key, values in zip(cols, columns, strict=True):
+        if key == "reason":
+            sentences, encoded = _sentence_cells(values)
+            cells.append(encoded)
+            continue
+        kinds = {str if issubclass(k, str) else k for k in set(map(type, values))}  # np.str_ is text too
+        if values and kinds == {str}:
+            codes, distinct = pd.factorize(np.array(values, dtype=object))
+            if len(distinct) <= n // 2:
+                tables[key] = distinct.tolist()
+                cells.append(codes.astype(str).tolist())
+                continue
+        cells.append(_json_cells(values, kinds))
+    rows = "[[" + "],[".join(map(",".join, zip(*cells, strict=True))) + "]]" if n else "[]"
+    extra: dict = {"sentences": sentences} if "reason" in cols else {}
+    return rows, extra | {"dict": tables}
+
+
+def _json_cells(values: list, kinds: set) -> list[str]:
+    """Each value's JSON text (as ``json.dumps`` writes it in the page's block)."""
+    if kinds <= {str, type(None)}:
+        texts = np.array(values, dtype=object)
+        none = pd.isna(texts)  # None only: the rest is text
+        if none.any():
+            texts[none] = ""
+        out = np.array(list(map(_encode_string, texts.tolist())), dtype=object)
+        out[none] = "null"
+        return out.tolist()
+    if kinds <= {int, float, type(None)}:  # repr is JSON's text of an int and a float (finite: NaN is None here)
+        out = np.array(list(map(repr, values)), dtype=object)
+        out[pd.isna(np.array(values, dtype=object))] = "null"  # None (no NaN: _json_numbers makes it None)
+        return out.tolist()
+    return [json.dumps(v, ensure_ascii=False, allow_nan=False) for v in values]
+
+
+def _sentence_cells(values: list) -> tuple[list[str], list[str]]:
+    """The reasons as :func:`compact` encodes them: (the sentences in order of first use, each row's
+    JSON list of sentence indices). Each distinct reason is split once."""
+    if not values:
+        return [], []
+    codes, distinct = pd.factorize(np.array(values, dtype=object))
+    parts = [text.split(". ") for text in distinct.tolist()]  # as _split_sentences, the "." put back below
+    counts = np.fromiter(map(len, parts), dtype=np.int64, count=len(parts))
+    flat = np.array(list(chain.from_iterable(parts)), dtype=object)
+    ends = np.cumsum(counts) - 1
+    inner = np.ones(len(flat), dtype=bool)
+    inner[ends] = False
+    flat[inner] = flat[inner] + "."
+    index, sentences = pd.factorize(flat)
+    pieces = index.astype(str).astype(object)
+    pieces[inner] = pieces[inner] + ","
+    pieces[ends] = pieces[ends] + "\x01"
+    lists = "".join(pieces.tolist()).split("\x01")[:-1]
+    encoded = "[" + np.array(lists, dtype=object) + "]"
+    return sentences.tolist(), encoded[codes].tolist()
 
 
 def unpack_data(block: str) -> dict:
