@@ -89,28 +89,11 @@ def plan(
     """
     with handled_errors():
         from .._stages import stage
-        from ..errors import InputError
-        from ..fleet.loader import load_fleet
         from ..io.atomic import OutputDir
         from ..planning.planner import plan_fleet
         from ..report.writer import write_plan
 
-        if workers is not None and workers < 1:
-            raise InputError(f"--workers must be at least 1, got {workers}")
-        with stage("load"):
-            fleet = load_fleet(fleet_file, csv_dialect=str(csv_dialect) if csv_dialect else None)
-        if wear_law is not None:
-            fleet = dataclasses.replace(fleet, wear_law=str(wear_law))
-        if atlas is not None:
-            fleet = dataclasses.replace(fleet, atlas=atlas_choice(atlas))
-        if outputs is not None:
-            from ..fleet.loader import parse_outputs
-
-            fleet = dataclasses.replace(fleet, outputs=parse_outputs(outputs, "--outputs"))
-        if sets:
-            from ..parameters import parse_overrides
-
-            fleet = dataclasses.replace(fleet, vehicle=fleet.vehicle.with_overrides(parse_overrides(sets)))
+        fleet = _load_with_options(fleet_file, csv_dialect, wear_law, atlas, outputs, sets, workers)
         # the report is locked from here (a second run into --out is refused at once), written whole, the
         # answer printed, and only then published in one step: exit code 0 if and only if it is published
         with OutputDir(out) as staged:
@@ -124,6 +107,33 @@ def plan(
                     print_json(_json_payload(result, written))
                 else:
                     _print_summary(result, out, written)
+
+
+def _load_with_options(fleet_file: Path, csv_dialect, wear_law, atlas, outputs, sets, workers):
+    """The fleet file read (the "load" stage), with the command line's options over its settings
+    (``workers`` only checked here)."""
+    from .._stages import stage
+    from ..errors import InputError
+    from ..fleet.loader import load_fleet
+
+    if workers is not None and workers < 1:
+        raise InputError(f"--workers must be at least 1, got {workers}")
+
+    with stage("load"):
+        fleet = load_fleet(fleet_file, csv_dialect=str(csv_dialect) if csv_dialect else None)
+    if wear_law is not None:
+        fleet = dataclasses.replace(fleet, wear_law=str(wear_law))
+    if atlas is not None:
+        fleet = dataclasses.replace(fleet, atlas=atlas_choice(atlas))
+    if outputs is not None:
+        from ..fleet.loader import parse_outputs
+
+        fleet = dataclasses.replace(fleet, outputs=parse_outputs(outputs, "--outputs"))
+    if sets:
+        from ..parameters import parse_overrides
+
+        fleet = dataclasses.replace(fleet, vehicle=fleet.vehicle.with_overrides(parse_overrides(sets)))
+    return fleet
 
 
 def _json_payload(result, written) -> dict:

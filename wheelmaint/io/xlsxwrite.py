@@ -246,12 +246,21 @@ def _sheet_parts(title: str, frame: pd.DataFrame, fills: Mapping[str, Fill], sty
     empty = [t == "" for t in tails]
     for start in range(0, n_rows, _BLOCK_ROWS):
         stop = min(start + _BLOCK_ROWS, n_rows)
-        rows = np.array([str(r) for r in range(start + 2, stop + 2)], dtype=object)
-        block = np.empty((stop - start, n_cols + 2), dtype=object)
-        block[:, 0] = '<row r="' + rows + f'" spans="1:{n_cols}">'
+        rows = np.arange(start + 2, stop + 2).astype(str).astype(object)
+        # each cell is three pieces joined with the rest: '<c r="B', its row number, its tail; no cell
+        # string is made on its own (a missing cell: three empty pieces)
+        block = np.empty((stop - start, 3 * n_cols + 4), dtype=object)
+        block[:, 0] = '<row r="'
+        block[:, 1] = rows
+        block[:, 2] = f'" spans="1:{n_cols}">'
         for j, (letter, tail, skip) in enumerate(zip(letters, tails, empty, strict=True)):
-            cells = (f'<c r="{letter}' + rows) + tail[start:stop]
-            block[:, j + 1] = np.where(skip[start:stop], "", cells)
+            cell = block[:, 3 * j + 3 : 3 * j + 6]
+            cell[:, 0] = f'<c r="{letter}'
+            cell[:, 1] = rows
+            cell[:, 2] = tail[start:stop]
+            missing = skip[start:stop]
+            if missing.any():
+                cell[missing, :2] = ""
         block[:, -1] = "</row>"
         yield "".join(block.ravel().tolist())
     yield "</sheetData>" + (f'<autoFilter ref="A1:{last}"/>' if n_cols else "")

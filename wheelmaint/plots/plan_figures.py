@@ -70,18 +70,39 @@ def plot_life_chart(
 
     The legend lists only what the chart shows.
     """
-    from ..planning.actions import ACTIONS
-    from ..wear.curves import family_name
-
     plt = figure.pyplot()
     levels = sorted(table["speed_kmh"].unique())
     if fleet is not None and len(fleet):
         levels = sorted(set(levels) | set(fleet["speed_kmh"].unique()))
     fig, ax = plt.subplots(figsize=(12, 1.8 + 1.5 * len(levels)))
     shown: dict[str, object] = {}
-    risk_colour = {"high": "C3", "medium": "C1"}
     lo_mm, hi_mm = limit_mm - 3, new_mm + 2
-    edges = np.arange(lo_mm, hi_mm + LIFE_CHART_BIN_MM, LIFE_CHART_BIN_MM)
+    _draw_windows(ax, table, levels, (lo_mm, hi_mm), limit_mm, shown)
+    if fleet is not None and len(fleet):
+        _draw_density(ax, fleet, levels, (lo_mm, hi_mm), shown)
+        _label_flagged(ax, fleet, levels, max_labels)
+    shown["worn-out limit"] = ax.axvline(limit_mm, color="k", lw=1.2, ls="--", zorder=3)
+    ax.axvline(new_mm, color="0.4", lw=0.8, ls=":", zorder=3)
+    ax.legend(list(shown.values()), list(shown.keys()), loc="upper right", fontsize=7, ncol=3)
+    ax.set_yticks(range(len(levels)))
+    ax.set_yticklabels([f"{lv:g} km/h" for lv in levels])
+    ax.set_ylim(-0.7, len(levels) - 0.1)
+    ax.set_xlim(lo_mm, hi_mm)
+    ax.invert_xaxis()
+    ax.set_xlabel("wheel diameter [mm] (new on the left, worn towards the right; dashed: worn-out limit)")
+    ax.set_title("Wheel life chart: integer orders n (grey), windows of the families n, 2n, 3n (lanes)")
+    _drop_overlapping_labels(fig, ax)
+    figure.save_figure(fig, path)
+
+
+def _draw_windows(ax, table: pd.DataFrame, levels: list, span_mm: tuple[float, float], limit_mm: float, shown) -> None:
+    """The life chart's windows: per level row, the integer orders n (grey, labelled) and each family's
+    windows in its lane, shaded by risk; ``span_mm`` the chart's diameter range [mm]."""
+    from ..wear.curves import family_name
+
+    plt = figure.pyplot()
+    risk_colour = {"high": "C3", "medium": "C1"}
+    lo_mm, hi_mm = span_mm
     for row, level in enumerate(levels):
         rows = table[table["speed_kmh"] == level]
         for w in rows.itertuples(index=False):
@@ -110,47 +131,42 @@ def plot_life_chart(
                 shown.setdefault(f"{risk}-risk window", patch)
         for family, offset in _FAMILY_LANE.items():
             ax.text(limit_mm - 1.5, row + offset, family_name(family), fontsize=6, va="center", color="0.4")
-    if fleet is not None and len(fleet):
-        kinds = _action_kinds(fleet)
-        speeds = fleet["speed_kmh"].to_numpy(dtype=float)
-        diameters = np.clip(fleet["diameter_mm"].to_numpy(dtype=float), lo_mm, hi_mm - 1e-9)
-        counts: dict[int, dict[str, np.ndarray]] = {}
-        for row, level in enumerate(levels):
-            at = speeds == level
-            counts[row] = {k: np.histogram(diameters[at & (kinds == k)], edges)[0] for k in ACTIONS}
-        tallest = int(max((np.sum(list(c.values()), axis=0).max() for c in counts.values()), default=0))
-        scale = _DENSITY_HEIGHT / tallest if tallest else 0.0
-        for row, by_kind in counts.items():
-            base = np.full(len(edges) - 1, row + _DENSITY_BASE)
-            for key in ACTIONS:  # most urgent at the bottom
-                n = by_kind[key]
-                if not n.any():
-                    continue
-                top = base + n * scale
-                area = ax.stairs(top, edges, baseline=base, fill=True, color=_ACTION_COLOURS.get(key, "C0"), zorder=4)
-                area.set_alpha(0.85)
-                shown.setdefault(f"wheelset: {key}", area)
-                base = top
-        ax.text(
-            hi_mm,
-            -0.62,
-            f"wheelsets per {LIFE_CHART_BIN_MM:g} mm of diameter (tallest bin: {tallest:,}), at the plan's level",
-            fontsize=6,
-            color="0.3",
-        )
-        _label_flagged(ax, fleet, levels, max_labels)
-    shown["worn-out limit"] = ax.axvline(limit_mm, color="k", lw=1.2, ls="--", zorder=3)
-    ax.axvline(new_mm, color="0.4", lw=0.8, ls=":", zorder=3)
-    ax.legend(list(shown.values()), list(shown.keys()), loc="upper right", fontsize=7, ncol=3)
-    ax.set_yticks(range(len(levels)))
-    ax.set_yticklabels([f"{lv:g} km/h" for lv in levels])
-    ax.set_ylim(-0.7, len(levels) - 0.1)
-    ax.set_xlim(lo_mm, hi_mm)
-    ax.invert_xaxis()
-    ax.set_xlabel("wheel diameter [mm] (new on the left, worn towards the right; dashed: worn-out limit)")
-    ax.set_title("Wheel life chart: integer orders n (grey), windows of the families n, 2n, 3n (lanes)")
-    _drop_overlapping_labels(fig, ax)
-    figure.save_figure(fig, path)
+
+
+def _draw_density(ax, fleet: pd.DataFrame, levels: list, span_mm: tuple[float, float], shown) -> None:
+    """The wheelsets as a density over diameter in each level's row: wheelsets per
+    :data:`LIFE_CHART_BIN_MM` mm, stacked by action (the most urgent at the bottom)."""
+    from ..planning.actions import ACTIONS
+
+    lo_mm, hi_mm = span_mm
+    edges = np.arange(lo_mm, hi_mm + LIFE_CHART_BIN_MM, LIFE_CHART_BIN_MM)
+    kinds = _action_kinds(fleet)
+    speeds = fleet["speed_kmh"].to_numpy(dtype=float)
+    diameters = np.clip(fleet["diameter_mm"].to_numpy(dtype=float), lo_mm, hi_mm - 1e-9)
+    counts: dict[int, dict[str, np.ndarray]] = {}
+    for row, level in enumerate(levels):
+        at = speeds == level
+        counts[row] = {k: np.histogram(diameters[at & (kinds == k)], edges)[0] for k in ACTIONS}
+    tallest = int(max((np.sum(list(c.values()), axis=0).max() for c in counts.values()), default=0))
+    scale = _DENSITY_HEIGHT / tallest if tallest else 0.0
+    for row, by_kind in counts.items():
+        base = np.full(len(edges) - 1, row + _DENSITY_BASE)
+        for key in ACTIONS:  # most urgent at the bottom
+            n = by_kind[key]
+            if not n.any():
+                continue
+            top = base + n * scale
+            area = ax.stairs(top, edges, baseline=base, fill=True, color=_ACTION_COLOURS.get(key, "C0"), zorder=4)
+            area.set_alpha(0.85)
+            shown.setdefault(f"wheelset: {key}", area)
+            base = top
+    ax.text(
+        hi_mm,
+        -0.62,
+        f"wheelsets per {LIFE_CHART_BIN_MM:g} mm of diameter (tallest bin: {tallest:,}), at the plan's level",
+        fontsize=6,
+        color="0.3",
+    )
 
 
 def _action_kinds(fleet: pd.DataFrame) -> np.ndarray:
