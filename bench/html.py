@@ -13,10 +13,12 @@
   files; timed from ``page.goto`` until the page's script has run (``html[data-ready]``, set at the
   end of plan.js: the table rendered, the filters filled). The median is reported, and the in-page
   ``performance.now()`` at that point (from navigation start) beside it.
-* **Targets**: the example under 1 s; 10,000 wheelsets under 3 s and plan.html under 10 MB. PASS/MISS.
+* **Targets**: the example under 1 s; the generated fleet (10,000 wheelsets, or ``--wheelsets N``: issue 23
+  asks for 100,000) under 3 s and plan.html under 10 MB. PASS/MISS.
 
 Run: ``.venv/bin/python bench/html.py`` (the first plan on a fresh machine measures the growth curves,
-tens of seconds; later runs read them from the cache).
+tens of seconds; later runs read them from the cache); ``--wheelsets 100000`` plans 100,000 wheelsets
+(a few minutes of planning before the pages are opened).
 """
 
 from __future__ import annotations
@@ -120,9 +122,15 @@ def _load_once(browser, path: Path) -> tuple[float, float, int]:
 
 
 def main() -> int:
+    import argparse
+
     from playwright.sync_api import sync_playwright
 
     from wheelmaint.fleet.loader import load_fleet
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--wheelsets", type=int, default=N_BIG, help="the generated fleet's size (default 10,000)")
+    n_big = parser.parse_args().wheelsets
 
     if not Path(CHROMIUM).exists():
         print(f"{CHROMIUM} is missing (apt-get install chromium): nothing measured")
@@ -131,7 +139,7 @@ def main() -> int:
     with tempfile.TemporaryDirectory(prefix="wheelmaint-bench-html-") as tmp:
         reports = [
             _report("example", base, Path(tmp) / "example", value=True),
-            _report(f"{N_BIG:,} wheelsets", big_fleet(base), Path(tmp) / "big", value=False),
+            _report(f"{n_big:,} wheelsets", big_fleet(base, n_big), Path(tmp) / "big", value=False),
         ]
         times: dict[str, list[tuple[float, float, int]]] = {r["label"]: [] for r in reports}
         with sync_playwright() as p:
@@ -163,7 +171,7 @@ def main() -> int:
             f"{min(walls):>5.2f}-{max(walls):.2f}s {'<' + format(target, 'g') + ' s':>7}  "
             f"{'PASS' if passed else 'MISS'}" + (f" ({errors} console errors)" if errors else "")
         )
-    print(f"(MB: 10^6 bytes; the limit for plan.html at 10,000 wheelsets: 10 MiB = {TARGET_BIG_BYTES:,} bytes)")
+    print(f"(MB: 10^6 bytes; the limit for plan.html at {n_big:,} wheelsets: 10 MiB = {TARGET_BIG_BYTES:,} bytes)")
     return 0 if ok else 1
 
 
