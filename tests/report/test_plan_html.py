@@ -547,3 +547,35 @@ def test_the_data_block_built_by_column_is_the_row_by_row_one(result):
         full = page_data(case)
         assert block == packed_data(full)
         assert data["rows"] == full["rows"][:5]
+
+
+@pytest.mark.browser
+def test_a_filter_of_many_ids_is_a_text_box(browser, report, plan_csv):
+    """Past ``MAX_OPTIONS`` choices (500 on a page; 2 here, set before the script runs) the trainset and
+    car filters are text boxes for an exact id, not lists: a fleet without structure has a trainset
+    per wheelset, and 100,000 options take a browser seconds to lay out."""
+    context = browser.new_context(viewport={"width": 1280, "height": 800})
+    context.add_init_script("window.wheelmaintMaxOptions = 2")
+    try:
+        page = context.new_page()
+        page.goto((report / "plan.html").resolve().as_uri())
+        page.wait_for_selector("html[data-ready='1']", state="attached")
+        assert page.eval_on_selector("#wm-f-trainset", "e => e.tagName") == "INPUT"
+        trainset = sorted(plan_csv["trainset"].unique())[1]
+        page.fill("#wm-f-trainset", trainset)
+        page.dispatch_event("#wm-f-trainset", "change")
+        chosen = plan_csv[plan_csv["trainset"] == trainset]
+        assert int(page.get_attribute("#wm-status", "data-matching")) == len(chosen) > 0
+        # the car filter follows the trainset: a text box while that trainset has more than 2 cars
+        cars = sorted(chosen["car"].unique())
+        tag = page.eval_on_selector("#wm-f-car", "e => e.tagName")
+        assert tag == ("INPUT" if len(cars) > 2 else "SELECT")
+        page.fill("#wm-f-car", cars[0]) if tag == "INPUT" else page.select_option("#wm-f-car", cars[0])
+        page.dispatch_event("#wm-f-car", "change")
+        in_car = chosen[chosen["car"] == cars[0]]
+        assert int(page.get_attribute("#wm-status", "data-matching")) == len(in_car) > 0
+        page.fill("#wm-f-trainset", "no-such-trainset")
+        page.dispatch_event("#wm-f-trainset", "change")
+        assert int(page.get_attribute("#wm-status", "data-matching")) == 0
+    finally:
+        context.close()

@@ -153,12 +153,29 @@
     }
   }
   function label(key) { const col = COLUMNS.find((c) => c.key === key); return col ? col.label : key; }
-  function options(select, values) {
-    const keep = select.value;
-    select.replaceChildren();
-    el("option", { value: "" }, select, "all");
-    for (const v of values) el("option", { value: v }, select, v);
-    select.value = values.indexOf(keep) >= 0 ? keep : "";
+  // A list of more choices than this is a text box for an exact id instead: a fleet without structure
+  // has one trainset per wheelset, and 100,000 <option>s take the browser seconds to lay out.
+  const MAX_OPTIONS = window.wheelmaintMaxOptions || 500;
+  function options(id, values) {
+    let control = $(id);
+    const keep = control.value;
+    const listed = values.length <= MAX_OPTIONS;
+    if (listed !== (control.tagName === "SELECT")) {
+      const fresh = document.createElement(listed ? "select" : "input");
+      fresh.id = id;
+      if (!listed) {
+        fresh.type = "search";
+        fresh.placeholder = values.length.toLocaleString("en-US") + " ids: type one";
+      }
+      control.replaceWith(fresh);
+      control = fresh;
+    }
+    if (listed) {
+      control.replaceChildren();
+      el("option", { value: "" }, control, "all");
+      for (const v of values) el("option", { value: v }, control, v);
+    }
+    control.value = values.indexOf(keep) >= 0 ? keep : "";
   }
   function unique(col, filter) {
     const seen = new Set();
@@ -166,7 +183,7 @@
     return Array.from(seen).sort();
   }
   function carOptions() {
-    options($("wm-f-car"), unique("car", state.trainset ? (r) => r[C.trainset] === state.trainset : null));
+    options("wm-f-car", unique("car", state.trainset ? (r) => r[C.trainset] === state.trainset : null));
     state.car = $("wm-f-car").value;
   }
   function setupTable() {
@@ -175,7 +192,7 @@
     document.querySelector(".wm-pager").hidden = false;
     const note = $("wm-truncated");
     if (note) note.hidden = true;
-    options($("wm-f-trainset"), unique("trainset"));
+    options("wm-f-trainset", unique("trainset"));
     carOptions();
     for (const col of COLUMNS) {
       if (col.key === "reason") continue;
@@ -188,10 +205,15 @@
         apply();
       });
     }
-    const bind = (id, key, handler) => $(id).addEventListener("change", (ev) => {
-      state[key] = ev.target.value;
+    // one listener on the form: a filter's control may be replaced (a list, or a text box: options())
+    const filters = {};
+    const bind = (id, key, handler) => { filters[id] = { key, handler }; };
+    $("wm-controls").addEventListener("change", (ev) => {
+      const filter = filters[ev.target.id];
+      if (!filter) return;
+      state[filter.key] = ev.target.value;
       state.page = 0;
-      if (handler) handler();
+      if (filter.handler) filter.handler();
       apply();
     });
     let timer = null;
