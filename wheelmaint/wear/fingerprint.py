@@ -109,6 +109,7 @@ _CYCLE_WINDOW_S = 0.05
 #: detunings included, is stored in the file itself.)
 _PHYSICS_SOURCES = (
     "parameters.py",
+    "parameter_specs.py",  # the unit scale of every vehicle-file value
     "laws",
     "model",
     "analysis/stability.py",
