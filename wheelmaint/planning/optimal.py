@@ -128,18 +128,19 @@ def interval_costs(
     fractions = np.linspace(0.0, 1.0, _SAMPLES_PER_INTERVAL)
     exposure_km = np.zeros(targets.size)
     p_forced = np.zeros(targets.size)
+    rows = _rows_by_diameter(cumulative)  # (G, S, K): one contiguous row per grid diameter
     for wear_factor, wear_weight in _lognormal_nodes(wear_rate_sd):
         diameters = targets[:, None] - drop_mm[:, None] * wear_factor * fractions[None, :]  # (T, N)
-        at = _interpolate(grid_mm, cumulative, diameters.ravel()).reshape(*cumulative.shape[:2], *diameters.shape)
-        gained = (at[..., :1] - at).max(axis=1)  # (S, T, N): e-folds since the turning, fastest family
+        gained = _gained_efolds(grid_mm, rows, diameters)  # (T, N, S): e-folds since the turning, fastest family
         for roughness_factor, roughness_weight in _lognormal_nodes(roughness_sd_db * math.log(10.0) / 20.0):
             log_amplitude = math.log(roughness_um * roughness_factor) + gained
             above_exposure = log_amplitude > math.log(costs.polygon_exposure_um)
             at_hard = log_amplitude >= math.log(costs.polygon_hard_limit_um)
-            before_forced = np.cumsum(at_hard, axis=-1) == 0
+            before_forced = ~np.logical_or.accumulate(at_hard, axis=1)
             weight = wear_weight * roughness_weight
-            exposure_km += weight * (w @ ((above_exposure & before_forced).mean(axis=-1) * length_km))
-            p_forced += weight * (w @ at_hard.any(axis=-1))
+            exposed = np.ascontiguousarray(((above_exposure & before_forced).mean(axis=1) * length_km[:, None]).T)
+            exposure_km += weight * (w @ exposed)
+            p_forced += weight * (w @ np.ascontiguousarray(at_hard.any(axis=1).T))
     forced_eur = costs.forced_turning_eur(cut_mm)
     polygon_eur = exposure_km * costs.polygon_eur_per_km + p_forced * forced_eur
     return IntervalCosts(targets, exposure_km, p_forced, polygon_eur)
@@ -152,13 +153,27 @@ def _lognormal_nodes(sd: float) -> list[tuple[float, float]]:
     return [(math.exp(-math.sqrt(3.0) * sd), 1.0 / 6.0), (1.0, 2.0 / 3.0), (math.exp(math.sqrt(3.0) * sd), 1.0 / 6.0)]
 
 
-def _interpolate(grid_mm: np.ndarray, cumulative: np.ndarray, d_mm: np.ndarray) -> np.ndarray:
-    """``cumulative`` (S, K, G) interpolated linearly in diameter at ``d_mm`` -> (S, K, len(d_mm))."""
+def _rows_by_diameter(cumulative: np.ndarray) -> np.ndarray:
+    """``cumulative`` (S, K, G) laid out as (G, S, K), so an interpolation gathers whole rows."""
+    return np.ascontiguousarray(np.moveaxis(cumulative, -1, 0))
+
+
+def _gained_efolds(grid_mm: np.ndarray, rows: np.ndarray, diameters_mm: np.ndarray) -> np.ndarray:
+    """E-folds gained from each row's first diameter to each of its diameters, by the fastest family.
+
+    ``rows`` (G, S, K) is the cumulative growth by grid diameter (:func:`_rows_by_diameter`),
+    ``diameters_mm`` (T, N) the samples of T intervals, the first of each its start; returns (T, N, S):
+    ``max_k (C_k(first) - C_k(sample))``, with C interpolated linearly in diameter on the grid.
+    """
     step = grid_mm[1] - grid_mm[0]
-    u = np.clip((d_mm - grid_mm[0]) / step, 0.0, grid_mm.size - 1.000001)
+    u = np.clip((diameters_mm - grid_mm[0]) / step, 0.0, grid_mm.size - 1.000001)
     i = u.astype(int)
-    t = u - i
-    return cumulative[..., i] * (1.0 - t) + cumulative[..., i + 1] * t
+    t = (u - i)[..., None, None]
+    at = rows[i] * (1.0 - t) + rows[i + 1] * t  # (T, N, S, K)
+    gained = at[:, :1, :, 0] - at[..., 0]
+    for k in range(1, at.shape[-1]):
+        np.maximum(gained, at[:, :1, :, k] - at[..., k], out=gained)
+    return gained
 
 
 @dataclass(frozen=True)

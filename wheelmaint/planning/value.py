@@ -83,7 +83,8 @@ def value_comparison(result, due_now_km: np.ndarray | None = None) -> pd.DataFra
     DataFrame
         Rows ``plan`` and ``routine``; km, mm and um in the column names.
     """
-    rows = [{"policy": policy, **_simulate(result, policy, due_now_km)} for policy in ("plan", "routine")]
+    books: dict[float, IntervalPrices] = {}  # one per level, shared by both policies
+    rows = [{"policy": policy, **_simulate(result, policy, due_now_km, books)} for policy in ("plan", "routine")]
     return pd.DataFrame(rows, columns=list(VALUE_COLUMNS))
 
 
@@ -119,7 +120,7 @@ def life_rules(fleet, d0: np.ndarray) -> PathRules:
     return dataclasses.replace(rules, horizon_km=max(life_km, 0.0) + rules.interval_km)
 
 
-def _simulate(result, policy: str, due_now_km: np.ndarray | None) -> dict:
+def _simulate(result, policy: str, due_now_km: np.ndarray | None, books: dict[float, IntervalPrices]) -> dict:
     fleet, plan = result.fleet, result.plan
     ws = fleet.wheelsets
     d0 = ws["diameter_mm"].to_numpy(dtype=float)
@@ -164,7 +165,8 @@ def _simulate(result, policy: str, due_now_km: np.ndarray | None) -> dict:
         upper, lower, _ = intervals_of(paths)
         efolds.append(evaluation.exposure(upper, lower))
         replacements += int(np.isfinite(paths.replaced_km).sum())
-        exposed, forced = polygon_of_intervals(evaluation, upper, lower, rules, fleet.costs)
+        book = books.setdefault(lv, IntervalPrices(evaluation, rules, fleet.costs))
+        exposed, forced = polygon_of_intervals(evaluation, upper, lower, rules, fleet.costs, book)
         exposure_km += float(exposed.sum())
         forced_turnings += float(forced.sum())
     gained = np.concatenate(efolds) if efolds else np.empty(0)
@@ -207,19 +209,59 @@ def _simulate(result, policy: str, due_now_km: np.ndarray | None) -> dict:
 
 
 def polygon_of_intervals(
-    evaluation, upper: np.ndarray, lower: np.ndarray, rules: PathRules, costs
+    evaluation, upper: np.ndarray, lower: np.ndarray, rules: PathRules, costs, book: IntervalPrices | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
     """Expected km with a polygon above ``costs.polygon_exposure_um``, and expected turnings forced by
     one at ``costs.polygon_hard_limit_um``, over the intervals (upper, lower) [mm] of the paths, as
     the life programme prices them (:func:`~wheelmaint.planning.optimal.interval_costs`: the
     turning leaves the lathe roughness, spread as the programme has it; f2 over the level's
-    scenarios)."""
-    keys = np.stack([np.rint(upper / _PRICE_STEP_MM), np.rint(np.maximum(upper - lower, 0.0) / _PRICE_STEP_MM)], 1)
-    distinct, inverse = np.unique(keys, axis=0, return_inverse=True)
-    exposed, forced = _price_intervals(
-        evaluation, distinct[:, 0] * _PRICE_STEP_MM, distinct[:, 1] * _PRICE_STEP_MM, rules, costs
-    )
-    return exposed[inverse.ravel()], forced[inverse.ravel()]
+    scenarios). ``book``: the prices already known for this evaluation (both policies of the value
+    comparison share theirs); a new one by default."""
+    book = IntervalPrices(evaluation, rules, costs) if book is None else book
+    return book.price(upper, lower)
+
+
+class IntervalPrices:
+    """Each distinct interval of one level's evaluation priced once, however many wheels or policies
+    have it: intervals are keyed by (start, wear) on the grid of ``_PRICE_STEP_MM``.
+
+    Parameters
+    ----------
+    evaluation : LevelEvaluation
+        The level's growth over its f2 scenarios.
+    rules : PathRules
+        The path rules (the wear per km and the routine cut).
+    costs : Costs
+        The prices.
+    """
+
+    def __init__(self, evaluation, rules: PathRules, costs) -> None:
+        self.evaluation, self.rules, self.costs = evaluation, rules, costs
+        self._codes = np.empty(0, dtype=np.int64)  # sorted keys of the intervals priced so far
+        self._exposed = np.empty(0)
+        self._forced = np.empty(0)
+
+    def price(self, upper: np.ndarray, lower: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Expected exposure km and forced turnings of each interval (upper, lower) [mm]."""
+        start = np.rint(upper / _PRICE_STEP_MM).astype(np.int64)
+        drop = np.rint(np.maximum(upper - lower, 0.0) / _PRICE_STEP_MM).astype(np.int64)
+        codes = (start << 32) | drop
+        new = np.setdiff1d(codes, self._codes)  # sorted, distinct
+        if new.size:
+            exposed, forced = _price_intervals(
+                self.evaluation,
+                (new >> 32) * _PRICE_STEP_MM,
+                (new & 0xFFFFFFFF) * _PRICE_STEP_MM,
+                self.rules,
+                self.costs,
+            )
+            merged = np.concatenate([self._codes, new])
+            order = np.argsort(merged, kind="stable")
+            self._codes = merged[order]
+            self._exposed = np.concatenate([self._exposed, exposed])[order]
+            self._forced = np.concatenate([self._forced, forced])[order]
+        at = np.searchsorted(self._codes, codes)
+        return self._exposed[at], self._forced[at]
 
 
 def _price_intervals(evaluation, upper: np.ndarray, drop_mm: np.ndarray, rules: PathRules, costs):
