@@ -8,7 +8,7 @@ import numpy as np
 from ..fleet.defaults import CAMPAIGN_SD_HZ
 from ..fleet.loader import Fleet
 from .evaluation import FrequencyBelief
-from .level_paths import _Context, _evaluate_levels, _level_paths
+from .level_paths import _Context, _evaluate_levels, _level_p_high
 from .reasons import campaign_note
 
 
@@ -46,5 +46,5 @@ def _campaign_note(context: _Context, per_level, curve_sets, laws) -> str:
     grid = next(iter(context.evaluations.values())).grid_mm
     evaluations = _evaluate_levels(fleet, curve_sets, laws, sharp, grid)
     sharper = _Context(fleet, evaluations, sharp, context.cycle)  # the same cycle: it does not depend on f2
-    then = sum(int((np.nan_to_num(_level_paths(sharper, lv).p_high) >= q - 1e-12).sum()) for lv in evaluations)
+    then = sum(int((np.nan_to_num(_level_p_high(sharper, lv)) >= q - 1e-12).sum()) for lv in evaluations)
     return campaign_note(now, then, q, CAMPAIGN_SD_HZ)

@@ -10,7 +10,7 @@ import numpy as np
 
 from ..fleet.loader import Fleet
 from .evaluation import FrequencyBelief, LevelEvaluation, evaluate_level, weighted_quantiles
-from .path import PathRules, WheelPaths, checked_paths
+from .path import PathRules, WheelPaths, checked_paths, plan_paths
 from .policy import level_policy
 
 
@@ -57,13 +57,21 @@ def _turning_cycle(fleet: Fleet, due_now_km: np.ndarray | None = None) -> _Cycle
 
 
 def _paths(
-    fleet: Fleet, next_km: np.ndarray, high: np.ndarray, rules: PathRules, due_now_km: np.ndarray, forbidden=None
+    fleet: Fleet,
+    next_km: np.ndarray,
+    high: np.ndarray,
+    rules: PathRules,
+    due_now_km: np.ndarray,
+    forbidden=None,
+    checked: bool = True,
 ) -> WheelPaths:
-    """Every wheelset's path (:func:`~wheelmaint.planning.path.checked_paths`)."""
+    """Every wheelset's path (:func:`~wheelmaint.planning.path.checked_paths`; unchecked,
+    :func:`~wheelmaint.planning.path.plan_paths`, where only a count is wanted: the campaign note)."""
     ws = fleet.wheelsets
     d = ws["diameter_mm"].to_numpy(dtype=float)
     labels = ws["trainset"].to_numpy(), ws["bogie"].to_numpy(), ws["car"].to_numpy()
-    return checked_paths(d, *labels, next_km, high, rules, due_now_km=due_now_km, forbidden_mm=forbidden)
+    simulate = checked_paths if checked else plan_paths
+    return simulate(d, *labels, next_km, high, rules, due_now_km=due_now_km, forbidden_mm=forbidden)
 
 
 @dataclass(frozen=True, eq=False)
@@ -123,21 +131,42 @@ def _next_turning_km(fleet: Fleet) -> np.ndarray:
     return km
 
 
+def _planned_efolds(context: _Context, level: float, checked: bool = True) -> tuple[WheelPaths, np.ndarray]:
+    """Each wheelset's path at ``level`` under the fleet's policy (rule, optimal or routine:
+    policy.py) and its e-folds over the horizon (scenarios, wheelsets)."""
+    fleet, evaluation, cycle = context.fleet, context.evaluations[level], context.cycle
+    turning = level_policy(fleet, evaluation)
+    paths = _paths(
+        fleet, cycle.next_km, turning.visit_high_mm, cycle.rules, cycle.due_now_km, turning.forbidden_mm, checked
+    )
+    return paths, evaluation.path_efolds(paths.segments)
+
+
+def _high_probability(context: _Context, level: float, efolds: np.ndarray) -> np.ndarray:
+    """p_high of each wheelset along its path (NaN at the limit)."""
+    radial_mm = context.fleet.horizon_km * context.diameter_drop_per_km / 2.0
+    high = efolds >= context.fleet.risk.high_efolds_per_mm * radial_mm
+    return np.where(context.cycle.at_limit, np.nan, context.evaluations[level].weights @ high)
+
+
+def _level_p_high(context: _Context, level: float) -> np.ndarray:
+    """p_high along the unchecked paths: all the campaign note counts (the plan's own are checked)."""
+    _, efolds = _planned_efolds(context, level, checked=False)
+    return _high_probability(context, level, efolds)
+
+
 def _level_paths(context: _Context, level: float) -> _LevelPaths:
     fleet, evaluation, cycle = context.fleet, context.evaluations[level], context.cycle
     d = fleet.wheelsets["diameter_mm"].to_numpy(dtype=float)
     high = evaluation.high_intervals()
-    turning = level_policy(fleet, evaluation)  # the fleet's policy: rule, optimal or routine (policy.py)
-    paths = _paths(fleet, cycle.next_km, turning.visit_high_mm, cycle.rules, cycle.due_now_km, turning.forbidden_mm)
-    efolds = evaluation.path_efolds(paths.segments)
+    paths, efolds = _planned_efolds(context, level)
     radial_mm = fleet.horizon_km * context.diameter_drop_per_km / 2.0
     weights = evaluation.weights
-    p_high = weights @ (efolds >= fleet.risk.high_efolds_per_mm * radial_mm)
+    p_high = _high_probability(context, level, efolds)
     p_growth = weights @ (efolds > fleet.risk.medium_efolds_per_mm * radial_mm)
     expected = weights @ efolds
     low90, high90 = weighted_quantiles(efolds, weights, (0.05, 0.95))
     extra = _cuts(paths, d.size) - _cuts(cycle.routine, d.size)
-    p_high = np.where(cycle.at_limit, np.nan, p_high)
     return _LevelPaths(
         level,
         evaluation,

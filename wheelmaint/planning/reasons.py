@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 
 import numpy as np
 import pandas as pd
@@ -93,9 +93,8 @@ def wheelset_reasons(
     q = fleet.risk.high_probability
     limit = fleet.limit_diameter_mm
     driver = _driver_text(belief, evaluations)
-    rows = frame.to_dict("records")
     out = []
-    for i, r in enumerate(rows):
+    for i, r in enumerate(_records(frame)):
         parts = []
         dia = r["diameter_mm"]
         if dia <= limit:
@@ -125,6 +124,14 @@ def wheelset_reasons(
         parts += _action_texts(r, fleet, q, entered_window[i], replace_from_date[i])
         out.append(" ".join(parts))
     return out
+
+
+def _records(frame: pd.DataFrame) -> Iterator[dict]:
+    """The rows of ``frame`` as dicts of Python scalars, as ``frame.to_dict("records")`` gives them, built
+    from each column's list (a fifth of its time at 10,000 rows)."""
+    columns = list(frame.columns)
+    for values in zip(*(frame[c].tolist() for c in columns), strict=True):
+        yield dict(zip(columns, values, strict=True))
 
 
 def _action_texts(r, fleet: Fleet, q: float, window: tuple[float, float] | None, replace_from_date) -> list[str]:
