@@ -10,7 +10,8 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from wheelmaint.planning.path import PathRules, check_invariants, plan_paths
+from wheelmaint.planning.path import PathRules, plan_paths
+from wheelmaint.planning.path_check import check_invariants
 
 RULES = PathRules(
     drop_per_km=1e-5,  # 0.05 mm of radius per 10,000 km

@@ -10,7 +10,8 @@ import numpy as np
 
 from ..fleet.loader import Fleet
 from .evaluation import FrequencyBelief, LevelEvaluation, evaluate_level, weighted_quantiles
-from .path import PathRules, WheelPaths, checked_paths, plan_paths
+from .path import PathRules, WheelPaths, plan_paths
+from .path_check import checked_paths
 from .policy import level_policy
 
 
@@ -65,7 +66,7 @@ def _paths(
     forbidden=None,
     checked: bool = True,
 ) -> WheelPaths:
-    """Every wheelset's path (:func:`~wheelmaint.planning.path.checked_paths`; unchecked,
+    """Every wheelset's path (:func:`~wheelmaint.planning.path_check.checked_paths`; unchecked,
     :func:`~wheelmaint.planning.path.plan_paths`, where only a count is wanted: the campaign note)."""
     ws = fleet.wheelsets
     d = ws["diameter_mm"].to_numpy(dtype=float)
