@@ -161,6 +161,24 @@ def _better(
     return _cost_mm(candidate, visit_mm) < _cost_mm(incumbent, visit_mm) - margin
 
 
+def _trainset_reasons(
+    scores: pd.DataFrame, drivers_at: dict, fleet: Fleet, evaluations: Mapping[float, LevelEvaluation]
+) -> tuple[list[str], list[str]]:
+    """Each trainset's reason (:func:`~wheelmaint.planning.reasons.trainset_reason`) and its driving
+    wheelsets, in the order of ``scores``."""
+    columns = list(scores.columns)
+    records = [dict(zip(columns, r, strict=True)) for r in zip(*(scores[c].tolist() for c in columns), strict=True)]
+    reasons, driving = [], []
+    for s in records:
+        drivers = drivers_at.get((s["trainset"], s["current_speed_kmh"]), [])
+        here, level = s["current_speed_kmh"], s["recommended_speed_kmh"]
+        reasons.append(
+            trainset_reason(s, here=here, level=level, drivers=drivers, fleet=fleet, evaluations=evaluations)
+        )
+        driving.append(" ".join(drivers))
+    return reasons, driving
+
+
 def trainset_table(
     plan: pd.DataFrame,
     actions: pd.Series,
@@ -201,23 +219,7 @@ def trainset_table(
     next_km = by_name["next_turning_km"].min().reindex(names).to_numpy(dtype=float)
     next_date = by_name["next_turning_date"].min().reindex(names).to_numpy()
     kinds = kinds.reindex(names.to_numpy())
-    drivers_at = _drivers(risk, q)
-    columns = list(scores.columns)
-    records = [dict(zip(columns, r, strict=True)) for r in zip(*(scores[c].tolist() for c in columns), strict=True)]
-    reasons, driving = [], []
-    for s in records:
-        drivers = drivers_at.get((s["trainset"], s["current_speed_kmh"]), [])
-        reasons.append(
-            trainset_reason(
-                s,
-                here=s["current_speed_kmh"],
-                level=s["recommended_speed_kmh"],
-                drivers=drivers,
-                fleet=fleet,
-                evaluations=evaluations,
-            )
-        )
-        driving.append(" ".join(drivers))
+    reasons, driving = _trainset_reasons(scores, _drivers(risk, q), fleet, evaluations)
     recommended = scores["recommended_speed_kmh"].to_numpy(dtype=float)
 
     def at_recommended(key: str) -> np.ndarray:

@@ -323,8 +323,7 @@ def _simulate(
     left = np.zeros(idx.size, dtype=bool)
     codes = pd.factorize(trainset[idx])[0]
     n_ts = int(codes.max(initial=-1)) + 1
-    d = d0[idx].copy()
-    m = idx.size
+    d, m = d0[idx].copy(), idx.size
     rate = rules.drop_per_km
     alive = np.ones(m, dtype=bool)
     running = np.ones(m, dtype=bool)  # its trainset has events to come
@@ -342,38 +341,15 @@ def _simulate(
             break
         seg_end = np.minimum(sched, rules.horizon_km)
         lower = d - (seg_end - t) * rate
-        entry, _ = first_entry(high, d, lower)
-        due = np.full(m, np.inf)
-        why = np.full(m, "", dtype=object)
-        due_win = t + np.maximum(d - (np.nan_to_num(entry) + rules.margin_mm), 0.0) / rate
-        due_lim = t + np.maximum(d - rules.limit_mm, 0.0) / rate
-        for mask, value, text in (
-            (act & ~skip_window & np.isfinite(entry), due_win, "window"),
-            (act & np.isfinite(urgent_left), urgent_left, "measured polygon"),
-            (act & (lower < rules.limit_mm - _TOLERANCE_MM), due_lim, "limit"),
-        ):
-            earlier = mask & (value <= due)
-            due = np.where(earlier, value, due)
-            why = np.where(earlier, text, why)
-        due = np.where(due < seg_end, np.maximum(due, t), np.inf)
+        due, why = _due(act, d, t, lower, seg_end, first_entry(high, d, lower)[0], skip_window, urgent_left, rules)
         if batch and np.isfinite(due).any():
             out = np.isin(codes, codes[np.isfinite(due)])
             left |= out & alive
             alive &= ~out
             continue
         if np.isfinite(due).any():
-            first_due = np.full(n_ts, np.inf)
-            np.minimum.at(first_due, codes, due)
-            k = first_due[codes]  # each trainset's visit (inf: none now)
-            visiting = act & np.isfinite(k)
-            members = np.isfinite(due) & (due <= k + rules.unscheduled_window_km)
-            since = np.full(n_ts, -np.inf)
-            np.maximum.at(since, codes[act], t[act])
-            _wear(idx, d, t, np.where(visiting, k, t), visiting, rate, state)
-            visit_codes += _visits(idx, codes, bogies, d, first_due, since, members, due, why, visiting, alive,
-                                   skip_window, sched, b, c, forbidden, rules, trainset, state)  # fmt: skip
-            urgent_left[members] = np.inf
-            steps[np.unique(codes[visiting])] += 1
+            visit_codes += _visit_step(idx, codes, bogies, d, t, due, why, act, alive, skip_window, sched, b, c,
+                                       urgent_left, steps, forbidden, rules, trainset, state)  # fmt: skip
         else:
             _wear(idx, d, t, seg_end, act, rate, state)
             turning = act & (sched < rules.horizon_km)
@@ -394,16 +370,61 @@ def _simulate(
         alive &= ~left
     state.end_mm[idx] = np.where(alive, d, state.end_mm[idx])
     if left.any():  # take back what the batch did to the trainsets that left it
-        gone = np.zeros(state.end_mm.size, dtype=bool)
-        gone[idx[left]] = True
-        state.events[events_before:] = [e for e in state.events[events_before:] if not gone[e.row]]
-        for i in range(chunks_before, len(state.chunks)):
-            rows, upper, lower = state.chunks[i]
-            keep = ~gone[rows]
-            state.chunks[i] = (rows[keep], upper[keep], lower[keep])
+        _take_back(state, idx[left], events_before, chunks_before)
     if one_by_one:
         _in_trainset_order(state, events_before, visits_before, idx, codes, visit_codes)
     return left
+
+
+def _due(act, d, t, lower, seg_end, entry, skip_window, urgent_left, rules: PathRules):
+    """Each wheel's km due off its schedule before ``seg_end`` (inf: not due) and why: the earliest of a
+    window's entry (``entry``, less the margin), a measured polygon's km and the limit."""
+    rate = rules.drop_per_km
+    due = np.full(d.size, np.inf)
+    why = np.full(d.size, "", dtype=object)
+    due_win = t + np.maximum(d - (np.nan_to_num(entry) + rules.margin_mm), 0.0) / rate
+    due_lim = t + np.maximum(d - rules.limit_mm, 0.0) / rate
+    for mask, value, text in (
+        (act & ~skip_window & np.isfinite(entry), due_win, "window"),
+        (act & np.isfinite(urgent_left), urgent_left, "measured polygon"),
+        (act & (lower < rules.limit_mm - _TOLERANCE_MM), due_lim, "limit"),
+    ):
+        earlier = mask & (value <= due)
+        due = np.where(earlier, value, due)
+        why = np.where(earlier, text, why)
+    return np.where(due < seg_end, np.maximum(due, t), np.inf), why
+
+
+def _visit_step(idx, codes, bogies, d, t, due, why, act, alive, skip_window, sched, b, c, urgent_left, steps,
+                forbidden, rules: PathRules, trainset, state: _State) -> list[int]:  # fmt: skip
+    """Every trainset with a wheel due comes to its lathe visit at its earliest due km; returns the
+    trainset code of each visit recorded."""
+    n_ts = steps.size
+    first_due = np.full(n_ts, np.inf)
+    np.minimum.at(first_due, codes, due)
+    k = first_due[codes]  # each trainset's visit (inf: none now)
+    visiting = act & np.isfinite(k)
+    members = np.isfinite(due) & (due <= k + rules.unscheduled_window_km)
+    since = np.full(n_ts, -np.inf)
+    np.maximum.at(since, codes[act], t[act])
+    _wear(idx, d, t, np.where(visiting, k, t), visiting, rules.drop_per_km, state)
+    visited = _visits(idx, codes, bogies, d, first_due, since, members, due, why, visiting, alive,
+                      skip_window, sched, b, c, forbidden, rules, trainset, state)  # fmt: skip
+    urgent_left[members] = np.inf
+    steps[np.unique(codes[visiting])] += 1
+    return visited
+
+
+def _take_back(state: _State, rows_gone: np.ndarray, events_before: int, chunks_before: int) -> None:
+    """Remove the events and wear segments recorded since ``events_before``/``chunks_before`` of the
+    wheels ``rows_gone`` (trainsets that left a batch)."""
+    gone = np.zeros(state.end_mm.size, dtype=bool)
+    gone[rows_gone] = True
+    state.events[events_before:] = [e for e in state.events[events_before:] if not gone[e.row]]
+    for i in range(chunks_before, len(state.chunks)):
+        rows, upper, lower = state.chunks[i]
+        keep = ~gone[rows]
+        state.chunks[i] = (rows[keep], upper[keep], lower[keep])
 
 
 def _in_trainset_order(state: _State, events_before: int, visits_before: int, idx, codes, visit_codes) -> None:

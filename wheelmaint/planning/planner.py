@@ -118,8 +118,13 @@ class FleetPlan:
 
     def attention(self, n: int = 10) -> pd.DataFrame:
         """The wheelsets that need action first (replace, unscheduled, deeper turning, level; soonest first)."""
-        ordered = self.plan.iloc[urgency_order(self.plan)]
+        ordered = self.plan.iloc[self.urgency_order()]
         return ordered[ordered["recommended_action"] != Action.KEEP].head(n)
+
+    def urgency_order(self) -> np.ndarray:
+        """Row positions of :attr:`plan`, most urgent first (:func:`urgency_order`, on the planner's
+        own action kinds)."""
+        return urgency_order(self.plan, self.actions if len(self.actions) == len(self.plan) else None)
 
     def to_frame(self) -> pd.DataFrame:
         """The plan: one row per wheelset (:attr:`plan`)."""
@@ -128,7 +133,7 @@ class FleetPlan:
     def work_list(self) -> pd.DataFrame:
         """The depot's work: wheelsets to replace, to turn off the schedule, or to turn deeper than routine,
         soonest first (a speed-level change is the operator's, not the depot's)."""
-        ordered = self.plan.iloc[urgency_order(self.plan)]
+        ordered = self.plan.iloc[self.urgency_order()]
         return ordered[~ordered["recommended_action"].isin([Action.KEEP.value, Action.LEVEL.value])]
 
     def action_counts(self) -> dict[str, int]:
@@ -136,18 +141,21 @@ class FleetPlan:
         return {a.value: int((self.actions == a).sum()) for a in Action}
 
 
-def urgency_order(plan: pd.DataFrame) -> np.ndarray:
+def urgency_order(plan: pd.DataFrame, actions: pd.Series | None = None) -> np.ndarray:
     """Row positions of ``plan`` in the order a planner works through them: first the wheelsets at or
     below the limit and those in a high-risk window now that need action, then the lathe visits'
     wheelsets by the date of their visit, then the rest by the date of their action
     (``action_km``: never infinite; a wheelset with no next turning is due now), then by action and
-    wheelset id. The wheelsets needing action come first (:meth:`FleetPlan.attention`)."""
-    rank = {a: i for i, a in enumerate(ACTIONS)}
-    kind = plan["recommended_action"].map(action_kind)
-    key = kind.map(rank).to_numpy()
-    acting = (kind != "keep").to_numpy()
+    wheelset id. The wheelsets needing action come first (:meth:`FleetPlan.attention`).
+
+    ``actions``: each row's :class:`Action` as the planner decided it (:attr:`FleetPlan.actions`,
+    :meth:`FleetPlan.urgency_order`); without it, the kind is read back from the action text
+    (:func:`action_kind`), for a table read from ``plan.csv``."""
+    kind = plan["recommended_action"].map(action_kind) if actions is None else pd.Series(actions, dtype=object)
+    key = kind.map({a: i for i, a in enumerate(Action)}).to_numpy()  # a member equals its text
+    acting = (kind != Action.KEEP).to_numpy()
     soon = np.nan_to_num(plan["action_km"].to_numpy(dtype=float), nan=0.0)
-    replace_now = (kind == "replace").to_numpy() & (soon <= 0)
+    replace_now = (kind == Action.REPLACE).to_numpy() & (soon <= 0)
     now = replace_now | (acting & (plan["current_risk"] == "high").to_numpy())
     at_visit = plan["visit"].notna().to_numpy()
     group = np.where(now, 0, np.where(at_visit, 1, np.where(acting, 2, 3)))
@@ -221,10 +229,7 @@ def plan_fleet(
     chosen, trainsets, roster = route_demand(fleet, per_level, chosen, trainsets)  # issue 25 (demand.py)
     plan, actions, turnings, visits = _plan_table(context, per_level, chosen, measured)
     band = hopf_band(fleet.vehicle)
-    notes = plan_notes(fleet, belief, evaluations, band) + (measured.notes if measured is not None else [])
-    notes += [f"Route demand, roster change: {line}" for line in roster]
-    if belief.value_hz is None and belief.sd_hz > 0:
-        notes.append(_campaign_note(context, per_level, curve_sets, laws))
+    notes = _notes(context, per_level, band, measured, roster, curve_sets, laws)
     result = FleetPlan(
         fleet=fleet,
         risk=risk,
@@ -250,6 +255,17 @@ def plan_fleet(
         # the comparison reads the plan itself: a second, complete plan rather than one changed in place
         result = replace(result, value=value_comparison(result, context.cycle.due_now_km))
     return result
+
+
+def _notes(context: _Context, per_level, band: HopfBand | None, measured, roster, curve_sets, laws) -> list[str]:
+    """The plan's notes: the model's, the measured polygons', the roster changes of route demand, and
+    the campaign note where f2 is the model's, uncertain."""
+    fleet, belief = context.fleet, context.belief
+    notes = plan_notes(fleet, belief, context.evaluations, band) + (measured.notes if measured is not None else [])
+    notes += [f"Route demand, roster change: {line}" for line in roster]
+    if belief.value_hz is None and belief.sd_hz > 0:
+        notes.append(_campaign_note(context, per_level, curve_sets, laws))
+    return notes
 
 
 def _belief(

@@ -135,8 +135,8 @@ def _simulate(result, policy: str, due_now_km: np.ndarray | None, books: dict[fl
     labels = ws["trainset"].to_numpy(), ws["bogie"].to_numpy(), ws["car"].to_numpy()
     km_run = np.zeros(n)
     end_mm = d0.copy()
-    turned_off, turnings, unscheduled, visits = 0.0, 0, 0, 0
-    replacements, exposure_km, forced_turnings = 0, 0.0, 0.0
+    t = {"turned_off": 0.0, "turnings": 0, "unscheduled": 0, "visits": 0}  # totals over the levels
+    t |= {"replacements": 0, "exposure_km": 0.0, "forced_turnings": 0.0}
     efolds: list[np.ndarray] = []
     for lv, evaluation in result.evaluations.items():
         rows = np.flatnonzero(level == lv)
@@ -158,18 +158,25 @@ def _simulate(result, policy: str, due_now_km: np.ndarray | None, books: dict[fl
         for row, e in paths.replacement.items():  # a replaced wheel's life ends at the diameter it left at
             end_mm[rows[row]] = e.from_mm
         turned = [e for e in paths.events if e.kind != "replace"]
-        turned_off += float(sum(e.cut_mm for e in turned))
-        turnings += len(turned)
-        unscheduled += sum(e.kind == "unscheduled turning" for e in turned)
-        visits += len(paths.visits)
+        t["turned_off"] += float(sum(e.cut_mm for e in turned))
+        t["turnings"] += len(turned)
+        t["unscheduled"] += sum(e.kind == "unscheduled turning" for e in turned)
+        t["visits"] += len(paths.visits)
         upper, lower, _ = intervals_of(paths)
         efolds.append(evaluation.exposure(upper, lower))
-        replacements += int(np.isfinite(paths.replaced_km).sum())
+        t["replacements"] += int(np.isfinite(paths.replaced_km).sum())
         book = books.setdefault(lv, IntervalPrices(evaluation, rules, fleet.costs))
         exposed, forced = polygon_of_intervals(evaluation, upper, lower, rules, fleet.costs, book)
-        exposure_km += float(exposed.sum())
-        forced_turnings += float(forced.sum())
+        t["exposure_km"] += float(exposed.sum())
+        t["forced_turnings"] += float(forced.sum())
     gained = np.concatenate(efolds) if efolds else np.empty(0)
+    return _figures(fleet, rules, d0, km_run, end_mm, gained, t)
+
+
+def _figures(fleet, rules: PathRules, d0, km_run, end_mm, gained: np.ndarray, t: dict) -> dict:
+    """The row of :data:`VALUE_COLUMNS` (but the policy) from a policy's life simulation: km run and
+    end diameter per wheelset, e-folds gained per interval, and the totals ``t`` over the levels."""
+    n = d0.size
     amplitude = fleet.risk.reference_polygon_um * np.exp(gained)
     km_run = np.where(d0 > rules.limit_mm, km_run, 0.0)  # a wheel at the limit now runs no km
     spent = float(np.sum(d0 - np.maximum(end_mm, rules.limit_mm)))
@@ -179,29 +186,29 @@ def _simulate(result, policy: str, due_now_km: np.ndarray | None, books: dict[fl
         # every wheel is used down to the limit within the horizon (turned, worn or scrapped): its
         # diameter is spent whatever the policy; what differs is the km it buys
         "cost_diameter_eur": costs.diameter_eur_per_mm * float(np.sum(np.maximum(d0 - rules.limit_mm, 0.0))),
-        "cost_turnings_eur": costs.wheelset_turning_eur * turnings,
-        "cost_visits_eur": costs.lathe_visit_eur * visits,
-        "cost_replacements_eur": costs.replacement_eur * replacements,
-        "cost_polygon_eur": costs.polygon_eur_per_km * exposure_km + forced_eur * forced_turnings,
+        "cost_turnings_eur": costs.wheelset_turning_eur * t["turnings"],
+        "cost_visits_eur": costs.lathe_visit_eur * t["visits"],
+        "cost_replacements_eur": costs.replacement_eur * t["replacements"],
+        "cost_polygon_eur": costs.polygon_eur_per_km * t["exposure_km"] + forced_eur * t["forced_turnings"],
     }
     total = float(sum(money.values()))
     return {
         "wheelsets": int(n),
         "km_run_total": float(km_run.sum()),
         "km_run_per_wheelset": float(km_run.mean()) if n else 0.0,
-        "diameter_turned_off_mm": turned_off,
+        "diameter_turned_off_mm": t["turned_off"],
         "km_per_mm_of_diameter": float(km_run.sum() / spent) if spent > 0 else 0.0,  # no life left: no km
-        "turnings": turnings,
-        "unscheduled_turnings": int(unscheduled),
-        "lathe_visits_off_schedule": visits,
+        "turnings": t["turnings"],
+        "unscheduled_turnings": int(t["unscheduled"]),
+        "lathe_visits_off_schedule": t["visits"],
         "efolds_in_windows": float(gained.sum()),
         "efolds_in_windows_per_interval": float(gained.mean()) if gained.size else 0.0,
         "mean_amplitude_at_turning_um": float(amplitude.mean()) if amplitude.size else 0.0,
         "max_amplitude_at_turning_um": float(amplitude.max()) if amplitude.size else 0.0,
         "intervals_growing_over_1_efold": int((gained > 1.0).sum()),
-        "replacements": replacements,
-        "polygon_exposure_km": exposure_km,
-        "forced_turnings_expected": forced_turnings,
+        "replacements": t["replacements"],
+        "polygon_exposure_km": t["exposure_km"],
+        "forced_turnings_expected": t["forced_turnings"],
         **money,
         "cost_total_eur": total,
         "cost_per_1000_wheelset_km_eur": total / float(km_run.sum()) * 1e3 if km_run.sum() > 0 else 0.0,
