@@ -104,14 +104,14 @@ def _plan_table(
     extra = _take(per_level, level_of, lambda p: p.extra_cut_mm)
     kind, replace_first = _action_kinds(c, extra, level_of, current)
     now = _current_columns(per_level, current, d)
-    action = np.array([k.text(t) for k, t in zip(kind, c["s_to"], strict=True)], dtype=object)
+    action = _action_texts(kind, c["s_to"])
     action_km = _action_km(kind, c, context.cycle.next_km)
     frame = pd.DataFrame(
         {
             "wheelset_id": ws["id"].to_numpy(),
             "trainset": ws["trainset"].to_numpy(),
-            "car": [structure_label(key) for key in ws["car"]],  # keys are tuples; text only in outputs
-            "bogie": [structure_label(key) for key in ws["bogie"]],
+            "car": _labels(ws["car"]),  # keys are tuples; text only in outputs
+            "bogie": _labels(ws["bogie"]),
             "diameter_mm": d,
             "km_since_reprofile": ws["km_since_reprofile"].to_numpy(dtype=float),
             "current_speed_kmh": current,
@@ -145,6 +145,22 @@ def _plan_table(
     for column in fleet.extra_columns:
         frame[column] = ws[column].to_numpy()
     return frame, pd.Series(kind, index=frame.index, name="action", dtype=object), turnings, visits
+
+
+def _labels(keys) -> list[str]:
+    """:func:`~wheelmaint.fleet.loader.structure_label` of each car or bogie key, once per distinct key."""
+    known: dict[tuple, str] = {}
+    return [known[k] if k in known else known.setdefault(k, structure_label(k)) for k in keys]
+
+
+def _action_texts(kind: np.ndarray, target_mm: np.ndarray) -> np.ndarray:
+    """plan.csv's action of each wheelset (:meth:`Action.text`): each kind's text, and a deeper turning's
+    with its target."""
+    text_of = {a: a.value for a in Action}
+    action = np.array([text_of[k] for k in kind], dtype=object)
+    deeper = np.flatnonzero(kind == Action.DEEPER)
+    action[deeper] = [Action.DEEPER.text(t) for t in target_mm[deeper].tolist()]
+    return action
 
 
 def _action_kinds(c: dict, extra: np.ndarray, level_of: np.ndarray, current: np.ndarray) -> tuple[np.ndarray, ...]:

@@ -45,8 +45,12 @@ Decision logic (also in the README, "How the plan decides"):
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import functools
+import gc
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field, replace
+from typing import Any, TypeVar
 
 import numpy as np
 import pandas as pd
@@ -178,6 +182,37 @@ def frequency_belief(fleet: Fleet, model_hz: float, fitted: tuple[float, float, 
 # --- the plan ------------------------------------------------------------------------------------
 
 
+#: The young generation's threshold of Python's cyclic collector while a plan runs (default 700
+#: allocations): a plan allocates millions of small objects (a turning event each, the reason texts)
+#: that live until it ends, and the collector's passes over them cost about a tenth of a plan's CPU
+#: time at 10,000 wheelsets. Garbage is still collected, less often; the results are the same.
+_PLAN_GC_THRESHOLD = 50_000
+
+_F = TypeVar("_F", bound=Callable[..., Any])
+
+
+@contextmanager
+def _fewer_collections() -> Iterator[None]:
+    before = gc.get_threshold()
+    gc.set_threshold(max(before[0], _PLAN_GC_THRESHOLD), *before[1:])
+    try:
+        yield
+    finally:
+        gc.set_threshold(*before)
+
+
+def _with_fewer_collections(func: _F) -> _F:
+    """``func`` run under :func:`_fewer_collections`."""
+
+    @functools.wraps(func)
+    def run(*args: Any, **kwargs: Any) -> Any:
+        with _fewer_collections():
+            return func(*args, **kwargs)
+
+    return run  # type: ignore[return-value]
+
+
+@_with_fewer_collections
 def plan_fleet(
     fleet: Fleet,
     *,
