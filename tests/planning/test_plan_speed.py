@@ -1,0 +1,121 @@
+"""What the planning speed-ups of issue 23 (round 5) must keep: a price shared between calls is the
+price computed alone, the interval kernel is the reference formula, the action text is Action.text,
+and the urgency order on the planner's kinds is the one read back from plan.csv's text."""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import numpy as np
+import pandas as pd
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from wheelmaint.fleet.costs import Costs
+from wheelmaint.planning.actions import Action
+from wheelmaint.planning.optimal import interval_costs
+from wheelmaint.planning.plan_table import _action_texts
+from wheelmaint.planning.planner import urgency_order
+from wheelmaint.planning.value import IntervalPrices, polygon_of_intervals
+
+
+def _growth(seed: int, scenarios: int = 5, families: int = 3):
+    """A random growth table on a 0.05 mm grid: (S, K, G) cumulative e-folds, float32 as the planner has it."""
+    rng = np.random.default_rng(seed)
+    grid = np.linspace(830.0, 920.0, 1801)
+    cumulative = np.cumsum(rng.normal(0.0, 0.05, (scenarios, families, grid.size)), axis=-1).astype(np.float32)
+    return grid, cumulative, rng.random(scenarios) + 0.1
+
+
+def _reference_costs(targets, grid, cumulative, weights, drop, km, costs, roughness_um):
+    """interval_costs as written before the row-gather kernel: the (S, K, T, N) interpolation and a
+    strided maximum over families (no roughness or wear spread)."""
+    w = weights / weights.sum()
+    diameters = targets[:, None] - drop[:, None] * np.linspace(0.0, 1.0, 41)[None, :]
+    step = grid[1] - grid[0]
+    u = np.clip((diameters.ravel() - grid[0]) / step, 0.0, grid.size - 1.000001)
+    i = u.astype(int)
+    t = u - i
+    at = (cumulative[..., i] * (1.0 - t) + cumulative[..., i + 1] * t).reshape(*cumulative.shape[:2], *diameters.shape)
+    gained = (at[..., :1] - at).max(axis=1)
+    log_amplitude = np.log(roughness_um) + gained
+    hard = log_amplitude >= np.log(costs.polygon_hard_limit_um)
+    before = np.cumsum(hard, axis=-1) == 0
+    exposure = w @ (((log_amplitude > np.log(costs.polygon_exposure_um)) & before).mean(axis=-1) * km)
+    return exposure, w @ hard.any(axis=-1)
+
+
+@settings(max_examples=20, deadline=None)
+@given(seed=st.integers(0, 10_000), n=st.integers(1, 60))
+def test_the_interval_kernel_is_the_reference_formula_bit_for_bit(seed, n):
+    grid, cumulative, weights = _growth(seed)
+    rng = np.random.default_rng(seed + 1)
+    targets = rng.uniform(835.0, 919.0, n)
+    drop = rng.uniform(0.0, 4.0, n)
+    km = drop * 1e5
+    costs = Costs(polygon_exposure_um=3.0, polygon_hard_limit_um=20.0)
+    priced = interval_costs(
+        targets, grid, cumulative, weights, interval_drop_mm=drop, interval_km=km, cut_mm=2.0,
+        roughness_um=1.0, costs=costs,
+    )  # fmt: skip
+    exposure, forced = _reference_costs(targets, grid, cumulative, weights, drop, km, costs, 1.0)
+    np.testing.assert_array_equal(priced.exposure_km, exposure)
+    np.testing.assert_array_equal(priced.p_forced, forced)
+
+
+@settings(max_examples=15, deadline=None)
+@given(seed=st.integers(0, 10_000), split=st.floats(0.0, 1.0))
+def test_prices_shared_between_calls_are_the_prices_computed_alone(seed, split):
+    """Intervals priced in two calls on one book (the value comparison's two policies) get exactly the
+    prices a fresh book gives each call alone, in any order."""
+    grid, cumulative, weights = _growth(seed)
+    evaluation = SimpleNamespace(grid_mm=grid, cumulative=cumulative, weights=weights)
+    rules = SimpleNamespace(drop_per_km=1e-5, cut_mm=2.0)
+    costs = Costs(polygon_exposure_um=3.0, polygon_hard_limit_um=20.0)
+    rng = np.random.default_rng(seed)
+    upper = np.round(rng.uniform(840.0, 915.0, 300), 2)
+    lower = upper - np.round(rng.uniform(0.0, 3.0, 300), 2)
+    upper[::3], lower[::3] = upper[0], lower[0]  # repeated intervals
+    cut = int(split * upper.size)
+    book = IntervalPrices(evaluation, rules, costs)
+    for part in (slice(cut, None), slice(None, cut)):
+        shared = book.price(upper[part], lower[part])
+        alone = polygon_of_intervals(evaluation, upper[part], lower[part], rules, costs)
+        for a, b in zip(shared, alone, strict=True):
+            np.testing.assert_array_equal(a, b)
+
+
+def test_the_action_text_is_action_text_per_row():
+    kinds = np.array([Action.KEEP, Action.DEEPER, Action.REPLACE, Action.DEEPER, Action.LEVEL], dtype=object)
+    targets = np.array([np.nan, 912.755, np.nan, 900.0, 1.0])
+    texts = _action_texts(kinds, targets)
+    assert list(texts) == [k.text(t) for k, t in zip(kinds, targets, strict=True)]
+    assert all(type(t) is str for t in texts)
+
+
+@settings(max_examples=30, deadline=None)
+@given(
+    rows=st.lists(
+        st.tuples(
+            st.sampled_from(list(Action)),
+            st.floats(0.0, 5e4) | st.just(float("nan")),
+            st.sampled_from(["low", "medium", "high"]),
+            st.booleans(),
+        ),
+        min_size=1,
+        max_size=40,
+    )
+)
+def test_the_urgency_order_on_the_planners_kinds_is_the_one_read_from_the_text(rows):
+    kinds = [r[0] for r in rows]
+    plan = pd.DataFrame(
+        {
+            "wheelset_id": [f"W{i:03d}" for i in range(len(rows))],
+            "recommended_action": [k.text(905.5) for k in kinds],
+            "action_km": [r[1] for r in rows],
+            "current_risk": [r[2] for r in rows],
+            "visit": [1.0 if r[3] else np.nan for r in rows],
+        }
+    )
+    actions = pd.Series(kinds, dtype=object)
+    np.testing.assert_array_equal(urgency_order(plan, actions), urgency_order(plan))
