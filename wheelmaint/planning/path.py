@@ -33,12 +33,10 @@ one, say) can call :func:`plan_paths` with its own targets' rules.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import NamedTuple
-
 import numpy as np
 import pandas as pd
 
+from .path_types import _TOLERANCE_MM, EVENT_KINDS, PathRules, TurningEvent, Visit, WheelPaths
 from .turning import TurningSolution, forbidden_targets, solve_turning
 
 __all__ = [
@@ -47,164 +45,10 @@ __all__ = [
     "Visit",
     "WheelPaths",
     "plan_paths",
-    "checked_paths",
-    "check_invariants",
     "EVENT_KINDS",
 ]
 
-#: Kinds of turning event, in the order a day's work is done.
-EVENT_KINDS = ("replace", "unscheduled turning", "scheduled turning")
-_TOLERANCE_MM = 1e-6
 _MAX_EVENTS_PER_TRAINSET = 200
-
-
-@dataclass(frozen=True)
-class PathRules:
-    """What a path follows [SI-free engineering units: mm and km, as the fleet file states them].
-
-    ``drop_per_km``: diameter natural wear removes per km [mm/km]; ``interval_km``: the routine
-    turning interval; ``cut_mm``: the routine cut; ``bogie_limit_mm``/``car_limit_mm``: the largest
-    diameter differences within a bogie and a car after a turning; ``limit_mm``: the worn-out
-    diameter; ``margin_mm``: how far above a high window's upper edge a wheel is turned at the latest;
-    ``horizon_km``: how far the path runs; ``unscheduled_window_km``: how early before its due km a
-    wheel may be turned; ``lathe_wheelsets_per_visit``: the most wheelsets one visit turns or replaces.
-    """
-
-    drop_per_km: float
-    interval_km: float
-    cut_mm: float
-    bogie_limit_mm: float
-    car_limit_mm: float
-    limit_mm: float
-    margin_mm: float
-    horizon_km: float
-    unscheduled_window_km: float
-    lathe_wheelsets_per_visit: int
-
-    @property
-    def interval_drop_mm(self) -> float:
-        """Diameter natural wear removes over one routine interval [mm]."""
-        return self.interval_km * self.drop_per_km
-
-    @classmethod
-    def from_fleet(cls, fleet) -> PathRules:
-        """The rules of a :class:`~wheelmaint.fleet.loader.Fleet`."""
-        t = fleet.turning
-        return cls(
-            fleet.diameter_drop_per_km(),
-            t.interval_km,
-            t.cut_mm,
-            t.bogie_difference_mm,
-            t.car_difference_mm,
-            fleet.limit_diameter_mm,
-            fleet.reprofile_margin_mm,
-            fleet.horizon_km,
-            t.unscheduled_window_km,
-            t.lathe_wheelsets_per_visit,
-        )
-
-
-class TurningEvent(NamedTuple):
-    """One wheelset at one turning event.
-
-    ``row``: the wheelset's row in the fleet; ``kind``: one of :data:`EVENT_KINDS`; ``km``: km from
-    now; ``from_mm``/``to_mm``: its diameter before and after (``to_mm`` NaN for a replacement);
-    ``visit``: the visit's number in :attr:`WheelPaths.visits` (-1: a scheduled turning); ``trigger``:
-    why it is turned or replaced (``"window"``, ``"limit"``, ``"measured polygon"``, ``"bogie mate"``,
-    ``"car mate"``, ``"routine"``, ``"deeper: window"``, ``"deeper: bogie or car"``, ``"in window"``,
-    ``"below limit after turning"``); ``due_km``: the km by which its own trigger required it (NaN
-    where it has none of its own: a mate or a scheduled turning).
-    """
-
-    row: int
-    kind: str
-    km: float
-    from_mm: float
-    to_mm: float
-    visit: int
-    trigger: str
-    due_km: float = float("nan")
-
-    @property
-    def cut_mm(self) -> float:
-        """Diameter the turning removes [mm] (NaN for a replacement)."""
-        return self.from_mm - self.to_mm
-
-
-@dataclass(frozen=True)
-class Visit:
-    """One lathe visit of a trainset off its schedule: it may come between ``from_km`` and ``to_km``
-    (every wheel's own range holds it); ``rows``: the wheelsets turned or replaced then; ``shifts``:
-    the consecutive lathe shifts it takes (``lathe_wheelsets_per_visit`` wheelsets a shift; the
-    trainset stays at the depot between them and runs no km)."""
-
-    trainset: str
-    from_km: float
-    to_km: float
-    rows: tuple[int, ...]
-    total_cut_mm: float
-    replacements: int
-    shifts: int = 1
-
-
-@dataclass(frozen=True)
-class WheelPaths:
-    """The paths of every wheelset at one level.
-
-    ``events``: every turning event over the horizon, in order of km; ``visits``: the off-schedule
-    lathe visits; ``segments``: the wear segments [(upper_mm, lower_mm), ...], each an array over the
-    fleet's rows (a zero-length segment where a wheel has fewer), for
-    :meth:`~wheelmaint.planning.evaluation.LevelEvaluation.path_efolds`; ``replaced_km``: km at
-    which each wheelset is replaced (NaN: not within the horizon); ``end_mm``: diameter at the end of
-    the horizon (or at replacement); ``scheduled``: the first scheduled turning's solution, fleet-wide
-    (the planner's column of the next turning); ``unturned_entry_mm``/``unturned_window``: where the
-    path without any off-schedule turning first meets a high window before the next scheduled
-    turning, and which (NaN / -1: it does not).
-    """
-
-    events: tuple[TurningEvent, ...]
-    visits: tuple[Visit, ...]
-    segments: list[tuple[np.ndarray, np.ndarray]]
-    replaced_km: np.ndarray
-    end_mm: np.ndarray
-    unturned_entry_mm: np.ndarray
-    unturned_window: np.ndarray
-    scheduled_km: np.ndarray
-    first_unscheduled: dict[int, TurningEvent] = field(default_factory=dict)
-    first_scheduled: dict[int, TurningEvent] = field(default_factory=dict)
-    replacement: dict[int, TurningEvent] = field(default_factory=dict)
-
-    def frame(self, ids, trainsets) -> pd.DataFrame:
-        """The events as a table (``turnings.csv``): one row per wheelset and event."""
-        ids, trainsets = np.asarray(ids), np.asarray(trainsets)
-        rows = [
-            {
-                "wheelset_id": ids[e.row],
-                "trainset": trainsets[e.row],
-                "kind": e.kind,
-                "at_km": e.km,
-                "from_diameter_mm": e.from_mm,
-                "to_diameter_mm": e.to_mm,
-                "cut_mm": e.cut_mm,
-                "visit": e.visit + 1 if e.visit >= 0 else np.nan,
-                "trigger": e.trigger,
-                "due_km": e.due_km,
-            }
-            for e in self.events
-        ]
-        columns = [
-            "wheelset_id",
-            "trainset",
-            "kind",
-            "at_km",
-            "from_diameter_mm",
-            "to_diameter_mm",
-            "cut_mm",
-            "visit",
-            "trigger",
-            "due_km",
-        ]
-        return pd.DataFrame(rows, columns=columns)
 
 
 def first_entry(high: np.ndarray, upper: np.ndarray, lower: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -368,32 +212,6 @@ def plan_paths(
     return state.result(rules, entry0, which0, next_km)
 
 
-def checked_paths(
-    diameter_mm: np.ndarray,
-    trainset: np.ndarray,
-    bogie: np.ndarray,
-    car: np.ndarray,
-    next_turning_km: np.ndarray,
-    high_mm: np.ndarray,
-    rules: PathRules,
-    *,
-    due_now_km: np.ndarray | None = None,
-    forbidden_mm: np.ndarray | None = None,
-) -> WheelPaths:
-    """:func:`plan_paths`, checked by :func:`check_invariants`: a path that breaks an invariant is a
-    bug, never a plan (RuntimeError). The parameters are :func:`plan_paths`'s."""
-    paths = plan_paths(
-        diameter_mm, trainset, bogie, car, next_turning_km, high_mm, rules, due_now_km=due_now_km,
-        forbidden_mm=forbidden_mm,
-    )  # fmt: skip
-    problems = check_invariants(paths, diameter_mm, trainset, bogie, car, rules)
-    if problems:
-        raise RuntimeError(
-            f"the planned paths break {len(problems)} invariant(s), first: {problems[0]} (please report this)"
-        )
-    return paths
-
-
 class _State:
     """What the simulation accumulates over the fleet."""
 
@@ -505,8 +323,7 @@ def _simulate(
     left = np.zeros(idx.size, dtype=bool)
     codes = pd.factorize(trainset[idx])[0]
     n_ts = int(codes.max(initial=-1)) + 1
-    d = d0[idx].copy()
-    m = idx.size
+    d, m = d0[idx].copy(), idx.size
     rate = rules.drop_per_km
     alive = np.ones(m, dtype=bool)
     running = np.ones(m, dtype=bool)  # its trainset has events to come
@@ -524,38 +341,15 @@ def _simulate(
             break
         seg_end = np.minimum(sched, rules.horizon_km)
         lower = d - (seg_end - t) * rate
-        entry, _ = first_entry(high, d, lower)
-        due = np.full(m, np.inf)
-        why = np.full(m, "", dtype=object)
-        due_win = t + np.maximum(d - (np.nan_to_num(entry) + rules.margin_mm), 0.0) / rate
-        due_lim = t + np.maximum(d - rules.limit_mm, 0.0) / rate
-        for mask, value, text in (
-            (act & ~skip_window & np.isfinite(entry), due_win, "window"),
-            (act & np.isfinite(urgent_left), urgent_left, "measured polygon"),
-            (act & (lower < rules.limit_mm - _TOLERANCE_MM), due_lim, "limit"),
-        ):
-            earlier = mask & (value <= due)
-            due = np.where(earlier, value, due)
-            why = np.where(earlier, text, why)
-        due = np.where(due < seg_end, np.maximum(due, t), np.inf)
+        due, why = _due(act, d, t, lower, seg_end, first_entry(high, d, lower)[0], skip_window, urgent_left, rules)
         if batch and np.isfinite(due).any():
             out = np.isin(codes, codes[np.isfinite(due)])
             left |= out & alive
             alive &= ~out
             continue
         if np.isfinite(due).any():
-            first_due = np.full(n_ts, np.inf)
-            np.minimum.at(first_due, codes, due)
-            k = first_due[codes]  # each trainset's visit (inf: none now)
-            visiting = act & np.isfinite(k)
-            members = np.isfinite(due) & (due <= k + rules.unscheduled_window_km)
-            since = np.full(n_ts, -np.inf)
-            np.maximum.at(since, codes[act], t[act])
-            _wear(idx, d, t, np.where(visiting, k, t), visiting, rate, state)
-            visit_codes += _visits(idx, codes, bogies, d, first_due, since, members, due, why, visiting, alive,
-                                   skip_window, sched, b, c, forbidden, rules, trainset, state)  # fmt: skip
-            urgent_left[members] = np.inf
-            steps[np.unique(codes[visiting])] += 1
+            visit_codes += _visit_step(idx, codes, bogies, d, t, due, why, act, alive, skip_window, sched, b, c,
+                                       urgent_left, steps, forbidden, rules, trainset, state)  # fmt: skip
         else:
             _wear(idx, d, t, seg_end, act, rate, state)
             turning = act & (sched < rules.horizon_km)
@@ -576,16 +370,61 @@ def _simulate(
         alive &= ~left
     state.end_mm[idx] = np.where(alive, d, state.end_mm[idx])
     if left.any():  # take back what the batch did to the trainsets that left it
-        gone = np.zeros(state.end_mm.size, dtype=bool)
-        gone[idx[left]] = True
-        state.events[events_before:] = [e for e in state.events[events_before:] if not gone[e.row]]
-        for i in range(chunks_before, len(state.chunks)):
-            rows, upper, lower = state.chunks[i]
-            keep = ~gone[rows]
-            state.chunks[i] = (rows[keep], upper[keep], lower[keep])
+        _take_back(state, idx[left], events_before, chunks_before)
     if one_by_one:
         _in_trainset_order(state, events_before, visits_before, idx, codes, visit_codes)
     return left
+
+
+def _due(act, d, t, lower, seg_end, entry, skip_window, urgent_left, rules: PathRules):
+    """Each wheel's km due off its schedule before ``seg_end`` (inf: not due) and why: the earliest of a
+    window's entry (``entry``, less the margin), a measured polygon's km and the limit."""
+    rate = rules.drop_per_km
+    due = np.full(d.size, np.inf)
+    why = np.full(d.size, "", dtype=object)
+    due_win = t + np.maximum(d - (np.nan_to_num(entry) + rules.margin_mm), 0.0) / rate
+    due_lim = t + np.maximum(d - rules.limit_mm, 0.0) / rate
+    for mask, value, text in (
+        (act & ~skip_window & np.isfinite(entry), due_win, "window"),
+        (act & np.isfinite(urgent_left), urgent_left, "measured polygon"),
+        (act & (lower < rules.limit_mm - _TOLERANCE_MM), due_lim, "limit"),
+    ):
+        earlier = mask & (value <= due)
+        due = np.where(earlier, value, due)
+        why = np.where(earlier, text, why)
+    return np.where(due < seg_end, np.maximum(due, t), np.inf), why
+
+
+def _visit_step(idx, codes, bogies, d, t, due, why, act, alive, skip_window, sched, b, c, urgent_left, steps,
+                forbidden, rules: PathRules, trainset, state: _State) -> list[int]:  # fmt: skip
+    """Every trainset with a wheel due comes to its lathe visit at its earliest due km; returns the
+    trainset code of each visit recorded."""
+    n_ts = steps.size
+    first_due = np.full(n_ts, np.inf)
+    np.minimum.at(first_due, codes, due)
+    k = first_due[codes]  # each trainset's visit (inf: none now)
+    visiting = act & np.isfinite(k)
+    members = np.isfinite(due) & (due <= k + rules.unscheduled_window_km)
+    since = np.full(n_ts, -np.inf)
+    np.maximum.at(since, codes[act], t[act])
+    _wear(idx, d, t, np.where(visiting, k, t), visiting, rules.drop_per_km, state)
+    visited = _visits(idx, codes, bogies, d, first_due, since, members, due, why, visiting, alive,
+                      skip_window, sched, b, c, forbidden, rules, trainset, state)  # fmt: skip
+    urgent_left[members] = np.inf
+    steps[np.unique(codes[visiting])] += 1
+    return visited
+
+
+def _take_back(state: _State, rows_gone: np.ndarray, events_before: int, chunks_before: int) -> None:
+    """Remove the events and wear segments recorded since ``events_before``/``chunks_before`` of the
+    wheels ``rows_gone`` (trainsets that left a batch)."""
+    gone = np.zeros(state.end_mm.size, dtype=bool)
+    gone[rows_gone] = True
+    state.events[events_before:] = [e for e in state.events[events_before:] if not gone[e.row]]
+    for i in range(chunks_before, len(state.chunks)):
+        rows, upper, lower = state.chunks[i]
+        keep = ~gone[rows]
+        state.chunks[i] = (rows[keep], upper[keep], lower[keep])
 
 
 def _in_trainset_order(state: _State, events_before: int, visits_before: int, idx, codes, visit_codes) -> None:
@@ -712,193 +551,3 @@ def _scheduled(idx, d, sched, turning, alive, skip_window, b, c, forbidden, rule
     )
     d[done] = target[done]
     skip_window[done] = solution.in_window[done]
-
-
-def check_invariants(
-    paths: WheelPaths,
-    diameter_mm: np.ndarray,
-    trainset: np.ndarray,
-    bogie: np.ndarray,
-    car: np.ndarray,
-    rules: PathRules,
-) -> list[str]:
-    """What the paths break, in words (empty: nothing). Rows are the fleet's row numbers.
-
-    - one history per wheelset: every event starts from the diameter the path before it leaves;
-    - no wheelset is below the limit at any km before its replacement (nor at the horizon's end);
-    - no turning removes less than the routine cut;
-    - after every turning event, the wheels in service of every bogie and car that holds a turned
-      wheel are within the bogie and car limits;
-    - a visit's range is not empty and lies in every member's own range.
-
-    Every check runs on arrays over all events at once (no loop per trainset or event): a wheel's
-    events in order of km, then as listed, are its history.
-    """
-    d0 = np.asarray(diameter_mm, dtype=float)
-    ev = _EventArrays.of(paths.events)
-    problems = _history_problems(ev, d0, rules)
-    for what, labels, limit in (("bogie", bogie, rules.bogie_limit_mm), ("car", car, rules.car_limit_mm)):
-        problems += _group_problems(ev, d0, np.asarray(trainset), np.asarray(labels), what, limit, rules)
-    problems += _final_problems(ev, d0, rules)
-    problems += _visit_problems(paths, ev, rules)
-    return problems
-
-
-@dataclass(frozen=True)
-class _EventArrays:
-    """The events as arrays, sorted by wheel, then km, then as listed."""
-
-    row: np.ndarray
-    km: np.ndarray
-    from_mm: np.ndarray
-    to_mm: np.ndarray
-    replace: np.ndarray
-    kind: np.ndarray
-    after_out: np.ndarray  # an event of a wheel already replaced
-    first: np.ndarray  # index of the wheel's first event
-
-    @classmethod
-    def of(cls, events) -> _EventArrays:
-        n = len(events)
-        if n:
-            row, kind, km, from_mm, to_mm, *_ = zip(*events, strict=True)
-        else:
-            row = kind = km = from_mm = to_mm = ()
-        r = np.fromiter(row, dtype=np.int64, count=n)
-        k = np.fromiter(km, dtype=float, count=n)
-        order = np.lexsort((np.arange(n), k, r))
-        r, k = r[order], k[order]
-        kinds = np.array(kind, dtype=object)[order] if n else np.empty(0, dtype=object)
-        rep = kinds == "replace"
-        first = np.searchsorted(r, r, side="left")
-        done = np.cumsum(rep) - rep  # replacements before each event, fleet-wide
-        after_out = (done - done[first]) > 0
-        return cls(
-            r,
-            k,
-            np.fromiter(from_mm, dtype=float, count=n)[order],
-            np.fromiter(to_mm, dtype=float, count=n)[order],
-            rep,
-            kinds,
-            after_out,
-            first,
-        )
-
-
-def _history_problems(ev: _EventArrays, d0: np.ndarray, rules: PathRules) -> list[str]:
-    """One history per wheel, no event below the limit, no cut below the routine one."""
-    problems = [f"row {r}: {k} at {km:,.0f} km after its replacement" for r, k, km in _rows(ev, ev.after_out)]
-    i = np.arange(ev.row.size)
-    has_prev = i > ev.first
-    prev = np.maximum(i - 1, 0)
-    last_mm = np.where(has_prev, ev.to_mm[prev], d0[ev.row])
-    last_km = np.where(has_prev, ev.km[prev], 0.0)
-    expected = last_mm - (ev.km - last_km) * rules.drop_per_km
-    ok = ~ev.after_out
-    for j in np.flatnonzero(ok & (np.abs(expected - ev.from_mm) > 1e-6)):
-        problems.append(
-            f"row {ev.row[j]}: {ev.kind[j]} at {ev.km[j]:,.0f} km starts from {ev.from_mm[j]:.3f} mm; its path is "
-            f"at {expected[j]:.3f} mm"
-        )
-    for j in np.flatnonzero(ok & (ev.from_mm < rules.limit_mm - 1e-6) & (ev.km > 0)):
-        problems.append(f"row {ev.row[j]}: at {ev.from_mm[j]:.3f} mm, below the limit, at {ev.km[j]:,.0f} km")
-    short = ok & ~ev.replace & (ev.from_mm - ev.to_mm < rules.cut_mm - 1e-6)
-    for j in np.flatnonzero(short):
-        cut = ev.from_mm[j] - ev.to_mm[j]
-        problems.append(f"row {ev.row[j]}: cut {cut:.3f} mm, less than the routine {rules.cut_mm:g} mm")
-    return problems
-
-
-def _rows(ev: _EventArrays, mask: np.ndarray):
-    return zip(ev.row[mask].tolist(), ev.kind[mask].tolist(), ev.km[mask].tolist(), strict=True)
-
-
-def _group_problems(
-    ev: _EventArrays, d0: np.ndarray, trainset: np.ndarray, labels: np.ndarray, what: str, limit: float, rules
-) -> list[str]:
-    """After each km at which a trainset's wheels are turned, every bogie (or car) holding a turned
-    wheel: its wheels in service within ``limit`` of each other."""
-    turned = ~ev.replace & ~ev.after_out
-    if not turned.any():
-        return []
-    ts = pd.factorize(trainset)[0]
-    lab = _codes(labels)
-    group = pd.factorize(ts.astype(np.int64) * (int(lab.max(initial=0)) + 1) + lab)[0]
-    # the (group, km) pairs to check, and every member of each
-    pairs = np.unique(np.stack([group[ev.row[turned]], ev.km[turned]]), axis=1)
-    g, at_km = pairs[0].astype(np.int64), pairs[1]
-    members_of = np.argsort(group, kind="stable")
-    size = np.bincount(group, minlength=int(group.max()) + 1)
-    start = np.cumsum(size) - size
-    per_pair = size[g]
-    pair = np.repeat(np.arange(g.size), per_pair)
-    offset = np.arange(pair.size) - np.repeat(np.cumsum(per_pair) - per_pair, per_pair)
-    wheel = members_of[start[g][pair] + offset]
-    km = at_km[pair]
-    # each member's last event at or before that km (its events are sorted by km)
-    kms = np.unique(ev.km)
-    key_events = ev.row * kms.size + np.searchsorted(kms, ev.km)
-    key_query = wheel * kms.size + np.searchsorted(kms, km)
-    j = np.searchsorted(key_events, key_query, side="right") - 1
-    valid = j >= 0
-    jj = np.maximum(j, 0)
-    valid &= ev.row[jj] == wheel
-    done = np.cumsum(ev.replace)
-    replaced = valid & ((done[jj] - (done[ev.first[jj]] - ev.replace[ev.first[jj]])) > 0)
-    last_mm = np.where(valid, ev.to_mm[jj], d0[wheel])
-    last_km = np.where(valid, ev.km[jj], 0.0)
-    now = last_mm - (km - last_km) * rules.drop_per_km
-    live = ~replaced
-    high = np.maximum.reduceat(np.where(live, now, -np.inf), np.cumsum(per_pair) - per_pair)
-    low = np.minimum.reduceat(np.where(live, now, np.inf), np.cumsum(per_pair) - per_pair)
-    spread = np.where(np.isfinite(high) & np.isfinite(low), high - low, 0.0)
-    problems = []
-    for p in np.flatnonzero(spread > limit + 1e-6):
-        label = labels[members_of[start[g[p]]]]
-        problems.append(
-            f"{what} {label}: {spread[p]:.2f} mm apart after the turning at {at_km[p]:,.0f} km (limit {limit:g} mm)"
-        )
-    return problems
-
-
-def _final_problems(ev: _EventArrays, d0: np.ndarray, rules: PathRules) -> list[str]:
-    """No wheel in service below the limit at the horizon's end."""
-    last_mm, last_km = d0.copy(), np.zeros(d0.size)
-    out = np.zeros(d0.size, dtype=bool)
-    out[ev.row[ev.replace]] = True
-    turns = np.flatnonzero(~ev.replace & ~ev.after_out)  # each wheel's turnings in order
-    last = turns[np.r_[ev.row[turns][1:] != ev.row[turns][:-1], True]] if turns.size else turns
-    last_mm[ev.row[last]] = ev.to_mm[last]
-    last_km[ev.row[last]] = ev.km[last]
-    final = last_mm - (rules.horizon_km - last_km) * rules.drop_per_km
-    return [
-        f"row {row}: below the limit ({final[row]:.3f} mm) by the end of the horizon, not replaced"
-        for row in np.flatnonzero(~out & (final < rules.limit_mm - 1e-6))
-    ]
-
-
-def _visit_problems(paths: WheelPaths, ev: _EventArrays, rules: PathRules) -> list[str]:
-    """Every visit's range is not empty and lies in each of its own members' ranges."""
-    problems = [
-        f"visit of {v.trainset} at {v.to_km:,.0f} km: range {v.from_km:,.0f}-{v.to_km:,.0f} km is empty"
-        for v in paths.visits
-        if v.from_km > v.to_km + 1e-9
-    ]
-    n = len(paths.events)
-    if not n or not paths.visits:
-        return problems
-    _, _, _, _, _, visit, _, due = zip(*paths.events, strict=True)
-    number = np.fromiter(visit, dtype=np.int64, count=n)
-    due_km = np.fromiter(due, dtype=float, count=n)
-    own = (number >= 0) & np.isfinite(due_km)
-    from_km = np.array([v.from_km for v in paths.visits])
-    to_km = np.array([v.to_km for v in paths.visits])
-    k = np.where(own, number, 0)
-    inside = (due_km - rules.unscheduled_window_km - 1e-6 <= from_km[k]) & (to_km[k] <= due_km + 1e-6)
-    rows = [e.row for e in paths.events]
-    for i in np.flatnonzero(own & ~inside):
-        problems.append(
-            f"row {rows[i]}: visit {from_km[k[i]]:,.0f}-{to_km[k[i]]:,.0f} km outside its own range "
-            f"(due {due_km[i]:,.0f} km)"
-        )
-    return problems
