@@ -34,7 +34,6 @@ from .summary import (
     assumptions,
     risk_counts,
     trainsets_by_urgency,
-    urgency_order,
 )
 
 __all__ = [
@@ -245,7 +244,7 @@ WORK_ROWS = 15
 def _work(result: FleetPlan) -> str:
     """The first screen: the lathe visits off the schedule (visits.csv), soonest first, then the
     wheelsets in the order they are due (the first :data:`WORK_ROWS`)."""
-    plan = result.plan.iloc[urgency_order(result.plan)]
+    plan = result.plan.iloc[result.urgency_order()]
     acting = plan[plan["recommended_action"] != Action.KEEP].head(WORK_ROWS)
     visits = result.visits
     none = "<p>No lathe visit off the schedule over the horizon.</p>" if not len(visits) else ""

@@ -158,7 +158,7 @@ def _column(values) -> list:
 def _table_frame(result: FleetPlan) -> pd.DataFrame:
     """The plan in urgency order with the action table's and the detail's columns (rounded like plan.csv)."""
     plan = round_for_output(result.plan)
-    order = urgency_order(plan)
+    order = urgency_order(plan, result.actions if len(result.actions) == len(plan) else None)
     plan = plan.iloc[order].reset_index(drop=True)
     due_km, due_date = due(plan, result.fleet.start_date)
     unscheduled = plan["recommended_action"].to_numpy() == Action.UNSCHEDULED

@@ -59,7 +59,7 @@ def trainsets_by_urgency(result: FleetPlan) -> pd.DataFrame:
     """The trainsets table in urgency order: each trainset where its most urgent wheelset stands in
     :func:`~wheelmaint.planning.planner.urgency_order` (vectorised: one sort of the plan)."""
     plan = result.plan
-    first = pd.unique(plan["trainset"].to_numpy()[urgency_order(plan)])
+    first = pd.unique(plan["trainset"].to_numpy()[result.urgency_order()])
     table = result.trainsets
     position = pd.Series(np.arange(len(first)), index=first)
     return table.iloc[np.argsort(position.reindex(table["trainset"]).to_numpy(), kind="stable")]

@@ -154,7 +154,7 @@
   }
   function label(key) { const col = COLUMNS.find((c) => c.key === key); return col ? col.label : key; }
   // A list of more choices than this is a text box for an exact id instead: a fleet without structure
-  // has one trainset per wheelset, and 100,000 <option>s take the browser seconds to lay out.
+  // has one trainset per wheelset, and 100,000 options take the browser seconds to lay out.
   const MAX_OPTIONS = window.wheelmaintMaxOptions || 500;
   function options(id, values) {
     let control = $(id);
