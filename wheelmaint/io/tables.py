@@ -18,6 +18,8 @@ a leading quote. A cell holding the separator, a quote, CR or LF is quoted. Date
 from __future__ import annotations
 
 import math
+import os
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -31,7 +33,7 @@ FLOAT_FORMAT = "%.8g"
 _FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
 
 
-def neutralise_cell(value):
+def neutralise_cell(value: Any) -> Any:
     """Prefix text a spreadsheet would execute (=, +, -, @ ...) with a quote character."""
     if isinstance(value, str) and value.startswith(_FORMULA_START):
         return "'" + value
@@ -206,7 +208,7 @@ def records(frame: pd.DataFrame) -> list[dict]:
     return out
 
 
-def write_csv(frame: pd.DataFrame, path, *, dialect: str = "standard") -> None:
+def write_csv(frame: pd.DataFrame, path: str | os.PathLike[str], *, dialect: str = "standard") -> None:
     """Write a table as wheelmaint writes its reports: rounded, spreadsheet-safe, atomically."""
     from pathlib import Path
 

@@ -25,6 +25,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.special import ndtri  # the normal quantile; scipy.stats costs ~1 s of import at every start
 
 from ..fleet.defaults import F2_MODEL_UNCERTAINTY, RiskThresholds
@@ -214,16 +215,16 @@ class LevelEvaluation:
         i = np.floor((np.asarray(d_mm, dtype=float) - self.grid_mm[0]) / step + 0.5)
         return np.clip(i.astype(int), 0, self.grid_mm.size - 1)
 
-    def risk_at(self, d_mm) -> np.ndarray:
+    def risk_at(self, d_mm: ArrayLike) -> np.ndarray:
         """'high', 'medium' or 'low' at diameters [mm]."""
         return _RISKS[self.risk_code[self._index(d_mm)]]
 
-    def probabilities_at(self, d_mm) -> tuple[np.ndarray, np.ndarray]:
+    def probabilities_at(self, d_mm: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """(p_high_now, p_growth_now) at diameters [mm]."""
         idx = self._index(d_mm)
         return self.p_high_now[idx], self.p_growth_now[idx]
 
-    def nominal_growth_at(self, d_mm) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def nominal_growth_at(self, d_mm: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(growth of the fastest family [1/mm], that family, its order) in the nominal scenario."""
         d = np.asarray(d_mm, dtype=float)
         stack = np.column_stack([fg.growth_at(d) for fg in self.nominal])
@@ -234,7 +235,7 @@ class LevelEvaluation:
         orders = np.column_stack([fg.order_at(d) for fg in self.nominal])[rows, pick]
         return stack[rows, pick], family, orders
 
-    def family_growth_at(self, d_mm) -> dict[int, np.ndarray]:
+    def family_growth_at(self, d_mm: ArrayLike) -> dict[int, np.ndarray]:
         """Each family's growth at diameters [mm], nominal scenario [1/mm]."""
         return {fg.family: fg.growth_at(np.asarray(d_mm, dtype=float)) for fg in self.nominal}
 
@@ -266,7 +267,7 @@ class LevelEvaluation:
         i = u.astype(int)
         return i, (u - i)[:, None]
 
-    def exposure(self, upper_mm, lower_mm) -> np.ndarray:
+    def exposure(self, upper_mm: np.ndarray, lower_mm: np.ndarray) -> np.ndarray:
         """e-folds gained where a polygon grows (growth > 0 only), fastest family, nominal scenario,
         while the wheel wears from ``upper_mm`` down to ``lower_mm`` [-]."""
         if self._positive_cumulative is None:
@@ -443,7 +444,7 @@ def _lerp_rows(rows: np.ndarray, i: np.ndarray, t: np.ndarray) -> np.ndarray:
     return rows[i] * (1.0 - t) + rows[i + 1] * t
 
 
-def weighted_quantiles(values: np.ndarray, weights: np.ndarray, qs) -> list[np.ndarray]:
+def weighted_quantiles(values: np.ndarray, weights: np.ndarray, qs: Sequence[float]) -> list[np.ndarray]:
     """Weighted quantiles over the scenario axis (0) of ``values``: for each q, the smallest value whose
     cumulative weight reaches q."""
     order = np.argsort(values, axis=0)

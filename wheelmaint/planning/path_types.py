@@ -4,10 +4,14 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 import pandas as pd
+from numpy.typing import ArrayLike
+
+if TYPE_CHECKING:
+    from ..fleet.loader import Fleet
 
 __all__ = ["PathRules", "TurningEvent", "Visit", "WheelPaths", "EVENT_KINDS"]
 
@@ -45,7 +49,7 @@ class PathRules:
         return self.interval_km * self.drop_per_km
 
     @classmethod
-    def from_fleet(cls, fleet) -> PathRules:
+    def from_fleet(cls, fleet: Fleet) -> PathRules:
         """The rules of a :class:`~wheelmaint.fleet.loader.Fleet`."""
         t = fleet.turning
         return cls(
@@ -132,7 +136,7 @@ class WheelPaths:
     first_scheduled: dict[int, TurningEvent] = field(default_factory=dict)
     replacement: dict[int, TurningEvent] = field(default_factory=dict)
 
-    def frame(self, ids, trainsets) -> pd.DataFrame:
+    def frame(self, ids: ArrayLike, trainsets: ArrayLike) -> pd.DataFrame:
         """The events as a table (``turnings.csv``): one row per wheelset and event."""
         ids, trainsets = np.asarray(ids), np.asarray(trainsets)
         rows = [

@@ -29,7 +29,7 @@ planned path) and ``p_high_from_vehicle`` = p_high - p_high_vehicle_nominal, so 
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import replace
 
 import numpy as np
@@ -152,7 +152,7 @@ def _nodes(fleet: Fleet) -> list[VehicleNode]:
     return vehicle_nodes(fleet.vehicle, fleet.vehicle_uncertainty) if fleet.vehicle_uncertainty else []
 
 
-def scenario_vehicles(fleet: Fleet, keys) -> dict[ScenarioKey, VehicleParameters]:
+def scenario_vehicles(fleet: Fleet, keys: Iterable[ScenarioKey]) -> dict[ScenarioKey, VehicleParameters]:
     """The parameter set of each vehicle-scenario key among ``keys`` (for its f2 and kinematics)."""
     by_name = {n.name: n.vehicle for n in _nodes(fleet)[1:]}
     return {k: by_name[k[2]] for k in keys if isinstance(k, tuple) and len(k) == 3}

@@ -14,6 +14,7 @@ from . import figure
 
 if TYPE_CHECKING:
     from ..analysis.stability import HopfBand
+    from ..planning.pareto import ParetoFront
 
 __all__ = ["plot_life_chart", "plot_risk_map", "plot_pareto_front", "LIFE_CHART_BIN_MM"]
 
@@ -339,7 +340,7 @@ def _step(values: np.ndarray) -> float:
     return float(np.min(np.diff(values))) if values.size > 1 else 10.0
 
 
-def plot_pareto_front(fronts, path: Path) -> None:
+def plot_pareto_front(fronts: Sequence[ParetoFront], path: Path) -> None:
     """Polygon exposure against diameter spent, per level: the life optimum's front over a sweep of the
     polygon price (``planning/pareto.py``), with the routine, the rule and the optimum at the fleet's
     price marked."""
@@ -355,9 +356,9 @@ def plot_pareto_front(fronts, path: Path) -> None:
                                     front.exposure_km_per_10k_km, strict=True))[1::2]:  # fmt: skip
             ax.annotate(f"{price:g}", (x, y), textcoords="offset points", xytext=(4, 4), fontsize=7, color=colour)
         for name, (x, y) in front.marks.items():
-            price = f" (EUR {front.price_eur_per_km:g}/km)" if name == "optimum" else ""
+            priced = f" (EUR {front.price_eur_per_km:g}/km)" if name == "optimum" else ""
             fill = colour if name == "optimum" else "none"
-            ax.plot([x], [y], markers[name], color=colour, mfc=fill, ms=9, label=f"{label}: {name}{price}")
+            ax.plot([x], [y], markers[name], color=colour, mfc=fill, ms=9, label=f"{label}: {name}{priced}")
     ax.set_xlabel("diameter spent [mm per 10,000 km]")
     ax.set_ylabel("km with a polygon above the exposure amplitude per 10,000 km")
     ax.set_title(

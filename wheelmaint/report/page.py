@@ -20,6 +20,7 @@ import html
 import math
 from collections.abc import Mapping, Sequence
 from importlib import resources
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -62,7 +63,7 @@ def _e(value) -> str:
     return html.escape(str(value), quote=True)
 
 
-def cell_text(kind: str, value) -> str:
+def cell_text(kind: str, value: Any) -> str:
     """A cell of the action table as text (the script formats the same way): "-" where empty, km 0 "now"."""
     if value is None or value == "" or (isinstance(value, float) and not math.isfinite(value)):
         return "-"
@@ -205,7 +206,7 @@ _VALUE_COLUMNS = (
 )
 
 
-def people_number(value) -> str:
+def people_number(value: Any) -> str:
     """A number as a person reads it: thousands separated, no exponent (2,038,932 not 2.03893e+06),
     at most 3 decimals (the tables are rounded as the CSVs before they get here)."""
     number = float(value)
