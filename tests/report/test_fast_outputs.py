@@ -21,6 +21,7 @@ floats = st.floats(allow_nan=True, allow_infinity=True, width=64)
 plan_floats = st.one_of(st.floats(-1e12, 1e12), st.sampled_from([np.nan, np.inf, -np.inf, -0.0]))
 
 
+@settings(deadline=None)  # pandas' writer is the oracle: its time per example varies with the load
 @given(st.lists(floats, max_size=40), st.sampled_from([".", ","]))
 def test_float_text_is_pandas_float_format(values, decimal):
     array = np.array(values, dtype=float)
@@ -30,6 +31,7 @@ def test_float_text_is_pandas_float_format(values, decimal):
     assert got == expected
 
 
+@settings(deadline=None)
 @given(st.lists(plan_floats, min_size=1, max_size=30), st.sampled_from(["standard", "eu"]))
 def test_csv_text_of_floats_is_unchanged(values, dialect):
     frame = pd.DataFrame({"value": values, "value_mm": values, "label": ["a,b"] * len(values)})
