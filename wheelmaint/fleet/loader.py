@@ -201,6 +201,11 @@ class Fleet:
         """Diameter natural wear removes per km [mm/km] (twice the radius loss)."""
         return 2.0 * self.radius_loss_mm_per_10k_km / 1e4
 
+    def horizon_radial_wear_mm(self) -> float:
+        """Radial wear over the plan's horizon [mm]: a growth rate [e-folds/mm] times this is the
+        e-folds a polygon gains over the horizon (the risk thresholds' unit)."""
+        return self.horizon_km * self.diameter_drop_per_km() / 2.0
+
     def profile_for(self, level_kmh: float) -> SpeedProfile:
         """How the running speed is distributed at ``level_kmh``."""
         return self.speed_profiles.get(float(level_kmh), self.speed_profile)

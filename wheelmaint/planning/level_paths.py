@@ -147,8 +147,7 @@ def _planned_efolds(context: _Context, level: float, checked: bool = True) -> tu
 
 def _high_probability(context: _Context, level: float, efolds: np.ndarray) -> np.ndarray:
     """p_high of each wheelset along its path (NaN at the limit)."""
-    radial_mm = context.fleet.horizon_km * context.diameter_drop_per_km / 2.0
-    high = efolds >= context.fleet.risk.high_efolds_per_mm * radial_mm
+    high = efolds >= context.fleet.risk.high_efolds_per_mm * context.fleet.horizon_radial_wear_mm()
     return np.where(context.cycle.at_limit, np.nan, context.evaluations[level].weights @ high)
 
 
@@ -163,7 +162,7 @@ def _level_paths(context: _Context, level: float) -> _LevelPaths:
     d = fleet.wheelsets["diameter_mm"].to_numpy(dtype=float)
     high = evaluation.high_intervals()
     paths, efolds = _planned_efolds(context, level)
-    radial_mm = fleet.horizon_km * context.diameter_drop_per_km / 2.0
+    radial_mm = fleet.horizon_radial_wear_mm()
     weights = evaluation.weights
     p_high = _high_probability(context, level, efolds)
     p_growth = weights @ (efolds > fleet.risk.medium_efolds_per_mm * radial_mm)

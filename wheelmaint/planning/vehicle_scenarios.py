@@ -172,8 +172,7 @@ def vehicle_share_columns(fleet: Fleet, risk: pd.DataFrame, per_level: dict) -> 
     level's paths (``efolds``, ``p_high``, ``evaluation``), in risk.csv's level order."""
     if not fleet.vehicle_uncertainty:
         return risk
-    radial_mm = fleet.horizon_km * fleet.diameter_drop_per_km() / 2.0
-    threshold = fleet.risk.high_efolds_per_mm * radial_mm
+    threshold = fleet.risk.high_efolds_per_mm * fleet.horizon_radial_wear_mm()
     nominal = np.column_stack(
         [
             np.where(np.isnan(p.p_high), np.nan, nominal_vehicle_p_high(p.evaluation, p.efolds >= threshold))
