@@ -47,7 +47,9 @@ def _reference_costs(targets, grid, cumulative, weights, drop, km, costs, roughn
 
 @settings(max_examples=20, deadline=None)
 @given(seed=st.integers(0, 10_000), n=st.integers(1, 60))
-def test_the_interval_kernel_is_the_reference_formula_bit_for_bit(seed, n):
+def test_the_interval_kernel_is_the_reference_formula(seed, n):
+    """To the last bits of a sum taken in another order: 1 ulp at seed 1481, n 30 (9883.508537400916
+    against ...918), not bit for bit as first claimed."""
     grid, cumulative, weights = _growth(seed)
     rng = np.random.default_rng(seed + 1)
     targets = rng.uniform(835.0, 919.0, n)
@@ -59,7 +61,7 @@ def test_the_interval_kernel_is_the_reference_formula_bit_for_bit(seed, n):
         roughness_um=1.0, costs=costs,
     )  # fmt: skip
     exposure, forced = _reference_costs(targets, grid, cumulative, weights, drop, km, costs, 1.0)
-    np.testing.assert_array_equal(priced.exposure_km, exposure)
+    np.testing.assert_allclose(priced.exposure_km, exposure, rtol=1e-13, atol=0.0)
     np.testing.assert_array_equal(priced.p_forced, forced)
 
 

@@ -570,9 +570,13 @@ if __name__ == "__main__":
 def _start_workers(tmp_path):
     script = tmp_path / "workers.py"
     script.write_text(_WORKERS.format(repo=str(REPO)))
-    process = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, text=True)
-    pids = [int(process.stdout.readline().split()[1]) for _ in range(2)]
-    return process, pids
+    process = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    lines = [process.stdout.readline() for _ in range(2)]
+    if not all(line.startswith("worker ") for line in lines):  # the script failed: say how
+        process.kill()
+        _, err = process.communicate(timeout=30)
+        raise AssertionError(f"the worker script printed {lines!r}; its stderr ends: {err[-3000:]}")
+    return process, [int(line.split()[1]) for line in lines]
 
 
 def _gone(pids, within_s):
