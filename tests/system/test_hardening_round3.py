@@ -551,7 +551,7 @@ from wheelmaint.cli.app import _terminate_like_interrupt
 from wheelmaint._parallel import unordered_map
 
 def busy(x):
-    os.write(1, f"worker {os.getpid()}\n".encode())  # one write: print() of two workers can interleave
+    os.write(1, f"worker {{os.getpid()}}\\n".encode())  # one write: print() of two workers can interleave
     end = time.time() + 120
     while time.time() < end:
         pass
