@@ -7,14 +7,7 @@ from typing import Annotated
 
 import typer
 
-from .common import (
-    console,
-    handled_errors,
-    load_vehicle_with_overrides,
-    print_json,
-    require_workers,
-    with_progress,
-)
+from . import common
 from .options import JsonOption, SetOption, VehicleOption
 from .root import app
 
@@ -121,17 +114,17 @@ def build(
     cores. --out must be a new file, or an atlas (an SQLite file of another program is refused). Exit codes: 0
     built, 2 bad input, 1 another failure, 130 interrupted (finished points are kept).
     """
-    with handled_errors(f"interrupted; the finished points are kept in {out}: rerun to resume"):
+    with common.handled_errors(f"interrupted; the finished points are kept in {out}: rerun to resume"):
         from ..atlas.fast import check_build_method
         from ..atlas.store import atlas_summary, build_atlas, check_wear_laws, cluster_tls, grid_speeds_kmh
 
         speeds = grid_speeds_kmh(from_kmh, to_kmh, step_kmh)
         check_build_method(method)
-        require_workers(workers)
+        common.require_workers(workers)
         laws = check_wear_laws(wear_law, name="--wear-law")
         tls = cluster_tls(scheduler, trust_scheduler=trust_scheduler, ca_file=tls_ca_file, cert=tls_cert, key=tls_key)
-        params = load_vehicle_with_overrides(vehicle, sets)
-        atlas = with_progress(  # build_atlas reports the grid's size
+        params = common.load_vehicle_with_overrides(vehicle, sets)
+        atlas = common.with_progress(  # build_atlas reports the grid's size
             "measuring atlas points",
             build_atlas,
             params,
@@ -158,7 +151,7 @@ def show(
 ) -> None:
     """Summarise an atlas: its grid, wear laws and families, completeness, and provenance (parameter set, model
     version, settings, build, convergence)."""
-    with handled_errors():
+    with common.handled_errors():
         from ..atlas.store import atlas_summary, load_atlas
 
         _answer(atlas_summary(load_atlas(atlas_file, allow_incomplete=True)), json_out)
@@ -192,7 +185,7 @@ def fingerprint(
     Later code may use the atlas
     while it reproduces the probe (docs/decisions.md).
     """
-    with handled_errors():
+    with common.handled_errors():
         from ..atlas.store import check_fingerprint, record_fingerprint
         from ..errors import ModelError
         from ..parameters import load_vehicle
@@ -202,22 +195,24 @@ def fingerprint(
         if check:
             problems = check_fingerprint(atlas_file, params)
             if json_out:
-                print_json({"path": str(atlas_file), "model_version": model_version(), "problems": problems})
+                common.print_json({"path": str(atlas_file), "model_version": model_version(), "problems": problems})
             if problems:
                 raise ModelError(
                     f"{atlas_file}: this wheelmaint (model version {model_version()}) does not reproduce the atlas's "
                     f"fingerprint ({len(problems)} probe value(s), first: {problems[0]}); rebuild the atlas"
                 )
             if not json_out:
-                console().print(f"{atlas_file}: this wheelmaint (model version {model_version()}) reproduces the "
-                                "atlas's fingerprint")  # fmt: skip
+                common.console().print(
+                    f"{atlas_file}: this wheelmaint (model version {model_version()}) reproduces the "
+                    "atlas's fingerprint"
+                )
             return
         fp = record_fingerprint(atlas_file, params)
         if json_out:
-            print_json(fp)
+            common.print_json(fp)
             return
         values = sum(len(p["values"]) for p in fp["probes"])
-        console().print(
+        common.console().print(
             f"{atlas_file}: fingerprint of {len(fp['probes'])} probes ({values} values) recorded by model version "
             f"{fp['recorded_with']['model_version']}; verified with {', '.join(fp['verified_model_versions'])}"
         )
@@ -226,7 +221,7 @@ def fingerprint(
 def _answer(summary: dict, json_out: bool) -> None:
     """An atlas's summary (:func:`~wheelmaint.atlas.reader.atlas_summary`) as JSON or as a table."""
     if json_out:
-        print_json(summary)
+        common.print_json(summary)
     else:
         _print_summary(summary)
 
@@ -268,7 +263,7 @@ def _print_summary(summary: dict) -> None:
     ]
     for what, value in rows:
         table.add_row(escape(what), escape(value))
-    c = console()
+    c = common.console()
     c.print(table)
     if summary["convergence"]:
         worst = max(abs(r["difference"]) for r in summary["convergence"])

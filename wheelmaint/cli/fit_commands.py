@@ -7,15 +7,7 @@ from typing import Annotated
 
 import typer
 
-from .common import (
-    console,
-    handled_errors,
-    load_vehicle_with_overrides,
-    print_json,
-    progress_bar,
-    require_workers,
-    with_progress,
-)
+from . import common
 from .options import AtlasOption, CsvDialectOption, JsonOption, VehicleOption, WearLaw, WearLawOption, atlas_choice
 from .root import app
 
@@ -96,15 +88,15 @@ def fit_frequency_command(
     noisy, an interval reaching the scan's edge or too wide, two f2 values explaining the data nearly as well) are
     refused with exit code 2.
     """
-    with handled_errors():
+    with common.handled_errors():
         from ..calibration.fit_checks import check_planned_campaign, planned_half_width_hz
         from ..calibration.fitting import fit_frequency
         from ..calibration.runout import read_campaign
 
-        require_workers(workers)
+        common.require_workers(workers)
         check_planned_campaign(plan_campaign)
         profile = _held_profile(speed_variation_kmh)
-        params = load_vehicle_with_overrides(vehicle, None)
+        params = common.load_vehicle_with_overrides(vehicle, None)
         measurements = read_campaign(measurements_csv, dialect=str(csv_dialect) if csv_dialect else "standard")
         settings = dict(
             wear_law=str(wear_law),
@@ -113,7 +105,7 @@ def fit_frequency_command(
             radius_loss_mm_per_10k_km=radius_loss_mm_per_10k_km,
             workers=workers,
         )
-        fit = with_progress("measuring growth curves", fit_frequency, measurements, params, **settings)
+        fit = common.with_progress("measuring growth curves", fit_frequency, measurements, params, **settings)
         if plan_campaign is not None:
             fit.campaign_sizing["planned"] = planned_half_width_hz(fit.campaign_sizing, plan_campaign)
         extra = {}
@@ -122,7 +114,7 @@ def fit_frequency_command(
             extra["reading_comparison"] = comparison.as_dict()
         written = _write_report(fit, params, measurements_csv, out, csv_dialect, extra)
         if json_out:
-            print_json({**fit.as_dict(), **extra, "files": [str(p) for p in written]})
+            common.print_json({**fit.as_dict(), **extra, "files": [str(p) for p in written]})
             return
         _print_summary(fit, out, written)
         if "reading_comparison" in extra:
@@ -147,8 +139,8 @@ def _compare_readings(measurements, name: str, params, others: list[str], *, atl
     other readings' curves from their shipped atlases, ``settings`` as the fit's."""
     from ..calibration.readings import reading_log_likelihoods
 
-    readings = {name: params, **{other: load_vehicle_with_overrides(other, None) for other in others}}
-    progress, update = progress_bar("weighing the readings", 1)
+    readings = {name: params, **{other: common.load_vehicle_with_overrides(other, None) for other in others}}
+    progress, update = common.progress_bar("weighing the readings", 1)
     with progress:
         comparison = reading_log_likelihoods(
             measurements, readings, atlas={name: atlas, **{other: "shipped" for other in others}}, **settings
@@ -158,7 +150,7 @@ def _compare_readings(measurements, name: str, params, others: list[str], *, atl
 
 
 def _print_comparison(block: dict) -> None:
-    c = console()
+    c = common.console()
     ratios = ", ".join(f"{k} {v:+.1f}" for k, v in block["ln_likelihood_ratio_to_first"].items())
     preferred = block["preferred"] or "neither decisively"
     c.print(f"readings of the vehicle, ln likelihood ratio to the first: {ratios}; the data prefer {preferred}")
@@ -177,9 +169,8 @@ def _write_report(fit, vehicle, source: Path, out: Path, csv_dialect, extra: dic
 
     from ..io.tables import csv_text
     from ..plots import plot_likelihood_profile
-    from .common import report, to_jsonable
 
-    with report(
+    with common.report(
         out,
         vehicle,
         fixed_frequency_hz=round(fit.value_hz, 3),
@@ -194,14 +185,16 @@ def _write_report(fit, vehicle, source: Path, out: Path, csv_dialect, extra: dic
             csv_text(fit.predictive_table, dialect=str(csv_dialect) if csv_dialect else "standard"),
         )
         plot_likelihood_profile(fit, staged.path("likelihood_profile.png"))
-        staged.write_text("fit.json", json.dumps(to_jsonable({**fit.as_dict(), **(extra or {})}), indent=2) + "\n")
+        staged.write_text(
+            "fit.json", json.dumps(common.to_jsonable({**fit.as_dict(), **(extra or {})}), indent=2) + "\n"
+        )
     return staged.written
 
 
 def _print_summary(fit, out: Path, written) -> None:
     from rich.markup import escape
 
-    c = console()
+    c = common.console()
     c.print(
         f"[bold]f2 = {fit.value_hz:.2f} Hz[/bold] (90 % interval {fit.low_hz:.2f}-{fit.high_hz:.2f} Hz, "
         f"sd {fit.sd_hz:.2f} Hz; the model says {fit.model_frequency_hz:.2f} Hz), wear law '{fit.wear_law}'"

@@ -12,16 +12,7 @@ import typer
 from ..errors import require_positive
 from ..report.parameters import parameter_rows
 from ..units import kmh_to_ms, ms_to_kmh
-from .common import (
-    console,
-    handled_errors,
-    load_vehicle_with_overrides,
-    print_json,
-    print_written,
-    report,
-    require_workers,
-    with_progress,
-)
+from . import common
 from .options import JsonOption, OutOption, SetOption, VehicleOption, WorkersOption
 from .root import app
 
@@ -65,9 +56,9 @@ def frequency(
     spectrum of the lateral response is written with its lines f1 (mass eccentricity), 3 f1 (initial polygon) and
     f2 (self-excited vibration) identified.
     """
-    with handled_errors():
+    with common.handled_errors():
         require_positive("--speed-kmh", speed_kmh)
-        params = load_vehicle_with_overrides(vehicle, sets)
+        params = common.load_vehicle_with_overrides(vehicle, sets)
         from ..analysis.frequency import damping_ratio, fixed_frequency
 
         result = fixed_frequency(params, None if speed_kmh is None else kmh_to_ms(speed_kmh))
@@ -86,7 +77,7 @@ def frequency(
         if out is not None:
             payload["spectrum_lines_um"] = _write_spectrum(params, result.speed_ms, out)
         if json_out:
-            print_json(payload)
+            common.print_json(payload)
             return
         _print_frequency(payload, params)
 
@@ -109,7 +100,7 @@ def _write_spectrum(params, speed_ms: float, out: Path) -> dict:
         "f2_hz": spec.fixed_frequency_hz,
         "f2_um": spec.line_amplitude_m(spec.fixed_frequency_hz) * 1e6,
     }
-    with report(
+    with common.report(
         out,
         params,
         fixed_frequency_hz=spec.fixed_frequency_hz,
@@ -138,7 +129,7 @@ def _add_row(table, *cells: str) -> None:
 def _print_frequency(payload: dict, params) -> None:
     from rich.table import Table
 
-    out = console()
+    out = common.console()
     from rich.markup import escape
 
     table = Table(title=f"Fixed frequency and Hopf band - vehicle '{payload['vehicle']}'", show_header=False)
@@ -199,11 +190,11 @@ def params(
 
     Every key is printed whole, so it can be copied into --set KEY=VALUE.
     """
-    with handled_errors():
-        vehicle_params = load_vehicle_with_overrides(vehicle, sets)
+    with common.handled_errors():
+        vehicle_params = common.load_vehicle_with_overrides(vehicle, sets)
         rows = parameter_rows(vehicle_params)
         if json_out:
-            print_json({"vehicle": vehicle_params.name, "hash": vehicle_params.digest(), "parameters": rows})
+            common.print_json({"vehicle": vehicle_params.name, "hash": vehicle_params.digest(), "parameters": rows})
             return
         if csv_out:
             import pandas as pd
@@ -219,7 +210,7 @@ def _print_parameters(vehicle_params, rows) -> None:
     from rich.markup import escape
     from rich.table import Table
 
-    c = console()
+    c = common.console()
     title = f"Parameters of '{vehicle_params.name}' (hash {vehicle_params.digest()})"
     widest = max(len(row["key"]) for row in rows)
     if c.width < widest + 60:  # too narrow for a table that keeps the keys whole: one block per parameter
@@ -251,14 +242,14 @@ def stability(
 
     Writes growth_rate.csv, critical_p0.csv, critical_xi.csv and stability.png to --out.
     """
-    with handled_errors():
+    with common.handled_errors():
         require_positive("--from-kmh", from_kmh)
         require_positive("--to-kmh", to_kmh)
         from ..errors import InputError
 
         if to_kmh <= from_kmh:
             raise InputError(f"--to-kmh ({to_kmh:g}) must be greater than --from-kmh ({from_kmh:g})")
-        params_ = load_vehicle_with_overrides(vehicle, sets)
+        params_ = common.load_vehicle_with_overrides(vehicle, sets)
         from ..analysis.frequency import critical_curves, growth_table
         from ..analysis.stability import hopf_band
         from ..io.tables import csv_text
@@ -267,23 +258,23 @@ def stability(
         band = hopf_band(params_)
         growth = growth_table(params_, from_kmh, to_kmh)
         curves = critical_curves(params_)
-        with report(out, params_, **_band_manifest(band)) as staged:
+        with common.report(out, params_, **_band_manifest(band)) as staged:
             staged.write_text("growth_rate.csv", csv_text(growth))
             staged.write_text("critical_p0.csv", csv_text(curves["p0"]))
             staged.write_text("critical_xi.csv", csv_text(curves["xi"]))
             plot_stability(growth, curves, staged.path("stability.png"), title=f"vehicle '{params_.name}'")
         if json_out:
-            print_json({"hopf_band": _band_dict(band), "files": [str(p) for p in staged.written]})
+            common.print_json({"hopf_band": _band_dict(band), "files": [str(p) for p in staged.written]})
             return
         _print_band(band)
-        print_written(staged.written, out)
+        common.print_written(staged.written, out)
 
 
 def _print_band(band) -> None:
     if band is None:
-        console().print("No Hopf band: steady sliding is stable at every speed searched.")
+        common.console().print("No Hopf band: steady sliding is stable at every speed searched.")
     else:
-        console().print(
+        common.console().print(
             f"Hopf band: {band.lower_kmh:.1f} - {band.upper_kmh:.1f} km/h "
             f"(beta {band.lower_beta:.3f} - {band.upper_beta:.3f})"
         )
@@ -320,7 +311,7 @@ def bifurcation(
     (8 e-folds of the linear growth rate; near the band edges the limit cycle builds up slowly). Writes
     bifurcation.csv and bifurcation.png.
     """
-    with handled_errors():
+    with common.handled_errors():
         for name, value in (
             ("--from-kmh", from_kmh),
             ("--to-kmh", to_kmh),
@@ -334,8 +325,8 @@ def bifurcation(
             raise InputError(f"--to-kmh ({to_kmh:g}) must not be below --from-kmh ({from_kmh:g})")
         if duration_s <= 0.5 or max_duration_s < duration_s:
             raise InputError("--duration-s must exceed the 0.5 s measuring window and not exceed --max-duration-s")
-        require_workers(workers)
-        params_ = load_vehicle_with_overrides(vehicle, sets)
+        common.require_workers(workers)
+        params_ = common.load_vehicle_with_overrides(vehicle, sets)
         import numpy as np
 
         from ..analysis.stability import hopf_band
@@ -344,7 +335,7 @@ def bifurcation(
         from ..plots import plot_bifurcation
 
         speeds_kmh = np.arange(from_kmh, to_kmh + 0.5 * step_kmh, step_kmh)
-        cycles = with_progress(
+        cycles = common.with_progress(
             "simulating speeds",
             bifurcation_sweep,
             params_,
@@ -356,23 +347,23 @@ def bifurcation(
         )
         table = bifurcation_table(cycles)
         band = hopf_band(params_)
-        with report(out, params_, **_band_manifest(band)) as staged:
+        with common.report(out, params_, **_band_manifest(band)) as staged:
             staged.write_text("bifurcation.csv", csv_text(table))
             plot_bifurcation(
                 table, staged.path("bifurcation.png"), band=(band.lower_kmh, band.upper_kmh) if band else None
             )
         if json_out:
-            print_json({"hopf_band": _band_dict(band), "rows": table.to_dict(orient="records")})
+            common.print_json({"hopf_band": _band_dict(band), "rows": table.to_dict(orient="records")})
             return
         excited = table[table["self_excited"]]
         if len(excited):
-            console().print(
+            common.console().print(
                 f"self-excited vibration at {len(excited)} of {len(table)} speeds; largest amplitude "
                 f"{excited['amplitude_um'].max():.1f} um at "
                 f"{excited.loc[excited['amplitude_um'].idxmax(), 'speed_kmh']:.0f} km/h"
             )
         _print_band(band)
-        print_written(staged.written, out)
+        common.print_written(staged.written, out)
 
 
 @app.command()
@@ -394,13 +385,13 @@ def calibrate(
     wheel load. Use your own fleet's measured f2 and band to calibrate to it. The shipped crh3.yaml is exactly
     what the defaults produce.
     """
-    with handled_errors():
+    with common.handled_errors():
         from ..analysis.calibration import CalibrationTargets
         from ..analysis.calibration import calibrate as run_calibration
         from ..io.atomic import atomic_write_text
         from ..parameters import vehicle_to_yaml_text
 
-        params_ = load_vehicle_with_overrides(vehicle, sets)
+        params_ = common.load_vehicle_with_overrides(vehicle, sets)
         targets = CalibrationTargets(fixed_frequency_hz, lower_beta, upper_beta)
         result = run_calibration(params_, targets)
         if output.is_dir():
@@ -409,7 +400,7 @@ def calibrate(
             raise InputError(f"{output}: is a directory, expected a file name for the vehicle YAML")
         atomic_write_text(output, vehicle_to_yaml_text(result.vehicle))
         v = result.vehicle
-        console().print(
+        common.console().print(
             f"calibrated: ky = {v.ky / 1e6:.7g} MN/m, cy = {v.cy / 1e3:.7g} kN s/m, psi = "
             f"{math.degrees(v.psi):.7g} deg; "
             f"achieved f2 = {result.achieved_frequency_hz:.3f} Hz, beta = {result.achieved_lower_beta:.4f} - "

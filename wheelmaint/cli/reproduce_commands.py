@@ -6,7 +6,7 @@ from typing import Annotated
 
 import typer
 
-from .common import console, handled_errors, require_workers, with_progress
+from . import common
 from .options import OutOption, WearLaw, WorkersOption
 from .root import app
 
@@ -44,18 +44,20 @@ def reproduce_command(
     paper's numbers contradict each other, and lists the parameters and their calibration, package versions and the
     run time.
     """
-    with handled_errors():
+    with common.handled_errors():
         from ..reproduce import reproduce
 
-        require_workers(workers)
+        common.require_workers(workers)
         description = "reproducing Dong & Cao (2024): simulations"
-        result = with_progress(description, reproduce, out, quick=quick, workers=workers, wear_law=wear_law.value)
+        result = common.with_progress(
+            description, reproduce, out, quick=quick, workers=workers, wear_law=wear_law.value
+        )
         counts = "; ".join(
             f"wear law '{law}'{' (headline)' if law == result.wear_law else ''}: "
             f"{result.count('agrees', law)} agree, {result.count('differs', law)} differ"
             for law in result.laws
         )
-        console().print(
+        common.console().print(
             f"{len(result.table)} claims, {counts}; {len(result.files)} files written to {out} in "
             f"{result.elapsed_s:.0f} s (open {out}/report.html)"
         )

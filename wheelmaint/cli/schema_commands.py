@@ -8,7 +8,7 @@ from typing import Annotated
 
 import typer
 
-from .common import handled_errors, stdout_checked
+from . import common
 from .root import app
 
 
@@ -33,7 +33,7 @@ def schema_command(
     language server then checks the file as it is typed. What needs several keys or the vehicle (a speed
     level above its maximum speed, an f2 far from the model's) is checked by `wheelmaint plan` at load.
     """
-    with handled_errors(), stdout_checked():
+    with common.handled_errors(), common.stdout_checked():
         import json
         import sys
 

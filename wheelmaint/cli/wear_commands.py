@@ -9,15 +9,7 @@ import typer
 
 from ..errors import require_positive
 from ..units import kmh_to_ms
-from .common import (
-    console,
-    handled_errors,
-    load_vehicle_with_overrides,
-    print_json,
-    print_written,
-    report,
-    with_progress,
-)
+from . import common
 from .options import JsonOption, OutOption, SetOption, VehicleOption, WearLaw, WearLawOption, WearRateOption
 from .root import app
 
@@ -104,7 +96,7 @@ def wear(
     stands for) and three figures. The leading orders are named with the family they belong to (order k n of the
     vibration's k-th harmonic).
     """
-    with handled_errors():
+    with common.handled_errors():
         from ..errors import InputError
         from ..wear.evolution import WearSettings, run_wear
 
@@ -121,7 +113,7 @@ def wear(
             "wheel_diameter_mm": diameter_mm,
         }
         overrides = [*(sets or []), *(f"{key}={value}" for key, value in polygon.items() if value is not None)]
-        params = load_vehicle_with_overrides(vehicle, overrides)
+        params = common.load_vehicle_with_overrides(vehicle, overrides)
         stages = _stages(stage, speed_kmh, revolutions)
         require_positive("--roughness-um", roughness_um)
         settings = WearSettings(
@@ -132,7 +124,7 @@ def wear(
         )
         settings.check()
         total = sum(s.revolutions for s in stages)
-        result = with_progress(
+        result = common.with_progress(
             "wearing the wheel (revolutions)", run_wear, params, stages, settings=settings, total=total
         )
         _write_wear_outputs(result, out, json_out, roughness_um)
@@ -199,7 +191,7 @@ def _write_wear_outputs(result, out: Path, json_out: bool, roughness_um: float) 
     leading = [int(m) for m in np.argsort(final)[::-1][:6] + 1]
     ratios = [result.order_ratio_at_stage(i) for i in range(len(result.stages))]  # one eigenvalue solve each
     n_last = ratios[-1]
-    with report(
+    with common.report(
         out,
         result.vehicle,
         frequency_source="not used (wear dynamics come from the model)",
@@ -238,9 +230,9 @@ def _write_wear_outputs(result, out: Path, json_out: bool, roughness_um: float) 
         "files": [str(p) for p in staged.written],
     }
     if json_out:
-        print_json(summary)
+        common.print_json(summary)
         return
-    out_console = console()
+    out_console = common.console()
     out_console.print(
         f"{result.revolutions} revolutions stand for {result.service_km:,.0f} km of service "
         f"(acceleration {result.settings.acceleration:g}, wear law '{result.settings.wear_law}'); mean radial wear "
@@ -258,7 +250,7 @@ def _write_wear_outputs(result, out: Path, json_out: bool, roughness_um: float) 
             for d in summary["leading_orders"]
         )
     )
-    print_written(staged.written, out)
+    common.print_written(staged.written, out)
 
 
 def _family_of(order: int, n: float) -> tuple[int, float | None]:

@@ -11,15 +11,7 @@ import typer
 from ..errors import require_nonnegative, require_positive
 from ..fleet.defaults import LIMIT_DIAMETER_MM, NEW_DIAMETER_MM, RADIUS_LOSS_MM_PER_10K_KM, SPEED_VARIATION_KMH
 from ..fleet.defaults import RiskThresholds as _Thresholds
-from .common import (
-    console,
-    handled_errors,
-    load_vehicle_with_overrides,
-    print_json,
-    print_written,
-    report,
-    with_progress,
-)
+from . import common
 from .options import (
     AtlasOption,
     FixedFrequencyOption,
@@ -132,7 +124,7 @@ def windows(
     the wear law), growth_vs_detuning.csv, life_chart.png and growth_vs_detuning.png. Model runs are cached, so a
     repeated run is instant. The defaults are a plan's defaults, so this windows.csv and a plan's agree.
     """
-    with handled_errors():
+    with common.handled_errors():
         _check_windows_options(
             speed_kmh,
             fixed_frequency_hz=fixed_frequency_hz,
@@ -154,7 +146,7 @@ def windows(
             medium_efolds_per_mm=threshold_efolds_per_mm,
             high_probability=high_probability,
         )
-        study = with_progress(
+        study = common.with_progress(
             "measuring growth against detuning",
             windows_study,
             params,
@@ -234,9 +226,9 @@ def _compared_vehicles(vehicle: str, others: list[str], sets: list[str] | None) 
     """The parameter set of ``--vehicle`` and then each ``--compare-vehicle`` one (each at most once)."""
     from ..errors import InputError
 
-    compared = [load_vehicle_with_overrides(vehicle, sets)]
+    compared = [common.load_vehicle_with_overrides(vehicle, sets)]
     for other_name in others:
-        other = load_vehicle_with_overrides(other_name, sets)
+        other = common.load_vehicle_with_overrides(other_name, sets)
         if other.name in {v.name for v in compared}:
             raise InputError(f"--compare-vehicle {other_name}: '{other.name}' is already in the comparison")
         compared.append(other)
@@ -300,7 +292,7 @@ def _write_windows_outputs(
     from ..io.tables import csv_text, records
     from ..plots import plot_growth_curves, plot_life_chart
 
-    with report(out, manifest.pop("vehicle"), **manifest) as staged:
+    with common.report(out, manifest.pop("vehicle"), **manifest) as staged:
         staged.write_text("windows.csv", csv_text(table))
         if sensitivity is not None:
             staged.write_text("window_sensitivity.csv", csv_text(sensitivity))
@@ -320,7 +312,7 @@ def _write_windows_outputs(
             payload["sensitivity"] = records(sensitivity)
         if by_reading is not None:
             payload["windows_by_reading"] = records(by_reading)
-        print_json(payload)
+        common.print_json(payload)
         return
     from rich.markup import escape
     from rich.table import Table
@@ -343,7 +335,7 @@ def _write_windows_outputs(
             str(w["risk"]),
             f"{w['km_to_wear_through']:,.0f}",
         )
-    c = console()
+    c = common.console()
     c.print(view)
     if table.empty:
         c.print("no window: nowhere over the life is polygon growth likely enough")
@@ -352,7 +344,7 @@ def _write_windows_outputs(
     if "sensitivity" in manifest["extra"]:
         c.print("window_sensitivity.csv: the edges at f2 known exactly, both wear laws, +-0 to 3 km/h")
     c.print(f"growth curves: {manifest['extra']['growth_source']}")
-    print_written(staged.written, out)
+    common.print_written(staged.written, out)
 
 
 def _readings_view(by_reading):
@@ -421,7 +413,7 @@ def risk_map_command(
     The growth-against-detuning curve is measured from the model at each speed (in parallel, cached on disk by
     parameter set, so a repeated run is instant) and read off at every diameter. Writes risk_map.csv and risk_map.png.
     """
-    with handled_errors():
+    with common.handled_errors():
         from ..fleet.speed import SpeedProfile
         from ..planning.riskmap import risk_map, risk_map_grid
         from ..wear.growth import GrowthSettings
@@ -429,8 +421,8 @@ def risk_map_command(
         speed_grid, diameters = risk_map_grid(from_kmh, to_kmh, speeds, from_mm, to_mm, step_mm)
         require_positive("--fixed-frequency-hz", fixed_frequency_hz)
         require_nonnegative("--speed-variation-kmh", speed_variation_kmh)
-        params = load_vehicle_with_overrides(vehicle, sets)
-        result = with_progress(
+        params = common.load_vehicle_with_overrides(vehicle, sets)
+        result = common.with_progress(
             "measuring growth against detuning",
             risk_map,
             params,
@@ -446,9 +438,9 @@ def risk_map_command(
         written = _write_risk_map(result, out, manifest)
         if json_out:
             resolution = {"speeds": int(speeds), "diameters": int(diameters.size)}
-            print_json({"wear_law": str(wear_law), "resolution": resolution, "files": [str(p) for p in written]})
+            common.print_json({"wear_law": str(wear_law), "resolution": resolution, "files": [str(p) for p in written]})
             return
-        console().print(
+        common.console().print(
             f"risk map over {speeds} speeds x {diameters.size} diameters; wrote {len(written)} files to {out}"
         )
 
@@ -458,7 +450,7 @@ def _write_risk_map(result: RiskMap, out: Path, settings: dict[str, Any]) -> lis
     from ..io.tables import csv_text
     from ..plots import plot_risk_map
 
-    with report(
+    with common.report(
         out,
         result.vehicle,
         **_frequency_fields(result.fixed_frequency_hz, result.curves),

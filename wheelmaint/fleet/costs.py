@@ -25,21 +25,15 @@ policy, so what a policy changes is how many km that life lasts and what it cost
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass, field, fields
+from typing import Any
 
 __all__ = ["Costs", "COST_UNITS"]
 
-#: The unit of each price, for tables and the fleet file's documentation.
-COST_UNITS = {
-    "lathe_visit_eur": "EUR per off-schedule visit of a trainset",
-    "wheelset_turning_eur": "EUR per wheelset turned",
-    "diameter_eur_per_mm": "EUR per mm of wheel diameter used up",
-    "replacement_eur": "EUR per wheelset replaced (fitting; wheels priced per mm)",
-    "polygon_eur_per_km": "EUR per wheelset-km above polygon_exposure_um",
-    "polygon_exposure_um": "um, polygon amplitude above which running costs polygon_eur_per_km",
-    "polygon_hard_limit_um": "um, polygon amplitude that forces an unscheduled turning",
-    "level_change_eur": "EUR per trainset run at another level than planned",
-}
+
+def _price(default: float, unit: str) -> Any:
+    """A field of :class:`Costs`: its default and its unit (the field's ``metadata["unit"]``, :data:`COST_UNITS`)."""
+    return field(default=default, metadata={"unit": unit})
 
 
 @dataclass(frozen=True)
@@ -55,14 +49,14 @@ class Costs:
     figure show what each value of it buys.
     """
 
-    lathe_visit_eur: float = 3000.0
-    wheelset_turning_eur: float = 250.0
-    diameter_eur_per_mm: float = 90.0
-    replacement_eur: float = 2000.0
-    polygon_eur_per_km: float = 0.02
-    polygon_exposure_um: float = 10.0
-    polygon_hard_limit_um: float = 30.0
-    level_change_eur: float = 0.0
+    lathe_visit_eur: float = _price(3000.0, "EUR per off-schedule visit of a trainset")
+    wheelset_turning_eur: float = _price(250.0, "EUR per wheelset turned")
+    diameter_eur_per_mm: float = _price(90.0, "EUR per mm of wheel diameter used up")
+    replacement_eur: float = _price(2000.0, "EUR per wheelset replaced (fitting; wheels priced per mm)")
+    polygon_eur_per_km: float = _price(0.02, "EUR per wheelset-km above polygon_exposure_um")
+    polygon_exposure_um: float = _price(10.0, "um, polygon amplitude above which running costs polygon_eur_per_km")
+    polygon_hard_limit_um: float = _price(30.0, "um, polygon amplitude that forces an unscheduled turning")
+    level_change_eur: float = _price(0.0, "EUR per trainset run at another level than planned")
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -83,3 +77,7 @@ class Costs:
     def with_polygon_price(self, eur_per_km: float) -> Costs:
         """The same prices with another price of polygon exposure (for the Pareto sweep)."""
         return Costs(**{**asdict(self), "polygon_eur_per_km": float(eur_per_km)})
+
+
+#: The unit of each price, for tables and the fleet file's documentation (from the fields of :class:`Costs`).
+COST_UNITS: dict[str, str] = {f.name: f.metadata["unit"] for f in fields(Costs)}

@@ -1,33 +1,18 @@
 """Figures for people: critical curves, bifurcation diagrams, spectra (matplotlib, Agg).
 
 :mod:`.figure` (the backend and a reproducible save), :mod:`.model_figures` (the model's figures),
-:mod:`.plan_figures` (a plan's life chart, risk map and Pareto front). Every name is importable from here.
+:mod:`.plan_figures` (a plan's life chart, risk map and Pareto front). Every name is importable from here:
+each module's ``__all__`` is the one list of what it exports, and this package's ``__all__`` is theirs joined.
 """
 
 from __future__ import annotations
 
-from .figure import pyplot, save_figure
-from .model_figures import (
-    plot_bifurcation,
-    plot_growth_curves,
-    plot_likelihood_profile,
-    plot_spectrum,
-    plot_stability,
-    plot_wear_run,
-)
-from .plan_figures import LIFE_CHART_BIN_MM, plot_life_chart, plot_pareto_front, plot_risk_map
+from . import figure, model_figures, plan_figures
+from .figure import *  # noqa: F403 (the re-export is each module's __all__)
+from .model_figures import *  # noqa: F403
+from .plan_figures import *  # noqa: F403
 
-__all__ = [
-    "plot_stability",
-    "plot_bifurcation",
-    "plot_spectrum",
-    "plot_wear_run",
-    "plot_growth_curves",
-    "plot_life_chart",
-    "plot_risk_map",
-    "plot_likelihood_profile",
-    "plot_pareto_front",
-    "pyplot",
-    "save_figure",
-    "LIFE_CHART_BIN_MM",
-]
+__all__: list[str] = []
+__all__ += figure.__all__
+__all__ += model_figures.__all__
+__all__ += plan_figures.__all__
