@@ -398,16 +398,17 @@ def test_the_power_floor_reads_the_sum_of_powers():
 
 @pytest.mark.parametrize("mode", ["hard", "power"])
 def test_the_floor_mode_the_data_were_drawn_with_is_preferred(mode):
-    """Amplitudes drawn near a -5 dB floor under one mode: estimate_floor_mode prefers that mode decisively and
-    recovers the floor to 1.5 dB."""
-    from wheelmaint.calibration.observation import estimate_floor_mode
+    """Amplitudes drawn near a -5 dB floor under one mode: estimate_observation with choose_floor_mode prefers
+    that mode decisively and recovers the floor to 1.5 dB."""
 
     rng = np.random.default_rng(11)
     efolds, drawdown = _efolds(rng, rows=300)
     truth = ObservationModel(roughness_mean_db=-6.0, floor_db=-5.0, noise_sd_db=1.0, floor_mode=mode)
     y = np.round(truth.sample(efolds, drawdown, rng), 1)
     free = ("roughness_mean_db", "roughness_sd_db", "noise_sd_db", "floor_db", "growth_scale")
-    model, report = estimate_floor_mode(y, efolds, drawdown, ObservationModel(), free=free, errors=False)
+    model, report = estimate_observation(
+        y, efolds, drawdown, ObservationModel(), free=free, errors=False, choose_floor_mode=True
+    )
     modes = report["floor_mode"]
     assert modes["preferred"] == mode and model.floor_mode == mode
     assert modes["decisive"] and modes["ln_likelihood_ratio"] > np.log(100.0)

@@ -11,7 +11,7 @@ import json
 import math
 import sqlite3
 from collections.abc import Iterator
-from dataclasses import asdict
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
@@ -28,39 +28,64 @@ from ..wear.growth import FAMILIES, GrowthSettings
 ATLAS_FORMAT = 1
 
 
-GROWTH_COLUMNS = (
-    "speed_kmh",
-    "wear_law",
-    "family",
-    "coincident",
-    "nominal_detuning",
-    "detuning",
-    "order",
-    "diameter_mm",
-    "order_ratio",
-    "model_frequency_hz",
-    "in_band",
-    "resolved",
-    "efolds_per_mm",
-    "phase_rad_per_mm",
-    "seed_free_um_per_mm",
-    "revolutions",
-    "radial_wear_um",
+@dataclass(frozen=True)
+class Column:
+    """One column of the growth table: its SQL type, whether it may be NULL, and for a number the range
+    [``low``, ``high``] it may hold, with ``why`` (the reason an error names). An INTEGER column must hold
+    whole numbers; the TEXT column (``wear_law``) is checked against the wear laws."""
+
+    name: str
+    sql_type: str
+    nullable: bool
+    low: float = -math.inf
+    high: float = math.inf
+    why: str = ""
+
+    @property
+    def sql(self) -> str:
+        """The column's definition in the SQL schema."""
+        return f'"{self.name}" {self.sql_type}' + ("" if self.nullable else " NOT NULL")
+
+
+#: The growth table, one row per column, in the file's order. Growth and phase are bounded by what the model
+#: can produce (the shipped CRH3 atlas stays within 85 e-folds/mm and 74 rad/mm; 1,000 leaves a wide margin),
+#: the rest by what the grid and the measurement are.
+COLUMNS: tuple[Column, ...] = (
+    Column("speed_kmh", "REAL", False, 1.0, 1000.0, "a grid speed of 1-1,000 km/h"),
+    Column("wear_law", "TEXT", False),
+    Column(
+        "family", "INTEGER", False, min(FAMILIES), max(FAMILIES), f"an order family {min(FAMILIES)}-{max(FAMILIES)}"
+    ),
+    Column("coincident", "INTEGER", False, 0.0, 1.0, "0 or 1"),
+    Column("nominal_detuning", "REAL", False, -1.0, 1.0, "a detuning within +-1 order"),
+    Column("detuning", "REAL", True, -1.0, 1.0, "a detuning within +-1 order"),
+    Column("order", "INTEGER", False, 1.0, 10_000.0, "a polygon order of 1-10,000"),
+    Column("diameter_mm", "REAL", False, 100.0, 3000.0, "a wheel diameter of 100-3,000 mm"),
+    Column("order_ratio", "REAL", True, 0.0, 10_000.0, "an order ratio of 0-10,000"),
+    Column("model_frequency_hz", "REAL", False, 1e-3, 1e5, "a frequency of 0.001 Hz-100 kHz"),
+    Column("in_band", "INTEGER", False, 0.0, 1.0, "0 or 1"),
+    Column("resolved", "INTEGER", False, 0.0, 1.0, "0 or 1"),
+    Column("efolds_per_mm", "REAL", True, -1000.0, 1000.0, "a growth the model can produce, |e-folds/mm| <= 1,000"),
+    Column("phase_rad_per_mm", "REAL", True, -10_000.0, 10_000.0, "a phase drift of |rad/mm| <= 10,000"),
+    Column("seed_free_um_per_mm", "REAL", True, 0.0, 1e6, "a seed-free amplitude of 0-1e6 um/mm"),
+    Column("revolutions", "INTEGER", True, 0.0, 1e9, "0-1e9 revolutions"),
+    Column("radial_wear_um", "REAL", True, 0.0, 1e6, "a radial wear of 0-1e6 um"),
 )
+GROWTH_COLUMNS = tuple(c.name for c in COLUMNS)
+#: What each number column of the growth table may hold: (integer?, low, high, NULL allowed?, why), from
+#: :data:`COLUMNS`.
+ATLAS_RANGES: dict[str, tuple[bool, float, float, bool, str]] = {
+    c.name: (c.sql_type == "INTEGER", c.low, c.high, c.nullable, c.why) for c in COLUMNS if c.sql_type != "TEXT"
+}
 
 
 _KEY = ("speed_kmh", "wear_law", "family", "coincident", "nominal_detuning")
 
 
-_SCHEMA = f"""
-CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
-CREATE TABLE IF NOT EXISTS growth (
-    speed_kmh REAL NOT NULL, wear_law TEXT NOT NULL, family INTEGER NOT NULL, coincident INTEGER NOT NULL,
-    nominal_detuning REAL NOT NULL, detuning REAL, "order" INTEGER NOT NULL, diameter_mm REAL NOT NULL,
-    order_ratio REAL, model_frequency_hz REAL NOT NULL, in_band INTEGER NOT NULL, resolved INTEGER NOT NULL,
-    efolds_per_mm REAL, phase_rad_per_mm REAL, seed_free_um_per_mm REAL, revolutions INTEGER,
-    radial_wear_um REAL, PRIMARY KEY ({", ".join(_KEY)}));
-"""
+_SCHEMA = (
+    "CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);\n"
+    f"CREATE TABLE IF NOT EXISTS growth ({', '.join(c.sql for c in COLUMNS)}, PRIMARY KEY ({', '.join(_KEY)}));\n"
+)
 
 
 def _table_digest(table: pd.DataFrame) -> str:
@@ -134,29 +159,6 @@ def _write_meta(connection: sqlite3.Connection, meta: dict[str, Any]) -> None:
         "INSERT OR REPLACE INTO meta (key, value) VALUES (?, ?)",
         [(key, json.dumps(value, sort_keys=True)) for key, value in meta.items()],
     )
-
-
-#: What each column of the growth table may hold: (integer?, low, high, NULL allowed?, why). Growth
-#: and phase are bounded by what the model can produce (the shipped CRH3 atlas stays within 85 e-folds/mm
-#: and 74 rad/mm; 1,000 leaves a wide margin), the rest by what the grid and the measurement are.
-ATLAS_RANGES: dict[str, tuple[bool, float, float, bool, str]] = {
-    "speed_kmh": (False, 1.0, 1000.0, False, "a grid speed of 1-1,000 km/h"),
-    "family": (True, min(FAMILIES), max(FAMILIES), False, f"an order family {min(FAMILIES)}-{max(FAMILIES)}"),
-    "coincident": (True, 0.0, 1.0, False, "0 or 1"),
-    "nominal_detuning": (False, -1.0, 1.0, False, "a detuning within +-1 order"),
-    "detuning": (False, -1.0, 1.0, True, "a detuning within +-1 order"),
-    "order": (True, 1.0, 10_000.0, False, "a polygon order of 1-10,000"),
-    "diameter_mm": (False, 100.0, 3000.0, False, "a wheel diameter of 100-3,000 mm"),
-    "order_ratio": (False, 0.0, 10_000.0, True, "an order ratio of 0-10,000"),
-    "model_frequency_hz": (False, 1e-3, 1e5, False, "a frequency of 0.001 Hz-100 kHz"),
-    "in_band": (True, 0.0, 1.0, False, "0 or 1"),
-    "resolved": (True, 0.0, 1.0, False, "0 or 1"),
-    "efolds_per_mm": (False, -1000.0, 1000.0, True, "a growth the model can produce, |e-folds/mm| <= 1,000"),
-    "phase_rad_per_mm": (False, -10_000.0, 10_000.0, True, "a phase drift of |rad/mm| <= 10,000"),
-    "seed_free_um_per_mm": (False, 0.0, 1e6, True, "a seed-free amplitude of 0-1e6 um/mm"),
-    "revolutions": (True, 0.0, 1e9, True, "0-1e9 revolutions"),
-    "radial_wear_um": (False, 0.0, 1e6, True, "a radial wear of 0-1e6 um"),
-}
 
 
 def _check_values(path: Path, table: pd.DataFrame) -> None:

@@ -30,6 +30,7 @@ import re
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any, overload
 
 import numpy as np
 import pandas as pd
@@ -60,6 +61,23 @@ AMPLITUDE_RANGE_DB = (-60.0, 60.0)
 #: The same in um; an amplitude below 1 nm (including 0) is read as -60 dB.
 AMPLITUDE_RANGE_UM = (0.0, 1000.0)
 _ORDER_COLUMN = re.compile(r"order_0*([0-9]+)_(db|um)")
+
+
+class _FrameColumn:
+    """A column of :attr:`Measurements.frame` read as a numpy array of ``dtype`` (read-only, like a property)."""
+
+    def __init__(self, column: str, dtype: Any, doc: str) -> None:
+        self.column, self.dtype, self.__doc__ = column, dtype, doc
+
+    @overload
+    def __get__(self, obj: None, owner: type | None = None) -> _FrameColumn: ...
+    @overload
+    def __get__(self, obj: Measurements, owner: type | None = None) -> np.ndarray: ...
+    def __get__(self, obj: Measurements | None, owner: type | None = None) -> _FrameColumn | np.ndarray:
+        return self if obj is None else obj.frame[self.column].to_numpy(dtype=self.dtype)
+
+    def __set__(self, obj: Measurements, value: Any) -> None:
+        raise AttributeError(f"{self.column}: a column of the frame, read-only")
 
 
 @dataclass
@@ -96,30 +114,12 @@ class Measurements:
         """N, the highest polygon order measured (orders 1..N)."""
         return int(self.amplitudes_db.shape[1])
 
-    @property
-    def ids(self) -> np.ndarray:
-        return self.frame["wheelset_id"].to_numpy(dtype=object)
-
-    @property
-    def dates(self) -> np.ndarray:
-        """Measurement dates (datetime64[ns], NaT where not given)."""
-        return self.frame["measured_on"].to_numpy(dtype="datetime64[ns]")
-
-    @property
-    def diameters_mm(self) -> np.ndarray:
-        return self.frame["diameter_mm"].to_numpy(dtype=float)
-
-    @property
-    def speeds_kmh(self) -> np.ndarray:
-        return self.frame["speed_kmh"].to_numpy(dtype=float)
-
-    @property
-    def km_since_reprofile(self) -> np.ndarray:
-        return self.frame["km_since_reprofile"].to_numpy(dtype=float)
-
-    @property
-    def lines(self) -> np.ndarray:
-        return self.frame["line"].to_numpy(dtype=int)
+    ids = _FrameColumn("wheelset_id", object, "Each row's wheelset id (str).")
+    dates = _FrameColumn("measured_on", "datetime64[ns]", "Measurement dates (datetime64[ns], NaT where not given).")
+    diameters_mm = _FrameColumn("diameter_mm", float, "Each row's wheel diameter [mm].")
+    speeds_kmh = _FrameColumn("speed_kmh", float, "Each row's speed level [km/h].")
+    km_since_reprofile = _FrameColumn("km_since_reprofile", float, "Each row's distance since its turning [km].")
+    lines = _FrameColumn("line", int, "Each row's line in the file.")
 
     def where(self, row: int, column: str | None = None) -> str:
         """``file:line`` of row ``row`` (0-based), and the column, for messages."""

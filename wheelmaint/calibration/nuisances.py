@@ -18,7 +18,7 @@ import numpy as np
 
 from .fit_checks import growth_scale_summary
 from .likelihood_profile import CHI2_HALF, _peaks, _summarise
-from .observation import ESTIMATED, PRIORS, ObservationModel, estimate_floor_mode, estimate_observation
+from .observation import ESTIMATED, PRIORS, ObservationModel, estimate_observation
 from .wear_paths import WearPaths, blur_diameter
 
 __all__ = [
@@ -81,13 +81,17 @@ def _profile_nuisances(paths, amplitudes, grid, start: ObservationModel, free) -
         f, model, report = chosen
         if not history:  # the floor's mode, decided once at the first round's best peak
             efolds, drawdown = paths.efolds(f)
-            model, report = estimate_floor_mode(amplitudes, efolds, drawdown, model, free=free, errors=False)
+            model, report = estimate_observation(
+                amplitudes, efolds, drawdown, model, free=free, errors=False, choose_floor_mode=True
+            )
         history.append(round(f, 3))
         if previous is not None and abs(f - previous) < 0.5:
             break
         previous = f
     efolds, drawdown = paths.efolds(f)
-    model, modes = estimate_floor_mode(amplitudes, efolds, drawdown, model, free=free, errors=False)
+    model, modes = estimate_observation(
+        amplitudes, efolds, drawdown, model, free=free, errors=False, choose_floor_mode=True
+    )
     model, report = estimate_observation(amplitudes, efolds, drawdown, model, free=free)  # with its errors
     report["floor_mode"] = modes["floor_mode"]
     return model, {"estimated": True, **report, "pilot_fixed_frequency_hz": history}

@@ -15,7 +15,8 @@ curvature of the log likelihood. :func:`~wheelmaint.calibration.fitting.fit_freq
 them.
 
 The floor has two modes (``floor_mode``), and the campaign says which it prefers
-(:func:`estimate_floor_mode`: both estimated, the higher maximised ln L kept, the ratio reported):
+(:func:`estimate_observation` with ``choose_floor_mode``: both estimated, the higher maximised ln L kept,
+the ratio reported):
 
 - ``"hard"``: the device reads max(x, F) (a reading at the floor is the floor plus noise);
 - ``"power"``: the floor adds power, r(x) = 10 log10(10^(x/10) + 10^(F/10)) (up to 3.01 dB above the
@@ -32,6 +33,7 @@ The floor has two modes (``floor_mode``), and the campaign says which it prefers
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, replace
 
 import numpy as np
@@ -47,7 +49,6 @@ __all__ = [
     "FLOOR_MODES",
     "PRIORS",
     "ObservationModel",
-    "estimate_floor_mode",
     "estimate_observation",
     "power_floor_reading_db",
 ]
@@ -279,6 +280,7 @@ def estimate_observation(
     *,
     free: tuple[str, ...] = ESTIMATED,
     errors: bool = True,
+    choose_floor_mode: bool = False,
 ) -> tuple[ObservationModel, dict]:
     """The observation model that explains amplitudes best given their e-folds (at one f2).
 
@@ -300,13 +302,28 @@ def estimate_observation(
         Names of the parameters to estimate.
     errors
         Also compute the standard errors (the Hessian: about 2 k^2 more likelihood evaluations).
+    choose_floor_mode
+        Also estimate the floor's mode: the model is estimated under each of :data:`FLOOR_MODES` and the one
+        whose maximised ln L is higher is returned (:func:`_best_floor_mode`); False holds ``start``'s mode.
 
     Returns
     -------
     (ObservationModel, dict)
         The estimated model and, per parameter, ``value``, ``sd`` (None where the curvature does not
         give one), ``prior`` [low, high] and ``at_bound``; and ``ln_likelihood`` (of all amplitudes).
+        With ``choose_floor_mode``, also ``floor_mode``: ``preferred``, ``ln_likelihood`` per mode,
+        ``ln_likelihood_ratio`` (preferred over the other), ``decisive`` (ratio >= ln 100) and ``floor_db``
+        per mode.
     """
+    if choose_floor_mode:
+
+        def estimate(model: ObservationModel) -> tuple[ObservationModel, dict]:
+            return estimate_observation(y_db, efolds, drawdown_efolds, model, free=free, errors=errors)
+
+        def ln_likelihood(model: ObservationModel) -> float:
+            return float(model.log_likelihood(y_db, efolds, drawdown_efolds).sum())
+
+        return _best_floor_mode(estimate, ln_likelihood, np.asarray(y_db, dtype=float), start, "floor_db" in free)
     y, e, d, w = _compressed(
         *_subset(np.asarray(y_db, float), np.asarray(efolds, float), np.asarray(drawdown_efolds, float))
     )
@@ -342,34 +359,27 @@ def estimate_observation(
     return best, {"parameters": report, "ln_likelihood": total, "amplitudes_read": int(read)}
 
 
-def estimate_floor_mode(
-    y_db: np.ndarray,
-    efolds: np.ndarray,
-    drawdown_efolds: np.ndarray,
+def _best_floor_mode(
+    estimate: Callable[[ObservationModel], tuple[ObservationModel, dict]],
+    ln_likelihood: Callable[[ObservationModel], float],
+    y: np.ndarray,
     start: ObservationModel,
-    *,
-    free: tuple[str, ...] = ESTIMATED,
-    errors: bool = True,
+    floor_free: bool,
 ) -> tuple[ObservationModel, dict]:
-    """:func:`estimate_observation` under each floor mode (:data:`FLOOR_MODES`); the one whose maximised
-    ln L is higher is returned (the two have the same parameters, so their ln L ratio is the evidence).
-    Each mode's search starts from ``start``'s floor or the amplitudes' 5th percentile, whichever explains
-    them better (a floor far from the data leaves the likelihood flat in it: a local optimum).
-
-    Returns the estimated model and :func:`estimate_observation`'s report with ``floor_mode``:
-    ``preferred``, ``ln_likelihood`` per mode, ``ln_likelihood_ratio`` (preferred over the other),
-    ``decisive`` (ratio >= ln 100) and ``floor_db`` per mode.
-    """
+    """``estimate`` (:func:`estimate_observation` of the amplitudes ``y`` from a start) under each floor mode
+    (:data:`FLOOR_MODES`); the one whose maximised ln L is higher is returned (the two have the same
+    parameters, so their ln L ratio is the evidence). Each mode's search starts from ``start``'s floor or the
+    amplitudes' 5th percentile, whichever explains them better by ``ln_likelihood`` (a floor far from the data
+    leaves the likelihood flat in it: a local optimum); ``floor_free``: the floor is among the estimated."""
     found = {}
-    y = np.asarray(y_db, dtype=float)
     low, high, _ = PRIORS["floor_db"]
     floors = {start.floor_db, float(np.clip(np.percentile(y, 5.0), low, high))}  # the data's bottom: a floor?
     for mode in FLOOR_MODES:
         candidates = [replace(start, floor_mode=mode, floor_db=f) for f in sorted(floors)]
-        if "floor_db" in free and len(candidates) > 1:  # start in the better basin (one evaluation each)
-            scores = [float(c.log_likelihood(y, efolds, drawdown_efolds).sum()) for c in candidates]
+        if floor_free and len(candidates) > 1:  # start in the better basin (one evaluation each)
+            scores = [ln_likelihood(c) for c in candidates]
             candidates = [candidates[int(np.argmax(scores))]]
-        found[mode] = estimate_observation(y, efolds, drawdown_efolds, candidates[-1], free=free, errors=errors)
+        found[mode] = estimate(candidates[-1])
     ranked = sorted(FLOOR_MODES, key=lambda m: found[m][1]["ln_likelihood"], reverse=True)
     ratio = found[ranked[0]][1]["ln_likelihood"] - found[ranked[1]][1]["ln_likelihood"]
     model, report = found[ranked[0]]

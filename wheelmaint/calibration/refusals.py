@@ -18,7 +18,7 @@ from ..errors import InputError
 from ..fleet.defaults import F2_MODEL_UNCERTAINTY
 from .likelihood_profile import DECISIVE_LIKELIHOOD_RATIO
 from .measurements import Measurements, chronological_order
-from .observation import ObservationModel, estimate_floor_mode
+from .observation import ObservationModel, estimate_observation
 
 if TYPE_CHECKING:
     from .fit_result import FrequencyFit
@@ -59,7 +59,9 @@ def _signal(amplitudes, best_ln_likelihood: float, model: ObservationModel, free
     zeros = np.zeros_like(amplitudes)
     null_free = tuple(n for n in free if n != "growth_scale")
     if null_free:
-        _, found = estimate_floor_mode(amplitudes, zeros, zeros, model, free=null_free, errors=False)
+        _, found = estimate_observation(
+            amplitudes, zeros, zeros, model, free=null_free, errors=False, choose_floor_mode=True
+        )
         null = found["ln_likelihood"]
     else:
         null = float(model.log_likelihood(amplitudes, zeros, zeros).sum())
