@@ -6,7 +6,8 @@ names that cross an edge, such as ``speed_kmh`` or ``diameter_mm``.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, TypeVar
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any, TypeVar, overload
 
 if TYPE_CHECKING:
     import numpy as np
@@ -17,6 +18,7 @@ __all__ = [
     "ms_to_kmh",
     "beta_from_speed",
     "speed_from_beta",
+    "SpeedIn",
     "BETA_REFERENCE_STRIBECK_SPEED_MS",
 ]
 
@@ -49,3 +51,25 @@ def beta_from_speed(speed_ms: float) -> float:
 def speed_from_beta(beta: float) -> float:
     """Inverse of :func:`beta_from_speed`. [m/s]"""
     return beta * 250.0 * BETA_REFERENCE_STRIBECK_SPEED_MS
+
+
+class SpeedIn:
+    """A read-only attribute: a speed attribute [m/s] of the same object read through ``convert``.
+
+    ``lower_kmh = SpeedIn("lower_ms", ms_to_kmh, "The lower edge [km/h].")`` in a class body gives
+    ``obj.lower_kmh == ms_to_kmh(obj.lower_ms)``, typed ``float``: one line per derived speed instead of a
+    property each.
+    """
+
+    def __init__(self, attribute: str, convert: Callable[[float], float], doc: str) -> None:
+        self.attribute, self.convert, self.__doc__ = attribute, convert, doc
+
+    @overload
+    def __get__(self, obj: None, owner: type | None = None) -> SpeedIn: ...
+    @overload
+    def __get__(self, obj: object, owner: type | None = None) -> float: ...
+    def __get__(self, obj: object | None, owner: type | None = None) -> SpeedIn | float:
+        return self if obj is None else self.convert(getattr(obj, self.attribute))
+
+    def __set__(self, obj: object, value: Any) -> None:
+        raise AttributeError(f"{self.attribute} read in another unit: read-only")

@@ -143,3 +143,20 @@ def test_onset_is_supercritical(crh3, band):
     assert slope > 0
     assert np.max(np.abs(residual)) < 0.03 * amplitudes[-1] ** 2
     assert abs(intercept / slope) < 0.5  # the line extrapolates to zero amplitude at the edge (within 0.5 km/h)
+
+
+def test_the_speeds_in_km_h_and_beta_are_read_from_the_speeds_in_m_s(crh3, band):
+    """HopfBand's and AtSpeed's derived speeds (units.SpeedIn): km/h is m/s x 3.6, beta is v / 50 m/s
+    (Section 4.1), to rounding; read-only, and documented on the class."""
+    import dataclasses
+
+    from wheelmaint.analysis.stability import HopfBand
+
+    assert_allclose([band.lower_kmh, band.upper_kmh], [3.6 * band.lower_ms, 3.6 * band.upper_ms], rtol=1e-14)
+    assert_allclose([band.lower_beta, band.upper_beta], [band.lower_ms / 50.0, band.upper_ms / 50.0], rtol=1e-14)
+    result = stability_at(crh3, 75.0)
+    assert_allclose((result.speed_kmh, result.beta), (270.0, 1.5), rtol=1e-14)
+    with pytest.raises(AttributeError):
+        band.lower_kmh = 1.0
+    assert "km/h" in (HopfBand.lower_kmh.__doc__ or "")
+    assert "lower_kmh" not in {f.name for f in dataclasses.fields(HopfBand)}

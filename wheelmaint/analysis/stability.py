@@ -44,7 +44,7 @@ from ..laws.creep import longitudinal_friction_coefficient, longitudinal_frictio
 from ..laws.friction import stribeck_friction_coefficient, stribeck_friction_slope
 from ..model.state import N_STATES, P_VRX0, P_VRY0, XW, YW, RunConditions, S, pack_parameters
 from ..parameters import VehicleParameters
-from ..units import beta_from_speed, kmh_to_ms, ms_to_kmh
+from ..units import SpeedIn, beta_from_speed, kmh_to_ms, ms_to_kmh
 
 __all__ = [
     "AtSpeed",
@@ -182,16 +182,8 @@ class AtSpeed:
     the paper's beta (the results of the analyses share these)."""
 
     speed_ms: float
-
-    @property
-    def speed_kmh(self) -> float:
-        """The running speed [km/h]."""
-        return ms_to_kmh(self.speed_ms)
-
-    @property
-    def beta(self) -> float:
-        """The speed as the paper's beta [-]."""
-        return beta_from_speed(self.speed_ms)
+    speed_kmh = SpeedIn("speed_ms", ms_to_kmh, "The running speed [km/h].")
+    beta = SpeedIn("speed_ms", beta_from_speed, "The speed as the paper's beta [-].")
 
 
 @dataclass(frozen=True)
@@ -246,22 +238,10 @@ class HopfBand:
     peak_speed_ms: float
     peak_growth_rate: float  # [1/s]
     frequency_at_peak_hz: float
-
-    @property
-    def lower_kmh(self) -> float:
-        return ms_to_kmh(self.lower_ms)
-
-    @property
-    def upper_kmh(self) -> float:
-        return ms_to_kmh(self.upper_ms)
-
-    @property
-    def lower_beta(self) -> float:
-        return beta_from_speed(self.lower_ms)
-
-    @property
-    def upper_beta(self) -> float:
-        return beta_from_speed(self.upper_ms)
+    lower_kmh = SpeedIn("lower_ms", ms_to_kmh, "The lower edge [km/h].")
+    upper_kmh = SpeedIn("upper_ms", ms_to_kmh, "The upper edge [km/h].")
+    lower_beta = SpeedIn("lower_ms", beta_from_speed, "The lower edge as the paper's beta [-].")
+    upper_beta = SpeedIn("upper_ms", beta_from_speed, "The upper edge as the paper's beta [-].")
 
     def contains_ms(self, speed_ms: float) -> bool:
         return self.lower_ms < speed_ms < self.upper_ms

@@ -35,6 +35,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, replace
+from functools import partial
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -303,27 +304,21 @@ def estimate_observation(
     errors
         Also compute the standard errors (the Hessian: about 2 k^2 more likelihood evaluations).
     choose_floor_mode
-        Also estimate the floor's mode: the model is estimated under each of :data:`FLOOR_MODES` and the one
-        whose maximised ln L is higher is returned (:func:`_best_floor_mode`); False holds ``start``'s mode.
+        Also estimate the floor's mode, each of :data:`FLOOR_MODES` (:func:`_best_floor_mode`); False: ``start``'s.
 
     Returns
     -------
     (ObservationModel, dict)
         The estimated model and, per parameter, ``value``, ``sd`` (None where the curvature does not
         give one), ``prior`` [low, high] and ``at_bound``; and ``ln_likelihood`` (of all amplitudes).
-        With ``choose_floor_mode``, also ``floor_mode``: ``preferred``, ``ln_likelihood`` per mode,
-        ``ln_likelihood_ratio`` (preferred over the other), ``decisive`` (ratio >= ln 100) and ``floor_db``
-        per mode.
+        With ``choose_floor_mode``, also ``floor_mode`` (:func:`_best_floor_mode`).
     """
     if choose_floor_mode:
-
-        def estimate(model: ObservationModel) -> tuple[ObservationModel, dict]:
-            return estimate_observation(y_db, efolds, drawdown_efolds, model, free=free, errors=errors)
-
-        def ln_likelihood(model: ObservationModel) -> float:
-            return float(model.log_likelihood(y_db, efolds, drawdown_efolds).sum())
-
-        return _best_floor_mode(estimate, ln_likelihood, np.asarray(y_db, dtype=float), start, "floor_db" in free)
+        fit = partial(estimate_observation, y_db, efolds, drawdown_efolds, free=free, errors=errors)
+        y = np.asarray(y_db, dtype=float)
+        return _best_floor_mode(
+            fit, lambda m: float(m.log_likelihood(y, efolds, drawdown_efolds).sum()), y, start, free
+        )
     y, e, d, w = _compressed(
         *_subset(np.asarray(y_db, float), np.asarray(efolds, float), np.asarray(drawdown_efolds, float))
     )
@@ -364,19 +359,23 @@ def _best_floor_mode(
     ln_likelihood: Callable[[ObservationModel], float],
     y: np.ndarray,
     start: ObservationModel,
-    floor_free: bool,
+    free: tuple[str, ...],
 ) -> tuple[ObservationModel, dict]:
     """``estimate`` (:func:`estimate_observation` of the amplitudes ``y`` from a start) under each floor mode
     (:data:`FLOOR_MODES`); the one whose maximised ln L is higher is returned (the two have the same
     parameters, so their ln L ratio is the evidence). Each mode's search starts from ``start``'s floor or the
     amplitudes' 5th percentile, whichever explains them better by ``ln_likelihood`` (a floor far from the data
-    leaves the likelihood flat in it: a local optimum); ``floor_free``: the floor is among the estimated."""
+    leaves the likelihood flat in it: a local optimum) when the floor is among the ``free`` parameters.
+
+    The report is ``estimate``'s with ``floor_mode``: ``preferred``, ``ln_likelihood`` per mode,
+    ``ln_likelihood_ratio`` (preferred over the other), ``decisive`` (ratio >= ln 100) and ``floor_db`` per mode.
+    """
     found = {}
     low, high, _ = PRIORS["floor_db"]
     floors = {start.floor_db, float(np.clip(np.percentile(y, 5.0), low, high))}  # the data's bottom: a floor?
     for mode in FLOOR_MODES:
         candidates = [replace(start, floor_mode=mode, floor_db=f) for f in sorted(floors)]
-        if floor_free and len(candidates) > 1:  # start in the better basin (one evaluation each)
+        if "floor_db" in free and len(candidates) > 1:  # start in the better basin (one evaluation each)
             scores = [ln_likelihood(c) for c in candidates]
             candidates = [candidates[int(np.argmax(scores))]]
         found[mode] = estimate(candidates[-1])

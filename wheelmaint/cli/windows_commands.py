@@ -29,10 +29,9 @@ from .options import (
 from .root import app
 
 if TYPE_CHECKING:
-    from ..fleet.speed import SpeedProfile
     from ..parameters import VehicleParameters
     from ..planning.riskmap import RiskMap
-    from ..planning.windows_study import WindowsStudy
+    from ..planning.windows_study import WindowsSettings, WindowsStudy
 
 DEFAULT_THRESHOLDS = _Thresholds()
 
@@ -137,52 +136,50 @@ def windows(
         )
         params, *others = _compared_vehicles(vehicle, compare_vehicle or [], sets)
         from ..fleet.speed import SpeedProfile
-        from ..planning.windows_study import windows_study
+        from ..planning.windows_study import WindowsSettings, windows_study
 
-        law = str(wear_law)
-        profile = SpeedProfile.uniform(speed_variation_kmh)
-        thresholds = _Thresholds(
-            high_efolds_per_mm=high_risk_efolds_per_mm,
-            medium_efolds_per_mm=threshold_efolds_per_mm,
-            high_probability=high_probability,
+        settings = WindowsSettings(
+            profile=SpeedProfile.uniform(speed_variation_kmh),
+            thresholds=_Thresholds(
+                high_efolds_per_mm=high_risk_efolds_per_mm,
+                medium_efolds_per_mm=threshold_efolds_per_mm,
+                high_probability=high_probability,
+            ),
+            new_diameter_mm=new_diameter_mm,
+            limit_diameter_mm=limit_diameter_mm,
+            radial_wear_mm_per_10k_km=wear_rate_mm_per_10k_km,
+            wear_law=str(wear_law),
+            fixed_frequency_hz=fixed_frequency_hz,
+            fixed_frequency_sd_hz=fixed_frequency_sd_hz,
         )
         study = common.with_progress(
             "measuring growth against detuning",
             windows_study,
             params,
             speed_kmh,
-            wear_law=law,
-            fixed_frequency_hz=fixed_frequency_hz,
-            fixed_frequency_sd_hz=fixed_frequency_sd_hz,
-            profile=profile,
-            thresholds=thresholds,
-            new_diameter_mm=new_diameter_mm,
-            limit_diameter_mm=limit_diameter_mm,
-            radial_wear_mm_per_10k_km=wear_rate_mm_per_10k_km,
+            settings,
             sensitivity=sensitivity,
             compare=others,
             atlas=atlas_choice(atlas),
             workers=workers,
         )
-        manifest = _windows_manifest(study, params, fixed_frequency_hz, law, profile, sensitivity)
-        _write_windows_outputs(study, out, new_diameter_mm, limit_diameter_mm, profile, json_out, manifest)
+        manifest = _windows_manifest(study, params, settings, sensitivity)
+        _write_windows_outputs(study, out, settings, json_out, manifest)
 
 
 def _windows_manifest(
     study: WindowsStudy,
     params: VehicleParameters,
-    fixed_frequency_hz: float | None,
-    law: str,
-    profile: SpeedProfile,
+    settings: WindowsSettings,
     sensitivity: bool,
 ) -> dict[str, Any]:
     """What manifest.json of the windows command records: the vehicle, f2 and its source, the settings."""
     return {
         "vehicle": params,
-        **_frequency_fields(fixed_frequency_hz, study.curves),
+        **_frequency_fields(settings.fixed_frequency_hz, study.curves),
         "extra": {
-            "wear_law": law,
-            "speed_profile": profile.as_dict(),
+            "wear_law": settings.wear_law,
+            "speed_profile": settings.profile.as_dict(),
             "growth_source": study.growth_source,
             "fixed_frequency": study.belief.source,
             **({"sensitivity": True} if sensitivity else {}),
@@ -282,13 +279,12 @@ def _curve_table(curves):
 def _write_windows_outputs(
     study: WindowsStudy,
     out: Path,
-    new_mm: float,
-    limit_mm: float,
-    profile: SpeedProfile,
+    settings: WindowsSettings,
     json_out: bool,
     manifest: dict[str, Any],
 ) -> None:
     table, sensitivity, by_reading, curves = study.table, study.sensitivity, study.by_reading, study.curves
+    profile = settings.profile
     from ..io.tables import csv_text, records
     from ..plots import plot_growth_curves, plot_life_chart
 
@@ -299,7 +295,7 @@ def _write_windows_outputs(
         if by_reading is not None:
             staged.write_text("windows_by_reading.csv", csv_text(by_reading))
         staged.write_text("growth_vs_detuning.csv", csv_text(_curve_table(curves)))
-        plot_life_chart(table, staged.path("life_chart.png"), new_mm, limit_mm)
+        plot_life_chart(table, staged.path("life_chart.png"), settings.new_diameter_mm, settings.limit_diameter_mm)
         plot_growth_curves(curves, staged.path("growth_vs_detuning.png"), profile)
     if json_out:
         payload = {

@@ -7,7 +7,7 @@ The command line only checks its options, calls :func:`windows_study` and writes
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
 
@@ -24,7 +24,27 @@ from .planner import compute_windows
 from .windows import window_sensitivity, windows_by_reading
 from .windows_table import mid_life_curves
 
-__all__ = ["WindowsStudy", "windows_study"]
+__all__ = ["WindowsSettings", "WindowsStudy", "windows_study"]
+
+
+@dataclass(frozen=True)
+class WindowsSettings:
+    """What every parameter set's windows are computed with, as :func:`~wheelmaint.planning.planner.compute_windows`
+    takes them: the speed profile and risk thresholds, the wheel life [mm] and the natural tread wear [mm of
+    radius per 10,000 km], the wear law, and a measured f2 and its sd [Hz] (None: the model's)."""
+
+    profile: SpeedProfile
+    thresholds: RiskThresholds
+    new_diameter_mm: float
+    limit_diameter_mm: float
+    radial_wear_mm_per_10k_km: float
+    wear_law: str = DEFAULT_WEAR_LAW
+    fixed_frequency_hz: float | None = None
+    fixed_frequency_sd_hz: float | None = None
+
+    def keywords(self) -> dict[str, Any]:
+        """The settings as :func:`~wheelmaint.planning.planner.compute_windows`' keywords (not copied)."""
+        return {f.name: getattr(self, f.name) for f in fields(self)}
 
 
 @dataclass(frozen=True)
@@ -48,15 +68,8 @@ class WindowsStudy:
 def windows_study(
     vehicle: VehicleParameters,
     speeds_kmh: Sequence[float],
+    settings: WindowsSettings,
     *,
-    wear_law: str = DEFAULT_WEAR_LAW,
-    fixed_frequency_hz: float | None = None,
-    fixed_frequency_sd_hz: float | None = None,
-    profile: SpeedProfile,
-    thresholds: RiskThresholds,
-    new_diameter_mm: float,
-    limit_diameter_mm: float,
-    radial_wear_mm_per_10k_km: float,
     sensitivity: bool = True,
     compare: Sequence[VehicleParameters] = (),
     atlas: GrowthAtlas | str | Path | None = "shipped",
@@ -67,12 +80,10 @@ def windows_study(
 
     Parameters
     ----------
-    vehicle : VehicleParameters
-    speeds_kmh : sequence of float
-        Speed levels [km/h].
-    wear_law, fixed_frequency_hz, fixed_frequency_sd_hz, profile, thresholds, new_diameter_mm,
-    limit_diameter_mm, radial_wear_mm_per_10k_km
-        As :func:`~wheelmaint.planning.planner.compute_windows`.
+    vehicle, speeds_kmh
+        The parameter set and the speed levels [km/h], as :func:`~wheelmaint.planning.planner.compute_windows`.
+    settings : WindowsSettings
+        What the windows are computed with (of ``vehicle`` and of every compared parameter set).
     sensitivity : bool
         Also measure the curves of the other wear law and tabulate the window edges under both laws
         and several speed variations (:func:`~wheelmaint.planning.windows.window_sensitivity`).
@@ -87,23 +98,18 @@ def windows_study(
     -------
     WindowsStudy
     """
-    same: dict[str, Any] = dict(  # what every parameter set's windows are computed with
-        wear_law=wear_law,
-        fixed_frequency_hz=fixed_frequency_hz,
-        fixed_frequency_sd_hz=fixed_frequency_sd_hz,
-        profile=profile,
-        thresholds=thresholds,
-        radial_wear_mm_per_10k_km=radial_wear_mm_per_10k_km,
-        new_diameter_mm=new_diameter_mm,
-        limit_diameter_mm=limit_diameter_mm,
-        workers=workers,
-        progress=progress,
+    table, curves, belief, growth_source = compute_windows(
+        vehicle, speeds_kmh, **settings.keywords(), atlas=atlas, workers=workers, progress=progress
     )
-    table, curves, belief, growth_source = compute_windows(vehicle, speeds_kmh, **same, atlas=atlas)
-    sensitivity_table = _law_sensitivity(vehicle, speeds_kmh, curves, same, atlas) if sensitivity else None
+    sensitivity_table = (
+        _law_sensitivity(vehicle, speeds_kmh, curves, settings, atlas, workers, progress) if sensitivity else None
+    )
     compared = {vehicle.name: (vehicle, table)}
     for other_vehicle in compare:
-        other_table, *_ = compute_windows(other_vehicle, speeds_kmh, **same, atlas=None if atlas is None else "shipped")
+        other_atlas = None if atlas is None else "shipped"
+        other_table, *_ = compute_windows(
+            other_vehicle, speeds_kmh, **settings.keywords(), atlas=other_atlas, workers=workers, progress=progress
+        )
         compared[other_vehicle.name] = (other_vehicle, other_table)
     return WindowsStudy(
         table=table,
@@ -119,24 +125,24 @@ def _law_sensitivity(
     vehicle: VehicleParameters,
     speeds_kmh: Sequence[float],
     curves: list[GrowthCurve],
-    same: dict[str, Any],
+    settings: WindowsSettings,
     atlas: GrowthAtlas | str | Path | None,
+    workers: int | None,
+    progress: Callable[[int, int], None] | None,
 ) -> pd.DataFrame:
     """The window edges under both wear laws and several speed variations: ``curves`` are those of the
-    study's wear law, the other law's are measured (or read) with the same settings ``same``."""
-    new_mm, limit_mm = same["new_diameter_mm"], same["limit_diameter_mm"]
-    curves_by_law = {same["wear_law"]: curves}
-    for other in (w for w in WEAR_LAWS if w != same["wear_law"]):
-        found = mid_life_curves(
-            vehicle, speeds_kmh, other, atlas, new_mm, limit_mm, workers=same["workers"], progress=same["progress"]
-        )
+    study's wear law, the other law's are measured (or read) with the same ``settings``."""
+    new_mm, limit_mm = settings.new_diameter_mm, settings.limit_diameter_mm
+    curves_by_law = {settings.wear_law: curves}
+    for other in (w for w in WEAR_LAWS if w != settings.wear_law):
+        found = mid_life_curves(vehicle, speeds_kmh, other, atlas, new_mm, limit_mm, workers=workers, progress=progress)
         curves_by_law[other] = found.curves
     return window_sensitivity(
         vehicle,
         curves_by_law,
         new_diameter_mm=new_mm,
         limit_diameter_mm=limit_mm,
-        threshold_efolds_per_mm=same["thresholds"].medium_efolds_per_mm,
-        thresholds=same["thresholds"],
-        fixed_frequency_hz=same["fixed_frequency_hz"],
+        threshold_efolds_per_mm=settings.thresholds.medium_efolds_per_mm,
+        thresholds=settings.thresholds,
+        fixed_frequency_hz=settings.fixed_frequency_hz,
     )
