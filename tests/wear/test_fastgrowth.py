@@ -92,7 +92,11 @@ def test_the_fallback_band_is_narrower_than_round_4s_except_for_coincident_2n():
     assert not rule.falls_back(2, 39, -0.0075)
     assert not rule.falls_back(3, 57, 0.005)
     assert rule.falls_back(1, 19, 0.0049)
-    assert rule.falls_back(3, 58, -0.0025)
+    assert rule.falls_back(2, 39, -0.0025)
+    # family 3 is linearised at every detuning, both classes (round 6)
+    assert not rule.falls_back(3, 58, -0.0025)
+    assert not rule.falls_back(3, 57, 0.0025)
+    assert not rule.falls_back(3, 57, 0.0)
     # the coincident points of family 2 (even orders) fall back up to 0.015
     assert rule.falls_back(2, 38, 0.01)
     assert rule.falls_back(2, 38, -0.0149)
@@ -118,6 +122,24 @@ def test_inside_0_01_the_linearised_points_agree_with_the_atlas(crh3, speed_kmh)
         fast = fast_growth(crh3, kmh_to_ms(speed_kmh), diameter_mm / 1e3, order, family=family, wear_law=law)
         assert fast.revolutions == 0  # the linearisation, not a wear run
         assert fast.efolds_per_mm == pytest.approx(atlas, abs=max(0.3, 0.2 * abs(atlas))), (law, family, detuning)
+        assert np.searchsorted([0.0, 2.0], fast.efolds_per_mm) == np.searchsorted([0.0, 2.0], atlas)
+
+
+@pytest.mark.parametrize("speed_kmh", [250.0, 300.0])
+def test_family_3_next_to_the_integer_agrees_with_the_atlas(crh3, speed_kmh):
+    # family 3 at |3 n - m| = 0.0025, both classes and laws, linearised since round 6: within 1.5
+    # e-folds/mm of the atlas's wear runs (the largest over the 24 speeds is 1.37) and of its risk class
+    with sqlite3.connect(ATLAS) as connection:
+        rows = connection.execute(
+            'SELECT wear_law, diameter_mm, "order", detuning, efolds_per_mm FROM growth WHERE speed_kmh = ? '
+            "AND family = 3 AND in_band = 1 AND resolved = 1 AND ABS(nominal_detuning) = 0.0025",
+            (speed_kmh,),
+        ).fetchall()
+    assert len(rows) == 8  # 2 laws x 2 classes x 2 signs
+    for law, diameter_mm, order, detuning, atlas in rows:
+        fast = fast_growth(crh3, kmh_to_ms(speed_kmh), diameter_mm / 1e3, order, family=3, wear_law=law)
+        assert fast.revolutions == 0, (law, order, detuning)  # the linearisation, not a wear run
+        assert fast.efolds_per_mm == pytest.approx(atlas, abs=1.5), (law, order, detuning)
         assert np.searchsorted([0.0, 2.0], fast.efolds_per_mm) == np.searchsorted([0.0, 2.0], atlas)
 
 
@@ -160,3 +182,21 @@ def test_many_points_keep_their_order_and_send_only_the_near_integer_ones_to_the
     for i in (0, 2):
         alone = fast_growth(crh3, V300, points[i][1], 19)
         assert (results[i].efolds_per_mm, results[i].phase_rad_per_mm) == (alone.efolds_per_mm, alone.phase_rad_per_mm)
+
+
+def test_the_wear_run_points_go_longest_first_and_come_back_in_order(crh3, monkeypatch):
+    # the fallback points are sent to the workers by descending run length (6 beats of 1/|k n - m|),
+    # so two workers finish together; each result returns to its own point
+    f2 = stability_at(crh3, V300).frequency_hz
+    detunings = (0.01, -0.0025, 0.005, -0.0075)  # family 2's coincident order 38: all wear runs
+    points = [(V300, float(diameter_for_order(crh3, V300, (38 + d) / 2, f2)), 38, 2) for d in detunings]
+    sent = []
+
+    def fake_many(vehicle, chosen, settings, *, workers, progress):
+        sent.extend(chosen)
+        return [("measured", point) for point in chosen]
+
+    monkeypatch.setattr(fastgrowth, "measure_growth_many", fake_many)
+    results = fastgrowth.fast_growth_many(crh3, points)
+    assert sent == [points[1], points[2], points[3], points[0]]
+    assert results == [("measured", point) for point in points]

@@ -37,10 +37,11 @@ Where it breaks: within a few thousandths of an integer the seed locks the oscil
 (the response is no longer linear over a beat that long), and the seed-free pattern of the limit
 cycle's own wear, which the time-domain measurement subtracts, is not computed here
 (``seed_free_um_per_mm`` is NaN). :func:`fast_growth` therefore falls back to the time-domain
-measurement for ``|k n - m| < FALLBACK_DETUNING`` (0.005), and for the coincident points of
-family 2 for ``|2 n - m| < COINCIDENT_2N_FALLBACK_DETUNING`` (0.015): where
+measurement for ``|k n - m| < FALLBACK_DETUNING`` (0.005) in families 1 and 2, and for the
+coincident points of family 2 for ``|2 n - m| < COINCIDENT_2N_FALLBACK_DETUNING`` (0.015): where
 ``bench/validate_fastgrowth.py`` (its band table) shows the linearisation leaving the tolerance over the
-atlas's 24 speeds (docs/decisions.md, "Issue 26, round 5").
+atlas's 24 speeds (docs/decisions.md, "Issue 26, round 5"). Family 3 does not lock on the grid (its
+growth stays near its far-field value next to the integer) and is linearised everywhere ("round 6").
 """
 
 from __future__ import annotations
@@ -65,6 +66,7 @@ from .growth import GrowthPoint, GrowthSettings, _check_family, measure_growth, 
 __all__ = [
     "FALLBACK_DETUNING",
     "COINCIDENT_2N_FALLBACK_DETUNING",
+    "FALLBACK_FAMILIES",
     "FALLBACK_NOTE",
     "ForcedPeriod",
     "forced_period",
@@ -77,16 +79,20 @@ __all__ = [
     "fast_growth_many",
 ]
 
-#: Below this family detuning |k n - m| the fast solver hands the point to the time-domain
-#: measurement (phase locking; docs/decisions.md, "Issue 26, round 5").
+#: Below this family detuning |k n - m| the fast solver hands a point of families 1 and 2 to the
+#: time-domain measurement (phase locking; docs/decisions.md, "Issue 26, round 5" and "round 6").
 FALLBACK_DETUNING = 0.005
 #: The coincident points of family 2 (order 2N where n is near N) fall back below this |2 n - m|:
 #: they sit at the fundamental's own detuning (2 n - m) / 2, inside its locking band.
 COINCIDENT_2N_FALLBACK_DETUNING = 0.015
+#: The families that fall back below ``FALLBACK_DETUNING``. Family 3 is linearised at every detuning:
+#: next to the integer it stays within 1.4 e-folds/mm of the atlas and in its risk class at every
+#: grid point of the 24 speeds, where families 1 and 2 do not (docs/decisions.md, "Issue 26, round 6").
+FALLBACK_FAMILIES = (1, 2)
 #: Where the fast solver's figures are wear runs, as a plan's source note says it.
 FALLBACK_NOTE = (
-    f"wear runs within {FALLBACK_DETUNING:g} of an integer order, {COINCIDENT_2N_FALLBACK_DETUNING:g} for "
-    "family 2's coincident orders"
+    f"wear runs within {FALLBACK_DETUNING:g} of an integer order of families 1 and 2, "
+    f"{COINCIDENT_2N_FALLBACK_DETUNING:g} for family 2's coincident orders"
 )
 
 
@@ -104,9 +110,12 @@ class FastGrowthSettings:
         families 1-3; ``tests/wear/test_fastgrowth.py``).
     max_newton: at most this many periods with the monodromy (the shooting is a chord Newton:
         one monodromy serves several orbit-only steps); at most four times as many chord steps.
-    fallback_detuning: |k n - m| below which the time-domain measurement is used.
+    fallback_detuning: |k n - m| below which the time-domain measurement is used for the families
+        of ``fallback_families``.
     coincident_2n_fallback_detuning: the same for the coincident points of family 2 (even orders
         of family 2), whose linearisation leaves the tolerance further out.
+    fallback_families: the families that fall back below ``fallback_detuning`` (family 2's even
+        orders follow ``coincident_2n_fallback_detuning`` whatever this says).
     """
 
     steps_per_period: int = 80
@@ -115,6 +124,7 @@ class FastGrowthSettings:
     max_newton: int = 10
     fallback_detuning: float = FALLBACK_DETUNING
     coincident_2n_fallback_detuning: float = COINCIDENT_2N_FALLBACK_DETUNING
+    fallback_families: tuple[int, ...] = FALLBACK_FAMILIES
 
     def falls_back(self, family: int, order: int, detuning: float) -> bool:
         """Whether the point (family k, order m, k n - m) goes to the time-domain measurement.
@@ -122,7 +132,7 @@ class FastGrowthSettings:
         The detuning is compared at 1e-6, so a grid point at the limit itself (0.005 up to float
         noise) is linearised, as validated.
         """
-        limit = self.fallback_detuning
+        limit = self.fallback_detuning if family in self.fallback_families else 0.0
         if family == 2 and order % 2 == 0:
             limit = max(limit, self.coincident_2n_fallback_detuning)
         return round(abs(detuning), 6) < limit
@@ -487,10 +497,12 @@ def fast_growth_many(
 
     Each point is (speed [m/s], diameter [m], order or None[, family]). The linearised points run in
     this process (the points of a speed share one limit cycle); those within the fallback detuning
-    go to the time-domain measurement, in parallel on ``workers`` and cached on disk.
+    go to the time-domain measurement, in parallel on ``workers`` (the longest first) and cached on
+    disk. The results keep the order of ``points``.
     """
     results: list[GrowthPoint | None] = [None] * len(points)
     fallback: list[int] = []
+    revolutions: dict[int, int] = {}
     for i, point in enumerate(points):
         speed, diameter, order = float(point[0]), float(point[1]), point[2]
         family = int(point[3]) if len(point) > 3 else 1
@@ -501,6 +513,7 @@ def fast_growth_many(
         m = int(round(family * n)) if order is None else int(order)
         if fast_settings.falls_back(family, m, family * n - m):
             fallback.append(i)
+            revolutions[i] = settings.revolutions_for(family * n - m)
         else:
             results[i] = fast_growth(
                 vehicle, speed, diameter, m, family=family, settings=fast_settings, growth_settings=settings
@@ -508,6 +521,8 @@ def fast_growth_many(
         if progress:
             progress(i + 1 - len(fallback), len(points))
     if fallback:
+        # longest runs first, so the workers finish together (the runs differ fourfold in length)
+        fallback.sort(key=lambda i: -revolutions[i])
         done = len(points) - len(fallback)
         step = (lambda k, _n: progress(done + k, len(points))) if progress else None
         measured = measure_growth_many(vehicle, [points[i] for i in fallback], settings, workers=workers, progress=step)
