@@ -390,3 +390,10 @@ def test_no_arguments_gives_a_meaningful_message(capsys):
     if code != 0:
         line = err.strip()
         assert not re.match(r".*: error:\s+\(see --help\)$", line), line
+
+
+@pytest.mark.parametrize("command", ["windows", "risk-map"])
+def test_windows_and_risk_map_refuse_zero_workers(capsys, tmp_path, command):
+    out_dir = tmp_path / "report"
+    assert_usage_error(*run(capsys, [command, "--out", str(out_dir), "--workers", "0"]))
+    assert not out_dir.exists()

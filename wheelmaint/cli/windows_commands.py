@@ -134,6 +134,7 @@ def windows(
             threshold_efolds_per_mm=threshold_efolds_per_mm,
             high_risk_efolds_per_mm=high_risk_efolds_per_mm,
         )
+        common.require_workers(workers)
         params, *others = _compared_vehicles(vehicle, compare_vehicle or [], sets)
         from ..fleet.speed import SpeedProfile
         from ..planning.windows_study import WindowsSettings, windows_study
@@ -417,6 +418,7 @@ def risk_map_command(
         speed_grid, diameters = risk_map_grid(from_kmh, to_kmh, speeds, from_mm, to_mm, step_mm)
         require_positive("--fixed-frequency-hz", fixed_frequency_hz)
         require_nonnegative("--speed-variation-kmh", speed_variation_kmh)
+        common.require_workers(workers)
         params = common.load_vehicle_with_overrides(vehicle, sets)
         result = common.with_progress(
             "measuring growth against detuning",
