@@ -22,10 +22,24 @@ Near an integer (|k n - m| = 0.0025, growth about 40 per mm) a run of 43 um take
 linear range and doubling the wear lowers the figure; a risk there is high whatever the figure.
 
 Run: ``.venv/bin/python bench/convergence.py`` (about 2-4 min on 2 cores).
+
+``--far-field`` (issue 26, round 6) instead re-measures a fixed set of atlas points where the fast
+solver (``wheelmaint.wear.fastgrowth``) and the shipped atlas disagree, one or two per class of miss
+(``FAR_FIELD_POINTS``: family 3 at the speeds of its offset, family 2's coincident orders next to the
+fundamental's locking band at 150-170 km/h, the 170 km/h curve of the largest window-edge shift) and
+two controls, each under the atlas's settings and with one numerical choice refined at a time: the
+time step halved and quartered (the step divides a revolution exactly, so the atlas's step count per
+revolution is printed), the wear per run halved (half the acceleration over the same revolutions),
+twice the beats at the same wear, a quarter of the seed; then the reference the fast solver is judged
+against (``REFERENCE``: a quarter of the step and half the wear per run) and that reference refined
+once more (an eighth of the step, a quarter of the wear). Printed beside them: the atlas's figure and
+the fast solver's (its fallback off). Every point is measured afresh (no cache), 2 local workers;
+about 3 min of CPU.
 """
 
 from __future__ import annotations
 
+import argparse
 import time
 
 import numpy as np
@@ -37,6 +51,26 @@ WORKERS = 2
 SMALL_GROWTH = 20.0  # [e-folds/mm]: below this the figure should converge
 RELATIVE_TOLERANCE = 0.10  # "a few per cent", with margin
 ABSOLUTE_TOLERANCE = 0.5  # [e-folds/mm]: where the figure is near zero
+
+#: ``--far-field``: (speed km/h, law, family, coincident, nominal k n - m, why) of the atlas points re-measured
+FAR_FIELD_POINTS = (
+    (230.0, "energy", 3, False, -0.03, "3n offset: last point before the step"),
+    (230.0, "energy", 3, False, -0.02, "3n offset: first point after the step"),
+    (270.0, "energy", 3, True, 0.25, "3n offset"),
+    (270.0, "energy", 3, True, 0.35, "3n offset: after the step"),
+    (210.0, "paper", 3, True, 0.01, "3n offset"),
+    (310.0, "paper", 3, False, -0.35, "3n offset"),
+    (150.0, "energy", 2, True, -0.01, "2n coincident next to the band"),
+    (150.0, "energy", 2, True, -0.015, "2n coincident next to the band"),
+    (160.0, "energy", 2, True, -0.01, "2n coincident next to the band"),
+    (150.0, "paper", 2, True, 0.01, "2n coincident next to the band"),
+    (170.0, "energy", 2, True, 0.2, "window edge (0 e-folds/mm)"),
+    (170.0, "energy", 2, True, 0.25, "window edge (0 e-folds/mm)"),
+    (300.0, "paper", 1, True, 0.05, "control"),
+    (370.0, "paper", 1, True, -0.015, "control"),
+)
+#: the converged time-domain reference of round 6: a quarter of the atlas's step, half its wear per run
+REFERENCE = {"time_step_s": 1e-4, "radial_wear_um": 21.5}
 
 
 def measure(vehicle, points, settings) -> list[float]:
@@ -133,6 +167,119 @@ def main() -> None:
         )
 
 
+def _cpu_s() -> float:
+    """CPU time of this process and of its finished worker processes [s]."""
+    import resource
+
+    own, workers = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + workers.ru_utime + workers.ru_stime
+
+
+def far_field_variants(settings) -> dict:
+    """The settings of ``--far-field``: the atlas's, each choice refined alone, the reference, and the
+    reference refined once more."""
+    from dataclasses import replace
+
+    dt, wear = settings.time_step_s, settings.radial_wear_um
+    return {
+        "atlas settings": settings,
+        "dt/2": replace(settings, time_step_s=dt / 2),
+        "dt/4": replace(settings, time_step_s=dt / 4),
+        "wear/2": replace(settings, radial_wear_um=wear / 2),
+        "beats x2": replace(settings, beat_periods=2 * settings.beat_periods),
+        "seed/4": replace(settings, seed_um=settings.seed_um / 4),
+        "reference": replace(settings, **REFERENCE),
+        "ref dt/2 wear/2": replace(
+            settings, time_step_s=REFERENCE["time_step_s"] / 2, radial_wear_um=REFERENCE["radial_wear_um"] / 2
+        ),
+    }
+
+
+def far_field() -> None:
+    """``--far-field``: the points where the fast solver and the atlas disagree, re-measured (module docstring)."""
+    import sqlite3
+    from dataclasses import replace
+    from pathlib import Path
+
+    from wheelmaint.parameters import load_vehicle
+    from wheelmaint.units import kmh_to_ms
+    from wheelmaint.wear.evolution import _steps_per_revolution
+    from wheelmaint.wear.fastgrowth import FastGrowthSettings, fast_growth
+    from wheelmaint.wear.growth import GrowthSettings, measure_growth_many
+
+    atlas_file = Path(__file__).resolve().parents[1] / "wheelmaint" / "presets" / "crh3-atlas.sqlite"
+    with sqlite3.connect(atlas_file) as connection:
+        atlas = pd.read_sql_query("SELECT * FROM growth WHERE in_band = 1 AND resolved = 1", connection)
+    vehicle = load_vehicle("crh3")
+    linearised = FastGrowthSettings(fallback_detuning=0.0, coincident_2n_fallback_detuning=0.0)
+    rows = []
+    for speed, law, family, coincident, detuning, why in FAR_FIELD_POINTS:
+        hit = atlas[
+            (atlas["speed_kmh"] == speed)
+            & (atlas["wear_law"] == law)
+            & (atlas["family"] == family)
+            & (atlas["coincident"] == int(coincident))
+            & (np.abs(atlas["nominal_detuning"] - detuning) < 1e-9)
+        ]
+        if len(hit) != 1:
+            raise SystemExit(f"no single atlas point at {speed} km/h, {law}, k = {family}, {detuning}")
+        row = hit.iloc[0]
+        diameter_m, order = float(row["diameter_mm"]) / 1e3, int(row["order"])
+        fast = fast_growth(
+            vehicle, kmh_to_ms(speed), diameter_m, order, family=family, wear_law=law, settings=linearised
+        )
+        steps, _ = _steps_per_revolution(vehicle.replace(diameter=diameter_m), kmh_to_ms(speed), 4e-4)
+        rows.append(
+            {
+                "km/h": speed,
+                "law": law,
+                "k": family,
+                "class": "coincident" if coincident or family == 1 else "between",
+                "k n - m": detuning,
+                "m": order,
+                "D mm": round(float(row["diameter_mm"]), 3),
+                "steps/rev": steps,
+                "why": why,
+                "atlas": float(row["efolds_per_mm"]),
+                "fast": fast.efolds_per_mm,
+            }
+        )
+    table = pd.DataFrame(rows)
+    start = time.perf_counter()
+    cpu = _cpu_s()
+    for name, variant in far_field_variants(GrowthSettings()).items():
+        figures = []
+        for i, spec in enumerate(FAR_FIELD_POINTS):
+            figures.append((i, spec[1], (kmh_to_ms(spec[0]), table["D mm"][i] / 1e3, int(table["m"][i]), spec[2])))
+        values = [float("nan")] * len(figures)
+        for law in ("energy", "paper"):
+            jobs = [f for f in figures if f[1] == law]
+            measured = measure_growth_many(
+                vehicle, [f[2] for f in jobs], replace(variant, wear_law=law), workers=WORKERS, use_cache=False
+            )
+            for (i, _, _), g in zip(jobs, measured, strict=True):
+                values[i] = g.efolds_per_mm
+        table[name] = values
+    wall = time.perf_counter() - start
+    pd.set_option("display.width", 250)
+    pd.set_option("display.max_columns", 30)
+    print(
+        f"CRH3, {len(table)} atlas points re-measured under {len(far_field_variants(GrowthSettings()))} settings "
+        f"on {WORKERS} workers: {wall:.0f} s wall, {_cpu_s() - cpu:.0f} s of CPU (workers included)\n"
+    )
+    print(table.drop(columns="why").to_string(index=False, float_format=lambda x: f"{x:.3f}"))
+    print()
+    for _, r in table.iterrows():
+        allowed = max(0.3, 0.1 * abs(r["reference"]))
+        print(
+            f"{r['km/h']:g} km/h {r['law']} k = {r['k']} {r['class']} at {r['k n - m']:+g} ({r['why']}): "
+            f"fast - reference {r['fast'] - r['reference']:+.3f}, "
+            f"atlas - reference {r['atlas'] - r['reference']:+.3f}, "
+            f"reference refined {r['ref dt/2 wear/2'] - r['reference']:+.3f} e-folds/mm; fast within the issue's "
+            f"tolerance of the reference: {'yes' if abs(r['fast'] - r['reference']) <= allowed else 'NO'}"
+        )
+
+
 def other_families_growth(vehicle, point) -> float:
     """The fastest growth of the other families at the point's diameter, from the shipped atlas [1/mm]."""
     from wheelmaint.atlas.store import curves_for
@@ -168,4 +315,9 @@ def risk_class(growth: np.ndarray) -> np.ndarray:
 
 
 if __name__ == "__main__":
-    main()
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--far-field", action="store_true", help="the fast solver's misses re-measured (issue 26)")
+    if parser.parse_args().far_field:
+        far_field()
+    else:
+        main()
