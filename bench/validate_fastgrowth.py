@@ -27,16 +27,31 @@ Targets, printed as PASS/MISS: every point with |k n - m| >= 0.01 within the tol
 the solver linearises closer to the integer within 20 % or 0.3 e-folds/mm, and of the atlas's risk
 class; every window edge within 0.2 mm (and the same number of edges on every curve).
 
+The atlas is itself a finite time-domain measurement (DOP853 at 4e-4 s, 43 um of wear per run), and
+``bench/convergence.py --far-field`` shows it unconverged where the two disagree (issue 26, round 6).
+``--reference N`` therefore also measures a converged time-domain reference (``convergence.REFERENCE``:
+a quarter of the atlas's step, half its wear per run; every other setting the atlas's) at a stated
+subsample of the points with |k n - m| >= 0.01: the worst point against the atlas at every speed,
+and N more drawn at random (seed 26). Printed: per speed and family, the fast solver and
+the atlas each within the issue's tolerance of the reference, and the largest differences. With
+``--reference-edges``, per speed the curve with the largest window-edge shift (atlas against fast),
+where above 0.02 mm, is re-measured at the grid points that bracket both crossings, and each crossing found between two
+re-measured points is set beside the fast solver's and the atlas's. The reference points are
+cached on disk like any growth point (a rerun is quick).
+
 Run from the project root: ``.venv/bin/python bench/validate_fastgrowth.py`` (~20 s after the
-first compilation; ``--all-speeds`` ~2 min). Options: ``--speeds 250 300``, ``--all-speeds``,
-``--csv FILE`` (every point, fast against atlas).
+first compilation; ``--all-speeds`` ~2 min; ``--reference 40 --reference-edges`` adds about 8 min
+of CPU on 2 workers). Options: ``--speeds 250 300``, ``--all-speeds``, ``--csv FILE`` (every point, fast
+against atlas), ``--reference N``, ``--reference-edges``, ``--workers``.
 """
 
 from __future__ import annotations
 
 import argparse
+import resource
 import sqlite3
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -45,6 +60,7 @@ import pandas as pd
 from wheelmaint.parameters import load_vehicle
 from wheelmaint.units import kmh_to_ms
 from wheelmaint.wear.fastgrowth import FastGrowthSettings, fast_growth
+from wheelmaint.wear.growth import GrowthSettings, measure_growth_many
 
 ROOT = Path(__file__).resolve().parents[1]
 ATLAS = ROOT / "wheelmaint" / "presets" / "crh3-atlas.sqlite"
@@ -148,6 +164,7 @@ def summary(table: pd.DataFrame) -> pd.DataFrame:
 
 THRESHOLDS_EFOLDS_PER_MM = (0.0, 2.0)  # the example fleet's medium and high risk thresholds
 EDGE_TARGET_MM = 0.2
+EDGE_RECHECK_MM = 0.02  # --reference-edges re-measures a speed's largest shift when above this
 
 
 def crossings(diameter_mm: np.ndarray, growth: np.ndarray, threshold: float) -> list[float]:
@@ -187,11 +204,150 @@ def edges(table: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def crossing_intervals(diameter_mm: np.ndarray, growth: np.ndarray, threshold: float) -> list[int]:
+    """Positions i (in diameter order) with the crossing of ``threshold`` between points i and i + 1,
+    as :func:`crossings` finds them."""
+    g = growth[np.argsort(diameter_mm)] - threshold
+    return [i for i in range(len(g) - 1) if g[i] == 0.0 or g[i] * g[i + 1] < 0.0]
+
+
+def reference_settings() -> GrowthSettings:
+    """The converged time-domain reference (``bench/convergence.py``, ``REFERENCE``)."""
+    import sys
+
+    sys.path.insert(0, str(Path(__file__).resolve().parent))  # bench/convergence.py, beside this script
+    from convergence import REFERENCE
+
+    return replace(GrowthSettings(), **REFERENCE)
+
+
+def measure_reference(table: pd.DataFrame, workers: int) -> np.ndarray:
+    """The reference figure [e-folds/mm] at each row of ``table`` (atlas points), by wear runs."""
+    vehicle = load_vehicle("crh3")
+    out = np.full(len(table), np.nan)
+    for law in sorted(set(table["wear_law"])):
+        rows = np.flatnonzero((table["wear_law"] == law).to_numpy())
+        jobs = [
+            (kmh_to_ms(r.speed_kmh), r.diameter_mm / 1e3, int(r.order), int(r.family))
+            for r in table.iloc[rows].itertuples(index=False)
+        ]
+        measured = measure_growth_many(vehicle, jobs, replace(reference_settings(), wear_law=law), workers=workers)
+        out[rows] = [g.efolds_per_mm for g in measured]
+    return out
+
+
+def reference_sample(table: pd.DataFrame, n_random: int) -> pd.DataFrame:
+    """The worst point against the atlas at every speed with |k n - m| >= 0.01, and ``n_random`` more
+    at random (seed 26)."""
+    far = table[table["resolved_detuning"]]
+    worst = far.loc[far.groupby("speed_kmh")["difference"].apply(lambda d: d.abs().idxmax())]
+    rest = far.drop(worst.index)
+    rng = np.random.default_rng(26)
+    picked = rest.iloc[rng.choice(len(rest), size=min(n_random, len(rest)), replace=False)]
+    return pd.concat([worst.assign(chosen="worst"), picked.assign(chosen="random")])
+
+
+def reference_summary(sample: pd.DataFrame) -> pd.DataFrame:
+    """Per speed and family: the fast solver and the atlas within the issue's tolerance of the reference."""
+    allowed = tolerance(sample["reference"].to_numpy())
+    sample = sample.assign(
+        fast_minus_ref=sample["fast_efolds_per_mm"] - sample["reference"],
+        atlas_minus_ref=sample["efolds_per_mm"] - sample["reference"],
+    )
+    sample = sample.assign(
+        fast_ok=np.abs(sample["fast_minus_ref"]) <= allowed, atlas_ok=np.abs(sample["atlas_minus_ref"]) <= allowed
+    )
+    rows = []
+    for (speed, family), group in sample.groupby(["speed_kmh", "family"]):
+        worst = group.loc[group["fast_minus_ref"].abs().idxmax()]
+        rows.append(
+            {
+                "speed_kmh": speed,
+                "k": family,
+                "points": len(group),
+                "fast_within": f"{int(group['fast_ok'].sum())}/{len(group)}",
+                "atlas_within": f"{int(group['atlas_ok'].sum())}/{len(group)}",
+                "max_fast_minus_ref": round(float(worst["fast_minus_ref"]), 3),
+                "at": f"{worst['wear_law']} d={worst['detuning']:+.3f} m={int(worst['order'])}",
+                "ref_there": round(float(worst["reference"]), 3),
+                "max_atlas_minus_ref": round(float(group["atlas_minus_ref"].abs().max()), 3),
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+def reference_edges(table: pd.DataFrame, window: pd.DataFrame, workers: int) -> pd.DataFrame:
+    """Per speed, the curve-threshold with the largest window-edge shift, its crossings from the reference."""
+    as_planned = np.where(table["linearised"], table["fast_efolds_per_mm"], table["efolds_per_mm"])
+    table = table.assign(as_planned=as_planned)
+    picks = window.loc[window.groupby("speed_kmh")["max_shift_mm"].idxmax()]
+    picks = picks[picks["max_shift_mm"] > EDGE_RECHECK_MM]
+    curves, positions = [], []
+    for pick in picks.itertuples(index=False):
+        curve = table[
+            (table["speed_kmh"] == pick.speed_kmh)
+            & (table["wear_law"] == pick.law)
+            & (table["family"] == pick.k)
+            & (table["coincident"] == pick.coincident)
+        ].sort_values("diameter_mm")
+        d = curve["diameter_mm"].to_numpy()
+        wanted = set()
+        for values in (curve["efolds_per_mm"].to_numpy(), curve["as_planned"].to_numpy()):
+            for i in crossing_intervals(d, values, pick.threshold):
+                wanted |= {i, i + 1}
+        curves.append((pick, curve))
+        positions.append(sorted(wanted))
+    measured = pd.concat([curve.iloc[pos] for (_, curve), pos in zip(curves, positions, strict=True)])
+    reference = measure_reference(measured, workers)
+    rows, k = [], 0
+    for (pick, curve), pos in zip(curves, positions, strict=True):
+        ref = dict(zip(pos, reference[k : k + len(pos)], strict=True))
+        k += len(pos)
+        d = curve["diameter_mm"].to_numpy()
+        ref_edges = [
+            float(d[i] - (ref[i] - pick.threshold) * (d[i + 1] - d[i]) / (ref[i + 1] - ref[i]))
+            for i in pos
+            if i + 1 in ref and (ref[i] - pick.threshold) * (ref[i + 1] - pick.threshold) < 0.0
+        ]
+        fast = crossings(d, curve["as_planned"].to_numpy(), pick.threshold)
+        atlas = crossings(d, curve["efolds_per_mm"].to_numpy(), pick.threshold)
+
+        def nearest(edges_mm: list[float], to: float) -> float:
+            return min(edges_mm, key=lambda e: abs(e - to)) if edges_mm else float("nan")
+
+        for edge in fast:
+            r = nearest(ref_edges, edge)
+            rows.append(
+                {
+                    "speed_kmh": pick.speed_kmh,
+                    "law": pick.law,
+                    "k": pick.k,
+                    "coincident": pick.coincident,
+                    "threshold": pick.threshold,
+                    "fast_edge_mm": round(edge, 3),
+                    "atlas_edge_mm": round(nearest(atlas, edge), 3),
+                    "reference_edge_mm": round(r, 3),
+                    "fast_minus_ref_mm": round(edge - r, 3),
+                    "atlas_minus_ref_mm": round(nearest(atlas, edge) - r, 3),
+                }
+            )
+    return pd.DataFrame(rows)
+
+
+def _cpu_s() -> float:
+    """CPU time of this process and of its finished worker processes [s]."""
+    own, workers = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + workers.ru_utime + workers.ru_stime
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--speeds", type=float, nargs="+", default=[250.0, 300.0])
     parser.add_argument("--all-speeds", action="store_true")
     parser.add_argument("--csv", type=Path)
+    parser.add_argument("--reference", type=int, metavar="N", help="converged wear runs: the worst and N random points")
+    parser.add_argument("--reference-edges", action="store_true", help="the largest edge shift per speed, re-measured")
+    parser.add_argument("--workers", type=int, default=2)
     args = parser.parse_args()
     start = time.perf_counter()
     table = compare(None if args.all_speeds else args.speeds)
@@ -233,6 +389,49 @@ def main() -> None:
         f"target: every window edge within {EDGE_TARGET_MM} mm, as many edges on every curve: "
         f"{'PASS' if edges_ok else 'MISS'} (largest shift {window['max_shift_mm'].max():.3f} mm)"
     )
+    print("\nlargest window-edge shift per speed (mm):")
+    print(window.groupby("speed_kmh")["max_shift_mm"].max().to_string())
+    if args.reference is not None or args.reference_edges:
+        print(f"\nthe converged reference: {reference_settings()}")
+    if args.reference is not None:
+        cpu, start = _cpu_s(), time.perf_counter()
+        sample = reference_sample(table, args.reference)
+        sample = sample.assign(reference=measure_reference(sample, args.workers))
+        print(
+            f"\n{len(sample)} points with |k n - m| >= {RESOLVED_DETUNING} against the reference "
+            f"({time.perf_counter() - start:.0f} s wall, {_cpu_s() - cpu:.0f} s of CPU, workers included):"
+        )
+        with pd.option_context("display.width", 200, "display.max_rows", 500):
+            print(reference_summary(sample).to_string(index=False))
+            cols = ["chosen", "speed_kmh", "wear_law", "family", "coincident", "order", "detuning"]
+            print(
+                sample[[*cols, "efolds_per_mm", "fast_efolds_per_mm", "reference"]].to_string(
+                    index=False, float_format=lambda x: f"{x:.3f}"
+                )
+            )
+        ok = np.abs(sample["fast_efolds_per_mm"] - sample["reference"]) <= tolerance(sample["reference"].to_numpy())
+        atlas_ok = np.abs(sample["efolds_per_mm"] - sample["reference"]) <= tolerance(sample["reference"].to_numpy())
+        print(
+            f"target: every sampled point with |k n - m| >= {RESOLVED_DETUNING} within 10 % or 0.3 e-folds/mm of the "
+            f"converged reference: {'PASS' if ok.all() else 'MISS'} ({int(ok.sum())}/{len(sample)}; the atlas: "
+            f"{int(atlas_ok.sum())}/{len(sample)})"
+        )
+        if args.csv:
+            sample.to_csv(args.csv.with_name(args.csv.stem + "-reference.csv"), index=False)
+    if args.reference_edges:
+        cpu, start = _cpu_s(), time.perf_counter()
+        shifts = reference_edges(table, window, args.workers)
+        print(
+            f"\nthe largest edge shift of every speed, against the reference ({time.perf_counter() - start:.0f} s "
+            f"wall, {_cpu_s() - cpu:.0f} s of CPU):"
+        )
+        with pd.option_context("display.width", 200, "display.max_rows", 500):
+            print(shifts.to_string(index=False))
+        worst = float(shifts["fast_minus_ref_mm"].abs().max()) if len(shifts) else float("nan")
+        print(
+            f"target: every such edge of the fast solver within {EDGE_TARGET_MM} mm of the reference's: "
+            f"{'PASS' if worst <= EDGE_TARGET_MM else 'MISS'} (largest {worst:.3f} mm)"
+        )
     if args.csv:
         table.to_csv(args.csv, index=False)
 
