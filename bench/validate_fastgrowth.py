@@ -36,7 +36,9 @@ and N more drawn at random (seed 26). Printed: per speed and family, the fast so
 the atlas each within the issue's tolerance of the reference, and the largest differences. With
 ``--reference-edges``, per speed the curve with the largest window-edge shift (atlas against fast),
 where above 0.02 mm, is re-measured at the grid points that bracket both crossings, and each crossing found between two
-re-measured points is set beside the fast solver's and the atlas's. The reference points are
+re-measured points is set beside the fast solver's and the atlas's; the target applies to the edges
+between two linearised points (an edge between wear-run points, inside the fallback band, is the
+atlas's own figure in both). The reference points are
 cached on disk like any growth point (a rerun is quick).
 
 Run from the project root: ``.venv/bin/python bench/validate_fastgrowth.py`` (~20 s after the
@@ -310,12 +312,18 @@ def reference_edges(table: pd.DataFrame, window: pd.DataFrame, workers: int) -> 
             if i + 1 in ref and (ref[i] - pick.threshold) * (ref[i + 1] - pick.threshold) < 0.0
         ]
         fast = crossings(d, curve["as_planned"].to_numpy(), pick.threshold)
+        # an edge between two points the solver hands to the wear runs is the atlas's own figure
+        linear = curve["linearised"].to_numpy()
+        solver = [
+            "linearised" if linear[i] and linear[i + 1] else "wear runs"
+            for i in crossing_intervals(d, curve["as_planned"].to_numpy(), pick.threshold)
+        ]
         atlas = crossings(d, curve["efolds_per_mm"].to_numpy(), pick.threshold)
 
         def nearest(edges_mm: list[float], to: float) -> float:
             return min(edges_mm, key=lambda e: abs(e - to)) if edges_mm else float("nan")
 
-        for edge in fast:
+        for edge, by in zip(fast, solver, strict=True):
             r = nearest(ref_edges, edge)
             rows.append(
                 {
@@ -324,6 +332,7 @@ def reference_edges(table: pd.DataFrame, window: pd.DataFrame, workers: int) -> 
                     "k": pick.k,
                     "coincident": pick.coincident,
                     "threshold": pick.threshold,
+                    "solver": by,
                     "fast_edge_mm": round(edge, 3),
                     "atlas_edge_mm": round(nearest(atlas, edge), 3),
                     "reference_edge_mm": round(r, 3),
@@ -427,10 +436,12 @@ def main() -> None:
         )
         with pd.option_context("display.width", 200, "display.max_rows", 500):
             print(shifts.to_string(index=False))
-        worst = float(shifts["fast_minus_ref_mm"].abs().max()) if len(shifts) else float("nan")
+        linearised = shifts[shifts["solver"] == "linearised"] if len(shifts) else shifts
+        worst = float(linearised["fast_minus_ref_mm"].abs().max()) if len(linearised) else float("nan")
         print(
-            f"target: every such edge of the fast solver within {EDGE_TARGET_MM} mm of the reference's: "
-            f"{'PASS' if worst <= EDGE_TARGET_MM else 'MISS'} (largest {worst:.3f} mm)"
+            f"target: every such edge the fast solver linearises within {EDGE_TARGET_MM} mm of the reference's: "
+            f"{'PASS' if worst <= EDGE_TARGET_MM else 'MISS'} (largest {worst:.3f} mm; the edges between wear-run "
+            "points are the atlas's own figures, listed above)"
         )
     if args.csv:
         table.to_csv(args.csv, index=False)
