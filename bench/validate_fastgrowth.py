@@ -50,7 +50,6 @@ against atlas), ``--reference N``, ``--reference-edges``, ``--workers``.
 from __future__ import annotations
 
 import argparse
-import resource
 import sqlite3
 import time
 from dataclasses import replace
@@ -213,14 +212,19 @@ def crossing_intervals(diameter_mm: np.ndarray, growth: np.ndarray, threshold: f
     return [i for i in range(len(g) - 1) if g[i] == 0.0 or g[i] * g[i + 1] < 0.0]
 
 
-def reference_settings() -> GrowthSettings:
-    """The converged time-domain reference (``bench/convergence.py``, ``REFERENCE``)."""
+def _convergence_bench():
+    """``bench/convergence.py``, beside this script: the reference's one home."""
     import sys
 
-    sys.path.insert(0, str(Path(__file__).resolve().parent))  # bench/convergence.py, beside this script
-    from convergence import REFERENCE
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    import convergence
 
-    return replace(GrowthSettings(), **REFERENCE)
+    return convergence
+
+
+def reference_settings() -> GrowthSettings:
+    """The converged time-domain reference (``bench/convergence.py``, ``REFERENCE``)."""
+    return replace(GrowthSettings(), **_convergence_bench().REFERENCE)
 
 
 def measure_reference(table: pd.DataFrame, workers: int) -> np.ndarray:
@@ -345,8 +349,7 @@ def reference_edges(table: pd.DataFrame, window: pd.DataFrame, workers: int) -> 
 
 def _cpu_s() -> float:
     """CPU time of this process and of its finished worker processes [s]."""
-    own, workers = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
-    return own.ru_utime + own.ru_stime + workers.ru_utime + workers.ru_stime
+    return _convergence_bench()._cpu_s()
 
 
 def main() -> None:
