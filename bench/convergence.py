@@ -34,7 +34,7 @@ twice the beats at the same wear, a quarter of the seed; then the reference the 
 against (``REFERENCE``: a quarter of the step and half the wear per run) and that reference refined
 once more (an eighth of the step, a quarter of the wear). Printed beside them: the atlas's figure and
 the fast solver's (its fallback off). Every point is measured afresh (no cache), 2 local workers;
-about 3 min of CPU.
+about 2 min of CPU (4.5 min wall at load 12).
 """
 
 from __future__ import annotations

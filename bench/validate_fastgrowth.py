@@ -38,13 +38,13 @@ the atlas each within the issue's tolerance of the reference, and the largest di
 where above 0.02 mm, is re-measured at the grid points that bracket both crossings, and each crossing found between two
 re-measured points is set beside the fast solver's and the atlas's; the target applies to the edges
 between two linearised points (an edge between wear-run points, inside the fallback band, is the
-atlas's own figure in both). The reference points are
-cached on disk like any growth point (a rerun is quick).
+atlas's own figure in both). The reference points are cached on disk like any growth point (a
+rerun is quick).
 
 Run from the project root: ``.venv/bin/python bench/validate_fastgrowth.py`` (~20 s after the
-first compilation; ``--all-speeds`` ~2 min; ``--reference 40 --reference-edges`` adds about 8 min
-of CPU on 2 workers). Options: ``--speeds 250 300``, ``--all-speeds``, ``--csv FILE`` (every point, fast
-against atlas), ``--reference N``, ``--reference-edges``, ``--workers``.
+first compilation; ``--all-speeds`` ~2 min; ``--reference 30`` adds about 1 min of CPU and
+``--reference-edges`` about 4.5 min, on 2 workers). Options: ``--speeds 250 300``, ``--all-speeds``,
+``--csv FILE`` (every point, fast against atlas), ``--reference N``, ``--reference-edges``, ``--workers``.
 """
 
 from __future__ import annotations
