@@ -107,7 +107,7 @@ def _model_points() -> int:
     """Growth points measured into the on-disk cache (0 when the atlas served every curve)."""
     from wheelmaint.wear.growth import cache_dir
 
-    folder = cache_dir()
+    folder = cache_dir() / "growth"  # not the linearised model's answers or the fingerprint verdicts beside it
     return sum(1 for p in folder.rglob("*") if p.is_file()) if folder.exists() else 0
 
 

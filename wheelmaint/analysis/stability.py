@@ -37,12 +37,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
+# the laws (numba) and scipy.optimize are imported where they are used: a plan from an atlas reads the
+# band and f2 from the cache (wheelmaint.wear.linear_cache) and loads neither
 from ..errors import InputError, ModelError
-from ..laws.creep import longitudinal_friction_coefficient, longitudinal_friction_slope
-from ..laws.friction import stribeck_friction_coefficient, stribeck_friction_slope
-from ..model.state import N_STATES, P_VRX0, P_VRY0, XW, YW, RunConditions, S, pack_parameters
 from ..parameters import VehicleParameters
 from ..units import beta_from_speed, kmh_to_ms, ms_to_kmh
 
@@ -87,6 +85,10 @@ def steady_sliding_equilibrium(vehicle: VehicleParameters, speed_ms: float) -> E
     Vertical states are zero (origin at static equilibrium), Fz = P0, the bristle deflection is
     s0 = sign(vry0) mu_y(vry0) P0 / sigma0 (ds/dt = 0), yw0 = Fy0 / ky and xw0 = Fx0 / kx.
     """
+    from ..laws.creep import longitudinal_friction_coefficient
+    from ..laws.friction import stribeck_friction_coefficient
+    from ..model.state import N_STATES, P_VRX0, P_VRY0, XW, YW, RunConditions, S, pack_parameters
+
     p = pack_parameters(vehicle, RunConditions(speed_ms=speed_ms))
     vrx0, vry0 = float(p[P_VRX0]), float(p[P_VRY0])
     mu_x0 = float(
@@ -104,6 +106,8 @@ def steady_sliding_equilibrium(vehicle: VehicleParameters, speed_ms: float) -> E
 
 def _bristle_partials(vehicle: VehicleParameters, eq: Equilibrium) -> tuple[float, float, float]:
     """(d sdot/d s [1/s], d sdot/d yw_dot [-], d sdot/d Fz [m/(s N)]) at the equilibrium."""
+    from ..laws.friction import stribeck_friction_slope
+
     v = eq.vry0
     slope = float(stribeck_friction_slope(v, vehicle.mu_s, vehicle.mu_m, vehicle.vs, vehicle.phi))
     g_s = -vehicle.sigma0 * abs(v) / (eq.mu_y0 * vehicle.p0)
@@ -114,6 +118,9 @@ def _bristle_partials(vehicle: VehicleParameters, eq: Equilibrium) -> tuple[floa
 
 def jacobian(vehicle: VehicleParameters, speed_ms: float) -> np.ndarray:
     """Analytic 11x11 Jacobian of the model at steady sliding (extends eq. 11 by the bristle)."""
+    from ..laws.creep import longitudinal_friction_slope
+    from ..model.state import N_STATES
+
     eq = steady_sliding_equilibrium(vehicle, speed_ms)
     mb, mf, mw = vehicle.mb, vehicle.mf, vehicle.mw
     k1, c1, k2, c2, kr, cr = vehicle.k1, vehicle.c1, vehicle.k2, vehicle.c2, vehicle.kr, vehicle.cr
@@ -285,6 +292,8 @@ def hopf_band(
     interval holding the fastest-growing speed is returned, or None when the model is stable at
     every speed of the search range.
     """
+    from scipy.optimize import brentq, minimize_scalar
+
     speeds = np.geomspace(kmh_to_ms(search_from_kmh), kmh_to_ms(search_to_kmh), n_grid)
     margins = np.array([_hurwitz_margin(vehicle, v) for v in speeds])
     unstable = margins < 0.0
@@ -308,8 +317,6 @@ def hopf_band(
     f = lambda v: _hurwitz_margin(vehicle, v)  # noqa: E731
     lower = brentq(f, speeds[lo - 1], speeds[lo], xtol=1e-9, rtol=1e-12)
     upper = brentq(f, speeds[hi], speeds[hi + 1], xtol=1e-9, rtol=1e-12)
-    from scipy.optimize import minimize_scalar
-
     best = minimize_scalar(
         lambda v: -stability_at(vehicle, v).growth_rate,
         bounds=(lower, upper),

@@ -16,6 +16,7 @@ import numpy as np
 from .._jit import njit
 from .._parallel import default_workers, parallel_map  # noqa: F401  (default_workers re-exported)
 from ..errors import InputError, ModelError
+from ..model.defaults import DEFAULT_KICK_FRACTION
 from ..model.equations import contact_state, rhs
 from ..model.kernel import KERNELS
 from ..model.kinematics import rotation_frequency_hz
@@ -49,9 +50,6 @@ __all__ = [
 #: Default RK4 step [s]: 2e-5 s is 85 steps per period of a 586 Hz mode (omega*dt = 0.074);
 #: the kernel's global error at this step is far below 1e-6 of the response (tests/bench).
 DEFAULT_TIME_STEP_S = 2e-5
-#: Default lateral velocity kick that starts the self-excited vibration, as a fraction of the
-#: steady lateral creepage velocity.
-DEFAULT_KICK_FRACTION = 0.3
 
 
 def initial_profile(vehicle: VehicleParameters, n_points: int = DEFAULT_PROFILE_POINTS) -> np.ndarray:

@@ -9,7 +9,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 from ..analysis.stability import stability_at
-from ..laws.wear import WEAR_LAWS
+from ..laws.names import WEAR_LAWS
 from ..model.kinematics import diameter_for_order, order_ratio
 from ..parameters import VehicleParameters
 from ..units import kmh_to_ms

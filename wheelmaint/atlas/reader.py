@@ -15,9 +15,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from ..analysis.stability import stability_at
 from ..errors import InputError
-from ..laws.wear import WEAR_LAWS
+from ..laws.names import WEAR_LAWS
 from ..model.kinematics import order_ratio
 from ..parameters import VehicleParameters
 from ..units import kmh_to_ms
@@ -26,6 +25,7 @@ from ..wear.evolution import WearSettings
 from ..wear.fingerprint import fingerprint_problem, fingerprint_summary, model_version
 from ..wear.growth import GrowthSettings
 from .database import ATLAS_FORMAT, _connect, _digest_matches, _read_meta, _read_table, _settings_key
+from .linear import cached_lateral_mode
 from .points import _reference_mm
 
 # --- the atlas object ---------------------------------------------------------------------------
@@ -108,9 +108,9 @@ class GrowthAtlas:
         at = self.table[self.table["wear_law"] == wear_law]
         v = kmh_to_ms(speed_kmh)
         reference = _reference_mm(vehicle, self.meta["grid"]["reference_diameter_mm"]) / 1e3
-        linear = stability_at(vehicle.replace(diameter=reference), v)
-        n = float(order_ratio(vehicle, v, reference, linear.frequency_hz))
-        in_band = bool(linear.growth_rate > 0)
+        frequency_hz, growth_rate = cached_lateral_mode(vehicle.replace(diameter=reference), v)
+        n = float(order_ratio(vehicle, v, reference, frequency_hz))
+        in_band = bool(growth_rate > 0)
         out = []
         for k in self.meta["grid"]["families"]:
             for m, coincident in reference_orders(k, n):
@@ -130,7 +130,7 @@ class GrowthAtlas:
                 curve = GrowthCurve(
                     v,
                     m,
-                    float(linear.frequency_hz),
+                    frequency_hz,
                     in_band,
                     detunings,
                     g,

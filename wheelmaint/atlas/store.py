@@ -25,13 +25,35 @@ rest. Between grid speeds the curves are interpolated linearly in speed at each 
 
 from __future__ import annotations
 
-from ..wear.fingerprint import model_version
-from .build import build_atlas, check_wear_laws, convergence_variants, write_atlas
+import importlib
+from typing import TYPE_CHECKING, Any
+
 from .database import ATLAS_FORMAT, ATLAS_RANGES, GROWTH_COLUMNS
-from .distributed import SCHEDULER_TIMEOUT_S, TlsFiles, check_scheduler_address, cluster_tls
-from .points import AtlasPoint, atlas_points, grid_speeds_kmh
 from .reader import CurveSet, GrowthAtlas, atlas_summary, curves_for, load_atlas, shipped_atlas
-from .validity import check_fingerprint, record_fingerprint
+
+if TYPE_CHECKING:
+    from ..wear.fingerprint import model_version
+    from .build import build_atlas, check_wear_laws, convergence_variants, write_atlas
+    from .distributed import SCHEDULER_TIMEOUT_S, TlsFiles, check_scheduler_address, cluster_tls
+    from .points import AtlasPoint, atlas_points, grid_speeds_kmh
+    from .validity import check_fingerprint, record_fingerprint
+
+#: The names of the build side, imported on first use (PEP 562): a plan reads an atlas and never loads
+#: the build's process pools, Dask or the numba kernels.
+_LAZY = {
+    "model_version": "..wear.fingerprint",
+    **dict.fromkeys(("build_atlas", "check_wear_laws", "convergence_variants", "write_atlas"), ".build"),
+    **dict.fromkeys(("SCHEDULER_TIMEOUT_S", "TlsFiles", "check_scheduler_address", "cluster_tls"), ".distributed"),
+    **dict.fromkeys(("AtlasPoint", "atlas_points", "grid_speeds_kmh"), ".points"),
+    **dict.fromkeys(("check_fingerprint", "record_fingerprint"), ".validity"),
+}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        return getattr(importlib.import_module(_LAZY[name], __package__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 __all__ = [
     "ATLAS_FORMAT",

@@ -28,7 +28,7 @@ import pandas as pd
 
 from ..errors import InputError
 from ..io.yamlio import YamlDocument, load_yaml
-from ..laws.wear import DEFAULT_WEAR_LAW
+from ..laws.names import DEFAULT_WEAR_LAW
 from ..parameters import VehicleParameters, load_vehicle
 from ..units import ms_to_kmh
 from . import economics, uncertainty
@@ -514,11 +514,11 @@ def _frequency(doc: YamlDocument, values: dict[str, Any], vehicle: VehicleParame
 
 
 def _model_f2(vehicle: VehicleParameters) -> float:
-    from ..analysis.stability import hopf_band, stability_at
+    from ..atlas.linear import cached_hopf_band, cached_lateral_mode
 
-    band = hopf_band(vehicle)
+    band = cached_hopf_band(vehicle)
     speed = band.peak_speed_ms if band is not None else 83.33
-    return float(stability_at(vehicle, speed).frequency_hz)
+    return cached_lateral_mode(vehicle, speed)[0]
 
 
 def _turning(doc: YamlDocument, data: dict[str, Any]) -> TurningCycle:

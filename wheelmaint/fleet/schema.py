@@ -27,7 +27,7 @@ from typing import Any
 from ..errors import InputError
 from ..io.csvread import CSV_DIALECTS
 from ..io.yamlio import YamlDocument
-from ..laws.wear import DEFAULT_WEAR_LAW, WEAR_LAWS
+from ..laws.names import DEFAULT_WEAR_LAW, WEAR_LAWS
 from . import defaults as d
 from . import economics, uncertainty
 

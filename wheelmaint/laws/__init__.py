@@ -6,15 +6,36 @@
 - :mod:`.wear`: wear-work model, eqs. (16)-(19)
 """
 
-from .contact import vertical_contact_force
-from .creep import longitudinal_friction_coefficient, longitudinal_friction_slope
-from .friction import (
-    lugre_bristle_rate,
-    lugre_force,
-    stribeck_friction_coefficient,
-    stribeck_friction_slope,
-)
-from .wear import wear_depth_per_passage, wear_work_density
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from .contact import vertical_contact_force
+    from .creep import longitudinal_friction_coefficient, longitudinal_friction_slope
+    from .friction import lugre_bristle_rate, lugre_force, stribeck_friction_coefficient, stribeck_friction_slope
+    from .wear import wear_depth_per_passage, wear_work_density
+
+#: Each law's module, imported on first use (PEP 562): importing a law's name (:mod:`.names`) loads no numba.
+_MODULES = {
+    "vertical_contact_force": ".contact",
+    "longitudinal_friction_coefficient": ".creep",
+    "longitudinal_friction_slope": ".creep",
+    "lugre_bristle_rate": ".friction",
+    "lugre_force": ".friction",
+    "stribeck_friction_coefficient": ".friction",
+    "stribeck_friction_slope": ".friction",
+    "wear_depth_per_passage": ".wear",
+    "wear_work_density": ".wear",
+}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _MODULES:
+        return getattr(importlib.import_module(_MODULES[name], __package__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 __all__ = [
     "vertical_contact_force",

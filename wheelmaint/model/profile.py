@@ -12,11 +12,9 @@ import math
 import numpy as np
 
 from .._jit import njit
+from .defaults import DEFAULT_PROFILE_POINTS
 
 __all__ = ["DEFAULT_PROFILE_POINTS", "polygon_profile", "profile_value_and_slope", "profile_spectrum", "order_spectrum"]
-
-#: Default grid: 720 points, 18 points per wavelength at order 40 (resolves order 40 cleanly).
-DEFAULT_PROFILE_POINTS = 720
 
 
 def polygon_profile(

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..laws.wear import DEFAULT_WEAR_LAW, wear_law_code
+from ..laws.names import DEFAULT_WEAR_LAW, wear_law_code
 from ..parameters import VehicleParameters
 from .kinematics import wheel_angular_speed
 

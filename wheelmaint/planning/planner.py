@@ -55,11 +55,12 @@ from typing import Any, TypeVar
 import numpy as np
 import pandas as pd
 
-from ..analysis.stability import HopfBand, hopf_band
-from ..atlas.store import CurveSet, curves_for
+from ..analysis.stability import HopfBand
+from ..atlas.linear import cached_hopf_band
+from ..atlas.reader import CurveSet, curves_for
 from ..fleet.defaults import mid_life_diameter_mm
 from ..fleet.loader import Fleet
-from ..laws.wear import DEFAULT_WEAR_LAW
+from ..laws.names import DEFAULT_WEAR_LAW
 from ..wear.curves import GrowthCurve
 from ..wear.growth import GrowthSettings
 from .actions import ACTIONS, Action, action_kind
@@ -265,7 +266,7 @@ def plan_fleet(
     chosen, trainsets = choose_levels(fleet, context.cycle.routine, per_level)
     chosen, trainsets, roster = route_demand(fleet, per_level, chosen, trainsets)  # issue 25 (demand.py)
     plan, actions, turnings, visits = _plan_table(context, per_level, chosen, measured)
-    band = hopf_band(fleet.vehicle)
+    band = cached_hopf_band(fleet.vehicle)  # the model's, cached: no numba on a plan from an atlas
     notes = _notes(context, per_level, band, measured, roster, curve_sets, laws)
     notes += vehicle_note(fleet, risk, plan, curve_sets)  # issue 26, item 4 (vehicle_scenarios.py)
     result = FleetPlan(

@@ -19,7 +19,6 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 
 __all__ = ["Assignment", "assign_levels", "roster_changes"]
 
@@ -45,6 +44,8 @@ def assign_levels(
     where it may not run there). Raises ValueError when the demand does not add up to the trainsets or
     no assignment is feasible.
     """
+    from scipy.optimize import linear_sum_assignment  # here: a plan without route demand never loads it
+
     cost = np.asarray(cost_eur, dtype=float)
     if cost.shape != (len(trainsets), len(levels_kmh)):
         raise ValueError(f"cost is {cost.shape}, expected ({len(trainsets)}, {len(levels_kmh)})")

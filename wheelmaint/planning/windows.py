@@ -39,7 +39,7 @@ from ..errors import InputError
 from ..fleet.defaults import LIMIT_DIAMETER_MM, NEW_DIAMETER_MM, RADIUS_LOSS_MM_PER_10K_KM, RiskThresholds
 from ..fleet.diameter_growth import DIAMETER_STEP_MM, FamilyGrowth, family_growth
 from ..fleet.speed import SpeedProfile, constant_speed
-from ..laws.wear import DEFAULT_WEAR_LAW
+from ..laws.names import DEFAULT_WEAR_LAW
 from ..model.kinematics import diameter_for_order, order_ratio
 from ..parameters import VehicleParameters
 from ..wear.curves import GrowthCurve, group_curves

@@ -12,7 +12,7 @@ import pandas as pd
 from ..atlas.store import CurveSet, GrowthAtlas, curves_for
 from ..fleet.defaults import RiskThresholds, mid_life_diameter_mm
 from ..fleet.speed import SpeedProfile
-from ..laws.wear import DEFAULT_WEAR_LAW
+from ..laws.names import DEFAULT_WEAR_LAW
 from ..parameters import VehicleParameters
 from ..wear.curves import GrowthCurve
 from .evaluation import FrequencyBelief, LevelEvaluation, evaluate_level, planning_grid

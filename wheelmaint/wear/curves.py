@@ -19,7 +19,7 @@ import numpy as np
 
 from ..analysis.stability import stability_at
 from ..errors import InputError
-from ..laws.wear import DEFAULT_WEAR_LAW, WEAR_LAWS
+from ..laws.names import DEFAULT_WEAR_LAW, WEAR_LAWS
 from ..model.kinematics import diameter_for_order, order_ratio
 from ..parameters import VehicleParameters
 from ..units import ms_to_kmh

@@ -28,22 +28,33 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..analysis.timedomain import DEFAULT_KICK_FRACTION, check_physical
+# the kernels, the profile transform and the time-domain checks (numba) are imported where a run uses
+# them: settings are built (a plan from an atlas) without loading numba
 from ..errors import InputError, ModelError
-from ..laws.wear import DEFAULT_WEAR_LAW, WEAR_LAWS
-from ..model.kernel import KERNELS
+from ..laws.names import DEFAULT_WEAR_LAW, WEAR_LAWS
+from ..model.defaults import DEFAULT_KICK_FRACTION, DEFAULT_PROFILE_POINTS
 from ..model.kinematics import wheel_angular_speed
-from ..model.profile import DEFAULT_PROFILE_POINTS, profile_spectrum
 from ..model.state import RunConditions, pack_parameters
 from ..parameters import VehicleParameters
 from ..units import ms_to_kmh
 
 if TYPE_CHECKING:
     import pandas as pd
+
+    from ..model.profile import profile_spectrum
+
+
+def __getattr__(name: str) -> Any:
+    if name == "profile_spectrum":  # re-exported from model.profile, imported on first use
+        from ..model.profile import profile_spectrum
+
+        return profile_spectrum
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 __all__ = [
     "WearSettings",
@@ -178,6 +189,8 @@ class WearResult:
 
     def order_amplitudes_m(self, profile: np.ndarray | None = None) -> np.ndarray:
         """Amplitude of orders 1..100 of a profile (default: the final one) [m]."""
+        from ..model.profile import profile_spectrum
+
         return np.abs(profile_spectrum(self.profile if profile is None else profile)[1:])
 
     def order_ratio_at_stage(self, index: int) -> float:
@@ -226,6 +239,8 @@ def service_wear_per_revolution_m(rate_mm_per_10k_km: float, diameter_m: float) 
 
 def _kernel(settings: WearSettings):
     """The compiled kernel of ``settings.method``."""
+    from ..model.kernel import KERNELS
+
     if settings.method not in KERNELS:
         raise InputError(f"integration method must be one of {', '.join(KERNELS)}, got {settings.method!r}")
     return KERNELS[settings.method]
@@ -251,7 +266,7 @@ def spin_up(vehicle: VehicleParameters, speed_ms: float, profile: np.ndarray, se
 
     Returns the state [SI] with the contact back at wheel angle theta = 0 of ``profile``.
     """
-    from ..analysis.timedomain import initial_state, settling_duration
+    from ..analysis.timedomain import check_physical, initial_state, settling_duration
 
     duration = settings.spinup_s
     if duration is None:
@@ -322,6 +337,9 @@ def _wear_revolutions(
 ) -> WearResult:
     """Run ``stages`` revolution by revolution from state ``x`` and ``profile``, the worn and filtered profile
     fed back into the contact after each revolution (eqs. 5, 15-19), and record the run."""
+    from ..analysis.timedomain import check_physical
+    from ..model.profile import profile_spectrum
+
     start_profile = profile.copy()
     wear_scale = calibration * settings.acceleration
     total = sum(stage.revolutions for stage in stages)

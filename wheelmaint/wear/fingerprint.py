@@ -40,7 +40,6 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from ..analysis.stability import hopf_band, stability_at
-from ..analysis.timedomain import simulate
 from ..errors import InputError
 from ..model.state import YW
 from ..parameters import VehicleParameters
@@ -258,6 +257,8 @@ def _measure_one(vehicle: VehicleParameters, settings: GrowthSettings, probe: di
             "seed_free_um_per_mm": float(point.seed_free_um_per_mm),
         }
     if kind == "cycle":
+        from ..analysis.timedomain import simulate  # numba: loaded when the probe runs, not at import
+
         run = simulate(vehicle, kmh_to_ms(probe["speed_kmh"]), probe["duration_s"])
         window = run.t >= run.t[-1] - _CYCLE_WINDOW_S
         y = run.states[window, YW]

@@ -40,9 +40,8 @@ import numpy as np
 from .._parallel import parallel_map
 from ..analysis.stability import stability_at
 from ..errors import InputError
-from ..laws.wear import DEFAULT_WEAR_LAW
+from ..laws.names import DEFAULT_WEAR_LAW
 from ..model.kinematics import order_ratio
-from ..model.profile import polygon_profile
 from ..parameters import VehicleParameters
 from .evolution import Stage, WearSettings, run_wear, service_wear_per_revolution_m, spin_up
 
@@ -229,6 +228,8 @@ def measure_growth(
 
 
 def _measure(wheel, speed_ms, diameter_m, m, n, family, settings) -> GrowthPoint:
+    from ..model.profile import polygon_profile  # numba: loaded when a point is measured, not at import
+
     revolutions = settings.revolutions_for(family * n - m)
     wear = settings.wear_settings(revolutions, diameter_m)
     round_wheel = np.zeros(wear.profile_points)
