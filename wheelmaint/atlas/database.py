@@ -19,7 +19,7 @@ import numpy as np
 import pandas as pd
 
 from ..errors import InputError
-from ..laws.wear import WEAR_LAWS
+from ..laws.names import WEAR_LAWS
 from ..parameters import VehicleParameters
 from ..wear.fingerprint import model_version
 from ..wear.growth import FAMILIES, GrowthSettings
@@ -178,7 +178,12 @@ def _check_values(path: Path, table: pd.DataFrame) -> None:
     refuse(~laws.isin(list(WEAR_LAWS)).to_numpy(), "wear_law", f"a wear law ({', '.join(WEAR_LAWS)})")
     for column, (integer, low, high, nullable, why) in ATLAS_RANGES.items():
         raw = table[column]
-        is_text = raw.map(lambda v: isinstance(v, str | bytes)).to_numpy(dtype=bool)
+        # a numeric column holds no text; only an object column is looked at value by value
+        is_text = (
+            np.zeros(len(raw), dtype=bool)
+            if raw.dtype.kind in "biuf"
+            else raw.map(lambda v: isinstance(v, str | bytes)).to_numpy(dtype=bool)
+        )
         refuse(is_text, column, f"a number ({why})")
         values = pd.to_numeric(raw, errors="coerce").to_numpy(dtype=float)
         null = raw.isna().to_numpy()

@@ -105,7 +105,8 @@ class GrowthAtlas:
             )
         hi = int(np.searchsorted(speeds, speed_kmh - 1e-9))
         lo = hi if abs(speeds[hi] - speed_kmh) < 1e-9 else hi - 1
-        at = self.table[self.table["wear_law"] == wear_law]
+        table = self.table
+        at = table[(table["wear_law"] == wear_law) & table["speed_kmh"].isin((speeds[lo], speeds[hi]))]
         v = kmh_to_ms(speed_kmh)
         reference = _reference_mm(vehicle, self.meta["grid"]["reference_diameter_mm"]) / 1e3
         frequency_hz, growth_rate = cached_lateral_mode(vehicle.replace(diameter=reference), v)

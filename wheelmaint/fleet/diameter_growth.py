@@ -98,8 +98,19 @@ def averaged_curve(
 def _cumulative_efolds(growth: np.ndarray, d: np.ndarray) -> np.ndarray:
     """Integral of growth over radius (dr = dD / 2) from the grid's start, along the last axis (NaN as 0)."""
     g0 = np.nan_to_num(growth)
-    steps = np.cumsum(0.5 * (g0[..., 1:] + g0[..., :-1]) * np.diff(d) / 2.0, axis=-1)
-    return np.concatenate((np.zeros(growth.shape[:-1] + (1,)), steps), axis=-1)
+    dd = np.diff(d)
+    if g0.dtype != np.float64 or dd.dtype != np.float64:
+        steps = np.cumsum(0.5 * (g0[..., 1:] + g0[..., :-1]) * dd / 2.0, axis=-1)
+        return np.concatenate((np.zeros(growth.shape[:-1] + (1,)), steps), axis=-1)
+    # the same products in the same order, in one buffer (a plan makes 41 x 24,000 of these per family)
+    half_sums = np.add(g0[..., 1:], g0[..., :-1])
+    half_sums *= 0.5
+    half_sums *= dd
+    half_sums /= 2.0
+    out = np.empty(growth.shape)
+    out[..., 0] = 0.0
+    np.cumsum(half_sums, axis=-1, out=out[..., 1:])
+    return out
 
 
 def family_growth(
@@ -170,6 +181,9 @@ def family_growth_scenarios(
     below = np.floor(u)
     frac = u - below
     i = below.astype(np.intp) % DELTA_GRID.size
-    row = orders - lowest
-    growth = table[row, i] * (1.0 - frac) + table[row, (i + 1) % DELTA_GRID.size] * frac
+    # each point's two neighbours on its order's curve, gathered from the flat table (a third of the time
+    # of a two-axis gather; the same values)
+    flat = table.ravel()
+    base = (orders - lowest) * DELTA_GRID.size
+    growth = flat.take(base + i) * (1.0 - frac) + flat.take(base + (i + 1) % DELTA_GRID.size) * frac
     return growth, _cumulative_efolds(growth, d)

@@ -26,7 +26,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.special import ndtri  # the normal quantile; scipy.stats costs ~1 s of import at every start
 
 from ..fleet.defaults import F2_MODEL_UNCERTAINTY, RiskThresholds
 from ..fleet.diameter_growth import DIAMETER_STEP_MM, FamilyGrowth, family_growth, family_growth_scenarios
@@ -71,6 +70,8 @@ class FrequencyBelief:
         """(offsets [Hz], weights) of the f2 scenarios about the nominal value; the middle one is 0."""
         if self.sd_hz <= 0:
             return np.zeros(1), np.ones(1)
+        from scipy.special import ndtri  # the normal quantile (scipy.stats costs ~1 s of import); here, not at start
+
         q = (np.arange(F2_NODES) + 0.5) / F2_NODES
         return self.sd_hz * ndtri(q), np.full(F2_NODES, 1.0 / F2_NODES)
 
@@ -447,6 +448,13 @@ def _lerp_rows(rows: np.ndarray, i: np.ndarray, t: np.ndarray) -> np.ndarray:
 def weighted_quantiles(values: np.ndarray, weights: np.ndarray, qs: Sequence[float]) -> list[np.ndarray]:
     """Weighted quantiles over the scenario axis (0) of ``values``: for each q, the smallest value whose
     cumulative weight reaches q."""
+    if weights.size and np.all(weights == weights[0]) and not np.isnan(values).any():
+        # equal weights (f2's nodes under one law): the cumulative weight after k values is the same in
+        # every column, so the quantile is the k-th smallest value, found without sorting the columns
+        steps = np.cumsum(weights)
+        ranks = [int(np.argmax(steps >= q - 1e-12)) for q in qs]
+        parted = np.partition(values, sorted(set(ranks)), axis=0)
+        return [parted[k] for k in ranks]
     order = np.argsort(values, axis=0)
     sorted_values = np.take_along_axis(values, order, axis=0)
     cumulative = np.cumsum(weights[order], axis=0)
