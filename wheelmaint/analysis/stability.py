@@ -39,7 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 
 # the laws (numba) and scipy.optimize are imported where they are used: a plan from an atlas reads the
-# band and f2 from the cache (wheelmaint.wear.linear_cache) and loads neither
+# band and f2 from the cache (wheelmaint.atlas.linear) and loads neither
 from ..errors import InputError, ModelError
 from ..parameters import VehicleParameters
 from ..units import beta_from_speed, kmh_to_ms, ms_to_kmh
