@@ -31,7 +31,8 @@ directories (``NUMBA_CACHE_DIR`` removed from its environment), timed end to end
 * then each again on the same caches (warm). **Target for the warm plan: under 5 s.**
 
 Run: ``.venv/bin/python bench/plan.py`` (``--part scale`` or ``--part cold`` for one part;
-``--profile N`` instead: cProfile of one plan_fleet call on an N-wheelset fleet).
+``--profile N [--grouping unstructured]`` instead: cProfile of one plan_fleet call on an N-wheelset fleet,
+read from a fleet file as the command reads it).
 """
 
 from __future__ import annotations
@@ -163,18 +164,30 @@ def run_child(n: int, trace: bool = False) -> dict:
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
 
-def profile(n: int) -> None:
+def grouped_fleet(n: int, grouping: str):
+    """The fleet of :func:`make_fleet` as the command reads it: written as a fleet file
+    (:func:`write_fleet_file`; "unstructured": no trainset, car or bogie columns) and loaded."""
+    from wheelmaint.fleet.loader import load_fleet
+
+    with tempfile.TemporaryDirectory(prefix="wheelmaint-bench-fleet-") as tmp:
+        return load_fleet(write_fleet_file(n, grouping, Path(tmp)))
+
+
+def profile(n: int, grouping: str) -> None:
     import cProfile
     import pstats
 
     from wheelmaint.planning.planner import plan_fleet
 
-    fleet = make_fleet(n)
+    fleet = grouped_fleet(n, grouping)
     plan_fleet(fleet)  # warm: lazy imports
     profiler = cProfile.Profile()
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     profiler.runcall(plan_fleet, fleet)
-    print(f"plan_fleet, {n:,} wheelsets, under cProfile: {time.perf_counter() - start:.2f} s wall")
+    print(
+        f"plan_fleet, {n:,} wheelsets {grouping}, under cProfile: {time.perf_counter() - start:.2f} s wall, "
+        f"{time.process_time() - cpu:.2f} s CPU, load {_load()}"
+    )
     stats = pstats.Stats(profiler)
     stats.sort_stats("cumulative").print_stats(30)
     stats.sort_stats("tottime").print_stats(20)
@@ -470,7 +483,12 @@ def main() -> None:
         default=list(SIZES),
         help="part 0: sizes, e.g. 1000,10000",
     )
-    parser.add_argument("--grouping", choices=("both",) + GROUPINGS, default="both", help="part 0: which fleets")
+    parser.add_argument(
+        "--grouping",
+        choices=("both",) + GROUPINGS,
+        default="both",
+        help="part 0: which fleets (--profile: the fleet; both: structured)",
+    )
     parser.add_argument("--warm-only", action="store_true", help="part 0: skip the cold runs")
     parser.add_argument(
         "--program",
@@ -482,7 +500,7 @@ def main() -> None:
     if args.child:
         return child(args.child, args.trace)
     if args.profile:
-        return profile(args.profile)
+        return profile(args.profile, "structured" if args.grouping == "both" else args.grouping)
     start = time.perf_counter()
     verdicts = []
     if args.part in ("all", "command"):
