@@ -10,7 +10,7 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from wheelmaint.planning.path import PathRules, plan_paths
+from wheelmaint.planning.path import PathRules, TurningEvents, plan_paths
 from wheelmaint.planning.path_check import check_invariants
 
 RULES = PathRules(
@@ -147,8 +147,8 @@ def test_check_invariants_finds_a_wheel_left_below_the_limit():
     paths = plan_paths(d, names, bogie, car, np.array([500_000.0]), np.empty((0, 2)), RULES)
     assert paths.replacement  # replaced before it crosses
     broken = type(paths)(
-        (), (), paths.segments, paths.replaced_km, paths.end_mm, paths.unturned_entry_mm, paths.unturned_window,
-        paths.scheduled_km,
+        TurningEvents.empty(), (), paths.segments, paths.replaced_km, paths.end_mm, paths.unturned_entry_mm,
+        paths.unturned_window, paths.scheduled_km,
     )  # fmt: skip
     assert any("below the limit" in p for p in check_invariants(broken, d, names, bogie, car, RULES))
 
@@ -199,8 +199,8 @@ def test_check_invariants_finds_a_broken_history_and_a_bogie_out_of_its_limit(se
     e = paths.events[i]
 
     def with_event(new):
-        events = paths.events[:i] + (new,) + paths.events[i + 1 :]
-        return replace(paths, events=events)
+        events = paths.events.view()
+        return replace(paths, events=TurningEvents.of(events[:i] + (new,) + events[i + 1 :]))
 
     moved = check_invariants(with_event(e._replace(from_mm=e.from_mm + shift)), d, names, bogie, car, RULES)
     assert any(f"row {e.row}: " in p and "starts from" in p for p in moved)

@@ -57,9 +57,8 @@ def level_costs(fleet: Fleet, per_level: Mapping, trainsets: pd.Index) -> pd.Dat
             d0, *labels, outcome.next_turning_km, turning.visit_high_mm, rules, forbidden_mm=turning.forbidden_mm
         )
         per_wheel = costs.replacement_eur * np.isfinite(paths.replaced_km)
-        for event in paths.events:
-            if event.kind != "replace":
-                per_wheel[event.row] += costs.wheelset_turning_eur
+        turned = paths.events.row[~paths.events.replace]
+        np.add.at(per_wheel, turned, costs.wheelset_turning_eur)  # one by one, as the sum always ran
         upper, lower, rows = intervals_of(paths)
         exposed, forced = polygon_of_intervals(outcome.evaluation, upper, lower, rules, costs)
         per_wheel += np.bincount(rows, costs.polygon_eur_per_km * exposed + forced_eur * forced, minlength=n)

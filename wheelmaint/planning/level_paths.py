@@ -188,11 +188,9 @@ def _level_paths(context: _Context, level: float) -> _LevelPaths:
 
 def _cuts(paths: WheelPaths, n: int) -> np.ndarray:
     """Diameter every wheelset's turnings remove over the horizon [mm]."""
-    out = np.zeros(n)
-    for e in paths.events:
-        if e.kind != "replace":
-            out[e.row] += e.cut_mm
-    return out
+    e = paths.events
+    turned = ~e.replace
+    return np.bincount(e.row[turned], e.cut_mm[turned], minlength=n)
 
 
 def _peak_p_high(evaluation: LevelEvaluation, upper: np.ndarray, lower: np.ndarray, rows: np.ndarray) -> np.ndarray:

@@ -51,7 +51,7 @@ def level_scores(fleet: Fleet, routine: WheelPaths, paths: LevelOutcome) -> pd.D
     q = fleet.risk.high_probability
     live = np.isnan(paths.paths.replaced_km)
     unscheduled = np.zeros(len(ws), dtype=bool)
-    unscheduled[list(paths.paths.first_unscheduled)] = True
+    unscheduled[paths.paths.first_unscheduled_at >= 0] = True
     deeper = paths.extra_cut_mm > EXTRA_CUT_MM
     frame = pd.DataFrame(
         {

@@ -36,12 +36,13 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .path_types import _TOLERANCE_MM, EVENT_KINDS, PathRules, TurningEvent, Visit, WheelPaths
+from .path_types import _TOLERANCE_MM, EVENT_KINDS, TRIGGERS, PathRules, TurningEvent, TurningEvents, Visit, WheelPaths
 from .turning import TurningSolution, forbidden_targets, solve_turning
 
 __all__ = [
     "PathRules",
     "TurningEvent",
+    "TurningEvents",
     "Visit",
     "WheelPaths",
     "plan_paths",
@@ -49,6 +50,10 @@ __all__ = [
 ]
 
 _MAX_EVENTS_PER_TRAINSET = 200
+_REPLACE, _UNSCHEDULED, _SCHEDULED = (
+    EVENT_KINDS.index(k) for k in ("replace", "unscheduled turning", "scheduled turning")
+)
+_T = {text: code for code, text in enumerate(TRIGGERS)}  # trigger codes
 
 
 def first_entry(high: np.ndarray, upper: np.ndarray, lower: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -216,7 +221,7 @@ class _State:
     """What the simulation accumulates over the fleet."""
 
     def __init__(self, n: int, d0: np.ndarray) -> None:
-        self.events: list[TurningEvent] = []
+        self.events: list[TurningEvents] = []  # chunks, in the order recorded
         self.visits: list[Visit] = []
         self.chunks: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []  # (rows, upper_mm, lower_mm)
         self.replaced_km = np.full(n, np.nan)
@@ -225,8 +230,9 @@ class _State:
     def result(self, rules: PathRules, entry0, which0, next_km) -> WheelPaths:
         # by km, then as they happened: a wheel turned at a visit and replaced at a scheduled turning the
         # same km keeps that order (a trainset's events are recorded in the order they happen)
-        km = np.array([e.km for e in self.events], dtype=float)
-        events = [self.events[i] for i in np.argsort(km, kind="stable")]
+        recorded = TurningEvents.concat(self.events)
+        events = recorded.take(np.argsort(recorded.km, kind="stable"))
+        n = self.end_mm.size
         # each row's segments in the order they were run: the j-th of every row side by side
         rows = np.concatenate([c[0] for c in self.chunks]) if self.chunks else np.empty(0, dtype=int)
         upper = np.concatenate([c[1] for c in self.chunks]) if self.chunks else np.empty(0)
@@ -241,19 +247,14 @@ class _State:
             up, low = self.end_mm.copy(), self.end_mm.copy()
             up[rows[at]], low[rows[at]] = upper[at], lower[at]
             segments.append((up, low))
-        first_u: dict[int, TurningEvent] = {}
-        first_s: dict[int, TurningEvent] = {}
-        replacement: dict[int, TurningEvent] = {}
-        for e in events:
-            if e.kind == "unscheduled turning":
-                first_u.setdefault(e.row, e)
-            elif e.kind == "scheduled turning":
-                first_s.setdefault(e.row, e)
-            else:
-                replacement.setdefault(e.row, e)
-                self.replaced_km[e.row] = e.km
+        replacement = _first_of_kind(events, _REPLACE, n)
+        replaced = events.replace
+        # a wheel's last replacement (a wheel is replaced once: it leaves the path)
+        last = np.flatnonzero(replaced)[::-1]
+        wheel, once = np.unique(events.row[last], return_index=True)
+        self.replaced_km[wheel] = events.km[last[once]]
         return WheelPaths(
-            tuple(events),
+            events,
             tuple(self.visits),
             segments,
             self.replaced_km,
@@ -261,10 +262,19 @@ class _State:
             entry0,
             which0,
             next_km,
-            first_u,
-            first_s,
+            _first_of_kind(events, _UNSCHEDULED, n),
+            _first_of_kind(events, _SCHEDULED, n),
             replacement,
         )
+
+
+def _first_of_kind(events: TurningEvents, kind: int, n: int) -> np.ndarray:
+    """Per row of ``n``, the position of its first event of ``kind`` in ``events`` (-1: none)."""
+    at = np.flatnonzero(events.kind == kind)
+    wheel, first = np.unique(events.row[at], return_index=True)
+    out = np.full(n, -1, dtype=np.int64)
+    out[wheel] = at[first]
+    return out
 
 
 def _scheduled_solution(pre, turning, alive, sched, forbidden, b, c, rules: PathRules):
@@ -381,17 +391,17 @@ def _due(act, d, t, lower, seg_end, entry, skip_window, urgent_left, rules: Path
     window's entry (``entry``, less the margin), a measured polygon's km and the limit."""
     rate = rules.drop_per_km
     due = np.full(d.size, np.inf)
-    why = np.full(d.size, "", dtype=object)
+    why = np.full(d.size, -1, dtype=np.int8)  # a trigger code (-1: not due)
     due_win = t + np.maximum(d - (np.nan_to_num(entry) + rules.margin_mm), 0.0) / rate
     due_lim = t + np.maximum(d - rules.limit_mm, 0.0) / rate
     for mask, value, text in (
-        (act & ~skip_window & np.isfinite(entry), due_win, "window"),
-        (act & np.isfinite(urgent_left), urgent_left, "measured polygon"),
-        (act & (lower < rules.limit_mm - _TOLERANCE_MM), due_lim, "limit"),
+        (act & ~skip_window & np.isfinite(entry), due_win, _T["window"]),
+        (act & np.isfinite(urgent_left), urgent_left, _T["measured polygon"]),
+        (act & (lower < rules.limit_mm - _TOLERANCE_MM), due_lim, _T["limit"]),
     ):
         earlier = mask & (value <= due)
         due = np.where(earlier, value, due)
-        why = np.where(earlier, text, why)
+        why = np.where(earlier, text, why).astype(np.int8)
     return np.where(due < seg_end, np.maximum(due, t), np.inf), why
 
 
@@ -420,7 +430,7 @@ def _take_back(state: _State, rows_gone: np.ndarray, events_before: int, chunks_
     wheels ``rows_gone`` (trainsets that left a batch)."""
     gone = np.zeros(state.end_mm.size, dtype=bool)
     gone[rows_gone] = True
-    state.events[events_before:] = [e for e in state.events[events_before:] if not gone[e.row]]
+    state.events[events_before:] = [e.take(~gone[e.row]) for e in state.events[events_before:]]
     for i in range(chunks_before, len(state.chunks)):
         rows, upper, lower = state.chunks[i]
         keep = ~gone[rows]
@@ -433,20 +443,17 @@ def _in_trainset_order(state: _State, events_before: int, visits_before: int, id
     as they came), the events' visit numbers with them."""
     code_of = np.zeros(state.end_mm.size, dtype=np.int64)
     code_of[idx] = codes
-    events = state.events[events_before:]
-    if len(events) > 1:
-        rows = np.fromiter((e.row for e in events), dtype=np.int64, count=len(events))
-        state.events[events_before:] = [events[i] for i in np.argsort(code_of[rows], kind="stable")]
+    events = TurningEvents.concat(state.events[events_before:])
+    events = events.take(np.argsort(code_of[events.row], kind="stable"))
     visits = state.visits[visits_before:]
     if len(visits) > 1:
         order = np.argsort(np.asarray(visit_codes), kind="stable")
         state.visits[visits_before:] = [visits[i] for i in order]
         number = np.empty(order.size, dtype=np.int64)
         number[order] = np.arange(order.size) + visits_before
-        state.events[events_before:] = [
-            e._replace(visit=int(number[e.visit - visits_before])) if e.visit >= visits_before else e
-            for e in state.events[events_before:]
-        ]
+        later = events.visit >= visits_before
+        events.visit[later] = number[events.visit[later] - visits_before]
+    state.events[events_before:] = [events]
 
 
 def _wear(idx, d, t, until, alive, rate, state: _State) -> None:
@@ -470,10 +477,10 @@ def _visits(idx, codes, bogies, d, first_due, since, members, due, why, visiting
     # a bogie mate of a wheel turned from the start, or else a car mate
     start = np.zeros(int(bogies.max(initial=-1)) + 1, dtype=bool)
     start[bogies[turn]] = True
-    mate = np.where(start[bogies], "bogie mate", "car mate")
+    mate = np.where(start[bogies], _T["bogie mate"], _T["car mate"])
     # a mate replaced because turning it would leave it below the limit joined for its mates, not by
     # its own due km (as a turned mate, its due_km is NaN)
-    trigger = np.where(members, why, np.where(replace, "below limit after turning", mate))
+    trigger = np.where(members, why, np.where(replace, _T["below limit after turning"], mate))
     own_due = np.where(members, due, np.nan)
     last_due = np.full(first_due.size, -np.inf)
     np.maximum.at(last_due, codes[members], due[members])
@@ -482,28 +489,40 @@ def _visits(idx, codes, bogies, d, first_due, since, members, due, why, visiting
     j = np.concatenate([np.flatnonzero(replace), np.flatnonzero(turned)])
     j = j[np.lexsort((np.arange(j.size), codes[j]))]  # by trainset: its replacements, then its turnings
     visiting_codes = np.unique(codes[visiting])
-    bounds = np.searchsorted(codes[j], visiting_codes, side="left").tolist() + [j.size]
-    for n, code in enumerate(visiting_codes.tolist()):
-        at = float(first_due[code])
-        number = len(state.visits)
-        rows: list[int] = []
-        cut_total, replaced = 0.0, 0
-        for i in j[bounds[n] : bounds[n + 1]].tolist():
-            to_mm = float("nan") if replace[i] else float(solution.target_mm[i])
-            kind = "replace" if replace[i] else "unscheduled turning"
-            state.events.append(
-                TurningEvent(int(idx[i]), kind, at, float(pre[i]), to_mm, number, str(trigger[i]), float(own_due[i]))
-            )
-            if replace[i]:
-                replaced += 1
-            else:
-                cut_total += float(pre[i] - solution.target_mm[i])
-            rows.append(int(idx[i]))
-        # the visit may come from the latest member's earliest km (and not before the last event) to k
-        earliest = max(float(last_due[code]) - rules.unscheduled_window_km, float(since[code]), 0.0)
-        shifts = -(-len(rows) // max(rules.lathe_wheelsets_per_visit, 1))
-        name = str(trainset[row_of[code]])
-        state.visits.append(Visit(name, min(earliest, at), at, tuple(rows), cut_total, replaced, shifts))
+    # the visits in trainset order, numbered on from those recorded; each event at its trainset's
+    visit = np.searchsorted(visiting_codes, codes[j])
+    gone = replace[j]
+    at = first_due[visiting_codes]
+    state.events.append(
+        TurningEvents.build(
+            idx[j],
+            np.where(gone, _REPLACE, _UNSCHEDULED),
+            at[visit],
+            pre[j],
+            np.where(gone, np.nan, solution.target_mm[j]),
+            visit + len(state.visits),
+            trigger[j],
+            own_due[j],
+        )
+    )
+    count = visiting_codes.size
+    cut_total = np.bincount(visit[~gone], (pre[j] - solution.target_mm[j])[~gone], minlength=count)
+    replaced = np.bincount(visit[gone], minlength=count)
+    size = np.bincount(visit, minlength=count)
+    # the visit may come from the latest member's earliest km (and not before the last event) to k
+    earliest = np.maximum(
+        np.maximum(last_due[visiting_codes] - rules.unscheduled_window_km, since[visiting_codes]), 0.0
+    )
+    shifts = -(-size // max(rules.lathe_wheelsets_per_visit, 1))
+    rows = np.split(idx[j], np.cumsum(size)[:-1]) if count else []
+    names = trainset[row_of[visiting_codes]].tolist()
+    state.visits += [
+        Visit(str(name), lo, hi, tuple(r.tolist()), cut, int(out), int(sh))
+        for name, lo, hi, r, cut, out, sh in zip(
+            names, np.minimum(earliest, at).tolist(), at.tolist(), rows, cut_total.tolist(), replaced, shifts,
+            strict=True,
+        )
+    ]  # fmt: skip
     d[turned] = solution.target_mm[turned]
     skip_window[turned] = solution.in_window[turned]
     alive &= ~replace
@@ -513,7 +532,7 @@ def _visits(idx, codes, bogies, d, first_due, since, members, due, why, visiting
 def _solve_visit(pre, k, members, why, alive, sched, b, c, forbidden, rules: PathRules):
     """The turnings and replacements of a visit of ``members`` at ``k`` km."""
     replace = np.zeros(pre.size, dtype=bool)
-    replace[members] = (why[members] == "limit") | (pre[members] - rules.cut_mm < rules.limit_mm)
+    replace[members] = (why[members] == _T["limit"]) | (pre[members] - rules.cut_mm < rules.limit_mm)
     turn = np.zeros(pre.size, dtype=bool)
     turn[members] = ~replace[members]
     next_end = np.minimum(sched, rules.horizon_km)
@@ -534,20 +553,14 @@ def _scheduled(idx, d, sched, turning, alive, skip_window, b, c, forbidden, rule
     solution, replace = _scheduled_solution(pre, turning, alive, sched, forbidden, b, c, rules)
     routine = pre - rules.cut_mm
     gone = turning & replace
-    nan = float("nan")
-    state.events.extend(
-        TurningEvent(row, "replace", km, mm, nan, -1, "limit")
-        for row, km, mm in zip(idx[gone].tolist(), sched[gone].tolist(), pre[gone].tolist(), strict=True)
-    )
+    state.events.append(TurningEvents.build(idx[gone], _REPLACE, sched[gone], pre[gone], np.nan, -1, _T["limit"]))
     alive &= ~gone
     done = turning & ~replace
     target = solution.target_mm
-    deeper = np.where(solution.held_by_group, "deeper: bogie or car", "deeper: window")
-    trigger = np.where(solution.in_window, "in window", np.where(target < routine - 0.005, deeper, "routine"))
-    columns = (idx[done], sched[done], pre[done], target[done], trigger[done])
-    state.events.extend(
-        TurningEvent(row, "scheduled turning", km, mm, to, -1, why)
-        for row, km, mm, to, why in zip(*(c.tolist() for c in columns), strict=True)
+    deeper = np.where(solution.held_by_group, _T["deeper: bogie or car"], _T["deeper: window"])
+    trigger = np.where(solution.in_window, _T["in window"], np.where(target < routine - 0.005, deeper, _T["routine"]))
+    state.events.append(
+        TurningEvents.build(idx[done], _SCHEDULED, sched[done], pre[done], target[done], -1, trigger[done])
     )
     d[done] = target[done]
     skip_window[done] = solution.in_window[done]

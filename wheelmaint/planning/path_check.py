@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 
 from .path import _codes, plan_paths
-from .path_types import PathRules, WheelPaths
+from .path_types import PathRules, TurningEvents, WheelPaths
 
 __all__ = ["checked_paths", "check_invariants"]
 
@@ -84,31 +84,15 @@ class _EventArrays:
     first: np.ndarray  # index of the wheel's first event
 
     @classmethod
-    def of(cls, events) -> _EventArrays:
+    def of(cls, events: TurningEvents) -> _EventArrays:
         n = len(events)
-        if n:
-            row, kind, km, from_mm, to_mm, *_ = zip(*events, strict=True)
-        else:
-            row = kind = km = from_mm = to_mm = ()
-        r = np.fromiter(row, dtype=np.int64, count=n)
-        k = np.fromiter(km, dtype=float, count=n)
-        order = np.lexsort((np.arange(n), k, r))
-        r, k = r[order], k[order]
-        kinds = np.array(kind, dtype=object)[order] if n else np.empty(0, dtype=object)
-        rep = kinds == "replace"
-        first = np.searchsorted(r, r, side="left")
+        order = np.lexsort((np.arange(n), events.km, events.row))
+        e = events.take(order)
+        rep = e.replace
+        first = np.searchsorted(e.row, e.row, side="left")
         done = np.cumsum(rep) - rep  # replacements before each event, fleet-wide
         after_out = (done - done[first]) > 0
-        return cls(
-            r,
-            k,
-            np.fromiter(from_mm, dtype=float, count=n)[order],
-            np.fromiter(to_mm, dtype=float, count=n)[order],
-            rep,
-            kinds,
-            after_out,
-            first,
-        )
+        return cls(e.row, e.km, e.from_mm, e.to_mm, rep, e.kind_text(), after_out, first)
 
 
 def _history_problems(ev: _EventArrays, d0: np.ndarray, rules: PathRules) -> list[str]:
@@ -210,18 +194,15 @@ def _visit_problems(paths: WheelPaths, ev: _EventArrays, rules: PathRules) -> li
         for v in paths.visits
         if v.from_km > v.to_km + 1e-9
     ]
-    n = len(paths.events)
-    if not n or not paths.visits:
+    if not len(paths.events) or not paths.visits:
         return problems
-    _, _, _, _, _, visit, _, due = zip(*paths.events, strict=True)
-    number = np.fromiter(visit, dtype=np.int64, count=n)
-    due_km = np.fromiter(due, dtype=float, count=n)
+    number, due_km = paths.events.visit, paths.events.due_km
     own = (number >= 0) & np.isfinite(due_km)
     from_km = np.array([v.from_km for v in paths.visits])
     to_km = np.array([v.to_km for v in paths.visits])
     k = np.where(own, number, 0)
     inside = (due_km - rules.unscheduled_window_km - 1e-6 <= from_km[k]) & (to_km[k] <= due_km + 1e-6)
-    rows = [e.row for e in paths.events]
+    rows = paths.events.row
     for i in np.flatnonzero(own & ~inside):
         problems.append(
             f"row {rows[i]}: visit {from_km[k[i]]:,.0f}-{to_km[k[i]]:,.0f} km outside its own range "

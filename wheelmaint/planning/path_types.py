@@ -3,7 +3,8 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from collections.abc import Iterator
+from dataclasses import dataclass, field, fields
 from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
@@ -13,10 +14,24 @@ from numpy.typing import ArrayLike
 if TYPE_CHECKING:
     from ..fleet.loader import Fleet
 
-__all__ = ["PathRules", "TurningEvent", "Visit", "WheelPaths", "EVENT_KINDS"]
+__all__ = ["PathRules", "TurningEvent", "TurningEvents", "Visit", "WheelPaths", "EVENT_KINDS", "TRIGGERS"]
 
 #: Kinds of turning event, in the order a day's work is done.
 EVENT_KINDS = ("replace", "unscheduled turning", "scheduled turning")
+#: Why a wheelset is turned or replaced (:attr:`TurningEvent.trigger`; :attr:`TurningEvents.trigger` the
+#: index in this tuple).
+TRIGGERS = (
+    "window",
+    "limit",
+    "measured polygon",
+    "bogie mate",
+    "car mate",
+    "routine",
+    "deeper: window",
+    "deeper: bogie or car",
+    "in window",
+    "below limit after turning",
+)
 _TOLERANCE_MM = 1e-6
 
 
@@ -110,6 +125,129 @@ class Visit:
 
 
 @dataclass(frozen=True)
+class TurningEvents:
+    """Turning events as columns, one entry per wheelset and event (what :class:`TurningEvent` is one
+    row of): ``row``, ``km``, ``from_mm``, ``to_mm``, ``visit`` and ``due_km`` as there; ``kind`` the
+    index of the kind in :data:`EVENT_KINDS`, ``trigger`` the index of the trigger in :data:`TRIGGERS`.
+
+    Iterating, indexing with an integer, or :meth:`view` give :class:`TurningEvent` rows (the public
+    view for a few events); every consumer in the planner reads the columns."""
+
+    row: np.ndarray
+    kind: np.ndarray
+    km: np.ndarray
+    from_mm: np.ndarray
+    to_mm: np.ndarray
+    visit: np.ndarray
+    trigger: np.ndarray
+    due_km: np.ndarray
+
+    @classmethod
+    def build(cls, row, kind, km, from_mm, to_mm, visit, trigger, due_km=np.nan) -> TurningEvents:
+        """Events from columns (a scalar is broadcast; ``kind``/``trigger`` as codes)."""
+        r = np.asarray(row, dtype=np.int64).reshape(-1)
+        n = r.size
+
+        def column(values, dtype):
+            return np.broadcast_to(np.asarray(values, dtype=dtype), (n,)).copy()
+
+        return cls(
+            r,
+            column(kind, np.int8),
+            column(km, float),
+            column(from_mm, float),
+            column(to_mm, float),
+            column(visit, np.int64),
+            column(trigger, np.int8),
+            column(due_km, float),
+        )
+
+    @classmethod
+    def empty(cls) -> TurningEvents:
+        """No events."""
+        return cls.build(np.empty(0, dtype=np.int64), 0, 0.0, 0.0, 0.0, 0, 0)
+
+    @classmethod
+    def concat(cls, parts) -> TurningEvents:
+        """The events of ``parts`` one after another."""
+        parts = list(parts)
+        if not parts:
+            return cls.empty()
+        if len(parts) == 1:
+            return parts[0]
+        return cls(*(np.concatenate([getattr(p, f.name) for p in parts]) for f in fields(cls)))
+
+    @classmethod
+    def of(cls, events) -> TurningEvents:
+        """The columns of :class:`TurningEvent` rows."""
+        events = list(events)
+        if not events:
+            return cls.empty()
+        row, kind, km, from_mm, to_mm, visit, trigger, due = zip(*events, strict=True)
+        return cls.build(
+            row,
+            [EVENT_KINDS.index(k) for k in kind],
+            km,
+            from_mm,
+            to_mm,
+            visit,
+            [TRIGGERS.index(t) for t in trigger],
+            due,
+        )
+
+    def take(self, index) -> TurningEvents:
+        """The events at ``index`` (positions or a mask), in that order."""
+        return TurningEvents(*(getattr(self, f.name)[index] for f in fields(self)))
+
+    def __len__(self) -> int:
+        return int(self.row.size)
+
+    @property
+    def cut_mm(self) -> np.ndarray:
+        """Diameter each turning removes [mm] (NaN for a replacement)."""
+        return self.from_mm - self.to_mm
+
+    @property
+    def replace(self) -> np.ndarray:
+        """Which events are replacements."""
+        return self.kind == EVENT_KINDS.index("replace")
+
+    def kind_text(self) -> np.ndarray:
+        """Each event's kind in words (object array)."""
+        return np.array(EVENT_KINDS, dtype=object)[self.kind]
+
+    def trigger_text(self) -> np.ndarray:
+        """Each event's trigger in words (object array)."""
+        return np.array(TRIGGERS, dtype=object)[self.trigger]
+
+    def __getitem__(self, i: int) -> TurningEvent:
+        return TurningEvent(
+            int(self.row[i]),
+            EVENT_KINDS[self.kind[i]],
+            float(self.km[i]),
+            float(self.from_mm[i]),
+            float(self.to_mm[i]),
+            int(self.visit[i]),
+            TRIGGERS[self.trigger[i]],
+            float(self.due_km[i]),
+        )
+
+    def __iter__(self) -> Iterator[TurningEvent]:
+        return iter(self.view())
+
+    def view(self) -> tuple[TurningEvent, ...]:
+        """Every event as a :class:`TurningEvent` (one Python object each: for a few events)."""
+        kinds, triggers = self.kind_text().tolist(), self.trigger_text().tolist()
+        columns = (self.row.tolist(), kinds, self.km.tolist(), self.from_mm.tolist(), self.to_mm.tolist())
+        rest = (self.visit.tolist(), triggers, self.due_km.tolist())
+        return tuple(TurningEvent(*values) for values in zip(*columns, *rest, strict=True))
+
+
+def _event_dict(events: TurningEvents, at: np.ndarray) -> dict[int, TurningEvent]:
+    return {int(events.row[i]): events[int(i)] for i in at[at >= 0].tolist()}
+
+
+@dataclass(frozen=True)
 class WheelPaths:
     """The paths of every wheelset at one level.
 
@@ -124,7 +262,7 @@ class WheelPaths:
     turning, and which (NaN / -1: it does not).
     """
 
-    events: tuple[TurningEvent, ...]
+    events: TurningEvents
     visits: tuple[Visit, ...]
     segments: list[tuple[np.ndarray, np.ndarray]]
     replaced_km: np.ndarray
@@ -132,28 +270,30 @@ class WheelPaths:
     unturned_entry_mm: np.ndarray
     unturned_window: np.ndarray
     scheduled_km: np.ndarray
-    first_unscheduled: dict[int, TurningEvent] = field(default_factory=dict)
-    first_scheduled: dict[int, TurningEvent] = field(default_factory=dict)
-    replacement: dict[int, TurningEvent] = field(default_factory=dict)
+    #: per wheelset, the position in ``events`` of its first unscheduled turning, first scheduled turning
+    #: and replacement (-1: none)
+    first_unscheduled_at: np.ndarray = field(default_factory=lambda: np.empty(0, dtype=np.int64))
+    first_scheduled_at: np.ndarray = field(default_factory=lambda: np.empty(0, dtype=np.int64))
+    replacement_at: np.ndarray = field(default_factory=lambda: np.empty(0, dtype=np.int64))
+
+    @property
+    def first_unscheduled(self) -> dict[int, TurningEvent]:
+        """Each wheelset's first unscheduled turning, by row (those that have one)."""
+        return _event_dict(self.events, self.first_unscheduled_at)
+
+    @property
+    def first_scheduled(self) -> dict[int, TurningEvent]:
+        """Each wheelset's first scheduled turning, by row (those that have one)."""
+        return _event_dict(self.events, self.first_scheduled_at)
+
+    @property
+    def replacement(self) -> dict[int, TurningEvent]:
+        """Each replaced wheelset's replacement, by row."""
+        return _event_dict(self.events, self.replacement_at)
 
     def frame(self, ids: ArrayLike, trainsets: ArrayLike) -> pd.DataFrame:
         """The events as a table (``turnings.csv``): one row per wheelset and event."""
         ids, trainsets = np.asarray(ids), np.asarray(trainsets)
-        rows = [
-            {
-                "wheelset_id": ids[e.row],
-                "trainset": trainsets[e.row],
-                "kind": e.kind,
-                "at_km": e.km,
-                "from_diameter_mm": e.from_mm,
-                "to_diameter_mm": e.to_mm,
-                "cut_mm": e.cut_mm,
-                "visit": e.visit + 1 if e.visit >= 0 else np.nan,
-                "trigger": e.trigger,
-                "due_km": e.due_km,
-            }
-            for e in self.events
-        ]
         columns = [
             "wheelset_id",
             "trainset",
@@ -166,4 +306,19 @@ class WheelPaths:
             "trigger",
             "due_km",
         ]
-        return pd.DataFrame(rows, columns=columns)
+        e = self.events
+        if not len(e):
+            return pd.DataFrame([], columns=columns)
+        values = (
+            ids[e.row].tolist(),
+            trainsets[e.row].tolist(),
+            e.kind_text().tolist(),
+            e.km,
+            e.from_mm,
+            e.to_mm,
+            e.cut_mm,
+            np.where(e.visit >= 0, e.visit + 1.0, np.nan),
+            e.trigger_text().tolist(),
+            e.due_km,
+        )
+        return pd.DataFrame(dict(zip(columns, values, strict=True)), columns=columns)

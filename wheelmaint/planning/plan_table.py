@@ -12,7 +12,7 @@ from ..fleet.loader import Fleet, structure_label
 from .actions import Action
 from .level_paths import _Context, _LevelPaths
 from .measured import _Measured, _measured_flags, _with_measurements
-from .path import EVENT_KINDS
+from .path import EVENT_KINDS, TurningEvents
 from .reasons import EXTRA_CUT_MM, wheelset_reasons
 
 # --- the plan table ------------------------------------------------------------------------------
@@ -55,23 +55,26 @@ def _path_columns(lp: _LevelPaths, fleet: Fleet, n: int) -> dict[str, np.ndarray
     }
     out |= {"u_visit": np.full(n, -1), "r_visit": np.full(n, -1), "turnings": np.zeros(n, dtype=int)}
     out |= {key: np.full(n, "", dtype=object) for key in ("u_trigger", "s_trigger", "r_trigger", "path")}
-    texts: list[list[str]] = [[] for _ in range(n)]
-    for e in paths.events:
-        i = e.row
-        if e.kind == "replace":
-            texts[i].append(f"{e.km:.0f} km replace at {e.from_mm:.2f} mm")
-        else:
-            texts[i].append(f"{e.km:.0f} km {e.kind} {e.from_mm:.2f}>{e.to_mm:.2f} mm")
-            out["turnings"][i] += 1
-    for i, e in paths.first_unscheduled.items():
-        v = paths.visits[e.visit]
-        out["u_km"][i], out["u_from_km"][i], out["u_pre"][i], out["u_to"][i] = e.km, v.from_km, e.from_mm, e.to_mm
-        out["u_due"][i], out["u_visit"][i], out["u_trigger"][i] = e.due_km, e.visit, e.trigger
-    for i, e in paths.first_scheduled.items():
-        out["s_pre"][i], out["s_to"][i], out["s_trigger"][i] = e.from_mm, e.to_mm, e.trigger
-    for i, e in paths.replacement.items():
-        out["r_km"][i], out["r_trigger"][i], out["r_visit"][i] = e.km, e.trigger, e.visit
-        out["r_from_km"][i] = paths.visits[e.visit].from_km if e.visit >= 0 else e.km
+    e = paths.events
+    turned = ~e.replace
+    out["turnings"] = np.bincount(e.row[turned], minlength=n)
+    visit_from_km = np.array([v.from_km for v in paths.visits] + [np.nan])  # [-1]: no visit
+    at = paths.first_unscheduled_at
+    i, j = np.flatnonzero(at >= 0), at[at >= 0]
+    out["u_km"][i], out["u_from_km"][i], out["u_pre"][i], out["u_to"][i] = (
+        e.km[j],
+        visit_from_km[e.visit[j]],
+        e.from_mm[j],
+        e.to_mm[j],
+    )
+    out["u_due"][i], out["u_visit"][i], out["u_trigger"][i] = e.due_km[j], e.visit[j], e.trigger_text()[j]
+    at = paths.first_scheduled_at
+    i, j = np.flatnonzero(at >= 0), at[at >= 0]
+    out["s_pre"][i], out["s_to"][i], out["s_trigger"][i] = e.from_mm[j], e.to_mm[j], e.trigger_text()[j]
+    at = paths.replacement_at
+    i, j = np.flatnonzero(at >= 0), at[at >= 0]
+    out["r_km"][i], out["r_trigger"][i], out["r_visit"][i] = e.km[j], e.trigger_text()[j], e.visit[j]
+    out["r_from_km"][i] = np.where(e.visit[j] >= 0, visit_from_km[e.visit[j]], e.km[j])
     # the diameter at the next scheduled turning, as the path has it (after an unscheduled turning)
     next_km = lp.next_turning_km
     base_mm = np.where(np.isfinite(out["u_to"]) & (out["u_km"] <= next_km), out["u_to"], d)
@@ -79,9 +82,32 @@ def _path_columns(lp: _LevelPaths, fleet: Fleet, n: int) -> dict[str, np.ndarray
     reach = base_mm - (next_km - base_km) * rate
     gone_before = np.isfinite(out["r_km"]) & (out["r_km"] < next_km)
     out["s_pre"] = np.where(np.isfinite(out["s_pre"]), out["s_pre"], np.where(gone_before, np.nan, reach))
-    out["path"] = np.array(["; ".join(t) for t in texts], dtype=object)
+    out["path"] = _path_texts(e, n)
     out["end_mm"] = np.where(np.isnan(paths.replaced_km), paths.end_mm, np.nan)
     return out
+
+
+def _formatted(values: np.ndarray, spec: str) -> np.ndarray:
+    """``format(value, spec)`` of every value (object array), each distinct value formatted once."""
+    distinct, where = np.unique(values, return_inverse=True)
+    return np.array([format(v, spec) for v in distinct.tolist()], dtype=object)[where.reshape(values.shape)]
+
+
+def _path_texts(e: TurningEvents, n: int) -> np.ndarray:
+    """plan.csv's ``path`` of each of ``n`` wheelsets: its events in order, "; " between them."""
+    km = _formatted(e.km, ".0f")
+    head = km + " km "
+    replaced = e.replace
+    text = np.where(
+        replaced,
+        head + "replace at " + _formatted(e.from_mm, ".2f") + " mm",
+        head + e.kind_text() + " " + _formatted(e.from_mm, ".2f") + ">" + _formatted(e.to_mm, ".2f") + " mm",
+    )
+    order = np.argsort(e.row, kind="stable")  # a wheel's events in order of km, as listed
+    rows = e.row[order]
+    texts = text[order].tolist()
+    bounds = np.searchsorted(rows, np.arange(n + 1)).tolist()
+    return np.array(["; ".join(texts[a:b]) for a, b in zip(bounds[:-1], bounds[1:], strict=True)], dtype=object)
 
 
 def _plan_table(

@@ -28,7 +28,7 @@ import numpy as np
 import pandas as pd
 
 from .optimal import interval_costs
-from .path import PathRules, WheelPaths, plan_paths
+from .path import EVENT_KINDS, PathRules, WheelPaths, plan_paths
 from .policy import ROUGHNESS_SD_DB, ROUGHNESS_UM, level_policy
 
 if TYPE_CHECKING:
@@ -163,12 +163,13 @@ def _simulate(result, policy: str, due_now_km: np.ndarray | None, books: dict[fl
         )
         km_run[rows] = np.where(np.isfinite(paths.replaced_km), paths.replaced_km, rules.horizon_km)
         end_mm[rows] = paths.end_mm
-        for row, e in paths.replacement.items():  # a replaced wheel's life ends at the diameter it left at
-            end_mm[rows[row]] = e.from_mm
-        turned = [e for e in paths.events if e.kind != "replace"]
-        t["turned_off"] += float(sum(e.cut_mm for e in turned))
+        events, at = paths.events, paths.replacement_at
+        gone = at >= 0  # a replaced wheel's life ends at the diameter it left at
+        end_mm[rows[gone]] = events.from_mm[at[gone]]
+        turned = events.take(~events.replace)
+        t["turned_off"] += float(sum(turned.cut_mm.tolist()))  # Python's sum, as the totals always were
         t["turnings"] += len(turned)
-        t["unscheduled"] += sum(e.kind == "unscheduled turning" for e in turned)
+        t["unscheduled"] += int(np.count_nonzero(turned.kind == EVENT_KINDS.index("unscheduled turning")))
         t["visits"] += len(paths.visits)
         upper, lower, _ = intervals_of(paths)
         efolds.append(evaluation.exposure(upper, lower))
