@@ -31,8 +31,9 @@ directories (``NUMBA_CACHE_DIR`` removed from its environment), timed end to end
 * then each again on the same caches (warm). **Target for the warm plan: under 5 s.**
 
 Run: ``.venv/bin/python bench/plan.py`` (``--part scale`` or ``--part cold`` for one part;
-``--profile N [--grouping unstructured]`` instead: cProfile of one plan_fleet call on an N-wheelset fleet,
-read from a fleet file as the command reads it).
+``--part planning --sizes 10000,100000 --before DIR``: ``plan_fleet`` alone, CPU seconds, this tree beside
+another checkout's, each case in fresh processes; ``--profile N [--grouping unstructured]`` instead:
+cProfile of one plan_fleet call on an N-wheelset fleet, read from a fleet file as the command reads it).
 """
 
 from __future__ import annotations
@@ -191,6 +192,52 @@ def profile(n: int, grouping: str) -> None:
     stats = pstats.Stats(profiler)
     stats.sort_stats("cumulative").print_stats(30)
     stats.sort_stats("tottime").print_stats(20)
+
+
+def planning_child(n: int, grouping: str) -> None:
+    """``plan_fleet`` alone in this (fresh) process: one untimed plan of a 1,000-wheelset fleet of the
+    same grouping (lazy imports, the atlas curves' caches), then the CPU and wall time of one plan of
+    the ``n``-wheelset fleet; prints one JSON line."""
+    import wheelmaint
+    from wheelmaint.planning.planner import plan_fleet
+
+    plan_fleet(grouped_fleet(1_000, grouping))
+    fleet = grouped_fleet(n, grouping)
+    load = _load()
+    wall, cpu = time.perf_counter(), time.process_time()
+    plan_fleet(fleet)
+    out = {"cpu": time.process_time() - cpu, "wall": time.perf_counter() - wall, "load": f"{load} -> {_load()}"}
+    print(json.dumps(out | {"tree": str(Path(wheelmaint.__file__).parents[1])}))
+
+
+def planning_part(sizes, groupings, before: Path | None) -> None:
+    """``plan_fleet`` alone, CPU seconds, at each size and grouping; with ``before`` (another checkout's
+    root, e.g. a ``git archive`` of the round's base), that tree's and this one's side by side, each
+    in a fresh process, alternated."""
+    trees = ([("before", before)] if before else []) + [("after", ROOT)]
+    print(f"plan_fleet alone (CPU s of one call after a warm-up plan; {os.cpu_count()} CPUs; load {_load()})")
+    print(f"{'case':<24}" + "".join(f"{name:>10}" for name, _ in trees) + "   load avg (before -> after each call)")
+    for n in sizes:
+        for grouping in groupings:
+            cells, loads = [], []
+            for _, tree in trees:
+                env = {**os.environ, "PYTHONPATH": str(tree)}
+                cmd = [
+                    sys.executable,
+                    str(Path(__file__).resolve()),
+                    "--planning-child",
+                    str(n),
+                    "--grouping",
+                    grouping,
+                ]
+                proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, env=env)
+                if proc.returncode != 0:
+                    raise RuntimeError(f"{' '.join(cmd)} failed:\n{proc.stderr}")
+                r = json.loads(proc.stdout.strip().splitlines()[-1])
+                assert Path(r["tree"]).resolve() == Path(tree).resolve(), r["tree"]
+                cells.append(f"{r['cpu']:>10.2f}")
+                loads.append(r["load"])
+            print(f"{f'{n:,} {grouping}':<24}" + "".join(cells) + "   " + "; ".join(loads), flush=True)
 
 
 def _mb(b: float) -> str:
@@ -470,12 +517,19 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--child", type=int, help=argparse.SUPPRESS)
     parser.add_argument("--trace", action="store_true", help=argparse.SUPPRESS)
+    parser.add_argument("--planning-child", type=int, help=argparse.SUPPRESS)
+    parser.add_argument(
+        "--before",
+        type=Path,
+        help="part planning: another checkout's root (its wheelmaint timed beside this one's)",
+    )
     parser.add_argument("--profile", type=int, metavar="N", help="cProfile one plan_fleet on an N-wheelset fleet")
     parser.add_argument(
         "--part",
-        choices=("all", "command", "scale", "cold"),
+        choices=("all", "command", "scale", "cold", "planning"),
         default="all",
-        help="run only part 0 (the whole command), part 1 (plan_fleet at scale) or part 2 (cold README example)",
+        help="run only part 0 (the whole command), part 1 (plan_fleet at scale), part 2 (cold README example) "
+        "or 'planning' (plan_fleet alone, CPU, beside --before's)",
     )
     parser.add_argument(
         "--sizes",
@@ -499,12 +553,16 @@ def main() -> None:
     args = parser.parse_args()
     if args.child:
         return child(args.child, args.trace)
+    groupings = GROUPINGS if args.grouping == "both" else (args.grouping,)
+    if args.planning_child:
+        return planning_child(args.planning_child, groupings[0])
+    if args.part == "planning":
+        return planning_part(args.sizes, groupings, args.before)
     if args.profile:
         return profile(args.profile, "structured" if args.grouping == "both" else args.grouping)
     start = time.perf_counter()
     verdicts = []
     if args.part in ("all", "command"):
-        groupings = GROUPINGS if args.grouping == "both" else (args.grouping,)
         verdicts.append(command_part(args.sizes, groupings, cold=not args.warm_only, program=args.program)[1])
     if args.part in ("all", "scale"):
         verdicts.append(scale_part()[1])
