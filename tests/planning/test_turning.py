@@ -93,8 +93,22 @@ def test_an_unscheduled_turning_pulls_in_a_mate_only_when_the_limit_needs_it():
 
 
 def test_group_minimum_treats_a_missing_label_as_its_own_group():
-    from wheelmaint.planning.turning import _group_codes, _group_min
+    from wheelmaint.planning.turning import _group_min, group_codes
 
-    codes = _group_codes(np.array(["B1", "B1", None, "B2", None], dtype=object))
+    codes = group_codes(np.array(["B1", "B1", None, "B2", None], dtype=object))
     got = _group_min(codes, np.array([3.0, 1.0, 2.0, 5.0, np.inf]))
     np.testing.assert_array_equal(got, [1.0, 1.0, 2.0, 5.0, np.inf])
+
+
+@settings(max_examples=50, deadline=None)
+@given(labels=st.lists(st.integers(0, 6), min_size=1, max_size=30), seed=st.integers(0, 1000))
+def test_integer_codes_are_their_own_groups(labels, seed):
+    """Labels that are non-negative integers already give the groups their text labels give: the group
+    minimum is the same whether the labels are the codes or their names."""
+    from wheelmaint.planning.turning import _group_min, group_codes
+
+    values = np.random.default_rng(seed).uniform(800.0, 900.0, len(labels))
+    codes = np.asarray(labels)
+    assert group_codes(codes) is codes
+    named = group_codes(np.array([f"B{x}" for x in labels], dtype=object))
+    np.testing.assert_array_equal(_group_min(codes, values), _group_min(named, values))

@@ -11,7 +11,6 @@ import numpy as np
 from ..fleet.loader import Fleet
 from .evaluation import FrequencyBelief, LevelEvaluation, evaluate_level, weighted_quantiles
 from .path import PathRules, WheelPaths, plan_paths
-from .path_check import checked_paths
 from .policy import level_policy
 from .vehicle_scenarios import scenario_vehicles
 
@@ -68,13 +67,12 @@ def _paths(
     forbidden=None,
     checked: bool = True,
 ) -> WheelPaths:
-    """Every wheelset's path (:func:`~wheelmaint.planning.path_check.checked_paths`; unchecked,
-    :func:`~wheelmaint.planning.path.plan_paths`, where only a count is wanted: the campaign note)."""
+    """Every wheelset's path (:func:`~wheelmaint.planning.path.plan_paths`, its invariants checked;
+    unchecked where only a count is wanted: the campaign note)."""
     ws = fleet.wheelsets
     d = ws["diameter_mm"].to_numpy(dtype=float)
     labels = ws["trainset"].to_numpy(), ws["bogie"].to_numpy(), ws["car"].to_numpy()
-    simulate = checked_paths if checked else plan_paths
-    return simulate(d, *labels, next_km, high, rules, due_now_km=due_now_km, forbidden_mm=forbidden)
+    return plan_paths(d, *labels, next_km, high, rules, due_now_km=due_now_km, forbidden_mm=forbidden, checked=checked)
 
 
 @dataclass(frozen=True, eq=False)

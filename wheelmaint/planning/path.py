@@ -36,8 +36,10 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from .path_check import check_invariants
 from .path_types import _TOLERANCE_MM, EVENT_KINDS, TRIGGERS, PathRules, TurningEvent, TurningEvents, Visit, WheelPaths
 from .turning import TurningSolution, forbidden_targets, solve_turning
+from .turning import group_codes as _codes
 
 __all__ = [
     "PathRules",
@@ -127,14 +129,6 @@ def solve_event(
     )
 
 
-def _codes(labels) -> np.ndarray:
-    """Integer group codes; a missing label is a group of its own."""
-    codes = pd.factorize(np.asarray(labels), use_na_sentinel=True)[0]
-    missing = codes < 0
-    codes[missing] = codes.max(initial=-1) + 1 + np.arange(missing.sum())
-    return codes
-
-
 def _group_spread(codes: np.ndarray, values: np.ndarray, mask: np.ndarray) -> np.ndarray:
     """Per element, max - min of ``values`` over the masked members of its group (0: none)."""
     size = codes.max(initial=-1) + 1
@@ -164,6 +158,7 @@ def plan_paths(
     *,
     due_now_km: np.ndarray | None = None,
     forbidden_mm: np.ndarray | None = None,
+    checked: bool = False,
 ) -> WheelPaths:
     """Every wheelset's path over the horizon at one level (the module docstring gives the rules).
 
@@ -184,6 +179,9 @@ def plan_paths(
         The targets to avoid (open intervals, :func:`~wheelmaint.planning.turning.best_targets`) when a
         turning policy other than the windows' sets them (``planning/policy.py``); default: the
         targets whose next interval would touch a window of ``high_mm``.
+    checked : bool
+        Check the paths' invariants (:func:`~wheelmaint.planning.path_check.check_invariants`): a path
+        that breaks one is a bug, never a plan (RuntimeError).
 
     Returns
     -------
@@ -193,6 +191,7 @@ def plan_paths(
     n = d0.size
     trainset = np.asarray(trainset)
     # the groups as integer codes once: every event groups by them (hashing tuple keys is slow)
+    labels = (bogie, car)  # as given, for the invariants' words
     bogie, car = _codes(np.asarray(bogie)), _codes(np.asarray(car))
     next_km = np.asarray(next_turning_km, dtype=float)
     urgent = np.full(n, np.inf) if due_now_km is None else np.asarray(due_now_km, dtype=float)
@@ -214,7 +213,13 @@ def plan_paths(
     rest = np.union1d(rest, np.flatnonzero(~simple & np.isfinite(urgent)))
     if rest.size:  # the trainsets due off their schedule: together, each at its own visits
         _simulate(rest, d0, trainset, bogie, car, next_km, urgent, high, forbidden, rules, state, one_by_one=True)
-    return state.result(rules, entry0, which0, next_km)
+    paths = state.result(rules, entry0, which0, next_km)
+    problems = check_invariants(paths, d0, trainset, *labels, rules) if checked else []
+    if problems:
+        raise RuntimeError(
+            f"the planned paths break {len(problems)} invariant(s), first: {problems[0]} (please report this)"
+        )
+    return paths
 
 
 class _State:

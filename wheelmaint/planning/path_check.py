@@ -1,5 +1,5 @@
-"""The turning path's invariants (:func:`check_invariants`), checked on arrays over all events at once,
-and :func:`checked_paths`: the paths of :func:`~wheelmaint.planning.path.plan_paths`, checked."""
+"""The turning path's invariants (:func:`check_invariants`), checked on arrays over all events at once
+(:func:`~wheelmaint.planning.path.plan_paths` checks its paths by them with ``checked=True``)."""
 
 from __future__ import annotations
 
@@ -8,36 +8,10 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from .path import _codes, plan_paths
 from .path_types import PathRules, TurningEvents, WheelPaths
+from .turning import group_codes as _codes
 
-__all__ = ["checked_paths", "check_invariants"]
-
-
-def checked_paths(
-    diameter_mm: np.ndarray,
-    trainset: np.ndarray,
-    bogie: np.ndarray,
-    car: np.ndarray,
-    next_turning_km: np.ndarray,
-    high_mm: np.ndarray,
-    rules: PathRules,
-    *,
-    due_now_km: np.ndarray | None = None,
-    forbidden_mm: np.ndarray | None = None,
-) -> WheelPaths:
-    """:func:`plan_paths`, checked by :func:`check_invariants`: a path that breaks an invariant is a
-    bug, never a plan (RuntimeError). The parameters are :func:`plan_paths`'s."""
-    paths = plan_paths(
-        diameter_mm, trainset, bogie, car, next_turning_km, high_mm, rules, due_now_km=due_now_km,
-        forbidden_mm=forbidden_mm,
-    )  # fmt: skip
-    problems = check_invariants(paths, diameter_mm, trainset, bogie, car, rules)
-    if problems:
-        raise RuntimeError(
-            f"the planned paths break {len(problems)} invariant(s), first: {problems[0]} (please report this)"
-        )
-    return paths
+__all__ = ["check_invariants"]
 
 
 def check_invariants(

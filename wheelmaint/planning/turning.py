@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-__all__ = ["forbidden_targets", "best_targets", "TurningSolution", "solve_turning"]
+__all__ = ["forbidden_targets", "best_targets", "TurningSolution", "solve_turning", "group_codes"]
 
 _TOLERANCE_MM = 1e-6
 _MAX_ROUNDS = 50
@@ -106,7 +106,7 @@ def solve_turning(
     in_window = turned & ~replace & (own < limit_mm)
     target = np.where(in_window, routine, target)
     own = np.where(in_window, routine, own)
-    groups = {"bogie": _group_codes(bogie), "car": _group_codes(car)}
+    groups = {"bogie": group_codes(bogie), "car": group_codes(car)}
     for _ in range(_MAX_ROUNDS):
         moved = False
         for column, limit in (("bogie", bogie_limit_mm), ("car", car_limit_mm)):
@@ -139,16 +139,21 @@ def solve_turning(
     return TurningSolution(turned, target, own, replace, in_window & ~replace, held)
 
 
-def _group_codes(labels) -> np.ndarray:
-    """Integer group codes of ``labels``; a missing label is a group of its own."""
-    codes = pd.factorize(np.asarray(labels), use_na_sentinel=True)[0]
+def group_codes(labels) -> np.ndarray:
+    """Integer group codes of ``labels``; a missing label is a group of its own. Labels that are
+    non-negative integers already (the codes :func:`~wheelmaint.planning.path.plan_paths` makes once)
+    are their own codes: equal labels, one group, without hashing them again at every event."""
+    labels = np.asarray(labels)
+    if labels.dtype.kind in "iu" and (labels.size == 0 or labels.min() >= 0):
+        return labels
+    codes = pd.factorize(labels, use_na_sentinel=True)[0]
     missing = codes < 0
     codes[missing] = codes.max(initial=-1) + 1 + np.arange(missing.sum())
     return codes
 
 
 def _group_min(codes: np.ndarray, values: np.ndarray) -> np.ndarray:
-    """Per element, the minimum of ``values`` over its group (``codes`` from :func:`_group_codes`)."""
+    """Per element, the minimum of ``values`` over its group (``codes`` from :func:`group_codes`)."""
     lowest = np.full(codes.max(initial=-1) + 1, np.inf)
     np.minimum.at(lowest, codes, values)
     return lowest[codes]
