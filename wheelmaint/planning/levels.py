@@ -19,7 +19,7 @@ from ..fleet.loader import Fleet
 from .actions import Action
 from .evaluation import LevelEvaluation
 from .path import WheelPaths
-from .reasons import EXTRA_CUT_MM, trainset_reason
+from .reasons import EXTRA_CUT_MM, trainset_reasons
 
 __all__ = ["TIE_CUT_MM", "LevelOutcome", "level_scores", "choose_levels", "trainset_table"]
 
@@ -164,18 +164,12 @@ def _better(
 def _trainset_reasons(
     scores: pd.DataFrame, drivers_at: dict, fleet: Fleet, evaluations: Mapping[float, LevelEvaluation]
 ) -> tuple[list[str], list[str]]:
-    """Each trainset's reason (:func:`~wheelmaint.planning.reasons.trainset_reason`) and its driving
+    """Each trainset's reason (:func:`~wheelmaint.planning.reasons.trainset_reasons`) and its driving
     wheelsets, in the order of ``scores``."""
-    columns = list(scores.columns)
-    records = [dict(zip(columns, r, strict=True)) for r in zip(*(scores[c].tolist() for c in columns), strict=True)]
-    reasons, driving = [], []
-    for s in records:
-        drivers = drivers_at.get((s["trainset"], s["current_speed_kmh"]), [])
-        here, level = s["current_speed_kmh"], s["recommended_speed_kmh"]
-        reasons.append(
-            trainset_reason(s, here=here, level=level, drivers=drivers, fleet=fleet, evaluations=evaluations)
-        )
-        driving.append(" ".join(drivers))
+    keys = zip(scores["trainset"].tolist(), scores["current_speed_kmh"].tolist(), strict=True)
+    drivers = [drivers_at.get(key, []) for key in keys]
+    reasons = trainset_reasons(scores, drivers, fleet=fleet, evaluations=evaluations)
+    driving = [" ".join(d) for d in drivers]
     return reasons, driving
 
 

@@ -12,8 +12,7 @@ May import: the fleet, wear and planning-evaluation layers (docs/architecture.md
 from __future__ import annotations
 
 import functools
-import math
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
@@ -28,6 +27,7 @@ __all__ = [
     "EXTRA_CUT_MM",
     "wheelset_reasons",
     "trainset_reason",
+    "trainset_reasons",
     "plan_notes",
     "campaign_note",
     "unknown_wheelsets_note",
@@ -42,10 +42,6 @@ def _family_name(k: float) -> str:
     return family_name(int(k)) if np.isfinite(k) and k else "-"
 
 
-def _km_text(km: float) -> str:
-    return "now" if km <= 0 else f"in {km:,.0f} km"
-
-
 def _date_text(value) -> str:
     return "" if pd.isna(value) else _iso_date_in_brackets(pd.Timestamp(value))
 
@@ -53,6 +49,56 @@ def _date_text(value) -> str:
 @functools.lru_cache(maxsize=4096)
 def _iso_date_in_brackets(value: pd.Timestamp) -> str:
     return f" ({value.date().isoformat()})"  # cached: a fleet has few distinct turning dates
+
+
+def _iso_date(value) -> str:
+    return "" if pd.isna(value) else pd.Timestamp(value).date().isoformat()
+
+
+def _each(values, func) -> np.ndarray:
+    """``func(value)`` of every value (an object array of its results), called once per distinct value."""
+    values = np.asarray(values)
+    distinct, where = np.unique(values, return_inverse=True)
+    items = list(distinct) if distinct.dtype.kind in "mM" else distinct.tolist()
+    return np.array([func(v) for v in items] + [""], dtype=object)[:-1][where.reshape(values.shape)]
+
+
+def format_each(values, spec: str) -> np.ndarray:
+    """``format(value, spec)`` of every value (object array), each distinct value formatted once."""
+    return _each(values, lambda v: format(v, spec))
+
+
+class _Columns:
+    """The plan table's columns as arrays, read once."""
+
+    def __init__(self, frame: pd.DataFrame) -> None:
+        self.frame = frame
+
+    def num(self, name: str) -> np.ndarray:
+        return self.frame[name].to_numpy(dtype=float)
+
+    def text(self, name: str) -> np.ndarray:
+        values = self.frame[name].to_numpy(dtype=object)
+        if pd.api.types.infer_dtype(values, skipna=False) == "string":
+            return values
+        return np.array([f"{v}" for v in values.tolist()] + [""], dtype=object)[:-1]
+
+    def date(self, name: str) -> np.ndarray:
+        return np.asarray(self.frame[name].to_numpy(), dtype="datetime64[ns]")
+
+
+class _Sentences:
+    """Each row's sentences so far, joined by a space: :meth:`add` appends ``words`` where ``mask``."""
+
+    def __init__(self, n: int) -> None:
+        self.value = np.full(n, "", dtype=object)
+        self.started = np.zeros(n, dtype=bool)
+
+    def add(self, mask, words) -> None:
+        mask = np.broadcast_to(np.asarray(mask, dtype=bool), self.started.shape)
+        joined = np.where(self.started, self.value + " " + words, words)
+        self.value = np.where(mask, joined, self.value)
+        self.started = self.started | mask
 
 
 def wheelset_reasons(
@@ -66,6 +112,9 @@ def wheelset_reasons(
     replace_from_date: np.ndarray,
 ) -> list[str]:
     """The reason of every wheelset, in the order of ``frame`` (the plan table, one row per wheelset).
+
+    Each sentence is made for every wheelset at once: its numbers formatted once per distinct value,
+    its words joined column by column (no Python loop per wheelset).
 
     Parameters
     ----------
@@ -90,192 +139,219 @@ def wheelset_reasons(
     list of str
         One reason per wheelset.
     """
-    q = fleet.risk.high_probability
-    limit = fleet.limit_diameter_mm
-    driver = _driver_text(belief, evaluations)
-    out = []
-    for i, r in enumerate(_records(frame)):
-        parts = []
-        dia = r["diameter_mm"]
-        if dia <= limit:
-            out.append(f"Diameter {dia:.2f} mm is at or below the {limit:g} mm limit: replace the wheelset now.")
-            continue
-        if dia > fleet.new_diameter_mm:
-            parts.append(
-                f"Diameter {dia:.2f} mm is above the new-wheel {fleet.new_diameter_mm:g} mm; check the measurement."
-            )
-        evaluation = evaluations[r["current_speed_kmh"]]
-        parts.append(_now_text(r, evaluation, belief, fleet.risk))
-        if r.get("measured_polygon"):
-            parts.append(
-                f"Measured {r['measured_peak_db']:.1f} dB re 1 um at order {int(r['measured_peak_order'])}"
-                f"{_date_text(r['measured_on'])}: a grown polygon, flagged from the measurement "
-                "itself."
-            )
-        level = level_of[i]
-        if level != r["current_speed_kmh"]:
-            parts.append(f"Trainset {r['trainset']} should run at {level:g} km/h (trainsets.csv gives why).")
-        if np.isfinite(r["p_high"]):
-            parts.append(
-                f"Over the next {fleet.horizon_km:,.0f} km at {level:g} km/h, along the planned path (its turnings "
-                f"included): p_high {r['p_high']:.2f}, p_growth {r['p_growth']:.2f}, "
-                f"{r['efolds_over_horizon']:+.1f} e-folds expected{driver}."
-            )
-        parts += _action_texts(r, fleet, q, entered_window[i], replace_from_date[i])
-        out.append(" ".join(parts))
+    c = _Columns(frame)
+    limit, new = fleet.limit_diameter_mm, fleet.new_diameter_mm
+    dia = c.num("diameter_mm")
+    current = c.num("current_speed_kmh")
+    level = np.asarray(level_of, dtype=float)
+    text = _Sentences(len(frame))
+    dia_text = format_each(dia, ".2f")
+    text.add(dia > new, "Diameter " + dia_text + f" mm is above the new-wheel {new:g} mm; check the measurement.")
+    text.add(True, _now_texts(c, current, evaluations, belief, fleet.risk))
+    if "measured_polygon" in frame:
+        measured = np.array([bool(v) for v in frame["measured_polygon"].tolist()] + [False])[:-1]
+        text.add(measured, _measured_texts(frame, measured))
+    text.add(level != current, "Trainset " + c.text("trainset") + " should run at " + format_each(level, "g") + " km/h "
+             "(trainsets.csv gives why).")  # fmt: skip
+    p_high = c.num("p_high")
+    text.add(
+        np.isfinite(p_high),
+        f"Over the next {fleet.horizon_km:,.0f} km at " + format_each(level, "g") + " km/h, along the planned path "
+        "(its turnings included): p_high " + format_each(p_high, ".2f") + ", p_growth "
+        + format_each(c.num("p_growth"), ".2f") + ", " + format_each(c.num("efolds_over_horizon"), "+.1f")
+        + f" e-folds expected{_driver_text(belief, evaluations)}.",
+    )  # fmt: skip
+    for mask, words in _action_texts(c, fleet, entered_window, replace_from_date):
+        text.add(mask, words)
+    replace_now = "Diameter " + dia_text + f" mm is at or below the {limit:g} mm limit: replace the wheelset now."
+    return np.where(dia <= limit, replace_now, text.value).tolist()
+
+
+def _measured_texts(frame: pd.DataFrame, measured: np.ndarray) -> np.ndarray:
+    """The measured polygon's sentence of each measured wheelset (few: one by one)."""
+    out = np.full(len(frame), "", dtype=object)
+    rows = np.flatnonzero(measured)
+    db, order, on = (
+        frame[c].to_numpy()[rows].tolist() for c in ("measured_peak_db", "measured_peak_order", "measured_on")
+    )
+    out[rows] = [
+        f"Measured {d:.1f} dB re 1 um at order {int(k)}{_date_text(when)}: a grown polygon, flagged from the "
+        "measurement itself."
+        for d, k, when in zip(db, order, on, strict=True)
+    ]  # fmt: skip
     return out
 
 
-def _records(frame: pd.DataFrame) -> Iterator[dict]:
-    """The rows of ``frame`` as dicts of Python scalars, as ``frame.to_dict("records")`` gives them, built
-    from each column's list (a fifth of its time at 10,000 rows)."""
-    columns = list(frame.columns)
-    for values in zip(*(frame[c].tolist() for c in columns), strict=True):
-        yield dict(zip(columns, values, strict=True))
+def _km_texts(km: np.ndarray) -> np.ndarray:
+    return np.where(km <= 0, "now", "in " + format_each(km, ",.0f") + " km")
 
 
-def _action_texts(r, fleet: Fleet, q: float, window: tuple[float, float] | None, replace_from_date) -> list[str]:
-    """What happens to the wheel over the horizon, event by event, each with its trigger."""
-    cut = fleet.turning.cut_mm
-    texts = []
-    when = _km_text(r["next_turning_km"]) + _date_text(r["next_turning_date"])
-    visit = "" if pd.isna(r["visit"]) else f"at lathe visit {int(r['visit'])} (visits.csv), "
-    trigger = r["unscheduled_trigger"]
-    if np.isfinite(r["unscheduled_to_km"]):
-        span = _range_text(
-            r["unscheduled_from_km"], r["unscheduled_to_km"], r["unscheduled_from_date"], r["unscheduled_to_date"]
-        )
-        turn = (
-            f"turn it {visit}{span}, "
-            f"from {r['diameter_at_unscheduled_mm']:.2f} to {r['unscheduled_turn_to_diameter_mm']:.2f} mm "
-            f"({r['unscheduled_cut_mm']:.2f} mm cut{_cut_words(r['unscheduled_cut_mm'], cut)})."
-        )
-        if trigger == "window":
-            assert window is not None  # the planner gives the window wherever it is the trigger
-            texts.append(
-                "Without an unscheduled turning it would enter the high-risk window "
-                f"{window[0]:.2f}-{window[1]:.2f} mm "
-                f"{_km_text(r['unscheduled_due_km'] + fleet.reprofile_margin_mm / fleet.diameter_drop_per_km())}, "
-                f"before its scheduled turning ({when}); on that path the probability of growth at "
-                f">= {fleet.risk.high_efolds_per_mm:g} e-folds/mm reaches {r['peak_p_high_before_turning']:.2f} "
-                f"(>= {q:g}, which makes the window high). Trigger: entry into a high-risk window within the horizon: "
-                + turn
-            )
-        elif trigger == "measured polygon":
-            texts.append("Trigger: the measured polygon: " + turn)
-        elif trigger in ("bogie mate", "car mate"):
-            group = "bogie" if trigger == "bogie mate" else "car"
-            lim = fleet.turning.bogie_difference_mm if group == "bogie" else fleet.turning.car_difference_mm
-            texts.append(
-                f"Trigger: a {group} mate turned off the schedule; the {lim:g} mm {group} limit requires this wheel "
-                "to be turned with it: " + turn
-            )
-        elif trigger == "limit":
-            texts.append("Trigger: it would reach the limit before its turning: " + turn)
-    if np.isfinite(r["replace_km"]):
-        texts.append(_replace_text(r, fleet, when, replace_from_date))
-    elif np.isfinite(r["turn_to_diameter_mm"]):
-        texts.append(_turning_text(r, when, cut, r["scheduled_trigger"]))
-    elif np.isfinite(r["next_turning_km"]) and r["next_turning_km"] >= fleet.horizon_km:
-        texts.append(f"Its next scheduled turning ({when}) lies beyond the {fleet.horizon_km:,.0f} km horizon.")
-    return texts
+def _date_texts(dates: np.ndarray) -> np.ndarray:
+    return _each(dates, _date_text)
 
 
-def _cut_words(cut_mm: float, routine_mm: float) -> str:
+def _cut_words(cut_mm: np.ndarray, routine_mm: float) -> np.ndarray:
     """', the routine cut' only where the cut is the routine cut; else how much more it is."""
-    if abs(cut_mm - routine_mm) <= EXTRA_CUT_MM:
-        return ", the routine cut"
-    return f", {cut_mm - routine_mm:.2f} mm more than the {routine_mm:g} mm routine cut"
+    more = ", " + format_each(cut_mm - routine_mm, ".2f") + f" mm more than the {routine_mm:g} mm routine cut"
+    return np.where(np.abs(cut_mm - routine_mm) <= EXTRA_CUT_MM, ", the routine cut", more)
 
 
-def _replace_text(r, fleet: Fleet, when: str, from_date) -> str:
-    limit, cut = fleet.limit_diameter_mm, fleet.turning.cut_mm
-    trigger = r["replace_trigger"]
-    at = _km_text(r["replace_km"]) + _date_text(r["replace_date"])
-    if pd.isna(r["visit"]) or r["replace_km"] == r["next_turning_km"]:
-        return (
-            f"At its next scheduled turning ({when}) it is at {r['diameter_at_next_turning_mm']:.2f} mm: a turning "
-            f"of at least the {cut:g} mm routine cut would leave it below the {limit:g} mm limit, or below it "
-            "before the turning after: replace it at the next turning."
-        )
-    span = _range_text(r["replace_from_km"], r["replace_km"], from_date, r["replace_date"])
-    if trigger == "limit":
-        reach = r["diameter_mm"] - limit
-        return (
-            f"It would reach the {limit:g} mm limit after {reach / fleet.diameter_drop_per_km():,.0f} km, before its "
-            f"next scheduled turning ({when}): replace it at lathe visit {int(r['visit'])} (visits.csv), {span}."
-        )
-    return (
-        f"A turning at lathe visit {int(r['visit'])} ({at}) would leave it below the {limit:g} mm limit before its "
-        f"next turning: replace it then, {span}."
-    )
-
-
-def _range_text(from_km, to_km, from_date, to_date) -> str:
+def _range_texts(from_km, to_km, from_date, to_date) -> np.ndarray:
     """When to do an off-schedule job: 'now (date)' or 'between A and B km from now (dates)'."""
-    if to_km <= 0:
-        return f"now{_date_text(from_date)}"
-    dates = ""
-    if not (pd.isna(from_date) or pd.isna(to_date)):
-        dates = f" ({pd.Timestamp(from_date).date().isoformat()} to {pd.Timestamp(to_date).date().isoformat()})"
-    return f"between {from_km:,.0f} and {to_km:,.0f} km from now{dates}"
+    dated = ~(pd.isna(from_date) | pd.isna(to_date))
+    dates = np.where(dated, " (" + _each(from_date, _iso_date) + " to " + _each(to_date, _iso_date) + ")", "")
+    between = "between " + format_each(from_km, ",.0f") + " and " + format_each(to_km, ",.0f") + " km from now" + dates
+    return np.where(to_km <= 0, "now" + _date_texts(from_date), between)
 
 
-def _now_text(r, evaluation: LevelEvaluation, belief: FrequencyBelief, risk: RiskThresholds) -> str:
+def _now_texts(
+    c: _Columns, current: np.ndarray, evaluations: Mapping[float, LevelEvaluation], belief: FrequencyBelief,
+    risk: RiskThresholds,
+) -> np.ndarray:  # fmt: skip
     """The risk now, and what set its class: the nominal growth, or where f2 (or the wear law) is
     uncertain, the probability that set the class."""
-    level, g = r["current_speed_kmh"], r["current_growth_efolds_per_mm"]
-    if not evaluation.in_band:
-        return (
-            f"At {level:g} km/h the model predicts no polygon growth: the speed is outside the model's vibration "
-            "(Hopf) band, where the wheelset's lateral vibration is not self-excited."
-        )
-    if not math.isfinite(g):
-        return (
-            f"At {level:g} km/h there is no polygon growth here (no self-excited vibration, or orders "
-            "above the filter)."
-        )
-    name = _family_name(r["worst_family"])
-    verb = "grows" if g > 0 else "is worn away"
-    risk_now = r["current_risk"]
-    head = f"At {level:g} km/h the fastest polygon here, order {r['worst_order']} ({name}), {verb}"
-    uncertain = len(evaluation.scenarios) > 1
-    if not uncertain:
-        return f"{head} at {g:+.2f} e-folds/mm: {risk_now} risk now."
+    out = np.full(current.shape, "", dtype=object)
+    g = c.num("current_growth_efolds_per_mm")
+    risk_now = c.text("current_risk")
+    growth = format_each(g, "+.2f")
+    kind = format_each(c.frame["worst_order"].to_numpy(), "") + " (" + _each(c.num("worst_family"), _family_name)
     what = f"with f2 uncertain by {belief.sd_hz:.2g} Hz" if belief.sd_hz > 0 else "over the wear laws"
-    p_high, p_growth = r["current_p_high"], r["current_p_growth"]
-    if risk_now == "high":
-        why = (
-            f"{what} it grows at >= {risk.high_efolds_per_mm:g} e-folds/mm in {100 * p_high:.0f} % of scenarios "
-            f"(>= {100 * risk.high_probability:.0f} %): high risk now"
+    p_high = format_each(100 * c.num("current_p_high"), ".0f")
+    p_growth = format_each(100 * c.num("current_p_growth"), ".0f")
+    q = f"{100 * risk.high_probability:.0f}"
+    why = np.where(
+        risk_now == "high",
+        f"{what} it grows at >= {risk.high_efolds_per_mm:g} e-folds/mm in " + p_high + f" % of scenarios (>= {q} %): "
+        "high risk now",
+        np.where(
+            risk_now == "medium",
+            f"{what} it grows in " + p_growth + f" % of scenarios (>= {q} %), at >= {risk.high_efolds_per_mm:g} "
+            "e-folds/mm in " + p_high + " %: medium risk now",
+            f"{what} it grows in " + p_growth + f" % of scenarios (below {q} %): low risk now",
+        ),
+    )  # fmt: skip
+    joint = np.where((g > 0) == (risk_now != "low"), ", and ", ", but ")
+    verb = np.where(g > 0, "grows", "is worn away")
+    for lv, evaluation in evaluations.items():
+        here = current == lv
+        if not here.any():
+            continue
+        if not evaluation.in_band:
+            out[here] = (
+                f"At {lv:g} km/h the model predicts no polygon growth: the speed is outside the model's vibration "
+                "(Hopf) band, where the wheelset's lateral vibration is not self-excited."
+            )
+            continue
+        head = f"At {lv:g} km/h the fastest polygon here, order " + kind + "), " + verb
+        if len(evaluation.scenarios) > 1:
+            words = head + " at the model's f2 (" + growth + " e-folds/mm)" + joint + why + "."
+        else:
+            words = head + " at " + growth + " e-folds/mm: " + risk_now + " risk now."
+        finite = np.isfinite(g)
+        out[here & finite] = words[here & finite]
+        out[here & ~finite] = (
+            f"At {lv:g} km/h there is no polygon growth here (no self-excited vibration, or orders above the filter)."
         )
-    elif risk_now == "medium":
-        why = (
-            f"{what} it grows in {100 * p_growth:.0f} % of scenarios (>= {100 * risk.high_probability:.0f} %), "
-            f"at >= {risk.high_efolds_per_mm:g} e-folds/mm in {100 * p_high:.0f} %: medium risk now"
-        )
-    else:
-        why = (
-            f"{what} it grows in {100 * p_growth:.0f} % of scenarios (below {100 * risk.high_probability:.0f} %): "
-            "low risk now"
-        )
-    joint = ", and " if (g > 0) == (risk_now != "low") else ", but "
-    return f"{head} at the model's f2 ({g:+.2f} e-folds/mm){joint}{why}."
+    return out
 
 
-def _turning_text(r, when: str, cut: float, trigger: str) -> str:
-    target, total = r["turn_to_diameter_mm"], r["cut_mm"]
+def _action_texts(c: _Columns, fleet: Fleet, entered_window, replace_from_date) -> list[tuple[np.ndarray, np.ndarray]]:
+    """What happens to each wheel over the horizon, event by event, each with its trigger: (rows, words)
+    in the order the sentences come."""
+    cut = fleet.turning.cut_mm
+    next_km = c.num("next_turning_km")
+    when = _km_texts(next_km) + _date_texts(c.date("next_turning_date"))
+    visit = c.num("visit")
+    visit_no = format_each(np.where(np.isnan(visit), 0, visit).astype(np.int64), "d")
+    u_to_km, u_cut = c.num("unscheduled_to_km"), c.num("unscheduled_cut_mm")
+    span = _range_texts(c.num("unscheduled_from_km"), u_to_km, c.date("unscheduled_from_date"),
+                        c.date("unscheduled_to_date"))  # fmt: skip
+    turn = (
+        "turn it " + np.where(np.isnan(visit), "", "at lathe visit " + visit_no + " (visits.csv), ") + span + ", from "
+        + format_each(c.num("diameter_at_unscheduled_mm"), ".2f") + " to "
+        + format_each(c.num("unscheduled_turn_to_diameter_mm"), ".2f") + " mm (" + format_each(u_cut, ".2f")
+        + " mm cut" + _cut_words(u_cut, cut) + ")."
+    )  # fmt: skip
+    trigger = c.text("unscheduled_trigger")
+    unscheduled = [
+        ("window", _window_texts(c, fleet, entered_window, when) + turn),
+        ("measured polygon", "Trigger: the measured polygon: " + turn),
+        *(
+            (f"{group} mate", f"Trigger: a {group} mate turned off the schedule; the {lim:g} mm {group} limit "
+             "requires this wheel to be turned with it: " + turn)
+            for group, lim in (("bogie", fleet.turning.bogie_difference_mm), ("car", fleet.turning.car_difference_mm))
+        ),
+        ("limit", "Trigger: it would reach the limit before its turning: " + turn),
+    ]  # fmt: skip
+    out = [(np.isfinite(u_to_km) & (trigger == why), words) for why, words in unscheduled]
+    replaced = np.isfinite(c.num("replace_km"))
+    turned = ~replaced & np.isfinite(c.num("turn_to_diameter_mm"))
+    beyond = ~replaced & ~turned & np.isfinite(next_km) & (next_km >= fleet.horizon_km)
+    beyond_words = "Its next scheduled turning (" + when + f") lies beyond the {fleet.horizon_km:,.0f} km horizon."
+    return out + [
+        (replaced, _replace_texts(c, fleet, when, visit_no, replace_from_date)),
+        (turned, _turning_texts(c, when, cut)),
+        (beyond, beyond_words),
+    ]
+
+
+def _window_texts(c: _Columns, fleet: Fleet, entered_window, when: np.ndarray) -> np.ndarray:
+    """Why a window's entry triggers the unscheduled turning (before the turning's own words)."""
+    window = np.array([(np.nan, np.nan) if w is None else w for w in entered_window], dtype=float).reshape(-1, 2)
+    due = c.num("unscheduled_due_km") + fleet.reprofile_margin_mm / fleet.diameter_drop_per_km()
+    return (
+        "Without an unscheduled turning it would enter the high-risk window " + format_each(window[:, 0], ".2f") + "-"
+        + format_each(window[:, 1], ".2f") + " mm " + _km_texts(due) + ", before its scheduled turning (" + when
+        + f"); on that path the probability of growth at >= {fleet.risk.high_efolds_per_mm:g} e-folds/mm reaches "
+        + format_each(c.num("peak_p_high_before_turning"), ".2f") + f" (>= {fleet.risk.high_probability:g}, which "
+        "makes the window high). Trigger: entry into a high-risk window within the horizon: "
+    )  # fmt: skip
+
+
+def _replace_texts(c: _Columns, fleet: Fleet, when, visit_no, from_date) -> np.ndarray:
+    limit, cut = fleet.limit_diameter_mm, fleet.turning.cut_mm
+    r_km, next_km = c.num("replace_km"), c.num("next_turning_km")
+    replace_date = c.date("replace_date")
+    at_next = np.isnan(c.num("visit")) | (r_km == next_km)
+    next_words = (
+        "At its next scheduled turning (" + when + ") it is at "
+        + format_each(c.num("diameter_at_next_turning_mm"), ".2f") + f" mm: a turning of at least the {cut:g} mm "
+        f"routine cut would leave it below the {limit:g} mm limit, or below it before the turning after: replace it "
+        "at the next turning."
+    )  # fmt: skip
+    span = _range_texts(c.num("replace_from_km"), r_km, np.asarray(from_date, dtype="datetime64[ns]"), replace_date)
+    reach = c.num("diameter_mm") - limit
+    limit_words = (
+        f"It would reach the {limit:g} mm limit after " + format_each(reach / fleet.diameter_drop_per_km(), ",.0f")
+        + " km, before its next scheduled turning (" + when + "): replace it at lathe visit " + visit_no
+        + " (visits.csv), " + span + "."
+    )  # fmt: skip
+    at = _km_texts(r_km) + _date_texts(replace_date)
+    other_words = (
+        "A turning at lathe visit " + visit_no + " (" + at + f") would leave it below the {limit:g} mm limit before "
+        "its next turning: replace it then, " + span + "."
+    )  # fmt: skip
+    return np.where(at_next, next_words, np.where(c.text("replace_trigger") == "limit", limit_words, other_words))
+
+
+def _turning_texts(c: _Columns, when: np.ndarray, cut: float) -> np.ndarray:
+    total = c.num("cut_mm")
     head = (
-        f"Next scheduled turning {when}: from {r['diameter_at_next_turning_mm']:.2f} to {target:.2f} mm "
-        f"({total:.2f} mm cut{_cut_words(total, cut)}"
-    )
-    if trigger == "in window":
-        return head + "); no target above the limit keeps the next interval out of a high-risk window."
-    if trigger == "deeper: bogie or car":
-        return head + ", to match its bogie or car)."
-    if trigger == "deeper: window":
-        return head + ", so that the next interval runs outside the high-risk windows)."
-    return head + "; the next interval runs outside the high-risk windows)."
+        "Next scheduled turning " + when + ": from " + format_each(c.num("diameter_at_next_turning_mm"), ".2f")
+        + " to " + format_each(c.num("turn_to_diameter_mm"), ".2f") + " mm (" + format_each(total, ".2f")
+        + " mm cut" + _cut_words(total, cut)
+    )  # fmt: skip
+    trigger = c.text("scheduled_trigger")
+    ending = np.select(
+        [trigger == "in window", trigger == "deeper: bogie or car", trigger == "deeper: window"],
+        [
+            "); no target above the limit keeps the next interval out of a high-risk window.",
+            ", to match its bogie or car).",
+            ", so that the next interval runs outside the high-risk windows).",
+        ],
+        default="; the next interval runs outside the high-risk windows).",
+    ).astype(object)
+    return head + ending
 
 
 def _driver_text(belief: FrequencyBelief, evaluations: Mapping[float, LevelEvaluation]) -> str:
@@ -321,25 +397,78 @@ def trainset_reason(
     -------
     str
     """
+    row = pd.DataFrame([{**s, "current_speed_kmh": here, "recommended_speed_kmh": level}])
+    return trainset_reasons(row, [drivers], fleet=fleet, evaluations=evaluations)[0]
+
+
+def trainset_reasons(
+    scores: pd.DataFrame,
+    drivers: Sequence[Sequence[str]],
+    *,
+    fleet: Fleet,
+    evaluations: Mapping[float, LevelEvaluation],
+) -> list[str]:
+    """:func:`trainset_reason` of every row of ``scores`` at once (its numbers formatted once per
+    distinct value, its words joined column by column: no Python loop per trainset).
+
+    Parameters
+    ----------
+    scores : pandas.DataFrame
+        One row per trainset: ``current_speed_kmh``, ``recommended_speed_kmh`` and the level scores
+        (``high_at_<level>``, ...).
+    drivers : sequence of sequences of str
+        Per row, the wheelsets that drive the choice, most at risk first.
+    fleet : Fleet
+        The fleet planned (levels, visit equivalent, high probability).
+    evaluations : mapping of float to LevelEvaluation
+        The model at each level (whether it is inside the Hopf band).
+
+    Returns
+    -------
+    list of str
+    """
     q = fleet.risk.high_probability
     visit_mm = fleet.turning.visit_equivalent_mm
+    here = scores["current_speed_kmh"].to_numpy(dtype=float)
+    level = scores["recommended_speed_kmh"].to_numpy(dtype=float)
+    made: dict[float, np.ndarray] = {}
 
-    def summary(lv: float) -> str:
+    def summary(lv: float) -> np.ndarray:
+        if lv in made:
+            return made[lv]
         band = "" if evaluations[lv].in_band else " (outside the model's Hopf band: no growth predicted)"
-        visits = int(s[f"visits_at_{lv:g}"])
-        cost = float(s[f"extra_cut_at_{lv:g}"]) + visit_mm * visits
-        return (
-            f"{lv:g} km/h{band}: {count_text(int(s[f'high_at_{lv:g}']), 'wheelset')} at p_high >= {q:g}, "
-            f"{count_text(int(s[f'off_routine_at_{lv:g}']), 'turning')} off the routine in "
-            f"{count_text(visits, 'off-routine lathe visit')}, {s[f'extra_cut_at_{lv:g}']:.1f} mm extra cut "
-            f"({cost:.1f} mm with {visit_mm:g} mm per visit)"
-        )
+        visits = scores[f"visits_at_{lv:g}"].to_numpy().astype(np.int64)
+        extra = scores[f"extra_cut_at_{lv:g}"].to_numpy(dtype=float)
+        cost = extra + visit_mm * visits
+        high = scores[f"high_at_{lv:g}"].to_numpy().astype(np.int64)
+        off = scores[f"off_routine_at_{lv:g}"].to_numpy().astype(np.int64)
+        made[lv] = (
+            f"{lv:g} km/h{band}: " + _count_texts(high, "wheelset") + f" at p_high >= {q:g}, "
+            + _count_texts(off, "turning") + " off the routine in " + _count_texts(visits, "off-routine lathe visit")
+            + ", " + format_each(extra, ".1f") + " mm extra cut (" + format_each(cost, ".1f")
+            + f" mm with {visit_mm:g} mm per visit)"
+        )  # fmt: skip
+        return made[lv]
 
-    who = f" Driven by {', '.join(drivers)}." if drivers else ""
-    if level == here:
-        others = "; ".join(summary(lv) for lv in fleet.speed_levels_kmh if lv != here)
-        return f"Keep {here:g} km/h ({summary(here)}); " + (f"against {others}." if others else "the only level.") + who
-    return f"Change to {level:g} km/h ({summary(level)}) from {summary(here)}.{who}"
+    who = np.array([f" Driven by {', '.join(d)}." if d else "" for d in drivers] + [""], dtype=object)[:-1]
+    out = np.full(here.shape, "", dtype=object)
+    for h in dict.fromkeys(here.tolist()):
+        rows = (here == h) & (level == here)
+        if rows.any():
+            others = [summary(lv) for lv in fleet.speed_levels_kmh if lv != h]
+            tail = np.full(here.shape, "the only level.", dtype=object)
+            if others:
+                tail = "against " + functools.reduce(lambda a, b: a + "; " + b, others) + "."
+            out[rows] = (f"Keep {h:g} km/h (" + summary(h) + "); " + tail + who)[rows]
+        for lv in dict.fromkeys(level[(here == h) & (level != here)].tolist()):
+            rows = (here == h) & (level == lv)
+            out[rows] = (f"Change to {lv:g} km/h (" + summary(lv) + ") from " + summary(h) + "." + who)[rows]
+    return out.tolist()
+
+
+def _count_texts(n: np.ndarray, noun: str) -> np.ndarray:
+    """:func:`count_text` of every count."""
+    return format_each(n, "d") + np.where(n == 1, f" {noun}", f" {noun}s")
 
 
 def count_text(n: int, noun: str) -> str:
