@@ -108,19 +108,9 @@ def choose_levels(
     mixed = (ws.groupby("trainset", sort=False)["speed_kmh"].nunique().reindex(trainsets) > 1).tolist()
     keys = ("high", "off_routine", "visits", "extra_cut", "efolds")
     visit_mm = fleet.turning.visit_equivalent_mm
-    by_level = {}  # plain dicts per trainset and level, in the order of ``trainsets``: no pandas look-up
     for lv in levels:
         assert scores[lv].index.equals(trainsets)
-        by_level[lv] = [
-            dict(zip(keys, r, strict=True)) for r in zip(*(scores[lv][k].tolist() for k in keys), strict=True)
-        ]
-    recommended = []
-    for i, here in enumerate(current):
-        best = here if here in by_level else levels[0]
-        for lv in levels:
-            if _better(by_level[lv][i], by_level[best][i], best == here, visit_mm):
-                best = lv
-        recommended.append(best)
+    recommended = _recommended(np.asarray(current, dtype=float), levels, scores, visit_mm).tolist()
     table = pd.DataFrame(
         {
             "trainset": trainsets.to_numpy(),
@@ -143,22 +133,39 @@ def _modal_level(ws: pd.DataFrame) -> pd.Series:
     return pd.Series(first["speed_kmh"].to_numpy(dtype=float), index=first["trainset"].to_numpy())
 
 
-def _cost_mm(score: Mapping[str, float], visit_mm: float) -> float:
+def _recommended(
+    current: np.ndarray, levels: list, scores: Mapping[float, pd.DataFrame], visit_mm: float
+) -> np.ndarray:
+    """Each trainset's level: from its current one (else the first level), each level in turn taken
+    where it is :func:`_better` than the best so far; every trainset at once."""
+    values = np.asarray(levels, dtype=float)
+    keys = ("high", "extra_cut", "visits")
+    table = {key: np.stack([scores[lv][key].to_numpy(dtype=float) for lv in levels]) for key in keys}
+    match = current[:, None] == values[None, :]
+    best = np.where(match.any(axis=1), match.argmax(axis=1), 0)
+    every = np.arange(current.size)
+    for k in range(len(levels)):
+        candidate = {key: table[key][k] for key in keys}
+        incumbent = {key: table[key][best, every] for key in keys}
+        best = np.where(_better(candidate, incumbent, values[best] == current, visit_mm), k, best)
+    return values[best]
+
+
+def _cost_mm(score: Mapping, visit_mm: float):
     """What a level costs a trainset off the routine [mm of diameter]: the extra diameter cut, plus
-    ``visit_mm`` for every off-routine lathe visit."""
-    return float(score["extra_cut"]) + visit_mm * float(score["visits"])
+    ``visit_mm`` for every off-routine lathe visit (scores of one trainset, or arrays of many)."""
+    return np.asarray(score["extra_cut"], dtype=float) + visit_mm * np.asarray(score["visits"], dtype=float)
 
 
-def _better(
-    candidate: Mapping[str, float], incumbent: Mapping[str, float], incumbent_is_current: bool, visit_mm: float
-) -> bool:
+def _better(candidate: Mapping, incumbent: Mapping, incumbent_is_current, visit_mm: float):
     """Whether ``candidate`` beats ``incumbent``: fewer wheelsets at p_high >= the threshold, else a
     lower cost in mm (:func:`_cost_mm`), by at least ``TIE_CUT_MM`` against the current level. Two
-    options equal in both are equal: the level is not changed for fewer expected e-folds alone."""
-    if candidate["high"] != incumbent["high"]:
-        return bool(candidate["high"] < incumbent["high"])
-    margin = TIE_CUT_MM if incumbent_is_current else 1e-9
-    return _cost_mm(candidate, visit_mm) < _cost_mm(incumbent, visit_mm) - margin
+    options equal in both are equal: the level is not changed for fewer expected e-folds alone.
+    Scores of one trainset, or arrays of many (then an array)."""
+    high_c, high_i = np.asarray(candidate["high"]), np.asarray(incumbent["high"])
+    margin = np.where(incumbent_is_current, TIE_CUT_MM, 1e-9)
+    cheaper = _cost_mm(candidate, visit_mm) < _cost_mm(incumbent, visit_mm) - margin
+    return np.where(high_c != high_i, high_c < high_i, cheaper)
 
 
 def _trainset_reasons(
@@ -205,14 +212,12 @@ def trainset_table(
     """
     q = fleet.risk.high_probability
     by_name = plan.groupby("trainset", sort=False)
-    kinds = pd.crosstab(plan["trainset"], actions.map(str)).reindex(
-        columns=[Action.UNSCHEDULED.value, Action.DEEPER.value, Action.REPLACE.value], fill_value=0
-    )
     names = scores["trainset"]
+    codes = pd.Index(names).get_indexer(plan["trainset"])  # each wheelset's trainset, by number
+    kinds = {a: np.bincount(codes[(actions == a).to_numpy()], minlength=len(names)) for a in Action}
     wheelsets = by_name.size().reindex(names).to_numpy()
     next_km = by_name["next_turning_km"].min().reindex(names).to_numpy(dtype=float)
     next_date = by_name["next_turning_date"].min().reindex(names).to_numpy()
-    kinds = kinds.reindex(names.to_numpy())
     reasons, driving = _trainset_reasons(scores, _drivers(risk, q), fleet, evaluations)
     recommended = scores["recommended_speed_kmh"].to_numpy(dtype=float)
 
@@ -233,9 +238,9 @@ def trainset_table(
             "off_routine_turnings": at_recommended("off_routine").astype(int),
             "off_routine_visits": at_recommended("visits").astype(int),
             "extra_cut_mm": at_recommended("extra_cut"),
-            "unscheduled_turnings": kinds[Action.UNSCHEDULED.value].to_numpy().astype(int),
-            "deeper_turnings": kinds[Action.DEEPER.value].to_numpy().astype(int),
-            "replacements": kinds[Action.REPLACE.value].to_numpy().astype(int),
+            "unscheduled_turnings": kinds[Action.UNSCHEDULED].astype(int),
+            "deeper_turnings": kinds[Action.DEEPER].astype(int),
+            "replacements": kinds[Action.REPLACE].astype(int),
             "next_turning_km": next_km,
             "next_turning_date": pd.to_datetime(next_date),
             "reason": reasons,
