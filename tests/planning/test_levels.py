@@ -33,3 +33,16 @@ def test_leaving_the_current_level_needs_the_tie_margin(a, b, visit_mm):
 
 def test_cost_counts_visits_at_their_equivalent():
     assert _cost_mm({"extra_cut": 1.25, "visits": 3}, 2.0) == 7.25
+
+
+@given(st.lists(st.tuples(_score, _score, st.booleans()), min_size=1, max_size=20), st.floats(0.0, 5.0))
+def test_the_rule_over_arrays_is_the_rule_per_trainset(pairs, visit_mm):
+    """_better over arrays of many trainsets' scores (what choose_levels runs) gives, trainset by trainset,
+    what it gives one trainset at a time."""
+    import numpy as np
+
+    columns = {side: {key: np.array([p[side][key] for p in pairs]) for key in ("high", "extra_cut", "visits")}
+               for side in (0, 1)}  # fmt: skip
+    current = np.array([p[2] for p in pairs])
+    together = _better(columns[0], columns[1], current, visit_mm)
+    assert together.tolist() == [bool(_better(a, b, c, visit_mm)) for a, b, c in pairs]

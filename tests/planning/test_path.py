@@ -210,3 +210,25 @@ def test_check_invariants_finds_a_broken_history_and_a_bogie_out_of_its_limit(se
     lifted = e._replace(to_mm=e.to_mm + 2 * RULES.bogie_limit_mm + 1.0)
     problems = check_invariants(with_event(lifted), d, names, bogie, car, RULES)
     assert any(p.startswith(f"bogie {bogie[e.row]}:") and f"{e.km:,.0f} km" in p for p in problems)
+
+
+@settings(max_examples=20, deadline=None)
+@given(seed=st.integers(0, 10_000), high=windows)
+def test_event_columns_and_their_public_view_agree(seed, high):
+    """The events' columns (what the planner reads) and their TurningEvent view (one object per event)
+    hold the same events, and each wheelset's first event of a kind is the one its position names."""
+    names, bogie, car, d, next_km = _fleet(3, 2, seed, 835.0, 905.0, 1.0)
+    paths = plan_paths(d, names, bogie, car, next_km, high, RULES)
+    view = paths.events.view()
+    assert len(view) == len(paths.events) == len(list(paths.events))
+    again = TurningEvents.of(view)
+    for name in ("row", "kind", "visit", "trigger"):
+        np.testing.assert_array_equal(getattr(again, name), getattr(paths.events, name))
+    for name in ("km", "from_mm", "to_mm", "due_km"):
+        np.testing.assert_array_equal(getattr(again, name), getattr(paths.events, name))
+    for kind, at in (("unscheduled turning", paths.first_unscheduled_at), ("replace", paths.replacement_at)):
+        first = {}
+        for e in view:
+            if e.kind == kind:
+                first.setdefault(e.row, e)
+        assert {row: view[i] for row, i in enumerate(at.tolist()) if i >= 0} == first

@@ -49,3 +49,20 @@ def test_action_texts_and_order():
 @given(st.floats(min_value=700.0, max_value=1000.0, allow_nan=False), st.sampled_from(list(Action)))
 def test_action_kind_reads_back_what_action_text_writes(target_mm, action):
     assert action_kind(action.text(target_mm)) == action
+
+
+@given(
+    st.lists(
+        st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.floats(-1e4, 1e4), st.sampled_from([0.0, -0.0])),
+        max_size=40,
+    ),
+    st.sampled_from([".2f", ".0f", ",.0f", "+.1f", "+.2f", "g"]),
+)
+def test_format_each_is_format_of_each_value(values, spec):
+    """The reason texts' numbers (each distinct value formatted once, then broadcast) read as format()."""
+    import numpy as np
+
+    from wheelmaint.planning.reasons import format_each
+
+    got = format_each(np.array(values, dtype=float), spec).tolist()
+    assert got == [format(v, spec) for v in values]

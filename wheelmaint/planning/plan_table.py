@@ -13,7 +13,7 @@ from .actions import Action
 from .level_paths import _Context, _LevelPaths
 from .measured import _Measured, _measured_flags, _with_measurements
 from .path import EVENT_KINDS, TurningEvents
-from .reasons import EXTRA_CUT_MM, wheelset_reasons
+from .reasons import EXTRA_CUT_MM, format_each, wheelset_reasons
 
 # --- the plan table ------------------------------------------------------------------------------
 
@@ -87,21 +87,15 @@ def _path_columns(lp: _LevelPaths, fleet: Fleet, n: int) -> dict[str, np.ndarray
     return out
 
 
-def _formatted(values: np.ndarray, spec: str) -> np.ndarray:
-    """``format(value, spec)`` of every value (object array), each distinct value formatted once."""
-    distinct, where = np.unique(values, return_inverse=True)
-    return np.array([format(v, spec) for v in distinct.tolist()], dtype=object)[where.reshape(values.shape)]
-
-
 def _path_texts(e: TurningEvents, n: int) -> np.ndarray:
     """plan.csv's ``path`` of each of ``n`` wheelsets: its events in order, "; " between them."""
-    km = _formatted(e.km, ".0f")
+    km = format_each(e.km, ".0f")
     head = km + " km "
     replaced = e.replace
     text = np.where(
         replaced,
-        head + "replace at " + _formatted(e.from_mm, ".2f") + " mm",
-        head + e.kind_text() + " " + _formatted(e.from_mm, ".2f") + ">" + _formatted(e.to_mm, ".2f") + " mm",
+        head + "replace at " + format_each(e.from_mm, ".2f") + " mm",
+        head + e.kind_text() + " " + format_each(e.from_mm, ".2f") + ">" + format_each(e.to_mm, ".2f") + " mm",
     )
     order = np.argsort(e.row, kind="stable")  # a wheel's events in order of km, as listed
     rows = e.row[order]

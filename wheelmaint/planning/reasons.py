@@ -58,7 +58,11 @@ def _iso_date(value) -> str:
 def _each(values, func) -> np.ndarray:
     """``func(value)`` of every value (an object array of its results), called once per distinct value."""
     values = np.asarray(values)
-    distinct, where = np.unique(values, return_inverse=True)
+    if values.dtype == np.float64:  # by the bits: -0.0 and 0.0 are formatted apart ("-0.00", "0.00")
+        _, first, where = np.unique(values.view(np.uint64), return_index=True, return_inverse=True)
+        distinct = values.reshape(-1)[first]
+    else:
+        distinct, where = np.unique(values, return_inverse=True)
     items = list(distinct) if distinct.dtype.kind in "mM" else distinct.tolist()
     return np.array([func(v) for v in items] + [""], dtype=object)[:-1][where.reshape(values.shape)]
 
@@ -388,10 +392,8 @@ def trainset_reason(
         Its current and recommended level [km/h].
     drivers : sequence of str
         The wheelsets that drive the choice, most at risk first.
-    fleet : Fleet
-        The fleet planned (levels, visit equivalent, high probability).
-    evaluations : mapping of float to LevelEvaluation
-        The model at each level (whether it is inside the Hopf band).
+    fleet, evaluations
+        As for :func:`trainset_reasons`.
 
     Returns
     -------
