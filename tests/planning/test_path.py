@@ -10,7 +10,7 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from wheelmaint.planning.path import PathRules, plan_paths
+from wheelmaint.planning.path import PathRules, TurningEvents, plan_paths
 from wheelmaint.planning.path_check import check_invariants
 
 RULES = PathRules(
@@ -147,8 +147,8 @@ def test_check_invariants_finds_a_wheel_left_below_the_limit():
     paths = plan_paths(d, names, bogie, car, np.array([500_000.0]), np.empty((0, 2)), RULES)
     assert paths.replacement  # replaced before it crosses
     broken = type(paths)(
-        (), (), paths.segments, paths.replaced_km, paths.end_mm, paths.unturned_entry_mm, paths.unturned_window,
-        paths.scheduled_km,
+        TurningEvents.empty(), (), paths.segments, paths.replaced_km, paths.end_mm, paths.unturned_entry_mm,
+        paths.unturned_window, paths.scheduled_km,
     )  # fmt: skip
     assert any("below the limit" in p for p in check_invariants(broken, d, names, bogie, car, RULES))
 
@@ -199,8 +199,8 @@ def test_check_invariants_finds_a_broken_history_and_a_bogie_out_of_its_limit(se
     e = paths.events[i]
 
     def with_event(new):
-        events = paths.events[:i] + (new,) + paths.events[i + 1 :]
-        return replace(paths, events=events)
+        events = paths.events.view()
+        return replace(paths, events=TurningEvents.of(events[:i] + (new,) + events[i + 1 :]))
 
     moved = check_invariants(with_event(e._replace(from_mm=e.from_mm + shift)), d, names, bogie, car, RULES)
     assert any(f"row {e.row}: " in p and "starts from" in p for p in moved)
@@ -210,3 +210,25 @@ def test_check_invariants_finds_a_broken_history_and_a_bogie_out_of_its_limit(se
     lifted = e._replace(to_mm=e.to_mm + 2 * RULES.bogie_limit_mm + 1.0)
     problems = check_invariants(with_event(lifted), d, names, bogie, car, RULES)
     assert any(p.startswith(f"bogie {bogie[e.row]}:") and f"{e.km:,.0f} km" in p for p in problems)
+
+
+@settings(max_examples=20, deadline=None)
+@given(seed=st.integers(0, 10_000), high=windows)
+def test_event_columns_and_their_public_view_agree(seed, high):
+    """The events' columns (what the planner reads) and their TurningEvent view (one object per event)
+    hold the same events, and each wheelset's first event of a kind is the one its position names."""
+    names, bogie, car, d, next_km = _fleet(3, 2, seed, 835.0, 905.0, 1.0)
+    paths = plan_paths(d, names, bogie, car, next_km, high, RULES)
+    view = paths.events.view()
+    assert len(view) == len(paths.events) == len(list(paths.events))
+    again = TurningEvents.of(view)
+    for name in ("row", "kind", "visit", "trigger"):
+        np.testing.assert_array_equal(getattr(again, name), getattr(paths.events, name))
+    for name in ("km", "from_mm", "to_mm", "due_km"):
+        np.testing.assert_array_equal(getattr(again, name), getattr(paths.events, name))
+    for kind, at in (("unscheduled turning", paths.first_unscheduled_at), ("replace", paths.replacement_at)):
+        first = {}
+        for e in view:
+            if e.kind == kind:
+                first.setdefault(e.row, e)
+        assert {row: view[i] for row, i in enumerate(at.tolist()) if i >= 0} == first
