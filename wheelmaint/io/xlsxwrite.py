@@ -188,7 +188,7 @@ def _cell_tails(column: _Column, fill: Fill | None, styles: dict[str, int]) -> n
     values = column.values
     if column.kind == "text":
         codes, distinct = pd.factorize(values)
-        pieces = [_inline(t, _fill_style(fill, t, styles)) for t in distinct.tolist()]
+        pieces = _inline_tails(distinct.tolist(), fill, styles)
     else:
         distinct, codes = np.unique(values, return_inverse=True)
         codes = codes.reshape(values.shape)
@@ -197,9 +197,39 @@ def _cell_tails(column: _Column, fill: Fill | None, styles: dict[str, int]) -> n
         elif column.kind == "date":
             pieces = [f'" s="{_DATE}"><v>{v}</v></c>' for v in distinct.tolist()]
         else:  # the shortest text that reads back as the same double; a whole number without ".0"
-            pieces = [f'"><v>{_number_text(v)}</v></c>' for v in distinct.tolist()]
+            pieces = [f'"><v>{text}</v></c>' for text in _number_texts(distinct)]
     table = np.array(pieces + [""], dtype=object)
     return table[np.where(column.missing, len(pieces), codes)]
+
+
+def _inline_tails(texts: list[str], fill: Fill | None, styles: dict[str, int]) -> list[str]:
+    """:func:`_inline` of each of a column's distinct ``texts``. One search over the joined column tells
+    whether any text needs escaping beyond &, < and >; where none does (the usual case: ids, risks,
+    reasons) the tails are made without a call per text."""
+    joined = "\n".join(texts)  # LF is not among the characters escaped as _xHHHH_
+    if "_x" in joined or _CONTROL.search(joined):
+        return [_inline(t, _fill_style(fill, t, styles)) for t in texts]
+    if "&" in joined or "<" in joined or ">" in joined:
+        texts = [t.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;") for t in texts]
+    tail = "</t></is></c>"
+    if fill is None:
+        head, spaced = '" t="inlineStr"><is><t>', '" t="inlineStr"><is><t xml:space="preserve">'
+        return [(spaced if t[:1].isspace() or t[-1:].isspace() else head) + t + tail for t in texts]
+    return [_inline(t, _fill_style(fill, t, styles)) for t in texts]  # a coloured column: a few values
+
+
+def _number_texts(values: np.ndarray) -> list[str]:
+    """The shortest text that reads back as each double (``repr``), a whole number without ".0" (as
+    :func:`_number_text`); integers as they are."""
+    if values.dtype.kind in "iu":
+        return values.astype(str).tolist()
+    values = values.astype(float)
+    whole = np.isfinite(values) & (np.abs(values) < 1e16)
+    whole[whole] = values[whole] == np.trunc(values[whole])
+    out = np.empty(len(values), dtype=object)
+    out[whole] = values[whole].astype(np.int64).astype(str).astype(object)
+    out[~whole] = list(map(repr, values[~whole].tolist()))
+    return out.tolist()
 
 
 def _number_text(value: float) -> str:
