@@ -22,16 +22,17 @@ passed in, and every member of the zip archive carries the fixed time stamp 1980
 from __future__ import annotations
 
 import datetime as dt
-import io
 import math
 import re
-import zipfile
-from collections.abc import Callable, Mapping
+import struct
+import zlib
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 import pandas as pd
+from isal import isal_zlib
 
 from .tables import FLOAT_FORMAT, round_for_output
 
@@ -47,8 +48,8 @@ _EPOCH = np.datetime64("1899-12-30", "D")  # Excel's serial day 0 (1900 date sys
 
 #: Rows joined and compressed at a time: bounds the text held in memory (a few MB per block).
 _BLOCK_ROWS = 5_000
-#: Deflate level of the archive's members: 1, the fastest; SpreadsheetML is repetitive enough that
-#: level 6 (zlib's default, xlsxwriter's) makes the file about 15 % smaller at about 4x the time.
+#: ISA-L's deflate level of the archive's members (0-3): 1, as small as zlib's level 1 at about a sixth
+#: of its CPU (docs/decisions.md); SpreadsheetML is repetitive enough that more buys little.
 _DEFLATE_LEVEL = 1
 _MAIN_NS = "http://schemas.openxmlformats.org/spreadsheetml/2006/main"
 _REL_NS = "http://schemas.openxmlformats.org/officeDocument/2006/relationships"
@@ -56,6 +57,11 @@ _PKG_REL_NS = "http://schemas.openxmlformats.org/package/2006/relationships"
 _XML_HEAD = '<?xml version="1.0" encoding="UTF-8" standalone="yes"?>\n'
 _CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f]")
 _ESCAPED_CONTROL = re.compile(r"(_x[0-9a-fA-F]{4}_)")
+#: Joins a column's texts for the searches of :func:`_inline_tails`: a noncharacter, neither a control
+#: character nor a space (a text holding it can only make the searches say yes: the careful way is then taken).
+_JOIN = "\uffff"
+#: A text that starts or ends with a space (Python's ``\s`` is ``str.isspace``): it needs xml:space="preserve".
+_EDGE_SPACE = re.compile(r"(?:^|\uffff)\s|\s(?:\uffff|$)")
 # style indices (cellXfs) of the workbook: 0 default, 1 bold header, 2 date, 3.. one fill per colour
 _BOLD, _DATE = 1, 2
 
@@ -203,19 +209,16 @@ def _cell_tails(column: _Column, fill: Fill | None, styles: dict[str, int]) -> n
 
 
 def _inline_tails(texts: list[str], fill: Fill | None, styles: dict[str, int]) -> list[str]:
-    """:func:`_inline` of each of a column's distinct ``texts``. One search over the joined column tells
-    whether any text needs escaping beyond &, < and >; where none does (the usual case: ids, risks,
-    reasons) the tails are made without a call per text."""
-    joined = "\n".join(texts)  # LF is not among the characters escaped as _xHHHH_
-    if "_x" in joined or _CONTROL.search(joined):
-        return [_inline(t, _fill_style(fill, t, styles)) for t in texts]
+    """:func:`_inline` of each of a column's distinct ``texts``. Searches over the joined column tell
+    whether any text needs escaping beyond &, < and >, or starts or ends with a space; where none does
+    (the usual case: ids, risks, reasons) the tails are made without a call per text."""
+    joined = _JOIN.join(texts)
+    if fill is not None or "_x" in joined or _CONTROL.search(joined) or _EDGE_SPACE.search(joined):
+        return [_inline(t, _fill_style(fill, t, styles)) for t in texts]  # a coloured column: a few values
     if "&" in joined or "<" in joined or ">" in joined:
         texts = [t.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;") for t in texts]
-    tail = "</t></is></c>"
-    if fill is None:
-        head, spaced = '" t="inlineStr"><is><t>', '" t="inlineStr"><is><t xml:space="preserve">'
-        return [(spaced if t[:1].isspace() or t[-1:].isspace() else head) + t + tail for t in texts]
-    return [_inline(t, _fill_style(fill, t, styles)) for t in texts]  # a coloured column: a few values
+    cells = '" t="inlineStr"><is><t>' + np.array(texts, dtype=object) + "</t></is></c>"
+    return cells.tolist()
 
 
 def _number_texts(values: np.ndarray) -> list[str]:
@@ -407,18 +410,49 @@ def _package_parts(sheets: Mapping[str, pd.DataFrame], stamp: dt.datetime, title
     }
 
 
-def _member(archive: zipfile.ZipFile, name: str, pieces) -> None:
-    """One archive member from text pieces, streamed, with the fixed time stamp and deflate level."""
-    info = zipfile.ZipInfo(name, date_time=(1980, 1, 1, 0, 0, 0))
-    info.compress_type = zipfile.ZIP_DEFLATED
-    info.external_attr = 0o600 << 16
-    if hasattr(info, "compress_level"):  # Python >= 3.13
-        info.compress_level = _DEFLATE_LEVEL
-    else:
-        info._compresslevel = _DEFLATE_LEVEL  # type: ignore[attr-defined]
-    with archive.open(info, "w", force_zip64=True) as member:
+class _Archive:
+    """A zip archive (PKWARE APPNOTE 6.3) written into memory, each member deflated by ISA-L
+    (:mod:`isal.isal_zlib`: a raw deflate stream any zip reader inflates, at about a sixth of zlib's
+    CPU at level 1 for the same size; docs/decisions.md). Every member carries the fixed time stamp
+    1980-01-01 00:00 and mode 0600, and its sizes in its local header (no data descriptor)."""
+
+    _DOS_DATE, _DOS_TIME = (0 << 9) | (1 << 5) | 1, 0  # 1980-01-01 00:00:00
+
+    def __init__(self) -> None:
+        self._chunks: list[bytes] = []
+        self._offset = 0
+        self._central: list[bytes] = []
+
+    def member(self, name: str, pieces: str | Iterable[str]) -> None:
+        """Add member ``name``: the UTF-8 text of ``pieces`` (a string, or strings in order), deflated."""
+        compressor = isal_zlib.compressobj(_DEFLATE_LEVEL, isal_zlib.DEFLATED, -15)  # -15: raw deflate
+        crc, size, data = 0, 0, []
         for piece in [pieces] if isinstance(pieces, str) else pieces:
-            member.write(piece.encode("utf-8"))
+            raw = piece.encode("utf-8")
+            crc, size = zlib.crc32(raw, crc), size + len(raw)
+            data.append(compressor.compress(raw))
+        data.append(compressor.flush())
+        packed = sum(map(len, data))
+        if max(size, packed, self._offset) >= 0xFFFFFFFF:
+            raise ValueError(f"{name}: {size:,} bytes, too large for a zip member without zip64")
+        encoded = name.encode("ascii")
+        fields = (20, 0, 8, self._DOS_TIME, self._DOS_DATE, crc, packed, size, len(encoded))
+        header = struct.pack("<IHHHHHIIIHH", 0x04034B50, *fields, 0) + encoded
+        self._central.append(
+            struct.pack("<IH", 0x02014B50, 0x0314)
+            + struct.pack("<HHHHHIIIH", *fields)
+            + struct.pack("<HHHHII", 0, 0, 0, 0, 0o600 << 16, self._offset)
+            + encoded
+        )
+        self._chunks += [header, *data]
+        self._offset += len(header) + packed
+
+    def getvalue(self) -> bytes:
+        """The archive's bytes: its members, then the central directory and its end record."""
+        directory = b"".join(self._central)
+        n = len(self._central)
+        end = struct.pack("<IHHHHIIH", 0x06054B50, 0, 0, n, n, len(directory), self._offset, 0)
+        return b"".join([*self._chunks, directory, end])
 
 
 def workbook_bytes(
@@ -447,15 +481,14 @@ def workbook_bytes(
     bytes
         The .xlsx file.
     """
-    buffer = io.BytesIO()
     styles: dict[str, int] = {}  # fill colour -> style index, in order of first use
-    with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as archive:
-        parts = _package_parts(sheets, stamp, title, creator)
-        for name in ("[Content_Types].xml", "_rels/.rels", "docProps/app.xml", "docProps/core.xml"):
-            _member(archive, name, parts[name])
-        _member(archive, "xl/workbook.xml", parts["xl/workbook.xml"])
-        _member(archive, "xl/_rels/workbook.xml.rels", parts["xl/_rels/workbook.xml.rels"])
-        for k, (name, frame) in enumerate(sheets.items()):
-            _member(archive, f"xl/worksheets/sheet{k + 1}.xml", _sheet_parts(name, frame, fills or {}, styles, k == 0))
-        _member(archive, "xl/styles.xml", _styles_xml(styles))
-    return buffer.getvalue()
+    archive = _Archive()
+    parts = _package_parts(sheets, stamp, title, creator)
+    for name in ("[Content_Types].xml", "_rels/.rels", "docProps/app.xml", "docProps/core.xml"):
+        archive.member(name, parts[name])
+    archive.member("xl/workbook.xml", parts["xl/workbook.xml"])
+    archive.member("xl/_rels/workbook.xml.rels", parts["xl/_rels/workbook.xml.rels"])
+    for k, (name, frame) in enumerate(sheets.items()):
+        archive.member(f"xl/worksheets/sheet{k + 1}.xml", _sheet_parts(name, frame, fills or {}, styles, k == 0))
+    archive.member("xl/styles.xml", _styles_xml(styles))
+    return archive.getvalue()

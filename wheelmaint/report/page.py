@@ -419,16 +419,20 @@ def plan_html(
     chart_png: bytes | None = None,
     measurements: Mapping[str, MeasuredSpectrum] | None = None,
     pareto_png: bytes | None = None,
+    block: tuple[dict, str] | None = None,
 ) -> str:
     """The text of plan.html for ``result`` (module docstring).
 
     ``chart_png``: the life chart (life_chart.png's bytes) to inline; ``measurements``: measured
     spectra by wheelset id (none yet: every detail says "no measurement"); ``pareto_png``: the Pareto
-    figure (pareto.png's bytes, issue 25), shown in a section of its own.
+    figure (pareto.png's bytes, issue 25), shown in a section of its own; ``block``: the page's data
+    and data block, :func:`~wheelmaint.report.page_data.page_block` of ``result`` and ``measurements``
+    with ``head=STATIC_ROWS``, if already made (the report writer makes it in a worker process).
     """
     from .. import __version__
 
-    data, block = page_block(result, measurements, head=STATIC_ROWS)  # the first rows: the static table
+    # the first rows: the static table
+    data, block_text = block if block is not None else page_block(result, measurements, head=STATIC_ROWS)
     total = len(result.plan)
     fleet = result.fleet
     title = f"Wheel plan: {fleet.path.name}"
@@ -449,7 +453,7 @@ def plan_html(
         _tables(result),
         _pareto_section(result, pareto_png),
         '</main><div id="worklist"></div>',
-        f'<script type="application/gzip+base64" id="wm-data">{block}</script>',
+        f'<script type="application/gzip+base64" id="wm-data">{block_text}</script>',
         f"<script>{_asset('plan.js')}</script></body></html>",
     ]
     return "\n".join(parts) + "\n"

@@ -37,7 +37,8 @@ def plan_workbook(result: FleetPlan) -> bytes:
         "assumptions": assumptions(result),
     }
     # an action cell's colour is its kind's: the plan's Action of the wheelset, not read from the text
-    kinds = dict(zip(result.plan["recommended_action"].astype(str), result.actions.astype(str), strict=True))
+    texts = result.plan["recommended_action"].astype(str).to_numpy(dtype=object).tolist()
+    kinds = dict(zip(texts, result.actions.astype(str).to_numpy(dtype=object).tolist(), strict=True))
 
     def action_fill(value: str) -> str | None:
         return ACTION_COLOURS.get(kinds.get(value, ""))

@@ -68,77 +68,103 @@ def write_plan(
 def _stage_plan(
     result: FleetPlan, staged: OutputDir, figure: bool, command_line: list[str] | None, chosen: set[str]
 ) -> None:
-    """Every chosen file of the report, into the staging directory of ``staged``; plan.xlsx in a worker
-    process beside the others (:func:`_start_workbook`) where there is a second core."""
+    """Every chosen file of the report, into the staging directory of ``staged``. Where there is a second
+    core, plan.xlsx and plan.html's data block (the two costliest pieces: at 100,000 wheelsets about
+    11 M cells, and 40 MB of JSON to deflate) are made in forked worker processes (:func:`_fork`) while
+    this one writes the CSVs and the life chart; the page is then put together here around its block."""
     dialect = result.fleet.csv_dialect
-    worker = None
-    if "xlsx" in chosen and (os.cpu_count() or 1) > 1:
-        worker = _start_workbook(result, staged.path("plan.xlsx"))
+    workers: dict[str, tuple] = {}
     try:
-        _stage_files(result, staged, figure, command_line, chosen, dialect)
+        if (os.cpu_count() or 1) > 1:
+            if "xlsx" in chosen:
+                workers["plan.xlsx"] = _fork("plan.xlsx", _write_workbook, result, staged.path("plan.xlsx"))
+            if "html" in chosen:
+                workers["plan.html"] = _fork("plan.html's data block", _page_block, result)
+        _stage_files(result, staged, figure, command_line, chosen, dialect, workers)
+        if "plan.xlsx" in workers:
+            with stage("plan.xlsx (waiting)"):
+                _join(workers.pop("plan.xlsx"))
+        elif "xlsx" in chosen:
+            with stage("plan.xlsx"):
+                _write_workbook(result, staged.path("plan.xlsx"))
     except BaseException:
-        if worker is not None:
-            worker[0].kill()
-            worker[0].join()
+        for process, _ in workers.values():
+            process.kill()
+            process.join()
         raise
-    if worker is not None:
-        with stage("plan.xlsx (waiting)"):
-            _finish_workbook(*worker)
-    elif "xlsx" in chosen:
-        from .workbook import plan_workbook
-
-        with stage("plan.xlsx"):
-            staged.write_bytes("plan.xlsx", plan_workbook(result))
 
 
-def _start_workbook(result: FleetPlan, path: Path):
-    """Fork a process that writes plan.xlsx to ``path`` while this one writes the other files (the
-    workbook is the costliest file: at 100,000 wheelsets about 11 M cells). Returns (process, the
-    end of the pipe its outcome comes through)."""
-    import multiprocessing
-
-    context = multiprocessing.get_context("fork")  # the child shares the plan, copy-on-write, unpickled
-    reader, writer = context.Pipe(duplex=False)
-    process = context.Process(target=_workbook_worker, args=(result, path, writer), daemon=True)
-    process.start()
-    writer.close()
-    return process, reader
-
-
-def _workbook_worker(result: FleetPlan, path: Path, outcome) -> None:
-    """In the worker: write plan.xlsx, then send None, or the exception that stopped it."""
+def _write_workbook(result: FleetPlan, path: Path) -> None:
+    """plan.xlsx (:mod:`wheelmaint.report.workbook`) to ``path``."""
     from .workbook import plan_workbook
 
+    with stage("plan.xlsx"):
+        path.write_bytes(plan_workbook(result))
+
+
+def _page_block(result: FleetPlan) -> tuple[dict, str]:
+    """plan.html's data and data block (:func:`wheelmaint.report.page_data.page_block`)."""
+    from .page import STATIC_ROWS
+    from .page_data import page_block
+
+    with stage("plan.html (data block)"):
+        return page_block(result, head=STATIC_ROWS)
+
+
+def _fork(what: str, function, *args):
+    """Run ``function(*args)`` in a forked process (the child shares the plan, copy-on-write, unpickled).
+    Returns (process, the end of the pipe its outcome comes through): :func:`_join` waits for it."""
+    import multiprocessing
+
+    context = multiprocessing.get_context("fork")
+    reader, writer = context.Pipe(duplex=False)
+    process = context.Process(target=_worker, args=(what, function, args, writer), daemon=True)
+    process.start()
+    writer.close()
+    return process, (what, reader)
+
+
+def _worker(what: str, function, args: tuple, outcome) -> None:
+    """In the worker: run ``function(*args)``, then send (True, its value), or (False, the exception that
+    stopped it)."""
     try:
-        with stage("plan.xlsx"):
-            path.write_bytes(plan_workbook(result))
-        outcome.send(None)
+        value = function(*args)
+        outcome.send((True, value))
     except BaseException as exc:  # sent to the parent, which raises it (an interrupt included)
         try:
-            outcome.send(exc)
+            outcome.send((False, exc))
         except Exception:  # an exception that does not pickle
-            outcome.send(RuntimeError(f"writing plan.xlsx failed: {type(exc).__name__}: {exc}"))
+            outcome.send((False, RuntimeError(f"writing {what} failed: {type(exc).__name__}: {exc}")))
     finally:
         outcome.close()
 
 
-def _finish_workbook(process, outcome) -> None:
-    """Wait for the workbook's worker; raise what stopped it, if anything did."""
+def _join(worker: tuple):
+    """Wait for a worker of :func:`_fork`; its function's value, or raise what stopped it."""
+    process, (what, outcome) = worker
     try:
-        error = outcome.recv()
+        done, value = outcome.recv()
     except EOFError:  # the worker died without a word (killed, out of memory)
-        error = RuntimeError("writing plan.xlsx failed: its worker process ended without a result")
+        done, value = False, RuntimeError(f"writing {what} failed: its worker process ended without a result")
     finally:
         outcome.close()
     process.join()
-    if error is not None:
-        raise error
+    if not done:
+        raise value
+    return value
 
 
 def _stage_files(
-    result: FleetPlan, staged: OutputDir, figure: bool, command_line: list[str] | None, chosen: set[str], dialect: str
+    result: FleetPlan,
+    staged: OutputDir,
+    figure: bool,
+    command_line: list[str] | None,
+    chosen: set[str],
+    dialect: str,
+    workers: dict[str, tuple],
 ) -> None:
-    """The CSVs, manifest.json, the life chart and plan.html into the staging directory."""
+    """The CSVs, manifest.json, the life chart and plan.html into the staging directory (plan.html's data
+    block from its worker in ``workers``, if it has one)."""
     if "csv" in chosen:
         for name, table in (
             ("plan.csv", result.plan),
@@ -164,8 +190,12 @@ def _stage_files(
     if "html" in chosen:
         from .page import plan_html
 
+        block = None
+        if "plan.html" in workers:
+            with stage("plan.html (waiting)"):
+                block = _join(workers.pop("plan.html"))
         with stage("plan.html"):
-            staged.write_text("plan.html", plan_html(result, chart_png=chart, pareto_png=pareto))
+            staged.write_text("plan.html", plan_html(result, chart_png=chart, pareto_png=pareto, block=block))
 
 
 def _pareto(result: FleetPlan, staged: OutputDir, chosen: set[str]) -> bytes | None:
