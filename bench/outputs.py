@@ -9,10 +9,18 @@
   plan.csv, risk.csv, the other five CSVs together, the life chart, plan.html (``plan_html``), plan.xlsx
   (``plan_workbook``), then ``write_plan`` as the command runs it (the workbook in its worker process:
   its CPU, from ``RUSAGE_CHILDREN``, is added). The load average is printed: the machine is shared.
-* **Target (issue 23, round 5): every output of a 100,000-wheelset plan in about 5 s on 2 cores.**
+* **load_fleet** of the fleet file is timed too (issue 23, round 6: measure it, speed it up if it costs
+  over about 1 s at 100,000 wheelsets).
+* **Side by side** (issue 23, round 6): ``--against DIR`` (another checkout of wheelmaint, e.g. the
+  round's base from ``git worktree add`` or ``git archive``) times every output of each fleet with that
+  tree and with this one, in child processes run one after the other, ``--repeat`` times, so both see the
+  same load.
+* **Target (issue 23, rounds 5 and 6): every output of a 100,000-wheelset plan in about 5 s (wall) on 2
+  cores, in both groupings.**
 
 Run: ``.venv/bin/python bench/outputs.py --sizes 10000,100000`` (planning 100,000 wheelsets once takes
-a minute or more per grouping; later runs read the pickle).
+a minute or more per grouping; later runs read the pickle);
+``.venv/bin/python bench/outputs.py --sizes 100000 --against ../base`` for before and after.
 """
 
 from __future__ import annotations
@@ -22,6 +30,7 @@ import importlib.util
 import os
 import pickle
 import resource
+import subprocess
 import sys
 import tempfile
 import time
@@ -45,6 +54,15 @@ def _plan(n: int, grouping: str, cache: Path):
         fleet = load_fleet(plan_bench.write_fleet_file(n, grouping, cache / f"{n}-{grouping}"))
         path.write_bytes(pickle.dumps(plan_fleet(fleet), protocol=pickle.HIGHEST_PROTOCOL))
     return pickle.loads(path.read_bytes())
+
+
+def _load_time(n: int, grouping: str, cache: Path) -> tuple[float, float]:
+    """(CPU [s], wall [s]) of ``load_fleet`` on the fleet file of ``_plan``."""
+    from wheelmaint.fleet.loader import load_fleet
+
+    path = plan_bench.write_fleet_file(n, grouping, cache / f"{n}-{grouping}")
+    cpu, wall, _ = _timed(lambda: load_fleet(path))
+    return cpu, wall
 
 
 def _timed(fn):
@@ -80,19 +98,40 @@ def time_outputs(result) -> dict[str, tuple[float, float]]:
     return {name: (cpu, wall) for name, (cpu, wall, _) in rows.items()}
 
 
+def _row(n: int, grouping: str, cache: Path) -> str:
+    rows = {"load_fleet": _load_time(n, grouping, cache)} | time_outputs(_plan(n, grouping, cache))
+    return "; ".join(f"{k} {cpu:.2f} CPU-s ({wall:.2f} s wall)" for k, (cpu, wall) in rows.items())
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sizes", type=lambda t: [int(x) for x in t.split(",")], default=[10_000, 100_000])
     parser.add_argument("--grouping", choices=("both",) + plan_bench.GROUPINGS, default="both")
     parser.add_argument("--cache", type=Path, default=Path(tempfile.gettempdir()) / "wheelmaint-bench-outputs")
+    parser.add_argument("--against", type=Path, help="another checkout: time it and this tree side by side")
+    parser.add_argument("--repeat", type=int, default=1, help="with --against: runs of each tree, alternated")
+    parser.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
     args.cache.mkdir(parents=True, exist_ok=True)
     groupings = plan_bench.GROUPINGS if args.grouping == "both" else (args.grouping,)
     for n in args.sizes:
         for grouping in groupings:
-            rows = time_outputs(_plan(n, grouping, args.cache))
-            cells = "; ".join(f"{k} {cpu:.2f} CPU-s ({wall:.2f} s wall)" for k, (cpu, wall) in rows.items())
-            print(f"{n:,} {grouping} (load {os.getloadavg()[0]:.1f}): {cells}", flush=True)
+            if args.child:
+                print(_row(n, grouping, args.cache), flush=True)
+                continue
+            _plan(n, grouping, args.cache)  # planned once, with this tree, before any timing
+            trees = [("this tree", None)] if args.against is None else [("before", args.against), ("after", None)]
+            for _ in range(args.repeat):
+                for label, tree in trees:
+                    env = dict(os.environ)
+                    if tree is not None:
+                        env["PYTHONPATH"] = str(tree.resolve())
+                    cmd = [sys.executable, __file__, "--child", "--sizes", str(n), "--grouping", grouping]
+                    out = subprocess.run(cmd + ["--cache", str(args.cache)], env=env, capture_output=True, text=True)
+                    if out.returncode:
+                        raise SystemExit(f"{label}: {out.stderr}")
+                    load = os.getloadavg()[0]
+                    print(f"{n:,} {grouping}, {label} (load {load:.1f}): {out.stdout.strip()}", flush=True)
 
 
 if __name__ == "__main__":

@@ -147,3 +147,60 @@ def test_the_workbook_reads_back_as_its_tables(frame):
     sheet = calamine.CalamineWorkbook.from_filelike(io.BytesIO(data)).get_sheet_by_name("one").to_python()
     assert sheet[0] == list(frame.columns)
     assert workbook_bytes({"one": frame}) == workbook_bytes({"one": frame})
+
+
+# --- issue 23, round 6: the workbook's text cells without a call per text, and its own zip writer ---------------
+
+# any text: spaces at either end, markup characters, the search's join character, _xHHHH_ and control characters
+cell_texts = st.text(st.sampled_from(list("ab \t\n&<>_x0D\x01\x1f\uffff\u00a0é")), max_size=8)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(cell_texts, unique=True, max_size=12), st.booleans())
+def test_text_cells_made_at_once_are_the_cells_made_one_by_one(texts, coloured):
+    from wheelmaint.io.xlsxwrite import _fill_style, _inline, _inline_tails
+
+    def fill(text: str) -> str | None:
+        return "F4B6B6" if "a" in text else None
+
+    chosen = fill if coloured else None
+    styles: dict[str, int] = {}
+    expected = [_inline(t, _fill_style(chosen, t, styles)) for t in texts]
+    assert _inline_tails(texts, chosen, {}) == expected
+
+
+finite = st.one_of(st.floats(allow_nan=False, allow_infinity=False), st.sampled_from([0.0, 1e15, 1e16, 2.0**53]))
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.lists(finite, max_size=20))
+def test_number_cells_are_the_shortest_text_of_each_double(values):
+    from wheelmaint.io.xlsxwrite import _number_text, _number_texts
+
+    array = np.unique(np.array(values, dtype=float) + 0.0)  # as the writer hands them over: distinct, no -0.0
+    assert _number_texts(array) == [_number_text(v) for v in array.tolist()]
+    assert [float(t) for t in _number_texts(array)] == array.tolist()
+    integers = np.array([-(2**40), 0, 7, 2**40], dtype=np.int64)
+    assert _number_texts(integers) == [repr(v) for v in integers.tolist()]
+
+
+def test_the_archive_is_a_zip_every_reader_checks():
+    import zipfile
+
+    from wheelmaint.io.xlsxwrite import _Archive
+
+    archive = _Archive()
+    archive.member("a.xml", "<a>é</a>")
+    archive.member("xl/b.xml", (f"<r>{k}</r>" for k in range(20_000)))
+    archive.member("empty.xml", "")
+    data = archive.getvalue()
+    with zipfile.ZipFile(io.BytesIO(data)) as book:
+        assert book.testzip() is None  # every member's CRC
+        assert book.namelist() == ["a.xml", "xl/b.xml", "empty.xml"]
+        assert book.read("a.xml").decode() == "<a>é</a>"
+        assert book.read("xl/b.xml").decode() == "".join(f"<r>{k}</r>" for k in range(20_000))
+        assert book.read("empty.xml") == b""
+        for info in book.infolist():
+            assert info.date_time == (1980, 1, 1, 0, 0, 0) and info.external_attr == 0o600 << 16
+            assert info.compress_type == zipfile.ZIP_DEFLATED
+        assert book.getinfo("xl/b.xml").compress_size < book.getinfo("xl/b.xml").file_size / 4

@@ -95,3 +95,21 @@ def test_stage_log_records_each_stage_when_asked(tmp_path, monkeypatch):
         pass
     lines = [json.loads(line) for line in log.read_text().splitlines()]
     assert [x["stage"] for x in lines] == ["b", "a"] and all(x["s"] >= 0 for x in lines)
+
+
+@pytest.mark.integration
+def test_the_workers_write_what_one_process_writes(result, tmp_path, monkeypatch):
+    """plan.xlsx and plan.html's data block are made in forked workers where there is a second core
+    (issue 23, round 6): every file is the one the writer makes in one process."""
+    import os
+
+    if (os.cpu_count() or 1) < 2:
+        pytest.skip("one core: the writer makes no worker")
+    write_plan(result, tmp_path / "forked")
+    monkeypatch.setattr(os, "cpu_count", lambda: 1)
+    write_plan(result, tmp_path / "alone")
+    names = sorted(p.name for p in (tmp_path / "alone").iterdir())
+    assert names == sorted(p.name for p in (tmp_path / "forked").iterdir())
+    for name in names:
+        if name != "manifest.json":
+            assert (tmp_path / "forked" / name).read_bytes() == (tmp_path / "alone" / name).read_bytes(), name
