@@ -292,8 +292,9 @@ def fleet_structure(doc: YamlDocument, structure: dict, wheelsets: pd.DataFrame)
     elif missing.any():
         i = int(np.argmax(missing.to_numpy()))
         raise InputError(f"{frame['_where'].iloc[i]}: wheelset '{frame['id'].iloc[i]}': trainset is empty")
-    cars = [(t,) if c == "" else (t, c) for t, c in zip(frame["trainset"], frame["car"], strict=True)]
-    bogies = [(i,) if b == "" else car + (b,) for i, car, b in zip(frame["id"], cars, frame["bogie"], strict=True)]
+    ids, trainsets, car_ids, bogie_ids = (frame[c].to_numpy(dtype=object).tolist() for c in ("id", *STRUCTURE_COLUMNS))
+    cars = [(t,) if c == "" else (t, c) for t, c in zip(trainsets, car_ids, strict=True)]
+    bogies = [(i,) if b == "" else car + (b,) for i, car, b in zip(ids, cars, bogie_ids, strict=True)]
     frame["car"] = pd.Series(cars, index=frame.index, dtype=object)
     frame["bogie"] = pd.Series(bogies, index=frame.index, dtype=object)
     ordered = list(WHEELSET_COLUMNS) + list(STRUCTURE_COLUMNS)
