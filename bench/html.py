@@ -18,7 +18,9 @@
 
 Run: ``.venv/bin/python bench/html.py`` (the first plan on a fresh machine measures the growth curves,
 tens of seconds; later runs read them from the cache); ``--wheelsets 100000`` plans 100,000 wheelsets
-(a few minutes of planning before the pages are opened).
+(a few minutes of planning before the pages are opened); ``--unstructured`` makes the generated fleet
+one without trainset structure, ``bench/plan.py``'s part-0 fleet read by ``load_fleet`` (every wheelset its
+own trainset: the page's trainset and car filters then hold one id per wheelset; issue 23, round 6).
 """
 
 from __future__ import annotations
@@ -88,6 +90,19 @@ def big_fleet(base, n: int = N_BIG):
     return dataclasses.replace(base, wheelsets=wheelsets)
 
 
+def _unstructured_fleet(n: int, folder: Path):
+    """``bench/plan.py``'s part-0 fleet of ``n`` wheelsets without structure columns, read by ``load_fleet``."""
+    import importlib.util
+
+    from wheelmaint.fleet.loader import load_fleet
+
+    spec = importlib.util.spec_from_file_location("plan_bench", Path(__file__).resolve().parent / "plan.py")
+    assert spec is not None and spec.loader is not None
+    plan_bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(plan_bench)
+    return load_fleet(plan_bench.write_fleet_file(n, "unstructured", folder))
+
+
 def _report(label: str, fleet, folder: Path, value: bool) -> dict:
     from wheelmaint.planning.planner import plan_fleet
     from wheelmaint.report.writer import write_plan
@@ -130,16 +145,22 @@ def main() -> int:
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--wheelsets", type=int, default=N_BIG, help="the generated fleet's size (default 10,000)")
-    n_big = parser.parse_args().wheelsets
+    parser.add_argument(
+        "--unstructured", action="store_true", help="the generated fleet without structure (every wheelset a trainset)"
+    )
+    args = parser.parse_args()
+    n_big = args.wheelsets
 
     if not Path(CHROMIUM).exists():
         print(f"{CHROMIUM} is missing (apt-get install chromium): nothing measured")
         return 2
     base = load_fleet(EXAMPLE)
     with tempfile.TemporaryDirectory(prefix="wheelmaint-bench-html-") as tmp:
+        big = _unstructured_fleet(n_big, Path(tmp) / "fleet") if args.unstructured else big_fleet(base, n_big)
+        label = f"{n_big:,} {'unstructured' if args.unstructured else 'wheelsets'}"
         reports = [
             _report("example", base, Path(tmp) / "example", value=True),
-            _report(f"{n_big:,} wheelsets", big_fleet(base, n_big), Path(tmp) / "big", value=False),
+            _report(label, big, Path(tmp) / "big", value=False),
         ]
         times: dict[str, list[tuple[float, float, int]]] = {r["label"]: [] for r in reports}
         with sync_playwright() as p:

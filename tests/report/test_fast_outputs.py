@@ -151,8 +151,8 @@ def test_the_workbook_reads_back_as_its_tables(frame):
 
 # --- issue 23, round 6: the workbook's text cells without a call per text, and its own zip writer ---------------
 
-# any text: spaces at either end, markup characters, the search's join character, _xHHHH_ and control characters
-cell_texts = st.text(st.sampled_from(list("ab \t\n&<>_x0D\x01\x1f\uffff\u00a0é")), max_size=8)
+# any text: spaces at either end, markup characters, the join character '|', _xHHHH_ and control characters
+cell_texts = st.text(st.sampled_from(list("ab \t\n&<>_x0D|\x01\x1f\uffff\u00a0é")), max_size=8)
 
 
 @settings(max_examples=200, deadline=None)

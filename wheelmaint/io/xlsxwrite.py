@@ -57,11 +57,6 @@ _PKG_REL_NS = "http://schemas.openxmlformats.org/package/2006/relationships"
 _XML_HEAD = '<?xml version="1.0" encoding="UTF-8" standalone="yes"?>\n'
 _CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f]")
 _ESCAPED_CONTROL = re.compile(r"(_x[0-9a-fA-F]{4}_)")
-#: Joins a column's texts for the searches of :func:`_inline_tails`: a noncharacter, neither a control
-#: character nor a space (a text holding it can only make the searches say yes: the careful way is then taken).
-_JOIN = "\uffff"
-#: A text that starts or ends with a space (Python's ``\s`` is ``str.isspace``): it needs xml:space="preserve".
-_EDGE_SPACE = re.compile(r"(?:^|\uffff)\s|\s(?:\uffff|$)")
 # style indices (cellXfs) of the workbook: 0 default, 1 bold header, 2 date, 3.. one fill per colour
 _BOLD, _DATE = 1, 2
 
@@ -209,11 +204,16 @@ def _cell_tails(column: _Column, fill: Fill | None, styles: dict[str, int]) -> n
 
 
 def _inline_tails(texts: list[str], fill: Fill | None, styles: dict[str, int]) -> list[str]:
-    """:func:`_inline` of each of a column's distinct ``texts``. Searches over the joined column tell
-    whether any text needs escaping beyond &, < and >, or starts or ends with a space; where none does
-    (the usual case: ids, risks, reasons) the tails are made without a call per text."""
-    joined = _JOIN.join(texts)
-    if fill is not None or "_x" in joined or _CONTROL.search(joined) or _EDGE_SPACE.search(joined):
+    """:func:`_inline` of each of a column's distinct ``texts``. Scans of the joined column tell whether
+    any text needs escaping beyond &, < and >; where none does, nor a space at either end of a text
+    (the usual case: ids, risks, reasons), the tails are made without a call per text."""
+    joined = "|".join(texts)  # printable, and makes no "_x", "&", "<" or ">" between two texts
+    if (
+        fill is not None
+        or "_x" in joined
+        or (not joined.isprintable() and _CONTROL.search(joined))  # printable text has no control character
+        or any([t[:1].isspace() or t[-1:].isspace() for t in texts])
+    ):
         return [_inline(t, _fill_style(fill, t, styles)) for t in texts]  # a coloured column: a few values
     if "&" in joined or "<" in joined or ">" in joined:
         texts = [t.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;") for t in texts]
