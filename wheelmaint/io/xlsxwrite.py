@@ -22,16 +22,17 @@ passed in, and every member of the zip archive carries the fixed time stamp 1980
 from __future__ import annotations
 
 import datetime as dt
-import io
 import math
 import re
-import zipfile
-from collections.abc import Callable, Mapping
+import struct
+import zlib
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 import pandas as pd
+from isal import isal_zlib
 
 from .tables import FLOAT_FORMAT, round_for_output
 
@@ -47,8 +48,8 @@ _EPOCH = np.datetime64("1899-12-30", "D")  # Excel's serial day 0 (1900 date sys
 
 #: Rows joined and compressed at a time: bounds the text held in memory (a few MB per block).
 _BLOCK_ROWS = 5_000
-#: Deflate level of the archive's members: 1, the fastest; SpreadsheetML is repetitive enough that
-#: level 6 (zlib's default, xlsxwriter's) makes the file about 15 % smaller at about 4x the time.
+#: ISA-L's deflate level of the archive's members (0-3): 1, as small as zlib's level 1 at about a sixth
+#: of its CPU (docs/decisions.md); SpreadsheetML is repetitive enough that more buys little.
 _DEFLATE_LEVEL = 1
 _MAIN_NS = "http://schemas.openxmlformats.org/spreadsheetml/2006/main"
 _REL_NS = "http://schemas.openxmlformats.org/officeDocument/2006/relationships"
@@ -188,7 +189,7 @@ def _cell_tails(column: _Column, fill: Fill | None, styles: dict[str, int]) -> n
     values = column.values
     if column.kind == "text":
         codes, distinct = pd.factorize(values)
-        pieces = [_inline(t, _fill_style(fill, t, styles)) for t in distinct.tolist()]
+        pieces = _inline_tails(distinct.tolist(), fill, styles)
     else:
         distinct, codes = np.unique(values, return_inverse=True)
         codes = codes.reshape(values.shape)
@@ -197,9 +198,41 @@ def _cell_tails(column: _Column, fill: Fill | None, styles: dict[str, int]) -> n
         elif column.kind == "date":
             pieces = [f'" s="{_DATE}"><v>{v}</v></c>' for v in distinct.tolist()]
         else:  # the shortest text that reads back as the same double; a whole number without ".0"
-            pieces = [f'"><v>{_number_text(v)}</v></c>' for v in distinct.tolist()]
+            pieces = [f'"><v>{text}</v></c>' for text in _number_texts(distinct)]
     table = np.array(pieces + [""], dtype=object)
     return table[np.where(column.missing, len(pieces), codes)]
+
+
+def _inline_tails(texts: list[str], fill: Fill | None, styles: dict[str, int]) -> list[str]:
+    """:func:`_inline` of each of a column's distinct ``texts``. Scans of the joined column tell whether
+    any text needs escaping beyond &, < and >; where none does, nor a space at either end of a text
+    (the usual case: ids, risks, reasons), the tails are made without a call per text."""
+    joined = "|".join(texts)  # printable, and makes no "_x", "&", "<" or ">" between two texts
+    if (
+        fill is not None
+        or "_x" in joined
+        or (not joined.isprintable() and _CONTROL.search(joined))  # printable text has no control character
+        or any([t[:1].isspace() or t[-1:].isspace() for t in texts])
+    ):
+        return [_inline(t, _fill_style(fill, t, styles)) for t in texts]  # a coloured column: a few values
+    if "&" in joined or "<" in joined or ">" in joined:
+        texts = [t.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;") for t in texts]
+    cells = '" t="inlineStr"><is><t>' + np.array(texts, dtype=object) + "</t></is></c>"
+    return cells.tolist()
+
+
+def _number_texts(values: np.ndarray) -> list[str]:
+    """The shortest text that reads back as each double (``repr``), a whole number without ".0" (as
+    :func:`_number_text`); integers as they are."""
+    if values.dtype.kind in "iu":
+        return values.astype(str).tolist()
+    values = values.astype(float)
+    whole = np.isfinite(values) & (np.abs(values) < 1e16)
+    whole[whole] = values[whole] == np.trunc(values[whole])
+    out = np.empty(len(values), dtype=object)
+    out[whole] = values[whole].astype(np.int64).astype(str).astype(object)
+    out[~whole] = list(map(repr, values[~whole].tolist()))
+    return out.tolist()
 
 
 def _number_text(value: float) -> str:
@@ -377,18 +410,49 @@ def _package_parts(sheets: Mapping[str, pd.DataFrame], stamp: dt.datetime, title
     }
 
 
-def _member(archive: zipfile.ZipFile, name: str, pieces) -> None:
-    """One archive member from text pieces, streamed, with the fixed time stamp and deflate level."""
-    info = zipfile.ZipInfo(name, date_time=(1980, 1, 1, 0, 0, 0))
-    info.compress_type = zipfile.ZIP_DEFLATED
-    info.external_attr = 0o600 << 16
-    if hasattr(info, "compress_level"):  # Python >= 3.13
-        info.compress_level = _DEFLATE_LEVEL
-    else:
-        info._compresslevel = _DEFLATE_LEVEL  # type: ignore[attr-defined]
-    with archive.open(info, "w", force_zip64=True) as member:
+class _Archive:
+    """A zip archive (PKWARE APPNOTE 6.3) written into memory, each member deflated by ISA-L
+    (:mod:`isal.isal_zlib`: a raw deflate stream any zip reader inflates, at about a sixth of zlib's
+    CPU at level 1 for the same size; docs/decisions.md). Every member carries the fixed time stamp
+    1980-01-01 00:00 and mode 0600, and its sizes in its local header (no data descriptor)."""
+
+    _DOS_DATE, _DOS_TIME = (0 << 9) | (1 << 5) | 1, 0  # 1980-01-01 00:00:00
+
+    def __init__(self) -> None:
+        self._chunks: list[bytes] = []
+        self._offset = 0
+        self._central: list[bytes] = []
+
+    def member(self, name: str, pieces: str | Iterable[str]) -> None:
+        """Add member ``name``: the UTF-8 text of ``pieces`` (a string, or strings in order), deflated."""
+        compressor = isal_zlib.compressobj(_DEFLATE_LEVEL, isal_zlib.DEFLATED, -15)  # -15: raw deflate
+        crc, size, data = 0, 0, []
         for piece in [pieces] if isinstance(pieces, str) else pieces:
-            member.write(piece.encode("utf-8"))
+            raw = piece.encode("utf-8")
+            crc, size = zlib.crc32(raw, crc), size + len(raw)
+            data.append(compressor.compress(raw))
+        data.append(compressor.flush())
+        packed = sum(map(len, data))
+        if max(size, packed, self._offset) >= 0xFFFFFFFF:
+            raise ValueError(f"{name}: {size:,} bytes, too large for a zip member without zip64")
+        encoded = name.encode("ascii")
+        fields = (20, 0, 8, self._DOS_TIME, self._DOS_DATE, crc, packed, size, len(encoded))
+        header = struct.pack("<IHHHHHIIIHH", 0x04034B50, *fields, 0) + encoded
+        self._central.append(
+            struct.pack("<IH", 0x02014B50, 0x0314)
+            + struct.pack("<HHHHHIIIH", *fields)
+            + struct.pack("<HHHHII", 0, 0, 0, 0, 0o600 << 16, self._offset)
+            + encoded
+        )
+        self._chunks += [header, *data]
+        self._offset += len(header) + packed
+
+    def getvalue(self) -> bytes:
+        """The archive's bytes: its members, then the central directory and its end record."""
+        directory = b"".join(self._central)
+        n = len(self._central)
+        end = struct.pack("<IHHHHIIH", 0x06054B50, 0, 0, n, n, len(directory), self._offset, 0)
+        return b"".join([*self._chunks, directory, end])
 
 
 def workbook_bytes(
@@ -417,15 +481,14 @@ def workbook_bytes(
     bytes
         The .xlsx file.
     """
-    buffer = io.BytesIO()
     styles: dict[str, int] = {}  # fill colour -> style index, in order of first use
-    with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as archive:
-        parts = _package_parts(sheets, stamp, title, creator)
-        for name in ("[Content_Types].xml", "_rels/.rels", "docProps/app.xml", "docProps/core.xml"):
-            _member(archive, name, parts[name])
-        _member(archive, "xl/workbook.xml", parts["xl/workbook.xml"])
-        _member(archive, "xl/_rels/workbook.xml.rels", parts["xl/_rels/workbook.xml.rels"])
-        for k, (name, frame) in enumerate(sheets.items()):
-            _member(archive, f"xl/worksheets/sheet{k + 1}.xml", _sheet_parts(name, frame, fills or {}, styles, k == 0))
-        _member(archive, "xl/styles.xml", _styles_xml(styles))
-    return buffer.getvalue()
+    archive = _Archive()
+    parts = _package_parts(sheets, stamp, title, creator)
+    for name in ("[Content_Types].xml", "_rels/.rels", "docProps/app.xml", "docProps/core.xml"):
+        archive.member(name, parts[name])
+    archive.member("xl/workbook.xml", parts["xl/workbook.xml"])
+    archive.member("xl/_rels/workbook.xml.rels", parts["xl/_rels/workbook.xml.rels"])
+    for k, (name, frame) in enumerate(sheets.items()):
+        archive.member(f"xl/worksheets/sheet{k + 1}.xml", _sheet_parts(name, frame, fills or {}, styles, k == 0))
+    archive.member("xl/styles.xml", _styles_xml(styles))
+    return archive.getvalue()
