@@ -71,7 +71,9 @@ def _stage_plan(
     """Every chosen file of the report, into the staging directory of ``staged``. Where there is a second
     core, plan.xlsx and plan.html's data block (the two costliest pieces: at 100,000 wheelsets about
     11 M cells, and 40 MB of JSON to deflate) are made in forked worker processes (:func:`_fork`) while
-    this one writes the CSVs and the life chart; the page is then put together here around its block."""
+    this one writes the CSVs; the life chart is drawn in a third (matplotlib's import and the drawing are
+    about 1 s at 10,000 wheelsets, 3 s at 100,000); the page is then put together here around its block
+    and the chart."""
     dialect = result.fleet.csv_dialect
     workers: dict[str, tuple] = {}
     try:
@@ -80,6 +82,8 @@ def _stage_plan(
                 workers["plan.xlsx"] = _fork("plan.xlsx", _write_workbook, result, staged.path("plan.xlsx"))
             if "html" in chosen:
                 workers["plan.html"] = _fork("plan.html's data block", _page_block, result)
+            if figure and chosen & {"png", "html"}:
+                workers["life_chart.png"] = _fork("life_chart.png", _life_chart, result, staged.path("life_chart.png"))
         _stage_files(result, staged, figure, command_line, chosen, dialect, workers)
         if "plan.xlsx" in workers:
             with stage("plan.xlsx (waiting)"):
@@ -182,7 +186,10 @@ def _stage_files(
         staged.write_text("manifest.json", manifest_text(manifest(result, command_line)))
     chart = None
     if figure and chosen & {"png", "html"}:  # the page inlines the chart
-        with stage("life_chart.png"):
+        if "life_chart.png" in workers:
+            with stage("life_chart.png (waiting)"):
+                chart = _join(workers.pop("life_chart.png"))
+        else:
             chart = _life_chart(result, staged.path("life_chart.png"))
         if "png" not in chosen:
             staged.path("life_chart.png").unlink()
@@ -230,5 +237,8 @@ def _life_chart(result: FleetPlan, path: Path) -> bytes:
             | (plan["current_risk"] == "high").to_numpy(),
         }
     )
-    plot_life_chart(result.windows, path, result.fleet.new_diameter_mm, result.fleet.limit_diameter_mm, fleet=points)
+    with stage("life_chart.png"):
+        plot_life_chart(
+            result.windows, path, result.fleet.new_diameter_mm, result.fleet.limit_diameter_mm, fleet=points
+        )
     return path.read_bytes()
