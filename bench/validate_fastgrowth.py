@@ -41,10 +41,18 @@ between two linearised points (an edge between wear-run points, inside the fallb
 atlas's own figure in both). The reference points are cached on disk like any growth point (a
 rerun is quick).
 
+``--coincident-band`` (issue 26, round 6: the coincident band) measures the reference at every
+coincident point of family 2 at the chosen speeds, both laws, with ``COINCIDENT_DETUNINGS`` <= |2 n - m|
+<= 0.015 (the grid has 0.005, 0.0075, 0.01 and 0.015; no 0.0125), and prints per |2 n - m| the fast
+solver's linearisation (fallback off) and the atlas each within the issue's tolerance (10 % or 0.3
+e-folds/mm) and of the reference's risk class, and the smallest ``COINCIDENT_2N_FALLBACK_DETUNING``
+at which every linearised coincident point of the sample holds both.
+
 Run from the project root: ``.venv/bin/python bench/validate_fastgrowth.py`` (~20 s after the
 first compilation; ``--all-speeds`` ~2 min; ``--reference 30`` adds about 1 min of CPU and
 ``--reference-edges`` about 4.5 min, on 2 workers). Options: ``--speeds 250 300``, ``--all-speeds``,
-``--csv FILE`` (every point, fast against atlas), ``--reference N``, ``--reference-edges``, ``--workers``.
+``--csv FILE`` (every point, fast against atlas), ``--reference N``, ``--reference-edges``,
+``--coincident-band``, ``--workers``.
 """
 
 from __future__ import annotations
@@ -347,6 +355,60 @@ def reference_edges(table: pd.DataFrame, window: pd.DataFrame, workers: int) -> 
     return pd.DataFrame(rows)
 
 
+#: ``--coincident-band``: the |2 n - m| of the grid measured against the reference
+COINCIDENT_DETUNINGS = (0.005, 0.0075, 0.01, 0.015)
+
+
+def coincident_band(
+    table: pd.DataFrame, workers: int, detunings: tuple[float, ...] = COINCIDENT_DETUNINGS
+) -> pd.DataFrame:
+    """Family 2's coincident points at |2 n - m| in ``detunings`` with their reference figure and verdicts."""
+    abs_detuning = np.round(np.abs(table["detuning"]), 4)
+    sample = table[(table["family"] == 2) & table["coincident"].astype(bool) & abs_detuning.isin(detunings)]
+    sample = sample.assign(abs_detuning=abs_detuning[sample.index])
+    sample = sample.assign(reference=measure_reference(sample, workers))
+    allowed = tolerance(sample["reference"].to_numpy())
+    ref_class = risk_class(sample["reference"].to_numpy())
+    return sample.assign(
+        fast_ok=np.abs(sample["fast_efolds_per_mm"] - sample["reference"]) <= allowed,
+        fast_class=risk_class(sample["fast_efolds_per_mm"].to_numpy()) == ref_class,
+        atlas_ok=np.abs(sample["efolds_per_mm"] - sample["reference"]) <= allowed,
+        atlas_class=risk_class(sample["efolds_per_mm"].to_numpy()) == ref_class,
+    )
+
+
+def coincident_band_summary(sample: pd.DataFrame) -> pd.DataFrame:
+    """Per |2 n - m|: how many points the fast solver and the atlas hold against the reference."""
+    rows = []
+    for detuning, group in sample.groupby("abs_detuning"):
+        worst = group.loc[(group["fast_efolds_per_mm"] - group["reference"]).abs().idxmax()]
+        rows.append(
+            {
+                "abs_2n_minus_m": detuning,
+                "points": len(group),
+                "fast_within": f"{int(group['fast_ok'].sum())}/{len(group)}",
+                "fast_class": f"{int(group['fast_class'].sum())}/{len(group)}",
+                "atlas_within": f"{int(group['atlas_ok'].sum())}/{len(group)}",
+                "atlas_class": f"{int(group['atlas_class'].sum())}/{len(group)}",
+                "max_fast_minus_ref": round(float(worst["fast_efolds_per_mm"] - worst["reference"]), 2),
+                "at": f"{worst['speed_kmh']:g} {worst['wear_law']} d={worst['detuning']:+.4f} m={int(worst['order'])}",
+                "ref_there": round(float(worst["reference"]), 2),
+                "max_atlas_minus_ref": round(float((group["efolds_per_mm"] - group["reference"]).abs().max()), 2),
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+def smallest_coincident_band(sample: pd.DataFrame) -> float:
+    """The smallest measured |2 n - m| with every point of the sample at or beyond it held by the fast
+    solver (within the issue's tolerance of the reference and of its class); NaN if none holds."""
+    held = sample["fast_ok"] & sample["fast_class"]
+    for edge in sorted(set(sample["abs_detuning"])):
+        if bool(held[sample["abs_detuning"] >= edge].all()):
+            return float(edge)
+    return float("nan")
+
+
 def _cpu_s() -> float:
     """CPU time of this process and of its finished worker processes [s]."""
     return _convergence_bench()._cpu_s()
@@ -359,6 +421,13 @@ def main() -> None:
     parser.add_argument("--csv", type=Path)
     parser.add_argument("--reference", type=int, metavar="N", help="converged wear runs: the worst and N random points")
     parser.add_argument("--reference-edges", action="store_true", help="the largest edge shift per speed, re-measured")
+    parser.add_argument(
+        "--coincident-band",
+        type=float,
+        nargs="*",
+        metavar="DETUNING",
+        help="family 2's coincident points at these |2n - m| (default all of the grid's up to 0.015), vs the reference",
+    )
     parser.add_argument("--workers", type=int, default=2)
     args = parser.parse_args()
     start = time.perf_counter()
@@ -403,7 +472,7 @@ def main() -> None:
     )
     print("\nlargest window-edge shift per speed (mm):")
     print(window.groupby("speed_kmh")["max_shift_mm"].max().to_string())
-    if args.reference is not None or args.reference_edges:
+    if args.reference is not None or args.reference_edges or args.coincident_band is not None:
         print(f"\nthe converged reference: {reference_settings()}")
     if args.reference is not None:
         cpu, start = _cpu_s(), time.perf_counter()
@@ -446,6 +515,23 @@ def main() -> None:
             f"{'PASS' if worst <= EDGE_TARGET_MM else 'MISS'} (largest {worst:.3f} mm; the edges between wear-run "
             "points are the atlas's own figures, listed above)"
         )
+    if args.coincident_band is not None:
+        cpu, start = _cpu_s(), time.perf_counter()
+        sample = coincident_band(table, args.workers, tuple(args.coincident_band) or COINCIDENT_DETUNINGS)
+        print(
+            f"\nfamily 2's coincident points against the reference ({len(sample)} points, "
+            f"{time.perf_counter() - start:.0f} s wall, {_cpu_s() - cpu:.0f} s of CPU, workers included):"
+        )
+        with pd.option_context("display.width", 200, "display.max_rows", 500):
+            print(coincident_band_summary(sample).to_string(index=False))
+            cols = ["speed_kmh", "wear_law", "order", "detuning", "efolds_per_mm", "fast_efolds_per_mm", "reference"]
+            print(sample[cols].to_string(index=False, float_format=lambda x: f"{x:.3f}"))
+        print(
+            f"smallest |2n - m| from which the fast solver holds every point of this sample: "
+            f"{smallest_coincident_band(sample):g} (now {FastGrowthSettings().coincident_2n_fallback_detuning:g})"
+        )
+        if args.csv:
+            sample.to_csv(args.csv.with_name(args.csv.stem + "-coincident.csv"), index=False)
     if args.csv:
         table.to_csv(args.csv, index=False)
 

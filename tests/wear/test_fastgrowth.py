@@ -97,11 +97,11 @@ def test_the_fallback_band_is_narrower_than_round_4s_except_for_coincident_2n():
     assert not rule.falls_back(3, 58, -0.0025)
     assert not rule.falls_back(3, 57, 0.0025)
     assert not rule.falls_back(3, 57, 0.0)
-    # the coincident points of family 2 (even orders) fall back up to 0.015
-    assert rule.falls_back(2, 38, 0.01)
-    assert rule.falls_back(2, 38, -0.0149)
-    assert not rule.falls_back(2, 38, 0.015)
-    assert not rule.falls_back(2, 39, 0.01)
+    # the coincident points of family 2 (even orders) fall back up to 0.01 (round 6: the coincident band)
+    assert rule.falls_back(2, 38, 0.0075)
+    assert rule.falls_back(2, 38, -0.0099)
+    assert not rule.falls_back(2, 38, 0.01)
+    assert not rule.falls_back(2, 39, 0.0075)
 
 
 @pytest.mark.parametrize("speed_kmh", [250.0, 300.0])
@@ -188,7 +188,7 @@ def test_the_wear_run_points_go_longest_first_and_come_back_in_order(crh3, monke
     # the fallback points are sent to the workers by descending run length (6 beats of 1/|k n - m|),
     # so two workers finish together; each result returns to its own point
     f2 = stability_at(crh3, V300).frequency_hz
-    detunings = (0.01, -0.0025, 0.005, -0.0075)  # family 2's coincident order 38: all wear runs
+    detunings = (0.009, -0.0025, 0.005, -0.0075)  # family 2's coincident order 38: all wear runs
     points = [(V300, float(diameter_for_order(crh3, V300, (38 + d) / 2, f2)), 38, 2) for d in detunings]
     sent = []
 

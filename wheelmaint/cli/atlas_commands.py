@@ -79,7 +79,7 @@ MethodOption = Annotated[
         "--method",
         help="How each point is computed: time-domain (a spin-up and two seeded wear runs) or fast (the "
         "linearised limit cycle, docs/model.md; points of families 1 and 2 within 0.005 of an integer order, "
-        "0.015 for family 2's coincident orders, still run in the time domain).",
+        "0.01 for family 2's coincident orders, still run in the time domain).",
     ),
 ]
 

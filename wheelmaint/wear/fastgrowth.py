@@ -38,9 +38,10 @@ Where it breaks: within a few thousandths of an integer the seed locks the oscil
 cycle's own wear, which the time-domain measurement subtracts, is not computed here
 (``seed_free_um_per_mm`` is NaN). :func:`fast_growth` therefore falls back to the time-domain
 measurement for ``|k n - m| < FALLBACK_DETUNING`` (0.005) in families 1 and 2, and for the
-coincident points of family 2 for ``|2 n - m| < COINCIDENT_2N_FALLBACK_DETUNING`` (0.015): where
-``bench/validate_fastgrowth.py`` (its band table) shows the linearisation leaving the tolerance over the
-atlas's 24 speeds (docs/decisions.md, "Issue 26, round 5"). Family 3 does not lock on the grid (its
+coincident points of family 2 for ``|2 n - m| < COINCIDENT_2N_FALLBACK_DETUNING`` (0.01): where
+``bench/validate_fastgrowth.py`` shows the linearisation leaving the tolerance (its band table against
+the atlas, docs/decisions.md, "Issue 26, round 5"; ``--coincident-band`` against the converged
+reference, "Issue 26, round 6: the coincident band"). Family 3 does not lock on the grid (its
 growth stays near its far-field value next to the integer) and is linearised everywhere ("round 6").
 """
 
@@ -83,8 +84,11 @@ __all__ = [
 #: time-domain measurement (phase locking; docs/decisions.md, "Issue 26, round 5" and "round 6").
 FALLBACK_DETUNING = 0.005
 #: The coincident points of family 2 (order 2N where n is near N) fall back below this |2 n - m|:
-#: they sit at the fundamental's own detuning (2 n - m) / 2, inside its locking band.
-COINCIDENT_2N_FALLBACK_DETUNING = 0.015
+#: they sit at the fundamental's own detuning (2 n - m) / 2, inside its locking band. 0.01: from there
+#: out the linearisation is within 10 % or 0.3 e-folds/mm of the converged time-domain reference and
+#: of its risk class at every sampled point, at 0.0075 not (docs/decisions.md, "Issue 26, round 6:
+#: the coincident band"; round 5's 0.015 was chosen against the unconverged atlas).
+COINCIDENT_2N_FALLBACK_DETUNING = 0.01
 #: The families that fall back below ``FALLBACK_DETUNING``. Family 3 is linearised at every detuning:
 #: next to the integer it stays within 1.4 e-folds/mm of the atlas and in its risk class at every
 #: grid point of the 24 speeds, where families 1 and 2 do not (docs/decisions.md, "Issue 26, round 6").
