@@ -41,18 +41,19 @@ between two linearised points (an edge between wear-run points, inside the fallb
 atlas's own figure in both). The reference points are cached on disk like any growth point (a
 rerun is quick).
 
-``--coincident-band`` (issue 26, round 6: the coincident band) measures the reference at every
-coincident point of family 2 at the chosen speeds, both laws, with ``COINCIDENT_DETUNINGS`` <= |2 n - m|
-<= 0.015 (the grid has 0.005, 0.0075, 0.01 and 0.015; no 0.0125), and prints per |2 n - m| the fast
-solver's linearisation (fallback off) and the atlas each within the issue's tolerance (10 % or 0.3
-e-folds/mm) and of the reference's risk class, and the smallest ``COINCIDENT_2N_FALLBACK_DETUNING``
-at which every linearised coincident point of the sample holds both.
+``--coincident-band [D ...]`` (issue 26, round 6: the coincident band) measures the reference at every
+coincident point of family 2 at the chosen speeds, both laws and signs, at |2 n - m| = D (default
+``COINCIDENT_DETUNINGS``: the grid's 0.005, 0.0075, 0.01 and 0.015; it has no 0.0125), and prints per
+|2 n - m| the fast solver's linearisation (fallback off) and the atlas each within the issue's tolerance
+(10 % or 0.3 e-folds/mm) and of the reference's risk class, and the smallest |2 n - m| from which the
+fast solver holds every point of the sample: the candidate ``COINCIDENT_2N_FALLBACK_DETUNING``. Six
+speeds at the four detunings: ~150 s of CPU, 3.5 min wall at load 2-8 (bench/README.md).
 
 Run from the project root: ``.venv/bin/python bench/validate_fastgrowth.py`` (~20 s after the
 first compilation; ``--all-speeds`` ~2 min; ``--reference 30`` adds about 1 min of CPU and
 ``--reference-edges`` about 4.5 min, on 2 workers). Options: ``--speeds 250 300``, ``--all-speeds``,
 ``--csv FILE`` (every point, fast against atlas), ``--reference N``, ``--reference-edges``,
-``--coincident-band``, ``--workers``.
+``--coincident-band [D ...]``, ``--workers``.
 """
 
 from __future__ import annotations
