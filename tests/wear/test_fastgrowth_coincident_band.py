@@ -28,7 +28,7 @@ EDGE_POINTS = [
     (300.0, "paper", 38, 0.01, 859.964266, 1.310),
 ]
 # one step inside the edge, 2n - m = +0.0075: the linearisation 4.66 is 16 % below the reference, outside
-# the 10 % (the one such point of the 24 sampled at 0.0075), so the band does not come down to 0.0075
+# the 10 % (one of the 9 such points of the 92 at 0.0075), so the band does not come down to 0.0075
 INSIDE_POINT = (250.0, "paper", 46, 0.0075, 867.437746, 5.5755)
 
 
