@@ -415,6 +415,13 @@ def _cpu_s() -> float:
     return _convergence_bench()._cpu_s()
 
 
+def _print_timed(title: str, cpu_s: float, start_s: float, *tables: str) -> None:
+    """``title`` with the wall and CPU time since ``start_s`` and ``cpu_s``, then the tables."""
+    print(f"\n{title} ({time.perf_counter() - start_s:.0f} s wall, {_cpu_s() - cpu_s:.0f} s of CPU, workers included):")
+    for text in tables:
+        print(text)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--speeds", type=float, nargs="+", default=[250.0, 300.0])
@@ -479,17 +486,16 @@ def main() -> None:
         cpu, start = _cpu_s(), time.perf_counter()
         sample = reference_sample(table, args.reference)
         sample = sample.assign(reference=measure_reference(sample, args.workers))
-        print(
-            f"\n{len(sample)} points with |k n - m| >= {RESOLVED_DETUNING} against the reference "
-            f"({time.perf_counter() - start:.0f} s wall, {_cpu_s() - cpu:.0f} s of CPU, workers included):"
-        )
         with pd.option_context("display.width", 200, "display.max_rows", 500):
-            print(reference_summary(sample).to_string(index=False))
             cols = ["chosen", "speed_kmh", "wear_law", "family", "coincident", "order", "detuning"]
-            print(
+            _print_timed(
+                f"{len(sample)} points with |k n - m| >= {RESOLVED_DETUNING} against the reference",
+                cpu,
+                start,
+                reference_summary(sample).to_string(index=False),
                 sample[[*cols, "efolds_per_mm", "fast_efolds_per_mm", "reference"]].to_string(
                     index=False, float_format=lambda x: f"{x:.3f}"
-                )
+                ),
             )
         ok = np.abs(sample["fast_efolds_per_mm"] - sample["reference"]) <= tolerance(sample["reference"].to_numpy())
         atlas_ok = np.abs(sample["efolds_per_mm"] - sample["reference"]) <= tolerance(sample["reference"].to_numpy())
@@ -519,14 +525,15 @@ def main() -> None:
     if args.coincident_band is not None:
         cpu, start = _cpu_s(), time.perf_counter()
         sample = coincident_band(table, args.workers, tuple(args.coincident_band) or COINCIDENT_DETUNINGS)
-        print(
-            f"\nfamily 2's coincident points against the reference ({len(sample)} points, "
-            f"{time.perf_counter() - start:.0f} s wall, {_cpu_s() - cpu:.0f} s of CPU, workers included):"
-        )
         with pd.option_context("display.width", 200, "display.max_rows", 500):
-            print(coincident_band_summary(sample).to_string(index=False))
             cols = ["speed_kmh", "wear_law", "order", "detuning", "efolds_per_mm", "fast_efolds_per_mm", "reference"]
-            print(sample[cols].to_string(index=False, float_format=lambda x: f"{x:.3f}"))
+            _print_timed(
+                f"family 2's coincident points against the reference ({len(sample)} points)",
+                cpu,
+                start,
+                coincident_band_summary(sample).to_string(index=False),
+                sample[cols].to_string(index=False, float_format=lambda x: f"{x:.3f}"),
+            )
         print(
             f"smallest |2n - m| from which the fast solver holds every point of this sample: "
             f"{smallest_coincident_band(sample):g} (now {FastGrowthSettings().coincident_2n_fallback_detuning:g})"
