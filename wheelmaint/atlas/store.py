@@ -25,9 +25,9 @@ rest. Between grid speeds the curves are interpolated linearly in speed at each 
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
+from .._lazy import lazy_attributes
 from .database import ATLAS_FORMAT, ATLAS_RANGES, GROWTH_COLUMNS
 from .reader import CurveSet, GrowthAtlas, atlas_summary, curves_for, load_atlas, shipped_atlas
 
@@ -49,10 +49,7 @@ _LAZY = {
 }
 
 
-def __getattr__(name: str) -> Any:
-    if name in _LAZY:
-        return getattr(importlib.import_module(_LAZY[name], __package__), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__ = lazy_attributes(__name__, __package__, _LAZY)
 
 
 __all__ = [
