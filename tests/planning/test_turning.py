@@ -112,3 +112,14 @@ def test_integer_codes_are_their_own_groups(labels, seed):
     assert group_codes(codes) is codes
     named = group_codes(np.array([f"B{x}" for x in labels], dtype=object))
     np.testing.assert_array_equal(_group_min(codes, values), _group_min(named, values))
+
+
+def test_a_callers_own_large_integer_ids_group_like_their_text():
+    from wheelmaint.planning.turning import group_codes
+
+    ids = np.array([10**12, 7, 10**12, 3 * 10**11, 7])
+    codes = group_codes(ids)
+    assert codes.max() < ids.size  # dense: the group tables have one entry per code
+    same_group = codes[:, None] == codes[None, :]
+    np.testing.assert_array_equal(same_group, ids[:, None] == ids[None, :])  # equal ids, one group; only they
+    np.testing.assert_array_equal(group_codes(np.array([2, 0, 2])), [2, 0, 2])  # a fleet's codes as they are

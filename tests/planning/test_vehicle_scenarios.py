@@ -136,3 +136,19 @@ def test_shifted_curves_collapse_onto_the_vehicles_own_when_the_node_is_the_vehi
     assert shifted.model_frequency_hz == pytest.approx(591.0)
     outside = [GrowthCurve(83.3, 20, 590.0, False, det, np.full(det.size, np.nan), [], 1, "paper", True, "m", True)]
     assert not vehicle_scenarios.shifted_curves(own, fast, outside, "x")[0].grows
+
+
+def test_a_curve_the_vehicle_does_not_grow_stays_so_where_the_solver_grows_it_for_vehicle_and_node():
+    # the vehicle's own curve unresolved (NaN) where the fast solver's curves of vehicle and node grow:
+    # no change to move it by, so the node keeps the vehicle's curve and the limit sd -> 0 holds
+    from wheelmaint.wear.curves import GrowthCurve
+
+    det = np.array(SHORT)
+    own = [GrowthCurve(83.3, 20, 586.0, True, det, np.full(det.size, np.nan), [], 1, "paper", False, "atlas", True)]
+    fast = [GrowthCurve(83.3, 20, 585.0, True, det, np.cos(det * 5.0), [], 1, "paper", True, "measured", True)]
+    node = vehicle_scenarios.shifted_curves(own, fast, fast, "x")[0]
+    assert np.isnan(node.efolds_per_mm).all()
+    # a node that enters the band where the vehicle's solver curve is outside it takes the node's curve
+    out = [GrowthCurve(83.3, 20, 585.0, False, det, np.full(det.size, np.nan), [], 1, "paper", True, "m", True)]
+    entered = vehicle_scenarios.shifted_curves(own, out, fast, "x")[0]
+    np.testing.assert_allclose(entered.efolds_per_mm, np.cos(det * 5.0))

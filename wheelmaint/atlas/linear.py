@@ -8,8 +8,9 @@ scipy.optimize: about a second of start-up that a plan from an atlas otherwise n
 
 They are kept in ``cache_dir()/linear/<model version>/<parameter set digest>.json``: keyed by the
 syntax tree hash of the physics code (:func:`~wheelmaint.wear.fingerprint.model_version`, which changes
-whenever the physics can) and the parameter set's digest (every model parameter's value), so a changed
-model or vehicle never reads another's answer. Values are stored as JSON numbers, which read back to the
+whenever the physics can) and the parameter set's digest (every model parameter's value to 12
+significant digits, as the growth cache is keyed), so a changed model or vehicle never reads another's
+answer. Values are stored as JSON numbers, which read back to the
 same bits (NaN included), so a cached answer equals a computed one exactly and a plan's files do not
 depend on whether the cache was warm. A cache that cannot be written costs the computation once per
 process.

@@ -28,11 +28,11 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from .._lazy import lazy_attributes
+from ..wear.fingerprint import model_version  # loaded with the reader in any case
 from .database import ATLAS_FORMAT, ATLAS_RANGES, GROWTH_COLUMNS
 from .reader import CurveSet, GrowthAtlas, atlas_summary, curves_for, load_atlas, shipped_atlas
 
 if TYPE_CHECKING:
-    from ..wear.fingerprint import model_version
     from .build import build_atlas, check_wear_laws, convergence_variants, write_atlas
     from .distributed import SCHEDULER_TIMEOUT_S, TlsFiles, check_scheduler_address, cluster_tls
     from .points import AtlasPoint, atlas_points, grid_speeds_kmh
@@ -41,7 +41,6 @@ if TYPE_CHECKING:
 #: The names of the build side, imported on first use (PEP 562): a plan reads an atlas and never loads
 #: the build's process pools, Dask or the numba kernels.
 _LAZY = {
-    "model_version": "..wear.fingerprint",
     **dict.fromkeys(("build_atlas", "check_wear_laws", "convergence_variants", "write_atlas"), ".build"),
     **dict.fromkeys(("SCHEDULER_TIMEOUT_S", "TlsFiles", "check_scheduler_address", "cluster_tls"), ".distributed"),
     **dict.fromkeys(("AtlasPoint", "atlas_points", "grid_speeds_kmh"), ".points"),

@@ -9,7 +9,7 @@ from typing import Annotated
 
 import typer
 
-from .common import console, handled_errors, print_json, progress_bar, stdout_checked
+from .common import console, handled_errors, print_json, progress_bar, require_workers, stdout_checked
 from .options import FleetCsvDialectOption, JsonOption, SetOption, WearLaw, atlas_choice
 from .root import app
 
@@ -103,11 +103,9 @@ def _load_with_options(fleet_file: Path, csv_dialect, wear_law, atlas, outputs, 
     """The fleet file read (the "load" stage), with the command line's options over its settings
     (``workers`` only checked here)."""
     from .._stages import stage
-    from ..errors import InputError
     from ..fleet.loader import load_fleet
 
-    if workers is not None and workers < 1:
-        raise InputError(f"--workers must be at least 1, got {workers}")
+    require_workers(workers)
 
     with stage("load"):
         fleet = load_fleet(fleet_file, csv_dialect=str(csv_dialect) if csv_dialect else None)

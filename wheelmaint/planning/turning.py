@@ -139,13 +139,21 @@ def solve_turning(
     return TurningSolution(turned, target, own, replace, in_window & ~replace, held)
 
 
+#: Integer labels below this are used as codes as they are (a fleet's own codes: one per wheelset at most).
+_DENSE_CODES = 10_000_000
+
+
 def group_codes(labels) -> np.ndarray:
     """Integer group codes of ``labels``; a missing label is a group of its own. Labels that are
     non-negative integers already (the codes :func:`~wheelmaint.planning.path.plan_paths` makes once)
-    are their own codes: equal labels, one group, without hashing them again at every event."""
+    are their own codes: equal labels, one group, without hashing them again at every event. Integer
+    labels too large to index a table by (a caller's own ids) are made dense first: the group tables
+    below have one entry per code up to the largest."""
     labels = np.asarray(labels)
     if labels.dtype.kind in "iu" and (labels.size == 0 or labels.min() >= 0):
-        return labels
+        if labels.size == 0 or labels.max() < _DENSE_CODES:
+            return labels
+        return np.unique(labels, return_inverse=True)[1].reshape(labels.shape)
     codes = pd.factorize(labels, use_na_sentinel=True)[0]
     missing = codes < 0
     codes[missing] = codes.max(initial=-1) + 1 + np.arange(missing.sum())

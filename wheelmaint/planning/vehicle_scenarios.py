@@ -105,7 +105,9 @@ def shifted_curves(
         elif c.grows and base.grows:
             detunings = c.detunings
             efolds = c.efolds_per_mm + node.growth(detunings) - base.growth(detunings)
-        else:
+        elif base.grows:  # the vehicle's own curve does not grow where the solver's does: no change to move it by
+            detunings, efolds = c.detunings, c.efolds_per_mm
+        else:  # the node enters the band where the vehicle is outside it
             detunings, efolds = node.detunings, node.efolds_per_mm
         out.append(
             GrowthCurve(c.speed_ms, c.order, f2, node.in_band, detunings, efolds, [], c.family, c.wear_law,

@@ -22,7 +22,7 @@ import pandas as pd
 
 from ..io.tables import round_for_output
 from ..planning.planner import ACTIONS, Action, FleetPlan
-from .summary import due, urgency_order
+from .summary import due
 
 __all__ = [
     "MeasuredSpectrum",
@@ -157,9 +157,8 @@ def _column(values) -> list:
 
 def _table_frame(result: FleetPlan) -> pd.DataFrame:
     """The plan in urgency order with the action table's and the detail's columns (rounded like plan.csv)."""
-    plan = round_for_output(result.plan)
-    order = urgency_order(plan, result.actions if len(result.actions) == len(plan) else None)
-    plan = plan.iloc[order].reset_index(drop=True)
+    order = result.urgency_order()
+    plan = round_for_output(result.plan).iloc[order].reset_index(drop=True)
     due_km, due_date = due(plan, result.fleet.start_date)
     unscheduled = plan["recommended_action"].to_numpy() == Action.UNSCHEDULED
     frame = pd.DataFrame(

@@ -89,8 +89,7 @@ def _stage_plan(
             with stage("plan.xlsx (waiting)"):
                 _join(workers.pop("plan.xlsx"))
         elif "xlsx" in chosen:
-            with stage("plan.xlsx"):
-                _write_workbook(result, staged.path("plan.xlsx"))
+            _write_workbook(result, staged.path("plan.xlsx"))
     except BaseException:
         for process, _ in workers.values():
             process.kill()

@@ -28,9 +28,11 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+from .._lazy import lazy_attributes
 
 # the kernels, the profile transform and the time-domain checks (numba) are imported where a run uses
 # them: settings are built (a plan from an atlas) without loading numba
@@ -48,12 +50,8 @@ if TYPE_CHECKING:
     from ..model.profile import profile_spectrum
 
 
-def __getattr__(name: str) -> Any:
-    if name == "profile_spectrum":  # re-exported from model.profile, imported on first use
-        from ..model.profile import profile_spectrum
-
-        return profile_spectrum
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+#: ``profile_spectrum`` re-exported from model.profile, imported on first use.
+__getattr__ = lazy_attributes(__name__, __package__, {"profile_spectrum": "..model.profile"})
 
 
 __all__ = [
