@@ -206,6 +206,11 @@ class Fleet:
         e-folds a polygon gains over the horizon (the risk thresholds' unit)."""
         return self.horizon_km * self.diameter_drop_per_km() / 2.0
 
+    def horizon_high_efolds(self) -> float:
+        """The e-folds over the horizon at which a polygon is high risk: the high threshold
+        [e-folds/mm] times :meth:`horizon_radial_wear_mm` (what p_high counts)."""
+        return self.risk.high_efolds_per_mm * self.horizon_radial_wear_mm()
+
     def profile_for(self, level_kmh: float) -> SpeedProfile:
         """How the running speed is distributed at ``level_kmh``."""
         return self.speed_profiles.get(float(level_kmh), self.speed_profile)

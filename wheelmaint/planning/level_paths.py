@@ -145,7 +145,7 @@ def _planned_efolds(context: _Context, level: float, checked: bool = True) -> tu
 
 def _high_probability(context: _Context, level: float, efolds: np.ndarray) -> np.ndarray:
     """p_high of each wheelset along its path (NaN at the limit)."""
-    high = efolds >= context.fleet.risk.high_efolds_per_mm * context.fleet.horizon_radial_wear_mm()
+    high = efolds >= context.fleet.horizon_high_efolds()
     return np.where(context.cycle.at_limit, np.nan, context.evaluations[level].weights @ high)
 
 

@@ -174,7 +174,7 @@ def vehicle_share_columns(fleet: Fleet, risk: pd.DataFrame, per_level: dict) -> 
     level's paths (``efolds``, ``p_high``, ``evaluation``), in risk.csv's level order."""
     if not fleet.vehicle_uncertainty:
         return risk
-    threshold = fleet.risk.high_efolds_per_mm * fleet.horizon_radial_wear_mm()
+    threshold = fleet.horizon_high_efolds()
     nominal = np.column_stack(
         [
             np.where(np.isnan(p.p_high), np.nan, nominal_vehicle_p_high(p.evaluation, p.efolds >= threshold))
