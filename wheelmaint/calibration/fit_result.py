@@ -22,7 +22,7 @@ __all__ = [
 ]
 
 
-@dataclass
+@dataclass(frozen=True)
 class FrequencyFit:
     """The fitted f2 and everything it rests on.
 

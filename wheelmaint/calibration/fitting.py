@@ -498,11 +498,12 @@ def _result(c: _Campaign, held: _HeldScan, interval: _Interval, free, found: dic
         predictive_table=ppc_table,
         signal=signal,
         convergence=_convergence_record(c.curve_set),
+        campaign_sizing=campaign_sizing(
+            len(c.rows), 0.5 * (i.stat_high - i.stat_low), _Z * i.systematic["sd_hz"], information
+        ),
     )
-    systematic_hz = _Z * i.systematic["sd_hz"]
-    fit.campaign_sizing = campaign_sizing(len(c.rows), 0.5 * (i.stat_high - i.stat_low), systematic_hz, information)
-    fit.refusal = _refusal(fit, grid, len(c.rows))
-    return fit
+    # the refusal reads the finished fit, so it is set on a copy rather than by mutation
+    return replace(fit, refusal=_refusal(fit, grid, len(c.rows)))
 
 
 def ln_likelihood_at_growth_scale(
