@@ -10,7 +10,7 @@ Measured:
    and "revolutions 2..500", and revolutions per wall second. A one-revolution warm-up run with a
    short spin-up comes first, so loading (or compiling) the numba kernel is not counted.
    **Target: the 500-revolution run under 2 s wall.**
-2. ``risk_map(vehicle, [200, 250, 300, 350] km/h, 830..920 mm step 1, workers=2)``, first with
+2. ``risk_map(vehicle, [200, 250, 300, 350] km/h, 830..920 mm step 1, source=CurveSource(workers=2))``, first with
    ``WHEELMAINT_CACHE_DIR`` pointing to a fresh empty directory (cold: every growth point is
    measured; worker start-up included), then again on the same cache (warm: should be near-instant).
    The resolution (speeds, diameters, growth points per speed, revolutions per point) is printed.
@@ -39,6 +39,7 @@ import numpy as np
 
 import wheelmaint
 from wheelmaint.analysis.timedomain import settling_duration
+from wheelmaint.planning.curve_source import CurveSource
 from wheelmaint.planning.riskmap import risk_map
 from wheelmaint.planning.windows import life_windows
 from wheelmaint.wear.curves import DEFAULT_DETUNINGS, growth_curves
@@ -145,7 +146,7 @@ def bench_wear_run(vehicle) -> None:
 
 def timed_risk_map(vehicle):
     start = time.perf_counter()
-    result = risk_map(vehicle, MAP_SPEEDS_KMH, MAP_DIAMETERS_MM, workers=MAP_WORKERS)
+    result = risk_map(vehicle, MAP_SPEEDS_KMH, MAP_DIAMETERS_MM, source=CurveSource(workers=MAP_WORKERS))
     return result, time.perf_counter() - start
 
 
@@ -177,7 +178,7 @@ def print_resolution(curves) -> int:
 
 
 def bench_risk_map(vehicle) -> None:
-    print(f"== 2. risk map: risk_map(..., workers={MAP_WORKERS}), {os.cpu_count()} CPUs visible")
+    print(f"== 2. risk map: risk_map(..., source=CurveSource(workers={MAP_WORKERS})), {os.cpu_count()} CPUs visible")
     with fresh_cache("riskmap") as root:
         cold, t_cold = timed_risk_map(vehicle)
         stored = cached_points(root)

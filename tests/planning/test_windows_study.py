@@ -23,7 +23,7 @@ def test_the_settings_are_compute_windows_keywords_and_pass_on_uncopied():
     parameters = inspect.signature(compute_windows).parameters
     assert set(keywords) <= set(parameters)
     assert all(parameters[name].kind is inspect.Parameter.KEYWORD_ONLY for name in keywords)
-    # what is left to the study: where the curves come from (atlas, workers, progress)
-    assert set(parameters) - set(keywords) == {"vehicle", "speeds_kmh", "atlas", "workers", "progress"}
+    # what is left to the study: where the curves come from (one CurveSource: atlas, workers, progress)
+    assert set(parameters) - set(keywords) == {"vehicle", "speeds_kmh", "source"}
     assert keywords["profile"] is settings.profile and keywords["thresholds"] is settings.thresholds
     assert keywords["fixed_frequency_hz"] == 590.0 and keywords["wear_law"] == "paper"

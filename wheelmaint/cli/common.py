@@ -16,8 +16,10 @@ if TYPE_CHECKING:
     from rich.console import Console
     from rich.progress import Progress
 
+    from ..atlas.store import GrowthAtlas
     from ..io.atomic import OutputDir
     from ..parameters import VehicleParameters
+    from ..planning.curve_source import CurveSource
 
 T = TypeVar("T")
 
@@ -158,6 +160,20 @@ def with_progress(description: str, run: Callable[..., T], *args: Any, total: in
     progress, update = progress_bar(description, total)
     with progress:
         return run(*args, progress=update, **kwargs)
+
+
+@contextlib.contextmanager
+def curve_source(
+    description: str, atlas: GrowthAtlas | str | Path | None, workers: int | None
+) -> Iterator[CurveSource]:
+    """A :class:`~wheelmaint.planning.curve_source.CurveSource` of ``atlas`` (``--atlas``) on ``workers``
+    (``--workers``, checked by :func:`require_workers` with the other options) whose progress draws a bar on
+    stderr (:func:`progress_bar`) while the block runs."""
+    from ..planning.curve_source import CurveSource
+
+    progress, update = progress_bar(description, 1)
+    with progress:
+        yield CurveSource(atlas=atlas, workers=workers, progress=update)
 
 
 @contextlib.contextmanager

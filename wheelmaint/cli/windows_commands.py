@@ -153,17 +153,8 @@ def windows(
             fixed_frequency_hz=fixed_frequency_hz,
             fixed_frequency_sd_hz=fixed_frequency_sd_hz,
         )
-        study = common.with_progress(
-            "measuring growth against detuning",
-            windows_study,
-            params,
-            speed_kmh,
-            settings,
-            sensitivity=sensitivity,
-            compare=others,
-            atlas=atlas_choice(atlas),
-            workers=workers,
-        )
+        with common.curve_source("measuring growth against detuning", atlas_choice(atlas), workers) as source:
+            study = windows_study(params, speed_kmh, settings, sensitivity=sensitivity, compare=others, source=source)
         manifest = _windows_manifest(study, params, settings, sensitivity)
         _write_windows_outputs(study, out, settings, json_out, manifest)
 
@@ -420,18 +411,16 @@ def risk_map_command(
         require_nonnegative("--speed-variation-kmh", speed_variation_kmh)
         common.require_workers(workers)
         params = common.load_vehicle_with_overrides(vehicle, sets)
-        result = common.with_progress(
-            "measuring growth against detuning",
-            risk_map,
-            params,
-            speed_grid,
-            diameters,
-            fixed_frequency_hz=fixed_frequency_hz,
-            profile=SpeedProfile.uniform(speed_variation_kmh),
-            settings=GrowthSettings(wear_law=str(wear_law)),
-            atlas=atlas_choice(atlas),
-            workers=workers,
-        )
+        with common.curve_source("measuring growth against detuning", atlas_choice(atlas), workers) as source:
+            result = risk_map(
+                params,
+                speed_grid,
+                diameters,
+                fixed_frequency_hz=fixed_frequency_hz,
+                profile=SpeedProfile.uniform(speed_variation_kmh),
+                settings=GrowthSettings(wear_law=str(wear_law)),
+                source=source,
+            )
         manifest = {"wear_law": str(wear_law), "speed_variation_kmh": speed_variation_kmh}
         written = _write_risk_map(result, out, manifest)
         if json_out:

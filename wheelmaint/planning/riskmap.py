@@ -8,15 +8,13 @@ shows the fastest-growing family at each point.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 from ..analysis.stability import HopfBand, hopf_band
-from ..atlas.store import GrowthAtlas, curves_for
 from ..errors import InputError, require_positive
 from ..fleet.diameter_growth import family_growth
 from ..fleet.speed import SpeedProfile
@@ -25,6 +23,7 @@ from ..parameters import VehicleParameters
 from ..units import kmh_to_ms
 from ..wear.curves import GrowthCurve, group_curves
 from ..wear.growth import FAMILIES, GrowthSettings
+from .curve_source import CurveSource
 
 __all__ = ["RiskMap", "risk_map", "risk_map_grid"]
 
@@ -89,9 +88,7 @@ def risk_map(
     profile: SpeedProfile | None = None,
     settings: GrowthSettings = GrowthSettings(),
     families: Sequence[int] = FAMILIES,
-    atlas: GrowthAtlas | str | Path | None = "shipped",
-    workers: int | None = None,
-    progress: Callable[[int, int], None] | None = None,
+    source: CurveSource = CurveSource(),
 ) -> RiskMap:
     """Growth [e-folds per mm of radial wear] of the fastest-growing order at every (speed, diameter).
 
@@ -104,8 +101,12 @@ def risk_map(
         A measured f2 [Hz] for integer division (default: the model's at each speed).
     profile : SpeedProfile, optional
         How the speed is held (default: constant).
-    settings, families, atlas, workers, progress
-        As :func:`~wheelmaint.atlas.store.curves_for`: where the growth curves come from.
+    settings : GrowthSettings
+        How the growth curves are measured (and their wear law).
+    families : sequence of int
+        The order families shown.
+    source : CurveSource
+        Where the growth curves come from (atlas, workers, progress; default: the shipped atlas).
 
     Returns
     -------
@@ -119,15 +120,8 @@ def risk_map(
     """
     diameters = np.sort(np.asarray(diameters_mm, dtype=float))
     reference = float(np.median(diameters)) / 1e3
-    curve_set = curves_for(
-        vehicle,
-        list(speeds_kmh),
-        wear_law=settings.wear_law,
-        atlas=atlas,
-        settings=settings,
-        reference_diameter_m=reference,
-        workers=workers,
-        progress=progress,
+    curve_set = source.curves(
+        vehicle, list(speeds_kmh), wear_law=settings.wear_law, reference_diameter_m=reference, settings=settings
     )
     curves = [c for c in curve_set.curves if c.family in families]
     frames = [

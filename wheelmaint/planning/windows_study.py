@@ -6,19 +6,18 @@ The command line only checks its options, calls :func:`windows_study` and writes
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, fields
-from pathlib import Path
 from typing import Any
 
 import pandas as pd
 
-from ..atlas.store import GrowthAtlas
 from ..fleet.defaults import RiskThresholds
 from ..fleet.speed import SpeedProfile
 from ..laws.wear import DEFAULT_WEAR_LAW, WEAR_LAWS
 from ..parameters import VehicleParameters
 from ..wear.curves import GrowthCurve
+from .curve_source import CurveSource
 from .evaluation import FrequencyBelief
 from .planner import compute_windows
 from .windows import window_sensitivity, windows_by_reading
@@ -72,9 +71,7 @@ def windows_study(
     *,
     sensitivity: bool = True,
     compare: Sequence[VehicleParameters] = (),
-    atlas: GrowthAtlas | str | Path | None = "shipped",
-    workers: int | None = None,
-    progress: Callable[[int, int], None] | None = None,
+    source: CurveSource = CurveSource(),
 ) -> WindowsStudy:
     """The windows of ``vehicle`` at ``speeds_kmh``, exactly as a plan computes them, with their sensitivity.
 
@@ -90,25 +87,20 @@ def windows_study(
     compare : sequence of VehicleParameters
         Other parameter sets (e.g. the other reading of the lateral modal mass) whose windows are
         computed with the same settings; their curves come from their own shipped atlas (measured
-        with ``atlas=None``).
-    atlas, workers, progress
-        Where the growth curves come from, as :func:`~wheelmaint.atlas.store.curves_for`.
+        when ``source`` measures: :meth:`CurveSource.for_other_vehicle`).
+    source : CurveSource
+        Where the growth curves come from (atlas, workers, progress; default: the shipped atlas).
 
     Returns
     -------
     WindowsStudy
     """
-    table, curves, belief, growth_source = compute_windows(
-        vehicle, speeds_kmh, **settings.keywords(), atlas=atlas, workers=workers, progress=progress
-    )
-    sensitivity_table = (
-        _law_sensitivity(vehicle, speeds_kmh, curves, settings, atlas, workers, progress) if sensitivity else None
-    )
+    table, curves, belief, growth_source = compute_windows(vehicle, speeds_kmh, **settings.keywords(), source=source)
+    sensitivity_table = _law_sensitivity(vehicle, speeds_kmh, curves, settings, source) if sensitivity else None
     compared = {vehicle.name: (vehicle, table)}
     for other_vehicle in compare:
-        other_atlas = None if atlas is None else "shipped"
         other_table, *_ = compute_windows(
-            other_vehicle, speeds_kmh, **settings.keywords(), atlas=other_atlas, workers=workers, progress=progress
+            other_vehicle, speeds_kmh, **settings.keywords(), source=source.for_other_vehicle()
         )
         compared[other_vehicle.name] = (other_vehicle, other_table)
     return WindowsStudy(
@@ -126,16 +118,14 @@ def _law_sensitivity(
     speeds_kmh: Sequence[float],
     curves: list[GrowthCurve],
     settings: WindowsSettings,
-    atlas: GrowthAtlas | str | Path | None,
-    workers: int | None,
-    progress: Callable[[int, int], None] | None,
+    source: CurveSource,
 ) -> pd.DataFrame:
     """The window edges under both wear laws and several speed variations: ``curves`` are those of the
     study's wear law, the other law's are measured (or read) with the same ``settings``."""
     new_mm, limit_mm = settings.new_diameter_mm, settings.limit_diameter_mm
     curves_by_law = {settings.wear_law: curves}
     for other in (w for w in WEAR_LAWS if w != settings.wear_law):
-        found = mid_life_curves(vehicle, speeds_kmh, other, atlas, new_mm, limit_mm, workers=workers, progress=progress)
+        found = mid_life_curves(vehicle, speeds_kmh, other, new_mm, limit_mm, source)
         curves_by_law[other] = found.curves
     return window_sensitivity(
         vehicle,

@@ -3,18 +3,18 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
-from pathlib import Path
+from collections.abc import Sequence
 
 import numpy as np
 import pandas as pd
 
-from ..atlas.store import CurveSet, GrowthAtlas, curves_for
+from ..atlas.store import CurveSet
 from ..fleet.defaults import RiskThresholds, mid_life_diameter_mm
 from ..fleet.speed import SpeedProfile
 from ..laws.names import DEFAULT_WEAR_LAW
 from ..parameters import VehicleParameters
 from ..wear.curves import GrowthCurve
+from .curve_source import CurveSource
 from .evaluation import FrequencyBelief, LevelEvaluation, evaluate_level, planning_grid
 
 # --- the windows table ---------------------------------------------------------------------------
@@ -99,36 +99,27 @@ def mid_life_curves(
     vehicle: VehicleParameters,
     speeds_kmh: Sequence[float],
     wear_law: str,
-    atlas: GrowthAtlas | str | Path | None,
     new_diameter_mm: float,
     limit_diameter_mm: float,
-    *,
-    workers: int | None = None,
-    progress: Callable[[int, int], None] | None = None,
+    source: CurveSource,
 ) -> CurveSet:
-    """The growth curves of ``vehicle`` at ``speeds_kmh`` under ``wear_law``, measured (or read from ``atlas``)
-    at the mid-life diameter between ``new_diameter_mm`` and ``limit_diameter_mm``, as the windows use them.
+    """The growth curves of ``vehicle`` at ``speeds_kmh`` under ``wear_law`` from ``source``, measured (or
+    read) at the mid-life diameter between ``new_diameter_mm`` and ``limit_diameter_mm``, as the windows use
+    them.
 
     Parameters
     ----------
     vehicle, speeds_kmh, wear_law, new_diameter_mm, limit_diameter_mm
         As :func:`compute_windows` (speeds [km/h], diameters [mm]).
-    atlas, workers, progress
-        As :func:`~wheelmaint.atlas.store.curves_for`.
+    source : CurveSource
+        Where the curves come from (atlas, workers, progress).
 
     Returns
     -------
     CurveSet
     """
-    return curves_for(
-        vehicle,
-        speeds_kmh,
-        wear_law=wear_law,
-        atlas=atlas,
-        reference_diameter_m=mid_life_diameter_mm(new_diameter_mm, limit_diameter_mm) / 1e3,
-        workers=workers,
-        progress=progress,
-    )
+    reference_m = mid_life_diameter_mm(new_diameter_mm, limit_diameter_mm) / 1e3
+    return source.curves(vehicle, speeds_kmh, wear_law=wear_law, reference_diameter_m=reference_m)
 
 
 def compute_windows(
@@ -143,9 +134,7 @@ def compute_windows(
     new_diameter_mm: float | None = None,
     limit_diameter_mm: float | None = None,
     radial_wear_mm_per_10k_km: float | None = None,
-    atlas: GrowthAtlas | str | Path | None = "shipped",
-    workers: int | None = None,
-    progress: Callable[[int, int], None] | None = None,
+    source: CurveSource = CurveSource(),
 ) -> tuple[pd.DataFrame, list[GrowthCurve], FrequencyBelief, str]:
     """The risk windows at some speeds, exactly as a plan computes them (``wheelmaint windows``).
 
@@ -164,8 +153,8 @@ def compute_windows(
         Growth thresholds and the probability from which a diameter is in a window.
     new_diameter_mm, limit_diameter_mm, radial_wear_mm_per_10k_km : float, optional
         The wheel life [mm] and the natural tread wear [mm of radius per 10,000 km].
-    atlas, workers, progress
-        Where the growth curves come from, as :func:`~wheelmaint.atlas.store.curves_for`.
+    source : CurveSource
+        Where the growth curves come from (atlas, workers, progress; default: the shipped atlas).
 
     Returns
     -------
@@ -183,7 +172,7 @@ def compute_windows(
     thresholds = RiskThresholds() if thresholds is None else thresholds
     profile = constant_speed() if profile is None else profile
     speeds = [float(v) for v in speeds_kmh]
-    found = mid_life_curves(vehicle, speeds, wear_law, atlas, new_mm, limit_mm, workers=workers, progress=progress)
+    found = mid_life_curves(vehicle, speeds, wear_law, new_mm, limit_mm, source)
     model_hz = float(np.mean([found.at(v)[0].model_frequency_hz for v in speeds]))
     belief = FrequencyBelief.from_inputs(fixed_frequency_hz, fixed_frequency_sd_hz, model_hz)
     grid = planning_grid(limit_mm, new_mm)
