@@ -10,6 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from wheelmaint.errors import InputError
+from wheelmaint.fleet import schema
 from wheelmaint.fleet.loader import load_fleet
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -207,3 +208,89 @@ def test_any_diameter_value_loads_or_is_an_input_error(tmp_path_factory, value):
     except InputError:
         return
     assert fleet.wheelsets["diameter_mm"].iloc[0] > 0
+
+
+# --- every plausible range: refused with file, line, field, value and the range's reason -----------
+
+
+def _range(*path: str) -> schema.Range:
+    """The range in the row of the fleet key at ``path``."""
+    key = next(k for k in schema.FLEET_KEYS if k.name == path[0])
+    for name in path[1:]:
+        key = key.named(name)
+    assert key.plausible is not None, path
+    return key.plausible
+
+
+def _number_keys(keys: tuple[schema.Key, ...]) -> list[schema.Key]:
+    """Every number key of ``keys`` and of their sections, custom mappings and map items."""
+    out = []
+    for key in keys:
+        out += [key] if key.kind in (schema.Kind.NUMBER, schema.Kind.WHOLE) else []
+        out += _number_keys(key.keys + ((key.item,) if key.item else ()))
+    return out
+
+
+#: (the range, the edit of BASE (old, new, or "" to append new), the message before " is not plausible")
+RANGE_CASES = [
+    (schema.SPEED_KMH, ("[300, 250]", "[300, 500]"), ":2: speed_levels_kmh.1 = 500"),
+    (schema.SPEED_KMH, ("speed_kmh: 300, km", "speed_kmh: 460, km"), ":11: wheelset 'A-1': speed_kmh = 460"),
+    (schema.SPEED_KMH, ("", "max_operating_speed_kmh: 10\n"), ":13: max_operating_speed_kmh = 10"),
+    (schema.DIAMETER_MM, ("new_diameter_mm: 920", "new_diameter_mm: 2000"), ":4: wheel.new_diameter_mm = 2000"),
+    (schema.DIAMETER_MM, ("diameter_mm: 870.0", "diameter_mm: 5000"), ":12: wheelset 'A-2': diameter_mm = 5000"),
+    (
+        schema.KM_SINCE_REPROFILE,
+        ("km_since_reprofile: 85000", "km_since_reprofile: 6000000"),
+        ":11: wheelset 'A-1': km_since_reprofile = 6e\\+06",
+    ),
+    (
+        schema.KM_SINCE_REPROFILE,
+        ("", "wheelset_defaults: {km_since_reprofile: 6000000}\n"),
+        ":13: wheelset_defaults.km_since_reprofile = 6e\\+06",
+    ),
+    (schema.DIFFERENCE_MM, ("{cut_mm: 1.0}", "{car_difference_mm: 60}"), ":9: turning.car_difference_mm = 60"),
+    (schema.SPEED_SPREAD_KMH, ("speed_variation_kmh: 0.1", "speed_variation_kmh: 31"), ":3: speed_variation_kmh = 31"),
+    (
+        schema.WHEEL_LIFE_MM,
+        ("new_diameter_mm: 920", "new_diameter_mm: 1100"),
+        r":4: the wheel life \(new - limit, mm\) = 270",
+    ),
+    (
+        schema.F2_RELATIVE,
+        ("", "fixed_frequency_hz: 5000\n"),
+        r":13: fixed_frequency_hz = 5000 Hz is not plausible for 'crh3' \(model f2 [0-9.]+ Hz;",
+    ),
+    (_range("wear", "radius_loss_mm_per_10k_km"), ("_km: 0.05", "_km: 5"), ":6: wear.radius_loss_mm_per_10k_km = 5"),
+    (_range("wear", "km_per_day"), ("km_per_day: 2500", "km_per_day: 20000"), ":7: wear.km_per_day = 20000"),
+    (_range("turning", "cut_mm"), ("{cut_mm: 1.0}", "{cut_mm: 40}"), ":9: turning.cut_mm = 40"),
+    (_range("turning", "interval_km"), ("{cut_mm: 1.0}", "{interval_km: 1000}"), ":9: turning.interval_km = 1000"),
+    (_range("planning", "horizon_km"), ("", "planning: {horizon_km: 100}\n"), ":13: planning.horizon_km = 100"),
+    (
+        _range("fixed_frequency_hz", "sd_hz"),
+        ("", "fixed_frequency_hz: {value: 586, sd_hz: 900}\n"),
+        ":13: fixed_frequency_hz.sd_hz = 900",
+    ),
+]
+
+
+@pytest.mark.parametrize(("plausible", "edit", "expected"), RANGE_CASES)
+def test_a_value_outside_its_range_is_one_line_with_the_range_reason(tmp_path, plausible, edit, expected):
+    old, new = edit
+    assert old in BASE
+    path = write(tmp_path, BASE.replace(old, new) if old else BASE + new)
+    message = error_of(path)
+    assert re.match(rf"^{re.escape(str(path))}{expected}", message), message
+    assert message.endswith(f"{plausible.why})") and "is not plausible" in message, message
+
+
+def test_every_range_of_the_schema_has_a_case():
+    ranges = {id(k.plausible) for k in _number_keys(schema.FLEET_KEYS) if k.plausible is not None}
+    ranges |= {id(schema.WHEEL_LIFE_MM), id(schema.F2_RELATIVE)}
+    assert ranges == {id(plausible) for plausible, _, _ in RANGE_CASES}
+
+
+def test_a_wheelset_csv_column_outside_its_range_names_the_row(tmp_path):
+    (tmp_path / "ws.csv").write_text("id,diameter_mm,speed_kmh,km_since_reprofile\nB-1,900,300,0\nB-2,5000,300,0\n")
+    message = error_of(write(tmp_path, BASE.split("wheelsets:")[0] + "wheelsets_csv: ws.csv\n"))
+    why = schema.DIAMETER_MM.why
+    assert message.endswith(f"ws.csv:3: wheelset 'B-2': diameter_mm = 5000 is not plausible ({why})"), message

@@ -24,7 +24,7 @@ from typer.testing import CliRunner
 
 from wheelmaint.errors import InputError
 from wheelmaint.fleet.loader import load_fleet
-from wheelmaint.fleet.schema import FLEET_KEYS, NO_DEFAULT, PLAUSIBLE, Key, Kind, json_schema
+from wheelmaint.fleet.schema import FLEET_KEYS, NO_DEFAULT, Key, Kind, json_schema
 
 ROOT = Path(__file__).resolve().parents[2]
 SCHEMA = json_schema()
@@ -67,7 +67,8 @@ def test_the_schema_is_a_valid_draft_2020_12_schema_with_every_key_described():
         for name, prop in SCHEMA["properties"][section]["properties"].items():
             assert prop.get("description"), f"{section}.{name} has no description"
     assert "[mm]" in SCHEMA["properties"]["wheel"]["properties"]["new_diameter_mm"]["description"]
-    assert SCHEMA["properties"]["turning"]["properties"]["cut_mm"]["minimum"] == PLAUSIBLE["cut_mm"][0]
+    cut = TOP["turning"].named("cut_mm").plausible
+    assert cut is not None and SCHEMA["properties"]["turning"]["properties"]["cut_mm"]["minimum"] == cut.low
 
 
 def test_the_readme_fleet_example_validates():
@@ -123,7 +124,7 @@ def number_values(key: Key) -> st.SearchStrategy:
     if key.whole is not None:
         return st.integers(*key.whole)
     if key.plausible is not None:
-        low, high, _ = PLAUSIBLE[key.plausible]
+        low, high = key.plausible.low, key.plausible.high
         return st.floats(low, high, exclude_min=low == 0 and key.sign == "positive")
     if key.maximum is not None:
         return st.floats(0.0, key.maximum, exclude_min=True)
@@ -205,7 +206,7 @@ def test_a_key_moved_out_of_its_range_is_refused_naming_it(tmp_path_factory, dat
     if key.whole is not None:
         low, high = key.whole
     elif key.plausible is not None:
-        low, high, _ = PLAUSIBLE[key.plausible]
+        low, high = key.plausible.low, key.plausible.high
     else:
         low, high = 0.0, float(key.maximum or 0)
     bad = copy.deepcopy(data)

@@ -135,7 +135,7 @@ import numpy as np
 from ..atlas.store import CurveSet, GrowthAtlas, curves_for
 from ..errors import InputError
 from ..fleet.defaults import RADIUS_LOSS_MM_PER_10K_KM
-from ..fleet.loader import PLAUSIBLE
+from ..fleet.schema import WEAR_KEYS
 from ..fleet.speed import SpeedProfile
 from ..laws.wear import DEFAULT_WEAR_LAW, WEAR_LAWS
 from ..parameters import VehicleParameters
@@ -228,6 +228,9 @@ __all__ = [  # every name importable here before the split stays so (the modules
     "resolve_atlas",
     "start_diameters_mm",
 ]
+
+#: The natural tread wear a fit may assume: the fleet file's range of wear.radius_loss_mm_per_10k_km.
+_RATE_RANGE = next(k.plausible for k in WEAR_KEYS if k.name == "radius_loss_mm_per_10k_km" and k.plausible)
 
 
 @dataclass(frozen=True)
@@ -350,9 +353,8 @@ def _campaign(measurements, vehicle, wear_law, atlas, profile, rate, scan, check
     """The rows a fit can use, their curves and wear paths; refused (InputError) where none can be used."""
     if wear_law not in WEAR_LAWS:
         raise InputError(f"wear law must be one of {', '.join(WEAR_LAWS)}, got {wear_law!r}")
-    low, high, why = PLAUSIBLE["radius_loss_mm_per_10k_km"]
-    if not low <= rate <= high:
-        raise InputError(f"radius loss {rate:g} mm/10,000 km is not plausible ({why})")
+    if not _RATE_RANGE.contains(rate):
+        raise InputError(f"radius loss {rate:g} mm/10,000 km is not plausible ({_RATE_RANGE.why})")
     chosen, settings = resolve_atlas(atlas)
     rows, rejected = _latest_rows(measurements)
     if len(rows) < MIN_WHEELSETS and check:  # refused before any growth curve is read or measured

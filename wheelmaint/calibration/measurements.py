@@ -16,7 +16,7 @@ Other columns are carried along as text. The file is a spreadsheet CSV
 without BOM, CRLF or LF, blank rows skipped, semicolon files refused unless read with
 ``--csv-dialect eu``). Every problem is one :class:`~wheelmaint.errors.InputError` line naming
 ``file:line: column``: implausible or missing values (ranges of
-:data:`~wheelmaint.fleet.loader.PLAUSIBLE`; amplitudes :data:`AMPLITUDE_RANGE_DB` and
+:data:`~wheelmaint.fleet.wheelsets.NUMBER_RANGES`; amplitudes :data:`AMPLITUDE_RANGE_DB` and
 :data:`AMPLITUDE_RANGE_UM`), missing, duplicated or misnamed order columns, and km since
 reprofiling going backwards for one wheelset (in date order when every row of the wheelset has a
 date, else in file order).
@@ -37,7 +37,8 @@ import pandas as pd
 from numpy.typing import ArrayLike
 
 from ..errors import InputError
-from ..fleet.loader import MAX_CSV_BYTES, PLAUSIBLE, Fleet
+from ..fleet.loader import MAX_CSV_BYTES, Fleet
+from ..fleet.wheelsets import NUMBER_RANGES
 from ..io.csvread import CsvTable, parse_number, read_csv_table
 
 __all__ = [
@@ -326,11 +327,7 @@ def _numbers(table: CsvTable, key: str, ids: Sequence[str]) -> np.ndarray:
 
 
 def _check_plausible(values: np.ndarray, key: str, column: str, where: Callable, ids: Sequence[str]) -> None:
-    low, high, why = PLAUSIBLE[key]
-    bad = ~((values >= low) & (values <= high))
-    if bad.any():
-        i = int(np.argmax(bad))
-        raise InputError(f"{where(i, column)}: {_label(ids, i)}: {key} = {values[i]:g} is not plausible ({why})")
+    NUMBER_RANGES[key].check_column(values, key, lambda i: f"{where(i, column)}: {_label(ids, i)}")
 
 
 def _dates(table: CsvTable, ids: Sequence[str]) -> pd.Series:

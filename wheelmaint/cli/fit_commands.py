@@ -123,14 +123,13 @@ def fit_frequency_command(
 
 def _held_profile(speed_variation_kmh: float):
     """The speed profile of ``--speed-variation-kmh`` (uniform), refused outside the fleet file's plausible
-    speed spread (:data:`~wheelmaint.fleet.schema.PLAUSIBLE`, ``speed_sd_kmh``)."""
+    speed spread (:data:`~wheelmaint.fleet.schema.SPEED_SPREAD_KMH`)."""
     from ..errors import InputError
-    from ..fleet.schema import PLAUSIBLE
+    from ..fleet.schema import SPEED_SPREAD_KMH
     from ..fleet.speed import SpeedProfile
 
-    low, high, why = PLAUSIBLE["speed_sd_kmh"]
-    if not low <= speed_variation_kmh <= high:
-        raise InputError(f"--speed-variation-kmh {speed_variation_kmh:g} is not plausible ({why})")
+    if not SPEED_SPREAD_KMH.contains(speed_variation_kmh):
+        raise InputError(f"--speed-variation-kmh {speed_variation_kmh:g} is not plausible ({SPEED_SPREAD_KMH.why})")
     return SpeedProfile.uniform(speed_variation_kmh)
 
 

@@ -95,7 +95,7 @@ def policy_from_value(doc: YamlDocument, value: Any, path: tuple = ("policy",)) 
 
 def speed_levels(doc: YamlDocument, levels: Any, path: tuple = ("speed_levels_kmh",)) -> tuple[float, ...]:
     """The speed levels [km/h] of ``speed_levels_kmh``: a list, or a mapping of each level to its route demand."""
-    from .schema import number, plausible
+    from .schema import SPEED_KMH, number
 
     if isinstance(levels, dict) and levels:
         return levels_and_demand(doc, levels, path)[0]
@@ -103,7 +103,7 @@ def speed_levels(doc: YamlDocument, levels: Any, path: tuple = ("speed_levels_km
         raise InputError(f"{doc.where(*path)}: speed_levels_kmh must be a non-empty list of speeds, e.g. [300, 250]")
     values = tuple(number(doc, v, *path, i) for i, v in enumerate(levels))
     for i, v in enumerate(values):
-        plausible(doc.where(*path, i), f"speed_levels_kmh.{i}", v, "speed_kmh")
+        SPEED_KMH.check(doc.where(*path, i), f"speed_levels_kmh.{i}", v)
     if len(set(values)) != len(values):
         raise InputError(f"{doc.where(*path)}: speed_levels_kmh lists a level twice")
     return values
@@ -113,14 +113,14 @@ def levels_and_demand(
     doc: YamlDocument, value: dict, path: tuple = ("speed_levels_kmh",)
 ) -> tuple[tuple[float, ...], dict[float, int]]:
     """The speed levels [km/h] of ``speed_levels_kmh`` written as a mapping, and the trainsets each needs."""
-    from .schema import check_keys, plausible
+    from .schema import SPEED_KMH, check_keys
 
     levels: list[float] = []
     demand: dict[float, int] = {}
     for key, spec in value.items():
         where = doc.where(*path, str(key))
         level = _level_key(where, key)
-        plausible(where, f"speed_levels_kmh.{key}", level, "speed_kmh")
+        SPEED_KMH.check(where, f"speed_levels_kmh.{key}", level)
         if level in demand:
             raise InputError(f"{where}: speed_levels_kmh lists {level:g} km/h twice")
         if not isinstance(spec, dict) or "trainsets" not in spec:

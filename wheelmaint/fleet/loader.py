@@ -4,9 +4,9 @@ Every problem is an :class:`~wheelmaint.errors.InputError` naming the file, the 
 field. Each key's kind, default, unit, range and reason are one table,
 :data:`~wheelmaint.fleet.schema.FLEET_KEYS`, read by one validator
 (:func:`~wheelmaint.fleet.schema.read_section`): numbers are checked as numbers (finite, positive
-where they must be) and for physical plausibility (:data:`PLAUSIBLE`), each range with its reason in
-the message. This module adds what needs more than one key: the vehicle (its f2, its maximum
-speed), the wheel life, the speed profiles of the levels, the wheelsets
+where they must be) and for physical plausibility (each key's :class:`~wheelmaint.fleet.ranges.Range`),
+each range with its reason in the message. This module adds what needs more than one key: the vehicle
+(its f2, its maximum speed), the wheel life, the speed profiles of the levels, the wheelsets
 (:mod:`~wheelmaint.fleet.wheelsets`) and the trainsets the turning cycle names. A diameter outside the
 wheel life is *not* an input error: the plan reports it (at or below the limit: replace).
 
@@ -50,14 +50,14 @@ from .defaults import (
     RiskThresholds,
 )
 from .schema import (
+    F2_RELATIVE,
     FLEET_KEYS,
-    PLAUSIBLE,
+    WHEEL_LIFE_MM,
     Key,
     Kind,
     as_mapping,
     check_keys,
     number,
-    plausible,
     read_section,
     resolve_path,
     suggest,
@@ -83,7 +83,6 @@ __all__ = [
     "WHEELSET_COLUMNS",
     "STRUCTURE_COLUMNS",
     "MAX_CSV_BYTES",
-    "PLAUSIBLE",
     "OUTPUTS",
     "parse_outputs",
     "structure_label",
@@ -415,8 +414,7 @@ def _check_wheel_life(doc: YamlDocument, new_mm: float, limit_mm: float) -> None
             f"{doc.where('wheel', 'limit_diameter_mm')}: wheel.limit_diameter_mm ({limit_mm:g}) must be "
             f"below wheel.new_diameter_mm ({new_mm:g})"
         )
-    plausible(doc.where("wheel", "limit_diameter_mm"), "the wheel life (new - limit, mm)", new_mm - limit_mm,
-              "wheel_life_mm")  # fmt: skip
+    WHEEL_LIFE_MM.check(doc.where("wheel", "limit_diameter_mm"), "the wheel life (new - limit, mm)", new_mm - limit_mm)
 
 
 def _risk(doc: YamlDocument, data: dict, vehicle: VehicleParameters) -> tuple[RiskThresholds, dict]:
@@ -509,11 +507,10 @@ def _frequency(doc: YamlDocument, values: dict[str, Any], vehicle: VehicleParame
         value = number(doc, given, "fixed_frequency_hz")
         where = doc.where("fixed_frequency_hz")
     model = _model_f2(vehicle)
-    low, high, why = PLAUSIBLE["f2_relative"]
-    if not low * model <= value <= high * model:
+    if not F2_RELATIVE.scaled(model).contains(value):
         raise InputError(
             f"{where}: fixed_frequency_hz = {value:g} Hz is not plausible for '{vehicle.name}' (model "
-            f"f2 {model:.1f} Hz; {why})"
+            f"f2 {model:.1f} Hz; {F2_RELATIVE.why})"
         )
     return FrequencyInput(value_hz=value, sd_hz=sd)
 

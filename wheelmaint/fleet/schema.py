@@ -30,12 +30,20 @@ from ..io.yamlio import YamlDocument
 from ..laws.names import DEFAULT_WEAR_LAW, WEAR_LAWS
 from . import defaults as d
 from . import economics, uncertainty
+from .ranges import Range
 
 __all__ = [
     "Kind",
     "Key",
     "NO_DEFAULT",
-    "PLAUSIBLE",
+    "Range",
+    "SPEED_KMH",
+    "DIAMETER_MM",
+    "KM_SINCE_REPROFILE",
+    "DIFFERENCE_MM",
+    "SPEED_SPREAD_KMH",
+    "WHEEL_LIFE_MM",
+    "F2_RELATIVE",
     "FLEET_KEYS",
     "WHEELSET_FIELDS",
     "read_section",
@@ -44,7 +52,6 @@ __all__ = [
     "resolve_path",
     "number",
     "checked_number",
-    "plausible",
     "check_keys",
     "as_mapping",
     "date",
@@ -75,23 +82,13 @@ class _NoDefault:
 #: The default of a key that is absent from the result when absent from the file (the loader decides).
 NO_DEFAULT: Any = _NoDefault()
 
-#: Physically meaningful ranges: (low, high, why). A value outside is refused at load time.
-PLAUSIBLE: dict[str, tuple[float, float, str]] = {
-    "speed_kmh": (20.0, 450.0, "high-speed service runs between 20 and 450 km/h"),
-    "diameter_mm": (300.0, 1500.0, "railway wheels are 300-1500 mm in diameter"),
-    # wheels lose 60-90 mm of diameter over their life (CRH3: 920 -> 830); 200 mm leaves a wide margin
-    "wheel_life_mm": (0.0, 200.0, "a wheel loses at most 200 mm of diameter between new and limit: no rim is thicker"),
-    "radius_loss_mm_per_10k_km": (0.001, 1.0, "tread wear is 0.001-1 mm of radius per 10,000 km"),
-    "cut_mm": (0.1, 30.0, "a turning removes 0.1-30 mm of diameter"),
-    "interval_km": (5_000.0, 2_000_000.0, "wheels are turned every 5,000-2,000,000 km"),
-    "horizon_km": (1_000.0, 5_000_000.0, "a plan looks 1,000-5,000,000 km ahead"),
-    "km_per_day": (1.0, 10_000.0, "a trainset runs 1-10,000 km a day"),
-    "km_since_reprofile": (0.0, 5_000_000.0, "at most 5,000,000 km since a turning"),
-    "difference_mm": (0.0, 50.0, "diameter differences within a bogie or car of 0-50 mm"),
-    "f2_relative": (0.8, 1.2, "a measured f2 within +-20 % of the model's, else the vehicle file is the wrong one"),
-    "sd_hz": (0.0, 50.0, "an f2 standard deviation of 0-50 Hz"),
-    "speed_sd_kmh": (0.0, 30.0, "a speed spread of 0-30 km/h about the level"),
-}
+#: The ranges several keys share (the kinds of number a fleet file holds); a range of one key only is
+#: written in that key's row of the table below.
+SPEED_KMH = Range(20.0, 450.0, "high-speed service runs between 20 and 450 km/h")
+DIAMETER_MM = Range(300.0, 1500.0, "railway wheels are 300-1500 mm in diameter")
+KM_SINCE_REPROFILE = Range(0.0, 5_000_000.0, "at most 5,000,000 km since a turning")
+DIFFERENCE_MM = Range(0.0, 50.0, "diameter differences within a bogie or car of 0-50 mm")
+SPEED_SPREAD_KMH = Range(0.0, 30.0, "a speed spread of 0-30 km/h about the level")
 
 #: Keys that moved: (section, old key) -> where they are now.
 MOVED = {("wear", "reprofile_cut_mm"): "turning.cut_mm"}
@@ -117,8 +114,8 @@ class Key:
         The file must give it.
     sign : str
         For numbers: "positive" (> 0), "nonnegative" (>= 0) or "any".
-    plausible : str | None
-        For numbers: the :data:`PLAUSIBLE` range the value must lie in.
+    plausible : Range | None
+        For numbers: the physically plausible range the value must lie in.
     maximum : float | None
         For numbers: an upper bound of a closed interval ``(0, maximum]`` (a probability).
     whole : tuple[int, int] | None
@@ -144,7 +141,7 @@ class Key:
     default: Any = NO_DEFAULT
     required: bool = False
     sign: str = "positive"
-    plausible: str | None = None
+    plausible: Range | None = None
     maximum: float | None = None
     whole: tuple[int, int] | None = None
     choices: tuple[str, ...] = ()
@@ -217,14 +214,6 @@ def checked_number(where: str, name: str, value: Any, sign: str = "positive") ->
     return out
 
 
-def plausible(where: str, name: str, value: float, kind: str) -> float:
-    """``value`` if it lies in the :data:`PLAUSIBLE` range ``kind``, else an error with the range's reason."""
-    low, high, why = PLAUSIBLE[kind]
-    if not (low <= value <= high):
-        raise InputError(f"{where}: {name} = {value:g} is not plausible ({why})")
-    return value
-
-
 def date(doc: YamlDocument, value: Any, *path: Any) -> dt.date:
     """A date (YAML's, or ISO text)."""
     if isinstance(value, dt.datetime):
@@ -241,7 +230,7 @@ def _read_number(doc: YamlDocument, key: Key, value: Any, path: tuple) -> float 
     out = number(doc, value, *path, sign=key.sign)
     where, name = doc.where(*path), _dotted(path)
     if key.plausible is not None:
-        plausible(where, name, out, key.plausible)
+        key.plausible.check(where, name, out)
     if key.maximum is not None and out > key.maximum:
         raise InputError(f"{where}: {name} must be in (0, {key.maximum:g}]")
     if key.whole is not None:
@@ -325,8 +314,7 @@ def _describe(key: Key) -> str:
     if key.unit:
         text += f" [{key.unit}]"
     if key.plausible is not None:
-        low, high, why = PLAUSIBLE[key.plausible]
-        text += f" Range {_figure(low)}-{_figure(high)}: {why}."
+        text += f" Range {_figure(key.plausible.low)}-{_figure(key.plausible.high)}: {key.plausible.why}."
     if key.default is not NO_DEFAULT and key.kind not in (Kind.SECTION, Kind.MAP):
         shown = _figure(key.default) if isinstance(key.default, float | int) else key.default
         text += f" Default: {shown}."
@@ -340,11 +328,10 @@ def _number_schema(key: Key) -> dict[str, Any]:
     elif key.sign == "nonnegative":
         out["minimum"] = 0
     if key.plausible is not None:
-        low, high, _ = PLAUSIBLE[key.plausible]
-        if low > 0 or key.sign != "positive":
+        if key.plausible.low > 0 or key.sign != "positive":
             out.pop("exclusiveMinimum", None)
-            out["minimum"] = low
-        out["maximum"] = high
+            out["minimum"] = key.plausible.low
+        out["maximum"] = key.plausible.high
     if key.maximum is not None:
         out["maximum"] = key.maximum
     if key.whole is not None:
@@ -421,38 +408,44 @@ def _num(name: str, unit: str, reason: str, **kw: Any) -> Key:
 
 _PATH_SCHEMA = {"type": "string", "minLength": 1}
 
+# wheels lose 60-90 mm of diameter over their life (CRH3: 920 -> 830); 200 mm leaves a wide margin
+#: The wheel life, new - limit diameter [mm]: a check across the two keys (the loader's).
+WHEEL_LIFE_MM = Range(0.0, 200.0, "a wheel loses at most 200 mm of diameter between new and limit: no rim is thicker")
 WHEEL_KEYS = (
-    _num("new_diameter_mm", "mm", "Diameter of a new wheel.", default=d.NEW_DIAMETER_MM, plausible="diameter_mm"),
+    _num("new_diameter_mm", "mm", "Diameter of a new wheel.", default=d.NEW_DIAMETER_MM, plausible=DIAMETER_MM),
     _num("limit_diameter_mm", "mm", "Worn limit: a wheel at or below it is replaced.", default=d.LIMIT_DIAMETER_MM,
-         plausible="diameter_mm"),
+         plausible=DIAMETER_MM),
 )  # fmt: skip
 WEAR_KEYS = (
     _num("radius_loss_mm_per_10k_km", "mm per 10,000 km", "Natural tread wear: radius lost per 10,000 km "
-         "(Chinese high-speed lines: 0.03-0.06).", required=True, plausible="radius_loss_mm_per_10k_km"),
-    _num("km_per_day", "km/day", "Distance a trainset runs a day: turns km into dates.", plausible="km_per_day"),
+         "(Chinese high-speed lines: 0.03-0.06).", required=True,
+         plausible=Range(0.001, 1.0, "tread wear is 0.001-1 mm of radius per 10,000 km")),
+    _num("km_per_day", "km/day", "Distance a trainset runs a day: turns km into dates.",
+         plausible=Range(1.0, 10_000.0, "a trainset runs 1-10,000 km a day")),
     Key("start_date", Kind.DATE, "The date the plan starts from (with km_per_day, km become dates)."),
     Key("law", Kind.CHOICE, "Wear law: paper (eq. 19 of the paper) or energy (a sensitivity study).",
         default=DEFAULT_WEAR_LAW, choices=WEAR_LAWS),
 )  # fmt: skip
 TURNING_KEYS = (
     _num("interval_km", "km", "Routine turning interval (EMUs of this class: 150,000-250,000 km).",
-         default=d.TURNING_INTERVAL_KM, plausible="interval_km"),
+         default=d.TURNING_INTERVAL_KM,
+         plausible=Range(5_000.0, 2_000_000.0, "wheels are turned every 5,000-2,000,000 km")),
     _num("cut_mm", "mm", "Diameter a routine turning removes, at least.", default=d.ROUTINE_CUT_MM,
-         plausible="cut_mm"),
+         plausible=Range(0.1, 30.0, "a turning removes 0.1-30 mm of diameter")),
     Key("next_km", Kind.MAP, "Per trainset: km from now to its next scheduled turning.", "km",
         default={}, item=_num("", "km", "", sign="nonnegative")),
     Key("next_date", Kind.MAP, "Per trainset: the date of its next scheduled turning.", default={},
         item=Key("", Kind.DATE, "")),
     _num("bogie_difference_mm", "mm", "Largest diameter difference within a bogie after a turning.",
-         default=d.BOGIE_DIFFERENCE_MM, sign="nonnegative", plausible="difference_mm"),
+         default=d.BOGIE_DIFFERENCE_MM, sign="nonnegative", plausible=DIFFERENCE_MM),
     _num("car_difference_mm", "mm", "Largest diameter difference within a car after a turning.",
-         default=d.CAR_DIFFERENCE_MM, sign="nonnegative", plausible="difference_mm"),
+         default=d.CAR_DIFFERENCE_MM, sign="nonnegative", plausible=DIFFERENCE_MM),
     _num("unscheduled_window_km", "km", "How long before the last safe km an unscheduled turning may be done.",
          default=d.UNSCHEDULED_WINDOW_KM),
     Key("lathe_wheelsets_per_visit", Kind.WHOLE, "The most wheelsets one lathe shift of a visit turns or "
         "replaces.", "wheelsets", default=d.LATHE_WHEELSETS_PER_VISIT, whole=(1, 10_000)),
     _num("visit_equivalent_mm", "mm", "What the level choice counts one off-routine visit as, in diameter.",
-         default=d.VISIT_EQUIVALENT_MM, sign="nonnegative", plausible="difference_mm"),
+         default=d.VISIT_EQUIVALENT_MM, sign="nonnegative", plausible=DIFFERENCE_MM),
 )  # fmt: skip
 STRUCTURE_KEYS = (
     Key("id_pattern", Kind.TEXT, "A regular expression (RE2) with named groups trainset and optionally car, "
@@ -478,22 +471,26 @@ RISK_KEYS = (
         "or vehicle file (the fleet's own vehicle above zero).", item=_WEIGHT),
 )  # fmt: skip
 PLANNING_KEYS = (
-    _num("horizon_km", "km", "How far ahead the plan looks.", default=d.HORIZON_KM, plausible="horizon_km"),
+    _num("horizon_km", "km", "How far ahead the plan looks.", default=d.HORIZON_KM,
+         plausible=Range(1_000.0, 5_000_000.0, "a plan looks 1,000-5,000,000 km ahead")),
     _num("reprofile_margin_mm", "mm", "Diameter kept between a window's lower edge and the turned diameter.",
          default=d.REPROFILE_MARGIN_MM, sign="nonnegative"),
 )  # fmt: skip
 PROFILE_KEYS = (
     _num("uniform_kmh", "km/h", "Speed spread evenly over level +- this.", sign="nonnegative",
-         plausible="speed_sd_kmh"),
+         plausible=SPEED_SPREAD_KMH),
     _num("sd_kmh", "km/h", "Speed normally distributed about the level with this standard deviation.",
-         sign="nonnegative", plausible="speed_sd_kmh"),
+         sign="nonnegative", plausible=SPEED_SPREAD_KMH),
     Key("histogram_csv", Kind.PATH, "A CSV of from_kmh, to_kmh, share: measured shares of distance per speed "
         "bin (one level only)."),
 )  # fmt: skip
+#: A measured f2 relative to the model's: a check against the vehicle (the loader's).
+F2_RELATIVE = Range(0.8, 1.2, "a measured f2 within +-20 % of the model's, else the vehicle file is the wrong one")
 FREQUENCY_KEYS = (
     _num("value", "Hz", "The measured fixed frequency f2.", required=True),
-    _num("sd_hz", "Hz", "Its standard deviation.", sign="nonnegative", plausible="sd_hz"),
-)
+    _num("sd_hz", "Hz", "Its standard deviation.", sign="nonnegative",
+         plausible=Range(0.0, 50.0, "an f2 standard deviation of 0-50 Hz")),
+)  # fmt: skip
 WORKBOOK_KEYS = (
     Key("file", Kind.PATH, "The workbook (xlsx, xls or ods).", required=True),
     Key(
@@ -506,16 +503,16 @@ WORKBOOK_KEYS = (
 WHEELSET_DEFAULT_KEYS = (
     _num("km_since_reprofile", "km", "What a wheelset without km_since_reprofile takes (only where the "
          "records really lack it: the plan notes every wheelset that took it).", sign="nonnegative",
-         plausible="km_since_reprofile"),
+         plausible=KM_SINCE_REPROFILE),
 )  # fmt: skip
 #: The wheelset fields (inline or CSV columns); any other field is carried through to the reports as text.
 WHEELSET_FIELDS = (
     Key("id", Kind.TEXT, "The wheelset id, kept exactly as written.", required=True),
-    _num("diameter_mm", "mm", "Wheel diameter now.", required=True, plausible="diameter_mm"),
+    _num("diameter_mm", "mm", "Wheel diameter now.", required=True, plausible=DIAMETER_MM),
     _num("speed_kmh", "km/h", "The speed level the wheelset runs at (one of speed_levels_kmh).", required=True,
-         plausible="speed_kmh"),
+         plausible=SPEED_KMH),
     _num("km_since_reprofile", "km", "Distance since its last turning.", sign="nonnegative",
-         plausible="km_since_reprofile"),
+         plausible=KM_SINCE_REPROFILE),
     Key("trainset", Kind.TEXT, "The trainset it belongs to (or structure.id_pattern)."),
     Key("car", Kind.TEXT, "Its car in the trainset."),
     Key("bogie", Kind.TEXT, "Its bogie in the car."),
@@ -557,10 +554,10 @@ FLEET_KEYS: tuple[Key, ...] = (
         "risk.measured_polygon_db are flagged."),
     Key("speed_levels_kmh", Kind.CUSTOM, "The speed levels the operator may choose from.", "km/h",
         required=True, parse=economics.speed_levels, schema={"anyOf": [{"type": "array", "minItems": 1,
-        "uniqueItems": True, "items": {"type": "number", "minimum": PLAUSIBLE["speed_kmh"][0],
-        "maximum": PLAUSIBLE["speed_kmh"][1]}}, economics.DEMAND_SCHEMA]}),
+        "uniqueItems": True, "items": {"type": "number", "minimum": SPEED_KMH.low,
+        "maximum": SPEED_KMH.high}}, economics.DEMAND_SCHEMA]}),
     _num("speed_variation_kmh", "km/h", "Uniform +- band of speed about each level (0: the paper's constant "
-         "speed).", default=d.SPEED_VARIATION_KMH, sign="nonnegative", plausible="speed_sd_kmh"),
+         "speed).", default=d.SPEED_VARIATION_KMH, sign="nonnegative", plausible=SPEED_SPREAD_KMH),
     Key("speed_profile", Kind.CUSTOM, "Per level (or 'default'): exactly one of uniform_kmh, sd_kmh, "
         "histogram_csv.", keys=PROFILE_KEYS, schema={"type": ["object", "null"],
         "propertyNames": {"anyOf": [{"const": "default"}, {"pattern": "^[0-9]+([.][0-9]+)?$"}]},
@@ -586,7 +583,7 @@ FLEET_KEYS: tuple[Key, ...] = (
     Key("wheelset_defaults", Kind.SECTION, "Fleet-wide values for wheelset fields the records really lack.",
         default={}, keys=WHEELSET_DEFAULT_KEYS),
     _num("max_operating_speed_kmh", "km/h", "A maximum operating speed below the vehicle file's (a line's or "
-         "an operator's limit).", plausible="speed_kmh"),
+         "an operator's limit).", plausible=SPEED_KMH),
     Key("costs", Kind.CUSTOM, "The prices of the plan's decisions (EUR; each not given keeps its default).",
         parse=economics.costs_from_mapping, schema=economics.costs_schema()),
     Key("policy", Kind.CUSTOM, "Turning targets: rule (the default), optimal or routine (docs/decisions.md).",

@@ -2,9 +2,9 @@
 (trainset, car, bogie from columns or from the id), each problem an :class:`~wheelmaint.errors.InputError`
 naming the file, the line (or cell) and the wheelset.
 
-The fields and their ranges are :data:`~wheelmaint.fleet.schema.WHEELSET_FIELDS` and
-:data:`~wheelmaint.fleet.schema.PLAUSIBLE`; this module reads them row by row (inline) or column by
-column (a table of text cells), which the key-by-key validator of the schema does not do.
+The fields and their ranges are :data:`~wheelmaint.fleet.schema.WHEELSET_FIELDS`; this module reads them
+row by row (inline) or column by column (a table of text cells), which the key-by-key validator of the
+schema does not do.
 """
 
 from __future__ import annotations
@@ -23,13 +23,15 @@ from ..io.csvread import CsvTable, parse_numbers, read_csv_table
 from ..io.text import cell_problem, id_problem
 from ..io.xlsxread import is_workbook, read_sheet_table
 from ..io.yamlio import YamlDocument
-from .schema import PLAUSIBLE, WHEELSET_FIELDS, checked_number, plausible
+from .ranges import Range
+from .schema import WHEELSET_FIELDS, checked_number
 
 __all__ = [
     "WHEELSET_COLUMNS",
     "STRUCTURE_COLUMNS",
     "MAX_CSV_BYTES",
     "NEW_WHEEL_TOLERANCE_MM",
+    "NUMBER_RANGES",
     "inline_wheelsets",
     "table_wheelsets",
     "fleet_structure",
@@ -48,6 +50,8 @@ NEW_WHEEL_TOLERANCE_MM = 2.0
 #: columns) is text, read as the exact characters written.
 NUMBER_FIELDS = ("diameter_mm", "speed_kmh", "km_since_reprofile")
 _NUMBER_SPECS = tuple(k for k in WHEELSET_FIELDS if k.name in NUMBER_FIELDS)
+#: The plausible range of each number field (the schema's, by field name; a measurement campaign's too).
+NUMBER_RANGES: dict[str, Range] = {k.name: k.plausible for k in _NUMBER_SPECS if k.plausible is not None}
 
 
 def _missing_hint(key: str) -> str:
@@ -110,8 +114,7 @@ def _wheelset_row(item: dict, where: Callable[[str], str], defaults: dict[str, f
                 value = float(value)
             except ValueError:
                 raise InputError(f"{where(key)}: {key} must be a number, got {value!r}") from None
-        assert spec.plausible is not None, key
-        row[key] = plausible(where(key), key, checked_number(where(key), key, value, spec.sign), spec.plausible)
+        row[key] = NUMBER_RANGES[key].check(where(key), key, checked_number(where(key), key, value, spec.sign))
     for key, value in item.items():
         if key in row:
             continue
@@ -211,12 +214,8 @@ def table_wheelsets(path: Path, dialect: str, defaults: dict[str, float], sheet:
         out["km_since_reprofile"] = default
     if default is not None:
         out["_default_km_since_reprofile"] = empty
-    for key in ("diameter_mm", "speed_kmh", "km_since_reprofile"):
-        low, high, why = PLAUSIBLE[key]
-        bad = ~((out[key] >= low) & (out[key] <= high))
-        if bad.any():
-            i = int(np.argmax(bad.to_numpy()))
-            raise InputError(f"{table.cell(i, key)}: {label(i)}: {key} = {out[key].iloc[i]:g} is not plausible ({why})")
+    for key, plausible in NUMBER_RANGES.items():
+        plausible.check_column(out[key].to_numpy(dtype=float), key, lambda i: f"{table.cell(i, key)}: {label(i)}")  # noqa: B023 (called here)
     for column in table.columns:
         if column not in WHEELSET_COLUMNS:
             _refuse_near_miss(
