@@ -8,7 +8,16 @@ from typing import Annotated
 import typer
 
 from . import common
-from .options import AtlasOption, CsvDialectOption, JsonOption, VehicleOption, WearLaw, WearLawOption, atlas_choice
+from .options import (
+    AtlasOption,
+    CsvDialectOption,
+    JsonOption,
+    OutOption,
+    VehicleOption,
+    WearLaw,
+    WearLawOption,
+    atlas_choice,
+)
 from .root import app
 
 MeasurementsArgument = Annotated[
@@ -20,7 +29,6 @@ MeasurementsArgument = Annotated[
         show_default=False,
     ),
 ]
-FitOutOption = Annotated[Path, typer.Option("--out", help="Report directory (written atomically).")]
 HeldSpeedVariationOption = Annotated[
     float,
     typer.Option(
@@ -62,7 +70,7 @@ CompareReadingOption = Annotated[
 @app.command("fit-frequency")
 def fit_frequency_command(
     measurements_csv: MeasurementsArgument,
-    out: FitOutOption = Path("wheelmaint-fit"),
+    out: OutOption = Path("wheelmaint-fit"),
     vehicle: VehicleOption = "crh3",
     wear_law: WearLawOption = WearLaw.paper,
     atlas: AtlasOption = "shipped",
