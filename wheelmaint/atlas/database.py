@@ -21,6 +21,7 @@ import pandas as pd
 from ..errors import InputError
 from ..laws.names import WEAR_LAWS
 from ..parameters import VehicleParameters
+from ..ranges import Range
 from ..wear.fingerprint import model_version
 from ..wear.growth import FAMILIES, GrowthSettings
 
@@ -30,16 +31,14 @@ ATLAS_FORMAT = 1
 
 @dataclass(frozen=True)
 class Column:
-    """One column of the growth table: its SQL type, whether it may be NULL, and for a number the range
-    [``low``, ``high``] it may hold, with ``why`` (the reason an error names). An INTEGER column must hold
-    whole numbers; the TEXT column (``wear_law``) is checked against the wear laws."""
+    """One column of the growth table: its SQL type, whether it may be NULL, and for a number the
+    :class:`~wheelmaint.ranges.Range` it may hold (with the reason an error names). An INTEGER column must
+    hold whole numbers; the TEXT column (``wear_law``) is checked against the wear laws."""
 
     name: str
     sql_type: str
     nullable: bool
-    low: float = -math.inf
-    high: float = math.inf
-    why: str = ""
+    plausible: Range | None = None
 
     @property
     def sql(self) -> str:
@@ -47,35 +46,45 @@ class Column:
         return f'"{self.name}" {self.sql_type}' + ("" if self.nullable else " NOT NULL")
 
 
+# the ranges several columns share
+_FLAG = Range(0.0, 1.0, "0 or 1")
+_DETUNING = Range(-1.0, 1.0, "a detuning within +-1 order")
 #: The growth table, one row per column, in the file's order. Growth and phase are bounded by what the model
 #: can produce (the shipped CRH3 atlas stays within 85 e-folds/mm and 74 rad/mm; 1,000 leaves a wide margin),
 #: the rest by what the grid and the measurement are.
 COLUMNS: tuple[Column, ...] = (
-    Column("speed_kmh", "REAL", False, 1.0, 1000.0, "a grid speed of 1-1,000 km/h"),
+    Column("speed_kmh", "REAL", False, Range(1.0, 1000.0, "a grid speed of 1-1,000 km/h")),
     Column("wear_law", "TEXT", False),
     Column(
-        "family", "INTEGER", False, min(FAMILIES), max(FAMILIES), f"an order family {min(FAMILIES)}-{max(FAMILIES)}"
+        "family",
+        "INTEGER",
+        False,
+        Range(min(FAMILIES), max(FAMILIES), f"an order family {min(FAMILIES)}-{max(FAMILIES)}"),
     ),
-    Column("coincident", "INTEGER", False, 0.0, 1.0, "0 or 1"),
-    Column("nominal_detuning", "REAL", False, -1.0, 1.0, "a detuning within +-1 order"),
-    Column("detuning", "REAL", True, -1.0, 1.0, "a detuning within +-1 order"),
-    Column("order", "INTEGER", False, 1.0, 10_000.0, "a polygon order of 1-10,000"),
-    Column("diameter_mm", "REAL", False, 100.0, 3000.0, "a wheel diameter of 100-3,000 mm"),
-    Column("order_ratio", "REAL", True, 0.0, 10_000.0, "an order ratio of 0-10,000"),
-    Column("model_frequency_hz", "REAL", False, 1e-3, 1e5, "a frequency of 0.001 Hz-100 kHz"),
-    Column("in_band", "INTEGER", False, 0.0, 1.0, "0 or 1"),
-    Column("resolved", "INTEGER", False, 0.0, 1.0, "0 or 1"),
-    Column("efolds_per_mm", "REAL", True, -1000.0, 1000.0, "a growth the model can produce, |e-folds/mm| <= 1,000"),
-    Column("phase_rad_per_mm", "REAL", True, -10_000.0, 10_000.0, "a phase drift of |rad/mm| <= 10,000"),
-    Column("seed_free_um_per_mm", "REAL", True, 0.0, 1e6, "a seed-free amplitude of 0-1e6 um/mm"),
-    Column("revolutions", "INTEGER", True, 0.0, 1e9, "0-1e9 revolutions"),
-    Column("radial_wear_um", "REAL", True, 0.0, 1e6, "a radial wear of 0-1e6 um"),
+    Column("coincident", "INTEGER", False, _FLAG),
+    Column("nominal_detuning", "REAL", False, _DETUNING),
+    Column("detuning", "REAL", True, _DETUNING),
+    Column("order", "INTEGER", False, Range(1.0, 10_000.0, "a polygon order of 1-10,000")),
+    Column("diameter_mm", "REAL", False, Range(100.0, 3000.0, "a wheel diameter of 100-3,000 mm")),
+    Column("order_ratio", "REAL", True, Range(0.0, 10_000.0, "an order ratio of 0-10,000")),
+    Column("model_frequency_hz", "REAL", False, Range(1e-3, 1e5, "a frequency of 0.001 Hz-100 kHz")),
+    Column("in_band", "INTEGER", False, _FLAG),
+    Column("resolved", "INTEGER", False, _FLAG),
+    Column(
+        "efolds_per_mm", "REAL", True, Range(-1000.0, 1000.0, "a growth the model can produce, |e-folds/mm| <= 1,000")
+    ),
+    Column("phase_rad_per_mm", "REAL", True, Range(-10_000.0, 10_000.0, "a phase drift of |rad/mm| <= 10,000")),
+    Column("seed_free_um_per_mm", "REAL", True, Range(0.0, 1e6, "a seed-free amplitude of 0-1e6 um/mm")),
+    Column("revolutions", "INTEGER", True, Range(0.0, 1e9, "0-1e9 revolutions")),
+    Column("radial_wear_um", "REAL", True, Range(0.0, 1e6, "a radial wear of 0-1e6 um")),
 )
 GROWTH_COLUMNS = tuple(c.name for c in COLUMNS)
 #: What each number column of the growth table may hold: (integer?, low, high, NULL allowed?, why), from
 #: :data:`COLUMNS`.
 ATLAS_RANGES: dict[str, tuple[bool, float, float, bool, str]] = {
-    c.name: (c.sql_type == "INTEGER", c.low, c.high, c.nullable, c.why) for c in COLUMNS if c.sql_type != "TEXT"
+    c.name: (c.sql_type == "INTEGER", c.plausible.low, c.plausible.high, c.nullable, c.plausible.why)
+    for c in COLUMNS
+    if c.plausible is not None
 }
 
 

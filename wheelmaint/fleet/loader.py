@@ -4,7 +4,7 @@ Every problem is an :class:`~wheelmaint.errors.InputError` naming the file, the 
 field. Each key's kind, default, unit, range and reason are one table,
 :data:`~wheelmaint.fleet.schema.FLEET_KEYS`, read by one validator
 (:func:`~wheelmaint.fleet.schema.read_section`): numbers are checked as numbers (finite, positive
-where they must be) and for physical plausibility (each key's :class:`~wheelmaint.fleet.ranges.Range`),
+where they must be) and for physical plausibility (each key's :class:`~wheelmaint.ranges.Range`),
 each range with its reason in the message. This module adds what needs more than one key: the vehicle
 (its f2, its maximum speed), the wheel life, the speed profiles of the levels, the wheelsets
 (:mod:`~wheelmaint.fleet.wheelsets`) and the trainsets the turning cycle names. A diameter outside the

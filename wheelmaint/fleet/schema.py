@@ -28,9 +28,9 @@ from ..errors import InputError
 from ..io.csvread import CSV_DIALECTS
 from ..io.yamlio import YamlDocument
 from ..laws.names import DEFAULT_WEAR_LAW, WEAR_LAWS
+from ..ranges import Range
 from . import defaults as d
 from . import economics, uncertainty
-from .ranges import Range
 
 __all__ = [
     "Kind",

@@ -23,7 +23,7 @@ from ..io.csvread import CsvTable, parse_numbers, read_csv_table
 from ..io.text import cell_problem, id_problem
 from ..io.xlsxread import is_workbook, read_sheet_table
 from ..io.yamlio import YamlDocument
-from .ranges import Range
+from ..ranges import Range
 from .schema import WHEELSET_FIELDS, checked_number
 
 __all__ = [

@@ -10,7 +10,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from wheelmaint.errors import InputError
-from wheelmaint.fleet.ranges import Range
+from wheelmaint.ranges import Range
 
 SPREAD = Range(0.0, 30.0, "a speed spread of 0-30 km/h about the level")
 

@@ -3,7 +3,8 @@
 The fleet schema (:mod:`wheelmaint.fleet.schema`) gives each number key its range in the key's row, or
 one of the ranges several keys share; every check of a fleet value, a wheelset column or a measurement
 column against its range goes through :meth:`Range.check` (one message: ``where: name = value is not
-plausible (why)``).
+plausible (why)``). The growth table of an atlas gives each column its range the same way
+(:data:`wheelmaint.atlas.database.COLUMNS`).
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from ..errors import InputError
+from .errors import InputError
 
 if TYPE_CHECKING:
     import numpy as np
@@ -23,7 +24,7 @@ __all__ = ["Range"]
 @dataclass(frozen=True)
 class Range:
     """A physically plausible closed range of a number, ``low <= value <= high``, and why: a value outside
-    is refused at load time with the reason in the message (a key's :attr:`Key.plausible`).
+    is refused with the reason in the message (a fleet key's or an atlas column's ``plausible``).
 
     Parameters
     ----------
