@@ -29,6 +29,7 @@ _API = {
     "write_plan": "report.writer",
     "write_csv": "io.tables",
     "compute_windows": "planning.planner",
+    "CurveSource": "planning.curve_source",
     "SpeedProfile": "fleet.speed",
     "RiskThresholds": "fleet.defaults",
     # roundness measurements and the f2 fit

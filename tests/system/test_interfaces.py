@@ -34,6 +34,7 @@ GROUP = typer.main.get_command(app)
 #: What planner scripts may import from ``wheelmaint``. A change here is a change of the public API:
 #: say so in the CHANGELOG.
 PUBLIC_API = [
+    "CurveSource",
     "Fleet",
     "FleetPlan",
     "FixedFrequency",
