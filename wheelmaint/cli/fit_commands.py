@@ -8,7 +8,16 @@ from typing import Annotated
 import typer
 
 from . import common
-from .options import AtlasOption, CsvDialectOption, JsonOption, VehicleOption, WearLaw, WearLawOption, atlas_choice
+from .options import (
+    AtlasOption,
+    CsvDialectOption,
+    JsonOption,
+    OutOption,
+    VehicleOption,
+    WearLaw,
+    WearLawOption,
+    atlas_choice,
+)
 from .root import app
 
 MeasurementsArgument = Annotated[
@@ -20,7 +29,6 @@ MeasurementsArgument = Annotated[
         show_default=False,
     ),
 ]
-FitOutOption = Annotated[Path, typer.Option("--out", help="Report directory (written atomically).")]
 HeldSpeedVariationOption = Annotated[
     float,
     typer.Option(
@@ -62,7 +70,7 @@ CompareReadingOption = Annotated[
 @app.command("fit-frequency")
 def fit_frequency_command(
     measurements_csv: MeasurementsArgument,
-    out: FitOutOption = Path("wheelmaint-fit"),
+    out: OutOption = Path("wheelmaint-fit"),
     vehicle: VehicleOption = "crh3",
     wear_law: WearLawOption = WearLaw.paper,
     atlas: AtlasOption = "shipped",
@@ -123,14 +131,13 @@ def fit_frequency_command(
 
 def _held_profile(speed_variation_kmh: float):
     """The speed profile of ``--speed-variation-kmh`` (uniform), refused outside the fleet file's plausible
-    speed spread (:data:`~wheelmaint.fleet.schema.PLAUSIBLE`, ``speed_sd_kmh``)."""
+    speed spread (:data:`~wheelmaint.fleet.schema.SPEED_SPREAD_KMH`)."""
     from ..errors import InputError
-    from ..fleet.schema import PLAUSIBLE
+    from ..fleet.schema import SPEED_SPREAD_KMH
     from ..fleet.speed import SpeedProfile
 
-    low, high, why = PLAUSIBLE["speed_sd_kmh"]
-    if not low <= speed_variation_kmh <= high:
-        raise InputError(f"--speed-variation-kmh {speed_variation_kmh:g} is not plausible ({why})")
+    if not SPEED_SPREAD_KMH.contains(speed_variation_kmh):
+        raise InputError(f"--speed-variation-kmh {speed_variation_kmh:g} is not plausible ({SPEED_SPREAD_KMH.why})")
     return SpeedProfile.uniform(speed_variation_kmh)
 
 
