@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import sys
 from pathlib import Path
@@ -78,25 +79,38 @@ def plan(
     file, line and field), 1 another failure, 130 interrupted (the previous report is left intact).
     """
     with handled_errors():
-        from .._stages import stage
-        from ..io.atomic import OutputDir
-        from ..planning.planner import plan_fleet
-        from ..report.writer import write_plan
+        from ..report.chart_worker import ChartWorker
 
-        fleet = _load_with_options(fleet_file, csv_dialect, wear_law, atlas, outputs, sets, workers)
-        # the report is locked from here (a second run into --out is refused at once), written whole, the
-        # answer printed, and only then published in one step: exit code 0 if and only if it is published
-        with OutputDir(out) as staged:
-            progress, update = progress_bar("running the model at each speed level", 1)
-            with stage("plan"), progress:
-                result = plan_fleet(fleet, workers=workers, progress=update)
-            with stage("write"):
-                written = write_plan(result, staged, command_line=["wheelmaint"] + sys.argv[1:])
-            with stage("console"), stdout_checked():
-                if json_out:
-                    print_json(_json_payload(result, written))
-                else:
-                    _print_summary(result, out, written)
+        # forked first, before pandas is imported: the chart's worker sets matplotlib up on the second core
+        # while this process loads and plans; it is killed if anything below fails or is interrupted
+        with contextlib.ExitStack() as chart_stack:
+            chart = ChartWorker.start()
+            if chart is not None:
+                chart_stack.enter_context(chart)
+            _plan_and_write(fleet_file, out, csv_dialect, wear_law, atlas, outputs, sets, workers, json_out, chart)
+
+
+def _plan_and_write(fleet_file, out, csv_dialect, wear_law, atlas, outputs, sets, workers, json_out, chart) -> None:
+    """Load, plan, write the report (the life chart by ``chart``, if there is one) and print the answer."""
+    from .._stages import stage
+    from ..io.atomic import OutputDir
+    from ..planning.planner import plan_fleet
+    from ..report.writer import write_plan
+
+    fleet = _load_with_options(fleet_file, csv_dialect, wear_law, atlas, outputs, sets, workers)
+    # the report is locked from here (a second run into --out is refused at once), written whole, the
+    # answer printed, and only then published in one step: exit code 0 if and only if it is published
+    with OutputDir(out) as staged:
+        progress, update = progress_bar("running the model at each speed level", 1)
+        with stage("plan"), progress:
+            result = plan_fleet(fleet, workers=workers, progress=update)
+        with stage("write"):
+            written = write_plan(result, staged, command_line=["wheelmaint"] + sys.argv[1:], chart=chart)
+        with stage("console"), stdout_checked():
+            if json_out:
+                print_json(_json_payload(result, written))
+            else:
+                _print_summary(result, out, written)
 
 
 def _load_with_options(fleet_file: Path, csv_dialect, wear_law, atlas, outputs, sets, workers):

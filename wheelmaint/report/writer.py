@@ -13,6 +13,7 @@ from ..io.atomic import OutputDir
 from ..io.manifest import build_manifest, manifest_text
 from ..io.tables import csv_text
 from ..planning.planner import Action, FleetPlan
+from .chart_worker import ChartWorker, draw_life_chart
 
 __all__ = ["write_plan", "manifest"]
 
@@ -45,6 +46,7 @@ def write_plan(
     figure: bool = True,
     command_line: list[str] | None = None,
     outputs: tuple[str, ...] | None = None,
+    chart: ChartWorker | None = None,
 ) -> list[Path]:
     """Write the report to ``out`` (all files or none, published as one set). Returns the paths of its files.
 
@@ -54,37 +56,51 @@ def write_plan(
     CSVs, "html" plan.html, "xlsx" plan.xlsx, "png" life_chart.png; default the fleet's
     ``outputs``, all unless the fleet file says otherwise); manifest.json is always written.
     Beside the CSVs: plan.html (:mod:`wheelmaint.report.page`, with the life chart inline when
-    ``figure``) and plan.xlsx (:mod:`wheelmaint.report.workbook`).
+    ``figure``) and plan.xlsx (:mod:`wheelmaint.report.workbook`). ``chart``: a
+    :class:`~wheelmaint.report.chart_worker.ChartWorker` started before the plan was made (the command's),
+    which then draws the life chart (or is told there is none); without one, the chart's worker is
+    started here.
     """
     chosen = set(result.fleet.outputs if outputs is None else outputs)
     if isinstance(out, OutputDir):
-        _stage_plan(result, out, figure, command_line, chosen)
+        _stage_plan(result, out, figure, command_line, chosen, chart)
         return [out.target / name for name in out.staged_names()]
     with OutputDir(out) as staged:
-        _stage_plan(result, staged, figure, command_line, chosen)
+        _stage_plan(result, staged, figure, command_line, chosen, chart)
     return staged.written
 
 
 def _stage_plan(
-    result: FleetPlan, staged: OutputDir, figure: bool, command_line: list[str] | None, chosen: set[str]
+    result: FleetPlan,
+    staged: OutputDir,
+    figure: bool,
+    command_line: list[str] | None,
+    chosen: set[str],
+    chart: ChartWorker | None,
 ) -> None:
     """Every chosen file of the report, into the staging directory of ``staged``. Where there is a second
     core, plan.xlsx and plan.html's data block (the two costliest pieces: at 100,000 wheelsets about
     11 M cells, and 40 MB of JSON to deflate) are made in forked worker processes (:func:`_fork`) while
-    this one writes the CSVs; the life chart is drawn in a third (matplotlib's import and the drawing are
-    about 1 s at 10,000 wheelsets, 3 s at 100,000); the page is then put together here around its block
-    and the chart."""
+    this one writes the CSVs; the life chart is drawn in a third (:class:`ChartWorker`, the command's
+    started before planning, with matplotlib imported by then; about 1 s at 10,000 wheelsets, 3 s at
+    100,000); the page is then put together here around its block and the chart."""
     dialect = result.fleet.csv_dialect
     workers: dict[str, tuple] = {}
+    wants_chart = bool(figure and chosen & {"png", "html"})
     try:
+        if chart is not None and not wants_chart:
+            chart.cancel()
+            chart = None
+        elif wants_chart and chart is None:
+            chart = ChartWorker.start()
+        if chart is not None:
+            chart.draw(chart_inputs(result), staged.path("life_chart.png"))
         if (os.cpu_count() or 1) > 1:
             if "xlsx" in chosen:
                 workers["plan.xlsx"] = _fork("plan.xlsx", _write_workbook, result, staged.path("plan.xlsx"))
             if "html" in chosen:
                 workers["plan.html"] = _fork("plan.html's data block", _page_block, result)
-            if figure and chosen & {"png", "html"}:
-                workers["life_chart.png"] = _fork("life_chart.png", _life_chart, result, staged.path("life_chart.png"))
-        _stage_files(result, staged, figure, command_line, chosen, dialect, workers)
+        _stage_files(result, staged, figure, command_line, chosen, dialect, workers, chart)
         if "plan.xlsx" in workers:
             with stage("plan.xlsx (waiting)"):
                 _join(workers.pop("plan.xlsx"))
@@ -94,6 +110,8 @@ def _stage_plan(
         for process, _ in workers.values():
             process.kill()
             process.join()
+        if chart is not None:
+            chart.kill()
         raise
 
 
@@ -165,9 +183,10 @@ def _stage_files(
     chosen: set[str],
     dialect: str,
     workers: dict[str, tuple],
+    chart: ChartWorker | None,
 ) -> None:
     """The CSVs, manifest.json, the life chart and plan.html into the staging directory (plan.html's data
-    block from its worker in ``workers``, if it has one)."""
+    block from its worker in ``workers``, if it has one; the chart from ``chart``, if there is one)."""
     if "csv" in chosen:
         for name, table in (
             ("plan.csv", result.plan),
@@ -183,13 +202,13 @@ def _stage_files(
                     staged.write_text(name, csv_text(table, dialect=dialect))
     with stage("manifest.json"):
         staged.write_text("manifest.json", manifest_text(manifest(result, command_line)))
-    chart = None
+    png = None
     if figure and chosen & {"png", "html"}:  # the page inlines the chart
-        if "life_chart.png" in workers:
+        if chart is not None:
             with stage("life_chart.png (waiting)"):
-                chart = _join(workers.pop("life_chart.png"))
+                png = chart.result()
         else:
-            chart = _life_chart(result, staged.path("life_chart.png"))
+            png = _life_chart(result, staged.path("life_chart.png"))
         if "png" not in chosen:
             staged.path("life_chart.png").unlink()
     pareto = _pareto(result, staged, chosen) if figure else None  # issue 25
@@ -201,7 +220,7 @@ def _stage_files(
             with stage("plan.html (waiting)"):
                 block = _join(workers.pop("plan.html"))
         with stage("plan.html"):
-            staged.write_text("plan.html", plan_html(result, chart_png=chart, pareto_png=pareto, block=block))
+            staged.write_text("plan.html", plan_html(result, chart_png=png, pareto_png=pareto, block=block))
 
 
 def _pareto(result: FleetPlan, staged: OutputDir, chosen: set[str]) -> bytes | None:
@@ -219,11 +238,11 @@ def _pareto(result: FleetPlan, staged: OutputDir, chosen: set[str]) -> bytes | N
     return data
 
 
-def _life_chart(result: FleetPlan, path: Path) -> bytes:
-    """Draw the life chart to ``path`` (each wheelset at the level the plan gives its trainset; its level
-    now where the plan gives none: a trainset whose wheelsets are all replaced). Returns the PNG."""
-    from ..plots import plot_life_chart
-
+def chart_inputs(result: FleetPlan) -> tuple:
+    """The life chart's inputs for :func:`~wheelmaint.report.chart_worker.draw_life_chart`: (windows,
+    one row per wheelset, new and worn-out diameters [mm]). Each wheelset is drawn at the level the plan
+    gives its trainset; at its level now where the plan gives none (a trainset whose wheelsets are all
+    replaced)."""
     plan = result.plan
     points = pd.DataFrame(
         {
@@ -236,8 +255,9 @@ def _life_chart(result: FleetPlan, path: Path) -> bytes:
             | (plan["current_risk"] == "high").to_numpy(),
         }
     )
-    with stage("life_chart.png"):
-        plot_life_chart(
-            result.windows, path, result.fleet.new_diameter_mm, result.fleet.limit_diameter_mm, fleet=points
-        )
-    return path.read_bytes()
+    return result.windows, points, result.fleet.new_diameter_mm, result.fleet.limit_diameter_mm
+
+
+def _life_chart(result: FleetPlan, path: Path) -> bytes:
+    """Draw the life chart of ``result`` to ``path`` in this process; returns the PNG."""
+    return draw_life_chart(chart_inputs(result), path)
