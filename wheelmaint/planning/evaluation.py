@@ -70,10 +70,10 @@ class FrequencyBelief:
         """(offsets [Hz], weights) of the f2 scenarios about the nominal value; the middle one is 0."""
         if self.sd_hz <= 0:
             return np.zeros(1), np.ones(1)
-        from scipy.special import ndtri  # the normal quantile (scipy.stats costs ~1 s of import); here, not at start
+        from statistics import NormalDist  # the normal quantile without scipy.special's import (0.15 s)
 
         q = (np.arange(F2_NODES) + 0.5) / F2_NODES
-        return self.sd_hz * ndtri(q), np.full(F2_NODES, 1.0 / F2_NODES)
+        return self.sd_hz * np.array([NormalDist().inv_cdf(p) for p in q.tolist()]), np.full(F2_NODES, 1.0 / F2_NODES)
 
     def nominal_at(self, model_hz: float) -> float:
         """The nominal f2 at a level whose model f2 is ``model_hz`` [Hz]."""
