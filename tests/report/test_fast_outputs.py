@@ -83,6 +83,21 @@ def test_csv_text_column_by_column_is_pandas_to_csv(frame, dialect):
     assert csv_text(frame, dialect=dialect) == _csv_text_by_pandas(round_for_output(frame), fmt.delimiter, fmt.decimal)
 
 
+# texts with separators, CR and LF but no quote and no formula start: the quick quoting path (no factorising)
+quoting_only_cells = st.one_of(st.none(), st.text(st.sampled_from(list("ab ,;\r\n.x1'")), max_size=8))
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.lists(quoting_only_cells, min_size=1, max_size=12), st.sampled_from(["standard", "eu"]))
+def test_csv_text_of_texts_needing_only_quotes_is_pandas_to_csv(cells, dialect):
+    from wheelmaint.io.csvread import dialect_format
+    from wheelmaint.io.tables import _csv_text_by_pandas, round_for_output
+
+    frame = pd.DataFrame({"reason": cells, "id": [f"w{i}" for i in range(len(cells))]})
+    fmt = dialect_format(dialect)
+    assert csv_text(frame, dialect=dialect) == _csv_text_by_pandas(round_for_output(frame), fmt.delimiter, fmt.decimal)
+
+
 # no control characters: Excel reads them back from _xHHHH_ escapes, openpyxl does not (the loader refuses them in ids)
 text = st.text(st.characters(codec="utf-8", exclude_categories=["Cs", "Cc"]), max_size=12)
 

@@ -31,6 +31,7 @@ __all__ = ["csv_text", "write_csv", "FLOAT_FORMAT", "float_texts", "neutralise_c
 #: Floats of columns no rule names are written with 8 significant digits.
 FLOAT_FORMAT = "%.8g"
 _FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
+_FORMULA_FIRST = frozenset(_FORMULA_START)
 
 
 def neutralise_cell(value: Any) -> Any:
@@ -126,22 +127,23 @@ def _column_cells(series: pd.Series, delimiter: str, decimal: str) -> list[str] 
         return None
     missing = pd.isna(texts)
     present = texts[~missing].tolist()
-    # one search over the whole column finds whether any cell needs a quote or a neutralising quote
-    # (a NUL inside a cell can only make the search say yes, and the careful way below is then taken)
-    joined = "\x00" + "\x00".join(present)
-    if not _needs_care(joined, delimiter):
+    # one search over the whole column for each character that needs a quote, and the cells' first
+    # characters for a formula's (a substring search for NUL + character is ten times slower than these)
+    joined = "\x00".join(present)
+    formula = not _FORMULA_FIRST.isdisjoint({t[:1] for t in present})
+    if not formula and '"' not in joined:
+        # nothing to neutralise and no quote to double: a cell is quoted where it holds the delimiter, CR or
+        # LF (as _quoted does), one test per cell, and a column of distinct texts (reasons) is not factorised
+        if any(c in joined for c in (delimiter, "\r", "\n")):
+            present = [f'"{t}"' if delimiter in t or "\n" in t or "\r" in t else t for t in present]
         if not missing.any():
             return present
-        return np.where(missing, "", texts).tolist()
+        out = np.full(len(texts), "", dtype=object)
+        out[~missing] = np.array(present, dtype=object)
+        return out.tolist()
     codes, distinct = pd.factorize(texts, use_na_sentinel=True)
     cells = [_quoted(neutralise_cell(v), delimiter) for v in distinct.tolist()]
     return np.array(cells + [""], dtype=object)[codes].tolist()  # code -1 (missing): the last, ""
-
-
-def _needs_care(joined: str, delimiter: str) -> bool:
-    """Whether a cell of the joined column (each cell after a NUL) needs a quote (the delimiter, a quote, CR,
-    LF) or a neutralising quote (a formula's first character at its start)."""
-    return any(c in joined for c in (delimiter, '"', "\r", "\n")) or any("\x00" + c in joined for c in _FORMULA_START)
 
 
 def _csv_text_by_pandas(safe: pd.DataFrame, delimiter: str, decimal: str) -> str:
