@@ -438,7 +438,7 @@ def run_command(fleet: Path, out: Path, env: dict, extra: list[str] | None = Non
         stages[item["stage"]] = stages.get(item["stage"], 0.0) + item["s"]
     files = sum(stages.get(name, 0.0) for name in FILE_STAGES)
     stages["publish/other"] = stages.get("write", 0.0) - files
-    stages["start"] = wall - sum(stages.get(k, 0.0) for k in ("load", "plan", "write", "console"))
+    stages["start"] = wall - sum(stages.get(k, 0.0) for k in ("load", "plan", "write", "console", "publish"))
     cpu = usage.ru_utime + usage.ru_stime  # the process's CPU time: what the command costs whatever the load
     return {"wall": wall, "cpu": cpu, "rss": usage.ru_maxrss * 1024, "stages": stages}
 
@@ -455,7 +455,7 @@ def _command_env(tmp: Path) -> dict:
     return env
 
 
-_COLUMNS = ("wall", "cpu", "start", "load", "plan") + FILE_STAGES + ("publish/other", "console")
+_COLUMNS = ("wall", "cpu", "start", "load", "plan") + FILE_STAGES + ("publish/other", "console", "publish")
 
 
 def command_part(sizes, groupings, cold: bool = True, program: Path = WHEELMAINT) -> tuple[bool, str]:
@@ -473,7 +473,8 @@ def command_part(sizes, groupings, cold: bool = True, program: Path = WHEELMAINT
         "value.csv": "value",
         "manifest.json": "manifest",
         "life_chart.png": "chart.png",
-        "publish/other": "publish",
+        "publish/other": "write/oth",
+        "publish": "fsync+mv",
     }
     header = f"{'case':<22}{'run':>5}" + "".join(f"{short[c][:9]:>10}" for c in _COLUMNS) + f"{'peak RSS':>10}"
     print(header + "   [s]", flush=True)

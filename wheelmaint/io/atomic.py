@@ -18,6 +18,7 @@ import os
 import shutil
 import tempfile
 from pathlib import Path
+from typing import Any
 
 from ..errors import InputError, WheelmaintError
 
@@ -174,6 +175,8 @@ class OutputDir:
         self._staging: Path | None = None
         self._lock: _Lock | None = None
         self.written: list[Path] = []
+        self._syncer: Any = None  # a thread that puts each file written here on disk while the run goes on
+        self._syncing: dict[str, Any] = {}  # name -> the future of its fsync
 
     @property
     def _final(self) -> Path:
@@ -239,12 +242,28 @@ class OutputDir:
     def write_text(self, name: str, text: str) -> Path:
         target = self.path(name)
         target.write_text(text, encoding="utf-8")
+        self._sync_soon(name, target)
         return target
 
     def write_bytes(self, name: str, data: bytes) -> Path:
         target = self.path(name)
         target.write_bytes(data)
+        self._sync_soon(name, target)
         return target
+
+    def _sync_soon(self, name: str, target: Path) -> None:
+        """Put the file on disk in a background thread (fsync waits for the disk, not for the interpreter
+        lock), so that publishing need not wait for it: at 100,000 wheelsets the report is about 220 MB."""
+        if self._syncer is None:
+            from concurrent.futures import ThreadPoolExecutor
+
+            self._syncer = ThreadPoolExecutor(max_workers=1, thread_name_prefix="wheelmaint-fsync")
+        self._syncing[str(Path(name))] = self._syncer.submit(_fsync_file, target)
+
+    def _stop_syncing(self) -> None:
+        if self._syncer is not None:
+            self._syncer.shutdown(wait=True, cancel_futures=True)
+            self._syncer = None
 
     def staged_names(self) -> list[str]:
         """The report's files written so far, relative to the report directory (sorted)."""
@@ -252,12 +271,22 @@ class OutputDir:
         return sorted(str(p.relative_to(self._staging)) for p in self._staging.rglob("*") if p.is_file())
 
     def _publish(self) -> None:
+        from .._stages import stage
+
+        with stage("publish"):
+            self._publish_staged()
+
+    def _publish_staged(self) -> None:
         assert self._staging is not None
         final = self._final
         names = self.staged_names()
-        for name in names:  # on disk before they are published
-            with open(self._staging / name, "rb") as handle:
-                os.fsync(handle.fileno())
+        for name in names:  # on disk before they are published (most already are, by the syncing thread)
+            syncing = self._syncing.pop(name, None)
+            if syncing is not None:
+                syncing.result()
+            else:
+                _fsync_file(self._staging / name)
+        self._stop_syncing()
         os.chmod(self._staging, 0o777 & ~_umask())  # mkdtemp makes it 0700; a report folder is not private
         if not final.exists():
             os.rename(self._staging, final)
@@ -282,8 +311,15 @@ class OutputDir:
                         f"{self.target}: cannot publish the report: {exc_publish.strerror or exc_publish}"
                     ) from None
         finally:
+            self._stop_syncing()
             shutil.rmtree(self._staging, ignore_errors=True)  # after a swap: the previous report
             self._lock.release()
+
+
+def _fsync_file(path: Path) -> None:
+    """Wait until the file's data is on disk."""
+    with open(path, "rb") as handle:
+        os.fsync(handle.fileno())
 
 
 def _umask() -> int:
