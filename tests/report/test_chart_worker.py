@@ -142,3 +142,13 @@ def test_the_plan_command_stops_the_worker_when_planning_is_interrupted(capsys, 
     assert info.value.code == 130, capsys.readouterr().err
     assert multiprocessing.active_children() == []  # the chart's worker was killed and reaped
     assert not out.exists() or not any(out.iterdir())  # no report, no half-written chart
+
+
+def test_no_process_to_be_had_means_the_chart_is_drawn_in_line(monkeypatch):
+    import multiprocessing.context
+
+    def refused(self):
+        raise BlockingIOError(11, "Resource temporarily unavailable")
+
+    monkeypatch.setattr(multiprocessing.context.ForkProcess, "start", refused)
+    assert ChartWorker.start() is None

@@ -45,7 +45,8 @@ class ChartWorker:
 
     @classmethod
     def start(cls) -> ChartWorker | None:
-        """Fork the worker (None where there is one core only: the chart is then drawn in line)."""
+        """Fork the worker (None where there is one core only, or no process can be forked: the chart is
+        then drawn in line)."""
         if (os.cpu_count() or 1) < 2:
             return None
         import multiprocessing
@@ -53,8 +54,13 @@ class ChartWorker:
         context = multiprocessing.get_context("fork")
         ours, theirs = context.Pipe(duplex=True)
         process = context.Process(target=_serve, args=(theirs, ours, os.getpid()), daemon=True)
-        process.start()
-        theirs.close()
+        try:
+            process.start()
+        except OSError:  # no process to be had (a limit on processes, memory): the chart is drawn in line
+            ours.close()
+            return None
+        finally:
+            theirs.close()
         return cls(process, ours)
 
     def draw(self, inputs: tuple, path: Path) -> None:
