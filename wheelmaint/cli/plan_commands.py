@@ -81,13 +81,22 @@ def plan(
     with handled_errors():
         from ..report.chart_worker import ChartWorker
 
-        # forked first, before pandas is imported: the chart's worker sets matplotlib up on the second core
-        # while this process loads and plans; it is killed if anything below fails or is interrupted
+        _import_for_plan()
+        # forked once pandas and the planner are imported (the worker shares them, it does not import them
+        # again): it sets matplotlib up on the second core while this process loads and plans, and is
+        # killed if anything below fails or is interrupted
         with contextlib.ExitStack() as chart_stack:
             chart = ChartWorker.start()
             if chart is not None:
                 chart_stack.enter_context(chart)
             _plan_and_write(fleet_file, out, csv_dialect, wear_law, atlas, outputs, sets, workers, json_out, chart)
+
+
+def _import_for_plan() -> None:
+    """The modules a plan needs, imported before the chart's worker is forked."""
+    from ..fleet import loader  # noqa: F401
+    from ..planning import planner  # noqa: F401
+    from ..report import writer  # noqa: F401
 
 
 def _plan_and_write(fleet_file, out, csv_dialect, wear_law, atlas, outputs, sets, workers, json_out, chart) -> None:

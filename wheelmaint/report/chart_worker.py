@@ -2,11 +2,11 @@
 
 Drawing life_chart.png costs matplotlib's import and its first figure's set-up (fonts, the Agg canvas:
 about 0.5 s) before the drawing itself. ``wheelmaint plan`` therefore forks this worker at its start,
-before it imports pandas or reads the fleet: the worker imports matplotlib and draws a blank figure on
-the second core while the main process loads the fleet and plans it, then waits for the chart's inputs
-(the windows and one row per wheelset, sent through a pipe once the plan is made) and draws the chart
-at once. This module imports only the standard library, so starting the worker costs the main process
-a fork.
+once pandas and the planner are imported (the worker shares them) and before it reads the fleet: the
+worker imports matplotlib and draws a blank figure on the second core while the main process loads the
+fleet and plans it, then waits for the chart's inputs (the windows and one row per wheelset, sent
+through a pipe once the plan is made) and draws the chart at once. Starting the worker costs the main
+process a fork.
 
 The worker ignores Ctrl-C (the main process handles it once, and kills the worker); it ends by itself
 within :data:`_WATCH_PERIOD_S` if the main process dies, and when told there is no chart to draw.
