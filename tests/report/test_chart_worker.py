@@ -152,3 +152,16 @@ def test_no_process_to_be_had_means_the_chart_is_drawn_in_line(monkeypatch):
 
     monkeypatch.setattr(multiprocessing.context.ForkProcess, "start", refused)
     assert ChartWorker.start() is None
+
+
+def test_no_worker_is_started_when_the_outputs_hold_no_chart(capsys, tmp_path, monkeypatch):
+    from wheelmaint.cli.app import main
+    from wheelmaint.report import chart_worker
+
+    started = []
+    monkeypatch.setattr(chart_worker.ChartWorker, "start", classmethod(lambda cls: started.append(1)))
+    out = tmp_path / "report"
+    with pytest.raises(SystemExit) as info:
+        main(["plan", str(ROOT / "configs" / "fleet-example.yaml"), "--out", str(out), "--outputs", "csv,xlsx"])
+    assert info.value.code == 0, capsys.readouterr().err
+    assert started == [] and not (out / "life_chart.png").exists() and (out / "plan.csv").exists()

@@ -86,10 +86,21 @@ def plan(
         # again): it sets matplotlib up on the second core while this process loads and plans, and is
         # killed if anything below fails or is interrupted
         with contextlib.ExitStack() as chart_stack:
-            chart = ChartWorker.start()
+            chart = ChartWorker.start() if _may_draw_chart(outputs) else None
             if chart is not None:
                 chart_stack.enter_context(chart)
             _plan_and_write(fleet_file, out, csv_dialect, wear_law, atlas, outputs, sets, workers, json_out, chart)
+
+
+def _may_draw_chart(outputs: str | None) -> bool:
+    """Whether the report may hold the life chart (life_chart.png, or plan.html, which inlines it): not
+    when --outputs leaves both out (the fleet file's own ``outputs`` is read later; a worker it makes
+    needless is told to end)."""
+    if outputs is None:
+        return True
+    from ..fleet.loader import parse_outputs
+
+    return bool(set(parse_outputs(outputs, "--outputs")) & {"png", "html"})
 
 
 def _import_for_plan() -> None:
