@@ -122,30 +122,39 @@ def check_physical(
     contact_lost_steps: int,
     steps: int,
     what: str = "simulation",
+    *,
+    equilibrium_state: np.ndarray | None = None,
 ) -> None:
-    """Raise :class:`ModelError` naming the speed and parameter set when a run left the model's validity."""
-    eq = steady_sliding_equilibrium(vehicle, speed_ms).state
-    label = (
-        f"{what} at {ms_to_kmh(speed_ms):.1f} km/h, parameter set '{vehicle.name}' ({vehicle.digest()}; "
-        f"ky = {vehicle.ky / 1e6:g} MN/m, cy = {vehicle.cy / 1e3:g} kN s/m, P0 = {vehicle.p0 / 1e3:g} kN)"
-    )
+    """Raise :class:`ModelError` naming the speed and parameter set when a run left the model's validity.
+
+    ``equilibrium_state`` is the steady-sliding state at ``speed_ms`` when the caller has it (a wear run
+    checks every 50 revolutions at one speed); default: computed here.
+    """
+    eq = steady_sliding_equilibrium(vehicle, speed_ms).state if equilibrium_state is None else equilibrium_state
+
+    def label() -> str:  # only for an error: the parameter set's digest costs a hash
+        return (
+            f"{what} at {ms_to_kmh(speed_ms):.1f} km/h, parameter set '{vehicle.name}' ({vehicle.digest()}; "
+            f"ky = {vehicle.ky / 1e6:g} MN/m, cy = {vehicle.cy / 1e3:g} kN s/m, P0 = {vehicle.p0 / 1e3:g} kN)"
+        )
+
     states = np.atleast_2d(states)
     if not np.all(np.isfinite(states)):
-        raise ModelError(f"{label}: the state became NaN/inf")
+        raise ModelError(f"{label()}: the state became NaN/inf")
     lateral = float(np.max(np.abs(states[:, YW] - eq[YW])))
     if lateral > MAX_LATERAL_EXCURSION_M:
         raise ModelError(
-            f"{label}: lateral excursion {lateral * 1e3:.1f} mm exceeds the "
+            f"{label()}: lateral excursion {lateral * 1e3:.1f} mm exceeds the "
             f"{MAX_LATERAL_EXCURSION_M * 1e3:g} mm the model can represent"
         )
     vertical = float(np.max(np.abs(states[:, [ZB, ZF, ZW]])))
     if vertical > MAX_VERTICAL_EXCURSION_M:
         raise ModelError(
-            f"{label}: vertical excursion {vertical * 1e3:.1f} mm exceeds {MAX_VERTICAL_EXCURSION_M * 1e3:g} mm"
+            f"{label()}: vertical excursion {vertical * 1e3:.1f} mm exceeds {MAX_VERTICAL_EXCURSION_M * 1e3:g} mm"
         )
     if steps > 0 and contact_lost_steps > MAX_CONTACT_LOSS_FRACTION * steps:
         raise ModelError(
-            f"{label}: the wheel lost contact with the rail (Fz <= 0) during "
+            f"{label()}: the wheel lost contact with the rail (Fz <= 0) during "
             f"{100.0 * contact_lost_steps / steps:.1f} % of the run; the model assumes permanent contact"
         )
 

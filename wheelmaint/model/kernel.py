@@ -66,7 +66,16 @@ from .state import (
     P_WW_THRESHOLD,
 )
 
-__all__ = ["Integration", "integrate", "integrate_high_order", "DIVERGENCE_LIMIT", "METHOD_ORDER", "KERNELS"]
+__all__ = [
+    "Integration",
+    "integrate",
+    "integrate_high_order",
+    "integrate_runs",
+    "DIVERGENCE_LIMIT",
+    "METHOD_ORDER",
+    "KERNELS",
+    "METHOD_CODES",
+]
 
 #: States beyond this magnitude are taken as divergence (metres, m/s): a wheelset ten metres
 #: off or at 10 m/s relative to its equilibrium is no longer the modelled physics.
@@ -493,5 +502,39 @@ def integrate_high_order(
     return Integration(trajectory, steps_done, min_fz, lost)
 
 
+@njit
+def integrate_runs(
+    starts: Array,
+    ends: Array,
+    dt: float,
+    n_steps: int,
+    packed: Array,
+    profiles: Array,
+    wears: Array,
+    method_code: int,
+    steps_done: Array,
+    min_fz: Array,
+    contact_lost_steps: Array,
+) -> None:
+    """Several independent runs of ``n_steps`` from t = 0 in one call, run r as :func:`integrate`
+    (``method_code`` 0) or :func:`integrate_high_order` (1) runs it, bit for bit.
+
+    Row r of ``starts``, ``packed``, ``profiles`` and ``wears`` is run r's start state, parameters,
+    profile and wear accumulator; its end state goes to row r of ``ends``, and its steps completed,
+    smallest normal force [N] and steps with Fz <= 0 to ``steps_done[r]``, ``min_fz[r]`` and
+    ``contact_lost_steps[r]``. For a loop that runs many short runs side by side (the seeded wear
+    runs of a growth point, revolution by revolution), one call instead of one per run.
+    """
+    for r in range(starts.shape[0]):
+        run = _drive(starts[r], 0.0, dt, n_steps, packed[r], profiles[r], n_steps, wears[r], method_code)
+        traj, done, fz, lost = run
+        ends[r] = traj[traj.shape[0] - 1]
+        steps_done[r] = done
+        min_fz[r] = fz
+        contact_lost_steps[r] = lost
+
+
 #: The kernels by method name, as the wear settings name them (``WearSettings.method``).
 KERNELS = {"rk4": integrate, "dop853": integrate_high_order}
+#: The code :func:`integrate_runs` takes for each method name.
+METHOD_CODES = {"rk4": _RK4, "dop853": _DOP853}

@@ -59,6 +59,7 @@ __all__ = [
     "Stage",
     "WearResult",
     "run_wear",
+    "run_wear_many",
     "spin_up",
     "profile_spectrum",
     "service_wear_per_revolution_m",
@@ -220,13 +221,14 @@ class WearResult:
 
 def _low_pass(profile: np.ndarray, max_order: int) -> tuple[np.ndarray, np.ndarray]:
     """The profile without orders above ``max_order`` and without its mean, and its spectrum
-    (:func:`profile_spectrum`), from one transform."""
+    (:func:`profile_spectrum`), from one transform; a 2-D ``profile`` is one profile per row."""
     c = np.fft.rfft(profile)
-    c[max_order + 1 :] = 0.0
-    c[0] = 0.0  # out-of-roundness only; uniform wear is booked separately
-    spectrum = c[: MAX_REPORTED_ORDER + 1] / profile.size
-    spectrum[1:] *= 2.0
-    return np.fft.irfft(c, n=profile.size), spectrum
+    c[..., max_order + 1 :] = 0.0
+    c[..., 0] = 0.0  # out-of-roundness only; uniform wear is booked separately
+    points = profile.shape[-1]
+    spectrum = c[..., : MAX_REPORTED_ORDER + 1] / points
+    spectrum[..., 1:] *= 2.0
+    return np.fft.irfft(c, n=points), spectrum
 
 
 def service_wear_per_revolution_m(rate_mm_per_10k_km: float, diameter_m: float) -> float:
@@ -328,67 +330,98 @@ def _wear_revolutions(
     vehicle: VehicleParameters,
     stages: Sequence[Stage],
     settings: WearSettings,
-    x: np.ndarray,
-    profile: np.ndarray,
-    calibration: float,
+    xs: Sequence[np.ndarray],
+    profiles: Sequence[np.ndarray],
+    calibrations: Sequence[float],
     progress: Callable[[int, int], None] | None,
-) -> WearResult:
-    """Run ``stages`` revolution by revolution from state ``x`` and ``profile``, the worn and filtered profile
-    fed back into the contact after each revolution (eqs. 5, 15-19), and record the run."""
+) -> list[WearResult]:
+    """Run ``stages`` revolution by revolution from each state ``xs[r]`` and profile ``profiles[r]``, the worn
+    and filtered profile fed back into the contact after each revolution (eqs. 5, 15-19), and record each run.
+
+    The runs are independent (run r is what it would be alone, bit for bit); they go side by side so that a
+    revolution of all of them is one kernel call and one pair of transforms (the seeded runs of a growth
+    point: the loop's own cost per revolution was a third of a run's). ``progress`` counts revolutions.
+    """
+    from ..analysis.stability import steady_sliding_equilibrium
     from ..analysis.timedomain import check_physical
+    from ..model.kernel import METHOD_CODES, integrate_runs
     from ..model.profile import profile_spectrum
 
-    start_profile = profile.copy()
-    wear_scale = calibration * settings.acceleration
+    _kernel(settings)  # an unknown method is an InputError here, as for a single run
+    method = METHOD_CODES[settings.method]
+    runs = len(xs)
+    profile = np.array(profiles, dtype=float).reshape(runs, -1)
+    start_profiles = profile.copy()
+    wear_scales = [c * settings.acceleration for c in calibrations]
     total = sum(stage.revolutions for stage in stages)
-    spectra = np.empty((total + 1, MAX_REPORTED_ORDER + 1), dtype=complex)
-    spectra[0] = profile_spectrum(profile)
-    mean_wear = np.zeros(total + 1)
+    spectra = np.empty((runs, total + 1, MAX_REPORTED_ORDER + 1), dtype=complex)
+    for r in range(runs):
+        spectra[r, 0] = profile_spectrum(profile[r])
+    mean_wear = np.zeros((runs, total + 1))
     stage_index = np.empty(total, dtype=int)
-    stage_profiles = []
-    booked = np.zeros(profile.size)
-    min_fz = np.inf
-    lost_steps = 0
+    stage_profiles: list[list[np.ndarray]] = [[] for _ in range(runs)]
+    booked = np.zeros(profile.shape)
+    x = np.array(xs, dtype=float).reshape(runs, -1)
+    x_end = np.empty_like(x)
+    done = np.zeros(runs, dtype=np.int64)
+    fz_min = np.zeros(runs)
+    lost = np.zeros(runs, dtype=np.int64)
+    min_fz = np.full(runs, np.inf)
+    lost_steps = np.zeros(runs, dtype=np.int64)
     k = 0
     for s_index, stage in enumerate(stages):
-        p = pack_parameters(vehicle, RunConditions(stage.speed_ms, wear_scale=wear_scale, wear_law=settings.wear_law))
+        packed = np.array(
+            [
+                pack_parameters(vehicle, RunConditions(stage.speed_ms, wear_scale=scale, wear_law=settings.wear_law))
+                for scale in wear_scales
+            ]
+        )
         n, dt = _steps_per_revolution(vehicle, stage.speed_ms, settings.time_step_s)
+        equilibrium = steady_sliding_equilibrium(vehicle, stage.speed_ms).state  # for the checks, once a stage
         for _ in range(stage.revolutions):
             booked[:] = 0.0
-            traj, done, fz_min, lost = _kernel(settings)(x, 0.0, dt, n, p, profile, n, booked)
-            if done < n:
-                raise ModelError(
-                    f"wear run diverged in revolution {k + 1} at {stage.speed_kmh:.1f} km/h "
-                    f"(parameter set '{vehicle.name}' ({vehicle.digest()}), wear scale {wear_scale:.3g})"
-                )
-            lost_steps += int(lost)
-            if (k + 1) % 50 == 0 or lost:
-                check_physical(vehicle, stage.speed_ms, traj, lost_steps, (k + 1) * n, what="wear run")
-            min_fz = min(min_fz, fz_min)
-            x = traj[-1].copy()
-            mean_depth = booked.mean()
-            profile, spectra[k + 1] = _low_pass(profile - booked, settings.filter_max_order)
+            integrate_runs(x, x_end, dt, n, packed, profile, booked, method, done, fz_min, lost)
+            for r in range(runs):
+                if done[r] < n:
+                    raise ModelError(
+                        f"wear run diverged in revolution {k + 1} at {stage.speed_kmh:.1f} km/h "
+                        f"(parameter set '{vehicle.name}' ({vehicle.digest()}), wear scale {wear_scales[r]:.3g})"
+                    )
+                lost_steps[r] += lost[r]
+                if (k + 1) % 50 == 0 or lost[r]:
+                    check_physical(
+                        vehicle, stage.speed_ms, np.stack((x[r], x_end[r])), int(lost_steps[r]), (k + 1) * n,
+                        what="wear run", equilibrium_state=equilibrium,
+                    )  # fmt: skip
+            np.minimum(min_fz, fz_min, out=min_fz)
+            x, x_end = x_end, x
+            mean_depth = np.add.reduce(booked, axis=1) / booked.shape[1]  # booked.mean(axis=1), bit for bit
+            profile, spectra[:, k + 1] = _low_pass(profile - booked, settings.filter_max_order)
             k += 1
-            mean_wear[k] = mean_wear[k - 1] + mean_depth
+            mean_wear[:, k] = mean_wear[:, k - 1] + mean_depth
             stage_index[k - 1] = s_index
             if progress:
                 progress(k, total)
-        stage_profiles.append(profile.copy())
-    return WearResult(
-        vehicle,
-        list(stages),
-        settings,
-        start_profile,
-        profile,
-        stage_profiles,
-        spectra,
-        mean_wear,
-        stage_index,
-        calibration,
-        wear_scale,
-        x,
-        float(min_fz),
-    )
+        for r in range(runs):
+            stage_profiles[r].append(profile[r].copy())
+    return [
+        WearResult(
+            vehicle,
+            list(stages),
+            settings,
+            start_profiles[r],
+            profile[r].copy(),
+            stage_profiles[r],
+            spectra[r],
+            mean_wear[r],
+            stage_index.copy() if r else stage_index,
+            calibrations[r],
+            wear_scales[r],
+            x[r].copy(),
+            float(min_fz[r]),
+        )
+        for r in range(runs)
+    ]
 
 
 def run_wear(
@@ -434,4 +467,46 @@ def run_wear(
     else:
         x = np.array(start_state, dtype=float)
     calibration = _wear_calibration(vehicle, first.speed_ms, x, profile, settings)
-    return _wear_revolutions(vehicle, stages, settings, x, profile, calibration, progress)
+    return _wear_revolutions(vehicle, stages, settings, [x], [profile], [calibration], progress)[0]
+
+
+def run_wear_many(
+    vehicle: VehicleParameters,
+    stages: Sequence[Stage],
+    initial_profiles: Sequence[np.ndarray],
+    *,
+    settings: WearSettings = WearSettings(),
+    start_state: np.ndarray | None = None,
+) -> list[WearResult]:
+    """:func:`run_wear` from each of ``initial_profiles``, all from one start state, run side by side.
+
+    Parameters
+    ----------
+    vehicle : VehicleParameters
+    stages : sequence of Stage
+        Speed [m/s] and wheel revolutions of each stage, the same for every run.
+    initial_profiles : sequence of ndarray
+        Each run's radius deviation r(theta) [m] on the settings' grid.
+    settings : WearSettings
+    start_state : ndarray, optional
+        A state at theta = 0 of the profiles, shared by the runs; default: one spin-up on the first
+        profile (as :func:`run_wear` spins up on its own).
+
+    Returns
+    -------
+    list of WearResult
+        One per profile, in order, each equal to what :func:`run_wear` returns for that profile from
+        the same start state (the seeded runs of :func:`~wheelmaint.wear.growth.measure_growth`).
+    """
+    settings.check()
+    _check_stages(stages)
+    profiles = [_start_profile(vehicle, profile, settings) for profile in initial_profiles]
+    if not profiles:
+        return []
+    first = stages[0]
+    if start_state is None:
+        x = spin_up(vehicle, first.speed_ms, profiles[0], settings)
+    else:
+        x = np.array(start_state, dtype=float)
+    calibrations = [_wear_calibration(vehicle, first.speed_ms, x, profile, settings) for profile in profiles]
+    return _wear_revolutions(vehicle, stages, settings, [x] * len(profiles), profiles, calibrations, None)

@@ -43,7 +43,7 @@ from ..errors import InputError
 from ..laws.names import DEFAULT_WEAR_LAW
 from ..model.kinematics import order_ratio
 from ..parameters import VehicleParameters
-from .evolution import Stage, WearSettings, run_wear, service_wear_per_revolution_m, spin_up
+from .evolution import Stage, WearSettings, run_wear_many, service_wear_per_revolution_m, spin_up
 
 __all__ = [
     "FAMILIES",
@@ -235,16 +235,14 @@ def _measure(wheel, speed_ms, diameter_m, m, n, family, settings) -> GrowthPoint
     round_wheel = np.zeros(wear.profile_points)
     x0 = spin_up(wheel, speed_ms, round_wheel, wear)
     seed = settings.seed_um * 1e-6
-    runs = [
-        run_wear(
-            wheel,
-            [Stage(speed_ms, revolutions)],
-            initial_profile=polygon_profile(m, sign * seed),
-            settings=wear,
-            start_state=x0,
-        )
-        for sign in (1.0, -1.0)
-    ]
+    # the +seed and -seed runs side by side: one kernel call and one transform per revolution for both
+    runs = run_wear_many(
+        wheel,
+        [Stage(speed_ms, revolutions)],
+        [polygon_profile(m, sign * seed) for sign in (1.0, -1.0)],
+        settings=wear,
+        start_state=x0,
+    )
     c_plus, c_minus = runs[0].spectra[:, m], runs[1].spectra[:, m]
     odd = 0.5 * (c_plus - c_minus)
     even = 0.5 * (c_plus + c_minus)
