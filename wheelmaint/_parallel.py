@@ -6,9 +6,10 @@ import os
 import signal
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
+from contextlib import contextmanager
 from typing import TypeVar
 
-__all__ = ["parallel_map", "unordered_map", "default_workers"]
+__all__ = ["parallel_map", "started_map", "unordered_map", "default_workers"]
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -85,6 +86,40 @@ def parallel_map(
         if pool is not None:
             _stop(pool, finished=len(out) == len(jobs))
     return out
+
+
+@contextmanager
+def started_map(
+    func: Callable[[T], R], jobs: Sequence[T], *, workers: int | None = None
+) -> Iterator[Callable[[Callable[[int, int], None] | None], list[R]]]:
+    """:func:`parallel_map` started at once, collected later: the jobs run on the workers while the caller
+    does other work in the ``with`` block; the function it yields waits for ``[func(job) for job in jobs]``
+    (in order, with ``progress(done, total)``). Leaving the block before collecting (an error, Ctrl-C)
+    kills the workers. With one worker or one job the jobs run in this process when collected.
+    """
+    workers = default_workers() if workers is None else workers
+    if workers <= 1 or len(jobs) <= 1:
+
+        def in_process(progress: Callable[[int, int], None] | None = None) -> list[R]:
+            return parallel_map(func, jobs, workers=1, progress=progress)
+
+        yield in_process
+        return
+    pool = _pool(min(workers, len(jobs)))
+    futures = [pool.submit(func, job) for job in jobs]
+    collected: list[R] = []
+
+    def results(progress: Callable[[int, int], None] | None = None) -> list[R]:
+        for future in futures[len(collected) :]:
+            collected.append(future.result())
+            if progress:
+                progress(len(collected), len(jobs))
+        return list(collected)
+
+    try:
+        yield results
+    finally:
+        _stop(pool, finished=len(collected) == len(jobs))
 
 
 def unordered_map(func: Callable[[T], R], jobs: Sequence[T], *, workers: int | None = None) -> Iterator[R]:

@@ -4,6 +4,7 @@ integer, and agreement with the shipped atlas's time-domain measurements."""
 from __future__ import annotations
 
 import sqlite3
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -171,11 +172,12 @@ def test_many_points_keep_their_order_and_send_only_the_near_integer_ones_to_the
     points = [(V300, float(diameter_for_order(crh3, V300, 19 + d, f2)), 19, 1) for d in (0.1, 0.003, -0.05)]
     sent = []
 
-    def fake_many(vehicle, chosen, settings, *, workers, progress):
+    @contextmanager
+    def fake_many(vehicle, chosen, settings, *, workers):
         sent.extend(chosen)
-        return ["time-domain"] * len(chosen)
+        yield lambda progress: ["time-domain"] * len(chosen)
 
-    monkeypatch.setattr(fastgrowth, "measure_growth_many", fake_many)
+    monkeypatch.setattr(fastgrowth, "started_growth_many", fake_many)
     results = fastgrowth.fast_growth_many(crh3, points)
     assert sent == [points[1]]
     assert results[1] == "time-domain"
@@ -192,11 +194,35 @@ def test_the_wear_run_points_go_longest_first_and_come_back_in_order(crh3, monke
     points = [(V300, float(diameter_for_order(crh3, V300, (38 + d) / 2, f2)), 38, 2) for d in detunings]
     sent = []
 
-    def fake_many(vehicle, chosen, settings, *, workers, progress):
+    @contextmanager
+    def fake_many(vehicle, chosen, settings, *, workers):
         sent.extend(chosen)
-        return [("measured", point) for point in chosen]
+        yield lambda progress: [("measured", point) for point in chosen]
 
-    monkeypatch.setattr(fastgrowth, "measure_growth_many", fake_many)
+    monkeypatch.setattr(fastgrowth, "started_growth_many", fake_many)
     results = fastgrowth.fast_growth_many(crh3, points)
     assert sent == [points[1], points[2], points[3], points[0]]
     assert results == [("measured", point) for point in points]
+
+
+def test_the_wear_runs_start_before_the_linearised_points_are_computed(crh3, monkeypatch):
+    # issue 26, round 7: the workers run the wear runs while this process computes the linearised points
+    f2 = stability_at(crh3, V300).frequency_hz
+    points = [(V300, float(diameter_for_order(crh3, V300, 19 + d, f2)), 19, 1) for d in (0.003, 0.1, -0.05)]
+    events = []
+    linearised = fastgrowth.fast_growth
+
+    @contextmanager
+    def fake_many(vehicle, chosen, settings, *, workers):
+        events.append("wear runs started")
+        yield lambda progress: events.append("collected") or ["time-domain"] * len(chosen)
+
+    def recording(*args, **kwargs):
+        events.append("linearised")
+        return linearised(*args, **kwargs)
+
+    monkeypatch.setattr(fastgrowth, "started_growth_many", fake_many)
+    monkeypatch.setattr(fastgrowth, "fast_growth", recording)
+    results = fastgrowth.fast_growth_many(crh3, points)
+    assert events == ["wear runs started", "linearised", "linearised", "collected"]
+    assert results[0] == "time-domain" and results[1].revolutions == 0

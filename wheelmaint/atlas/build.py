@@ -8,7 +8,7 @@ from __future__ import annotations
 import datetime as dt
 import sqlite3
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import replace
 from pathlib import Path
 
@@ -209,9 +209,11 @@ def _build(
         meta = _read_meta(connection, path)
         _write_meta(connection, {"points_total": len(finished | {p.key for p in points}), "complete": False})
         connection.commit()
-        # sorted by speed and law, so a worker's points share the fast solver's limit cycle
-        jobs = [(vehicle, p, settings, method) for p in sorted(todo, key=lambda p: (p.speed_kmh, p.wear_law))]
-        results = _dask_results(jobs, client, scheduler) if client is not None else _local_results(jobs, workers)
+        if method == "fast":  # the wear-run points first, longest first; the rest by speed and law (atlas.fast)
+            results = _fast_results(vehicle, todo, settings, workers)
+        else:
+            jobs = [(vehicle, p, settings, method) for p in sorted(todo, key=lambda p: (p.speed_kmh, p.wear_law))]
+            results = _dask_results(jobs, client, scheduler) if client is not None else _local_results(jobs, workers)
         done = total - len(todo)
         for key, measured in results:
             _store(connection, _row(by_key[key], measured))
@@ -240,6 +242,15 @@ def _build(
     if complete and method == "time-domain":  # the fingerprint pins the wear runs' figures
         record_fingerprint(path, vehicle)
     return load_atlas(path, allow_incomplete=True)
+
+
+def _fast_results(vehicle, todo: Sequence[AtlasPoint], settings: GrowthSettings, workers) -> Iterator[tuple]:
+    """(key, growth point) of every point of a fast build as its job finishes, on local workers."""
+    from .._parallel import unordered_map
+    from .fast import fast_jobs, measure_points_fast
+
+    for measured in unordered_map(measure_points_fast, fast_jobs(vehicle, todo, settings), workers=workers):
+        yield from measured
 
 
 #: Points re-measured for the convergence record (every law, family and class, at the middle grid speed):

@@ -4,23 +4,36 @@ Each point is computed by :func:`wheelmaint.wear.fastgrowth.fast_growth` from th
 cycle instead of two seeded wear runs; points closer to the integer than the solver's fallback
 detuning are measured in the time domain as before. A worker process keeps the limit cycle of each
 speed and wear law it has met, so the points of one speed share one shooting.
+
+Scheduling (:func:`fast_jobs`, issue 26 round 7): the wear-run points go to the workers first, longest
+first, one job each; the linearised points follow as one job per speed and wear law (one limit cycle
+per job, whichever worker takes it, and one round trip to the pool instead of one per point), so the
+two cores finish together rather than one of them ending on a long wear run.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import replace
 from typing import TYPE_CHECKING
 
 from ..errors import InputError
 from ..parameters import VehicleParameters
 from ..units import kmh_to_ms
-from ..wear.fastgrowth import fast_growth
+from ..wear.fastgrowth import FastGrowthSettings, fast_growth
 from ..wear.growth import GrowthPoint, GrowthSettings
 
 if TYPE_CHECKING:
     from .store import AtlasPoint
 
-__all__ = ["BUILD_METHODS", "DEFAULT_BUILD_METHOD", "check_build_method", "measure_point_fast"]
+__all__ = [
+    "BUILD_METHODS",
+    "DEFAULT_BUILD_METHOD",
+    "check_build_method",
+    "measure_point_fast",
+    "measure_points_fast",
+    "fast_jobs",
+]
 
 #: How an atlas's points are computed: two seeded wear runs each, or the linear response.
 BUILD_METHODS = ("time-domain", "fast")
@@ -45,3 +58,37 @@ def measure_point_fast(vehicle: VehicleParameters, point: AtlasPoint, settings: 
         growth_settings=replace(settings, wear_law=point.wear_law),
         use_cache=False,
     )
+
+
+def measure_points_fast(args: tuple) -> list[tuple[tuple, GrowthPoint]]:
+    """Worker job of a fast build (:func:`fast_jobs`): ``(vehicle, points, settings)``, each point by
+    :func:`measure_point_fast`, in order; returns ``[(point.key, growth point), ...]``."""
+    vehicle, points, settings = args
+    return [(point.key, measure_point_fast(vehicle, point, settings)) for point in points]
+
+
+def fast_jobs(
+    vehicle: VehicleParameters,
+    points: Sequence[AtlasPoint],
+    settings: GrowthSettings,
+    fast_settings: FastGrowthSettings | None = None,
+) -> list[tuple]:
+    """The jobs of :func:`measure_points_fast` for ``points``, in the order the pool should take them.
+
+    A point the solver sends to the wear runs (``fast_settings.falls_back`` at its grid detuning;
+    default :class:`~wheelmaint.wear.fastgrowth.FastGrowthSettings`) is a
+    job of its own, and these come first, the most revolutions first (``settings.revolutions_for``);
+    then one job per speed and wear law for the linearised points (they share a limit cycle). The
+    order changes no figure: every point is computed as :func:`measure_point_fast` computes it alone.
+    """
+    fast_settings = FastGrowthSettings() if fast_settings is None else fast_settings
+    timed: list[tuple[int, AtlasPoint]] = []
+    linear: dict[tuple[float, str], list[AtlasPoint]] = {}
+    for point in points:
+        if fast_settings.falls_back(point.family, point.order, point.nominal_detuning):
+            timed.append((settings.revolutions_for(point.nominal_detuning), point))
+        else:
+            linear.setdefault((point.speed_kmh, point.wear_law), []).append(point)
+    timed.sort(key=lambda item: -item[0])  # stable: equal lengths keep the grid's order
+    jobs = [(vehicle, [point], settings) for _, point in timed]
+    return jobs + [(vehicle, group, settings) for _, group in sorted(linear.items())]

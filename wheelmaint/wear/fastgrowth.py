@@ -62,7 +62,7 @@ from ..model.state import N_STATES, P_OMEGA, P_VRY0, YW_DOT, RunConditions, pack
 from ..parameters import VehicleParameters
 from .evolution import WearSettings, spin_up
 from .fastgrowth_kernel import _f, _run
-from .growth import GrowthPoint, GrowthSettings, _check_family, measure_growth, measure_growth_many
+from .growth import GrowthPoint, GrowthSettings, _check_family, measure_growth, started_growth_many
 
 __all__ = [
     "FALLBACK_DETUNING",
@@ -502,10 +502,12 @@ def fast_growth_many(
     Each point is (speed [m/s], diameter [m], order or None[, family]). The linearised points run in
     this process (the points of a speed share one limit cycle); those within the fallback detuning
     go to the time-domain measurement, in parallel on ``workers`` (the longest first) and cached on
-    disk. The results keep the order of ``points``.
+    disk. The wear runs start first, and the linearised points are computed while they run. The
+    results keep the order of ``points``.
     """
     results: list[GrowthPoint | None] = [None] * len(points)
     fallback: list[int] = []
+    linear: list[tuple[int, float, float, int, int]] = []
     revolutions: dict[int, int] = {}
     for i, point in enumerate(points):
         speed, diameter, order = float(point[0]), float(point[1]), point[2]
@@ -519,17 +521,17 @@ def fast_growth_many(
             fallback.append(i)
             revolutions[i] = settings.revolutions_for(family * n - m)
         else:
+            linear.append((i, speed, diameter, m, family))
+    # longest runs first, so the workers finish together (the runs differ fourfold in length)
+    fallback.sort(key=lambda i: -revolutions[i])
+    with started_growth_many(vehicle, [points[i] for i in fallback], settings, workers=workers) as collect:
+        for done, (i, speed, diameter, m, family) in enumerate(linear, start=1):  # while the workers run
             results[i] = fast_growth(
                 vehicle, speed, diameter, m, family=family, settings=fast_settings, growth_settings=settings
             )
-        if progress:
-            progress(i + 1 - len(fallback), len(points))
-    if fallback:
-        # longest runs first, so the workers finish together (the runs differ fourfold in length)
-        fallback.sort(key=lambda i: -revolutions[i])
-        done = len(points) - len(fallback)
-        step = (lambda k, _n: progress(done + k, len(points))) if progress else None
-        measured = measure_growth_many(vehicle, [points[i] for i in fallback], settings, workers=workers, progress=step)
-        for i, measured_point in zip(fallback, measured, strict=True):
+            if progress:
+                progress(done, len(points))
+        step = (lambda k, _n: progress(len(linear) + k, len(points))) if progress else None
+        for i, measured_point in zip(fallback, collect(step), strict=True):
             results[i] = measured_point
     return results  # type: ignore[return-value]

@@ -31,13 +31,14 @@ import hashlib
 import json
 import math
 import os
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
 
-from .._parallel import parallel_map
+from .._parallel import started_map
 from ..analysis.stability import stability_at
 from ..errors import InputError
 from ..laws.names import DEFAULT_WEAR_LAW
@@ -51,6 +52,7 @@ __all__ = [
     "GrowthPoint",
     "measure_growth",
     "measure_growth_many",
+    "started_growth_many",
     "cache_dir",
 ]
 
@@ -280,6 +282,25 @@ def measure_growth_many(
     Each point is (speed [m/s], diameter [m], order or None) or (speed, diameter, order, family).
     Cached points return at once; results keep the order of ``points`` whatever the worker count.
     """
+    with started_growth_many(vehicle, points, settings, workers=workers, use_cache=use_cache) as collect:
+        return collect(progress)
+
+
+@contextmanager
+def started_growth_many(
+    vehicle: VehicleParameters,
+    points: Sequence[tuple],
+    settings: GrowthSettings = GrowthSettings(),
+    *,
+    workers: int | None = None,
+    use_cache: bool = True,
+) -> Iterator[Callable[[Callable[[int, int], None] | None], list[GrowthPoint]]]:
+    """:func:`measure_growth_many` started on the workers at once and collected later.
+
+    The caller does other work inside the ``with`` block (the fast solver its linearised points, while
+    the workers run the wear runs); the function it yields waits for the points, in the order of
+    ``points``, with ``progress(done, total)``. Leaving the block before collecting stops the workers.
+    """
     full = [(float(p[0]), float(p[1]), p[2], int(p[3]) if len(p) > 3 else 1) for p in points]
     for _, _, _, family in full:
         _check_family(family)
@@ -290,10 +311,15 @@ def measure_growth_many(
             results[i] = _cached_point(vehicle, v, d, m, k, settings)
     todo = [i for i, r in enumerate(results) if r is None]
     done_before = len(jobs) - len(todo)
-    if progress and done_before:
-        progress(done_before, len(jobs))
-    step = (lambda k, _n: progress(done_before + k, len(jobs))) if progress else None
-    measured = parallel_map(_job, [jobs[i] for i in todo], workers=workers, progress=step)
-    for i, point in zip(todo, measured, strict=True):
-        results[i] = point
-    return results  # type: ignore[return-value]
+
+    with started_map(_job, [jobs[i] for i in todo], workers=workers) as measured:
+
+        def collect(progress: Callable[[int, int], None] | None = None) -> list[GrowthPoint]:
+            if progress and done_before:
+                progress(done_before, len(jobs))
+            step = (lambda k, _n: progress(done_before + k, len(jobs))) if progress else None
+            for i, point in zip(todo, measured(step), strict=True):
+                results[i] = point
+            return results  # type: ignore[return-value]
+
+        yield collect
