@@ -74,8 +74,7 @@ def _timed(code: str, env: dict[str, str], cwd: Path) -> tuple[float, float, int
 def _table(path: Path) -> dict[tuple, tuple]:
     with sqlite3.connect(path) as connection:
         rows = connection.execute(
-            "SELECT speed_kmh, wear_law, family, coincident, nominal_detuning, efolds_per_mm, order_ratio "
-            "FROM growth"
+            "SELECT speed_kmh, wear_law, family, coincident, nominal_detuning, efolds_per_mm, order_ratio FROM growth"
         ).fetchall()
     return {tuple(row[:5]): tuple(row[5:]) for row in rows}
 
@@ -132,10 +131,8 @@ def main() -> None:
                 outputs[name] = out
             load = os.getloadavg()[0]
             wall, cpu, code = _timed(_RUN.format(tree=str(tree), argv=argv), run_env, tree)
-            print(
-                f"{args.case} run {run + 1}, {name}: {wall:6.1f} s wall, {cpu:6.1f} s CPU, load {load:.1f} (exit {code})",
-                flush=True,
-            )
+            line = f"{args.case} run {run + 1}, {name}: {wall:6.1f} s wall, {cpu:6.1f} s CPU, load {load:.1f}"
+            print(f"{line} (exit {code})", flush=True)
     if len(outputs) == 2:
         a, b = outputs.values()
         print("outputs:", _compare_tables(a, b) if args.case == "build" else _compare_dirs(a, b))

@@ -1,15 +1,19 @@
-"""Seeded wear runs side by side (issue 26, round 7): ``run_wear_many`` and ``integrate_runs`` compute what
-the single runs compute, bit for bit, so batching is a speed change only."""
+"""Seeded wear runs side by side (issue 26, round 7): ``run_wear_many``, ``integrate_runs`` and
+``measure_growth_laws`` compute what the single runs compute, bit for bit, so batching is a speed change only."""
 
 from __future__ import annotations
+
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
+from wheelmaint.errors import InputError
 from wheelmaint.model.kernel import KERNELS, METHOD_CODES, integrate_runs
 from wheelmaint.model.profile import polygon_profile
 from wheelmaint.model.state import RunConditions, pack_parameters
 from wheelmaint.wear.evolution import Stage, WearSettings, _steps_per_revolution, run_wear, run_wear_many, spin_up
+from wheelmaint.wear.growth import GrowthSettings, measure_growth, measure_growth_laws
 
 SPEED_MS = 300.0 / 3.6
 
@@ -63,3 +67,30 @@ def test_run_wear_many_is_run_wear_from_the_same_start(start):
 def test_run_wear_many_without_profiles_is_empty(start):
     wheel, settings, x0 = start
     assert run_wear_many(wheel, [Stage(SPEED_MS, 1)], [], settings=settings, start_state=x0) == []
+
+
+def test_runs_of_both_wear_laws_side_by_side_are_each_law_alone(start):
+    wheel, settings, x0 = start
+    stages = [Stage(SPEED_MS, 10)]
+    profiles = [polygon_profile(20, 1e-6), polygon_profile(20, -1e-6)]
+    together = run_wear_many(wheel, stages, profiles, settings=settings, start_state=x0, wear_laws=["energy", "paper"])
+    for profile, run, law in zip(profiles, together, ["energy", "paper"], strict=True):
+        own = replace(settings, wear_law=law)
+        alone = run_wear(wheel, stages, initial_profile=profile, settings=own, start_state=x0)
+        assert run.settings.wear_law == law
+        assert np.array_equal(run.spectra, alone.spectra)
+        assert np.array_equal(run.mean_wear_m, alone.mean_wear_m)
+    with pytest.raises(InputError, match="wear law"):
+        run_wear_many(wheel, stages, profiles, settings=settings, start_state=x0, wear_laws=["paper"])
+    with pytest.raises(InputError, match="wear law"):
+        run_wear_many(wheel, stages, profiles, settings=settings, start_state=x0, wear_laws=["paper", "archard"])
+
+
+def test_a_point_under_both_laws_is_each_law_measured_alone(crh3):
+    short = GrowthSettings(min_revolutions=15, max_revolutions=15)
+    diameter = crh3.diameter - 0.01
+    both = measure_growth_laws(crh3, SPEED_MS, diameter, None, short, ["paper", "energy"], family=2, use_cache=False)
+    for law, point in zip(["paper", "energy"], both, strict=True):
+        alone = measure_growth(crh3, SPEED_MS, diameter, None, replace(short, wear_law=law), family=2, use_cache=False)
+        assert point == alone
+    assert both[0].efolds_per_mm != both[1].efolds_per_mm  # the laws do differ

@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -334,6 +334,7 @@ def _wear_revolutions(
     profiles: Sequence[np.ndarray],
     calibrations: Sequence[float],
     progress: Callable[[int, int], None] | None,
+    run_settings: Sequence[WearSettings] | None = None,
 ) -> list[WearResult]:
     """Run ``stages`` revolution by revolution from each state ``xs[r]`` and profile ``profiles[r]``, the worn
     and filtered profile fed back into the contact after each revolution (eqs. 5, 15-19), and record each run.
@@ -341,6 +342,8 @@ def _wear_revolutions(
     The runs are independent (run r is what it would be alone, bit for bit); they go side by side so that a
     revolution of all of them is one kernel call and one pair of transforms (the seeded runs of a growth
     point: the loop's own cost per revolution was a third of a run's). ``progress`` counts revolutions.
+    ``run_settings`` gives each run its own settings where they differ from ``settings`` in the wear law
+    only (the seeded runs of both laws at one point); default ``settings`` for every run.
     """
     from ..analysis.stability import steady_sliding_equilibrium
     from ..analysis.timedomain import check_physical
@@ -352,6 +355,9 @@ def _wear_revolutions(
     runs = len(xs)
     profile = np.array(profiles, dtype=float).reshape(runs, -1)
     start_profiles = profile.copy()
+    each = list(run_settings) if run_settings is not None else [settings] * runs
+    if any(replace(r, wear_law=settings.wear_law) != settings for r in each):
+        raise ValueError("runs side by side may differ in their wear law only")
     wear_scales = [c * settings.acceleration for c in calibrations]
     total = sum(stage.revolutions for stage in stages)
     spectra = np.empty((runs, total + 1, MAX_REPORTED_ORDER + 1), dtype=complex)
@@ -372,8 +378,8 @@ def _wear_revolutions(
     for s_index, stage in enumerate(stages):
         packed = np.array(
             [
-                pack_parameters(vehicle, RunConditions(stage.speed_ms, wear_scale=scale, wear_law=settings.wear_law))
-                for scale in wear_scales
+                pack_parameters(vehicle, RunConditions(stage.speed_ms, wear_scale=scale, wear_law=run.wear_law))
+                for scale, run in zip(wear_scales, each, strict=True)
             ]
         )
         n, dt = _steps_per_revolution(vehicle, stage.speed_ms, settings.time_step_s)
@@ -408,7 +414,7 @@ def _wear_revolutions(
         WearResult(
             vehicle,
             list(stages),
-            settings,
+            each[r],
             start_profiles[r],
             profile[r].copy(),
             stage_profiles[r],
@@ -477,6 +483,7 @@ def run_wear_many(
     *,
     settings: WearSettings = WearSettings(),
     start_state: np.ndarray | None = None,
+    wear_laws: Sequence[str] | None = None,
 ) -> list[WearResult]:
     """:func:`run_wear` from each of ``initial_profiles``, all from one start state, run side by side.
 
@@ -490,7 +497,11 @@ def run_wear_many(
     settings : WearSettings
     start_state : ndarray, optional
         A state at theta = 0 of the profiles, shared by the runs; default: one spin-up on the first
-        profile (as :func:`run_wear` spins up on its own).
+        profile (as :func:`run_wear` spins up on its own; the spin-up wears nothing, so it is the
+        same whatever the wear law).
+    wear_laws : sequence of str, optional
+        Each run's wear law (one per profile); default ``settings.wear_law`` for all. A run of law L
+        is the run of ``settings`` with ``wear_law = L``.
 
     Returns
     -------
@@ -498,7 +509,12 @@ def run_wear_many(
         One per profile, in order, each equal to what :func:`run_wear` returns for that profile from
         the same start state (the seeded runs of :func:`~wheelmaint.wear.growth.measure_growth`).
     """
-    settings.check()
+    laws = [settings.wear_law] * len(initial_profiles) if wear_laws is None else list(wear_laws)
+    if len(laws) != len(initial_profiles):
+        raise InputError(f"{len(laws)} wear laws for {len(initial_profiles)} profiles")
+    each = [settings if law == settings.wear_law else replace(settings, wear_law=law) for law in laws]
+    for run in dict.fromkeys(each):
+        run.check()
     _check_stages(stages)
     profiles = [_start_profile(vehicle, profile, settings) for profile in initial_profiles]
     if not profiles:
@@ -508,5 +524,7 @@ def run_wear_many(
         x = spin_up(vehicle, first.speed_ms, profiles[0], settings)
     else:
         x = np.array(start_state, dtype=float)
-    calibrations = [_wear_calibration(vehicle, first.speed_ms, x, profile, settings) for profile in profiles]
-    return _wear_revolutions(vehicle, stages, settings, [x] * len(profiles), profiles, calibrations, None)
+    calibrations = [
+        _wear_calibration(vehicle, first.speed_ms, x, profile, run) for profile, run in zip(profiles, each, strict=True)
+    ]
+    return _wear_revolutions(vehicle, stages, settings, [x] * len(profiles), profiles, calibrations, None, each)

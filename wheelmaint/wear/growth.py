@@ -33,7 +33,7 @@ import math
 import os
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -51,6 +51,7 @@ __all__ = [
     "GrowthSettings",
     "GrowthPoint",
     "measure_growth",
+    "measure_growth_laws",
     "measure_growth_many",
     "started_growth_many",
     "cache_dir",
@@ -207,52 +208,106 @@ def measure_growth(
     ``order`` defaults to the integer nearest k n for ``family`` k. Results are cached on disk,
     keyed by the parameter set, the point, the settings and the model's source.
     """
+    return measure_growth_laws(
+        vehicle, speed_ms, diameter_m, order, settings, [settings.wear_law], family=family, use_cache=use_cache
+    )[0]
+
+
+def measure_growth_laws(
+    vehicle: VehicleParameters,
+    speed_ms: float,
+    diameter_m: float,
+    order: int | None,
+    settings: GrowthSettings,
+    wear_laws: Sequence[str],
+    *,
+    family: int = 1,
+    use_cache: bool = True,
+) -> list[GrowthPoint]:
+    """:func:`measure_growth` of one point under each of ``wear_laws`` (``settings`` with that
+    ``wear_law``), the laws' seeded runs side by side from one spin-up (it wears nothing, so it is the
+    same for every law).
+
+    Parameters
+    ----------
+    vehicle : VehicleParameters
+    speed_ms, diameter_m : float
+        Running speed [m/s] and wheel diameter [m].
+    order : int or None
+        Polygon order m; None: the integer nearest k n.
+    settings : GrowthSettings
+        The measurement's settings; their ``wear_law`` is replaced by each of ``wear_laws``.
+    wear_laws : sequence of str
+    family : int
+        Order family k (1, 2, 3).
+    use_cache : bool
+        Whether points come from (and go to) the on-disk growth cache.
+
+    Returns
+    -------
+    list of GrowthPoint
+        One per law, in order, each bit for bit what :func:`measure_growth` returns for it.
+    """
     _check_family(family)
     wheel = vehicle.replace(diameter=diameter_m, a0=0.0)
     linear = stability_at(wheel, speed_ms)
     n = float(order_ratio(wheel, speed_ms, diameter_m, linear.frequency_hz))
     m = int(round(family * n)) if order is None else int(order)
-    key = _cache_key(wheel, speed_ms, diameter_m, m, family, settings)
-    if use_cache:
-        cached = _load_cached(key)
-        if cached is not None:
-            return cached
+    each = [settings if law == settings.wear_law else replace(settings, wear_law=law) for law in wear_laws]
+    keys = [_cache_key(wheel, speed_ms, diameter_m, m, family, s) for s in each]
+    points = [_load_cached(key) if use_cache else None for key in keys]
+    todo = [i for i, point in enumerate(points) if point is None]
     nan = float("nan")
-    if linear.growth_rate <= 0.0:
-        point = GrowthPoint(speed_ms, diameter_m, m, n, False, nan, nan, 0.0, 0.0, 0, family)
+    if not todo:
+        pass
+    elif linear.growth_rate <= 0.0:
+        for i in todo:
+            points[i] = GrowthPoint(speed_ms, diameter_m, m, n, False, nan, nan, 0.0, 0.0, 0, family)
     elif m > WearSettings().filter_max_order:
-        point = GrowthPoint(speed_ms, diameter_m, m, n, True, nan, nan, 0.0, 0.0, 0, family, resolved=False)
+        for i in todo:
+            points[i] = GrowthPoint(speed_ms, diameter_m, m, n, True, nan, nan, 0.0, 0.0, 0, family, resolved=False)
     else:
-        point = _measure(wheel, speed_ms, diameter_m, m, n, family, settings)
+        measured = _measure(wheel, speed_ms, diameter_m, m, n, family, [each[i] for i in todo])
+        for i, point in zip(todo, measured, strict=True):
+            points[i] = point
     if use_cache:
-        _store_cached(key, point)
-    return point
+        for i in todo:
+            _store_cached(keys[i], points[i])  # type: ignore[arg-type]
+    return points  # type: ignore[return-value]
 
 
-def _measure(wheel, speed_ms, diameter_m, m, n, family, settings) -> GrowthPoint:
+def _measure(wheel, speed_ms, diameter_m, m, n, family, each: Sequence[GrowthSettings]) -> list[GrowthPoint]:
+    """The seeded runs of every settings in ``each`` (they differ in the wear law only) side by side."""
     from ..model.profile import polygon_profile  # numba: loaded when a point is measured, not at import
 
-    revolutions = settings.revolutions_for(family * n - m)
-    wear = settings.wear_settings(revolutions, diameter_m)
-    round_wheel = np.zeros(wear.profile_points)
-    x0 = spin_up(wheel, speed_ms, round_wheel, wear)
-    seed = settings.seed_um * 1e-6
-    # the +seed and -seed runs side by side: one kernel call and one transform per revolution for both
+    revolutions = each[0].revolutions_for(family * n - m)
+    wear = [s.wear_settings(revolutions, diameter_m) for s in each]
+    round_wheel = np.zeros(wear[0].profile_points)
+    x0 = spin_up(wheel, speed_ms, round_wheel, wear[0])
+    seed = each[0].seed_um * 1e-6
+    signs = (1.0, -1.0)
+    # the +seed and -seed runs of every law side by side: one kernel call and one transform per revolution
     runs = run_wear_many(
         wheel,
         [Stage(speed_ms, revolutions)],
-        [polygon_profile(m, sign * seed) for sign in (1.0, -1.0)],
-        settings=wear,
+        [polygon_profile(m, sign * seed) for _ in each for sign in signs],
+        settings=wear[0],
         start_state=x0,
+        wear_laws=[w.wear_law for w in wear for _ in signs],
     )
-    c_plus, c_minus = runs[0].spectra[:, m], runs[1].spectra[:, m]
-    odd = 0.5 * (c_plus - c_minus)
-    even = 0.5 * (c_plus + c_minus)
-    worn_mm = 0.5 * (runs[0].total_removed_m + runs[1].total_removed_m) * 1e3
-    efolds = math.log(abs(odd[-1]) / abs(odd[0])) / worn_mm
-    phase = float(np.angle(odd[-1] / odd[0])) / worn_mm
-    seed_free = abs(even[-1]) * 1e6 / worn_mm
-    return GrowthPoint(speed_ms, diameter_m, m, n, True, efolds, phase, seed_free, worn_mm * 1e3, revolutions, family)
+    points = []
+    for plus, minus in zip(runs[::2], runs[1::2], strict=True):
+        c_plus, c_minus = plus.spectra[:, m], minus.spectra[:, m]
+        odd = 0.5 * (c_plus - c_minus)
+        even = 0.5 * (c_plus + c_minus)
+        worn_mm = 0.5 * (plus.total_removed_m + minus.total_removed_m) * 1e3
+        efolds = math.log(abs(odd[-1]) / abs(odd[0])) / worn_mm
+        phase = float(np.angle(odd[-1] / odd[0])) / worn_mm
+        seed_free = abs(even[-1]) * 1e6 / worn_mm
+        points.append(
+            GrowthPoint(speed_ms, diameter_m, m, n, True, efolds, phase, seed_free, worn_mm * 1e3, revolutions, family)
+        )
+    return points
 
 
 def _cached_point(vehicle, speed_ms, diameter_m, order, family, settings) -> GrowthPoint | None:
