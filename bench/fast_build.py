@@ -7,6 +7,8 @@ Issue 26, round 7 (speed). Run: ``.venv/bin/python bench/fast_build.py --other D
 * ``build`` (default): ``wheelmaint atlas build --method fast --from-kmh 300 --to-kmh 310 --workers 2``
   into a new temporary file: 2 of the CRH3 grid's 24 speeds, 580 points (about 1 minute per tree on 2
   quiet cores). The two trees' growth tables are compared column by column (largest difference).
+* ``point``: one DOP853 growth point (the wear-run fallback's measurement) at n - m = 0.0025 and 0.004
+  (2,400 and 1,500 revolutions per seeded run), CPU of the point alone, per tree.
 * ``whatif``: ``wheelmaint plan configs/fleet-example.yaml --set lateral_damping_kNs_per_m=80 --atlas
   fast --out DIR`` cold (a new, empty ``WHEELMAINT_CACHE_DIR``: no cached growth point, no cached
   fingerprint verdict). The two trees' output files are compared byte for byte.
@@ -58,6 +60,25 @@ measure_growth(vehicle, speed, vehicle.diameter, None, short, use_cache=False)
 fast_growth(vehicle, speed, float(diameter_for_order(vehicle, speed, 20.1, f2)), 20)
 """
 
+_POINT = """
+import sys, time
+sys.path.insert(0, {tree!r})
+import wheelmaint
+assert wheelmaint.__file__.startswith({tree!r}), wheelmaint.__file__
+from wheelmaint.analysis.stability import stability_at
+from wheelmaint.model.kinematics import diameter_for_order
+from wheelmaint.wear.growth import GrowthSettings, measure_growth
+vehicle = wheelmaint.load_vehicle("crh3")
+speed = 300.0 / 3.6
+f2 = stability_at(vehicle, speed).frequency_hz
+short = GrowthSettings(min_revolutions=3, max_revolutions=3)
+measure_growth(vehicle, speed, vehicle.diameter, 20, short, use_cache=False)
+diameter = float(diameter_for_order(vehicle, speed, 20 + {detuning!r}, f2))
+cpu = time.process_time()
+point = measure_growth(vehicle, speed, diameter, 20, use_cache=False)
+print(f"{{time.process_time() - cpu:.3f}} {{point.efolds_per_mm!r}} {{point.revolutions}}")
+"""
+
 BUILD = ["atlas", "build", "--method", "fast", "--from-kmh", "300", "--to-kmh", "310", "--workers", "2"]
 WHATIF = ["plan", "configs/fleet-example.yaml", "--set", "lateral_damping_kNs_per_m=80", "--atlas", "fast"]
 
@@ -103,10 +124,29 @@ def _compare_dirs(a: Path, b: Path) -> str:
     return f"{len(files_a)} files, " + (f"differing: {', '.join(differing)}" if differing else "all byte-identical")
 
 
+def _points(trees: dict[str, Path], env: dict[str, str], repeat: int) -> None:
+    """One DOP853 growth point (CRH3, 300 km/h, family 1, order 20, paper law, today's GrowthSettings) at
+    two detunings per tree, in a fresh process each, CPU of the point alone (``time.process_time``)."""
+    for detuning in (0.0025, 0.004):
+        for run in range(repeat):
+            for name, tree in trees.items():
+                load = os.getloadavg()[0]
+                output = subprocess.run(
+                    [PYTHON, "-c", _POINT.format(tree=str(tree), detuning=detuning)],
+                    cwd=tree, env=env, capture_output=True, text=True, check=True,
+                ).stdout.split()  # fmt: skip
+                cpu, growth, revolutions = float(output[0]), float(output[1]), int(output[2])
+                print(
+                    f"point n - m = {detuning}, run {run + 1}, {name}: {cpu:.3f} s CPU, {revolutions} revolutions "
+                    f"per run, {growth:+.6f} e-folds/mm, load {load:.1f}",
+                    flush=True,
+                )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--other", type=Path, help="a checkout to compare with")
-    parser.add_argument("--case", choices=("build", "whatif"), default="build")
+    parser.add_argument("--case", choices=("build", "whatif", "point"), default="build")
     parser.add_argument("--repeat", type=int, default=1, help="runs per tree (alternated)")
     args = parser.parse_args()
     trees = {"this tree": ROOT}
@@ -117,6 +157,9 @@ def main() -> None:
     for name, tree in trees.items():
         wall, cpu, code = _timed(_WARM.format(tree=str(tree)), env, tree)
         print(f"warm-up {name}: {wall:.1f} s wall, {cpu:.1f} s CPU (exit {code})", flush=True)
+    if args.case == "point":
+        _points(trees, env, args.repeat)
+        return
     outputs: dict[str, Path] = {}
     for run in range(args.repeat):
         for name, tree in trees.items():
