@@ -35,15 +35,19 @@ def polygon_profile(
 def profile_value_and_slope(profile: np.ndarray, theta: float) -> tuple[float, float]:
     """r(theta) [m] and dr/dtheta [m/rad] by periodic Catmull-Rom interpolation."""
     n = profile.shape[0]
-    u = (theta / (2.0 * math.pi)) % 1.0 * n
+    # (theta / 2 pi) % 1.0 and the neighbours' indices modulo n, written without the float and integer
+    # modulo (bit for bit the same values: x - floor(x) is exact; 0 <= j < n): ~5 ns of the ~17 ns a
+    # call took, 12 calls per DOP853 step (issue 26, round 7)
+    turns = theta / (2.0 * math.pi)
+    u = (turns - math.floor(turns)) * n
     j = int(u)
     if j >= n:
         j = n - 1
     t = u - j
-    p0 = profile[(j - 1) % n]
+    p0 = profile[j - 1 if j > 0 else n - 1]
     p1 = profile[j]
-    p2 = profile[(j + 1) % n]
-    p3 = profile[(j + 2) % n]
+    p2 = profile[j + 1 if j + 1 < n else j + 1 - n]
+    p3 = profile[j + 2 if j + 2 < n else j + 2 - n]
     t2 = t * t
     t3 = t2 * t
     value = 0.5 * (
