@@ -53,7 +53,7 @@ from typing import Any
 
 import numpy as np
 
-from ..analysis.stability import stability_at
+from ..analysis.stability import StabilityResult, stability_at
 from ..errors import ModelError
 from ..laws.wear import wear_law_code
 from ..model.kinematics import order_ratio, wheel_angular_speed
@@ -434,6 +434,7 @@ def fast_growth(
     growth_settings: GrowthSettings = GrowthSettings(),
     orbit: LimitCycleOrbit | None = None,
     use_cache: bool = True,
+    stability: StabilityResult | None = None,
 ) -> GrowthPoint:
     """Growth of polygon order ``order`` at (v [m/s], D [m]) from the linearised limit cycle.
 
@@ -455,6 +456,9 @@ def fast_growth(
         A limit cycle already computed at this speed and law (default: :func:`cached_orbit`).
     use_cache : bool
         Whether a time-domain fallback point may come from (and goes to) the on-disk growth cache.
+    stability : StabilityResult, optional
+        ``stability_at`` of the vehicle at ``diameter_m`` (a0 = 0) and ``speed_ms`` when the caller
+        has it (:func:`fast_growth_many` does); default: computed here.
 
     Returns
     -------
@@ -467,7 +471,7 @@ def fast_growth(
     law = growth_settings.wear_law if wear_law is None else wear_law
     wear_law_code(law)
     wheel = vehicle.replace(diameter=diameter_m, a0=0.0)
-    linear = stability_at(wheel, speed_ms)
+    linear = stability_at(wheel, speed_ms) if stability is None else stability
     n = float(order_ratio(wheel, speed_ms, diameter_m, linear.frequency_hz))
     m = int(round(family * n)) if order is None else int(order)
     nan = float("nan")
@@ -507,28 +511,29 @@ def fast_growth_many(
     """
     results: list[GrowthPoint | None] = [None] * len(points)
     fallback: list[int] = []
-    linear: list[tuple[int, float, float, int, int]] = []
+    linear: list[tuple[int, float, float, int, int, StabilityResult]] = []
     revolutions: dict[int, int] = {}
     for i, point in enumerate(points):
         speed, diameter, order = float(point[0]), float(point[1]), point[2]
         family = int(point[3]) if len(point) > 3 else 1
         _check_family(family)
         wheel = vehicle.replace(diameter=diameter, a0=0.0)
-        f2 = stability_at(wheel, speed).frequency_hz
-        n = float(order_ratio(wheel, speed, diameter, f2))
+        stability = stability_at(wheel, speed)
+        n = float(order_ratio(wheel, speed, diameter, stability.frequency_hz))
         m = int(round(family * n)) if order is None else int(order)
         if fast_settings.falls_back(family, m, family * n - m):
             fallback.append(i)
             revolutions[i] = settings.revolutions_for(family * n - m)
         else:
-            linear.append((i, speed, diameter, m, family))
+            linear.append((i, speed, diameter, m, family, stability))
     # longest runs first, so the workers finish together (the runs differ fourfold in length)
     fallback.sort(key=lambda i: -revolutions[i])
     with started_growth_many(vehicle, [points[i] for i in fallback], settings, workers=workers) as collect:
-        for done, (i, speed, diameter, m, family) in enumerate(linear, start=1):  # while the workers run
+        for done, (i, speed, diameter, m, family, stability) in enumerate(linear, start=1):  # while the workers run
             results[i] = fast_growth(
-                vehicle, speed, diameter, m, family=family, settings=fast_settings, growth_settings=settings
-            )
+                vehicle, speed, diameter, m, family=family, settings=fast_settings, growth_settings=settings,
+                stability=stability,
+            )  # fmt: skip
             if progress:
                 progress(done, len(points))
         step = (lambda k, _n: progress(len(linear) + k, len(points))) if progress else None
