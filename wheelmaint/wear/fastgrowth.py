@@ -53,7 +53,7 @@ from typing import Any
 
 import numpy as np
 
-from ..analysis.stability import stability_at
+from ..analysis.stability import StabilityResult, stability_at
 from ..errors import ModelError
 from ..laws.wear import wear_law_code
 from ..model.kinematics import order_ratio, wheel_angular_speed
@@ -62,7 +62,7 @@ from ..model.state import N_STATES, P_OMEGA, P_VRY0, YW_DOT, RunConditions, pack
 from ..parameters import VehicleParameters
 from .evolution import WearSettings, spin_up
 from .fastgrowth_kernel import _f, _run
-from .growth import GrowthPoint, GrowthSettings, _check_family, measure_growth, measure_growth_many
+from .growth import GrowthPoint, GrowthSettings, _check_family, measure_growth, started_growth_many
 
 __all__ = [
     "FALLBACK_DETUNING",
@@ -434,6 +434,7 @@ def fast_growth(
     growth_settings: GrowthSettings = GrowthSettings(),
     orbit: LimitCycleOrbit | None = None,
     use_cache: bool = True,
+    stability: StabilityResult | None = None,
 ) -> GrowthPoint:
     """Growth of polygon order ``order`` at (v [m/s], D [m]) from the linearised limit cycle.
 
@@ -455,6 +456,9 @@ def fast_growth(
         A limit cycle already computed at this speed and law (default: :func:`cached_orbit`).
     use_cache : bool
         Whether a time-domain fallback point may come from (and goes to) the on-disk growth cache.
+    stability : StabilityResult, optional
+        ``stability_at`` of the vehicle at ``diameter_m`` (a0 = 0) and ``speed_ms`` when the caller
+        has it (:func:`fast_growth_many` does); default: computed here.
 
     Returns
     -------
@@ -467,7 +471,7 @@ def fast_growth(
     law = growth_settings.wear_law if wear_law is None else wear_law
     wear_law_code(law)
     wheel = vehicle.replace(diameter=diameter_m, a0=0.0)
-    linear = stability_at(wheel, speed_ms)
+    linear = stability_at(wheel, speed_ms) if stability is None else stability
     n = float(order_ratio(wheel, speed_ms, diameter_m, linear.frequency_hz))
     m = int(round(family * n)) if order is None else int(order)
     nan = float("nan")
@@ -502,34 +506,37 @@ def fast_growth_many(
     Each point is (speed [m/s], diameter [m], order or None[, family]). The linearised points run in
     this process (the points of a speed share one limit cycle); those within the fallback detuning
     go to the time-domain measurement, in parallel on ``workers`` (the longest first) and cached on
-    disk. The results keep the order of ``points``.
+    disk. The wear runs start first, and the linearised points are computed while they run. The
+    results keep the order of ``points``.
     """
     results: list[GrowthPoint | None] = [None] * len(points)
     fallback: list[int] = []
+    linear: list[tuple[int, float, float, int, int, StabilityResult]] = []
     revolutions: dict[int, int] = {}
     for i, point in enumerate(points):
         speed, diameter, order = float(point[0]), float(point[1]), point[2]
         family = int(point[3]) if len(point) > 3 else 1
         _check_family(family)
         wheel = vehicle.replace(diameter=diameter, a0=0.0)
-        f2 = stability_at(wheel, speed).frequency_hz
-        n = float(order_ratio(wheel, speed, diameter, f2))
+        stability = stability_at(wheel, speed)
+        n = float(order_ratio(wheel, speed, diameter, stability.frequency_hz))
         m = int(round(family * n)) if order is None else int(order)
         if fast_settings.falls_back(family, m, family * n - m):
             fallback.append(i)
             revolutions[i] = settings.revolutions_for(family * n - m)
         else:
+            linear.append((i, speed, diameter, m, family, stability))
+    # longest runs first, so the workers finish together (the runs differ fourfold in length)
+    fallback.sort(key=lambda i: -revolutions[i])
+    with started_growth_many(vehicle, [points[i] for i in fallback], settings, workers=workers) as collect:
+        for done, (i, speed, diameter, m, family, stability) in enumerate(linear, start=1):  # while the workers run
             results[i] = fast_growth(
-                vehicle, speed, diameter, m, family=family, settings=fast_settings, growth_settings=settings
-            )
-        if progress:
-            progress(i + 1 - len(fallback), len(points))
-    if fallback:
-        # longest runs first, so the workers finish together (the runs differ fourfold in length)
-        fallback.sort(key=lambda i: -revolutions[i])
-        done = len(points) - len(fallback)
-        step = (lambda k, _n: progress(done + k, len(points))) if progress else None
-        measured = measure_growth_many(vehicle, [points[i] for i in fallback], settings, workers=workers, progress=step)
-        for i, measured_point in zip(fallback, measured, strict=True):
+                vehicle, speed, diameter, m, family=family, settings=fast_settings, growth_settings=settings,
+                stability=stability,
+            )  # fmt: skip
+            if progress:
+                progress(done, len(points))
+        step = (lambda k, _n: progress(len(linear) + k, len(points))) if progress else None
+        for i, measured_point in zip(fallback, collect(step), strict=True):
             results[i] = measured_point
     return results  # type: ignore[return-value]
