@@ -242,21 +242,38 @@ class LevelEvaluation:
 
     # --- along diameter paths ---------------------------------------------------------------------
 
+    def family_rows(self) -> np.ndarray:
+        """:attr:`cumulative` as (family, grid, scenario) (:func:`family_rows_of`), made once."""
+        if self._cumulative_rows is None:
+            self._cumulative_rows = family_rows_of(self.cumulative)
+        return self._cumulative_rows
+
     def path_efolds(self, segments: Sequence[tuple[np.ndarray, np.ndarray]]) -> np.ndarray:
         """e-folds gained along a path of wear segments [(upper_mm, lower_mm), ...], per scenario.
 
         Returns (scenarios, wheelsets): in each scenario the most any one family gains over the
         whole path. A turning between segments starts the next segment at the turned diameter.
+
+        A segment adds to the wheelsets that wear in it only: where its upper and lower diameters
+        are equal the interpolated difference is exactly 0.0, and a running sum that starts at +0.0
+        is unchanged by adding it (so the sums keep their bits).
         """
-        if self._cumulative_rows is None:  # (family, grid, scenario): one diameter's scenarios lie side by side
-            self._cumulative_rows = np.ascontiguousarray(self.cumulative.transpose(1, 2, 0))
-        ends = [(self._grid_position(upper), self._grid_position(lower)) for upper, lower in segments]
-        n = ends[0][0][0].size
+        n = segments[0][0].size
+        ends: list[tuple[np.ndarray | None, tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]] = []
+        for top, bottom in segments:
+            wearing = np.flatnonzero(top != bottom)
+            at_top, at_bottom = self._grid_position(top[wearing]), self._grid_position(bottom[wearing])
+            ends.append((None if wearing.size == n else wearing, at_top, at_bottom))
         out = np.full((n, len(self.scenarios)), -np.inf)
-        for rows in self._cumulative_rows:
+        for table in self.family_rows():
             total = np.zeros_like(out)
-            for upper, lower in ends:
-                total += _lerp_rows(rows, *upper) - _lerp_rows(rows, *lower)
+            for rows, upper, lower in ends:
+                gained = _lerp_rows(table, *upper)
+                gained -= _lerp_rows(table, *lower)
+                if rows is None:
+                    total += gained
+                else:
+                    total[rows] += gained
             np.maximum(out, total, out=out)
         return np.ascontiguousarray(out.T)
 
@@ -335,6 +352,12 @@ class LevelEvaluation:
         offsets = np.array([s.f2_offset_hz for s in self.scenarios])
         sd = float(np.sqrt(np.sum(self.weights * offsets**2)))
         return self.centre_mm(family, order) * sd / self.nominal_hz
+
+
+def family_rows_of(cumulative: np.ndarray) -> np.ndarray:
+    """``cumulative`` (S, K, G) laid out as (K, G, S): one diameter's scenarios side by side, so an
+    interpolation of one family gathers whole rows (the e-folds along paths, the interval prices)."""
+    return np.ascontiguousarray(np.transpose(cumulative, (1, 2, 0)))
 
 
 def _absorb_slivers(code: np.ndarray, points: int) -> np.ndarray:
@@ -441,8 +464,10 @@ def planning_grid(lowest_mm: float, highest_mm: float) -> np.ndarray:
 
 
 def _lerp_rows(rows: np.ndarray, i: np.ndarray, t: np.ndarray) -> np.ndarray:
-    """Rows of ``rows`` interpolated linearly between row i and i + 1 at fraction t."""
-    return rows[i] * (1.0 - t) + rows[i + 1] * t
+    """Rows of ``rows`` interpolated linearly between row i and i + 1 at fraction t (a new array)."""
+    out = rows[i] * (1.0 - t)
+    out += rows[i + 1] * t
+    return out
 
 
 def weighted_quantiles(values: np.ndarray, weights: np.ndarray, qs: Sequence[float]) -> list[np.ndarray]:

@@ -4,13 +4,14 @@ horizon at a level (:mod:`wheelmaint.planning.path`) and what the model says alo
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..fleet.loader import Fleet
 from .evaluation import FrequencyBelief, LevelEvaluation, evaluate_level, weighted_quantiles
 from .path import PathRules, WheelPaths, plan_paths
+from .path_check import fleet_codes
 from .policy import level_policy
 from .vehicle_scenarios import scenario_vehicles
 
@@ -45,6 +46,9 @@ class _Cycle:
     rules: PathRules
     due_now_km: np.ndarray  # a measured polygon: turned within the unscheduled range (inf: none)
     routine: WheelPaths
+    codes: tuple[np.ndarray, np.ndarray, np.ndarray]  # the trainset, bogie and car codes (fleet_codes)
+    #: the paths run on this cycle by their inputs (:func:`_cycle_paths`): (paths, checked)
+    memo: dict = field(default_factory=dict, repr=False, compare=False)
 
 
 def _turning_cycle(fleet: Fleet, due_now_km: np.ndarray | None = None) -> _Cycle:
@@ -54,8 +58,34 @@ def _turning_cycle(fleet: Fleet, due_now_km: np.ndarray | None = None) -> _Cycle
     at_limit = d <= fleet.limit_diameter_mm
     rules = PathRules.from_fleet(fleet)
     due = np.full(d.shape, np.inf) if due_now_km is None else due_now_km
-    routine = _paths(fleet, next_km, np.empty((0, 2)), rules, np.full(d.shape, np.inf))
-    return _Cycle(next_km, pre, at_limit, rules, due, routine)
+    blind, never = np.empty((0, 2)), np.full(d.shape, np.inf)
+    codes = fleet_codes(*_labels(fleet))
+    routine = _paths(fleet, next_km, blind, rules, never, codes)
+    cycle = _Cycle(next_km, pre, at_limit, rules, due, routine, codes)
+    cycle.memo[_paths_key(blind, None, never)] = (routine, True)
+    return cycle
+
+
+def _paths_key(high: np.ndarray, forbidden: np.ndarray | None, due_now_km: np.ndarray) -> tuple:
+    """What a cycle's paths depend on beyond the cycle (its wheelsets, next turnings and rules)."""
+    arrays = (high, np.empty(0) if forbidden is None else forbidden, due_now_km)
+    return (forbidden is None,) + tuple((np.shape(a), np.asarray(a, dtype=float).tobytes()) for a in arrays)
+
+
+def _cycle_paths(
+    context: _Context, high: np.ndarray, forbidden: np.ndarray | None, due_now_km: np.ndarray, checked: bool
+) -> WheelPaths:
+    """The fleet's paths on the context's cycle, run once for each set of inputs: a level whose policy
+    sets no window to visit for and no target to avoid has the routine path (the same inputs, the
+    same simulation), and a checked run serves an unchecked request."""
+    cycle = context.cycle
+    key = _paths_key(high, forbidden, due_now_km)
+    known = cycle.memo.get(key)
+    if known is not None and (known[1] or not checked):
+        return known[0]
+    paths = _paths(context.fleet, cycle.next_km, high, cycle.rules, due_now_km, cycle.codes, forbidden, checked)
+    cycle.memo[key] = (paths, checked)
+    return paths
 
 
 def _paths(
@@ -64,15 +94,23 @@ def _paths(
     high: np.ndarray,
     rules: PathRules,
     due_now_km: np.ndarray,
+    codes: tuple[np.ndarray, np.ndarray, np.ndarray],
     forbidden=None,
     checked: bool = True,
 ) -> WheelPaths:
     """Every wheelset's path (:func:`~wheelmaint.planning.path.plan_paths`, its invariants checked;
     unchecked where only a count is wanted: the campaign note)."""
+    d = fleet.wheelsets["diameter_mm"].to_numpy(dtype=float)
+    return plan_paths(
+        d, *_labels(fleet), next_km, high, rules, due_now_km=due_now_km, forbidden_mm=forbidden, checked=checked,
+        codes=codes,
+    )  # fmt: skip
+
+
+def _labels(fleet: Fleet) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The fleet's trainset, bogie and car labels."""
     ws = fleet.wheelsets
-    d = ws["diameter_mm"].to_numpy(dtype=float)
-    labels = ws["trainset"].to_numpy(), ws["bogie"].to_numpy(), ws["car"].to_numpy()
-    return plan_paths(d, *labels, next_km, high, rules, due_now_km=due_now_km, forbidden_mm=forbidden, checked=checked)
+    return ws["trainset"].to_numpy(), ws["bogie"].to_numpy(), ws["car"].to_numpy()
 
 
 @dataclass(frozen=True, eq=False)
@@ -135,11 +173,9 @@ def _next_turning_km(fleet: Fleet) -> np.ndarray:
 def _planned_efolds(context: _Context, level: float, checked: bool = True) -> tuple[WheelPaths, np.ndarray]:
     """Each wheelset's path at ``level`` under the fleet's policy (rule, optimal or routine:
     policy.py) and its e-folds over the horizon (scenarios, wheelsets)."""
-    fleet, evaluation, cycle = context.fleet, context.evaluations[level], context.cycle
-    turning = level_policy(fleet, evaluation)
-    paths = _paths(
-        fleet, cycle.next_km, turning.visit_high_mm, cycle.rules, cycle.due_now_km, turning.forbidden_mm, checked
-    )
+    evaluation = context.evaluations[level]
+    turning = level_policy(context.fleet, evaluation)
+    paths = _cycle_paths(context, turning.visit_high_mm, turning.forbidden_mm, context.cycle.due_now_km, checked)
     return paths, evaluation.path_efolds(paths.segments)
 
 

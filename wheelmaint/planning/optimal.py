@@ -35,6 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..fleet.costs import Costs
+from .evaluation import family_rows_of
 
 __all__ = [
     "IntervalCosts",
@@ -96,6 +97,7 @@ def interval_costs(
     costs: Costs,
     roughness_sd_db: float = 0.0,
     wear_rate_sd: float = 0.0,
+    family_rows: np.ndarray | None = None,
 ) -> IntervalCosts:
     """Expected polygon cost of the interval after a turning to each target.
 
@@ -114,6 +116,11 @@ def interval_costs(
     wear_rate_sd : the lognormal spread of a wheel's natural wear rate about the fleet's [-]: the
         interval then ends anywhere near ``T - interval_drop_mm``, so a target that only just clears a
         window is not rated as safe as one with room to spare.
+    family_rows : (K, G, S), optional
+        ``cumulative`` laid out by family and grid diameter
+        (:func:`~wheelmaint.planning.evaluation.family_rows_of`), for a caller that prices many blocks
+        of targets on one growth table (``LevelEvaluation.family_rows``);
+        made here by default.
 
     The amplitude after wearing from T to x is ``roughness_um * exp(max_k gained_k)`` (the fastest
     family; a family that decays stays below the roughness). It is sampled at 41 points over the
@@ -128,22 +135,36 @@ def interval_costs(
     fractions = np.linspace(0.0, 1.0, _SAMPLES_PER_INTERVAL)
     exposure_km = np.zeros(targets.size)
     p_forced = np.zeros(targets.size)
-    rows = _rows_by_diameter(cumulative)  # (G, S, K): one contiguous row per grid diameter
+    rows = family_rows_of(cumulative) if family_rows is None else family_rows  # (K, G, S)
     for wear_factor, wear_weight in _lognormal_nodes(wear_rate_sd):
         diameters = targets[:, None] - drop_mm[:, None] * wear_factor * fractions[None, :]  # (T, N)
         gained = _gained_efolds(grid_mm, rows, diameters)  # (T, N, S): e-folds since the turning, fastest family
         for roughness_factor, roughness_weight in _lognormal_nodes(roughness_sd_db * math.log(10.0) / 20.0):
-            log_amplitude = math.log(roughness_um * roughness_factor) + gained
-            above_exposure = log_amplitude > math.log(costs.polygon_exposure_um)
-            at_hard = log_amplitude >= math.log(costs.polygon_hard_limit_um)
-            before_forced = ~np.logical_or.accumulate(at_hard, axis=1)
+            exposed_share, forced = _exposure_and_forced(gained, math.log(roughness_um * roughness_factor), costs)
             weight = wear_weight * roughness_weight
-            exposed = np.ascontiguousarray(((above_exposure & before_forced).mean(axis=1) * length_km[:, None]).T)
+            exposed = np.ascontiguousarray((exposed_share * length_km[:, None]).T)
             exposure_km += weight * (w @ exposed)
-            p_forced += weight * (w @ np.ascontiguousarray(at_hard.any(axis=1).T))
+            p_forced += weight * (w @ np.ascontiguousarray(forced.T))
     forced_eur = costs.forced_turning_eur(cut_mm)
     polygon_eur = exposure_km * costs.polygon_eur_per_km + p_forced * forced_eur
     return IntervalCosts(targets, exposure_km, p_forced, polygon_eur)
+
+
+def _exposure_and_forced(gained: np.ndarray, log_roughness: float, costs: Costs) -> tuple[np.ndarray, np.ndarray]:
+    """From the e-folds gained at each sample (T, N, S) of an interval started at ``exp(log_roughness)``:
+    the share of the samples above the exposure amplitude up to the first at the hard limit (T, S),
+    and whether any sample reaches the hard limit (T, S).
+
+    The share is the count of such samples over N, as ``mean`` gives it (a sum of zeros and ones is
+    exact); the first sample at the hard limit is found by ``argmax`` rather than a running ``or``
+    along the samples (the same samples, a tenth of the time)."""
+    log_amplitude = np.add(gained, log_roughness)
+    at_hard = log_amplitude >= math.log(costs.polygon_hard_limit_um)
+    forced = at_hard.any(axis=1)
+    first = np.where(forced, np.argmax(at_hard, axis=1), gained.shape[1])  # (T, S): N where never
+    counted = np.greater(log_amplitude, math.log(costs.polygon_exposure_um), out=at_hard)
+    counted &= np.arange(gained.shape[1])[None, :, None] < first[:, None, :]
+    return np.count_nonzero(counted, axis=1) / gained.shape[1], forced
 
 
 def _lognormal_nodes(sd: float) -> list[tuple[float, float]]:
@@ -153,26 +174,26 @@ def _lognormal_nodes(sd: float) -> list[tuple[float, float]]:
     return [(math.exp(-math.sqrt(3.0) * sd), 1.0 / 6.0), (1.0, 2.0 / 3.0), (math.exp(math.sqrt(3.0) * sd), 1.0 / 6.0)]
 
 
-def _rows_by_diameter(cumulative: np.ndarray) -> np.ndarray:
-    """``cumulative`` (S, K, G) laid out as (G, S, K), so an interpolation gathers whole rows."""
-    return np.ascontiguousarray(np.moveaxis(cumulative, -1, 0))
-
-
-def _gained_efolds(grid_mm: np.ndarray, rows: np.ndarray, diameters_mm: np.ndarray) -> np.ndarray:
+def _gained_efolds(grid_mm: np.ndarray, family_rows: np.ndarray, diameters_mm: np.ndarray) -> np.ndarray:
     """E-folds gained from each row's first diameter to each of its diameters, by the fastest family.
 
-    ``rows`` (G, S, K) is the cumulative growth by grid diameter (:func:`_rows_by_diameter`),
-    ``diameters_mm`` (T, N) the samples of T intervals, the first of each its start; returns (T, N, S):
-    ``max_k (C_k(first) - C_k(sample))``, with C interpolated linearly in diameter on the grid.
+    ``family_rows`` (K, G, S) is the cumulative growth by family and grid diameter
+    (:func:`~wheelmaint.planning.evaluation.family_rows_of`), ``diameters_mm`` (T, N) the samples of T
+    intervals, the first of each its start; returns (T, N, S): ``max_k (C_k(first) - C_k(sample))``,
+    with C interpolated linearly in diameter on the grid, one family at a time (the same products and
+    differences as on the whole (T, N, S, K) block, in a third of its memory).
     """
     step = grid_mm[1] - grid_mm[0]
     u = np.clip((diameters_mm - grid_mm[0]) / step, 0.0, grid_mm.size - 1.000001)
     i = u.astype(int)
-    t = (u - i)[..., None, None]
-    at = rows[i] * (1.0 - t) + rows[i + 1] * t  # (T, N, S, K)
-    gained = at[:, :1, :, 0] - at[..., 0]
-    for k in range(1, at.shape[-1]):
-        np.maximum(gained, at[:, :1, :, k] - at[..., k], out=gained)
+    t = (u - i)[..., None]
+    keep = 1.0 - t
+    gained = np.empty(0)
+    for k, rows in enumerate(family_rows):
+        at = rows[i] * keep
+        at += rows[i + 1] * t  # (T, N, S)
+        np.subtract(at[:, :1, :].copy(), at, out=at)
+        gained = at if k == 0 else np.maximum(gained, at, out=gained)
     return gained
 
 

@@ -36,7 +36,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .path_check import check_invariants
+from .path_check import check_invariants, fleet_codes
 from .path_types import _TOLERANCE_MM, EVENT_KINDS, TRIGGERS, PathRules, TurningEvent, TurningEvents, Visit, WheelPaths
 from .turning import TurningSolution, forbidden_targets, solve_turning
 from .turning import group_codes as _codes
@@ -159,6 +159,7 @@ def plan_paths(
     due_now_km: np.ndarray | None = None,
     forbidden_mm: np.ndarray | None = None,
     checked: bool = False,
+    codes: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
 ) -> WheelPaths:
     """Every wheelset's path over the horizon at one level (the module docstring gives the rules).
 
@@ -182,6 +183,9 @@ def plan_paths(
     checked : bool
         Check the paths' invariants (:func:`~wheelmaint.planning.path_check.check_invariants`): a path
         that breaks one is a bug, never a plan (RuntimeError).
+    codes : (trainset, bogie, car) integer arrays, optional
+        The labels' group codes (:func:`~wheelmaint.planning.path_check.fleet_codes`, of these rows),
+        where the caller runs many paths on one fleet; made here by default.
 
     Returns
     -------
@@ -192,7 +196,8 @@ def plan_paths(
     trainset = np.asarray(trainset)
     # the groups as integer codes once: every event groups by them (hashing tuple keys is slow)
     labels = (bogie, car)  # as given, for the invariants' words
-    bogie, car = _codes(np.asarray(bogie)), _codes(np.asarray(car))
+    codes = fleet_codes(trainset, bogie, car) if codes is None else codes
+    groups, bogie, car = codes
     next_km = np.asarray(next_turning_km, dtype=float)
     urgent = np.full(n, np.inf) if due_now_km is None else np.asarray(due_now_km, dtype=float)
     forbidden = forbidden_targets(
@@ -203,18 +208,19 @@ def plan_paths(
     high = np.asarray(high_mm, dtype=float).reshape(-1, 2)
     entry0, which0 = first_entry(high, d0, d0 - next_km * rules.drop_per_km)
     state = _State(n, d0)
-    simple = _simple_rows(d0, next_km, entry0, urgent, trainset, bogie, car, high, forbidden, rules)
+    simple = _simple_rows(d0, next_km, entry0, urgent, groups, bogie, car, high, forbidden, rules)
+    named = (trainset, groups)  # the names (for the visits) and their codes
     if simple.any():  # every trainset with nothing due off its schedule: all at once
-        _simulate(np.flatnonzero(simple), d0, trainset, bogie, car, next_km, urgent, high, forbidden, rules, state)
+        _simulate(np.flatnonzero(simple), d0, named, bogie, car, next_km, urgent, high, forbidden, rules, state)
     rest = np.flatnonzero(~simple & ~np.isfinite(urgent))
     if rest.size:  # the others together, until one of them is due off its schedule: it leaves the batch
-        left = _simulate(rest, d0, trainset, bogie, car, next_km, urgent, high, forbidden, rules, state, batch=True)
+        left = _simulate(rest, d0, named, bogie, car, next_km, urgent, high, forbidden, rules, state, batch=True)
         rest = rest[left]
     rest = np.union1d(rest, np.flatnonzero(~simple & np.isfinite(urgent)))
     if rest.size:  # the trainsets due off their schedule: together, each at its own visits
-        _simulate(rest, d0, trainset, bogie, car, next_km, urgent, high, forbidden, rules, state, one_by_one=True)
+        _simulate(rest, d0, named, bogie, car, next_km, urgent, high, forbidden, rules, state, one_by_one=True)
     paths = state.result(rules, entry0, which0, next_km)
-    problems = check_invariants(paths, d0, trainset, *labels, rules) if checked else []
+    problems = check_invariants(paths, d0, trainset, *labels, rules, codes=codes) if checked else []
     if problems:
         raise RuntimeError(
             f"the planned paths break {len(problems)} invariant(s), first: {problems[0]} (please report this)"
@@ -329,6 +335,7 @@ def _simulate(
     step, every trainset with a wheel due off its schedule comes to its lathe visit; when none has, all
     wear to their next scheduled turnings and are turned (bogies and cars lie within a trainset, so this
     is the same as one trainset after another, and the events and visits are recorded in that order).
+    ``trainset``: (the fleet's trainset labels, their group codes).
 
     With ``batch`` (trainsets with nothing due off their schedule so far), a trainset of ``idx`` that
     comes due off its schedule leaves the batch instead, and its events so far are taken back: returns
@@ -336,7 +343,8 @@ def _simulate(
     recorded in the order that running one trainset after another would record them."""
     events_before, chunks_before, visits_before = len(state.events), len(state.chunks), len(state.visits)
     left = np.zeros(idx.size, dtype=bool)
-    codes = pd.factorize(trainset[idx])[0]
+    trainset, groups = trainset
+    codes = pd.factorize(groups[idx])[0]  # the trainsets of idx in order of first appearance
     n_ts = int(codes.max(initial=-1)) + 1
     d, m = d0[idx].copy(), idx.size
     rate = rules.drop_per_km

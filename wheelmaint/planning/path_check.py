@@ -21,8 +21,10 @@ def check_invariants(
     bogie: np.ndarray,
     car: np.ndarray,
     rules: PathRules,
+    codes: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
 ) -> list[str]:
-    """What the paths break, in words (empty: nothing). Rows are the fleet's row numbers.
+    """What the paths break, in words (empty: nothing). Rows are the fleet's row numbers. ``codes``:
+    the (trainset, bogie, car) labels' group codes where the caller has them (:func:`fleet_codes`).
 
     - one history per wheelset: every event starts from the diameter the path before it leaves;
     - no wheelset is below the limit at any km before its replacement (nor at the horizon's end);
@@ -37,8 +39,12 @@ def check_invariants(
     d0 = np.asarray(diameter_mm, dtype=float)
     ev = _EventArrays.of(paths.events)
     problems = _history_problems(ev, d0, rules)
-    for what, labels, limit in (("bogie", bogie, rules.bogie_limit_mm), ("car", car, rules.car_limit_mm)):
-        problems += _group_problems(ev, d0, np.asarray(trainset), np.asarray(labels), what, limit, rules)
+    ts, bogies, cars = fleet_codes(trainset, bogie, car) if codes is None else codes
+    for what, labels, lab, limit in (
+        ("bogie", bogie, bogies, rules.bogie_limit_mm),
+        ("car", car, cars, rules.car_limit_mm),
+    ):
+        problems += _group_problems(ev, d0, ts, np.asarray(labels), lab, what, limit, rules)
     problems += _final_problems(ev, d0, rules)
     problems += _visit_problems(paths, ev, rules)
     return problems
@@ -97,16 +103,29 @@ def _rows(ev: _EventArrays, mask: np.ndarray):
     return zip(ev.row[mask].tolist(), ev.kind[mask].tolist(), ev.km[mask].tolist(), strict=True)
 
 
+def fleet_codes(trainset, bogie, car) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The group codes of the trainset, bogie and car labels
+    (:func:`~wheelmaint.planning.turning.group_codes`): made once for a fleet, they serve every path
+    run on it and on its rows (a run factorizes the codes of its rows again, which gives the codes
+    its labels would: the same groups in the same order)."""
+    return _codes(np.asarray(trainset)), _codes(np.asarray(bogie)), _codes(np.asarray(car))
+
+
 def _group_problems(
-    ev: _EventArrays, d0: np.ndarray, trainset: np.ndarray, labels: np.ndarray, what: str, limit: float, rules
+    ev: _EventArrays,
+    d0: np.ndarray,
+    ts: np.ndarray,
+    labels: np.ndarray,
+    lab: np.ndarray,
+    what: str,
+    limit: float,
+    rules,
 ) -> list[str]:
     """After each km at which a trainset's wheels are turned, every bogie (or car) holding a turned
     wheel: its wheels in service within ``limit`` of each other."""
     turned = ~ev.replace & ~ev.after_out
     if not turned.any():
         return []
-    ts = pd.factorize(trainset)[0]
-    lab = _codes(labels)
     group = pd.factorize(ts.astype(np.int64) * (int(lab.max(initial=0)) + 1) + lab)[0]
     # the (group, km) pairs to check, and every member of each
     pairs = np.unique(np.stack([group[ev.row[turned]], ev.km[turned]]), axis=1)

@@ -99,10 +99,10 @@ class _Sentences:
         self.started = np.zeros(n, dtype=bool)
 
     def add(self, mask, words) -> None:
-        mask = np.broadcast_to(np.asarray(mask, dtype=bool), self.started.shape)
-        joined = np.where(self.started, self.value + " " + words, words)
-        self.value = np.where(mask, joined, self.value)
-        self.started = self.started | mask
+        rows = np.flatnonzero(np.broadcast_to(np.asarray(mask, dtype=bool), self.started.shape))
+        words = np.broadcast_to(np.asarray(words, dtype=object), self.started.shape)[rows]
+        self.value[rows] = np.where(self.started[rows], self.value[rows] + " " + words, words)
+        self.started[rows] = True
 
 
 def wheelset_reasons(

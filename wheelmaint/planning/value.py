@@ -22,13 +22,17 @@ turning that ends the interval (a turning removes it).
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
 
+from .evaluation import family_rows_of
 from .optimal import interval_costs
 from .path import EVENT_KINDS, PathRules, WheelPaths, plan_paths
+from .path_check import fleet_codes
 from .policy import ROUGHNESS_SD_DB, ROUGHNESS_UM, level_policy
 
 if TYPE_CHECKING:
@@ -140,7 +144,8 @@ def _simulate(result, policy: str, due_now_km: np.ndarray | None, books: dict[fl
     rules = life_rules(fleet, d0)
     next_km = plan["next_turning_km"].fillna(0.0).to_numpy(dtype=float)
     urgent = np.full(n, np.inf) if due_now_km is None or policy != "plan" else np.asarray(due_now_km, dtype=float)
-    labels = ws["trainset"].to_numpy(), ws["bogie"].to_numpy(), ws["car"].to_numpy()
+    names = ws["trainset"].to_numpy(), ws["bogie"].to_numpy(), ws["car"].to_numpy()
+    labels = names + fleet_codes(*names)
     km_run = np.zeros(n)
     end_mm = d0.copy()
     t = {"turned_off": 0.0, "turnings": 0, "unscheduled": 0, "visits": 0}  # totals over the levels
@@ -155,31 +160,62 @@ def _simulate(result, policy: str, due_now_km: np.ndarray | None, books: dict[fl
             high, forbidden = turning.visit_high_mm, turning.forbidden_mm
         else:
             high, forbidden = np.empty((0, 2)), None
-        trainset, bogie, car = (x[rows] for x in labels)
-        # the planner checks its paths' invariants over the planning horizon; over the life they are
-        # the same rules (tests/test_path.py checks them over long horizons), unchecked here for time
-        paths = plan_paths(
-            d0[rows], trainset, bogie, car, next_km[rows], high, rules, due_now_km=urgent[rows], forbidden_mm=forbidden
-        )
-        km_run[rows] = np.where(np.isfinite(paths.replaced_km), paths.replaced_km, rules.horizon_km)
-        end_mm[rows] = paths.end_mm
-        events, at = paths.events, paths.replacement_at
-        gone = at >= 0  # a replaced wheel's life ends at the diameter it left at
-        end_mm[rows[gone]] = events.from_mm[at[gone]]
-        turned = events.take(~events.replace)
-        t["turned_off"] += float(sum(turned.cut_mm.tolist()))  # Python's sum, as the totals always were
-        t["turnings"] += len(turned)
-        t["unscheduled"] += int(np.count_nonzero(turned.kind == EVENT_KINDS.index("unscheduled turning")))
-        t["visits"] += len(paths.visits)
-        upper, lower, _ = intervals_of(paths)
-        efolds.append(evaluation.exposure(upper, lower))
-        t["replacements"] += int(np.isfinite(paths.replaced_km).sum())
         book = books.setdefault(lv, IntervalPrices(evaluation, rules, fleet.costs))
-        exposed, forced = polygon_of_intervals(evaluation, upper, lower, rules, fleet.costs, book)
-        t["exposure_km"] += float(exposed.sum())
-        t["forced_turnings"] += float(forced.sum())
+        run = book.life(rows, high, forbidden, urgent[rows], _life_paths(d0, labels, next_km, rules, rows))
+        km_run[rows] = np.where(np.isfinite(run.paths.replaced_km), run.paths.replaced_km, rules.horizon_km)
+        end_mm[rows] = run.end_mm
+        for name, value in run.totals.items():
+            t[name] += value
+        efolds.append(run.efolds)
     gained = np.concatenate(efolds) if efolds else np.empty(0)
     return _figures(fleet, rules, d0, km_run, end_mm, gained, t)
+
+
+@dataclass(frozen=True)
+class _LifeRun:
+    """One level's wheelsets over their remaining life under one policy: the paths, each wheelset's
+    diameter at the end of its life, the e-folds in windows of every interval and the level's totals."""
+
+    paths: WheelPaths
+    end_mm: np.ndarray
+    efolds: np.ndarray
+    totals: dict
+
+
+def _life_paths(d0, labels, next_km, rules: PathRules, rows: np.ndarray) -> Callable[..., WheelPaths]:
+    """``run(high, forbidden, urgent)``: the paths of the wheelsets ``rows`` over their life."""
+
+    def run(high, forbidden, urgent) -> WheelPaths:
+        # the planner checks its paths' invariants over the planning horizon; over the life they are
+        # the same rules (tests/test_path.py checks them over long horizons), unchecked here for time
+        trainset, bogie, car, *codes = (x[rows] for x in labels)
+        return plan_paths(
+            d0[rows], trainset, bogie, car, next_km[rows], high, rules, due_now_km=urgent, forbidden_mm=forbidden,
+            codes=tuple(codes),
+        )  # fmt: skip
+
+    return run
+
+
+def _life_run(book: IntervalPrices, paths: WheelPaths) -> _LifeRun:
+    """What the value comparison reads from one level's life paths (see :class:`_LifeRun`)."""
+    end_mm = paths.end_mm.copy()
+    events, at = paths.events, paths.replacement_at
+    gone = at >= 0  # a replaced wheel's life ends at the diameter it left at
+    end_mm[gone] = events.from_mm[at[gone]]
+    turned = events.take(~events.replace)
+    upper, lower, _ = intervals_of(paths)
+    exposed, forced = book.price(upper, lower)
+    totals = {
+        "turned_off": float(sum(turned.cut_mm.tolist())),  # Python's sum, as the totals always were
+        "turnings": len(turned),
+        "unscheduled": int(np.count_nonzero(turned.kind == EVENT_KINDS.index("unscheduled turning"))),
+        "visits": len(paths.visits),
+        "replacements": int(np.isfinite(paths.replaced_km).sum()),
+        "exposure_km": float(exposed.sum()),
+        "forced_turnings": float(forced.sum()),
+    }
+    return _LifeRun(paths, end_mm, book.evaluation.exposure(upper, lower), totals)
 
 
 def _figures(fleet, rules: PathRules, d0, km_run, end_mm, gained: np.ndarray, t: dict) -> dict:
@@ -261,6 +297,21 @@ class IntervalPrices:
         self._codes = np.empty(0, dtype=np.int64)  # sorted keys of the intervals priced so far
         self._exposed = np.empty(0)
         self._forced = np.empty(0)
+        self._rows: np.ndarray | None = None  # the growth table by family (family_rows_of), made once
+        self._lives: dict[tuple, _LifeRun] = {}  # life runs by their inputs (:meth:`life`)
+
+    def life(
+        self, rows: np.ndarray, high: np.ndarray, forbidden, urgent: np.ndarray, run: Callable[..., WheelPaths]
+    ) -> _LifeRun:
+        """The life of the level's wheelsets ``rows`` under the windows ``high`` and the targets
+        ``forbidden`` to avoid, with the km ``urgent`` by which each must be turned, its paths run by
+        ``run(high, forbidden, urgent)``: once for each set of these inputs, so the two policies share
+        a level where they are the same (no window at the level, and the same wheelsets)."""
+        key: tuple = (rows.tobytes(), high.shape, np.asarray(high, dtype=float).tobytes(), urgent.tobytes())
+        key += (None,) if forbidden is None else (np.shape(forbidden), np.asarray(forbidden, dtype=float).tobytes())
+        if key not in self._lives:
+            self._lives[key] = _life_run(self, run(high, forbidden, urgent))
+        return self._lives[key]
 
     def price(self, upper: np.ndarray, lower: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Expected exposure km and forced turnings of each interval (upper, lower) [mm]."""
@@ -269,8 +320,11 @@ class IntervalPrices:
         codes = (start << 32) | drop
         new = np.setdiff1d(codes, self._codes)  # sorted, distinct
         if new.size:
+            if self._rows is None:
+                self._rows = family_rows_of(self.evaluation.cumulative)
             exposed, forced = _price_intervals(
                 self.evaluation,
+                self._rows,
                 (new >> 32) * _PRICE_STEP_MM,
                 (new & 0xFFFFFFFF) * _PRICE_STEP_MM,
                 self.rules,
@@ -285,7 +339,7 @@ class IntervalPrices:
         return self._exposed[at], self._forced[at]
 
 
-def _price_intervals(evaluation, upper: np.ndarray, drop_mm: np.ndarray, rules: PathRules, costs):
+def _price_intervals(evaluation, rows: np.ndarray, upper: np.ndarray, drop_mm: np.ndarray, rules: PathRules, costs):
     exposed, forced = np.zeros(upper.size), np.zeros(upper.size)
     for start in range(0, upper.size, _INTERVALS_PER_BLOCK):
         u, drop = upper[start : start + _INTERVALS_PER_BLOCK], drop_mm[start : start + _INTERVALS_PER_BLOCK]
@@ -300,6 +354,7 @@ def _price_intervals(evaluation, upper: np.ndarray, drop_mm: np.ndarray, rules: 
             roughness_um=ROUGHNESS_UM,
             costs=costs,
             roughness_sd_db=ROUGHNESS_SD_DB,
+            family_rows=rows,
         )
         exposed[start : start + u.size] = priced.exposure_km
         forced[start : start + u.size] = priced.p_forced
