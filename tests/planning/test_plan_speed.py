@@ -1,6 +1,7 @@
-"""What the planning speed-ups of issue 23 (round 5) must keep: a price shared between calls is the
-price computed alone, the interval kernel is the reference formula, the action text is Action.text,
-and the urgency order on the planner's kinds is the one read back from plan.csv's text."""
+"""What the planning speed-ups of issue 23 (rounds 5 and 7) must keep: a price shared between calls is
+the price computed alone, the interval kernel is the reference formula, an interval left unsampled is
+priced as its samples price it, the action text is Action.text, and the urgency order on the planner's
+kinds is the one read back from plan.csv's text."""
 
 from __future__ import annotations
 
@@ -13,7 +14,7 @@ from hypothesis import strategies as st
 
 from wheelmaint.fleet.costs import Costs
 from wheelmaint.planning.actions import Action
-from wheelmaint.planning.optimal import interval_costs
+from wheelmaint.planning.optimal import GrowthTable, interval_costs
 from wheelmaint.planning.plan_table import _action_texts
 from wheelmaint.planning.planner import urgency_order
 from wheelmaint.planning.value import IntervalPrices, polygon_of_intervals
@@ -63,6 +64,64 @@ def test_the_interval_kernel_is_the_reference_formula(seed, n):
     exposure, forced = _reference_costs(targets, grid, cumulative, weights, drop, km, costs, 1.0)
     np.testing.assert_allclose(priced.exposure_km, exposure, rtol=1e-13, atol=0.0)
     np.testing.assert_array_equal(priced.p_forced, forced)
+
+
+def _windowed_growth(seed: int, scenarios: int = 5, families: int = 3):
+    """Growth in narrow windows (0.5-4 e-folds/mm of radius at their peaks, moving with the scenario) and
+    slow decay between them, as the planner's tables have it: (S, K, G) cumulative e-folds, float32."""
+    rng = np.random.default_rng(seed)
+    grid = np.linspace(830.0, 920.0, 18001)
+    centres = rng.uniform(835.0, 915.0, (1, families, 6)) + rng.normal(0.0, 0.3, (scenarios, families, 1))
+    peaks = rng.uniform(0.5, 4.0, (1, families, 6))
+    bumps = peaks[..., None] * np.exp(-(((grid - centres[..., None]) / 0.4) ** 2))
+    growth = bumps.sum(axis=2) - 0.05
+    cumulative = np.cumsum(growth * 0.5 * (grid[1] - grid[0]), axis=-1).astype(np.float32)
+    return grid, cumulative, rng.random(scenarios) + 0.1
+
+
+def _priced_both_ways(seed: int, n: int, roughness_sd_db: float, wear_rate_sd: float):
+    """One block of random intervals priced as the planner prices it, and with every interval sampled
+    (a table whose minima are -inf bounds no gain: none is left out); and how many were left out."""
+    grid, cumulative, weights = _windowed_growth(seed)
+    rng = np.random.default_rng(seed + 2)
+    targets = rng.uniform(835.0, 919.0, n)
+    drop = rng.uniform(0.0, 4.0, n)
+    costs = Costs(polygon_exposure_um=3.0, polygon_hard_limit_um=20.0)
+    table = GrowthTable.of(cumulative)
+    every = GrowthTable(table.rows, np.full_like(table.minima, -np.inf))
+    kwargs = dict(interval_drop_mm=drop, interval_km=drop * 1e5, cut_mm=2.0, roughness_um=1.0, costs=costs,
+                  roughness_sd_db=roughness_sd_db, wear_rate_sd=wear_rate_sd)  # fmt: skip
+    fast = interval_costs(targets, grid, cumulative, weights, table=table, **kwargs)
+    full = interval_costs(targets, grid, cumulative, weights, table=every, **kwargs)
+    diameters = targets[:, None] - drop[:, None] * np.linspace(0.0, 1.0, 41)[None, :]
+    headroom = np.log(3.0) - np.log(1.0) - (np.sqrt(3.0) * roughness_sd_db * np.log(10.0) / 20.0)
+    left_out = int(table.quiet(grid, diameters, headroom).sum()) if wear_rate_sd == 0 else -1
+    return fast, full, left_out
+
+
+@settings(max_examples=20, deadline=None)
+@given(
+    seed=st.integers(0, 10_000),
+    n=st.integers(1, 80),
+    roughness_sd_db=st.sampled_from([0.0, 5.0]),
+    wear_rate_sd=st.sampled_from([0.0, 0.15]),
+)
+def test_an_interval_left_unsampled_is_priced_as_its_samples_price_it(seed, n, roughness_sd_db, wear_rate_sd):
+    """Bit for bit: an interval whose bound keeps it below both amplitudes is given the zeros its
+    samples give, and the rest are priced exactly as before."""
+    fast, full, _ = _priced_both_ways(seed, n, roughness_sd_db, wear_rate_sd)
+    np.testing.assert_array_equal(fast.exposure_km, full.exposure_km)
+    np.testing.assert_array_equal(fast.p_forced, full.p_forced)
+    np.testing.assert_array_equal(fast.polygon_eur, full.polygon_eur)
+
+
+def test_the_bound_leaves_out_quiet_intervals_and_keeps_loud_ones():
+    """The examples above are not vacuous: on these tables some intervals are left out, and some that
+    are not reach an amplitude."""
+    fast, full, left_out = _priced_both_ways(6, 400, 5.0, 0.0)
+    loud = (full.exposure_km > 0) | (full.p_forced > 0)
+    assert 100 < left_out <= 400 - int(loud.sum())  # none left out that its samples price
+    assert (full.p_forced > 0).any() and loud.sum() > 100
 
 
 @settings(max_examples=15, deadline=None)

@@ -39,6 +39,7 @@ from .evaluation import family_rows_of
 
 __all__ = [
     "IntervalCosts",
+    "GrowthTable",
     "interval_costs",
     "LifePolicy",
     "LifeRules",
@@ -97,7 +98,7 @@ def interval_costs(
     costs: Costs,
     roughness_sd_db: float = 0.0,
     wear_rate_sd: float = 0.0,
-    family_rows: np.ndarray | None = None,
+    table: GrowthTable | None = None,
 ) -> IntervalCosts:
     """Expected polygon cost of the interval after a turning to each target.
 
@@ -116,16 +117,17 @@ def interval_costs(
     wear_rate_sd : the lognormal spread of a wheel's natural wear rate about the fleet's [-]: the
         interval then ends anywhere near ``T - interval_drop_mm``, so a target that only just clears a
         window is not rated as safe as one with room to spare.
-    family_rows : (K, G, S), optional
-        ``cumulative`` laid out by family and grid diameter
-        (:func:`~wheelmaint.planning.evaluation.family_rows_of`), for a caller that prices many blocks
-        of targets on one growth table (``LevelEvaluation.family_rows``);
-        made here by default.
+    table : GrowthTable, optional
+        ``cumulative`` laid out for pricing (:class:`GrowthTable`), for a caller that prices many blocks
+        of targets on one growth table; made here by default.
 
     The amplitude after wearing from T to x is ``roughness_um * exp(max_k gained_k)`` (the fastest
     family; a family that decays stays below the roughness). It is sampled at 41 points over the
     interval; the exposure is the share of them above ``costs.polygon_exposure_um``, counted up to the
-    first sample at the hard limit (the turning it forces removes the polygon).
+    first sample at the hard limit (the turning it forces removes the polygon). An interval whose
+    bound on the e-folds it can gain (:meth:`GrowthTable.quiet`) keeps every sample below both
+    amplitudes at the largest roughness is not sampled: its share and its forced turning are 0, as
+    its samples would give.
     """
     targets = np.asarray(target_mm, dtype=float)
     drop_mm = np.broadcast_to(np.asarray(interval_drop_mm, dtype=float), targets.shape)
@@ -135,12 +137,21 @@ def interval_costs(
     fractions = np.linspace(0.0, 1.0, _SAMPLES_PER_INTERVAL)
     exposure_km = np.zeros(targets.size)
     p_forced = np.zeros(targets.size)
-    rows = family_rows_of(cumulative) if family_rows is None else family_rows  # (K, G, S)
+    table = GrowthTable.of(cumulative) if table is None else table
+    roughness = [
+        (math.log(roughness_um * factor), weight)
+        for factor, weight in _lognormal_nodes(roughness_sd_db * math.log(10.0) / 20.0)
+    ]
+    lowest = min(math.log(costs.polygon_exposure_um), math.log(costs.polygon_hard_limit_um))
+    shape = (targets.size, w.size)
     for wear_factor, wear_weight in _lognormal_nodes(wear_rate_sd):
         diameters = targets[:, None] - drop_mm[:, None] * wear_factor * fractions[None, :]  # (T, N)
-        gained = _gained_efolds(grid_mm, rows, diameters)  # (T, N, S): e-folds since the turning, fastest family
-        for roughness_factor, roughness_weight in _lognormal_nodes(roughness_sd_db * math.log(10.0) / 20.0):
-            exposed_share, forced = _exposure_and_forced(gained, math.log(roughness_um * roughness_factor), costs)
+        loud = ~table.quiet(grid_mm, diameters, lowest - max(c for c, _ in roughness))
+        # (T', N, S): e-folds since the turning, fastest family, of the intervals that may reach an amplitude
+        gained = _gained_efolds(grid_mm, table.rows, diameters[loud])
+        for log_roughness, roughness_weight in roughness:
+            exposed_share, forced = np.zeros(shape), np.zeros(shape, dtype=bool)
+            exposed_share[loud], forced[loud] = _exposure_and_forced(gained, log_roughness, costs)
             weight = wear_weight * roughness_weight
             exposed = np.ascontiguousarray((exposed_share * length_km[:, None]).T)
             exposure_km += weight * (w @ exposed)
@@ -148,6 +159,65 @@ def interval_costs(
     forced_eur = costs.forced_turning_eur(cut_mm)
     polygon_eur = exposure_km * costs.polygon_eur_per_km + p_forced * forced_eur
     return IntervalCosts(targets, exposure_km, p_forced, polygon_eur)
+
+
+#: Grid points per block of :class:`GrowthTable`'s range minimum (0.08 mm on the 0.005 mm grid).
+_RANGE_BLOCK = 16
+#: What the bound of :meth:`GrowthTable.quiet` allows for the rounding of the interpolation [e-folds]
+#: (it is of order 1e-13 on tables of a few hundred e-folds).
+_BOUND_TOLERANCE = 1e-6
+
+
+@dataclass(frozen=True)
+class GrowthTable:
+    """A level's cumulative growth laid out for pricing many intervals: ``rows`` (K, G, S), by family
+    and grid diameter (:func:`~wheelmaint.planning.evaluation.family_rows_of`), and ``minima``
+    (L, K, B, S), a sparse table of its least values over blocks of :data:`_RANGE_BLOCK` grid points
+    (level l: the least over 2**l blocks from each), for a bound on what an interval can gain."""
+
+    rows: np.ndarray
+    minima: np.ndarray
+
+    @classmethod
+    def of(cls, cumulative: np.ndarray) -> GrowthTable:
+        """The table of ``cumulative`` (S, K, G)."""
+        rows = family_rows_of(cumulative)
+        k, g, s = rows.shape
+        blocks = -(-g // _RANGE_BLOCK)
+        padded = np.full((k, blocks * _RANGE_BLOCK, s), np.inf, dtype=rows.dtype)
+        padded[:, :g] = rows
+        levels = [padded.reshape(k, blocks, _RANGE_BLOCK, s).min(axis=2)]
+        while 2 ** len(levels) <= blocks:
+            below, half = levels[-1], 2 ** (len(levels) - 1)
+            level = below.copy()  # past the end (never read): the level below's
+            np.minimum(below[:, :-half], below[:, half:], out=level[:, :-half])
+            levels.append(level)
+        return cls(rows, np.stack(levels))
+
+    def quiet(self, grid_mm: np.ndarray, diameters_mm: np.ndarray, headroom: float) -> np.ndarray:
+        """Per interval (a row of ``diameters_mm`` (T, N), descending from its start), whether no sample
+        can gain ``headroom`` e-folds or more from the start in any scenario: the start's value less the
+        least grid value over every cell a sample may read (whole blocks: a lower bound) bounds each
+        family's gain, up to :data:`_BOUND_TOLERANCE`."""
+        start = diameters_mm[:, 0]
+        first, fraction = _cells(grid_mm, start)
+        last, _ = _cells(grid_mm, diameters_mm[:, -1])
+        at = self.rows[:, first] * (1.0 - fraction[None, :, None]) + self.rows[:, first + 1] * fraction[None, :, None]
+        low, high = last // _RANGE_BLOCK, (first + 1) // _RANGE_BLOCK
+        level = np.floor(np.log2(high - low + 1)).astype(int)
+        level += 2 ** (level + 1) <= high - low + 1  # log2's rounding at a power of two, either way
+        level -= 2**level > high - low + 1
+        least = np.minimum(self.minima[level, :, low], self.minima[level, :, high - 2**level + 1])  # (T, K, S)
+        bound = (np.moveaxis(at, 0, 1) - least).max(axis=(1, 2))
+        return bound + _BOUND_TOLERANCE < headroom
+
+
+def _cells(grid_mm: np.ndarray, diameters_mm: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The grid cell of each diameter and the fraction across it, as :func:`_gained_efolds` reads them."""
+    step = grid_mm[1] - grid_mm[0]
+    u = np.clip((diameters_mm - grid_mm[0]) / step, 0.0, grid_mm.size - 1.000001)
+    i = u.astype(int)
+    return i, u - i
 
 
 def _exposure_and_forced(gained: np.ndarray, log_roughness: float, costs: Costs) -> tuple[np.ndarray, np.ndarray]:
@@ -183,10 +253,8 @@ def _gained_efolds(grid_mm: np.ndarray, family_rows: np.ndarray, diameters_mm: n
     with C interpolated linearly in diameter on the grid, one family at a time (the same products and
     differences as on the whole (T, N, S, K) block, in a third of its memory).
     """
-    step = grid_mm[1] - grid_mm[0]
-    u = np.clip((diameters_mm - grid_mm[0]) / step, 0.0, grid_mm.size - 1.000001)
-    i = u.astype(int)
-    t = (u - i)[..., None]
+    i, t = _cells(grid_mm, diameters_mm)
+    t = t[..., None]
     keep = 1.0 - t
     gained = np.empty(0)
     for k, rows in enumerate(family_rows):

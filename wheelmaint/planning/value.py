@@ -29,8 +29,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pandas as pd
 
-from .evaluation import family_rows_of
-from .optimal import interval_costs
+from .optimal import GrowthTable, interval_costs
 from .path import EVENT_KINDS, PathRules, WheelPaths, plan_paths
 from .path_check import fleet_codes
 from .policy import ROUGHNESS_SD_DB, ROUGHNESS_UM, level_policy
@@ -297,7 +296,7 @@ class IntervalPrices:
         self._codes = np.empty(0, dtype=np.int64)  # sorted keys of the intervals priced so far
         self._exposed = np.empty(0)
         self._forced = np.empty(0)
-        self._rows: np.ndarray | None = None  # the growth table by family (family_rows_of), made once
+        self._table: GrowthTable | None = None  # the growth table laid out for pricing, made once
         self._lives: dict[tuple, _LifeRun] = {}  # life runs by their inputs (:meth:`life`)
 
     def life(
@@ -320,11 +319,11 @@ class IntervalPrices:
         codes = (start << 32) | drop
         new = np.setdiff1d(codes, self._codes)  # sorted, distinct
         if new.size:
-            if self._rows is None:
-                self._rows = family_rows_of(self.evaluation.cumulative)
+            if self._table is None:
+                self._table = GrowthTable.of(self.evaluation.cumulative)
             exposed, forced = _price_intervals(
                 self.evaluation,
-                self._rows,
+                self._table,
                 (new >> 32) * _PRICE_STEP_MM,
                 (new & 0xFFFFFFFF) * _PRICE_STEP_MM,
                 self.rules,
@@ -339,7 +338,7 @@ class IntervalPrices:
         return self._exposed[at], self._forced[at]
 
 
-def _price_intervals(evaluation, rows: np.ndarray, upper: np.ndarray, drop_mm: np.ndarray, rules: PathRules, costs):
+def _price_intervals(evaluation, table: GrowthTable, upper: np.ndarray, drop_mm: np.ndarray, rules: PathRules, costs):
     exposed, forced = np.zeros(upper.size), np.zeros(upper.size)
     for start in range(0, upper.size, _INTERVALS_PER_BLOCK):
         u, drop = upper[start : start + _INTERVALS_PER_BLOCK], drop_mm[start : start + _INTERVALS_PER_BLOCK]
@@ -354,7 +353,7 @@ def _price_intervals(evaluation, rows: np.ndarray, upper: np.ndarray, drop_mm: n
             roughness_um=ROUGHNESS_UM,
             costs=costs,
             roughness_sd_db=ROUGHNESS_SD_DB,
-            family_rows=rows,
+            table=table,
         )
         exposed[start : start + u.size] = priced.exposure_km
         forced[start : start + u.size] = priced.p_forced
