@@ -73,22 +73,30 @@ def format_each(values, spec: str) -> np.ndarray:
 
 
 class _Columns:
-    """The plan table's columns as arrays, read once."""
+    """The plan table's columns as arrays, read once; of the rows ``rows`` only (all by default)."""
 
-    def __init__(self, frame: pd.DataFrame) -> None:
+    def __init__(self, frame: pd.DataFrame, rows: np.ndarray | None = None) -> None:
         self.frame = frame
+        self.rows = rows
+
+    def take(self, rows: np.ndarray) -> _Columns:
+        """The same columns of the rows ``rows`` (positions among this one's)."""
+        return _Columns(self.frame, rows if self.rows is None else self.rows[rows])
+
+    def _pick(self, values: np.ndarray) -> np.ndarray:
+        return values if self.rows is None else values[self.rows]
 
     def num(self, name: str) -> np.ndarray:
-        return self.frame[name].to_numpy(dtype=float)
+        return self._pick(self.frame[name].to_numpy(dtype=float))
 
     def text(self, name: str) -> np.ndarray:
-        values = self.frame[name].to_numpy(dtype=object)
+        values = self._pick(self.frame[name].to_numpy(dtype=object))
         if pd.api.types.infer_dtype(values, skipna=False) == "string":
             return values
         return np.array([f"{v}" for v in values.tolist()] + [""], dtype=object)[:-1]
 
     def date(self, name: str) -> np.ndarray:
-        return np.asarray(self.frame[name].to_numpy(), dtype="datetime64[ns]")
+        return self._pick(np.asarray(self.frame[name].to_numpy(), dtype="datetime64[ns]"))
 
 
 class _Sentences:
@@ -100,7 +108,11 @@ class _Sentences:
 
     def add(self, mask, words) -> None:
         rows = np.flatnonzero(np.broadcast_to(np.asarray(mask, dtype=bool), self.started.shape))
-        words = np.broadcast_to(np.asarray(words, dtype=object), self.started.shape)[rows]
+        self.add_rows(rows, np.broadcast_to(np.asarray(words, dtype=object), self.started.shape)[rows])
+
+    def add_rows(self, rows: np.ndarray, words) -> None:
+        """Append ``words`` (one per row of ``rows``, or one for all) to the rows ``rows``."""
+        words = np.broadcast_to(np.asarray(words, dtype=object), rows.shape)
         self.value[rows] = np.where(self.started[rows], self.value[rows] + " " + words, words)
         self.started[rows] = True
 
@@ -165,8 +177,8 @@ def wheelset_reasons(
         + format_each(c.num("p_growth"), ".2f") + ", " + format_each(c.num("efolds_over_horizon"), "+.1f")
         + f" e-folds expected{_driver_text(belief, evaluations)}.",
     )  # fmt: skip
-    for mask, words in _action_texts(c, fleet, entered_window, replace_from_date):
-        text.add(mask, words)
+    for rows, words in _action_texts(c, fleet, entered_window, replace_from_date):
+        text.add_rows(rows, words)
     replace_now = "Diameter " + dia_text + f" mm is at or below the {limit:g} mm limit: replace the wheelset now."
     return np.where(dia <= limit, replace_now, text.value).tolist()
 
@@ -261,24 +273,28 @@ def _now_texts(
 
 def _action_texts(c: _Columns, fleet: Fleet, entered_window, replace_from_date) -> list[tuple[np.ndarray, np.ndarray]]:
     """What happens to each wheel over the horizon, event by event, each with its trigger: (rows, words)
-    in the order the sentences come."""
+    in the order the sentences come, each sentence made for its own rows only."""
     cut = fleet.turning.cut_mm
     next_km = c.num("next_turning_km")
     when = _km_texts(next_km) + _date_texts(c.date("next_turning_date"))
     visit = c.num("visit")
     visit_no = format_each(np.where(np.isnan(visit), 0, visit).astype(np.int64), "d")
-    u_to_km, u_cut = c.num("unscheduled_to_km"), c.num("unscheduled_cut_mm")
-    span = _range_texts(c.num("unscheduled_from_km"), u_to_km, c.date("unscheduled_from_date"),
-                        c.date("unscheduled_to_date"))  # fmt: skip
+    rows = np.flatnonzero(np.isfinite(c.num("unscheduled_to_km")))
+    u = c.take(rows)
+    u_cut = u.num("unscheduled_cut_mm")
+    span = _range_texts(u.num("unscheduled_from_km"), u.num("unscheduled_to_km"), u.date("unscheduled_from_date"),
+                        u.date("unscheduled_to_date"))  # fmt: skip
     turn = (
-        "turn it " + np.where(np.isnan(visit), "", "at lathe visit " + visit_no + " (visits.csv), ") + span + ", from "
-        + format_each(c.num("diameter_at_unscheduled_mm"), ".2f") + " to "
-        + format_each(c.num("unscheduled_turn_to_diameter_mm"), ".2f") + " mm (" + format_each(u_cut, ".2f")
+        "turn it " + np.where(np.isnan(visit[rows]), "", "at lathe visit " + visit_no[rows] + " (visits.csv), ")
+        + span + ", from " + format_each(u.num("diameter_at_unscheduled_mm"), ".2f") + " to "
+        + format_each(u.num("unscheduled_turn_to_diameter_mm"), ".2f") + " mm (" + format_each(u_cut, ".2f")
         + " mm cut" + _cut_words(u_cut, cut) + ")."
     )  # fmt: skip
-    trigger = c.text("unscheduled_trigger")
+    trigger = u.text("unscheduled_trigger")
+    window = trigger == "window"
     unscheduled = [
-        ("window", _window_texts(c, fleet, entered_window, when) + turn),
+        ("window", _window_texts(u.take(np.flatnonzero(window)), fleet, [entered_window[i] for i in rows[window]],
+                                 when[rows[window]]) + turn[window]),
         ("measured polygon", "Trigger: the measured polygon: " + turn),
         *(
             (f"{group} mate", f"Trigger: a {group} mate turned off the schedule; the {lim:g} mm {group} limit "
@@ -287,14 +303,18 @@ def _action_texts(c: _Columns, fleet: Fleet, entered_window, replace_from_date) 
         ),
         ("limit", "Trigger: it would reach the limit before its turning: " + turn),
     ]  # fmt: skip
-    out = [(np.isfinite(u_to_km) & (trigger == why), words) for why, words in unscheduled]
+    out = [(rows[trigger == why], words if why == "window" else words[trigger == why]) for why, words in unscheduled]
     replaced = np.isfinite(c.num("replace_km"))
     turned = ~replaced & np.isfinite(c.num("turn_to_diameter_mm"))
-    beyond = ~replaced & ~turned & np.isfinite(next_km) & (next_km >= fleet.horizon_km)
-    beyond_words = "Its next scheduled turning (" + when + f") lies beyond the {fleet.horizon_km:,.0f} km horizon."
+    beyond = np.flatnonzero(~replaced & ~turned & np.isfinite(next_km) & (next_km >= fleet.horizon_km))
+    beyond_words = (
+        "Its next scheduled turning (" + when[beyond] + f") lies beyond the {fleet.horizon_km:,.0f} km horizon."
+    )
+    replaced, turned = np.flatnonzero(replaced), np.flatnonzero(turned)
+    from_date = np.asarray(replace_from_date, dtype="datetime64[ns]")[replaced]
     return out + [
-        (replaced, _replace_texts(c, fleet, when, visit_no, replace_from_date)),
-        (turned, _turning_texts(c, when, cut)),
+        (replaced, _replace_texts(c.take(replaced), fleet, when[replaced], visit_no[replaced], from_date)),
+        (turned, _turning_texts(c.take(turned), when[turned], cut)),
         (beyond, beyond_words),
     ]
 
@@ -323,7 +343,7 @@ def _replace_texts(c: _Columns, fleet: Fleet, when, visit_no, from_date) -> np.n
         f"routine cut would leave it below the {limit:g} mm limit, or below it before the turning after: replace it "
         "at the next turning."
     )  # fmt: skip
-    span = _range_texts(c.num("replace_from_km"), r_km, np.asarray(from_date, dtype="datetime64[ns]"), replace_date)
+    span = _range_texts(c.num("replace_from_km"), r_km, from_date, replace_date)
     reach = c.num("diameter_mm") - limit
     limit_words = (
         f"It would reach the {limit:g} mm limit after " + format_each(reach / fleet.diameter_drop_per_km(), ",.0f")
