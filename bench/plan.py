@@ -31,9 +31,10 @@ directories (``NUMBA_CACHE_DIR`` removed from its environment), timed end to end
 * then each again on the same caches (warm). **Target for the warm plan: under 5 s.**
 
 Run: ``.venv/bin/python bench/plan.py`` (``--part scale`` or ``--part cold`` for one part;
-``--part planning --sizes 10000,100000 --before DIR``: ``plan_fleet`` alone, CPU seconds, this tree beside
-another checkout's, each case in fresh processes; ``--profile N [--grouping unstructured]`` instead:
-cProfile of one plan_fleet call on an N-wheelset fleet, read from a fleet file as the command reads it).
+``--part planning --sizes 10000,100000 --before DIR [--repeat K]``: ``plan_fleet`` alone, CPU and wall
+seconds, this tree beside another checkout's, each case in fresh processes; ``--profile N [--grouping
+unstructured]`` instead: cProfile of one plan_fleet call on an N-wheelset fleet, read from a fleet file
+as the command reads it).
 """
 
 from __future__ import annotations
@@ -210,34 +211,35 @@ def planning_child(n: int, grouping: str) -> None:
     print(json.dumps(out | {"tree": str(Path(wheelmaint.__file__).parents[1])}))
 
 
-def planning_part(sizes, groupings, before: Path | None) -> None:
-    """``plan_fleet`` alone, CPU seconds, at each size and grouping; with ``before`` (another checkout's
-    root, e.g. a ``git archive`` of the round's base), that tree's and this one's side by side, each
-    in a fresh process, alternated."""
+def planning_part(sizes, groupings, before: Path | None, repeat: int = 1) -> None:
+    """``plan_fleet`` alone, CPU and wall seconds, at each size and grouping; with ``before`` (another
+    checkout's root, e.g. a ``git worktree`` of the round's base), that tree's and this one's side by
+    side, each in a fresh process, alternated (``repeat`` times)."""
     trees = ([("before", before)] if before else []) + [("after", ROOT)]
-    print(f"plan_fleet alone (CPU s of one call after a warm-up plan; {os.cpu_count()} CPUs; load {_load()})")
-    print(f"{'case':<24}" + "".join(f"{name:>10}" for name, _ in trees) + "   load avg (before -> after each call)")
+    print(f"plan_fleet alone (one call after a warm-up plan; {os.cpu_count()} CPUs; load {_load()})")
+    heads = "".join(f"{f'{name} CPU':>12}{f'{name} wall':>12}" for name, _ in trees)
+    print(f"{'case':<24}" + heads + "   load avg (before -> after each call)")
     for n in sizes:
         for grouping in groupings:
-            cells, loads = [], []
-            for _, tree in trees:
-                env = {**os.environ, "PYTHONPATH": str(tree)}
-                cmd = [
-                    sys.executable,
-                    str(Path(__file__).resolve()),
-                    "--planning-child",
-                    str(n),
-                    "--grouping",
-                    grouping,
-                ]
-                proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, env=env)
-                if proc.returncode != 0:
-                    raise RuntimeError(f"{' '.join(cmd)} failed:\n{proc.stderr}")
-                r = json.loads(proc.stdout.strip().splitlines()[-1])
-                assert Path(r["tree"]).resolve() == Path(tree).resolve(), r["tree"]
-                cells.append(f"{r['cpu']:>10.2f}")
-                loads.append(r["load"])
-            print(f"{f'{n:,} {grouping}':<24}" + "".join(cells) + "   " + "; ".join(loads), flush=True)
+            for _ in range(repeat):
+                cells, loads = [], []
+                for _, tree in trees:
+                    r = _planning_run(n, grouping, Path(tree))
+                    cells.append(f"{r['cpu']:>12.2f}{r['wall']:>12.2f}")
+                    loads.append(r["load"])
+                print(f"{f'{n:,} {grouping}':<24}" + "".join(cells) + "   " + "; ".join(loads), flush=True)
+
+
+def _planning_run(n: int, grouping: str, tree: Path) -> dict:
+    """One ``--planning-child`` process with ``tree`` first on the path: its JSON line."""
+    env = {**os.environ, "PYTHONPATH": str(tree)}
+    cmd = [sys.executable, str(Path(__file__).resolve()), "--planning-child", str(n), "--grouping", grouping]
+    proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, env=env)
+    if proc.returncode != 0:
+        raise RuntimeError(f"{' '.join(cmd)} failed:\n{proc.stderr}")
+    r = json.loads(proc.stdout.strip().splitlines()[-1])
+    assert Path(r["tree"]).resolve() == tree.resolve(), r["tree"]
+    return r
 
 
 def _mb(b: float) -> str:
@@ -523,6 +525,7 @@ def main() -> None:
         type=Path,
         help="part planning: another checkout's root (its wheelmaint timed beside this one's)",
     )
+    parser.add_argument("--repeat", type=int, default=1, help="part planning: pairs per case")
     parser.add_argument("--profile", type=int, metavar="N", help="cProfile one plan_fleet on an N-wheelset fleet")
     parser.add_argument(
         "--part",
@@ -557,7 +560,7 @@ def main() -> None:
     if args.planning_child:
         return planning_child(args.planning_child, groupings[0])
     if args.part == "planning":
-        return planning_part(args.sizes, groupings, args.before)
+        return planning_part(args.sizes, groupings, args.before, args.repeat)
     if args.profile:
         return profile(args.profile, "structured" if args.grouping == "both" else args.grouping)
     start = time.perf_counter()

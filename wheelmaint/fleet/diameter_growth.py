@@ -176,14 +176,27 @@ def family_growth_scenarios(
         g = averaged_curve(curves, m, profile, averaged_cache)
         if g is not None:
             table[m - lowest] = g
-    # _periodic_interp on every row at once, each point reading the curve of its order
-    u = (detunings - DELTA_GRID[0]) / DELTA_STEP
-    below = np.floor(u)
-    frac = u - below
-    i = below.astype(np.intp) % DELTA_GRID.size
+    # _periodic_interp on every row at once, each point reading the curve of its order (the same
+    # operations in place: a plan makes 41 x 24,000 of these per family, level and belief)
+    frac = np.subtract(detunings, DELTA_GRID[0], out=detunings)
+    frac /= DELTA_STEP
+    below = np.floor(frac)
+    frac -= below
+    i = below.astype(np.intp)
+    i %= DELTA_GRID.size
     # each point's two neighbours on its order's curve, gathered from the flat table (a third of the time
     # of a two-axis gather; the same values)
     flat = table.ravel()
-    base = (orders - lowest) * DELTA_GRID.size
-    growth = flat.take(base + i) * (1.0 - frac) + flat.take(base + (i + 1) % DELTA_GRID.size) * frac
+    base = orders
+    base -= lowest
+    base *= DELTA_GRID.size
+    j = i + 1
+    j %= DELTA_GRID.size
+    j += base
+    i += base
+    growth = flat.take(i)
+    growth *= 1.0 - frac
+    upper = flat.take(j)
+    upper *= frac
+    growth += upper
     return growth, _cumulative_efolds(growth, d)

@@ -46,6 +46,8 @@ __all__ = [
     "F2_NODES",
 ]
 
+#: Wheelsets per block of :meth:`LevelEvaluation.path_efolds` (a block's sums: 2,048 x 41 x 8 bytes).
+_PATH_ROWS = 2048
 #: Scenarios of f2: equal-weight quantiles of its normal distribution (probability resolution 1/41).
 F2_NODES = 41
 #: A risk band narrower than this many grid points (0.025 mm) between or beside bands of higher risk
@@ -256,26 +258,41 @@ class LevelEvaluation:
 
         A segment adds to the wheelsets that wear in it only: where its upper and lower diameters
         are equal the interpolated difference is exactly 0.0, and a running sum that starts at +0.0
-        is unchanged by adding it (so the sums keep their bits).
+        is unchanged by adding it (so the sums keep their bits). The wheelsets are taken
+        :data:`_PATH_ROWS` at a time, so that a block's sums stay in the processor's cache.
         """
         n = segments[0][0].size
-        ends: list[tuple[np.ndarray | None, tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]] = []
+        ends = []
         for top, bottom in segments:
             wearing = np.flatnonzero(top != bottom)
-            at_top, at_bottom = self._grid_position(top[wearing]), self._grid_position(bottom[wearing])
-            ends.append((None if wearing.size == n else wearing, at_top, at_bottom))
-        out = np.full((n, len(self.scenarios)), -np.inf)
+            ends.append(
+                (wearing, wearing.size == n, self._grid_position(top[wearing]), self._grid_position(bottom[wearing]))
+            )
+        out = np.empty((n, len(self.scenarios)))
+        for a in range(0, n, _PATH_ROWS):
+            b = min(a + _PATH_ROWS, n)
+            parts = []
+            for wearing, every, (i_top, t_top), (i_bottom, t_bottom) in ends:
+                lo, hi = np.searchsorted(wearing, (a, b))
+                rows = None if every else wearing[lo:hi] - a
+                parts.append((rows, i_top[lo:hi], t_top[lo:hi], i_bottom[lo:hi], t_bottom[lo:hi]))
+            out[a:b] = self._block_efolds(parts, b - a)
+        return np.ascontiguousarray(out.T)
+
+    def _block_efolds(self, parts: list, size: int) -> np.ndarray:
+        """:meth:`path_efolds` of one block of ``size`` wheelsets: (wheelsets, scenarios)."""
+        best = np.full((size, len(self.scenarios)), -np.inf)
         for table in self.family_rows():
-            total = np.zeros_like(out)
-            for rows, upper, lower in ends:
-                gained = _lerp_rows(table, *upper)
-                gained -= _lerp_rows(table, *lower)
+            total = np.zeros_like(best)
+            for rows, i_top, t_top, i_bottom, t_bottom in parts:
+                gained = _lerp_rows(table, i_top, t_top)
+                gained -= _lerp_rows(table, i_bottom, t_bottom)
                 if rows is None:
                     total += gained
                 else:
                     total[rows] += gained
-            np.maximum(out, total, out=out)
-        return np.ascontiguousarray(out.T)
+            np.maximum(best, total, out=best)
+        return best
 
     def _grid_position(self, d_mm) -> tuple[np.ndarray, np.ndarray]:
         """Index of the grid cell below each diameter and the fraction across it (column vector)."""
@@ -292,11 +309,16 @@ class LevelEvaluation:
             self._positive_cumulative = [
                 _integral(fg.diameters_mm, np.maximum(np.nan_to_num(fg.growth), 0.0)) for fg in self.nominal
             ]
-        best = np.zeros(np.shape(upper_mm))
+        shape = np.shape(upper_mm)
+        upper, lower = np.ravel(upper_mm).astype(float), np.ravel(lower_mm).astype(float)
+        # each distinct diameter interpolated once (a path's diameters repeat from wheel to wheel; interp
+        # reads each point alone, so its values are those of the whole arrays)
+        values, where = np.unique(np.concatenate([upper, lower]), return_inverse=True)
+        best = np.zeros(upper.size)
         for fg, cumulative in zip(self.nominal, self._positive_cumulative, strict=True):
-            gained = np.interp(upper_mm, fg.diameters_mm, cumulative) - np.interp(lower_mm, fg.diameters_mm, cumulative)
-            best = np.maximum(best, gained)
-        return best
+            at = np.interp(values, fg.diameters_mm, cumulative)
+            best = np.maximum(best, at[where[: upper.size]] - at[where[upper.size :]])
+        return best.reshape(shape)
 
     # --- windows ----------------------------------------------------------------------------------
 
