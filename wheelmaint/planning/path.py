@@ -335,15 +335,12 @@ def _simulate(
     step, every trainset with a wheel due off its schedule comes to its lathe visit; when none has, all
     wear to their next scheduled turnings and are turned (bogies and cars lie within a trainset, so this
     is the same as one trainset after another, and the events and visits are recorded in that order).
-    ``trainset``: (the fleet's trainset labels, their group codes).
-
-    With ``batch`` (trainsets with nothing due off their schedule so far), a trainset of ``idx`` that
-    comes due off its schedule leaves the batch instead, and its events so far are taken back: returns
-    which of ``idx`` left (to be run without ``batch``). With ``one_by_one``, the events and visits are
-    recorded in the order that running one trainset after another would record them."""
+    ``trainset``: (the fleet's trainset labels, their group codes). With ``batch`` (trainsets with
+    nothing due off their schedule so far), a trainset of ``idx`` that comes due off its schedule leaves
+    the batch instead, and its events so far are taken back: returns which of ``idx`` left (to be run
+    without ``batch``). With ``one_by_one``, events and visits are recorded as one trainset after another."""
     events_before, chunks_before, visits_before = len(state.events), len(state.chunks), len(state.visits)
-    left = np.zeros(idx.size, dtype=bool)
-    trainset, groups = trainset
+    (trainset, groups), left = trainset, np.zeros(idx.size, dtype=bool)
     codes = pd.factorize(groups[idx])[0]  # the trainsets of idx in order of first appearance
     n_ts = int(codes.max(initial=-1)) + 1
     d, m = d0[idx].copy(), idx.size

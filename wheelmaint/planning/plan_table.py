@@ -115,12 +115,13 @@ def _plan_table(
     d = ws["diameter_mm"].to_numpy(dtype=float)
     current = ws["speed_kmh"].to_numpy(dtype=float)
     turnings, visits, number = _chosen_events(fleet, per_level, level_of)
-    cols = {lv: _path_columns(lp, fleet, n) for lv, lp in per_level.items()}
+    by_paths: dict[int, dict[str, np.ndarray]] = {}  # levels with the same paths (no windows) read them once
+    for lp in per_level.values():
+        if id(lp.paths) not in by_paths:
+            by_paths[id(lp.paths)] = _path_columns(lp, fleet, n)
+    cols = {lv: by_paths[id(lp.paths)] for lv, lp in per_level.items()}
     c = {key: _take(cols, level_of, lambda x, key=key: x[key]) for key in next(iter(cols.values()))}
-    visit_no = {
-        key: np.array([number.get((lv, int(v)), -1) for lv, v in zip(level_of, c[key], strict=True)])
-        for key in ("u_visit", "r_visit")
-    }
+    visit_no = {key: _visit_numbers(number, level_of, c[key]) for key in ("u_visit", "r_visit")}
     extra = _take(per_level, level_of, lambda p: p.extra_cut_mm)
     kind, replace_first = _action_kinds(c, extra, level_of, current)
     now = _current_columns(per_level, current, d)
@@ -165,6 +166,21 @@ def _plan_table(
     for column in fleet.extra_columns:
         frame[column] = ws[column].to_numpy()
     return frame, pd.Series(kind, index=frame.index, name="action", dtype=object), turnings, visits
+
+
+def _visit_numbers(number: dict[tuple[float, int], int], level_of: np.ndarray, visit: np.ndarray) -> np.ndarray:
+    """Each wheelset's visit (its index at its level, -1: none) as its number in visits.csv (-1: none),
+    by a table per level rather than a dict look-up per wheelset."""
+    out = np.full(visit.shape, -1, dtype=np.int64)
+    index = np.asarray(visit, dtype=np.int64)
+    for lv in np.unique(level_of):
+        known = [(i, k) for (level, i), k in number.items() if level == lv and i >= 0]
+        table = np.full(max((i for i, _ in known), default=-1) + 2, -1, dtype=np.int64)  # [-1]: none
+        for i, k in known:
+            table[i] = k
+        here = (level_of == lv) & (index >= -1) & (index < table.size - 1)
+        out[here] = table[index[here]]
+    return out
 
 
 def _labels(keys) -> list[str]:

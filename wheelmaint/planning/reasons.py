@@ -89,6 +89,9 @@ class _Columns:
     def num(self, name: str) -> np.ndarray:
         return self._pick(self.frame[name].to_numpy(dtype=float))
 
+    def raw(self, name: str) -> np.ndarray:
+        return self._pick(self.frame[name].to_numpy())
+
     def text(self, name: str) -> np.ndarray:
         values = self._pick(self.frame[name].to_numpy(dtype=object))
         if pd.api.types.infer_dtype(values, skipna=False) == "string":
@@ -225,29 +228,9 @@ def _now_texts(
     risk: RiskThresholds,
 ) -> np.ndarray:  # fmt: skip
     """The risk now, and what set its class: the nominal growth, or where f2 (or the wear law) is
-    uncertain, the probability that set the class."""
+    uncertain, the probability that set the class (each level's words made for its own rows)."""
     out = np.full(current.shape, "", dtype=object)
-    g = c.num("current_growth_efolds_per_mm")
-    risk_now = c.text("current_risk")
-    growth = format_each(g, "+.2f")
-    kind = format_each(c.frame["worst_order"].to_numpy(), "") + " (" + _each(c.num("worst_family"), _family_name)
-    what = f"with f2 uncertain by {belief.sd_hz:.2g} Hz" if belief.sd_hz > 0 else "over the wear laws"
-    p_high = format_each(100 * c.num("current_p_high"), ".0f")
-    p_growth = format_each(100 * c.num("current_p_growth"), ".0f")
-    q = f"{100 * risk.high_probability:.0f}"
-    why = np.where(
-        risk_now == "high",
-        f"{what} it grows at >= {risk.high_efolds_per_mm:g} e-folds/mm in " + p_high + f" % of scenarios (>= {q} %): "
-        "high risk now",
-        np.where(
-            risk_now == "medium",
-            f"{what} it grows in " + p_growth + f" % of scenarios (>= {q} %), at >= {risk.high_efolds_per_mm:g} "
-            "e-folds/mm in " + p_high + " %: medium risk now",
-            f"{what} it grows in " + p_growth + f" % of scenarios (below {q} %): low risk now",
-        ),
-    )  # fmt: skip
-    joint = np.where((g > 0) == (risk_now != "low"), ", and ", ", but ")
-    verb = np.where(g > 0, "grows", "is worn away")
+    finite = np.isfinite(c.num("current_growth_efolds_per_mm"))
     for lv, evaluation in evaluations.items():
         here = current == lv
         if not here.any():
@@ -258,17 +241,42 @@ def _now_texts(
                 "(Hopf) band, where the wheelset's lateral vibration is not self-excited."
             )
             continue
-        head = f"At {lv:g} km/h the fastest polygon here, order " + kind + "), " + verb
-        if len(evaluation.scenarios) > 1:
-            words = head + " at the model's f2 (" + growth + " e-folds/mm)" + joint + why + "."
-        else:
-            words = head + " at " + growth + " e-folds/mm: " + risk_now + " risk now."
-        finite = np.isfinite(g)
-        out[here & finite] = words[here & finite]
+        rows = np.flatnonzero(here & finite)
+        out[rows] = _growth_now_texts(c.take(rows), lv, len(evaluation.scenarios) > 1, belief, risk)
         out[here & ~finite] = (
             f"At {lv:g} km/h there is no polygon growth here (no self-excited vibration, or orders above the filter)."
         )
     return out
+
+
+def _growth_now_texts(c: _Columns, lv: float, uncertain: bool, belief: FrequencyBelief, risk: RiskThresholds):
+    """:func:`_now_texts` of the rows of ``c``, all at level ``lv`` where something grows."""
+    g = c.num("current_growth_efolds_per_mm")
+    risk_now = c.text("current_risk")
+    growth = format_each(g, "+.2f")
+    kind = format_each(c.raw("worst_order"), "") + " (" + _each(c.num("worst_family"), _family_name)
+    head = f"At {lv:g} km/h the fastest polygon here, order " + kind + "), " + np.where(g > 0, "grows", "is worn away")
+    if not uncertain:
+        return head + " at " + growth + " e-folds/mm: " + risk_now + " risk now."
+    what = f"with f2 uncertain by {belief.sd_hz:.2g} Hz" if belief.sd_hz > 0 else "over the wear laws"
+    q = f"{100 * risk.high_probability:.0f}"
+    high = risk_now == "high"
+    medium = ~high & (risk_now == "medium")
+    low = ~high & ~medium
+    p_high = format_each(100 * c.num("current_p_high")[high | medium], ".0f")
+    p_growth = format_each(100 * c.num("current_p_growth")[medium | low], ".0f")
+    why = np.empty(g.shape, dtype=object)
+    why[high] = (
+        f"{what} it grows at >= {risk.high_efolds_per_mm:g} e-folds/mm in " + p_high[high[high | medium]]
+        + f" % of scenarios (>= {q} %): high risk now"
+    )  # fmt: skip
+    why[medium] = (
+        f"{what} it grows in " + p_growth[medium[medium | low]] + f" % of scenarios (>= {q} %), at >= "
+        f"{risk.high_efolds_per_mm:g} e-folds/mm in " + p_high[medium[high | medium]] + " %: medium risk now"
+    )  # fmt: skip
+    why[low] = f"{what} it grows in " + p_growth[low[medium | low]] + f" % of scenarios (below {q} %): low risk now"
+    joint = np.where((g > 0) == (risk_now != "low"), ", and ", ", but ")
+    return head + " at the model's f2 (" + growth + " e-folds/mm)" + joint + why + "."
 
 
 def _action_texts(c: _Columns, fleet: Fleet, entered_window, replace_from_date) -> list[tuple[np.ndarray, np.ndarray]]:
