@@ -13,9 +13,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from wheelmaint.fleet.costs import Costs
+from wheelmaint.fleet.wheelsets import structure_label
 from wheelmaint.planning.actions import Action
 from wheelmaint.planning.optimal import GrowthTable, interval_costs
-from wheelmaint.planning.plan_table import _action_texts
+from wheelmaint.planning.plan_table import _action_texts, _labels
 from wheelmaint.planning.planner import urgency_order
 from wheelmaint.planning.value import IntervalPrices, polygon_of_intervals
 
@@ -180,3 +181,10 @@ def test_the_urgency_order_on_the_planners_kinds_is_the_one_read_from_the_text(r
     )
     actions = pd.Series(kinds, dtype=object)
     np.testing.assert_array_equal(urgency_order(plan, actions), urgency_order(plan))
+
+
+@settings(max_examples=50, deadline=None)
+@given(keys=st.lists(st.lists(st.text(alphabet="ab/\\", max_size=4), min_size=1, max_size=3).map(tuple), max_size=20))
+def test_the_structure_labels_are_structure_label_of_each_key(keys):
+    """The plain join where no name holds a separator or an escape, the escaped label elsewhere."""
+    assert _labels(keys) == [structure_label(k) for k in keys]

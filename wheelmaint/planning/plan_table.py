@@ -184,9 +184,14 @@ def _visit_numbers(number: dict[tuple[float, int], int], level_of: np.ndarray, v
 
 
 def _labels(keys) -> list[str]:
-    """:func:`~wheelmaint.fleet.loader.structure_label` of each car or bogie key, once per distinct key."""
-    known: dict[tuple, str] = {}
-    return [known[k] if k in known else known.setdefault(k, structure_label(k)) for k in keys]
+    """:func:`~wheelmaint.fleet.loader.structure_label` of each car or bogie key: its names joined by "/"
+    where no name holds a "/" or a "\\" (the label is then the plain join), else the label itself."""
+    keys = list(keys)
+    texts = ["/".join(k) for k in keys]
+    for i, (text, key) in enumerate(zip(texts, keys, strict=True)):
+        if "\\" in text or text.count("/") != len(key) - 1:
+            texts[i] = structure_label(key)
+    return texts
 
 
 def _action_texts(kind: np.ndarray, target_mm: np.ndarray) -> np.ndarray:
