@@ -482,17 +482,17 @@ def trainset_reasons(
 
     who = np.array([f" Driven by {', '.join(d)}." if d else "" for d in drivers] + [""], dtype=object)[:-1]
     out = np.full(here.shape, "", dtype=object)
-    for h in dict.fromkeys(here.tolist()):
-        rows = (here == h) & (level == here)
-        if rows.any():
-            others = [summary(lv) for lv in fleet.speed_levels_kmh if lv != h]
-            tail = np.full(here.shape, "the only level.", dtype=object)
+    for h in dict.fromkeys(here.tolist()):  # each sentence made for its own rows
+        rows = np.flatnonzero((here == h) & (level == here))
+        if rows.size:
+            others = [summary(lv)[rows] for lv in fleet.speed_levels_kmh if lv != h]
+            tail: str | np.ndarray = "the only level."
             if others:
                 tail = "against " + functools.reduce(lambda a, b: a + "; " + b, others) + "."
-            out[rows] = (f"Keep {h:g} km/h (" + summary(h) + "); " + tail + who)[rows]
+            out[rows] = f"Keep {h:g} km/h (" + summary(h)[rows] + "); " + tail + who[rows]
         for lv in dict.fromkeys(level[(here == h) & (level != here)].tolist()):
-            rows = (here == h) & (level == lv)
-            out[rows] = (f"Change to {lv:g} km/h (" + summary(lv) + ") from " + summary(h) + "." + who)[rows]
+            rows = np.flatnonzero((here == h) & (level == lv))
+            out[rows] = f"Change to {lv:g} km/h (" + summary(lv)[rows] + ") from " + summary(h)[rows] + "." + who[rows]
     return out.tolist()
 
 
