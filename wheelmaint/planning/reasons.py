@@ -73,22 +73,33 @@ def format_each(values, spec: str) -> np.ndarray:
 
 
 class _Columns:
-    """The plan table's columns as arrays, read once."""
+    """The plan table's columns as arrays, read once; of the rows ``rows`` only (all by default)."""
 
-    def __init__(self, frame: pd.DataFrame) -> None:
+    def __init__(self, frame: pd.DataFrame, rows: np.ndarray | None = None) -> None:
         self.frame = frame
+        self.rows = rows
+
+    def take(self, rows: np.ndarray) -> _Columns:
+        """The same columns of the rows ``rows`` (positions among this one's)."""
+        return _Columns(self.frame, rows if self.rows is None else self.rows[rows])
+
+    def _pick(self, values: np.ndarray) -> np.ndarray:
+        return values if self.rows is None else values[self.rows]
 
     def num(self, name: str) -> np.ndarray:
-        return self.frame[name].to_numpy(dtype=float)
+        return self._pick(self.frame[name].to_numpy(dtype=float))
+
+    def raw(self, name: str) -> np.ndarray:
+        return self._pick(self.frame[name].to_numpy())
 
     def text(self, name: str) -> np.ndarray:
-        values = self.frame[name].to_numpy(dtype=object)
+        values = self._pick(self.frame[name].to_numpy(dtype=object))
         if pd.api.types.infer_dtype(values, skipna=False) == "string":
             return values
         return np.array([f"{v}" for v in values.tolist()] + [""], dtype=object)[:-1]
 
     def date(self, name: str) -> np.ndarray:
-        return np.asarray(self.frame[name].to_numpy(), dtype="datetime64[ns]")
+        return self._pick(np.asarray(self.frame[name].to_numpy(), dtype="datetime64[ns]"))
 
 
 class _Sentences:
@@ -99,10 +110,14 @@ class _Sentences:
         self.started = np.zeros(n, dtype=bool)
 
     def add(self, mask, words) -> None:
-        mask = np.broadcast_to(np.asarray(mask, dtype=bool), self.started.shape)
-        joined = np.where(self.started, self.value + " " + words, words)
-        self.value = np.where(mask, joined, self.value)
-        self.started = self.started | mask
+        rows = np.flatnonzero(np.broadcast_to(np.asarray(mask, dtype=bool), self.started.shape))
+        self.add_rows(rows, np.broadcast_to(np.asarray(words, dtype=object), self.started.shape)[rows])
+
+    def add_rows(self, rows: np.ndarray, words) -> None:
+        """Append ``words`` (one per row of ``rows``, or one for all) to the rows ``rows``."""
+        words = np.broadcast_to(np.asarray(words, dtype=object), rows.shape)
+        self.value[rows] = np.where(self.started[rows], self.value[rows] + " " + words, words)
+        self.started[rows] = True
 
 
 def wheelset_reasons(
@@ -165,8 +180,8 @@ def wheelset_reasons(
         + format_each(c.num("p_growth"), ".2f") + ", " + format_each(c.num("efolds_over_horizon"), "+.1f")
         + f" e-folds expected{_driver_text(belief, evaluations)}.",
     )  # fmt: skip
-    for mask, words in _action_texts(c, fleet, entered_window, replace_from_date):
-        text.add(mask, words)
+    for rows, words in _action_texts(c, fleet, entered_window, replace_from_date):
+        text.add_rows(rows, words)
     replace_now = "Diameter " + dia_text + f" mm is at or below the {limit:g} mm limit: replace the wheelset now."
     return np.where(dia <= limit, replace_now, text.value).tolist()
 
@@ -213,29 +228,9 @@ def _now_texts(
     risk: RiskThresholds,
 ) -> np.ndarray:  # fmt: skip
     """The risk now, and what set its class: the nominal growth, or where f2 (or the wear law) is
-    uncertain, the probability that set the class."""
+    uncertain, the probability that set the class (each level's words made for its own rows)."""
     out = np.full(current.shape, "", dtype=object)
-    g = c.num("current_growth_efolds_per_mm")
-    risk_now = c.text("current_risk")
-    growth = format_each(g, "+.2f")
-    kind = format_each(c.frame["worst_order"].to_numpy(), "") + " (" + _each(c.num("worst_family"), _family_name)
-    what = f"with f2 uncertain by {belief.sd_hz:.2g} Hz" if belief.sd_hz > 0 else "over the wear laws"
-    p_high = format_each(100 * c.num("current_p_high"), ".0f")
-    p_growth = format_each(100 * c.num("current_p_growth"), ".0f")
-    q = f"{100 * risk.high_probability:.0f}"
-    why = np.where(
-        risk_now == "high",
-        f"{what} it grows at >= {risk.high_efolds_per_mm:g} e-folds/mm in " + p_high + f" % of scenarios (>= {q} %): "
-        "high risk now",
-        np.where(
-            risk_now == "medium",
-            f"{what} it grows in " + p_growth + f" % of scenarios (>= {q} %), at >= {risk.high_efolds_per_mm:g} "
-            "e-folds/mm in " + p_high + " %: medium risk now",
-            f"{what} it grows in " + p_growth + f" % of scenarios (below {q} %): low risk now",
-        ),
-    )  # fmt: skip
-    joint = np.where((g > 0) == (risk_now != "low"), ", and ", ", but ")
-    verb = np.where(g > 0, "grows", "is worn away")
+    finite = np.isfinite(c.num("current_growth_efolds_per_mm"))
     for lv, evaluation in evaluations.items():
         here = current == lv
         if not here.any():
@@ -246,39 +241,68 @@ def _now_texts(
                 "(Hopf) band, where the wheelset's lateral vibration is not self-excited."
             )
             continue
-        head = f"At {lv:g} km/h the fastest polygon here, order " + kind + "), " + verb
-        if len(evaluation.scenarios) > 1:
-            words = head + " at the model's f2 (" + growth + " e-folds/mm)" + joint + why + "."
-        else:
-            words = head + " at " + growth + " e-folds/mm: " + risk_now + " risk now."
-        finite = np.isfinite(g)
-        out[here & finite] = words[here & finite]
+        rows = np.flatnonzero(here & finite)
+        out[rows] = _growth_now_texts(c.take(rows), lv, len(evaluation.scenarios) > 1, belief, risk)
         out[here & ~finite] = (
             f"At {lv:g} km/h there is no polygon growth here (no self-excited vibration, or orders above the filter)."
         )
     return out
 
 
+def _growth_now_texts(c: _Columns, lv: float, uncertain: bool, belief: FrequencyBelief, risk: RiskThresholds):
+    """:func:`_now_texts` of the rows of ``c``, all at level ``lv`` where something grows."""
+    g = c.num("current_growth_efolds_per_mm")
+    risk_now = c.text("current_risk")
+    growth = format_each(g, "+.2f")
+    kind = format_each(c.raw("worst_order"), "") + " (" + _each(c.num("worst_family"), _family_name)
+    head = f"At {lv:g} km/h the fastest polygon here, order " + kind + "), " + np.where(g > 0, "grows", "is worn away")
+    if not uncertain:
+        return head + " at " + growth + " e-folds/mm: " + risk_now + " risk now."
+    what = f"with f2 uncertain by {belief.sd_hz:.2g} Hz" if belief.sd_hz > 0 else "over the wear laws"
+    q = f"{100 * risk.high_probability:.0f}"
+    high = risk_now == "high"
+    medium = ~high & (risk_now == "medium")
+    low = ~high & ~medium
+    p_high = format_each(100 * c.num("current_p_high")[high | medium], ".0f")
+    p_growth = format_each(100 * c.num("current_p_growth")[medium | low], ".0f")
+    why = np.empty(g.shape, dtype=object)
+    why[high] = (
+        f"{what} it grows at >= {risk.high_efolds_per_mm:g} e-folds/mm in " + p_high[high[high | medium]]
+        + f" % of scenarios (>= {q} %): high risk now"
+    )  # fmt: skip
+    why[medium] = (
+        f"{what} it grows in " + p_growth[medium[medium | low]] + f" % of scenarios (>= {q} %), at >= "
+        f"{risk.high_efolds_per_mm:g} e-folds/mm in " + p_high[medium[high | medium]] + " %: medium risk now"
+    )  # fmt: skip
+    why[low] = f"{what} it grows in " + p_growth[low[medium | low]] + f" % of scenarios (below {q} %): low risk now"
+    joint = np.where((g > 0) == (risk_now != "low"), ", and ", ", but ")
+    return head + " at the model's f2 (" + growth + " e-folds/mm)" + joint + why + "."
+
+
 def _action_texts(c: _Columns, fleet: Fleet, entered_window, replace_from_date) -> list[tuple[np.ndarray, np.ndarray]]:
     """What happens to each wheel over the horizon, event by event, each with its trigger: (rows, words)
-    in the order the sentences come."""
+    in the order the sentences come, each sentence made for its own rows only."""
     cut = fleet.turning.cut_mm
     next_km = c.num("next_turning_km")
     when = _km_texts(next_km) + _date_texts(c.date("next_turning_date"))
     visit = c.num("visit")
     visit_no = format_each(np.where(np.isnan(visit), 0, visit).astype(np.int64), "d")
-    u_to_km, u_cut = c.num("unscheduled_to_km"), c.num("unscheduled_cut_mm")
-    span = _range_texts(c.num("unscheduled_from_km"), u_to_km, c.date("unscheduled_from_date"),
-                        c.date("unscheduled_to_date"))  # fmt: skip
+    rows = np.flatnonzero(np.isfinite(c.num("unscheduled_to_km")))
+    u = c.take(rows)
+    u_cut = u.num("unscheduled_cut_mm")
+    span = _range_texts(u.num("unscheduled_from_km"), u.num("unscheduled_to_km"), u.date("unscheduled_from_date"),
+                        u.date("unscheduled_to_date"))  # fmt: skip
     turn = (
-        "turn it " + np.where(np.isnan(visit), "", "at lathe visit " + visit_no + " (visits.csv), ") + span + ", from "
-        + format_each(c.num("diameter_at_unscheduled_mm"), ".2f") + " to "
-        + format_each(c.num("unscheduled_turn_to_diameter_mm"), ".2f") + " mm (" + format_each(u_cut, ".2f")
+        "turn it " + np.where(np.isnan(visit[rows]), "", "at lathe visit " + visit_no[rows] + " (visits.csv), ")
+        + span + ", from " + format_each(u.num("diameter_at_unscheduled_mm"), ".2f") + " to "
+        + format_each(u.num("unscheduled_turn_to_diameter_mm"), ".2f") + " mm (" + format_each(u_cut, ".2f")
         + " mm cut" + _cut_words(u_cut, cut) + ")."
     )  # fmt: skip
-    trigger = c.text("unscheduled_trigger")
+    trigger = u.text("unscheduled_trigger")
+    window = trigger == "window"
     unscheduled = [
-        ("window", _window_texts(c, fleet, entered_window, when) + turn),
+        ("window", _window_texts(u.take(np.flatnonzero(window)), fleet, [entered_window[i] for i in rows[window]],
+                                 when[rows[window]]) + turn[window]),
         ("measured polygon", "Trigger: the measured polygon: " + turn),
         *(
             (f"{group} mate", f"Trigger: a {group} mate turned off the schedule; the {lim:g} mm {group} limit "
@@ -287,14 +311,18 @@ def _action_texts(c: _Columns, fleet: Fleet, entered_window, replace_from_date) 
         ),
         ("limit", "Trigger: it would reach the limit before its turning: " + turn),
     ]  # fmt: skip
-    out = [(np.isfinite(u_to_km) & (trigger == why), words) for why, words in unscheduled]
+    out = [(rows[trigger == why], words if why == "window" else words[trigger == why]) for why, words in unscheduled]
     replaced = np.isfinite(c.num("replace_km"))
     turned = ~replaced & np.isfinite(c.num("turn_to_diameter_mm"))
-    beyond = ~replaced & ~turned & np.isfinite(next_km) & (next_km >= fleet.horizon_km)
-    beyond_words = "Its next scheduled turning (" + when + f") lies beyond the {fleet.horizon_km:,.0f} km horizon."
+    beyond = np.flatnonzero(~replaced & ~turned & np.isfinite(next_km) & (next_km >= fleet.horizon_km))
+    beyond_words = (
+        "Its next scheduled turning (" + when[beyond] + f") lies beyond the {fleet.horizon_km:,.0f} km horizon."
+    )
+    replaced, turned = np.flatnonzero(replaced), np.flatnonzero(turned)
+    from_date = np.asarray(replace_from_date, dtype="datetime64[ns]")[replaced]
     return out + [
-        (replaced, _replace_texts(c, fleet, when, visit_no, replace_from_date)),
-        (turned, _turning_texts(c, when, cut)),
+        (replaced, _replace_texts(c.take(replaced), fleet, when[replaced], visit_no[replaced], from_date)),
+        (turned, _turning_texts(c.take(turned), when[turned], cut)),
         (beyond, beyond_words),
     ]
 
@@ -323,7 +351,7 @@ def _replace_texts(c: _Columns, fleet: Fleet, when, visit_no, from_date) -> np.n
         f"routine cut would leave it below the {limit:g} mm limit, or below it before the turning after: replace it "
         "at the next turning."
     )  # fmt: skip
-    span = _range_texts(c.num("replace_from_km"), r_km, np.asarray(from_date, dtype="datetime64[ns]"), replace_date)
+    span = _range_texts(c.num("replace_from_km"), r_km, from_date, replace_date)
     reach = c.num("diameter_mm") - limit
     limit_words = (
         f"It would reach the {limit:g} mm limit after " + format_each(reach / fleet.diameter_drop_per_km(), ",.0f")
@@ -454,17 +482,17 @@ def trainset_reasons(
 
     who = np.array([f" Driven by {', '.join(d)}." if d else "" for d in drivers] + [""], dtype=object)[:-1]
     out = np.full(here.shape, "", dtype=object)
-    for h in dict.fromkeys(here.tolist()):
-        rows = (here == h) & (level == here)
-        if rows.any():
-            others = [summary(lv) for lv in fleet.speed_levels_kmh if lv != h]
-            tail = np.full(here.shape, "the only level.", dtype=object)
+    for h in dict.fromkeys(here.tolist()):  # each sentence made for its own rows
+        rows = np.flatnonzero((here == h) & (level == here))
+        if rows.size:
+            others = [summary(lv)[rows] for lv in fleet.speed_levels_kmh if lv != h]
+            tail: str | np.ndarray = "the only level."
             if others:
                 tail = "against " + functools.reduce(lambda a, b: a + "; " + b, others) + "."
-            out[rows] = (f"Keep {h:g} km/h (" + summary(h) + "); " + tail + who)[rows]
+            out[rows] = f"Keep {h:g} km/h (" + summary(h)[rows] + "); " + tail + who[rows]
         for lv in dict.fromkeys(level[(here == h) & (level != here)].tolist()):
-            rows = (here == h) & (level == lv)
-            out[rows] = (f"Change to {lv:g} km/h (" + summary(lv) + ") from " + summary(h) + "." + who)[rows]
+            rows = np.flatnonzero((here == h) & (level == lv))
+            out[rows] = f"Change to {lv:g} km/h (" + summary(lv)[rows] + ") from " + summary(h)[rows] + "." + who[rows]
     return out.tolist()
 
 
