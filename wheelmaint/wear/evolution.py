@@ -346,7 +346,6 @@ def _wear_revolutions(
     only (the seeded runs of both laws at one point); default ``settings`` for every run.
     """
     from ..analysis.stability import steady_sliding_equilibrium
-    from ..analysis.timedomain import check_physical
     from ..model.kernel import METHOD_CODES, integrate_runs
     from ..model.profile import profile_spectrum
 
@@ -376,29 +375,14 @@ def _wear_revolutions(
     lost_steps = np.zeros(runs, dtype=np.int64)
     k = 0
     for s_index, stage in enumerate(stages):
-        packed = np.array(
-            [
-                pack_parameters(vehicle, RunConditions(stage.speed_ms, wear_scale=scale, wear_law=run.wear_law))
-                for scale, run in zip(wear_scales, each, strict=True)
-            ]
-        )
+        packed = _packed_runs(vehicle, stage, wear_scales, each)
         n, dt = _steps_per_revolution(vehicle, stage.speed_ms, settings.time_step_s)
         equilibrium = steady_sliding_equilibrium(vehicle, stage.speed_ms).state  # for the checks, once a stage
         for _ in range(stage.revolutions):
             booked[:] = 0.0
             integrate_runs(x, x_end, dt, n, packed, profile, booked, method, done, fz_min, lost)
-            for r in range(runs):
-                if done[r] < n:
-                    raise ModelError(
-                        f"wear run diverged in revolution {k + 1} at {stage.speed_kmh:.1f} km/h "
-                        f"(parameter set '{vehicle.name}' ({vehicle.digest()}), wear scale {wear_scales[r]:.3g})"
-                    )
-                lost_steps[r] += lost[r]
-                if (k + 1) % 50 == 0 or lost[r]:
-                    check_physical(
-                        vehicle, stage.speed_ms, np.stack((x[r], x_end[r])), int(lost_steps[r]), (k + 1) * n,
-                        what="wear run", equilibrium_state=equilibrium,
-                    )  # fmt: skip
+            lost_steps += lost
+            _check_revolution(vehicle, stage, k + 1, n, (x, x_end), (done, lost, lost_steps), wear_scales, equilibrium)
             np.minimum(min_fz, fz_min, out=min_fz)
             x, x_end = x_end, x
             mean_depth = np.add.reduce(booked, axis=1) / booked.shape[1]  # booked.mean(axis=1), bit for bit
@@ -410,24 +394,88 @@ def _wear_revolutions(
                 progress(k, total)
         for r in range(runs):
             stage_profiles[r].append(profile[r].copy())
+    histories = (spectra, mean_wear, stage_index)
+    return _run_results(vehicle, stages, each, (start_profiles, profile, stage_profiles), histories, calibrations,
+                        wear_scales, x, min_fz)  # fmt: skip
+
+
+def _packed_runs(
+    vehicle: VehicleParameters, stage: Stage, wear_scales: Sequence[float], each: Sequence[WearSettings]
+) -> np.ndarray:
+    """The kernel's parameter rows of the side-by-side runs in ``stage``: each its own wear scale and law."""
+    return np.array(
+        [
+            pack_parameters(vehicle, RunConditions(stage.speed_ms, wear_scale=scale, wear_law=run.wear_law))
+            for scale, run in zip(wear_scales, each, strict=True)
+        ]
+    )
+
+
+def _run_results(
+    vehicle: VehicleParameters,
+    stages: Sequence[Stage],
+    each: Sequence[WearSettings],
+    profiles: tuple[np.ndarray, np.ndarray, list[list[np.ndarray]]],
+    histories: tuple[np.ndarray, np.ndarray, np.ndarray],
+    calibrations: Sequence[float],
+    wear_scales: Sequence[float],
+    states: np.ndarray,
+    min_fz: np.ndarray,
+) -> list[WearResult]:
+    """One :class:`WearResult` per side-by-side run r: ``profiles`` (start, end, after each stage) and
+    ``histories`` (spectra, mean wear, stage of each revolution) indexed by r along their first axis."""
+    start, end, after_stage = profiles
+    spectra, mean_wear, stage_index = histories
     return [
         WearResult(
             vehicle,
             list(stages),
             each[r],
-            start_profiles[r],
-            profile[r].copy(),
-            stage_profiles[r],
+            start[r],
+            end[r].copy(),
+            after_stage[r],
             spectra[r],
             mean_wear[r],
             stage_index.copy() if r else stage_index,
             calibrations[r],
             wear_scales[r],
-            x[r].copy(),
+            states[r].copy(),
             float(min_fz[r]),
         )
-        for r in range(runs)
+        for r in range(len(each))
     ]
+
+
+def _check_revolution(
+    vehicle: VehicleParameters,
+    stage: Stage,
+    revolution: int,
+    steps: int,
+    states: tuple[np.ndarray, np.ndarray],
+    counts: tuple[np.ndarray, np.ndarray, np.ndarray],
+    wear_scales: Sequence[float],
+    equilibrium: np.ndarray,
+) -> None:
+    """Refuse a revolution of the side-by-side wear runs that diverged (fewer than ``steps`` steps done),
+    and check each run's state for physical sense every 50 revolutions or after a step lost contact.
+
+    ``states``: the runs' states at the revolution's start and end; ``counts``: the steps done, the steps
+    that lost contact in this revolution, and those over the whole run, per run."""
+    from ..analysis.timedomain import check_physical
+
+    x, x_end = states
+    done, lost, lost_steps = counts
+    for r in range(len(x)):
+        if done[r] < steps:
+            raise ModelError(
+                f"wear run diverged in revolution {revolution} at {stage.speed_kmh:.1f} km/h "
+                f"(parameter set '{vehicle.name}' ({vehicle.digest()}), wear scale {wear_scales[r]:.3g})"
+            )
+        if revolution % 50 == 0 or lost[r]:
+            check_physical(
+                vehicle, stage.speed_ms, np.stack((x[r], x_end[r])), int(lost_steps[r]), revolution * steps,
+                what="wear run", equilibrium_state=equilibrium,
+            )  # fmt: skip
 
 
 def run_wear(
