@@ -41,6 +41,7 @@ from __future__ import annotations
 
 import argparse
 import time
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -71,6 +72,10 @@ FAR_FIELD_POINTS = (
 )
 #: the converged time-domain reference of round 6: a quarter of the atlas's step, half its wear per run
 REFERENCE = {"time_step_s": 1e-4, "radial_wear_um": 21.5}
+#: the reference file's settings (round 7): a quarter of the round-6 atlas's step and a quarter of its wear
+#: per run; inside the fallback band the figures still move from half the wear to a quarter
+#: (``--fallback``), and the wear per run costs nothing (the revolutions are the beats')
+FILE_REFERENCE = {"time_step_s": 1e-4, "radial_wear_um": 10.75}
 
 
 def measure(vehicle, points, settings) -> list[float]:
@@ -280,6 +285,274 @@ def far_field() -> None:
         )
 
 
+#: ``--fallback`` (issue 26, round 7): the speeds of the stratified sample of the fast solver's fallback band
+FALLBACK_SPEEDS_KMH = (150.0, 160.0, 170.0, 200.0, 250.0, 270.0, 300.0, 330.0, 350.0)
+#: the |2 n - m| of family 2's coincident fallback points, cycled over the sample's speeds
+_COINCIDENT_CYCLE = (0.0025, 0.005, 0.0075)
+
+
+def fallback_sample(atlas: pd.DataFrame, speeds_kmh=FALLBACK_SPEEDS_KMH) -> pd.DataFrame:
+    """The stratified sample of ``--fallback``: at each speed one point of family 1, one of family 2 between
+    and one of family 2 coincident inside the fast solver's fallback band, the wear law alternating, the
+    side of the integer alternating and the coincident |2 n - m| cycling through 0.0025, 0.005, 0.0075."""
+    from wheelmaint.wear.fastgrowth import FastGrowthSettings
+
+    planned = FastGrowthSettings()
+    inside = atlas[
+        [
+            planned.falls_back(int(k), int(m), float(d))
+            for k, m, d in zip(atlas["family"], atlas["order"], atlas["detuning"], strict=True)
+        ]
+    ]
+    picked = []
+    for i, speed in enumerate(speeds_kmh):
+        for j, (family, coincident) in enumerate(((1, 1), (2, 0), (2, 1))):
+            law = ("paper", "energy")[(i + j) % 2]
+            sign = 1.0 if (i + j) % 2 == 0 else -1.0
+            size = _COINCIDENT_CYCLE[i % 3] if (family, coincident) == (2, 1) else 0.0025
+            hit = inside[
+                (inside["speed_kmh"] == speed)
+                & (inside["wear_law"] == law)
+                & (inside["family"] == family)
+                & (inside["coincident"] == coincident)
+                & (np.abs(inside["nominal_detuning"] - sign * size) < 1e-9)
+            ]
+            picked.append(hit)
+    return pd.concat(picked).reset_index(drop=True)
+
+
+def fallback_variants(settings) -> dict:
+    """The settings of ``--fallback``: the shipped ones, half the wear per run, half the step with a half,
+    a quarter and an eighth of the wear, the reference (``REFERENCE``: a quarter of the step, half the
+    wear); the time step and the wear per run refined one at a time from the shipped settings."""
+    from dataclasses import replace
+
+    dt, wear = settings.time_step_s, settings.radial_wear_um
+    return {
+        "shipped": settings,
+        "wear/2": replace(settings, radial_wear_um=wear / 2),
+        "dt/2 wear/2": replace(settings, time_step_s=dt / 2, radial_wear_um=wear / 2),
+        "reference": replace(settings, **REFERENCE),
+        "dt/2 wear/4": replace(settings, time_step_s=dt / 2, radial_wear_um=wear / 4),
+        "dt/2 wear/8": replace(settings, time_step_s=dt / 2, radial_wear_um=wear / 8),
+    }
+
+
+def fallback(speeds_kmh, names, csv) -> None:
+    """``--fallback``: the fast solver's own time-domain fallback points under finer settings."""
+    import sqlite3
+    from dataclasses import replace
+    from pathlib import Path
+
+    from wheelmaint.parameters import load_vehicle
+    from wheelmaint.units import kmh_to_ms
+    from wheelmaint.wear.growth import GrowthSettings, measure_growth_many
+
+    atlas_file = Path(__file__).resolve().parents[1] / "wheelmaint" / "presets" / "crh3-atlas.sqlite"
+    with sqlite3.connect(atlas_file) as connection:
+        atlas = pd.read_sql_query("SELECT * FROM growth WHERE in_band = 1 AND resolved = 1", connection)
+    vehicle = load_vehicle("crh3")
+    sample = fallback_sample(atlas, speeds_kmh)
+    table = sample[["speed_kmh", "wear_law", "family", "coincident", "nominal_detuning", "order", "diameter_mm"]].copy()
+    table["atlas"] = sample["efolds_per_mm"]
+    table["revolutions"] = sample["revolutions"]
+    start, cpu = time.perf_counter(), _cpu_s()
+    from wheelmaint.wear.fastgrowth import FastGrowthSettings, fast_growth
+
+    linearised = FastGrowthSettings(fallback_detuning=0.0, coincident_2n_fallback_detuning=0.0)
+    table["linearised"] = [
+        fast_growth(vehicle, kmh_to_ms(r.speed_kmh), r.diameter_mm / 1e3, int(r.order), family=int(r.family),
+                    wear_law=r.wear_law, settings=linearised).efolds_per_mm
+        for r in table.itertuples(index=False)
+    ]  # fmt: skip
+    for name, variant in fallback_variants(GrowthSettings()).items():
+        if names and name not in names:
+            continue
+        values = np.full(len(table), np.nan)
+        for law in ("energy", "paper"):
+            rows = np.flatnonzero((table["wear_law"] == law).to_numpy())
+            # longest runs first, so the two workers finish together
+            rows = rows[np.argsort(-table["revolutions"].to_numpy()[rows], kind="stable")]
+            jobs = [
+                (
+                    kmh_to_ms(table["speed_kmh"][i]),
+                    table["diameter_mm"][i] / 1e3,
+                    int(table["order"][i]),
+                    int(table["family"][i]),
+                )
+                for i in rows
+            ]
+            measured = measure_growth_many(vehicle, jobs, replace(variant, wear_law=law), workers=WORKERS)
+            values[rows] = [g.efolds_per_mm for g in measured]
+        table[name] = values
+        print(f"{name}: done ({time.perf_counter() - start:.0f} s wall, {_cpu_s() - cpu:.0f} s of CPU)", flush=True)
+    pd.set_option("display.width", 250)
+    pd.set_option("display.max_columns", 30)
+    print(table.to_string(index=False, float_format=lambda x: f"{x:.3f}"))
+    if csv:
+        table.to_csv(csv, index=False)
+
+
+#: ``--write-reference``: the converged time-domain reference file (issue 26, round 7)
+REFERENCE_FILE = Path(__file__).resolve().parent / "growth-reference.csv"
+#: its grid speeds: every speed of the shipped grid with in-band points
+REFERENCE_SPEEDS_KMH = tuple(float(v) for v in range(150, 380, 10))
+#: the detuning strata: far field, next to the fallback band (the solver linearises both)
+_FAR = 0.02
+_SEED = 2607
+
+
+def reference_sample(atlas: pd.DataFrame, speeds_kmh=REFERENCE_SPEEDS_KMH) -> pd.DataFrame:
+    """The points of the reference file, from the atlas grid (its flags, not its figures).
+
+    At every speed and for every family and class (1; 2 between, 2 coincident; 3 between, 3
+    coincident): one point in the far field (|k n - m| >= 0.02) and, for families 1 and 2, one next to
+    the fallback band (the first grid detunings the fast solver linearises, |k n - m| < 0.02), the
+    wear law alternating by speed and class and the detuning drawn at random (seed 2607 and the
+    speed, so a part of the file is the same whichever speeds are measured with it); where a
+    speed has no in-band family-3 point (150-170 km/h: above the profile filter) a second far-field
+    point of family 1 and of family 2 coincident stands in. Then the ``--fallback`` sample: points
+    inside the fallback band, measured by the wear runs in every product path.
+    """
+    from wheelmaint.wear.fastgrowth import FastGrowthSettings
+
+    planned = FastGrowthSettings()
+    linearised = np.array(
+        [
+            not planned.falls_back(int(k), int(m), float(d))
+            for k, m, d in zip(atlas["family"], atlas["order"], atlas["detuning"], strict=True)
+        ]
+    )
+    grid = atlas[linearised]
+    picked = []
+    classes = ((1, 1), (2, 0), (2, 1), (3, 0), (3, 1))
+    for speed in speeds_kmh:
+        # the draw and the law depend on the speed alone, so the file can be made in parts
+        i = int(round(speed / 10.0))
+        rng = np.random.default_rng([_SEED, i])
+        at = grid[grid["speed_kmh"] == speed]
+        wanted = []
+        for j, (family, coincident) in enumerate(classes):
+            wanted.append((j, family, coincident, "far"))
+            if family < 3:
+                wanted.append((j, family, coincident, "edge"))
+        if not len(at[at["family"] == 3]):
+            wanted += [(5, 1, 1, "far"), (6, 2, 1, "far")]
+        for j, family, coincident, stratum in wanted:
+            law = ("paper", "energy")[(i + j) % 2]
+            near = np.abs(at["nominal_detuning"]) < _FAR
+            pool = at[
+                (at["wear_law"] == law)
+                & (at["family"] == family)
+                & (at["coincident"] == coincident)
+                & (~near if stratum == "far" else near)
+            ]
+            if len(pool):
+                picked.append(pool.iloc[[int(rng.integers(len(pool)))]].assign(stratum=stratum))
+    table = pd.concat([*picked, fallback_sample(atlas).assign(stratum="fallback")])
+    return table.drop_duplicates(subset=["speed_kmh", "wear_law", "family", "coincident", "nominal_detuning"])
+
+
+def _code_version() -> dict:
+    import subprocess
+
+    from wheelmaint._jit import source_digest
+    from wheelmaint.wear.fingerprint import model_version
+
+    root = Path(__file__).resolve().parents[1]
+    commit = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True, text=True).stdout
+    dirty = subprocess.run(
+        ["git", "-C", str(root), "status", "--porcelain", "wheelmaint"], capture_output=True, text=True
+    ).stdout
+    return {
+        "model_version": model_version(),
+        "source_digest": source_digest(),
+        "git_commit": commit.strip(),
+        "wheelmaint_sources_modified": bool(dirty.strip()),
+    }
+
+
+def read_reference(path: Path = REFERENCE_FILE) -> tuple[pd.DataFrame, dict]:
+    """The reference file: its rows and its header (settings, command, code version)."""
+    import json
+
+    header = {}
+    for line in path.read_text().splitlines():
+        if not line.startswith("# "):
+            break
+        key, _, value = line[2:].partition(": ")
+        header[key] = json.loads(value) if value[:1] in "{[" else value
+    if "code" in header:  # a file of one part names one code version
+        header.setdefault("codes", [header.pop("code")])
+    return pd.read_csv(path, comment="#"), header
+
+
+def write_reference(speeds_kmh, out: Path) -> None:
+    """``--write-reference``: measure the reference sample at ``speeds_kmh`` by wear runs at ``REFERENCE``
+    and merge it into ``out`` (rows of other speeds are kept, so the file can be made in parts)."""
+    import json
+    import sqlite3
+    from dataclasses import asdict, replace
+
+    from wheelmaint.parameters import load_vehicle
+    from wheelmaint.units import kmh_to_ms
+    from wheelmaint.wear.growth import GrowthSettings, measure_growth_many
+
+    atlas_file = Path(__file__).resolve().parents[1] / "wheelmaint" / "presets" / "crh3-atlas.sqlite"
+    with sqlite3.connect(atlas_file) as connection:
+        atlas = pd.read_sql_query("SELECT * FROM growth WHERE in_band = 1 AND resolved = 1", connection)
+    sample = reference_sample(atlas[atlas["speed_kmh"].isin(speeds_kmh)], speeds_kmh).reset_index(drop=True)
+    keys = ["speed_kmh", "wear_law", "family", "coincident", "nominal_detuning", "order", "diameter_mm", "stratum"]
+    table = sample[keys].copy()
+    vehicle = load_vehicle("crh3")
+    settings = replace(GrowthSettings(), **FILE_REFERENCE)
+    start, cpu = time.perf_counter(), _cpu_s()
+    measured: list = [None] * len(table)
+    for law in ("energy", "paper"):
+        rows = np.flatnonzero((table["wear_law"] == law).to_numpy())
+        rows = rows[np.argsort(-np.abs(1.0 / sample["nominal_detuning"].to_numpy()[rows]), kind="stable")]
+        jobs = [
+            (
+                kmh_to_ms(table["speed_kmh"][i]),
+                table["diameter_mm"][i] / 1e3,
+                int(table["order"][i]),
+                int(table["family"][i]),
+            )
+            for i in rows
+        ]
+        for i, point in zip(
+            rows, measure_growth_many(vehicle, jobs, replace(settings, wear_law=law), workers=WORKERS), strict=True
+        ):
+            measured[i] = point
+    table["detuning"] = [p.detuning for p in measured]
+    table["revolutions"] = [p.revolutions for p in measured]
+    table["reference_efolds_per_mm"] = [p.efolds_per_mm for p in measured]
+    table["reference_phase_rad_per_mm"] = [p.phase_rad_per_mm for p in measured]
+    command = "bench/convergence.py --write-reference" + (
+        "" if tuple(speeds_kmh) == REFERENCE_SPEEDS_KMH else " --speeds " + " ".join(f"{v:g}" for v in speeds_kmh)
+    )
+    header = {"commands": [], "runs_cpu_s": []}
+    if out.exists():
+        old, header = read_reference(out)
+        table = pd.concat([old[~old["speed_kmh"].isin(speeds_kmh)], table])
+    header["codes"] = [*header.get("codes", []), _code_version()]
+    header["commands"] = [*header.get("commands", []), command]
+    header["runs_cpu_s"] = [*header.get("runs_cpu_s", []), round(_cpu_s() - cpu)]
+    table = table.sort_values(["speed_kmh", "wear_law", "family", "coincident", "nominal_detuning"])
+    lines = [
+        "# what: converged time-domain growth of CRH3 (preset crh3) at points of the atlas grid, by wear runs only "
+        "(wheelmaint.wear.growth.measure_growth: a spin-up and two +-seeded DOP853 wear runs); "
+        "never by the fast solver",
+        f"# settings: {json.dumps({k: v for k, v in asdict(settings).items() if k != 'wear_law'}, sort_keys=True)}",
+        f"# codes: {json.dumps(header['codes'], sort_keys=True)}",
+        f"# commands: {json.dumps(header['commands'])}",
+        f"# runs_cpu_s: {json.dumps(header['runs_cpu_s'])}",
+        "# units: speed_kmh [km/h], diameter_mm [mm], detuning = k n - m [-], growth [e-folds/mm], phase [rad/mm]",
+    ]
+    out.write_text("\n".join(lines) + "\n" + table.to_csv(index=False, float_format="%.10g"))
+    print(f"{len(sample)} points in {time.perf_counter() - start:.0f} s wall, {_cpu_s() - cpu:.0f} s of CPU; {out}")
+
+
 def other_families_growth(vehicle, point) -> float:
     """The fastest growth of the other families at the point's diameter, from the shipped atlas [1/mm]."""
     from wheelmaint.atlas.store import curves_for
@@ -317,7 +590,17 @@ def risk_class(growth: np.ndarray) -> np.ndarray:
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--far-field", action="store_true", help="the fast solver's misses re-measured (issue 26)")
-    if parser.parse_args().far_field:
+    parser.add_argument("--fallback", action="store_true", help="the fast solver's fallback points, refined")
+    parser.add_argument("--variants", nargs="+", help="--fallback: only these settings (default all)")
+    parser.add_argument("--speeds", type=float, nargs="+", default=list(FALLBACK_SPEEDS_KMH))
+    parser.add_argument("--csv", help="--fallback: write the table here")
+    parser.add_argument("--write-reference", action="store_true", help="measure (part of) bench/growth-reference.csv")
+    args = parser.parse_args()
+    if args.write_reference:
+        write_reference(args.speeds, REFERENCE_FILE)
+    elif args.fallback:
+        fallback(args.speeds, args.variants, args.csv)
+    elif args.far_field:
         far_field()
     else:
         main()

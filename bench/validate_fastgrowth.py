@@ -49,6 +49,18 @@ coincident point of family 2 at the chosen speeds, both laws and signs, at |2 n 
 fast solver holds every point of the sample: the candidate ``COINCIDENT_2N_FALLBACK_DETUNING``. Six
 speeds at the four detunings: ~150 s of CPU, 3.5 min wall at load 2-8 (bench/README.md).
 
+``--reference-file [CSV]`` (issue 26, round 7) compares any atlases (``--atlas A B ...``, default the
+shipped one) and the fast solver with the converged time-domain reference file
+(``bench/growth-reference.csv``, made by ``bench/convergence.py --write-reference`` from wear runs only;
+it is read, not re-run): per stratum (far field, next to the fallback band, inside it), per family and
+class and per speed, each within the tolerance (the issue's 10 % or 0.3 e-folds/mm at |k n - m| >= 0.01,
+20 % or 0.3 inside) and of the reference's risk class, and the largest difference and where it sits.
+The fast solver's column is its linearisation where it linearises (empty where it falls back to the
+wear runs: there an atlas holds its wear runs). Since round 7 the shipped atlas is itself built by the
+fast solver, so the comparisons above against "the atlas" compare the solver with itself unless
+``--atlas`` names a time-domain atlas (e.g. the round-6 one: ``git show
+b05f813:wheelmaint/presets/crh3-atlas.sqlite > old.sqlite``).
+
 Run from the project root: ``.venv/bin/python bench/validate_fastgrowth.py`` (~20 s after the
 first compilation; ``--all-speeds`` ~2 min; ``--reference 30`` adds about 1 min of CPU and
 ``--reference-edges`` about 4.5 min, on 2 workers). Options: ``--speeds 250 300``, ``--all-speeds``,
@@ -89,9 +101,9 @@ def risk_class(growth: np.ndarray) -> np.ndarray:
     return np.searchsorted(np.array(THRESHOLDS_EFOLDS_PER_MM), growth, side="left")
 
 
-def compare(speeds_kmh: list[float] | None) -> pd.DataFrame:
+def compare(speeds_kmh: list[float] | None, atlas_path: Path = ATLAS) -> pd.DataFrame:
     """Every in-band, resolved atlas point at ``speeds_kmh`` (None: all) with its fast figure."""
-    with sqlite3.connect(ATLAS) as connection:
+    with sqlite3.connect(f"file:{atlas_path}?mode=ro", uri=True) as connection:
         table = pd.read_sql_query("SELECT * FROM growth WHERE in_band = 1 AND resolved = 1", connection)
     if speeds_kmh is not None:
         table = table[table["speed_kmh"].isin(speeds_kmh)]
@@ -410,6 +422,80 @@ def smallest_coincident_band(sample: pd.DataFrame) -> float:
     return float("nan")
 
 
+#: ``--reference-file``: the rows of an atlas and of the reference file are matched by this key
+_POINT_KEY = ["speed_kmh", "wear_law", "family", "coincident", "nominal_detuning"]
+_DIAMETER_MATCH_MM = 1e-6  # the same grid point: the diameters agree to this
+
+
+def against_reference_file(atlas_paths: list[Path], path: Path | None = None) -> pd.DataFrame:
+    """Every point of the reference file (``bench/growth-reference.csv``, wear runs only; not re-run)
+    with each atlas's figure and the fast solver's (its linearisation where it linearises, NaN where it
+    falls back to the wear runs), and their verdicts: within the tolerance (the issue's 10 % or 0.3
+    e-folds/mm at |k n - m| >= 0.01, 20 % or 0.3 inside) and of the reference's risk class."""
+    convergence = _convergence_bench()
+    reference, _ = convergence.read_reference(path or convergence.REFERENCE_FILE)
+    reference = reference.sort_values(_POINT_KEY).reset_index(drop=True)
+    ref = reference["reference_efolds_per_mm"].to_numpy()
+    near = np.abs(reference["detuning"].to_numpy()) < RESOLVED_DETUNING
+    allowed = np.where(near, tolerance(ref, BAND_TOLERANCE), tolerance(ref))
+    ref_class = risk_class(ref)
+    out = reference.assign(tolerance=allowed)
+    for atlas_path in atlas_paths:
+        with sqlite3.connect(f"file:{atlas_path}?mode=ro", uri=True) as connection:
+            atlas = pd.read_sql_query("SELECT * FROM growth", connection)
+        merged = reference[[*_POINT_KEY, "diameter_mm"]].merge(atlas, on=_POINT_KEY, how="left", suffixes=("", "_a"))
+        if (
+            len(merged) != len(reference)
+            or (np.abs(merged["diameter_mm"] - merged["diameter_mm_a"]) > _DIAMETER_MATCH_MM).any()
+        ):
+            raise SystemExit(f"{atlas_path}: not the grid of the reference file (a point is missing or moved)")
+        name = atlas_path.stem
+        g = merged["efolds_per_mm"].to_numpy()
+        out[name] = g
+        out[f"{name}_within"] = np.abs(g - ref) <= allowed
+        out[f"{name}_class"] = risk_class(g) == ref_class
+    vehicle = load_vehicle("crh3")
+    planned = FastGrowthSettings()
+    linearised = FastGrowthSettings(fallback_detuning=0.0, coincident_2n_fallback_detuning=0.0)
+    fast = []
+    for row in reference.itertuples(index=False):
+        if planned.falls_back(int(row.family), int(row.order), float(row.detuning)):
+            fast.append(np.nan)
+            continue
+        point = fast_growth(
+            vehicle, kmh_to_ms(row.speed_kmh), row.diameter_mm / 1e3, int(row.order), family=int(row.family),
+            wear_law=row.wear_law, settings=linearised,
+        )  # fmt: skip
+        fast.append(point.efolds_per_mm)
+    g = np.array(fast)
+    out["fast"] = g
+    out["fast_within"] = np.where(np.isnan(g), np.nan, np.abs(g - ref) <= allowed)
+    out["fast_class"] = np.where(np.isnan(g), np.nan, risk_class(g) == ref_class)
+    return out
+
+
+def reference_file_summary(table: pd.DataFrame, names: list[str], by: list[str]) -> pd.DataFrame:
+    """Per group of ``by``: how many points each atlas and the fast solver hold against the reference file,
+    and the largest difference of each (where it sits; the reference there)."""
+    rows = []
+    for key, group in table.groupby(by):
+        row = dict(zip(by, key if isinstance(key, tuple) else (key,), strict=True)) | {"points": len(group)}
+        for name in [*names, "fast"]:
+            values = group[group[name].notna()]
+            row[f"{name} within"] = f"{int(values[f'{name}_within'].sum())}/{len(values)}"
+            row[f"{name} class"] = f"{int(values[f'{name}_class'].sum())}/{len(values)}"
+            if len(values):
+                diff = values[name] - values["reference_efolds_per_mm"]
+                worst = values.loc[diff.abs().idxmax()]
+                row[f"{name} largest"] = (
+                    f"{float(diff.loc[diff.abs().idxmax()]):+.2f} ({worst['wear_law']}, k={int(worst['family'])}"
+                    f"{'c' if worst['coincident'] and worst['family'] > 1 else ('b' if worst['family'] > 1 else '')}, "
+                    f"{worst['detuning']:+.4f}; ref {worst['reference_efolds_per_mm']:.2f})"
+                )
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
 def _cpu_s() -> float:
     """CPU time of this process and of its finished worker processes [s]."""
     return _convergence_bench()._cpu_s()
@@ -437,9 +523,23 @@ def main() -> None:
         help="family 2's coincident points at these |2n - m| (default all of the grid's up to 0.015), vs the reference",
     )
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument(
+        "--reference-file",
+        nargs="?",
+        const=True,
+        metavar="CSV",
+        help="only compare the atlas(es) and the fast solver with the reference file "
+        "(default bench/growth-reference.csv)",
+    )
+    parser.add_argument(
+        "--atlas", type=Path, nargs="+", default=[ATLAS], help="the atlas to compare with (--reference-file: atlases)"
+    )
     args = parser.parse_args()
+    if args.reference_file is not None:
+        reference_file_report(args.atlas, None if args.reference_file is True else Path(args.reference_file), args.csv)
+        return
     start = time.perf_counter()
-    table = compare(None if args.all_speeds else args.speeds)
+    table = compare(None if args.all_speeds else args.speeds, args.atlas[0])
     elapsed = time.perf_counter() - start
     with pd.option_context("display.width", 200, "display.max_rows", 500, "display.max_columns", 20):
         print(summary(table).to_string(index=False))
@@ -542,6 +642,39 @@ def main() -> None:
             sample.to_csv(args.csv.with_name(args.csv.stem + "-coincident.csv"), index=False)
     if args.csv:
         table.to_csv(args.csv, index=False)
+
+
+def reference_file_report(atlas_paths: list[Path], path: Path | None, csv: Path | None) -> None:
+    """``--reference-file``: the atlases and the fast solver against the reference file, per speed and
+    family, per stratum, and the targets."""
+    start, cpu = time.perf_counter(), _cpu_s()
+    table = against_reference_file(atlas_paths, path)
+    names = [p.stem for p in atlas_paths]
+    table = table.assign(k=table["family"].astype(str) + np.where(
+        table["family"] == 1, "", np.where(table["coincident"].astype(bool), "c", "b")
+    ))  # fmt: skip
+    with pd.option_context("display.width", 250, "display.max_rows", 500, "display.max_columns", 30):
+        _print_timed(
+            f"{len(table)} reference points ({', '.join(names)} and the fast solver)",
+            cpu,
+            start,
+            "\nper stratum:",
+            reference_file_summary(table, names, ["stratum"]).to_string(index=False),
+            "\nper family and class:",
+            reference_file_summary(table, names, ["k"]).to_string(index=False),
+            "\nper speed:",
+            reference_file_summary(table, names, ["speed_kmh"]).to_string(index=False),
+        )
+    for name in [*names, "fast"]:
+        values = table[table[name].notna()]
+        far = values[np.abs(values["detuning"]) >= RESOLVED_DETUNING]
+        print(
+            f"{name}: within the tolerance at {int(values[f'{name}_within'].sum())}/{len(values)} points "
+            f"(|k n - m| >= {RESOLVED_DETUNING}: {int(far[f'{name}_within'].sum())}/{len(far)}), of the reference's "
+            f"risk class at {int(values[f'{name}_class'].sum())}/{len(values)}"
+        )
+    if csv:
+        table.to_csv(csv, index=False)
 
 
 if __name__ == "__main__":

@@ -38,6 +38,16 @@ def _sigint_left_as_found():
 
 
 @pytest.fixture(scope="session")
+def round6_atlas():
+    """The growth settings of the shipped atlas up to issue 26, round 6 (a time-domain build: DOP853 at
+    4e-4 s, 43 um of wear per run), which GrowthSettings' defaults were; tests that show its errors
+    measure its figures with these."""
+    from wheelmaint.wear.growth import GrowthSettings
+
+    return GrowthSettings(time_step_s=4e-4, radial_wear_um=43.0)
+
+
+@pytest.fixture(scope="session")
 def crh3():
     """The shipped, calibrated CRH3 parameter set (configs/crh3.yaml)."""
     return load_vehicle("crh3")

@@ -26,6 +26,7 @@ from wheelmaint.atlas.store import (
 from wheelmaint.errors import InputError, ModelError
 from wheelmaint.units import kmh_to_ms
 from wheelmaint.wear.curves import growth_curves
+from wheelmaint.wear.fastgrowth import fast_growth
 from wheelmaint.wear.growth import GrowthSettings, measure_growth
 
 FAST = GrowthSettings(min_revolutions=60, max_revolutions=240, radial_wear_um=10.0)
@@ -256,16 +257,17 @@ def test_the_shipped_atlas_agrees_with_a_fresh_measurement(crh3):
     table = atlas.table
     rng = np.random.default_rng(20261216)
     sample = table[table["in_band"] == 1].iloc[rng.choice(int((table["in_band"] == 1).sum()), size=3, replace=False)]
+    fast = atlas.meta.get("build_method") == "fast"
+    if fast:  # and one of the points its build measured by wear runs (the shortest: 800 revolutions)
+        runs = table[table["revolutions"] > 0]
+        sample = pd.concat([sample, runs[runs["revolutions"] == runs["revolutions"].min()].iloc[[0]]])
     for _, row in sample.iterrows():
-        measured = measure_growth(
-            crh3,
-            kmh_to_ms(row["speed_kmh"]),
-            row["diameter_mm"] / 1e3,
-            int(row["order"]),
-            GrowthSettings(**atlas.meta["settings"], wear_law=row["wear_law"]),
-            family=int(row["family"]),
-            use_cache=False,
-        )
+        settings = GrowthSettings(**atlas.meta["settings"], wear_law=row["wear_law"])
+        where = (crh3, kmh_to_ms(row["speed_kmh"]), row["diameter_mm"] / 1e3, int(row["order"]))
+        if fast:  # the way it was built: the linear-response solver, wear runs inside its fallback band
+            measured = fast_growth(*where, family=int(row["family"]), growth_settings=settings, use_cache=False)
+        else:
+            measured = measure_growth(*where, settings, family=int(row["family"]), use_cache=False)
         assert measured.efolds_per_mm == pytest.approx(row["efolds_per_mm"], rel=1e-9, abs=1e-9), dict(row)
     covered = atlas.speeds_kmh("paper")
     assert covered[0] <= 150.0 and covered[-1] >= 380.0
@@ -283,11 +285,14 @@ def test_a_fast_build_records_its_method_and_agrees_with_the_shipped_atlas(crh3,
     assert atlas.meta["build_method"] == "fast"
     shipped = shipped_atlas(crh3)
     assert shipped is not None
+    # since issue 26, round 7 the shipped atlas is itself a fast build: the same figures to the bit (its
+    # agreement with wear runs is judged against bench/growth-reference.csv, tests/wear/test_fastgrowth.py)
+    assert shipped.meta["build_method"] == "fast"
     reference = shipped.table[(shipped.table["speed_kmh"] == 300.0) & (shipped.table["wear_law"] == "paper")]
     for row in atlas.table.itertuples():
         match = reference[(reference["family"] == row.family) & (reference["nominal_detuning"] == row.nominal_detuning)]
         expected = float(match[match["coincident"] == row.coincident]["efolds_per_mm"].iloc[0])
-        assert row.efolds_per_mm == pytest.approx(expected, abs=max(0.3, 0.1 * abs(expected)))
+        assert row.efolds_per_mm == pytest.approx(expected, rel=1e-9, abs=1e-9)
     with pytest.raises(InputError, match="build method"):  # resuming it by wear runs would mix the two
         build_atlas(crh3, tmp_path / "fast.sqlite", (300.0,), wear_laws=("paper",), families=(1,),
                     detunings=detunings, workers=1, convergence=False)  # fmt: skip

@@ -8,21 +8,19 @@ docs/decisions.md, "Issue 26, round 6: the coincident band".
 
 from __future__ import annotations
 
-import sqlite3
-from pathlib import Path
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
 from wheelmaint.units import kmh_to_ms
 from wheelmaint.wear.fastgrowth import COINCIDENT_2N_FALLBACK_DETUNING, FastGrowthSettings, fast_growth
+from wheelmaint.wear.growth import measure_growth
 
-ROOT = Path(__file__).resolve().parents[2]
-ATLAS = ROOT / "wheelmaint" / "presets" / "crh3-atlas.sqlite"
 THRESHOLDS_EFOLDS_PER_MM = [0.0, 2.0]  # the example fleet's medium and high risk thresholds
 
 # (km/h, law, order, 2n - m, diameter mm, reference e-folds/mm): coincident points of family 2 at the
-# band's edge, where the shipped atlas (2.36 and 0.57) is outside the issue's tolerance of the reference
+# band's edge, where the round-6 atlas (2.36 and 0.57) is outside the issue's tolerance of the reference
 EDGE_POINTS = [
     (190.0, "paper", 62, 0.01, 888.580257, 4.366),
     (300.0, "paper", 38, 0.01, 859.964266, 1.310),
@@ -37,14 +35,11 @@ def _tolerance(reference: float) -> float:
     return max(0.3, 0.1 * abs(reference))
 
 
-def _atlas(speed_kmh: float, law: str, order: int, diameter_mm: float) -> float:
-    with sqlite3.connect(ATLAS) as connection:
-        (value,) = connection.execute(
-            'SELECT efolds_per_mm FROM growth WHERE speed_kmh = ? AND wear_law = ? AND family = 2 AND "order" = ? '
-            "AND abs(diameter_mm - ?) < 1e-5",
-            (speed_kmh, law, order, diameter_mm),
-        ).fetchone()
-    return float(value)
+def _atlas(vehicle, round6, speed_kmh: float, law: str, order: int, diameter_mm: float) -> float:
+    """The round-6 atlas's figure: its wear runs at its settings ``round6`` (a fast build ships since round 7)."""
+    settings = replace(round6, wear_law=law)
+    point = measure_growth(vehicle, kmh_to_ms(speed_kmh), diameter_mm / 1e3, order, settings, family=2, use_cache=False)
+    return point.efolds_per_mm
 
 
 def test_the_band_edge_is_0_01_and_the_grid_point_on_it_is_linearised():
@@ -57,9 +52,10 @@ def test_the_band_edge_is_0_01_and_the_grid_point_on_it_is_linearised():
     assert not rule.falls_back(2, 39, 0.0075)  # odd orders of family 2 follow the 0.005 of the others
 
 
+@pytest.mark.slow  # a wear-run point each: about 2 s of one core
 @pytest.mark.parametrize(("speed_kmh", "law", "order", "detuning", "diameter_mm", "reference"), EDGE_POINTS)
 def test_on_the_edge_the_linearisation_holds_against_the_reference_where_the_atlas_does_not(
-    crh3, speed_kmh, law, order, detuning, diameter_mm, reference
+    crh3, round6_atlas, speed_kmh, law, order, detuning, diameter_mm, reference
 ):
     point = fast_growth(crh3, kmh_to_ms(speed_kmh), diameter_mm / 1e3, order, family=2, wear_law=law)
     assert point.revolutions == 0  # linearised with the default band, not a wear run
@@ -67,7 +63,7 @@ def test_on_the_edge_the_linearisation_holds_against_the_reference_where_the_atl
     assert point.efolds_per_mm == pytest.approx(reference, abs=_tolerance(reference))
     same_class = np.searchsorted(THRESHOLDS_EFOLDS_PER_MM, [point.efolds_per_mm, reference])
     assert same_class[0] == same_class[1]
-    atlas = _atlas(speed_kmh, law, order, diameter_mm)
+    atlas = _atlas(crh3, round6_atlas, speed_kmh, law, order, diameter_mm)
     assert abs(atlas - reference) > _tolerance(reference)
 
 

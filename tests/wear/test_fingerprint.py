@@ -49,17 +49,33 @@ def _shipped():
     return load_atlas(_shipped_paths()[0])
 
 
+#: The growth probes of an atlas, by how it was built: its wear runs, or the linear-response solver
+_GROWTH_KINDS = ("growth", "fast_growth")
+
+
 def test_the_shipped_fingerprint_probes_every_family_class_and_law_on_both_sides_of_the_integer():
     atlas = _shipped()
     probes = atlas.meta["fingerprint"]["probes"]
-    growth = [p for p in probes if p["probe"] == "growth"]
-    combos = {(p["wear_law"], p["family"], p["coincident"], p["nominal_detuning"] > 0) for p in growth}
+    fast = atlas.meta.get("build_method") == "fast"
+    side = [p for p in probes if p["probe"] == ("fast_growth" if fast else "growth")]
+    combos = {(p["wear_law"], p["family"], p["coincident"], p["nominal_detuning"] > 0) for p in side}
     classes = [(1, True), (2, True), (2, False), (3, True), (3, False)]
     assert combos == {(law, k, c, side) for law in ("paper", "energy") for k, c in classes for side in (False, True)}
-    assert len({p["speed_kmh"] for p in growth}) == 2 and 12 <= len(growth) <= 24
+    assert len({p["speed_kmh"] for p in side}) == 2 and 12 <= len(side) <= 24
+    assert all(abs(p["nominal_detuning"]) >= 0.02 for p in side)
     linear = [p for p in probes if p["probe"] == "linear"]
     assert any(p["values"]["growth_rate_per_s"] < 0 for p in linear)  # a speed outside the band
-    assert {p["probe"] for p in probes} == {"linear", "band", "growth", "cycle"}
+    kinds = {"linear", "band", "growth", "cycle"} | ({"fast_growth"} if fast else set())
+    assert {p["probe"] for p in probes} == kinds
+    if fast:  # the wear runs of its fallback band: family 2's coincident orders, both sides, both laws
+        runs = [p for p in probes if p["probe"] == "growth"]
+        assert {(p["wear_law"], p["family"], p["coincident"], p["nominal_detuning"]) for p in runs} == {
+            ("paper", 2, True, -0.0075),
+            ("energy", 2, True, 0.0075),
+        }
+        rows = atlas.table.set_index(["speed_kmh", "wear_law", "family", "coincident", "nominal_detuning"])
+        for p in runs:  # each on a row the build measured by wear runs
+            assert rows.loc[(p["speed_kmh"], p["wear_law"], 2, 1, p["nominal_detuning"]), "revolutions"] > 0
     assert atlas.meta["fingerprint"]["tolerances"]["efolds_per_mm"] == {"rtol": 1e-6, "atol": 1e-6}
 
 
@@ -67,7 +83,7 @@ def test_the_shipped_fingerprint_holds_the_atlas_own_values_where_its_points_coi
     atlas = _shipped()
     probes = atlas.meta["fingerprint"]["probes"]
     assert fp.compare_with_table(probes, atlas.table) == []
-    for probe in (p for p in probes if p["probe"] == "growth"):  # the very numbers of the table, to the bit
+    for probe in (p for p in probes if p["probe"] in _GROWTH_KINDS):  # the very numbers of the table, to the bit
         row = atlas.table[
             (atlas.table["speed_kmh"] == probe["speed_kmh"])
             & (atlas.table["wear_law"] == probe["wear_law"])
@@ -76,7 +92,10 @@ def test_the_shipped_fingerprint_holds_the_atlas_own_values_where_its_points_coi
             & (atlas.table["nominal_detuning"] == probe["nominal_detuning"])
         ].iloc[0]
         assert probe["values"]["efolds_per_mm"] == row["efolds_per_mm"]
-        assert probe["values"]["seed_free_um_per_mm"] == row["seed_free_um_per_mm"]
+        seed_free = probe["values"]["seed_free_um_per_mm"]  # NaN for a linearised point (not computed)
+        assert seed_free == row["seed_free_um_per_mm"] or (
+            math.isnan(seed_free) and pd.isna(row["seed_free_um_per_mm"])
+        )
 
 
 @given(
@@ -143,6 +162,45 @@ def test_changed_behaviour_is_refused_and_the_refusal_is_cached(crh3, small, fre
     fp._VERDICTS.clear()
     assert load_atlas(copy).matches(crh3, FAST) == problem  # from the cache dir, without a probe run
     assert fp.fingerprint_summary(load_atlas(copy).meta)["valid_for_this_wheelmaint"] is False
+
+
+@pytest.mark.slow  # a small fast build and its probe: about 15 s of one core
+def test_a_fast_atlas_is_probed_by_its_own_solver_and_its_wear_runs(crh3, tmp_path, fresh_verdicts, monkeypatch):
+    # issue 26, round 7: the shipped atlas is built by the linear-response solver; its fingerprint holds
+    # that solver's figures at the side points and wear runs where the build ran them (the fallback band)
+    atlas = build_atlas(
+        crh3, tmp_path / "fast.sqlite", (290.0, 310.0), wear_laws=("paper",), families=(1, 2),
+        detunings=(-0.03, -0.0075, 0.0075, 0.03), settings=FAST, workers=1, method="fast",
+    )  # fmt: skip
+    probes = atlas.meta["fingerprint"]["probes"]
+    runs = [p for p in probes if p["probe"] == "growth"]
+    assert {(p["family"], p["coincident"], p["nominal_detuning"]) for p in runs} == {
+        (2, True, -0.0075),
+        (2, True, 0.0075),
+    }
+    assert len([p for p in probes if p["probe"] == "fast_growth"]) == 6  # 1, 2c, 2b on both sides
+    assert fp.compare_with_table(probes, atlas.table) == []
+    table = atlas.table.set_index(["speed_kmh", "family", "coincident", "nominal_detuning"])
+    for p in probes:
+        if p["probe"] in _GROWTH_KINDS:  # a wear-run probe sits on a wear-run row, a fast one on a linearised row
+            revolutions = table.loc[
+                (p["speed_kmh"], p["family"], int(p["coincident"]), p["nominal_detuning"]), "revolutions"
+            ]
+            assert (revolutions > 0) == (p["probe"] == "growth")
+    assert check_fingerprint(atlas.path, crh3) == []
+    real = fp.measure_probes
+
+    def drifted(*args, **kwargs):  # a fast solver whose growth moved by 1e-5: ten times the tolerance
+        out = real(*args, **kwargs)
+        for probe in out:
+            if probe["probe"] == "fast_growth":
+                probe["values"]["efolds_per_mm"] *= 1.0 + 1e-5
+        return out
+
+    monkeypatch.setattr(fp, "model_version", lambda: "f" * 16)
+    monkeypatch.setattr(fp, "measure_probes", drifted)
+    problem = load_atlas(atlas.path).matches(crh3, FAST)
+    assert problem and "fast_growth" in problem and "efolds_per_mm" in problem
 
 
 def test_recording_keeps_the_table_and_refuses_code_that_does_not_reproduce_it(crh3, small, tmp_path, monkeypatch):
@@ -243,10 +301,10 @@ def test_the_probe_catches_a_small_change_of_every_parameter_that_acts(crh3, att
     tight = {k: {"rtol": 1e-3 * t["rtol"], "atol": 1e-3 * t["atol"]} for k, t in fingerprint["tolerances"].items()}
     # the cheap probes first, then the growth points one by one until one moves (for a parameter that
     # does not act, every third growth point is enough to show it: both laws, families and sides)
-    probes = sorted(fingerprint["probes"], key=lambda p: p["probe"] == "growth")
+    probes = sorted(fingerprint["probes"], key=lambda p: p["probe"] in _GROWTH_KINDS)
     if attr in _NOT_ACTING:
-        growth = [p for p in probes if p["probe"] == "growth"]
-        probes = [p for p in probes if p["probe"] != "growth"] + growth[::3]
+        growth = [p for p in probes if p["probe"] in _GROWTH_KINDS]
+        probes = [p for p in probes if p["probe"] not in _GROWTH_KINDS] + growth[::3]
     for probe in probes:
         measured = fp.measure_probes(changed, settings, [probe])
         if attr in _NOT_ACTING:

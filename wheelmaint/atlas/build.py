@@ -237,7 +237,7 @@ def _build(
         connection.commit()
         complete = bool(_read_meta(connection, path).get("complete"))
     _mark_verified(path, digest)
-    if complete and method == "time-domain":  # the fingerprint pins the wear runs' figures
+    if complete:  # a fast atlas's probe is its own solver's (wheelmaint.wear.fingerprint)
         record_fingerprint(path, vehicle)
     return load_atlas(path, allow_incomplete=True)
 

@@ -100,7 +100,7 @@ def record_fingerprint(path: str | Path, vehicle: VehicleParameters | None = Non
     chosen = _atlas_vehicle(atlas, vehicle)
     started = time.perf_counter()
     old = atlas.meta.get("fingerprint")
-    probes = old["probes"] if old else _grid_probes(chosen, atlas.meta["grid"])
+    probes = old["probes"] if old else _grid_probes(chosen, atlas.meta["grid"], atlas.meta.get("build_method"))
     measured = measure_probes(chosen, atlas.settings, probes)
     problems = compare_with_table(measured, atlas.table)
     if old:
@@ -119,8 +119,8 @@ def record_fingerprint(path: str | Path, vehicle: VehicleParameters | None = Non
     return fingerprint
 
 
-def _grid_probes(vehicle: VehicleParameters, grid: dict[str, Any]) -> list[dict[str, Any]]:
-    """The probe set of an atlas grid (``meta["grid"]``), for an atlas without a fingerprint."""
+def _grid_probes(vehicle: VehicleParameters, grid: dict[str, Any], method: str | None = None) -> list[dict[str, Any]]:
+    """The probe set of an atlas grid (``meta["grid"]``) built by ``method``, for an atlas without a fingerprint."""
     points = atlas_points(
         vehicle,
         grid["speeds_kmh"],
@@ -129,7 +129,7 @@ def _grid_probes(vehicle: VehicleParameters, grid: dict[str, Any]) -> list[dict[
         detunings=grid["detunings"],
         reference_diameter_mm=grid["reference_diameter_mm"],
     )
-    return plan_probes(vehicle, grid, points)
+    return plan_probes(vehicle, grid, points, method or "time-domain")
 
 
 def _new_fingerprint(measured: list[dict[str, Any]], version: str, probe_wall_s: float) -> dict[str, Any]:

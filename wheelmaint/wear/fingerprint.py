@@ -19,6 +19,12 @@ reproduce within stated tolerances (:data:`TOLERANCES`):
 - ``cycle``: a short RK4 run from the kick on the vehicle's initial polygon, its lateral amplitude
   [m] and smallest normal force [N] (the RK4 kernel and the time-domain path).
 
+An atlas built by the linear-response solver (``atlas build --method fast``) is probed the way it
+was built: its growth probes are ``fast_growth`` points (:func:`~wheelmaint.wear.fastgrowth.fast_growth`
+at the same grid points, the limit cycle's shooting and the Floquet response), and two ``growth``
+probes (wear runs) sit at points of its fallback band, which it measured by wear runs (family 2's
+coincident orders at the grid detunings nearest -0.0075 and +0.0075).
+
 Recording (:func:`record_fingerprint`, ``wheelmaint atlas fingerprint FILE``) first requires the
 probe to reproduce the atlas's own stored values where they coincide (every growth point and f2 is
 an atlas point), so the stored probe describes the code that made the growth table. At load
@@ -94,6 +100,9 @@ TOLERANCES: dict[str, tuple[float, float]] = {
 #: rounding can add a revolution and move the growth by ~1e-2. At |k n - m| >= 0.03 the run is the
 #: minimum 300 revolutions whatever the rounding, so the probe is as stable as the physics.
 _SIDE_DETUNINGS = (-0.03, 0.03)
+#: A fast atlas's wear-run probes: family 2's coincident points at the grid detunings nearest these,
+#: inside the fast solver's fallback band and its shortest runs there (800 revolutions).
+_FALLBACK_DETUNINGS = (-0.0075, 0.0075)
 #: Length of the time-domain probe [s] and the window its amplitude is taken over [s].
 _CYCLE_DURATION_S = 0.3
 _CYCLE_WINDOW_S = 0.05
@@ -115,6 +124,8 @@ _PHYSICS_SOURCES = (
     "analysis/timedomain.py",
     "wear/evolution.py",
     "wear/growth.py",
+    "wear/fastgrowth.py",  # a fast atlas's figures (issue 26, round 7)
+    "wear/fastgrowth_kernel.py",
 )
 _PACKAGE = Path(__file__).resolve().parents[1]
 
@@ -157,7 +168,9 @@ def _nearest(values: Sequence[float], target: float) -> float | None:
     return min(side, key=lambda v: abs(v - target)) if side else None
 
 
-def plan_probes(vehicle: VehicleParameters, grid: dict[str, Any], points: Sequence[Any]) -> list[dict[str, Any]]:
+def plan_probes(
+    vehicle: VehicleParameters, grid: dict[str, Any], points: Sequence[Any], method: str = "time-domain"
+) -> list[dict[str, Any]]:
     """The probe set for an atlas grid (``meta["grid"]``), without values.
 
     Parameters
@@ -170,6 +183,9 @@ def plan_probes(vehicle: VehicleParameters, grid: dict[str, Any], points: Sequen
     points : sequence of AtlasPoint
         The grid's points (:func:`~wheelmaint.atlas.store.atlas_points`); the growth probes are
         chosen among them, so the atlas's own table holds their values.
+    method : str
+        How the atlas was built (``build_method``): "time-domain", or "fast" (growth probes by the
+        linear-response solver, plus two wear-run probes inside its fallback band).
 
     Returns
     -------
@@ -196,13 +212,17 @@ def plan_probes(vehicle: VehicleParameters, grid: dict[str, Any], points: Sequen
             first, second = (a, b) if (i + j) % 2 == 0 else (b, a)
             wanted.append((law, k, coincident, _nearest(detunings, _SIDE_DETUNINGS[0]), first))
             wanted.append((law, k, coincident, _nearest(detunings, _SIDE_DETUNINGS[1]), second))
+    kind = "fast_growth" if method == "fast" else "growth"
+    if method == "fast" and 2 in families:
+        for law, detuning, speed in zip((laws[0], laws[-1]), _FALLBACK_DETUNINGS, (a, b), strict=True):
+            wanted.append((law, 2, True, _nearest(detunings, detuning), speed))
     by_key = {(p.wear_law, p.family, bool(p.coincident), p.nominal_detuning, p.speed_kmh): p for p in points}
     for key in dict.fromkeys(wanted):  # in order, once each
         point = by_key.get(key)
         if point is not None:
             probes.append(
                 {
-                    "probe": "growth",
+                    "probe": "growth" if key[3] is not None and abs(key[3]) < abs(_SIDE_DETUNINGS[1]) / 2 else kind,
                     "speed_kmh": point.speed_kmh,
                     "wear_law": point.wear_law,
                     "family": point.family,
@@ -240,16 +260,15 @@ def _measure_one(vehicle: VehicleParameters, settings: GrowthSettings, probe: di
             "upper_kmh": float(band.upper_kmh),
             "peak_growth_rate_per_s": float(band.peak_growth_rate),
         }
-    if kind == "growth":
-        point = measure_growth(
-            vehicle,
-            kmh_to_ms(probe["speed_kmh"]),
-            probe["diameter_m"],
-            probe["order"],
-            replace(settings, wear_law=probe["wear_law"]),
-            family=probe["family"],
-            use_cache=False,
-        )
+    if kind in ("growth", "fast_growth"):
+        args = (vehicle, kmh_to_ms(probe["speed_kmh"]), probe["diameter_m"], probe["order"])
+        law = replace(settings, wear_law=probe["wear_law"])
+        if kind == "growth":
+            point = measure_growth(*args, law, family=probe["family"], use_cache=False)
+        else:
+            from .fastgrowth import fast_growth  # the fast atlas's own solver (its fallback: these settings)
+
+            point = fast_growth(*args, family=probe["family"], growth_settings=law, use_cache=False)
         return {
             "order_ratio": float(point.order_ratio),
             "efolds_per_mm": float(point.efolds_per_mm),
@@ -363,7 +382,7 @@ def compare_with_table(probes: Sequence[dict[str, Any]], table: pd.DataFrame) ->
     """
     problems = []
     for probe in probes:
-        if probe["probe"] == "growth":
+        if probe["probe"] in ("growth", "fast_growth"):
             rows = table[
                 (table["speed_kmh"] == probe["speed_kmh"])
                 & (table["wear_law"] == probe["wear_law"])
