@@ -1,19 +1,19 @@
 """Rebuild the shipped atlases (issue 26, round 7): one command, the way they were made.
 
-Each preset atlas (``wheelmaint/presets/crh3-atlas.sqlite``, ``crh3-modal-atlas.sqlite``) is rebuilt on
-its own grid (the speeds, laws, families, detunings and reference diameter its file states) by
-``wheelmaint atlas build --method fast``: the linear-response solver (``wheelmaint.wear.fastgrowth``)
-at every point it linearises, and the time-domain wear runs at ``GrowthSettings()`` (the converged
-settings of docs/decisions.md, "Issue 26, round 7") inside its fallback band. The build records the
-atlas's fingerprint. Then the CRH3 atlas is judged against the converged time-domain reference file
-(``bench/growth-reference.csv``, wear runs only; ``bench/validate_fastgrowth.py --reference-file``) and
-the verdict is written into its metadata (``validation``); the modal atlas, whose vehicle the
-reference file does not hold, records that it was not judged against one. Each file is built beside
-the preset and moved into place only when complete.
+Each preset atlas is rebuilt on its own grid (the speeds, laws, families, detunings and reference
+diameter its file states) at the default ``GrowthSettings`` (docs/decisions.md, "Issue 26, round 7"):
+``wheelmaint/presets/crh3-atlas.sqlite`` by ``wheelmaint atlas build --method fast`` (the linear-response
+solver, ``wheelmaint.wear.fastgrowth``, wherever it linearises; the wear runs inside its fallback band),
+``crh3-modal-atlas.sqlite`` by ``--method time-domain`` (``METHODS``: the fast solver's band is not
+valid for that reading). The build records the fingerprint. Then the CRH3 atlas is judged against the
+converged time-domain reference file (``bench/growth-reference.csv``, wear runs only;
+``bench/validate_fastgrowth.py --reference-file``), every atlas against the file it replaces, and the
+verdicts are written into its metadata (``validation``, ``rebuilt_by``). Each file is built beside the
+preset (a rerun resumes it) and moved into place only when complete.
 
 Run from the project root: ``.venv/bin/python bench/shipped_atlases.py`` (both; ``--only crh3`` or
-``--only crh3-modal``; ``--workers 2``). On 2 quiet cores the CRH3 atlas takes about 15-20 minutes
-(nearly all of it the wear runs inside the fallback band), the modal one about 2.
+``--only crh3-modal``; ``--workers 2``; ``--build-only`` leaves the built file beside the preset). Its
+cost is in bench/README.md ("Issue 26, round 7: the shipped atlas").
 """
 
 from __future__ import annotations

@@ -1,12 +1,12 @@
 """The linear-response growth solver (issue 26): Floquet structure, the 1/delta phase pull near an
-integer, and agreement with the shipped atlas's time-domain measurements."""
+integer, and agreement with converged time-domain measurements (bench/growth-reference.csv)."""
 
 from __future__ import annotations
 
-import sqlite3
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from wheelmaint.analysis.stability import stability_at
@@ -16,7 +16,9 @@ from wheelmaint.wear import fastgrowth
 from wheelmaint.wear.fastgrowth import FastGrowthSettings, cached_orbit, fast_growth, limit_cycle_orbit
 
 ROOT = Path(__file__).resolve().parents[2]
-ATLAS = ROOT / "wheelmaint" / "presets" / "crh3-atlas.sqlite"
+REFERENCE = ROOT / "bench" / "growth-reference.csv"
+#: (km/h, law, family, coincident, k n - m) of the reference points the linearisation does not hold
+KNOWN_MISSES: list[tuple] = []
 V300 = kmh_to_ms(300.0)
 NO_FALLBACK = FastGrowthSettings(fallback_detuning=0.0, coincident_2n_fallback_detuning=0.0)
 
@@ -104,66 +106,53 @@ def test_the_fallback_band_is_narrower_than_round_4s_except_for_coincident_2n():
     assert not rule.falls_back(2, 39, 0.0075)
 
 
-@pytest.mark.parametrize("speed_kmh", [250.0, 300.0])
-def test_inside_0_01_the_linearised_points_agree_with_the_atlas(crh3, speed_kmh):
-    # the band the fast solver took over from the wear runs (|k n - m| = 0.005 and 0.0075, every
-    # family and class it linearises, both laws): within 20 % or 0.3 e-folds/mm of the atlas's
-    # time-domain figure and on the same side of the example fleet's thresholds (0 and 2 per mm)
+def _reference_file() -> pd.DataFrame:
+    """bench/growth-reference.csv: converged wear runs only (never this code), at points of the atlas grid."""
+    return pd.read_csv(REFERENCE, comment="#")
+
+
+def test_the_reference_file_states_how_it_was_made_and_covers_the_grid():
+    import json
+
+    header = {}
+    for line in REFERENCE.read_text().splitlines():
+        if not line.startswith("# "):
+            break
+        key, _, value = line[2:].partition(": ")
+        header[key] = value
+    assert "wear runs only" in header["what"] and "never by the fast solver" in header["what"]
+    settings = json.loads(header["settings"])
+    assert settings["time_step_s"] == 1e-4 and settings["radial_wear_um"] == 10.75 and settings["seed_um"] == 1.0
+    assert all(c.startswith("bench/convergence.py --write-reference") for c in json.loads(header["commands"]))
+    table = _reference_file()
+    assert 150 <= len(table) <= 250 and table["reference_efolds_per_mm"].notna().all()
+    assert set(table["stratum"]) == {"far", "edge", "fallback"} and set(table["wear_law"]) == {"paper", "energy"}
+    assert table["speed_kmh"].nunique() == 23 and (table["revolutions"] >= 300).all()
+    assert not table.duplicated(["speed_kmh", "wear_law", "family", "coincident", "nominal_detuning"]).any()
+
+
+@pytest.mark.slow  # about 180 points at 23 speeds: a shooting per speed and law, a few seconds of one core
+def test_the_linearised_points_agree_with_the_converged_reference_file(crh3):
+    # every point of the reference file the solver linearises (the far field and next to the fallback band,
+    # every family, class, law and speed): within the issue's tolerance (10 % or 0.3 e-folds/mm; 20 % or 0.3
+    # inside |k n - m| = 0.01, round 5) and of the reference's risk class (0 and 2 e-folds/mm)
     rule = FastGrowthSettings()
-    with sqlite3.connect(ATLAS) as connection:
-        rows = connection.execute(
-            'SELECT wear_law, family, diameter_mm, "order", detuning, efolds_per_mm FROM growth WHERE speed_kmh = ? '
-            "AND in_band = 1 AND resolved = 1 AND ABS(nominal_detuning) IN (0.005, 0.0075)",
-            (speed_kmh,),
-        ).fetchall()
-    linearised = [row for row in rows if not rule.falls_back(row[1], row[3], row[4])]
-    assert len(linearised) == 32  # 2 laws x 4 detunings x 4 curves (k = 1; 2 between; 3 both)
-    for law, family, diameter_mm, order, detuning, atlas in linearised:
-        fast = fast_growth(crh3, kmh_to_ms(speed_kmh), diameter_mm / 1e3, order, family=family, wear_law=law)
+    table = _reference_file()
+    keys = zip(table["family"], table["order"], table["detuning"], strict=True)
+    rows = table[[not rule.falls_back(k, m, d) for k, m, d in keys]]
+    assert len(rows) >= 150 and set(rows["family"]) == {1, 2, 3} and rows["speed_kmh"].nunique() == 23
+    misses = []
+    for row in rows.itertuples(index=False):
+        where = (crh3, kmh_to_ms(row.speed_kmh), row.diameter_mm / 1e3, int(row.order))
+        fast = fast_growth(*where, family=int(row.family), wear_law=row.wear_law)
         assert fast.revolutions == 0  # the linearisation, not a wear run
-        assert fast.efolds_per_mm == pytest.approx(atlas, abs=max(0.3, 0.2 * abs(atlas))), (law, family, detuning)
-        assert np.searchsorted([0.0, 2.0], fast.efolds_per_mm) == np.searchsorted([0.0, 2.0], atlas)
-
-
-@pytest.mark.parametrize("speed_kmh", [250.0, 300.0])
-def test_family_3_next_to_the_integer_agrees_with_the_atlas(crh3, speed_kmh):
-    # family 3 at |3 n - m| = 0.0025, both classes and laws, linearised since round 6: within 1.5
-    # e-folds/mm of the atlas's wear runs (the largest over the 24 speeds is 1.37) and of its risk class
-    with sqlite3.connect(ATLAS) as connection:
-        rows = connection.execute(
-            'SELECT wear_law, diameter_mm, "order", detuning, efolds_per_mm FROM growth WHERE speed_kmh = ? '
-            "AND family = 3 AND in_band = 1 AND resolved = 1 AND ABS(nominal_detuning) = 0.0025",
-            (speed_kmh,),
-        ).fetchall()
-    assert len(rows) == 8  # 2 laws x 2 classes x 2 signs
-    for law, diameter_mm, order, detuning, atlas in rows:
-        fast = fast_growth(crh3, kmh_to_ms(speed_kmh), diameter_mm / 1e3, order, family=3, wear_law=law)
-        assert fast.revolutions == 0, (law, order, detuning)  # the linearisation, not a wear run
-        assert fast.efolds_per_mm == pytest.approx(atlas, abs=1.5), (law, order, detuning)
-        assert np.searchsorted([0.0, 2.0], fast.efolds_per_mm) == np.searchsorted([0.0, 2.0], atlas)
-
-
-def _atlas_rows(speed_kmh: float, family: int, detunings: tuple[float, ...]) -> list[tuple]:
-    with sqlite3.connect(ATLAS) as connection:
-        marks = ",".join("?" * len(detunings))
-        return connection.execute(
-            'SELECT wear_law, diameter_mm, "order", detuning, efolds_per_mm FROM growth WHERE speed_kmh = ? '
-            f"AND family = ? AND coincident = 1 AND nominal_detuning IN ({marks})",
-            (speed_kmh, family, *detunings),
-        ).fetchall()
-
-
-@pytest.mark.parametrize("speed_kmh", [250.0, 300.0])
-@pytest.mark.parametrize("family", [1, 2, 3])
-def test_growth_agrees_with_the_shipped_atlas(crh3, speed_kmh, family):
-    # the atlas was measured by time-domain wear runs, not by this code: the issue's tolerance is
-    # 10 % or 0.3 e-folds per mm, whichever is larger, for |k n - m| >= 0.01
-    rows = _atlas_rows(speed_kmh, family, (-0.25, -0.05, 0.02, 0.2))
-    assert len(rows) == 8
-    for law, diameter_mm, order, detuning, atlas in rows:
-        fast = fast_growth(crh3, kmh_to_ms(speed_kmh), diameter_mm / 1e3, order, family=family, wear_law=law)
-        assert fast.detuning == pytest.approx(detuning, abs=1e-6)
-        assert fast.efolds_per_mm == pytest.approx(atlas, abs=max(0.3, 0.1 * abs(atlas))), (law, detuning)
+        assert fast.detuning == pytest.approx(row.detuning, abs=1e-9)
+        ref = row.reference_efolds_per_mm
+        relative = 0.1 if abs(row.detuning) >= 0.01 else 0.2
+        same_class = np.searchsorted([0.0, 2.0], fast.efolds_per_mm) == np.searchsorted([0.0, 2.0], ref)
+        if abs(fast.efolds_per_mm - ref) > max(0.3, relative * abs(ref)) or not same_class:
+            misses.append((row.speed_kmh, row.wear_law, row.family, row.coincident, round(row.detuning, 4)))
+    assert misses == KNOWN_MISSES
 
 
 def test_many_points_keep_their_order_and_send_only_the_near_integer_ones_to_the_wear_runs(crh3, monkeypatch):

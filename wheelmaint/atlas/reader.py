@@ -328,4 +328,6 @@ def atlas_summary(atlas: GrowthAtlas) -> dict:
         "built_with": meta.get("built_with"),
         "build_wall_s": meta.get("build_wall_s"),
         "convergence": meta.get("convergence", []),
+        "build_method": meta.get("build_method", "time-domain"),
+        "validation": meta.get("validation"),
     }

@@ -260,6 +260,7 @@ def _print_summary(summary: dict) -> None:
         ("reference diameter [mm]", f"{summary['reference_diameter_mm']:g}"),
         ("created", str(summary["created"])),
         ("build wall time [s]", str(summary["build_wall_s"])),
+        ("built by", str(summary["build_method"])),
     ]
     for what, value in rows:
         table.add_row(escape(what), escape(value))
@@ -268,6 +269,14 @@ def _print_summary(summary: dict) -> None:
     if summary["convergence"]:
         worst = max(abs(r["difference"]) for r in summary["convergence"])
         c.print(f"convergence: {len(summary['convergence'])} re-measured points, largest change {worst:.3g} e-folds/mm")
+    judged = summary["validation"] or {}
+    if judged.get("against"):
+        c.print(
+            escape(
+                f"validated against {judged['against']} ({judged['by']}): within the tolerance at {judged['within']} "
+                f"of {judged['points']} points, of the reference's risk class at {judged['same_risk_class']}"
+            )
+        )
 
 
 def _fingerprint_line(fingerprint: dict | None) -> str:

@@ -205,24 +205,28 @@ def plan_probes(
         return probes
     a, b = probe_speeds[0], probe_speeds[-1]
     laws, families, detunings = list(grid["wear_laws"]), list(grid["families"]), list(grid["detunings"])
-    wanted: list[tuple[str, int, bool, float | None, float]] = []
+    kind = "fast_growth" if method == "fast" else "growth"
+    wanted: list[tuple[str, int, bool, float | None, float, str]] = []
     classes = [(k, c) for k in families for c in ((True,) if k == 1 else (True, False))]
     for i, law in enumerate(laws):
         for j, (k, coincident) in enumerate(classes):
             first, second = (a, b) if (i + j) % 2 == 0 else (b, a)
-            wanted.append((law, k, coincident, _nearest(detunings, _SIDE_DETUNINGS[0]), first))
-            wanted.append((law, k, coincident, _nearest(detunings, _SIDE_DETUNINGS[1]), second))
-    kind = "fast_growth" if method == "fast" else "growth"
+            wanted.append((law, k, coincident, _nearest(detunings, _SIDE_DETUNINGS[0]), first, kind))
+            wanted.append((law, k, coincident, _nearest(detunings, _SIDE_DETUNINGS[1]), second, kind))
     if method == "fast" and 2 in families:
+        from .fastgrowth import COINCIDENT_2N_FALLBACK_DETUNING  # loaded for a fast atlas's probe only
+
+        # the grid detunings a fast build measures by wear runs for family 2's coincident orders
+        inside = [d for d in detunings if round(abs(d), 6) < COINCIDENT_2N_FALLBACK_DETUNING]
         for law, detuning, speed in zip((laws[0], laws[-1]), _FALLBACK_DETUNINGS, (a, b), strict=True):
-            wanted.append((law, 2, True, _nearest(detunings, detuning), speed))
+            wanted.append((law, 2, True, _nearest(inside, detuning), speed, "growth"))
     by_key = {(p.wear_law, p.family, bool(p.coincident), p.nominal_detuning, p.speed_kmh): p for p in points}
-    for key in dict.fromkeys(wanted):  # in order, once each
-        point = by_key.get(key)
+    for law, k, coincident, detuning, speed, probe_kind in dict.fromkeys(wanted):  # in order, once each
+        point = by_key.get((law, k, coincident, detuning, speed))
         if point is not None:
             probes.append(
                 {
-                    "probe": "growth" if key[3] is not None and abs(key[3]) < abs(_SIDE_DETUNINGS[1]) / 2 else kind,
+                    "probe": probe_kind,
                     "speed_kmh": point.speed_kmh,
                     "wear_law": point.wear_law,
                     "family": point.family,
