@@ -111,13 +111,13 @@ def test_the_target_avoids_the_next_window_when_a_cut_within_the_limits_can(exam
     assert (plan["cut_mm"] >= example.fleet.turning.cut_mm - 1e-9).all()
     deeper = plan[plan["recommended_action"].str.startswith("turn at next scheduled turning")]
     assert (deeper["extra_cut_mm"] > 0).all()
-    # with f2 known, moving CR3-003 and CR3-004 to 250 km/h costs no extra diameter, where keeping 300 km/h
-    # needs deeper turnings: the level choice weighs mm, so no deeper turning is left (issue 21)
-    assert set(
-        example.trainsets.loc[
-            example.trainsets["recommended_speed_kmh"] != example.trainsets["current_speed_kmh"], "extra_cut_mm"
-        ]
-    ) <= {0.0}
+    # with f2 known, moving CR3-002 and CR3-004 to 250 km/h costs no deeper turning, where keeping 300 km/h
+    # needs deeper turnings: the level choice weighs mm, so no deeper turning is left (issue 21). Since issue
+    # 26, round 7 (family 1's figures next to the integer twice the round-6 atlas's, so its windows wider) one
+    # wheelset of CR3-002 (908.1 mm) is high at 250 km/h and is turned unscheduled by the routine cut
+    moved = example.trainsets[example.trainsets["recommended_speed_kmh"] != example.trainsets["current_speed_kmh"]]
+    assert (moved["deeper_turnings"] == 0).all()
+    assert set(moved["extra_cut_mm"]) <= {0.0, example.fleet.turning.cut_mm}
 
 
 @pytest.mark.parametrize("which", ["example", "calibrated"])

@@ -446,7 +446,9 @@ def test_the_shipped_atlas_passes_its_value_checks(crh3):
     from wheelmaint.atlas.store import ATLAS_RANGES, shipped_atlas
 
     table = shipped_atlas(crh3).table
-    assert table["efolds_per_mm"].abs().max() < 0.1 * ATLAS_RANGES["efolds_per_mm"][2]  # the bound is loose
+    # the bound is loose: the largest figure is 141 e-folds/mm (370 km/h, paper law, family 1 at -0.0025, a
+    # wear run at 10.75 um per run since issue 26, round 7; 85 with the round-6 atlas's 43 um)
+    assert table["efolds_per_mm"].abs().max() < 0.2 * ATLAS_RANGES["efolds_per_mm"][2]
 
 
 def test_atlas_build_refuses_a_foreign_sqlite_file(crh3, tmp_path, capsys):

@@ -13,7 +13,7 @@ f2, cy and psi; what differs is the width of every growth curve in detuning.
   profile log-likelihood over f2 on the same wheelsets, with the same observation model, and the
   likelihood ratio of each against the first.
 - :func:`stretch_profile` *estimates* the reading: the campaign's log-likelihood over the detuning
-  stretch s of the Table 1 curves (the map of :data:`GROWTH_MAPS`: s = 1 is Table 1, s = 3.3-3.6 the
+  stretch s of the Table 1 curves (the map of :data:`GROWTH_MAPS`: s = 1 is Table 1, s = 1.6-2.6 the
   modal reading), profiled jointly with f2, with its 90 % interval and the lateral modal mass the
   stretch corresponds to (:func:`stretch_to_modal_mass_kg`, through the two measured readings).
 """
@@ -81,11 +81,13 @@ class GrowthMap:
 #: Measured: :func:`fit_growth_map` of the shipped crh3-modal atlas's curves against the shipped crh3
 #: atlas's, family n, law paper, all 29 detunings (a test recomputes them from the two files;
 #: ``bench/lateral_modal_mass.py`` measures points at chosen detunings). Neither an amplitude scale nor a
-#: stretch maps one reading onto the other near the integer (the rms are 9-21 e-folds per mm against
-#: peaks of 40-75): the modal reading needs its own curves. The Table 1 reading maps to itself.
+#: stretch maps one reading onto the other near the integer (the rms are 45-54 e-folds per mm against
+#: peaks of 100-270): the modal reading needs its own curves. The Table 1 reading maps to itself.
+#: Re-measured on the atlases of issue 26, round 7 (10.75 um of wear per run; was 43 um: stretches 3.63
+#: and 3.30, rms 9-21 against peaks of 40-75, the 43 um runs having flattened both readings' peaks).
 GROWTH_MAPS: tuple[GrowthMap, ...] = (
-    GrowthMap("crh3-modal", 325.0, 300.0, 1, 3.63, 1.28, 9.13, 1.36, 20.33),
-    GrowthMap("crh3-modal", 325.0, 250.0, 1, 3.30, 1.20, 11.28, 1.28, 20.72),
+    GrowthMap("crh3-modal", 325.0, 300.0, 1, 1.57, 2.04, 45.68, 2.04, 51.02),
+    GrowthMap("crh3-modal", 325.0, 250.0, 1, 2.62, 1.33, 45.31, 1.36, 53.58),
 )
 
 

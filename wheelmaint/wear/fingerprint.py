@@ -221,8 +221,8 @@ def plan_probes(
         for law, detuning, speed in zip((laws[0], laws[-1]), _FALLBACK_DETUNINGS, (a, b), strict=True):
             wanted.append((law, 2, True, _nearest(inside, detuning), speed, "growth"))
     by_key = {(p.wear_law, p.family, bool(p.coincident), p.nominal_detuning, p.speed_kmh): p for p in points}
-    for law, k, coincident, detuning, speed, probe_kind in dict.fromkeys(wanted):  # in order, once each
-        point = by_key.get((law, k, coincident, detuning, speed))
+    for law, k, coincident, nominal, speed, probe_kind in dict.fromkeys(wanted):  # in order, once each
+        point = by_key.get((law, k, coincident, nominal, speed))
         if point is not None:
             probes.append(
                 {

@@ -67,8 +67,9 @@ class GrowthSettings:
         chosen to hit it, so every point is measured over the same wear. 10.75 (a quarter of the
         43 um of the atlases before issue 26, round 7): within a few thousandths of an integer the
         growth is tens of e-folds per mm, and 43 um (or 21.5) took the seed out of its linear range
-        there (family 1: about half the converged figure; family 2's coincident orders: sign
-        changes); it costs nothing (the revolutions are set by the beats, the acceleration by this).
+        there (family 1, paper law: 43 -> 76 -> 93 e-folds/mm at 43, 21.5, 10.75 um; family 2's
+        coincident orders: sign changes); it costs nothing (the revolutions are set by the beats, the
+        acceleration by this). Whether 10.75 is itself converged there is not shown.
     min_revolutions: fewest wear revolutions per run.
     beat_periods: the run covers at least this many beats 1/|k n - m| of the vibration against
         the polygon, so the growth is averaged over their relative phase (close to an integer the
@@ -79,12 +80,11 @@ class GrowthSettings:
     wear_law: "paper" (eq. 19, the default) or "energy", see :mod:`wheelmaint.laws.wear`.
     time_step_s: target step of ``method`` [s]; RK4 at 4e-5 s shifts the limit-cycle frequency by < 0.003 Hz,
         but books the wear half a step late: growth figures 2-14 % low at 300 km/h (``bench/growth_point.py``).
-        "dop853" at 4e-4 s: inside the fast solver's fallback band, families 1 and 2 between within 10 % of
-        2e-4 s and 1e-4 s (``bench/convergence.py --fallback``; docs/decisions.md, "Issue 26, round 7"). It
-        does not resolve the third harmonic 3 f2 ~ 1,760 Hz (0.7 cycles a step): family 3 is off by
-        0.2-0.8 e-folds/mm (the fast solver, which builds the shipped atlases, linearises family 3 at
-        every detuning), and family 2's coincident orders inside the band move with the step as with the
-        wear per run: not converged at any setting measured.
+        "dop853" at 4e-4 s with 10.75 um per run: inside the fast solver's fallback band within 5 % (or
+        1 e-fold/mm) of 1e-4 s at every point of ``bench/convergence.py --fallback`` (docs/decisions.md,
+        "Issue 26, round 7"); at 43 um it was not for family 2's coincident orders. It does not resolve the
+        third harmonic 3 f2 ~ 1,760 Hz (0.7 cycles a step): family 3 is off by 0.2-0.8 e-folds/mm away
+        from the integer (the fast solver, which builds the CRH3 atlas, linearises family 3 everywhere).
     method: integration kernel, "rk4" or "dop853" (see :class:`~wheelmaint.wear.evolution.WearSettings`).
 
     With these defaults, doubling the revolutions (and halving the acceleration) or doubling the
