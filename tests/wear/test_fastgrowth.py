@@ -146,7 +146,7 @@ def test_the_linearised_points_agree_with_the_converged_reference_file(crh3):
         where = (crh3, kmh_to_ms(row.speed_kmh), row.diameter_mm / 1e3, int(row.order))
         fast = fast_growth(*where, family=int(row.family), wear_law=row.wear_law)
         assert fast.revolutions == 0  # the linearisation, not a wear run
-        assert fast.detuning == pytest.approx(row.detuning, abs=1e-9)
+        assert fast.detuning == pytest.approx(row.detuning, abs=1e-8)  # the file's 10 significant digits
         ref = row.reference_efolds_per_mm
         relative = 0.1 if abs(row.detuning) >= 0.01 else 0.2
         same_class = np.searchsorted([0.0, 2.0], fast.efolds_per_mm) == np.searchsorted([0.0, 2.0], ref)

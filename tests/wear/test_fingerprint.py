@@ -305,10 +305,15 @@ def test_the_probe_catches_a_small_change_of_every_parameter_that_acts(crh3, att
     if attr in _NOT_ACTING:
         growth = [p for p in probes if p["probe"] in _GROWTH_KINDS]
         probes = [p for p in probes if p["probe"] not in _GROWTH_KINDS] + growth[::3]
+    # the linear-response solver's figures (a fast atlas's probe) pass through a shooting to 1e-6 and central
+    # differences: a scale that cancels moves them by up to ~1e-7 relative (3 % of the tolerance), not to the
+    # bit; a tenth of the tolerance still catches any parameter that acts (they move the probe by far more)
+    loose = {k: {"rtol": 100 * t["rtol"], "atol": 100 * t["atol"]} for k, t in tight.items()}
     for probe in probes:
         measured = fp.measure_probes(changed, settings, [probe])
         if attr in _NOT_ACTING:
-            assert fp.compare_probes([probe], measured, tight) == [], f"{attr} acts now: {_NOT_ACTING[attr]}?"
+            allowed = loose if probe["probe"] == "fast_growth" else tight
+            assert fp.compare_probes([probe], measured, allowed) == [], f"{attr} acts now: {_NOT_ACTING[attr]}?"
         elif fp.compare_probes([probe], measured, fingerprint["tolerances"]):
             return
     if attr not in _NOT_ACTING:
