@@ -35,19 +35,13 @@ def test_each_campaign_prefers_the_reading_it_was_made_with(tmp_path, campaign, 
     assert ratio > math.log(block["decisive_ratio"])
     assert abs(block["best_fixed_frequency_hz"][made_with] - 581.0) < 0.5  # both campaigns: true f2 581 Hz
     # the reading estimated (the detuning stretch of Table 1's curves, profiled with f2): Table 1's campaign
-    # contains stretch 1 in its 90 % interval; the modal campaign's mass comes out within 15 % of the 325 kg it
-    # was made with (343 kg, 329-359 kg: the stretch map misses the modal curve near the integer, GROWTH_MAPS)
+    # contains stretch 1 in its 90 % interval. Issue 26, round 7: on the rebuilt atlases no stretch maps the
+    # modal reading onto Table 1's (GROWTH_MAPS), so the stretch is not turned into a mass for either campaign
+    # (a campaign made under 325 kg came out at about 1,540 kg: a confidently wrong mass), and says why
     estimate = block["stretch_estimate"]
     low, high = estimate["interval_90"]
     assert low <= estimate["estimate"] <= high and not estimate["interval_reaches_grid_edge"]
     if made_with == "crh3":
         assert low <= 1.0 <= high
-    else:
-        if abs(estimate["lateral_modal_mass_kg"] - 325.0) >= 0.15 * 325.0:
-            # issue 26, round 7: the modal campaign (data/example-measurements-modal.csv) was grown from the
-            # round-6 modal atlas's curves (43 um per run); both atlases were rebuilt at 10.75 um and GROWTH_MAPS
-            # re-measured on them (stretch 2.62-1.57, rms 45 e-folds/mm: no stretch maps the readings onto each
-            # other near the integer), so the stretch estimate of the mass no longer recovers 325 kg (1,564 kg).
-            # A follow-up: regrow the campaign from the new curves and re-decide the stretch estimator.
-            pytest.xfail(f"stretch estimate {estimate['lateral_modal_mass_kg']:.0f} kg after the round-7 atlases")
-        assert low > 2.0
+    assert estimate["lateral_modal_mass_kg"] is None and estimate["lateral_modal_mass_interval_90_kg"] is None
+    assert "no detuning stretch maps" in estimate["mass_from_stretch"]

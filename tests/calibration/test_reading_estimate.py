@@ -11,10 +11,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from wheelmaint.atlas.store import CurveSet
+from wheelmaint.calibration import readings
 from wheelmaint.calibration.fitting import CHI2_HALF
 from wheelmaint.calibration.readings import (
     GROWTH_MAPS,
+    STRETCH_MAP_MAX_RMS_RATIO,
     TABLE1_MASS_KG,
+    GrowthMap,
     stretch_profile,
     stretch_to_modal_mass_kg,
     stretched_curves,
@@ -59,8 +62,35 @@ def test_a_stretched_curve_is_the_reference_widened_and_scaled(stretch, delta):
     assert float(stretched.growth(stretch * delta)) == pytest.approx(expected, rel=1e-9, abs=1e-9)
 
 
+#: The round-6 atlases' maps (43 um per run), on which the stretch described the modal reading
+ROUND6_MAPS = (
+    GrowthMap("crh3-modal", 325.0, 300.0, 1, 3.63, 1.28, 9.13, 1.36, 20.33),
+    GrowthMap("crh3-modal", 325.0, 250.0, 1, 3.30, 1.20, 11.28, 1.28, 20.72),
+)
+
+
+def test_a_stretch_identifies_a_mass_only_where_it_beats_a_plain_scale_clearly():
+    assert all(g.stretch_describes_reading for g in ROUND6_MAPS)  # rms ratios 0.45 and 0.54
+    # the shipped atlases' maps: the stretch barely beats a plain amplitude scale (ratios 0.85-0.90)
+    assert not any(g.stretch_describes_reading for g in GROWTH_MAPS)
+    edge = GrowthMap("x", 325.0, 300.0, 1, 2.0, 1.0, STRETCH_MAP_MAX_RMS_RATIO * 20.0, 1.0, 20.0)
+    above = GrowthMap("x", 325.0, 300.0, 1, 2.0, 1.0, 12.1, 1.0, 20.0)
+    assert edge.stretch_describes_reading and not above.stretch_describes_reading
+
+
+def test_no_mass_is_given_where_the_stretch_does_not_describe_the_reading():
+    grid = np.arange(578.0, 584.0, 0.05)
+    found = stretch_profile(_curve_set(), lambda s, c: -20.0 * math.log(s / 2.0) ** 2 - (grid - 581.0) ** 2, grid,
+                            TABLE1_MASS_KG)  # fmt: skip
+    assert found.estimate == pytest.approx(2.0, rel=0.01) and not found.has_mass
+    block = found.as_dict()
+    assert block["lateral_modal_mass_kg"] is None and block["lateral_modal_mass_interval_90_kg"] is None
+    assert "no detuning stretch maps the crh3-modal reading" in block["mass_from_stretch"]
+
+
 @pytest.mark.parametrize("truth", [1.0, 2.2, 3.6])
-def test_the_profile_finds_the_stretch_and_its_interval(truth):
+def test_the_profile_finds_the_stretch_and_its_interval(truth, monkeypatch):
+    monkeypatch.setattr(readings, "GROWTH_MAPS", ROUND6_MAPS)  # maps under which the stretch gives a mass
     """On ln L = -a (ln s - ln s0)^2 - b (f2 - 581)^2 the estimate is s0 and the 90 % interval
     ln s0 +- sqrt(CHI2_HALF / a) (analytic), at the f2 of the ridge."""
     grid = np.arange(578.0, 584.0, 0.05)

@@ -77,6 +77,20 @@ class GrowthMap:
     amplitude_only: float
     amplitude_only_rms_efolds_per_mm: float
 
+    @property
+    def stretch_describes_reading(self) -> bool:
+        """Whether the stretch maps the reading onto Table 1's closely enough to identify a mass: its rms must
+        be at most :data:`STRETCH_MAP_MAX_RMS_RATIO` of the plain amplitude scale's."""
+        return self.rms_efolds_per_mm <= STRETCH_MAP_MAX_RMS_RATIO * self.amplitude_only_rms_efolds_per_mm
+
+
+#: The stretch map identifies a lateral modal mass only where it explains the reading clearly better than a
+#: plain amplitude scale: its rms at most 0.6 of the scale's. Chosen between the two measured cases: the
+#: round-6 atlases (43 um per run; ratios 0.45 and 0.54), on which a campaign made under 325 kg was estimated at
+#: 343 kg, and the round-7 atlases (10.75 um; ratios 0.90 and 0.85), on which it is estimated at about 1,540 kg.
+#: Affects: whether fit-frequency --compare-reading converts the stretch estimate to a mass (docs/decisions.md).
+STRETCH_MAP_MAX_RMS_RATIO = 0.6
+
 
 #: Measured: :func:`fit_growth_map` of the shipped crh3-modal atlas's curves against the shipped crh3
 #: atlas's, family n, law paper, all 29 detunings (a test recomputes them from the two files;
@@ -365,22 +379,30 @@ class StretchEstimate:
     modal_mass_interval_kg: tuple[float, float]
     reference_mass_kg: float
     at_edge: bool
+    mass_from_stretch: str = "power law through Table 1 (stretch 1) and the modal reading (GROWTH_MAPS)"
+
+    @property
+    def has_mass(self) -> bool:
+        """Whether the stretch was converted to a lateral modal mass (the level's map describes the reading)."""
+        return math.isfinite(self.modal_mass_kg)
 
     def as_dict(self) -> dict:
-        """The fit.json block."""
+        """The fit.json block (the masses are null where the stretch identifies none: ``mass_from_stretch``)."""
         return {
             "parameter": "detuning stretch of the reference reading's growth curves (1: the reference itself)",
             "estimate": round(self.estimate, 3),
             "interval_90": [round(self.interval[0], 3), round(self.interval[1], 3)],
             "fixed_frequency_hz_at_estimate": round(self.fixed_frequency_hz, 3),
-            "lateral_modal_mass_kg": round(self.modal_mass_kg, 0),
-            "lateral_modal_mass_interval_90_kg": [round(v, 0) for v in self.modal_mass_interval_kg],
+            "lateral_modal_mass_kg": round(self.modal_mass_kg, 0) if self.has_mass else None,
+            "lateral_modal_mass_interval_90_kg": [round(v, 0) for v in self.modal_mass_interval_kg]
+            if self.has_mass
+            else None,
             "reference_lateral_modal_mass_kg": self.reference_mass_kg,
             "interval_reaches_grid_edge": self.at_edge,
             "profile": {
                 f"{s:.4g}": round(float(v), 3) for s, v in zip(self.stretches, self.ln_likelihood, strict=True)
             },
-            "mass_from_stretch": "power law through Table 1 (stretch 1) and the modal reading (GROWTH_MAPS)",
+            "mass_from_stretch": self.mass_from_stretch,
         }
 
 
@@ -428,16 +450,30 @@ def stretch_profile(
     inside = profile >= profile.max() - CHI2_HALF
     low, high = _crossing(s, profile, inside, k, -1), _crossing(s, profile, inside, k, +1)
     speed = base.curves[0].speed_kmh if base.curves else 300.0
+    growth_map = _map_for(speed)
+    if growth_map.stretch_describes_reading:
+        mass = stretch_to_modal_mass_kg(best, speed)
+        masses = (stretch_to_modal_mass_kg(high, speed), stretch_to_modal_mass_kg(low, speed))
+        how = StretchEstimate.mass_from_stretch
+    else:
+        mass, masses = math.nan, (math.nan, math.nan)
+        how = (
+            f"none: at {growth_map.speed_kmh:g} km/h no detuning stretch maps the {growth_map.reading} reading onto "
+            f"Table 1's (rms {growth_map.rms_efolds_per_mm:.1f} against a plain scale's "
+            f"{growth_map.amplitude_only_rms_efolds_per_mm:.1f} e-folds/mm, GROWTH_MAPS), so the stretch identifies "
+            "no lateral modal mass; the reading comparison's likelihood ratio is the answer"
+        )
     return StretchEstimate(
         stretches=s,
         ln_likelihood=profile,
         estimate=float(best),
         interval=(low, high),
         fixed_frequency_hz=float(grid[int(np.argmax(values[k]))]),
-        modal_mass_kg=stretch_to_modal_mass_kg(best, speed),
-        modal_mass_interval_kg=(stretch_to_modal_mass_kg(high, speed), stretch_to_modal_mass_kg(low, speed)),
+        modal_mass_kg=mass,
+        modal_mass_interval_kg=masses,
         reference_mass_kg=float(reference_mass_kg),
         at_edge=bool(inside[0] or inside[-1]),
+        mass_from_stretch=how,
     )
 
 

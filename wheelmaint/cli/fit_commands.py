@@ -164,10 +164,14 @@ def _print_comparison(block: dict) -> None:
     estimate = block.get("stretch_estimate")
     if estimate:
         low, high = estimate["interval_90"]
+        stretch = f"reading estimated: detuning stretch {estimate['estimate']:.2f} (90 % {low:.2f}-{high:.2f})"
+        if estimate["lateral_modal_mass_kg"] is None:
+            c.print(f"{stretch}; lateral modal mass from it: {estimate['mass_from_stretch']}")
+            return
         mass_low, mass_high = estimate["lateral_modal_mass_interval_90_kg"]
         c.print(
-            f"reading estimated: detuning stretch {estimate['estimate']:.2f} (90 % {low:.2f}-{high:.2f}), a lateral "
-            f"modal mass of about {estimate['lateral_modal_mass_kg']:.0f} kg ({mass_low:.0f}-{mass_high:.0f} kg)"
+            f"{stretch}, a lateral modal mass of about {estimate['lateral_modal_mass_kg']:.0f} kg "
+            f"({mass_low:.0f}-{mass_high:.0f} kg)"
         )
 
 
