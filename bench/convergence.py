@@ -338,6 +338,22 @@ def fallback_variants(settings) -> dict:
     }
 
 
+def growth_jobs(table: pd.DataFrame, rows: np.ndarray) -> list[tuple[float, float, int, int]]:
+    """``measure_growth_many``'s points for ``rows`` of a table of speed_kmh, diameter_mm, order and family:
+    (speed [m/s], diameter [m], order, family)."""
+    from wheelmaint.units import kmh_to_ms
+
+    return [
+        (
+            kmh_to_ms(table["speed_kmh"][i]),
+            table["diameter_mm"][i] / 1e3,
+            int(table["order"][i]),
+            int(table["family"][i]),
+        )
+        for i in rows
+    ]
+
+
 def fallback(speeds_kmh, names, csv) -> None:
     """``--fallback``: the fast solver's own time-domain fallback points under finer settings."""
     import sqlite3
@@ -373,15 +389,7 @@ def fallback(speeds_kmh, names, csv) -> None:
             rows = np.flatnonzero((table["wear_law"] == law).to_numpy())
             # longest runs first, so the two workers finish together
             rows = rows[np.argsort(-table["revolutions"].to_numpy()[rows], kind="stable")]
-            jobs = [
-                (
-                    kmh_to_ms(table["speed_kmh"][i]),
-                    table["diameter_mm"][i] / 1e3,
-                    int(table["order"][i]),
-                    int(table["family"][i]),
-                )
-                for i in rows
-            ]
+            jobs = growth_jobs(table, rows)
             measured = measure_growth_many(vehicle, jobs, replace(variant, wear_law=law), workers=WORKERS)
             values[rows] = [g.efolds_per_mm for g in measured]
         table[name] = values
@@ -495,7 +503,6 @@ def write_reference(speeds_kmh, out: Path) -> None:
     from dataclasses import asdict, replace
 
     from wheelmaint.parameters import load_vehicle
-    from wheelmaint.units import kmh_to_ms
     from wheelmaint.wear.growth import GrowthSettings, measure_growth_many
 
     atlas_file = Path(__file__).resolve().parents[1] / "wheelmaint" / "presets" / "crh3-atlas.sqlite"
@@ -511,15 +518,7 @@ def write_reference(speeds_kmh, out: Path) -> None:
     for law in ("energy", "paper"):
         rows = np.flatnonzero((table["wear_law"] == law).to_numpy())
         rows = rows[np.argsort(-np.abs(1.0 / sample["nominal_detuning"].to_numpy()[rows]), kind="stable")]
-        jobs = [
-            (
-                kmh_to_ms(table["speed_kmh"][i]),
-                table["diameter_mm"][i] / 1e3,
-                int(table["order"][i]),
-                int(table["family"][i]),
-            )
-            for i in rows
-        ]
+        jobs = growth_jobs(table, rows)
         for i, point in zip(
             rows, measure_growth_many(vehicle, jobs, replace(settings, wear_law=law), workers=WORKERS), strict=True
         ):
