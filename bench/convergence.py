@@ -70,8 +70,32 @@ FAR_FIELD_POINTS = (
     (300.0, "paper", 1, True, 0.05, "control"),
     (370.0, "paper", 1, True, -0.015, "control"),
 )
-#: the converged time-domain reference of round 6: a quarter of the atlas's step, half its wear per run
-REFERENCE = {"time_step_s": 1e-4, "radial_wear_um": 21.5}
+#: the converged time-domain reference, relative to the settings it checks: a quarter of their step and half
+#: their wear per run (round 6, from the atlas's 4e-4 s and 43 um: 1e-4 s and 21.5 um)
+REFERENCE = {"time_step_s": 0.25, "radial_wear_um": 0.5}
+
+
+def reference_settings(settings):
+    """``settings`` refined to the reference (``REFERENCE``'s factors on their step and wear per run)."""
+    from dataclasses import replace
+
+    return replace(
+        settings,
+        time_step_s=settings.time_step_s * REFERENCE["time_step_s"],
+        radial_wear_um=settings.radial_wear_um * REFERENCE["radial_wear_um"],
+    )
+
+
+def base_settings(wear_um: float | None = None):
+    """The package's growth settings, with another wear per run [um] where given (``--base-wear-um``: the
+    round-6 studies ran from 43 um)."""
+    from dataclasses import replace
+
+    from wheelmaint.wear.growth import GrowthSettings
+
+    return GrowthSettings() if wear_um is None else replace(GrowthSettings(), radial_wear_um=float(wear_um))
+
+
 #: the reference file's settings (round 7): a quarter of the round-6 atlas's step and a quarter of its wear
 #: per run; inside the fallback band the figures still move from half the wear to a quarter
 #: (``--fallback``), and the wear per run costs nothing (the revolutions are the beats')
@@ -186,6 +210,7 @@ def far_field_variants(settings) -> dict:
     from dataclasses import replace
 
     dt, wear = settings.time_step_s, settings.radial_wear_um
+    reference = reference_settings(settings)
     return {
         "atlas settings": settings,
         "dt/2": replace(settings, time_step_s=dt / 2),
@@ -193,14 +218,14 @@ def far_field_variants(settings) -> dict:
         "wear/2": replace(settings, radial_wear_um=wear / 2),
         "beats x2": replace(settings, beat_periods=2 * settings.beat_periods),
         "seed/4": replace(settings, seed_um=settings.seed_um / 4),
-        "reference": replace(settings, **REFERENCE),
+        "reference": reference,
         "ref dt/2 wear/2": replace(
-            settings, time_step_s=REFERENCE["time_step_s"] / 2, radial_wear_um=REFERENCE["radial_wear_um"] / 2
+            reference, time_step_s=reference.time_step_s / 2, radial_wear_um=reference.radial_wear_um / 2
         ),
     }
 
 
-def far_field() -> None:
+def far_field(base_wear_um: float | None = None) -> None:
     """``--far-field``: the points where the fast solver and the atlas disagree, re-measured (module docstring)."""
     import sqlite3
     from dataclasses import replace
@@ -210,7 +235,7 @@ def far_field() -> None:
     from wheelmaint.units import kmh_to_ms
     from wheelmaint.wear.evolution import _steps_per_revolution
     from wheelmaint.wear.fastgrowth import FastGrowthSettings, fast_growth
-    from wheelmaint.wear.growth import GrowthSettings, measure_growth_many
+    from wheelmaint.wear.growth import measure_growth_many
 
     atlas_file = Path(__file__).resolve().parents[1] / "wheelmaint" / "presets" / "crh3-atlas.sqlite"
     with sqlite3.connect(atlas_file) as connection:
@@ -252,7 +277,8 @@ def far_field() -> None:
     table = pd.DataFrame(rows)
     start = time.perf_counter()
     cpu = _cpu_s()
-    for name, variant in far_field_variants(GrowthSettings()).items():
+    variants = far_field_variants(base_settings(base_wear_um))
+    for name, variant in variants.items():
         figures = []
         for i, spec in enumerate(FAR_FIELD_POINTS):
             figures.append((i, spec[1], (kmh_to_ms(spec[0]), table["D mm"][i] / 1e3, int(table["m"][i]), spec[2])))
@@ -269,7 +295,7 @@ def far_field() -> None:
     pd.set_option("display.width", 250)
     pd.set_option("display.max_columns", 30)
     print(
-        f"CRH3, {len(table)} atlas points re-measured under {len(far_field_variants(GrowthSettings()))} settings "
+        f"CRH3, {len(table)} atlas points re-measured under {len(variants)} settings "
         f"on {WORKERS} workers: {wall:.0f} s wall, {_cpu_s() - cpu:.0f} s of CPU (workers included)\n"
     )
     print(table.drop(columns="why").to_string(index=False, float_format=lambda x: f"{x:.3f}"))
@@ -332,7 +358,7 @@ def fallback_variants(settings) -> dict:
         "shipped": settings,
         "wear/2": replace(settings, radial_wear_um=wear / 2),
         "dt/2 wear/2": replace(settings, time_step_s=dt / 2, radial_wear_um=wear / 2),
-        "reference": replace(settings, **REFERENCE),
+        "reference": reference_settings(settings),
         "dt/2 wear/4": replace(settings, time_step_s=dt / 2, radial_wear_um=wear / 4),
         "dt/2 wear/8": replace(settings, time_step_s=dt / 2, radial_wear_um=wear / 8),
     }
@@ -354,7 +380,7 @@ def growth_jobs(table: pd.DataFrame, rows: np.ndarray) -> list[tuple[float, floa
     ]
 
 
-def fallback(speeds_kmh, names, csv) -> None:
+def fallback(speeds_kmh, names, csv, base_wear_um: float | None = None) -> None:
     """``--fallback``: the fast solver's own time-domain fallback points under finer settings."""
     import sqlite3
     from dataclasses import replace
@@ -362,7 +388,7 @@ def fallback(speeds_kmh, names, csv) -> None:
 
     from wheelmaint.parameters import load_vehicle
     from wheelmaint.units import kmh_to_ms
-    from wheelmaint.wear.growth import GrowthSettings, measure_growth_many
+    from wheelmaint.wear.growth import measure_growth_many
 
     atlas_file = Path(__file__).resolve().parents[1] / "wheelmaint" / "presets" / "crh3-atlas.sqlite"
     with sqlite3.connect(atlas_file) as connection:
@@ -381,7 +407,7 @@ def fallback(speeds_kmh, names, csv) -> None:
                     wear_law=r.wear_law, settings=linearised).efolds_per_mm
         for r in table.itertuples(index=False)
     ]  # fmt: skip
-    for name, variant in fallback_variants(GrowthSettings()).items():
+    for name, variant in fallback_variants(base_settings(base_wear_um)).items():
         if names and name not in names:
             continue
         values = np.full(len(table), np.nan)
@@ -593,13 +619,19 @@ if __name__ == "__main__":
     parser.add_argument("--variants", nargs="+", help="--fallback: only these settings (default all)")
     parser.add_argument("--speeds", type=float, nargs="+", default=list(FALLBACK_SPEEDS_KMH))
     parser.add_argument("--csv", help="--fallback: write the table here")
+    parser.add_argument(
+        "--base-wear-um",
+        type=float,
+        help="--fallback, --far-field: refine from this wear per run [um] instead of the package's "
+        "(43 reproduces round 6's studies)",
+    )
     parser.add_argument("--write-reference", action="store_true", help="measure (part of) bench/growth-reference.csv")
     args = parser.parse_args()
     if args.write_reference:
         write_reference(args.speeds, REFERENCE_FILE)
     elif args.fallback:
-        fallback(args.speeds, args.variants, args.csv)
+        fallback(args.speeds, args.variants, args.csv, args.base_wear_um)
     elif args.far_field:
-        far_field()
+        far_field(args.base_wear_um)
     else:
         main()

@@ -51,7 +51,7 @@ def validation(path: Path) -> dict:
     import convergence
     import validate_fastgrowth
 
-    table = validate_fastgrowth.against_reference_file([path])
+    table = validate_fastgrowth.against_reference_file([path], with_fast=False)  # the atlas's column only
     name = path.stem
     near = table["detuning"].abs() < validate_fastgrowth.RESOLVED_DETUNING
     difference = (table[name] - table["reference_efolds_per_mm"]).abs()
@@ -86,6 +86,9 @@ def against_previous(new: Path, previous: Path) -> dict:
     import numpy as np
     import pandas as pd
 
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    import validate_fastgrowth
+
     def read(path: Path) -> pd.DataFrame:
         with sqlite3.connect(f"file:{path}?mode=ro", uri=True) as connection:
             return pd.read_sql_query("SELECT * FROM growth WHERE in_band = 1 AND resolved = 1", connection)
@@ -93,8 +96,10 @@ def against_previous(new: Path, previous: Path) -> dict:
     key = ["speed_kmh", "wear_law", "family", "coincident", "nominal_detuning"]
     both = read(new).merge(read(previous), on=key, suffixes=("", "_previous"))
     g, old = both["efolds_per_mm"].to_numpy(), both["efolds_per_mm_previous"].to_numpy()
-    near = np.abs(both["detuning"].to_numpy()) < 0.01
-    within = np.abs(g - old) <= np.maximum(0.3, np.where(near, 0.2, 0.1) * np.abs(old))
+    near = np.abs(both["detuning"].to_numpy()) < validate_fastgrowth.RESOLVED_DETUNING
+    allowed = np.where(near, validate_fastgrowth.tolerance(old, validate_fastgrowth.BAND_TOLERANCE),
+                       validate_fastgrowth.tolerance(old))  # fmt: skip
+    within = np.abs(g - old) <= allowed
     worst = both.loc[int(np.argmax(np.abs(g - old)))]
     return {
         "previous_sha256": hashlib.sha256(previous.read_bytes()).hexdigest(),

@@ -245,7 +245,7 @@ def _convergence_bench():
 
 def reference_settings() -> GrowthSettings:
     """The converged time-domain reference (``bench/convergence.py``, ``REFERENCE``)."""
-    return replace(GrowthSettings(), **_convergence_bench().REFERENCE)
+    return _convergence_bench().reference_settings(GrowthSettings())
 
 
 def measure_reference(table: pd.DataFrame, workers: int) -> np.ndarray:
@@ -427,11 +427,14 @@ _POINT_KEY = ["speed_kmh", "wear_law", "family", "coincident", "nominal_detuning
 _DIAMETER_MATCH_MM = 1e-6  # the same grid point: the diameters agree to this
 
 
-def against_reference_file(atlas_paths: list[Path], path: Path | None = None) -> pd.DataFrame:
+def against_reference_file(
+    atlas_paths: list[Path], path: Path | None = None, *, with_fast: bool = True
+) -> pd.DataFrame:
     """Every point of the reference file (``bench/growth-reference.csv``, wear runs only; not re-run)
     with each atlas's figure and the fast solver's (its linearisation where it linearises, NaN where it
-    falls back to the wear runs), and their verdicts: within the tolerance (the issue's 10 % or 0.3
-    e-folds/mm at |k n - m| >= 0.01, 20 % or 0.3 inside) and of the reference's risk class."""
+    falls back to the wear runs; left out with ``with_fast=False``), and their verdicts: within the
+    tolerance (the issue's 10 % or 0.3 e-folds/mm at |k n - m| >= 0.01, 20 % or 0.3 inside) and of the
+    reference's risk class."""
     convergence = _convergence_bench()
     reference, _ = convergence.read_reference(path or convergence.REFERENCE_FILE)
     reference = reference.sort_values(_POINT_KEY).reset_index(drop=True)
@@ -446,6 +449,7 @@ def against_reference_file(atlas_paths: list[Path], path: Path | None = None) ->
         merged = reference[[*_POINT_KEY, "diameter_mm"]].merge(atlas, on=_POINT_KEY, how="left", suffixes=("", "_a"))
         if (
             len(merged) != len(reference)
+            or merged["diameter_mm_a"].isna().any()  # a reference point the atlas does not hold
             or (np.abs(merged["diameter_mm"] - merged["diameter_mm_a"]) > _DIAMETER_MATCH_MM).any()
         ):
             raise SystemExit(f"{atlas_path}: not the grid of the reference file (a point is missing or moved)")
@@ -454,6 +458,8 @@ def against_reference_file(atlas_paths: list[Path], path: Path | None = None) ->
         out[name] = g
         out[f"{name}_within"] = np.abs(g - ref) <= allowed
         out[f"{name}_class"] = risk_class(g) == ref_class
+    if not with_fast:
+        return out
     vehicle = load_vehicle("crh3")
     planned = FastGrowthSettings()
     linearised = FastGrowthSettings(fallback_detuning=0.0, coincident_2n_fallback_detuning=0.0)

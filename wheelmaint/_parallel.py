@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import os
 import signal
-from collections.abc import Callable, Iterable, Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from contextlib import contextmanager
 from typing import TypeVar
@@ -68,31 +68,17 @@ def parallel_map(
     workers: int | None = None,
     progress: Callable[[int, int], None] | None = None,
 ) -> list[R]:
-    """``[func(job) for job in jobs]`` on ``workers`` processes; results keep the order of ``jobs``."""
-    workers = default_workers() if workers is None else workers
-    if workers <= 1 or len(jobs) <= 1:
-        results: Iterable[R] = map(func, jobs)
-        pool = None
-    else:
-        pool = _pool(min(workers, len(jobs)))
-        results = pool.map(func, jobs, chunksize=1)
-    out: list[R] = []
-    try:
-        for i, result in enumerate(results):
-            out.append(result)
-            if progress:
-                progress(i + 1, len(jobs))
-    finally:
-        if pool is not None:
-            _stop(pool, finished=len(out) == len(jobs))
-    return out
+    """``[func(job) for job in jobs]`` on ``workers`` processes; results keep the order of ``jobs``
+    (:func:`started_map`, collected at once)."""
+    with started_map(func, jobs, workers=workers) as collect:
+        return collect(progress)
 
 
 @contextmanager
 def started_map(
     func: Callable[[T], R], jobs: Sequence[T], *, workers: int | None = None
 ) -> Iterator[Callable[[Callable[[int, int], None] | None], list[R]]]:
-    """:func:`parallel_map` started at once, collected later: the jobs run on the workers while the caller
+    """``[func(job) for job in jobs]`` started at once, collected later: the jobs run on the workers while the caller
     does other work in the ``with`` block; the function it yields waits for ``[func(job) for job in jobs]``
     (in order, with ``progress(done, total)``). Leaving the block before collecting (an error, Ctrl-C)
     kills the workers. With one worker or one job the jobs run in this process when collected.
@@ -101,7 +87,12 @@ def started_map(
     if workers <= 1 or len(jobs) <= 1:
 
         def in_process(progress: Callable[[int, int], None] | None = None) -> list[R]:
-            return parallel_map(func, jobs, workers=1, progress=progress)
+            out: list[R] = []
+            for job in jobs:
+                out.append(func(job))
+                if progress:
+                    progress(len(out), len(jobs))
+            return out
 
         yield in_process
         return

@@ -91,8 +91,20 @@ def test_a_worker_told_there_is_no_chart_ends():
     worker = ChartWorker.start()
     assert worker is not None
     with worker:
-        pass  # leaving the block without a chart sent: cancelled
-    assert worker._process.exitcode == 0
+        pass  # leaving the block without a chart sent: cancelled, ended without waiting for its warm-up
+    assert not worker._process.is_alive() and worker._process.exitcode is not None
+    assert worker._connection.closed
+
+
+def test_a_worker_that_died_before_the_plan_means_the_chart_is_drawn_here(tmp_path):
+    inputs = _inputs()
+    here = draw_life_chart(inputs, tmp_path / "here.png")
+    with ChartWorker.start() as worker:
+        worker._process.kill()  # as the out-of-memory killer would
+        worker._process.join()
+        worker.draw(inputs, tmp_path / "there.png")
+        assert worker.result() == here
+    assert (tmp_path / "there.png").read_bytes() == here
 
 
 def test_an_exception_in_its_block_kills_the_worker():

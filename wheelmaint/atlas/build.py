@@ -212,7 +212,7 @@ def _build(
         if method == "fast":  # the wear-run points first, longest first; the rest by speed and law (atlas.fast)
             results = _fast_results(vehicle, todo, settings, workers)
         else:
-            jobs = [(vehicle, p, settings, method) for p in sorted(todo, key=lambda p: (p.speed_kmh, p.wear_law))]
+            jobs = [(vehicle, p, settings) for p in sorted(todo, key=lambda p: (p.speed_kmh, p.wear_law))]
             results = _dask_results(jobs, client, scheduler) if client is not None else _local_results(jobs, workers)
         done = total - len(todo)
         for key, measured in results:

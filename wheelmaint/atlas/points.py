@@ -94,13 +94,9 @@ def _reference_mm(vehicle: VehicleParameters, reference_diameter_mm: float | Non
 
 
 def _measure_point(args) -> tuple[tuple, GrowthPoint]:
-    """Worker job: measure one atlas point (module level, picklable); a fourth item "fast" computes
-    it by the linear-response solver (:mod:`wheelmaint.atlas.fast`)."""
-    vehicle, point, settings, *method = args
-    if method and method[0] == "fast":
-        from .fast import measure_point_fast
-
-        return point.key, measure_point_fast(vehicle, point, settings)
+    """Worker job: measure one atlas point by wear runs (module level, picklable). A fast build's points
+    go through :mod:`wheelmaint.atlas.fast` instead."""
+    vehicle, point, settings = args
     measured = measure_growth(
         vehicle,
         kmh_to_ms(point.speed_kmh),

@@ -9,7 +9,7 @@ through a pipe once the plan is made) and draws the chart at once. Starting the 
 process a fork.
 
 The worker ignores Ctrl-C (the main process handles it once, and kills the worker); it ends by itself
-within :data:`_WATCH_PERIOD_S` if the main process dies, and when told there is no chart to draw.
+within :data:`_WATCH_PERIOD_S` if the main process dies; with no chart to draw it is killed.
 :class:`ChartWorker` is a context manager: leaving its block kills a worker still running (an
 interrupt, an error), so no process outlives the command and nothing is left half-written in the
 report's staging directory.
@@ -42,6 +42,7 @@ class ChartWorker:
         self._process = process
         self._connection = connection
         self._sent = False
+        self._in_line: tuple[tuple, Path] | None = None  # the inputs, where the worker died before them
 
     @classmethod
     def start(cls) -> ChartWorker | None:
@@ -65,11 +66,17 @@ class ChartWorker:
 
     def draw(self, inputs: tuple, path: Path) -> None:
         """Send the chart's inputs (:func:`chart_inputs`' tuple) and the PNG's path; the worker draws now."""
-        self._connection.send((inputs, path))
         self._sent = True
+        try:
+            self._connection.send((inputs, path))
+        except OSError:  # the worker died before the plan was made (killed, out of memory): draw in line
+            self._in_line = (inputs, path)
 
     def result(self) -> bytes:
         """Wait for the chart sent by :meth:`draw`: the PNG's bytes, or raise what stopped the worker."""
+        if self._in_line is not None:
+            self._close()
+            return draw_life_chart(*self._in_line)
         try:
             done, value = self._connection.recv()
         except EOFError:  # the worker died without a word (killed, out of memory)
@@ -81,12 +88,11 @@ class ChartWorker:
         return value
 
     def cancel(self) -> None:
-        """Tell the worker there is no chart to draw, and let it end."""
-        if self._process.is_alive() and not self._sent:
-            try:
-                self._connection.send(None)
-            except OSError:  # already gone
-                pass
+        """There is no chart to draw: end the worker. One that has not been sent the inputs has drawn
+        nothing, so it is ended at once, not waited for (it may still be setting matplotlib up)."""
+        if not self._sent:
+            self.kill()
+            return
         self._close()
 
     def kill(self) -> None:
@@ -128,8 +134,6 @@ def _serve(connection: Any, parents_end: Any, parent_pid: int) -> None:
     try:
         job = connection.recv()
     except EOFError:
-        return
-    if job is None:
         return
     try:
         if ready is not None:
