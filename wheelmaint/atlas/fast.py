@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING
 from ..errors import InputError
 from ..parameters import VehicleParameters
 from ..units import kmh_to_ms
-from ..wear.fastgrowth import FastGrowthSettings, fast_growth
+from ..wear.fastgrowth import FastGrowthSettings, fast_growth, point_route
 from ..wear.growth import GrowthPoint, GrowthSettings, measure_growth_laws
 
 if TYPE_CHECKING:
@@ -89,21 +89,12 @@ def _same_point(points: Sequence[AtlasPoint]) -> bool:
 def _falls_back_at(
     vehicle: VehicleParameters, point: AtlasPoint, fast_settings: FastGrowthSettings | None = None
 ) -> bool:
-    """Whether :func:`~wheelmaint.wear.fastgrowth.fast_growth` sends ``point`` to the wear runs, decided as
-    it decides (the detuning at the point's diameter; a point without vibration or above the profile
-    filter is not measured at all)."""
-    from ..analysis.stability import stability_at
-    from ..model.kinematics import order_ratio
-    from ..wear.evolution import WearSettings
-
+    """Whether :func:`~wheelmaint.wear.fastgrowth.fast_growth` sends ``point`` to the wear runs
+    (:func:`~wheelmaint.wear.fastgrowth.point_route`, at the point's diameter)."""
     fast_settings = FastGrowthSettings() if fast_settings is None else fast_settings
     speed = kmh_to_ms(point.speed_kmh)
-    wheel = vehicle.replace(diameter=point.diameter_m, a0=0.0)
-    linear = stability_at(wheel, speed)
-    if linear.growth_rate <= 0.0 or point.order > WearSettings().filter_max_order:
-        return False
-    n = float(order_ratio(wheel, speed, point.diameter_m, linear.frequency_hz))
-    return fast_settings.falls_back(point.family, point.order, point.family * n - point.order)
+    route = point_route(vehicle, speed, point.diameter_m, point.order, point.family, fast_settings)[0]
+    return route == "wear runs"
 
 
 def fast_jobs(

@@ -422,6 +422,33 @@ def order_response(
     return complex(forced.homogeneous_booking @ start + forced.particular_booking) * forced.booking
 
 
+def point_route(
+    vehicle: VehicleParameters,
+    speed_ms: float,
+    diameter_m: float,
+    order: int | None,
+    family: int,
+    settings: FastGrowthSettings = FastGrowthSettings(),
+    stability: StabilityResult | None = None,
+) -> tuple[str, StabilityResult, float, int]:
+    """How :func:`fast_growth` computes a point, the one home of that rule.
+
+    Returns (route, the stability result at (v [m/s], D [m]) with a0 = 0, the order ratio n, the order m):
+    route "quiet" (the wheelset does not vibrate there), "unresolved" (m above the profile filter),
+    "wear runs" (inside ``settings``' fallback band: the time-domain measurement) or "linear".
+    ``order`` None is the integer nearest k n; ``stability`` is computed here unless given.
+    """
+    wheel = vehicle.replace(diameter=diameter_m, a0=0.0)
+    linear = stability_at(wheel, speed_ms) if stability is None else stability
+    n = float(order_ratio(wheel, speed_ms, diameter_m, linear.frequency_hz))
+    m = int(round(family * n)) if order is None else int(order)
+    if linear.growth_rate <= 0.0:
+        return "quiet", linear, n, m
+    if m > WearSettings().filter_max_order:
+        return "unresolved", linear, n, m
+    return ("wear runs" if settings.falls_back(family, m, family * n - m) else "linear"), linear, n, m
+
+
 def fast_growth(
     vehicle: VehicleParameters,
     speed_ms: float,
@@ -471,15 +498,13 @@ def fast_growth(
     law = growth_settings.wear_law if wear_law is None else wear_law
     wear_law_code(law)
     wheel = vehicle.replace(diameter=diameter_m, a0=0.0)
-    linear = stability_at(wheel, speed_ms) if stability is None else stability
-    n = float(order_ratio(wheel, speed_ms, diameter_m, linear.frequency_hz))
-    m = int(round(family * n)) if order is None else int(order)
+    route, _, n, m = point_route(vehicle, speed_ms, diameter_m, order, family, settings, stability)
     nan = float("nan")
-    if linear.growth_rate <= 0.0:
+    if route == "quiet":
         return GrowthPoint(speed_ms, diameter_m, m, n, False, nan, nan, 0.0, 0.0, 0, family)
-    if m > WearSettings().filter_max_order:
+    if route == "unresolved":
         return GrowthPoint(speed_ms, diameter_m, m, n, True, nan, nan, 0.0, 0.0, 0, family, resolved=False)
-    if settings.falls_back(family, m, family * n - m):
+    if route == "wear runs":
         from dataclasses import replace
 
         return measure_growth(
@@ -517,11 +542,8 @@ def fast_growth_many(
         speed, diameter, order = float(point[0]), float(point[1]), point[2]
         family = int(point[3]) if len(point) > 3 else 1
         _check_family(family)
-        wheel = vehicle.replace(diameter=diameter, a0=0.0)
-        stability = stability_at(wheel, speed)
-        n = float(order_ratio(wheel, speed, diameter, stability.frequency_hz))
-        m = int(round(family * n)) if order is None else int(order)
-        if fast_settings.falls_back(family, m, family * n - m):
+        route, stability, n, m = point_route(vehicle, speed, diameter, order, family, fast_settings)
+        if route == "wear runs":
             fallback.append(i)
             revolutions[i] = settings.revolutions_for(family * n - m)
         else:

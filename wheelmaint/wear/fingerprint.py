@@ -214,10 +214,10 @@ def plan_probes(
             wanted.append((law, k, coincident, _nearest(detunings, _SIDE_DETUNINGS[0]), first, kind))
             wanted.append((law, k, coincident, _nearest(detunings, _SIDE_DETUNINGS[1]), second, kind))
     if method == "fast" and 2 in families:
-        from .fastgrowth import COINCIDENT_2N_FALLBACK_DETUNING  # loaded for a fast atlas's probe only
+        from .fastgrowth import FastGrowthSettings  # loaded for a fast atlas's probe only
 
-        # the grid detunings a fast build measures by wear runs for family 2's coincident orders
-        inside = [d for d in detunings if round(abs(d), 6) < COINCIDENT_2N_FALLBACK_DETUNING]
+        # the grid detunings a fast build measures by wear runs for family 2's coincident (even) orders
+        inside = [d for d in detunings if FastGrowthSettings().falls_back(2, 2, d)]
         for law, detuning, speed in zip((laws[0], laws[-1]), _FALLBACK_DETUNINGS, (a, b), strict=True):
             wanted.append((law, 2, True, _nearest(inside, detuning), speed, "growth"))
     by_key = {(p.wear_law, p.family, bool(p.coincident), p.nominal_detuning, p.speed_kmh): p for p in points}
