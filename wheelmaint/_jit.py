@@ -27,7 +27,16 @@ _PACKAGE = Path(__file__).resolve().parent
 #: The code that computes model results: compiled kernels and cached growth measurements are
 #: keyed by a hash of these files, so an edit here never serves stale physics, while an edit to
 #: the CLI, plots or planning leaves the caches valid.
-MODEL_SOURCES = ("_jit.py", "parameters.py", "parameter_specs.py", "laws", "model", "analysis", "wear")
+MODEL_SOURCES = (
+    "_jit.py",
+    "parameters.py",
+    "parameter_specs.py",
+    "parameter_specs.toml",  # the vehicle schema's table: unit scales and bounds
+    "laws",
+    "model",
+    "analysis",
+    "wear",
+)
 
 
 @functools.lru_cache(maxsize=1)

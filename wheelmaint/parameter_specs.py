@@ -1,8 +1,11 @@
 """The vehicle parameter schema: every key of a vehicle file with its SI attribute, unit scale, bounds,
 what it describes and what it affects, and the sources a value may cite.
 
-:data:`PARAMETER_SPECS` is the one table; :mod:`wheelmaint.parameters` validates a vehicle file against
-it and holds the values (:class:`~wheelmaint.parameters.VehicleParameters`).
+The keys are a declarative table, package data beside this module (``parameter_specs.toml``: one
+entry per key with named fields ``attr``, ``unit``, ``above``/``at_least``, ``below``/``at_most``,
+``integer``, ``description``, ``affects``), read once at import into :data:`PARAMETER_SPECS`;
+:mod:`wheelmaint.parameters` validates a vehicle file against it and holds the values
+(:class:`~wheelmaint.parameters.VehicleParameters`).
 
 Reference: Dong, Y.; Cao, S. Lubricants 2024, 12, 313, doi:10.3390/lubricants12090313.
 """
@@ -10,7 +13,9 @@ Reference: Dong, Y.; Cao, S. Lubricants 2024, 12, 313, doi:10.3390/lubricants120
 from __future__ import annotations
 
 import math
+import tomllib
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 __all__ = [
@@ -24,6 +29,9 @@ __all__ = [
     "LATERAL_MODAL_MASS_KEY",
     "SERVICE_KEYS",
     "VALID_SOURCES",
+    "UNIT_SCALES",
+    "SPECS_TABLE",
+    "specs_from_table",
 ]
 
 MN = 1e6
@@ -37,7 +45,8 @@ class ParamSpec:
 
     ``key`` is the YAML key (unit in the name); ``attr`` the SI attribute of
     :class:`VehicleParameters`; ``scale`` converts the YAML value to SI (``si = value * scale``).
-    Bounds are on the YAML value; ``None`` means unbounded.
+    Bounds are on the YAML value; ``None`` means unbounded. Built from the table's rows
+    (:func:`specs_from_table`).
     """
 
     key: str
@@ -74,180 +83,93 @@ class ParamSpec:
         return None
 
 
-def _positive(key, attr, scale, description, affects, upper=None):
-    return ParamSpec(key, attr, scale, description, affects, lower=0.0, upper=upper)
+#: The unit of a YAML value (the table's ``unit``) to its SI scale: ``si = value * scale``.
+UNIT_SCALES: dict[str, float] = {
+    "1": 1.0,
+    "kg": 1.0,
+    "kN": KN,
+    "MN/m": MN,
+    "kN s/m": KN,
+    "N/m": 1.0,
+    "N s/m": 1.0,
+    "s/m": 1.0,
+    "m/s": 1.0,
+    "mm": 1e-3,
+    "um": 1e-6,
+    "deg": DEG,
+    "kg/m3": 1.0,
+    "kg/J": 1.0,
+    "J/m2": 1.0,
+}
+#: The table's file, package data beside this module.
+SPECS_TABLE = "parameter_specs.toml"
+_TEXT_FIELDS = ("attr", "unit", "description", "affects")
+_BOUND_FIELDS = {"above": (False, False), "at_least": (False, True), "below": (True, False), "at_most": (True, True)}
 
 
-def _non_negative(key, attr, scale, description, affects, upper=None):
-    return ParamSpec(
-        key,
-        attr,
-        scale,
-        description,
-        affects,
-        lower=0.0,
-        lower_inclusive=True,
-        upper=upper,
-        upper_inclusive=upper is not None,
-    )
+def specs_from_table(table: dict[str, Any], origin: str = SPECS_TABLE) -> tuple[ParamSpec, ...]:
+    """The :class:`ParamSpec` rows of a parameter table (:data:`SPECS_TABLE`, read by ``tomllib``).
+
+    Parameters
+    ----------
+    table : dict
+        One entry per YAML key, in the order of the file: ``attr``, ``unit`` (a key of
+        :data:`UNIT_SCALES`), ``description`` and ``affects`` (text); at most one lower bound
+        (``above``: excluded, ``at_least``: included) and one upper bound (``below``, ``at_most``);
+        ``integer`` (true: a whole number).
+    origin : str
+        The table's name in error messages.
+
+    Returns
+    -------
+    tuple of ParamSpec
+        One spec per key, in the table's order.
+
+    Raises
+    ------
+    ValueError
+        For a malformed entry, naming ``origin``, the key and the field.
+    """
+    specs = []
+    for key, entry in table.items():
+        where = f"{origin}: [{key}]"
+        unknown = set(entry) - {*_TEXT_FIELDS, *_BOUND_FIELDS, "integer"}
+        missing = [name for name in _TEXT_FIELDS if not isinstance(entry.get(name), str)]
+        if unknown or missing:
+            raise ValueError(f"{where}: unknown field(s) {sorted(unknown)}, missing text field(s) {missing}")
+        if entry["unit"] not in UNIT_SCALES:
+            raise ValueError(f"{where}: unit '{entry['unit']}' is not one of {', '.join(UNIT_SCALES)}")
+        if not isinstance(entry.get("integer", False), bool):
+            raise ValueError(f"{where}: integer must be true or false")
+        bounds: dict[str, Any] = {}
+        for name, (upper, inclusive) in _BOUND_FIELDS.items():
+            if name in entry:
+                side = "upper" if upper else "lower"
+                if side in bounds or isinstance(entry[name], bool) or not isinstance(entry[name], (int, float)):
+                    raise ValueError(f"{where}: {name} must be a number, and the only {side} bound")
+                bounds[side] = float(entry[name])
+                bounds[f"{side}_inclusive"] = inclusive
+        specs.append(
+            ParamSpec(
+                key=key,
+                attr=entry["attr"],
+                scale=UNIT_SCALES[entry["unit"]],
+                description=entry["description"],
+                affects=entry["affects"],
+                integer=entry.get("integer", False),
+                **bounds,
+            )
+        )
+    attrs = [spec.attr for spec in specs]
+    if len(set(attrs)) != len(attrs):
+        raise ValueError(f"{origin}: an attr names two keys: {sorted(a for a in set(attrs) if attrs.count(a) > 1)}")
+    return tuple(specs)
 
 
-PARAMETER_SPECS: tuple[ParamSpec, ...] = (
-    _positive("car_body_mass_kg", "mb", 1.0, "1/8 car body mass mb", "vertical dynamics", 1e7),
-    _positive("frame_mass_kg", "mf", 1.0, "1/4 bogie frame mass mf", "vertical dynamics", 1e6),
-    _positive("wheelset_mass_kg", "mw", 1.0, "1/2 wheelset mass mw", "vertical and longitudinal wheelset modes", 1e5),
-    _positive(
-        "lateral_modal_mass_kg",
-        "my",
-        1.0,
-        "modal mass my of the lateral wheelset mode at f2",
-        "fixed frequency f2 (with ky), growth rate and window width",
-        1e5,
-    ),
-    _positive("secondary_stiffness_MN_per_m", "k2", MN, "secondary vertical stiffness k2", "vertical dynamics", 1e4),
-    _non_negative("secondary_damping_kNs_per_m", "c2", KN, "secondary vertical damping c2", "vertical dynamics", 1e5),
-    _positive("primary_stiffness_MN_per_m", "k1", MN, "primary vertical stiffness k1", "vertical dynamics", 1e4),
-    _non_negative("primary_damping_kNs_per_m", "c1", KN, "primary vertical damping c1", "vertical dynamics", 1e5),
-    _positive(
-        "wheel_diameter_mm", "diameter", 1e-3, "wheel rolling diameter D", "rotation frequency, polygon order", 5000.0
-    ),
-    _positive("wheel_load_kN", "p0", KN, "static wheel load P0", "contact force, creep forces", 1e4),
-    _positive("fastener_stiffness_MN_per_m", "kr", MN, "rail fastener vertical stiffness kR", "contact force", 1e6),
-    _non_negative("fastener_damping_kNs_per_m", "cr", KN, "rail fastener vertical damping cR", "contact force", 1e5),
-    _non_negative("mass_eccentricity_um", "ew", 1e-6, "wheelset mass eccentricity ew", "f1 forcing", 1e5),
-    _positive(
-        "longitudinal_stiffness_MN_per_m",
-        "kx",
-        MN,
-        "wheelset longitudinal equivalent stiffness kx",
-        "longitudinal mode only",
-        1e6,
-    ),
-    _non_negative(
-        "longitudinal_damping_kNs_per_m",
-        "cx",
-        KN,
-        "wheelset longitudinal equivalent damping cx",
-        "longitudinal mode only",
-        1e5,
-    ),
-    _positive(
-        "lateral_stiffness_MN_per_m", "ky", MN, "wheelset lateral equivalent stiffness ky", "fixed frequency f2", 1e7
-    ),
-    _non_negative(
-        "lateral_damping_kNs_per_m", "cy", KN, "wheelset lateral equivalent damping cy", "Hopf band width", 1e5
-    ),
-    ParamSpec(
-        "yaw_angle_deg",
-        "psi",
-        DEG,
-        "effective relative yaw angle psi",
-        "lateral creep velocity, Hopf band position",
-        lower=0.0,
-        upper=5.0,
-    ),
-    _positive(
-        "creep_a", "creep_a", 1.0, "longitudinal creep law coefficient a (eq. 2)", "longitudinal creep force", 10.0
-    ),
-    _positive(
-        "creep_b_s_per_m",
-        "creep_b",
-        1.0,
-        "longitudinal creep law coefficient b (eq. 2)",
-        "longitudinal creep force",
-        1e4,
-    ),
-    _positive(
-        "creep_c", "creep_c", 1.0, "longitudinal creep law coefficient c (eq. 2)", "longitudinal creep force", 10.0
-    ),
-    _positive(
-        "creep_d_s_per_m",
-        "creep_d",
-        1.0,
-        "longitudinal creep law coefficient d (eq. 2)",
-        "longitudinal creep force",
-        1e4,
-    ),
-    _positive(
-        "lugre_stiffness_N_per_m", "sigma0", 1.0, "LuGre bristle stiffness sigma0 (eq. 4)", "lateral creep force", 1e12
-    ),
-    _non_negative(
-        "lugre_damping_Ns_per_m",
-        "sigma1",
-        1.0,
-        "LuGre bristle damping sigma1 (eq. 4)",
-        "negative damping of the lateral mode",
-        1e10,
-    ),
-    _positive("stribeck_velocity_m_per_s", "vs", 1.0, "Stribeck velocity vs (eq. 4)", "Hopf band position", 100.0),
-    _positive("stribeck_exponent", "phi", 1.0, "Stribeck exponent phi (eq. 4)", "Hopf band shape", 10.0),
-    _positive(
-        "max_static_friction",
-        "mu_m",
-        1.0,
-        "maximum static friction coefficient mu_m (eq. 4)",
-        "lateral creep force",
-        2.0,
-    ),
-    _positive("sliding_friction", "mu_s", 1.0, "sliding friction coefficient mu_s (eq. 4)", "lateral creep force", 2.0),
-    ParamSpec(
-        "initial_polygon_order",
-        "n0",
-        1.0,
-        "order n0 of the initial polygon (eq. 5)",
-        "initial vertical excitation",
-        lower=0.0,
-        lower_inclusive=True,
-        upper=200.0,
-        upper_inclusive=True,
-        integer=True,
-    ),
-    _non_negative(
-        "initial_polygon_amplitude_um",
-        "a0",
-        1e-6,
-        "amplitude A0 of the initial polygon (eq. 5)",
-        "initial vertical excitation",
-        5000.0,
-    ),
-    ParamSpec(
-        "initial_polygon_phase_deg",
-        "phi0",
-        DEG,
-        "phase phi0 of the initial polygon (eq. 5)",
-        "initial vertical excitation",
-        lower=-360.0,
-        upper=360.0,
-        lower_inclusive=True,
-        upper_inclusive=True,
-    ),
-    _positive("wheel_density_kg_per_m3", "rho", 1.0, "wheel steel density rho (eq. 19)", "wear depth", 30000.0),
-    _positive("wear_band_width_mm", "bw", 1e-3, "average width bw of the wear zone (eq. 19)", "wear depth", 1000.0),
-    _positive(
-        "wear_coefficient_mild_kg_per_J",
-        "kw_mild",
-        1.0,
-        "wear-work coefficient Kw, mild regime (eq. 17)",
-        "wear depth",
-        1.0,
-    ),
-    _positive(
-        "wear_coefficient_severe_kg_per_J",
-        "kw_severe",
-        1.0,
-        "wear-work coefficient Kw, severe regime (eq. 17)",
-        "wear depth",
-        1.0,
-    ),
-    _positive(
-        "wear_work_threshold_J_per_m2",
-        "ww_threshold",
-        1.0,
-        "wear-work density between the Kw regimes (eq. 17)",
-        "wear depth",
-        1e12,
-    ),
-)
+with Path(__file__).with_name(SPECS_TABLE).open("rb") as _file:
+    #: The vehicle parameter schema, one :class:`ParamSpec` per key in the order wheelmaint writes them
+    #: (the table :data:`SPECS_TABLE`).
+    PARAMETER_SPECS: tuple[ParamSpec, ...] = specs_from_table(tomllib.load(_file))
 
 SPEC_BY_KEY: dict[str, ParamSpec] = {spec.key: spec for spec in PARAMETER_SPECS}
 #: The YAML key of the lateral modal mass. A vehicle file without it takes the wheelset mass (the

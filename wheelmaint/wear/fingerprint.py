@@ -40,6 +40,7 @@ import functools
 import hashlib
 import json
 import math
+import tomllib
 from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
@@ -118,6 +119,7 @@ _CYCLE_WINDOW_S = 0.05
 _PHYSICS_SOURCES = (
     "parameters.py",
     "parameter_specs.py",  # the unit scale of every vehicle-file value
+    "parameter_specs.toml",  # the table it reads (its data, not its comments or layout)
     "laws",
     "model",
     "analysis/stability.py",
@@ -142,8 +144,8 @@ def _strip_docstrings(tree: ast.AST) -> ast.AST:
 
 @functools.lru_cache(maxsize=1)
 def model_version() -> str:
-    """A 16-hex-digit digest of the physics code (:data:`_PHYSICS_SOURCES`), blind to docstrings,
-    comments and formatting, so it changes whenever the physics can, and only then.
+    """A 16-hex-digit digest of the physics code and tables (:data:`_PHYSICS_SOURCES`), blind to
+    docstrings, comments and formatting, so it changes whenever the physics can, and only then.
 
     It does not by itself invalidate an atlas: it keys the cached verdict of whether this code
     reproduces an atlas's behavioural fingerprint (:func:`~wheelmaint.wear.fingerprint.fingerprint_problem`).
@@ -154,9 +156,13 @@ def model_version() -> str:
         target = _PACKAGE / entry
         files.extend(sorted(target.rglob("*.py")) if target.is_dir() else [target])
     for path in files:
-        tree = _strip_docstrings(ast.parse(path.read_text(encoding="utf-8")))
+        text = path.read_text(encoding="utf-8")
+        if path.suffix == ".toml":  # a table: its data, in its order
+            code = json.dumps(tomllib.loads(text))
+        else:
+            code = ast.dump(_strip_docstrings(ast.parse(text)), annotate_fields=False)
         digest.update(str(path.relative_to(_PACKAGE)).encode())
-        digest.update(ast.dump(tree, annotate_fields=False).encode())
+        digest.update(code.encode())
     return digest.hexdigest()[:16]
 
 
