@@ -1,12 +1,17 @@
 """Benchmark: the fast atlas build and the what-if plan, this tree against another checkout, side by side.
 
-Issue 26, round 7 (speed). Run: ``.venv/bin/python bench/fast_build.py --other DIR [--case build|whatif]
+Issue 26, round 7 (speed). Run: ``.venv/bin/python bench/fast_build.py --other DIR [--case build|full|whatif|point]
 [--repeat N]``. ``--other`` is a checkout of the code to compare with (for example ``git worktree add
 --detach /tmp/before main``); without it only this tree is measured. Cases:
 
 * ``build`` (default): ``wheelmaint atlas build --method fast --from-kmh 300 --to-kmh 310 --workers 2``
   into a new temporary file: 2 of the CRH3 grid's 24 speeds, 580 points (about 1 minute per tree on 2
   quiet cores). The two trees' growth tables are compared column by column (largest difference).
+* ``full``: the whole CRH3 grid, ``wheelmaint atlas build --method fast --workers 2`` (24 speeds, 6,960
+  points; about 3-4 minutes per tree on 2 quiet cores): issue 26's "whole grid in under 3 minutes"
+  figure. Each tree's table is compared, every value column, with the other's and with the shipped
+  ``crh3-atlas.sqlite`` (which the fast method built): identical figures show that a speed-up changed
+  no number.
 * ``point``: one DOP853 growth point (the wear-run fallback's measurement) at n - m = 0.0025 and 0.004
   (2,400 and 1,500 revolutions per seeded run), CPU of the point alone, per tree.
 * ``whatif``: ``wheelmaint plan configs/fleet-example.yaml --set lateral_damping_kNs_per_m=80 --atlas
@@ -80,6 +85,13 @@ print(f"{{time.process_time() - cpu:.3f}} {{point.efolds_per_mm!r}} {{point.revo
 """
 
 BUILD = ["atlas", "build", "--method", "fast", "--from-kmh", "300", "--to-kmh", "310", "--workers", "2"]
+FULL = ["atlas", "build", "--method", "fast", "--workers", "2"]
+SHIPPED = ROOT / "wheelmaint" / "presets" / "crh3-atlas.sqlite"
+#: The growth table's value columns, compared (the key is speed, law, family, class and detuning).
+VALUES = (
+    "detuning", "order", "diameter_mm", "order_ratio", "model_frequency_hz", "in_band", "resolved",
+    "efolds_per_mm", "phase_rad_per_mm", "seed_free_um_per_mm", "revolutions", "radial_wear_um",
+)  # fmt: skip
 WHATIF = ["plan", "configs/fleet-example.yaml", "--set", "lateral_damping_kNs_per_m=80", "--atlas", "fast"]
 
 
@@ -94,25 +106,29 @@ def _timed(code: str, env: dict[str, str], cwd: Path) -> tuple[float, float, int
 
 def _table(path: Path) -> dict[tuple, tuple]:
     with sqlite3.connect(path) as connection:
+        columns = ", ".join(f'"{name}"' for name in VALUES)
         rows = connection.execute(
-            "SELECT speed_kmh, wear_law, family, coincident, nominal_detuning, efolds_per_mm, order_ratio FROM growth"
+            f"SELECT speed_kmh, wear_law, family, coincident, nominal_detuning, {columns} FROM growth"
         ).fetchall()
     return {tuple(row[:5]): tuple(row[5:]) for row in rows}
 
 
 def _compare_tables(a: Path, b: Path) -> str:
+    """How the growth tables of two atlas files differ: every value column of every point."""
     ta, tb = _table(a), _table(b)
     if ta.keys() != tb.keys():
         return f"different points: {len(ta)} against {len(tb)}"
-    worst = 0.0
+    differing = {name: 0 for name in VALUES}
+    worst = {name: 0.0 for name in VALUES}
     for key, values in ta.items():
-        for x, y in zip(values, tb[key], strict=True):
-            if x is None or y is None:
-                if (x is None) != (y is None):
-                    return f"{key}: {x} against {y}"
+        for name, x, y in zip(VALUES, values, tb[key], strict=True):
+            if x == y or (x is None and y is None) or (x != x and y != y):  # NaN against NaN is the same
                 continue
-            worst = max(worst, abs(x - y))
-    return f"{len(ta)} points, largest difference {worst:.3g} (e-folds/mm or order ratio)"
+            differing[name] += 1
+            if x is not None and y is not None and x == x and y == y:  # neither NULL nor NaN
+                worst[name] = max(worst[name], abs(x - y))
+    changed = [f"{name} at {count} (largest {worst[name]:.3g})" for name, count in differing.items() if count]
+    return f"{len(ta)} points, " + ("every value identical" if not changed else "differing: " + "; ".join(changed))
 
 
 def _compare_dirs(a: Path, b: Path) -> str:
@@ -146,7 +162,7 @@ def _points(trees: dict[str, Path], env: dict[str, str], repeat: int) -> None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--other", type=Path, help="a checkout to compare with")
-    parser.add_argument("--case", choices=("build", "whatif", "point"), default="build")
+    parser.add_argument("--case", choices=("build", "full", "whatif", "point"), default="build")
     parser.add_argument("--repeat", type=int, default=1, help="runs per tree (alternated)")
     args = parser.parse_args()
     trees = {"this tree": ROOT}
@@ -165,8 +181,8 @@ def main() -> None:
         for name, tree in trees.items():
             out = scratch / f"{name.replace(' ', '-')}-{run}"
             run_env = dict(env)
-            if args.case == "build":
-                argv = [*BUILD, "--out", str(out.with_suffix(".sqlite"))]
+            if args.case in ("build", "full"):
+                argv = [*(BUILD if args.case == "build" else FULL), "--out", str(out.with_suffix(".sqlite"))]
                 outputs[name] = out.with_suffix(".sqlite")
             else:
                 run_env["WHEELMAINT_CACHE_DIR"] = tempfile.mkdtemp(prefix="cache-", dir=scratch)
@@ -178,7 +194,10 @@ def main() -> None:
             print(f"{line} (exit {code})", flush=True)
     if len(outputs) == 2:
         a, b = outputs.values()
-        print("outputs:", _compare_tables(a, b) if args.case == "build" else _compare_dirs(a, b))
+        print("outputs:", _compare_dirs(a, b) if args.case == "whatif" else _compare_tables(a, b))
+    if args.case == "full":
+        for name, out in outputs.items():
+            print(f"{name} against the shipped atlas:", _compare_tables(out, SHIPPED))
 
 
 if __name__ == "__main__":

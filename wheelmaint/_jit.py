@@ -54,8 +54,18 @@ if not os.environ.get("NUMBA_CACHE_DIR"):
 
 
 def njit(func: Callable[..., Any] | None = None, **options: Any) -> Any:
-    """``numba.njit(cache=True)``; the pure-Python original stays at ``.py_func``."""
+    """``numba.njit(cache=True, error_model="numpy")``; the pure-Python original stays at ``.py_func``.
+
+    ``error_model="numpy"``: numba's default ("python") tests the divisor of every float division and
+    modulo for zero, to raise ZeroDivisionError, and every call then checks for that exception. No
+    compiled function divides by zero (each divisor is a mass, a stiffness, a width, the running speed,
+    the contact force above its floor, an orbit amplitude floored at 1e-12 or the profile's point count).
+    The results are the same bit for bit; a zero divisor, should one appear, gives inf or NaN as in
+    numpy, which the kernels' divergence check refuses. With ``contact_state`` inlined into the
+    right-hand side, a DOP853 step with wear costs about a fifth less (issue 26, round 8; ``bench/kernel.py``).
+    """
     options.setdefault("cache", True)
+    options.setdefault("error_model", "numpy")
     if func is None:
         return lambda f: numba.njit(**options)(f)
     return numba.njit(**options)(func)
