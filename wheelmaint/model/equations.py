@@ -45,6 +45,7 @@ from .state import (
     P_KR,
     P_KX,
     P_KY,
+    P_LONGITUDINAL,
     P_MB,
     P_MF,
     P_MUM,
@@ -94,7 +95,9 @@ def contact_state(
     fz = vertical_contact_force(x[ZW], x[ZW_DOT], z0, z0_dot, p[P_P0], p[P_KR], p[P_CR])
     fz_law = fz if fz > p[P_FZ_FLOOR] else p[P_FZ_FLOOR]
     vrx = p[P_VRX0] - x[XW_DOT]
-    fx = longitudinal_friction_coefficient(vrx, p[P_CA], p[P_CB], p[P_CC], p[P_CD]) * fz_law
+    fx = 0.0  # the longitudinal mode held (RunConditions.longitudinal): nothing else reads Fx
+    if p[P_LONGITUDINAL] != 0.0:
+        fx = longitudinal_friction_coefficient(vrx, p[P_CA], p[P_CB], p[P_CC], p[P_CD]) * fz_law
     vry = p[P_VRY0] - x[YW_DOT]
     fvr = stribeck_friction_coefficient(vry, p[P_MUS], p[P_MUM], p[P_VS], p[P_PHI]) * fz_law
     sdot = lugre_bristle_rate(x[S], vry, fvr, p[P_SIGMA0])
@@ -131,8 +134,12 @@ def rhs_into_turned(
     dx[ZF_DOT] = (secondary - primary) / p[P_MF]
     dx[ZW] = vw
     dx[ZW_DOT] = (primary - (fz - p[P_P0]) + unbalance * cos_wt) / p[P_MW]
-    dx[XW] = x[XW_DOT]
-    dx[XW_DOT] = (unbalance * sin_wt + fx - p[P_CX] * x[XW_DOT] - p[P_KX] * x[XW]) / p[P_MW]
+    if p[P_LONGITUDINAL] != 0.0:
+        dx[XW] = x[XW_DOT]
+        dx[XW_DOT] = (unbalance * sin_wt + fx - p[P_CX] * x[XW_DOT] - p[P_KX] * x[XW]) / p[P_MW]
+    else:
+        dx[XW] = 0.0
+        dx[XW_DOT] = 0.0
     dx[YW] = x[YW_DOT]
     dx[YW_DOT] = (fy - p[P_CY] * x[YW_DOT] - p[P_KY] * x[YW]) / p[P_MY]
     dx[S] = sdot

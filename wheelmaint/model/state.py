@@ -79,8 +79,9 @@ N_STATES = 11
     P_WEAR_SCALE,
     P_THETA0,
     P_MY,
-) = range(39)
-N_PACKED = 39
+    P_LONGITUDINAL,
+) = range(40)
+N_PACKED = 40
 
 #: Floor of the normal force used in the LuGre law, as a fraction of P0: guards F_vr against
 #: division by zero at loss of contact (model-spec); the friction force is still mu*Fz -> small.
@@ -95,12 +96,19 @@ class RunConditions:
     wear_scale: multiplier of the wear depth per passage (0 = no wear bookkeeping) [-].
     wear_law: "paper" (eq. 19 as printed, the default) or "energy", see :mod:`wheelmaint.laws.wear`.
     theta0: wheel angle of the contact point at t = 0 [rad]; theta = theta0 + omega t.
+    longitudinal: True (the default) integrates the longitudinal wheelset mode (row 4 of eq. 1 with the
+        creep law of eqs. 2-3). False holds xw and its rate where they start and skips the creep law:
+        the mode is driven by the normal force and the unbalance but drives nothing, since no other
+        equation, the lateral creep force nor either wear law reads xw or Fx. Every other state is then
+        the same bit for bit (DOP853 and RK4 combine stages component by component); the growth
+        measurement's seeded wear runs use it (:meth:`wheelmaint.wear.growth.GrowthSettings.wear_settings`).
     """
 
     speed_ms: float
     wear_scale: float = 0.0
     wear_law: str = DEFAULT_WEAR_LAW
     theta0: float = 0.0
+    longitudinal: bool = True
 
 
 def pack_parameters(vehicle: VehicleParameters, run: RunConditions) -> np.ndarray:
@@ -125,4 +133,5 @@ def pack_parameters(vehicle: VehicleParameters, run: RunConditions) -> np.ndarra
     p[P_WEAR_SCALE] = run.wear_scale
     p[P_THETA0] = run.theta0
     p[P_MY] = vehicle.my
+    p[P_LONGITUDINAL] = 1.0 if run.longitudinal else 0.0
     return p

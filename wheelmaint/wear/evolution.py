@@ -87,6 +87,9 @@ class WearSettings:
     kick_fraction: initial lateral velocity kick / creepage velocity [-].
     method: integration kernel of the spin-up and the wear runs, "rk4" or "dop853" (books the wear
         through each step, accurate at a 10x larger step, see :mod:`wheelmaint.model.kernel`).
+    longitudinal: integrate the longitudinal wheelset mode in the wear runs (True, the default), or hold
+        it (False: :class:`~wheelmaint.model.state.RunConditions`). Nothing the wear run books or
+        returns but the held xw and its rate depends on it, bit for bit; the spin-up always integrates it.
     """
 
     acceleration: float = 1.0e4
@@ -98,6 +101,7 @@ class WearSettings:
     spinup_s: float | None = None
     kick_fraction: float = DEFAULT_KICK_FRACTION
     method: str = "dop853"
+    longitudinal: bool = True
 
     def check(self) -> None:
         if not (self.acceleration > 0 and math.isfinite(self.acceleration)):
@@ -405,7 +409,10 @@ def _packed_runs(
     """The kernel's parameter rows of the side-by-side runs in ``stage``: each its own wear scale and law."""
     return np.array(
         [
-            pack_parameters(vehicle, RunConditions(stage.speed_ms, wear_scale=scale, wear_law=run.wear_law))
+            pack_parameters(
+                vehicle,
+                RunConditions(stage.speed_ms, wear_scale=scale, wear_law=run.wear_law, longitudinal=run.longitudinal),
+            )
             for scale, run in zip(wear_scales, each, strict=True)
         ]
     )

@@ -111,7 +111,12 @@ class GrowthSettings:
         return int(min(self.max_revolutions, max(self.min_revolutions, math.ceil(needed - 1e-9))))
 
     def wear_settings(self, revolutions: int, diameter_m: float) -> WearSettings:
-        """The wear-run settings of one measuring run: acceleration set to remove ``radial_wear_um``."""
+        """The wear-run settings of one measuring run: acceleration set to remove ``radial_wear_um``.
+
+        The runs hold the longitudinal mode (``WearSettings.longitudinal``): a growth point reads the
+        profile's spectrum and the mean wear, which it does not touch, so the figures are those of the
+        full model bit for bit at a seventh less cost a step (issue 26, round 8); the spin-up integrates it.
+        """
         per_revolution = service_wear_per_revolution_m(self.wear_rate_mm_per_10k_km, diameter_m)
         acceleration = self.radial_wear_um * 1e-6 / (revolutions * per_revolution)
         return WearSettings(
@@ -120,6 +125,7 @@ class GrowthSettings:
             wear_law=self.wear_law,
             time_step_s=self.time_step_s,
             method=self.method,
+            longitudinal=False,
         )
 
 
