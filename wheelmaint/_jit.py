@@ -71,7 +71,7 @@ def njit(func: Callable[..., Any] | None = None, **options: Any) -> Any:
     the contact force above its floor, an orbit amplitude floored at 1e-12 or the profile's point count).
     The results are the same bit for bit; a zero divisor, should one appear, gives inf or NaN as in
     numpy, which the kernels' divergence check refuses. With ``contact_state`` inlined into the
-    right-hand side, a DOP853 step with wear costs about a fifth less (issue 26, round 8; ``bench/kernel.py``).
+    right-hand side, a DOP853 step with wear costs about a fifth less (issue 26, round 8; bench/README.md).
     """
     options.setdefault("cache", True)
     options.setdefault("error_model", "numpy")
