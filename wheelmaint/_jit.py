@@ -69,9 +69,11 @@ def njit(func: Callable[..., Any] | None = None, **options: Any) -> Any:
     modulo for zero, to raise ZeroDivisionError, and every call then checks for that exception. No
     compiled function divides by zero (each divisor is a mass, a stiffness, a width, the running speed,
     the contact force above its floor, an orbit amplitude floored at 1e-12 or the profile's point count).
-    The results are the same bit for bit; a zero divisor, should one appear, gives inf or NaN as in
-    numpy, which the kernels' divergence check refuses. With ``contact_state`` inlined into the
-    right-hand side, a DOP853 step with wear costs about a fifth less (issue 26, round 8; bench/README.md).
+    The results are the same bit for bit. A zero float divisor, should one appear, gives inf or NaN as in
+    numpy, which the kernels' divergence check refuses; an integer division or modulo by zero gives 0
+    without a word, so the kernels refuse a zero record stride and an empty wear accumulator at entry.
+    With ``contact_state`` inlined into the right-hand side, a DOP853 step with wear costs about a fifth
+    less (issue 26, round 8; bench/README.md).
     """
     options.setdefault("cache", True)
     options.setdefault("error_model", "numpy")

@@ -133,6 +133,8 @@ def specs_from_table(table: dict[str, Any], origin: str = SPECS_TABLE) -> tuple[
     specs = []
     for key, entry in table.items():
         where = f"{origin}: [{key}]"
+        if not isinstance(entry, dict):
+            raise ValueError(f"{where}: must be a table of fields, got {type(entry).__name__} {entry!r}")
         unknown = set(entry) - {*_TEXT_FIELDS, *_BOUND_FIELDS, "integer"}
         missing = [name for name in _TEXT_FIELDS if not isinstance(entry.get(name), str)]
         if unknown or missing:
@@ -145,10 +147,15 @@ def specs_from_table(table: dict[str, Any], origin: str = SPECS_TABLE) -> tuple[
         for name, (upper, inclusive) in _BOUND_FIELDS.items():
             if name in entry:
                 side = "upper" if upper else "lower"
-                if side in bounds or isinstance(entry[name], bool) or not isinstance(entry[name], (int, float)):
+                value = entry[name]
+                if side in bounds or isinstance(value, bool) or not isinstance(value, (int, float)):
                     raise ValueError(f"{where}: {name} must be a number, and the only {side} bound")
-                bounds[side] = float(entry[name])
+                if not math.isfinite(value):
+                    raise ValueError(f"{where}: {name} must be finite (leave the bound out for none), got {value}")
+                bounds[side] = float(value)
                 bounds[f"{side}_inclusive"] = inclusive
+        if "lower" in bounds and "upper" in bounds and bounds["lower"] >= bounds["upper"]:
+            raise ValueError(f"{where}: the lower bound {bounds['lower']:g} is not below the upper {bounds['upper']:g}")
         specs.append(
             ParamSpec(
                 key=key,

@@ -188,3 +188,25 @@ def test_a_kernel_returns_a_named_integration_that_unpacks_as_before(crh3, metho
     assert_array_equal(result.trajectory[0], x0)
     assert done == result.steps_done == steps and lost == result.contact_lost_steps == 0
     assert min_fz == result.min_fz and min_fz > 0.0
+
+
+def test_a_zero_record_stride_is_refused_not_run(crh3):
+    """Under numba's numpy error model an integer division by zero gives 0: the kernel refuses the stride
+    (it would otherwise write past its trajectory buffer), and ``simulate`` says so as an input error."""
+    import numpy as np
+
+    from wheelmaint.analysis.timedomain import initial_state, simulate
+    from wheelmaint.errors import InputError
+    from wheelmaint.model.kernel import KERNELS
+    from wheelmaint.model.state import RunConditions, pack_parameters
+
+    speed = 300.0 / 3.6
+    p = pack_parameters(crh3, RunConditions(speed))
+    for integrator in KERNELS.values():
+        with pytest.raises(ValueError, match="record_stride must be >= 1"):
+            integrator(initial_state(crh3, speed), 0.0, 1e-4, 10, p, np.zeros(720), 0, np.zeros(1))
+    worn = pack_parameters(crh3, RunConditions(speed, wear_scale=1.0))
+    with pytest.raises(ValueError, match="wear accumulator"):
+        KERNELS["dop853"](initial_state(crh3, speed), 0.0, 1e-4, 10, worn, np.zeros(720), 5, np.zeros(0))
+    with pytest.raises(InputError, match="record_stride must be a whole number of steps >= 1, got 0"):
+        simulate(crh3, speed, 1e-3, dt=1e-4, record_stride=0)

@@ -81,6 +81,10 @@ def test_unit_scales_convert_to_si():
         (_row(below="10"), r"\[k\]: below must be a number"),
         (_row(at_most=True), r"\[k\]: at_most must be a number"),
         (_row(integer="yes"), r"\[k\]: integer must be true or false"),
+        (1.0, r"\[k\]: must be a table of fields, got float 1.0"),
+        (_row(below=math.inf), r"\[k\]: below must be finite \(leave the bound out for none\), got inf"),
+        (_row(above=math.nan), r"\[k\]: above must be finite"),
+        (_row(above=5, below=5), r"\[k\]: the lower bound 5 is not below the upper 5"),
     ],
 )
 def test_a_malformed_row_is_refused_naming_the_key_and_field(fields, message):

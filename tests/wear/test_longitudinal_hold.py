@@ -18,7 +18,7 @@ from wheelmaint.model.equations import rhs
 from wheelmaint.model.kernel import KERNELS
 from wheelmaint.model.profile import polygon_profile
 from wheelmaint.model.state import N_STATES, XW, XW_DOT, RunConditions, pack_parameters
-from wheelmaint.wear.evolution import Stage, WearSettings, _steps_per_revolution, run_wear, spin_up
+from wheelmaint.wear.evolution import Stage, _steps_per_revolution, run_wear
 from wheelmaint.wear.growth import GrowthSettings, measure_growth
 
 SPEED_MS = 300.0 / 3.6
@@ -40,16 +40,9 @@ def test_held_mode_changes_no_other_derivative(crh3, state, t, law):
     assert held[XW] == 0.0 and held[XW_DOT] == 0.0
 
 
-@pytest.fixture(scope="module")
-def start(crh3):
-    wheel = crh3.replace(a0=0.0)
-    settings = WearSettings(acceleration=2e4, spinup_s=0.2)
-    return wheel, settings, spin_up(wheel, SPEED_MS, np.zeros(settings.profile_points), settings)
-
-
 @pytest.mark.parametrize("method", ["dop853", "rk4"])
-def test_kernels_give_the_other_states_and_the_wear_bit_for_bit(start, method):
-    wheel, _, x0 = start
+def test_kernels_give_the_other_states_and_the_wear_bit_for_bit(spun_up_at_300_kmh, method):
+    wheel, _, x0 = spun_up_at_300_kmh
     n, dt = _steps_per_revolution(wheel, SPEED_MS, 4e-4 if method == "dop853" else 4e-5)
     profile = polygon_profile(20, 1e-6)
     runs = {}
@@ -66,8 +59,8 @@ def test_kernels_give_the_other_states_and_the_wear_bit_for_bit(start, method):
     assert not np.all(full[:, [XW, XW_DOT]] == x0[[XW, XW_DOT]])  # the full model moves it
 
 
-def test_wear_run_spectra_are_those_of_the_full_model(start):
-    wheel, settings, x0 = start
+def test_wear_run_spectra_are_those_of_the_full_model(spun_up_at_300_kmh):
+    wheel, settings, x0 = spun_up_at_300_kmh
     stages = [Stage(SPEED_MS, 6)]
     full = run_wear(wheel, stages, initial_profile=polygon_profile(20, 1e-6), settings=settings, start_state=x0)
     held_settings = replace(settings, longitudinal=False)
@@ -79,13 +72,38 @@ def test_wear_run_spectra_are_those_of_the_full_model(start):
 
 
 def test_growth_runs_hold_it_and_measure_what_the_full_model_measures(crh3, monkeypatch):
+    from wheelmaint.wear import growth
+
     short = GrowthSettings(min_revolutions=40, max_revolutions=40)
     assert short.wear_settings(40, crh3.diameter).longitudinal is False
+    assert short.wear_settings(40, crh3.diameter, hold_longitudinal=False).longitudinal is True
     diameter = crh3.diameter * 0.97
     held = measure_growth(crh3, SPEED_MS, diameter, 20, short, use_cache=False)
-    original = GrowthSettings.wear_settings
-    monkeypatch.setattr(
-        GrowthSettings, "wear_settings", lambda self, *a: replace(original(self, *a), longitudinal=True)
-    )
+    monkeypatch.setattr(growth, "longitudinal_mode_damped", lambda vehicle, speed: False)  # integrate it
     full = measure_growth(crh3, SPEED_MS, diameter, 20, short, use_cache=False)
     assert held == full
+
+
+def test_the_mode_is_held_only_where_it_is_damped(crh3, monkeypatch):
+    from wheelmaint.analysis.stability import jacobian, longitudinal_mode_damped
+    from wheelmaint.wear import growth
+
+    assert longitudinal_mode_damped(crh3, SPEED_MS)
+    # undamped: no viscous damping and a creep law falling at the steady creepage (b and d swapped)
+    undamped = crh3.replace(cx=0.0, creep_b=crh3.creep_d, creep_d=crh3.creep_b)
+    assert not longitudinal_mode_damped(undamped, SPEED_MS)
+    block = jacobian(undamped, SPEED_MS)[6:8, 6:8]
+    assert block[1, 1] > 0.0  # negative damping: cx + P0 mu_x' < 0
+    seen = []
+    original = growth.run_wear_many
+
+    def spy(*args, settings, **kwargs):
+        seen.append(settings.longitudinal)
+        return original(*args, settings=settings, **kwargs)
+
+    monkeypatch.setattr(growth, "run_wear_many", spy)
+    short = GrowthSettings(min_revolutions=3, max_revolutions=3)
+    measure_growth(crh3, SPEED_MS, crh3.diameter * 0.97, 20, short, use_cache=False)
+    monkeypatch.setattr(growth, "longitudinal_mode_damped", lambda vehicle, speed: False)
+    measure_growth(crh3, SPEED_MS, crh3.diameter * 0.97, 20, short, use_cache=False)
+    assert seen == [False, True]  # held where the mode is damped, integrated where it is not

@@ -34,3 +34,7 @@ def test_the_table_enters_the_model_version_by_its_data(tmp_path, monkeypatch):
     assert relaid == shipped
     rescaled = _version_of_copy(tmp_path / "edited", monkeypatch, lambda t: t.replace('unit = "mm"', 'unit = "um"', 1))
     assert rescaled != shipped
+    respelled = _version_of_copy(
+        tmp_path / "respelled", monkeypatch, lambda t: t.replace("above = 0\n", "above = 0.0\n")
+    )
+    assert respelled == shipped  # the same bound, spelled as a float

@@ -12,22 +12,15 @@ from wheelmaint.errors import InputError
 from wheelmaint.model.kernel import KERNELS, METHOD_CODES, integrate_runs
 from wheelmaint.model.profile import polygon_profile
 from wheelmaint.model.state import RunConditions, pack_parameters
-from wheelmaint.wear.evolution import Stage, WearSettings, _steps_per_revolution, run_wear, run_wear_many, spin_up
+from wheelmaint.wear.evolution import Stage, _steps_per_revolution, run_wear, run_wear_many
 from wheelmaint.wear.growth import GrowthSettings, measure_growth, measure_growth_laws
 
 SPEED_MS = 300.0 / 3.6
 
 
-@pytest.fixture(scope="module")
-def start(crh3):
-    wheel = crh3.replace(a0=0.0)
-    settings = WearSettings(acceleration=2e4, spinup_s=0.2)
-    return wheel, settings, spin_up(wheel, SPEED_MS, np.zeros(settings.profile_points), settings)
-
-
 @pytest.mark.parametrize("method", ["dop853", "rk4"])
-def test_integrate_runs_is_each_run_alone_bit_for_bit(start, method):
-    wheel, settings, x0 = start
+def test_integrate_runs_is_each_run_alone_bit_for_bit(spun_up_at_300_kmh, method):
+    wheel, settings, x0 = spun_up_at_300_kmh
     n, dt = _steps_per_revolution(wheel, SPEED_MS, 4e-4 if method == "dop853" else 4e-5)
     profiles = np.array([polygon_profile(20, a) for a in (1e-6, -1e-6, 3e-6)])
     packed = np.array([pack_parameters(wheel, RunConditions(SPEED_MS, wear_scale=s)) for s in (1e3, 2e3, 0.0)])
@@ -46,8 +39,8 @@ def test_integrate_runs_is_each_run_alone_bit_for_bit(start, method):
         assert (done[r], fz[r], lost[r]) == (steps, fz_r, lost_r)
 
 
-def test_run_wear_many_is_run_wear_from_the_same_start(start):
-    wheel, settings, x0 = start
+def test_run_wear_many_is_run_wear_from_the_same_start(spun_up_at_300_kmh):
+    wheel, settings, x0 = spun_up_at_300_kmh
     stages = [Stage(SPEED_MS, 12), Stage(250.0 / 3.6, 8)]
     profiles = [polygon_profile(20, 1e-6), polygon_profile(20, -1e-6), polygon_profile(33, 2e-6)]
     together = run_wear_many(wheel, stages, profiles, settings=settings, start_state=x0)
@@ -64,13 +57,13 @@ def test_run_wear_many_is_run_wear_from_the_same_start(start):
         assert np.array_equal(run.stage_of_revolution, alone.stage_of_revolution)
 
 
-def test_run_wear_many_without_profiles_is_empty(start):
-    wheel, settings, x0 = start
+def test_run_wear_many_without_profiles_is_empty(spun_up_at_300_kmh):
+    wheel, settings, x0 = spun_up_at_300_kmh
     assert run_wear_many(wheel, [Stage(SPEED_MS, 1)], [], settings=settings, start_state=x0) == []
 
 
-def test_runs_of_both_wear_laws_side_by_side_are_each_law_alone(start):
-    wheel, settings, x0 = start
+def test_runs_of_both_wear_laws_side_by_side_are_each_law_alone(spun_up_at_300_kmh):
+    wheel, settings, x0 = spun_up_at_300_kmh
     stages = [Stage(SPEED_MS, 10)]
     profiles = [polygon_profile(20, 1e-6), polygon_profile(20, -1e-6)]
     together = run_wear_many(wheel, stages, profiles, settings=settings, start_state=x0, wear_laws=["energy", "paper"])

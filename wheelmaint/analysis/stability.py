@@ -51,6 +51,7 @@ __all__ = [
     "HopfBand",
     "steady_sliding_equilibrium",
     "jacobian",
+    "longitudinal_mode_damped",
     "lateral_characteristic_coefficients",
     "routh_hurwitz",
     "stability_at",
@@ -153,6 +154,19 @@ def jacobian(vehicle: VehicleParameters, speed_ms: float) -> np.ndarray:
     J[10, 9] = g_w
     J[10, 10] = g_s
     return J
+
+
+def longitudinal_mode_damped(vehicle: VehicleParameters, speed_ms: float) -> bool:
+    """Whether the longitudinal wheelset mode is damped at steady sliding: both eigenvalues of the
+    Jacobian's longitudinal block (:func:`jacobian`, rows and columns ``xw, xw_dot``) have a negative
+    real part, i.e. kx > 0 and cx + P0 mu_x'(vrx0) > 0 (eqs. 1-3).
+
+    The Jacobian is block lower triangular and no other row reads the longitudinal states, so these are
+    the mode's own eigenvalues. The growth measurement holds the mode only where this is true
+    (:meth:`wheelmaint.wear.growth.GrowthSettings.wear_settings`).
+    """
+    block = jacobian(vehicle, speed_ms)[LONGITUDINAL_BLOCK, LONGITUDINAL_BLOCK]
+    return bool(np.all(np.linalg.eigvals(block).real < 0.0))
 
 
 def lateral_characteristic_coefficients(vehicle: VehicleParameters, speed_ms: float) -> tuple[float, float, float]:

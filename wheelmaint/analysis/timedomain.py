@@ -191,6 +191,8 @@ def simulate(
     n_steps = int(round(duration_s / dt))
     if method not in KERNELS:
         raise InputError(f"integration method must be one of {sorted(KERNELS)}, got {method!r}")
+    if isinstance(record_stride, bool) or not (isinstance(record_stride, (int, np.integer)) and record_stride >= 1):
+        raise InputError(f"record_stride must be a whole number of steps >= 1, got {record_stride!r}")
     traj, done, min_fz, lost = KERNELS[method](x0, t0, dt, n_steps, p, profile, record_stride, np.zeros(1))
     if done < n_steps:
         raise ModelError(

@@ -40,12 +40,12 @@ from .state import (
     P_CY,
     P_EW,
     P_FZ_FLOOR,
+    P_HOLD_LONGITUDINAL,
     P_K1,
     P_K2,
     P_KR,
     P_KX,
     P_KY,
-    P_LONGITUDINAL,
     P_MB,
     P_MF,
     P_MUM,
@@ -96,7 +96,7 @@ def contact_state(
     fz_law = fz if fz > p[P_FZ_FLOOR] else p[P_FZ_FLOOR]
     vrx = p[P_VRX0] - x[XW_DOT]
     fx = 0.0  # the longitudinal mode held (RunConditions.longitudinal): nothing else reads Fx
-    if p[P_LONGITUDINAL] != 0.0:
+    if p[P_HOLD_LONGITUDINAL] == 0.0:
         fx = longitudinal_friction_coefficient(vrx, p[P_CA], p[P_CB], p[P_CC], p[P_CD]) * fz_law
     vry = p[P_VRY0] - x[YW_DOT]
     fvr = stribeck_friction_coefficient(vry, p[P_MUS], p[P_MUM], p[P_VS], p[P_PHI]) * fz_law
@@ -134,7 +134,7 @@ def rhs_into_turned(
     dx[ZF_DOT] = (secondary - primary) / p[P_MF]
     dx[ZW] = vw
     dx[ZW_DOT] = (primary - (fz - p[P_P0]) + unbalance * cos_wt) / p[P_MW]
-    if p[P_LONGITUDINAL] != 0.0:
+    if p[P_HOLD_LONGITUDINAL] == 0.0:
         dx[XW] = x[XW_DOT]
         dx[XW_DOT] = (unbalance * sin_wt + fx - p[P_CX] * x[XW_DOT] - p[P_KX] * x[XW]) / p[P_MW]
     else:

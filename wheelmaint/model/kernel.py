@@ -389,6 +389,12 @@ def _drive(x0, t0, dt, n_steps, p, profile, record_stride, wear, method):
     ``inline="always"``) RK4 measured up to ~10 % slower; this way it runs as fast as, and bit for
     bit like, the RK4-only loop it replaces.
     """
+    # numba's numpy error model gives 0 for an integer division by zero (no exception): refuse it here
+    if record_stride < 1:
+        raise ValueError("record_stride must be >= 1")
+    book_wear = p[P_WEAR_SCALE] > 0.0
+    if book_wear and wear.shape[0] == 0:
+        raise ValueError("a run that books wear needs a wear accumulator of the profile's size")
     n_states = x0.shape[0]
     n_records = n_steps // record_stride + 1
     traj = np.empty((n_records, n_states))
@@ -404,7 +410,6 @@ def _drive(x0, t0, dt, n_steps, p, profile, record_stride, wear, method):
     record = 1
     min_fz = np.inf
     lost = 0
-    book_wear = p[P_WEAR_SCALE] > 0.0
     half = 0.5 * dt
     # DOP853: the wheel angle at stage s is the step's angle plus omega c_s dt; its cosine and sine
     # (the unbalance forcing) by angle addition: 2 instead of 24 trigonometric calls per step

@@ -79,7 +79,7 @@ N_STATES = 11
     P_WEAR_SCALE,
     P_THETA0,
     P_MY,
-    P_LONGITUDINAL,
+    P_HOLD_LONGITUDINAL,
 ) = range(40)
 N_PACKED = 40
 
@@ -133,5 +133,5 @@ def pack_parameters(vehicle: VehicleParameters, run: RunConditions) -> np.ndarra
     p[P_WEAR_SCALE] = run.wear_scale
     p[P_THETA0] = run.theta0
     p[P_MY] = vehicle.my
-    p[P_LONGITUDINAL] = 1.0 if run.longitudinal else 0.0
+    p[P_HOLD_LONGITUDINAL] = 0.0 if run.longitudinal else 1.0  # zero, as in a zero-filled row: integrated
     return p

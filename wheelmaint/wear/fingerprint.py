@@ -42,13 +42,14 @@ import json
 import math
 import tomllib
 from collections.abc import Sequence
-from dataclasses import replace
+from dataclasses import astuple, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from ..analysis.stability import hopf_band, stability_at
 from ..errors import InputError
 from ..model.state import YW
+from ..parameter_specs import specs_from_table
 from ..parameters import VehicleParameters
 from ..units import kmh_to_ms
 from .growth import GrowthSettings, cache_dir, measure_growth
@@ -157,8 +158,8 @@ def model_version() -> str:
         files.extend(sorted(target.rglob("*.py")) if target.is_dir() else [target])
     for path in files:
         text = path.read_text(encoding="utf-8")
-        if path.suffix == ".toml":  # a table: its data, in its order
-            code = json.dumps(tomllib.loads(text))
+        if path.suffix == ".toml":  # the parameter table: the specs it makes, in its order (0 and 0.0 alike)
+            code = json.dumps([astuple(spec) for spec in specs_from_table(tomllib.loads(text), path.name)])
         else:
             code = ast.dump(_strip_docstrings(ast.parse(text)), annotate_fields=False)
         digest.update(str(path.relative_to(_PACKAGE)).encode())

@@ -39,7 +39,7 @@ from pathlib import Path
 import numpy as np
 
 from .._parallel import started_map
-from ..analysis.stability import stability_at
+from ..analysis.stability import longitudinal_mode_damped, stability_at
 from ..errors import InputError
 from ..laws.names import DEFAULT_WEAR_LAW
 from ..model.kinematics import order_ratio
@@ -110,12 +110,14 @@ class GrowthSettings:
         needed = self.beat_periods / abs(detuning) if detuning != 0 else float("inf")
         return int(min(self.max_revolutions, max(self.min_revolutions, math.ceil(needed - 1e-9))))
 
-    def wear_settings(self, revolutions: int, diameter_m: float) -> WearSettings:
+    def wear_settings(self, revolutions: int, diameter_m: float, *, hold_longitudinal: bool = True) -> WearSettings:
         """The wear-run settings of one measuring run: acceleration set to remove ``radial_wear_um``.
 
-        The runs hold the longitudinal mode (``WearSettings.longitudinal``): a growth point reads the
-        profile's spectrum and the mean wear, which it does not touch, so the figures are those of the
-        full model bit for bit at a seventh less cost a step (issue 26, round 8); the spin-up integrates it.
+        ``hold_longitudinal``: the runs hold the longitudinal mode (``WearSettings.longitudinal`` False).
+        A growth point reads the profile's spectrum and the mean wear, which the mode does not touch, so
+        the figures are those of the full model bit for bit, at a seventh less a step (issue 26, round 8).
+        :func:`measure_growth` holds it where the mode is damped
+        (:func:`~wheelmaint.analysis.stability.longitudinal_mode_damped`); the spin-up always integrates it.
         """
         per_revolution = service_wear_per_revolution_m(self.wear_rate_mm_per_10k_km, diameter_m)
         acceleration = self.radial_wear_um * 1e-6 / (revolutions * per_revolution)
@@ -125,7 +127,7 @@ class GrowthSettings:
             wear_law=self.wear_law,
             time_step_s=self.time_step_s,
             method=self.method,
-            longitudinal=False,
+            longitudinal=not hold_longitudinal,
         )
 
 
@@ -296,7 +298,9 @@ def _measure(wheel, speed_ms, diameter_m, m, n, family, each: Sequence[GrowthSet
     from ..model.profile import polygon_profile  # numba: loaded when a point is measured, not at import
 
     revolutions = each[0].revolutions_for(family * n - m)
-    wear = [s.wear_settings(revolutions, diameter_m) for s in each]
+    # an undamped longitudinal mode is integrated, so that the full model's divergence check still applies
+    hold = longitudinal_mode_damped(wheel, speed_ms)
+    wear = [s.wear_settings(revolutions, diameter_m, hold_longitudinal=hold) for s in each]
     round_wheel = np.zeros(wear[0].profile_points)
     x0 = spin_up(wheel, speed_ms, round_wheel, wear[0])
     seed = each[0].seed_um * 1e-6
