@@ -53,6 +53,7 @@ import numpy as np
 from .._jit import njit
 from ..laws.wear import wear_depth_per_passage, wear_work_density
 from .equations import rhs_into, rhs_into_turned
+from .profile import turn_fraction
 from .state import (
     P_BW,
     P_KW_MILD,
@@ -277,12 +278,6 @@ def _hat_integral(x):
     return 1.0
 
 
-@njit(inline="always")
-def _turn_fraction(turns):
-    """``turns % 1.0`` without the float modulo, bit for bit (x - floor(x) is exact) [-]."""
-    return turns - math.floor(turns)
-
-
 @njit
 def _deposit_wear(t, fy, vry, p, wear, dt):
     """Book the wear of the step starting at t, from the contact force and creepage there."""
@@ -292,7 +287,7 @@ def _deposit_wear(t, fy, vry, p, wear, dt):
     # the contact sweeps the arc [ua, ub] (in grid cells) during the step; each grid node gets the
     # integral of its linear-interpolation basis over that arc, so a constant depth books exactly
     # uniform wear whatever the ratio of steps to cells (no grid ripple that could grow like a polygon)
-    ua = _turn_fraction((p[P_THETA0] + p[P_OMEGA] * t) / (2.0 * math.pi)) * n
+    ua = turn_fraction((p[P_THETA0] + p[P_OMEGA] * t) / (2.0 * math.pi)) * n
     ub = ua + p[P_OMEGA] * dt * n / (2.0 * math.pi)
     first = int(math.floor(ua)) - 1
     last = int(math.floor(ub)) + 1
@@ -334,7 +329,7 @@ def _deposit_wear_cubic(t, depth, p, wear, dt):
         a1 += _WEAR_FROM_STAGES[1, s] * dd
         a2 += _WEAR_FROM_STAGES[2, s] * dd
         a3 += _WEAR_FROM_STAGES[3, s] * dd
-    ua = _turn_fraction((p[P_THETA0] + p[P_OMEGA] * t) / (2.0 * math.pi)) * n
+    ua = turn_fraction((p[P_THETA0] + p[P_OMEGA] * t) / (2.0 * math.pi)) * n
     span = p[P_OMEGA] * dt * n / (2.0 * math.pi)
     per_span = 1.0 / span
     ub = ua + span

@@ -14,7 +14,14 @@ import numpy as np
 from .._jit import njit
 from .defaults import DEFAULT_PROFILE_POINTS
 
-__all__ = ["DEFAULT_PROFILE_POINTS", "polygon_profile", "profile_value_and_slope", "profile_spectrum", "order_spectrum"]
+__all__ = [
+    "DEFAULT_PROFILE_POINTS",
+    "polygon_profile",
+    "turn_fraction",
+    "profile_value_and_slope",
+    "profile_spectrum",
+    "order_spectrum",
+]
 
 
 def polygon_profile(
@@ -31,6 +38,13 @@ def polygon_profile(
     return amplitude_m * np.sin(order * theta + phase_rad)
 
 
+@njit(inline="always")
+def turn_fraction(turns: float) -> float:
+    """The value of ``turns % 1.0``, bit for bit, without the float modulo [-]: the one home of this trick for
+    the profile interpolation and the kernels' wear deposit (1.0 only by rounding, for a tiny negative turns)."""
+    return turns - math.floor(turns)
+
+
 @njit
 def profile_value_and_slope(profile: np.ndarray, theta: float) -> tuple[float, float]:
     """r(theta) [m] and dr/dtheta [m/rad] by periodic Catmull-Rom interpolation."""
@@ -38,8 +52,7 @@ def profile_value_and_slope(profile: np.ndarray, theta: float) -> tuple[float, f
     # (theta / 2 pi) % 1.0 and the neighbours' indices modulo n, written without the float and integer
     # modulo (bit for bit the same values: x - floor(x) is exact; 0 <= j < n): ~5 ns of the ~17 ns a
     # call took, 12 calls per DOP853 step (issue 26, round 7)
-    turns = theta / (2.0 * math.pi)
-    u = (turns - math.floor(turns)) * n
+    u = turn_fraction(theta / (2.0 * math.pi)) * n
     j = int(u)
     if j >= n:
         j = n - 1
