@@ -186,3 +186,69 @@ def test_windows_command_compares_the_readings_side_by_side(atlases, monkeypatch
     assert width["crh3-modal"] > 2.0 * width["crh3"]  # the wider synthetic reading
     payload = json.loads(capsys.readouterr().out)
     assert len(payload["windows_by_reading"]) == len(table)
+
+
+# --- one ratio between readings (round 8): the comparison and the fit's own weighing are one statistic ---------
+
+
+def _small_campaign(atlas_path, vehicle):
+    from wheelmaint.calibration.campaign import synthetic_campaign
+
+    return synthetic_campaign(vehicle, wheelsets=60, levels_kmh=(300.0,), atlas=atlas_path, seed=3, true_f2_hz=584.0)
+
+
+@pytest.fixture(scope="module")
+def scaled_atlas(atlases, tmp_path_factory):
+    """Table 1's synthetic curves times 0.8: a reading that differs from Table 1's by a growth amplitude alone."""
+    table1 = load_vehicle("crh3")
+    table = load_atlas(atlases[0].path).table.copy()
+    table["efolds_per_mm"] = 0.8 * table["efolds_per_mm"]
+    return write_atlas(tmp_path_factory.mktemp("scaled") / "scaled.sqlite", table1, table)
+
+
+@pytest.mark.slow
+def test_a_reading_that_is_a_growth_amplitude_apart_is_not_told_apart(atlases, scaled_atlas):
+    # analytic limit: the growth scale is profiled, so curves 0.8 x Table 1's (the scale 1.25 x the fit's, on
+    # the profiled scale grid) explain the campaign as well as Table 1's: ln LR 0 to within the scale grid's
+    # pilot choice. Holding the other reading's scale at the first's fit (the comparison before round 8) gave
+    # it a large deficit; a reading of another width (the synthetic modal one) stays decisively apart
+    from wheelmaint.calibration.readings import reading_log_likelihoods
+    from wheelmaint.fleet.speed import SpeedProfile
+
+    crh3 = load_vehicle("crh3")
+    campaign = _small_campaign(atlases[0].path, crh3)
+    readings = {"crh3": crh3, "scaled": crh3, "crh3-modal": load_vehicle("crh3-modal")}
+    paths = {"crh3": atlases[0].path, "scaled": scaled_atlas.path, "crh3-modal": atlases[1].path}
+    result = reading_log_likelihoods(campaign, readings, profile=SpeedProfile.uniform(1.0), atlas=paths, estimate=False)
+    assert abs(result.ln_likelihood_ratio["scaled"]) < 0.5
+    assert result.best_fixed_frequency_hz["scaled"] == result.best_fixed_frequency_hz["crh3"]
+    assert result.ln_likelihood_ratio["crh3-modal"] <= -np.log(100.0)
+
+
+@pytest.mark.slow
+def test_the_comparison_is_the_fits_own_weighing(atlases, monkeypatch):
+    # the fit weighs the campaign under the other stated reading itself (fit.reading); the comparison computed
+    # on its own (no fit given) must give the same ratio and f2, and given the fit it reuses the fit's numbers
+    from wheelmaint.calibration.fitting import fit_frequency
+    from wheelmaint.calibration.readings import reading_log_likelihoods
+    from wheelmaint.fleet.speed import SpeedProfile
+
+    monkeypatch.setattr(atlas_reader, "_shipped_paths", lambda: [atlases[1].path])
+    crh3, modal = load_vehicle("crh3"), load_vehicle("crh3-modal")
+    campaign = _small_campaign(atlases[1].path, modal)
+    profile = SpeedProfile.uniform(1.0)
+    fit = fit_frequency(campaign, crh3, atlas=atlases[0].path, profile=profile, compare_laws=False, check=False)
+    weighed = fit.reading
+    assert weighed["weighed"] and weighed["other_reading"] == "crh3-modal"
+    readings = {"crh3": crh3, "crh3-modal": modal}
+    paths = {"crh3": atlases[0].path, "crh3-modal": "shipped"}
+    alone = reading_log_likelihoods(campaign, readings, profile=profile, atlas=paths, estimate=False)
+    assert alone.ln_likelihood_ratio["crh3-modal"] == pytest.approx(
+        weighed["ln_likelihood_ratio_other_to_vehicle"], abs=1e-3
+    )
+    assert alone.best_fixed_frequency_hz["crh3-modal"] == pytest.approx(weighed["other_fixed_frequency_hz"], abs=1e-9)
+    reused = reading_log_likelihoods(campaign, readings, profile=profile, atlas=paths, estimate=False, fit=fit)
+    block = reused.as_dict()
+    assert block["ln_likelihood_ratio_to_first"]["crh3-modal"] == weighed["ln_likelihood_ratio_other_to_vehicle"]
+    assert block["ln_likelihood"]["crh3"] == alone.as_dict()["ln_likelihood"]["crh3"]
+    assert block["preferred"] == alone.preferred == "crh3-modal"

@@ -12,18 +12,21 @@ widens its interval to cover that reading's (:func:`reading_interval`; the weigh
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import replace
 
 import numpy as np
 
-from ..atlas.store import curves_for
+from ..atlas.store import CurveSet, curves_for
+from ..fleet.speed import SpeedProfile
 from ..parameters import VehicleParameters, load_vehicle
 from .likelihood_profile import DECISIVE_LIKELIHOOD_RATIO, _summarise
+from .measurements import Measurements
 from .nuisances import PILOT_STRIDE, SCALE_FACTORS
 from .observation import PRIORS, ObservationModel
 from .wear_paths import _paths, blur_diameter
 
-__all__ = ["READING_PRESETS", "other_reading", "reading_interval"]
+__all__ = ["READING_PRESETS", "other_reading", "reading_interval", "reading_profile"]
 
 #: The stated readings of the lateral modal mass: shipped parameter sets that differ in it (and the ky
 #: calibrated with it) alone. A fit under one is weighed under the other.
@@ -79,6 +82,62 @@ def reading_interval(
     return (None if excluded or union == (low, high) else union), excluded, covers
 
 
+def reading_profile(
+    vehicle: VehicleParameters,
+    curve_set: CurveSet,
+    measurements: Measurements,
+    rows: Sequence[int],
+    grid: np.ndarray,
+    profile: SpeedProfile | Mapping[float, SpeedProfile] | None,
+    rate: float,
+    model: ObservationModel,
+) -> tuple[np.ndarray, float]:
+    """A reading's profile log-likelihood over f2 on a fit's wheelsets and observation model, the growth scale
+    profiled: (ln L on ``grid`` summed over the wheelsets [-], the growth scale at its maximum [-]).
+
+    The one computation behind every ratio between readings (``reading`` and ``reading_comparison`` in
+    fit.json): ``vehicle``'s curves on the wheelsets ``rows`` of ``measurements``, with ``model``'s wear-rate
+    spread and every other observation parameter held at the fit's, and the growth scale profiled as the fit
+    profiles its own (:data:`SCALE_FACTORS` x ``model.growth_scale``, within the prior; chosen on every
+    :data:`PILOT_STRIDE`-th f2 and then evaluated on the whole grid). The fit's own profile, which the ratios
+    are taken against, is the held scan's (:func:`~wheelmaint.calibration.nuisances._held_scan`): the same
+    scales, so a ratio compares the readings' curves alone.
+
+    Parameters
+    ----------
+    vehicle : VehicleParameters
+        The reading (its kinematics give the wear paths).
+    curve_set : CurveSet
+        Its growth curves at the campaign's levels.
+    measurements : Measurements
+        The campaign.
+    rows : sequence of int
+        The rows of ``measurements`` the fit used.
+    grid : ndarray
+        The fit's f2 grid [Hz].
+    profile, rate
+        The speed profile and the natural tread wear [mm of radius per 10,000 km], as the fit's.
+    model : ObservationModel
+        The fit's observation model (its held scan's, with the wear-rate spread).
+
+    Returns
+    -------
+    (ln_likelihood, growth_scale)
+    """
+    paths = _paths(vehicle, curve_set, measurements, rows, grid, profile, rate).with_spread(model.wear_rate_spread)
+    amplitudes = measurements.amplitudes_db[rows]
+    low_s, high_s, _ = PRIORS["growth_scale"]
+    scales = np.unique(np.clip(model.growth_scale * np.asarray(SCALE_FACTORS), low_s, high_s))
+    pilot = grid[::PILOT_STRIDE]
+
+    def profile_at_scale(f: np.ndarray, scale: float) -> np.ndarray:
+        trial = replace(model, growth_scale=float(scale))
+        return blur_diameter(paths.log_likelihood(amplitudes, f, trial), f, paths.end_mm, model.diameter_sd_mm).sum(0)
+
+    scale = float(scales[int(np.argmax([profile_at_scale(pilot, s).max() for s in scales]))])
+    return profile_at_scale(grid, scale), scale
+
+
 def _weigh_reading(
     vehicle, measurements, rows, levels, wear_law, grid, profile, rate, model: ObservationModel,
     held_ll: np.ndarray, fitted: tuple[float, float, float], enabled: bool,
@@ -106,18 +165,7 @@ def _weigh_reading(
     if atlas is None or not all(atlas.covers(v, wear_law) for v in levels):
         return {"weighed": False, "reason": f"no shipped atlas of '{other.name}' covers these levels"}, None
     curve_set = curves_for(other, levels, wear_law=wear_law, atlas=atlas, settings=atlas.settings)
-    paths = _paths(other, curve_set, measurements, rows, grid, profile, rate).with_spread(model.wear_rate_spread)
-    amplitudes = measurements.amplitudes_db[rows]
-    low_s, high_s, _ = PRIORS["growth_scale"]
-    scales = np.unique(np.clip(model.growth_scale * np.asarray(SCALE_FACTORS), low_s, high_s))
-    pilot = grid[::PILOT_STRIDE]
-
-    def profile_at_scale(f: np.ndarray, scale: float) -> np.ndarray:
-        trial = replace(model, growth_scale=float(scale))
-        return blur_diameter(paths.log_likelihood(amplitudes, f, trial), f, paths.end_mm, model.diameter_sd_mm).sum(0)
-
-    scale = float(scales[int(np.argmax([profile_at_scale(pilot, s).max() for s in scales]))])
-    ll = profile_at_scale(grid, scale)
+    ll, scale = reading_profile(other, curve_set, measurements, rows, grid, profile, rate, model)
     best, other_low, other_high, _ = _summarise(grid, ll)
     other_value = float(grid[best])
     ratio = float(ll.max() - held_ll.max())  # the other reading's ln L over the fit's

@@ -34,9 +34,11 @@ from ..fleet.defaults import RADIUS_LOSS_MM_PER_10K_KM
 from ..fleet.speed import SpeedProfile
 from ..parameters import VehicleParameters
 from ..wear.curves import GrowthCurve
+from .fit_result import FrequencyFit
 from .fitting import fit_frequency
 from .likelihood_profile import CHI2_HALF, DECISIVE_LIKELIHOOD_RATIO, FrequencyScan
 from .measurements import Measurements
+from .reading_check import reading_profile
 from .wear_paths import _paths, blur_diameter, resolve_atlas
 
 __all__ = [
@@ -45,6 +47,7 @@ __all__ = [
     "GROWTH_MAPS",
     "fit_growth_map",
     "ReadingComparison",
+    "RATIO_STATISTIC",
     "reading_log_likelihoods",
     "STRETCH_GRID",
     "TABLE1_MASS_KG",
@@ -159,13 +162,23 @@ def fit_growth_map(
     return float(stretch), amplitude, rms, plain, plain_rms
 
 
+#: What every ratio between readings is (fit.json ``reading_comparison.ln_likelihood_ratio_is``): one statistic,
+#: the fit's own weighing's (``reading.ln_likelihood_ratio_other_to_vehicle``).
+RATIO_STATISTIC = (
+    "each reading's profile maximum of ln L over f2, the growth scale profiled, on the first reading's wheelsets "
+    "with its fitted observation model and wear-rate spread, less the first reading's; the same statistic as "
+    "reading.ln_likelihood_ratio_other_to_vehicle, which the fit's verdict and interval use"
+)
+
+
 @dataclass(frozen=True)
 class ReadingComparison:
     """Which reading of the lateral modal mass a campaign prefers.
 
-    ``ln_likelihood``: each reading's profile maximum over f2 [-]; ``best_fixed_frequency_hz``: where
-    it lies [Hz]; ``ln_likelihood_ratio``: each reading's maximum less the first's; ``preferred``: the
-    reading with the largest, or None when no ratio reaches ln(DECISIVE_LIKELIHOOD_RATIO).
+    ``ln_likelihood``: each reading's profile maximum over f2, the growth scale profiled and the rest of the
+    observation model held at the first reading's fit [-]; ``best_fixed_frequency_hz``: where it lies [Hz];
+    ``ln_likelihood_ratio``: each reading's maximum less the first's (:data:`RATIO_STATISTIC`);
+    ``preferred``: the reading with the largest, or None when no ratio reaches ln(DECISIVE_LIKELIHOOD_RATIO).
     """
 
     ln_likelihood: dict[str, float]
@@ -182,6 +195,7 @@ class ReadingComparison:
             "ln_likelihood": {k: round(v, 3) for k, v in self.ln_likelihood.items()},
             "best_fixed_frequency_hz": {k: round(v, 3) for k, v in self.best_fixed_frequency_hz.items()},
             "ln_likelihood_ratio_to_first": {k: round(v, 3) for k, v in self.ln_likelihood_ratio.items()},
+            "ln_likelihood_ratio_is": RATIO_STATISTIC,
             "preferred": self.preferred,
             "decisive_ratio": DECISIVE_LIKELIHOOD_RATIO,
             "wheelsets": self.wheelsets,
@@ -200,12 +214,17 @@ def reading_log_likelihoods(
     atlas: Any = "shipped",
     workers: int | None = None,
     estimate: bool = True,
+    fit: FrequencyFit | None = None,
 ) -> ReadingComparison:
     """The profile log-likelihood over f2 of a campaign under each reading, and their ratios.
 
     The f2 fit (:func:`~wheelmaint.calibration.fitting.fit_frequency`) under the first reading chooses
     the wheelsets and calibrates the observation model; every other reading's curves are evaluated on
-    the same wheelsets, f2 grid and observation model, so the ratios compare the readings alone.
+    the same wheelsets, f2 grid and observation model, with the growth scale profiled as the fit profiles
+    its own (:func:`~wheelmaint.calibration.reading_check.reading_profile`), so the ratios compare the
+    readings' curves alone. This is the statistic of the fit's own weighing (``reading`` in fit.json): a
+    reading the fit has weighed already (its stated other reading, from its shipped atlas) is taken from the
+    fit, not computed again, so both report one number.
 
     Parameters
     ----------
@@ -223,6 +242,9 @@ def reading_log_likelihoods(
         Also estimate the reading: :func:`stretch_profile` of the first reading's curves, on the same
         wheelsets, f2 grid and observation model (only when the first reading is Table 1's mass, from
         which the stretch is measured).
+    fit
+        The fit of ``measurements`` under the first reading with these settings, when it has been made
+        already (``fit-frequency`` passes its own); None fits here.
 
     Returns
     -------
@@ -234,40 +256,56 @@ def reading_log_likelihoods(
     def source(name: str) -> Any:
         return atlas.get(name, "shipped") if isinstance(atlas, Mapping) else atlas
 
-    fit = fit_frequency(
-        measurements,
-        first,
-        wear_law=wear_law,
-        atlas=source(names[0]),
-        profile=profile,
-        radius_loss_mm_per_10k_km=radius_loss_mm_per_10k_km,
-        scan=scan,
-        compare_laws=False,
-        check=False,
-        weigh_readings=False,
-        workers=workers,
-    )
+    if fit is None:
+        fit = fit_frequency(
+            measurements,
+            first,
+            wear_law=wear_law,
+            atlas=source(names[0]),
+            profile=profile,
+            radius_loss_mm_per_10k_km=radius_loss_mm_per_10k_km,
+            scan=scan,
+            compare_laws=False,
+            check=False,
+            weigh_readings=False,
+            workers=workers,
+        )
     line_row = {int(line): i for i, line in enumerate(measurements.lines)}
     rows = [line_row[int(line)] for line in fit.used["line"]]  # the wheelsets the fit used
     grid = fit.profile["fixed_frequency_hz"].to_numpy(dtype=float)
     levels = sorted({float(v) for v in measurements.speeds_kmh[rows]})
 
-    def along_f2(vehicle: VehicleParameters, curve_set: CurveSet) -> np.ndarray:
-        """The campaign's log-likelihood over ``grid`` under ``vehicle``'s curves, the fit's observation model."""
-        paths = _paths(vehicle, curve_set, measurements, rows, grid, profile, radius_loss_mm_per_10k_km)
-        values = paths.log_likelihood(measurements.amplitudes_db[rows], grid, fit.observation)
-        return blur_diameter(values, grid, paths.end_mm, fit.observation.diameter_sd_mm).sum(axis=0)
-
     def curves(name: str) -> CurveSet:
         chosen, settings = resolve_atlas(source(name))
         return curves_for(readings[name], levels, wear_law=wear_law, atlas=chosen, settings=settings, workers=workers)
 
-    profiles = {names[0]: fit.wheelset_ln_likelihood.sum(axis=0)}
-    profiles.update({name: along_f2(readings[name], curves(name)) for name in names[1:]})
+    own = fit.wheelset_ln_likelihood.sum(axis=0)  # the fit's held profile: growth scale profiled
+    best = {names[0]: float(own.max())}
+    where = {names[0]: float(grid[int(np.argmax(own))])}
+    ratio = {names[0]: 0.0}
+    for name in names[1:]:
+        weighed = fit.reading
+        if weighed.get("weighed") and weighed.get("other_reading") == name and source(name) == "shipped":
+            ratio[name] = float(weighed["ln_likelihood_ratio_other_to_vehicle"])
+            where[name] = float(weighed["other_fixed_frequency_hz"])
+            best[name] = best[names[0]] + ratio[name]
+            continue
+        ll, _ = reading_profile(
+            readings[name], curves(name), measurements, rows, grid, profile, radius_loss_mm_per_10k_km, fit.observation
+        )
+        best[name], where[name] = float(ll.max()), float(grid[int(np.argmax(ll))])
+        ratio[name] = best[name] - best[names[0]]
     found = None
     if estimate and math.isclose(first.my, TABLE1_MASS_KG, rel_tol=1e-6):
-        found = stretch_profile(curves(names[0]), lambda _stretch, c: along_f2(first, c), grid, first.my)
-    return _compare(profiles, grid, names[0], len(rows), found)
+
+        def along_f2(_stretch: float, curve_set: CurveSet) -> np.ndarray:
+            """The campaign's ln L over ``grid`` under stretched curves, the fit's observation model held."""
+            paths = _paths(first, curve_set, measurements, rows, grid, profile, radius_loss_mm_per_10k_km)
+            values = paths.log_likelihood(measurements.amplitudes_db[rows], grid, fit.observation)
+            return blur_diameter(values, grid, paths.end_mm, fit.observation.diameter_sd_mm).sum(axis=0)
+
+        found = stretch_profile(curves(names[0]), along_f2, grid, first.my)
+    return _compare(best, where, ratio, len(rows), found)
 
 
 def _check_readings(readings: Mapping[str, VehicleParameters]) -> list[str]:
@@ -282,15 +320,17 @@ def _check_readings(readings: Mapping[str, VehicleParameters]) -> list[str]:
 
 
 def _compare(
-    profiles: Mapping[str, np.ndarray], grid: np.ndarray, first: str, wheelsets: int, found: StretchEstimate | None
+    best: Mapping[str, float],
+    where: Mapping[str, float],
+    ratio: Mapping[str, float],
+    wheelsets: int,
+    found: StretchEstimate | None,
 ) -> ReadingComparison:
-    """Each reading's best log-likelihood, its f2, its ratio to the first reading's, and the decisive one."""
-    best = {name: float(ll.max()) for name, ll in profiles.items()}
-    where = {name: float(grid[int(np.argmax(ll))]) for name, ll in profiles.items()}
-    ratio = {name: best[name] - best[first] for name in profiles}
+    """The comparison of each reading's best log-likelihood, its f2 and its ratio to the first's, with the
+    reading the data prefer decisively (None when the best two are within ln DECISIVE_LIKELIHOOD_RATIO)."""
     ranked = sorted(best, key=lambda n: best[n], reverse=True)
     decisive = best[ranked[0]] - best[ranked[1]] >= math.log(DECISIVE_LIKELIHOOD_RATIO)
-    return ReadingComparison(best, where, ratio, ranked[0] if decisive else None, wheelsets, found)
+    return ReadingComparison(dict(best), dict(where), dict(ratio), ranked[0] if decisive else None, wheelsets, found)
 
 
 # --- estimating the reading: the detuning stretch, profiled jointly with f2 -------------------------------

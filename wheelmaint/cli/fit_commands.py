@@ -62,7 +62,10 @@ CompareReadingOption = Annotated[
         help="Also weigh the campaign under another reading of the vehicle (a preset such as crh3-modal, "
         "the lateral modal mass of 325 kg, or a vehicle YAML; repeatable): fit.json's reading_comparison "
         "gives each reading's ln likelihood, the ratio to --vehicle's and which reading the data prefer, and "
-        "(with --vehicle at Table 1's mass) an estimate of the reading with its 90 % interval.",
+        "(with --vehicle at Table 1's mass) an estimate of the reading with its 90 % interval. Every ratio is "
+        "one statistic, the one the fit's reading verdict and interval use (f2 and the growth scale profiled, "
+        "the rest of the observation model held at the fit's): the reading the fit weighs itself (fit.json "
+        "reading) is printed once, in its lateral modal mass line.",
     ),
 ]
 
@@ -118,7 +121,7 @@ def fit_frequency_command(
             fit.campaign_sizing["planned"] = planned_half_width_hz(fit.campaign_sizing, plan_campaign)
         extra = {}
         if compare_reading:
-            comparison = _compare_readings(measurements, str(vehicle), params, compare_reading, **settings)
+            comparison = _compare_readings(measurements, str(vehicle), params, compare_reading, fit, **settings)
             extra["reading_comparison"] = comparison.as_dict()
         written = _write_report(fit, params, measurements_csv, out, csv_dialect, extra)
         if json_out:
@@ -126,7 +129,7 @@ def fit_frequency_command(
             return
         _print_summary(fit, out, written)
         if "reading_comparison" in extra:
-            _print_comparison(extra["reading_comparison"])
+            _print_comparison(extra["reading_comparison"], str(vehicle), _ratio_shown(fit.reading))
 
 
 def _held_profile(speed_variation_kmh: float):
@@ -141,26 +144,50 @@ def _held_profile(speed_variation_kmh: float):
     return SpeedProfile.uniform(speed_variation_kmh)
 
 
-def _compare_readings(measurements, name: str, params, others: list[str], *, atlas, **settings):
+def _compare_readings(measurements, name: str, params, others: list[str], fit, *, atlas, **settings):
     """The campaign's ln likelihood under --vehicle and each --compare-reading (calibration.readings): the
-    other readings' curves from their shipped atlases, ``settings`` as the fit's."""
+    other readings' curves from their shipped atlases, ``settings`` as the fit's, on ``fit``'s wheelsets and
+    observation model (a reading ``fit`` has weighed already is taken from it)."""
     from ..calibration.readings import reading_log_likelihoods
 
     readings = {name: params, **{other: common.load_vehicle_with_overrides(other, None) for other in others}}
     progress, update = common.progress_bar("weighing the readings", 1)
     with progress:
         comparison = reading_log_likelihoods(
-            measurements, readings, atlas={name: atlas, **{other: "shipped" for other in others}}, **settings
+            measurements, readings, atlas={name: atlas, **{other: "shipped" for other in others}}, fit=fit, **settings
         )
         update(1, 1)
     return comparison
 
 
-def _print_comparison(block: dict) -> None:
+def _ratio_shown(reading: dict) -> str | None:
+    """The reading whose ln likelihood ratio the summary's lateral-modal-mass line prints, or None."""
+    return str(reading["other_reading"]) if reading.get("weighed") else None
+
+
+def _ratio_name(other: str, vehicle: str) -> str:
+    """How the console names a ratio between readings: one name for one statistic (RATIO_STATISTIC)."""
+    return f"ln likelihood ratio '{other}' to '{vehicle}' (f2 and growth scale profiled)"
+
+
+def _comparison_ratios(block: dict, vehicle: str, shown: str | None) -> list[str]:
+    """The comparison's ratios to the first reading, as printed: each once (the one the lateral-modal-mass line
+    printed is referred to, not printed again; the first reading's own 0 is not printed)."""
+    parts = []
+    for name, value in block["ln_likelihood_ratio_to_first"].items():
+        if name == vehicle:
+            continue
+        parts.append(f"'{name}' as above" if name == shown else f"{_ratio_name(name, vehicle)} {value:+.1f}")
+    return parts
+
+
+def _print_comparison(block: dict, vehicle: str, shown: str | None) -> None:
+    from rich.markup import escape
+
     c = common.console()
-    ratios = ", ".join(f"{k} {v:+.1f}" for k, v in block["ln_likelihood_ratio_to_first"].items())
+    ratios = escape("; ".join(_comparison_ratios(block, vehicle, shown)))
     preferred = block["preferred"] or "neither decisively"
-    c.print(f"readings of the vehicle, ln likelihood ratio to the first: {ratios}; the data prefer {preferred}")
+    c.print(f"readings of the vehicle: {ratios}; the data prefer {preferred}")
     estimate = block.get("stretch_estimate")
     if estimate:
         low, high = estimate["interval_90"]
@@ -237,8 +264,9 @@ def _print_summary(fit, out: Path, written) -> None:
         c.print(f"wear laws not compared: {escape(comparison.get('reason', ''))}")
     reading = fit.reading
     if reading.get("weighed"):
+        name = _ratio_name(reading["other_reading"], reading["vehicle_reading"])
         c.print(
-            f"lateral modal mass: {escape(reading['verdict'])} (ln likelihood ratio "
+            f"lateral modal mass: {escape(reading['verdict'])} ({escape(name)} "
             f"{reading['ln_likelihood_ratio_other_to_vehicle']:+.1f}; '{reading['other_reading']}' gives "
             f"{reading['other_fixed_frequency_hz']:.2f} Hz)"
         )
