@@ -26,8 +26,10 @@ With ``--fast`` (issue 26) the bench instead times the linear-response solver
 in one run, at the detunings above with |n - m| >= 0.01 (closer ones fall back to the time domain
 by design): a *cold* fast point (limit cycle found by shooting, then the response) and a *warm* one
 (the limit cycle of that speed already found, as in an atlas build or a plan, where every diameter
-and order at a speed shares it), their growth figures, and the ratios. Target, printed as PASS/MISS:
->= 20x per point (<= 18 ms on one core).
+and order at a speed shares it), their growth figures, and the ratios. Target, printed as PASS/MISS
+both ways: >= 20x per point against this code's DOP853 point, and <= 18 ms on one core (the issue's own
+figure: 20x its day's 0.364 s point; the DOP853 point timed here has since become faster itself, so the
+ratio is the stricter test).
 
 Run from the project root: ``.venv/bin/python bench/growth_point.py`` (~2 min; ~25 s with
 ``--no-reference``; ~15 s with ``--fast``). Options: ``--step`` (the new method's target step, default 4e-4 s),
@@ -89,6 +91,10 @@ def limit_cycle(vehicle, speed, method, step, x0):
 
 
 FAST_TARGET_RATIO = 20.0
+#: Issue 26's own figure for the same target: "per point >= 20x faster than today's DOP853 point. That is
+#: <= 18 ms on one core", today's point being the shipped atlas's 0.364 s at the issue's filing. The DOP853
+#: point this bench times has since become faster itself (rounds 7 and 8), so the ratio to it is stricter.
+FAST_TARGET_MS = 18.0
 
 
 def fast_versus_time_domain(step: float, repeats: int) -> None:
@@ -136,8 +142,9 @@ def fast_versus_time_domain(step: float, repeats: int) -> None:
         per_point = 1e3 * totals[key] / points
         verdict = "PASS" if ratio >= FAST_TARGET_RATIO else "MISS"
         print(
-            f"{key} fast point: {per_point:.1f} ms, DOP853 point {1e3 * totals['dop853'] / points:.0f} ms: "
-            f"{ratio:.1f}x (target >= {FAST_TARGET_RATIO:g}x) {verdict}"
+            f"{key} fast point: {per_point:.1f} ms, this code's DOP853 point {1e3 * totals['dop853'] / points:.0f} ms: "
+            f"{ratio:.1f}x (target >= {FAST_TARGET_RATIO:g}x) {verdict}; against the issue's {FAST_TARGET_MS:g} ms "
+            f"per point: {'PASS' if per_point <= FAST_TARGET_MS else 'MISS'}"
         )
 
 
