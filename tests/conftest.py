@@ -101,3 +101,16 @@ def synthetic_atlas(crh3, tmp_path_factory):
     speeds = [float(v) for v in range(20, 451, 10)]
     path = tmp_path_factory.mktemp("synthetic-atlas") / "synthetic.sqlite"
     return write_atlas(path, crh3, synthetic_growth_table(crh3, speeds), source="synthetic (tests)")
+
+
+@pytest.fixture(scope="session")
+def spun_up_at_300_kmh(crh3):
+    """``(wheel, settings, state)``: CRH3 on a round wheel (no initial polygon), wear settings with a short
+    spin-up, and the state it reaches at 300 km/h (the start of the side-by-side and held-mode wear runs)."""
+    import numpy as np
+
+    from wheelmaint.wear.evolution import WearSettings, spin_up
+
+    wheel = crh3.replace(a0=0.0)
+    settings = WearSettings(acceleration=2e4, spinup_s=0.2)
+    return wheel, settings, spin_up(wheel, 300.0 / 3.6, np.zeros(settings.profile_points), settings)

@@ -150,11 +150,20 @@ def specs_from_table(table: dict[str, Any], origin: str = SPECS_TABLE) -> tuple[
                 value = entry[name]
                 if side in bounds or isinstance(value, bool) or not isinstance(value, (int, float)):
                     raise ValueError(f"{where}: {name} must be a number, and the only {side} bound")
-                if not math.isfinite(value):
+                try:
+                    finite = math.isfinite(value)
+                except OverflowError:  # an integer too large for a float
+                    finite = False
+                if not finite:
                     raise ValueError(f"{where}: {name} must be finite (leave the bound out for none), got {value}")
                 bounds[side] = float(value)
                 bounds[f"{side}_inclusive"] = inclusive
-        if "lower" in bounds and "upper" in bounds and bounds["lower"] >= bounds["upper"]:
+        closed = bounds.get("lower_inclusive") and bounds.get("upper_inclusive")  # a one-point range is a range
+        if (
+            "lower" in bounds
+            and "upper" in bounds
+            and not (bounds["lower"] <= bounds["upper"] if closed else bounds["lower"] < bounds["upper"])
+        ):
             raise ValueError(f"{where}: the lower bound {bounds['lower']:g} is not below the upper {bounds['upper']:g}")
         specs.append(
             ParamSpec(

@@ -252,3 +252,25 @@ def test_the_comparison_is_the_fits_own_weighing(atlases, monkeypatch):
     assert block["ln_likelihood_ratio_to_first"]["crh3-modal"] == weighed["ln_likelihood_ratio_other_to_vehicle"]
     assert block["ln_likelihood"]["crh3"] == alone.as_dict()["ln_likelihood"]["crh3"]
     assert block["preferred"] == alone.preferred == "crh3-modal"
+
+
+def test_a_fit_made_for_another_question_is_refused(crh3):
+    """reading_log_likelihoods reuses the figures of a fit passed to it: only a fit of the same wear law, tread
+    wear and first reading may be reused."""
+    import dataclasses
+
+    from wheelmaint.calibration.fit_result import FrequencyFit
+    from wheelmaint.calibration.readings import _check_fit_matches
+    from wheelmaint.errors import InputError
+
+    empty = pd.DataFrame()
+    fit = FrequencyFit(
+        586.0, 585.0, 587.0, 0.6, 586.2, "paper", empty, empty, empty, reading={"vehicle_reading": "crh3"}
+    )
+    _check_fit_matches(fit, crh3, "paper", fit.radius_loss_mm_per_10k_km)  # the same question: accepted
+    with pytest.raises(InputError, match="under the 'paper' wear law, not 'energy'"):
+        _check_fit_matches(fit, crh3, "energy", fit.radius_loss_mm_per_10k_km)
+    with pytest.raises(InputError, match="mm of tread wear per 10,000 km"):
+        _check_fit_matches(fit, crh3, "paper", 2 * fit.radius_loss_mm_per_10k_km)
+    with pytest.raises(InputError, match="made under 'crh3', not the first reading 'other'"):
+        _check_fit_matches(fit, dataclasses.replace(crh3, name="other"), "paper", fit.radius_loss_mm_per_10k_km)

@@ -169,7 +169,9 @@ def test_method_setting_chooses_the_kernel(crh3):
     assert KERNELS == {"rk4": integrate, "dop853": integrate_high_order}
     with pytest.raises(Exception, match="integration method"):
         WearSettings(method="euler").check()
-    settings = GrowthSettings(method="dop853", time_step_s=4e-4).wear_settings(300, crh3.diameter)
+    settings = GrowthSettings(method="dop853", time_step_s=4e-4).wear_settings(
+        300, crh3.diameter, hold_longitudinal=True
+    )
     assert (settings.method, settings.time_step_s) == ("dop853", 4e-4)
     result = run_wear(crh3, [Stage(SPEED, 3)], settings=WearSettings(method="dop853", time_step_s=4e-4))
     assert result.revolutions == 3 and result.total_removed_m > 0

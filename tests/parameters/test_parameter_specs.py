@@ -85,6 +85,9 @@ def test_unit_scales_convert_to_si():
         (_row(below=math.inf), r"\[k\]: below must be finite \(leave the bound out for none\), got inf"),
         (_row(above=math.nan), r"\[k\]: above must be finite"),
         (_row(above=5, below=5), r"\[k\]: the lower bound 5 is not below the upper 5"),
+        (_row(at_least=5, below=5), r"\[k\]: the lower bound 5 is not below the upper 5"),
+        (_row(at_least=6, at_most=5), r"\[k\]: the lower bound 6 is not below the upper 5"),
+        (_row(below=10**400), r"\[k\]: below must be finite"),
     ],
 )
 def test_a_malformed_row_is_refused_naming_the_key_and_field(fields, message):
@@ -117,3 +120,8 @@ def test_only_the_order_of_polygons_must_be_whole():
     assert [spec.key for spec in PARAMETER_SPECS if spec.integer] == ["initial_polygon_order"]
     (spec,) = specs_from_table({"k": _row(integer=True)})
     assert spec.check(2.5) == "must be a whole number, got 2.5" and spec.check(3.0) is None
+
+
+def test_a_closed_one_point_range_is_a_range():
+    (spec,) = specs_from_table({"k": _row(at_least=5, at_most=5)})
+    assert spec.check(5) is None and spec.check(5.1) is not None

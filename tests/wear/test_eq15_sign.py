@@ -43,7 +43,7 @@ def _growth(delta: float, printed: bool, monkeypatch) -> float:
     wheel = vehicle.replace(diameter=diameter, a0=0.0)
     settings = GrowthSettings(min_revolutions=60)  # 6 beats at |delta| = 0.1
     revolutions = settings.revolutions_for(delta)
-    wear = settings.wear_settings(revolutions, diameter)
+    wear = settings.wear_settings(revolutions, diameter, hold_longitudinal=True)
     x0 = spin_up(wheel, SPEED_MS, np.zeros(wear.profile_points), wear)
     runs = []
     for sign in (1.0, -1.0):

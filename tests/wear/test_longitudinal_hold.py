@@ -75,7 +75,7 @@ def test_growth_runs_hold_it_and_measure_what_the_full_model_measures(crh3, monk
     from wheelmaint.wear import growth
 
     short = GrowthSettings(min_revolutions=40, max_revolutions=40)
-    assert short.wear_settings(40, crh3.diameter).longitudinal is False
+    assert short.wear_settings(40, crh3.diameter, hold_longitudinal=True).longitudinal is False
     assert short.wear_settings(40, crh3.diameter, hold_longitudinal=False).longitudinal is True
     diameter = crh3.diameter * 0.97
     held = measure_growth(crh3, SPEED_MS, diameter, 20, short, use_cache=False)
@@ -85,14 +85,14 @@ def test_growth_runs_hold_it_and_measure_what_the_full_model_measures(crh3, monk
 
 
 def test_the_mode_is_held_only_where_it_is_damped(crh3, monkeypatch):
-    from wheelmaint.analysis.stability import jacobian, longitudinal_mode_damped
+    from wheelmaint.analysis.stability import LONGITUDINAL_BLOCK, jacobian, longitudinal_mode_damped
     from wheelmaint.wear import growth
 
     assert longitudinal_mode_damped(crh3, SPEED_MS)
     # undamped: no viscous damping and a creep law falling at the steady creepage (b and d swapped)
     undamped = crh3.replace(cx=0.0, creep_b=crh3.creep_d, creep_d=crh3.creep_b)
     assert not longitudinal_mode_damped(undamped, SPEED_MS)
-    block = jacobian(undamped, SPEED_MS)[6:8, 6:8]
+    block = jacobian(undamped, SPEED_MS)[LONGITUDINAL_BLOCK, LONGITUDINAL_BLOCK]
     assert block[1, 1] > 0.0  # negative damping: cx + P0 mu_x' < 0
     seen = []
     original = growth.run_wear_many

@@ -100,8 +100,11 @@ def reading_profile(
     spread and every other observation parameter held at the fit's, and the growth scale profiled as the fit
     profiles its own (:data:`SCALE_FACTORS` x ``model.growth_scale``, within the prior; chosen on every
     :data:`PILOT_STRIDE`-th f2 and then evaluated on the whole grid). The fit's own profile, which the ratios
-    are taken against, is the held scan's (:func:`~wheelmaint.calibration.nuisances._held_scan`): the same
-    scales, so a ratio compares the readings' curves alone.
+    are taken against, is the held scan's (:func:`~wheelmaint.calibration.nuisances._held_scan`), whose scales
+    are the same factors around the fit's first estimate; both profile the scale over the same range of
+    factors, so a ratio compares the readings' curves, each at its best scale. (A fit made with its growth
+    scale given, ``fit_frequency(growth_scale=...)``, profiles none of its own: the other reading's is still
+    profiled, which favours the other reading.)
 
     Parameters
     ----------

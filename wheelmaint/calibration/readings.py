@@ -38,7 +38,7 @@ from .fit_result import FrequencyFit
 from .fitting import fit_frequency
 from .likelihood_profile import CHI2_HALF, DECISIVE_LIKELIHOOD_RATIO, FrequencyScan
 from .measurements import Measurements
-from .reading_check import reading_profile
+from .reading_check import other_reading, reading_profile
 from .wear_paths import _paths, blur_diameter, resolve_atlas
 
 __all__ = [
@@ -167,7 +167,8 @@ def fit_growth_map(
 RATIO_STATISTIC = (
     "each reading's profile maximum of ln L over f2, the growth scale profiled, on the first reading's wheelsets "
     "with its fitted observation model and wear-rate spread, less the first reading's; the same statistic as "
-    "reading.ln_likelihood_ratio_other_to_vehicle, which the fit's verdict and interval use"
+    "reading.ln_likelihood_ratio_other_to_vehicle, which the fit's verdict and interval use (the reading "
+    "estimate, stretch_estimate, is a profile of its own: the growth scale held at the fit's, no wear-rate spread)"
 )
 
 
@@ -270,7 +271,11 @@ def reading_log_likelihoods(
             weigh_readings=False,
             workers=workers,
         )
+    else:
+        _check_fit_matches(fit, first, wear_law, radius_loss_mm_per_10k_km)
     line_row = {int(line): i for i, line in enumerate(measurements.lines)}
+    if any(int(line) not in line_row for line in fit.used["line"]):
+        raise InputError("the fit passed was made on another campaign: its wheelsets are not all in these measurements")
     rows = [line_row[int(line)] for line in fit.used["line"]]  # the wheelsets the fit used
     grid = fit.profile["fixed_frequency_hz"].to_numpy(dtype=float)
     levels = sorted({float(v) for v in measurements.speeds_kmh[rows]})
@@ -284,8 +289,14 @@ def reading_log_likelihoods(
     where = {names[0]: float(grid[int(np.argmax(own))])}
     ratio = {names[0]: 0.0}
     for name in names[1:]:
-        weighed = fit.reading
-        if weighed.get("weighed") and weighed.get("other_reading") == name and source(name) == "shipped":
+        weighed, preset = fit.reading, other_reading(first)
+        same_reading = preset is not None and preset.name == name and readings[name].digest() == preset.digest()
+        if (
+            weighed.get("weighed")
+            and weighed.get("other_reading") == name
+            and same_reading
+            and source(name) == "shipped"
+        ):
             ratio[name] = float(weighed["ln_likelihood_ratio_other_to_vehicle"])
             where[name] = float(weighed["other_fixed_frequency_hz"])
             best[name] = best[names[0]] + ratio[name]
@@ -306,6 +317,20 @@ def reading_log_likelihoods(
 
         found = stretch_profile(curves(names[0]), along_f2, grid, first.my)
     return _compare(best, where, ratio, len(rows), found)
+
+
+def _check_fit_matches(fit: FrequencyFit, first: VehicleParameters, wear_law: str, radius_loss: float) -> None:
+    """Refuse a fit made for another question than the comparison's (its figures would be reused)."""
+    if fit.wear_law != wear_law:
+        raise InputError(f"the fit passed was made under the '{fit.wear_law}' wear law, not '{wear_law}'")
+    if not math.isclose(fit.radius_loss_mm_per_10k_km, radius_loss, rel_tol=1e-12):
+        raise InputError(
+            f"the fit passed was made at {fit.radius_loss_mm_per_10k_km:g} mm of tread wear per 10,000 km, "
+            f"not {radius_loss:g}"
+        )
+    made_under = fit.reading.get("vehicle_reading")
+    if made_under is not None and made_under != first.name:
+        raise InputError(f"the fit passed was made under '{made_under}', not the first reading '{first.name}'")
 
 
 def _check_readings(readings: Mapping[str, VehicleParameters]) -> list[str]:

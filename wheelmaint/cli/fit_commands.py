@@ -62,10 +62,11 @@ CompareReadingOption = Annotated[
         help="Also weigh the campaign under another reading of the vehicle (a preset such as crh3-modal, "
         "the lateral modal mass of 325 kg, or a vehicle YAML; repeatable): fit.json's reading_comparison "
         "gives each reading's ln likelihood, the ratio to --vehicle's and which reading the data prefer, and "
-        "(with --vehicle at Table 1's mass) an estimate of the reading with its 90 % interval. Every ratio is "
-        "one statistic, the one the fit's reading verdict and interval use (f2 and the growth scale profiled, "
-        "the rest of the observation model held at the fit's): the reading the fit weighs itself (fit.json "
-        "reading) is printed once, in its lateral modal mass line.",
+        "(with --vehicle at Table 1's mass) an estimate of the reading with its 90 % interval (a profile of "
+        "its own: the growth scale held at the fit's). Every ratio between readings is one statistic, the one "
+        "the fit's reading verdict and interval use (f2 and the growth scale profiled, the rest of the "
+        "observation model held at the fit's): the reading the fit weighs itself (fit.json reading) is "
+        "printed once, in its lateral modal mass line.",
     ),
 ]
 

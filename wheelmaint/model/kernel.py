@@ -532,7 +532,8 @@ def integrate_runs(
     runs of a growth point, revolution by revolution), one call instead of one per run.
     """
     for r in range(starts.shape[0]):
-        run = _drive(starts[r], 0.0, dt, n_steps, packed[r], profiles[r], n_steps, wears[r], method_code)
+        stride = n_steps if n_steps > 0 else 1  # the end state only (a zero-step run: its start)
+        run = _drive(starts[r], 0.0, dt, n_steps, packed[r], profiles[r], stride, wears[r], method_code)
         traj, done, fz, lost = run
         ends[r] = traj[traj.shape[0] - 1]
         steps_done[r] = done

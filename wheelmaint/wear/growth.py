@@ -110,7 +110,7 @@ class GrowthSettings:
         needed = self.beat_periods / abs(detuning) if detuning != 0 else float("inf")
         return int(min(self.max_revolutions, max(self.min_revolutions, math.ceil(needed - 1e-9))))
 
-    def wear_settings(self, revolutions: int, diameter_m: float, *, hold_longitudinal: bool = True) -> WearSettings:
+    def wear_settings(self, revolutions: int, diameter_m: float, *, hold_longitudinal: bool) -> WearSettings:
         """The wear-run settings of one measuring run: acceleration set to remove ``radial_wear_um``.
 
         ``hold_longitudinal``: the runs hold the longitudinal mode (``WearSettings.longitudinal`` False).
