@@ -77,7 +77,7 @@ from .state import (
 __all__ = ["contact_state", "rhs_into", "rhs_into_turned", "rhs"]
 
 
-@njit(inline="always")  # inlined into each right-hand side: ~11 % of a DOP853 step (issue 26, round 8)
+@njit(inline="always")  # inlined into each right-hand side: 4-11 % of a DOP853 step (issue 26, round 8)
 def contact_state(
     t: float, x: np.ndarray, p: np.ndarray, profile: np.ndarray
 ) -> tuple[float, float, float, float, float, float]:
