@@ -288,8 +288,8 @@ def reading_log_likelihoods(
     best = {names[0]: float(own.max())}
     where = {names[0]: float(grid[int(np.argmax(own))])}
     ratio = {names[0]: 0.0}
+    weighed, preset = fit.reading, other_reading(first)  # the reading the fit weighed itself, if any
     for name in names[1:]:
-        weighed, preset = fit.reading, other_reading(first)
         same_reading = preset is not None and preset.name == name and readings[name].digest() == preset.digest()
         if (
             weighed.get("weighed")
